@@ -1,0 +1,25 @@
+cmake_minimum_required(VERSION 3.18)
+project(rt_core LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+file(GLOB_RECURSE RT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ext/*.cpp)
+pybind11_add_module(_core ${RT_CORE_SOURCES})
+target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ext)
+target_link_libraries(_core PRIVATE embree Threads::Threads)
+# -O3 and the host's vector units: the core is built on the machine that runs it.
+option(RT_NATIVE "tune the core for the building machine's CPU" ON)
+target_compile_options(_core PRIVATE -O3 -Wall -Wextra -Wno-unused-parameter)
+if(RT_NATIVE)
+  target_compile_options(_core PRIVATE -march=native)
+endif()
+install(TARGETS _core LIBRARY DESTINATION raytracer)

@@ -1,0 +1,144 @@
+// Works chunk by chunk over the samples: each chunk's rays go to Embree as a stream
+// (packets of 16) one bounce at a time, which is what makes packets usable in a recursive
+// tracer: the recursion "colour = local + reflect * colour(reflected ray)" is linear, so
+// each ray carries its throughput and adds what it finds straight into its sample.
+#include "integrators/whitted.h"
+
+#include <atomic>
+#include <vector>
+
+#include "parallel.h"
+#include "shading/phong.h"
+
+namespace rt {
+
+namespace {
+
+constexpr size_t kChunk = 256;  // samples a work item: 16 packets of primary rays
+
+struct PathState {
+    Vec3 throughput;
+    uint32_t sample;  // index within the chunk
+};
+
+struct ShadowQuery {
+    Vec3 contribution;  // added to the sample if the shadow ray is unblocked
+    uint32_t sample;
+};
+
+// Start a ray off a surface far enough that float rounding of the hit point cannot put it
+// back behind the surface: the error of a hit point grows with its coordinates and with
+// the distance travelled, so the offset is relative to both.
+inline double surface_epsilon(const Vec3& p, double t) { return 1e-5 * std::max(max_abs(p), t) + 1e-12; }
+
+struct Worker {
+    std::vector<Ray> rays, next_rays, shadow_rays;
+    std::vector<PathState> state, next_state;
+    std::vector<ShadowQuery> shadow;
+    std::vector<Hit> hits;
+    std::vector<char> blocked;
+    RayCounts counts;
+};
+
+}  // namespace
+
+Vec3 background(const WhittedSettings& s, const Camera& c, const Vec3& d) {
+    double t = 0.5 * (dot(d, c.up) + 1.0);
+    return s.background_bottom * (1.0 - t) + s.background_top * t;
+}
+
+RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* film_xy, size_t count,
+                         const WhittedSettings& settings, float* radiance_out) {
+    int threads = resolve_threads(settings.threads);
+    std::vector<Worker> workers(threads);
+    size_t chunks = (count + kChunk - 1) / kChunk;
+    RTCScene rtc = scene.handle();
+
+    parallel_for(chunks, threads, [&](size_t chunk, int w) {
+        Worker& wk = workers[w];
+        size_t begin = chunk * kChunk, n = std::min(kChunk, count - begin);
+        Vec3 L[kChunk];
+        wk.rays.clear();
+        wk.state.clear();
+        for (size_t i = 0; i < n; ++i) {
+            const float* xy = film_xy + 2 * (begin + i);
+            wk.rays.push_back({camera.eye, camera.direction(xy[0], xy[1]), INFINITY});
+            wk.state.push_back({{1, 1, 1}, (uint32_t)i});
+            L[i] = {0, 0, 0};
+        }
+        wk.counts.primary += n;
+        for (int depth = 0; !wk.rays.empty(); ++depth) {
+            size_t m = wk.rays.size();
+            if (depth > 0) wk.counts.secondary += m;
+            wk.hits.resize(m);
+            intersect_stream(rtc, wk.rays.data(), m, wk.hits.data(), depth == 0);
+            wk.next_rays.clear();
+            wk.next_state.clear();
+            wk.shadow_rays.clear();
+            wk.shadow.clear();
+            for (size_t i = 0; i < m; ++i) {
+                const Ray& ray = wk.rays[i];
+                const PathState& st = wk.state[i];
+                const Hit& h = wk.hits[i];
+                if (!h.hit()) {
+                    L[st.sample] += st.throughput * background(settings, camera, ray.d);
+                    continue;
+                }
+                SurfaceHit s = scene.surface(ray, h);
+                const Material& mat = scene.materials[s.material];
+                L[st.sample] += st.throughput * mat.kd * settings.ambient;
+                double eps = surface_epsilon(s.p, h.t);
+                Vec3 origin = s.p + s.ng * eps;
+                Vec3 v = -ray.d;
+                for (const PointLight& light : scene.lights) {
+                    Vec3 to = light.position - origin;
+                    double dist = length(to);
+                    if (!(dist > 0)) continue;
+                    Vec3 l = to / dist;
+                    if (dot(s.ng, l) <= 0 && dot(s.ns, l) <= 0) continue;  // light behind the surface
+                    Vec3 c = phong(mat, s.ns, l, v) * light.colour * (light.attenuation(dist));
+                    c *= st.throughput;
+                    if (max_component(c) <= 0) continue;
+                    wk.shadow_rays.push_back({origin, l, dist * (1.0 - 1e-7)});
+                    wk.shadow.push_back({c, st.sample});
+                }
+                if (depth < settings.max_depth && max_component(mat.reflect) > 0) {
+                    Vec3 tp = st.throughput * mat.reflect;
+                    if (max_component(tp) >= settings.min_throughput) {
+                        Vec3 r = normalize(reflect(ray.d, s.ns));
+                        // A shading normal can mirror a ray below the real surface; use the face.
+                        if (dot(r, s.ng) <= 0) r = normalize(reflect(ray.d, s.ng));
+                        wk.next_rays.push_back({origin, r, INFINITY});
+                        wk.next_state.push_back({tp, st.sample});
+                    }
+                }
+            }
+            size_t ns = wk.shadow_rays.size();
+            if (ns) {
+                wk.blocked.resize(ns);
+                occluded_stream(rtc, wk.shadow_rays.data(), ns, reinterpret_cast<bool*>(wk.blocked.data()));
+                for (size_t k = 0; k < ns; ++k)
+                    if (!wk.blocked[k]) L[wk.shadow[k].sample] += wk.shadow[k].contribution;
+                wk.counts.shadow += ns;
+            }
+            std::swap(wk.rays, wk.next_rays);
+            std::swap(wk.state, wk.next_state);
+        }
+        for (size_t i = 0; i < n; ++i) {
+            float* out = radiance_out + 3 * (begin + i);
+            out[0] = (float)L[i].x;
+            out[1] = (float)L[i].y;
+            out[2] = (float)L[i].z;
+        }
+    });
+
+    RayCounts total;
+    for (const Worker& wk : workers) {
+        total.primary += wk.counts.primary;
+        total.shadow += wk.counts.shadow;
+        total.secondary += wk.counts.secondary;
+    }
+    return total;
+}
+
+}  // namespace rt

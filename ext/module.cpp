@@ -1,0 +1,273 @@
+// pybind11 bindings only: numpy arrays in, numpy arrays out, the GIL released around
+// every long call (mesh parsing, BVH builds, rendering).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+
+#include "camera.h"
+#include "integrators/whitted.h"
+#include "parallel.h"
+#include "scene.h"
+
+namespace py = pybind11;
+using namespace rt;
+
+namespace {
+
+template <class T>
+using Array = py::array_t<T, py::array::c_style | py::array::forcecast>;
+
+PyObject* g_obj_error = nullptr;
+
+Vec3 vec3(const std::vector<double>& v, const char* what) {
+    if (v.size() != 3) throw py::value_error(std::string(what) + " needs 3 components");
+    return {v[0], v[1], v[2]};
+}
+
+// Rows of an (N, 3, 4) or (N, 4, 4) float64 array as affine maps.
+std::vector<Affine> affines(const Array<double>& m) {
+    if (m.ndim() != 3 || (m.shape(1) != 3 && m.shape(1) != 4) || m.shape(2) != 4)
+        throw py::value_error("matrices must have shape (N, 3, 4) or (N, 4, 4)");
+    std::vector<Affine> out((size_t)m.shape(0));
+    auto r = m.unchecked<3>();
+    for (py::ssize_t i = 0; i < m.shape(0); ++i) {
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 4; ++b) out[i].m[a][b] = r(i, a, b);
+        if (!(std::fabs(out[i].determinant()) > 0))
+            throw py::value_error("matrix " + std::to_string(i) + " is singular (a scale of 0?)");
+    }
+    return out;
+}
+
+Camera camera_from(py::dict c) {
+    return Camera::look(vec3(c["eye"].cast<std::vector<double>>(), "eye"),
+                        vec3(c["view"].cast<std::vector<double>>(), "view"),
+                        vec3(c["up"].cast<std::vector<double>>(), "up"), c["fovy"].cast<double>(),
+                        c["width"].cast<int>(), c["height"].cast<int>());
+}
+
+const float* film_pointer(const Array<float>& xy) {
+    if (xy.ndim() != 2 || xy.shape(1) != 2) throw py::value_error("film samples must have shape (N, 2)");
+    return xy.data();
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, mod) {
+    mod.doc() = "rt's compiled core: Embree scene, analytic shapes, meshes, integrators";
+
+    g_obj_error = PyErr_NewException("raytracer._core.ObjError", PyExc_ValueError, nullptr);
+    mod.attr("ObjError") = py::handle(g_obj_error);
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const ObjError& e) {
+            py::tuple args = py::make_tuple(e.path, e.line, std::string(e.what()));
+            PyErr_SetObject(g_obj_error, args.ptr());
+        }
+    });
+
+    py::class_<MeshShape, std::shared_ptr<MeshShape>>(mod, "Mesh", "A triangle mesh with its own BVH")
+        .def_static(
+            "load",
+            [](const std::string& path) {
+                py::gil_scoped_release nogil;
+                return std::make_shared<MeshShape>(load_obj(path));
+            },
+            py::arg("path"), "Parse a Wavefront OBJ file; raises ObjError(path, line, message)")
+        .def_static(
+            "parse",
+            [](const std::string& text, const std::string& name) {
+                return std::make_shared<MeshShape>(parse_obj(text, name));
+            },
+            py::arg("text"), py::arg("name") = "<text>", "Parse OBJ text held in memory")
+        .def_property_readonly("path", [](const MeshShape& m) { return m.mesh().path; })
+        .def_property_readonly("vertex_count", [](const MeshShape& m) { return m.mesh().vertex_count(); })
+        .def_property_readonly("triangle_count", [](const MeshShape& m) { return m.mesh().triangle_count(); })
+        .def_property_readonly("has_normals", [](const MeshShape& m) { return m.mesh().has_normals(); })
+        .def_property_readonly("bounds",
+                               [](const MeshShape& m) {
+                                   const Bounds3& b = m.mesh().bounds;
+                                   return py::make_tuple(py::make_tuple(b.lo.x, b.lo.y, b.lo.z),
+                                                         py::make_tuple(b.hi.x, b.hi.y, b.hi.z));
+                               })
+        .def("positions",
+             [](const MeshShape& m) {
+                 size_t n = m.mesh().vertex_count();
+                 Array<float> a({(py::ssize_t)n, (py::ssize_t)3});
+                 std::copy(m.mesh().positions.begin(), m.mesh().positions.begin() + 3 * n, a.mutable_data());
+                 return a;
+             })
+        .def("triangles",
+             [](const MeshShape& m) {
+                 size_t n = m.mesh().triangle_count();
+                 Array<uint32_t> a({(py::ssize_t)n, (py::ssize_t)3});
+                 std::copy(m.mesh().triangles.begin(), m.mesh().triangles.end(), a.mutable_data());
+                 return a;
+             })
+        .def("build", [](MeshShape& m) {
+            py::gil_scoped_release nogil;
+            m.bvh();
+        }, "Build the mesh's BVH now (otherwise on first use)");
+
+    py::class_<Scene>(mod, "Scene", "Flattened scene: every primitive in one Embree BVH")
+        .def(py::init<>())
+        .def("add_shapes",
+             [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats) {
+                 auto xf = affines(matrices);
+                 if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
+                     throw py::value_error("kinds, matrices and materials differ in length");
+                 for (size_t i = 0; i < xf.size(); ++i) {
+                     int k = kinds.data()[i];
+                     if (k < 0 || k > 1) throw py::value_error("unknown shape kind " + std::to_string(k));
+                     s.add_analytic((ShapeKind)k, xf[i], mats.data()[i]);
+                 }
+             },
+             py::arg("kinds"), py::arg("matrices"), py::arg("materials"))
+        .def("add_mesh_instances",
+             [](Scene& s, std::shared_ptr<MeshShape> mesh, const Array<double>& matrices, const Array<int32_t>& mats) {
+                 auto xf = affines(matrices);
+                 if ((size_t)mats.size() != xf.size()) throw py::value_error("matrices and materials differ in length");
+                 for (size_t i = 0; i < xf.size(); ++i) s.add_mesh_instance(mesh, xf[i], mats.data()[i]);
+             },
+             py::arg("mesh"), py::arg("matrices"), py::arg("materials"))
+        .def("set_materials",
+             [](Scene& s, const Array<double>& rows) {
+                 if (rows.ndim() != 2 || rows.shape(1) != Material::kFields)
+                     throw py::value_error("materials must have shape (M, 10)");
+                 s.materials.clear();
+                 auto r = rows.unchecked<2>();
+                 for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
+                     Material m;
+                     m.kd = {r(i, 0), r(i, 1), r(i, 2)};
+                     m.ks = {r(i, 3), r(i, 4), r(i, 5)};
+                     m.shininess = r(i, 6);
+                     m.reflect = {r(i, 7), r(i, 8), r(i, 9)};
+                     s.materials.push_back(m);
+                 }
+             })
+        .def("set_lights",
+             [](Scene& s, const Array<double>& rows) {
+                 if (rows.ndim() != 2 || rows.shape(1) != PointLight::kFields)
+                     throw py::value_error("lights must have shape (L, 9)");
+                 s.lights.clear();
+                 auto r = rows.unchecked<2>();
+                 for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
+                     PointLight l;
+                     l.position = {r(i, 0), r(i, 1), r(i, 2)};
+                     l.colour = {r(i, 3), r(i, 4), r(i, 5)};
+                     l.c0 = r(i, 6); l.c1 = r(i, 7); l.c2 = r(i, 8);
+                     s.lights.push_back(l);
+                 }
+             })
+        .def("commit", [](Scene& s) {
+            py::gil_scoped_release nogil;
+            s.commit();
+        }, "Build the BVH over everything added")
+        .def_property_readonly("analytic_count", &Scene::analytic_count)
+        .def_property_readonly("instance_count", &Scene::instance_count)
+        .def("intersect",
+             [](Scene& s, const Array<double>& origins, const Array<double>& directions) {
+                 if (origins.ndim() != 2 || origins.shape(1) != 3 || directions.ndim() != 2 ||
+                     directions.shape(1) != 3 || origins.shape(0) != directions.shape(0))
+                     throw py::value_error("origins and directions must both have shape (N, 3)");
+                 size_t n = (size_t)origins.shape(0);
+                 std::vector<Ray> rays(n);
+                 for (size_t i = 0; i < n; ++i) {
+                     const double* o = origins.data() + 3 * i;
+                     const double* d = directions.data() + 3 * i;
+                     rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY};
+                 }
+                 std::vector<Hit> hits(n);
+                 Array<double> t({(py::ssize_t)n}), normal({(py::ssize_t)n, (py::ssize_t)3});
+                 Array<int32_t> material({(py::ssize_t)n});
+                 {
+                     py::gil_scoped_release nogil;
+                     intersect_stream(s.handle(), rays.data(), n, hits.data(), false);
+                 }
+                 for (size_t i = 0; i < n; ++i) {
+                     double* nrm = normal.mutable_data() + 3 * i;
+                     if (!hits[i].hit()) {
+                         t.mutable_data()[i] = INFINITY;
+                         nrm[0] = nrm[1] = nrm[2] = 0;
+                         material.mutable_data()[i] = -1;
+                         continue;
+                     }
+                     SurfaceHit sh = s.surface(rays[i], hits[i]);
+                     t.mutable_data()[i] = hits[i].t;
+                     nrm[0] = sh.ng.x; nrm[1] = sh.ng.y; nrm[2] = sh.ng.z;
+                     material.mutable_data()[i] = sh.material;
+                 }
+                 return py::make_tuple(t, normal, material);
+             },
+             py::arg("origins"), py::arg("directions"),
+             "Closest hits along rays (directions are normalised): t, geometric normal facing the ray, "
+             "material index; t = inf and material -1 where nothing is hit");
+
+    mod.def(
+        "render_whitted",
+        [](Scene& scene, py::dict camera, const Array<float>& film_xy, py::dict options) {
+            Camera cam = camera_from(camera);
+            WhittedSettings st;
+            st.ambient = vec3(options["ambient"].cast<std::vector<double>>(), "ambient");
+            st.background_top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
+            st.background_bottom =
+                vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
+            st.max_depth = options["max_depth"].cast<int>();
+            st.threads = options["threads"].cast<int>();
+            const float* xy = film_pointer(film_xy);
+            size_t n = (size_t)film_xy.shape(0);
+            Array<float> radiance({(py::ssize_t)n, (py::ssize_t)3});
+            float* out = radiance.mutable_data();
+            RayCounts counts;
+            {
+                py::gil_scoped_release nogil;
+                scene.commit();
+                counts = render_whitted(scene, cam, xy, n, st, out);
+            }
+            py::dict c;
+            c["primary"] = counts.primary;
+            c["shadow"] = counts.shadow;
+            c["secondary"] = counts.secondary;
+            return py::make_tuple(radiance, c);
+        },
+        py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"),
+        "Whitted-trace one sample per film position; returns (radiance float32 (N,3), ray counts)");
+
+    mod.def(
+        "trace_primary_bare",
+        [](Scene& scene, py::dict camera, const Array<float>& film_xy, int threads) {
+            // The benchmark's yardstick: the same primary rays, closest hit only, no shading,
+            // through the same packet stream the integrators use.
+            Camera cam = camera_from(camera);
+            const float* xy = film_pointer(film_xy);
+            size_t n = (size_t)film_xy.shape(0);
+            std::atomic<uint64_t> hit_count{0};
+            double seconds;
+            {
+                py::gil_scoped_release nogil;
+                scene.commit();
+                auto t0 = std::chrono::steady_clock::now();
+                const size_t chunk = 256;
+                parallel_for((n + chunk - 1) / chunk, threads, [&](size_t c, int) {
+                    size_t b = c * chunk, m = std::min(chunk, n - b);
+                    Ray rays[chunk];
+                    Hit hits[chunk];
+                    for (size_t i = 0; i < m; ++i)
+                        rays[i] = {cam.eye, cam.direction(xy[2 * (b + i)], xy[2 * (b + i) + 1]), INFINITY};
+                    intersect_stream(scene.handle(), rays, m, hits, true);
+                    uint64_t k = 0;
+                    for (size_t i = 0; i < m; ++i) k += hits[i].hit();
+                    hit_count += k;
+                });
+                seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            }
+            return py::make_tuple((uint64_t)n, (uint64_t)hit_count, seconds);
+        },
+        py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("threads") = 0,
+        "Primary rays through Embree with no shading: (rays, hits, seconds)");
+
+    mod.def("default_threads", []() { return resolve_threads(0); });
+}

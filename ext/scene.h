@@ -1,0 +1,77 @@
+// The flattened scene the core traces: one Embree scene over every primitive. Analytic
+// shapes live in one user geometry; each distinct mesh is one Embree triangle scene,
+// placed by single-level instances (the DAG is flattened in Python before it gets here).
+#pragma once
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <vector>
+
+#include "math.h"
+#include "shading/material.h"
+#include "shapes/analytic.h"
+#include "shapes/mesh.h"
+#include "tracing.h"
+
+namespace rt {
+
+RTCDevice embree_device();  // one device for the process
+
+// A mesh with its own BVH, built once however many scenes and instances use it.
+class MeshShape {
+public:
+    explicit MeshShape(Mesh m);
+    ~MeshShape();
+    MeshShape(const MeshShape&) = delete;
+    MeshShape& operator=(const MeshShape&) = delete;
+    const Mesh& mesh() const { return mesh_; }
+    RTCScene bvh();  // built on first use
+private:
+    Mesh mesh_;
+    RTCScene bvh_ = nullptr;
+};
+
+struct MeshInstance {
+    std::shared_ptr<MeshShape> shape;
+    int32_t material;
+    Affine world_from_object, object_from_world;
+};
+
+// What a ray hit, in world space, ready for shading.
+struct SurfaceHit {
+    Vec3 p;        // hit point
+    Vec3 ng;       // geometric normal, unit, facing the incoming ray
+    Vec3 ns;       // shading normal, unit, same side as ng
+    int32_t material;
+};
+
+class Scene {
+public:
+    Scene();
+    ~Scene();
+    Scene(const Scene&) = delete;
+    Scene& operator=(const Scene&) = delete;
+
+    void add_analytic(ShapeKind kind, const Affine& world_from_object, int32_t material);
+    void add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& world_from_object, int32_t material);
+    void commit();
+
+    std::vector<Material> materials;
+    std::vector<PointLight> lights;
+
+    RTCScene handle() const { return scene_; }
+    size_t analytic_count() const { return prims_.size(); }
+    size_t instance_count() const { return instances_.size(); }
+    // Turns an Embree hit of ray r into a world-space surface point.
+    SurfaceHit surface(const Ray& r, const Hit& h) const;
+
+private:
+    RTCScene scene_ = nullptr;
+    std::vector<AnalyticPrim> prims_;
+    std::vector<MeshInstance> instances_;
+    unsigned analytic_geom_id_ = RTC_INVALID_GEOMETRY_ID;
+    std::vector<int32_t> instance_of_geom_;  // top-level geomID -> index in instances_, or -1
+    bool committed_ = false;
+};
+
+}  // namespace rt

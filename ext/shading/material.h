@@ -1,0 +1,23 @@
+// Surface and light descriptions as the gr API gives them (linear RGB).
+#pragma once
+#include "math.h"
+
+namespace rt {
+
+struct Material {
+    Vec3 kd{0.7, 0.7, 0.7};  // diffuse
+    Vec3 ks{0, 0, 0};        // specular
+    double shininess = 10;   // Phong exponent
+    Vec3 reflect{0, 0, 0};   // mirror reflectivity (gr.material's 4th argument)
+    static constexpr int kFields = 10;  // kd(3) ks(3) shininess reflect(3): the row layout from Python
+};
+
+// Point light with the classic falloff I / (c0 + c1 d + c2 d^2).
+struct PointLight {
+    Vec3 position, colour;
+    double c0 = 1, c1 = 0, c2 = 0;
+    static constexpr int kFields = 9;  // position(3) colour(3) falloff(3)
+    double attenuation(double d) const { return 1.0 / (c0 + c1 * d + c2 * d * d); }
+};
+
+}  // namespace rt

@@ -1,0 +1,21 @@
+// The classic CS488 lighting of one light at one point (gr-api.md section 1):
+//   kd * max(0, n.l) + ks * max(0, r.v)^p, r the mirror of l about n.
+// The specular term is skipped when the light is behind the surface (n.l <= 0): r would
+// point into the surface and light it from below, which no author of a classic scene meant.
+#pragma once
+#include "math.h"
+#include "shading/material.h"
+
+namespace rt {
+
+inline Vec3 phong(const Material& m, const Vec3& n, const Vec3& l, const Vec3& v) {
+    double ndotl = dot(n, l);
+    if (ndotl <= 0) return {0, 0, 0};
+    Vec3 r = n * (2.0 * ndotl) - l;
+    double rv = dot(r, v);
+    Vec3 c = m.kd * ndotl;
+    if (rv > 0 && (m.ks.x > 0 || m.ks.y > 0 || m.ks.z > 0)) c += m.ks * std::pow(rv, m.shininess);
+    return c;
+}
+
+}  // namespace rt

@@ -1,0 +1,40 @@
+// The unit cube [0,1]^3 in its object frame. gr.cube is this shape; a gr.nh_box's corner
+// and size go into its matrix.
+#pragma once
+#include "math.h"
+
+namespace rt {
+
+// Slab test. On a hit, n_obj is the outward normal of the face the ray crosses at t_hit.
+inline bool intersect_unit_box(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit,
+                               Vec3& n_obj) {
+    double t_enter = -INFINITY, t_exit = INFINITY;
+    int axis_enter = 0, axis_exit = 0;
+    double sign_enter = 0, sign_exit = 0;
+    for (int a = 0; a < 3; ++a) {
+        double oa = o[a], da = d[a];
+        if (da == 0.0) {
+            if (oa < 0.0 || oa > 1.0) return false;
+            continue;
+        }
+        double inv = 1.0 / da;
+        double t0 = (0.0 - oa) * inv, t1 = (1.0 - oa) * inv;
+        // Entering through the low face when travelling +a, the high face otherwise.
+        double s0 = -1.0, s1 = 1.0;
+        if (t0 > t1) { std::swap(t0, t1); std::swap(s0, s1); }
+        if (t0 > t_enter) { t_enter = t0; axis_enter = a; sign_enter = s0; }
+        if (t1 < t_exit) { t_exit = t1; axis_exit = a; sign_exit = s1; }
+    }
+    if (t_enter > t_exit) return false;
+    double t;
+    int axis;
+    double sign;
+    if (t_enter > tmin && t_enter < tmax) { t = t_enter; axis = axis_enter; sign = sign_enter; }
+    else if (t_exit > tmin && t_exit < tmax) { t = t_exit; axis = axis_exit; sign = sign_exit; }
+    else return false;
+    t_hit = t;
+    n_obj = Vec3(axis == 0 ? sign : 0, axis == 1 ? sign : 0, axis == 2 ? sign : 0);
+    return true;
+}
+
+}  // namespace rt

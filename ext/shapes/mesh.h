@@ -1,0 +1,45 @@
+// Triangle meshes read from Wavefront OBJ. One Mesh per distinct file; the scene
+// instances it as often as the DAG names it.
+#pragma once
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "math.h"
+
+namespace rt {
+
+// An error in an OBJ file, with the 1-based line it was found on.
+struct ObjError : std::runtime_error {
+    std::string path;
+    long line;
+    ObjError(std::string p, long l, const std::string& what)
+        : std::runtime_error(what), path(std::move(p)), line(l) {}
+};
+
+constexpr uint32_t kNoIndex = 0xffffffffu;
+
+struct Mesh {
+    std::string path;
+    // positions: 3 floats a vertex, plus one float of padding (Embree reads 16 bytes).
+    std::vector<float> positions;
+    std::vector<uint32_t> triangles;       // 3 position indices a triangle
+    std::vector<float> normals;            // 3 floats a `vn`
+    std::vector<uint32_t> normal_index;    // 3 a triangle, kNoIndex where the face had none
+    std::vector<float> texcoords;          // 2 floats a `vt`
+    std::vector<uint32_t> texcoord_index;  // 3 a triangle, kNoIndex where none
+    Bounds3 bounds;
+
+    size_t vertex_count() const { return positions.size() / 3; }
+    size_t triangle_count() const { return triangles.size() / 3; }
+    bool has_normals() const { return !normals.empty(); }
+};
+
+// Parses an OBJ file; throws ObjError (file, line, message) on malformed input and
+// std::runtime_error when the file cannot be read.
+Mesh load_obj(const std::string& path);
+// The same parser over text in memory (tests, generated meshes).
+Mesh parse_obj(const std::string& text, const std::string& name);
+
+}  // namespace rt

@@ -1,0 +1,5 @@
+import sys
+
+from raytracer.cli import main
+
+sys.exit(main())

@@ -1,0 +1,133 @@
+"""The `rt` command: rt SCENE.lua [-o OUT] [--size WxH] [--spp N] [--threads N] [--seed N]
+[--max-depth N] [--bounds] [--asset-path DIR] [--quiet].
+
+Exit status: 0 done, 2 bad input (one line `path:line: message` on stderr, no output
+file), 130 interrupted (the rows finished so far are written)."""
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from pathlib import Path
+
+from raytracer import __version__
+from raytracer.errors import RtError
+
+EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
+
+
+def _size(text: str) -> tuple[int, int]:
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
+    if not m or int(m.group(1)) < 1 or int(m.group(2)) < 1:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT with both at least 1, like 512x384, got '{text}'")
+    return int(m.group(1)), int(m.group(2))
+
+
+def _positive(text: str) -> int:
+    if not re.fullmatch(r"\d+", text.strip()) or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got '{text}'")
+    return int(text)
+
+
+def _natural(text: str) -> int:
+    if not re.fullmatch(r"\d+", text.strip()):
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got '{text}'")
+    return int(text)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="rt", description="Render a Lua scene script (the CS488 gr API).")
+    p.add_argument("scene", help="the scene script (.lua)")
+    p.add_argument("-o", "--output", metavar="OUT",
+                   help="output file (.png or .exr) instead of the name the script gives; with several "
+                        "gr.render calls, OUT-1.png, OUT-2.png, ... (or OUT with %%d filled in)")
+    p.add_argument("--size", type=_size, metavar="WxH", help="image size instead of the script's")
+    p.add_argument("--spp", type=_positive, metavar="N",
+                   help="samples per pixel: N > 1 gives stratified jittered supersampling (default 1, the centre)")
+    p.add_argument("--threads", type=_natural, default=0, metavar="N", help="worker threads (default: every core)")
+    p.add_argument("--seed", type=_natural, metavar="N", help="random seed for the jitter (default 0)")
+    p.add_argument("--max-depth", type=_natural, metavar="N", help="mirror bounces at most (default 5)")
+    p.add_argument("--bounds", action="store_true", help="draw each mesh as its bounding box")
+    p.add_argument("--asset-path", action="append", metavar="DIR", default=[],
+                   help="also look for meshes here (repeatable; $RT_ASSET_PATH too)")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no closing line")
+    p.add_argument("--version", action="version", version=f"rt {__version__}")
+    return p
+
+
+def output_names(override: str | None, script_names: list[str]) -> list[str]:
+    """The file each gr.render call writes, given -o."""
+    if override is None:
+        return script_names
+    if len(script_names) == 1:
+        return [override.replace("%d", "1") if "%d" in override else override]
+    if "%d" in override:
+        return [override.replace("%d", str(i)) for i in range(1, len(script_names) + 1)]
+    p = Path(override)
+    return [str(p.with_name(f"{p.stem}-{i}{p.suffix}")) for i in range(1, len(script_names) + 1)]
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return _run(args)
+    except RtError as e:
+        print(str(e).replace("\n", " "), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("rt: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+def _run(args) -> int:
+    import time
+
+    from raytracer.api import load
+    from raytracer.imageio.write import check_writable, write_image
+    from raytracer.render import RenderSettings, render_job
+
+    if args.output and not args.output.lower().endswith((".png", ".exr")):
+        raise RtError(f"-o: a file name ending in .png or .exr expected, got '{args.output}'")
+    if not Path(args.scene).is_file():
+        raise RtError(f"{args.scene}: no such scene file")
+    jobs = load(args.scene, bounds=args.bounds, asset_path=args.asset_path)
+    names = output_names(args.output, [j.output for j in jobs])
+    for name in names:
+        check_writable(name)
+    w, h = args.size or (None, None)
+    settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
+                              threads=args.threads)
+    for job, name in zip(jobs, names):
+        bar = None
+        if not args.quiet:
+            from tqdm import tqdm
+            bar = tqdm(total=h or job.height, unit="row", delay=1.0, leave=False, file=sys.stderr,
+                       desc=Path(name).name, dynamic_ncols=True)
+        done = [0]
+
+        def progress(rows: int) -> None:
+            if bar is not None:
+                bar.update(rows - done[0])
+            done[0] = rows
+
+        t0 = time.perf_counter()
+        result = render_job(job, settings, progress)
+        if bar is not None:
+            bar.close()
+        if result.rows_done < result.height:
+            write_image(name, result.image)
+            print(f"rt: interrupted after {result.rows_done} of {result.height} rows; "
+                  f"wrote what was finished to {name}", file=sys.stderr)
+            return EXIT_INTERRUPTED
+        write_image(name, result.image)
+        if not args.quiet:
+            secs = time.perf_counter() - t0
+            mrays = result.ray_count / 1e6
+            print(f"{name}: {result.width}x{result.height}, {result.spp} spp, {mrays:.2f} M rays, "
+                  f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,203 @@
+-- Runs once in the unrestricted state, before any scene code. It receives the Python
+-- bridge (a table of Python callables) and returns a function that makes the sandboxed
+-- environment a scene script runs in. Scene code never sees `py`, `debug` or Python
+-- objects: only plain Lua tables (nodes, materials, lights) and the closures below.
+local py = ...
+local getinfo = debug.getinfo
+local setmetatable, type, select, tostring, error = setmetatable, type, select, tostring, error
+local tpack, tunpack, tconcat = table.pack, table.unpack, table.concat
+
+-- The chunk and line of the scene code that called a gr function (level 3: the caller of
+-- the gr function that calls this).
+local function where()
+  local info = getinfo(3, 'Sl')
+  if info then return info.source, info.currentline end
+  return '?', 0
+end
+
+-- Handles: a weak table from the Lua object given to the script to its Python id, so a
+-- table the script forges is never taken for a node.
+local handles = setmetatable({}, { __mode = 'k' })
+local kinds = setmetatable({}, { __mode = 'k' })
+
+local function describe(v)
+  local k = kinds[v]
+  if k then return 'a ' .. k end
+  local t = type(v)
+  if t == 'nil' then return 'nil' end
+  if t == 'number' then return 'the number ' .. tostring(v) end
+  if t == 'string' then return "the string '" .. v .. "'" end
+  if t == 'table' then return 'a table' end
+  return 'a ' .. t
+end
+
+-- What Python gets for an argument that should be one of our objects: its id (an
+-- integer) when it is one, else a description (a string) for the error message.
+local function ref(v)
+  return handles[v] or describe(v)
+end
+
+local Node = {}
+local node_mt = { __index = Node, __metatable = 'node' }
+local geometry_mt = { __index = Node, __metatable = 'node' }
+local material_mt = { __metatable = 'material' }
+local light_mt = { __metatable = 'light' }
+
+local function wrap(id, mt, kind, name)
+  local obj = setmetatable({}, mt)
+  handles[obj] = id
+  kinds[obj] = kind
+  return obj
+end
+node_mt.__tostring = function(n) return 'node #' .. tostring(handles[n]) end
+geometry_mt.__tostring = function(n) return 'geometry node #' .. tostring(handles[n]) end
+material_mt.__tostring = function(m) return 'material #' .. tostring(handles[m]) end
+light_mt.__tostring = function(l) return 'light #' .. tostring(handles[l]) end
+
+local gr = {}
+
+local function node_ctor(fname, geometry)
+  local f = py[fname]
+  local mt = geometry and geometry_mt or node_mt
+  local kind = geometry and 'geometry node' or 'node'
+  gr[fname] = function(...)
+    local src, line = where()
+    return wrap(f(src, line, ...), mt, kind)
+  end
+end
+node_ctor('node', false)
+node_ctor('joint', false)
+node_ctor('sphere', true)
+node_ctor('cube', true)
+node_ctor('nh_sphere', true)
+node_ctor('nh_box', true)
+node_ctor('mesh', true)
+
+function gr.material(...)
+  local src, line = where()
+  return wrap(py.material(src, line, ...), material_mt, 'material')
+end
+
+function gr.light(...)
+  local src, line = where()
+  return wrap(py.light(src, line, ...), light_mt, 'light')
+end
+
+function gr.render(root, ...)
+  local src, line = where()
+  local args = tpack(...)
+  -- The 9th argument after root is the list of lights: hand Python their ids.
+  local lights = args[9]
+  if type(lights) == 'table' and not handles[lights] then
+    local ids = {}
+    for k, v in pairs(lights) do ids[k] = ref(v) end
+    args[9] = ids
+  end
+  py.render(src, line, ref(root), tunpack(args, 1, args.n))
+end
+
+-- Node methods. `self` is checked too: n.rotate('x', 10) (a dot for a colon) is a common slip.
+function Node.add_child(self, child)
+  local src, line = where()
+  py.add_child(src, line, ref(self), ref(child))
+end
+function Node.set_material(self, m)
+  local src, line = where()
+  py.set_material(src, line, ref(self), ref(m))
+end
+for _, name in ipairs({ 'rotate', 'scale', 'translate' }) do
+  local f = py[name]
+  Node[name] = function(self, ...)
+    local src, line = where()
+    f(src, line, ref(self), ...)
+  end
+end
+
+local function copy(t, drop)
+  local c = {}
+  for k, v in pairs(t) do
+    if not (drop and drop[k]) then c[k] = v end
+  end
+  return c
+end
+
+-- Error handler for running scene code: every message leaves with a `chunk:line:` prefix,
+-- taken from the innermost Lua frame when the error itself carries none (error(msg, 0),
+-- error objects that are not strings).
+local function locate(err)
+  if type(err) == 'string' and err:match('^[^\n]-:%d+: ') then return err end
+  local text = type(err) == 'string' and err or ('error object is a ' .. type(err) .. ' value')
+  for level = 2, 60 do
+    local info = getinfo(level, 'Sl')
+    if not info then break end
+    if info.what ~= 'C' and info.currentline and info.currentline > 0 then
+      return info.short_src .. ':' .. info.currentline .. ': ' .. text
+    end
+  end
+  return text
+end
+
+local function run(fn)
+  return xpcall(fn, locate)
+end
+
+-- Builds the environment of one scene run.
+local function make_env()
+  local env = {}
+  for _, k in ipairs({ 'assert', 'error', 'ipairs', 'next', 'pairs', 'pcall', 'select', 'tonumber',
+                       'tostring', 'type', 'xpcall', 'rawequal', 'rawget', 'rawset', 'rawlen',
+                       'setmetatable', 'getmetatable', '_VERSION' }) do
+    env[k] = _G[k]
+  end
+  env.math = copy(math)
+  env.string = copy(string, { dump = true })
+  env.table = copy(table)
+  env.utf8 = copy(utf8)
+  env.coroutine = copy(coroutine)
+  env.os = { clock = os.clock, time = os.time, date = os.date, difftime = os.difftime }
+  env.unpack = table.unpack  -- Lua 5.1 scenes call the global unpack
+  env.gr = gr
+  env._G = env
+
+  function env.print(...)
+    local n = select('#', ...)
+    local parts = {}
+    for i = 1, n do parts[i] = tostring((select(i, ...))) end
+    py.print(tconcat(parts, '\t'))
+  end
+
+  -- Text chunks only (no bytecode), run in this environment unless another is given.
+  function env.load(chunk, name, mode, e)
+    if mode ~= nil and mode ~= 't' then
+      error("load: only text chunks are allowed (mode 't'), got mode '" .. tostring(mode) .. "'", 2)
+    end
+    if type(chunk) == 'string' and chunk:byte(1) == 27 then
+      error('load: binary (precompiled) chunks are not allowed', 2)
+    end
+    return load(chunk, name, 't', e or env)
+  end
+
+  -- Lua files next to the scene only: Python resolves and reads them (see runtime.py).
+  local loaded = {}
+  local function load_file(src, line, relpath, kind)
+    local chunkname, text = py.read_lua(src, line, relpath, kind)
+    local fn, err = load(text, chunkname, 't', env)
+    if not fn then error(err, 0) end
+    return fn
+  end
+  function env.dofile(path)
+    local src, line = where()
+    return load_file(src, line, path, 'dofile')()
+  end
+  function env.require(name)
+    local src, line = where()
+    if loaded[name] ~= nil then return loaded[name] end
+    local result = load_file(src, line, name, 'require')(name)
+    if result == nil then result = true end
+    loaded[name] = result
+    return result
+  end
+  env.package = { loaded = loaded }
+  return env
+end
+return { make_env = make_env, run = run }

@@ -1,0 +1,158 @@
+"""Running a scene script in a sandbox.
+
+Scene scripts are untrusted. They run in a fresh Lua 5.4 state (lupa) in an environment
+holding only: the base functions that cannot reach outside (no loadfile, no bytecode),
+math, string (without dump), table, utf8, coroutine, a read-only os.clock/time/date,
+print (to stderr), require/dofile of Lua files in the scene's own folder, and `gr`.
+They get no io, os.execute, package.loadlib or debug, and no Python objects: lupa's
+`python` module is removed, attribute access on Python objects is refused, and the gr
+functions hand Lua nothing but numbers, strings and plain tables.
+"""
+from __future__ import annotations
+
+import re
+from importlib import resources
+from pathlib import Path
+
+import lupa.lua54 as lupa
+
+from raytracer.errors import RtError, SceneError
+from raytracer.lua.gr import GrBindings
+from raytracer.lua.values import did_you_mean
+from raytracer.scene.assets import AssetCache
+from raytracer.scene.job import RenderJob
+from raytracer.scene.nodes import Where
+
+LUA_MEMORY_LIMIT = 4 << 30          # bytes of Lua heap a script may use
+_LOCATED = re.compile(r"^(#\d+):(\d+): (.*)$", re.S)
+_MODULE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
+
+
+def _deny_attributes(obj, name, is_setting):
+    raise AttributeError("scene scripts have no access to Python objects")
+
+
+class ScriptRun:
+    """One run of one scene script. `run()` returns its gr.render calls, in order."""
+
+    def __init__(self, path: str | Path, *, bounds: bool = False, assets: AssetCache | None = None):
+        self.path = Path(path)
+        self.display = str(path)
+        self.bounds = bounds
+        self.assets = assets or AssetCache()
+        self.scene_dir = self.path.parent
+        self.chunks: dict[str, tuple[str, Path]] = {}   # token -> (display path, file)
+        self.fatal: RtError | None = None
+        self.internal: BaseException | None = None
+        self.gr = GrBindings(self)
+
+    # -- locations -----------------------------------------------------------------------
+    def _token(self, display: str, file: Path) -> str:
+        # Chunk names are short tokens (Lua truncates long ones); messages are mapped back.
+        token = f"#{len(self.chunks) + 1}"
+        self.chunks[token] = (display, file)
+        return token
+
+    def where(self, source: str, line: int) -> Where:
+        token = source[1:] if source.startswith("@") else source
+        display = self.chunks.get(token, (token, None))[0]
+        return Where(display, int(line or 0))
+
+    def dir_of(self, where: Where) -> Path:
+        for display, file in self.chunks.values():
+            if display == where.path:
+                return file.parent
+        return self.scene_dir
+
+    def _located(self, message: str) -> SceneError:
+        m = _LOCATED.match(message)
+        if m and m.group(1) in self.chunks:
+            return SceneError(m.group(3), self.chunks[m.group(1)][0], int(m.group(2)))
+        for token, (display, _) in self.chunks.items():
+            message = message.replace(token + ":", display + ":")
+        return SceneError(message, self.display, 0)
+
+    # -- bridge ----------------------------------------------------------------------------
+    def _wrap(self, fn):
+        def call(source, line, *args):
+            w = self.where(source, line)
+            try:
+                return fn(w, *args)
+            except RtError as e:
+                self.fatal = self.fatal or e
+                raise
+            except Exception as e:  # a bug in rt, not in the scene: keep it for the traceback
+                self.internal = self.internal or e
+                raise
+        return call
+
+    def _read_lua(self, where: Where, name, kind: str):
+        """Source of a file for require/dofile: only Lua files inside the scene's folder."""
+        if not isinstance(name, str):
+            raise SceneError(f"{kind}: a file name string expected, got {type(name).__name__}", where.path, where.line)
+        if kind == "require":
+            if not _MODULE_NAME.match(name):
+                raise SceneError(f"require: a module name like 'lib' or 'lib.shapes' expected, got '{name}'",
+                                 where.path, where.line)
+            rel = Path(*name.split(".")).with_suffix(".lua")
+        else:
+            rel = Path(name)
+        base = self.scene_dir.resolve()
+        target = (base / rel).resolve()
+        if rel.is_absolute() or not target.is_relative_to(base):
+            raise SceneError(f"{kind}: only files inside the scene's folder can be loaded, got '{name}'",
+                             where.path, where.line)
+        if not target.is_file():
+            raise SceneError(f"{kind}: file '{rel}' not found next to the scene ({self.scene_dir or '.'})",
+                             where.path, where.line)
+        text = target.read_text(encoding="utf-8", errors="replace")
+        display = str(self.scene_dir / rel) if str(self.scene_dir) != "." else str(rel)
+        return "@" + self._token(display, target), text
+
+    # -- running ---------------------------------------------------------------------------
+    def _runtime(self):
+        lua = lupa.LuaRuntime(register_eval=False, register_builtins=False, unpack_returned_tuples=True,
+                              attribute_filter=_deny_attributes, max_memory=LUA_MEMORY_LIMIT)
+        bridge = {name: self._wrap(fn) for name, fn in self.gr.bridge().items()}
+        bridge["read_lua"] = self._wrap(self._read_lua)
+        bridge["print"] = self.gr.print
+        bridge["suggest"] = did_you_mean
+        prelude = resources.files("raytracer.lua").joinpath("prelude.lua").read_text(encoding="utf-8")
+        api = lua.execute(prelude, lua.table_from(bridge))
+        lua.execute("python = nil; package.loaded.python = nil")
+        return lua, api
+
+    def run(self) -> list[RenderJob]:
+        try:
+            text = self.path.read_text(encoding="utf-8", errors="replace")
+        except OSError as e:
+            raise RtError(f"cannot read scene file: {e.strerror}", self.display) from None
+        if text.startswith("\x1bLua"):
+            raise RtError("precompiled Lua bytecode is not accepted; give the scene's source", self.display, 1)
+        lua, api = self._runtime()
+        env = api.make_env()
+        token = self._token(self.display, self.path)
+        loaded = lua.globals().load(text, "@" + token, "t", env)
+        if isinstance(loaded, tuple):  # (nil, message): a syntax error
+            raise self._located(str(loaded[1]))
+        fn = loaded
+        try:
+            result = api.run(fn)
+        except lupa.LuaMemoryError:
+            raise RtError(f"the script used more than {LUA_MEMORY_LIMIT >> 30} GiB of Lua memory",
+                          self.display) from None
+        if self.internal is not None:
+            raise self.internal
+        if self.fatal is not None:
+            raise self.fatal
+        if isinstance(result, tuple) and result[0] is False:
+            raise self._located(str(result[1]))
+        if not self.gr.renders:
+            lines = text.count("\n") + (0 if text.endswith("\n") else 1)
+            raise SceneError("expected a gr.render call, but the script ended without one: nothing to render",
+                             self.display, max(lines, 1))
+        return self.gr.renders
+
+
+def run_scene(path: str | Path, **kwargs) -> list[RenderJob]:
+    return ScriptRun(path, **kwargs).run()

@@ -1,0 +1,98 @@
+"""Checking and converting the Lua values scene scripts pass to gr functions. Every
+failure is a SceneError in the classic wording ("3-tuple expected") plus what was given."""
+from __future__ import annotations
+
+import difflib
+import math
+
+import lupa.lua54 as lupa
+
+from raytracer.errors import SceneError
+from raytracer.scene.nodes import Where
+
+
+def is_table(v) -> bool:
+    return lupa.lua_type(v) == "table"
+
+
+def describe(v) -> str:
+    """A short description of a Lua value for an error message."""
+    if v is None:
+        return "nil"
+    if isinstance(v, bool):
+        return "the boolean " + ("true" if v else "false")
+    if isinstance(v, (int, float)):
+        return f"the number {v:g}" if isinstance(v, float) else f"the number {v}"
+    if isinstance(v, str):
+        return f"the string '{v}'" if len(v) <= 40 else f"a string of {len(v)} characters"
+    if is_table(v):
+        n = len(list(v.keys()))
+        return "an empty table" if n == 0 else f"a table of {n} value{'s' if n != 1 else ''}"
+    return f"a {lupa.lua_type(v) or type(v).__name__}"
+
+
+def did_you_mean(name: str, candidates) -> str:
+    close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+class Args:
+    """Argument checks for one gr call: `Args(where, 'gr.nh_sphere')`."""
+
+    def __init__(self, where: Where, fn: str):
+        self.where = where
+        self.fn = fn
+
+    def fail(self, message: str) -> SceneError:
+        return SceneError(f"{self.fn}: {message}", self.where.path, self.where.line)
+
+    def number(self, v, what: str) -> float:
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise self.fail(f"{what}: number expected, got {describe(v)}")
+        if not math.isfinite(v):
+            raise self.fail(f"{what}: finite number expected, got {v}")
+        return float(v)
+
+    def integer(self, v, what: str, minimum: int | None = None) -> int:
+        x = self.number(v, what)
+        if x != int(x):
+            raise self.fail(f"{what}: whole number expected, got {x:g}")
+        if minimum is not None and x < minimum:
+            raise self.fail(f"{what}: number >= {minimum} expected, got {int(x)}")
+        return int(x)
+
+    def string(self, v, what: str) -> str:
+        if not isinstance(v, str):
+            raise self.fail(f"{what}: string expected, got {describe(v)}")
+        return v
+
+    def tuple(self, v, n: int, what: str) -> tuple[float, ...]:
+        """A Lua list of exactly n finite numbers ({1, 2, 3}, trailing comma allowed)."""
+        if not is_table(v):
+            raise self.fail(f"{what}: {n}-tuple expected, got {describe(v)}")
+        keys = list(v.keys())
+        if sorted(k for k in keys if isinstance(k, int) and not isinstance(k, bool)) != list(range(1, n + 1)) \
+                or len(keys) != n:
+            raise self.fail(f"{what}: {n}-tuple expected, got {describe(v)}")
+        return tuple(self.number(v[i], f"{what}[{i}]") for i in range(1, n + 1))
+
+    def rgb_or_number(self, v, what: str) -> tuple[float, float, float]:
+        """A colour: {r, g, b}, or one number for grey."""
+        if is_table(v):
+            return self.tuple(v, 3, what)
+        x = self.number(v, what)
+        return (x, x, x)
+
+    def fields(self, v, known: dict, what: str) -> dict:
+        """A table with string keys, each among `known`; returns {key: raw value}."""
+        if not is_table(v):
+            raise self.fail(f"{what}: table expected, got {describe(v)}")
+        out = {}
+        for k in v.keys():
+            if not isinstance(k, str):
+                raise self.fail(f"{what}: named fields expected ({', '.join(known)}), got a positional value")
+            if k not in known:
+                raise self.fail(f"{what}: unknown field '{k}'{did_you_mean(k, known)}; "
+                                f"known fields: {', '.join(known)}")
+            out[k] = v[k]
+        return out

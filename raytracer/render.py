@@ -1,0 +1,117 @@
+"""Rendering one captured gr.render call: build the core scene, hand it film samples in
+large batches, reconstruct pixels. Python owns sampling; the core owns tracing."""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from raytracer import _core
+from raytracer.errors import SceneError
+from raytracer.sampling.film import box_filter
+from raytracer.sampling.samplers import FilmSampler
+from raytracer.scene.job import RenderJob
+
+# The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
+DEFAULT_BACKGROUND = ((0.24, 0.30, 0.42), (0.03, 0.03, 0.05))
+DEFAULT_MAX_DEPTH = 5
+BATCH_SAMPLES = 1 << 20      # samples handed to the core per call
+
+
+@dataclass
+class RenderSettings:
+    """What the command line (or a script) overrides; None keeps the scene's value."""
+    width: int | None = None
+    height: int | None = None
+    spp: int | None = None
+    seed: int | None = None
+    max_depth: int | None = None
+    threads: int = 0          # 0: every core
+
+
+@dataclass
+class RenderResult:
+    image: np.ndarray            # (H, W, 3) float32 linear RGB
+    width: int
+    height: int
+    spp: int
+    rays: dict = field(default_factory=dict)
+    seconds: float = 0.0
+    rows_done: int = 0
+
+    @property
+    def ray_count(self) -> int:
+        return int(sum(self.rays.values()))
+
+
+def _available_memory() -> int:
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return 1 << 62
+
+
+def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
+    """Refuse, before allocating, an image that cannot fit in memory."""
+    pixels = width * height
+    batch = min(pixels * spp, max(BATCH_SAMPLES, width * spp))
+    need = pixels * 3 * 4 * 2 + pixels * 3 + batch * (2 * 4 + 3 * 4) * 2
+    have = _available_memory()
+    if need > have:
+        raise SceneError(f"gr.render: an image of {width}x{height} pixels at {spp} spp needs about "
+                         f"{need / 2**30:.1f} GiB, more than the {have / 2**30:.1f} GiB of memory available",
+                         job.where.path, job.where.line)
+
+
+def build_core_scene(job: RenderJob) -> "_core.Scene":
+    flat = job.flat
+    scene = _core.Scene()
+    if len(flat.shape_kinds):
+        scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials)
+    for g in flat.mesh_groups:
+        scene.add_mesh_instances(g.mesh, g.matrices, g.materials)
+    scene.set_materials(flat.material_rows())
+    scene.set_lights(np.array([l.row() for l in job.lights], dtype=np.float64).reshape(-1, 9))
+    return scene
+
+
+def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=None) -> RenderResult:
+    """Render `job`; `progress(rows)` is called with the rows done after each batch. On
+    KeyboardInterrupt the rows finished so far are returned (rows_done says how many)."""
+    s = settings or RenderSettings()
+    width = s.width or job.width
+    height = s.height or job.height
+    spp = s.spp or job.options.get("spp", 1)
+    seed = s.seed if s.seed is not None else job.options.get("seed", 0)
+    max_depth = s.max_depth if s.max_depth is not None else job.options.get("max_depth", DEFAULT_MAX_DEPTH)
+    top, bottom = job.options.get("background", DEFAULT_BACKGROUND)
+    check_memory(job, width, height, spp)
+
+    start = time.perf_counter()
+    scene = build_core_scene(job)
+    camera = job.camera(width, height)
+    options = {"ambient": job.ambient, "background_top": top, "background_bottom": bottom,
+               "max_depth": max_depth, "threads": s.threads}
+    sampler = FilmSampler(width, spp, seed)
+    image = np.zeros((height, width, 3), dtype=np.float32)
+    rays = {"primary": 0, "shadow": 0, "secondary": 0}
+    rows_per_batch = max(1, BATCH_SAMPLES // (width * spp))
+    y = 0
+    try:
+        while y < height:
+            y1 = min(height, y + rows_per_batch)
+            radiance, counts = _core.render_whitted(scene, camera, sampler.samples(y, y1), options)
+            image[y:y1] = box_filter(radiance, width, spp)
+            for k in rays:
+                rays[k] += counts[k]
+            y = y1
+            if progress:
+                progress(y)
+    except KeyboardInterrupt:
+        pass
+    return RenderResult(image, width, height, spp, rays, time.perf_counter() - start, y)

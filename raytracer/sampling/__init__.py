@@ -1,0 +1,1 @@
+"""Sample positions on the film and their reconstruction into pixels."""

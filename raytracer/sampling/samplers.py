@@ -1,0 +1,65 @@
+"""Film sample positions, in pixels ((0,0) is the top-left corner of the image).
+
+Without supersampling every pixel gets one sample at its centre, the classic look. With
+spp > 1 the pixel is cut into nx x ny strata (nx * ny = spp, as square as spp allows) and
+each sample is jittered inside its stratum. Jitter comes from numpy's counter-based Philox
+generator, positioned at the sample's global index, so sample (pixel, s) gets the same
+numbers whatever the batch split, tile order or thread count.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def strata(spp: int) -> tuple[int, int]:
+    """(nx, ny) with nx * ny = spp and nx the largest divisor not above sqrt(spp)."""
+    nx = int(math.isqrt(spp))
+    while spp % nx:
+        nx -= 1
+    return nx, spp // nx
+
+
+def _uniforms(seed: int, first: int, count: int) -> np.ndarray:
+    """count x 2 uniforms in [0,1) for global sample indices first .. first+count-1.
+    Philox makes 4 x 64 bits a counter step; a sample takes 64 bits (two float32)."""
+    block = first // 4
+    gen = np.random.Generator(np.random.Philox(key=seed, counter=block))
+    skip = first - 4 * block
+    if skip:
+        gen.random(2 * skip, dtype=np.float32)
+    return gen.random((count, 2), dtype=np.float32)
+
+
+class FilmSampler:
+    """Samples for rows y0..y1 of a width x height image, spp a pixel, pixel-major order:
+    index ((y * width) + x) * spp + s."""
+
+    def __init__(self, width: int, spp: int, seed: int = 0, jitter: bool | None = None):
+        self.width, self.spp, self.seed = width, spp, seed
+        self.jitter = spp > 1 if jitter is None else jitter
+        nx, ny = strata(spp)
+        s = np.arange(spp)
+        # Offsets within a pixel of each stratum's lower corner, and the stratum size.
+        self._offset = np.stack([(s % nx) / nx, (s // nx) / ny], axis=1).astype(np.float32)
+        self._size = np.array([1.0 / nx, 1.0 / ny], dtype=np.float32)
+        self._row_cache: np.ndarray | None = None
+
+    def _row_pattern(self, rows: int) -> np.ndarray:
+        """Stratum corners (or pixel centres) for `rows` rows starting at y = 0."""
+        if self._row_cache is None or len(self._row_cache) != rows * self.width * self.spp:
+            ys, xs = np.mgrid[0:rows, 0:self.width].astype(np.float32)
+            pix = np.stack([xs.ravel(), ys.ravel()], axis=1)
+            inner = self._offset if self.jitter else self._offset + 0.5 * self._size
+            self._row_cache = (pix[:, None, :] + inner[None, :, :]).reshape(-1, 2)
+        return self._row_cache
+
+    def samples(self, y0: int, y1: int) -> np.ndarray:
+        xy = self._row_pattern(y1 - y0).copy()
+        xy[:, 1] += y0
+        if self.jitter:
+            u = _uniforms(self.seed, y0 * self.width * self.spp, len(xy))
+            u *= self._size
+            xy += u
+        return xy

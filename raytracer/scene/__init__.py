@@ -1,0 +1,1 @@
+"""The scene DAG (nodes, materials, lights) and its flattening into instances for the core."""

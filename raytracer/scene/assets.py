@@ -1,0 +1,55 @@
+"""Finding and loading the files a scene names (OBJ meshes). Each distinct file is parsed
+once per process, however many gr.mesh calls, renders or frames use it."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from raytracer import _core
+from raytracer.errors import SceneError
+from raytracer.scene.nodes import Where
+
+
+def asset_search_path(extra: list[str] | None = None) -> list[Path]:
+    """Directories searched after the scene's own and the current one: the CLI's
+    --asset-path entries, then $RT_ASSET_PATH (os.pathsep-separated)."""
+    dirs = [Path(p) for p in (extra or [])]
+    dirs += [Path(p) for p in os.environ.get("RT_ASSET_PATH", "").split(os.pathsep) if p]
+    return dirs
+
+
+class AssetCache:
+    def __init__(self, search_path: list[Path] | None = None):
+        self.search_path = list(search_path or [])
+        self._meshes: dict[str, object] = {}
+
+    def find(self, name: str, scene_dir: Path) -> tuple[Path | None, list[Path]]:
+        """The file `name` refers to: next to the scene, then the current directory, then the
+        search path. Returns (path or None, the places looked in)."""
+        p = Path(name)
+        if p.is_absolute():
+            return (p if p.is_file() else None), [p]
+        looked = []
+        for d in [scene_dir, Path.cwd(), *self.search_path]:
+            cand = d / p
+            looked.append(cand)
+            if cand.is_file():
+                return cand, looked
+        return None, looked
+
+    def mesh(self, name: str, scene_dir: Path, where: Where):
+        path, looked = self.find(name, scene_dir)
+        if path is None:
+            places = ", ".join(str(x.parent) if str(x.parent) else "." for x in looked)
+            raise SceneError(f"gr.mesh: cannot find OBJ file '{name}' (looked in {places})", where.path, where.line)
+        key = str(path.resolve())
+        if key not in self._meshes:
+            try:
+                self._meshes[key] = _core.Mesh.load(str(path))
+            except _core.ObjError as e:
+                obj_path, obj_line, message = e.args
+                raise SceneError(f"{message} (OBJ file loaded by gr.mesh at {where.path}:{where.line})",
+                                 obj_path, obj_line) from None
+            except RuntimeError as e:
+                raise SceneError(f"gr.mesh: {e}", where.path, where.line) from None
+        return self._meshes[key]

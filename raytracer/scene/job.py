@@ -1,0 +1,31 @@
+"""One gr.render call, captured when the script made it: the flattened scene as it stood
+then, the camera, lights and options. Rendering happens after the whole script has run."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from raytracer.scene.flatten import FlatScene
+from raytracer.scene.materials import PointLight
+from raytracer.scene.nodes import Where
+
+Vec3 = tuple[float, float, float]
+
+
+@dataclass
+class RenderJob:
+    where: Where                 # the gr.render call
+    flat: FlatScene
+    output: str                  # file name as the script gave it
+    width: int
+    height: int
+    eye: Vec3
+    view: Vec3                   # a direction, not a target
+    up: Vec3
+    fovy: float                  # vertical field of view, degrees
+    ambient: Vec3
+    lights: list[PointLight]
+    options: dict = field(default_factory=dict)  # the 11th argument's fields
+
+    def camera(self, width: int | None = None, height: int | None = None) -> dict:
+        return {"eye": self.eye, "view": self.view, "up": self.up, "fovy": self.fovy,
+                "width": width or self.width, "height": height or self.height}
