@@ -113,6 +113,25 @@ for _, name in ipairs({ 'rotate', 'scale', 'translate' }) do
   end
 end
 
+-- Misspelt names fail at once with a suggestion instead of "attempt to call a nil value".
+local function gr_names(t)
+  local names = {}
+  for k in pairs(t) do names[#names + 1] = k end
+  return tconcat(names, ' ')
+end
+setmetatable(gr, { __index = function(_, k)
+  error('gr.' .. tostring(k) .. ' does not exist' .. py.suggest(tostring(k), gr_names(gr)), 2)
+end })
+local function method(_, k)
+  local m = Node[k]
+  if m == nil then
+    error("a node has no method '" .. tostring(k) .. "'" .. py.suggest(tostring(k), gr_names(Node)), 2)
+  end
+  return m
+end
+node_mt.__index = method
+geometry_mt.__index = method
+
 local function copy(t, drop)
   local c = {}
   for k, v in pairs(t) do

@@ -116,7 +116,7 @@ class ScriptRun:
         bridge = {name: self._wrap(fn) for name, fn in self.gr.bridge().items()}
         bridge["read_lua"] = self._wrap(self._read_lua)
         bridge["print"] = self.gr.print
-        bridge["suggest"] = did_you_mean
+        bridge["suggest"] = lambda name, candidates: did_you_mean(name, candidates.split())
         prelude = resources.files("raytracer.lua").joinpath("prelude.lua").read_text(encoding="utf-8")
         api = lua.execute(prelude, lua.table_from(bridge))
         lua.execute("python = nil; package.loaded.python = nil")

@@ -56,10 +56,12 @@ class FilmSampler:
         return self._row_cache
 
     def samples(self, y0: int, y1: int) -> np.ndarray:
-        xy = self._row_pattern(y1 - y0).copy()
-        xy[:, 1] += y0
+        pattern = self._row_pattern(y1 - y0)
         if self.jitter:
-            u = _uniforms(self.seed, y0 * self.width * self.spp, len(xy))
-            u *= self._size
-            xy += u
+            xy = _uniforms(self.seed, y0 * self.width * self.spp, len(pattern))
+            xy *= self._size
+            xy += pattern
+        else:
+            xy = pattern.copy()
+        xy[:, 1] += y0
         return xy

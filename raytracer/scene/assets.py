@@ -29,8 +29,11 @@ class AssetCache:
         p = Path(name)
         if p.is_absolute():
             return (p if p.is_file() else None), [p]
-        looked = []
+        looked, seen = [], set()
         for d in [scene_dir, Path.cwd(), *self.search_path]:
+            if d.resolve() in seen:
+                continue
+            seen.add(d.resolve())
             cand = d / p
             looked.append(cand)
             if cand.is_file():
@@ -40,7 +43,7 @@ class AssetCache:
     def mesh(self, name: str, scene_dir: Path, where: Where):
         path, looked = self.find(name, scene_dir)
         if path is None:
-            places = ", ".join(str(x.parent) if str(x.parent) else "." for x in looked)
+            places = ", ".join(str(x.parent) for x in looked)
             raise SceneError(f"gr.mesh: cannot find OBJ file '{name}' (looked in {places})", where.path, where.line)
         key = str(path.resolve())
         if key not in self._meshes:
