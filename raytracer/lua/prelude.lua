@@ -156,8 +156,14 @@ local function locate(err)
   return text
 end
 
+-- A count hook calls back into Python every million VM instructions, so Ctrl-C (which
+-- Python only notices while its own code runs) also stops a script stuck in a loop.
 local function run(fn)
-  return xpcall(fn, locate)
+  local tick = py.tick
+  debug.sethook(function() tick() end, '', 1000000)
+  local result = table.pack(xpcall(fn, locate))
+  debug.sethook()
+  return tunpack(result, 1, result.n)
 end
 
 -- Builds the environment of one scene run.

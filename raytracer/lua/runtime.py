@@ -11,6 +11,8 @@ functions hand Lua nothing but numbers, strings and plain tables.
 from __future__ import annotations
 
 import re
+import signal
+import threading
 from importlib import resources
 from pathlib import Path
 
@@ -44,6 +46,7 @@ class ScriptRun:
         self.chunks: dict[str, tuple[str, Path]] = {}   # token -> (display path, file)
         self.fatal: RtError | None = None
         self.internal: BaseException | None = None
+        self.interrupted = False
         self.gr = GrBindings(self)
 
     # -- locations -----------------------------------------------------------------------
@@ -109,6 +112,13 @@ class ScriptRun:
         display = str(self.scene_dir / rel) if str(self.scene_dir) != "." else str(rel)
         return "@" + self._token(display, target), text
 
+    def _tick(self):
+        """Called by the Lua count hook: Python runs pending signal handlers here."""
+
+    def _on_sigint(self, signum, frame):
+        self.interrupted = True
+        raise KeyboardInterrupt
+
     # -- running ---------------------------------------------------------------------------
     def _runtime(self):
         lua = lupa.LuaRuntime(register_eval=False, register_builtins=False, unpack_returned_tuples=True,
@@ -116,6 +126,7 @@ class ScriptRun:
         bridge = {name: self._wrap(fn) for name, fn in self.gr.bridge().items()}
         bridge["read_lua"] = self._wrap(self._read_lua)
         bridge["print"] = self.gr.print
+        bridge["tick"] = self._tick
         bridge["suggest"] = lambda name, candidates: did_you_mean(name, candidates.split())
         prelude = resources.files("raytracer.lua").joinpath("prelude.lua").read_text(encoding="utf-8")
         api = lua.execute(prelude, lua.table_from(bridge))
@@ -136,11 +147,18 @@ class ScriptRun:
         if isinstance(loaded, tuple):  # (nil, message): a syntax error
             raise self._located(str(loaded[1]))
         fn = loaded
+        main_thread = threading.current_thread() is threading.main_thread()
+        previous = signal.signal(signal.SIGINT, self._on_sigint) if main_thread else None
         try:
             result = api.run(fn)
         except lupa.LuaMemoryError:
             raise RtError(f"the script used more than {LUA_MEMORY_LIMIT >> 30} GiB of Lua memory",
                           self.display) from None
+        finally:
+            if main_thread:
+                signal.signal(signal.SIGINT, previous)
+        if self.interrupted:
+            raise KeyboardInterrupt
         if self.internal is not None:
             raise self.internal
         if self.fatal is not None:
