@@ -21,9 +21,18 @@ struct PathState {
     uint32_t sample;  // index within the chunk
 };
 
-struct ShadowQuery {
-    Vec3 contribution;  // added to the sample if the shadow ray is unblocked
+// A lit point waiting for its shadow rays: shading is done only for the unblocked ones.
+struct ShadePoint {
+    Vec3 origin;      // hit point moved off the surface
+    Vec3 ns, v;       // shading normal, unit vector to the viewer
+    Vec3 throughput;
+    int32_t material;
     uint32_t sample;
+};
+
+struct ShadowQuery {
+    uint32_t point;   // index into the chunk's ShadePoints
+    uint32_t light;
 };
 
 // Start a ray off a surface far enough that float rounding of the hit point cannot put it
@@ -34,6 +43,7 @@ inline double surface_epsilon(const Vec3& p, double t) { return 1e-5 * std::max(
 struct Worker {
     std::vector<Ray> rays, next_rays, shadow_rays;
     std::vector<PathState> state, next_state;
+    std::vector<ShadePoint> points;
     std::vector<ShadowQuery> shadow;
     std::vector<Hit> hits;
     std::vector<char> blocked;
@@ -76,6 +86,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
             wk.next_state.clear();
             wk.shadow_rays.clear();
             wk.shadow.clear();
+            wk.points.clear();
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = wk.rays[i];
                 const PathState& st = wk.state[i];
@@ -89,18 +100,16 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                 L[st.sample] += st.throughput * mat.kd * settings.ambient;
                 double eps = surface_epsilon(s.p, h.t);
                 Vec3 origin = s.p + s.ng * eps;
-                Vec3 v = -ray.d;
-                for (const PointLight& light : scene.lights) {
-                    Vec3 to = light.position - origin;
+                wk.points.push_back({origin, s.ns, -ray.d, st.throughput, s.material, st.sample});
+                // Lights behind the surface get no shadow ray.
+                for (uint32_t li = 0; li < scene.lights.size(); ++li) {
+                    Vec3 to = scene.lights[li].position - origin;
                     double dist = length(to);
                     if (!(dist > 0)) continue;
                     Vec3 l = to / dist;
-                    if (dot(s.ng, l) <= 0 && dot(s.ns, l) <= 0) continue;  // light behind the surface
-                    Vec3 c = phong(mat, s.ns, l, v) * light.colour * (light.attenuation(dist));
-                    c *= st.throughput;
-                    if (max_component(c) <= 0) continue;
+                    if (dot(s.ns, l) <= 0) continue;
                     wk.shadow_rays.push_back({origin, l, dist * (1.0 - 1e-7)});
-                    wk.shadow.push_back({c, st.sample});
+                    wk.shadow.push_back({(uint32_t)(wk.points.size() - 1), li});
                 }
                 if (depth < settings.max_depth && max_component(mat.reflect) > 0) {
                     Vec3 tp = st.throughput * mat.reflect;
@@ -117,8 +126,15 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
             if (ns) {
                 wk.blocked.resize(ns);
                 occluded_stream(rtc, wk.shadow_rays.data(), ns, reinterpret_cast<bool*>(wk.blocked.data()));
-                for (size_t k = 0; k < ns; ++k)
-                    if (!wk.blocked[k]) L[wk.shadow[k].sample] += wk.shadow[k].contribution;
+                for (size_t k = 0; k < ns; ++k) {
+                    if (wk.blocked[k]) continue;
+                    const ShadePoint& pt = wk.points[wk.shadow[k].point];
+                    const PointLight& light = scene.lights[wk.shadow[k].light];
+                    const Ray& sr = wk.shadow_rays[k];
+                    Vec3 c = phong(scene.materials[pt.material], pt.ns, sr.d, pt.v) * light.colour *
+                             light.attenuation(sr.tmax / (1.0 - 1e-7));
+                    L[pt.sample] += c * pt.throughput;
+                }
                 wk.counts.shadow += ns;
             }
             std::swap(wk.rays, wk.next_rays);
