@@ -1,0 +1,435 @@
+"""Ray-shape intersection through the core (`_core.Scene.intersect`), checked against
+closed-form answers computed here in numpy: unit sphere, unit cube, triangle meshes,
+nh-placed primitives, and all of them under rotation and non-uniform scale."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+SPHERE, BOX = 0, 1
+RNG_SEED = 488
+
+
+# -- independent numpy geometry ---------------------------------------------------------------
+def T(x, y, z):
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def S(x, y, z):
+    return np.diag([x, y, z, 1.0])
+
+
+def R(axis, deg):
+    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    m = np.eye(4)
+    if axis == "x":
+        m[1:3, 1:3] = [[c, -s], [s, c]]
+    elif axis == "y":
+        m[0, 0], m[0, 2], m[2, 0], m[2, 2] = c, s, -s, c
+    else:
+        m[0:2, 0:2] = [[c, -s], [s, c]]
+    return m
+
+
+def unit(v):
+    v = np.asarray(v, dtype=np.float64)
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def sphere_t(o, d):
+    """Nearest t > 0 of o + t d on the unit sphere (d any length), inf on a miss."""
+    a = np.einsum("ij,ij->i", d, d)
+    b = np.einsum("ij,ij->i", o, d)
+    c = np.einsum("ij,ij->i", o, o) - 1.0
+    disc = b * b - a * c
+    ok = disc >= 0
+    sq = np.sqrt(np.where(ok, disc, 0))
+    t0, t1 = (-b - sq) / a, (-b + sq) / a
+    t = np.where(t0 > 1e-9, t0, np.where(t1 > 1e-9, t1, np.inf))
+    return np.where(ok, t, np.inf)
+
+
+def box_t(o, d):
+    """Slab test against [0,1]^3: (t, outward object normal), t = inf on a miss."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / d
+        t0, t1 = (0.0 - o) * inv, (1.0 - o) * inv
+    lo, hi = np.minimum(t0, t1), np.maximum(t0, t1)
+    t_in, t_out = lo.max(axis=1), hi.min(axis=1)
+    ax_in, ax_out = lo.argmax(axis=1), hi.argmin(axis=1)
+    hit = t_in <= t_out
+    use_in = t_in > 1e-9
+    t = np.where(hit & use_in, t_in, np.where(hit & (t_out > 1e-9), t_out, np.inf))
+    ax = np.where(use_in, ax_in, ax_out)
+    n = np.zeros_like(o)
+    rows = np.arange(len(o))
+    # outward: the low face (-1) if the crossing is where the coordinate is 0, else +1
+    p = o + d * np.where(np.isfinite(t), t, 0)[:, None]
+    n[rows, ax] = np.where(p[rows, ax] < 0.5, -1.0, 1.0)
+    return t, n
+
+
+def facing(n, d):
+    """Flip normals to face against the ray direction."""
+    s = np.sign(np.einsum("ij,ij->i", n, d))
+    return n * np.where(s > 0, -1.0, 1.0)[:, None]
+
+
+def to_object(M, o, d):
+    Minv = np.linalg.inv(M)
+    return (o @ Minv[:3, :3].T + Minv[:3, 3]), d @ Minv[:3, :3].T
+
+
+def world_normal(M, n_obj):
+    """The inverse-transpose rule."""
+    return unit(n_obj @ np.linalg.inv(M)[:3, :3])
+
+
+def random_rays_at(centre, radius, n, rng, spread=1.0):
+    """Rays from a shell of radius `radius` around `centre`, aimed at points within
+    `spread` of the centre; directions unit length."""
+    o = centre + unit(rng.normal(size=(n, 3))) * radius
+    target = centre + rng.uniform(-spread, spread, size=(n, 3))
+    return o, unit(target - o)
+
+
+def assert_hits(t, nrm, mat, t_exp, n_exp, mat_exp, rtol=1e-6, atol=1e-6, ntol=1e-5):
+    t_exp = np.asarray(t_exp, dtype=np.float64)
+    hit = np.isfinite(t_exp)
+    np.testing.assert_array_equal(np.isfinite(t), hit, err_msg="hit/miss disagrees")
+    np.testing.assert_allclose(t[hit], t_exp[hit], rtol=rtol, atol=atol)
+    np.testing.assert_allclose(nrm[hit], np.asarray(n_exp)[hit], atol=ntol)
+    np.testing.assert_array_equal(mat[hit], np.broadcast_to(mat_exp, t.shape)[hit])
+    assert (mat[~hit] == -1).all()
+    assert (nrm[~hit] == 0).all()
+
+
+# -- the unit sphere ----------------------------------------------------------------------------
+class TestSphere:
+    def test_axis_rays_by_hand(self, make_scene):
+        sc = make_scene([(SPHERE, np.eye(4))])
+        o = np.array([[0, 0, 5], [0, 0, -5], [3, 0, 0], [0, -2, 0], [0.6, 0, 5]], float)
+        d = np.array([[0, 0, -1], [0, 0, 1], [-1, 0, 0], [0, 1, 0], [0, 0, -1]], float)
+        t, n, m = sc.intersect(o, d)
+        # the last one: x = 0.6 meets the sphere at z = 0.8, so t = 5 - 0.8
+        np.testing.assert_allclose(t, [4, 4, 2, 1, 4.2], rtol=1e-6)
+        np.testing.assert_allclose(n, [[0, 0, 1], [0, 0, -1], [1, 0, 0], [0, -1, 0], [0.6, 0, 0.8]], atol=1e-6)
+        assert (m == 0).all()
+
+    def test_random_rays_from_outside(self, make_scene):
+        rng = np.random.default_rng(RNG_SEED)
+        o, d = random_rays_at(np.zeros(3), 4.0, 2000, rng, spread=1.3)
+        b = np.einsum("ij,ij->i", o, d)
+        miss_dist2 = np.einsum("ij,ij->i", o, o) - b * b   # squared distance of the line from 0
+        keep = np.abs(miss_dist2 - 1.0) > 1e-4              # no near-tangent rays here
+        o, d = o[keep], d[keep]
+        t_exp = sphere_t(o, d)
+        assert 0.3 < np.isfinite(t_exp).mean() < 0.9      # both hits and misses are exercised
+        p = o + d * np.where(np.isfinite(t_exp), t_exp, 0)[:, None]
+        sc = make_scene([(SPHERE, np.eye(4))])
+        t, n, m = sc.intersect(o, d)
+        assert_hits(t, n, m, t_exp, p, 0)            # outside: the outward normal faces the ray
+
+    def test_from_inside(self, make_scene):
+        rng = np.random.default_rng(1)
+        d = unit(rng.normal(size=(500, 3)))
+        sc = make_scene([(SPHERE, np.eye(4))])
+        t, n, m = sc.intersect(np.zeros((500, 3)), d)
+        # from the centre every ray leaves at t = 1; the normal facing the ray points inward
+        assert_hits(t, n, m, np.ones(500), -d, 0)
+        # from off-centre points inside
+        o = rng.uniform(-0.5, 0.5, size=(500, 3))
+        t_exp = sphere_t(o, d)
+        p = o + d * t_exp[:, None]
+        t, n, m = sc.intersect(o, d)
+        assert_hits(t, n, m, t_exp, -p, 0)
+
+    def test_misses(self, make_scene):
+        sc = make_scene([(SPHERE, np.eye(4))])
+        o = np.array([[0, 1.001, 5], [0, 0, 5], [2, 2, 2], [0, 0, 1.5]], float)
+        d = np.array([[0, 0, -1], [0, 0, 1], [1, 0, 0], [0, 1, 0]], float)   # past, away, away, beside
+        t, n, m = sc.intersect(o, d)
+        assert np.isinf(t).all() and (m == -1).all() and (n == 0).all()
+
+    def test_grazing(self, make_scene):
+        sc = make_scene([(SPHERE, np.eye(4))])
+        eps = np.array([1e-3, 1e-4, 1e-5])
+        o_in = np.stack([1 - eps, np.zeros(3), np.full(3, 5.0)], axis=1)
+        o_out = np.stack([1 + eps, np.zeros(3), np.full(3, 5.0)], axis=1)
+        d = np.tile([0.0, 0.0, -1.0], (3, 1))
+        t, n, _ = sc.intersect(o_in, d)
+        z = np.sqrt(1 - (1 - eps) ** 2)
+        np.testing.assert_allclose(t, 5 - z, rtol=1e-6)
+        np.testing.assert_allclose(n, np.stack([1 - eps, np.zeros(3), z], axis=1), atol=1e-5)
+        t, _, _ = sc.intersect(o_out, d)
+        assert np.isinf(t).all()
+
+    def test_non_uniform_scale_and_rotation(self, make_scene):
+        M = T(1, -2, 3) @ R("y", 30) @ R("x", 40) @ S(2.0, 0.5, 1.5)
+        rng = np.random.default_rng(7)
+        o, d = random_rays_at(np.array([1.0, -2, 3]), 8.0, 2000, rng, spread=2.0)
+        oo, do = to_object(M, o, d)
+        t_exp = sphere_t(oo, do)          # d is unit in the world, so object t is world t
+        disc_ok = np.ones(len(o), bool)
+        # leave out near-tangent rays, whose hit/miss is a coin toss in any precision
+        a = np.einsum("ij,ij->i", do, do)
+        b = np.einsum("ij,ij->i", oo, do)
+        c = np.einsum("ij,ij->i", oo, oo) - 1
+        disc_ok = np.abs(b * b - a * c) > 1e-4 * a
+        o, d, oo, do, t_exp = o[disc_ok], d[disc_ok], oo[disc_ok], do[disc_ok], t_exp[disc_ok]
+        hit = np.isfinite(t_exp)
+        assert 0.3 < hit.mean() < 0.95
+        p_obj = oo + do * np.where(hit, t_exp, 0)[:, None]
+        n_exp = facing(world_normal(M, p_obj), d)
+        sc = make_scene([(SPHERE, M)])
+        t, n, m = sc.intersect(o, d)
+        assert_hits(t, n, m, t_exp, n_exp, 0)
+        # the hit point is on the ellipsoid, and the normal is perpendicular to its tangents
+        p = o[hit] + d[hit] * t[hit, None]
+        q = p @ np.linalg.inv(M)[:3, :3].T + np.linalg.inv(M)[:3, 3]
+        np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-6)
+        tan1 = np.cross(p_obj[hit], [0.3, 0.5, 0.7]) @ M[:3, :3].T
+        np.testing.assert_allclose(np.einsum("ij,ij->i", tan1, n[hit]), 0.0, atol=1e-5)
+
+    def test_nh_sphere_placed(self, write, load):
+        from raytracer.render import build_core_scene
+
+        scene = write("s.lua", """
+            local r = gr.node('root')
+            local s = gr.nh_sphere('s', {1, 2, -3}, 0.5)
+            r:add_child(s)
+            gr.render(r, 'x.png', 4, 4, {0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
+        """)
+        core_scene = build_core_scene(load(scene)[0])
+        core_scene.commit()
+        c = np.array([1.0, 2, -3])
+        rng = np.random.default_rng(3)
+        o, d = random_rays_at(c, 3.0, 1000, rng, spread=0.6)
+        oc = o - c
+        b = np.einsum("ij,ij->i", oc, d)
+        dist2 = np.einsum("ij,ij->i", oc, oc) - b * b
+        keep = np.abs(dist2 - 0.25) > 1e-4
+        o, d, oc, b, dist2 = o[keep], d[keep], oc[keep], b[keep], dist2[keep]
+        t_exp = np.where(dist2 <= 0.25, -b - np.sqrt(np.maximum(0.25 - dist2, 0)), np.inf)
+        p = o + d * np.where(np.isfinite(t_exp), t_exp, 0)[:, None]
+        t, n, m = core_scene.intersect(o, d)
+        assert_hits(t, n, m, t_exp, (p - c) / 0.5, 0)
+
+    def test_radius_10000_ground_sphere(self, make_scene):
+        """A huge sphere as a floor (top at y = 0), seen from just above: needs the
+        quadratic in double precision (in float, |o - c|^2 - R^2 loses every digit)."""
+        R_ = 10000.0
+        c = np.array([0.0, -R_, 0.0])
+        M = T(*c) @ S(R_, R_, R_)
+        rng = np.random.default_rng(11)
+        n_rays = 1000
+        o = np.column_stack([rng.uniform(-3, 3, n_rays), rng.uniform(0.5, 3, n_rays), rng.uniform(-3, 3, n_rays)])
+        target = np.column_stack([rng.uniform(-20, 20, n_rays), np.zeros(n_rays), rng.uniform(-60, -1, n_rays)])
+        d = unit(target - o)
+        # float64 reference with the cancellation-free form: |oc|^2 - R^2 = (|oc| - R)(|oc| + R)
+        oc = o - c
+        L = np.linalg.norm(oc, axis=1)
+        b = np.einsum("ij,ij->i", oc, d)
+        cc = (L - R_) * (L + R_)
+        disc = b * b - cc
+        # the shallowest rays pass over the curved horizon; leave out the near-tangent ones
+        keep = np.abs(disc) > 1.0
+        o, d, b, cc, disc = o[keep], d[keep], b[keep], cc[keep], disc[keep]
+        t_exp = np.where(disc > 0, cc / (-b + np.sqrt(np.abs(disc))), np.inf)  # near root, stable form
+        assert np.isfinite(t_exp).mean() > 0.9
+        hit = np.isfinite(t_exp)
+        n_exp = (o + d * np.where(hit, t_exp, 0)[:, None] - c) / R_
+        sc = make_scene([(SPHERE, M)])
+        t, n, m = sc.intersect(o, d)
+        assert_hits(t, n, m, t_exp, n_exp, 0, rtol=1e-5, atol=1e-5, ntol=1e-6)
+        p = o[hit] + d[hit] * t[hit, None]
+        np.testing.assert_allclose(np.linalg.norm(p - c, axis=1) - R_, 0.0, atol=2e-4)
+
+
+# -- the unit cube ------------------------------------------------------------------------------
+FACES = [  # (origin outside the face, direction in, expected t, outward normal)
+    ((-2.0, 0.3, 0.6), (1, 0, 0), 2.0, (-1, 0, 0)),
+    ((3.0, 0.3, 0.6), (-1, 0, 0), 2.0, (1, 0, 0)),
+    ((0.4, -1.5, 0.7), (0, 1, 0), 1.5, (0, -1, 0)),
+    ((0.4, 2.5, 0.7), (0, -1, 0), 1.5, (0, 1, 0)),
+    ((0.2, 0.9, -4.0), (0, 0, 1), 4.0, (0, 0, -1)),
+    ((0.2, 0.9, 5.0), (0, 0, -1), 4.0, (0, 0, 1)),
+]
+
+
+class TestBox:
+    @pytest.mark.parametrize("o,d,t_exp,n_exp", FACES, ids=["-x", "+x", "-y", "+y", "-z", "+z"])
+    def test_each_face(self, make_scene, o, d, t_exp, n_exp):
+        sc = make_scene([(BOX, np.eye(4))])
+        t, n, m = sc.intersect(np.array([o], float), np.array([d], float))
+        assert t[0] == pytest.approx(t_exp, rel=1e-7)
+        np.testing.assert_allclose(n[0], n_exp, atol=1e-7)
+        assert m[0] == 0
+
+    def test_oblique_random_rays(self, make_scene):
+        rng = np.random.default_rng(5)
+        o, d = random_rays_at(np.full(3, 0.5), 4.0, 2000, rng, spread=0.9)
+        t_exp, n_obj = box_t(o, d)
+        hit = np.isfinite(t_exp)
+        # leave out rays passing within 1e-6 of an edge
+        p = o + d * np.where(hit, t_exp, 0)[:, None]
+        near_edge = (np.sort(np.minimum(np.abs(p), np.abs(p - 1)), axis=1)[:, 1] < 1e-6) & hit
+        assert 0.3 < hit.mean() < 0.95
+        keep = ~near_edge
+        sc = make_scene([(BOX, np.eye(4))])
+        t, n, m = sc.intersect(o[keep], d[keep])
+        assert_hits(t, n, m, t_exp[keep], n_obj[keep], 0)
+
+    def test_from_inside(self, make_scene):
+        sc = make_scene([(BOX, np.eye(4))])
+        o = np.array([[0.5, 0.5, 0.5], [0.25, 0.5, 0.5], [0.5, 0.1, 0.5], [0.5, 0.5, 0.9]])
+        d = np.array([[1, 0, 0], [-1, 0, 0], [0, -1, 0], [0, 0, 1]], float)
+        t, n, m = sc.intersect(o, d)
+        np.testing.assert_allclose(t, [0.5, 0.25, 0.1, 0.1], rtol=1e-6)
+        # the face's outward normal, flipped to face the ray, points back inside
+        np.testing.assert_allclose(n, -d, atol=1e-7)
+
+    def test_misses_and_grazing(self, make_scene):
+        sc = make_scene([(BOX, np.eye(4))])
+        o = np.array([[-1, 1.0001, 0.5], [-1, 0.5, 0.5], [2, 2, 2], [-1, 0.9999, 0.5]])
+        d = np.array([[1, 0, 0], [-1, 0, 0], [0, 0, 1], [1, 0, 0]], float)
+        t, n, m = sc.intersect(o, d)
+        assert np.isinf(t[:3]).all() and (m[:3] == -1).all()
+        # just under the top edge: enters through the x = 0 face
+        assert t[3] == pytest.approx(1.0, rel=1e-7)
+        np.testing.assert_allclose(n[3], [-1, 0, 0], atol=1e-7)
+
+    def test_rotated_non_uniform_box(self, make_scene):
+        M = T(-1, 0.5, 2) @ R("z", 25) @ R("y", -50) @ S(3.0, 0.4, 1.2)
+        rng = np.random.default_rng(9)
+        centre = (M @ np.array([0.5, 0.5, 0.5, 1]))[:3]
+        o, d = random_rays_at(centre, 10.0, 2000, rng, spread=1.5)
+        oo, do = to_object(M, o, d)
+        t_exp, n_obj = box_t(oo, do)
+        hit = np.isfinite(t_exp)
+        assert 0.2 < hit.mean() < 0.95
+        p = oo + do * np.where(hit, t_exp, 0)[:, None]
+        near_edge = (np.sort(np.minimum(np.abs(p), np.abs(p - 1)), axis=1)[:, 1] < 1e-6) & hit
+        keep = ~near_edge
+        n_exp = facing(world_normal(M, n_obj), d)
+        sc = make_scene([(BOX, M)])
+        t, n, m = sc.intersect(o[keep], d[keep])
+        assert_hits(t, n, m, t_exp[keep], n_exp[keep], 0)
+        # the inverse-transpose normal is perpendicular to the (transformed) face edges
+        h = np.isfinite(t)
+        for ax in range(3):
+            on_face = h & (np.abs(n_obj[keep][:, ax]) == 1)
+            edges = np.delete(np.eye(3), ax, axis=0) @ M[:3, :3].T
+            for e in edges:
+                np.testing.assert_allclose(n[on_face] @ e, 0.0, atol=1e-6)
+
+    def test_nh_box_placed(self, write, load):
+        from raytracer.render import build_core_scene
+
+        scene = write("b.lua", """
+            local r = gr.node('root')
+            r:add_child(gr.nh_box('b', {-1, 2, 3}, 2))
+            gr.render(r, 'x.png', 4, 4, {0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
+        """)
+        sc = build_core_scene(load(scene)[0])
+        sc.commit()
+        # corners (-1, 2, 3) and (1, 4, 5)
+        o = np.array([[0, 3, 10], [0, 3, 0], [-5, 3.5, 4], [5, 3.5, 4], [0, 10, 4], [0, 3.5, 4]], float)
+        d = np.array([[0, 0, -1], [0, 0, 1], [1, 0, 0], [-1, 0, 0], [0, -1, 0], [0, 1, 0]], float)
+        t, n, m = sc.intersect(o, d)
+        np.testing.assert_allclose(t, [5, 3, 4, 4, 6, 0.5], rtol=1e-7)
+        np.testing.assert_allclose(n, [[0, 0, 1], [0, 0, -1], [-1, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0]],
+                                   atol=1e-7)
+
+
+# -- triangles ----------------------------------------------------------------------------------
+TRI = np.array([[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.5]])
+TRI_OBJ = "v 0 0 0\nv 2 0 0\nv 0 1 0.5\nf 1 2 3\n"
+
+
+def triangle_t(o, d, v):
+    """Moller-Trumbore in float64: (t, inside)."""
+    e1, e2 = v[1] - v[0], v[2] - v[0]
+    pv = np.cross(d, e2)
+    det = pv @ e1
+    tv = o - v[0]
+    u = np.einsum("ij,ij->i", tv, pv) / det
+    qv = np.cross(tv, e1)
+    w = (qv @ e2) / det
+    vv = np.einsum("ij,ij->i", d, qv) / det
+    inside = (u >= 0) & (vv >= 0) & (u + vv <= 1) & (w > 0)
+    return np.where(inside, w, np.inf), u, vv
+
+
+class TestTriangle:
+    def test_hits_and_misses(self, core, make_scene):
+        mesh = core.Mesh.parse(TRI_OBJ, "tri.obj")
+        sc = make_scene(meshes=[(mesh, [np.eye(4)])])
+        rng = np.random.default_rng(13)
+        n_rays = 2000
+        target = np.column_stack([rng.uniform(-0.5, 2.5, n_rays), rng.uniform(-0.5, 1.5, n_rays),
+                                  rng.uniform(-0.2, 0.7, n_rays)])
+        o, d = random_rays_at(np.array([0.7, 0.3, 0.2]), 5.0, n_rays, rng)
+        d = unit(target - o)
+        t_exp, u, v = triangle_t(o, d, TRI)
+        # drop rays within 1e-5 (barycentric) of an edge
+        margin = np.minimum(np.minimum(np.abs(u), np.abs(v)), np.abs(1 - u - v))
+        gn = unit(np.cross(TRI[1] - TRI[0], TRI[2] - TRI[0]))
+        keep = (margin > 1e-5) & (np.abs(d @ gn) > 0.05)    # no edge-on or grazing rays
+        hit = np.isfinite(t_exp)
+        assert 0.1 < hit[keep].mean() < 0.8
+        n_exp = facing(np.tile(gn, (keep.sum(), 1)), d[keep])   # both sides, facing the ray
+        t, n, m = sc.intersect(o[keep], d[keep])
+        assert_hits(t, n, m, t_exp[keep], n_exp, 0, rtol=1e-5, atol=1e-5)
+
+    def test_by_hand(self, core, make_scene):
+        mesh = core.Mesh.parse("v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n")
+        sc = make_scene(meshes=[(mesh, [np.eye(4)])])
+        o = np.array([[0, 0, 3], [0, 0, -2], [0.9, 0.9, 3], [0, -0.999, 1]], float)
+        d = np.array([[0, 0, -1], [0, 0, 1], [0, 0, -1], [0, 0, -1]], float)
+        t, n, m = sc.intersect(o, d)
+        np.testing.assert_allclose(t[[0, 1, 3]], [3, 2, 1], rtol=1e-6)
+        np.testing.assert_allclose(n[[0, 1, 3]], [[0, 0, 1], [0, 0, -1], [0, 0, 1]], atol=1e-6)
+        assert np.isinf(t[2]) and m[2] == -1
+
+    def test_instance_under_rotation_and_non_uniform_scale(self, core, make_scene):
+        mesh = core.Mesh.parse(TRI_OBJ)
+        M = T(0.5, 1, -2) @ R("x", -35) @ R("z", 70) @ S(1.5, 3.0, 0.25)
+        W = (TRI @ M[:3, :3].T) + M[:3, 3]          # world vertices, transformed directly
+        sc = make_scene(meshes=[(mesh, [M])])
+        rng = np.random.default_rng(17)
+        n_rays = 2000
+        bary = rng.uniform(-0.3, 1.0, size=(n_rays, 2))
+        target = W[0] + bary[:, :1] * (W[1] - W[0]) + bary[:, 1:] * (W[2] - W[0])
+        o, _ = random_rays_at(W.mean(axis=0), 6.0, n_rays, rng)
+        d = unit(target - o)
+        t_exp, u, v = triangle_t(o, d, W)
+        margin = np.minimum(np.minimum(np.abs(u), np.abs(v)), np.abs(1 - u - v))
+        n_w = unit(np.cross(W[1] - W[0], W[2] - W[0]))
+        keep = (margin > 1e-4) & (np.abs(d @ n_w) > 0.05)   # no edge-on or grazing rays
+        # two independent normals: the inverse transpose of the object normal, and the
+        # cross product of the world-space edges
+        n_it = world_normal(M, np.cross(TRI[1] - TRI[0], TRI[2] - TRI[0])[None])[0]
+        np.testing.assert_allclose(n_it, n_w, atol=1e-12)
+        t, n, m = sc.intersect(o[keep], d[keep])
+        assert_hits(t, n, m, t_exp[keep], facing(np.tile(n_w, (keep.sum(), 1)), d[keep]), 0,
+                    rtol=1e-5, atol=1e-5)
+
+    def test_nearest_of_several_shapes(self, core, make_scene):
+        """A sphere, a box and a triangle on one line: the nearest wins, and the material
+        index says which one it was."""
+        mesh = core.Mesh.parse("v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n")
+        sc = make_scene([(SPHERE, T(0, 0, -4)), (BOX, T(-0.5, -0.5, -8.5))],
+                        meshes=[(mesh, [T(0, 0, -12), T(0, 0, -2)])])
+        o = np.array([[0, 0, 0], [0, 0, -6], [0, 0, -10], [0, 0, -20]], float)
+        d = np.array([[0, 0, -1], [0, 0, -1], [0, 0, -1], [0, 0, 1]], float)
+        t, n, m = sc.intersect(o, d)
+        # (0,0,0)->triangle at z=-2 (material 3); (0,0,-6)->box front z=-7.5 (material 1);
+        # (0,0,-10)->triangle at -12 (material 2); (0,0,-20) looking +z->triangle at -12
+        np.testing.assert_allclose(t, [2, 1.5, 2, 8], rtol=1e-6)
+        np.testing.assert_array_equal(m, [3, 1, 2, 2])
+        np.testing.assert_allclose(n, [[0, 0, 1], [0, 0, 1], [0, 0, 1], [0, 0, -1]], atol=1e-6)
