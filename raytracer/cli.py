@@ -36,6 +36,17 @@ def _natural(text: str) -> int:
     return int(text)
 
 
+def _background(text: str):
+    parts = text.split(":")
+    try:
+        colours = [tuple(float(x) for x in part.split(",")) for part in parts]
+    except ValueError:
+        colours = []
+    if len(colours) not in (1, 2) or any(len(c) != 3 for c in colours):
+        raise argparse.ArgumentTypeError(f"expected R,G,B or R,G,B:R,G,B (top:bottom), got '{text}'")
+    return (colours[0], colours[-1])
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="rt", description="Render a Lua scene script (the CS488 gr API).")
     p.add_argument("scene", help="the scene script (.lua)")
@@ -48,6 +59,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--threads", type=_natural, default=0, metavar="N", help="worker threads (default: every core)")
     p.add_argument("--seed", type=_natural, metavar="N", help="random seed for the jitter (default 0)")
     p.add_argument("--max-depth", type=_natural, metavar="N", help="mirror bounces at most (default 5)")
+    p.add_argument("--background", type=_background, metavar="R,G,B[:R,G,B]",
+                   help="background colour, or top:bottom of a vertical gradient (linear RGB)")
     p.add_argument("--bounds", action="store_true", help="draw each mesh as its bounding box")
     p.add_argument("--asset-path", action="append", metavar="DIR", default=[],
                    help="also look for meshes here (repeatable; $RT_ASSET_PATH too)")
@@ -93,11 +106,16 @@ def _run(args) -> int:
         raise RtError(f"{args.scene}: no such scene file")
     jobs = load(args.scene, bounds=args.bounds, asset_path=args.asset_path)
     names = output_names(args.output, [j.output for j in jobs])
-    for name in names:
-        check_writable(name)
+    for job, name in zip(jobs, names):
+        try:
+            check_writable(name)
+        except RtError as e:
+            if args.output:
+                raise
+            raise RtError(f"gr.render: {e.message}", job.where.path, job.where.line) from None
     w, h = args.size or (None, None)
     settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
-                              threads=args.threads)
+                              background=args.background, threads=args.threads)
     for job, name in zip(jobs, names):
         bar = None
         if not args.quiet:

@@ -27,6 +27,7 @@ class RenderSettings:
     spp: int | None = None
     seed: int | None = None
     max_depth: int | None = None
+    background: tuple | None = None   # (top RGB, bottom RGB)
     threads: int = 0          # 0: every core
 
 
@@ -89,7 +90,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     spp = s.spp or job.options.get("spp", 1)
     seed = s.seed if s.seed is not None else job.options.get("seed", 0)
     max_depth = s.max_depth if s.max_depth is not None else job.options.get("max_depth", DEFAULT_MAX_DEPTH)
-    top, bottom = job.options.get("background", DEFAULT_BACKGROUND)
+    top, bottom = s.background or job.options.get("background", DEFAULT_BACKGROUND)
     check_memory(job, width, height, spp)
 
     start = time.perf_counter()

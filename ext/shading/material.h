@@ -5,9 +5,10 @@
 namespace rt {
 
 struct Material {
-    Vec3 kd{0.7, 0.7, 0.7};  // diffuse
+    // Defaults match gr.material{} (raytracer/scene/materials.py); Python always sends all fields.
+    Vec3 kd{0.5, 0.5, 0.5};  // diffuse
     Vec3 ks{0, 0, 0};        // specular
-    double shininess = 10;   // Phong exponent
+    double shininess = 1;    // Phong exponent
     Vec3 reflect{0, 0, 0};   // mirror reflectivity (gr.material's 4th argument)
     static constexpr int kFields = 10;  // kd(3) ks(3) shininess reflect(3): the row layout from Python
 };

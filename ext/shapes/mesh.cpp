@@ -111,14 +111,16 @@ struct Parser {
         const uint32_t* V = big ? vv.data() : v;
         const uint32_t* T = big ? tt.data() : t;
         const uint32_t* N = big ? nn.data() : n;
-        bool any_n = false, any_t = false;
-        for (int i = 0; i < count; ++i) { any_n |= N[i] != kNoIndex; any_t |= T[i] != kNoIndex; }
+        // A face interpolates normals (or texture coordinates) only when every corner has
+        // one; a face that gives them for some corners only is flat-shaded.
+        bool all_n = true, all_t = true;
+        for (int i = 0; i < count; ++i) { all_n &= N[i] != kNoIndex; all_t &= T[i] != kNoIndex; }
         for (int i = 1; i + 1 < count; ++i) {  // fan from corner 0
             int k[3] = {0, i, i + 1};
             for (int j : k) {
                 mesh.triangles.push_back(V[j]);
-                mesh.normal_index.push_back(any_n ? N[j] : kNoIndex);
-                mesh.texcoord_index.push_back(any_t ? T[j] : kNoIndex);
+                mesh.normal_index.push_back(all_n ? N[j] : kNoIndex);
+                mesh.texcoord_index.push_back(all_t ? T[j] : kNoIndex);
             }
         }
     }

@@ -92,12 +92,13 @@ class GrBindings:
         a = Args(w, "gr.mesh")
         nm = a.string(name, "argument 1 (name)")
         fn = a.string(filename, "argument 2 (OBJ file name)")
-        mesh = self.rt.assets.mesh(fn, self.rt.dir_of(w), w)
+        mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w)
         return self._new(GeometryNode(nm, w, shape=MESH, mesh=mesh, mesh_path=fn))
 
     def gr_material(self, w: Where, kd=None, ks=None, p=None, reflect=None, *extra):
         a = Args(w, "gr.material")
-        if is_table(kd) and ks is None and any(isinstance(k, str) for k in kd.keys()):
+        keys = list(kd.keys()) if is_table(kd) else None
+        if keys is not None and ks is None and p is None and (not keys or any(isinstance(k, str) for k in keys)):
             f = a.fields(kd, dict.fromkeys(MATERIAL_FIELDS), "table form")
             m = Material(kd=a.tuple(f["kd"], 3, "kd") if "kd" in f else Material.kd,
                          ks=a.tuple(f["ks"], 3, "ks") if "ks" in f else Material.ks,
@@ -170,6 +171,9 @@ class GrBindings:
         u = a.tuple(up, 3, "argument 7 (up)")
         fov = a.number(fovy, "argument 8 (fovy, degrees)")
         amb = a.tuple(ambient, 3, "argument 9 (ambient)")
+        if isinstance(lights, int) and not isinstance(lights, bool):
+            raise a.fail(f"argument 10 (lights): a list of lights expected, got {_kind_name(self.objects[lights])}"
+                         " (put a single light in braces: {light})")
         if not is_table(lights):
             raise a.fail(f"argument 10 (lights): a list of lights expected, got {describe(lights)}")
         light_list = []

@@ -7,11 +7,20 @@ local getinfo = debug.getinfo
 local setmetatable, type, select, tostring, error = setmetatable, type, select, tostring, error
 local tpack, tunpack, tconcat = table.pack, table.unpack, table.concat
 
--- The chunk and line of the scene code that called a gr function (level 3: the caller of
--- the gr function that calls this).
+-- The chunk and line of the scene code that called a gr function: the first frame above
+-- the gr function (level 3) that runs in a scene file. Frames of C functions (pcall) and of
+-- strings given to load() are skipped, so the line is one the user can open.
 local function where()
-  local info = getinfo(3, 'Sl')
-  if info then return info.source, info.currentline end
+  local first
+  for level = 3, 40 do
+    local info = getinfo(level, 'Sl')
+    if not info then break end
+    if info.what ~= 'C' then
+      first = first or info
+      if info.source:sub(1, 1) == '@' then return info.source, info.currentline end
+    end
+  end
+  if first then return first.source, first.currentline end
   return '?', 0
 end
 
@@ -88,7 +97,9 @@ function gr.render(root, ...)
   local args = tpack(...)
   -- The 9th argument after root is the list of lights: hand Python their ids.
   local lights = args[9]
-  if type(lights) == 'table' and not handles[lights] then
+  if handles[lights] then
+    args[9] = ref(lights)  -- a single light or a node, not a list: Python says so
+  elseif type(lights) == 'table' then
     local ids = {}
     for k, v in pairs(lights) do ids[k] = ref(v) end
     args[9] = ids
@@ -176,6 +187,9 @@ local function make_env()
   end
   env.math = copy(math)
   env.string = copy(string, { dump = true })
+  -- Method calls on strings ("x"):rep(3) go through the string metatable: point it at the
+  -- sandbox's copy, so string.dump is not reachable that way either.
+  getmetatable('').__index = env.string
   env.table = copy(table)
   env.utf8 = copy(utf8)
   env.coroutine = copy(coroutine)

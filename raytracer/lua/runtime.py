@@ -20,7 +20,7 @@ import lupa.lua54 as lupa
 
 from raytracer.errors import RtError, SceneError
 from raytracer.lua.gr import GrBindings
-from raytracer.lua.values import did_you_mean
+from raytracer.lua.values import describe, did_you_mean
 from raytracer.scene.assets import AssetCache
 from raytracer.scene.job import RenderJob
 from raytracer.scene.nodes import Where
@@ -92,7 +92,7 @@ class ScriptRun:
     def _read_lua(self, where: Where, name, kind: str):
         """Source of a file for require/dofile: only Lua files inside the scene's folder."""
         if not isinstance(name, str):
-            raise SceneError(f"{kind}: a file name string expected, got {type(name).__name__}", where.path, where.line)
+            raise SceneError(f"{kind}: a file name string expected, got {describe(name)}", where.path, where.line)
         if kind == "require":
             if not _MODULE_NAME.match(name):
                 raise SceneError(f"require: a module name like 'lib' or 'lib.shapes' expected, got '{name}'",
@@ -164,7 +164,11 @@ class ScriptRun:
         if self.fatal is not None:
             raise self.fatal
         if isinstance(result, tuple) and result[0] is False:
-            raise self._located(str(result[1]))
+            err = self._located(str(result[1]))
+            if err.message.endswith("not enough memory"):
+                err = SceneError(f"the script ran out of memory (Lua may use at most {LUA_MEMORY_LIMIT >> 30} GiB)",
+                                 err.path, err.line)
+            raise err
         if not self.gr.renders:
             lines = text.count("\n") + (0 if text.endswith("\n") else 1)
             raise SceneError("expected a gr.render call, but the script ended without one: nothing to render",

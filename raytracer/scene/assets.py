@@ -23,14 +23,15 @@ class AssetCache:
         self.search_path = list(search_path or [])
         self._meshes: dict[str, object] = {}
 
-    def find(self, name: str, scene_dir: Path) -> tuple[Path | None, list[Path]]:
-        """The file `name` refers to: next to the scene, then the current directory, then the
-        search path. Returns (path or None, the places looked in)."""
+    def find(self, name: str, scene_dirs: list[Path]) -> tuple[Path | None, list[Path]]:
+        """The file `name` refers to: next to the scene file that names it (and the main
+        scene file), then the current directory, then the search path. Returns (path or
+        None, the places looked in)."""
         p = Path(name)
         if p.is_absolute():
             return (p if p.is_file() else None), [p]
         looked, seen = [], set()
-        for d in [scene_dir, Path.cwd(), *self.search_path]:
+        for d in [*scene_dirs, Path.cwd(), *self.search_path]:
             if d.resolve() in seen:
                 continue
             seen.add(d.resolve())
@@ -40,8 +41,8 @@ class AssetCache:
                 return cand, looked
         return None, looked
 
-    def mesh(self, name: str, scene_dir: Path, where: Where):
-        path, looked = self.find(name, scene_dir)
+    def mesh(self, name: str, scene_dirs: list[Path], where: Where):
+        path, looked = self.find(name, scene_dirs)
         if path is None:
             places = ", ".join(str(x.parent) for x in looked)
             raise SceneError(f"gr.mesh: cannot find OBJ file '{name}' (looked in {places})", where.path, where.line)

@@ -48,13 +48,24 @@ def _bounds_box(mesh) -> np.ndarray:
     return translation(*lo) @ scaling(*ext)
 
 
+def _check_invertible(matrices: np.ndarray, owners: list[GeometryNode]) -> None:
+    """The core intersects in object space, through the inverse of each world matrix."""
+    if not len(matrices):
+        return
+    bad = np.flatnonzero(~(np.abs(np.linalg.det(matrices[:, :, :3])) > 0))
+    if len(bad):
+        n = owners[int(bad[0])]
+        raise SceneError(f"node '{n.name}' has a singular transform (a scale of 0 flattens it to nothing); "
+                         "use a small non-zero scale", n.where.path, n.where.line)
+
+
 def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
     """Instances of everything under `root`. A cycle is reported at the add_child call
     that closed it; `bounds` draws each mesh as its bounding box."""
     kinds: list[int] = []
     shape_mats: list[np.ndarray] = []
     shape_material: list[int] = []
-    groups: dict[int, tuple[object, list[np.ndarray], list[int]]] = {}
+    groups: dict[int, tuple[object, list[np.ndarray], list[int], list[GeometryNode]]] = {}
     materials: list[Material] = []
     material_index: dict[int, int] = {}
     owners: list[GeometryNode] = []  # per shape instance, for error messages
@@ -93,9 +104,10 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
                                  "instancing is too deep", render_where.path, render_where.line)
             world = parent_world @ node.matrix
             if node.shape == MESH and not bounds:
-                entry = groups.setdefault(id(node.mesh), (node.mesh, [], []))
+                entry = groups.setdefault(id(node.mesh), (node.mesh, [], [], []))
                 entry[1].append(world[:3])
                 entry[2].append(material_of(node))
+                entry[3].append(node)
             else:
                 shape = BOX if node.shape == MESH else node.shape
                 obj = _bounds_box(node.mesh) if node.shape == MESH else node.shape_matrix
@@ -113,19 +125,11 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
                 stack.append((child, child_world, where))
 
     shape_matrices = np.array(shape_mats, dtype=np.float64).reshape(-1, 3, 4)
-    if len(shape_matrices):
-        det = np.linalg.det(shape_matrices[:, :, :3])
-        bad = np.flatnonzero(~(np.abs(det) > 0))
-        if len(bad):
-            n = owners[int(bad[0])]
-            raise SceneError(f"node '{n.name}' has a singular transform (a scale of 0 flattens it to nothing); "
-                             "use a small non-zero scale", n.where.path, n.where.line)
+    _check_invertible(shape_matrices, owners)
     mesh_groups = []
-    for mesh, mats, mat_ids in groups.values():
+    for mesh, mats, mat_ids, nodes in groups.values():
         m = np.array(mats, dtype=np.float64).reshape(-1, 3, 4)
-        if not (np.abs(np.linalg.det(m[:, :, :3])) > 0).all():
-            raise SceneError(f"a mesh instance of '{mesh.path}' has a singular transform (a scale of 0)",
-                             render_where.path, render_where.line)
+        _check_invertible(m, nodes)
         mesh_groups.append(MeshGroup(mesh, m, np.array(mat_ids, dtype=np.int32)))
     return FlatScene(np.array(kinds, dtype=np.int32), shape_matrices,
                      np.array(shape_material, dtype=np.int32), mesh_groups, materials)
