@@ -129,15 +129,42 @@ def test_unwritable_output_folder(run_rt, write, tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["scene.lua"]
 
 
-@pytest.mark.xfail(reason="BUG: an output file name the script gives (gr.render(root, 'no/dir/out.png', ...)) "
-                          "that cannot be written is reported without the scene file and line",
-                   strict=True)
 def test_unwritable_output_from_the_script_names_the_render_line(run_rt, write, tmp_path):
     write("scene.lua", scene("gr.render(root, 'no/dir/out.png', 8, 6, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 50, "
                              "{0, 0, 0}, {l})", render=False))
     r = run_rt("scene.lua", "-q", cwd=tmp_path)
     assert r.returncode == 2
     assert re.match(rf"^scene\.lua:{BAD}: ", r.stderr), r.stderr
+
+
+@pytest.mark.xfail(reason="BUG: a DAG that expands to 2^40 instances (a node added twice to its parent, 40 "
+                          "levels deep) is not refused up front: flattening walks every path (~7 s and "
+                          "600 MB per million instances), so it runs out of memory or time long before "
+                          "MAX_INSTANCES (50 M) is reached", strict=True)
+def test_exponential_instancing_is_refused_quickly(write, tmp_path):
+    import resource
+
+    write("scene.lua", "\n".join([
+        "local n = gr.sphere('leaf')",
+        "for i = 1, 40 do",
+        "  local p = gr.node('level' .. i)",
+        "  p:add_child(n)",
+        "  p:add_child(n)",
+        "  n = p",
+        "end",
+        "gr.render(n, 'o.png', 4, 4, {0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})",
+    ]) + "\n")
+
+    def limit():  # keep a runaway child from taking the machine with it
+        resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))
+
+    try:
+        r = subprocess.run([sys.executable, "-m", "raytracer", "scene.lua", "-q"], cwd=tmp_path,
+                           capture_output=True, text=True, timeout=8, preexec_fn=limit)
+    except subprocess.TimeoutExpired:
+        pytest.fail("still flattening after 8 s")
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr[-300:]
+    assert re.match(r"^scene\.lua:8: ", r.stderr), r.stderr
 
 
 @pytest.mark.parametrize("args", [["--size", "0x5"], ["--size", "big"], ["--spp", "0"], ["-o", "out.jpg"],

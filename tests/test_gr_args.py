@@ -137,9 +137,6 @@ def test_error_inside_a_function_names_the_call_inside(write, load):
     expect_error(path, load, 3, ["Axis must be x, y or z"])
 
 
-@pytest.mark.xfail(reason="BUG: passing one light instead of a list of lights (..., {ambient}, l) is "
-                          "silently taken as an empty light list: the image renders unlit, no error",
-                   strict=True)
 def test_single_light_instead_of_a_list(write, load):
     path = write("scene.lua", script(
         "gr.render(root, 'x.png', 4, 4, {0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, l)"))
@@ -253,6 +250,37 @@ def test_obj_next_to_the_scene_is_found_from_another_cwd(write, load, tmp_path, 
     assert jobs[0].flat.mesh_groups[0].mesh.triangle_count == 1
 
 
+def test_obj_lookup_order(write, load, tmp_path, monkeypatch):
+    """Next to the scene first, then the current directory, then the asset search path."""
+    one = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+    two = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"
+    three = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 2 0\nf 1 2 3 4 5\n"
+    write("scenes/near.obj", one)
+    write("cwd/near.obj", two)
+    write("cwd/here.obj", two)
+    write("assets/here.obj", three)
+    write("assets/far.obj", three)
+    write("env/env.obj", one)
+    path = write("scenes/m.lua", """\
+        local root = gr.node('root')
+        root:add_child(gr.mesh('a', 'near.obj'))
+        root:add_child(gr.mesh('b', 'here.obj'))
+        root:add_child(gr.mesh('c', 'far.obj'))
+        root:add_child(gr.mesh('d', 'env.obj'))
+        gr.render(root, 'x.png', 4, 4, {0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
+    """)
+    monkeypatch.chdir(tmp_path / "cwd")
+    monkeypatch.setenv("RT_ASSET_PATH", str(tmp_path / "env"))
+    jobs = load(path, asset_path=[str(tmp_path / "assets")])
+    counts = sorted(g.mesh.triangle_count for g in jobs[0].flat.mesh_groups)
+    # near.obj from the scene's folder (1), here.obj from the cwd (2), far.obj from the
+    # asset path (3), env.obj from $RT_ASSET_PATH (1)
+    assert counts == [1, 1, 2, 3]
+    by_name = {g.mesh.path.replace("\\", "/").split("/")[-2]: g.mesh.triangle_count for g in jobs[0].flat.mesh_groups
+               if g.mesh.path.endswith("near.obj")}
+    assert by_name == {"scenes": 1}
+
+
 # -- whole-script problems -----------------------------------------------------------------
 def test_script_that_never_renders(write, load):
     path = write("norender.lua", "local root = gr.node('root')\nroot:add_child(gr.sphere('s'))\n")
@@ -275,9 +303,6 @@ def test_pcall_does_not_swallow_a_gr_error(write, load):
     expect_error(path, load, 3, ["Axis must be x, y or z"])
 
 
-@pytest.mark.xfail(reason="BUG: a gr function called straight from a C function (pcall(gr.sphere, 3)) "
-                          "reports its error at '=[C]' with no line instead of the scene file and line",
-                   strict=True)
 def test_gr_error_through_pcall_directly_names_the_scene(write, load):
     path = write("pcall2.lua", "local root = gr.node('root')\nlocal ok = pcall(gr.sphere, 3)\n"
                  "gr.render(root, 'x.png', 4, 4, {0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})\n")

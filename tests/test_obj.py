@@ -188,9 +188,6 @@ def test_smooth_normals_do_not_change_the_hit(core, make_scene):
     np.testing.assert_allclose(ns, nf, atol=1e-6)
 
 
-@pytest.mark.xfail(reason="BUG: a face whose corners mix 'v//n' and plain 'v' (f 1//1 2 3) crashes the "
-                          "process (segfault reading normal index 0xffffffff) on the first hit",
-                   strict=True)
 def test_face_with_normals_on_some_corners_only():
     """Either an ObjError at the face's line or a hit: never a crash. Run in a child
     process because the failure mode is a segfault."""

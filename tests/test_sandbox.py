@@ -48,8 +48,6 @@ def test_unreachable(run, expr):
     assert jobs
 
 
-@pytest.mark.xfail(reason="BUG: string.dump is reachable through the string metatable: "
-                          "(''):dump / getmetatable('').__index.dump", strict=True)
 @pytest.mark.parametrize("expr", ["('').dump", "getmetatable('').__index.dump"])
 def test_string_dump_not_reachable_through_the_string_metatable(run, expr):
     jobs, err = run(f"""

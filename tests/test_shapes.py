@@ -97,7 +97,8 @@ def random_rays_at(centre, radius, n, rng, spread=1.0):
     return o, unit(target - o)
 
 
-def assert_hits(t, nrm, mat, t_exp, n_exp, mat_exp, rtol=1e-6, atol=1e-6, ntol=1e-5):
+def assert_hits(t, nrm, mat, t_exp, n_exp, mat_exp, rtol=1e-5, atol=1e-5, ntol=1e-5):
+    """Rays go to Embree in float32, so a few parts in 1e6 is the precision to expect."""
     t_exp = np.asarray(t_exp, dtype=np.float64)
     hit = np.isfinite(t_exp)
     np.testing.assert_array_equal(np.isfinite(t), hit, err_msg="hit/miss disagrees")
@@ -433,3 +434,43 @@ class TestTriangle:
         np.testing.assert_allclose(t, [2, 1.5, 2, 8], rtol=1e-6)
         np.testing.assert_array_equal(m, [3, 1, 2, 2])
         np.testing.assert_allclose(n, [[0, 0, 1], [0, 0, 1], [0, 0, 1], [0, 0, -1]], atol=1e-6)
+
+
+# -- mirror transforms ----------------------------------------------------------------------------
+@pytest.mark.parametrize("M", [S(-1, 1, 1), S(1.5, -0.5, 2) @ R("y", 20), T(0.2, 0, 0) @ S(-2, -1, -1)],
+                         ids=["mirror x", "mirror y scaled", "mirror xyz"])
+def test_negative_scale(core, make_scene, M):
+    """Classic scenes mirror parts with a negative scale (det < 0): hits and normals stay right."""
+    rng = np.random.default_rng(21)
+    tri = np.array([[-1.0, -1, 0.2], [1, -1, -0.1], [0.5, 1, 0]])
+    mesh = core.Mesh.parse("".join(f"v {a} {b} {c}\n" for a, b, c in tri) + "f 1 2 3\n")
+    centre = M[:3, 3]
+    o, d = random_rays_at(centre, 6.0, 1500, rng, spread=1.2)
+    oo, do = to_object(M, o, d)
+    for kind in (SPHERE, BOX, "mesh"):
+        if kind == "mesh":
+            sc = make_scene(meshes=[(mesh, [M])])
+            W_ = tri @ M[:3, :3].T + M[:3, 3]
+            t_exp, u, v = triangle_t(o, d, W_)
+            n_w = unit(np.cross(W_[1] - W_[0], W_[2] - W_[0]))
+            keep = (np.minimum(np.minimum(np.abs(u), np.abs(v)), np.abs(1 - u - v)) > 1e-4) & (np.abs(d @ n_w) > 0.05)
+            n_exp = facing(np.tile(n_w, (len(o), 1)), d)
+            rtol = 1e-5
+        else:
+            sc = make_scene([(kind, M)])
+            if kind == SPHERE:
+                t_exp = sphere_t(oo, do)
+                a = np.einsum("ij,ij->i", do, do)
+                b = np.einsum("ij,ij->i", oo, do)
+                c = np.einsum("ij,ij->i", oo, oo) - 1
+                keep = np.abs(b * b - a * c) > 1e-4 * a
+                n_obj = oo + do * np.where(np.isfinite(t_exp), t_exp, 0)[:, None]
+            else:
+                t_exp, n_obj = box_t(oo, do)
+                p = oo + do * np.where(np.isfinite(t_exp), t_exp, 0)[:, None]
+                keep = ~((np.sort(np.minimum(np.abs(p), np.abs(p - 1)), axis=1)[:, 1] < 1e-6) & np.isfinite(t_exp))
+            n_exp = facing(world_normal(M, n_obj), d)
+            rtol = 1e-5
+        assert np.isfinite(t_exp[keep]).mean() > 0.1
+        t, n, m = sc.intersect(o[keep], d[keep])
+        assert_hits(t, n, m, t_exp[keep], n_exp[keep], 0, rtol=rtol, atol=rtol)

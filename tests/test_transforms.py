@@ -242,7 +242,7 @@ def test_mesh_instances_share_one_mesh(flat, write):
     f = flat("""
         root = gr.node('root')
         m = gr.mesh('m', 'tri.obj')
-        other = gr.mesh('again', 'tri.obj')     -- the same file, named twice
+        other = gr.mesh('again', './tri.obj')   -- the same file, named twice
         other:translate(0, 0, 5)
         root:add_child(other)
         for i = 1, 3 do
