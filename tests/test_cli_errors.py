@@ -160,9 +160,9 @@ def test_exponential_instancing_is_refused_quickly(write, tmp_path):
 
     try:
         r = subprocess.run([sys.executable, "-m", "raytracer", "scene.lua", "-q"], cwd=tmp_path,
-                           capture_output=True, text=True, timeout=8, preexec_fn=limit)
+                           capture_output=True, text=True, timeout=5, preexec_fn=limit)
     except subprocess.TimeoutExpired:
-        pytest.fail("still flattening after 8 s")
+        pytest.fail("still flattening after 5 s")
     assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr[-300:]
     assert re.match(r"^scene\.lua:8: ", r.stderr), r.stderr
 

@@ -178,3 +178,45 @@ def test_mirror_ground_same_at_scale_10000(images, ground):
     assert (diff > 1e-3).mean() < 0.003
     # and the mirror really reflects: the ground differs from the matte one
     assert np.abs(a - images[ground, 1.0]).max() > 0.05
+
+
+# -- only what lies between the point and the light blocks it ----------------------------------
+@pytest.mark.parametrize("k", [0.01, 1.0, 1e4], ids=["scale 0.01", "scale 1", "scale 10000"])
+def test_geometry_beyond_the_light_casts_no_shadow(write, k):
+    """A light hangs between the slab and a big sphere above it: the sphere must not
+    shadow the slab (shadow rays end at the light)."""
+    from raytracer.api import render
+
+    light = np.array([0.0, 2.0, 0.0])
+    big_c, big_r = np.array([0.0, 4.0, 0.0]), 1.5
+    path = write(f"beyond_{k:g}.lua", f"""
+        local root = gr.node('root')
+        local m = gr.material({{{KD[0]}, {KD[1]}, {KD[2]}}}, {{0, 0, 0}}, 10)
+        local g = gr.cube('slab')
+        g:scale({8 * k!r}, {k!r}, {8 * k!r})
+        g:translate({-4 * k!r}, {-k!r}, {-4 * k!r})
+        g:set_material(m)
+        root:add_child(g)
+        local s = gr.nh_sphere('above', {{0, {4 * k!r}, 0}}, {1.5 * k!r})
+        s:set_material(m)
+        root:add_child(s)
+        local l = gr.light({{0, {2 * k!r}, 0}}, {{{LIGHT_I}, {LIGHT_I}, {LIGHT_I}}}, {{1, 0, 0}})
+        gr.render(root, 'beyond.png', {W}, {H}, {{0, {3 * k!r}, {8 * k!r}}}, {{0, -3, -8}}, {{0, 1, 0}},
+                  {FOVY}, {{{AMBIENT}, {AMBIENT}, {AMBIENT}}}, {{l}})
+    """)
+    img = render(path).reshape(-1, 3).astype(np.float64)
+    d = primary_rays()
+    o = np.broadcast_to(EYE, d.shape)
+    t, n, edge = hit_slab(o, d, top_only=True)
+    oc = o - big_c
+    b = np.einsum("ij,ij->i", oc, d)
+    disc = b * b - (np.einsum("ij,ij->i", oc, oc) - big_r ** 2)
+    ts = np.where(disc > 0, -b - np.sqrt(np.maximum(disc, 0)), np.inf)
+    ground = np.isfinite(t) & (t < ts) & (edge > 0.02) & (np.abs(disc) > 0.05)
+    assert ground.mean() > 0.3
+    p = o + d * np.where(np.isfinite(t), t, 0)[:, None]
+    l = light - p
+    l /= np.linalg.norm(l, axis=1, keepdims=True)
+    expected = KD * AMBIENT + np.maximum(l[:, 1], 0)[:, None] * KD * LIGHT_I
+    err = np.abs(img - expected).max(axis=1)
+    assert err[ground].max() < 2e-3, f"{(err[ground] > 2e-3).sum()} slab pixels wrongly shadowed at scale {k:g}"
