@@ -313,3 +313,24 @@ def test_geometry_children_and_materials(flat):
     mats = f.materials
     body_mat = mats[int(np.asarray(f.shape_materials)[kinds == SPHERE][0])]
     assert tuple(body_mat.kd) == (1, 0, 0) and body_mat.shininess == 10
+
+
+def test_classic_script_idioms(flat):
+    """table.unpack, the 5.1 global unpack, trailing commas, '..' names, and a loop making
+    hundreds of nodes (names need not be unique)."""
+    f = flat("""
+        root = gr.node('root')
+        local offset = {1, 2, 3,}
+        local grey = gr.material({0.5, 0.5, 0.5,}, {0, 0, 0,}, 1)
+        for i = 0, 399 do
+          local s = gr.nh_sphere('ball' .. (i % 7), {i, 0, 0,}, 0.25)
+          s:translate(table.unpack(offset))
+          s:scale(unpack({1, 2, 1}))
+          s:set_material(grey)
+          root:add_child(s)
+        end
+    """)
+    assert len(f.shape_kinds) == 400
+    expected = [S(1, 2, 1) @ T(1, 2, 3) @ T(i, 0, 0) @ S(0.25, 0.25, 0.25) for i in range(400)]
+    assert_same_set(f.shape_matrices, expected)
+    assert len(set(np.asarray(f.shape_materials).tolist())) == 1
