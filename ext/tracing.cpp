@@ -21,6 +21,10 @@ void intersect_stream(RTCScene scene, const Ray* rays, size_t n, Hit* hits, bool
                 rh.ray.tfar[i] = (float)r.tmax;
                 valid[i] = -1;
             } else {
+                // Inactive lanes still get finite values: Embree's coherent traversal reads
+                // every lane, and stack garbage there (NaN, inf) made it loop forever.
+                rh.ray.org_x[i] = rh.ray.org_y[i] = rh.ray.org_z[i] = 0.0f;
+                rh.ray.dir_x[i] = rh.ray.dir_y[i] = 0.0f; rh.ray.dir_z[i] = 1.0f;
                 rh.ray.tnear[i] = 0.0f; rh.ray.tfar[i] = -1.0f;
                 valid[i] = 0;
             }
@@ -48,6 +52,8 @@ void intersect_stream(RTCScene scene, const Ray* rays, size_t n, Hit* hits, bool
 void occluded_stream(RTCScene scene, const Ray* rays, size_t n, bool* occluded) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
+    // Left incoherent on purpose: Embree 3.13.5's coherent occlusion packets hung (an endless
+    // traversal loop) on the 1M-triangle benchmark mesh, and gained nothing measurable.
     alignas(64) RTCRay16 r16;
     alignas(64) int valid[16];
     for (size_t base = 0; base < n; base += 16) {
@@ -61,6 +67,8 @@ void occluded_stream(RTCScene scene, const Ray* rays, size_t n, bool* occluded) 
                 r16.tfar[i] = (float)r.tmax;
                 valid[i] = -1;
             } else {
+                r16.org_x[i] = r16.org_y[i] = r16.org_z[i] = 0.0f;
+                r16.dir_x[i] = r16.dir_y[i] = 0.0f; r16.dir_z[i] = 1.0f;
                 r16.tnear[i] = 0.0f; r16.tfar[i] = -1.0f;
                 valid[i] = 0;
             }

@@ -3,6 +3,7 @@ large batches, reconstruct pixels. Python owns sampling; the core owns tracing."
 from __future__ import annotations
 
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -102,17 +103,35 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     image = np.zeros((height, width, 3), dtype=np.float32)
     rays = {"primary": 0, "shadow": 0, "secondary": 0}
     rows_per_batch = max(1, BATCH_SAMPLES // (width * spp))
-    y = 0
-    try:
-        while y < height:
-            y1 = min(height, y + rows_per_batch)
-            radiance, counts = _core.render_whitted(scene, camera, sampler.samples(y, y1), options)
-            image[y:y1] = box_filter(radiance, width, spp)
-            for k in rays:
-                rays[k] += counts[k]
-            y = y1
+    batches = [(y, min(height, y + rows_per_batch)) for y in range(0, height, rows_per_batch)]
+
+    def reconstruct(y0: int, y1: int, radiance: np.ndarray) -> int:
+        image[y0:y1] = box_filter(radiance, width, spp)
+        return y1
+
+    # One helper thread makes the next batch's samples and filters the last batch's
+    # radiance while the core (GIL released) traces the current one.
+    rows_done = 0
+    with ThreadPoolExecutor(max_workers=1) as helper:
+        next_samples = helper.submit(sampler.samples, *batches[0])
+        filtering = None
+        try:
+            for i, (y0, y1) in enumerate(batches):
+                film_xy = next_samples.result()
+                if i + 1 < len(batches):
+                    next_samples = helper.submit(sampler.samples, *batches[i + 1])
+                radiance, counts = _core.render_whitted(scene, camera, film_xy, options)
+                for k in rays:
+                    rays[k] += counts[k]
+                if filtering is not None:
+                    rows_done = filtering.result()
+                    if progress:
+                        progress(rows_done)
+                filtering = helper.submit(reconstruct, y0, y1, radiance)
+            rows_done = filtering.result()
             if progress:
-                progress(y)
-    except KeyboardInterrupt:
-        pass
-    return RenderResult(image, width, height, spp, rays, time.perf_counter() - start, y)
+                progress(rows_done)
+        except KeyboardInterrupt:
+            if filtering is not None and filtering.done() and not filtering.cancelled():
+                rows_done = filtering.result()
+    return RenderResult(image, width, height, spp, rays, time.perf_counter() - start, rows_done)

@@ -137,10 +137,6 @@ def test_unwritable_output_from_the_script_names_the_render_line(run_rt, write, 
     assert re.match(rf"^scene\.lua:{BAD}: ", r.stderr), r.stderr
 
 
-@pytest.mark.xfail(reason="BUG: a DAG that expands to 2^40 instances (a node added twice to its parent, 40 "
-                          "levels deep) is not refused up front: flattening walks every path (~7 s and "
-                          "600 MB per million instances), so it runs out of memory or time long before "
-                          "MAX_INSTANCES (50 M) is reached", strict=True)
 def test_exponential_instancing_is_refused_quickly(write, tmp_path):
     import resource
 

@@ -154,10 +154,9 @@ def test_error_in_a_required_file_names_that_file(write, load):
     assert "3-tuple expected" in e.value.message
 
 
-@pytest.mark.xfail(reason="BUG: a gr call in tail position (`return gr.sphere(3)` inside a helper) is "
-                          "reported at the line that called the helper, not the line of the gr call",
-                   strict=True)
-def test_error_in_a_tail_call_names_the_gr_line(write, load):
+def test_error_in_a_tail_call_names_the_calling_line_and_says_why(write, load):
+    # Lua drops the frame of a function that ends in `return f(...)` before f runs, so the
+    # nearest line that still exists is the call of `ball` (line 5); the message says so.
     path = write("tail.lua", """\
         local function ball(name)
           return gr.sphere(name)
@@ -166,7 +165,7 @@ def test_error_in_a_tail_call_names_the_gr_line(write, load):
         root:add_child(ball(42))
         gr.render(root, 'x.png', 4, 4, {0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
     """)
-    expect_error(path, load, 2, ["string expected"])
+    expect_error(path, load, 5, ["string expected", "tail call"])
 
 
 # -- cycles --------------------------------------------------------------------------------

@@ -260,9 +260,6 @@ def test_bad_file_on_disk_names_its_path(core, tmp_path):
     assert e.value.args[:2] == (str(p), 5)
 
 
-@pytest.mark.xfail(reason="BUG: a coordinate beyond float range (v 1e40 0 0) passes the finite-number check "
-                          "(done in double) and is stored as inf: its triangles silently vanish",
-                   strict=True)
 def test_coordinate_beyond_float_range(core):
     with pytest.raises(core.ObjError) as e:
         core.Mesh.parse("v 0 0 0\nv 1e40 0 0\nv 0 1 0\nf 1 2 3\n", "huge.obj")

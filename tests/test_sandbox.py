@@ -114,9 +114,6 @@ def test_python_objects_refuse_attribute_access(run):
     assert "worked" not in str(err)
 
 
-@pytest.mark.xfail(reason="BUG: the value a script catches from a failing gr call (pcall) is a Python "
-                          "exception object (userdata POBJECT), though scripts are meant to get no "
-                          "Python objects at all", strict=True)
 def test_caught_gr_error_is_a_lua_value(run, capsys):
     jobs, err = run("""
         local ok, e = pcall(function() gr.sphere(1) end)

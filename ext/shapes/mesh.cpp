@@ -45,7 +45,9 @@ struct Parser {
             while (q < c.end && !std::strchr(" \t\r\n", *q)) ++q;
             fail(std::string("expected a number for ") + what + ", got '" + std::string(c.p, q) + "'");
         }
-        if (!std::isfinite(value)) fail(std::string("expected a finite number for ") + what);
+        if (!std::isfinite(value) || !std::isfinite((float)value))
+            fail(std::string("expected a finite number within single-precision range for ") + what + ", got '" +
+                 std::string(c.p, res.ptr) + "'");
         c.p = res.ptr;
         return value;
     }

@@ -126,12 +126,18 @@ class GrBindings:
     def gr_add_child(self, w: Where, parent=None, child=None, *extra):
         a = Args(w, "add_child")
         p = self._self_node(a, parent, "add_child")
+        if child == "nil":
+            raise a.fail(f"argument 1 (child): node expected, got nil (to add a child to '{p.name}', "
+                         "call parent:add_child(child), with a colon)")
         c = self._obj(a, child, Node, "argument 1 (child)", "node")
         p.children.append((c, w))
 
     def gr_set_material(self, w: Where, node=None, material=None, *extra):
         a = Args(w, "set_material")
         n = self._self_node(a, node, "set_material")
+        if material == "nil":
+            raise a.fail("argument 1 (material): material expected, got nil (call node:set_material(m), "
+                         "with a colon)")
         if not isinstance(n, GeometryNode):
             raise a.fail(f"Geometry node expected, got the plain node '{n.name}'")
         n.material = self._obj(a, material, Material, "argument 1 (material)", "material")

@@ -5,23 +5,33 @@
 local py = ...
 local getinfo = debug.getinfo
 local setmetatable, type, select, tostring, error = setmetatable, type, select, tostring, error
-local tpack, tunpack, tconcat = table.pack, table.unpack, table.concat
+local pcall, tpack, tunpack, tconcat = pcall, table.pack, table.unpack, table.concat
+-- String functions are called as functions, never as methods: a script may replace the
+-- string metatable, and the error path must still work.
+local smatch, ssub = string.match, string.sub
 
 -- The chunk and line of the scene code that called a gr function: the first frame above
 -- the gr function (level 3) that runs in a scene file. Frames of C functions (pcall) and of
 -- strings given to load() are skipped, so the line is one the user can open.
+--
+-- A gr call written as `return gr.f(...)` is a tail call: Lua has already dropped the
+-- frame that made it, so the line found is where the enclosing function was called.
+-- The line then goes to Python negated, and the message says so.
 local function where()
+  local tail = getinfo(2, 't').istailcall
+  local src, line = '?', 0
   local first
   for level = 3, 40 do
     local info = getinfo(level, 'Sl')
     if not info then break end
     if info.what ~= 'C' then
       first = first or info
-      if info.source:sub(1, 1) == '@' then return info.source, info.currentline end
+      if ssub(info.source, 1, 1) == '@' then first = info break end
     end
   end
-  if first then return first.source, first.currentline end
-  return '?', 0
+  if first then src, line = first.source, first.currentline end
+  if tail then line = -line end
+  return src, line
 end
 
 -- Handles: a weak table from the Lua object given to the script to its Python id, so a
@@ -63,6 +73,15 @@ geometry_mt.__tostring = function(n) return 'geometry node #' .. tostring(handle
 material_mt.__tostring = function(m) return 'material #' .. tostring(handles[m]) end
 light_mt.__tostring = function(l) return 'light #' .. tostring(handles[l]) end
 
+-- Calls a Python function of the bridge. A Python exception would reach the script's
+-- pcall as a Python object; it leaves as its message (a string) instead. (A gr error stays
+-- fatal whatever the script does with it: the runtime remembers it.)
+local function call(f, ...)
+  local r = tpack(pcall(f, ...))
+  if not r[1] then error(tostring(r[2]), 0) end
+  return tunpack(r, 2, r.n)
+end
+
 local gr = {}
 
 local function node_ctor(fname, geometry)
@@ -71,7 +90,7 @@ local function node_ctor(fname, geometry)
   local kind = geometry and 'geometry node' or 'node'
   gr[fname] = function(...)
     local src, line = where()
-    return wrap(f(src, line, ...), mt, kind)
+    return wrap(call(f, src, line, ...), mt, kind)
   end
 end
 node_ctor('node', false)
@@ -84,12 +103,12 @@ node_ctor('mesh', true)
 
 function gr.material(...)
   local src, line = where()
-  return wrap(py.material(src, line, ...), material_mt, 'material')
+  return wrap(call(py.material, src, line, ...), material_mt, 'material')
 end
 
 function gr.light(...)
   local src, line = where()
-  return wrap(py.light(src, line, ...), light_mt, 'light')
+  return wrap(call(py.light, src, line, ...), light_mt, 'light')
 end
 
 function gr.render(root, ...)
@@ -104,23 +123,23 @@ function gr.render(root, ...)
     for k, v in pairs(lights) do ids[k] = ref(v) end
     args[9] = ids
   end
-  py.render(src, line, ref(root), tunpack(args, 1, args.n))
+  call(py.render, src, line, ref(root), tunpack(args, 1, args.n))
 end
 
 -- Node methods. `self` is checked too: n.rotate('x', 10) (a dot for a colon) is a common slip.
 function Node.add_child(self, child)
   local src, line = where()
-  py.add_child(src, line, ref(self), ref(child))
+  call(py.add_child, src, line, ref(self), ref(child))
 end
 function Node.set_material(self, m)
   local src, line = where()
-  py.set_material(src, line, ref(self), ref(m))
+  call(py.set_material, src, line, ref(self), ref(m))
 end
 for _, name in ipairs({ 'rotate', 'scale', 'translate' }) do
   local f = py[name]
   Node[name] = function(self, ...)
     local src, line = where()
-    f(src, line, ref(self), ...)
+    call(f, src, line, ref(self), ...)
   end
 end
 
@@ -155,7 +174,7 @@ end
 -- taken from the innermost Lua frame when the error itself carries none (error(msg, 0),
 -- error objects that are not strings).
 local function locate(err)
-  if type(err) == 'string' and err:match('^[^\n]-:%d+: ') then return err end
+  if type(err) == 'string' and smatch(err, '^[^\n]-:%d+: ') then return err end
   local text = type(err) == 'string' and err or ('error object is a ' .. type(err) .. ' value')
   for level = 2, 60 do
     local info = getinfo(level, 'Sl')
@@ -219,7 +238,7 @@ local function make_env()
   -- Lua files next to the scene only: Python resolves and reads them (see runtime.py).
   local loaded = {}
   local function load_file(src, line, relpath, kind)
-    local chunkname, text = py.read_lua(src, line, relpath, kind)
+    local chunkname, text = call(py.read_lua, src, line, relpath, kind)
     local fn, err = load(text, chunkname, 't', env)
     if not fn then error(err, 0) end
     return fn

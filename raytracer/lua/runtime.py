@@ -59,7 +59,8 @@ class ScriptRun:
     def where(self, source: str, line: int) -> Where:
         token = source[1:] if source.startswith("@") else source
         display = self.chunks.get(token, (token, None))[0]
-        return Where(display, int(line or 0))
+        line = int(line or 0)
+        return Where(display, abs(line), via_tail_call=line < 0)
 
     def dir_of(self, where: Where) -> Path:
         for display, file in self.chunks.values():

@@ -44,6 +44,8 @@ class Args:
         self.fn = fn
 
     def fail(self, message: str) -> SceneError:
+        if self.where.via_tail_call:
+            message += f" (the {self.fn} call is a tail call, `return {self.fn}(...)`, in a function called here)"
         return SceneError(f"{self.fn}: {message}", self.where.path, self.where.line)
 
     def number(self, v, what: str) -> float:

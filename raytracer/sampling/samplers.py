@@ -2,9 +2,9 @@
 
 Without supersampling every pixel gets one sample at its centre, the classic look. With
 spp > 1 the pixel is cut into nx x ny strata (nx * ny = spp, as square as spp allows) and
-each sample is jittered inside its stratum. Jitter comes from numpy's counter-based Philox
-generator, positioned at the sample's global index, so sample (pixel, s) gets the same
-numbers whatever the batch split, tile order or thread count.
+each sample is jittered inside its stratum. Jitter comes from numpy's PCG64DXSM generator
+jumped ahead to the sample's global index, so sample (pixel, s) gets the same numbers
+whatever the batch split, tile order or thread count.
 """
 from __future__ import annotations
 
@@ -23,13 +23,11 @@ def strata(spp: int) -> tuple[int, int]:
 
 def _uniforms(seed: int, first: int, count: int) -> np.ndarray:
     """count x 2 uniforms in [0,1) for global sample indices first .. first+count-1.
-    Philox makes 4 x 64 bits a counter step; a sample takes 64 bits (two float32)."""
-    block = first // 4
-    gen = np.random.Generator(np.random.Philox(key=seed, counter=block))
-    skip = first - 4 * block
-    if skip:
-        gen.random(2 * skip, dtype=np.float32)
-    return gen.random((count, 2), dtype=np.float32)
+    PCG64DXSM makes 64 bits a step and jumps ahead in O(log n) (advance); a sample takes
+    one step (two float32), so the numbers of sample k do not depend on where a batch starts."""
+    bits = np.random.PCG64DXSM(seed)
+    bits.advance(first)
+    return np.random.Generator(bits).random((count, 2), dtype=np.float32)
 
 
 class FilmSampler:

@@ -18,10 +18,18 @@ def asset_search_path(extra: list[str] | None = None) -> list[Path]:
     return dirs
 
 
+# Parsed meshes shared by every AssetCache of the process, keyed by resolved path, size and
+# modification time (an edited file is parsed again). clear_mesh_cache() empties it.
+_MESHES: dict[tuple[str, int, int], object] = {}
+
+
+def clear_mesh_cache() -> None:
+    _MESHES.clear()
+
+
 class AssetCache:
     def __init__(self, search_path: list[Path] | None = None):
         self.search_path = list(search_path or [])
-        self._meshes: dict[str, object] = {}
 
     def find(self, name: str, scene_dirs: list[Path]) -> tuple[Path | None, list[Path]]:
         """The file `name` refers to: next to the scene file that names it (and the main
@@ -46,14 +54,15 @@ class AssetCache:
         if path is None:
             places = ", ".join(str(x.parent) for x in looked)
             raise SceneError(f"gr.mesh: cannot find OBJ file '{name}' (looked in {places})", where.path, where.line)
-        key = str(path.resolve())
-        if key not in self._meshes:
+        st = path.stat()
+        key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
+        if key not in _MESHES:
             try:
-                self._meshes[key] = _core.Mesh.load(str(path))
+                _MESHES[key] = _core.Mesh.load(str(path))
             except _core.ObjError as e:
                 obj_path, obj_line, message = e.args
                 raise SceneError(f"{message} (OBJ file loaded by gr.mesh at {where.path}:{where.line})",
                                  obj_path, obj_line) from None
             except RuntimeError as e:
                 raise SceneError(f"gr.mesh: {e}", where.path, where.line) from None
-        return self._meshes[key]
+        return _MESHES[key]

@@ -1,6 +1,11 @@
 """Flattening the DAG: every path from the root to a geometry node becomes one instance
 with its world matrix. The core takes instances, never the DAG (Debian's Embree allows one
-instance level), so instancing in the scene costs one matrix per path, not a copy of data."""
+instance level), so instancing in the scene costs one matrix per path, not a copy of data.
+
+The work is done node by node, not path by path: nodes are put in topological order, the
+number of paths to each is counted first (so a scene that expands exponentially is refused
+before anything is allocated), and then each node's world matrices for all its paths are
+computed at once as one stacked numpy product."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -12,7 +17,7 @@ from raytracer.scene.materials import DEFAULT_MATERIAL, Material
 from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, MESH, GeometryNode, Node, Where
 from raytracer.scene.transforms import scaling, translation
 
-MAX_INSTANCES = 50_000_000
+MAX_INSTANCES = 10_000_000   # about 1 GiB of matrices in Python and again in the core
 
 
 @dataclass
@@ -48,88 +53,101 @@ def _bounds_box(mesh) -> np.ndarray:
     return translation(*lo) @ scaling(*ext)
 
 
-def _check_invertible(matrices: np.ndarray, owners: list[GeometryNode]) -> None:
+def _topological_order(root: Node) -> list[Node]:
+    """Nodes reachable from root, parents before children. A cycle is reported at the
+    add_child call that closed it."""
+    order: list[Node] = []
+    state: dict[int, int] = {}          # id -> 1 on the current path, 2 finished
+    path: list[Node] = []
+    stack: list[tuple[Node, int, Where | None]] = [(root, 0, None)]
+    while stack:
+        node, i, added_at = stack.pop()
+        if i == 0:
+            mark = state.get(id(node))
+            if mark == 2:
+                continue
+            if mark == 1:
+                names = [n.name for n in path[[id(p) for p in path].index(id(node)):]]
+                at = added_at or node.where
+                raise SceneError(f"add_child makes a cycle: node '{node.name}' is its own ancestor "
+                                 f"({' -> '.join(names)} -> {node.name})", at.path, at.line)
+            state[id(node)] = 1
+            path.append(node)
+        if i < len(node.children):
+            stack.append((node, i + 1, added_at))
+            child, where = node.children[i]
+            stack.append((child, 0, where))
+        else:
+            state[id(node)] = 2
+            path.pop()
+            order.append(node)
+    order.reverse()
+    return order
+
+
+def _check_invertible(matrices: np.ndarray, node: GeometryNode) -> None:
     """The core intersects in object space, through the inverse of each world matrix."""
-    if not len(matrices):
-        return
-    bad = np.flatnonzero(~(np.abs(np.linalg.det(matrices[:, :, :3])) > 0))
-    if len(bad):
-        n = owners[int(bad[0])]
-        raise SceneError(f"node '{n.name}' has a singular transform (a scale of 0 flattens it to nothing); "
-                         "use a small non-zero scale", n.where.path, n.where.line)
+    if len(matrices) and not (np.abs(np.linalg.det(matrices[:, :, :3])) > 0).all():
+        raise SceneError(f"node '{node.name}' has a singular transform (a scale of 0 flattens it to nothing); "
+                         "use a small non-zero scale", node.where.path, node.where.line)
 
 
 def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
-    """Instances of everything under `root`. A cycle is reported at the add_child call
-    that closed it; `bounds` draws each mesh as its bounding box."""
-    kinds: list[int] = []
-    shape_mats: list[np.ndarray] = []
-    shape_material: list[int] = []
-    groups: dict[int, tuple[object, list[np.ndarray], list[int], list[GeometryNode]]] = {}
+    """Instances of everything under `root`; `bounds` draws each mesh as its bounding box."""
+    order = _topological_order(root)
+
+    # Count paths first: refuse a scene that expands beyond MAX_INSTANCES before allocating.
+    paths = {id(root): 1}
+    total = 0
+    for node in order:
+        k = paths[id(node)]
+        if node.is_geometry:
+            total += k
+            if total > MAX_INSTANCES:
+                raise SceneError(f"gr.render: the scene expands to more than {MAX_INSTANCES:,} instances "
+                                 "(a node added many times over many levels multiplies); instance less deeply",
+                                 render_where.path, render_where.line)
+        for child, _ in node.children:
+            paths[id(child)] = paths.get(id(child), 0) + k
+
+    # World matrices of every path into each node, parents' first.
+    incoming: dict[int, list[np.ndarray]] = {id(root): [np.eye(4)[None]]}
     materials: list[Material] = []
     material_index: dict[int, int] = {}
-    owners: list[GeometryNode] = []  # per shape instance, for error messages
-
-    def material_of(node: GeometryNode) -> int:
-        m = node.material or DEFAULT_MATERIAL
-        k = id(m)
-        if k not in material_index:
-            material_index[k] = len(materials)
-            materials.append(m)
-        return material_index[k]
-
-    on_path: set[int] = set()
-    path_ids: list[int] = []
-    path_names: list[str] = []
-    count = 0
-    # Explicit stack: (node, parent world, where it was added); None marks leaving a node.
-    stack: list = [(root, np.eye(4), None)]
-    while stack:
-        item = stack.pop()
-        if item is None:
-            node_id = path_ids.pop()
-            on_path.discard(node_id)
-            path_names.pop()
-            continue
-        node, parent_world, added_at = item
-        if id(node) in on_path:
-            cycle = " -> ".join(path_names[path_ids.index(id(node)):])
-            at = added_at or node.where
-            raise SceneError(f"add_child makes a cycle: node '{node.name}' is its own ancestor ({cycle} -> {node.name})",
-                             at.path, at.line)
+    kinds, shape_mats, shape_material = [], [], []
+    groups: dict[int, tuple[object, list[np.ndarray], list[np.ndarray]]] = {}
+    for node in order:
+        parts = incoming.pop(id(node))
+        parent_worlds = parts[0] if len(parts) == 1 else np.concatenate(parts)
         if node.is_geometry:
-            count += 1
-            if count > MAX_INSTANCES:
-                raise SceneError(f"the scene expands to more than {MAX_INSTANCES:,} instances; "
-                                 "instancing is too deep", render_where.path, render_where.line)
-            world = parent_world @ node.matrix
+            m = node.material or DEFAULT_MATERIAL
+            if id(m) not in material_index:
+                material_index[id(m)] = len(materials)
+                materials.append(m)
+            mat_ids = np.full(len(parent_worlds), material_index[id(m)], dtype=np.int32)
             if node.shape == MESH and not bounds:
-                entry = groups.setdefault(id(node.mesh), (node.mesh, [], [], []))
-                entry[1].append(world[:3])
-                entry[2].append(material_of(node))
-                entry[3].append(node)
+                world = (parent_worlds @ node.matrix)[:, :3]
+                _check_invertible(world, node)
+                entry = groups.setdefault(id(node.mesh), (node.mesh, [], []))
+                entry[1].append(world)
+                entry[2].append(mat_ids)
             else:
                 shape = BOX if node.shape == MESH else node.shape
                 obj = _bounds_box(node.mesh) if node.shape == MESH else node.shape_matrix
-                kinds.append(CORE_SHAPE_KIND[shape])
-                shape_mats.append((world @ obj)[:3])
-                shape_material.append(material_of(node))
-                owners.append(node)
+                world = (parent_worlds @ (node.matrix @ obj))[:, :3]
+                _check_invertible(world, node)
+                kinds.append(np.full(len(world), CORE_SHAPE_KIND[shape], dtype=np.int32))
+                shape_mats.append(world)
+                shape_material.append(mat_ids)
         if node.children:
-            child_world = parent_world @ node.local_for_children()
-            on_path.add(id(node))
-            path_ids.append(id(node))
-            path_names.append(node.name)
-            stack.append(None)
-            for child, where in reversed(node.children):
-                stack.append((child, child_world, where))
+            child_worlds = parent_worlds @ node.local_for_children()
+            for child, _ in node.children:
+                incoming.setdefault(id(child), []).append(child_worlds)
 
-    shape_matrices = np.array(shape_mats, dtype=np.float64).reshape(-1, 3, 4)
-    _check_invertible(shape_matrices, owners)
-    mesh_groups = []
-    for mesh, mats, mat_ids, nodes in groups.values():
-        m = np.array(mats, dtype=np.float64).reshape(-1, 3, 4)
-        _check_invertible(m, nodes)
-        mesh_groups.append(MeshGroup(mesh, m, np.array(mat_ids, dtype=np.int32)))
-    return FlatScene(np.array(kinds, dtype=np.int32), shape_matrices,
-                     np.array(shape_material, dtype=np.int32), mesh_groups, materials)
+    def cat(arrays, shape, dtype):
+        return np.concatenate(arrays).astype(dtype, copy=False) if arrays else np.zeros(shape, dtype)
+
+    mesh_groups = [MeshGroup(mesh, cat(ms, (0, 3, 4), np.float64), cat(ids, (0,), np.int32))
+                   for mesh, ms, ids in groups.values()]
+    return FlatScene(cat(kinds, (0,), np.int32), cat(shape_mats, (0, 3, 4), np.float64),
+                     cat(shape_material, (0,), np.int32), mesh_groups, materials)

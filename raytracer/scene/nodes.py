@@ -20,6 +20,7 @@ class Where:
 
     path: str
     line: int
+    via_tail_call: bool = False  # the gr call was `return gr.f(...)`; line is the caller's
 
 
 @dataclass(eq=False)
