@@ -208,7 +208,7 @@ PYBIND11_MODULE(_core, mod) {
 
     mod.def(
         "render_whitted",
-        [](Scene& scene, py::dict camera, const Array<float>& film_xy, py::dict options) {
+        [](Scene& scene, py::dict camera, const Array<float>& film_xy, py::dict options, py::object out_obj) {
             Camera cam = camera_from(camera);
             WhittedSettings st;
             st.ambient = vec3(options["ambient"].cast<std::vector<double>>(), "ambient");
@@ -219,7 +219,17 @@ PYBIND11_MODULE(_core, mod) {
             st.threads = options["threads"].cast<int>();
             const float* xy = film_pointer(film_xy);
             size_t n = (size_t)film_xy.shape(0);
-            Array<float> radiance({(py::ssize_t)n, (py::ssize_t)3});
+            // A caller rendering batch after batch passes the same output buffers again:
+            // fresh ones would be page-faulted and zeroed by the kernel every time.
+            py::array_t<float> radiance;
+            if (out_obj.is_none()) {
+                radiance = Array<float>({(py::ssize_t)n, (py::ssize_t)3});
+            } else {
+                radiance = py::array_t<float>::ensure(out_obj);
+                if (!radiance || radiance.ndim() != 2 || radiance.shape(0) != (py::ssize_t)n ||
+                    radiance.shape(1) != 3 || !(radiance.flags() & py::array::c_style) || !radiance.writeable())
+                    throw py::value_error("out must be a writable C-contiguous float32 array of shape (N, 3)");
+            }
             float* out = radiance.mutable_data();
             RayCounts counts;
             {
@@ -233,8 +243,9 @@ PYBIND11_MODULE(_core, mod) {
             c["secondary"] = counts.secondary;
             return py::make_tuple(radiance, c);
         },
-        py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"),
-        "Whitted-trace one sample per film position; returns (radiance float32 (N,3), ray counts)");
+        py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
+        "Whitted-trace one sample per film position; returns (radiance float32 (N,3), ray counts). "
+        "`out`, if given, receives the radiance and is returned.");
 
     mod.def(
         "trace_primary_bare",

@@ -110,17 +110,27 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
         return y1
 
     # One helper thread makes the next batch's samples and filters the last batch's
-    # radiance while the core (GIL released) traces the current one.
+    # radiance while the core (GIL released) traces the current one; two sets of buffers
+    # alternate between them, allocated once.
+    n_max = rows_per_batch * width * spp
+    film_buffers = [np.empty((n_max, 2), np.float32) for _ in range(2)]
+    radiance_buffers = [np.empty((n_max, 3), np.float32) for _ in range(2)]
+
+    def make_samples(i: int) -> np.ndarray:
+        y0, y1 = batches[i]
+        return sampler.samples(y0, y1, film_buffers[i % 2][:(y1 - y0) * width * spp])
+
     rows_done = 0
     with ThreadPoolExecutor(max_workers=1) as helper:
-        next_samples = helper.submit(sampler.samples, *batches[0])
+        next_samples = helper.submit(make_samples, 0)
         filtering = None
         try:
             for i, (y0, y1) in enumerate(batches):
                 film_xy = next_samples.result()
                 if i + 1 < len(batches):
-                    next_samples = helper.submit(sampler.samples, *batches[i + 1])
-                radiance, counts = _core.render_whitted(scene, camera, film_xy, options)
+                    next_samples = helper.submit(make_samples, i + 1)
+                out = radiance_buffers[i % 2][:len(film_xy)]
+                radiance, counts = _core.render_whitted(scene, camera, film_xy, options, out)
                 for k in rays:
                     rays[k] += counts[k]
                 if filtering is not None:

@@ -21,13 +21,13 @@ def strata(spp: int) -> tuple[int, int]:
     return nx, spp // nx
 
 
-def _uniforms(seed: int, first: int, count: int) -> np.ndarray:
+def _uniforms(seed: int, first: int, count: int, out: np.ndarray | None = None) -> np.ndarray:
     """count x 2 uniforms in [0,1) for global sample indices first .. first+count-1.
     PCG64DXSM makes 64 bits a step and jumps ahead in O(log n) (advance); a sample takes
     one step (two float32), so the numbers of sample k do not depend on where a batch starts."""
     bits = np.random.PCG64DXSM(seed)
     bits.advance(first)
-    return np.random.Generator(bits).random((count, 2), dtype=np.float32)
+    return np.random.Generator(bits).random((count, 2), dtype=np.float32, out=out)
 
 
 class FilmSampler:
@@ -53,12 +53,17 @@ class FilmSampler:
             self._row_cache = (pix[:, None, :] + inner[None, :, :]).reshape(-1, 2)
         return self._row_cache
 
-    def samples(self, y0: int, y1: int) -> np.ndarray:
+    def samples(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
+        """Film positions (n, 2) float32 for rows y0..y1, written into `out` when given
+        (reusing a buffer saves the kernel zeroing fresh pages for every batch)."""
         pattern = self._row_pattern(y1 - y0)
         if self.jitter:
-            xy = _uniforms(self.seed, y0 * self.width * self.spp, len(pattern))
+            xy = _uniforms(self.seed, y0 * self.width * self.spp, len(pattern), out)
             xy *= self._size
             xy += pattern
+        elif out is not None:
+            xy = out
+            xy[...] = pattern
         else:
             xy = pattern.copy()
         xy[:, 1] += y0
