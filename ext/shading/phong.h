@@ -8,13 +8,29 @@
 
 namespace rt {
 
+// x^p for the Phong lobe. Shininess is almost always a whole number in scenes; powers by
+// squaring are exact there and several times cheaper than std::pow.
+inline double specular_power(double x, double p) {
+    if (p >= 0 && p < 4096 && p == std::floor(p)) {
+        unsigned n = (unsigned)p;
+        double result = 1.0, base = x;
+        while (n) {
+            if (n & 1) result *= base;
+            base *= base;
+            n >>= 1;
+        }
+        return result;
+    }
+    return std::pow(x, p);
+}
+
 inline Vec3 phong(const Material& m, const Vec3& n, const Vec3& l, const Vec3& v) {
     double ndotl = dot(n, l);
     if (ndotl <= 0) return {0, 0, 0};
     Vec3 r = n * (2.0 * ndotl) - l;
     double rv = dot(r, v);
     Vec3 c = m.kd * ndotl;
-    if (rv > 0 && (m.ks.x > 0 || m.ks.y > 0 || m.ks.z > 0)) c += m.ks * std::pow(rv, m.shininess);
+    if (rv > 0 && (m.ks.x > 0 || m.ks.y > 0 || m.ks.z > 0)) c += m.ks * specular_power(rv, m.shininess);
     return c;
 }
 

@@ -9,6 +9,9 @@ def box_filter(radiance: np.ndarray, width: int, spp: int) -> np.ndarray:
     """(rows * width * spp, 3) samples in pixel-major order -> (rows, width, 3) pixels."""
     if spp == 1:
         return radiance.reshape(-1, width, 3)
-    # A (1, spp) @ (pixels, spp, 3) product: several times faster than .mean(axis=1).
-    weights = np.full((1, spp), 1.0 / spp, dtype=np.float32)
-    return (weights @ radiance.reshape(-1, spp, 3)).reshape(-1, width, 3)
+    # einsum's own reduction loop: several times faster than .mean(axis=1), and unlike a
+    # matrix product it does not wake OpenBLAS threads, whose spinning would take CPU
+    # from the core's tracing threads.
+    pixels = np.einsum("psc->pc", radiance.reshape(-1, spp, 3), optimize=False)
+    pixels *= np.float32(1.0 / spp)
+    return pixels.reshape(-1, width, 3)
