@@ -4,6 +4,35 @@
 
 namespace rt {
 
+namespace {
+
+// Loads rays[0..m) into the lanes of a 16-wide packet; the other lanes are inactive.
+void load_packet(RTCRay16& p, int* valid, const Ray* rays, size_t m) {
+    for (size_t i = 0; i < 16; ++i) {
+        if (i < m) {
+            const Ray& r = rays[i];
+            p.org_x[i] = (float)r.o.x; p.org_y[i] = (float)r.o.y; p.org_z[i] = (float)r.o.z;
+            p.dir_x[i] = (float)r.d.x; p.dir_y[i] = (float)r.d.y; p.dir_z[i] = (float)r.d.z;
+            p.tfar[i] = (float)r.tmax;
+            valid[i] = -1;
+        } else {
+            // Inactive lanes still get finite values: Embree reads every lane, and stack
+            // garbage there (NaN, inf) is asking for trouble.
+            p.org_x[i] = p.org_y[i] = p.org_z[i] = 0.0f;
+            p.dir_x[i] = p.dir_y[i] = 0.0f; p.dir_z[i] = 1.0f;
+            p.tfar[i] = -1.0f;
+            valid[i] = 0;
+        }
+        p.tnear[i] = 0.0f;
+        p.time[i] = 0.0f;
+        p.mask[i] = 0xffffffffu;
+        p.id[i] = (unsigned)i;
+        p.flags[i] = 0;
+    }
+}
+
+}  // namespace
+
 void intersect_stream(RTCScene scene, const Ray* rays, size_t n, Hit* hits, bool coherent) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -12,26 +41,8 @@ void intersect_stream(RTCScene scene, const Ray* rays, size_t n, Hit* hits, bool
     alignas(64) int valid[16];
     for (size_t base = 0; base < n; base += 16) {
         size_t m = std::min<size_t>(16, n - base);
+        load_packet(rh.ray, valid, rays + base, m);
         for (size_t i = 0; i < 16; ++i) {
-            if (i < m) {
-                const Ray& r = rays[base + i];
-                rh.ray.org_x[i] = (float)r.o.x; rh.ray.org_y[i] = (float)r.o.y; rh.ray.org_z[i] = (float)r.o.z;
-                rh.ray.dir_x[i] = (float)r.d.x; rh.ray.dir_y[i] = (float)r.d.y; rh.ray.dir_z[i] = (float)r.d.z;
-                rh.ray.tnear[i] = 0.0f;
-                rh.ray.tfar[i] = (float)r.tmax;
-                valid[i] = -1;
-            } else {
-                // Inactive lanes still get finite values: Embree's coherent traversal reads
-                // every lane, and stack garbage there (NaN, inf) made it loop forever.
-                rh.ray.org_x[i] = rh.ray.org_y[i] = rh.ray.org_z[i] = 0.0f;
-                rh.ray.dir_x[i] = rh.ray.dir_y[i] = 0.0f; rh.ray.dir_z[i] = 1.0f;
-                rh.ray.tnear[i] = 0.0f; rh.ray.tfar[i] = -1.0f;
-                valid[i] = 0;
-            }
-            rh.ray.time[i] = 0.0f;
-            rh.ray.mask[i] = 0xffffffffu;
-            rh.ray.id[i] = (unsigned)i;
-            rh.ray.flags[i] = 0;
             rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
             rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
         }
@@ -58,25 +69,7 @@ void occluded_stream(RTCScene scene, const Ray* rays, size_t n, bool* occluded) 
     alignas(64) int valid[16];
     for (size_t base = 0; base < n; base += 16) {
         size_t m = std::min<size_t>(16, n - base);
-        for (size_t i = 0; i < 16; ++i) {
-            if (i < m) {
-                const Ray& r = rays[base + i];
-                r16.org_x[i] = (float)r.o.x; r16.org_y[i] = (float)r.o.y; r16.org_z[i] = (float)r.o.z;
-                r16.dir_x[i] = (float)r.d.x; r16.dir_y[i] = (float)r.d.y; r16.dir_z[i] = (float)r.d.z;
-                r16.tnear[i] = 0.0f;
-                r16.tfar[i] = (float)r.tmax;
-                valid[i] = -1;
-            } else {
-                r16.org_x[i] = r16.org_y[i] = r16.org_z[i] = 0.0f;
-                r16.dir_x[i] = r16.dir_y[i] = 0.0f; r16.dir_z[i] = 1.0f;
-                r16.tnear[i] = 0.0f; r16.tfar[i] = -1.0f;
-                valid[i] = 0;
-            }
-            r16.time[i] = 0.0f;
-            r16.mask[i] = 0xffffffffu;
-            r16.id[i] = (unsigned)i;
-            r16.flags[i] = 0;
-        }
+        load_packet(r16, valid, rays + base, m);
         rtcOccluded16(valid, scene, &ctx, &r16);
         // Embree sets tfar to -inf for occluded rays.
         for (size_t i = 0; i < m; ++i) occluded[base + i] = r16.tfar[i] < 0.0f;

@@ -7,34 +7,13 @@ import math
 
 import numpy as np
 import pytest
+from matrices import R, S, T
 
 SPHERE, BOX = 0, 1
 RNG_SEED = 488
 
 
 # -- independent numpy geometry ---------------------------------------------------------------
-def T(x, y, z):
-    m = np.eye(4)
-    m[:3, 3] = (x, y, z)
-    return m
-
-
-def S(x, y, z):
-    return np.diag([x, y, z, 1.0])
-
-
-def R(axis, deg):
-    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
-    m = np.eye(4)
-    if axis == "x":
-        m[1:3, 1:3] = [[c, -s], [s, c]]
-    elif axis == "y":
-        m[0, 0], m[0, 2], m[2, 0], m[2, 2] = c, s, -s, c
-    else:
-        m[0:2, 0:2] = [[c, -s], [s, c]]
-    return m
-
-
 def unit(v):
     v = np.asarray(v, dtype=np.float64)
     return v / np.linalg.norm(v, axis=-1, keepdims=True)

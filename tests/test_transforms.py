@@ -7,29 +7,10 @@ import math
 
 import numpy as np
 import pytest
+from matrices import R, S, T
 
 SPHERE, BOX = 0, 1
 RENDER = "gr.render({root}, 'x.png', 4, 4, {{0, 0, 0}}, {{0, 0, -1}}, {{0, 1, 0}}, 50, {{0, 0, 0}}, {{}})"
-
-
-def T(x, y, z):
-    m = np.eye(4)
-    m[:3, 3] = (x, y, z)
-    return m
-
-
-def S(x, y, z):
-    return np.diag([x, y, z, 1.0])
-
-
-def R(axis, deg):
-    """Right-handed rotation, written out by hand."""
-    c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
-    return {
-        "x": np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]]),
-        "y": np.array([[c, 0, s, 0], [0, 1, 0, 0], [-s, 0, c, 0], [0, 0, 0, 1]]),
-        "z": np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]),
-    }[axis]
 
 
 def m34(m):
