@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Installs rt and everything it needs on Debian 12 with Python 3.11: Debian's Embree 3 and
-# a C++ toolchain through apt-get, then this package (built from source) through pip into
-# the Python that `python3` runs. `--test` adds the test dependencies.
+# a C++ toolchain through apt-get, then this checkout through pip into the Python that
+# `python3` runs, as an editable install: the Python code runs from this folder (so `rt`,
+# `python3 -m raytracer` and the tests work from anywhere, the repository root included),
+# and the compiled core is built once into site-packages. Run it again after changing ext/.
+# `--test` adds the test dependencies.
 # Run as root (or as a user who may sudo).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -29,4 +32,4 @@ pipflags=""
 if python3 -c 'import sys, sysconfig, os; sys.exit(0 if os.path.exists(os.path.join(sysconfig.get_path("stdlib"), "EXTERNALLY-MANAGED")) and sys.prefix == sys.base_prefix else 1)'; then
   pipflags="--break-system-packages"
 fi
-python3 -m pip install -q $pipflags --disable-pip-version-check ".$extras"
+python3 -m pip install -q $pipflags --disable-pip-version-check -e ".$extras"
