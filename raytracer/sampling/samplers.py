@@ -42,29 +42,36 @@ class FilmSampler:
         # Offsets within a pixel of each stratum's lower corner, and the stratum size.
         self._offset = np.stack([(s % nx) / nx, (s // nx) / ny], axis=1).astype(np.float32)
         self._size = np.array([1.0 / nx, 1.0 / ny], dtype=np.float32)
-        self._row_cache: np.ndarray | None = None
+        self._rows = -1
+        self._pixel: np.ndarray | None = None   # integer pixel corners, rows from 0
+        self._inner: np.ndarray | None = None   # stratum corner (or centre) within its pixel
 
-    def _row_pattern(self, rows: int) -> np.ndarray:
-        """Stratum corners (or pixel centres) for `rows` rows starting at y = 0."""
-        if self._row_cache is None or len(self._row_cache) != rows * self.width * self.spp:
+    def _pattern(self, rows: int) -> tuple[np.ndarray, np.ndarray]:
+        if rows != self._rows:
             ys, xs = np.mgrid[0:rows, 0:self.width].astype(np.float32)
             pix = np.stack([xs.ravel(), ys.ravel()], axis=1)
+            self._pixel = np.repeat(pix, self.spp, axis=0)
             inner = self._offset if self.jitter else self._offset + 0.5 * self._size
-            self._row_cache = (pix[:, None, :] + inner[None, :, :]).reshape(-1, 2)
-        return self._row_cache
+            self._inner = np.tile(inner, (rows * self.width, 1))
+            self._rows = rows
+        return self._pixel, self._inner
 
     def samples(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
         """Film positions (n, 2) float32 for rows y0..y1, written into `out` when given
-        (reusing a buffer saves the kernel zeroing fresh pages for every batch)."""
-        pattern = self._row_pattern(y1 - y0)
+        (reusing a buffer saves the kernel zeroing fresh pages for every batch).
+
+        The position within the pixel is computed on its own and added to the exact integer
+        pixel corner last, so each sample's float32 value is the same whatever batch holds it."""
+        pixel, inner = self._pattern(y1 - y0)
         if self.jitter:
-            xy = _uniforms(self.seed, y0 * self.width * self.spp, len(pattern), out)
+            xy = _uniforms(self.seed, y0 * self.width * self.spp, len(pixel), out)
             xy *= self._size
-            xy += pattern
+            xy += inner
         elif out is not None:
             xy = out
-            xy[...] = pattern
+            xy[...] = inner
         else:
-            xy = pattern.copy()
-        xy[:, 1] += y0
+            xy = inner.copy()
+        xy[:, 0] += pixel[:, 0]
+        xy[:, 1] += pixel[:, 1] + np.float32(y0)
         return xy
