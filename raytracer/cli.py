@@ -134,6 +134,10 @@ def _run(args) -> int:
         if bar is not None:
             bar.close()
         if result.rows_done < result.height:
+            if result.rows_done == 0:
+                print(f"rt: interrupted before the first rows of {name} were finished; nothing written",
+                      file=sys.stderr)
+                return EXIT_INTERRUPTED
             write_image(name, result.image)
             print(f"rt: interrupted after {result.rows_done} of {result.height} rows; "
                   f"wrote what was finished to {name}", file=sys.stderr)
