@@ -256,3 +256,42 @@ def test_pcall_caught_lua_error_is_fine(run):
     """)
     assert err is None, str(err)
     assert len(jobs) == 1
+
+
+def test_messages_a_script_catches_name_its_file(run, capsys):
+    # Chunks are named by their file, so what pcall returns reads like any Lua message.
+    jobs, err = run("""
+        local ok, msg = pcall(error, 'boom')
+        local ok2, msg2 = pcall(function() local t = nil; return t.x end)
+        print(msg, msg2)
+    """)
+    assert err is None
+    printed = capsys.readouterr().err
+    assert "boom" in printed and "scene.lua:3: attempt to index a nil value" in printed
+    assert "#" not in printed
+
+
+def test_coroutines_work_and_keep_their_errors(run, capsys):
+    jobs, err = run("""
+        local f = coroutine.wrap(function(a) coroutine.yield(a + 1); return a * 10 end)
+        local g = coroutine.wrap(function() error('inner') end)
+        local ok, msg = pcall(g)
+        print(f(4), f(), ok, msg)
+    """)
+    assert err is None
+    assert "5\t40\tfalse\tscene.lua:3: inner" in capsys.readouterr().err
+
+
+def test_ctrl_c_stops_a_loop_inside_a_coroutine(write, tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+    path = write("loop.lua", "coroutine.wrap(function() local x = 0 while true do x = x + 1 end end)()\n")
+    proc = subprocess.Popen([sys.executable, "-m", "raytracer", str(path)], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.5)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=20)
+    assert proc.returncode == 130
+    assert err.strip() == "rt: interrupted"

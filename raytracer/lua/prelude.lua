@@ -188,9 +188,12 @@ end
 
 -- A count hook calls back into Python every million VM instructions, so Ctrl-C (which
 -- Python only notices while its own code runs) also stops a script stuck in a loop.
+local tick = py.tick
+local function hook() tick() end
+local sethook = debug.sethook
+
 local function run(fn)
-  local tick = py.tick
-  debug.sethook(function() tick() end, '', 1000000)
+  sethook(hook, '', 1000000)
   local result = table.pack(xpcall(fn, locate))
   debug.sethook()
   return tunpack(result, 1, result.n)
@@ -212,6 +215,21 @@ local function make_env()
   env.table = copy(table)
   env.utf8 = copy(utf8)
   env.coroutine = copy(coroutine)
+  -- Hooks belong to one coroutine: give each new one the Ctrl-C hook too.
+  local create = coroutine.create
+  function env.coroutine.create(f)
+    local co = create(f)
+    sethook(co, hook, '', 1000000)
+    return co
+  end
+  function env.coroutine.wrap(f)
+    local co = env.coroutine.create(f)
+    return function(...)
+      local r = tpack(coroutine.resume(co, ...))
+      if not r[1] then error(r[2], 0) end
+      return tunpack(r, 2, r.n)
+    end
+  end
   env.os = { clock = os.clock, time = os.time, date = os.date, difftime = os.difftime }
   env.unpack = table.unpack  -- Lua 5.1 scenes call the global unpack
   env.gr = gr

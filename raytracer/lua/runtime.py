@@ -26,7 +26,8 @@ from raytracer.scene.job import RenderJob
 from raytracer.scene.nodes import Where
 
 LUA_MEMORY_LIMIT = 4 << 30          # bytes of Lua heap a script may use
-_LOCATED = re.compile(r"^(#\d+):(\d+): (.*)$", re.S)
+_LOCATED = re.compile(r"^(.*?):(\d+): (.*)$", re.S)
+_CHUNK_NAME_MAX = 55   # Lua shortens longer chunk names ("...tail") in its messages
 _MODULE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
 
 
@@ -51,7 +52,12 @@ class ScriptRun:
 
     # -- locations -----------------------------------------------------------------------
     def _token(self, display: str, file: Path) -> str:
-        # Chunk names are short tokens (Lua truncates long ones); messages are mapped back.
+        """The chunk name Lua shows for a file: its display path, or a short token (#N)
+        when the path is too long for Lua to show whole. Messages are mapped back."""
+        known = self.chunks.get(display)
+        if len(display) <= _CHUNK_NAME_MAX and not display.startswith("#") and (known is None or known[1] == file):
+            self.chunks[display] = (display, file)
+            return display
         token = f"#{len(self.chunks) + 1}"
         self.chunks[token] = (display, file)
         return token
@@ -143,8 +149,8 @@ class ScriptRun:
             raise RtError("precompiled Lua bytecode is not accepted; give the scene's source", self.display, 1)
         lua, api = self._runtime()
         env = api.make_env()
-        token = self._token(self.display, self.path)
-        loaded = lua.globals().load(text, "@" + token, "t", env)
+        chunk = self._token(self.display, self.path)
+        loaded = lua.globals().load(text, "@" + chunk, "t", env)
         if isinstance(loaded, tuple):  # (nil, message): a syntax error
             raise self._located(str(loaded[1]))
         fn = loaded
