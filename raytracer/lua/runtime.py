@@ -52,15 +52,18 @@ class ScriptRun:
 
     # -- locations -----------------------------------------------------------------------
     def _token(self, display: str, file: Path) -> str:
-        """The chunk name Lua shows for a file: its display path, or a short token (#N)
-        when the path is too long for Lua to show whole. Messages are mapped back."""
-        known = self.chunks.get(display)
-        if len(display) <= _CHUNK_NAME_MAX and not display.startswith("#") and (known is None or known[1] == file):
-            self.chunks[display] = (display, file)
-            return display
-        token = f"#{len(self.chunks) + 1}"
-        self.chunks[token] = (display, file)
-        return token
+        """The chunk name Lua shows for a file: its display path, or for a path too long for
+        Lua to show whole, '...' and its tail from a '/' on (#N if even that is taken).
+        Messages with these names are mapped back to the full path."""
+        name = display
+        if len(name) > _CHUNK_NAME_MAX:
+            tail = display[-(_CHUNK_NAME_MAX - 3):]
+            name = "..." + (tail[tail.index("/"):] if "/" in tail else tail)
+        known = self.chunks.get(name)
+        if known is not None and known[1] != file:
+            name = f"#{len(self.chunks) + 1}"
+        self.chunks[name] = (display, file)
+        return name
 
     def where(self, source: str, line: int) -> Where:
         token = source[1:] if source.startswith("@") else source
