@@ -81,6 +81,31 @@ def output_names(override: str | None, script_names: list[str]) -> list[str]:
     return [str(p.with_name(f"{p.stem}-{i}{p.suffix}")) for i in range(1, len(script_names) + 1)]
 
 
+class _Progress:
+    """A tqdm bar on stderr counting finished rows; it appears only for renders that take
+    longer than a second, and is erased when done. Called with the rows done so far."""
+
+    def __init__(self, rows: int, label: str, enabled: bool):
+        self.bar = None
+        self.done = 0
+        if enabled:
+            from tqdm import tqdm
+            self.bar = tqdm(total=rows, unit="row", delay=1.0, leave=False, file=sys.stderr, desc=label,
+                            dynamic_ncols=True)
+
+    def __call__(self, rows: int) -> None:
+        if self.bar is not None:
+            self.bar.update(rows - self.done)
+        self.done = rows
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if self.bar is not None:
+            self.bar.close()
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
@@ -117,22 +142,9 @@ def _run(args) -> int:
     settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
                               background=args.background, threads=args.threads)
     for job, name in zip(jobs, names):
-        bar = None
-        if not args.quiet:
-            from tqdm import tqdm
-            bar = tqdm(total=h or job.height, unit="row", delay=1.0, leave=False, file=sys.stderr,
-                       desc=Path(name).name, dynamic_ncols=True)
-        done = [0]
-
-        def progress(rows: int) -> None:
-            if bar is not None:
-                bar.update(rows - done[0])
-            done[0] = rows
-
         t0 = time.perf_counter()
-        result = render_job(job, settings, progress)
-        if bar is not None:
-            bar.close()
+        with _Progress(h or job.height, Path(name).name, enabled=not args.quiet) as progress:
+            result = render_job(job, settings, progress)
         if result.rows_done < result.height:
             if result.rows_done == 0:
                 print(f"rt: interrupted before the first rows of {name} were finished; nothing written",

@@ -3,7 +3,6 @@ closed-form answers computed here in numpy: unit sphere, unit cube, triangle mes
 nh-placed primitives, and all of them under rotation and non-uniform scale."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest

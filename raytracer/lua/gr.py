@@ -4,7 +4,6 @@ the scene code that made the call; objects cross into Lua only as integer ids.""
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 from raytracer.lua.values import Args, describe, is_table
 from raytracer.scene.flatten import flatten
