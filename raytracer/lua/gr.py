@@ -38,9 +38,11 @@ class GrBindings:
         raise a.fail(f"{what}: {expected} expected, got {given}")
 
     def _self_node(self, a: Args, ref, method: str) -> Node:
-        if not isinstance(ref, int) or isinstance(ref, bool) or not isinstance(self.objects[ref], Node):
-            raise a.fail(f"node expected as self, got {ref} (call it as n:{method}(...), with a colon)")
-        return self.objects[ref]
+        obj = self.objects[ref] if isinstance(ref, int) and not isinstance(ref, bool) else None
+        if not isinstance(obj, Node):
+            given = ref if obj is None else _kind_name(obj)
+            raise a.fail(f"node expected as self, got {given} (call it as n:{method}(...), with a colon)")
+        return obj
 
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
