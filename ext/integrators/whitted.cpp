@@ -40,11 +40,28 @@ struct ShadowQuery {
 // the distance travelled, so the offset is relative to both.
 inline double surface_epsilon(const Vec3& p, double t) { return 1e-5 * std::max(max_abs(p), t) + 1e-12; }
 
-struct Worker {
-    std::vector<Ray> rays, next_rays, shadow_rays;
-    std::vector<PathState> state, next_state;
-    std::vector<ShadePoint> points;
-    std::vector<ShadowQuery> shadow;
+// A reusable array with a count. Appending is a store and an increment: the hot loops
+// below ran measurably faster than with std::vector::push_back and its capacity checks.
+template <class T>
+struct Stream {
+    std::vector<T> items;
+    size_t size = 0;
+    void reset(size_t capacity) {
+        if (items.size() < capacity) items.resize(capacity);
+        size = 0;
+    }
+    T& push() { return items[size++]; }
+    T& operator[](size_t i) { return items[i]; }
+    T* data() { return items.data(); }
+};
+
+// What one thread reuses from chunk to chunk. Cache-line aligned so that neighbouring
+// workers in the vector below never share a line.
+struct alignas(64) Worker {
+    Stream<Ray> rays, next_rays, shadow_rays;
+    Stream<PathState> state, next_state;
+    Stream<ShadePoint> points;
+    Stream<ShadowQuery> shadow;
     std::vector<Hit> hits;
     std::vector<char> blocked;
     RayCounts counts;
@@ -68,25 +85,26 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
         Worker& wk = workers[w];
         size_t begin = chunk * kChunk, n = std::min(kChunk, count - begin);
         Vec3 L[kChunk];
-        wk.rays.clear();
-        wk.state.clear();
+        const size_t lights = scene.lights.size();
+        wk.rays.reset(kChunk);
+        wk.state.reset(kChunk);
         for (size_t i = 0; i < n; ++i) {
             const float* xy = film_xy + 2 * (begin + i);
-            wk.rays.push_back({camera.eye, camera.direction(xy[0], xy[1]), INFINITY});
-            wk.state.push_back({{1, 1, 1}, (uint32_t)i});
+            wk.rays.push() = {camera.eye, camera.direction(xy[0], xy[1]), INFINITY};
+            wk.state.push() = {{1, 1, 1}, (uint32_t)i};
             L[i] = {0, 0, 0};
         }
         wk.counts.primary += n;
-        for (int depth = 0; !wk.rays.empty(); ++depth) {
-            size_t m = wk.rays.size();
+        for (int depth = 0; wk.rays.size > 0; ++depth) {
+            size_t m = wk.rays.size;
             if (depth > 0) wk.counts.secondary += m;
-            wk.hits.resize(m);
+            if (wk.hits.size() < m) wk.hits.resize(m);
             intersect_stream(rtc, wk.rays.data(), m, wk.hits.data(), depth == 0);
-            wk.next_rays.clear();
-            wk.next_state.clear();
-            wk.shadow_rays.clear();
-            wk.shadow.clear();
-            wk.points.clear();
+            wk.next_rays.reset(kChunk);
+            wk.next_state.reset(kChunk);
+            wk.shadow_rays.reset(kChunk * lights);
+            wk.shadow.reset(kChunk * lights);
+            wk.points.reset(kChunk);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = wk.rays[i];
                 const PathState& st = wk.state[i];
@@ -100,16 +118,17 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                 L[st.sample] += st.throughput * mat.kd * settings.ambient;
                 double eps = surface_epsilon(s.p, h.t);
                 Vec3 origin = s.p + s.ng * eps;
-                wk.points.push_back({origin, s.ns, -ray.d, st.throughput, s.material, st.sample});
+                uint32_t point = (uint32_t)wk.points.size;
+                wk.points.push() = {origin, s.ns, -ray.d, st.throughput, s.material, st.sample};
                 // Lights behind the surface get no shadow ray.
-                for (uint32_t li = 0; li < scene.lights.size(); ++li) {
+                for (uint32_t li = 0; li < lights; ++li) {
                     Vec3 to = scene.lights[li].position - origin;
                     double dist = length(to);
                     if (!(dist > 0)) continue;
                     Vec3 l = to / dist;
                     if (dot(s.ns, l) <= 0) continue;
-                    wk.shadow_rays.push_back({origin, l, dist * (1.0 - 1e-7)});
-                    wk.shadow.push_back({(uint32_t)(wk.points.size() - 1), li});
+                    wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7)};
+                    wk.shadow.push() = {point, li};
                 }
                 if (depth < settings.max_depth && max_component(mat.reflect) > 0) {
                     Vec3 tp = st.throughput * mat.reflect;
@@ -117,14 +136,14 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                         Vec3 r = normalize(reflect(ray.d, s.ns));
                         // A shading normal can mirror a ray below the real surface; use the face.
                         if (dot(r, s.ng) <= 0) r = normalize(reflect(ray.d, s.ng));
-                        wk.next_rays.push_back({origin, r, INFINITY});
-                        wk.next_state.push_back({tp, st.sample});
+                        wk.next_rays.push() = {origin, r, INFINITY};
+                        wk.next_state.push() = {tp, st.sample};
                     }
                 }
             }
-            size_t ns = wk.shadow_rays.size();
+            size_t ns = wk.shadow_rays.size;
             if (ns) {
-                wk.blocked.resize(ns);
+                if (wk.blocked.size() < ns) wk.blocked.resize(ns);
                 occluded_stream(rtc, wk.shadow_rays.data(), ns, reinterpret_cast<bool*>(wk.blocked.data()));
                 for (size_t k = 0; k < ns; ++k) {
                     if (wk.blocked[k]) continue;
