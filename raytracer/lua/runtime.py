@@ -26,6 +26,7 @@ from raytracer.scene.job import RenderJob
 from raytracer.scene.nodes import Where
 
 LUA_MEMORY_LIMIT = 4 << 30          # bytes of Lua heap a script may use
+_OUT_OF_MEMORY = f"the script ran out of memory (Lua may use at most {LUA_MEMORY_LIMIT >> 30} GiB)"
 _LOCATED = re.compile(r"^(.*?):(\d+): (.*)$", re.S)
 _CHUNK_NAME_MAX = 55   # Lua shortens longer chunk names ("...tail") in its messages
 _MODULE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
@@ -162,8 +163,7 @@ class ScriptRun:
         try:
             result = api.run(fn)
         except lupa.LuaMemoryError:
-            raise RtError(f"the script used more than {LUA_MEMORY_LIMIT >> 30} GiB of Lua memory",
-                          self.display) from None
+            raise SceneError(_OUT_OF_MEMORY, self.display, 0) from None
         finally:
             if main_thread:
                 signal.signal(signal.SIGINT, previous)
@@ -176,8 +176,7 @@ class ScriptRun:
         if isinstance(result, tuple) and result[0] is False:
             err = self._located(str(result[1]))
             if err.message.endswith("not enough memory"):
-                err = SceneError(f"the script ran out of memory (Lua may use at most {LUA_MEMORY_LIMIT >> 30} GiB)",
-                                 err.path, err.line)
+                err = SceneError(_OUT_OF_MEMORY, err.path, err.line)
             raise err
         if not self.gr.renders:
             lines = text.count("\n") + (0 if text.endswith("\n") else 1)

@@ -40,9 +40,10 @@ class AssetCache:
             return (p if p.is_file() else None), [p]
         looked, seen = [], set()
         for d in [*scene_dirs, Path.cwd(), *self.search_path]:
-            if d.resolve() in seen:
+            real = d.resolve()
+            if real in seen:
                 continue
-            seen.add(d.resolve())
+            seen.add(real)
             cand = d / p
             looked.append(cand)
             if cand.is_file():
