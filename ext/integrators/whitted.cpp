@@ -33,6 +33,7 @@ struct ShadePoint {
 struct ShadowQuery {
     uint32_t point;   // index into the chunk's ShadePoints
     uint32_t light;
+    double distance;  // from the point to the light
 };
 
 // Start a ray off a surface far enough that float rounding of the hit point cannot put it
@@ -127,8 +128,9 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                     if (!(dist > 0)) continue;
                     Vec3 l = to / dist;
                     if (dot(s.ns, l) <= 0) continue;
+                    // Stop just short of the light, which is not geometry but must not be passed.
                     wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7)};
-                    wk.shadow.push() = {point, li};
+                    wk.shadow.push() = {point, li, dist};
                 }
                 if (depth < settings.max_depth && max_component(mat.reflect) > 0) {
                     Vec3 tp = st.throughput * mat.reflect;
@@ -147,11 +149,11 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                 occluded_stream(rtc, wk.shadow_rays.data(), ns, reinterpret_cast<bool*>(wk.blocked.data()));
                 for (size_t k = 0; k < ns; ++k) {
                     if (wk.blocked[k]) continue;
-                    const ShadePoint& pt = wk.points[wk.shadow[k].point];
-                    const PointLight& light = scene.lights[wk.shadow[k].light];
-                    const Ray& sr = wk.shadow_rays[k];
-                    Vec3 c = phong(scene.materials[pt.material], pt.ns, sr.d, pt.v) * light.colour *
-                             light.attenuation(sr.tmax / (1.0 - 1e-7));
+                    const ShadowQuery& q = wk.shadow[k];
+                    const ShadePoint& pt = wk.points[q.point];
+                    const PointLight& light = scene.lights[q.light];
+                    Vec3 c = phong(scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) * light.colour *
+                             light.attenuation(q.distance);
                     L[pt.sample] += c * pt.throughput;
                 }
                 wk.counts.shadow += ns;
