@@ -142,6 +142,8 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
             if progress:
                 progress(rows_done)
         except KeyboardInterrupt:
-            if filtering is not None and filtering.done() and not filtering.cancelled():
+            # The last batch handed to the helper has its radiance already: let its filter
+            # finish (milliseconds) so rows_done counts every row written into `image`.
+            if filtering is not None:
                 rows_done = filtering.result()
     return RenderResult(image, width, height, spp, rays, time.perf_counter() - start, rows_done)

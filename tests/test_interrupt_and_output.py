@@ -25,6 +25,7 @@ for i = 0, 9 do
 end
 gr.render(root, 'slow.png', 1600, 1200, {0, 0, 20}, {0, 0, -1}, {0, 1, 0}, 50, {0.2, 0.2, 0.2},
           {gr.light({0, 10, 10}, {1, 1, 1}, {1, 0, 0})}, {spp = 64})
+print('scene built')
 """
 
 
@@ -32,7 +33,8 @@ def test_ctrl_c_during_a_render_keeps_the_finished_rows(write, tmp_path):
     scene = write("slow.lua", SLOW_SCENE)
     proc = subprocess.Popen([sys.executable, "-m", "raytracer", str(scene), "-q"], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)  # start-up, then at least one 16-row batch of the 1200 (about 0.2 s each)
+    assert proc.stderr.readline() == "scene built\n"  # the script has run; rendering starts
+    time.sleep(2.0)  # at least one 10-row batch of the 1200 (about 0.2 s each)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -46,6 +48,34 @@ def test_ctrl_c_during_a_render_keeps_the_finished_rows(write, tmp_path):
     # The background gradient is never black: finished rows have colour, the rest are zero.
     assert img[:done].reshape(-1, 3).max(axis=1).min() > 0
     assert not img[done:].any()
+
+
+def test_interrupt_counts_the_batch_still_being_filtered(write, load, monkeypatch):
+    """Ctrl-C arriving while the helper thread still filters the previous batch: that batch
+    is finished radiance, so it is kept and counted (CI once saw rows written past the count)."""
+    import raytracer.render as render
+
+    job = load(write("slow.lua", SLOW_SCENE))[0]
+    real_filter, real_trace = render.box_filter, render._core.render_whitted
+    calls = []
+
+    def slow_filter(*args):
+        time.sleep(0.3)
+        return real_filter(*args)
+
+    def trace_then_interrupt(*args):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return real_trace(*args)
+
+    monkeypatch.setattr(render, "BATCH_SAMPLES", 160 * 4 * 10)  # 10-row batches
+    monkeypatch.setattr(render, "box_filter", slow_filter)
+    monkeypatch.setattr(render._core, "render_whitted", trace_then_interrupt)
+    result = render.render_job(job, render.RenderSettings(width=160, height=120, spp=4))
+    written = int(result.image.reshape(120, -1).any(axis=1).sum())
+    assert 0 < result.rows_done < 120
+    assert written == result.rows_done
 
 
 def test_write_is_atomic_and_leaves_no_temporary_file(tmp_path):

@@ -287,10 +287,12 @@ def test_ctrl_c_stops_a_loop_inside_a_coroutine(write, tmp_path):
     import subprocess
     import sys
     import time
-    path = write("loop.lua", "coroutine.wrap(function() local x = 0 while true do x = x + 1 end end)()\n")
+    path = write("loop.lua", "print('looping')\n"
+                 "coroutine.wrap(function() local x = 0 while true do x = x + 1 end end)()\n")
     proc = subprocess.Popen([sys.executable, "-m", "raytracer", str(path)], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.5)
+    assert proc.stderr.readline() == "looping\n"  # the script runs: the signal lands in the loop
+    time.sleep(0.5)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=20)
     assert proc.returncode == 130
