@@ -29,18 +29,24 @@ class GrBindings:
         self.objects.append(obj)
         return len(self.objects) - 1
 
+    def _lookup(self, ref):
+        """(object, description) for what prelude.lua's ref() sent: an integer id is one of
+        our objects (object set), anything else is already a description (object None)."""
+        if isinstance(ref, int) and not isinstance(ref, bool):
+            obj = self.objects[ref]
+            return obj, _kind_name(obj)
+        return None, ref
+
     def _obj(self, a: Args, ref, cls, what: str, expected: str):
         """The object behind a Lua argument, or a SceneError naming what was given."""
-        obj = self.objects[ref] if isinstance(ref, int) and not isinstance(ref, bool) else None
+        obj, given = self._lookup(ref)
         if isinstance(obj, cls):
             return obj
-        given = ref if obj is None else _kind_name(obj)
         raise a.fail(f"{what}: {expected} expected, got {given}")
 
     def _self_node(self, a: Args, ref, method: str) -> Node:
-        obj = self.objects[ref] if isinstance(ref, int) and not isinstance(ref, bool) else None
+        obj, given = self._lookup(ref)
         if not isinstance(obj, Node):
-            given = ref if obj is None else _kind_name(obj)
             raise a.fail(f"node expected as self, got {given} (call it as n:{method}(...), with a colon)")
         return obj
 
@@ -178,8 +184,9 @@ class GrBindings:
         u = a.tuple(up, 3, "argument 7 (up)")
         fov = a.number(fovy, "argument 8 (fovy, degrees)")
         amb = a.tuple(ambient, 3, "argument 9 (ambient)")
-        if isinstance(lights, int) and not isinstance(lights, bool):
-            raise a.fail(f"argument 10 (lights): a list of lights expected, got {_kind_name(self.objects[lights])}"
+        single, given = self._lookup(lights)
+        if single is not None:
+            raise a.fail(f"argument 10 (lights): a list of lights expected, got {given}"
                          " (put a single light in braces: {light})")
         if not is_table(lights):
             raise a.fail(f"argument 10 (lights): a list of lights expected, got {describe(lights)}")
