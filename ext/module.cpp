@@ -136,7 +136,7 @@ PYBIND11_MODULE(_core, mod) {
         .def("set_materials",
              [](Scene& s, const Array<double>& rows) {
                  if (rows.ndim() != 2 || rows.shape(1) != Material::kFields)
-                     throw py::value_error("materials must have shape (M, 10)");
+                     throw py::value_error("materials must have shape (M, " + std::to_string(Material::kFields) + ")");
                  s.materials.clear();
                  auto r = rows.unchecked<2>();
                  for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
@@ -204,7 +204,56 @@ PYBIND11_MODULE(_core, mod) {
              },
              py::arg("origins"), py::arg("directions"),
              "Closest hits along rays (directions are normalised): t, geometric normal facing the ray, "
-             "material index; t = inf and material -1 where nothing is hit");
+             "material index; t = inf and material -1 where nothing is hit")
+        .def("surface_info",
+             [](Scene& s, const Array<double>& origins, const Array<double>& directions) {
+                 if (origins.ndim() != 2 || origins.shape(1) != 3 || directions.ndim() != 2 ||
+                     directions.shape(1) != 3 || origins.shape(0) != directions.shape(0))
+                     throw py::value_error("origins and directions must both have shape (N, 3)");
+                 size_t n = (size_t)origins.shape(0);
+                 std::vector<Ray> rays(n);
+                 for (size_t i = 0; i < n; ++i) {
+                     const double* o = origins.data() + 3 * i;
+                     const double* d = directions.data() + 3 * i;
+                     rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY};
+                 }
+                 std::vector<Hit> hits(n);
+                 {
+                     py::gil_scoped_release nogil;
+                     s.commit();
+                     intersect_stream(s.handle(), rays.data(), n, hits.data(), false);
+                 }
+                 auto vecs = [n]() { return Array<double>({(py::ssize_t)n, (py::ssize_t)3}); };
+                 Array<double> t({(py::ssize_t)n}), uv({(py::ssize_t)n, (py::ssize_t)2});
+                 Array<double> p = vecs(), ng = vecs(), ns = vecs(), dpdu = vecs(), dpdv = vecs(), pobj = vecs();
+                 Array<int32_t> material({(py::ssize_t)n});
+                 Array<bool> front({(py::ssize_t)n});
+                 auto put = [](Array<double>& a, size_t i, const Vec3& v) {
+                     double* q = a.mutable_data() + 3 * i;
+                     q[0] = v.x; q[1] = v.y; q[2] = v.z;
+                 };
+                 for (size_t i = 0; i < n; ++i) {
+                     SurfaceHit sh;
+                     bool hit = hits[i].hit();
+                     if (hit) sh = s.surface(rays[i], hits[i]);
+                     else sh.p = sh.ng = sh.ns = sh.p_obj = Vec3(NAN, NAN, NAN), sh.material = -1, sh.u = sh.v = NAN;
+                     t.mutable_data()[i] = hit ? hits[i].t : INFINITY;
+                     put(p, i, sh.p); put(ng, i, sh.ng); put(ns, i, sh.ns);
+                     put(dpdu, i, sh.dpdu); put(dpdv, i, sh.dpdv); put(pobj, i, sh.p_obj);
+                     uv.mutable_data()[2 * i] = sh.u;
+                     uv.mutable_data()[2 * i + 1] = sh.v;
+                     material.mutable_data()[i] = sh.material;
+                     front.mutable_data()[i] = hit && sh.front;
+                 }
+                 py::dict d;
+                 d["t"] = t; d["p"] = p; d["ng"] = ng; d["ns"] = ns; d["uv"] = uv; d["dpdu"] = dpdu;
+                 d["dpdv"] = dpdv; d["p_obj"] = pobj; d["material"] = material; d["front"] = front;
+                 return d;
+             },
+             py::arg("origins"), py::arg("directions"),
+             "Everything shading sees at the closest hit along each ray, as a dict of arrays: t, p, "
+             "ng (facing the ray), ns, uv, dpdu, dpdv, p_obj, material, front (arrived from outside); "
+             "t = inf, material -1 and NaNs where nothing is hit");
 
     mod.def(
         "render_whitted",

@@ -85,6 +85,42 @@ void Scene::commit() {
     committed_ = true;
 }
 
+namespace {
+
+// Texture coordinates of a mesh hit from its `vt` (or the barycentrics where the face has
+// none), and object-space dp/du, dp/dv from the triangle's edges and uv differences.
+void mesh_uv(const Mesh& m, const Hit& h, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+    const uint32_t* vi = &m.triangles[3 * (size_t)h.prim_id];
+    auto pos = [&](uint32_t k) { return Vec3(m.positions[3 * k], m.positions[3 * k + 1], m.positions[3 * k + 2]); };
+    Vec3 p0 = pos(vi[0]), p1 = pos(vi[1]), p2 = pos(vi[2]);
+    double uv[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+    if (!m.texcoord_index.empty() && m.texcoord_index[3 * (size_t)h.prim_id] != kNoIndex) {
+        const uint32_t* ti = &m.texcoord_index[3 * (size_t)h.prim_id];
+        for (int c = 0; c < 3; ++c) {
+            uv[c][0] = m.texcoords[2 * ti[c]];
+            uv[c][1] = m.texcoords[2 * ti[c] + 1];
+        }
+    }
+    double b1 = h.u, b2 = h.v, b0 = 1.0 - b1 - b2;
+    u = b0 * uv[0][0] + b1 * uv[1][0] + b2 * uv[2][0];
+    v = b0 * uv[0][1] + b1 * uv[1][1] + b2 * uv[2][1];
+    double du1 = uv[1][0] - uv[0][0], dv1 = uv[1][1] - uv[0][1];
+    double du2 = uv[2][0] - uv[0][0], dv2 = uv[2][1] - uv[0][1];
+    Vec3 e1 = p1 - p0, e2 = p2 - p0;
+    double det = du1 * dv2 - dv1 * du2;
+    if (std::fabs(det) < 1e-20) {
+        // Degenerate uv: any frame in the triangle's plane.
+        dpdu = e1;
+        dpdv = e2;
+        return;
+    }
+    double inv = 1.0 / det;
+    dpdu = (e1 * dv2 - e2 * dv1) * inv;
+    dpdv = (e2 * du1 - e1 * du2) * inv;
+}
+
+}  // namespace
+
 SurfaceHit Scene::surface(const Ray& r, const Hit& h) const {
     SurfaceHit s;
     s.p = r.o + r.d * (double)h.t;
@@ -94,6 +130,10 @@ SurfaceHit Scene::surface(const Ray& r, const Hit& h) const {
         s.material = inst.material;
         s.ng = normalize(inst.object_from_world.transposed_vector(h.ng));
         s.ns = s.ng;
+        s.p_obj = inst.object_from_world.point(s.p);
+        mesh_uv(m, h, s.u, s.v, s.dpdu, s.dpdv);
+        s.dpdu = inst.world_from_object.vector(s.dpdu);
+        s.dpdv = inst.world_from_object.vector(s.dpdv);
         if (!m.normal_index.empty()) {
             const uint32_t* ni = &m.normal_index[3 * (size_t)h.prim_id];
             if (ni[0] != kNoIndex) {
@@ -111,8 +151,15 @@ SurfaceHit Scene::surface(const Ray& r, const Hit& h) const {
         s.material = prim.material;
         s.ng = normalize(h.ng);
         s.ns = s.ng;
+        s.p_obj = prim.object_from_world.point(s.p);
+        Vec3 n_obj = prim.world_from_object.transposed_vector(s.ng);
+        surface_params(prim.kind, s.p_obj, n_obj, s.u, s.v, s.dpdu, s.dpdv);
+        s.dpdu = prim.world_from_object.vector(s.dpdu);
+        s.dpdv = prim.world_from_object.vector(s.dpdv);
     }
-    // Face the viewer: classic shading uses the side the ray arrives on.
+    // Face the viewer: classic shading uses the side the ray arrives on. Shapes report
+    // outward normals, so the flip also says which side the ray came from.
+    s.front = dot(s.ng, r.d) <= 0;
     if (dot(s.ng, r.d) > 0) s.ng = -s.ng;
     if (dot(s.ns, s.ng) < 0) s.ns = -s.ns;
     return s;

@@ -43,6 +43,12 @@ struct SurfaceHit {
     Vec3 ng;       // geometric normal, unit, facing the incoming ray
     Vec3 ns;       // shading normal, unit, same side as ng
     int32_t material;
+    bool front = true;   // the ray arrived from the outside (against the outward normal)
+    // Surface parameterisation for textures and bumps: (u, v) texture coordinates and the
+    // world-space derivatives of the hit point along them (not normalised; zero if unknown).
+    double u = 0, v = 0;
+    Vec3 dpdu, dpdv;
+    Vec3 p_obj;    // hit point in the primitive's object frame (solid textures)
 };
 
 class Scene {

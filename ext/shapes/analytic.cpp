@@ -14,6 +14,13 @@ bool intersect_prim(const AnalyticPrim& prim, const Vec3& o, const Vec3& d, doub
     return false;
 }
 
+void surface_params(ShapeKind kind, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+    switch (kind) {
+        case ShapeKind::Sphere: sphere_uv(p, u, v, dpdu, dpdv); return;
+        case ShapeKind::Box: box_uv(p, n, u, v, dpdu, dpdv); return;
+    }
+}
+
 namespace {
 
 void bounds_fn(const RTCBoundsFunctionArguments* args) {

@@ -23,6 +23,10 @@ struct AnalyticPrim {
 // Object-space intersection of one primitive; n_obj is the unnormalised object normal.
 bool intersect_prim(const AnalyticPrim& prim, const Vec3& o_obj, const Vec3& d_obj, double tmin, double tmax,
                     double& t, Vec3& n_obj);
+// Texture coordinates and object-space derivatives dp/du, dp/dv at an object-space point
+// on the shape; n_obj is the outward object normal there (it tells a box which face).
+void surface_params(ShapeKind kind, const Vec3& p_obj, const Vec3& n_obj, double& u, double& v, Vec3& dpdu,
+                    Vec3& dpdv);
 // World-space unit normal from an object-space normal (inverse transpose).
 inline Vec3 world_normal(const AnalyticPrim& prim, const Vec3& n_obj) {
     return normalize(prim.object_from_world.transposed_vector(n_obj));

@@ -37,4 +37,26 @@ inline bool intersect_unit_box(const Vec3& o, const Vec3& d, double tmin, double
     return true;
 }
 
+// One copy of the texture on every face, upright and unmirrored seen from outside; the
+// top face reads with -z up, the bottom with +z up. n is the face's outward normal.
+inline void box_uv(const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+    int axis = std::fabs(n.x) >= std::fabs(n.y) ? (std::fabs(n.x) >= std::fabs(n.z) ? 0 : 2)
+                                                 : (std::fabs(n.y) >= std::fabs(n.z) ? 1 : 2);
+    bool pos = n[axis] > 0;
+    switch (axis) {
+        case 0:
+            u = pos ? 1 - p.z : p.z; v = p.y;
+            dpdu = Vec3(0, 0, pos ? -1 : 1); dpdv = Vec3(0, 1, 0);
+            break;
+        case 1:
+            u = p.x; v = pos ? 1 - p.z : p.z;
+            dpdu = Vec3(1, 0, 0); dpdv = Vec3(0, 0, pos ? -1 : 1);
+            break;
+        default:
+            u = pos ? p.x : 1 - p.x; v = p.y;
+            dpdu = Vec3(pos ? 1 : -1, 0, 0); dpdv = Vec3(0, 1, 0);
+            break;
+    }
+}
+
 }  // namespace rt

@@ -26,4 +26,21 @@ inline bool intersect_unit_sphere(const Vec3& o, const Vec3& d, double tmin, dou
     return true;
 }
 
+// Latitude/longitude coordinates: u = 0.5 + atan2(x, z) / 2pi (u = 0.5 faces +z, towards a
+// classic camera), v = acos(-y) / pi (0 at the south pole y = -1, 1 at the north pole).
+inline void sphere_uv(const Vec3& p, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+    double y = std::clamp(p.y, -1.0, 1.0);
+    double phi = std::atan2(p.x, p.z);
+    u = 0.5 + phi / (2 * M_PI);
+    v = std::acos(-y) / M_PI;
+    dpdu = Vec3(p.z, 0, -p.x) * (2 * M_PI);
+    double r = std::sqrt(std::max(0.0, 1.0 - y * y));
+    // At the poles longitude is undefined; any tangent in the pole's plane serves.
+    if (r < 1e-12) {
+        dpdv = Vec3(0, 0, M_PI);
+        return;
+    }
+    dpdv = Vec3(-y * std::sin(phi), r, -y * std::cos(phi)) * M_PI;
+}
+
 }  // namespace rt

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from raytracer.errors import SceneError
-from raytracer.scene.materials import DEFAULT_MATERIAL, Material
+from raytracer.scene.materials import MATERIAL_ROW_FIELDS, Material, surface_material
 from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, MESH, GeometryNode, Node, Where
 from raytracer.scene.transforms import scaling, translation
 
@@ -40,7 +40,7 @@ class FlatScene:
         return len(self.shape_kinds) + sum(len(g.materials) for g in self.mesh_groups)
 
     def material_rows(self) -> np.ndarray:
-        return np.array([m.row() for m in self.materials], dtype=np.float64).reshape(-1, 10)
+        return np.array([m.row() for m in self.materials], dtype=np.float64).reshape(-1, MATERIAL_ROW_FIELDS)
 
 
 def _bounds_box(mesh) -> np.ndarray:
@@ -120,7 +120,7 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
         parts = incoming.pop(id(node))
         parent_worlds = parts[0] if len(parts) == 1 else np.concatenate(parts)
         if node.is_geometry:
-            m = node.material or DEFAULT_MATERIAL
+            m = surface_material(node)
             if id(m) not in material_index:
                 material_index[id(m)] = len(materials)
                 materials.append(m)

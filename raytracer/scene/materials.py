@@ -24,6 +24,12 @@ class Material:
 
 
 DEFAULT_MATERIAL = Material()
+MATERIAL_ROW_FIELDS = len(DEFAULT_MATERIAL.row())
+
+
+def surface_material(node) -> Material:
+    """The material a geometry node is drawn with (its own, or the default)."""
+    return node.material or DEFAULT_MATERIAL
 
 
 @dataclass(frozen=True)
