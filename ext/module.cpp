@@ -10,6 +10,8 @@
 #include "integrators/whitted.h"
 #include "parallel.h"
 #include "scene.h"
+#include "shading/bump.h"
+#include "shading/fresnel.h"
 
 namespace py = pybind11;
 using namespace rt;
@@ -51,6 +53,39 @@ Camera camera_from(py::dict c) {
 const float* film_pointer(const Array<float>& xy) {
     if (xy.ndim() != 2 || xy.shape(1) != 2) throw py::value_error("film samples must have shape (N, 2)");
     return xy.data();
+}
+
+// A texture from the dict raytracer/textures/ builds (Texture::as_core).
+Texture texture_from(py::dict d) {
+    Texture t;
+    int kind = d["kind"].cast<int>();
+    if (kind < 0 || kind > (int)TextureKind::Wood) throw py::value_error("unknown texture kind " + std::to_string(kind));
+    t.kind = (TextureKind)kind;
+    t.scale = vec3(d["scale"].cast<std::vector<double>>(), "scale");
+    t.offset = vec3(d["offset"].cast<std::vector<double>>(), "offset");
+    t.a = vec3(d["a"].cast<std::vector<double>>(), "a");
+    t.b = vec3(d["b"].cast<std::vector<double>>(), "b");
+    t.octaves = d["octaves"].cast<int>();
+    t.frequency = d["frequency"].cast<double>();
+    t.turbulence = d["turbulence"].cast<double>();
+    t.normal_map = d["normal_map"].cast<bool>();
+    for (py::handle lv : d["levels"].cast<py::list>()) {
+        Array<float> a = lv.cast<Array<float>>();
+        if (a.ndim() != 3 || a.shape(2) != 3 || a.shape(0) < 1 || a.shape(1) < 1)
+            throw py::value_error("texture levels must have shape (H, W, 3)");
+        MipLevel m;
+        m.height = (int)a.shape(0);
+        m.width = (int)a.shape(1);
+        m.rgb.assign(a.data(), a.data() + a.size());
+        t.levels.push_back(std::move(m));
+    }
+    if (t.kind == TextureKind::Image && t.levels.empty()) throw py::value_error("an image texture needs levels");
+    return t;
+}
+
+Vec3 row3(const Array<double>& a, size_t i) {
+    const double* p = a.data() + 3 * i;
+    return {p[0], p[1], p[2]};
 }
 
 }  // namespace
@@ -135,8 +170,11 @@ PYBIND11_MODULE(_core, mod) {
              py::arg("mesh"), py::arg("matrices"), py::arg("materials"))
         .def("set_materials",
              [](Scene& s, const Array<double>& rows) {
-                 if (rows.ndim() != 2 || rows.shape(1) != Material::kFields)
-                     throw py::value_error("materials must have shape (M, " + std::to_string(Material::kFields) + ")");
+                 // The classic 10 columns (kd ks shininess reflect) or the full row; missing
+                 // columns keep Material's defaults.
+                 if (rows.ndim() != 2 || (rows.shape(1) != Material::kFields && rows.shape(1) != Material::kClassicFields))
+                     throw py::value_error("materials must have shape (M, " + std::to_string(Material::kFields) +
+                                           ") or (M, " + std::to_string(Material::kClassicFields) + ")");
                  s.materials.clear();
                  auto r = rows.unchecked<2>();
                  for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
@@ -145,9 +183,24 @@ PYBIND11_MODULE(_core, mod) {
                      m.ks = {r(i, 3), r(i, 4), r(i, 5)};
                      m.shininess = r(i, 6);
                      m.reflect = {r(i, 7), r(i, 8), r(i, 9)};
+                     if (rows.shape(1) == Material::kFields) {
+                         m.transmit = {r(i, 10), r(i, 11), r(i, 12)};
+                         m.ior = r(i, 13);
+                         m.absorption = {r(i, 14), r(i, 15), r(i, 16)};
+                         m.texture = (int32_t)r(i, 17);
+                         m.bump = (int32_t)r(i, 18);
+                         m.bump_strength = r(i, 19);
+                     }
+                     if (!(m.ior > 0)) throw py::value_error("material " + std::to_string(i) + ": ior must be > 0");
                      s.materials.push_back(m);
                  }
              })
+        .def("set_textures",
+             [](Scene& s, py::list textures) {
+                 s.textures.clear();
+                 for (py::handle t : textures) s.textures.push_back(texture_from(t.cast<py::dict>()));
+             },
+             py::arg("textures"), "Textures as dicts (raytracer/textures: kind, scale, offset, a, b, ..., levels)")
         .def("set_lights",
              [](Scene& s, const Array<double>& rows) {
                  if (rows.ndim() != 2 || rows.shape(1) != PointLight::kFields)
@@ -330,4 +383,48 @@ PYBIND11_MODULE(_core, mod) {
         "Primary rays through Embree with no shading: (rays, hits, seconds)");
 
     mod.def("default_threads", []() { return resolve_threads(0); });
+
+    // The shading building blocks, for tests against closed forms.
+    mod.def("fresnel_dielectric", py::vectorize(fresnel_dielectric), py::arg("cos_i"), py::arg("eta_i"),
+            py::arg("eta_t"), "Exact unpolarised Fresnel reflectance of a smooth dielectric interface");
+    mod.def(
+        "refract",
+        [](const std::vector<double>& d, const std::vector<double>& n, double eta) -> py::object {
+            Vec3 out;
+            if (!refract(normalize(vec3(d, "d")), normalize(vec3(n, "n")), eta, out)) return py::none();
+            return py::make_tuple(out.x, out.y, out.z);
+        },
+        py::arg("d"), py::arg("n"), py::arg("eta"),
+        "Snell refraction of direction d at normal n (facing d), eta = eta_i / eta_t; None on total internal reflection");
+    mod.def(
+        "texture_lookup",
+        [](py::dict tex, const Array<double>& uv, const Array<double>& p_obj, const Array<double>& footprint,
+           const Array<double>& area) {
+            Texture t = texture_from(tex);
+            size_t n = (size_t)uv.shape(0);
+            if (uv.ndim() != 2 || uv.shape(1) != 2 || p_obj.ndim() != 2 || p_obj.shape(1) != 3 ||
+                (size_t)p_obj.shape(0) != n || (size_t)footprint.size() != n || (size_t)area.size() != n)
+                throw py::value_error("uv (N, 2), p_obj (N, 3), footprint (N,), area (N,) expected");
+            Array<double> colour({(py::ssize_t)n, (py::ssize_t)3}), lod({(py::ssize_t)n});
+            for (size_t i = 0; i < n; ++i) {
+                TextureQuery q{uv.data()[2 * i], uv.data()[2 * i + 1], row3(p_obj, i), footprint.data()[i], area.data()[i]};
+                Vec3 c = evaluate(t, q);
+                double* o = colour.mutable_data() + 3 * i;
+                o[0] = c.x; o[1] = c.y; o[2] = c.z;
+                lod.mutable_data()[i] = mip_level(t, q);
+            }
+            return py::make_tuple(colour, lod);
+        },
+        py::arg("texture"), py::arg("uv"), py::arg("p_obj"), py::arg("footprint"), py::arg("area"),
+        "Evaluate a texture at N points as the integrator does: (colour (N, 3), mip level (N,))");
+    mod.def(
+        "bump_normal",
+        [](py::dict tex, double strength, const std::vector<double>& n, const std::vector<double>& dpdu,
+           const std::vector<double>& dpdv, double u, double v, double lod) {
+            Texture t = texture_from(tex);
+            Vec3 r = bump_normal(t, strength, normalize(vec3(n, "n")), vec3(dpdu, "dpdu"), vec3(dpdv, "dpdv"), u, v, lod);
+            return py::make_tuple(r.x, r.y, r.z);
+        },
+        py::arg("texture"), py::arg("strength"), py::arg("n"), py::arg("dpdu"), py::arg("dpdv"), py::arg("u"),
+        py::arg("v"), py::arg("lod") = 0.0, "The bumped shading normal the integrator uses");
 }

@@ -11,6 +11,7 @@
 #include "shading/material.h"
 #include "shapes/analytic.h"
 #include "shapes/mesh.h"
+#include "textures/texture.h"
 #include "tracing.h"
 
 namespace rt {
@@ -64,6 +65,7 @@ public:
 
     std::vector<Material> materials;
     std::vector<PointLight> lights;
+    std::vector<Texture> textures;  // indexed by Material::texture and Material::bump
 
     RTCScene handle() const { return scene_; }
     size_t analytic_count() const { return prims_.size(); }

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "parallel.h"
+#include "shading/bump.h"
+#include "shading/fresnel.h"
 #include "shading/phong.h"
 
 namespace rt {
@@ -16,16 +18,45 @@ namespace {
 
 constexpr size_t kChunk = 256;  // samples a work item: 16 packets of primary rays
 
+// The transparent solids a ray is inside, innermost last (material indices). Entering a
+// solid pushes it, leaving pops it; the top gives the ior on this side and the absorption
+// along the ray. Deeper nesting than kMaxMedia forgets the outermost solids.
+constexpr int kMaxMedia = 4;
+struct MediumStack {
+    int32_t media[kMaxMedia];
+    int32_t count = 0;
+    int32_t top() const { return count ? media[count - 1] : -1; }
+    void push(int32_t m) {
+        if (count == kMaxMedia) {
+            for (int i = 1; i < kMaxMedia; ++i) media[i - 1] = media[i];
+            --count;
+        }
+        media[count++] = m;
+    }
+    // Leaving solid m: drop its innermost entry (none if the ray started inside it).
+    void leave(int32_t m) {
+        for (int i = count - 1; i >= 0; --i)
+            if (media[i] == m) {
+                for (int j = i + 1; j < count; ++j) media[j - 1] = media[j];
+                --count;
+                return;
+            }
+    }
+};
+
 struct PathState {
     Vec3 throughput;
-    uint32_t sample;  // index within the chunk
+    uint32_t sample;    // index within the chunk
+    double cone_width;  // ray cone width at the ray's origin (scene units), for texture filtering
+    MediumStack media;
 };
 
 // A lit point waiting for its shadow rays: shading is done only for the unblocked ones.
 struct ShadePoint {
     Vec3 origin;      // hit point moved off the surface
-    Vec3 ns, v;       // shading normal, unit vector to the viewer
+    Vec3 ns, v;       // shading normal (after bumps), unit vector to the viewer
     Vec3 throughput;
+    Vec3 kd;          // diffuse colour after the texture
     int32_t material;
     uint32_t sample;
 };
@@ -34,7 +65,14 @@ struct ShadowQuery {
     uint32_t point;   // index into the chunk's ShadePoints
     uint32_t light;
     double distance;  // from the point to the light
+    Vec3 transmittance{1, 1, 1};  // through the transparent surfaces the shadow ray crossed
 };
+
+// exp(-sigma t) per channel; a channel with no absorption stays 1 even for t = inf.
+inline Vec3 beer_lambert(const Vec3& sigma, double t) {
+    auto f = [t](double s) { return s > 0 ? std::exp(-s * t) : 1.0; };
+    return {f(sigma.x), f(sigma.y), f(sigma.z)};
+}
 
 // Start a ray off a surface far enough that float rounding of the hit point cannot put it
 // back behind the surface: the error of a hit point grows with its coordinates and with
@@ -65,6 +103,9 @@ struct alignas(64) Worker {
     Stream<ShadowQuery> shadow;
     std::vector<Hit> hits;
     std::vector<char> blocked;
+    Stream<Ray> pass_rays;            // shadow rays continuing past transparent surfaces
+    Stream<uint32_t> pass_index;      // ... and the shadow query each continues
+    std::vector<Hit> pass_hits;
     RayCounts counts;
 };
 
@@ -75,12 +116,77 @@ Vec3 background(const WhittedSettings& s, const Camera& c, const Vec3& d) {
     return s.background_bottom * (1.0 - t) + s.background_top * t;
 }
 
+namespace {
+
+// Shadow rays where the scene has transparent solids: each is traced surface by surface.
+// A transparent surface lets the light through, tinted by its transmit colour (and, on
+// leaving a solid, by its absorption along the stretch inside); an opaque one blocks it.
+// Light is not bent on the way (no caustics) and Fresnel loss is not counted.
+constexpr int kMaxShadowCrossings = 8;
+
+void trace_transparent_shadows(const Scene& scene, Worker& wk, size_t ns) {
+    RTCScene rtc = scene.handle();
+    wk.pass_rays.reset(ns);
+    wk.pass_index.reset(ns);
+    for (size_t k = 0; k < ns; ++k) {
+        wk.blocked[k] = 0;
+        wk.pass_rays.push() = wk.shadow_rays[k];
+        wk.pass_index.push() = (uint32_t)k;
+    }
+    for (int round = 0; round < kMaxShadowCrossings && wk.pass_rays.size; ++round) {
+        size_t m = wk.pass_rays.size;
+        if (wk.pass_hits.size() < m) wk.pass_hits.resize(m);
+        intersect_stream(rtc, wk.pass_rays.data(), m, wk.pass_hits.data(), false);
+        if (round > 0) wk.counts.shadow += m;
+        size_t kept = 0;
+        for (size_t i = 0; i < m; ++i) {
+            const Ray& r = wk.pass_rays[i];
+            const Hit& h = wk.pass_hits[i];
+            uint32_t k = wk.pass_index[i];
+            if (!h.hit()) continue;  // reached the light
+            SurfaceHit s = scene.surface(r, h);
+            const Material& mat = scene.materials[s.material];
+            ShadowQuery& q = wk.shadow[k];
+            if (!mat.transparent()) {
+                wk.blocked[k] = 1;
+                continue;
+            }
+            q.transmittance *= mat.transmit;
+            if (!s.front) q.transmittance *= beer_lambert(mat.absorption, h.t);
+            if (max_component(q.transmittance) <= 0) {
+                wk.blocked[k] = 1;
+                continue;
+            }
+            double eps = surface_epsilon(s.p, h.t);
+            Vec3 o = s.p + r.d * eps;
+            double left = r.tmax - h.t - eps;
+            if (!(left > 0)) continue;
+            wk.pass_rays[kept] = {o, r.d, left};
+            wk.pass_index[kept] = k;
+            ++kept;
+        }
+        wk.pass_rays.size = kept;
+        wk.pass_index.size = kept;
+    }
+    for (size_t i = 0; i < wk.pass_rays.size; ++i) wk.blocked[wk.pass_index[i]] = 1;  // too many crossings
+}
+
+inline double medium_ior(const Scene& scene, int32_t m) { return m < 0 ? 1.0 : scene.materials[m].ior; }
+
+}  // namespace
+
 RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* film_xy, size_t count,
                          const WhittedSettings& settings, float* radiance_out) {
     int threads = resolve_threads(settings.threads);
     std::vector<Worker> workers(threads);
     size_t chunks = (count + kChunk - 1) / kChunk;
     RTCScene rtc = scene.handle();
+    bool any_transparent = false;
+    for (const Material& m : scene.materials) any_transparent |= m.transparent();
+    // Ray cones (Akenine-Moller et al. 2021): a primary ray's cone grows by one pixel's
+    // angle per unit distance. Mirror and refraction bounces keep the spread (the surfaces
+    // are treated as locally flat), so the width keeps growing with the distance travelled.
+    const double spread = 2.0 * camera.tan_half_fovy / camera.height;
 
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Worker& wk = workers[w];
@@ -92,7 +198,8 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
         for (size_t i = 0; i < n; ++i) {
             const float* xy = film_xy + 2 * (begin + i);
             wk.rays.push() = {camera.eye, camera.direction(xy[0], xy[1]), INFINITY};
-            wk.state.push() = {{1, 1, 1}, (uint32_t)i};
+            PathState& ps = wk.state.push();
+            ps = {{1, 1, 1}, (uint32_t)i, 0.0, {}};
             L[i] = {0, 0, 0};
         }
         wk.counts.primary += n;
@@ -101,60 +208,118 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
             if (depth > 0) wk.counts.secondary += m;
             if (wk.hits.size() < m) wk.hits.resize(m);
             intersect_stream(rtc, wk.rays.data(), m, wk.hits.data(), depth == 0);
-            wk.next_rays.reset(kChunk);
-            wk.next_state.reset(kChunk);
-            wk.shadow_rays.reset(kChunk * lights);
-            wk.shadow.reset(kChunk * lights);
-            wk.points.reset(kChunk);
+            // A hit on glass spawns up to two rays (reflected and refracted).
+            wk.next_rays.reset(2 * m);
+            wk.next_state.reset(2 * m);
+            wk.shadow_rays.reset(m * lights);
+            wk.shadow.reset(m * lights);
+            wk.points.reset(m);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = wk.rays[i];
                 const PathState& st = wk.state[i];
                 const Hit& h = wk.hits[i];
+                // Beer-Lambert along the stretch just travelled, inside the innermost solid.
+                Vec3 tp = st.throughput;
+                int32_t inside = st.media.top();
+                if (inside >= 0) tp *= beer_lambert(scene.materials[inside].absorption, h.hit() ? h.t : INFINITY);
                 if (!h.hit()) {
-                    L[st.sample] += st.throughput * background(settings, camera, ray.d);
+                    L[st.sample] += tp * background(settings, camera, ray.d);
                     continue;
                 }
                 SurfaceHit s = scene.surface(ray, h);
                 const Material& mat = scene.materials[s.material];
-                L[st.sample] += st.throughput * mat.kd * settings.ambient;
+                double cone = st.cone_width + spread * h.t;
+                Vec3 kd = mat.kd;
+                Vec3 ns = s.ns;
+                if (mat.texture >= 0 || mat.bump >= 0) {
+                    double cos_i = std::max(std::fabs(dot(ray.d, s.ng)), 1e-4);
+                    TextureQuery q{s.u, s.v, s.p_obj, cone / cos_i, length(cross(s.dpdu, s.dpdv))};
+                    if (mat.texture >= 0) kd = kd * evaluate(scene.textures[mat.texture], q);
+                    if (mat.bump >= 0) {
+                        const Texture& bt = scene.textures[mat.bump];
+                        // Bumps displace along the outward normal, whichever side the ray is on.
+                        Vec3 n_out = s.front ? ns : -ns;
+                        Vec3 b = bump_normal(bt, mat.bump_strength, n_out, s.dpdu, s.dpdv, s.u, s.v, mip_level(bt, q));
+                        ns = s.front ? b : -b;
+                    }
+                }
+                L[st.sample] += tp * kd * settings.ambient;
                 double eps = surface_epsilon(s.p, h.t);
                 Vec3 origin = s.p + s.ng * eps;
                 uint32_t point = (uint32_t)wk.points.size;
-                wk.points.push() = {origin, s.ns, -ray.d, st.throughput, s.material, st.sample};
+                wk.points.push() = {origin, ns, -ray.d, tp, kd, s.material, st.sample};
                 // Lights behind the surface get no shadow ray.
                 for (uint32_t li = 0; li < lights; ++li) {
                     Vec3 to = scene.lights[li].position - origin;
                     double dist = length(to);
                     if (!(dist > 0)) continue;
                     Vec3 l = to / dist;
-                    if (dot(s.ns, l) <= 0) continue;
+                    if (dot(ns, l) <= 0) continue;
                     // Stop just short of the light, which is not geometry but must not be passed.
                     wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7)};
                     wk.shadow.push() = {point, li, dist};
                 }
-                if (depth < settings.max_depth && max_component(mat.reflect) > 0) {
-                    Vec3 tp = st.throughput * mat.reflect;
-                    if (max_component(tp) >= settings.min_throughput) {
-                        Vec3 r = normalize(reflect(ray.d, s.ns));
+                if (depth >= settings.max_depth) continue;
+                // Mirror weight, plus the Fresnel-reflected share of a transparent surface.
+                Vec3 mirror = mat.reflect;
+                if (mat.transparent()) {
+                    // Entering: from the medium we are in into this solid. Leaving: from this
+                    // solid into the one around it once this one is popped.
+                    MediumStack after = st.media;
+                    double eta_i, eta_t;
+                    if (s.front) {
+                        eta_i = medium_ior(scene, st.media.top());
+                        eta_t = mat.ior;
+                        after.push(s.material);
+                    } else {
+                        eta_i = mat.ior;
+                        after.leave(s.material);
+                        eta_t = medium_ior(scene, after.top());
+                    }
+                    double F = fresnel_dielectric(-dot(ray.d, ns), eta_i, eta_t);
+                    Vec3 t_dir;
+                    bool ok = F < 1.0 && refract(ray.d, ns, eta_i / eta_t, t_dir);
+                    // A bumped normal can bend the refracted ray back out: use the face.
+                    if (ok && dot(t_dir, s.ng) >= 0) ok = refract(ray.d, s.ng, eta_i / eta_t, t_dir) && dot(t_dir, s.ng) < 0;
+                    if (ok) {
+                        mirror += mat.transmit * F;
+                        Vec3 tt = tp * mat.transmit * (1.0 - F);
+                        if (max_component(tt) >= settings.min_throughput) {
+                            wk.next_rays.push() = {s.p - s.ng * eps, t_dir, INFINITY};
+                            PathState& ps = wk.next_state.push();
+                            ps = {tt, st.sample, cone, after};
+                        }
+                    } else {
+                        mirror += mat.transmit;  // total internal reflection
+                    }
+                }
+                if (max_component(mirror) > 0) {
+                    Vec3 tr = tp * mirror;
+                    if (max_component(tr) >= settings.min_throughput) {
+                        Vec3 r = normalize(reflect(ray.d, ns));
                         // A shading normal can mirror a ray below the real surface; use the face.
                         if (dot(r, s.ng) <= 0) r = normalize(reflect(ray.d, s.ng));
                         wk.next_rays.push() = {origin, r, INFINITY};
-                        wk.next_state.push() = {tp, st.sample};
+                        PathState& ps = wk.next_state.push();
+                        ps = {tr, st.sample, cone, st.media};
                     }
                 }
             }
             size_t ns = wk.shadow_rays.size;
             if (ns) {
                 if (wk.blocked.size() < ns) wk.blocked.resize(ns);
-                occluded_stream(rtc, wk.shadow_rays.data(), ns, reinterpret_cast<bool*>(wk.blocked.data()));
+                if (any_transparent)
+                    trace_transparent_shadows(scene, wk, ns);
+                else
+                    occluded_stream(rtc, wk.shadow_rays.data(), ns, reinterpret_cast<bool*>(wk.blocked.data()));
                 for (size_t k = 0; k < ns; ++k) {
                     if (wk.blocked[k]) continue;
                     const ShadowQuery& q = wk.shadow[k];
                     const ShadePoint& pt = wk.points[q.point];
                     const PointLight& light = scene.lights[q.light];
-                    Vec3 c = phong(scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) * light.colour *
-                             light.attenuation(q.distance);
-                    L[pt.sample] += c * pt.throughput;
+                    Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) *
+                             light.colour * light.attenuation(q.distance);
+                    L[pt.sample] += c * pt.throughput * q.transmittance;
                 }
                 wk.counts.shadow += ns;
             }

@@ -1,5 +1,7 @@
 // Recursive (Whitted) ray tracing with the classic gr lighting: ambient, Phong point
-// lights with falloff and hard shadows, mirror reflection up to max_depth bounces.
+// lights with falloff and hard shadows, mirror reflection and Fresnel-weighted refraction
+// (nested media, Beer-Lambert absorption) up to max_depth bounces; textures modulate kd,
+// bump and normal maps tilt the shading normal.
 #pragma once
 #include <cstdint>
 
@@ -11,8 +13,8 @@ namespace rt {
 struct WhittedSettings {
     Vec3 ambient{0, 0, 0};
     Vec3 background_top{0, 0, 0}, background_bottom{0, 0, 0};  // vertical gradient over view directions
-    int max_depth = 5;               // mirror bounces after the primary hit
-    double min_throughput = 1e-3;    // a reflected ray weighing less than this is not traced
+    int max_depth = 5;               // mirror / refraction bounces after the primary hit
+    double min_throughput = 1e-3;    // a reflected or refracted ray weighing less than this is not traced
     int threads = 0;                 // 0: every core
 };
 

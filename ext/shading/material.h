@@ -6,11 +6,21 @@ namespace rt {
 
 struct Material {
     // Defaults match gr.material{} (raytracer/scene/materials.py); Python always sends all fields.
-    Vec3 kd{0.5, 0.5, 0.5};  // diffuse
+    Vec3 kd{0.5, 0.5, 0.5};  // diffuse (multiplied by the texture, if any)
     Vec3 ks{0, 0, 0};        // specular
     double shininess = 1;    // Phong exponent
     Vec3 reflect{0, 0, 0};   // mirror reflectivity (gr.material's 4th argument)
-    static constexpr int kFields = 10;  // kd(3) ks(3) shininess reflect(3): the row layout from Python
+    Vec3 transmit{0, 0, 0};  // weight of the smooth dielectric interface (Fresnel-split)
+    double ior = 1.5;        // index of refraction of the solid's inside
+    Vec3 absorption{0, 0, 0};  // Beer-Lambert coefficient inside the solid, per scene unit
+    int32_t texture = -1;    // index into Scene::textures modulating kd, or -1
+    int32_t bump = -1;       // height map or normal map texture, or -1
+    double bump_strength = 1;  // height map: bump height in scene units for texture value 1
+    // kd(3) ks(3) shininess reflect(3): the classic row; Python may send only these.
+    static constexpr int kClassicFields = 10;
+    // ... transmit(3) ior absorption(3) texture bump bump_strength: the full row.
+    static constexpr int kFields = 20;
+    bool transparent() const { return max_component(transmit) > 0; }
 };
 
 // Point light with the classic falloff I / (c0 + c1 d + c2 d^2).

@@ -24,14 +24,17 @@ inline double specular_power(double x, double p) {
     return std::pow(x, p);
 }
 
-inline Vec3 phong(const Material& m, const Vec3& n, const Vec3& l, const Vec3& v) {
+// kd is passed on its own: a texture replaces the material's kd by kd * texture at the hit.
+inline Vec3 phong(const Vec3& kd, const Material& m, const Vec3& n, const Vec3& l, const Vec3& v) {
     double ndotl = dot(n, l);
     if (ndotl <= 0) return {0, 0, 0};
     Vec3 r = n * (2.0 * ndotl) - l;
     double rv = dot(r, v);
-    Vec3 c = m.kd * ndotl;
+    Vec3 c = kd * ndotl;
     if (rv > 0 && (m.ks.x > 0 || m.ks.y > 0 || m.ks.z > 0)) c += m.ks * specular_power(rv, m.shininess);
     return c;
 }
+
+inline Vec3 phong(const Material& m, const Vec3& n, const Vec3& l, const Vec3& v) { return phong(m.kd, m, n, l, v); }
 
 }  // namespace rt

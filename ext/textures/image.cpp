@@ -1,0 +1,50 @@
+// Image lookups: bilinear within a level, trilinear between levels of the mip pyramid
+// (built in Python, raytracer/textures/image.py), the level chosen from the ray cone's
+// footprint so that a receding textured plane does not alias.
+#include <cmath>
+
+#include "textures/texture.h"
+
+namespace rt {
+
+namespace {
+inline int wrap(int i, int n) {
+    int r = i % n;
+    return r < 0 ? r + n : r;
+}
+}  // namespace
+
+Vec3 bilinear(const MipLevel& level, double u, double v) {
+    // Texel centres sit at (i + 0.5) / width; v = 0 is the bottom row of the image.
+    double x = u * level.width - 0.5, y = (1.0 - v) * level.height - 0.5;
+    double fx0 = std::floor(x), fy0 = std::floor(y);
+    double fx = x - fx0, fy = y - fy0;
+    // Wrap in double first: a huge u would overflow int.
+    int x0 = (int)std::fmod(fx0, (double)level.width), y0 = (int)std::fmod(fy0, (double)level.height);
+    x0 = wrap(x0, level.width);
+    y0 = wrap(y0, level.height);
+    int x1 = wrap(x0 + 1, level.width), y1 = wrap(y0 + 1, level.height);
+    Vec3 top = level.texel(x0, y0) * (1 - fx) + level.texel(x1, y0) * fx;
+    Vec3 bottom = level.texel(x0, y1) * (1 - fx) + level.texel(x1, y1) * fx;
+    return top * (1 - fy) + bottom * fy;
+}
+
+double mip_level(const Texture& t, const TextureQuery& q) {
+    if (t.levels.empty() || !(q.footprint > 0) || !(q.area > 0)) return 0;
+    const MipLevel& l0 = t.levels[0];
+    // Texels per scene unit along the surface, from the uv area the texels cover there.
+    double texels_per_unit =
+        std::sqrt((double)l0.width * l0.height * std::fabs(t.scale.x * t.scale.y) / q.area);
+    return std::log2(q.footprint * texels_per_unit);
+}
+
+Vec3 trilinear(const Texture& t, double u, double v, double lod) {
+    int last = (int)t.levels.size() - 1;
+    if (!(lod > 0)) return bilinear(t.levels[0], u, v);
+    if (lod >= last) return bilinear(t.levels[last], u, v);
+    int l = (int)std::floor(lod);
+    double f = lod - l;
+    return bilinear(t.levels[l], u, v) * (1 - f) + bilinear(t.levels[l + 1], u, v) * f;
+}
+
+}  // namespace rt
