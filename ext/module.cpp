@@ -69,6 +69,7 @@ Texture texture_from(py::dict d) {
     t.frequency = d["frequency"].cast<double>();
     t.turbulence = d["turbulence"].cast<double>();
     t.normal_map = d["normal_map"].cast<bool>();
+    t.world_space = d["world_space"].cast<bool>();
     for (py::handle lv : d["levels"].cast<py::list>()) {
         Array<float> a = lv.cast<Array<float>>();
         if (a.ndim() != 3 || a.shape(2) != 3 || a.shape(0) < 1 || a.shape(1) < 1)
@@ -407,7 +408,9 @@ PYBIND11_MODULE(_core, mod) {
                 throw py::value_error("uv (N, 2), p_obj (N, 3), footprint (N,), area (N,) expected");
             Array<double> colour({(py::ssize_t)n, (py::ssize_t)3}), lod({(py::ssize_t)n});
             for (size_t i = 0; i < n; ++i) {
-                TextureQuery q{uv.data()[2 * i], uv.data()[2 * i + 1], row3(p_obj, i), footprint.data()[i], area.data()[i]};
+                // Solid textures in world space read the same point: the test frame is the world.
+                TextureQuery q{uv.data()[2 * i], uv.data()[2 * i + 1], row3(p_obj, i), row3(p_obj, i), footprint.data()[i],
+                               area.data()[i]};
                 Vec3 c = evaluate(t, q);
                 double* o = colour.mutable_data() + 3 * i;
                 o[0] = c.x; o[1] = c.y; o[2] = c.z;

@@ -13,6 +13,7 @@ from raytracer.errors import SceneError
 from raytracer.sampling.film import box_filter
 from raytracer.sampling.samplers import FilmSampler
 from raytracer.scene.job import RenderJob
+from raytracer.scene.materials import material_table
 
 # The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
 DEFAULT_BACKGROUND = ((0.24, 0.30, 0.42), (0.03, 0.03, 0.05))
@@ -77,7 +78,9 @@ def build_core_scene(job: RenderJob) -> "_core.Scene":
         scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials)
     for g in flat.mesh_groups:
         scene.add_mesh_instances(g.mesh, g.matrices, g.materials)
-    scene.set_materials(flat.material_rows())
+    rows, textures = material_table(flat.materials)
+    scene.set_materials(rows)
+    scene.set_textures([t.as_core() for t in textures])
     scene.set_lights(np.array([l.row() for l in job.lights], dtype=np.float64).reshape(-1, 9))
     return scene
 

@@ -233,7 +233,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                 Vec3 ns = s.ns;
                 if (mat.texture >= 0 || mat.bump >= 0) {
                     double cos_i = std::max(std::fabs(dot(ray.d, s.ng)), 1e-4);
-                    TextureQuery q{s.u, s.v, s.p_obj, cone / cos_i, length(cross(s.dpdu, s.dpdv))};
+                    TextureQuery q{s.u, s.v, s.p_obj, s.p, cone / cos_i, length(cross(s.dpdu, s.dpdv))};
                     if (mat.texture >= 0) kd = kd * evaluate(scene.textures[mat.texture], q);
                     if (mat.bump >= 0) {
                         const Texture& bt = scene.textures[mat.bump];

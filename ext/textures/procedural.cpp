@@ -26,11 +26,14 @@ inline Vec3 mix(const Vec3& a, const Vec3& b, double t) { return a * (1 - t) + b
 
 // The 3D checker is the product of three square waves (+1 on even cells, where the colour
 // is a), so its box-filtered value over the footprint is the product of three filtered
-// waves, in closed form: no aliasing far away, sharp edges close up.
+// waves, in closed form: no aliasing far away, sharp edges close up. Cells are centred on
+// whole-number points, so the faces scenes put on whole-number planes (a floor at y = 0,
+// the unit cube's sides) lie mid-cell and are not cut by a cell boundary.
 Vec3 checker(const Texture& t, const Vec3& p, double width) {
     double h = 0.5 * width;
-    double s = filtered_square(p.x, h * std::fabs(t.scale.x)) * filtered_square(p.y, h * std::fabs(t.scale.y)) *
-               filtered_square(p.z, h * std::fabs(t.scale.z));
+    double s = filtered_square(p.x + 0.5, h * std::fabs(t.scale.x)) *
+               filtered_square(p.y + 0.5, h * std::fabs(t.scale.y)) *
+               filtered_square(p.z + 0.5, h * std::fabs(t.scale.z));
     return mix(t.b, t.a, 0.5 + 0.5 * s);
 }
 
@@ -62,9 +65,9 @@ Vec3 evaluate(const Texture& t, const TextureQuery& q) {
         double u = q.u * t.scale.x + t.offset.x, v = q.v * t.scale.y + t.offset.y;
         return trilinear(t, u, v, mip_level(t, q));
     }
-    // Solid textures are filtered with the world footprint: exact for objects placed
-    // without scaling (the core does not see the object's own scale here).
-    Vec3 p = q.p_obj * t.scale + t.offset;
+    // Solid textures are filtered with the world footprint: exact in world space and for
+    // objects placed without scaling (the core does not see the object's own scale here).
+    Vec3 p = (t.world_space ? q.p_world : q.p_obj) * t.scale + t.offset;
     return solid(t, p, q.footprint);
 }
 

@@ -31,12 +31,14 @@ struct Texture {
     double turbulence = 1;            // how far noise displaces marble stripes and wood rings
     std::vector<MipLevel> levels;     // images: level 0 full size, each next half as big
     bool normal_map = false;          // an image of tangent-space normals (for set_bump)
+    bool world_space = false;         // solid textures: read at the world point, not the object's
 };
 
 // Where a texture is read, and how large the ray's footprint is there.
 struct TextureQuery {
     double u = 0, v = 0;
     Vec3 p_obj;
+    Vec3 p_world;
     // Width of the ray cone at the hit divided by |cos(incidence)|: the longest extent of
     // the footprint on the surface, in scene units. 0 asks for the unfiltered value.
     double footprint = 0;

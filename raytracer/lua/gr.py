@@ -5,17 +5,35 @@ from __future__ import annotations
 
 import sys
 
-from raytracer.lua.values import Args, describe, is_table
+from raytracer.lua.values import Args, describe, did_you_mean, is_table
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import Material, PointLight
 from raytracer.scene.nodes import BOX, MESH, SPHERE, GeometryNode, JointNode, Node, Where
 from raytracer.scene.transforms import rotation, scaling, translation
+from raytracer.textures import Texture
+from raytracer.textures.image import IMAGE_SUFFIXES as TEXTURE_SUFFIXES, ImageError, load_levels
 
 IMAGE_SUFFIXES = (".png", ".exr")
 RENDER_OPTIONS = {"spp": "samples per pixel", "seed": "random seed", "max_depth": "mirror bounces",
                   "background": "background colour"}
-MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect")
+MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect", "transmit", "ior", "absorption", "roughness", "emission")
+# Table-form fields of a later issue: accepted only at their "off" value, which means the
+# same now as it will then.
+MATERIAL_LATER = {"roughness": "glossy reflection and transmission", "emission": "emissive surfaces (area lights)"}
+
+
+# Procedural texture defaults (docs/gr-api.md, Textures).
+PROCEDURAL_DEFAULTS = {
+    "checker": {"a": (1.0, 1.0, 1.0), "b": (0.0, 0.0, 0.0)},
+    "noise": {"a": (0.0, 0.0, 0.0), "b": (1.0, 1.0, 1.0), "octaves": 4},
+    "marble": {"a": (0.9, 0.9, 0.85), "b": (0.25, 0.25, 0.3), "octaves": 4, "frequency": 1.0, "turbulence": 4.0},
+    "wood": {"a": (0.75, 0.55, 0.3), "b": (0.4, 0.22, 0.08), "octaves": 3, "frequency": 4.0, "turbulence": 0.5},
+}
+
+
+def _rgb_text(c) -> str:
+    return "{" + ", ".join(f"{x:g}" for x in c) + "}"
 
 
 class GrBindings:
@@ -54,6 +72,7 @@ class GrBindings:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
         names = ["node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate"]
+        names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
         return {n: getattr(self, "gr_" + n) for n in names}
 
     # -- constructors --------------------------------------------------------------------
@@ -110,7 +129,22 @@ class GrBindings:
             m = Material(kd=a.tuple(f["kd"], 3, "kd") if "kd" in f else Material.kd,
                          ks=a.tuple(f["ks"], 3, "ks") if "ks" in f else Material.ks,
                          shininess=a.number(f["shininess"], "shininess") if "shininess" in f else Material.shininess,
-                         reflect=a.rgb_or_number(f["reflect"], "reflect") if "reflect" in f else Material.reflect)
+                         reflect=a.rgb_or_number(f["reflect"], "reflect") if "reflect" in f else Material.reflect,
+                         transmit=a.rgb_or_number(f["transmit"], "transmit") if "transmit" in f else Material.transmit,
+                         ior=a.number(f["ior"], "ior") if "ior" in f else Material.ior,
+                         absorption=a.rgb_or_number(f["absorption"], "absorption") if "absorption" in f
+                         else Material.absorption)
+            if m.ior <= 0:
+                raise a.fail(f"ior: number > 0 expected, got {m.ior:g}")
+            for name in ("transmit", "absorption"):
+                if min(getattr(m, name)) < 0:
+                    raise a.fail(f"{name}: numbers >= 0 expected, got {_rgb_text(getattr(m, name))}")
+            if "roughness" in f and a.number(f["roughness"], "roughness") != 0:
+                raise a.fail(f"roughness: not available yet ({MATERIAL_LATER['roughness']} come in a later "
+                             f"version); only roughness = 0 is accepted, got {f['roughness']:g}")
+            if "emission" in f and max(abs(x) for x in a.rgb_or_number(f["emission"], "emission")) != 0:
+                raise a.fail(f"emission: not available yet ({MATERIAL_LATER['emission']} come in a later "
+                             "version); only emission = 0 is accepted")
         else:
             m = Material(kd=a.tuple(kd, 3, "argument 1 (kd)"), ks=a.tuple(ks, 3, "argument 2 (ks)"),
                          shininess=a.number(p, "argument 3 (shininess)"),
@@ -168,6 +202,108 @@ class GrBindings:
         n = self._self_node(a, node, "translate")
         n.premultiply(translation(a.number(tx, "argument 1 (tx)"), a.number(ty, "argument 2 (ty)"),
                                   a.number(tz, "argument 3 (tz)")))
+
+    # -- textures (gr-api.md section 3): gr.texture, gr.normal_map, procedural textures,
+    #    set_texture, set_bump -----------------------------------------------------------
+    def _image(self, a: Args, w: Where, path: str, decode_srgb: bool) -> list:
+        if not path.lower().endswith(TEXTURE_SUFFIXES):
+            raise a.fail(f"an image file ({', '.join(TEXTURE_SUFFIXES)}) expected, got '{path}'")
+        found, looked = self.rt.assets.find(path, [self.rt.dir_of(w), self.rt.scene_dir])
+        if found is None:
+            places = ", ".join(str(x.parent) for x in looked)
+            raise a.fail(f"cannot find image file '{path}' (looked in {places})")
+        try:
+            return load_levels(found, decode_srgb)
+        except ImageError as e:
+            raise a.fail(f"cannot read image file '{path}': {e}") from None
+
+    def _placement(self, a: Args, f: dict, n: int, what: str) -> dict:
+        """scale and offset fields: a number or an n-tuple (images 2, solid textures 3)."""
+        out = {}
+        for key, default in (("scale", 1.0), ("offset", 0.0)):
+            if key not in f:
+                continue
+            v = f[key]
+            vals = a.tuple(v, n, f"{what}.{key}") if is_table(v) else (a.number(v, f"{what}.{key}"),) * n
+            if key == "scale" and min(abs(x) for x in vals) == 0:
+                raise a.fail(f"{what}.scale: non-zero numbers expected, got 0")
+            out[key] = tuple(vals) + (default,) * (3 - n)
+        return out
+
+    def _image_texture(self, w: Where, fn: str, path, options, normal_map: bool) -> int:
+        a = Args(w, fn)
+        p = a.string(path, "argument 1 (image file name)")
+        f = {} if options is None else a.fields(options, {"scale": 0, "offset": 0}, "argument 2 (options)")
+        place = self._placement(a, f, 2, "options")
+        levels = self._image(a, w, p, decode_srgb=not normal_map)
+        return self._new(Texture("image", levels=levels, normal_map=normal_map, path=p, **place))
+
+    def gr_texture(self, w: Where, path=None, options=None, *extra):
+        return self._image_texture(w, "gr.texture", path, options, normal_map=False)
+
+    def gr_normal_map(self, w: Where, path=None, options=None, *extra):
+        return self._image_texture(w, "gr.normal_map", path, options, normal_map=True)
+
+    def _procedural(self, w: Where, kind: str, params, fields: dict) -> int:
+        a = Args(w, f"gr.{kind}")
+        f = {} if params is None else a.fields(params, fields, "argument 1")
+        t = Texture(kind, **self._placement(a, f, 3, kind), **PROCEDURAL_DEFAULTS[kind])
+        for key in ("a", "b"):
+            if key in f:
+                setattr(t, key, a.rgb_or_number(f[key], f"{kind}.{key}"))
+        if "octaves" in f:
+            t.octaves = a.integer(f["octaves"], f"{kind}.octaves", 1)
+            if t.octaves > 16:
+                raise a.fail(f"{kind}.octaves: a whole number from 1 to 16 expected, got {t.octaves}")
+        for key, attr in (("frequency", "frequency"), ("rings", "frequency"), ("turbulence", "turbulence")):
+            if key in f:
+                setattr(t, attr, a.number(f[key], f"{kind}.{key}"))
+        if "space" in f:
+            space = a.string(f["space"], f"{kind}.space")
+            if space not in ("object", "world"):
+                raise a.fail(f"{kind}.space: 'object' or 'world' expected, got '{space}'"
+                             f"{did_you_mean(space, ('object', 'world'))}")
+            t.world_space = space == "world"
+        return self._new(t)
+
+    def gr_checker(self, w: Where, params=None, *extra):
+        return self._procedural(w, "checker", params, {"space": 0, "a": 0, "b": 0, "scale": 0, "offset": 0})
+
+    def gr_noise(self, w: Where, params=None, *extra):
+        return self._procedural(w, "noise", params, {"space": 0, "a": 0, "b": 0, "scale": 0, "offset": 0, "octaves": 0})
+
+    def gr_marble(self, w: Where, params=None, *extra):
+        return self._procedural(w, "marble", params, {"space": 0, "a": 0, "b": 0, "scale": 0, "offset": 0, "octaves": 0,
+                                                      "frequency": 0, "turbulence": 0})
+
+    def gr_wood(self, w: Where, params=None, *extra):
+        return self._procedural(w, "wood", params, {"space": 0, "a": 0, "b": 0, "scale": 0, "offset": 0, "octaves": 0,
+                                                    "rings": 0, "turbulence": 0})
+
+    def _texture_arg(self, a: Args, w: Where, ref, path, what: str, decode_srgb: bool) -> Texture:
+        """A texture object, or an image file name (read as gr.texture would)."""
+        if isinstance(path, str):
+            if not path.lower().endswith(TEXTURE_SUFFIXES):
+                raise a.fail(f"{what}: a texture or an image file name ({', '.join(TEXTURE_SUFFIXES)}) expected, "
+                             f"got '{path}'")
+            return Texture("image", levels=self._image(a, w, path, decode_srgb), path=path)
+        return self._obj(a, ref, Texture, what, "texture or image file name")
+
+    def gr_set_texture(self, w: Where, node=None, tex=None, path=None, *extra):
+        a = Args(w, "set_texture")
+        n = self._self_node(a, node, "set_texture")
+        if not isinstance(n, GeometryNode):
+            raise a.fail(f"Geometry node expected, got the plain node '{n.name}'")
+        n.texture = self._texture_arg(a, w, tex, path, "argument 1 (texture)", decode_srgb=True)
+
+    def gr_set_bump(self, w: Where, node=None, tex=None, path=None, strength=None, *extra):
+        a = Args(w, "set_bump")
+        n = self._self_node(a, node, "set_bump")
+        if not isinstance(n, GeometryNode):
+            raise a.fail(f"Geometry node expected, got the plain node '{n.name}'")
+        # A height map named by file is data, not colour: read without sRGB decoding.
+        n.bump = self._texture_arg(a, w, tex, path, "argument 1 (bump map)", decode_srgb=False)
+        n.bump_strength = 1.0 if strength is None else a.number(strength, "argument 2 (strength)")
 
     # -- rendering -----------------------------------------------------------------------
     def gr_render(self, w: Where, root=None, filename=None, width=None, height=None, eye=None, view=None,
@@ -239,4 +375,6 @@ def _kind_name(obj) -> str:
         return f"the geometry node '{obj.name}'"
     if isinstance(obj, Node):
         return f"the node '{obj.name}'"
+    if isinstance(obj, Texture):
+        return "a texture"
     return "a material" if isinstance(obj, Material) else "a light"

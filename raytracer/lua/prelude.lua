@@ -60,6 +60,7 @@ local Node = {}
 local node_mt = { __index = Node, __metatable = 'node' }
 local geometry_mt = { __index = Node, __metatable = 'node' }
 local material_mt = { __metatable = 'material' }
+local texture_mt = { __metatable = 'texture' }
 local light_mt = { __metatable = 'light' }
 
 local function wrap(id, mt, kind, name)
@@ -72,6 +73,7 @@ node_mt.__tostring = function(n) return 'node #' .. tostring(handles[n]) end
 geometry_mt.__tostring = function(n) return 'geometry node #' .. tostring(handles[n]) end
 material_mt.__tostring = function(m) return 'material #' .. tostring(handles[m]) end
 light_mt.__tostring = function(l) return 'light #' .. tostring(handles[l]) end
+texture_mt.__tostring = function(t) return 'texture #' .. tostring(handles[t]) end
 
 -- Calls a Python function of the bridge. A Python exception would reach the script's
 -- pcall as a Python object; it leaves as its message (a string) instead. (A gr error stays
@@ -124,6 +126,30 @@ function gr.render(root, ...)
     args[9] = ids
   end
   call(py.render, src, line, ref(root), tunpack(args, 1, args.n))
+end
+
+-- Textures (gr-api.md section 3): image and procedural texture objects, and the node
+-- methods that take a texture or an image file name.
+for _, name in ipairs({ 'texture', 'normal_map', 'checker', 'noise', 'marble', 'wood' }) do
+  local f = py[name]
+  gr[name] = function(...)
+    local src, line = where()
+    return wrap(call(f, src, line, ...), texture_mt, 'texture')
+  end
+end
+local function texture_arg(t)
+  if type(t) == 'string' then return ref(t), t end
+  return ref(t), nil
+end
+function Node.set_texture(self, t)
+  local src, line = where()
+  local id, path = texture_arg(t)
+  call(py.set_texture, src, line, ref(self), id, path)
+end
+function Node.set_bump(self, t, strength)
+  local src, line = where()
+  local id, path = texture_arg(t)
+  call(py.set_bump, src, line, ref(self), id, path, strength)
 end
 
 -- Node methods. `self` is checked too: n.rotate('x', 10) (a dot for a colon) is a common slip.

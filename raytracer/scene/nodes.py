@@ -60,5 +60,8 @@ class GeometryNode(Node):
     material: Material | None = None
     mesh: Any = None          # raytracer._core.Mesh for MESH nodes
     mesh_path: str = ""
+    texture: Any = None       # raytracer.textures.Texture modulating kd (n:set_texture)
+    bump: Any = None          # Texture used as a height map or normal map (n:set_bump)
+    bump_strength: float = 1.0
 
     is_geometry = True
