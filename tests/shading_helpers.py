@@ -1,0 +1,62 @@
+"""Building small core scenes with full material rows for the shading tests (shared by
+test_refraction.py, test_textures.py and test_bumps.py). Only plumbing: no expected
+values are made here."""
+from __future__ import annotations
+
+import numpy as np
+
+from raytracer import _core
+
+
+def material_row(kd=(0, 0, 0), ks=(0, 0, 0), shininess=1, reflect=(0, 0, 0), transmit=(0, 0, 0), ior=1.5,
+                 absorption=(0, 0, 0), texture=-1, bump=-1, bump_strength=1.0) -> list[float]:
+    """The core's 20-column material row (ext/shading/material.h)."""
+    return [*kd, *ks, shininess, *reflect, *transmit, ior, *absorption, texture, bump, bump_strength]
+
+
+def box_scene(matrices, rows, textures=(), lights=()) -> "_core.Scene":
+    """Unit boxes ([0,1]^3) placed by 4x4 matrices; box i gets material rows[i]."""
+    s = _core.Scene()
+    m = np.array([np.asarray(x, float)[:3] for x in matrices])
+    s.add_shapes(np.ones(len(m), np.int32), m, np.arange(len(m), dtype=np.int32))
+    s.set_materials(np.array(rows, dtype=np.float64))
+    s.set_textures(list(textures))
+    s.set_lights(np.array(lights, dtype=np.float64).reshape(-1, 9))
+    s.commit()
+    return s
+
+
+def render_one(scene, eye, view, up=(0, 1, 0), background=(1, 1, 1), max_depth=30, ambient=(0, 0, 0),
+               width=1, height=1, film=None, fovy=30.0):
+    """Radiance of one sample per film position (default: the centre of a 1x1 image, the
+    ray straight along `view`)."""
+    cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": fovy, "width": width, "height": height}
+    opts = {"ambient": list(ambient), "background_top": list(background), "background_bottom": list(background),
+            "max_depth": max_depth, "threads": 1}
+    xy = np.array([[0.5, 0.5]] if film is None else film, np.float32)
+    radiance, _ = _core.render_whitted(scene, cam, xy, opts)
+    return radiance
+
+
+def translate(x, y, z):
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def scale(x, y, z):
+    return np.diag([x, y, z, 1.0])
+
+
+def rotate_y(degrees):
+    a = np.radians(degrees)
+    m = np.eye(4)
+    m[0, 0], m[0, 2], m[2, 0], m[2, 2] = np.cos(a), np.sin(a), -np.sin(a), np.cos(a)
+    return m
+
+
+def texture_dict(kind=0, levels=(), scale=(1, 1, 1), offset=(0, 0, 0), a=(0, 0, 0), b=(1, 1, 1), octaves=4,
+                 frequency=1.0, turbulence=1.0, normal_map=False, world_space=False) -> dict:
+    return {"kind": kind, "scale": list(scale), "offset": list(offset), "a": list(a), "b": list(b),
+            "octaves": octaves, "frequency": frequency, "turbulence": turbulence, "normal_map": normal_map,
+            "world_space": world_space, "levels": [np.asarray(l, np.float32) for l in levels]}
