@@ -320,6 +320,7 @@ PYBIND11_MODULE(_core, mod) {
                 vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
             st.max_depth = options["max_depth"].cast<int>();
             st.threads = options["threads"].cast<int>();
+            if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
             const float* xy = film_pointer(film_xy);
             size_t n = (size_t)film_xy.shape(0);
             // A caller rendering batch after batch passes the same output buffers again:

@@ -171,6 +171,24 @@ void trace_transparent_shadows(const Scene& scene, Worker& wk, size_t ns) {
     for (size_t i = 0; i < wk.pass_rays.size; ++i) wk.blocked[wk.pass_index[i]] = 1;  // too many crossings
 }
 
+// The ray cone's footprint at a hit: an ellipse whose short axis is the cone width and
+// whose long axis, width / cos(incidence), lies along the ray's direction projected on
+// the surface; that axis is also given in uv (least squares through dp/du, dp/dv).
+TextureQuery footprint_query(const SurfaceHit& s, const Vec3& d, double cone) {
+    double cos_i = std::max(std::fabs(dot(d, s.ng)), 1e-4);
+    TextureQuery q{s.u, s.v, s.p_obj, s.p, cone / cos_i, length(cross(s.dpdu, s.dpdv))};
+    Vec3 along = d - s.ng * dot(d, s.ng);
+    double a = dot(s.dpdu, s.dpdu), b = dot(s.dpdu, s.dpdv), c = dot(s.dpdv, s.dpdv), det = a * c - b * b;
+    if (cone > 0 && dot(along, along) > 1e-12 && det > 0) {
+        Vec3 axis = normalize(along) * q.footprint;
+        double r1 = dot(s.dpdu, axis), r2 = dot(s.dpdv, axis);
+        q.minor = cone;
+        q.axis_du = (c * r1 - b * r2) / det;
+        q.axis_dv = (a * r2 - b * r1) / det;
+    }
+    return q;
+}
+
 inline double medium_ior(const Scene& scene, int32_t m) { return m < 0 ? 1.0 : scene.materials[m].ior; }
 
 }  // namespace
@@ -186,7 +204,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
     // Ray cones (Akenine-Moller et al. 2021): a primary ray's cone grows by one pixel's
     // angle per unit distance. Mirror and refraction bounces keep the spread (the surfaces
     // are treated as locally flat), so the width keeps growing with the distance travelled.
-    const double spread = 2.0 * camera.tan_half_fovy / camera.height;
+    const double spread = settings.texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;
 
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Worker& wk = workers[w];
@@ -232,8 +250,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                 Vec3 kd = mat.kd;
                 Vec3 ns = s.ns;
                 if (mat.texture >= 0 || mat.bump >= 0) {
-                    double cos_i = std::max(std::fabs(dot(ray.d, s.ng)), 1e-4);
-                    TextureQuery q{s.u, s.v, s.p_obj, s.p, cone / cos_i, length(cross(s.dpdu, s.dpdv))};
+                    TextureQuery q = footprint_query(s, ray.d, cone);
                     if (mat.texture >= 0) kd = kd * evaluate(scene.textures[mat.texture], q);
                     if (mat.bump >= 0) {
                         const Texture& bt = scene.textures[mat.bump];

@@ -16,6 +16,7 @@ struct WhittedSettings {
     int max_depth = 5;               // mirror / refraction bounces after the primary hit
     double min_throughput = 1e-3;    // a reflected or refracted ray weighing less than this is not traced
     int threads = 0;                 // 0: every core
+    bool texture_filtering = true;   // false: textures point-sampled (tests' and benchmarks' baseline)
 };
 
 struct RayCounts {

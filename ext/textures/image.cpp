@@ -29,13 +29,20 @@ Vec3 bilinear(const MipLevel& level, double u, double v) {
     return top * (1 - fy) + bottom * fy;
 }
 
+int anisotropic_taps(const TextureQuery& q) {
+    if (!(q.minor > 0) || !(q.footprint > q.minor)) return 1;
+    return (int)std::min<double>(kMaxAnisotropy, std::ceil(q.footprint / q.minor));
+}
+
 double mip_level(const Texture& t, const TextureQuery& q) {
     if (t.levels.empty() || !(q.footprint > 0) || !(q.area > 0)) return 0;
     const MipLevel& l0 = t.levels[0];
     // Texels per scene unit along the surface, from the uv area the texels cover there.
     double texels_per_unit =
         std::sqrt((double)l0.width * l0.height * std::fabs(t.scale.x * t.scale.y) / q.area);
-    return std::log2(q.footprint * texels_per_unit);
+    // Each anisotropic tap covers the short extent, or its share of the long one.
+    double extent = q.minor > 0 ? std::max(q.minor, q.footprint / anisotropic_taps(q)) : q.footprint;
+    return std::log2(extent * texels_per_unit);
 }
 
 Vec3 trilinear(const Texture& t, double u, double v, double lod) {

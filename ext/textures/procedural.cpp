@@ -63,7 +63,19 @@ Vec3 solid(const Texture& t, const Vec3& p, double width) {
 Vec3 evaluate(const Texture& t, const TextureQuery& q) {
     if (t.kind == TextureKind::Image) {
         double u = q.u * t.scale.x + t.offset.x, v = q.v * t.scale.y + t.offset.y;
-        return trilinear(t, u, v, mip_level(t, q));
+        double lod = mip_level(t, q);
+        int n = anisotropic_taps(q);
+        if (n == 1) return trilinear(t, u, v, lod);
+        // A receding surface's footprint is a long ellipse: average n trilinear taps spread
+        // along its long axis, each at the level of the short one (a cheap anisotropic
+        // filter; one isotropic level for the whole length would blur across it).
+        Vec3 sum;
+        double du = q.axis_du * t.scale.x, dv = q.axis_dv * t.scale.y;
+        for (int k = 0; k < n; ++k) {
+            double s = (k + 0.5) / n - 0.5;
+            sum += trilinear(t, u + s * du, v + s * dv, lod);
+        }
+        return sum / n;
     }
     // Solid textures are filtered with the world footprint: exact in world space and for
     // objects placed without scaling (the core does not see the object's own scale here).

@@ -43,11 +43,20 @@ struct TextureQuery {
     // the footprint on the surface, in scene units. 0 asks for the unfiltered value.
     double footprint = 0;
     double area = 0;  // |dp/du x dp/dv|: scene units^2 per unit of uv area (0: unknown)
+    // Anisotropic footprint (images): its short extent (the cone width, scene units) and
+    // its long axis as a uv vector (the whole length). minor = 0: isotropic, `footprint`.
+    double minor = 0;
+    double axis_du = 0, axis_dv = 0;
 };
 
+// How many trilinear taps an anisotropic lookup spreads along the footprint's long axis.
+constexpr int kMaxAnisotropy = 16;
+
 // Mip level (fractional, unclamped) whose texels match the footprint: the log2 of the
-// footprint's extent in level-0 texels.
+// footprint's extent in level-0 texels. Anisotropic queries: the extent of one tap.
 double mip_level(const Texture& t, const TextureQuery& q);
+// Taps along the long axis of an anisotropic footprint (1 when isotropic).
+int anisotropic_taps(const TextureQuery& q);
 // Bilinear lookup of one level at texture coordinates (u, v), wrapping (repeat).
 Vec3 bilinear(const MipLevel& level, double u, double v);
 // Trilinear: bilinear in the two levels around `lod`, blended.
