@@ -34,9 +34,10 @@ inline Vec3 bump_normal(const Texture& t, double strength, const Vec3& n, const 
         du = 1e-3 / std::max(std::fabs(t.scale.x), 1e-12);
         dv = 1e-3 / std::max(std::fabs(t.scale.y), 1e-12);
     }
-    double h0 = height(t, u, v, lod);
-    double dhdu = (height(t, u + du, v, lod) - h0) / du;
-    double dhdv = (height(t, u, v + dv, lod) - h0) / dv;
+    // Central differences: exact for a linear ramp, and no half-step bias across the kinks
+    // of turbulence (a sum of |noise|).
+    double dhdu = (height(t, u + du, v, lod) - height(t, u - du, v, lod)) / (2 * du);
+    double dhdv = (height(t, u, v + dv, lod) - height(t, u, v - dv, lod)) / (2 * dv);
     // Displaced surface p + strength * h * n: its tangents, ignoring the change of n itself.
     Vec3 pu = dpdu + n * (strength * dhdu), pv = dpdv + n * (strength * dhdv);
     Vec3 r = normalize(cross(pu, pv));
