@@ -2,16 +2,22 @@
 // (built in Python, raytracer/textures/image.py), the level chosen from the ray cone's
 // footprint so that a receding textured plane does not alias.
 #include <cmath>
+#include <cstdint>
 
 #include "textures/texture.h"
 
 namespace rt {
 
 namespace {
-inline int wrap(int i, int n) {
-    int r = i % n;
-    return r < 0 ? r + n : r;
+
+// Index i wrapped into [0, n). Doubles beyond int64's range are first reduced by fmod
+// (rare: only absurd texture coordinates get there); the common path is integer only.
+inline int wrap_index(double i, int n) {
+    if (!(std::fabs(i) < 1e15)) i = std::isfinite(i) ? std::fmod(i, (double)n) : 0.0;
+    int64_t k = (int64_t)i % n;
+    return (int)(k < 0 ? k + n : k);
 }
+
 }  // namespace
 
 Vec3 bilinear(const MipLevel& level, double u, double v) {
@@ -19,11 +25,8 @@ Vec3 bilinear(const MipLevel& level, double u, double v) {
     double x = u * level.width - 0.5, y = (1.0 - v) * level.height - 0.5;
     double fx0 = std::floor(x), fy0 = std::floor(y);
     double fx = x - fx0, fy = y - fy0;
-    // Wrap in double first: a huge u would overflow int.
-    int x0 = (int)std::fmod(fx0, (double)level.width), y0 = (int)std::fmod(fy0, (double)level.height);
-    x0 = wrap(x0, level.width);
-    y0 = wrap(y0, level.height);
-    int x1 = wrap(x0 + 1, level.width), y1 = wrap(y0 + 1, level.height);
+    int x0 = wrap_index(fx0, level.width), y0 = wrap_index(fy0, level.height);
+    int x1 = x0 + 1 == level.width ? 0 : x0 + 1, y1 = y0 + 1 == level.height ? 0 : y0 + 1;
     Vec3 top = level.texel(x0, y0) * (1 - fx) + level.texel(x1, y0) * fx;
     Vec3 bottom = level.texel(x0, y1) * (1 - fx) + level.texel(x1, y1) * fx;
     return top * (1 - fy) + bottom * fy;

@@ -50,7 +50,7 @@ struct TextureQuery {
 };
 
 // How many trilinear taps an anisotropic lookup spreads along the footprint's long axis.
-constexpr int kMaxAnisotropy = 16;
+constexpr int kMaxAnisotropy = 8;
 
 // Mip level (fractional, unclamped) whose texels match the footprint: the log2 of the
 // footprint's extent in level-0 texels. Anisotropic queries: the extent of one tap.
