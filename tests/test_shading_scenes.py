@@ -48,10 +48,11 @@ def test_shading_scene_matches_reference(name, tmp_path):
     assert err < FLIP_THRESHOLD, f"{name}.png: mean FLIP {err:.4f} >= {FLIP_THRESHOLD}"
 
 
-def test_shading_scene_is_the_same_at_any_thread_count(tmp_path):
+@pytest.mark.parametrize("name", ["glass", "bumps"])
+def test_shading_scene_is_the_same_at_any_thread_count(name, tmp_path):
     """Refraction, textures and bumps keep the image bit-identical across thread counts."""
-    a = load_png(render("glass", tmp_path / "a.png", "--threads", "1"))
-    b = load_png(render("glass", tmp_path / "b.png", "--threads", "2"))
+    a = load_png(render(name, tmp_path / "a.png", "--threads", "1", "--spp", "2"))
+    b = load_png(render(name, tmp_path / "b.png", "--threads", "2", "--spp", "2"))
     np.testing.assert_array_equal(a, b)
 
 

@@ -52,6 +52,34 @@ def test_png_is_decoded_to_linear_and_exr_read_as_is(tmp_path):
     np.testing.assert_array_equal(read_image(tmp_path / "a.exr"), data)
 
 
+def test_jpeg_is_read(tmp_path):
+    px = np.full((8, 8, 3), 200, np.uint8)
+    Image.fromarray(px, "RGB").save(tmp_path / "a.jpg", quality=95)
+    img = read_image(tmp_path / "a.jpg")
+    assert img.shape == (8, 8, 3)
+    np.testing.assert_allclose(img, srgb_to_linear(200 / 255), atol=0.01)
+
+
+def test_nodes_sharing_material_and_texture_share_one_row(write, load):
+    """surface_material deduplicates: 50 spheres with one material and one texture are
+    one row; a second texture makes a second row."""
+    path = write("many.lua", """\
+        root = gr.node('root')
+        m = gr.material{kd = {1, 1, 1}}
+        t, u = gr.checker{}, gr.noise{}
+        for i = 1, 50 do
+          local s = gr.sphere('s' .. i); s:set_material(m); s:set_texture(t); root:add_child(s)
+        end
+        local last = gr.sphere('last'); last:set_material(m); last:set_texture(u); root:add_child(last)
+        gr.render(root, 'x.png', 4, 4, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
+    """)
+    from raytracer.scene.materials import material_table
+    job = load(path)[0]
+    rows, textures = material_table(job.flat.materials)
+    assert len(rows) == 2 and len(textures) == 2
+    assert sorted(rows[:, 17]) == [0, 1]
+
+
 def test_images_are_read_once(tmp_path):
     Image.fromarray(np.zeros((4, 4, 3), np.uint8), "RGB").save(tmp_path / "z.png")
     assert load_levels(tmp_path / "z.png") is load_levels(tmp_path / "z.png")

@@ -1,8 +1,8 @@
 """Materials and lights as the gr API describes them (linear RGB)."""
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass, replace
-from functools import lru_cache
 
 import numpy as np
 
@@ -40,11 +40,20 @@ DEFAULT_MATERIAL = Material()
 MATERIAL_ROW_FIELDS = len(DEFAULT_MATERIAL.row())
 
 
-@lru_cache(maxsize=None)
+# One Material per distinct (material, texture, bump, strength) while any scene uses it:
+# nodes sharing them share one row in the core, so the table stays as small as the scene's
+# variety. Weak values: an entry (and the texture images its key holds) goes when the last
+# flattened scene using it does, so a long-running process does not accumulate them.
+_WITH_SURFACE: "weakref.WeakValueDictionary[tuple, Material]" = weakref.WeakValueDictionary()
+
+
 def _with_surface(base: Material, texture, bump, bump_strength: float) -> Material:
-    # One Material per distinct (material, texture, bump, strength): nodes sharing them
-    # share one row in the core, so the table stays as small as the scene's variety.
-    return replace(base, texture=texture, bump=bump, bump_strength=bump_strength)
+    key = (base, texture, bump, bump_strength)
+    m = _WITH_SURFACE.get(key)
+    if m is None:
+        m = replace(base, texture=texture, bump=bump, bump_strength=bump_strength)
+        _WITH_SURFACE[key] = m
+    return m
 
 
 def surface_material(node) -> Material:
