@@ -169,3 +169,17 @@ def test_transparent_shadow_is_tinted_by_transmit():
     dark = render_one(box_scene([floor, sheet], rows, lights=[light]), eye=(0, 0.5, 0.01), view=(0, -1, 0),
                       up=(0, 0, -1), max_depth=0, background=(0, 0, 0))[0]
     assert np.all(dark == 0)
+
+
+def test_an_amplifying_material_cannot_explode_the_ray_count():
+    """reflect 1 plus transmit 1 doubles the energy at every hit, so the throughput cut-off
+    never stops it; the per-chunk ray cap does (64 rays a sample a bounce at most)."""
+    cube = translate(-1, -1, -1) @ scale(2, 2, 2)
+    scene = box_scene([cube], [material_row(reflect=(1, 1, 1), transmit=(1, 1, 1), ior=1.5)])
+    cam = {"eye": [0.1, 0.2, 0.05], "view": [1, 0.9, 0.8], "up": [0, 0, 1], "fovy": 30.0, "width": 16, "height": 16}
+    opts = {"ambient": [0, 0, 0], "background_top": [1, 1, 1], "background_bottom": [1, 1, 1],
+            "max_depth": 60, "threads": 1}
+    xy = np.array([[x + 0.5, y + 0.5] for y in range(16) for x in range(16)], np.float32)
+    radiance, counts = _core.render_whitted(scene, cam, xy, opts)
+    assert np.all(np.isfinite(radiance))
+    assert counts["secondary"] <= 60 * 64 * 256

@@ -17,6 +17,12 @@ namespace rt {
 namespace {
 
 constexpr size_t kChunk = 256;  // samples a work item: 16 packets of primary rays
+// Rays a chunk may carry into one bounce. Glass splits every ray in two; with physical
+// materials (reflect + transmit <= 1) the throughput cut-off keeps the count near
+// 1 / min_throughput per sample at worst, but a material that amplifies could double it
+// every bounce. Past this many, further secondary rays of the chunk are not traced (the
+// same ones at any thread count: a chunk is processed in order).
+constexpr size_t kMaxChunkRays = 64 * kChunk;
 
 // The transparent solids a ray is inside, innermost last (material indices). Entering a
 // solid pushes it, leaving pops it; the top gives the ior on this side and the absorption
@@ -229,6 +235,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
             // A hit on glass spawns up to two rays (reflected and refracted).
             wk.next_rays.reset(2 * m);
             wk.next_state.reset(2 * m);
+            const size_t room = kMaxChunkRays;
             wk.shadow_rays.reset(m * lights);
             wk.shadow.reset(m * lights);
             wk.points.reset(m);
@@ -276,7 +283,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                     wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7)};
                     wk.shadow.push() = {point, li, dist};
                 }
-                if (depth >= settings.max_depth) continue;
+                if (depth >= settings.max_depth || wk.next_rays.size + 2 > room) continue;
                 // Mirror weight, plus the Fresnel-reflected share of a transparent surface.
                 Vec3 mirror = mat.reflect;
                 if (mat.transparent()) {
