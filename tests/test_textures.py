@@ -52,6 +52,14 @@ def test_png_is_decoded_to_linear_and_exr_read_as_is(tmp_path):
     np.testing.assert_array_equal(read_image(tmp_path / "a.exr"), data)
 
 
+def test_16_bit_greyscale_png_keeps_its_precision(tmp_path):
+    grey = np.array([[0, 1000, 40000, 65535]], np.uint16)
+    Image.fromarray(grey).save(tmp_path / "h.png")
+    img = read_image(tmp_path / "h.png", decode_srgb=False)
+    np.testing.assert_allclose(img[..., 0], grey / 65535.0, rtol=1e-6)
+    np.testing.assert_array_equal(img[..., 0], img[..., 2])
+
+
 def test_jpeg_is_read(tmp_path):
     px = np.full((8, 8, 3), 200, np.uint8)
     Image.fromarray(px, "RGB").save(tmp_path / "a.jpg", quality=95)

@@ -50,7 +50,15 @@ def read_image(path: Path, decode_srgb: bool = True) -> np.ndarray:
     from PIL import Image, UnidentifiedImageError
     try:
         with Image.open(path) as im:
-            data = np.asarray(im.convert("RGB"), dtype=np.float64) / 255.0
+            if im.mode.startswith("I"):
+                # 16-bit greyscale (height maps often are): Pillow gives 'I;16' or 'I', and
+                # converting to RGB would clip at 255.
+                grey = np.asarray(im, dtype=np.float64) / 65535.0
+                data = np.repeat(grey[..., None], 3, axis=2)
+            elif im.mode == "F":
+                data = np.repeat(np.asarray(im, dtype=np.float64)[..., None], 3, axis=2)
+            else:
+                data = np.asarray(im.convert("RGB"), dtype=np.float64) / 255.0
     except (UnidentifiedImageError, OSError) as e:
         raise ImageError(str(e).splitlines()[0]) from None
     if decode_srgb:
