@@ -91,3 +91,38 @@ def test_integrator_shades_with_the_bumped_normal():
     l = unit(np.array(light[:3]) - p)
     np.testing.assert_allclose(got, nb @ l, atol=1e-4)
     assert nb @ l < 0.999  # the bump visibly changes the shading
+
+
+QUAD = """\
+v -5 0 5
+v 5 0 5
+v 5 0 -5
+v -5 0 -5
+vt 0 0
+vt 1 0
+vt 1 1
+vt 0 1
+f 1/1 2/2 3/3 4/4
+"""
+
+
+@pytest.mark.parametrize("colour", [(0.75, 0.75, 1.0), (0.5, 0.25, 0.8)])
+def test_normal_map_on_a_mesh_follows_its_vt_frame(colour):
+    """A quad in the xz-plane whose vt runs u along +x and v along -z: a constant normal
+    map texel c tilts the normal to 2c - 1 in the frame (+x, -z, +y); a far light up and
+    towards -z (so that the sign of the v axis matters) gives kd (n'.l)."""
+    mesh = _core.Mesh.parse(QUAD, "quad.obj")
+    s = _core.Scene()
+    s.add_mesh_instances(mesh, np.eye(4)[None, :3], np.array([0], np.int32))
+    s.set_materials(np.array([material_row(kd=(1, 1, 1), bump=0)], float))
+    img = np.tile(np.array(colour, np.float32), (4, 4, 1))
+    s.set_textures([texture_dict(levels=[img], normal_map=True)])
+    s.set_lights(np.array([[0, 1e6, -1e6, 1, 1, 1, 1, 0, 0]], float))
+    s.commit()
+    got = render_one(s, eye=(0.5, 3, 0.5), view=(0, -1, 0), up=(0, 0, -1), max_depth=0, background=(0, 0, 0))[0]
+    m = 2 * np.array(colour) - 1
+    n = unit(m[0] * np.array([1, 0, 0]) + m[1] * np.array([0, 0, -1]) + m[2] * np.array([0, 1, 0]))
+    l = unit([0, 1, -1])
+    np.testing.assert_allclose(got, max(n @ l, 0), atol=1e-5)
+    flipped = unit(m[0] * np.array([1, 0, 0]) - m[1] * np.array([0, 0, -1]) + m[2] * np.array([0, 1, 0]))
+    assert abs(flipped @ l - n @ l) > 0.05  # the test tells the v axis's sign
