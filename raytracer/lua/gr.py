@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import sys
 
-from raytracer.lua.values import Args, describe, did_you_mean, is_table
+from raytracer.lua.values import Args, describe, is_table
+from raytracer.lua.values import did_you_mean
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import Material, PointLight
