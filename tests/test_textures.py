@@ -277,3 +277,26 @@ def test_mip_levels_rise_towards_the_horizon(tmp_path):
     level = _core.render_whitted(scene, camera, xy, opts)[0][:, 0]
     assert np.all(np.diff(level) <= 1e-6), level          # rows further down are nearer
     assert level[0] > 3 and level[-1] < 1.5, level
+
+
+def test_solid_textures_move_with_their_object_unless_in_world_space():
+    """An object-space checker is carved through the object: moving and turning the box and
+    the camera together leaves the image as it was. In world space it changes."""
+    from shading_helpers import box_scene, material_row, render_one, rotate_y, translate
+
+    xy = [[x + 0.5, y + 0.5] for y in range(12) for x in range(12)]
+    move = translate(0.37, -0.21, 0.6) @ rotate_y(30)
+
+    def image(world_space: bool, m):
+        tex = texture_dict(kind=1, scale=(4, 4, 4), a=(1, 1, 1), b=(0, 0, 0), world_space=world_space)
+        scene = box_scene([m @ translate(-0.5, -0.5, -0.5)], [material_row(kd=(1, 1, 1), texture=0)], [tex])
+        eye = (m @ [0.2, 0.9, 2.5, 1])[:3]
+        view = (m[:3, :3] @ np.array([-0.1, -0.35, -1.0]))
+        up = m[:3, :3] @ np.array([0, 1.0, 0])
+        return render_one(scene, eye, view, up=up, ambient=(1, 1, 1), max_depth=0, background=(0.5, 0.5, 0.5),
+                          width=12, height=12, film=xy, fovy=40)
+
+    still, moved = image(False, np.eye(4)), image(False, move)
+    assert still.std() > 0.1                   # the checks are in view
+    np.testing.assert_allclose(moved, still, atol=1e-4)
+    assert np.abs(image(True, move) - image(True, np.eye(4))).mean() > 0.05
