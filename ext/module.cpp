@@ -107,6 +107,30 @@ PYBIND11_MODULE(_core, mod) {
                  std::copy(m.mesh().triangles.begin(), m.mesh().triangles.end(), a.mutable_data());
                  return a;
              })
+        .def("with_smooth_normals",
+             [](const MeshShape& m) {
+                 Mesh copy = m.mesh();
+                 {
+                     py::gil_scoped_release nogil;
+                     generate_smooth_normals(copy);
+                 }
+                 return std::make_shared<MeshShape>(std::move(copy));
+             },
+             "A copy whose faces without vn get angle-weighted vertex normals")
+        .def("normals",
+             [](const MeshShape& m) {
+                 size_t n = m.mesh().normals.size() / 3;
+                 Array<float> a({(py::ssize_t)n, (py::ssize_t)3});
+                 std::copy(m.mesh().normals.begin(), m.mesh().normals.end(), a.mutable_data());
+                 return a;
+             })
+        .def("normal_index",
+             [](const MeshShape& m) {
+                 size_t n = m.mesh().normal_index.size() / 3;
+                 Array<uint32_t> a({(py::ssize_t)n, (py::ssize_t)3});
+                 std::copy(m.mesh().normal_index.begin(), m.mesh().normal_index.end(), a.mutable_data());
+                 return a;
+             })
         .def("build", [](MeshShape& m) {
             py::gil_scoped_release nogil;
             m.bvh();
@@ -115,17 +139,75 @@ PYBIND11_MODULE(_core, mod) {
     py::class_<Scene>(mod, "Scene", "Flattened scene: every primitive in one Embree BVH")
         .def(py::init<>())
         .def("add_shapes",
-             [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats) {
+             [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats,
+                py::object params_obj) {
                  auto xf = affines(matrices);
                  if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
                      throw py::value_error("kinds, matrices and materials differ in length");
+                 Array<double> params;
+                 size_t width = 0;
+                 if (!params_obj.is_none()) {
+                     params = py::cast<Array<double>>(params_obj);
+                     if (params.ndim() != 2 || (size_t)params.shape(0) != xf.size())
+                         throw py::value_error("params must have shape (N, P)");
+                     width = (size_t)params.shape(1);
+                 }
                  for (size_t i = 0; i < xf.size(); ++i) {
                      int k = kinds.data()[i];
-                     if (k < 0 || k > 1) throw py::value_error("unknown shape kind " + std::to_string(k));
-                     s.add_analytic((ShapeKind)k, xf[i], mats.data()[i]);
+                     if (k < 0 || k > kLastSimpleShape) throw py::value_error("unknown shape kind " + std::to_string(k));
+                     if ((size_t)shape_param_count((ShapeKind)k) > width)
+                         throw py::value_error("shape kind " + std::to_string(k) + " needs " +
+                                               std::to_string(shape_param_count((ShapeKind)k)) + " params a row");
+                     s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], width ? params.data() + i * width : nullptr);
                  }
              },
-             py::arg("kinds"), py::arg("matrices"), py::arg("materials"))
+             py::arg("kinds"), py::arg("matrices"), py::arg("materials"), py::arg("params") = py::none(),
+             "Analytic shapes; params (N, P) float64 carries a torus's tube radius (column 0) or a quadric's "
+             "a..j and clip box min, max (16 columns)")
+        .def("add_csg",
+             [](Scene& s, const Array<int32_t>& nodes, int root, const Array<int32_t>& leaf_kinds,
+                const Array<double>& leaf_matrices, const Array<int32_t>& leaf_materials,
+                const Array<double>& leaf_params, py::list leaf_meshes, const Array<double>& matrices) {
+                 auto tree = std::make_unique<CsgTree>();
+                 if (nodes.ndim() != 2 || nodes.shape(1) != 3) throw py::value_error("nodes must have shape (K, 3)");
+                 for (py::ssize_t i = 0; i < nodes.shape(0); ++i) {
+                     const int32_t* r = nodes.data() + 3 * i;
+                     tree->nodes.push_back({r[0], r[1], r[2]});
+                 }
+                 tree->root = root;
+                 auto lx = affines(leaf_matrices);
+                 size_t nl = lx.size();
+                 if ((size_t)leaf_kinds.size() != nl || (size_t)leaf_materials.size() != nl ||
+                     (size_t)py::len(leaf_meshes) != nl || leaf_params.ndim() != 2 || (size_t)leaf_params.shape(0) != nl)
+                     throw py::value_error("leaf arrays differ in length");
+                 size_t width = (size_t)leaf_params.shape(1);
+                 for (size_t i = 0; i < nl; ++i) {
+                     CsgLeaf leaf;
+                     int k = leaf_kinds.data()[i];
+                     if (k < -1 || k > kLastSimpleShape) throw py::value_error("unknown leaf kind " + std::to_string(k));
+                     if (k < 0) {
+                         leaf.mesh = leaf_meshes[i].cast<std::shared_ptr<MeshShape>>();
+                     } else {
+                         leaf.kind = (ShapeKind)k;
+                         leaf.params.assign(leaf_params.data() + i * width, leaf_params.data() + (i + 1) * width);
+                     }
+                     leaf.material = leaf_materials.data()[i];
+                     leaf.csg_from_leaf = lx[i];
+                     tree->leaves.push_back(std::move(leaf));
+                 }
+                 auto xf = affines(matrices);
+                 uint32_t id;
+                 {
+                     py::gil_scoped_release nogil;   // builds the leaves' mesh BVHs
+                     id = s.add_csg(std::move(tree));
+                 }
+                 for (const Affine& a : xf) s.add_csg_instance(id, a);
+             },
+             py::arg("nodes"), py::arg("root"), py::arg("leaf_kinds"), py::arg("leaf_matrices"),
+             py::arg("leaf_materials"), py::arg("leaf_params"), py::arg("leaf_meshes"), py::arg("matrices"),
+             "One CSG solid placed at each of `matrices`. nodes rows are (op, a, b): op -1 a leaf (a = leaf "
+             "index), 0 union, 1 intersection, 2 difference of nodes a and b. Leaf kind -1 is a mesh (from "
+             "leaf_meshes); leaf_matrices take each leaf into the solid's frame")
         .def("add_mesh_instances",
              [](Scene& s, std::shared_ptr<MeshShape> mesh, const Array<double>& matrices, const Array<int32_t>& mats) {
                  auto xf = affines(matrices);

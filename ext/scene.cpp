@@ -48,9 +48,28 @@ Scene::~Scene() {
     if (scene_) rtcReleaseScene(scene_);
 }
 
-void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material) {
+void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, const double* params) {
     if (committed_) throw std::logic_error("scene already committed");
-    prims_.push_back({kind, material, w, w.inverse()});
+    AnalyticPrim p{kind, material, w, w.inverse(), (uint32_t)analytic_.params.size()};
+    int k = shape_param_count(kind);
+    if (k > 0) {
+        if (!params) throw std::invalid_argument("shape kind " + std::to_string((int)kind) + " needs parameters");
+        analytic_.params.insert(analytic_.params.end(), params, params + k);
+    }
+    analytic_.prims.push_back(p);
+}
+
+uint32_t Scene::add_csg(std::unique_ptr<CsgTree> tree) {
+    if (committed_) throw std::logic_error("scene already committed");
+    csg_prepare(*tree);
+    analytic_.csg.push_back(std::move(tree));
+    return (uint32_t)analytic_.csg.size() - 1;
+}
+
+void Scene::add_csg_instance(uint32_t tree, const Affine& w) {
+    if (committed_) throw std::logic_error("scene already committed");
+    if (tree >= analytic_.csg.size()) throw std::invalid_argument("no such CSG tree");
+    analytic_.prims.push_back({ShapeKind::Csg, 0, w, w.inverse(), tree});
 }
 
 void Scene::add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& w, int32_t material) {
@@ -61,8 +80,8 @@ void Scene::add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& w,
 void Scene::commit() {
     if (committed_) return;
     RTCDevice dev = embree_device();
-    if (!prims_.empty()) {
-        RTCGeometry g = make_analytic_geometry(dev, prims_);
+    if (!analytic_.prims.empty()) {
+        RTCGeometry g = make_analytic_geometry(dev, analytic_);
         analytic_geom_id_ = rtcAttachGeometry(scene_, g);
         rtcReleaseGeometry(g);
     }
@@ -89,19 +108,19 @@ namespace {
 
 // Texture coordinates of a mesh hit from its `vt` (or the barycentrics where the face has
 // none), and object-space dp/du, dp/dv from the triangle's edges and uv differences.
-void mesh_uv(const Mesh& m, const Hit& h, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
-    const uint32_t* vi = &m.triangles[3 * (size_t)h.prim_id];
+void mesh_uv(const Mesh& m, uint32_t tri, double b1, double b2, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+    const uint32_t* vi = &m.triangles[3 * (size_t)tri];
     auto pos = [&](uint32_t k) { return Vec3(m.positions[3 * k], m.positions[3 * k + 1], m.positions[3 * k + 2]); };
     Vec3 p0 = pos(vi[0]), p1 = pos(vi[1]), p2 = pos(vi[2]);
     double uv[3][2] = {{0, 0}, {1, 0}, {0, 1}};
-    if (!m.texcoord_index.empty() && m.texcoord_index[3 * (size_t)h.prim_id] != kNoIndex) {
-        const uint32_t* ti = &m.texcoord_index[3 * (size_t)h.prim_id];
+    if (!m.texcoord_index.empty() && m.texcoord_index[3 * (size_t)tri] != kNoIndex) {
+        const uint32_t* ti = &m.texcoord_index[3 * (size_t)tri];
         for (int c = 0; c < 3; ++c) {
             uv[c][0] = m.texcoords[2 * ti[c]];
             uv[c][1] = m.texcoords[2 * ti[c] + 1];
         }
     }
-    double b1 = h.u, b2 = h.v, b0 = 1.0 - b1 - b2;
+    double b0 = 1.0 - b1 - b2;
     u = b0 * uv[0][0] + b1 * uv[1][0] + b2 * uv[2][0];
     v = b0 * uv[0][1] + b1 * uv[1][1] + b2 * uv[2][1];
     double du1 = uv[1][0] - uv[0][0], dv1 = uv[1][1] - uv[0][1];
@@ -119,43 +138,107 @@ void mesh_uv(const Mesh& m, const Hit& h, double& u, double& v, Vec3& dpdu, Vec3
     dpdv = (e2 * du1 - e1 * du2) * inv;
 }
 
+
+// Everything of a mesh hit on triangle `tri` at barycentrics (b1, b2) except the
+// geometric normal: material-independent surface data in world space.
+void mesh_surface(const Mesh& m, uint32_t tri, double b1, double b2, const Affine& world_from_object,
+                  const Affine& object_from_world, SurfaceHit& s) {
+    s.p_obj = object_from_world.point(s.p);
+    mesh_uv(m, tri, b1, b2, s.u, s.v, s.dpdu, s.dpdv);
+    s.dpdu = world_from_object.vector(s.dpdu);
+    s.dpdv = world_from_object.vector(s.dpdv);
+    if (!m.normal_index.empty()) {
+        const uint32_t* ni = &m.normal_index[3 * (size_t)tri];
+        if (ni[0] != kNoIndex) {
+            auto nrm = [&](uint32_t k) { return Vec3(m.normals[3 * k], m.normals[3 * k + 1], m.normals[3 * k + 2]); };
+            double w = 1.0 - b1 - b2;
+            Vec3 n = nrm(ni[0]) * w + nrm(ni[1]) * b1 + nrm(ni[2]) * b2;
+            Vec3 nw = normalize(object_from_world.transposed_vector(n));
+            if (dot(nw, nw) > 0.5) s.ns = nw;  // a zero vn falls back to the face normal
+        }
+    }
+}
+
+// Barycentrics (b1, b2) of point p in triangle tri (p in its plane), for a mesh hit that
+// came through CSG, where Embree's own are not kept.
+void barycentrics(const Mesh& m, uint32_t tri, const Vec3& p, double& b1, double& b2) {
+    const uint32_t* vi = &m.triangles[3 * (size_t)tri];
+    auto pos = [&](uint32_t k) { return Vec3(m.positions[3 * k], m.positions[3 * k + 1], m.positions[3 * k + 2]); };
+    Vec3 p0 = pos(vi[0]), e1 = pos(vi[1]) - p0, e2 = pos(vi[2]) - p0, q = p - p0;
+    double d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), q1 = dot(q, e1), q2 = dot(q, e2);
+    double det = d11 * d22 - d12 * d12;
+    if (!(std::fabs(det) > 0)) { b1 = b2 = 0; return; }
+    b1 = (d22 * q1 - d12 * q2) / det;
+    b2 = (d11 * q2 - d12 * q1) / det;
+}
+
+Affine compose(const Affine& a, const Affine& b) {
+    Affine r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) {
+            double x = j == 3 ? a.m[i][3] : 0;
+            for (int k = 0; k < 3; ++k) x += a.m[i][k] * b.m[k][j];
+            r.m[i][j] = x;
+        }
+    return r;
+}
+
 }  // namespace
+
+// A CSG hit: the leaf's material and parameterisation, the result's outward normal
+// (h.ng, already flipped on subtracted surfaces) as the geometric normal.
+void Scene::csg_surface(const AnalyticPrim& prim, const Hit& h, SurfaceHit& s) const {
+    const CsgTree& tree = *analytic_.csg[prim.data];
+    uint32_t code = (uint32_t)h.u;
+    const CsgLeaf& leaf = tree.leaves[code / 2];
+    bool flipped = code & 1;
+    Affine world_from_leaf = compose(prim.world_from_object, leaf.csg_from_leaf);
+    Affine leaf_from_world = compose(leaf.leaf_from_csg, prim.object_from_world);
+    s.material = leaf.material;
+    s.ng = normalize(h.ng);
+    Vec3 outward_leaf = flipped ? -s.ng : s.ng;   // the leaf's own outward side
+    s.ns = s.ng;
+    if (leaf.mesh) {
+        const Mesh& m = leaf.mesh->mesh();
+        uint32_t tri = (uint32_t)h.v;
+        double b1, b2;
+        Vec3 p_leaf = leaf_from_world.point(s.p);
+        barycentrics(m, tri, p_leaf, b1, b2);
+        mesh_surface(m, tri, b1, b2, world_from_leaf, leaf_from_world, s);
+        // An interpolated normal follows the leaf's side; the result's side is s.ng's.
+        if (flipped) s.ns = -s.ns;
+        return;
+    }
+    s.p_obj = leaf_from_world.point(s.p);
+    Vec3 n_leaf = world_from_leaf.transposed_vector(outward_leaf);
+    surface_params(leaf.kind, leaf.params.data(), s.p_obj, n_leaf, s.u, s.v, s.dpdu, s.dpdv);
+    s.dpdu = world_from_leaf.vector(s.dpdu);
+    s.dpdv = world_from_leaf.vector(s.dpdv);
+}
 
 SurfaceHit Scene::surface(const Ray& r, const Hit& h) const {
     SurfaceHit s;
     s.p = r.o + r.d * (double)h.t;
     if (h.inst_id != RTC_INVALID_GEOMETRY_ID) {
         const MeshInstance& inst = instances_[instance_of_geom_[h.inst_id]];
-        const Mesh& m = inst.shape->mesh();
         s.material = inst.material;
         s.ng = normalize(inst.object_from_world.transposed_vector(h.ng));
         s.ns = s.ng;
-        s.p_obj = inst.object_from_world.point(s.p);
-        mesh_uv(m, h, s.u, s.v, s.dpdu, s.dpdv);
-        s.dpdu = inst.world_from_object.vector(s.dpdu);
-        s.dpdv = inst.world_from_object.vector(s.dpdv);
-        if (!m.normal_index.empty()) {
-            const uint32_t* ni = &m.normal_index[3 * (size_t)h.prim_id];
-            if (ni[0] != kNoIndex) {
-                auto nrm = [&](uint32_t k) {
-                    return Vec3(m.normals[3 * k], m.normals[3 * k + 1], m.normals[3 * k + 2]);
-                };
-                double w = 1.0 - h.u - h.v;
-                Vec3 n = nrm(ni[0]) * w + nrm(ni[1]) * (double)h.u + nrm(ni[2]) * (double)h.v;
-                Vec3 nw = normalize(inst.object_from_world.transposed_vector(n));
-                if (dot(nw, nw) > 0.5) s.ns = nw;  // a zero vn falls back to the face normal
-            }
-        }
+        mesh_surface(inst.shape->mesh(), h.prim_id, h.u, h.v, inst.world_from_object, inst.object_from_world, s);
     } else {
-        const AnalyticPrim& prim = prims_[h.prim_id];
-        s.material = prim.material;
-        s.ng = normalize(h.ng);
-        s.ns = s.ng;
-        s.p_obj = prim.object_from_world.point(s.p);
-        Vec3 n_obj = prim.world_from_object.transposed_vector(s.ng);
-        surface_params(prim.kind, s.p_obj, n_obj, s.u, s.v, s.dpdu, s.dpdv);
-        s.dpdu = prim.world_from_object.vector(s.dpdu);
-        s.dpdv = prim.world_from_object.vector(s.dpdv);
+        const AnalyticPrim& prim = analytic_.prims[h.prim_id];
+        if (prim.kind == ShapeKind::Csg) {
+            csg_surface(prim, h, s);
+        } else {
+            s.material = prim.material;
+            s.ng = normalize(h.ng);
+            s.ns = s.ng;
+            s.p_obj = prim.object_from_world.point(s.p);
+            Vec3 n_obj = prim.world_from_object.transposed_vector(s.ng);
+            surface_params(prim.kind, analytic_.params_of(prim), s.p_obj, n_obj, s.u, s.v, s.dpdu, s.dpdv);
+            s.dpdu = prim.world_from_object.vector(s.dpdu);
+            s.dpdv = prim.world_from_object.vector(s.dpdv);
+        }
     }
     // Face the viewer: classic shading uses the side the ray arrives on. Shapes report
     // outward normals, so the flip also says which side the ray came from.

@@ -7,29 +7,15 @@
 #include <memory>
 #include <vector>
 
+#include "csg/csg.h"
 #include "math.h"
 #include "shading/material.h"
 #include "shapes/analytic.h"
 #include "shapes/mesh.h"
+#include "shapes/mesh_shape.h"
 #include "tracing.h"
 
 namespace rt {
-
-RTCDevice embree_device();  // one device for the process
-
-// A mesh with its own BVH, built once however many scenes and instances use it.
-class MeshShape {
-public:
-    explicit MeshShape(Mesh m);
-    ~MeshShape();
-    MeshShape(const MeshShape&) = delete;
-    MeshShape& operator=(const MeshShape&) = delete;
-    const Mesh& mesh() const { return mesh_; }
-    RTCScene bvh();  // built on first use
-private:
-    Mesh mesh_;
-    RTCScene bvh_ = nullptr;
-};
 
 struct MeshInstance {
     std::shared_ptr<MeshShape> shape;
@@ -58,7 +44,12 @@ public:
     Scene(const Scene&) = delete;
     Scene& operator=(const Scene&) = delete;
 
-    void add_analytic(ShapeKind kind, const Affine& world_from_object, int32_t material);
+    // params: shape_param_count(kind) doubles (torus radius, quadric coefficients), or null.
+    void add_analytic(ShapeKind kind, const Affine& world_from_object, int32_t material,
+                      const double* params = nullptr);
+    // A CSG solid, placed by add_csg_instance (as often as the DAG reaches it); returns its id.
+    uint32_t add_csg(std::unique_ptr<CsgTree> tree);
+    void add_csg_instance(uint32_t tree, const Affine& world_from_object);
     void add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& world_from_object, int32_t material);
     void commit();
 
@@ -66,14 +57,15 @@ public:
     std::vector<PointLight> lights;
 
     RTCScene handle() const { return scene_; }
-    size_t analytic_count() const { return prims_.size(); }
+    size_t analytic_count() const { return analytic_.prims.size(); }
     size_t instance_count() const { return instances_.size(); }
     // Turns an Embree hit of ray r into a world-space surface point.
     SurfaceHit surface(const Ray& r, const Hit& h) const;
 
 private:
+    void csg_surface(const AnalyticPrim& prim, const Hit& h, SurfaceHit& s) const;
     RTCScene scene_ = nullptr;
-    std::vector<AnalyticPrim> prims_;
+    AnalyticSet analytic_;
     std::vector<MeshInstance> instances_;
     unsigned analytic_geom_id_ = RTC_INVALID_GEOMETRY_ID;
     std::vector<int32_t> instance_of_geom_;  // top-level geomID -> index in instances_, or -1

@@ -74,7 +74,10 @@ def build_core_scene(job: RenderJob) -> "_core.Scene":
     flat = job.flat
     scene = _core.Scene()
     if len(flat.shape_kinds):
-        scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials)
+        scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials, flat.shape_params)
+    for c in flat.csg_groups:
+        scene.add_csg(c.nodes, c.root, c.leaf_kinds, c.leaf_matrices, c.leaf_materials, c.leaf_params,
+                      c.leaf_meshes, c.matrices)
     for g in flat.mesh_groups:
         scene.add_mesh_instances(g.mesh, g.matrices, g.materials)
     scene.set_materials(flat.material_rows())

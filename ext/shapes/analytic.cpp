@@ -1,33 +1,101 @@
 #include "shapes/analytic.h"
 
+#include "csg/csg.h"
 #include "shapes/box.h"
+#include "shapes/cone.h"
+#include "shapes/cylinder.h"
+#include "shapes/disc.h"
+#include "shapes/plane.h"
+#include "shapes/quadric.h"
+#include "shapes/rectangle.h"
 #include "shapes/sphere.h"
+#include "shapes/torus.h"
 
 namespace rt {
 
-bool intersect_prim(const AnalyticPrim& prim, const Vec3& o, const Vec3& d, double tmin, double tmax, double& t,
-                    Vec3& n) {
+AnalyticSet::AnalyticSet() = default;
+AnalyticSet::~AnalyticSet() = default;
+
+int shape_param_count(ShapeKind kind) {
+    switch (kind) {
+        case ShapeKind::Torus: return 1;
+        case ShapeKind::Quadric: return kQuadricParams;
+        default: return 0;
+    }
+}
+
+bool shape_is_solid(ShapeKind kind) {
+    switch (kind) {
+        case ShapeKind::Disc:
+        case ShapeKind::Rectangle:
+        case ShapeKind::Csg: return false;
+        default: return true;
+    }
+}
+
+bool intersect_prim(const AnalyticSet& set, const AnalyticPrim& prim, const Vec3& o, const Vec3& d, double tmin,
+                    double tmax, double& t, Vec3& n, SubHit& sub) {
+    const double* q = set.params_of(prim);
+    Crossing c[kMaxCrossings];
     switch (prim.kind) {
         case ShapeKind::Sphere: return intersect_unit_sphere(o, d, tmin, tmax, t, n);
         case ShapeKind::Box: return intersect_unit_box(o, d, tmin, tmax, t, n);
+        case ShapeKind::Cylinder: return first_in_range(c, cylinder_crossings(o, d, c), tmin, tmax, t, n);
+        case ShapeKind::Cone: return first_in_range(c, cone_crossings(o, d, c), tmin, tmax, t, n);
+        case ShapeKind::Torus: return first_in_range(c, torus_crossings(q[0], o, d, c), tmin, tmax, t, n);
+        case ShapeKind::Disc: return intersect_disc(o, d, tmin, tmax, t, n);
+        case ShapeKind::Rectangle: return intersect_rectangle(o, d, tmin, tmax, t, n);
+        case ShapeKind::Plane: return intersect_plane(o, d, tmin, tmax, t, n);
+        case ShapeKind::Quadric: return intersect_quadric(q, o, d, tmin, tmax, t, n);
+        case ShapeKind::Csg: return csg_intersect(*set.csg[prim.data], o, d, tmin, tmax, t, n, sub);
     }
     return false;
 }
 
-void surface_params(ShapeKind kind, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+void surface_params(ShapeKind kind, const double* q, const Vec3& p, const Vec3& n, double& u, double& v,
+                    Vec3& dpdu, Vec3& dpdv) {
     switch (kind) {
         case ShapeKind::Sphere: sphere_uv(p, u, v, dpdu, dpdv); return;
         case ShapeKind::Box: box_uv(p, n, u, v, dpdu, dpdv); return;
+        case ShapeKind::Cylinder: cylinder_uv(p, n, u, v, dpdu, dpdv); return;
+        case ShapeKind::Cone: cone_uv(p, n, u, v, dpdu, dpdv); return;
+        case ShapeKind::Torus: torus_uv(q[0], p, u, v, dpdu, dpdv); return;
+        case ShapeKind::Disc: disc_uv(p, u, v, dpdu, dpdv); return;
+        case ShapeKind::Rectangle: rectangle_uv(p, u, v, dpdu, dpdv); return;
+        case ShapeKind::Plane: plane_uv(p, u, v, dpdu, dpdv); return;
+        case ShapeKind::Quadric: quadric_uv(q, p, n, u, v, dpdu, dpdv); return;
+        case ShapeKind::Csg: return;   // the leaf's own parameterisation applies (scene.cpp)
+    }
+}
+
+void shape_object_bounds(ShapeKind kind, const double* q, Vec3& lo, Vec3& hi) {
+    switch (kind) {
+        case ShapeKind::Box: lo = Vec3(0, 0, 0); hi = Vec3(1, 1, 1); return;
+        case ShapeKind::Torus: {
+            double r = q[0];
+            lo = Vec3(-1 - r, -r, -1 - r); hi = Vec3(1 + r, r, 1 + r);
+            return;
+        }
+        case ShapeKind::Disc:
+        case ShapeKind::Rectangle: lo = Vec3(-1, 0, -1); hi = Vec3(1, 0, 1); return;
+        case ShapeKind::Plane: lo = Vec3(-kPlaneExtent, 0, -kPlaneExtent); hi = Vec3(kPlaneExtent, 0, kPlaneExtent); return;
+        case ShapeKind::Quadric: lo = Vec3(q[10], q[11], q[12]); hi = Vec3(q[13], q[14], q[15]); return;
+        default: lo = Vec3(-1, -1, -1); hi = Vec3(1, 1, 1); return;   // sphere, cylinder, cone
     }
 }
 
 namespace {
 
 void bounds_fn(const RTCBoundsFunctionArguments* args) {
-    auto& prims = *static_cast<const std::vector<AnalyticPrim>*>(args->geometryUserPtr);
-    const AnalyticPrim& p = prims[args->primID];
-    Vec3 lo = p.kind == ShapeKind::Sphere ? Vec3(-1, -1, -1) : Vec3(0, 0, 0);
-    Vec3 hi(1, 1, 1);
+    auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
+    const AnalyticPrim& p = set.prims[args->primID];
+    Vec3 lo, hi;
+    if (p.kind == ShapeKind::Csg) {
+        lo = set.csg[p.data]->bounds.lo;
+        hi = set.csg[p.data]->bounds.hi;
+    } else {
+        shape_object_bounds(p.kind, set.params_of(p), lo, hi);
+    }
     Bounds3 b = transform_bounds(p.world_from_object, lo, hi);
     // Widen by a relative margin so float rounding never clips a hit off the box.
     double pad = 1e-6 * std::max(max_abs(b.lo), max_abs(b.hi));
@@ -47,9 +115,13 @@ inline void object_ray(const AnalyticPrim& p, RTCRayN* ray, unsigned N, unsigned
     d = p.object_from_world.vector(dw);
 }
 
+// A CSG hit's part rides in the hit's u and v (unused by analytic shapes) as exact
+// float integers: u = leaf * 2 + flipped, v = the mesh triangle (exact below 2^24).
+inline float as_float(uint32_t x) { return (float)x; }
+
 void intersect_fn(const RTCIntersectFunctionNArguments* args) {
-    auto& prims = *static_cast<const std::vector<AnalyticPrim>*>(args->geometryUserPtr);
-    const AnalyticPrim& p = prims[args->primID];
+    auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
+    const AnalyticPrim& p = set.prims[args->primID];
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
     RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
     for (unsigned i = 0; i < args->N; ++i) {
@@ -57,14 +129,16 @@ void intersect_fn(const RTCIntersectFunctionNArguments* args) {
         Vec3 o, d, n;
         object_ray(p, ray, args->N, i, o, d);
         double t;
-        if (!intersect_prim(p, o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), t, n)) continue;
+        SubHit sub;
+        if (!intersect_prim(set, p, o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), t, n, sub))
+            continue;
         Vec3 nw = world_normal(p, n);
         RTCRayN_tfar(ray, args->N, i) = (float)t;
         RTCHitN_Ng_x(hit, args->N, i) = (float)nw.x;
         RTCHitN_Ng_y(hit, args->N, i) = (float)nw.y;
         RTCHitN_Ng_z(hit, args->N, i) = (float)nw.z;
-        RTCHitN_u(hit, args->N, i) = 0.0f;
-        RTCHitN_v(hit, args->N, i) = 0.0f;
+        RTCHitN_u(hit, args->N, i) = as_float(sub.leaf * 2 + (sub.flipped ? 1 : 0));
+        RTCHitN_v(hit, args->N, i) = as_float(sub.triangle);
         RTCHitN_primID(hit, args->N, i) = args->primID;
         RTCHitN_geomID(hit, args->N, i) = args->geomID;
         RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
@@ -72,24 +146,26 @@ void intersect_fn(const RTCIntersectFunctionNArguments* args) {
 }
 
 void occluded_fn(const RTCOccludedFunctionNArguments* args) {
-    auto& prims = *static_cast<const std::vector<AnalyticPrim>*>(args->geometryUserPtr);
-    const AnalyticPrim& p = prims[args->primID];
+    auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
+    const AnalyticPrim& p = set.prims[args->primID];
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
         Vec3 o, d, n;
         object_ray(p, args->ray, args->N, i, o, d);
         double t;
-        if (intersect_prim(p, o, d, RTCRayN_tnear(args->ray, args->N, i), RTCRayN_tfar(args->ray, args->N, i), t, n))
+        SubHit sub;
+        if (intersect_prim(set, p, o, d, RTCRayN_tnear(args->ray, args->N, i), RTCRayN_tfar(args->ray, args->N, i), t,
+                           n, sub))
             RTCRayN_tfar(args->ray, args->N, i) = -INFINITY;
     }
 }
 
 }  // namespace
 
-RTCGeometry make_analytic_geometry(RTCDevice device, const std::vector<AnalyticPrim>& prims) {
+RTCGeometry make_analytic_geometry(RTCDevice device, const AnalyticSet& set) {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-    rtcSetGeometryUserPrimitiveCount(g, (unsigned)prims.size());
-    rtcSetGeometryUserData(g, (void*)&prims);
+    rtcSetGeometryUserPrimitiveCount(g, (unsigned)set.prims.size());
+    rtcSetGeometryUserData(g, (void*)&set);
     rtcSetGeometryBoundsFunction(g, bounds_fn, nullptr);
     rtcSetGeometryIntersectFunction(g, intersect_fn);
     rtcSetGeometryOccludedFunction(g, occluded_fn);

@@ -1,38 +1,76 @@
-// All analytic primitives of a scene (spheres, boxes, ...) as ONE Embree user geometry in
-// the top-level scene: Embree's BVH holds them beside the mesh instances, and the callbacks
-// below solve each shape exactly in its object frame, in double precision.
+// All analytic primitives of a scene (spheres, boxes, cylinders, ..., CSG solids) as ONE
+// Embree user geometry in the top-level scene: Embree's BVH holds them beside the mesh
+// instances, and the callbacks below solve each shape exactly in its object frame, in
+// double precision. One file per shape in this directory holds its maths.
 #pragma once
 #include <embree3/rtcore.h>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "math.h"
 
 namespace rt {
 
-enum class ShapeKind : int32_t { Sphere = 0, Box = 1 };
+// The values are the ones Python sends (raytracer/scene/nodes.py CORE_SHAPE_KIND).
+enum class ShapeKind : int32_t {
+    Sphere = 0, Box = 1, Cylinder = 2, Cone = 3, Torus = 4, Disc = 5, Rectangle = 6, Plane = 7, Quadric = 8,
+    Csg = 9,  // a CSG solid: its leaves are solved inside (csg/csg.h)
+};
+constexpr int32_t kLastSimpleShape = 8;  // add_shapes takes kinds 0..8
+
+// Doubles of per-primitive parameters a kind needs (torus: tube radius; quadric: 10
+// coefficients and its clip box).
+int shape_param_count(ShapeKind kind);
+// Whether a kind bounds a solid CSG can use (disc and rectangle do not).
+bool shape_is_solid(ShapeKind kind);
 
 struct AnalyticPrim {
     ShapeKind kind;
     int32_t material;
     Affine world_from_object;
     Affine object_from_world;
+    uint32_t data = 0;   // offset of its parameters in AnalyticSet::params, or its CSG tree
 };
 
-// Object-space intersection of one primitive; n_obj is the unnormalised object normal.
-bool intersect_prim(const AnalyticPrim& prim, const Vec3& o_obj, const Vec3& d_obj, double tmin, double tmax,
-                    double& t, Vec3& n_obj);
+struct CsgTree;
+
+// What the user geometry's callbacks read: the primitives and what they point into.
+struct AnalyticSet {
+    AnalyticSet();
+    ~AnalyticSet();
+    std::vector<AnalyticPrim> prims;
+    std::vector<double> params;
+    std::vector<std::unique_ptr<CsgTree>> csg;
+    const double* params_of(const AnalyticPrim& p) const { return params.empty() ? nullptr : &params[p.data]; }
+};
+
+// Which part of a CSG solid a hit is on (zero for other shapes): the leaf, whether its
+// normal was flipped (a subtracted surface), and the triangle for a mesh leaf.
+struct SubHit {
+    uint32_t leaf = 0;
+    bool flipped = false;
+    uint32_t triangle = 0;
+};
+
+// Object-space nearest hit of one primitive in (tmin, tmax); n_obj is the unnormalised
+// outward object normal (for CSG, in the solid's frame, already flipped where subtracted).
+bool intersect_prim(const AnalyticSet& set, const AnalyticPrim& prim, const Vec3& o_obj, const Vec3& d_obj,
+                    double tmin, double tmax, double& t, Vec3& n_obj, SubHit& sub);
 // Texture coordinates and object-space derivatives dp/du, dp/dv at an object-space point
 // on the shape; n_obj is the outward object normal there (it tells a box which face).
-void surface_params(ShapeKind kind, const Vec3& p_obj, const Vec3& n_obj, double& u, double& v, Vec3& dpdu,
-                    Vec3& dpdv);
+void surface_params(ShapeKind kind, const double* params, const Vec3& p_obj, const Vec3& n_obj, double& u,
+                    double& v, Vec3& dpdu, Vec3& dpdv);
+// Object-space bounds of a simple kind (the plane's: kPlaneExtent square, see plane.h).
+void shape_object_bounds(ShapeKind kind, const double* params, Vec3& lo, Vec3& hi);
+
 // World-space unit normal from an object-space normal (inverse transpose).
 inline Vec3 world_normal(const AnalyticPrim& prim, const Vec3& n_obj) {
     return normalize(prim.object_from_world.transposed_vector(n_obj));
 }
 
-// Creates the user geometry over `prims` (which must outlive it) on `device`.
-RTCGeometry make_analytic_geometry(RTCDevice device, const std::vector<AnalyticPrim>& prims);
+// Creates the user geometry over `set` (which must outlive it) on `device`.
+RTCGeometry make_analytic_geometry(RTCDevice device, const AnalyticSet& set);
 
 }  // namespace rt

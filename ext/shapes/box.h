@@ -2,6 +2,7 @@
 // and size go into its matrix.
 #pragma once
 #include "math.h"
+#include "shapes/crossing.h"
 
 namespace rt {
 
@@ -35,6 +36,22 @@ inline bool intersect_unit_box(const Vec3& o, const Vec3& d, double tmin, double
     t_hit = t;
     n_obj = Vec3(axis == 0 ? sign : 0, axis == 1 ? sign : 0, axis == 2 ? sign : 0);
     return true;
+}
+
+// Entry and exit of the line o + t d through the unit cube (CSG); returns the count.
+inline int unit_box_crossings(const Vec3& o, const Vec3& d, Crossing* out) {
+    double t_in = -INFINITY, t_out = INFINITY;
+    Vec3 n_in, n_out;
+    for (int a = 0; a < 3; ++a) {
+        double t0, t1, s0, s1;
+        if (!slab_interval(o[a], d[a], 0.0, 1.0, t0, t1, s0, s1)) return 0;
+        if (t0 > t_in) { t_in = t0; n_in = Vec3(a == 0 ? s0 : 0, a == 1 ? s0 : 0, a == 2 ? s0 : 0); }
+        if (t1 < t_out) { t_out = t1; n_out = Vec3(a == 0 ? s1 : 0, a == 1 ? s1 : 0, a == 2 ? s1 : 0); }
+    }
+    if (!(t_in <= t_out) || !std::isfinite(t_in)) return 0;
+    out[0] = {t_in, n_in, true};
+    out[1] = {t_out, n_out, false};
+    return 2;
 }
 
 // One copy of the texture on every face, upright and unmirrored seen from outside; the

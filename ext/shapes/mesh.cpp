@@ -202,4 +202,34 @@ Mesh load_obj(const std::string& path) {
     return parse_obj(text, path);
 }
 
+void generate_smooth_normals(Mesh& m) {
+    size_t nv = m.vertex_count(), nt = m.triangle_count();
+    std::vector<double> acc(3 * nv, 0.0);
+    auto pos = [&](uint32_t k) { return Vec3(m.positions[3 * k], m.positions[3 * k + 1], m.positions[3 * k + 2]); };
+    for (size_t t = 0; t < nt; ++t) {
+        const uint32_t* v = &m.triangles[3 * t];
+        Vec3 p[3] = {pos(v[0]), pos(v[1]), pos(v[2])};
+        Vec3 n = normalize(cross(p[1] - p[0], p[2] - p[0]));
+        if (!(dot(n, n) > 0.5)) continue;   // degenerate: no direction to give
+        for (int c = 0; c < 3; ++c) {
+            Vec3 e1 = normalize(p[(c + 1) % 3] - p[c]), e2 = normalize(p[(c + 2) % 3] - p[c]);
+            double angle = std::acos(std::clamp(dot(e1, e2), -1.0, 1.0));
+            for (int a = 0; a < 3; ++a) acc[3 * v[c] + a] += angle * n[a];
+        }
+    }
+    // The generated normals go after any `vn` of the file; faces that had theirs keep them.
+    uint32_t base = (uint32_t)(m.normals.size() / 3);
+    for (size_t k = 0; k < nv; ++k) {
+        Vec3 n = normalize(Vec3(acc[3 * k], acc[3 * k + 1], acc[3 * k + 2]));
+        m.normals.push_back((float)n.x);
+        m.normals.push_back((float)n.y);
+        m.normals.push_back((float)n.z);
+    }
+    if (m.normal_index.empty()) m.normal_index.assign(3 * nt, kNoIndex);
+    for (size_t t = 0; t < nt; ++t) {
+        if (m.normal_index[3 * t] != kNoIndex) continue;
+        for (int c = 0; c < 3; ++c) m.normal_index[3 * t + c] = base + m.triangles[3 * t + c];
+    }
+}
+
 }  // namespace rt

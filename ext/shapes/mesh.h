@@ -41,5 +41,9 @@ struct Mesh {
 Mesh load_obj(const std::string& path);
 // The same parser over text in memory (tests, generated meshes).
 Mesh parse_obj(const std::string& text, const std::string& name);
+// Gives every face without `vn` interpolated vertex normals: at each vertex the unit face
+// normals of the faces around it, each weighted by the face's angle at that vertex (so a
+// vertex's normal does not depend on how its faces were cut into triangles).
+void generate_smooth_normals(Mesh& mesh);
 
 }  // namespace rt

@@ -2,6 +2,7 @@
 // both become this shape; an nh_sphere's centre and radius go into its matrix.
 #pragma once
 #include "math.h"
+#include "shapes/crossing.h"
 
 namespace rt {
 
@@ -24,6 +25,15 @@ inline bool intersect_unit_sphere(const Vec3& o, const Vec3& d, double tmin, dou
     t_hit = t;
     n_obj = o + d * t;
     return true;
+}
+
+// Both crossings of the line o + t d with the unit sphere (CSG); returns the count.
+inline int unit_sphere_crossings(const Vec3& o, const Vec3& d, Crossing* out) {
+    double t0, t1;
+    if (solve_quadratic_half(dot(d, d), dot(o, d), dot(o, o) - 1.0, t0, t1) != 2) return 0;
+    out[0] = {t0, o + d * t0, true};
+    out[1] = {t1, o + d * t1, false};
+    return 2;
 }
 
 // Latitude/longitude coordinates: u = 0.5 + atan2(x, z) / 2pi (u = 0.5 faces +z, towards a

@@ -9,13 +9,17 @@ from raytracer.lua.values import Args, describe, is_table
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import Material, PointLight
-from raytracer.scene.nodes import BOX, MESH, SPHERE, GeometryNode, JointNode, Node, Where
+from raytracer.scene.nodes import (BOX, CONE, CYLINDER, DISC, MESH, NOT_SOLID, PLANE, QUADRIC, RECTANGLE, SPHERE,
+                                   TORUS, CsgNode, GeometryNode, JointNode, Node, Where)
 from raytracer.scene.transforms import rotation, scaling, translation
 
 IMAGE_SUFFIXES = (".png", ".exr")
 RENDER_OPTIONS = {"spp": "samples per pixel", "seed": "random seed", "max_depth": "mirror bounces",
                   "background": "background colour"}
 MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect")
+MESH_OPTIONS = {"smooth": "generate smooth vertex normals for faces without vn"}
+QUADRIC_COEFFICIENTS = tuple("abcdefghij")   # a x^2 + b y^2 + c z^2 + d xy + e xz + f yz + g x + h y + i z + j
+DEFAULT_TORUS_RADIUS = 0.25
 
 
 class GrBindings:
@@ -54,6 +58,8 @@ class GrBindings:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
         names = ["node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate"]
+        names += ["cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric",
+                  "union", "intersection", "difference"]
         return {n: getattr(self, "gr_" + n) for n in names}
 
     # -- constructors --------------------------------------------------------------------
@@ -95,12 +101,89 @@ class GrBindings:
             raise a.fail(f"argument 3 (size): positive number expected, got {s:g}")
         return self._new(GeometryNode(nm, w, shape=BOX, shape_matrix=translation(*c) @ scaling(s, s, s)))
 
-    def gr_mesh(self, w: Where, name=None, filename=None, *extra):
+    def gr_mesh(self, w: Where, name=None, filename=None, options=None, *extra):
         a = Args(w, "gr.mesh")
         nm = a.string(name, "argument 1 (name)")
         fn = a.string(filename, "argument 2 (OBJ file name)")
-        mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w)
+        smooth = False
+        if options is not None:
+            f = a.fields(options, MESH_OPTIONS, "argument 3 (options)")
+            if "smooth" in f:
+                if not isinstance(f["smooth"], bool):
+                    raise a.fail(f"options.smooth: true or false expected, got {describe(f['smooth'])}")
+                smooth = f["smooth"]
+        mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w, smooth=smooth)
         return self._new(GeometryNode(nm, w, shape=MESH, mesh=mesh, mesh_path=fn))
+
+    # -- modelling primitives and CSG (gr-api.md "Modelling") ------------------------------
+    def _unit_shape(self, w: Where, fn: str, shape: str, name) -> int:
+        a = Args(w, fn)
+        return self._new(GeometryNode(a.string(name, "argument 1 (name)"), w, shape=shape))
+
+    def gr_cylinder(self, w: Where, name=None, *extra):
+        return self._unit_shape(w, "gr.cylinder", CYLINDER, name)
+
+    def gr_cone(self, w: Where, name=None, *extra):
+        return self._unit_shape(w, "gr.cone", CONE, name)
+
+    def gr_disc(self, w: Where, name=None, *extra):
+        return self._unit_shape(w, "gr.disc", DISC, name)
+
+    def gr_rectangle(self, w: Where, name=None, *extra):
+        return self._unit_shape(w, "gr.rectangle", RECTANGLE, name)
+
+    def gr_plane(self, w: Where, name=None, *extra):
+        return self._unit_shape(w, "gr.plane", PLANE, name)
+
+    def gr_torus(self, w: Where, name=None, r=None, *extra):
+        a = Args(w, "gr.torus")
+        nm = a.string(name, "argument 1 (name)")
+        tube = DEFAULT_TORUS_RADIUS if r is None else a.number(r, "argument 2 (tube radius)")
+        if tube <= 0:
+            raise a.fail(f"argument 2 (tube radius): positive number expected, got {tube:g}")
+        return self._new(GeometryNode(nm, w, shape=TORUS, shape_params=(tube,)))
+
+    def gr_quadric(self, w: Where, name=None, coefficients=None, box=None, *extra):
+        a = Args(w, "gr.quadric")
+        nm = a.string(name, "argument 1 (name)")
+        f = a.fields(coefficients, dict.fromkeys(QUADRIC_COEFFICIENTS), "argument 2 (coefficients {a=, ..., j=})")
+        q = [a.number(f[k], f"coefficient {k}") if k in f else 0.0 for k in QUADRIC_COEFFICIENTS]
+        if not any(q[:9]):
+            raise a.fail("argument 2 (coefficients): at least one of a..i non-zero expected, got only j "
+                         "(that is no surface)")
+        lo, hi = (-1.0, -1.0, -1.0), (1.0, 1.0, 1.0)
+        if box is not None:
+            b = a.fields(box, {"min": 0, "max": 0}, "argument 3 (clip box {min=, max=})")
+            lo = a.tuple(b["min"], 3, "box.min") if "min" in b else lo
+            hi = a.tuple(b["max"], 3, "box.max") if "max" in b else hi
+            if not all(x < y for x, y in zip(lo, hi)):
+                raise a.fail(f"argument 3 (clip box): min < max on every axis expected, got "
+                             f"min {{{', '.join(f'{x:g}' for x in lo)}}}, max {{{', '.join(f'{x:g}' for x in hi)}}}")
+        return self._new(GeometryNode(nm, w, shape=QUADRIC, shape_params=(*q, *lo, *hi)))
+
+    def _csg(self, w: Where, op: str, name, left, right, extra):
+        a = Args(w, "gr." + op)
+        if extra:
+            raise a.fail(f"two operands expected (gr.{op}(a, b) or gr.{op}(name, a, b)), got {2 + int(extra)}")
+        nm = op if name is None else a.string(name, "argument 1 (name)")
+        first = 1 if name is None else 2
+        operands = []
+        for i, ref in enumerate((left, right)):
+            n = self._obj(a, ref, Node, f"argument {first + i} (operand {i + 1})", "node")
+            if isinstance(n, GeometryNode) and n.shape in NOT_SOLID:
+                raise a.fail(f"argument {first + i} (operand {i + 1}): a solid expected, got the {n.shape} "
+                             f"'{n.name}', which bounds no volume (use a thin box or cylinder)")
+            operands.append(n)
+        return self._new(CsgNode(nm, w, op=op, operands=tuple(operands)))
+
+    def gr_union(self, w: Where, name=None, left=None, right=None, extra=0, *rest):
+        return self._csg(w, "union", name, left, right, extra)
+
+    def gr_intersection(self, w: Where, name=None, left=None, right=None, extra=0, *rest):
+        return self._csg(w, "intersection", name, left, right, extra)
+
+    def gr_difference(self, w: Where, name=None, left=None, right=None, extra=0, *rest):
+        return self._csg(w, "difference", name, left, right, extra)
 
     def gr_material(self, w: Where, kd=None, ks=None, p=None, reflect=None, *extra):
         a = Args(w, "gr.material")
@@ -137,6 +220,9 @@ class GrBindings:
             raise a.fail(f"argument 1 (child): node expected, got nil (to add a child to '{p.name}', "
                          "call parent:add_child(child), with a colon)")
         c = self._obj(a, child, Node, "argument 1 (child)", "node")
+        if isinstance(p, CsgNode):
+            raise a.fail(f"the CSG node '{p.name}' takes no children (its solid is made of its operands; "
+                         "put it under a gr.node to group it with others)")
         p.children.append((c, w))
 
     def gr_set_material(self, w: Where, node=None, material=None, *extra):

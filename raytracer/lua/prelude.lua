@@ -100,6 +100,28 @@ node_ctor('cube', true)
 node_ctor('nh_sphere', true)
 node_ctor('nh_box', true)
 node_ctor('mesh', true)
+-- Modelling primitives and CSG (gr-api.md "Modelling").
+for _, name in ipairs({ 'cylinder', 'cone', 'torus', 'disc', 'rectangle', 'plane', 'quadric' }) do
+  node_ctor(name, true)
+end
+-- gr.union(a, b) or gr.union(name, a, b): a leading string is the name, the rest operands.
+for _, op in ipairs({ 'union', 'intersection', 'difference' }) do
+  local f = py[op]
+  gr[op] = function(...)
+    local src, line = where()
+    local n, first = select('#', ...), ...
+    local name, a, b, extra
+    if type(first) == 'string' then
+      a, b = select(2, ...)
+      name, extra = first, n - 3
+    else
+      a, b = ...
+      extra = n - 2
+    end
+    if extra < 0 then extra = 0 end
+    return wrap(call(f, src, line, name, ref(a), ref(b), extra), geometry_mt, 'geometry node')
+  end
+end
 
 function gr.material(...)
   local src, line = where()

@@ -21,10 +21,13 @@ def asset_search_path(extra: list[str] | None = None) -> list[Path]:
 # Parsed meshes shared by every AssetCache of the process, keyed by resolved path, size and
 # modification time (an edited file is parsed again). clear_mesh_cache() empties it.
 _MESHES: dict[tuple[str, int, int], object] = {}
+# Smoothed copies, keyed by the parsed mesh they were made from (kept alive beside it).
+_SMOOTHED: dict[tuple[str, int], tuple[object, object]] = {}
 
 
 def clear_mesh_cache() -> None:
     _MESHES.clear()
+    _SMOOTHED.clear()
 
 
 class AssetCache:
@@ -50,7 +53,18 @@ class AssetCache:
                 return cand, looked
         return None, looked
 
-    def mesh(self, name: str, scene_dirs: list[Path], where: Where):
+    def mesh(self, name: str, scene_dirs: list[Path], where: Where, smooth: bool = False):
+        """The parsed mesh; `smooth` gives faces without vn generated vertex normals (a
+        separate cache entry: the same file may be used both ways)."""
+        base = self._parsed(name, scene_dirs, where)
+        if not smooth:
+            return base
+        key = ("smooth", id(base))
+        if key not in _SMOOTHED or _SMOOTHED[key][0] is not base:
+            _SMOOTHED[key] = (base, base.with_smooth_normals())
+        return _SMOOTHED[key][1]
+
+    def _parsed(self, name: str, scene_dirs: list[Path], where: Where):
         path, looked = self.find(name, scene_dirs)
         if path is None:
             places = ", ".join(str(x.parent) for x in looked)

@@ -14,7 +14,8 @@ import numpy as np
 
 from raytracer.errors import SceneError
 from raytracer.scene.materials import MATERIAL_ROW_FIELDS, Material, surface_material
-from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, MESH, GeometryNode, Node, Where
+from raytracer.scene.csg import CsgGroup, csg_tree
+from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, CSG, MESH, GeometryNode, Node, Where
 from raytracer.scene.transforms import scaling, translation
 
 MAX_INSTANCES = 10_000_000   # about 1 GiB of matrices in Python and again in the core
@@ -34,10 +35,13 @@ class FlatScene:
     shape_materials: np.ndarray  # (N,) int32
     mesh_groups: list[MeshGroup] = field(default_factory=list)
     materials: list[Material] = field(default_factory=list)
+    shape_params: np.ndarray | None = None   # (N, P) float64 (torus radius, quadric), or None
+    csg_groups: list[CsgGroup] = field(default_factory=list)
 
     @property
     def instance_count(self) -> int:
-        return len(self.shape_kinds) + sum(len(g.materials) for g in self.mesh_groups)
+        return (len(self.shape_kinds) + sum(len(g.materials) for g in self.mesh_groups)
+                + sum(len(g.matrices) for g in self.csg_groups))
 
     def material_rows(self) -> np.ndarray:
         return np.array([m.row() for m in self.materials], dtype=np.float64).reshape(-1, MATERIAL_ROW_FIELDS)
@@ -114,17 +118,25 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
     incoming: dict[int, list[np.ndarray]] = {id(root): [np.eye(4)[None]]}
     materials: list[Material] = []
     material_index: dict[int, int] = {}
-    kinds, shape_mats, shape_material = [], [], []
+    kinds, shape_mats, shape_material, shape_params = [], [], [], []
     groups: dict[int, tuple[object, list[np.ndarray], list[np.ndarray]]] = {}
+    csg_groups: list[CsgGroup] = []
+
+    def index_of(m: Material) -> int:
+        if id(m) not in material_index:
+            material_index[id(m)] = len(materials)
+            materials.append(m)
+        return material_index[id(m)]
+
     for node in order:
         parts = incoming.pop(id(node))
         parent_worlds = parts[0] if len(parts) == 1 else np.concatenate(parts)
-        if node.is_geometry:
-            m = surface_material(node)
-            if id(m) not in material_index:
-                material_index[id(m)] = len(materials)
-                materials.append(m)
-            mat_ids = np.full(len(parent_worlds), material_index[id(m)], dtype=np.int32)
+        if node.is_geometry and node.shape == CSG:
+            world = (parent_worlds @ node.matrix)[:, :3]
+            _check_invertible(world, node)
+            csg_groups.append(csg_tree(node, index_of, bounds, _bounds_box, world))
+        elif node.is_geometry:
+            mat_ids = np.full(len(parent_worlds), index_of(surface_material(node)), dtype=np.int32)
             if node.shape == MESH and not bounds:
                 world = (parent_worlds @ node.matrix)[:, :3]
                 _check_invertible(world, node)
@@ -139,6 +151,7 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
                 kinds.append(np.full(len(world), CORE_SHAPE_KIND[shape], dtype=np.int32))
                 shape_mats.append(world)
                 shape_material.append(mat_ids)
+                shape_params.append((len(world), node.shape_params if node.shape != MESH else ()))
         if node.children:
             child_worlds = parent_worlds @ node.local_for_children()
             for child, _ in node.children:
@@ -150,4 +163,18 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
     mesh_groups = [MeshGroup(mesh, cat(ms, (0, 3, 4), np.float64), cat(ids, (0,), np.int32))
                    for mesh, ms, ids in groups.values()]
     return FlatScene(cat(kinds, (0,), np.int32), cat(shape_mats, (0, 3, 4), np.float64),
-                     cat(shape_material, (0,), np.int32), mesh_groups, materials)
+                     cat(shape_material, (0,), np.int32), mesh_groups, materials,
+                     _param_rows(shape_params), csg_groups)
+
+
+def _param_rows(runs: list[tuple[int, tuple]]) -> np.ndarray | None:
+    """(N, P) parameter rows for runs of (count, params), P the widest; None if no shape has any."""
+    width = max((len(p) for _, p in runs), default=0)
+    if width == 0:
+        return None
+    rows = np.zeros((sum(k for k, _ in runs), width))
+    at = 0
+    for k, p in runs:
+        rows[at:at + k, :len(p)] = p
+        at += k
+    return rows

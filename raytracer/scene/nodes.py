@@ -9,9 +9,18 @@ import numpy as np
 
 from raytracer.scene.materials import Material
 
-# Geometry kinds; the analytic ones match the core's ShapeKind values.
+# Geometry kinds; the analytic ones match the core's ShapeKind values (shapes/analytic.h).
 SPHERE, BOX, MESH = "sphere", "box", "mesh"
-CORE_SHAPE_KIND = {SPHERE: 0, BOX: 1}
+CYLINDER, CONE, TORUS, DISC, RECTANGLE, PLANE, QUADRIC = (
+    "cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric")
+CSG = "csg"
+CORE_SHAPE_KIND = {SPHERE: 0, BOX: 1, CYLINDER: 2, CONE: 3, TORUS: 4, DISC: 5, RECTANGLE: 6, PLANE: 7, QUADRIC: 8}
+CORE_MESH_LEAF = -1          # a mesh leaf of a CSG tree
+# Doubles of shape parameters each kind carries to the core (GeometryNode.shape_params).
+SHAPE_PARAM_COUNT = {TORUS: 1, QUADRIC: 16}
+# Kinds that bound a solid, usable as CSG operands (a plane is its lower half-space).
+NOT_SOLID = (DISC, RECTANGLE)
+CSG_OPS = {"union": 0, "intersection": 1, "difference": 2}
 
 
 @dataclass(eq=False)
@@ -60,5 +69,18 @@ class GeometryNode(Node):
     material: Material | None = None
     mesh: Any = None          # raytracer._core.Mesh for MESH nodes
     mesh_path: str = ""
+    shape_params: tuple = ()  # SHAPE_PARAM_COUNT[shape] numbers: torus tube radius, quadric a..j, box
 
     is_geometry = True
+
+
+@dataclass(eq=False)
+class CsgNode(GeometryNode):
+    """gr.union / gr.intersection / gr.difference of two operand nodes. The solid is one
+    leaf of the DAG (it has no children of its own); its operands' subtrees are flattened
+    into its CSG tree, in its frame. Its material, if set, is that of every leaf surface
+    that has none of its own."""
+
+    op: str = "union"
+    operands: tuple = ()      # (node, node)
+    shape: str = CSG

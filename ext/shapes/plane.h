@@ -1,0 +1,49 @@
+// gr.plane: the infinite plane y = 0, normal +y. In CSG it is the half-space y <= 0
+// (below the plane, the side its normal points away from).
+//
+// Embree needs finite bounds, so the plane's bounding box in the BVH is the square
+// |x|, |z| <= kPlaneExtent of its own frame (and the hit test clips to it too, so the two
+// agree): 1e6 units, beyond anything a camera near the scene can resolve (from a height of
+// 1 the far edge is 1e-6 radians above the horizon), while Embree's float bounds and the
+// double hit test stay exact. It is one primitive of the one BVH like any other.
+#pragma once
+#include "math.h"
+#include "shapes/disc.h"
+
+namespace rt {
+
+constexpr double kPlaneExtent = 1e6;
+
+inline bool intersect_plane(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit, Vec3& n_obj) {
+    double t;
+    Vec3 p;
+    if (!plane_y0(o, d, t, p) || !(t > tmin && t < tmax) || std::fabs(p.x) > kPlaneExtent ||
+        std::fabs(p.z) > kPlaneExtent)
+        return false;
+    t_hit = t;
+    n_obj = Vec3(0, 1, 0);
+    return true;
+}
+
+// The half-space y <= 0 along a line: one crossing, or none when the line is parallel
+// (then `inside` says whether the whole line is in it).
+inline int half_space_crossings(const Vec3& o, const Vec3& d, Crossing* out, bool& inside_at_start) {
+    if (d.y == 0) {
+        inside_at_start = o.y <= 0;
+        return 0;
+    }
+    double t = -o.y / d.y;
+    inside_at_start = d.y > 0;     // coming up from y = -infinity
+    out[0] = {t, Vec3(0, 1, 0), d.y < 0};
+    return 1;
+}
+
+// u = x, v = -z: the texture repeats every unit, read from above with -z up.
+inline void plane_uv(const Vec3& p, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+    u = p.x;
+    v = -p.z;
+    dpdu = Vec3(1, 0, 0);
+    dpdv = Vec3(0, 0, -1);
+}
+
+}  // namespace rt

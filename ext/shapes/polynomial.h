@@ -1,0 +1,66 @@
+// Real roots of a polynomial of degree <= 4 on a closed interval, by isolation: the roots
+// of the derivative (found the same way, recursively) cut the interval into pieces on which
+// the polynomial is monotone, and each piece with a sign change holds exactly one root,
+// found by Newton steps safeguarded by bisection. No closed-form (Ferrari) cancellation, no
+// missed root where two are close: what the torus needs at grazing angles.
+#pragma once
+#include <cmath>
+
+namespace rt {
+
+// p(x) for coefficients c[0..n] (c[i] multiplies x^i).
+inline double poly_eval(const double* c, int n, double x) {
+    double r = c[n];
+    for (int i = n - 1; i >= 0; --i) r = r * x + c[i];
+    return r;
+}
+
+// The one root of c on [a, b], where p(a) and p(b) have opposite signs.
+inline double poly_bracketed_root(const double* c, int n, double a, double b, double pa) {
+    double dc[4];
+    for (int i = 0; i < n; ++i) dc[i] = (i + 1) * c[i + 1];
+    double x = 0.5 * (a + b);
+    for (int it = 0; it < 80; ++it) {
+        double px = poly_eval(c, n, x);
+        if (px == 0) return x;
+        if ((px < 0) == (pa < 0)) { a = x; pa = px; } else b = x;
+        double dpx = poly_eval(dc, n - 1, x);
+        double nx = dpx != 0 ? x - px / dpx : 0.5 * (a + b);
+        // Newton's step when it stays inside the bracket, bisection otherwise.
+        if (!(nx > a && nx < b)) nx = 0.5 * (a + b);
+        if (std::fabs(nx - x) <= 1e-15 * (1 + std::fabs(x)) || b - a <= 1e-15 * (1 + std::fabs(x))) return nx;
+        x = nx;
+    }
+    return x;
+}
+
+// Roots of c[0..n] (n <= 4, c[n] != 0) in [lo, hi], ascending, into roots; returns the count.
+inline int poly_roots(const double* c, int n, double lo, double hi, double* roots) {
+    if (n == 1) {
+        double r = -c[0] / c[1];
+        if (r >= lo && r <= hi) { roots[0] = r; return 1; }
+        return 0;
+    }
+    double dc[4];
+    for (int i = 0; i < n; ++i) dc[i] = (i + 1) * c[i + 1];
+    double cuts[5];
+    int k = poly_roots(dc, n - 1, lo, hi, cuts + 1);
+    cuts[0] = lo;
+    cuts[k + 1] = hi;
+    int count = 0;
+    double pa = poly_eval(c, n, lo);
+    if (pa == 0) roots[count++] = lo;
+    for (int i = 0; i <= k; ++i) {
+        double a = cuts[i], b = cuts[i + 1];
+        double pb = poly_eval(c, n, b);
+        if (pb == 0) {
+            if (count == 0 || roots[count - 1] != b) roots[count++] = b;
+        } else if (pa != 0 && (pa < 0) != (pb < 0)) {
+            roots[count++] = poly_bracketed_root(c, n, a, b, pa);
+        }
+        pa = pb;
+    }
+    return count;
+}
+
+}  // namespace rt
