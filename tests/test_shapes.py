@@ -452,3 +452,237 @@ def test_negative_scale(core, make_scene, M):
         assert np.isfinite(t_exp[keep]).mean() > 0.1
         t, n, m = sc.intersect(o[keep], d[keep])
         assert_hits(t, n, m, t_exp[keep], n_exp[keep], 0, rtol=rtol, atol=rtol)
+
+
+# -- the modelling primitives (gr-api.md "Modelling") -----------------------------------------
+# Kinds as the core numbers them, and the independent numpy descriptions each is checked
+# against: an inside test for the solids, closed-form crossings for the flat shapes.
+CYLINDER, CONE, TORUS, DISC, RECTANGLE, PLANE, QUADRIC = range(2, 9)
+GREY_ROW = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
+
+
+def modelling_scene(kind, matrix=None, params=()):
+    from raytracer import _core
+    s = _core.Scene()
+    m = (np.eye(4) if matrix is None else np.asarray(matrix, float))[:3]
+    p = np.zeros((1, 16))
+    p[0, :len(params)] = params
+    s.add_shapes(np.array([kind], np.int32), m[None], np.array([0], np.int32), p)
+    s.set_materials(np.array([GREY_ROW]))
+    s.commit()
+    return s
+
+
+def inside_cylinder(p):
+    return (p[..., 0] ** 2 + p[..., 2] ** 2 <= 1) & (np.abs(p[..., 1]) <= 1)
+
+
+def inside_cone(p):
+    return (p[..., 0] ** 2 + p[..., 2] ** 2 <= ((1 - p[..., 1]) / 2) ** 2) & (np.abs(p[..., 1]) <= 1)
+
+
+def inside_torus(r):
+    def f(p):
+        rho = np.sqrt(p[..., 0] ** 2 + p[..., 2] ** 2)
+        return (rho - 1) ** 2 + p[..., 1] ** 2 <= r * r
+    return f
+
+
+def outward_normal(kind, p, r=0.25):
+    """The documented outward normals, from the shapes' definitions."""
+    x, y, z = p[:, 0], p[:, 1], p[:, 2]
+    rho = np.sqrt(x * x + z * z)
+    if kind == CYLINDER:
+        cap = np.abs(np.abs(y) - 1) < np.abs(rho - 1)      # nearer a cap than the side
+        return np.where(cap[:, None], np.stack([0 * x, np.sign(y), 0 * z], -1), np.stack([x, 0 * y, z], -1))
+    if kind == CONE:
+        base = np.abs(y + 1) < np.abs(rho - (1 - y) / 2)
+        return np.where(base[:, None], np.stack([0 * x, -1 + 0 * y, 0 * z], -1),
+                        np.stack([2 * x, (1 - y) / 2, 2 * z], -1))
+    return np.stack([x - x / rho, y, z - z / rho], -1)
+
+
+def first_entry_by_marching(inside, o, d, t_max, steps=4000):
+    """Smallest sampled t > 0 whose point is inside, inf if none (resolution t_max/steps)."""
+    ts = np.linspace(0, t_max, steps + 1)[1:]
+    pts = o[:, None, :] + d[:, None, :] * ts[None, :, None]
+    ins = inside(pts)
+    first = np.where(ins.any(1), ts[ins.argmax(1)], np.inf)
+    return first
+
+
+SOLIDS = {"cylinder": (CYLINDER, inside_cylinder, ()), "cone": (CONE, inside_cone, ()),
+          "torus": (TORUS, inside_torus(0.25), (0.25,))}
+
+
+@pytest.mark.parametrize("name", SOLIDS)
+@pytest.mark.parametrize("placed", [False, True])
+def test_solid_primitives_agree_with_their_inside_test(name, placed):
+    """Hit or miss and the distance agree with marching along the ray through the shape's
+    own inside test; the hit lies on the surface with the documented outward normal;
+    under a rotation and non-uniform scale too."""
+    kind, inside, params = SOLIDS[name]
+    M = T(0.5, -1, 2) @ R("x", 35) @ R("y", 20) @ S(1.5, 0.7, 1.2) if placed else np.eye(4)
+    rng = np.random.default_rng(7)
+    o, d = random_rays_at(M[:3, 3], 6.0, 600, rng, spread=1.6)
+    sc = modelling_scene(kind, M, params)
+    t, n, _ = sc.intersect(o, d)
+    oo, dd = to_object(M, o, d)
+    step = 12.0 / 4000
+    t_march = first_entry_by_marching(inside, oo, dd, 12.0)
+    hit = np.isfinite(t)
+    assert 0.2 < hit.mean() < 0.9
+    # The march can only miss slivers thinner than its step: compare where it is sure.
+    sure = np.isfinite(t_march) == hit
+    assert sure.mean() > 0.98
+    with np.errstate(invalid="ignore"):
+        np.testing.assert_array_less(np.abs(t - t_march)[hit & sure], step + 1e-9)
+    p_obj = oo[hit] + dd[hit] * t[hit, None]
+    n_exp = facing(world_normal(M, outward_normal(kind, p_obj)), d[hit])
+    np.testing.assert_allclose(n[hit], n_exp, atol=2e-4)
+
+
+@pytest.mark.parametrize("name", SOLIDS)
+def test_rays_from_inside_leave_through_the_surface(name):
+    kind, inside, params = SOLIDS[name]
+    start = np.array([[0.0, -0.3, 0.0]]) if kind != TORUS else np.array([[1.0, 0.0, 0.0]])
+    d = unit(np.random.default_rng(3).normal(size=(300, 3)))
+    o = np.repeat(start, 300, 0)
+    info = modelling_scene(kind, None, params).surface_info(o, d)
+    assert np.isfinite(info["t"]).all() and not info["front"].any()
+    # just past the hit we are outside, just before it inside
+    assert not inside(o + d * (info["t"][:, None] + 1e-6)).any()
+    assert inside(o + d * (info["t"][:, None] - 1e-6)).all()
+
+
+def test_cylinder_and_cone_by_hand():
+    cyl, cone = modelling_scene(CYLINDER), modelling_scene(CONE)
+    o = np.array([[0.5, 5, 0], [5, 0, 0], [5, 2, 0], [0, 0, 5], [0.0, -5, 0.3]])
+    d = np.array([[0, -1, 0], [-1, 0, 0], [-1, 0, 0], [0, 0, -1], [0, 1, 0]], float)
+    t, n, _ = cyl.intersect(o, d)
+    np.testing.assert_allclose(t, [4, 4, np.inf, 4, 4], rtol=1e-6)
+    t, n, _ = cone.intersect(o, d)
+    # cone: radius (1 - y) / 2, so x = 0.5 is reached at y = 0; along x at y = 0 at x = 0.5
+    side = np.array([2 * 0.5, 0.5, 0]) / np.linalg.norm([1, 0.5, 0])
+    np.testing.assert_allclose(t, [5, 4.5, np.inf, 4.5, 4], rtol=1e-6)
+    np.testing.assert_allclose(n[0], side, atol=1e-6)
+    np.testing.assert_allclose(n[4], [0, -1, 0], atol=1e-6)
+
+
+@pytest.mark.parametrize("r", [0.25, 0.6])
+def test_torus_grazing_rays_and_the_hole(r):
+    """Horizontal rays along x at height h through z = 0 cross the tube where
+    (|x| - 1)^2 + h^2 = r^2: for h creeping up to r the two crossings near |x| = 1 close in,
+    and the reported hit must follow the closed form until they vanish (no speckles)."""
+    sc = modelling_scene(TORUS, None, (r,))
+    h = r * (1 - np.geomspace(1e-1, 1e-9, 60))
+    o = np.stack([np.full_like(h, -5), h, np.zeros_like(h)], -1)
+    d = np.tile([1.0, 0, 0], (len(h), 1))
+    t, _, _ = sc.intersect(o, d)
+    h32 = h.astype(np.float32).astype(np.float64)      # the ray as Embree holds it
+    below = h32 < r                                     # (an exact tangent may go either way)
+    expected = 5 - 1 - np.sqrt(r * r - h32[below] ** 2)
+    assert below.sum() > 40
+    np.testing.assert_allclose(t[below], expected, atol=2e-5)
+    above = np.stack([np.full(20, -5), r * (1 + np.geomspace(1e-2, 1e-7, 20)), np.zeros(20)], -1)
+    assert np.isinf(sc.intersect(above, d[:20])[0]).all()
+    # Down the axis, through the hole: nothing; through the tube's centre: t = 5 - r.
+    hole = sc.intersect(np.array([[0, 5, 0], [0, 5, 1.0]]), np.array([[0, -1, 0], [0, -1, 0.0]]))[0]
+    np.testing.assert_allclose(hole, [np.inf, 5 - r], rtol=1e-6)
+
+
+def test_torus_seen_edge_on_has_no_speckles():
+    """A grid of parallel rays over a torus tilted 80 degrees (mostly grazing): each ray's
+    hit or miss agrees with numpy's own quartic roots wherever those are unambiguous."""
+    r = 0.3
+    M = R("x", 80)
+    sc = modelling_scene(TORUS, M, (r,))
+    xs, ys = np.meshgrid(np.linspace(-1.4, 1.4, 90), np.linspace(-1.4, 1.4, 90))
+    o = np.stack([xs.ravel(), ys.ravel(), np.full(xs.size, 4.0)], -1)
+    d = np.tile([0, 0, -1.0], (len(o), 1))
+    t, _, _ = sc.intersect(o, d)
+    oo, dd = to_object(M, o, d)
+    mismatched = 0
+    for i in range(len(o)):
+        ox, oy, oz = oo[i]
+        dx, dy, dz = dd[i]
+        k = ox * ox + oy * oy + oz * oz + 1 - r * r
+        nn = ox * dx + oy * dy + oz * dz
+        coeffs = [1, 4 * nn, 4 * nn * nn + 2 * k - 4 * (dx * dx + dz * dz),
+                  4 * nn * k - 8 * (ox * dx + oz * dz), k * k - 4 * (ox * ox + oz * oz)]
+        roots = np.roots(coeffs)
+        real = roots[np.abs(roots.imag) < 1e-7].real
+        real = real[real > 0]
+        if np.any(np.abs(roots.imag) < 1e-3) and not len(real):
+            continue                      # numpy itself is unsure here (a tangent)
+        exp = real.min() if len(real) else np.inf
+        if not (np.isinf(exp) and np.isinf(t[i]) or abs(exp - t[i]) < 1e-4):
+            mismatched += 1
+    assert mismatched == 0
+
+
+def test_flat_shapes_by_closed_form():
+    """Disc, rectangle and plane: t = -o_y / d_y, inside radius 1, |x|, |z| <= 1, or always."""
+    rng = np.random.default_rng(11)
+    M = T(0.3, 1, -2) @ R("z", 25) @ R("x", -15) @ S(2, 1, 1.5)
+    o, d = random_rays_at(M[:3, 3], 5.0, 800, rng, spread=2.5)
+    oo, dd = to_object(M, o, d)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tt = -oo[:, 1] / dd[:, 1]
+    p = oo + dd * tt[:, None]
+    n_exp = facing(np.tile(world_normal(M, np.array([[0, 1.0, 0]])), (len(o), 1)), d)
+    for kind, keep in [(DISC, p[:, 0] ** 2 + p[:, 2] ** 2 <= 1),
+                       (RECTANGLE, (np.abs(p[:, 0]) <= 1) & (np.abs(p[:, 2]) <= 1)),
+                       (PLANE, np.ones(len(o), bool))]:
+        t_exp = np.where(keep & (tt > 0), tt, np.inf)
+        t, n, m = modelling_scene(kind, M).intersect(o, d)
+        assert_hits(t, n, m, t_exp, n_exp, 0, rtol=1e-5, atol=1e-5)
+
+
+def test_the_plane_reaches_the_horizon():
+    sc = modelling_scene(PLANE, T(0, -1, 0))
+    # from height 1, a ray dropping 1 in 1e5 meets the plane 1e5 away
+    t, n, _ = sc.intersect(np.array([[0, 0, 0.0]]), np.array([[0, -1e-5, -1.0]]))
+    np.testing.assert_allclose(t, [np.sqrt(1 + 1e-10) * 1e5], rtol=1e-5)
+    np.testing.assert_allclose(n, [[0, 1, 0]], atol=1e-6)
+
+
+def test_quadric_matches_its_equation_and_clip_box():
+    """The hyperboloid x^2 - y^2 + z^2 = 0.2 clipped to [-1, 1]^3 and a paraboloid
+    y = x^2 + z^2 in [-1, 1] x [0, 0.5] x [-1, 1], placed, against numpy's quadratic roots."""
+    cases = [([1, -1, 1, 0, 0, 0, 0, 0, 0, -0.2], [-1, -1, -1, 1, 1, 1]),
+             ([1, 0, 1, 0, 0, 0, 0, -1, 0, 0], [-1, 0, -1, 1, 0.5, 1])]
+    rng = np.random.default_rng(5)
+    M = T(1, 0, 0) @ R("y", 30) @ S(1, 2, 1)
+    for q, box in cases:
+        sc = modelling_scene(QUADRIC, M, (*q, *box))
+        o, d = random_rays_at(M[:3, 3], 6.0, 500, rng, spread=1.2)
+        t, n, _ = sc.intersect(o, d)
+        oo, dd = to_object(M, o, d)
+        a, b, c, dxy, exz, fyz, g, h, i, j = q
+
+        def f(p):
+            x, y, z = p[..., 0], p[..., 1], p[..., 2]
+            return a * x * x + b * y * y + c * z * z + dxy * x * y + exz * x * z + fyz * y * z + g * x + h * y + i * z + j
+
+        exp = np.full(len(o), np.inf)
+        for k in range(len(o)):
+            # f(o + t d) is quadratic in t: fit it from three points (independent of rt's algebra)
+            ts = np.array([0.0, 1.0, 2.0])
+            coef = np.polyfit(ts, f(oo[k] + dd[k] * ts[:, None]), 2)
+            for root in sorted(np.roots(coef)):
+                if abs(root.imag) > 1e-12 or root.real <= 0:
+                    continue
+                p = oo[k] + dd[k] * root.real
+                if np.all(p >= np.array(box[:3]) - 1e-9) and np.all(p <= np.array(box[3:]) + 1e-9):
+                    exp[k] = root.real
+                    break
+        hit = np.isfinite(exp)
+        assert 0.1 < hit.mean() < 0.95
+        np.testing.assert_array_equal(np.isfinite(t), hit)
+        np.testing.assert_allclose(t[hit], exp[hit], rtol=1e-5, atol=1e-5)
+        p = oo[hit] + dd[hit] * t[hit, None]
+        grad = np.stack([2 * a * p[:, 0] + dxy * p[:, 1] + exz * p[:, 2] + g,
+                         2 * b * p[:, 1] + dxy * p[:, 0] + fyz * p[:, 2] + h,
+                         2 * c * p[:, 2] + exz * p[:, 0] + fyz * p[:, 1] + i], -1)
+        np.testing.assert_allclose(n[hit], facing(world_normal(M, grad), d[hit]), atol=1e-4)
