@@ -686,3 +686,27 @@ def test_quadric_matches_its_equation_and_clip_box():
                          2 * b * p[:, 1] + dxy * p[:, 0] + fyz * p[:, 2] + h,
                          2 * c * p[:, 2] + exz * p[:, 0] + fyz * p[:, 1] + i], -1)
         np.testing.assert_allclose(n[hit], facing(world_normal(M, grad), d[hit]), atol=1e-4)
+
+
+PRIMITIVE_ERRORS = [
+    ("gr.torus('t', -0.5)", ["gr.torus", "tube radius", "positive number expected, got -0.5"]),
+    ("gr.torus('t', 'thick')", ["gr.torus", "number expected, got the string 'thick'"]),
+    ("gr.cylinder(5)", ["gr.cylinder", "string expected, got the number 5"]),
+    ("gr.quadric('q', {a=1, bb=1})", ["gr.quadric", "unknown field 'bb'", "did you mean 'b'"]),
+    ("gr.quadric('q', {j=1})", ["at least one of a..i non-zero"]),
+    ("gr.quadric('q', {a=1}, {min={0,0,0}, max={1,-1,1}})", ["min < max on every axis"]),
+    ("gr.quadric('q', {a=1}, {min={0,0}})", ["box.min", "3-tuple expected"]),
+]
+
+
+@pytest.mark.parametrize("line,fragments", PRIMITIVE_ERRORS)
+def test_primitive_argument_errors(tmp_path, line, fragments):
+    from raytracer.api import load
+    from raytracer.errors import RtError
+    p = tmp_path / "bad.lua"
+    p.write_text("-- line 1\n" + line + "\n")
+    with pytest.raises(RtError) as e:
+        load(str(p))
+    assert ":2: " in str(e.value), str(e.value)
+    for f in fragments:
+        assert f in str(e.value), str(e.value)

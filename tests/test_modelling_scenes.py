@@ -1,0 +1,28 @@
+"""The modelling scenes (scenes/shapes.lua, scenes/csg.lua) against their references, by
+mean FLIP as in tests/test_scenes.py (same threshold, same CLI path); how the references
+were made and what was checked by eye: tests/refs/README.md."""
+from __future__ import annotations
+
+import pytest
+from test_scenes import FLIP_THRESHOLD, REFS, SCENES, mean_flip, rt
+
+MODELLING_SIZES = {"shapes": "192x144", "csg": "192x144"}
+
+
+@pytest.mark.parametrize("name", sorted(MODELLING_SIZES))
+def test_modelling_scene_matches_reference(name, tmp_path):
+    out = tmp_path / f"{name}.png"
+    rt(SCENES / f"{name}.lua", "--size", MODELLING_SIZES[name], "-o", out)
+    err = mean_flip(REFS / f"{name}.png", out)
+    assert err < FLIP_THRESHOLD, f"{name}.png: mean FLIP {err:.4f} >= {FLIP_THRESHOLD}"
+
+
+def test_a_wrong_operation_is_far_from_the_reference(tmp_path):
+    """csg.lua with its difference made a union: the carved cube turns solid."""
+    text = (SCENES / "csg.lua").read_text()
+    assert "gr.difference('difference', block, scoop)" in text
+    wrong = tmp_path / "csg_union.lua"
+    wrong.write_text(text.replace("gr.difference('difference', block, scoop)", "gr.union('difference', block, scoop)"))
+    out = tmp_path / "wrong.png"
+    rt(wrong, "--size", MODELLING_SIZES["csg"], "-o", out, "--asset-path", SCENES)
+    assert mean_flip(REFS / "csg.png", out) > FLIP_THRESHOLD      # measured 0.023: one object in six
