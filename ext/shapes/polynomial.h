@@ -4,6 +4,7 @@
 // found by Newton steps safeguarded by bisection. No closed-form (Ferrari) cancellation, no
 // missed root where two are close: what the torus needs at grazing angles.
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 namespace rt {
@@ -15,12 +16,12 @@ inline double poly_eval(const double* c, int n, double x) {
     return r;
 }
 
-// The one root of c on [a, b], where p(a) and p(b) have opposite signs.
-inline double poly_bracketed_root(const double* c, int n, double a, double b, double pa) {
+// The one root of c on [a, b], where p(a) and p(b) have opposite signs, to within tol.
+inline double poly_bracketed_root(const double* c, int n, double a, double b, double pa, double tol) {
     double dc[4];
     for (int i = 0; i < n; ++i) dc[i] = (i + 1) * c[i + 1];
     double x = 0.5 * (a + b);
-    for (int it = 0; it < 80; ++it) {
+    for (int it = 0; it < 100; ++it) {
         double px = poly_eval(c, n, x);
         if (px == 0) return x;
         if ((px < 0) == (pa < 0)) { a = x; pa = px; } else b = x;
@@ -28,7 +29,7 @@ inline double poly_bracketed_root(const double* c, int n, double a, double b, do
         double nx = dpx != 0 ? x - px / dpx : 0.5 * (a + b);
         // Newton's step when it stays inside the bracket, bisection otherwise.
         if (!(nx > a && nx < b)) nx = 0.5 * (a + b);
-        if (std::fabs(nx - x) <= 1e-15 * (1 + std::fabs(x)) || b - a <= 1e-15 * (1 + std::fabs(x))) return nx;
+        if (std::fabs(nx - x) <= tol || b - a <= tol) return nx;
         x = nx;
     }
     return x;
@@ -41,6 +42,18 @@ inline int poly_roots(const double* c, int n, double lo, double hi, double* root
         if (r >= lo && r <= hi) { roots[0] = r; return 1; }
         return 0;
     }
+    if (n == 2) {
+        // Closed form (the stable pair); below the top level these are only cut points.
+        double disc = c[1] * c[1] - 4 * c[2] * c[0];
+        if (disc < 0) return 0;
+        double q = -0.5 * (c[1] + std::copysign(std::sqrt(disc), c[1]));
+        double r0 = q / c[2], r1 = q != 0 ? c[0] / q : r0;
+        if (r0 > r1) std::swap(r0, r1);
+        int k = 0;
+        if (r0 >= lo && r0 <= hi) roots[k++] = r0;
+        if (r1 >= lo && r1 <= hi && (k == 0 || r1 != roots[0])) roots[k++] = r1;
+        return k;
+    }
     double dc[4];
     for (int i = 0; i < n; ++i) dc[i] = (i + 1) * c[i + 1];
     double cuts[5];
@@ -48,6 +61,7 @@ inline int poly_roots(const double* c, int n, double lo, double hi, double* root
     cuts[0] = lo;
     cuts[k + 1] = hi;
     int count = 0;
+    double tol = 1e-14 * (hi - lo) + 1e-300;
     double pa = poly_eval(c, n, lo);
     if (pa == 0) roots[count++] = lo;
     for (int i = 0; i <= k; ++i) {
@@ -56,7 +70,7 @@ inline int poly_roots(const double* c, int n, double lo, double hi, double* root
         if (pb == 0) {
             if (count == 0 || roots[count - 1] != b) roots[count++] = b;
         } else if (pa != 0 && (pa < 0) != (pb < 0)) {
-            roots[count++] = poly_bracketed_root(c, n, a, b, pa);
+            roots[count++] = poly_bracketed_root(c, n, a, b, pa, tol);
         }
         pa = pb;
     }

@@ -28,6 +28,18 @@ inline int torus_crossings(double r, const Vec3& o_in, const Vec3& d_in, Crossin
     double R = 1 + r, m = dot(o, o);
     if (m > R * R) return 0;             // misses the bounding sphere
     double half = std::sqrt(R * R - m) * (1 + 1e-9) + 1e-12;
+    double lo = -half, hi = half;
+    // Only the slab |y| <= r can hold roots: a far tighter interval for the solver.
+    if (d.y != 0) {
+        double a = (-r - o.y) / d.y, b = (r - o.y) / d.y;
+        if (a > b) std::swap(a, b);
+        double pad = 1e-9 * half + 1e-12;
+        lo = std::max(lo, a - pad);
+        hi = std::min(hi, b + pad);
+        if (lo > hi) return 0;
+    } else if (std::fabs(o.y) > r) {
+        return 0;
+    }
     // (s^2 + 2 n s + k)^2 - 4 ((ox + s dx)^2 + (oz + s dz)^2), n = o.d = 0 after the shift.
     double n = dot(o, d), k = m + 1 - r * r;
     double c[5];
@@ -37,7 +49,7 @@ inline int torus_crossings(double r, const Vec3& o_in, const Vec3& d_in, Crossin
     c[1] = 4 * n * k - 8 * (o.x * d.x + o.z * d.z);
     c[0] = k * k - 4 * (o.x * o.x + o.z * o.z);
     double s[4];
-    int count = poly_roots(c, 4, -half, half, s);
+    int count = poly_roots(c, 4, lo, hi, s);
     // Entering where the quartic falls through zero (outside is positive).
     double dc[4] = {c[1], 2 * c[2], 3 * c[3], 4 * c[4]};
     int kept = 0;
