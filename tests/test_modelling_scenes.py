@@ -26,3 +26,28 @@ def test_a_wrong_operation_is_far_from_the_reference(tmp_path):
     out = tmp_path / "wrong.png"
     rt(wrong, "--size", MODELLING_SIZES["csg"], "-o", out, "--asset-path", SCENES)
     assert mean_flip(REFS / "csg.png", out) > FLIP_THRESHOLD      # measured 0.023: one object in six
+
+
+def _doc_examples():
+    import importlib.util
+    from pathlib import Path
+    path = Path(__file__).resolve().parent.parent / "docs" / "images" / "render_examples.py"
+    spec = importlib.util.spec_from_file_location("render_examples", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+DOC = _doc_examples()
+
+
+@pytest.mark.parametrize("name", sorted(DOC.examples()))
+def test_doc_examples_run_and_have_their_image(name, tmp_path):
+    """Every modelling example in docs/gr-api.md runs as written, and its image is there."""
+    import re
+    code = DOC.examples()[name]
+    proc = DOC.render(name, code, tmp_path / "x.png", size="16x12")
+    assert proc.returncode == 0, proc.stderr
+    image = re.search(r"gr\.render\([^,]+,\s*'([^']+)'", code).group(1)
+    assert (DOC.DOCS / "images" / image).is_file()
+    assert f"](images/{image})" in (DOC.DOCS / "gr-api.md").read_text()
