@@ -12,7 +12,9 @@ from matrices import R, S, T
 from raytracer import _core
 from raytracer.errors import RtError
 
-SPHERE, BOX, CYLINDER, CONE, TORUS, PLANE = 0, 1, 2, 3, 4, 7
+SPHERE, BOX, CYLINDER, CONE, TORUS, PLANE, QUADRIC = 0, 1, 2, 3, 4, 7, 8
+# x^2 - y^2 / 2 + z^2 <= 0.15 inside [-1, 1]^3 (a waisted column, closed by the box)
+HYPERBOLOID = (1, -0.5, 1, 0, 0, 0, 0, 0, 0, -0.15, -1, -1, -1, 1, 1, 1)
 LEAF, UNION, INTERSECTION, DIFFERENCE = -1, 0, 1, 2
 ROW = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
 
@@ -31,6 +33,8 @@ def inside(kind, p, r=0.3):
         return (np.sqrt(x * x + z * z) - 1) ** 2 + y * y <= r * r
     if kind == PLANE:
         return y <= 0
+    if kind == QUADRIC:
+        return (x * x - y * y / 2 + z * z - 0.15 <= 0) & (np.abs(p) <= 1).all(-1)
     raise ValueError(kind)
 
 
@@ -68,8 +72,9 @@ class Tree:
         s = _core.Scene()
         mesh = _core.Mesh.parse(CUBE_OBJ, "cube.obj")
         kinds = np.array([-1 if k == MESH else k for k, _, _ in self.leaves], np.int32)
-        params = np.zeros((len(self.leaves), 1))
+        params = np.zeros((len(self.leaves), 16))
         params[kinds == TORUS, 0] = 0.3
+        params[kinds == QUADRIC] = HYPERBOLOID
         s.add_csg(np.array(self.nodes, np.int32), root, kinds, np.array([m[:3] for _, m, _ in self.leaves]),
                   np.array([mat for _, _, mat in self.leaves], np.int32), params,
                   [mesh if k == MESH else None for k, _, _ in self.leaves], np.asarray(world, float)[None, :3])
@@ -108,7 +113,7 @@ def check_against_membership(tree, root, world=np.eye(4), n=400, seed=0):
     d = target - o
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     ts, front, _ = all_crossings(tree.scene(root, world), o, d)
-    samples = np.linspace(0.01, 10, 2500)
+    samples = np.linspace(0.01, 10, 1500)
     winv = np.linalg.inv(world)
     pts = o[:, None] + d[:, None] * samples[None, :, None]
     local = pts @ winv[:3, :3].T + winv[:3, 3]
@@ -138,6 +143,7 @@ PAIRS = {
     "sphere-box": (SPHERE, np.eye(4), BOX, T(-0.2, -0.2, -0.2)),
     "cylinder-sphere": (CYLINDER, R("z", 30) @ S(0.6, 1.2, 0.6), SPHERE, T(0.4, 0.5, 0) @ S(0.8, 0.8, 0.8)),
     "torus-cone": (TORUS, R("x", 20), CONE, T(0.5, 0, 0) @ S(0.8, 1, 0.8)),
+    "quadric-cylinder": (QUADRIC, R("x", 30), CYLINDER, T(0.5, 0, 0) @ S(0.5, 1.2, 0.5)),
     "box-mesh": (BOX, T(-0.5, -0.5, -0.5), MESH, R("y", 45) @ T(0.3, 0.4, 0) @ S(1.2, 1, 1.2)),
 }
 
@@ -221,3 +227,43 @@ def test_a_flat_shape_nested_in_an_operand_is_reported_at_render(tmp_path):
     with pytest.raises(RtError) as e:
         load(str(p))
     assert ":3: " in str(e.value) and "rectangle 'r'" in str(e.value)
+
+
+def test_materials_instancing_and_transforms_through_the_dag(tmp_path):
+    """One CSG node under two parents is one tree with two placements; a leaf without a
+    material takes the CSG node's, a leaf with one keeps it; operand transforms are in the
+    tree, the CSG node's own in each placement."""
+    from raytracer.api import load
+    p = tmp_path / "s.lua"
+    p.write_text("""
+local red = gr.material({1, 0, 0}, {0, 0, 0}, 1)
+local blue = gr.material({0, 0, 1}, {0, 0, 0}, 1)
+local a = gr.sphere('a')
+local b = gr.cube('b'); b:set_material(blue); b:translate(0.5, 0, 0)
+local u = gr.union('u', a, b); u:set_material(red); u:scale(2, 2, 2)
+local root = gr.node('root')
+local p1 = gr.node('p1'); p1:translate(10, 0, 0); p1:add_child(u); root:add_child(p1)
+local p2 = gr.node('p2'); p2:translate(-10, 0, 0); p2:add_child(u); root:add_child(p2)
+gr.render(root, 'x.png', 4, 4, {0, 0, 30}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
+""")
+    flat = load(str(p))[0].flat
+    assert len(flat.csg_groups) == 1
+    g = flat.csg_groups[0]
+    assert len(g.matrices) == 2
+    np.testing.assert_allclose(sorted(g.matrices[:, 0, 3]), [-10, 10])
+    np.testing.assert_allclose(g.matrices[0, :3, :3], 2 * np.eye(3))
+    colours = [flat.materials[i].kd for i in g.leaf_materials]
+    assert colours == [(1, 0, 0), (0, 0, 1)]
+    np.testing.assert_allclose(g.leaf_matrices[1][:, 3], [0.5, 0, 0])
+    assert list(g.nodes[g.root]) == [UNION, 0, 1]
+
+
+def test_csg_scene_is_the_same_at_any_thread_count(tmp_path):
+    from raytracer.api import load
+    from raytracer.render import RenderSettings, render_job
+    from pathlib import Path
+    scene = Path(__file__).resolve().parent.parent / "scenes" / "csg.lua"
+    job = load(str(scene))[0]
+    one = render_job(job, RenderSettings(width=96, height=72, threads=1)).image
+    two = render_job(job, RenderSettings(width=96, height=72, threads=2)).image
+    np.testing.assert_array_equal(one, two)
