@@ -36,13 +36,17 @@ bool shape_is_solid(ShapeKind kind) {
 bool intersect_prim(const AnalyticSet& set, const AnalyticPrim& prim, const Vec3& o, const Vec3& d, double tmin,
                     double tmax, double& t, Vec3& n, SubHit& sub) {
     const double* q = set.params_of(prim);
-    Crossing c[kMaxCrossings];
+    // The crossings' scratch only where a shape lists them (its Vec3s zero-initialise).
+    auto first = [&](auto crossings) {
+        Crossing c[kMaxCrossings];
+        return first_in_range(c, crossings(c), tmin, tmax, t, n);
+    };
     switch (prim.kind) {
         case ShapeKind::Sphere: return intersect_unit_sphere(o, d, tmin, tmax, t, n);
         case ShapeKind::Box: return intersect_unit_box(o, d, tmin, tmax, t, n);
-        case ShapeKind::Cylinder: return first_in_range(c, cylinder_crossings(o, d, c), tmin, tmax, t, n);
-        case ShapeKind::Cone: return first_in_range(c, cone_crossings(o, d, c), tmin, tmax, t, n);
-        case ShapeKind::Torus: return first_in_range(c, torus_crossings(q[0], o, d, c), tmin, tmax, t, n);
+        case ShapeKind::Cylinder: return first([&](Crossing* c) { return cylinder_crossings(o, d, c); });
+        case ShapeKind::Cone: return first([&](Crossing* c) { return cone_crossings(o, d, c); });
+        case ShapeKind::Torus: return first([&](Crossing* c) { return torus_crossings(q[0], o, d, c); });
         case ShapeKind::Disc: return intersect_disc(o, d, tmin, tmax, t, n);
         case ShapeKind::Rectangle: return intersect_rectangle(o, d, tmin, tmax, t, n);
         case ShapeKind::Plane: return intersect_plane(o, d, tmin, tmax, t, n);

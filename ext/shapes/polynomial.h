@@ -17,10 +17,13 @@ inline double poly_eval(const double* c, int n, double x) {
 }
 
 // The one root of c on [a, b], where p(a) and p(b) have opposite signs, to within tol.
-inline double poly_bracketed_root(const double* c, int n, double a, double b, double pa, double tol) {
+inline double poly_bracketed_root(const double* c, int n, double a, double b, double pa, double pb, double tol) {
     double dc[4];
     for (int i = 0; i < n; ++i) dc[i] = (i + 1) * c[i + 1];
-    double x = 0.5 * (a + b);
+    // Start where the chord crosses zero: on a monotone piece it is close, and Newton then
+    // converges in a few steps (from the midpoint it can creep along a flat stretch).
+    double x = a - pa * (b - a) / (pb - pa);
+    if (!(x > a && x < b)) x = 0.5 * (a + b);
     for (int it = 0; it < 100; ++it) {
         double px = poly_eval(c, n, x);
         if (px == 0) return x;
@@ -70,7 +73,7 @@ inline int poly_roots(const double* c, int n, double lo, double hi, double* root
         if (pb == 0) {
             if (count == 0 || roots[count - 1] != b) roots[count++] = b;
         } else if (pa != 0 && (pa < 0) != (pb < 0)) {
-            roots[count++] = poly_bracketed_root(c, n, a, b, pa, tol);
+            roots[count++] = poly_bracketed_root(c, n, a, b, pa, pb, tol);
         }
         pa = pb;
     }
