@@ -298,3 +298,19 @@ def test_csg_scene_is_the_same_at_any_thread_count(tmp_path):
     one = render_job(job, RenderSettings(width=96, height=72, threads=1)).image
     two = render_job(job, RenderSettings(width=96, height=72, threads=2)).image
     np.testing.assert_array_equal(one, two)
+
+
+@pytest.mark.parametrize("body,fragments", [
+    ("local e = gr.node('empty')\nlocal u = gr.union('u', e, gr.sphere('s'))\n",
+     [":2: ", "gr.union 'u'", "operand 1 ('empty') of 'u' holds no geometry"]),
+    ("local n = gr.node('n')\nlocal u = gr.union('u', gr.sphere('s'), n)\nn:add_child(u)\n",
+     [":2: ", "the CSG operands make a cycle (u -> n -> u)"]),
+])
+def test_csg_errors_found_at_render_name_the_csg_call(tmp_path, body, fragments):
+    from raytracer.api import load
+    p = tmp_path / "bad.lua"
+    p.write_text(body + "gr.render(u, 'x.png', 4, 4, {0,0,5}, {0,0,-1}, {0,1,0}, 50, {0,0,0}, {})\n")
+    with pytest.raises(RtError) as e:
+        load(str(p))
+    for f in fragments:
+        assert f in str(e.value), str(e.value)
