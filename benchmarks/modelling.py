@@ -25,6 +25,7 @@ import argparse
 import statistics
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -70,16 +71,21 @@ def scene_text(n: int, exponent: float = 1 / 2, seed: int = 1) -> str:
     return "\n".join(lines) + "\n"
 
 
-def measure(path: str, runs: int, threads: int) -> tuple[float, int, int]:
+def measure(path: str, runs: int, threads: int) -> tuple[float, float, int, int]:
+    """(median render seconds, median CPU seconds of the render, rays, instances). The CPU
+    time (every thread of the process) moves far less than the wall time when other jobs
+    share the machine."""
     from raytracer import api
     from raytracer.render import RenderSettings, render_job
-    times, rays, count = [], 0, 0
+    times, cpu, rays, count = [], [], 0, 0
     for _ in range(runs):
         job = api.load(path)[0]
+        c0 = time.process_time()
         r = render_job(job, RenderSettings(width=512, height=512, threads=threads))
+        cpu.append(time.process_time() - c0)
         times.append(r.seconds)
         rays, count = r.ray_count, job.flat.instance_count
-    return statistics.median(times), rays, count
+    return statistics.median(times), statistics.median(cpu), rays, count
 
 
 def main() -> None:
@@ -90,19 +96,21 @@ def main() -> None:
     print(f"command: python3 benchmarks/modelling.py --runs {args.runs} --threads {args.threads}")
     with tempfile.TemporaryDirectory() as tmp:
         for label, exponent, goal in [("equal covered area", 1 / 2, True), ("equal filled volume", 1 / 3, False)]:
-            results = {}
+            results, cpus = {}, {}
             for n in (100, 10_000):
                 p = Path(tmp) / f"mixed_{n}.lua"
                 p.write_text(scene_text(n, exponent))
-                secs, rays, count = measure(str(p), args.runs, args.threads)
-                results[n] = secs
-                print(f"{label}: {n:>6} mixed primitives ({count} instances incl. floor): render {secs:.3f} s, "
-                      f"{rays / 1e6:.2f} M rays, {rays / secs / 1e6:.1f} M rays/s (median of {args.runs})")
+                secs, cpu, rays, count = measure(str(p), args.runs, args.threads)
+                results[n], cpus[n] = secs, cpu
+                print(f"{label}: {n:>6} mixed primitives ({count} instances incl. floor): render {secs:.3f} s "
+                      f"(CPU {cpu:.3f} s), {rays / 1e6:.2f} M rays, {rays / secs / 1e6:.1f} M rays/s "
+                      f"(median of {args.runs})")
             ratio = results[10_000] / results[100]
             verdict = (": PASS" if ratio <= 3 else ": FAIL") if goal else " (no goal)"
-            print(f"{label}: ratio 10,000 / 100: {ratio:.2f}x{' (goal <= 3x)' if goal else ''}{verdict}")
+            print(f"{label}: ratio 10,000 / 100: {ratio:.2f}x{' (goal <= 3x)' if goal else ''}{verdict}; "
+                  f"CPU time ratio {cpus[10_000] / cpus[100]:.2f}x")
     for name in ("shapes", "csg"):
-        secs, rays, count = measure(str(REPO / "scenes" / f"{name}.lua"), args.runs, args.threads)
+        secs, _, rays, count = measure(str(REPO / "scenes" / f"{name}.lua"), args.runs, args.threads)
         print(f"scenes/{name}.lua 512x512: render {secs:.3f} s, {rays / 1e6:.2f} M rays, "
               f"{rays / secs / 1e6:.1f} M rays/s (median of {args.runs})")
 

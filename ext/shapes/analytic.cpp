@@ -90,9 +90,38 @@ void shape_object_bounds(ShapeKind kind, const double* q, Vec3& lo, Vec3& hi) {
 
 namespace {
 
-void bounds_fn(const RTCBoundsFunctionArguments* args) {
-    auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
-    const AnalyticPrim& p = set.prims[args->primID];
+// World bounds, exact for the round shapes under any affine map (the box of the 8
+// transformed corners of their object box is up to sqrt(3) times wider once rotated, and
+// every ray through the excess costs a callback). With w = A p + t, a unit circle in the
+// xz-plane spans sqrt(A_i0^2 + A_i2^2) about its centre along world axis i, a unit sphere
+// |row i of A|.
+Bounds3 world_bounds(const AnalyticSet& set, const AnalyticPrim& p) {
+    const Affine& a = p.world_from_object;
+    Vec3 t(a.m[0][3], a.m[1][3], a.m[2][3]);
+    auto circle = [&](int i) { return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][2] * a.m[i][2]); };
+    auto sphere = [&](int i) { return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][1] * a.m[i][1] + a.m[i][2] * a.m[i][2]); };
+    auto around = [&](const Vec3& c, auto half) {
+        Bounds3 b;
+        b.lo = Vec3(c.x - half(0), c.y - half(1), c.z - half(2));
+        b.hi = Vec3(c.x + half(0), c.y + half(1), c.z + half(2));
+        return b;
+    };
+    switch (p.kind) {
+        case ShapeKind::Sphere: return around(t, sphere);
+        case ShapeKind::Cylinder:
+            return around(t, [&](int i) { return std::fabs(a.m[i][1]) + circle(i); });
+        case ShapeKind::Torus: {
+            double r = set.params_of(p)[0];
+            return around(t, [&](int i) { return circle(i) + r * sphere(i); });
+        }
+        case ShapeKind::Disc: return around(t, circle);
+        case ShapeKind::Cone: {
+            Bounds3 b = around(a.point(Vec3(0, -1, 0)), circle);   // the base
+            b.extend(a.point(Vec3(0, 1, 0)));                       // the apex
+            return b;
+        }
+        default: break;
+    }
     Vec3 lo, hi;
     if (p.kind == ShapeKind::Csg) {
         lo = set.csg[p.data]->bounds.lo;
@@ -100,7 +129,12 @@ void bounds_fn(const RTCBoundsFunctionArguments* args) {
     } else {
         shape_object_bounds(p.kind, set.params_of(p), lo, hi);
     }
-    Bounds3 b = transform_bounds(p.world_from_object, lo, hi);
+    return transform_bounds(a, lo, hi);
+}
+
+void bounds_fn(const RTCBoundsFunctionArguments* args) {
+    auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
+    Bounds3 b = world_bounds(set, set.prims[args->primID]);
     // Widen by a relative margin so float rounding never clips a hit off the box.
     double pad = 1e-6 * std::max(max_abs(b.lo), max_abs(b.hi));
     args->bounds_o->lower_x = (float)(b.lo.x - pad);
