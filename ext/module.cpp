@@ -48,6 +48,14 @@ Camera camera_from(py::dict c) {
                         c["width"].cast<int>(), c["height"].cast<int>());
 }
 
+// A flat vector of 3-tuples as an (N, 3) array (a copy).
+template <class T>
+Array<T> rows_of_3(const std::vector<T>& v) {
+    Array<T> a({(py::ssize_t)(v.size() / 3), (py::ssize_t)3});
+    std::copy(v.begin(), v.begin() + 3 * (v.size() / 3), a.mutable_data());
+    return a;
+}
+
 const float* film_pointer(const Array<float>& xy) {
     if (xy.ndim() != 2 || xy.shape(1) != 2) throw py::value_error("film samples must have shape (N, 2)");
     return xy.data();
@@ -117,20 +125,10 @@ PYBIND11_MODULE(_core, mod) {
                  return std::make_shared<MeshShape>(std::move(copy));
              },
              "A copy whose faces without vn get angle-weighted vertex normals")
-        .def("normals",
-             [](const MeshShape& m) {
-                 size_t n = m.mesh().normals.size() / 3;
-                 Array<float> a({(py::ssize_t)n, (py::ssize_t)3});
-                 std::copy(m.mesh().normals.begin(), m.mesh().normals.end(), a.mutable_data());
-                 return a;
-             })
-        .def("normal_index",
-             [](const MeshShape& m) {
-                 size_t n = m.mesh().normal_index.size() / 3;
-                 Array<uint32_t> a({(py::ssize_t)n, (py::ssize_t)3});
-                 std::copy(m.mesh().normal_index.begin(), m.mesh().normal_index.end(), a.mutable_data());
-                 return a;
-             })
+        .def("normals", [](const MeshShape& m) { return rows_of_3(m.mesh().normals); },
+             "(K, 3) float32: the vn of the file, then any generated ones")
+        .def("normal_index", [](const MeshShape& m) { return rows_of_3(m.mesh().normal_index); },
+             "(T, 3) uint32 normal of each triangle corner (0xffffffff: none); empty when no face has one")
         .def("build", [](MeshShape& m) {
             py::gil_scoped_release nogil;
             m.bvh();

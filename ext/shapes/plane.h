@@ -15,14 +15,9 @@ namespace rt {
 constexpr double kPlaneExtent = 1e6;
 
 inline bool intersect_plane(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit, Vec3& n_obj) {
-    double t;
-    Vec3 p;
-    if (!plane_y0(o, d, t, p) || !(t > tmin && t < tmax) || std::fabs(p.x) > kPlaneExtent ||
-        std::fabs(p.z) > kPlaneExtent)
-        return false;
-    t_hit = t;
-    n_obj = Vec3(0, 1, 0);
-    return true;
+    return intersect_flat(o, d, tmin, tmax, t_hit, n_obj, [](const Vec3& p) {
+        return std::fabs(p.x) <= kPlaneExtent && std::fabs(p.z) <= kPlaneExtent;
+    });
 }
 
 // The half-space y <= 0 along a line: one crossing, or none when the line is parallel

@@ -8,13 +8,8 @@ namespace rt {
 
 inline bool intersect_rectangle(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit,
                                 Vec3& n_obj) {
-    double t;
-    Vec3 p;
-    if (!plane_y0(o, d, t, p) || !(t > tmin && t < tmax) || std::fabs(p.x) > 1.0 || std::fabs(p.z) > 1.0)
-        return false;
-    t_hit = t;
-    n_obj = Vec3(0, 1, 0);
-    return true;
+    return intersect_flat(o, d, tmin, tmax, t_hit, n_obj,
+                          [](const Vec3& p) { return std::fabs(p.x) <= 1.0 && std::fabs(p.z) <= 1.0; });
 }
 
 // The whole texture once, seen from above with -z up (as the disc).
