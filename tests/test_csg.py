@@ -314,3 +314,15 @@ def test_csg_errors_found_at_render_name_the_csg_call(tmp_path, body, fragments)
         load(str(p))
     for f in fragments:
         assert f in str(e.value), str(e.value)
+
+
+def test_a_csg_error_through_the_cli_is_one_line_and_exit_2(tmp_path):
+    import subprocess
+    import sys
+    p = tmp_path / "bad.lua"
+    p.write_text("local s = gr.sphere('s')\nlocal u = gr.union(s, gr.disc('flat'))\n")
+    proc = subprocess.run([sys.executable, "-m", "raytracer", str(p)], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr
+    assert lines[0].startswith(f"{p}:2: gr.union: argument 2 (operand 2): a solid expected, got the disc 'flat'")
