@@ -11,7 +11,7 @@ import numpy as np
 from raytracer.errors import SceneError
 from raytracer.scene.materials import surface_material
 from raytracer.scene.nodes import (BOX, CORE_MESH_LEAF, CORE_SHAPE_KIND, CSG_OPS, MESH, NOT_SOLID,
-                                   CsgNode, GeometryNode, Node)
+                                   CsgNode, GeometryNode, Node, param_rows)
 
 MAX_CSG_LEAVES = 100_000
 
@@ -94,10 +94,7 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
     leaf_mats = np.array(mats, dtype=np.float64)[:, :3]
     if not (np.abs(np.linalg.det(leaf_mats[:, :, :3])) > 0).all():
         raise fail("an operand has a singular transform (a scale of 0)")
-    width = max((len(p) for p in params), default=0)
-    prow = np.zeros((len(params), max(width, 1)))
-    for i, p in enumerate(params):
-        prow[i, :len(p)] = p
+    prow = param_rows([(1, p) for p in params], min_width=1)
     return CsgGroup(np.array(rows, dtype=np.int32).reshape(-1, 3), root, np.array(kinds, dtype=np.int32),
                     leaf_mats, np.array(mat_ids, dtype=np.int32), prow, meshes, matrices)
 

@@ -15,7 +15,7 @@ import numpy as np
 from raytracer.errors import SceneError
 from raytracer.scene.materials import MATERIAL_ROW_FIELDS, Material, surface_material
 from raytracer.scene.csg import CsgGroup, csg_tree
-from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, CSG, MESH, GeometryNode, Node, Where
+from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, CSG, MESH, GeometryNode, Node, Where, param_rows
 from raytracer.scene.transforms import scaling, translation
 
 MAX_INSTANCES = 10_000_000   # about 1 GiB of matrices in Python and again in the core
@@ -164,17 +164,5 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
                    for mesh, ms, ids in groups.values()]
     return FlatScene(cat(kinds, (0,), np.int32), cat(shape_mats, (0, 3, 4), np.float64),
                      cat(shape_material, (0,), np.int32), mesh_groups, materials,
-                     _param_rows(shape_params), csg_groups)
+                     param_rows(shape_params), csg_groups)
 
-
-def _param_rows(runs: list[tuple[int, tuple]]) -> np.ndarray | None:
-    """(N, P) parameter rows for runs of (count, params), P the widest; None if no shape has any."""
-    width = max((len(p) for _, p in runs), default=0)
-    if width == 0:
-        return None
-    rows = np.zeros((sum(k for k, _ in runs), width))
-    at = 0
-    for k, p in runs:
-        rows[at:at + k, :len(p)] = p
-        at += k
-    return rows

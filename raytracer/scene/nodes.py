@@ -23,6 +23,21 @@ NOT_SOLID = (DISC, RECTANGLE)
 CSG_OPS = {"union": 0, "intersection": 1, "difference": 2}
 
 
+def param_rows(runs: list[tuple[int, tuple]], min_width: int = 0) -> np.ndarray | None:
+    """The (N, P) float64 parameter table the core reads, from runs of (count, params):
+    each run's params repeated count times, P the widest (at least min_width), zeros
+    after a shorter run's params. None when P would be 0."""
+    width = max([min_width, *(len(p) for _, p in runs)])
+    if width == 0:
+        return None
+    rows = np.zeros((sum(k for k, _ in runs), width))
+    at = 0
+    for k, p in runs:
+        rows[at:at + k, :len(p)] = p
+        at += k
+    return rows
+
+
 @dataclass(eq=False)
 class Where:
     """Where a scene call was made: display path and 1-based line."""
