@@ -38,7 +38,8 @@ inline double poly_bracketed_root(const double* c, int n, double a, double b, do
     return x;
 }
 
-// Roots of c[0..n] (n <= 4, c[n] != 0) in [lo, hi], ascending, into roots; returns the count.
+// Roots of c[0..n] (n <= 4, c[n] != 0) in [lo, hi], ascending, into roots (room for n);
+// returns the count.
 inline int poly_roots(const double* c, int n, double lo, double hi, double* roots) {
     if (n == 1) {
         double r = -c[0] / c[1];
@@ -67,7 +68,9 @@ inline int poly_roots(const double* c, int n, double lo, double hi, double* root
     double tol = 1e-14 * (hi - lo) + 1e-300;
     double pa = poly_eval(c, n, lo);
     if (pa == 0) roots[count++] = lo;
-    for (int i = 0; i <= k; ++i) {
+    // A degree-n polynomial has at most n roots: the cap keeps a rounding-made extra one
+    // (an exact zero at a cut counted next to a sign change) out of the caller's arrays.
+    for (int i = 0; i <= k && count < n; ++i) {
         double a = cuts[i], b = cuts[i + 1];
         double pb = poly_eval(c, n, b);
         if (pb == 0) {
