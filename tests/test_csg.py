@@ -326,3 +326,16 @@ def test_a_csg_error_through_the_cli_is_one_line_and_exit_2(tmp_path):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr
     assert lines[0].startswith(f"{p}:2: gr.union: argument 2 (operand 2): a solid expected, got the disc 'flat'")
+
+
+def test_many_leaves_each_solved_only_near_the_ray():
+    """A union of 40 small spheres (as a plain node's subtree becomes) minus a slab: the
+    leaves a ray does not pass near are skipped, and the answer must not change."""
+    rng = np.random.default_rng(12)
+    t = Tree()
+    parts = [t.leaf(SPHERE, T(*rng.uniform(-1, 1, 3)) @ S(0.3, 0.3, 0.3), 1) for _ in range(40)]
+    while len(parts) > 1:
+        parts = [t.op(UNION, parts[i], parts[i + 1]) if i + 1 < len(parts) else parts[i]
+                 for i in range(0, len(parts), 2)]
+    slab = t.leaf(BOX, T(-2, -0.15, -2) @ S(4, 0.3, 4), 2)
+    check_against_membership(t, t.op(DIFFERENCE, parts[0], slab), n=300, seed=8)

@@ -113,23 +113,38 @@ bool eval(const CsgTree& tree, int32_t node, const std::vector<uint8_t>& inside)
     return false;
 }
 
+// A leaf's box in the solid's frame (a half-space's clipped to kPlaneExtent, for bounds only).
+Bounds3 leaf_bounds(const CsgLeaf& leaf) {
+    Vec3 lo, hi;
+    if (leaf.mesh) {
+        lo = leaf.mesh->mesh().bounds.lo;
+        hi = leaf.mesh->mesh().bounds.hi;
+    } else if (leaf.kind == ShapeKind::Plane) {
+        lo = Vec3(-kPlaneExtent, -kPlaneExtent, -kPlaneExtent);
+        hi = Vec3(kPlaneExtent, 0, kPlaneExtent);
+    } else {
+        shape_object_bounds(leaf.kind, leaf.params.data(), lo, hi);
+    }
+    return transform_bounds(leaf.csg_from_leaf, lo, hi);
+}
+
+// Whether the line o + t d passes through the box (padded against rounding).
+bool line_meets(const Bounds3& b, const Vec3& o, const Vec3& d) {
+    double t0 = -INFINITY, t1 = INFINITY;
+    for (int a = 0; a < 3; ++a) {
+        double pad = 1e-6 * (b.hi[a] - b.lo[a]) + 1e-9 * std::max(std::fabs(b.lo[a]), std::fabs(b.hi[a]));
+        double a0, a1, s0, s1;
+        if (!slab_interval(o[a], d[a], b.lo[a] - pad, b.hi[a] + pad, a0, a1, s0, s1)) return false;
+        t0 = std::max(t0, a0);
+        t1 = std::min(t1, a1);
+    }
+    return t0 <= t1;
+}
+
 Bounds3 node_bounds(const CsgTree& tree, int32_t node, int depth) {
     if (depth > 10000) throw std::invalid_argument("CSG tree too deep or cyclic");
     const CsgNodeRec& r = tree.nodes[node];
-    if (r.op < 0) {
-        const CsgLeaf& leaf = tree.leaves[r.a];
-        Vec3 lo, hi;
-        if (leaf.mesh) {
-            lo = leaf.mesh->mesh().bounds.lo;
-            hi = leaf.mesh->mesh().bounds.hi;
-        } else if (leaf.kind == ShapeKind::Plane) {
-            lo = Vec3(-kPlaneExtent, -kPlaneExtent, -kPlaneExtent);   // the half-space y <= 0
-            hi = Vec3(kPlaneExtent, 0, kPlaneExtent);
-        } else {
-            shape_object_bounds(leaf.kind, leaf.params.data(), lo, hi);
-        }
-        return transform_bounds(leaf.csg_from_leaf, lo, hi);
-    }
+    if (r.op < 0) return tree.leaves[r.a].bounds;
     Bounds3 a = node_bounds(tree, r.a, depth + 1), b = node_bounds(tree, r.b, depth + 1);
     switch ((CsgOp)r.op) {
         case CsgOp::Union: a.extend(b.lo); a.extend(b.hi); return a;
@@ -157,6 +172,8 @@ void csg_prepare(CsgTree& tree) {
             throw std::invalid_argument("CSG leaf of kind " + std::to_string((int)leaf.kind) + " is not a solid");
         }
         leaf.leaf_from_csg = leaf.csg_from_leaf.inverse();
+        leaf.bounds = leaf_bounds(leaf);
+        leaf.cull = leaf.mesh || leaf.kind != ShapeKind::Plane;
     }
     tree.bounds = node_bounds(tree, tree.root, 0);
     // An empty intersection: a point box, never entered by the sweep anyway.
@@ -172,7 +189,13 @@ bool csg_intersect(const CsgTree& tree, const Vec3& o, const Vec3& d, double tmi
     thread_local std::vector<uint8_t> inside;
     events.clear();
     inside.assign(tree.leaves.size(), 0);
-    for (uint32_t i = 0; i < tree.leaves.size(); ++i) inside[i] = leaf_crossings(tree.leaves[i], i, o, d, events);
+    for (uint32_t i = 0; i < tree.leaves.size(); ++i) {
+        const CsgLeaf& leaf = tree.leaves[i];
+        // Many-leaf solids (a plain node's whole subtree as an operand) solve only the
+        // leaves the line passes near.
+        if (leaf.cull && !line_meets(leaf.bounds, o, d)) continue;
+        inside[i] = leaf_crossings(leaf, i, o, d, events);
+    }
     if (events.empty()) return false;
     std::sort(events.begin(), events.end());
     bool state = eval(tree, tree.root, inside);

@@ -37,6 +37,8 @@ struct CsgLeaf {
     int32_t material = 0;
     std::vector<double> params;
     Affine csg_from_leaf, leaf_from_csg;
+    Bounds3 bounds;        // in the solid's frame (set by csg_prepare)
+    bool cull = true;      // a line missing `bounds` has no crossing (not so for a half-space)
 };
 
 // A node of the expression: op < 0 is a leaf (a = its index in leaves), else a and b are
