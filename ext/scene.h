@@ -7,12 +7,11 @@
 #include <memory>
 #include <vector>
 
-#include "csg/csg.h"
+#include "csg/csg.h"  // CSG trees, and MeshShape (shapes/mesh_shape.h)
 #include "math.h"
 #include "shading/material.h"
 #include "shapes/analytic.h"
 #include "shapes/mesh.h"
-#include "shapes/mesh_shape.h"
 #include "tracing.h"
 
 namespace rt {

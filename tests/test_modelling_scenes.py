@@ -1,20 +1,14 @@
-"""The modelling scenes (scenes/shapes.lua, scenes/csg.lua) against their references, by
-mean FLIP as in tests/test_scenes.py (same threshold, same CLI path); how the references
-were made and what was checked by eye: tests/refs/README.md."""
+"""The modelling scenes (scenes/shapes.lua, scenes/csg.lua) and the modelling examples of
+docs/gr-api.md. The scenes' references are compared by tests/test_scenes.py, with every
+bundled scene (they are in its REF_SIZES); here: that a wrong CSG operation is caught by
+that comparison, and that each documented example runs and has its image. How the
+references were made and what was checked by eye: tests/refs/README.md."""
 from __future__ import annotations
 
 import pytest
-from test_scenes import FLIP_THRESHOLD, REFS, SCENES, mean_flip, rt
+from test_scenes import FLIP_THRESHOLD, REF_SIZES, REFS, SCENES, mean_flip, rt
 
-MODELLING_SIZES = {"shapes": "192x144", "csg": "192x144"}
-
-
-@pytest.mark.parametrize("name", sorted(MODELLING_SIZES))
-def test_modelling_scene_matches_reference(name, tmp_path):
-    out = tmp_path / f"{name}.png"
-    rt(SCENES / f"{name}.lua", "--size", MODELLING_SIZES[name], "-o", out)
-    err = mean_flip(REFS / f"{name}.png", out)
-    assert err < FLIP_THRESHOLD, f"{name}.png: mean FLIP {err:.4f} >= {FLIP_THRESHOLD}"
+MODELLING_SIZES = {name: REF_SIZES[name] for name in ("shapes", "csg")}
 
 
 def test_a_wrong_operation_is_far_from_the_reference(tmp_path):

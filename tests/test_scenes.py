@@ -35,10 +35,10 @@ REF_SIZES = {
     "instancing": "144x96",
     "mirrors": "160x120",
     "two_views": "160x120",
+    "shapes": "192x144",     # the modelling scenes (more of their tests: tests/test_modelling_scenes.py)
+    "csg": "192x144",
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
-# Scenes whose references are checked in another file (tests/test_modelling_scenes.py).
-REFERENCED_ELSEWHERE = {"shapes", "csg"}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]
 
 
@@ -96,7 +96,7 @@ def test_flip_threshold_discriminates(tmp_path):
 
 def test_every_scene_has_a_reference():
     scenes = sorted(p.stem for p in SCENES.glob("*.lua"))
-    assert scenes == sorted([*REF_SIZES, *REFERENCED_ELSEWHERE])
+    assert scenes == sorted(REF_SIZES)
     for files in REF_IMAGES.values():
         for f in files:
             assert (REFS / f).is_file(), f"missing reference {f}"

@@ -14,12 +14,15 @@ from raytracer.scene.nodes import (BOX, CONE, CYLINDER, DISC, MESH, NOT_SOLID, P
 from raytracer.scene.transforms import rotation, scaling, translation
 
 IMAGE_SUFFIXES = (".png", ".exr")
-RENDER_OPTIONS = {"spp": "samples per pixel", "seed": "random seed", "max_depth": "mirror bounces",
-                  "background": "background colour"}
-MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect")
+# Modelling (gr-api.md "Modelling"): primitives, CSG, mesh options.
+MODELLING_CALLS = ["cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric",
+                   "union", "intersection", "difference"]
 MESH_OPTIONS = {"smooth": "generate smooth vertex normals for faces without vn"}
 QUADRIC_COEFFICIENTS = tuple("abcdefghij")   # a x^2 + b y^2 + c z^2 + d xy + e xz + f yz + g x + h y + i z + j
 DEFAULT_TORUS_RADIUS = 0.25
+RENDER_OPTIONS = {"spp": "samples per pixel", "seed": "random seed", "max_depth": "mirror bounces",
+                  "background": "background colour"}
+MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect")
 
 
 class GrBindings:
@@ -56,10 +59,8 @@ class GrBindings:
 
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
-        names = ["node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
+        names = [*MODELLING_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate"]
-        names += ["cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric",
-                  "union", "intersection", "difference"]
         return {n: getattr(self, "gr_" + n) for n in names}
 
     # -- constructors --------------------------------------------------------------------

@@ -82,9 +82,9 @@ class GeometryNode(Node):
     # the identity. Applied after the node's own matrix: world = parent * M * shape_matrix.
     shape_matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
     material: Material | None = None
+    shape_params: tuple = ()  # SHAPE_PARAM_COUNT[shape] numbers: torus tube radius, quadric a..j, box
     mesh: Any = None          # raytracer._core.Mesh for MESH nodes
     mesh_path: str = ""
-    shape_params: tuple = ()  # SHAPE_PARAM_COUNT[shape] numbers: torus tube radius, quadric a..j, box
 
     is_geometry = True
 
