@@ -35,6 +35,8 @@ REF_SIZES = {
     "instancing": "144x96",
     "mirrors": "160x120",
     "two_views": "160x120",
+    "shapes": "192x144",     # the modelling scenes (more of their tests: tests/test_modelling_scenes.py)
+    "csg": "192x144",
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]

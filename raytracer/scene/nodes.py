@@ -9,9 +9,33 @@ import numpy as np
 
 from raytracer.scene.materials import Material
 
-# Geometry kinds; the analytic ones match the core's ShapeKind values.
+# Geometry kinds; the analytic ones match the core's ShapeKind values (shapes/analytic.h).
 SPHERE, BOX, MESH = "sphere", "box", "mesh"
-CORE_SHAPE_KIND = {SPHERE: 0, BOX: 1}
+CYLINDER, CONE, TORUS, DISC, RECTANGLE, PLANE, QUADRIC = (
+    "cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric")
+CSG = "csg"
+CORE_SHAPE_KIND = {SPHERE: 0, BOX: 1, CYLINDER: 2, CONE: 3, TORUS: 4, DISC: 5, RECTANGLE: 6, PLANE: 7, QUADRIC: 8}
+CORE_MESH_LEAF = -1          # a mesh leaf of a CSG tree
+# Doubles of shape parameters each kind carries to the core (GeometryNode.shape_params).
+SHAPE_PARAM_COUNT = {TORUS: 1, QUADRIC: 16}
+# Kinds that bound a solid, usable as CSG operands (a plane is its lower half-space).
+NOT_SOLID = (DISC, RECTANGLE)
+CSG_OPS = {"union": 0, "intersection": 1, "difference": 2}
+
+
+def param_rows(runs: list[tuple[int, tuple]], min_width: int = 0) -> np.ndarray | None:
+    """The (N, P) float64 parameter table the core reads, from runs of (count, params):
+    each run's params repeated count times, P the widest (at least min_width), zeros
+    after a shorter run's params. None when P would be 0."""
+    width = max([min_width, *(len(p) for _, p in runs)])
+    if width == 0:
+        return None
+    rows = np.zeros((sum(k for k, _ in runs), width))
+    at = 0
+    for k, p in runs:
+        rows[at:at + k, :len(p)] = p
+        at += k
+    return rows
 
 
 @dataclass(eq=False)
@@ -58,6 +82,7 @@ class GeometryNode(Node):
     # the identity. Applied after the node's own matrix: world = parent * M * shape_matrix.
     shape_matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
     material: Material | None = None
+    shape_params: tuple = ()  # SHAPE_PARAM_COUNT[shape] numbers: torus tube radius, quadric a..j, box
     mesh: Any = None          # raytracer._core.Mesh for MESH nodes
     mesh_path: str = ""
     texture: Any = None       # raytracer.textures.Texture modulating kd (n:set_texture)
@@ -65,3 +90,15 @@ class GeometryNode(Node):
     bump_strength: float = 1.0
 
     is_geometry = True
+
+
+@dataclass(eq=False)
+class CsgNode(GeometryNode):
+    """gr.union / gr.intersection / gr.difference of two operand nodes. The solid is one
+    leaf of the DAG (it has no children of its own); its operands' subtrees are flattened
+    into its CSG tree, in its frame. Its material, if set, is that of every leaf surface
+    that has none of its own."""
+
+    op: str = "union"
+    operands: tuple = ()      # (node, node)
+    shape: str = CSG
