@@ -222,11 +222,13 @@ SurfaceHit Scene::surface(const Ray& r, const Hit& h) const {
     if (h.inst_id != RTC_INVALID_GEOMETRY_ID) {
         const MeshInstance& inst = instances_[instance_of_geom_[h.inst_id]];
         s.material = inst.material;
+        s.solid = (int32_t)(analytic_.prims.size() + (size_t)instance_of_geom_[h.inst_id]);
         s.ng = normalize(inst.object_from_world.transposed_vector(h.ng));
         s.ns = s.ng;
         mesh_surface(inst.shape->mesh(), h.prim_id, h.u, h.v, inst.world_from_object, inst.object_from_world, s);
     } else {
         const AnalyticPrim& prim = analytic_.prims[h.prim_id];
+        s.solid = (int32_t)h.prim_id;
         if (prim.kind == ShapeKind::Csg) {
             csg_surface(prim, h, s);
         } else {

@@ -29,6 +29,9 @@ struct SurfaceHit {
     Vec3 ng;       // geometric normal, unit, facing the incoming ray
     Vec3 ns;       // shading normal, unit, same side as ng
     int32_t material;
+    // Which solid was hit (one per top-level primitive or mesh instance; a CSG solid is one
+    // solid whatever leaf was hit): refraction tracks the media a ray is inside by solid.
+    int32_t solid = -1;
     bool front = true;   // the ray arrived from the outside (against the outward normal)
     // Surface parameterisation for textures and bumps: (u, v) texture coordinates and the
     // world-space derivatives of the hit point along them (not normalised; zero if unknown).

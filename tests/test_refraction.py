@@ -183,3 +183,26 @@ def test_an_amplifying_material_cannot_explode_the_ray_count():
     radiance, counts = _core.render_whitted(scene, cam, xy, opts)
     assert np.all(np.isfinite(radiance))
     assert counts["secondary"] <= 60 * 64 * 256
+
+
+def test_a_csg_solid_is_one_medium_whichever_leaf_the_ray_leaves_through(tmp_path):
+    # Two glass boxes joined by a union: the ray enters through the front box's face and
+    # leaves through the back box's. Inside, the medium is the material it entered through
+    # (absorption 0.5 per unit over 2 units); once out, nothing more is absorbed. Tracking
+    # media by material instead would never see the ray leave, and the background behind
+    # would go black.
+    scene = tmp_path / "lens.lua"
+    scene.write_text("""
+        local front = gr.cube('front')
+        front:set_material(gr.material{kd={0,0,0}, transmit=1, ior=1, absorption=0.5})
+        local back = gr.cube('back')
+        back:translate(0, 0, -1)
+        back:set_material(gr.material{kd={0,0,0}, transmit=1, ior=1})
+        local solid = gr.union(front, back)
+        solid:translate(-0.5, -0.5, 0)
+        gr.render(solid, 'x.png', 1, 1, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 10, {0, 0, 0}, {},
+                  {background = {1, 1, 1}})
+    """)
+    from raytracer.api import render
+    pixel = render(scene)[0, 0]
+    np.testing.assert_allclose(pixel, np.exp(-0.5 * 2.0), rtol=1e-4)

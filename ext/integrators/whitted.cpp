@@ -24,29 +24,38 @@ constexpr size_t kChunk = 256;  // samples a work item: 16 packets of primary ra
 // same ones at any thread count: a chunk is processed in order).
 constexpr size_t kMaxChunkRays = 64 * kChunk;
 
-// The transparent solids a ray is inside, innermost last (material indices). Entering a
-// solid pushes it, leaving pops it; the top gives the ior on this side and the absorption
-// along the ray. Deeper nesting than kMaxMedia forgets the outermost solids.
+// The transparent solids a ray is inside, innermost last: which solid (SurfaceHit::solid)
+// and the material it was entered through, which gives the ior inside and the absorption
+// along the ray. Entering a solid pushes it, leaving pops it. A CSG solid is one solid: a
+// ray may enter a glass lens through one leaf's surface and leave through another's.
+// Deeper nesting than kMaxMedia forgets the outermost solids.
 constexpr int kMaxMedia = 4;
 struct MediumStack {
-    int32_t media[kMaxMedia];
+    struct Entry {
+        int32_t solid, material;
+    };
+    Entry media[kMaxMedia];
     int32_t count = 0;
-    int32_t top() const { return count ? media[count - 1] : -1; }
-    void push(int32_t m) {
+    // Material of the innermost medium, -1 outside everything.
+    int32_t top() const { return count ? media[count - 1].material : -1; }
+    void push(int32_t solid, int32_t material) {
         if (count == kMaxMedia) {
             for (int i = 1; i < kMaxMedia; ++i) media[i - 1] = media[i];
             --count;
         }
-        media[count++] = m;
+        media[count++] = {solid, material};
     }
-    // Leaving solid m: drop its innermost entry (none if the ray started inside it).
-    void leave(int32_t m) {
+    // Leaving `solid`: drop its innermost entry and return the material it was entered
+    // through (-1 if the ray started inside it, e.g. a camera inside glass).
+    int32_t leave(int32_t solid) {
         for (int i = count - 1; i >= 0; --i)
-            if (media[i] == m) {
+            if (media[i].solid == solid) {
+                int32_t m = media[i].material;
                 for (int j = i + 1; j < count; ++j) media[j - 1] = media[j];
                 --count;
-                return;
+                return m;
             }
+        return -1;
     }
 };
 
@@ -294,10 +303,10 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                     if (s.front) {
                         eta_i = medium_ior(scene, st.media.top());
                         eta_t = mat.ior;
-                        after.push(s.material);
+                        after.push(s.solid, s.material);
                     } else {
-                        eta_i = mat.ior;
-                        after.leave(s.material);
+                        int32_t entered = after.leave(s.solid);
+                        eta_i = entered >= 0 ? scene.materials[entered].ior : mat.ior;
                         eta_t = medium_ior(scene, after.top());
                     }
                     double F = fresnel_dielectric(-dot(ray.d, ns), eta_i, eta_t);
