@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""What refraction, textures and bumps cost: rays/s of benchmarks/shading.lua (the Whitted
+"""What refraction, textures and bumps cost: rays/s of the showcase scene (scenes/showcase.lua)
+and of benchmarks/shading.lua (the Whitted
 anchor's layout with glass, image and procedural textures, height, noise and normal-map
 bumps) next to the Whitted anchor scene itself (../shared/benchmarks/whitted.lua), and the
 same shading scene with its textures and bumps stripped (and then its glass made opaque),
@@ -66,6 +67,8 @@ def main() -> None:
         opaque = Path(tmp) / "shading_opaque.lua"
         opaque.write_text(variant(src, textures=False, glass=False))
         rows = [("Whitted anchor (shared/benchmarks/whitted.lua)", measure(ANCHOR, args.spp, args.runs, args.size)),
+                ("scenes/showcase.lua (CSG glass lens, bumped floor)",
+                 measure(REPO / "scenes" / "showcase.lua", args.spp, args.runs, args.size)),
                 ("shading.lua: glass + textures + bumps", measure(HERE / "shading.lua", args.spp, args.runs, args.size)),
                 ("shading.lua without textures and bumps", measure(plain, args.spp, args.runs, args.size)),
                 ("shading.lua without textures, bumps, glass", measure(opaque, args.spp, args.runs, args.size))]
@@ -75,7 +78,7 @@ def main() -> None:
         print(f"  {name:48s} {m['seconds']:7.3f} s  {m['rays'] / 1e6:6.2f} M rays  {m['rate'] / 1e6:6.1f} M rays/s"
               f"  (primary {d['primary'] / 1e6:.2f} M, shadow {d['shadow'] / 1e6:.2f} M,"
               f" secondary {d['secondary'] / 1e6:.2f} M)")
-    full, plain_m = rows[1][1], rows[2][1]
+    full, plain_m = rows[2][1], rows[3][1]
     # Bumped normals change which lights face a point, so the ray counts differ a little.
     print(f"  textures and bumps: {full['seconds'] / plain_m['seconds']:.2f}x the time of the same scene without "
           f"them; {full['seconds'] / full['rays'] * 1e9:.0f} vs {plain_m['seconds'] / plain_m['rays'] * 1e9:.0f} ns a ray")

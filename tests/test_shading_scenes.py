@@ -16,7 +16,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"
 REFS = Path(__file__).resolve().parent / "refs"
 FLIP_THRESHOLD = 0.02
-REF_SIZES = {"glass": "192x108", "textures": "192x108", "bumps": "192x108"}
+REF_SIZES = {"glass": "192x108", "textures": "192x108", "bumps": "192x108", "showcase": "256x144"}
 
 
 def load_png(path: Path) -> np.ndarray:
