@@ -6,7 +6,9 @@
 
 #include <chrono>
 
-#include "camera.h"
+#include "cameras/camera.h"
+#include "film/film.h"
+#include "sampling/camera_samples.h"
 #include "integrators/whitted.h"
 #include "parallel.h"
 #include "scene.h"
@@ -42,10 +44,53 @@ std::vector<Affine> affines(const Array<double>& m) {
 }
 
 Camera camera_from(py::dict c) {
-    return Camera::look(vec3(c["eye"].cast<std::vector<double>>(), "eye"),
-                        vec3(c["view"].cast<std::vector<double>>(), "view"),
-                        vec3(c["up"].cast<std::vector<double>>(), "up"), c["fovy"].cast<double>(),
-                        c["width"].cast<int>(), c["height"].cast<int>());
+    Camera cam = Camera::look(vec3(c["eye"].cast<std::vector<double>>(), "eye"),
+                              vec3(c["view"].cast<std::vector<double>>(), "view"),
+                              vec3(c["up"].cast<std::vector<double>>(), "up"), c["fovy"].cast<double>(),
+                              c["width"].cast<int>(), c["height"].cast<int>());
+    // The lens fields (raytracer/scene/job.py); a dict without them is the classic pinhole.
+    if (c.contains("lens")) {
+        int t = c["lens"].cast<int>();
+        if (t < 0 || t > 4) throw py::value_error("unknown lens type " + std::to_string(t));
+        cam.type = (LensType)t;
+    }
+    if (c.contains("aperture")) cam.lens_radius = 0.5 * c["aperture"].cast<double>();
+    if (c.contains("focal_distance")) cam.focal_distance = c["focal_distance"].cast<double>();
+    if (c.contains("fov")) cam.half_fov = 0.5 * c["fov"].cast<double>() * M_PI / 180.0;
+    return cam;
+}
+
+// (N, 2) film positions or (N, 5) film x, y, lens u, v, time.
+SampleBatch sample_batch(const Array<float>& film) {
+    if (film.ndim() != 2 || (film.shape(1) != 2 && film.shape(1) != 5))
+        throw py::value_error("film samples must have shape (N, 2) or (N, 5)");
+    SampleBatch b;
+    b.film = film.data();
+    b.stride = (int)film.shape(1);
+    b.count = (size_t)film.shape(0);
+    return b;
+}
+
+// A writable C-contiguous array of `dtype` with `count` rows of `cols`, or a fresh one.
+template <class T>
+py::array_t<T> output_array(py::object given, size_t count, int cols, const char* what) {
+    if (given.is_none()) return Array<T>({(py::ssize_t)count, (py::ssize_t)cols});
+    auto a = py::array_t<T>::ensure(given);
+    if (!a || a.ndim() != 2 || a.shape(0) != (py::ssize_t)count || a.shape(1) != cols ||
+        !(a.flags() & py::array::c_style) || !a.writeable())
+        throw py::value_error(std::string(what) + " must be a writable C-contiguous array of shape (N, " +
+                              std::to_string(cols) + ")");
+    return a;
+}
+
+// A writable C-contiguous float64 array of exactly `size` values, or null for None.
+double* double_buffer(py::object given, size_t size, const char* what) {
+    if (given.is_none()) return nullptr;
+    auto a = py::array_t<double>::ensure(given);
+    if (!a || (size_t)a.size() != size || !(a.flags() & py::array::c_style) || !a.writeable())
+        throw py::value_error(std::string(what) + ": a writable C-contiguous float64 array of " +
+                              std::to_string(size) + " values expected");
+    return a.mutable_data();
 }
 
 const float* film_pointer(const Array<float>& xy) {
@@ -208,7 +253,8 @@ PYBIND11_MODULE(_core, mod) {
 
     mod.def(
         "render_whitted",
-        [](Scene& scene, py::dict camera, const Array<float>& film_xy, py::dict options, py::object out_obj) {
+        [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
+           py::object ids_obj, py::object aov_obj) {
             Camera cam = camera_from(camera);
             WhittedSettings st;
             st.ambient = vec3(options["ambient"].cast<std::vector<double>>(), "ambient");
@@ -217,25 +263,40 @@ PYBIND11_MODULE(_core, mod) {
                 vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
             st.max_depth = options["max_depth"].cast<int>();
             st.threads = options["threads"].cast<int>();
-            const float* xy = film_pointer(film_xy);
-            size_t n = (size_t)film_xy.shape(0);
+            if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
+            if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
+            Array<float> env;  // kept alive for the whole trace
+            if (options.contains("environment") && !options["environment"].is_none()) {
+                env = options["environment"].cast<Array<float>>();
+                if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
+                    throw py::value_error("environment must have shape (H, W, 3)");
+                st.environment = {env.data(), (int)env.shape(1), (int)env.shape(0)};
+            }
+            SampleBatch batch = sample_batch(film);
+            Array<uint32_t> ids;
+            if (!ids_obj.is_none()) {
+                ids = ids_obj.cast<Array<uint32_t>>();
+                if (ids.ndim() != 2 || ids.shape(1) != 2 || (size_t)ids.shape(0) != batch.count)
+                    throw py::value_error("ids must have shape (N, 2): pixel, sample index");
+                batch.ids = ids.data();
+            }
+            size_t n = batch.count;
             // A caller rendering batch after batch passes the same output buffers again:
             // fresh ones would be page-faulted and zeroed by the kernel every time.
-            py::array_t<float> radiance;
-            if (out_obj.is_none()) {
-                radiance = Array<float>({(py::ssize_t)n, (py::ssize_t)3});
-            } else {
-                radiance = py::array_t<float>::ensure(out_obj);
-                if (!radiance || radiance.ndim() != 2 || radiance.shape(0) != (py::ssize_t)n ||
-                    radiance.shape(1) != 3 || !(radiance.flags() & py::array::c_style) || !radiance.writeable())
-                    throw py::value_error("out must be a writable C-contiguous float32 array of shape (N, 3)");
-            }
+            py::array_t<float> radiance = output_array<float>(out_obj, n, 3, "out");
             float* out = radiance.mutable_data();
+            float* aov = nullptr;
+            py::object aov_result = py::none();
+            if (!aov_obj.is_none()) {
+                auto a = output_array<float>(aov_obj, n, kAovFloats, "aov");
+                aov = a.mutable_data();
+                aov_result = a;
+            }
             RayCounts counts;
             {
                 py::gil_scoped_release nogil;
                 scene.commit();
-                counts = render_whitted(scene, cam, xy, n, st, out);
+                counts = render_whitted(scene, cam, batch, st, out, aov);
             }
             py::dict c;
             c["primary"] = counts.primary;
@@ -244,8 +305,122 @@ PYBIND11_MODULE(_core, mod) {
             return py::make_tuple(radiance, c);
         },
         py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
-        "Whitted-trace one sample per film position; returns (radiance float32 (N,3), ray counts). "
-        "`out`, if given, receives the radiance and is returned.");
+        py::arg("ids") = py::none(), py::arg("aov") = py::none(),
+        "Whitted-trace one sample per film row ((N,2) x, y or (N,5) x, y, lens u, v, time); returns "
+        "(radiance float32 (N,3), ray counts). `out`, if given, receives the radiance and is returned; "
+        "`ids` (N,2) uint32 pixel, sample index name each sample for the core's own dimensions; "
+        "`aov`, a float32 (N,7) array, receives albedo, normal, distance of the primary hit.");
+
+    mod.def(
+        "film_add",
+        [](int kind, double radius, const Array<float>& film, const Array<float>& radiance, py::object aov_obj,
+           int width, int y_begin, int y_end, py::object accum, py::object stats, py::object aov_accum) {
+            if (kind < 0 || kind > 3) throw py::value_error("unknown filter kind");
+            if (!(radius > 0) || radius > 31.5) throw py::value_error("filter radius must be in (0, 31.5]");
+            SampleBatch b = sample_batch(film);
+            if (radiance.ndim() != 2 || radiance.shape(1) != 3 || (size_t)radiance.shape(0) != b.count)
+                throw py::value_error("radiance must have shape (N, 3)");
+            Array<float> aov;
+            if (!aov_obj.is_none()) {
+                aov = aov_obj.cast<Array<float>>();
+                if (aov.ndim() != 2 || aov.shape(1) != kAovFloats || (size_t)aov.shape(0) != b.count)
+                    throw py::value_error("aov must have shape (N, 7)");
+            }
+            if (width < 1 || y_end <= y_begin) throw py::value_error("empty film rows");
+            size_t pixels = (size_t)width * (size_t)(y_end - y_begin);
+            FilmRows rows;
+            rows.width = width;
+            rows.y_begin = y_begin;
+            rows.y_end = y_end;
+            rows.accum = double_buffer(accum, 4 * pixels, "accum");
+            if (!rows.accum) throw py::value_error("accum is required");
+            rows.stats = double_buffer(stats, 3 * pixels, "stats");
+            rows.aov = double_buffer(aov_accum, 8 * pixels, "aov_accum");
+            Filter f = Filter::make((FilterKind)kind, radius);
+            py::gil_scoped_release nogil;
+            film_add(f, b.film, b.stride, radiance.data(), aov_obj.is_none() ? nullptr : aov.data(), b.count, rows);
+        },
+        py::arg("kind"), py::arg("radius"), py::arg("film"), py::arg("radiance"), py::arg("aov"), py::arg("width"),
+        py::arg("y_begin"), py::arg("y_end"), py::arg("accum"), py::arg("stats") = py::none(),
+        py::arg("aov_accum") = py::none(),
+        "Splat samples into film rows y_begin..y_end (film/film.h); the sums are float64 buffers "
+        "updated in place, samples taken in order");
+
+    mod.def(
+        "filter_weight",
+        [](int kind, double radius, const Array<double>& x) {
+            if (kind < 0 || kind > 3) throw py::value_error("unknown filter kind");
+            Filter f = Filter::make((FilterKind)kind, radius);
+            Array<double> w({x.size()});
+            for (py::ssize_t i = 0; i < x.size(); ++i) w.mutable_data()[i] = f.weight(x.data()[i]);
+            return w;
+        },
+        py::arg("kind"), py::arg("radius"), py::arg("x"), "The normalised 1-D filter profile at offsets x (pixels)");
+
+    mod.def(
+        "sample_values",
+        [](int kind, uint32_t seed, const Array<uint32_t>& pixels, const Array<uint32_t>& samples, uint32_t dim) {
+            if (pixels.size() != samples.size()) throw py::value_error("pixels and samples differ in length");
+            Array<float> u({pixels.size()});
+            for (py::ssize_t i = 0; i < pixels.size(); ++i)
+                u.mutable_data()[i] = sample_value((SamplerKind)kind, seed, pixels.data()[i], samples.data()[i], dim);
+            return u;
+        },
+        py::arg("kind"), py::arg("seed"), py::arg("pixels"), py::arg("samples"), py::arg("dim"),
+        "sampling/sampler.h's u(seed, pixel, sample, dim): 0 stratified's uniforms, 1 Owen-scrambled Sobol");
+
+    mod.def(
+        "camera_samples",
+        [](int kind, uint32_t seed, int width, uint32_t spp, const Array<uint32_t>& pixels, uint32_t first,
+           uint32_t per_pixel, py::object film_obj, py::object ids_obj, int threads) {
+            if (kind < 0 || kind > 1) throw py::value_error("unknown sampler kind");
+            if (width < 1 || spp < 1 || per_pixel < 1) throw py::value_error("width, spp and per_pixel must be >= 1");
+            size_t n = (size_t)pixels.size() * per_pixel;
+            auto film = output_array<float>(film_obj, n, 5, "film");
+            auto ids = output_array<uint32_t>(ids_obj, n, 2, "ids");
+            CameraSampleRequest req;
+            req.kind = (SamplerKind)kind;
+            req.seed = seed;
+            req.width = width;
+            req.spp = spp;
+            req.pixels = pixels.data();
+            req.pixel_count = (size_t)pixels.size();
+            req.first = first;
+            req.per_pixel = per_pixel;
+            req.threads = threads;
+            float* f = film.mutable_data();
+            uint32_t* d = ids.mutable_data();
+            {
+                py::gil_scoped_release nogil;
+                camera_samples(req, f, d);
+            }
+            return py::make_tuple(film, ids);
+        },
+        py::arg("kind"), py::arg("seed"), py::arg("width"), py::arg("spp"), py::arg("pixels"), py::arg("first"),
+        py::arg("per_pixel"), py::arg("film") = py::none(), py::arg("ids") = py::none(), py::arg("threads") = 0,
+        "Camera dimensions of samples first..first+per_pixel-1 of each pixel (sampling/camera_samples.h): "
+        "film (N,5) float32 x, y, lens u, v, time u; ids (N,2) uint32 pixel, sample");
+
+    mod.def(
+        "camera_rays",
+        [](py::dict camera, const Array<float>& film) {
+            Camera cam = camera_from(camera);
+            SampleBatch b = sample_batch(film);
+            Array<double> o({(py::ssize_t)b.count, (py::ssize_t)3}), d({(py::ssize_t)b.count, (py::ssize_t)3});
+            Array<bool> ok({(py::ssize_t)b.count});
+            for (size_t i = 0; i < b.count; ++i) {
+                const float* f = b.film + (size_t)b.stride * i;
+                Ray r{};
+                bool valid = cam.generate(f[0], f[1], b.stride >= 4 ? f[2] : 0.5, b.stride >= 4 ? f[3] : 0.5, r);
+                ok.mutable_data()[i] = valid;
+                double* po = o.mutable_data() + 3 * i;
+                double* pd = d.mutable_data() + 3 * i;
+                po[0] = r.o.x, po[1] = r.o.y, po[2] = r.o.z;
+                pd[0] = r.d.x, pd[1] = r.d.y, pd[2] = r.d.z;
+            }
+            return py::make_tuple(o, d, ok);
+        },
+        py::arg("camera"), py::arg("film"), "The camera's rays for film samples: origins, directions, valid");
 
     mod.def(
         "trace_primary_bare",

@@ -1,8 +1,9 @@
-"""The `rt` command: rt SCENE.lua [-o OUT] [--size WxH] [--spp N] [--threads N] [--seed N]
-[--max-depth N] [--bounds] [--asset-path DIR] [--quiet].
+"""The `rt` command: rt SCENE.lua [-o OUT] [--size WxH] [render options] [--threads N]
+[--bounds] [--asset-path DIR] [--quiet]; docs/cli.md lists every flag. Each render option
+has the name of a field of gr.render's options table and overrides it.
 
 Exit status: 0 done, 2 bad input (one line `path:line: message` on stderr, no output
-file), 130 interrupted (the rows finished so far are written)."""
+file), 130 interrupted (the passes finished so far are written)."""
 from __future__ import annotations
 
 import argparse
@@ -37,14 +38,65 @@ def _natural(text: str) -> int:
 
 
 def _background(text: str):
+    if text.lower().endswith((".exr", ".png", ".jpg", ".jpeg")):
+        return text   # an environment image
     parts = text.split(":")
     try:
         colours = [tuple(float(x) for x in part.split(",")) for part in parts]
     except ValueError:
         colours = []
     if len(colours) not in (1, 2) or any(len(c) != 3 for c in colours):
-        raise argparse.ArgumentTypeError(f"expected R,G,B or R,G,B:R,G,B (top:bottom), got '{text}'")
+        raise argparse.ArgumentTypeError(f"expected R,G,B, R,G,B:R,G,B (top:bottom) or an image path "
+                                         f"(.exr, .png, .jpg), got '{text}'")
     return (colours[0], colours[-1])
+
+
+def _number(text: str) -> float:
+    try:
+        x = float(text)
+    except ValueError:
+        x = float("nan")
+    if x != x or x in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'")
+    return x
+
+
+def _at_least(low: float, strict: bool):
+    def check(text: str) -> float:
+        x = _number(text)
+        if x < low or (strict and x == low):
+            raise argparse.ArgumentTypeError(f"expected a number {'>' if strict else '>='} {low:g}, got '{text}'")
+        return x
+    return check
+
+
+def _filter(text: str):
+    from raytracer.sampling.filters import parse_filter
+    try:
+        return parse_filter(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def _choice(choices):
+    def check(text: str) -> str:
+        if text not in choices:
+            from raytracer.lua.values import did_you_mean
+            raise argparse.ArgumentTypeError(f"expected one of {', '.join(choices)}, got '{text}'"
+                                             f"{did_you_mean(text, choices)}")
+        return text
+    return check
+
+
+def _shutter(text: str) -> tuple[float, float]:
+    parts = text.split(",")
+    try:
+        t = tuple(float(x) for x in parts)
+    except ValueError:
+        t = ()
+    if len(t) != 2 or t[1] < t[0]:
+        raise argparse.ArgumentTypeError(f"expected OPEN,CLOSE with CLOSE >= OPEN, like 0,1, got '{text}'")
+    return t
 
 
 def parser() -> argparse.ArgumentParser:
@@ -55,12 +107,45 @@ def parser() -> argparse.ArgumentParser:
                         "gr.render calls, OUT-1.png, OUT-2.png, ... (or OUT with %%d filled in)")
     p.add_argument("--size", type=_size, metavar="WxH", help="image size instead of the script's")
     p.add_argument("--spp", type=_positive, metavar="N",
-                   help="samples per pixel: N > 1 gives stratified jittered supersampling (default 1, the centre)")
+                   help="samples per pixel (the most, with --noise-threshold); default 1, the pixel centre")
     p.add_argument("--threads", type=_natural, default=0, metavar="N", help="worker threads (default: every core)")
     p.add_argument("--seed", type=_natural, metavar="N", help="random seed for the jitter (default 0)")
     p.add_argument("--max-depth", type=_natural, metavar="N", help="mirror bounces at most (default 5)")
-    p.add_argument("--background", type=_background, metavar="R,G,B[:R,G,B]",
-                   help="background colour, or top:bottom of a vertical gradient (linear RGB)")
+    p.add_argument("--background", type=_background, metavar="R,G,B[:R,G,B]|IMAGE",
+                   help="background colour, top:bottom of a vertical gradient (linear RGB), or a "
+                        "latitude-longitude environment image (.exr, .png, .jpg)")
+    # The render-options table of gr.render (docs/gr-api.md); each flag overrides its field.
+    from raytracer.lua.render_options import INTEGRATORS, TONEMAPS
+    from raytracer.sampling.samplers import SAMPLERS
+    from raytracer.scene.job import LENS_TYPES
+    p.add_argument("--sampler", type=_choice(tuple(SAMPLERS)), metavar="NAME",
+                   help="sobol (default: Owen-scrambled Sobol) or stratified (jittered strata)")
+    p.add_argument("--filter", type=_filter, metavar="NAME[:RADIUS]",
+                   help="reconstruction filter: box (default, radius 0.5), tent (1), gaussian (1.5), "
+                        "mitchell (2); radius in pixels")
+    p.add_argument("--tonemap", type=_choice(TONEMAPS), metavar="NAME",
+                   help="PNG tone curve: clamp (default, classic), srgb or filmic")
+    p.add_argument("--exposure", type=_number, metavar="STOPS", help="scale the PNG by 2^STOPS first (default 0)")
+    p.add_argument("--lens", type=_choice(tuple(LENS_TYPES)), metavar="TYPE",
+                   help="camera: pinhole (default), thin, ortho, fisheye or panorama")
+    p.add_argument("--aperture", type=_at_least(0, False), metavar="D",
+                   help="thin lens: lens diameter in scene units (default 0, a pinhole)")
+    p.add_argument("--focal-distance", type=_at_least(0, True), metavar="D",
+                   help="thin lens: distance of the sharp plane; ortho: where the view is as wide as "
+                        "the pinhole's (default: the length of the view vector)")
+    p.add_argument("--fov", type=_at_least(0, True), metavar="DEGREES",
+                   help="fisheye: field of view across the image circle (default 180)")
+    p.add_argument("--shutter", type=_shutter, metavar="OPEN,CLOSE", help="shutter interval (default 0,0)")
+    p.add_argument("--integrator", type=_choice(INTEGRATORS), metavar="NAME",
+                   help="whitted (default); path is not available yet")
+    p.add_argument("--min-spp", type=_positive, metavar="N",
+                   help="adaptive sampling: samples every pixel takes first (default 16)")
+    p.add_argument("--noise-threshold", type=_at_least(0, False), metavar="X",
+                   help="adaptive sampling: a pixel stops when the standard error of its brightness is "
+                        "below X times that brightness (default 0: off)")
+    p.add_argument("--preview", metavar="PATH", help="rewrite this image with the passes done so far")
+    p.add_argument("--preview-every", type=_at_least(0, True), default=10.0, metavar="SECONDS",
+                   help="seconds between preview rewrites (default 10)")
     p.add_argument("--bounds", action="store_true", help="draw each mesh as its bounding box")
     p.add_argument("--asset-path", action="append", metavar="DIR", default=[],
                    help="also look for meshes here (repeatable; $RT_ASSET_PATH too)")
@@ -138,23 +223,41 @@ def _run(args) -> int:
             if args.output:
                 raise
             raise RtError(f"gr.render: {e.message}", job.where.path, job.where.line) from None
+    if args.preview:
+        if not args.preview.lower().endswith((".png", ".exr")):
+            raise RtError(f"--preview: a file name ending in .png or .exr expected, got '{args.preview}'")
+        check_writable(args.preview)
     w, h = args.size or (None, None)
-    settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
-                              background=args.background, threads=args.threads)
+    lens = {k: v for k, v in (("type", args.lens), ("aperture", args.aperture),
+                              ("focal_distance", args.focal_distance), ("fov", args.fov)) if v is not None}
+    base = dict(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
+                background=args.background, threads=args.threads, sampler=args.sampler, filter=args.filter,
+                lens=lens, shutter=args.shutter, integrator=args.integrator, min_spp=args.min_spp,
+                noise_threshold=args.noise_threshold, preview_every=args.preview_every)
     for job, name in zip(jobs, names):
         t0 = time.perf_counter()
+        exr = name.lower().endswith(".exr")
+        settings = RenderSettings(**base, aovs=exr)   # EXR files get the AOV layers
+        tone = dict(tonemap=args.tonemap or job.options.get("tonemap", "clamp"),
+                    exposure=args.exposure if args.exposure is not None else job.options.get("exposure", 0.0))
+
+        def save(path, result, tone=tone):
+            write_image(path, result.image, layers=result.layers, **tone)
+
+        preview = (lambda result: save(args.preview, result)) if args.preview else None
         with _Progress(h or job.height, Path(name).name, enabled=not args.quiet) as progress:
-            result = render_job(job, settings, progress)
-        if result.rows_done < result.height:
-            if result.rows_done == 0:
-                print(f"rt: interrupted before the first rows of {name} were finished; nothing written",
+            result = render_job(job, settings, progress, preview=preview)
+        if not result.complete:
+            if result.passes_done == 0:
+                print(f"rt: interrupted before the first pass of {name} was finished; nothing written",
                       file=sys.stderr)
                 return EXIT_INTERRUPTED
-            write_image(name, result.image)
-            print(f"rt: interrupted after {result.rows_done} of {result.height} rows; "
-                  f"wrote what was finished to {name}", file=sys.stderr)
+            save(name, result)
+            print(f"rt: interrupted after pass {result.passes_done} of {result.passes_total} "
+                  f"({result.spp_done} of {result.spp} samples per pixel); wrote what was finished to {name}",
+                  file=sys.stderr)
             return EXIT_INTERRUPTED
-        write_image(name, result.image)
+        save(name, result)
         if not args.quiet:
             secs = time.perf_counter() - t0
             mrays = result.ray_count / 1e6

@@ -1,7 +1,16 @@
-"""Rendering one captured gr.render call: build the core scene, hand it film samples in
-large batches, reconstruct pixels. Python owns sampling; the core owns tracing."""
+"""Rendering one captured gr.render call: build the core scene, hand it camera samples in
+large batches, splat the radiance into the film. Python owns sampling; the core owns
+tracing (docs/sampling.md describes the design).
+
+A render is a sequence of progressive passes: pass 1 gives every pixel its first samples,
+pass 2 the next ones, and so on (1, 1, 2, 4, 8, ... samples a pixel, doubling up to spp).
+After each pass the image is resolved; that is what a preview shows and what Ctrl-C keeps.
+With a noise threshold a pixel leaves the passes once its own samples say it is smooth
+enough (a decision that depends only on that pixel's earlier samples, never on timing).
+"""
 from __future__ import annotations
 
+import math
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -10,14 +19,19 @@ import numpy as np
 
 from raytracer import _core
 from raytracer.errors import SceneError
-from raytracer.sampling.film import box_filter
-from raytracer.sampling.samplers import FilmSampler
-from raytracer.scene.job import RenderJob
+from raytracer.sampling.film import Film
+from raytracer.sampling.filters import DEFAULT_FILTER, FilterSpec
+from raytracer.sampling.samplers import DEFAULT_SAMPLER, CameraSampler
+from raytracer.scene.job import LENS_TYPES, RenderJob
 
 # The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
 DEFAULT_BACKGROUND = ((0.24, 0.30, 0.42), (0.03, 0.03, 0.05))
 DEFAULT_MAX_DEPTH = 5
+DEFAULT_MIN_SPP = 16         # adaptive sampling: samples every pixel takes before it may stop
 BATCH_SAMPLES = 1 << 20      # samples handed to the core per call
+FILM_FLOATS = 5              # film x, y, lens u, v, time
+AOV_FLOATS = 7               # albedo RGB, normal xyz, distance
+PASS_CAP = 64                # samples a pixel in one progressive pass, at most
 
 
 @dataclass
@@ -28,8 +42,17 @@ class RenderSettings:
     spp: int | None = None
     seed: int | None = None
     max_depth: int | None = None
-    background: tuple | None = None   # (top RGB, bottom RGB)
+    background: tuple | str | None = None   # (top RGB, bottom RGB) or an environment image path
     threads: int = 0          # 0: every core
+    sampler: str | None = None
+    filter: FilterSpec | None = None
+    lens: dict | None = None              # fields merged over the scene's lens table
+    shutter: tuple | None = None
+    integrator: str | None = None
+    min_spp: int | None = None
+    noise_threshold: float | None = None
+    aovs: bool = False        # also resolve albedo, normal, depth (EXR layers)
+    preview_every: float = 10.0  # seconds between calls of render_job's `preview`
 
 
 @dataclass
@@ -37,14 +60,73 @@ class RenderResult:
     image: np.ndarray            # (H, W, 3) float32 linear RGB
     width: int
     height: int
-    spp: int
+    spp: int                     # the most samples a pixel could take
     rays: dict = field(default_factory=dict)
     seconds: float = 0.0
-    rows_done: int = 0
+    passes_done: int = 0
+    passes_total: int = 0
+    spp_done: int = 0            # samples a pixel had when the last finished pass ended (at most)
+    layers: dict = field(default_factory=dict)   # EXR layers: samples, and albedo/normal/depth when asked
+    y0: int = 0                  # the rows rendered: y0 .. y0 + height of the full image
+
+    @property
+    def complete(self) -> bool:
+        return self.passes_done == self.passes_total
 
     @property
     def ray_count(self) -> int:
         return int(sum(self.rays.values()))
+
+
+@dataclass
+class Resolved:
+    """Every render option after the settings, the scene's table and the defaults."""
+    width: int
+    height: int
+    spp: int
+    seed: int
+    max_depth: int
+    background: tuple | str
+    sampler: str
+    filter: FilterSpec
+    lens: dict
+    shutter: tuple
+    min_spp: int
+    noise_threshold: float
+
+
+def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
+    o = job.options
+
+    def pick(name, default):
+        v = getattr(s, name)
+        return v if v is not None else o.get(name, default)
+
+    integrator = pick("integrator", "whitted")
+    if integrator != "whitted":
+        raise SceneError(f"gr.render: integrator '{integrator}' is not available yet (only 'whitted' is)",
+                         job.where.path, job.where.line)
+    spp = pick("spp", 1)
+    lens = dict(o.get("lens", {}))
+    lens.update(s.lens or {})
+    return Resolved(width=s.width or job.width, height=s.height or job.height, spp=spp,
+                    seed=pick("seed", 0), max_depth=pick("max_depth", DEFAULT_MAX_DEPTH),
+                    background=pick("background", DEFAULT_BACKGROUND), sampler=pick("sampler", DEFAULT_SAMPLER),
+                    filter=pick("filter", DEFAULT_FILTER), lens=lens, shutter=pick("shutter", (0.0, 0.0)),
+                    min_spp=min(spp, pick("min_spp", DEFAULT_MIN_SPP)),
+                    noise_threshold=pick("noise_threshold", 0.0))
+
+
+def pass_sizes(spp: int, first: int = 1) -> list[int]:
+    """Samples a pixel per pass: `first`, then doubling what is done (at most PASS_CAP), up
+    to spp in all. Doubling keeps the passes few (each ends with a snapshot of the film);
+    the cap keeps the work Ctrl-C can lose, and the time between previews, bounded."""
+    sizes, done = [], 0
+    while done < spp:
+        n = min(spp - done, first if not sizes else min(done, PASS_CAP))
+        sizes.append(n)
+        done += n
+    return sizes
 
 
 def _available_memory() -> int:
@@ -61,8 +143,9 @@ def _available_memory() -> int:
 def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
     """Refuse, before allocating, an image that cannot fit in memory."""
     pixels = width * height
-    batch = min(pixels * spp, max(BATCH_SAMPLES, width * spp))
-    need = pixels * 3 * 4 * 2 + pixels * 3 + batch * (2 * 4 + 3 * 4) * 2
+    batch = min(pixels * spp, max(BATCH_SAMPLES, width))
+    # Film sums (4 + 3 + 8 doubles), two resolved images, per-sample buffers twice over.
+    need = pixels * (15 * 8 + 2 * 3 * 4) + batch * (FILM_FLOATS * 4 + 2 * 4 + 3 * 4 + AOV_FLOATS * 4) * 2
     have = _available_memory()
     if need > have:
         raise SceneError(f"gr.render: an image of {width}x{height} pixels at {spp} spp needs about "
@@ -82,68 +165,125 @@ def build_core_scene(job: RenderJob) -> "_core.Scene":
     return scene
 
 
-def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=None) -> RenderResult:
-    """Render `job`; `progress(rows)` is called with the rows done after each batch. On
-    KeyboardInterrupt the rows finished so far are returned (rows_done says how many)."""
+def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler) -> dict:
+    options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
+               "seed": sampler.seed, "sampler": sampler.kind}
+    if isinstance(r.background, str):
+        from raytracer.imageio.read import read_environment
+        options["environment"] = read_environment(r.background, job.where)
+        options["background_top"] = options["background_bottom"] = (0.0, 0.0, 0.0)
+    else:
+        options["background_top"], options["background_bottom"] = r.background
+    return options
+
+
+def filter_margin(spec: FilterSpec) -> int:
+    """Rows of samples beyond a band that still reach it through the filter."""
+    return max(0, math.ceil(spec.radius - 0.5))
+
+
+def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=None, rows=None,
+               preview=None) -> RenderResult:
+    """Render `job`, or with rows=(y0, y1) only those rows (identical to the same rows of the
+    full render: the band also traces the rows within the filter's reach). `progress(rows)`
+    is called with a row-equivalent count of the work done; `preview(result)` with the image
+    of the passes done, at most every settings.preview_every seconds. On KeyboardInterrupt
+    the image of the finished passes is returned (passes_done says how many)."""
     s = settings or RenderSettings()
-    width = s.width or job.width
-    height = s.height or job.height
-    spp = s.spp or job.options.get("spp", 1)
-    seed = s.seed if s.seed is not None else job.options.get("seed", 0)
-    max_depth = s.max_depth if s.max_depth is not None else job.options.get("max_depth", DEFAULT_MAX_DEPTH)
-    top, bottom = s.background or job.options.get("background", DEFAULT_BACKGROUND)
-    check_memory(job, width, height, spp)
+    r = resolve(job, s)
+    width, height, spp = r.width, r.height, r.spp
+    y0, y1 = rows if rows is not None else (0, height)
+    if not (0 <= y0 < y1 <= height):
+        raise ValueError(f"rows {rows} outside the image's 0..{height}")
+    check_memory(job, width, y1 - y0, spp)
 
     start = time.perf_counter()
     scene = build_core_scene(job)
-    camera = job.camera(width, height)
-    options = {"ambient": job.ambient, "background_top": top, "background_bottom": bottom,
-               "max_depth": max_depth, "threads": s.threads}
-    sampler = FilmSampler(width, spp, seed)
-    image = np.zeros((height, width, 3), dtype=np.float32)
+    camera = job.camera(width, height, r.lens)
+    sampler = CameraSampler(width, spp, r.seed, r.sampler, r.shutter, s.threads)
+    options = core_options(job, r, s.threads, sampler)
+    margin = filter_margin(r.filter)
+    b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
+    film = Film(width, b0, b1, r.filter, aovs=s.aovs)
+    adaptive = r.noise_threshold > 0 and r.min_spp < spp
+    sizes = pass_sizes(spp, r.min_spp if adaptive else 1)
+    active = np.arange(b0 * width, b1 * width, dtype=np.uint32)   # pixels still sampling
     rays = {"primary": 0, "shadow": 0, "secondary": 0}
-    rows_per_batch = max(1, BATCH_SAMPLES // (width * spp))
-    batches = [(y, min(height, y + rows_per_batch)) for y in range(0, height, rows_per_batch)]
+    total_work = (b1 - b0) * width * spp
+    work_done = 0
 
-    def reconstruct(y0: int, y1: int, radiance: np.ndarray) -> int:
-        image[y0:y1] = box_filter(radiance, width, spp)
-        return y1
+    n_max = min(BATCH_SAMPLES, len(active) * max(sizes)) if sizes else 1
+    n_max = max(n_max, max(sizes))
+    film_buf = [np.empty((n_max, FILM_FLOATS), np.float32) for _ in range(2)]
+    ids_buf = [np.empty((n_max, 2), np.uint32) for _ in range(2)]
+    rad_buf = [np.empty((n_max, 3), np.float32) for _ in range(2)]
+    aov_buf = [np.empty((n_max, AOV_FLOATS), np.float32) for _ in range(2)] if s.aovs else [None, None]
 
-    # One helper thread makes the next batch's samples and filters the last batch's
-    # radiance while the core (GIL released) traces the current one; two sets of buffers
-    # alternate between them, allocated once.
-    n_max = rows_per_batch * width * spp
-    film_buffers = [np.empty((n_max, 2), np.float32) for _ in range(2)]
-    radiance_buffers = [np.empty((n_max, 3), np.float32) for _ in range(2)]
+    result = RenderResult(np.zeros((y1 - y0, width, 3), np.float32), width, y1 - y0, spp,
+                          passes_total=len(sizes), y0=y0)
+    last_preview = time.perf_counter()
 
-    def make_samples(i: int) -> np.ndarray:
-        y0, y1 = batches[i]
-        return sampler.samples(y0, y1, film_buffers[i % 2][:(y1 - y0) * width * spp])
+    def finish_pass(done_spp: int) -> None:
+        film.snapshot()
+        result.passes_done += 1
+        result.spp_done = done_spp
+        result.rays = dict(rays)
+        result.seconds = time.perf_counter() - start
 
-    rows_done = 0
+    # One helper thread makes the next batch's samples and splats the last batch's radiance
+    # while the core (GIL released) traces the current one. Two sets of buffers alternate;
+    # the helper runs its jobs in order, so a batch's buffers are splatted before the
+    # samples two batches on overwrite them.
+    done_spp = 0
     with ThreadPoolExecutor(max_workers=1) as helper:
-        next_samples = helper.submit(make_samples, 0)
-        filtering = None
         try:
-            for i, (y0, y1) in enumerate(batches):
-                film_xy = next_samples.result()
-                if i + 1 < len(batches):
-                    next_samples = helper.submit(make_samples, i + 1)
-                out = radiance_buffers[i % 2][:len(film_xy)]
-                radiance, counts = _core.render_whitted(scene, camera, film_xy, options, out)
-                for k in rays:
-                    rays[k] += counts[k]
-                if filtering is not None:
-                    rows_done = filtering.result()
-                    if progress:
-                        progress(rows_done)
-                filtering = helper.submit(reconstruct, y0, y1, radiance)
-            rows_done = filtering.result()
-            if progress:
-                progress(rows_done)
+            for size in sizes:
+                if not len(active):
+                    break
+                per_batch = max(1, n_max // size)
+                batches = [active[i:i + per_batch] for i in range(0, len(active), per_batch)]
+
+                def make(i, batches=batches, size=size, first=done_spp):
+                    n = len(batches[i]) * size
+                    return sampler.samples(batches[i], first, size, film_buf[i % 2][:n], ids_buf[i % 2][:n])
+
+                def splat(i, f, radiance, aov):
+                    film.add(f, radiance, aov)
+                    return len(f)
+
+                next_samples = helper.submit(make, 0)
+                splatting = None
+                for i in range(len(batches)):
+                    f, ids = next_samples.result()
+                    if i + 1 < len(batches):
+                        next_samples = helper.submit(make, i + 1)
+                    n = len(f)
+                    aov = aov_buf[i % 2][:n] if s.aovs else None
+                    radiance, counts = _core.render_whitted(scene, camera, f, options, rad_buf[i % 2][:n], ids, aov)
+                    for k in rays:
+                        rays[k] += counts[k]
+                    if splatting is not None:
+                        work_done += splatting.result()
+                        if progress:
+                            progress(int(height * work_done / total_work))
+                    splatting = helper.submit(splat, i, f, radiance, aov)
+                work_done += splatting.result()
+                if progress:
+                    progress(int(height * work_done / total_work))
+                done_spp += size
+                finish_pass(done_spp)
+                if preview and time.perf_counter() - last_preview >= s.preview_every and done_spp < spp:
+                    result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
+                    preview(result)
+                    last_preview = time.perf_counter()
+                if adaptive:
+                    active = film.unconverged(active, r.noise_threshold)
         except KeyboardInterrupt:
-            # The last batch handed to the helper has its radiance already: let its filter
-            # finish (milliseconds) so rows_done counts every row written into `image`.
-            if filtering is not None:
-                rows_done = filtering.result()
-    return RenderResult(image, width, height, spp, rays, time.perf_counter() - start, rows_done)
+            pass   # `result` holds the passes finished; the helper's queue drains on exit
+    if result.passes_done and not len(active) and result.passes_done < result.passes_total:
+        result.passes_done = result.passes_total   # every pixel converged early: nothing left
+    result.passes_total = max(result.passes_total, result.passes_done)
+    if result.passes_done:
+        result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
+    result.seconds = time.perf_counter() - start
+    return result

@@ -1,4 +1,4 @@
-"""Nothing is lost: Ctrl-C during a render writes the rows finished so far (exit 130), and
+"""Nothing is lost: Ctrl-C during a render writes the passes finished so far (exit 130), and
 an image file is written whole or not at all (temporary file + rename)."""
 from __future__ import annotations
 
@@ -29,53 +29,71 @@ print('scene built')
 """
 
 
-def test_ctrl_c_during_a_render_keeps_the_finished_rows(write, tmp_path):
+def test_ctrl_c_during_a_render_writes_the_finished_passes(write, tmp_path):
     scene = write("slow.lua", SLOW_SCENE)
-    proc = subprocess.Popen([sys.executable, "-m", "raytracer", str(scene), "-q"], cwd=tmp_path,
+    preview = tmp_path / "preview.png"
+    proc = subprocess.Popen([sys.executable, "-m", "raytracer", str(scene), "-q", "--preview", str(preview),
+                             "--preview-every", "0.01"], cwd=tmp_path,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert proc.stderr.readline() == "scene built\n"  # the script has run; rendering starts
-    time.sleep(2.0)  # at least one 10-row batch of the 1200 (about 0.2 s each)
+    # The preview appears when the first pass (1 sample a pixel) is done.
+    deadline = time.monotonic() + 60
+    while not preview.exists() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    assert preview.exists(), "no preview after the first pass"
+    assert np.asarray(Image.open(preview)).shape == (1200, 1600, 3)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "Traceback" not in err
     line = err.strip().splitlines()[-1]
-    assert line.startswith("rt: interrupted after ") and "of 1200 rows" in line, err
-    done = int(line.split("after ")[1].split(" of")[0])
-    assert 0 < done < 1200
+    assert line.startswith("rt: interrupted after pass ") and "samples per pixel); wrote" in line, err
+    done, total = (int(x) for x in line.split("pass ")[1].split(" (")[0].split(" of "))
+    assert 0 < done < total == 7   # 64 spp: passes of 1, 1, 2, 4, 8, 16, 32
     img = np.asarray(Image.open(tmp_path / "slow.png"))
     assert img.shape == (1200, 1600, 3)
-    # The background gradient is never black: finished rows have colour, the rest are zero.
-    assert img[:done].reshape(-1, 3).max(axis=1).min() > 0
-    assert not img[done:].any()
+    # Whole passes only: every pixel has its samples (the background gradient is never black).
+    assert img.reshape(-1, 3).max(axis=1).min() > 0
 
 
-def test_interrupt_counts_the_batch_still_being_filtered(write, load, monkeypatch):
-    """Ctrl-C arriving while the helper thread still filters the previous batch: that batch
-    is finished radiance, so it is kept and counted (CI once saw rows written past the count)."""
+def test_interrupted_render_is_the_render_of_the_passes_done(write, load, monkeypatch):
+    """Ctrl-C in the middle of a pass keeps the passes before it, and they are exactly a
+    render with that many samples a pixel (sample values do not depend on spp)."""
     import raytracer.render as render
 
     job = load(write("slow.lua", SLOW_SCENE))[0]
-    real_filter, real_trace = render.box_filter, render._core.render_whitted
+    real_trace = render._core.render_whitted
     calls = []
-
-    def slow_filter(*args):
-        time.sleep(0.3)
-        return real_filter(*args)
 
     def trace_then_interrupt(*args):
         calls.append(1)
-        if len(calls) == 2:
+        if len(calls) == 6:   # 6400-sample batches: passes of 1, 1, 2, 4 spp take 1, 1, 2, 3 calls
             raise KeyboardInterrupt
         return real_trace(*args)
 
-    monkeypatch.setattr(render, "BATCH_SAMPLES", 160 * 4 * 10)  # 10-row batches
-    monkeypatch.setattr(render, "box_filter", slow_filter)
+    monkeypatch.setattr(render, "BATCH_SAMPLES", 160 * 10 * 4)
     monkeypatch.setattr(render._core, "render_whitted", trace_then_interrupt)
-    result = render.render_job(job, render.RenderSettings(width=160, height=120, spp=4))
-    written = int(result.image.reshape(120, -1).any(axis=1).sum())
-    assert 0 < result.rows_done < 120
-    assert written == result.rows_done
+    settings = render.RenderSettings(width=160, height=30, spp=8)
+    result = render.render_job(job, settings)
+    assert (result.passes_done, result.passes_total, result.spp_done) == (3, 4, 4)
+    assert not result.complete
+    monkeypatch.setattr(render._core, "render_whitted", real_trace)
+    four = render.render_job(job, render.RenderSettings(width=160, height=30, spp=4))
+    assert np.array_equal(result.image, four.image)
+    assert (result.layers["samples"] == 4).all()
+
+
+def test_interrupt_before_the_first_pass_keeps_nothing(write, load, monkeypatch):
+    import raytracer.render as render
+
+    job = load(write("slow.lua", SLOW_SCENE))[0]
+
+    def interrupt(*args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(render._core, "render_whitted", interrupt)
+    result = render.render_job(job, render.RenderSettings(width=16, height=12, spp=4))
+    assert result.passes_done == 0 and not result.complete
 
 
 def test_write_is_atomic_and_leaves_no_temporary_file(tmp_path):

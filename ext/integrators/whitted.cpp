@@ -68,15 +68,28 @@ struct alignas(64) Worker {
     RayCounts counts;
 };
 
+inline void write_miss_aov(float* a) {
+    for (int k = 0; k < kAovFloats - 1; ++k) a[k] = 0;
+    a[kAovFloats - 1] = INFINITY;
+}
+
+inline void write_hit_aov(float* a, const Material& mat, const SurfaceHit& s, const Hit& h) {
+    a[0] = (float)mat.kd.x, a[1] = (float)mat.kd.y, a[2] = (float)mat.kd.z;
+    a[3] = (float)s.ns.x, a[4] = (float)s.ns.y, a[5] = (float)s.ns.z;
+    a[6] = h.t;
+}
+
 }  // namespace
 
 Vec3 background(const WhittedSettings& s, const Camera& c, const Vec3& d) {
+    if (s.environment.present()) return s.environment.lookup(d);
     double t = 0.5 * (dot(d, c.up) + 1.0);
     return s.background_bottom * (1.0 - t) + s.background_top * t;
 }
 
-RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* film_xy, size_t count,
-                         const WhittedSettings& settings, float* radiance_out) {
+RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleBatch& samples,
+                         const WhittedSettings& settings, float* radiance_out, float* aov_out) {
+    const size_t count = samples.count;
     int threads = resolve_threads(settings.threads);
     std::vector<Worker> workers(threads);
     size_t chunks = (count + kChunk - 1) / kChunk;
@@ -90,12 +103,16 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
         wk.rays.reset(kChunk);
         wk.state.reset(kChunk);
         for (size_t i = 0; i < n; ++i) {
-            const float* xy = film_xy + 2 * (begin + i);
-            wk.rays.push() = {camera.eye, camera.direction(xy[0], xy[1]), INFINITY};
-            wk.state.push() = {{1, 1, 1}, (uint32_t)i};
+            const float* f = samples.film + (size_t)samples.stride * (begin + i);
+            double lu = samples.stride >= 4 ? f[2] : 0.5, lv = samples.stride >= 4 ? f[3] : 0.5;
             L[i] = {0, 0, 0};
+            if (aov_out) write_miss_aov(aov_out + kAovFloats * (begin + i));
+            Ray r;
+            if (!camera.generate(f[0], f[1], lu, lv, r)) continue;  // outside a fisheye's circle
+            wk.rays.push() = r;
+            wk.state.push() = {{1, 1, 1}, (uint32_t)i};
         }
-        wk.counts.primary += n;
+        wk.counts.primary += wk.rays.size;
         for (int depth = 0; wk.rays.size > 0; ++depth) {
             size_t m = wk.rays.size;
             if (depth > 0) wk.counts.secondary += m;
@@ -116,6 +133,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                 }
                 SurfaceHit s = scene.surface(ray, h);
                 const Material& mat = scene.materials[s.material];
+                if (aov_out && depth == 0) write_hit_aov(aov_out + kAovFloats * (begin + st.sample), mat, s, h);
                 L[st.sample] += st.throughput * mat.kd * settings.ambient;
                 double eps = surface_epsilon(s.p, h.t);
                 Vec3 origin = s.p + s.ng * eps;

@@ -3,7 +3,9 @@
 #pragma once
 #include <cstdint>
 
-#include "camera.h"
+#include "cameras/camera.h"
+#include "lights/environment.h"
+#include "sampling/sampler.h"
 #include "scene.h"
 
 namespace rt {
@@ -14,7 +16,25 @@ struct WhittedSettings {
     int max_depth = 5;               // mirror bounces after the primary hit
     double min_throughput = 1e-3;    // a reflected ray weighing less than this is not traced
     int threads = 0;                 // 0: every core
+    Environment environment;         // replaces the gradient when present
+    SamplerKind sampler = SamplerKind::Sobol;  // dimensions past the camera's: sample_value(...)
+    uint32_t seed = 0;
 };
+
+// What the core is given per sample. film holds `stride` floats a sample: film x, y
+// (pixels), then with stride 5 lens u, v and time (a stride of 2 means the lens centre,
+// time 0). ids, when given, holds (pixel, sample index) pairs: with the seed they name
+// the sample to sample_value for any further dimension.
+struct SampleBatch {
+    const float* film = nullptr;
+    int stride = 2;
+    const uint32_t* ids = nullptr;
+    size_t count = 0;
+};
+
+// Primary-hit AOVs, kAovFloats a sample: albedo (kd) RGB, shading normal xyz (world),
+// distance along the ray; zeros and an infinite distance where the ray leaves the scene.
+constexpr int kAovFloats = 7;
 
 struct RayCounts {
     uint64_t primary = 0, shadow = 0, secondary = 0;
@@ -23,8 +43,9 @@ struct RayCounts {
 
 // Traces one sample per film position (x, y pairs, pixels) and writes linear RGB radiance,
 // 3 floats a sample. Samples are independent, so the result is the same at any thread count.
-RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* film_xy, size_t count,
-                         const WhittedSettings& settings, float* radiance_out);
+// aov_out, when not null, receives kAovFloats a sample (see above); null costs nothing.
+RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleBatch& samples,
+                         const WhittedSettings& settings, float* radiance_out, float* aov_out = nullptr);
 
 // Background radiance seen along unit direction d.
 Vec3 background(const WhittedSettings& s, const Camera& c, const Vec3& d);

@@ -10,9 +10,38 @@ import numpy as np
 from raytracer.errors import RtError
 
 
+TONEMAPS = ("clamp", "srgb", "filmic")
+
+
 def to_8bit(rgb: np.ndarray) -> np.ndarray:
     """Classic tone curve: linear values clamped to [0, 1], no gamma, rounded to 8 bits."""
     return (np.clip(rgb, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
+
+
+def linear_to_srgb(c: np.ndarray) -> np.ndarray:
+    """The sRGB transfer curve (IEC 61966-2-1) of values in [0, 1]."""
+    return np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(np.maximum(c, 0.0031308), 1 / 2.4) - 0.055)
+
+
+def filmic(x: np.ndarray) -> np.ndarray:
+    """Narkowicz's fit of the ACES filmic curve: a soft shoulder that rolls highlights off
+    towards 1 instead of clipping them, and a slight toe."""
+    x = np.maximum(x, 0.0)
+    return np.clip(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0)
+
+
+def tone_map(rgb: np.ndarray, tonemap: str = "clamp", exposure: float = 0.0) -> np.ndarray:
+    """Linear radiance -> display values in [0, 1]: scale by 2^exposure, then
+    clamp: clip to [0, 1], no gamma (classic); srgb: clip, then the sRGB curve;
+    filmic: the ACES fit above, then the sRGB curve."""
+    x = np.asarray(rgb, np.float32) * np.float32(2.0 ** exposure)
+    if tonemap == "clamp":
+        return np.clip(x, 0.0, 1.0)
+    if tonemap == "srgb":
+        return linear_to_srgb(np.clip(x, 0.0, 1.0))
+    if tonemap == "filmic":
+        return linear_to_srgb(filmic(x))
+    raise ValueError(f"unknown tone curve '{tonemap}' ({', '.join(TONEMAPS)})")
 
 
 def check_writable(path: str | Path) -> None:
@@ -27,25 +56,36 @@ def check_writable(path: str | Path) -> None:
         raise RtError(f"cannot write '{p}': it is a folder")
 
 
-def _write_png(tmp: Path, rgb: np.ndarray) -> None:
+def _write_png(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float) -> None:
     from PIL import Image
-    Image.fromarray(to_8bit(rgb), mode="RGB").save(tmp, format="PNG")
+    if tonemap == "clamp" and exposure == 0:
+        pixels = to_8bit(rgb)   # bit for bit the classic curve
+    else:
+        pixels = to_8bit(tone_map(rgb, tonemap, exposure))
+    Image.fromarray(pixels, mode="RGB").save(tmp, format="PNG")
 
 
-def _write_exr(tmp: Path, rgb: np.ndarray) -> None:
+def _write_exr(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float) -> None:
     import OpenEXR
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
-    with OpenEXR.File(header, {"RGB": np.ascontiguousarray(rgb, dtype=np.float32)}) as f:
+    channels = {"RGB": np.ascontiguousarray(rgb, dtype=np.float32)}
+    # Extra layers: (H, W, 3) ones become NAME.R/G/B, (H, W) ones a single channel NAME.
+    for name, a in (layers or {}).items():
+        channels[name] = np.ascontiguousarray(a, dtype=np.float32)
+    with OpenEXR.File(header, channels) as f:
         f.write(str(tmp))
 
 
-def write_image(path: str | Path, rgb: np.ndarray) -> None:
-    """Write (H, W, 3) linear RGB to `path`: EXR when it ends in .exr, PNG otherwise."""
+def write_image(path: str | Path, rgb: np.ndarray, layers: dict | None = None, tonemap: str = "clamp",
+                exposure: float = 0.0) -> None:
+    """Write (H, W, 3) linear RGB to `path`: EXR when it ends in .exr (scene-linear, plus
+    the `layers`, name -> (H, W) or (H, W, 3) float32), PNG otherwise (through
+    tone_map(tonemap, exposure); layers are not written to a PNG)."""
     p = Path(path)
     tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
     writer = _write_exr if p.suffix.lower() == ".exr" else _write_png
     try:
-        writer(tmp, rgb)
+        writer(tmp, rgb, layers, tonemap, exposure)
         os.replace(tmp, p)
     except OSError as e:
         raise RtError(f"cannot write '{p}': {e.strerror or e}") from None

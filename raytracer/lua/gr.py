@@ -13,8 +13,7 @@ from raytracer.scene.nodes import BOX, MESH, SPHERE, GeometryNode, JointNode, No
 from raytracer.scene.transforms import rotation, scaling, translation
 
 IMAGE_SUFFIXES = (".png", ".exr")
-RENDER_OPTIONS = {"spp": "samples per pixel", "seed": "random seed", "max_depth": "mirror bounces",
-                  "background": "background colour"}
+from raytracer.lua.render_options import RENDER_OPTIONS, parse as parse_render_options  # noqa: E402
 MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect")
 
 
@@ -210,24 +209,7 @@ class GrBindings:
     def _render_options(self, a: Args, options) -> dict:
         if options is None:
             return {}
-        f = a.fields(options, RENDER_OPTIONS, "argument 11 (options)")
-        opts: dict = {}
-        if "spp" in f:
-            opts["spp"] = a.integer(f["spp"], "options.spp", 1)
-        if "seed" in f:
-            opts["seed"] = a.integer(f["seed"], "options.seed", 0)
-        if "max_depth" in f:
-            opts["max_depth"] = a.integer(f["max_depth"], "options.max_depth", 0)
-        if "background" in f:
-            bg = f["background"]
-            if is_table(bg) and any(isinstance(k, str) for k in bg.keys()):
-                g = a.fields(bg, {"top": 0, "bottom": 0}, "options.background")
-                opts["background"] = (a.tuple(g.get("top"), 3, "options.background.top"),
-                                      a.tuple(g.get("bottom"), 3, "options.background.bottom"))
-            else:
-                c = a.rgb_or_number(bg, "options.background")
-                opts["background"] = (c, c)
-        return opts
+        return parse_render_options(a, options)
 
     # -- the rest of the environment -----------------------------------------------------
     def print(self, text: str) -> None:

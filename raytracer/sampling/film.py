@@ -1,17 +1,77 @@
-"""Reconstruction of pixels from their samples: the box filter (each pixel the mean of the
-samples inside it), which is what jittered supersampling classically means."""
+"""The film: per-pixel sums the samples are splatted into (the splat itself is the core's
+_core.film_add, ext/film/film.cpp: one thread, samples in order, float64 sums, so the image
+does not depend on how the samples were batched or traced).
+
+Besides the filtered sums sum(w L), sum(w), each pixel keeps statistics of its own samples
+(count, sum and sum of squares of their brightness) for adaptive sampling and the sample
+count layer, and, when AOVs are asked for, sums of its primary hits' albedo, normal and
+distance. A snapshot taken at the end of each pass is what image() and layers() resolve,
+so an interrupted render shows whole passes only.
+"""
 from __future__ import annotations
 
 import numpy as np
 
+from raytracer import _core
+from raytracer.sampling.filters import FilterSpec
 
-def box_filter(radiance: np.ndarray, width: int, spp: int) -> np.ndarray:
-    """(rows * width * spp, 3) samples in pixel-major order -> (rows, width, 3) pixels."""
-    if spp == 1:
-        return radiance.reshape(-1, width, 3)
-    # einsum's own reduction loop: several times faster than .mean(axis=1), and unlike a
-    # matrix product it does not wake OpenBLAS threads, whose spinning would take CPU
-    # from the core's tracing threads.
-    pixels = np.einsum("psc->pc", radiance.reshape(-1, spp, 3), optimize=False)
-    pixels *= np.float32(1.0 / spp)
-    return pixels.reshape(-1, width, 3)
+
+class Film:
+    def __init__(self, width: int, y_begin: int, y_end: int, spec: FilterSpec, aovs: bool = False):
+        self.width, self.y_begin, self.y_end, self.spec = width, y_begin, y_end, spec
+        rows = y_end - y_begin
+        self.accum = np.zeros((rows, width, 4))
+        self.stats = np.zeros((rows, width, 3))
+        self.aov = np.zeros((rows, width, 8)) if aovs else None
+        self._snap = [np.zeros_like(a) for a in self._live()]
+
+    def _live(self) -> list[np.ndarray]:
+        return [a for a in (self.accum, self.stats, self.aov) if a is not None]
+
+    def add(self, film: np.ndarray, radiance: np.ndarray, aov: np.ndarray | None = None) -> None:
+        _core.film_add(self.spec.kind, self.spec.radius, film, radiance, aov, self.width, self.y_begin,
+                       self.y_end, self.accum, self.stats, self.aov if aov is not None else None)
+
+    def snapshot(self) -> None:
+        for dst, src in zip(self._snap, self._live()):
+            np.copyto(dst, src)
+
+    def _rows(self, a: np.ndarray, y0: int, y1: int) -> np.ndarray:
+        return a[y0 - self.y_begin:y1 - self.y_begin]
+
+    def image(self, y0: int, y1: int) -> np.ndarray:
+        """(y1 - y0, W, 3) float32 sum(w L) / sum(w) of the snapshot; 0 where no weight."""
+        acc = self._rows(self._snap[0], y0, y1)
+        w = acc[..., 3:4]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            img = np.where(w > 0, acc[..., :3] / w, 0.0)
+        return img.astype(np.float32)
+
+    def layers(self, y0: int, y1: int) -> dict[str, np.ndarray]:
+        """EXR layers of the snapshot: 'samples' (each pixel's own sample count) and, with
+        AOVs, 'albedo' (mean kd), 'normal' (normalised mean shading normal, facing the
+        camera) and 'depth' (mean distance along the ray) over the samples that hit
+        something; a pixel no sample hit has zeros and an infinite depth."""
+        stats = self._rows(self._snap[1], y0, y1)
+        out = {"samples": stats[..., 0].astype(np.float32)}
+        if self.aov is not None:
+            a = self._rows(self._snap[2], y0, y1)
+            hits = a[..., 7:8]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                out["albedo"] = np.where(hits > 0, a[..., 0:3] / hits, 0.0).astype(np.float32)
+                n = a[..., 3:6]
+                length = np.linalg.norm(n, axis=-1, keepdims=True)
+                out["normal"] = np.where(length > 0, n / length, 0.0).astype(np.float32)
+                out["depth"] = np.where(hits[..., 0] > 0, a[..., 6] / hits[..., 0], np.inf).astype(np.float32)
+        return out
+
+    def unconverged(self, pixels: np.ndarray, threshold: float) -> np.ndarray:
+        """The pixels (of `pixels`, global indices) whose own samples' brightness still has a
+        standard error of the mean above threshold * max(mean, 0.02)."""
+        local = pixels - np.uint32(self.y_begin * self.width)
+        st = self.stats.reshape(-1, 3)[local]
+        n, s1, s2 = st[:, 0], st[:, 1], st[:, 2]
+        mean = s1 / n
+        var = np.maximum(s2 - s1 * mean, 0.0) / np.maximum(n - 1, 1)
+        err = np.sqrt(var / n)
+        return pixels[err > threshold * np.maximum(mean, 0.02)]

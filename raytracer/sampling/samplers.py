@@ -1,16 +1,31 @@
-"""Film sample positions, in pixels ((0,0) is the top-left corner of the image).
+"""Camera samples: which samples each pixel gets, and their film, lens and time values.
 
-Without supersampling every pixel gets one sample at its centre, the classic look. With
-spp > 1 the pixel is cut into nx x ny strata (nx * ny = spp, as square as spp allows) and
-each sample is jittered inside its stratum. Jitter comes from numpy's PCG64DXSM generator
-jumped ahead to the sample's global index, so sample (pixel, s) gets the same numbers
-whatever the batch split, tile order or thread count.
+Every value is u(seed, pixel, sample, dimension) from sampling/sequences.py (numpy) and
+ext/sampling/sampler.h (C++), the same pure function, so sample (pixel, s) is the same
+whatever batch, pass, tile or thread computes it. The camera dimensions of a batch are made
+by the core (`_core.camera_samples`, many threads, GIL released: in numpy the Owen-scrambled
+Sobol costs about 0.75 s per million samples, more than tracing them);
+`camera_samples_reference` below is the numpy definition it is tested against.
+
+Samplers:
+  sobol        Owen-scrambled Sobol (the default: its error falls faster than 1/sqrt(spp)
+               on smooth pixels, any spp works, and any prefix of a pixel's samples, such
+               as a progressive pass or an adaptive stop, is well spread)
+  stratified   nx x ny jittered strata (nx * ny = spp, as square as spp allows), visited in
+               a per-pixel random order; lens and time are independent uniforms
+With one sample a pixel the film position is the pixel centre (the classic look).
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
+
+from raytracer import _core
+from raytracer.sampling import sequences as sq
+
+SAMPLERS = sq.SAMPLERS
+DEFAULT_SAMPLER = "sobol"
 
 
 def strata(spp: int) -> tuple[int, int]:
@@ -21,57 +36,58 @@ def strata(spp: int) -> tuple[int, int]:
     return nx, spp // nx
 
 
-def _uniforms(seed: int, first: int, count: int, out: np.ndarray | None = None) -> np.ndarray:
-    """count x 2 uniforms in [0,1) for global sample indices first .. first+count-1.
-    PCG64DXSM makes 64 bits a step and jumps ahead in O(log n) (advance); a sample takes
-    one step (two float32), so the numbers of sample k do not depend on where a batch starts."""
-    bits = np.random.PCG64DXSM(seed)
-    bits.advance(first)
-    return np.random.Generator(bits).random((count, 2), dtype=np.float32, out=out)
+class CameraSampler:
+    """Samples first .. first+per_pixel-1 of each of a list of pixels, pixel-major, with
+    the shutter interval applied to the time dimension."""
+
+    def __init__(self, width: int, spp: int, seed: int = 0, sampler: str = DEFAULT_SAMPLER,
+                 shutter: tuple[float, float] = (0.0, 0.0), threads: int = 0):
+        self.width, self.spp = width, spp
+        self.seed = sq.fold_seed(seed)
+        self.kind = SAMPLERS[sampler]
+        self.shutter = (float(shutter[0]), float(shutter[1]))
+        self.threads = threads
+
+    def samples(self, pixels: np.ndarray, first: int, per_pixel: int, film: np.ndarray | None = None,
+                ids: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """(film (N, 5) float32: x, y, lens u, v, time; ids (N, 2) uint32: pixel, sample)."""
+        film, ids = _core.camera_samples(self.kind, self.seed, self.width, self.spp,
+                                         np.ascontiguousarray(pixels, np.uint32), first, per_pixel,
+                                         film, ids, self.threads)
+        shutter_time(film[:, 4], self.shutter)
+        return film, ids
 
 
-class FilmSampler:
-    """Samples for rows y0..y1 of a width x height image, spp a pixel, pixel-major order:
-    index ((y * width) + x) * spp + s."""
+def shutter_time(u: np.ndarray, shutter: tuple[float, float]) -> None:
+    """Map time samples in [0, 1) onto [open, close] in place (open when they are equal)."""
+    t0, t1 = shutter
+    if t1 == t0:
+        u[...] = np.float32(t0)
+        return
+    u *= np.float32(t1 - t0)
+    u += np.float32(t0)
 
-    def __init__(self, width: int, spp: int, seed: int = 0, jitter: bool | None = None):
-        self.width, self.spp, self.seed = width, spp, seed
-        self.jitter = spp > 1 if jitter is None else jitter
+
+def camera_samples_reference(kind: int, seed: int, width: int, spp: int, pixels: np.ndarray,
+                             first: int, per_pixel: int) -> tuple[np.ndarray, np.ndarray]:
+    """numpy definition of _core.camera_samples (ext/sampling/camera_samples.h)."""
+    pixels = np.asarray(pixels, np.uint32)
+    pix = np.repeat(pixels, per_pixel)
+    s = np.tile(np.arange(first, first + per_pixel, dtype=np.uint32), len(pixels))
+    px, py = pix % np.uint32(width), pix // np.uint32(width)
+    if spp == 1:
+        ox = oy = np.full(len(pix), 0.5, np.float32)
+    elif kind == sq.SOBOL:
+        ox, oy = sq.sobol_value(seed, pix, s, 0), sq.sobol_value(seed, pix, s, 1)
+    else:
         nx, ny = strata(spp)
-        s = np.arange(spp)
-        # Offsets within a pixel of each stratum's lower corner, and the stratum size.
-        self._offset = np.stack([(s % nx) / nx, (s // nx) / ny], axis=1).astype(np.float32)
-        self._size = np.array([1.0 / nx, 1.0 / ny], dtype=np.float32)
-        self._rows = -1
-        self._pixel: np.ndarray | None = None   # integer pixel corners, rows from 0
-        self._inner: np.ndarray | None = None   # stratum corner (or centre) within its pixel
-
-    def _pattern(self, rows: int) -> tuple[np.ndarray, np.ndarray]:
-        if rows != self._rows:
-            ys, xs = np.mgrid[0:rows, 0:self.width].astype(np.float32)
-            pix = np.stack([xs.ravel(), ys.ravel()], axis=1)
-            self._pixel = np.repeat(pix, self.spp, axis=0)
-            inner = self._offset if self.jitter else self._offset + 0.5 * self._size
-            self._inner = np.tile(inner, (rows * self.width, 1))
-            self._rows = rows
-        return self._pixel, self._inner
-
-    def samples(self, y0: int, y1: int, out: np.ndarray | None = None) -> np.ndarray:
-        """Film positions (n, 2) float32 for rows y0..y1, written into `out` when given
-        (reusing a buffer saves the kernel zeroing fresh pages for every batch).
-
-        The position within the pixel is computed on its own and added to the exact integer
-        pixel corner last, so each sample's float32 value is the same whatever batch holds it."""
-        pixel, inner = self._pattern(y1 - y0)
-        if self.jitter:
-            xy = _uniforms(self.seed, y0 * self.width * self.spp, len(pixel), out)
-            xy *= self._size
-            xy += inner
-        elif out is not None:
-            xy = out
-            xy[...] = inner
-        else:
-            xy = inner.copy()
-        xy[:, 0] += pixel[:, 0]
-        xy[:, 1] += pixel[:, 1] + np.float32(y0)
-        return xy
+        k = sq.permute(s % np.uint32(spp), spp, sq.hash3(seed, pix, 0xFFFFFFFF))
+        ox = ((k % np.uint32(nx)).astype(np.float32) + sq.random_value(seed, pix, s, 0)) / np.float32(nx)
+        oy = ((k // np.uint32(nx)).astype(np.float32) + sq.random_value(seed, pix, s, 1)) / np.float32(ny)
+    film = np.empty((len(pix), 5), np.float32)
+    for col, corner, off in ((0, px, ox), (1, py, oy)):
+        c = corner.astype(np.float32)
+        film[:, col] = np.minimum(c + off, np.nextafter(c + np.float32(1), np.float32(0)))
+    for d in (2, 3, 4):
+        film[:, d] = sq.sample_value(kind, seed, pix, s, d)
+    return film, np.stack([pix, s], axis=1)

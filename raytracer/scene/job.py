@@ -10,6 +10,10 @@ from raytracer.scene.nodes import Where
 
 Vec3 = tuple[float, float, float]
 
+# gr.render's lens types, as ext/cameras/camera.h numbers them.
+LENS_TYPES = {"pinhole": 0, "thin": 1, "ortho": 2, "fisheye": 3, "panorama": 4}
+DEFAULT_FISHEYE_FOV = 180.0   # degrees across the image circle
+
 
 @dataclass
 class RenderJob:
@@ -26,6 +30,13 @@ class RenderJob:
     lights: list[PointLight]
     options: dict = field(default_factory=dict)  # the 11th argument's fields
 
-    def camera(self, width: int | None = None, height: int | None = None) -> dict:
+    def camera(self, width: int | None = None, height: int | None = None, lens: dict | None = None) -> dict:
+        """The core's camera dict. `lens` holds the lens table's fields (type, aperture,
+        focal_distance, fov); focal_distance defaults to the length of the view vector."""
+        lens = lens or {}
+        view_length = sum(x * x for x in self.view) ** 0.5
         return {"eye": self.eye, "view": self.view, "up": self.up, "fovy": self.fovy,
-                "width": width or self.width, "height": height or self.height}
+                "width": width or self.width, "height": height or self.height,
+                "lens": LENS_TYPES[lens.get("type", "pinhole")], "aperture": lens.get("aperture", 0.0),
+                "focal_distance": lens.get("focal_distance", view_length),
+                "fov": lens.get("fov", DEFAULT_FISHEYE_FOV)}

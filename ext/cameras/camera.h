@@ -1,0 +1,130 @@
+// The camera models of gr.render's `lens` option. Film coordinates are in pixels, (0,0)
+// the top-left corner of the image; lens (u, v) and time are the sampler's dimensions
+// 2, 3 and 4 in [0, 1). Each model turns one film position into one ray (or none).
+//   pinhole   the classic camera: eye, view direction, up, vertical fovy
+//   thin      thin lens: a disc of diameter `aperture` at the eye, sharp at the plane
+//             `focal_distance` in front of it (measured along the view direction)
+//   ortho     parallel rays along the view direction; the film covers the rectangle the
+//             pinhole camera sees at focal_distance (height 2 d tan(fovy/2))
+//   fisheye   equidistant (angle from the axis proportional to the radius); the circle
+//             inscribed in the image spans `fov` degrees; outside it no ray (black)
+//   panorama  equirectangular: x spans 360 degrees of longitude (the view direction at
+//             the centre), y 180 degrees of latitude (up at the top)
+#pragma once
+#include <cmath>
+
+#include "math.h"
+#include "tracing.h"
+
+namespace rt {
+
+enum class LensType : int { Pinhole = 0, Thin = 1, Ortho = 2, Fisheye = 3, Panorama = 4 };
+
+struct Camera {
+    LensType type = LensType::Pinhole;
+    Vec3 eye, forward, right, up;  // orthonormal frame; up re-orthogonalised
+    double width = 1, height = 1;
+    double tan_half_fovy = 1;
+    double lens_radius = 0;        // thin: aperture / 2
+    double focal_distance = 1;     // thin, ortho
+    double half_fov = M_PI / 2;    // fisheye: half its field of view, radians
+
+    static Camera look(const Vec3& eye, const Vec3& view, const Vec3& up_hint, double fovy_degrees, int w,
+                       int h) {
+        Camera c;
+        c.eye = eye;
+        c.forward = normalize(view);
+        c.right = normalize(cross(c.forward, up_hint));
+        c.up = cross(c.right, c.forward);
+        c.width = w;
+        c.height = h;
+        c.tan_half_fovy = std::tan(fovy_degrees * M_PI / 360.0);
+        return c;
+    }
+
+    // Film position -> the point (sx, sy) on the plane at distance 1 in front of the eye.
+    void screen(double fx, double fy, double& sx, double& sy) const {
+        sy = (1.0 - 2.0 * fy / height) * tan_half_fovy;
+        sx = (2.0 * fx / width - 1.0) * tan_half_fovy * (width / height);
+    }
+
+    // Unit direction of the pinhole ray through film position (fx, fy).
+    Vec3 direction(double fx, double fy) const {
+        double sx, sy;
+        screen(fx, fy, sx, sy);
+        return normalize(forward + right * sx + up * sy);
+    }
+
+    // The ray for film position (fx, fy) and lens sample (lu, lv); false: no ray (the
+    // corners outside a fisheye's circle).
+    bool generate(double fx, double fy, double lu, double lv, Ray& ray) const {
+        ray.tmax = INFINITY;
+        switch (type) {
+            case LensType::Pinhole:
+                ray.o = eye;
+                ray.d = direction(fx, fy);
+                return true;
+            case LensType::Thin: {
+                double sx, sy;
+                screen(fx, fy, sx, sy);
+                // The pinhole ray meets the plane of focus here; every lens point aims at it.
+                Vec3 focus = eye + (forward + right * sx + up * sy) * focal_distance;
+                double dx, dy;
+                concentric_disc(lu, lv, dx, dy);
+                ray.o = eye + right * (dx * lens_radius) + up * (dy * lens_radius);
+                ray.d = normalize(focus - ray.o);
+                return true;
+            }
+            case LensType::Ortho: {
+                double sx, sy;
+                screen(fx, fy, sx, sy);
+                ray.o = eye + (right * sx + up * sy) * focal_distance;
+                ray.d = forward;
+                return true;
+            }
+            case LensType::Fisheye: {
+                // Pixel units about the image centre, the inscribed circle of radius 1.
+                double r_px = 0.5 * std::min(width, height);
+                double px = (fx - 0.5 * width) / r_px, py = (0.5 * height - fy) / r_px;
+                double r = std::sqrt(px * px + py * py);
+                if (r > 1.0) return false;
+                double theta = r * half_fov, phi = std::atan2(py, px);
+                double st = std::sin(theta);
+                ray.o = eye;
+                ray.d = normalize(forward * std::cos(theta) + right * (st * std::cos(phi)) + up * (st * std::sin(phi)));
+                return true;
+            }
+            case LensType::Panorama: {
+                double lon = (fx / width - 0.5) * 2.0 * M_PI;  // 0 straight ahead, + to the right
+                double lat = (0.5 - fy / height) * M_PI;       // +pi/2 at the top row's edge
+                double cl = std::cos(lat);
+                ray.o = eye;
+                ray.d = normalize(forward * (cl * std::cos(lon)) + right * (cl * std::sin(lon)) + up * std::sin(lat));
+                return true;
+            }
+        }
+        return false;
+    }
+
+    // Shirley and Chiu's concentric map of the unit square onto the unit disc: keeps the
+    // sampler's stratification (areas preserved, little distortion).
+    static void concentric_disc(double u, double v, double& x, double& y) {
+        double a = 2 * u - 1, b = 2 * v - 1;
+        if (a == 0 && b == 0) {
+            x = y = 0;
+            return;
+        }
+        double r, phi;
+        if (std::fabs(a) > std::fabs(b)) {
+            r = a;
+            phi = (M_PI / 4) * (b / a);
+        } else {
+            r = b;
+            phi = M_PI / 2 - (M_PI / 4) * (a / b);
+        }
+        x = r * std::cos(phi);
+        y = r * std::sin(phi);
+    }
+};
+
+}  // namespace rt

@@ -1,0 +1,71 @@
+#include "film/film.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rt {
+
+namespace {
+
+constexpr int kMaxTaps = 64;  // per axis: radius up to 31.5 pixels
+
+// The pixels p with centre p + 0.5 in [x - r, x + r) ... written as p in (x - r - 0.5, x + r - 0.5].
+inline void taps(const Filter& f, double x, int lo_limit, int hi_limit, int& lo, int& n, double* w) {
+    lo = (int)std::floor(x - f.radius - 0.5) + 1;
+    int hi = (int)std::floor(x + f.radius - 0.5);
+    int a = std::max(lo, lo_limit), b = std::min(hi, hi_limit - 1);
+    n = 0;
+    for (int p = a; p <= b && n < kMaxTaps; ++p) w[n++] = f.weight(p + 0.5 - x);
+    lo = a;
+}
+
+}  // namespace
+
+void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
+              size_t count, const FilmRows& rows) {
+    const int W = rows.width;
+    const bool box = filter.kind == FilterKind::Box && filter.radius == 0.5;
+    double wx[kMaxTaps], wy[kMaxTaps];
+    for (size_t i = 0; i < count; ++i) {
+        const double x = film[(size_t)stride * i], y = film[(size_t)stride * i + 1];
+        const float* L = radiance + 3 * i;
+        // The pixel the sample lies in: its own statistics and AOVs (never splatted).
+        int px = std::min(W - 1, std::max(0, (int)std::floor(x)));
+        int py = (int)std::floor(y);
+        bool own = py >= rows.y_begin && py < rows.y_end;
+        if (own && rows.stats) {
+            double Y = (L[0] + L[1] + L[2]) / 3.0;
+            double* s = rows.stats + 3 * ((size_t)(py - rows.y_begin) * W + px);
+            s[0] += 1;
+            s[1] += Y;
+            s[2] += Y * Y;
+        }
+        if (own && rows.aov && aov) {
+            const float* a = aov + 7 * i;
+            double* s = rows.aov + 8 * ((size_t)(py - rows.y_begin) * W + px);
+            if (std::isfinite(a[6])) {
+                for (int k = 0; k < 6; ++k) s[k] += a[k];
+                s[6] += a[6];
+                s[7] += 1;
+            }
+        }
+        if (box) {  // the classic case: weight 1 to the pixel it lies in
+            if (!own) continue;
+            double* acc = rows.accum + 4 * ((size_t)(py - rows.y_begin) * W + px);
+            acc[0] += L[0], acc[1] += L[1], acc[2] += L[2], acc[3] += 1;
+            continue;
+        }
+        int x0, nx, y0, ny;
+        taps(filter, x, 0, W, x0, nx, wx);
+        taps(filter, y, rows.y_begin, rows.y_end, y0, ny, wy);
+        for (int j = 0; j < ny; ++j) {
+            double* acc = rows.accum + 4 * ((size_t)(y0 + j - rows.y_begin) * W + x0);
+            for (int k = 0; k < nx; ++k, acc += 4) {
+                double w = wx[k] * wy[j];
+                acc[0] += w * L[0], acc[1] += w * L[1], acc[2] += w * L[2], acc[3] += w;
+            }
+        }
+    }
+}
+
+}  // namespace rt

@@ -1,0 +1,69 @@
+#include "sampling/camera_samples.h"
+
+#include <cmath>
+
+#include "parallel.h"
+
+namespace rt {
+
+void strata(uint32_t spp, uint32_t& nx, uint32_t& ny) {
+    nx = (uint32_t)std::sqrt((double)spp);
+    while (nx * nx > spp) --nx;
+    while ((nx + 1) * (nx + 1) <= spp) ++nx;
+    while (spp % nx) --nx;
+    ny = spp / nx;
+}
+
+namespace {
+
+// Corner + offset, never reaching the next corner.
+inline float place(uint32_t corner, float offset) {
+    float x = (float)corner + offset;
+    float limit = std::nextafter((float)(corner + 1), 0.0f);
+    return x < limit ? x : limit;
+}
+
+}  // namespace
+
+void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids) {
+    uint32_t nx, ny;
+    strata(req.spp, nx, ny);
+    const size_t chunk = 1024;  // pixels a work item
+    size_t items = (req.pixel_count + chunk - 1) / chunk;
+    parallel_for(items, req.threads, [&](size_t item, int) {
+        size_t end = std::min(req.pixel_count, (item + 1) * chunk);
+        for (size_t p = item * chunk; p < end; ++p) {
+            uint32_t pixel = req.pixels[p];
+            uint32_t px = pixel % (uint32_t)req.width, py = pixel / (uint32_t)req.width;
+            uint32_t stratum_seed = hash3(req.seed, pixel, 0xffffffffu);
+            for (uint32_t j = 0; j < req.per_pixel; ++j) {
+                uint32_t s = req.first + j;
+                size_t o = p * req.per_pixel + j;
+                float* f = film + 5 * o;
+                float ox = 0.5f, oy = 0.5f;
+                if (req.kind == SamplerKind::Sobol) {
+                    SobolGroup g(req.seed, pixel, s, 0);  // film and lens: one 4-D net
+                    if (req.spp > 1) ox = g.value(0), oy = g.value(1);
+                    f[2] = g.value(2);
+                    f[3] = g.value(3);
+                    f[4] = sobol_value(req.seed, pixel, s, 4);
+                } else {
+                    if (req.spp > 1) {
+                        uint32_t k = permute(s % req.spp, req.spp, stratum_seed);
+                        ox = ((float)(k % nx) + random_value(req.seed, pixel, s, 0)) / (float)nx;
+                        oy = ((float)(k / nx) + random_value(req.seed, pixel, s, 1)) / (float)ny;
+                    }
+                    f[2] = random_value(req.seed, pixel, s, 2);
+                    f[3] = random_value(req.seed, pixel, s, 3);
+                    f[4] = random_value(req.seed, pixel, s, 4);
+                }
+                f[0] = place(px, ox);
+                f[1] = place(py, oy);
+                ids[2 * o] = pixel;
+                ids[2 * o + 1] = s;
+            }
+        }
+    });
+}
+
+}  // namespace rt

@@ -1,0 +1,133 @@
+// The sample values of rt: every random decision is u(seed, pixel, sample, dimension), a
+// pure function with no state, so an image does not depend on thread count, tile order
+// or batch size. raytracer/sampling/sequences.py is the same definition in numpy (it makes
+// the camera dimensions); tests/test_sampling.py checks the two agree bit for bit.
+//
+// Dimensions: 0,1 film x,y; 2,3 lens u,v; 4 time; 5 and up are free for the integrators
+// (soft shadows, glossy lobes), which call sample_value with their own dimension numbers.
+#pragma once
+#include <cstdint>
+
+namespace rt {
+
+enum class SamplerKind : int { Stratified = 0, Sobol = 1 };
+
+// Chris Wellons' "lowbias32" integer hash: full avalanche, cheap.
+inline uint32_t mix32(uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+// One 32-bit hash of three words; the order matters (hash3(a,b,c) != hash3(b,a,c)).
+inline uint32_t hash3(uint32_t a, uint32_t b, uint32_t c) {
+    return mix32(a ^ mix32(b ^ mix32(c + 0x9e3779b9u)));
+}
+
+inline uint32_t reverse_bits(uint32_t x) {
+    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+    x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+    x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+    return (x >> 16) | (x << 16);
+}
+
+// Owen scrambling by hashing (Burley 2020, "Practical Hash-based Owen Scrambling", with
+// the Laine-Karras style permutation constants given there): each bit is flipped by a hash
+// of the bits above it, which is a nested uniform scramble of a base-2 digit sequence.
+inline uint32_t laine_karras(uint32_t x, uint32_t seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+inline uint32_t owen_scramble(uint32_t x, uint32_t seed) {
+    return reverse_bits(laine_karras(reverse_bits(x), seed));
+}
+
+// Generator matrices (as 32 column words) of the first four Sobol dimensions: dimension 0
+// is van der Corput, 1-3 are Joe and Kuo's d = 2, 3, 4 (degree s, coefficients a, m_1..m_s).
+struct SobolMatrices {
+    uint32_t v[4][32];
+    SobolMatrices() {
+        const int s[4] = {0, 1, 2, 3}, a[4] = {0, 0, 1, 1};
+        const uint32_t m0[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 3, 0}, {1, 3, 1}};
+        for (int k = 0; k < 32; ++k) v[0][k] = 1u << (31 - k);
+        for (int d = 1; d < 4; ++d) {
+            uint32_t m[32];
+            for (int k = 0; k < s[d]; ++k) m[k] = m0[d][k];
+            for (int k = s[d]; k < 32; ++k) {
+                // m_k = 2 a_1 m_{k-1} ^ ... ^ 2^(s-1) a_(s-1) m_(k-s+1) ^ 2^s m_(k-s) ^ m_(k-s)
+                uint32_t x = m[k - s[d]] ^ (m[k - s[d]] << s[d]);
+                for (int j = 1; j < s[d]; ++j)
+                    if ((a[d] >> (s[d] - 1 - j)) & 1) x ^= m[k - j] << j;
+                m[k] = x;
+            }
+            for (int k = 0; k < 32; ++k) v[d][k] = m[k] << (31 - k);
+        }
+    }
+};
+
+inline uint32_t sobol(uint32_t index, int dim) {
+    static const SobolMatrices mats;
+    uint32_t x = 0;
+    for (int k = 0; index; index >>= 1, ++k)
+        if (index & 1) x ^= mats.v[dim][k];
+    return x;
+}
+
+// 24 random bits to a float in [0, 1): exact in float, never 1.
+inline float to_unit(uint32_t x) { return (float)(x >> 8) * (1.0f / 16777216.0f); }
+
+// Independent uniform: the stratified sampler's jitter and all its dimensions past film.
+inline float random_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
+    return to_unit(mix32(hash3(seed, pixel, sample) ^ mix32(dim * 0x85ebca6bu + 1u)));
+}
+
+// Owen-scrambled Sobol, padded in groups of four dimensions: dimensions 4g..4g+3 share
+// one shuffled index (a 4-D Sobol net, so film and lens are stratified jointly), and each
+// group of each pixel has its own shuffle and scramble, which decorrelates the groups.
+struct SobolGroup {
+    uint32_t seed, index;  // the group's scramble seed and shuffled sample index
+    SobolGroup(uint32_t seed_, uint32_t pixel, uint32_t sample, uint32_t group)
+        : seed(hash3(seed_, pixel, group)), index(owen_scramble(sample, seed)) {}
+    float value(uint32_t dim) const {  // dim within the group, 0..3
+        return to_unit(owen_scramble(sobol(index, (int)dim), mix32(seed ^ dim)));
+    }
+};
+
+inline float sobol_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
+    return SobolGroup(seed, pixel, sample, dim >> 2).value(dim & 3);
+}
+
+inline float sample_value(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
+    return kind == SamplerKind::Sobol ? sobol_value(seed, pixel, sample, dim)
+                                      : random_value(seed, pixel, sample, dim);
+}
+
+}  // namespace rt
+
+namespace rt {
+
+// Kensler's hashed permutation ("Correlated Multi-Jittered Sampling", 2013): element i of
+// a pseudo-random permutation of 0..n-1 chosen by p. The stratified sampler visits a
+// pixel's strata in this order, so any prefix of its samples (a progressive pass) is spread
+// over the whole pixel.
+inline uint32_t permute(uint32_t i, uint32_t n, uint32_t p) {
+    uint32_t w = n - 1;
+    w |= w >> 1, w |= w >> 2, w |= w >> 4, w |= w >> 8, w |= w >> 16;
+    do {
+        i ^= p; i *= 0xe170893du; i ^= p >> 16; i ^= (i & w) >> 4; i ^= p >> 8; i *= 0x0929eb3fu;
+        i ^= p >> 23; i ^= (i & w) >> 1; i *= 1 | p >> 27; i *= 0x6935fa69u; i ^= (i & w) >> 11;
+        i *= 0x74dcb303u; i ^= (i & w) >> 2; i *= 0x9e501cc3u; i ^= (i & w) >> 2; i *= 0xc860a3dfu;
+        i &= w; i ^= i >> 5;
+    } while (i >= n);
+    return (i + p) % n;
+}
+
+}  // namespace rt

@@ -1,0 +1,55 @@
+"""Reading environment images (latitude-longitude, row 0 the zenith) for the background:
+EXR as stored (linear), PNG and JPEG decoded from sRGB to linear."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from raytracer.errors import SceneError
+
+ENV_SUFFIXES = (".exr", ".png", ".jpg", ".jpeg")
+
+
+def srgb_to_linear(c: np.ndarray) -> np.ndarray:
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def find_environment(name: str, where) -> Path:
+    """The file `name` names: as given (absolute, or from the current folder), else beside
+    the scene script that named it."""
+    p = Path(name)
+    candidates = [p] if p.is_absolute() else [p, Path(where.path).parent / p] if where else [p]
+    for c in candidates:
+        if c.is_file():
+            return c
+    looked = ", ".join(f"'{c}'" for c in candidates)
+    raise SceneError(f"background: environment image '{name}' not found (looked for {looked})",
+                     getattr(where, "path", None), getattr(where, "line", None))
+
+
+def read_environment(name: str, where=None) -> np.ndarray:
+    """(H, W, 3) float32 linear RGB of the environment image `name`."""
+    path = find_environment(name, where)
+    loc = (getattr(where, "path", None), getattr(where, "line", None))
+    try:
+        if path.suffix.lower() == ".exr":
+            import OpenEXR
+            with OpenEXR.File(str(path)) as f:
+                ch = f.channels()
+                if "RGB" in ch:
+                    rgb = np.asarray(ch["RGB"].pixels, np.float32)
+                elif all(c in ch for c in "RGB"):
+                    rgb = np.stack([np.asarray(ch[c].pixels, np.float32) for c in "RGB"], axis=-1)
+                else:
+                    raise SceneError(f"background: '{path}' has no R, G, B channels (it has "
+                                     f"{', '.join(sorted(ch))})", *loc)
+        else:
+            from PIL import Image
+            with Image.open(path) as im:
+                rgb = srgb_to_linear(np.asarray(im.convert("RGB"), np.float32) / 255.0).astype(np.float32)
+    except SceneError:
+        raise
+    except Exception as e:  # a corrupt or unreadable file: say which and why, on one line
+        raise SceneError(f"background: cannot read environment image '{path}': {e}", *loc) from None
+    return np.ascontiguousarray(rgb.reshape(rgb.shape[0], rgb.shape[1], 3), dtype=np.float32)
