@@ -94,12 +94,15 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     scene, closest hit only), both on every core, on the same film positions."""
     from raytracer import _core, api
     from raytracer.render import DEFAULT_BACKGROUND, DEFAULT_MAX_DEPTH, RenderSettings, build_core_scene, render_job
-    from raytracer.sampling.samplers import FilmSampler
+    import numpy as np
+
+    from raytracer.sampling.samplers import CameraSampler
 
     job = api.load(path)[0]
     scene = build_core_scene(job)
     camera = job.camera(w, h)
-    xy = FilmSampler(w, spp, 0).samples(0, h)
+    film, _ = CameraSampler(w, spp, 0).samples(np.arange(w * h, dtype=np.uint32), 0, spp)
+    xy = np.ascontiguousarray(film[:, :2])
     top, bottom = job.options.get("background", DEFAULT_BACKGROUND)
     options = {"ambient": job.ambient, "background_top": top, "background_bottom": bottom,
                "max_depth": job.options.get("max_depth", DEFAULT_MAX_DEPTH), "threads": 0}
@@ -120,7 +123,6 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     total = int(sum(counts.values()))
     # Diagnostic: the same trace with the lights taken away (no shadow rays), to split the
     # core's time into shadow rays and everything else (shading, ray bookkeeping).
-    import numpy as np
     dark = build_core_scene(job)
     dark.set_lights(np.zeros((0, 9)))
     _core.render_whitted(dark, camera, xy, options)

@@ -200,7 +200,8 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     start = time.perf_counter()
     scene = build_core_scene(job)
     camera = job.camera(width, height, r.lens)
-    sampler = CameraSampler(width, spp, r.seed, r.sampler, r.shutter, s.threads)
+    sampler = CameraSampler(width, spp, r.seed, r.sampler, r.shutter, s.threads,
+                            lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
     options = core_options(job, r, s.threads, sampler)
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced

@@ -16,10 +16,9 @@ void strata(uint32_t spp, uint32_t& nx, uint32_t& ny) {
 
 namespace {
 
-// Corner + offset, never reaching the next corner.
-inline float place(uint32_t corner, float offset) {
-    float x = (float)corner + offset;
-    float limit = std::nextafter((float)(corner + 1), 0.0f);
+// Corner + offset, never reaching the next corner (limit: the float just below it).
+inline float place(float corner, float limit, float offset) {
+    float x = corner + offset;
     return x < limit ? x : limit;
 }
 
@@ -36,29 +35,33 @@ void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids) 
             uint32_t pixel = req.pixels[p];
             uint32_t px = pixel % (uint32_t)req.width, py = pixel / (uint32_t)req.width;
             uint32_t stratum_seed = hash3(req.seed, pixel, 0xffffffffu);
+            const float cx = (float)px, cy = (float)py;
+            const float lx = std::nextafter((float)(px + 1), 0.0f), ly = std::nextafter((float)(py + 1), 0.0f);
             for (uint32_t j = 0; j < req.per_pixel; ++j) {
                 uint32_t s = req.first + j;
                 size_t o = p * req.per_pixel + j;
                 float* f = film + 5 * o;
                 float ox = 0.5f, oy = 0.5f;
+                // Dimensions the camera does not use are not computed (a pinhole with a
+                // closed shutter needs film x, y only); the ones it uses do not change.
+                f[2] = f[3] = 0.5f;
+                f[4] = 0.0f;
                 if (req.kind == SamplerKind::Sobol) {
                     SobolGroup g(req.seed, pixel, s, 0);  // film and lens: one 4-D net
                     if (req.spp > 1) ox = g.value(0), oy = g.value(1);
-                    f[2] = g.value(2);
-                    f[3] = g.value(3);
-                    f[4] = sobol_value(req.seed, pixel, s, 4);
+                    if (req.dims >= 4) f[2] = g.value(2), f[3] = g.value(3);
+                    if (req.dims >= 5) f[4] = sobol_value(req.seed, pixel, s, 4);
                 } else {
                     if (req.spp > 1) {
                         uint32_t k = permute(s % req.spp, req.spp, stratum_seed);
                         ox = ((float)(k % nx) + random_value(req.seed, pixel, s, 0)) / (float)nx;
                         oy = ((float)(k / nx) + random_value(req.seed, pixel, s, 1)) / (float)ny;
                     }
-                    f[2] = random_value(req.seed, pixel, s, 2);
-                    f[3] = random_value(req.seed, pixel, s, 3);
-                    f[4] = random_value(req.seed, pixel, s, 4);
+                    if (req.dims >= 4) f[2] = random_value(req.seed, pixel, s, 2), f[3] = random_value(req.seed, pixel, s, 3);
+                    if (req.dims >= 5) f[4] = random_value(req.seed, pixel, s, 4);
                 }
-                f[0] = place(px, ox);
-                f[1] = place(py, oy);
+                f[0] = place(cx, lx, ox);
+                f[1] = place(cy, ly, oy);
                 ids[2 * o] = pixel;
                 ids[2 * o + 1] = s;
             }

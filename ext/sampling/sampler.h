@@ -81,6 +81,33 @@ inline uint32_t sobol(uint32_t index, int dim) {
     return x;
 }
 
+// The same products in the bit-reversed domain the scrambles work in, a byte at a time:
+// reversed_sobol(rev(i), d) == rev(sobol(i, d)). rev[d][b][byte] XORs the reversed columns
+// 31-8b-k for the bits k of that byte. Owen scrambling is rev . permutation . rev, so
+// working reversed saves three of the four bit reversals a scrambled Sobol value costs
+// (SobolGroup below); the result is bit for bit the definition's.
+struct SobolTables {
+    uint32_t rev[4][4][256];
+    SobolTables() {
+        SobolMatrices m;
+        for (int d = 0; d < 4; ++d)
+            for (int b = 0; b < 4; ++b)
+                for (int byte = 0; byte < 256; ++byte) {
+                    uint32_t x = 0;
+                    for (int k = 0; k < 8; ++k)
+                        if ((byte >> k) & 1) x ^= reverse_bits(m.v[d][31 - (8 * b + k)]);
+                    rev[d][b][byte] = x;
+                }
+    }
+};
+
+inline uint32_t reversed_sobol(uint32_t reversed_index, int dim) {
+    static const SobolTables tables;
+    const auto& t = tables.rev[dim];
+    uint32_t r = reversed_index;
+    return t[0][r & 0xff] ^ t[1][(r >> 8) & 0xff] ^ t[2][(r >> 16) & 0xff] ^ t[3][r >> 24];
+}
+
 // 24 random bits to a float in [0, 1): exact in float, never 1.
 inline float to_unit(uint32_t x) { return (float)(x >> 8) * (1.0f / 16777216.0f); }
 
@@ -92,12 +119,16 @@ inline float random_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32
 // Owen-scrambled Sobol, padded in groups of four dimensions: dimensions 4g..4g+3 share
 // one shuffled index (a 4-D Sobol net, so film and lens are stratified jointly), and each
 // group of each pixel has its own shuffle and scramble, which decorrelates the groups.
+//   index = owen_scramble(sample, group_seed)
+//   u     = to_unit(owen_scramble(sobol(index, dim & 3), mix32(group_seed ^ (dim & 3))))
+// computed in the reversed domain (see SobolTables).
 struct SobolGroup {
-    uint32_t seed, index;  // the group's scramble seed and shuffled sample index
+    uint32_t seed, reversed_index;  // the group's scramble seed and rev(shuffled sample index)
     SobolGroup(uint32_t seed_, uint32_t pixel, uint32_t sample, uint32_t group)
-        : seed(hash3(seed_, pixel, group)), index(owen_scramble(sample, seed)) {}
+        : seed(hash3(seed_, pixel, group)), reversed_index(laine_karras(reverse_bits(sample), seed)) {}
     float value(uint32_t dim) const {  // dim within the group, 0..3
-        return to_unit(owen_scramble(sobol(index, (int)dim), mix32(seed ^ dim)));
+        uint32_t r = laine_karras(reversed_sobol(reversed_index, (int)dim), mix32(seed ^ dim));
+        return to_unit(reverse_bits(r));
     }
 };
 

@@ -41,19 +41,23 @@ class CameraSampler:
     the shutter interval applied to the time dimension."""
 
     def __init__(self, width: int, spp: int, seed: int = 0, sampler: str = DEFAULT_SAMPLER,
-                 shutter: tuple[float, float] = (0.0, 0.0), threads: int = 0):
+                 shutter: tuple[float, float] = (0.0, 0.0), threads: int = 0, lens: bool = True):
+        """lens=False: the camera ignores lens u, v (they are left at 0.5, saving their cost)."""
         self.width, self.spp = width, spp
         self.seed = sq.fold_seed(seed)
         self.kind = SAMPLERS[sampler]
         self.shutter = (float(shutter[0]), float(shutter[1]))
         self.threads = threads
+        # The dimensions worth computing: time only with an open shutter (which also needs
+        # the lens pair before it), lens only for a camera with a lens.
+        self.dims = 5 if self.shutter[1] > self.shutter[0] else 4 if lens else 2
 
     def samples(self, pixels: np.ndarray, first: int, per_pixel: int, film: np.ndarray | None = None,
                 ids: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(film (N, 5) float32: x, y, lens u, v, time; ids (N, 2) uint32: pixel, sample)."""
         film, ids = _core.camera_samples(self.kind, self.seed, self.width, self.spp,
                                          np.ascontiguousarray(pixels, np.uint32), first, per_pixel,
-                                         film, ids, self.threads)
+                                         film, ids, self.threads, self.dims)
         shutter_time(film[:, 4], self.shutter)
         return film, ids
 
