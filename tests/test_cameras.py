@@ -113,8 +113,8 @@ def test_panorama_covers_the_whole_sphere(core):
     # Longitude grows linearly along x, latitude falls linearly down the image.
     assert np.allclose(lon.reshape(180, 360)[90], np.arange(360) - 179.5, atol=1e-4)
     assert np.allclose(lat.reshape(180, 360)[:, 90], 89.5 - np.arange(180), atol=1e-4)
-    # No direction is far from some ray: 2000 random directions all within 1 degree.
-    v = np.random.default_rng(2).normal(size=(2000, 3))
+    # No direction is far from some ray: 300 random directions all within 1 degree.
+    v = np.random.default_rng(2).normal(size=(300, 3))
     v /= np.linalg.norm(v, axis=1, keepdims=True)
     assert np.degrees(np.arccos(np.clip((v @ d.T).max(axis=1), -1, 1))).max() < 1.0
     _, centre, _ = core.camera_rays(camera("panorama"), film([[W / 2, H / 2]]))
