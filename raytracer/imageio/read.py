@@ -24,7 +24,7 @@ def find_environment(name: str, where) -> Path:
         if c.is_file():
             return c
     looked = ", ".join(f"'{c}'" for c in candidates)
-    raise SceneError(f"background: environment image '{name}' not found (looked for {looked})",
+    raise SceneError(f"gr.render: background: environment image '{name}' not found (looked for {looked})",
                      getattr(where, "path", None), getattr(where, "line", None))
 
 
@@ -42,7 +42,7 @@ def read_environment(name: str, where=None) -> np.ndarray:
                 elif all(c in ch for c in "RGB"):
                     rgb = np.stack([np.asarray(ch[c].pixels, np.float32) for c in "RGB"], axis=-1)
                 else:
-                    raise SceneError(f"background: '{path}' has no R, G, B channels (it has "
+                    raise SceneError(f"gr.render: background: '{path}' has no R, G, B channels (it has "
                                      f"{', '.join(sorted(ch))})", *loc)
         else:
             from PIL import Image
@@ -51,5 +51,5 @@ def read_environment(name: str, where=None) -> np.ndarray:
     except SceneError:
         raise
     except Exception as e:  # a corrupt or unreadable file: say which and why, on one line
-        raise SceneError(f"background: cannot read environment image '{path}': {e}", *loc) from None
+        raise SceneError(f"gr.render: background: cannot read environment image '{path}': {e}", *loc) from None
     return np.ascontiguousarray(rgb.reshape(rgb.shape[0], rgb.shape[1], 3), dtype=np.float32)
