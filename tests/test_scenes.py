@@ -35,9 +35,13 @@ REF_SIZES = {
     "instancing": "144x96",
     "mirrors": "160x120",
     "two_views": "160x120",
+    "dof": "160x90",
+    "environment": "160x80",
+    "cameras": "96x64",
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]
+REF_IMAGES["cameras"] = [f"cameras-{i}.png" for i in range(1, 6)]
 
 
 # -- helpers ---------------------------------------------------------------------------
