@@ -222,69 +222,84 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
 
     result = RenderResult(np.zeros((y1 - y0, width, 3), np.float32), width, y1 - y0, spp,
                           passes_total=len(sizes), y0=y0)
-    last_preview = time.perf_counter()
+    firsts = np.cumsum([0] + sizes[:-1]).tolist()
 
-    def finish_pass(done_spp: int) -> None:
-        film.snapshot()
-        result.passes_done += 1
-        result.spp_done = done_spp
-        result.rays = dict(rays)
-        result.seconds = time.perf_counter() - start
+    def plan(pixels: np.ndarray, p: int) -> list[tuple]:
+        """Pass p over `pixels` in batches: (pixels, first sample, samples each, pass, ends the pass)."""
+        per_batch = max(1, n_max // sizes[p])
+        chunks = [pixels[k:k + per_batch] for k in range(0, len(pixels), per_batch)]
+        return [(c, firsts[p], sizes[p], p, k == len(chunks) - 1) for k, c in enumerate(chunks)]
+
+    def segments():
+        """Runs of batches the pipeline goes through without a pause: every pass at once,
+        or with adaptive sampling one pass at a time (the next pass's pixels depend on the
+        statistics of this one, so its splats must be in first)."""
+        nonlocal active
+        if not adaptive:
+            yield [b for p in range(len(sizes)) for b in plan(active, p)]
+            return
+        for p in range(len(sizes)):
+            if p:
+                active = film.unconverged(active, r.noise_threshold)
+                if not len(active):
+                    return
+            yield plan(active, p)
+
+    def make(batch, slot: int):
+        pixels, first, size = batch[:3]
+        n = len(pixels) * size
+        return sampler.samples(pixels, first, size, film_buf[slot][:n], ids_buf[slot][:n])
+
+    def splat(batch, f, radiance, aov) -> int:
+        film.add(f, radiance, aov)
+        if batch[4]:   # the pass is complete: what previews and Ctrl-C see from now on
+            film.snapshot(batch[3] + 1, firsts[batch[3]] + sizes[batch[3]])
+        return len(f)
 
     # One helper thread makes the next batch's samples and splats the last batch's radiance
     # while the core (GIL released) traces the current one. Two sets of buffers alternate;
     # the helper runs its jobs in order, so a batch's buffers are splatted before the
     # samples two batches on overwrite them.
-    done_spp = 0
+    last_preview = time.perf_counter()
+    previewed = 0
+
+    def collect(splatting) -> None:
+        nonlocal work_done, last_preview, previewed
+        work_done += splatting.result()
+        if progress:
+            progress(int(height * work_done / total_work))
+        if (preview and film.snap_passes > previewed and film.snap_spp < spp
+                and time.perf_counter() - last_preview >= s.preview_every):
+            result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
+            result.passes_done, result.spp_done = film.snap_passes, film.snap_spp
+            preview(result)
+            previewed, last_preview = film.snap_passes, time.perf_counter()
+
     with ThreadPoolExecutor(max_workers=1) as helper:
         try:
-            for size in sizes:
-                if not len(active):
-                    break
-                per_batch = max(1, n_max // size)
-                batches = [active[i:i + per_batch] for i in range(0, len(active), per_batch)]
-
-                def make(i, batches=batches, size=size, first=done_spp):
-                    n = len(batches[i]) * size
-                    return sampler.samples(batches[i], first, size, film_buf[i % 2][:n], ids_buf[i % 2][:n])
-
-                def splat(i, f, radiance, aov):
-                    film.add(f, radiance, aov)
-                    return len(f)
-
-                next_samples = helper.submit(make, 0)
+            for batches in segments():
+                next_samples = helper.submit(make, batches[0], 0)
                 splatting = None
-                for i in range(len(batches)):
+                for i, batch in enumerate(batches):
                     f, ids = next_samples.result()
                     if i + 1 < len(batches):
-                        next_samples = helper.submit(make, i + 1)
+                        next_samples = helper.submit(make, batches[i + 1], (i + 1) % 2)
                     n = len(f)
                     aov = aov_buf[i % 2][:n] if s.aovs else None
                     radiance, counts = _core.render_whitted(scene, camera, f, options, rad_buf[i % 2][:n], ids, aov)
                     for k in rays:
                         rays[k] += counts[k]
                     if splatting is not None:
-                        work_done += splatting.result()
-                        if progress:
-                            progress(int(height * work_done / total_work))
-                    splatting = helper.submit(splat, i, f, radiance, aov)
-                work_done += splatting.result()
-                if progress:
-                    progress(int(height * work_done / total_work))
-                done_spp += size
-                finish_pass(done_spp)
-                if preview and time.perf_counter() - last_preview >= s.preview_every and done_spp < spp:
-                    result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
-                    preview(result)
-                    last_preview = time.perf_counter()
-                if adaptive:
-                    active = film.unconverged(active, r.noise_threshold)
+                        collect(splatting)
+                    splatting = helper.submit(splat, batch, f, radiance, aov)
+                collect(splatting)
         except KeyboardInterrupt:
-            pass   # `result` holds the passes finished; the helper's queue drains on exit
-    if result.passes_done and not len(active) and result.passes_done < result.passes_total:
+            pass   # the film's snapshot holds the passes finished; the helper's queue drains on exit
+    result.passes_done, result.spp_done = film.snap_passes, film.snap_spp
+    if result.passes_done and not len(active):
         result.passes_done = result.passes_total   # every pixel converged early: nothing left
-    result.passes_total = max(result.passes_total, result.passes_done)
     if result.passes_done:
         result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
+    result.rays = rays
     result.seconds = time.perf_counter() - start
     return result

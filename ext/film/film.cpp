@@ -9,22 +9,23 @@ namespace {
 
 constexpr int kMaxTaps = 64;  // per axis: radius up to 31.5 pixels
 
-// The pixels p with centre p + 0.5 in [x - r, x + r) ... written as p in (x - r - 0.5, x + r - 0.5].
+// The pixels p with centre p + 0.5 in [x - r, x + r) ... written as p in (x - r - 0.5, x + r - 0.5],
+// clipped to [lo_limit, hi_limit); their weights go to w.
+template <FilterKind K>
 inline void taps(const Filter& f, double x, int lo_limit, int hi_limit, int& lo, int& n, double* w) {
-    lo = (int)std::floor(x - f.radius - 0.5) + 1;
-    int hi = (int)std::floor(x + f.radius - 0.5);
-    int a = std::max(lo, lo_limit), b = std::min(hi, hi_limit - 1);
+    int first = (int)std::floor(x - f.radius - 0.5) + 1;
+    int last = (int)std::floor(x + f.radius - 0.5);
+    int a = std::max(first, lo_limit), b = std::min(last, hi_limit - 1);
     n = 0;
-    for (int p = a; p <= b && n < kMaxTaps; ++p) w[n++] = f.weight(p + 0.5 - x);
+    for (int p = a; p <= b && n < kMaxTaps; ++p) w[n++] = f.weight_of<K>(p + 0.5 - x);
     lo = a;
 }
 
-}  // namespace
-
-void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
-              size_t count, const FilmRows& rows) {
+template <FilterKind K>
+void splat_all(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
+               size_t count, const FilmRows& rows) {
     const int W = rows.width;
-    const bool box = filter.kind == FilterKind::Box && filter.radius == 0.5;
+    const bool box = K == FilterKind::Box && filter.radius == 0.5;
     double wx[kMaxTaps], wy[kMaxTaps];
     for (size_t i = 0; i < count; ++i) {
         const double x = film[(size_t)stride * i], y = film[(size_t)stride * i + 1];
@@ -41,7 +42,7 @@ void film_add(const Filter& filter, const float* film, int stride, const float* 
             s[2] += Y * Y;
         }
         if (own && rows.aov && aov) {
-            const float* a = aov + 7 * i;
+            const float* a = aov + 7 * i;  // integrators/whitted.h kAovFloats
             double* s = rows.aov + 8 * ((size_t)(py - rows.y_begin) * W + px);
             if (std::isfinite(a[6])) {
                 for (int k = 0; k < 6; ++k) s[k] += a[k];
@@ -56,15 +57,30 @@ void film_add(const Filter& filter, const float* film, int stride, const float* 
             continue;
         }
         int x0, nx, y0, ny;
-        taps(filter, x, 0, W, x0, nx, wx);
-        taps(filter, y, rows.y_begin, rows.y_end, y0, ny, wy);
+        taps<K>(filter, x, 0, W, x0, nx, wx);
+        taps<K>(filter, y, rows.y_begin, rows.y_end, y0, ny, wy);
+        const double l0 = L[0], l1 = L[1], l2 = L[2];
         for (int j = 0; j < ny; ++j) {
             double* acc = rows.accum + 4 * ((size_t)(y0 + j - rows.y_begin) * W + x0);
             for (int k = 0; k < nx; ++k, acc += 4) {
                 double w = wx[k] * wy[j];
-                acc[0] += w * L[0], acc[1] += w * L[1], acc[2] += w * L[2], acc[3] += w;
+                acc[0] += w * l0, acc[1] += w * l1, acc[2] += w * l2, acc[3] += w;
             }
         }
+    }
+}
+
+}  // namespace
+
+void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
+              size_t count, const FilmRows& rows) {
+    switch (filter.kind) {
+        case FilterKind::Box: return splat_all<FilterKind::Box>(filter, film, stride, radiance, aov, count, rows);
+        case FilterKind::Tent: return splat_all<FilterKind::Tent>(filter, film, stride, radiance, aov, count, rows);
+        case FilterKind::Gaussian:
+            return splat_all<FilterKind::Gaussian>(filter, film, stride, radiance, aov, count, rows);
+        case FilterKind::Mitchell:
+            return splat_all<FilterKind::Mitchell>(filter, film, stride, radiance, aov, count, rows);
     }
 }
 

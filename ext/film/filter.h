@@ -37,9 +37,22 @@ struct Filter {
     }
 
     double raw(double x) const {
+        switch (kind) {
+            case FilterKind::Box: return raw_of<FilterKind::Box>(x);
+            case FilterKind::Tent: return raw_of<FilterKind::Tent>(x);
+            case FilterKind::Gaussian: return raw_of<FilterKind::Gaussian>(x);
+            case FilterKind::Mitchell: return raw_of<FilterKind::Mitchell>(x);
+        }
+        return 0;
+    }
+
+    // The profile of a kind known at compile time: the film's inner loop is instantiated
+    // once per kind so that no switch runs per tap.
+    template <FilterKind K>
+    double raw_of(double x) const {
         double a = std::fabs(x);
         if (a > radius) return 0;
-        switch (kind) {
+        switch (K) {
             case FilterKind::Box: return 1;
             case FilterKind::Tent: return 1 - a / radius;
             case FilterKind::Gaussian: {
@@ -60,6 +73,8 @@ struct Filter {
 
     // The normalised 1-D profile.
     double weight(double x) const { return raw(x) * scale; }
+    template <FilterKind K>
+    double weight_of(double x) const { return raw_of<K>(x) * scale; }
 };
 
 }  // namespace rt

@@ -24,6 +24,7 @@ class Film:
         self.stats = np.zeros((rows, width, 3))
         self.aov = np.zeros((rows, width, 8)) if aovs else None
         self._snap = [np.zeros_like(a) for a in self._live()]
+        self.snap_passes = self.snap_spp = 0   # what the snapshot holds
 
     def _live(self) -> list[np.ndarray]:
         return [a for a in (self.accum, self.stats, self.aov) if a is not None]
@@ -32,9 +33,11 @@ class Film:
         _core.film_add(self.spec.kind, self.spec.radius, film, radiance, aov, self.width, self.y_begin,
                        self.y_end, self.accum, self.stats, self.aov if aov is not None else None)
 
-    def snapshot(self) -> None:
+    def snapshot(self, passes: int, spp: int) -> None:
+        """Keep the sums as they are after `passes` passes (`spp` samples a pixel at most)."""
         for dst, src in zip(self._snap, self._live()):
             np.copyto(dst, src)
+        self.snap_passes, self.snap_spp = passes, spp
 
     def _rows(self, a: np.ndarray, y0: int, y1: int) -> np.ndarray:
         return a[y0 - self.y_begin:y1 - self.y_begin]

@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Distribution-effect benchmark: prints figures, asserts nothing.
+
+    python3 benchmarks/distribution.py [--runs N] [--size WxH]
+
+The Whitted anchor (/work/shared/benchmarks/whitted.lua, 512x512, 16 spp, pinhole, box
+filter) next to the same scene with depth of field at 64 spp (thin lens, aperture 40,
+focused on the mirror ball, Mitchell filter): rays/s of each (all rays: primary, shadow,
+mirror) and their ratio (the goal: within 25%, distribution effects cost only the rays
+they add), and Python's share of the wall time.
+
+Python's share is the part of render_job's wall time in which the core is not tracing:
+wall - (sum of the _core.render_whitted calls) over wall. Sample generation
+(_core.camera_samples) and splatting (_core.film_add) run on the helper thread while the
+core traces, so they count only where they hold the pipeline up; their own times are
+printed too. Each figure is the median of --runs renders (default 3) in this process.
+"""
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+ANCHOR = Path("/work/shared/benchmarks/whitted.lua")
+if not ANCHOR.is_file():
+    ANCHOR = HERE.parent.parent / "shared" / "benchmarks" / "whitted.lua"
+
+
+def measure(job, settings, runs: int) -> dict:
+    from raytracer import _core
+    from raytracer import render as R
+
+    timings = {"trace": 0.0, "samples": 0.0, "splat": 0.0}
+    real = {"trace": _core.render_whitted, "samples": _core.camera_samples, "splat": _core.film_add}
+
+    def timed(name):
+        def call(*a, **k):
+            t0 = time.perf_counter()
+            try:
+                return real[name](*a, **k)
+            finally:
+                timings[name] += time.perf_counter() - t0
+        return call
+
+    rows = []
+    R.render_job(job, settings)   # warm-up: BVH build paths, page faults
+    for _ in range(runs):
+        for k in timings:
+            timings[k] = 0.0
+        _core.render_whitted, _core.camera_samples, _core.film_add = (timed("trace"), timed("samples"),
+                                                                      timed("splat"))
+        try:
+            t0 = time.perf_counter()
+            r = R.render_job(job, settings)
+            wall = time.perf_counter() - t0
+        finally:
+            _core.render_whitted, _core.camera_samples, _core.film_add = (real["trace"], real["samples"],
+                                                                          real["splat"])
+        rows.append({"wall": wall, "rays": r.ray_count, **timings})
+    med = lambda k: statistics.median(x[k] for x in rows)
+    wall = med("wall")
+    return {"wall": wall, "rays": rows[0]["rays"], "rays_per_s": rows[0]["rays"] / wall,
+            "trace": med("trace"), "samples": med("samples"), "splat": med("splat"),
+            "python_share": statistics.median((x["wall"] - x["trace"]) / x["wall"] for x in rows)}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--size", default="512x512")
+    args = ap.parse_args()
+    w, h = (int(x) for x in args.size.lower().split("x"))
+
+    from raytracer import _core
+    from raytracer.api import load
+    from raytracer.render import RenderSettings
+    from raytracer.sampling.filters import parse_filter
+
+    job = load(str(ANCHOR))[0]
+    cases = [
+        ("Whitted anchor, 16 spp, pinhole, box", RenderSettings(width=w, height=h, spp=16)),
+        ("DOF, 64 spp, thin lens, box", RenderSettings(width=w, height=h, spp=64,
+                                                       lens={"type": "thin", "aperture": 40.0, "focal_distance": 450.0})),
+        ("DOF, 64 spp, thin lens, mitchell", RenderSettings(width=w, height=h, spp=64, filter=parse_filter("mitchell"),
+                                                            lens={"type": "thin", "aperture": 40.0,
+                                                                  "focal_distance": 450.0})),
+    ]
+    print(f"command: python3 benchmarks/distribution.py --runs {args.runs} --size {args.size}")
+    print(f"scene: {ANCHOR} at {w}x{h}, {_core.default_threads()} threads, median of {args.runs}")
+    print()
+    print("| case | wall s | rays | rays/s | vs anchor | trace s | samples s | splat s | Python share |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    anchor = None
+    for name, s in cases:
+        m = measure(job, s, args.runs)
+        anchor = anchor or m["rays_per_s"]
+        print(f"| {name} | {m['wall']:.3f} | {m['rays'] / 1e6:.2f} M | {m['rays_per_s'] / 1e6:.2f} M "
+              f"| {m['rays_per_s'] / anchor:.2f} | {m['trace']:.3f} | {m['samples']:.3f} | {m['splat']:.3f} "
+              f"| {100 * m['python_share']:.1f}% |", flush=True)
+    print()
+    print("goals: DOF rays/s within 25% of the anchor's (0.75 or more); Python share under 15%")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
