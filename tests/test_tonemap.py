@@ -27,12 +27,12 @@ def test_srgb_curve():
 
 
 def test_filmic_rolls_highlights_off_without_clipping():
-    x = VALUES.astype(float)
+    x = VALUES.astype(float) * 0.6   # Narkowicz's pre-scale
     aces = np.clip(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0, 1)
     got = tone_map(VALUES, "filmic")
     assert np.allclose(got, srgb(aces), atol=1e-6)
-    ramp = tone_map(np.linspace(0, 4, 100, dtype=np.float32), "filmic")
-    assert (np.diff(ramp) > 0).all() and ramp[-1] < 1   # still rising at 4: highlights keep detail
+    ramp = tone_map(np.linspace(0, 6, 100, dtype=np.float32), "filmic")
+    assert (np.diff(ramp) > 0).all() and ramp[-1] < 1   # still rising at 6: highlights keep detail
 
 
 def test_exposure_is_in_stops():

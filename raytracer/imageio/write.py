@@ -24,9 +24,10 @@ def linear_to_srgb(c: np.ndarray) -> np.ndarray:
 
 
 def filmic(x: np.ndarray) -> np.ndarray:
-    """Narkowicz's fit of the ACES filmic curve: a soft shoulder that rolls highlights off
-    towards 1 instead of clipping them, and a slight toe."""
-    x = np.maximum(x, 0.0)
+    """Narkowicz's fit of the ACES filmic curve ("ACES Filmic Tone Mapping Curve", 2016),
+    with his 0.6 pre-scale that matches the ACES reference: a soft shoulder that rolls
+    highlights off towards 1 instead of clipping them, and a slight toe."""
+    x = np.maximum(x, 0.0) * 0.6
     return np.clip(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0)
 
 

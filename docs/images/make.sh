@@ -1,0 +1,31 @@
+#!/bin/sh
+# Regenerates the images of docs/sampling.md (run from the repository root, about a minute).
+set -e
+D=docs/images
+python3 -m raytracer scenes/dof.lua -q -o $D/dof.png
+python3 -m raytracer scenes/environment.lua -q -o $D/environment.png
+python3 -m raytracer scenes/cameras.lua -q -o "$D/cameras_%d.png"
+# Tone curves: the environment scene through clamp, srgb and filmic, one stop brighter.
+for t in clamp srgb filmic; do
+  python3 -m raytracer scenes/environment.lua -q --size 240x120 --tonemap $t --exposure 1 -o $D/tonemap_$t.png
+done
+# Filters: a 4x crop of the mirrors scene's edges at 16 spp.
+for f in box tent gaussian mitchell; do
+  python3 -m raytracer scenes/mirrors.lua -q --size 160x120 --spp 16 --filter $f -o $D/filter_$f.png
+done
+# Samplers at 4 spp, against each other.
+for s in stratified sobol; do
+  python3 -m raytracer scenes/dof.lua -q --size 240x135 --spp 4 --sampler $s -o $D/sampler_$s.png
+done
+# Adaptive sampling: the dof scene at most 256 spp, and the samples each pixel took.
+python3 -m raytracer scenes/dof.lua -q --size 240x135 --spp 256 --min-spp 16 --noise-threshold 0.01 -o /tmp/rt_adaptive.exr
+python3 - <<'PY'
+import numpy as np, OpenEXR
+from PIL import Image
+from raytracer.imageio.write import write_image
+with OpenEXR.File("/tmp/rt_adaptive.exr") as f:
+    rgb, n = f.channels()["RGB"].pixels.copy(), f.channels()["samples"].pixels.copy()
+write_image("docs/images/adaptive.png", rgb)
+Image.fromarray((255 * np.log2(n) / np.log2(256)).astype(np.uint8)).save("docs/images/adaptive_samples.png")
+print("samples a pixel: min %d, mean %.1f, max %d" % (n.min(), n.mean(), n.max()))
+PY
