@@ -70,6 +70,13 @@ def _at_least(low: float, strict: bool):
     return check
 
 
+def _fov(text: str) -> float:
+    x = _number(text)
+    if not 0 < x <= 360:
+        raise argparse.ArgumentTypeError(f"expected degrees above 0 and at most 360, got '{text}'")
+    return x
+
+
 def _filter(text: str):
     from raytracer.sampling.filters import parse_filter
     try:
@@ -133,7 +140,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--focal-distance", type=_at_least(0, True), metavar="D",
                    help="thin lens: distance of the sharp plane; ortho: where the view is as wide as "
                         "the pinhole's (default: the length of the view vector)")
-    p.add_argument("--fov", type=_at_least(0, True), metavar="DEGREES",
+    p.add_argument("--fov", type=_fov, metavar="DEGREES",
                    help="fisheye: field of view across the image circle (default 180)")
     p.add_argument("--shutter", type=_shutter, metavar="OPEN,CLOSE", help="shutter interval (default 0,0)")
     p.add_argument("--integrator", type=_choice(INTEGRATORS), metavar="NAME",
