@@ -9,11 +9,16 @@ focused on the mirror ball, Mitchell filter): rays/s of each (all rays: primary,
 mirror) and their ratio (the goal: within 25%, distribution effects cost only the rays
 they add), and Python's share of the wall time.
 
-Python's share is the part of render_job's wall time in which the core is not tracing:
-wall - (sum of the _core.render_whitted calls) over wall. Sample generation
-(_core.camera_samples) and splatting (_core.film_add) run on the helper thread while the
-core traces, so they count only where they hold the pipeline up; their own times are
-printed too. Each figure is the median of --runs renders (default 3) in this process.
+Python's share, two ways:
+- wall: the part of render_job's wall time in which the core is not tracing, wall - (sum
+  of the _core.render_whitted calls) over wall. Sample generation (_core.camera_samples)
+  and splatting (_core.film_add) run on the helper thread while the core traces, so they
+  count here only where they hold the pipeline up.
+- CPU: the CPU time of sample generation, splatting and everything Python does outside the
+  core's trace, over the process's CPU time. On a machine whose cores the tracer fills,
+  that CPU is taken from tracing. Thread CPU clocks (time.thread_time) measure the helper's
+  calls and the main thread's Python.
+Each figure is the median of --runs renders (default 3) in this process.
 """
 from __future__ import annotations
 
@@ -34,16 +39,17 @@ def measure(job, settings, runs: int) -> dict:
     from raytracer import _core
     from raytracer import render as R
 
-    timings = {"trace": 0.0, "samples": 0.0, "splat": 0.0}
+    timings = {"trace": 0.0, "samples": 0.0, "splat": 0.0, "trace_cpu": 0.0, "helper_cpu": 0.0}
     real = {"trace": _core.render_whitted, "samples": _core.camera_samples, "splat": _core.film_add}
 
     def timed(name):
         def call(*a, **k):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.thread_time()
             try:
                 return real[name](*a, **k)
             finally:
                 timings[name] += time.perf_counter() - t0
+                timings["trace_cpu" if name == "trace" else "helper_cpu"] += time.thread_time() - c0
         return call
 
     rows = []
@@ -54,18 +60,22 @@ def measure(job, settings, runs: int) -> dict:
         _core.render_whitted, _core.camera_samples, _core.film_add = (timed("trace"), timed("samples"),
                                                                       timed("splat"))
         try:
-            t0 = time.perf_counter()
+            t0, p0, m0 = time.perf_counter(), time.process_time(), time.thread_time()
             r = R.render_job(job, settings)
-            wall = time.perf_counter() - t0
+            wall, cpu, main = time.perf_counter() - t0, time.process_time() - p0, time.thread_time() - m0
         finally:
             _core.render_whitted, _core.camera_samples, _core.film_add = (real["trace"], real["samples"],
                                                                           real["splat"])
-        rows.append({"wall": wall, "rays": r.ray_count, **timings})
+        # Python on the main thread = its CPU outside the trace calls (in which it is one of
+        # the core's workers).
+        python_cpu = timings["helper_cpu"] + main - timings["trace_cpu"]
+        rows.append({"wall": wall, "rays": r.ray_count, "cpu_share": python_cpu / cpu, **timings})
     med = lambda k: statistics.median(x[k] for x in rows)
     wall = med("wall")
     return {"wall": wall, "rays": rows[0]["rays"], "rays_per_s": rows[0]["rays"] / wall,
             "trace": med("trace"), "samples": med("samples"), "splat": med("splat"),
-            "python_share": statistics.median((x["wall"] - x["trace"]) / x["wall"] for x in rows)}
+            "python_share": statistics.median((x["wall"] - x["trace"]) / x["wall"] for x in rows),
+            "cpu_share": med("cpu_share")}
 
 
 def main() -> int:
@@ -92,15 +102,15 @@ def main() -> int:
     print(f"command: python3 benchmarks/distribution.py --runs {args.runs} --size {args.size}")
     print(f"scene: {ANCHOR} at {w}x{h}, {_core.default_threads()} threads, median of {args.runs}")
     print()
-    print("| case | wall s | rays | rays/s | vs anchor | trace s | samples s | splat s | Python share |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| case | wall s | rays | rays/s | vs anchor | trace s | samples s | splat s | Python share: wall | CPU |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     anchor = None
     for name, s in cases:
         m = measure(job, s, args.runs)
         anchor = anchor or m["rays_per_s"]
         print(f"| {name} | {m['wall']:.3f} | {m['rays'] / 1e6:.2f} M | {m['rays_per_s'] / 1e6:.2f} M "
               f"| {m['rays_per_s'] / anchor:.2f} | {m['trace']:.3f} | {m['samples']:.3f} | {m['splat']:.3f} "
-              f"| {100 * m['python_share']:.1f}% |", flush=True)
+              f"| {100 * m['python_share']:.1f}% | {100 * m['cpu_share']:.1f}% |", flush=True)
     print()
     print("goals: DOF rays/s within 25% of the anchor's (0.75 or more); Python share under 15%")
     return 0

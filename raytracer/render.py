@@ -22,7 +22,7 @@ from raytracer.errors import SceneError
 from raytracer.sampling.film import Film
 from raytracer.sampling.filters import DEFAULT_FILTER, FilterSpec
 from raytracer.sampling.samplers import DEFAULT_SAMPLER, CameraSampler
-from raytracer.scene.job import LENS_TYPES, RenderJob
+from raytracer.scene.job import RenderJob
 
 # The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
 DEFAULT_BACKGROUND = ((0.24, 0.30, 0.42), (0.03, 0.03, 0.05))
@@ -200,7 +200,10 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     start = time.perf_counter()
     scene = build_core_scene(job)
     camera = job.camera(width, height, r.lens)
-    sampler = CameraSampler(width, spp, r.seed, r.sampler, r.shutter, s.threads,
+    # The helper thread makes samples while the core traces on every core: a quarter of
+    # the threads (one on a small machine) keeps it ahead without crowding the tracer.
+    sampler_threads = max(1, (s.threads or _core.default_threads()) // 4)
+    sampler = CameraSampler(width, spp, r.seed, r.sampler, r.shutter, sampler_threads,
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
     options = core_options(job, r, s.threads, sampler)
     margin = filter_margin(r.filter)
@@ -227,7 +230,12 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     def plan(pixels: np.ndarray, p: int) -> list[tuple]:
         """Pass p over `pixels` in batches: (pixels, first sample, samples each, pass, ends the pass)."""
         per_batch = max(1, n_max // sizes[p])
-        chunks = [pixels[k:k + per_batch] for k in range(0, len(pixels), per_batch)]
+        # The render's first batch is an eighth of the others: nothing overlaps making its
+        # samples, so a small one gets the core going sooner. Batch sizes change nothing
+        # in the image.
+        head = max(1, per_batch // 8) if p == 0 else 0
+        chunks = ([pixels[:head]] if head else []) + [pixels[k:k + per_batch]
+                                                      for k in range(head, len(pixels), per_batch)]
         return [(c, firsts[p], sizes[p], p, k == len(chunks) - 1) for k, c in enumerate(chunks)]
 
     def segments():

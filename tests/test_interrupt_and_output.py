@@ -67,7 +67,7 @@ def test_interrupted_render_is_the_render_of_the_passes_done(write, load, monkey
 
     def trace_then_interrupt(*args):
         calls.append(1)
-        if len(calls) == 6:   # 6400-sample batches: passes of 1, 1, 2, 4 spp take 1, 1, 2, 3 calls
+        if len(calls) == 6:   # 6400-sample batches: passes of 1, 1, 2, 4 spp take 2 (a small first batch), 1, 2, 3 calls
             raise KeyboardInterrupt
         return real_trace(*args)
 

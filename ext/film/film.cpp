@@ -59,12 +59,15 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
         int x0, nx, y0, ny;
         taps<K>(filter, x, 0, W, x0, nx, wx);
         taps<K>(filter, y, rows.y_begin, rows.y_end, y0, ny, wy);
-        const double l0 = L[0], l1 = L[1], l2 = L[2];
+        // (R, G, B, 1) times the weight into (sum wR, wG, wB, w): a 4-wide loop the
+        // compiler turns into one vector multiply-add a tap.
+        const double l4[4] = {L[0], L[1], L[2], 1.0};
         for (int j = 0; j < ny; ++j) {
             double* acc = rows.accum + 4 * ((size_t)(y0 + j - rows.y_begin) * W + x0);
+            const double wyj = wy[j];
             for (int k = 0; k < nx; ++k, acc += 4) {
-                double w = wx[k] * wy[j];
-                acc[0] += w * l0, acc[1] += w * l1, acc[2] += w * l2, acc[3] += w;
+                const double w = wx[k] * wyj;
+                for (int c = 0; c < 4; ++c) acc[c] += w * l4[c];
             }
         }
     }

@@ -35,6 +35,7 @@ void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids) 
             uint32_t pixel = req.pixels[p];
             uint32_t px = pixel % (uint32_t)req.width, py = pixel / (uint32_t)req.width;
             uint32_t stratum_seed = hash3(req.seed, pixel, 0xffffffffu);
+            const SobolPixel g0(req.seed, pixel, 0), g1(req.seed, pixel, 1);  // film + lens; time
             const float cx = (float)px, cy = (float)py;
             const float lx = std::nextafter((float)(px + 1), 0.0f), ly = std::nextafter((float)(py + 1), 0.0f);
             for (uint32_t j = 0; j < req.per_pixel; ++j) {
@@ -47,10 +48,10 @@ void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids) 
                 f[2] = f[3] = 0.5f;
                 f[4] = 0.0f;
                 if (req.kind == SamplerKind::Sobol) {
-                    SobolGroup g(req.seed, pixel, s, 0);  // film and lens: one 4-D net
-                    if (req.spp > 1) ox = g.value(0), oy = g.value(1);
-                    if (req.dims >= 4) f[2] = g.value(2), f[3] = g.value(3);
-                    if (req.dims >= 5) f[4] = sobol_value(req.seed, pixel, s, 4);
+                    uint32_t r = g0.reversed_index(s);  // film and lens: one 4-D net
+                    if (req.spp > 1) ox = g0.value(r, 0), oy = g0.value(r, 1);
+                    if (req.dims >= 4) f[2] = g0.value(r, 2), f[3] = g0.value(r, 3);
+                    if (req.dims >= 5) f[4] = g1.value(g1.reversed_index(s), 0);
                 } else {
                     if (req.spp > 1) {
                         uint32_t k = permute(s % req.spp, req.spp, stratum_seed);

@@ -136,6 +136,19 @@ inline float sobol_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_
     return SobolGroup(seed, pixel, sample, dim >> 2).value(dim & 3);
 }
 
+// The same values for many samples of one pixel and group: the hashes that depend only on
+// (seed, pixel, group) are computed once.
+struct SobolPixel {
+    uint32_t seed, dim_seed[4];
+    SobolPixel(uint32_t seed_, uint32_t pixel, uint32_t group) : seed(hash3(seed_, pixel, group)) {
+        for (uint32_t d = 0; d < 4; ++d) dim_seed[d] = mix32(seed ^ d);
+    }
+    uint32_t reversed_index(uint32_t sample) const { return laine_karras(reverse_bits(sample), seed); }
+    float value(uint32_t reversed_index, uint32_t dim) const {
+        return to_unit(reverse_bits(laine_karras(reversed_sobol(reversed_index, (int)dim), dim_seed[dim])));
+    }
+};
+
 inline float sample_value(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
     return kind == SamplerKind::Sobol ? sobol_value(seed, pixel, sample, dim)
                                       : random_value(seed, pixel, sample, dim);

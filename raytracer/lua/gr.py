@@ -13,7 +13,7 @@ from raytracer.scene.nodes import BOX, MESH, SPHERE, GeometryNode, JointNode, No
 from raytracer.scene.transforms import rotation, scaling, translation
 
 IMAGE_SUFFIXES = (".png", ".exr")
-from raytracer.lua.render_options import RENDER_OPTIONS, parse as parse_render_options  # noqa: E402
+from raytracer.lua.render_options import parse as parse_render_options  # noqa: E402  (the options table)
 MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect")
 
 
