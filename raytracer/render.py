@@ -208,8 +208,8 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     options = core_options(job, r, s.threads, sampler)
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
-    film = Film(width, b0, b1, r.filter, aovs=s.aovs)
     adaptive = r.noise_threshold > 0 and r.min_spp < spp
+    film = Film(width, b0, b1, r.filter, aovs=s.aovs, stats=adaptive)
     sizes = pass_sizes(spp, r.min_spp if adaptive else 1)
     active = np.arange(b0 * width, b1 * width, dtype=np.uint32)   # pixels still sampling
     rays = {"primary": 0, "shadow": 0, "secondary": 0}

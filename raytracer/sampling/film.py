@@ -17,17 +17,22 @@ from raytracer.sampling.filters import FilterSpec
 
 
 class Film:
-    def __init__(self, width: int, y_begin: int, y_end: int, spec: FilterSpec, aovs: bool = False):
+    """stats=False leaves out the per-pixel statistics (about a third of the splat's work)
+    when every pixel takes the same samples: then each pixel's count is the passes' spp."""
+
+    def __init__(self, width: int, y_begin: int, y_end: int, spec: FilterSpec, aovs: bool = False,
+                 stats: bool = True):
         self.width, self.y_begin, self.y_end, self.spec = width, y_begin, y_end, spec
         rows = y_end - y_begin
         self.accum = np.zeros((rows, width, 4))
-        self.stats = np.zeros((rows, width, 3))
+        self.stats = np.zeros((rows, width, 3)) if stats else None
         self.aov = np.zeros((rows, width, 8)) if aovs else None
-        self._snap = [np.zeros_like(a) for a in self._live()]
+        self._snap = {k: np.zeros_like(a) for k, a in self._live().items()}
         self.snap_passes = self.snap_spp = 0   # what the snapshot holds
 
-    def _live(self) -> list[np.ndarray]:
-        return [a for a in (self.accum, self.stats, self.aov) if a is not None]
+    def _live(self) -> dict[str, np.ndarray]:
+        return {k: a for k, a in (("accum", self.accum), ("stats", self.stats), ("aov", self.aov))
+                if a is not None}
 
     def add(self, film: np.ndarray, radiance: np.ndarray, aov: np.ndarray | None = None) -> None:
         _core.film_add(self.spec.kind, self.spec.radius, film, radiance, aov, self.width, self.y_begin,
@@ -35,8 +40,8 @@ class Film:
 
     def snapshot(self, passes: int, spp: int) -> None:
         """Keep the sums as they are after `passes` passes (`spp` samples a pixel at most)."""
-        for dst, src in zip(self._snap, self._live()):
-            np.copyto(dst, src)
+        for k, src in self._live().items():
+            np.copyto(self._snap[k], src)
         self.snap_passes, self.snap_spp = passes, spp
 
     def _rows(self, a: np.ndarray, y0: int, y1: int) -> np.ndarray:
@@ -44,7 +49,7 @@ class Film:
 
     def image(self, y0: int, y1: int) -> np.ndarray:
         """(y1 - y0, W, 3) float32 sum(w L) / sum(w) of the snapshot; 0 where no weight."""
-        acc = self._rows(self._snap[0], y0, y1)
+        acc = self._rows(self._snap["accum"], y0, y1)
         w = acc[..., 3:4]
         with np.errstate(divide="ignore", invalid="ignore"):
             img = np.where(w > 0, acc[..., :3] / w, 0.0)
@@ -55,10 +60,12 @@ class Film:
         AOVs, 'albedo' (mean kd), 'normal' (normalised mean shading normal, facing the
         camera) and 'depth' (mean distance along the ray) over the samples that hit
         something; a pixel no sample hit has zeros and an infinite depth."""
-        stats = self._rows(self._snap[1], y0, y1)
-        out = {"samples": stats[..., 0].astype(np.float32)}
+        if self.stats is not None:
+            out = {"samples": self._rows(self._snap["stats"], y0, y1)[..., 0].astype(np.float32)}
+        else:
+            out = {"samples": np.full((y1 - y0, self.width), self.snap_spp, np.float32)}
         if self.aov is not None:
-            a = self._rows(self._snap[2], y0, y1)
+            a = self._rows(self._snap["aov"], y0, y1)
             hits = a[..., 7:8]
             with np.errstate(divide="ignore", invalid="ignore"):
                 out["albedo"] = np.where(hits > 0, a[..., 0:3] / hits, 0.0).astype(np.float32)
