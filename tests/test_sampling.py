@@ -204,3 +204,12 @@ def test_noise_falls_at_least_as_one_over_sqrt_spp(write, load, sampler):
         img = render_job(job, RenderSettings(spp=spp, seed=1, sampler=sampler)).image
         err[spp] = np.sqrt(np.mean((img - ref) ** 2))
     assert err[4] / err[16] > 1.7 and err[16] / err[64] > 1.7, err
+
+
+def test_dimensions_the_camera_does_not_use_are_left_out_not_changed(core):
+    pixels = np.arange(50, dtype=np.uint32)
+    full, _ = core.camera_samples(1, 9, 10, 8, pixels, 0, 8, dims=5)
+    for dims in (2, 4):
+        part, _ = core.camera_samples(1, 9, 10, 8, pixels, 0, 8, dims=dims)
+        assert np.array_equal(part[:, :dims], full[:, :dims])
+        assert (part[:, dims:4] == 0.5).all() and (part[:, 4] == 0).all()
