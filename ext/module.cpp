@@ -195,8 +195,9 @@ PYBIND11_MODULE(_core, mod) {
              })
         .def("set_lights",
              [](Scene& s, const Array<double>& rows) {
-                 if (rows.ndim() != 2 || rows.shape(1) != PointLight::kFields)
-                     throw py::value_error("lights must have shape (L, 9)");
+                 if (rows.ndim() != 2 ||
+                     (rows.shape(1) != PointLight::kFields && rows.shape(1) != PointLight::kFields + 2))
+                     throw py::value_error("lights must have shape (L, 9) or (L, 11)");
                  s.lights.clear();
                  auto r = rows.unchecked<2>();
                  for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
@@ -204,6 +205,10 @@ PYBIND11_MODULE(_core, mod) {
                      l.position = {r(i, 0), r(i, 1), r(i, 2)};
                      l.colour = {r(i, 3), r(i, 4), r(i, 5)};
                      l.c0 = r(i, 6); l.c1 = r(i, 7); l.c2 = r(i, 8);
+                     if (rows.shape(1) > PointLight::kFields) {  // a spherical light: radius, samples
+                         l.radius = r(i, 9);
+                         l.samples = std::max(1, (int)r(i, 10));
+                     }
                      s.lights.push_back(l);
                  }
              })

@@ -161,7 +161,7 @@ def build_core_scene(job: RenderJob) -> "_core.Scene":
     for g in flat.mesh_groups:
         scene.add_mesh_instances(g.mesh, g.matrices, g.materials)
     scene.set_materials(flat.material_rows())
-    scene.set_lights(np.array([l.row() for l in job.lights], dtype=np.float64).reshape(-1, 9))
+    scene.set_lights(np.array([l.row() for l in job.lights], dtype=np.float64).reshape(-1, 11))
     return scene
 
 

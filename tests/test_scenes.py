@@ -38,10 +38,12 @@ REF_SIZES = {
     "dof": "160x90",
     "environment": "160x80",
     "cameras": "96x64",
+    "soft_shadows": "160x80",
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]
 REF_IMAGES["cameras"] = [f"cameras-{i}.png" for i in range(1, 6)]
+REF_IMAGES["soft_shadows"] = ["soft_shadows-1.png", "soft_shadows-2.png"]
 
 
 # -- helpers ---------------------------------------------------------------------------

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <vector>
 
+#include "lights/sphere_light.h"
 #include "parallel.h"
 #include "shading/phong.h"
 
@@ -34,6 +35,7 @@ struct ShadowQuery {
     uint32_t point;   // index into the chunk's ShadePoints
     uint32_t light;
     double distance;  // from the point to the light
+    double weight;    // 1, or 1/samples for one of a spherical light's shadow rays
 };
 
 // Start a ray off a surface far enough that float rounding of the hit point cannot put it
@@ -94,6 +96,15 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
     std::vector<Worker> workers(threads);
     size_t chunks = (count + kChunk - 1) / kChunk;
     RTCScene rtc = scene.handle();
+    // Shadow rays a lit point may need (a spherical light takes `samples` of them), and
+    // each light's first sampler dimension pair within a bounce: the dimensions of light li,
+    // shadow ray k, bounce depth are 5 + 2 (depth * light_rays + first_ray[li] + k) and +1.
+    size_t light_rays = 0;
+    std::vector<uint32_t> first_ray;
+    for (const PointLight& l : scene.lights) {
+        first_ray.push_back((uint32_t)light_rays);
+        light_rays += l.radius > 0 ? (size_t)l.samples : 1;
+    }
 
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Worker& wk = workers[w];
@@ -120,8 +131,8 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
             intersect_stream(rtc, wk.rays.data(), m, wk.hits.data(), depth == 0);
             wk.next_rays.reset(kChunk);
             wk.next_state.reset(kChunk);
-            wk.shadow_rays.reset(kChunk * lights);
-            wk.shadow.reset(kChunk * lights);
+            wk.shadow_rays.reset(kChunk * light_rays);
+            wk.shadow.reset(kChunk * light_rays);
             wk.points.reset(kChunk);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = wk.rays[i];
@@ -141,14 +152,32 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                 wk.points.push() = {origin, s.ns, -ray.d, st.throughput, s.material, st.sample};
                 // Lights behind the surface get no shadow ray.
                 for (uint32_t li = 0; li < lights; ++li) {
-                    Vec3 to = scene.lights[li].position - origin;
+                    const PointLight& light = scene.lights[li];
+                    Vec3 to = light.position - origin;
                     double dist = length(to);
                     if (!(dist > 0)) continue;
+                    if (light.radius > 0 && dist > light.radius) {
+                        // A spherical light: `samples` shadow rays into the cone it fills, each
+                        // direction from the sampler's dimensions for this (pixel, sample).
+                        size_t g = begin + st.sample;
+                        uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
+                        uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
+                        for (int k = 0; k < light.samples; ++k) {
+                            uint32_t dim = 5 + 2 * (uint32_t)((size_t)depth * light_rays + first_ray[li] + k);
+                            double u1 = sample_value(settings.sampler, settings.seed, pixel, index, dim);
+                            double u2 = sample_value(settings.sampler, settings.seed, pixel, index, dim + 1);
+                            ConeSample c = sample_sphere_cone(to, dist, light.radius, u1, u2);
+                            if (dot(s.ns, c.dir) <= 0) continue;
+                            wk.shadow_rays.push() = {origin, c.dir, c.dist * (1.0 - 1e-7)};
+                            wk.shadow.push() = {point, li, dist, 1.0 / light.samples};
+                        }
+                        continue;
+                    }
                     Vec3 l = to / dist;
                     if (dot(s.ns, l) <= 0) continue;
                     // Stop just short of the light, which is not geometry but must not be passed.
                     wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7)};
-                    wk.shadow.push() = {point, li, dist};
+                    wk.shadow.push() = {point, li, dist, 1.0};
                 }
                 if (depth < settings.max_depth && max_component(mat.reflect) > 0) {
                     Vec3 tp = st.throughput * mat.reflect;
@@ -172,7 +201,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     const PointLight& light = scene.lights[q.light];
                     Vec3 c = phong(scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) * light.colour *
                              light.attenuation(q.distance);
-                    L[pt.sample] += c * pt.throughput;
+                    L[pt.sample] += c * pt.throughput * q.weight;
                 }
                 wk.counts.shadow += ns;
             }

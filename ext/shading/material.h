@@ -17,7 +17,9 @@ struct Material {
 struct PointLight {
     Vec3 position, colour;
     double c0 = 1, c1 = 0, c2 = 0;
-    static constexpr int kFields = 9;  // position(3) colour(3) falloff(3)
+    double radius = 0;   // > 0: a spherical light with soft shadows (lights/sphere_light.h)
+    int samples = 1;     // shadow rays per lit point for a spherical light
+    static constexpr int kFields = 9;  // position(3) colour(3) falloff(3) [+ radius, samples]
     double attenuation(double d) const { return 1.0 / (c0 + c1 * d + c2 * d * d); }
 };
 

@@ -14,6 +14,7 @@ from raytracer.scene.transforms import rotation, scaling, translation
 
 IMAGE_SUFFIXES = (".png", ".exr")
 from raytracer.lua.render_options import parse as parse_render_options  # noqa: E402  (the options table)
+from raytracer.lua.render_options import sphere_light_fields  # noqa: E402  (gr.light's 4th argument)
 MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect")
 
 
@@ -119,14 +120,15 @@ class GrBindings:
             raise a.fail(f"shininess: number >= 0 expected, got {m.shininess:g}")
         return self._new(m)
 
-    def gr_light(self, w: Where, pos=None, colour=None, falloff=None, *extra):
+    def gr_light(self, w: Where, pos=None, colour=None, falloff=None, shape=None, *extra):
         a = Args(w, "gr.light")
         p = a.tuple(pos, 3, "argument 1 (position)")
         c = a.tuple(colour, 3, "argument 2 (colour)")
         f = a.tuple(falloff, 3, "argument 3 (falloff {c0, c1, c2})")
         if min(f) < 0 or max(f) <= 0:
             raise a.fail(f"argument 3 (falloff): c0, c1, c2 >= 0 and not all 0 expected, got {{{f[0]:g}, {f[1]:g}, {f[2]:g}}}")
-        return self._new(PointLight(p, c, f))
+        radius, samples = sphere_light_fields(a, shape)   # the 4th argument (extension)
+        return self._new(PointLight(p, c, f, radius, samples))
 
     # -- node methods --------------------------------------------------------------------
     def gr_add_child(self, w: Where, parent=None, child=None, *extra):

@@ -112,3 +112,20 @@ def parse(a: Args, options) -> dict:
         if opts["noise_threshold"] < 0:
             raise a.fail(f"options.noise_threshold: a number >= 0 expected, got {opts['noise_threshold']:g}")
     return opts
+
+
+SPHERE_LIGHT_FIELDS = {"radius": 0, "samples": 0}
+DEFAULT_LIGHT_SAMPLES = 16
+
+
+def sphere_light_fields(a: Args, shape) -> tuple[float, int]:
+    """gr.light's optional 4th argument {radius = r, samples = n}: (radius, samples); a
+    missing table or radius 0 is the classic point light."""
+    if shape is None:
+        return 0.0, 1
+    f = a.fields(shape, SPHERE_LIGHT_FIELDS, "argument 4 (sphere)")
+    radius = a.number(f["radius"], "argument 4 (sphere).radius") if "radius" in f else 0.0
+    if radius < 0:
+        raise a.fail(f"argument 4 (sphere).radius: a radius >= 0 expected, got {radius:g}")
+    samples = a.integer(f["samples"], "argument 4 (sphere).samples", 1) if "samples" in f else DEFAULT_LIGHT_SAMPLES
+    return radius, (samples if radius > 0 else 1)

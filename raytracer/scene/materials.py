@@ -33,6 +33,9 @@ class PointLight:
     position: tuple[float, float, float]
     colour: RGB
     falloff: tuple[float, float, float] = (1.0, 0.0, 0.0)
+    radius: float = 0.0   # > 0: a spherical light with soft shadows (gr.light's 4th argument)
+    samples: int = 1      # its shadow rays per lit point
 
     def row(self) -> list[float]:
-        return [*self.position, *self.colour, *self.falloff]
+        """The layout the core reads: position, colour, falloff, radius, samples."""
+        return [*self.position, *self.colour, *self.falloff, self.radius, float(self.samples)]
