@@ -4,10 +4,11 @@
     python3 benchmarks/distribution.py [--runs N] [--size WxH]
 
 The Whitted anchor (/work/shared/benchmarks/whitted.lua, 512x512, 16 spp, pinhole, box
-filter) next to the same scene with depth of field at 64 spp (thin lens, aperture 40,
-focused on the mirror ball, Mitchell filter): rays/s of each (all rays: primary, shadow,
-mirror) and their ratio (the goal: within 25%, distribution effects cost only the rays
-they add), and Python's share of the wall time.
+filter) next to the same scene at 64 spp with depth of field (thin lens, aperture 40,
+focused at 450, on the mirror ball), with the box and the Mitchell filter, and with soft
+shadows too (both lights made spheres of radius 60, 4 shadow rays a point each): rays/s of
+each (all rays: primary, shadow, mirror) and their ratio to the anchor's (the goal: within
+25%, distribution effects cost only the rays they add), and Python's share of the time.
 
 Python's share, two ways:
 - wall: the part of render_job's wall time in which the core is not tracing, wall - (sum
@@ -90,14 +91,18 @@ def main() -> int:
     from raytracer.render import RenderSettings
     from raytracer.sampling.filters import parse_filter
 
+    import dataclasses
+
     job = load(str(ANCHOR))[0]
+    soft = dataclasses.replace(job, lights=[dataclasses.replace(l, radius=60.0, samples=4) for l in job.lights])
+    dof = {"type": "thin", "aperture": 40.0, "focal_distance": 450.0}
     cases = [
         ("Whitted anchor, 16 spp, pinhole, box", RenderSettings(width=w, height=h, spp=16)),
         ("DOF, 64 spp, thin lens, box", RenderSettings(width=w, height=h, spp=64,
                                                        lens={"type": "thin", "aperture": 40.0, "focal_distance": 450.0})),
         ("DOF, 64 spp, thin lens, mitchell", RenderSettings(width=w, height=h, spp=64, filter=parse_filter("mitchell"),
-                                                            lens={"type": "thin", "aperture": 40.0,
-                                                                  "focal_distance": 450.0})),
+                                                            lens=dof)),
+        ("DOF + soft shadows, 64 spp, box", RenderSettings(width=w, height=h, spp=64, lens=dof), soft),
     ]
     print(f"command: python3 benchmarks/distribution.py --runs {args.runs} --size {args.size}")
     print(f"scene: {ANCHOR} at {w}x{h}, {_core.default_threads()} threads, median of {args.runs}")
@@ -105,8 +110,8 @@ def main() -> int:
     print("| case | wall s | rays | rays/s | vs anchor | trace s | samples s | splat s | Python share: wall | CPU |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     anchor = None
-    for name, s in cases:
-        m = measure(job, s, args.runs)
+    for name, s, *scene in cases:
+        m = measure(scene[0] if scene else job, s, args.runs)
         anchor = anchor or m["rays_per_s"]
         print(f"| {name} | {m['wall']:.3f} | {m['rays'] / 1e6:.2f} M | {m['rays_per_s'] / 1e6:.2f} M "
               f"| {m['rays_per_s'] / anchor:.2f} | {m['trace']:.3f} | {m['samples']:.3f} | {m['splat']:.3f} "

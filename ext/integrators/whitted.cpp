@@ -98,7 +98,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
     RTCScene rtc = scene.handle();
     // Shadow rays a lit point may need (a spherical light takes `samples` of them), and
     // each light's first sampler dimension pair within a bounce: the dimensions of light li,
-    // shadow ray k, bounce depth are 5 + 2 (depth * light_rays + first_ray[li] + k) and +1.
+    // shadow ray k, bounce depth are 8 + 2 (depth * light_rays + first_ray[li] + k) and +1.
     size_t light_rays = 0;
     std::vector<uint32_t> first_ray;
     for (const PointLight& l : scene.lights) {
@@ -163,9 +163,9 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                         uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
                         uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
                         for (int k = 0; k < light.samples; ++k) {
-                            uint32_t dim = 5 + 2 * (uint32_t)((size_t)depth * light_rays + first_ray[li] + k);
-                            double u1 = sample_value(settings.sampler, settings.seed, pixel, index, dim);
-                            double u2 = sample_value(settings.sampler, settings.seed, pixel, index, dim + 1);
+                            uint32_t dim = 8 + 2 * (uint32_t)((size_t)depth * light_rays + first_ray[li] + k);
+                            float u1, u2;
+                            sample_pair(settings.sampler, settings.seed, pixel, index, dim, u1, u2);
                             ConeSample c = sample_sphere_cone(to, dist, light.radius, u1, u2);
                             if (dot(s.ns, c.dir) <= 0) continue;
                             wk.shadow_rays.push() = {origin, c.dir, c.dist * (1.0 - 1e-7)};

@@ -3,8 +3,9 @@
 // or batch size. raytracer/sampling/sequences.py is the same definition in numpy (it makes
 // the camera dimensions); tests/test_sampling.py checks the two agree bit for bit.
 //
-// Dimensions: 0,1 film x,y; 2,3 lens u,v; 4 time; 5 and up are free for the integrators
-// (soft shadows, glossy lobes), which call sample_value with their own dimension numbers.
+// Dimensions: 0,1 film x,y; 2,3 lens u,v; 4 time; 5-7 reserved; 8 and up belong to the
+// integrators (spherical lights' shadow rays, later glossy lobes), which call sample_value
+// or sample_pair with their own dimension numbers.
 #pragma once
 #include <cstdint>
 
@@ -152,6 +153,20 @@ struct SobolPixel {
 inline float sample_value(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
     return kind == SamplerKind::Sobol ? sobol_value(seed, pixel, sample, dim)
                                       : random_value(seed, pixel, sample, dim);
+}
+
+// Dimensions dim and dim + 1 (dim even): the same values as two sample_value calls, with
+// the group's hashing done once (an even pair never straddles a group of four).
+inline void sample_pair(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim, float& u1,
+                        float& u2) {
+    if (kind == SamplerKind::Sobol && !(dim & 1)) {
+        SobolGroup g(seed, pixel, sample, dim >> 2);
+        u1 = g.value(dim & 3);
+        u2 = g.value((dim + 1) & 3);
+        return;
+    }
+    u1 = sample_value(kind, seed, pixel, sample, dim);
+    u2 = sample_value(kind, seed, pixel, sample, dim + 1);
 }
 
 }  // namespace rt

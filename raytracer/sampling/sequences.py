@@ -3,7 +3,8 @@ their arguments, vectorised over arrays of pixels and samples. ext/sampling/samp
 the same definition in C++ (the core draws the dimensions past the camera's from it);
 tests/test_sampling.py checks that the two agree bit for bit.
 
-Dimensions: 0,1 film x,y; 2,3 lens u,v; 4 time; 5 and up belong to the integrators.
+Dimensions: 0,1 film x,y; 2,3 lens u,v; 4 time; 5-7 reserved; 8 and up belong to the
+integrators (a spherical light's shadow ray k takes an even-odd pair, ext/integrators/whitted.cpp).
 
 - `random_value`: an independent uniform from a hash of (seed, pixel, sample, dim).
 - `sobol_value`: Owen-scrambled Sobol (Burley 2020, "Practical Hash-based Owen
