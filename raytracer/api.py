@@ -20,7 +20,8 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
 def render(scene: str | Path, *, index: int = 0, bounds: bool = False, **overrides) -> np.ndarray:
     """Render the `index`-th gr.render call of a scene script and return (H, W, 3) float32
     linear RGB. `overrides` are RenderSettings fields: width, height, spp, seed,
-    max_depth, threads. Writes no file."""
+    max_depth, threads, and the render options (sampler, filter, lens, shutter, ...;
+    docs/cli.md, "From Python"). Writes no file."""
     jobs = load(scene, bounds=bounds)
     return render_job(jobs[index], RenderSettings(**overrides)).image
 
