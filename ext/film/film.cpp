@@ -27,6 +27,15 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
     const int W = rows.width;
     const bool box = K == FilterKind::Box && filter.radius == 0.5;
     double wx[kMaxTaps], wy[kMaxTaps];
+    // The box's run of consecutive samples in one pixel (a pixel's samples of a pass come
+    // together, never split between calls): summed here, then added to the pixel once.
+    // Adding sample by sample would chain every add on the previous one's store.
+    double* run_acc = nullptr;
+    double run[4] = {0, 0, 0, 0};
+    auto flush = [&]() {
+        if (run_acc)
+            for (int c = 0; c < 4; ++c) run_acc[c] += run[c];
+    };
     for (size_t i = 0; i < count; ++i) {
         const double x = film[(size_t)stride * i], y = film[(size_t)stride * i + 1];
         const float* L = radiance + 3 * i;
@@ -53,7 +62,13 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
         if (box) {  // the classic case: weight 1 to the pixel it lies in
             if (!own) continue;
             double* acc = rows.accum + 4 * ((size_t)(py - rows.y_begin) * W + px);
-            acc[0] += L[0], acc[1] += L[1], acc[2] += L[2], acc[3] += 1;
+            if (acc != run_acc) {
+                flush();
+                run_acc = acc;
+                run[0] = L[0], run[1] = L[1], run[2] = L[2], run[3] = 1;
+            } else {
+                run[0] += L[0], run[1] += L[1], run[2] += L[2], run[3] += 1;
+            }
             continue;
         }
         int x0, nx, y0, ny;
@@ -71,6 +86,7 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
             }
         }
     }
+    flush();
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 // w * L and w to every pixel whose centre c has c - r <= x < c + r in both axes (half-open,
 // so a box of radius 0.5 gives each sample to exactly the pixel it lies in), w the
 // filter's weight of the offset. Pixel = sum(w L) / sum(w). Samples are added in the order
-// given, one thread, so the float sums are the same whatever thread count traced them.
+// given, one thread, so the float sums are the same whatever thread count traced them
+// (with the box of radius 0.5, a run of samples in one pixel is summed first and added
+// once: the caller keeps a pixel's samples of a pass in one call, so runs are fixed too).
 #pragma once
 #include <cstddef>
 #include <cstdint>
