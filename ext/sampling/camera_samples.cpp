@@ -34,8 +34,13 @@ void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids) 
         for (size_t p = item * chunk; p < end; ++p) {
             uint32_t pixel = req.pixels[p];
             uint32_t px = pixel % (uint32_t)req.width, py = pixel / (uint32_t)req.width;
-            uint32_t stratum_seed = hash3(req.seed, pixel, 0xffffffffu);
-            const SobolPixel g0(req.seed, pixel, 0), g1(req.seed, pixel, 1);  // film + lens; time
+            // Per-pixel hashes, only those this request uses: with progressive passes a call
+            // may take just one or two samples of each pixel, so these are not negligible.
+            const bool sobol = req.kind == SamplerKind::Sobol;
+            const uint32_t stratum_seed = !sobol && req.spp > 1 ? hash3(req.seed, pixel, 0xffffffffu) : 0;
+            SobolPixel g0, g1;  // film + lens; time
+            if (sobol) g0 = SobolPixel(req.seed, pixel, 0, req.dims >= 4 ? 4 : 2);
+            if (sobol && req.dims >= 5) g1 = SobolPixel(req.seed, pixel, 1, 1);
             const float cx = (float)px, cy = (float)py;
             const float lx = std::nextafter((float)(px + 1), 0.0f), ly = std::nextafter((float)(py + 1), 0.0f);
             for (uint32_t j = 0; j < req.per_pixel; ++j) {
