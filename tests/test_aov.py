@@ -111,3 +111,17 @@ def test_environment_errors_name_the_render_line(write, run_rt, tmp_path, bg, me
     r = run_rt("e.lua", "-q", cwd=tmp_path)
     assert r.returncode == 2 and r.stderr.startswith("e.lua:6: ") and message in r.stderr, r.stderr
     assert r.stderr.count("\n") == 1
+
+
+def test_exr_environments_with_alpha_or_separate_channels_read(tmp_path):
+    from raytracer.imageio.read import read_environment
+    rgba = np.random.default_rng(0).random((3, 5, 4)).astype(np.float32)
+    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    with OpenEXR.File(header, {"RGBA": rgba}) as f:
+        f.write(str(tmp_path / "a.exr"))
+    assert np.array_equal(read_environment(str(tmp_path / "a.exr")), rgba[..., :3])
+    with OpenEXR.File(header, {"Y": rgba[..., 0]}) as f:
+        f.write(str(tmp_path / "y.exr"))
+    from raytracer.errors import SceneError
+    with pytest.raises(SceneError, match="has no R, G, B channels"):
+        read_environment(str(tmp_path / "y.exr"))

@@ -37,8 +37,8 @@ def read_environment(name: str, where=None) -> np.ndarray:
             import OpenEXR
             with OpenEXR.File(str(path)) as f:
                 ch = f.channels()
-                if "RGB" in ch:
-                    rgb = np.asarray(ch["RGB"].pixels, np.float32)
+                if "RGB" in ch or "RGBA" in ch:
+                    rgb = np.asarray(ch["RGB" if "RGB" in ch else "RGBA"].pixels, np.float32)[..., :3]
                 elif all(c in ch for c in "RGB"):
                     rgb = np.stack([np.asarray(ch[c].pixels, np.float32) for c in "RGB"], axis=-1)
                 else:
