@@ -18,12 +18,18 @@ struct Filter {
     FilterKind kind = FilterKind::Box;
     double radius = 0.5;
     double scale = 1;  // 1 / the integral of the raw profile
+    // Constants of the profiles, so the per-tap work has no division: 1/r, 1/(2 s^2), the
+    // Gaussian's floor exp(-r^2 / 2 s^2).
+    double inv_radius = 2, inv_2s2 = 1, gauss_floor = 0;
 
     static Filter make(FilterKind kind, double radius) {
         Filter f;
         f.kind = kind;
         f.radius = radius;
         double r = radius, s = r / 3.0;
+        f.inv_radius = 1.0 / r;
+        f.inv_2s2 = 1.0 / (2 * s * s);
+        f.gauss_floor = std::exp(-r * r * f.inv_2s2);
         switch (kind) {
             case FilterKind::Box: f.scale = 1.0 / (2 * r); break;
             case FilterKind::Tent: f.scale = 1.0 / r; break;
@@ -54,18 +60,16 @@ struct Filter {
         if (a > radius) return 0;
         switch (K) {
             case FilterKind::Box: return 1;
-            case FilterKind::Tent: return 1 - a / radius;
-            case FilterKind::Gaussian: {
-                double s2 = 2 * (radius / 3.0) * (radius / 3.0);
-                return std::exp(-a * a / s2) - std::exp(-radius * radius / s2);
-            }
+            case FilterKind::Tent: return 1 - a * inv_radius;
+            case FilterKind::Gaussian: return std::exp(-a * a * inv_2s2) - gauss_floor;
             case FilterKind::Mitchell: {
-                const double B = 1.0 / 3, C = 1.0 / 3;
-                double t = 2 * a / radius;
-                if (t < 1)
-                    return ((12 - 9 * B - 6 * C) * t * t * t + (-18 + 12 * B + 6 * C) * t * t + (6 - 2 * B)) / 6;
-                return ((-B - 6 * C) * t * t * t + (6 * B + 30 * C) * t * t + (-12 * B - 48 * C) * t +
-                        (8 * B + 24 * C)) / 6;
+                // B = C = 1/3: the standard piecewise cubic's coefficients, divided by 6.
+                constexpr double B = 1.0 / 3, C = 1.0 / 3;
+                constexpr double p3 = (12 - 9 * B - 6 * C) / 6, p2 = (-18 + 12 * B + 6 * C) / 6, p0 = (6 - 2 * B) / 6;
+                constexpr double q3 = (-B - 6 * C) / 6, q2 = (6 * B + 30 * C) / 6, q1 = (-12 * B - 48 * C) / 6,
+                                 q0 = (8 * B + 24 * C) / 6;
+                double t = 2 * a * inv_radius;
+                return t < 1 ? (p3 * t + p2) * t * t + p0 : ((q3 * t + q2) * t + q1) * t + q0;
             }
         }
         return 0;
