@@ -233,8 +233,6 @@ def test_receding_checkerboard_does_not_alias(tmp_path):
     shimmer as the camera moves) and the filtered image stays close to the average."""
     from raytracer.api import load
     from raytracer.render import build_core_scene
-    from raytracer.sampling.film import box_filter
-    from raytracer.sampling.samplers import FilmSampler
 
     cells = np.indices((64, 64)).sum(axis=0) // 8 % 2
     Image.fromarray((cells[..., None] * 255).repeat(3, -1).astype(np.uint8), "RGB").save(tmp_path / "checker.png")
@@ -243,10 +241,19 @@ def test_receding_checkerboard_does_not_alias(tmp_path):
     scene, camera = build_core_scene(job), job.camera(64, 48)
 
     def shoot(spp, filtering, seed=0):
-        xy = FilmSampler(64, spp, seed).samples(0, 48, np.empty((64 * 48 * spp, 2), np.float32))
+        # Pixel centres for 1 spp, else uniform jitter over each pixel; each pixel the
+        # plain mean of its samples (written out here, independent of rt's sampler and film).
+        ys, xs = np.mgrid[0:48, 0:64]
+        corner = np.stack([xs, ys], -1).reshape(-1, 1, 2).astype(np.float64)
+        if spp == 1:
+            offsets = np.full((1, 1, 2), 0.5)
+        else:
+            offsets = np.random.default_rng(seed).random((64 * 48, spp, 2))
+        xy = (corner + offsets).reshape(-1, 2).astype(np.float32)
         opts = {"ambient": [1, 1, 1], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0],
                 "max_depth": 0, "threads": 0, "texture_filtering": filtering}
-        return box_filter(_core.render_whitted(scene, camera, xy, opts)[0], 64, spp)
+        radiance = _core.render_whitted(scene, camera, xy, opts)[0]
+        return radiance.reshape(48, 64, spp, 3).mean(axis=2)
 
     filtered, point, box = shoot(1, True), shoot(1, False), shoot(256, False, seed=3)
     far = slice(12, 30)  # the plane's rows nearest the horizon

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <vector>
 
+#include "lights/sphere_light.h"
 #include "parallel.h"
 #include "shading/bump.h"
 #include "shading/fresnel.h"
@@ -80,6 +81,7 @@ struct ShadowQuery {
     uint32_t point;   // index into the chunk's ShadePoints
     uint32_t light;
     double distance;  // from the point to the light
+    double weight;    // 1, or 1/samples for one of a spherical light's shadow rays
     Vec3 transmittance{1, 1, 1};  // through the transparent surfaces the shadow ray crossed
 };
 
@@ -124,9 +126,22 @@ struct alignas(64) Worker {
     RayCounts counts;
 };
 
+inline void write_miss_aov(float* a) {
+    for (int k = 0; k < kAovFloats - 1; ++k) a[k] = 0;
+    a[kAovFloats - 1] = INFINITY;
+}
+
+// Albedo is the diffuse colour after textures, the normal the shading normal after bumps.
+inline void write_hit_aov(float* a, const Vec3& kd, const Vec3& ns, const Hit& h) {
+    a[0] = (float)kd.x, a[1] = (float)kd.y, a[2] = (float)kd.z;
+    a[3] = (float)ns.x, a[4] = (float)ns.y, a[5] = (float)ns.z;
+    a[6] = h.t;
+}
+
 }  // namespace
 
 Vec3 background(const WhittedSettings& s, const Camera& c, const Vec3& d) {
+    if (s.environment.present()) return s.environment.lookup(d);
     double t = 0.5 * (dot(d, c.up) + 1.0);
     return s.background_bottom * (1.0 - t) + s.background_top * t;
 }
@@ -208,8 +223,9 @@ inline double medium_ior(const Scene& scene, int32_t m) { return m < 0 ? 1.0 : s
 
 }  // namespace
 
-RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* film_xy, size_t count,
-                         const WhittedSettings& settings, float* radiance_out) {
+RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleBatch& samples,
+                         const WhittedSettings& settings, float* radiance_out, float* aov_out) {
+    const size_t count = samples.count;
     int threads = resolve_threads(settings.threads);
     std::vector<Worker> workers(threads);
     size_t chunks = (count + kChunk - 1) / kChunk;
@@ -220,6 +236,15 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
     // angle per unit distance. Mirror and refraction bounces keep the spread (the surfaces
     // are treated as locally flat), so the width keeps growing with the distance travelled.
     const double spread = settings.texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;
+    // Shadow rays a lit point may need (a spherical light takes `samples` of them), and
+    // each light's first sampler dimension pair within a bounce: the dimensions of light li,
+    // shadow ray k, bounce depth are 8 + 2 (depth * light_rays + first_ray[li] + k) and +1.
+    size_t light_rays = 0;
+    std::vector<uint32_t> first_ray;
+    for (const PointLight& l : scene.lights) {
+        first_ray.push_back((uint32_t)light_rays);
+        light_rays += l.radius > 0 ? (size_t)l.samples : 1;
+    }
 
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Worker& wk = workers[w];
@@ -229,13 +254,17 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
         wk.rays.reset(kChunk);
         wk.state.reset(kChunk);
         for (size_t i = 0; i < n; ++i) {
-            const float* xy = film_xy + 2 * (begin + i);
-            wk.rays.push() = {camera.eye, camera.direction(xy[0], xy[1]), INFINITY};
+            const float* f = samples.film + (size_t)samples.stride * (begin + i);
+            double lu = samples.stride >= 4 ? f[2] : 0.5, lv = samples.stride >= 4 ? f[3] : 0.5;
+            L[i] = {0, 0, 0};
+            if (aov_out) write_miss_aov(aov_out + kAovFloats * (begin + i));
+            Ray r;
+            if (!camera.generate(f[0], f[1], lu, lv, r)) continue;  // outside a fisheye's circle
+            wk.rays.push() = r;
             PathState& ps = wk.state.push();
             ps = {{1, 1, 1}, (uint32_t)i, 0.0, {}};
-            L[i] = {0, 0, 0};
         }
-        wk.counts.primary += n;
+        wk.counts.primary += wk.rays.size;
         for (int depth = 0; wk.rays.size > 0; ++depth) {
             size_t m = wk.rays.size;
             if (depth > 0) wk.counts.secondary += m;
@@ -245,8 +274,8 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
             wk.next_rays.reset(2 * m);
             wk.next_state.reset(2 * m);
             const size_t room = kMaxChunkRays;
-            wk.shadow_rays.reset(m * lights);
-            wk.shadow.reset(m * lights);
+            wk.shadow_rays.reset(m * light_rays);
+            wk.shadow.reset(m * light_rays);
             wk.points.reset(m);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = wk.rays[i];
@@ -276,6 +305,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                         ns = s.front ? b : -b;
                     }
                 }
+                if (aov_out && depth == 0) write_hit_aov(aov_out + kAovFloats * (begin + st.sample), kd, ns, h);
                 L[st.sample] += tp * kd * settings.ambient;
                 double eps = surface_epsilon(s.p, h.t);
                 Vec3 origin = s.p + s.ng * eps;
@@ -283,14 +313,32 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                 wk.points.push() = {origin, ns, -ray.d, tp, kd, s.material, st.sample};
                 // Lights behind the surface get no shadow ray.
                 for (uint32_t li = 0; li < lights; ++li) {
-                    Vec3 to = scene.lights[li].position - origin;
+                    const PointLight& light = scene.lights[li];
+                    Vec3 to = light.position - origin;
                     double dist = length(to);
                     if (!(dist > 0)) continue;
+                    if (light.radius > 0 && dist > light.radius) {
+                        // A spherical light: `samples` shadow rays into the cone it fills, each
+                        // direction from the sampler's dimensions for this (pixel, sample).
+                        size_t g = begin + st.sample;
+                        uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
+                        uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
+                        for (int k = 0; k < light.samples; ++k) {
+                            uint32_t dim = 8 + 2 * (uint32_t)((size_t)depth * light_rays + first_ray[li] + k);
+                            float u1, u2;
+                            sample_pair(settings.sampler, settings.seed, pixel, index, dim, u1, u2);
+                            ConeSample c = sample_sphere_cone(to, dist, light.radius, u1, u2);
+                            if (dot(ns, c.dir) <= 0) continue;
+                            wk.shadow_rays.push() = {origin, c.dir, c.dist * (1.0 - 1e-7)};
+                            wk.shadow.push() = {point, li, dist, 1.0 / light.samples};
+                        }
+                        continue;
+                    }
                     Vec3 l = to / dist;
                     if (dot(ns, l) <= 0) continue;
                     // Stop just short of the light, which is not geometry but must not be passed.
                     wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7)};
-                    wk.shadow.push() = {point, li, dist};
+                    wk.shadow.push() = {point, li, dist, 1.0};
                 }
                 if (depth >= settings.max_depth || wk.next_rays.size + 2 > room) continue;
                 // Mirror weight, plus the Fresnel-reflected share of a transparent surface.
@@ -352,7 +400,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const float* 
                     const PointLight& light = scene.lights[q.light];
                     Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) *
                              light.colour * light.attenuation(q.distance);
-                    L[pt.sample] += c * pt.throughput * q.transmittance;
+                    L[pt.sample] += c * pt.throughput * (q.transmittance * q.weight);
                 }
                 wk.counts.shadow += ns;
             }

@@ -7,6 +7,7 @@ import sys
 
 from raytracer.lua.values import Args, describe, is_table
 from raytracer.lua.values import did_you_mean
+from raytracer.lua.render_options import parse as parse_render_options, sphere_light_fields
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import Material, PointLight
@@ -23,8 +24,6 @@ MODELLING_CALLS = ["cylinder", "cone", "torus", "disc", "rectangle", "plane", "q
 MESH_OPTIONS = {"smooth": "generate smooth vertex normals for faces without vn"}
 QUADRIC_COEFFICIENTS = tuple("abcdefghij")   # a x^2 + b y^2 + c z^2 + d xy + e xz + f yz + g x + h y + i z + j
 DEFAULT_TORUS_RADIUS = 0.25
-RENDER_OPTIONS = {"spp": "samples per pixel", "seed": "random seed", "max_depth": "mirror bounces",
-                  "background": "background colour"}
 MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect", "transmit", "ior", "absorption", "roughness", "emission")
 # Table-form fields of a later issue: accepted only at their "off" value, which means the
 # same now as it will then.
@@ -239,14 +238,15 @@ class GrBindings:
             raise a.fail(f"shininess: number >= 0 expected, got {m.shininess:g}")
         return self._new(m)
 
-    def gr_light(self, w: Where, pos=None, colour=None, falloff=None, *extra):
+    def gr_light(self, w: Where, pos=None, colour=None, falloff=None, shape=None, *extra):
         a = Args(w, "gr.light")
         p = a.tuple(pos, 3, "argument 1 (position)")
         c = a.tuple(colour, 3, "argument 2 (colour)")
         f = a.tuple(falloff, 3, "argument 3 (falloff {c0, c1, c2})")
         if min(f) < 0 or max(f) <= 0:
             raise a.fail(f"argument 3 (falloff): c0, c1, c2 >= 0 and not all 0 expected, got {{{f[0]:g}, {f[1]:g}, {f[2]:g}}}")
-        return self._new(PointLight(p, c, f))
+        radius, samples = sphere_light_fields(a, shape)   # the 4th argument (extension)
+        return self._new(PointLight(p, c, f, radius, samples))
 
     # -- node methods --------------------------------------------------------------------
     def gr_add_child(self, w: Where, parent=None, child=None, *extra):
@@ -434,24 +434,7 @@ class GrBindings:
     def _render_options(self, a: Args, options) -> dict:
         if options is None:
             return {}
-        f = a.fields(options, RENDER_OPTIONS, "argument 11 (options)")
-        opts: dict = {}
-        if "spp" in f:
-            opts["spp"] = a.integer(f["spp"], "options.spp", 1)
-        if "seed" in f:
-            opts["seed"] = a.integer(f["seed"], "options.seed", 0)
-        if "max_depth" in f:
-            opts["max_depth"] = a.integer(f["max_depth"], "options.max_depth", 0)
-        if "background" in f:
-            bg = f["background"]
-            if is_table(bg) and any(isinstance(k, str) for k in bg.keys()):
-                g = a.fields(bg, {"top": 0, "bottom": 0}, "options.background")
-                opts["background"] = (a.tuple(g.get("top"), 3, "options.background.top"),
-                                      a.tuple(g.get("bottom"), 3, "options.background.bottom"))
-            else:
-                c = a.rgb_or_number(bg, "options.background")
-                opts["background"] = (c, c)
-        return opts
+        return parse_render_options(a, options)
 
     # -- the rest of the environment -----------------------------------------------------
     def print(self, text: str) -> None:

@@ -1,0 +1,106 @@
+#include "film/film.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rt {
+
+namespace {
+
+constexpr int kMaxTaps = 64;  // per axis: radius up to 31.5 pixels
+
+// The pixels p with centre p + 0.5 in [x - r, x + r) ... written as p in (x - r - 0.5, x + r - 0.5],
+// clipped to [lo_limit, hi_limit); their weights go to w.
+template <FilterKind K>
+inline void taps(const Filter& f, double x, int lo_limit, int hi_limit, int& lo, int& n, double* w) {
+    int first = (int)std::floor(x - f.radius - 0.5) + 1;
+    int last = (int)std::floor(x + f.radius - 0.5);
+    int a = std::max(first, lo_limit), b = std::min(last, hi_limit - 1);
+    n = 0;
+    for (int p = a; p <= b && n < kMaxTaps; ++p) w[n++] = f.weight_of<K>(p + 0.5 - x);
+    lo = a;
+}
+
+template <FilterKind K>
+void splat_all(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
+               size_t count, const FilmRows& rows) {
+    const int W = rows.width;
+    const bool box = K == FilterKind::Box && filter.radius == 0.5;
+    double wx[kMaxTaps], wy[kMaxTaps];
+    // The box's run of consecutive samples in one pixel (a pixel's samples of a pass come
+    // together, never split between calls): summed here, then added to the pixel once.
+    // Adding sample by sample would chain every add on the previous one's store.
+    double* run_acc = nullptr;
+    double run[4] = {0, 0, 0, 0};
+    auto flush = [&]() {
+        if (run_acc)
+            for (int c = 0; c < 4; ++c) run_acc[c] += run[c];
+    };
+    for (size_t i = 0; i < count; ++i) {
+        const double x = film[(size_t)stride * i], y = film[(size_t)stride * i + 1];
+        const float* L = radiance + 3 * i;
+        // The pixel the sample lies in: its own statistics and AOVs (never splatted).
+        int px = std::min(W - 1, std::max(0, (int)std::floor(x)));
+        int py = (int)std::floor(y);
+        bool own = py >= rows.y_begin && py < rows.y_end;
+        if (own && rows.stats) {
+            double Y = (L[0] + L[1] + L[2]) / 3.0;
+            double* s = rows.stats + 3 * ((size_t)(py - rows.y_begin) * W + px);
+            s[0] += 1;
+            s[1] += Y;
+            s[2] += Y * Y;
+        }
+        if (own && rows.aov && aov) {
+            const float* a = aov + 7 * i;  // integrators/whitted.h kAovFloats
+            double* s = rows.aov + 8 * ((size_t)(py - rows.y_begin) * W + px);
+            if (std::isfinite(a[6])) {
+                for (int k = 0; k < 6; ++k) s[k] += a[k];
+                s[6] += a[6];
+                s[7] += 1;
+            }
+        }
+        if (box) {  // the classic case: weight 1 to the pixel it lies in
+            if (!own) continue;
+            double* acc = rows.accum + 4 * ((size_t)(py - rows.y_begin) * W + px);
+            if (acc != run_acc) {
+                flush();
+                run_acc = acc;
+                run[0] = L[0], run[1] = L[1], run[2] = L[2], run[3] = 1;
+            } else {
+                run[0] += L[0], run[1] += L[1], run[2] += L[2], run[3] += 1;
+            }
+            continue;
+        }
+        int x0, nx, y0, ny;
+        taps<K>(filter, x, 0, W, x0, nx, wx);
+        taps<K>(filter, y, rows.y_begin, rows.y_end, y0, ny, wy);
+        // (R, G, B, 1) times the weight into (sum wR, wG, wB, w): a 4-wide loop the
+        // compiler turns into one vector multiply-add a tap.
+        const double l4[4] = {L[0], L[1], L[2], 1.0};
+        for (int j = 0; j < ny; ++j) {
+            double* acc = rows.accum + 4 * ((size_t)(y0 + j - rows.y_begin) * W + x0);
+            const double wyj = wy[j];
+            for (int k = 0; k < nx; ++k, acc += 4) {
+                const double w = wx[k] * wyj;
+                for (int c = 0; c < 4; ++c) acc[c] += w * l4[c];
+            }
+        }
+    }
+    flush();
+}
+
+}  // namespace
+
+void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
+              size_t count, const FilmRows& rows) {
+    switch (filter.kind) {
+        case FilterKind::Box: return splat_all<FilterKind::Box>(filter, film, stride, radiance, aov, count, rows);
+        case FilterKind::Tent: return splat_all<FilterKind::Tent>(filter, film, stride, radiance, aov, count, rows);
+        case FilterKind::Gaussian:
+            return splat_all<FilterKind::Gaussian>(filter, film, stride, radiance, aov, count, rows);
+        case FilterKind::Mitchell:
+            return splat_all<FilterKind::Mitchell>(filter, film, stride, radiance, aov, count, rows);
+    }
+}
+
+}  // namespace rt
