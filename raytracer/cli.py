@@ -1,5 +1,6 @@
-"""The `rt` command: rt SCENE.lua [-o OUT] [--size WxH] [--spp N] [--threads N] [--seed N]
-[--max-depth N] [--bounds] [--asset-path DIR] [--quiet].
+"""The `rt` command: rt SCENE.lua... [-o OUT] [--size WxH] [--spp N] [--threads N] [--seed N]
+[--max-depth N] [--bounds] [--asset-path DIR] [--frames A-B] [--fps F] [--quiet];
+and the subcommands `rt batch`, `rt diff`, `rt info` (their own modules).
 
 Exit status: 0 done, 2 bad input (one line `path:line: message` on stderr, no output
 file), 130 interrupted (the rows finished so far are written)."""
@@ -49,7 +50,7 @@ def _background(text: str):
 
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="rt", description="Render a Lua scene script (the CS488 gr API).")
-    p.add_argument("scene", help="the scene script (.lua)")
+    p.add_argument("scene", nargs="+", help="the scene script(s) (.lua); globs like 'scenes/*.lua' are expanded")
     p.add_argument("-o", "--output", metavar="OUT",
                    help="output file (.png or .exr) instead of the name the script gives; with several "
                         "gr.render calls, OUT-1.png, OUT-2.png, ... (or OUT with %%d filled in)")
@@ -64,6 +65,10 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--bounds", action="store_true", help="draw each mesh as its bounding box")
     p.add_argument("--asset-path", action="append", metavar="DIR", default=[],
                    help="also look for meshes here (repeatable; $RT_ASSET_PATH too)")
+    p.add_argument("--frames", metavar="A-B", help="render frames A..B of an animation (the script reads frame, "
+                   "time, frames); -o OUT_%%04d.png numbers the files")
+    p.add_argument("--fps", type=float, default=24.0, metavar="F",
+                   help="frames per second: the script's time is (frame - 1) / F seconds (default 24)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no closing line")
     p.add_argument("--version", action="version", version=f"rt {__version__}")
     return p
@@ -106,10 +111,24 @@ class _Progress:
             self.bar.close()
 
 
+# `rt WORD ...` with one of these words runs a subcommand. A scene file with such a name
+# is rendered as `rt ./batch`.
+SUBCOMMANDS = {"batch": ("raytracer.batch.command", "main"),
+               "diff": ("raytracer.regress.command", "main"),
+               "info": ("raytracer.imageio.metadata", "info_main")}
+
+
 def main(argv: list[str] | None = None) -> int:
-    args = parser().parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0] in SUBCOMMANDS:
+        import importlib
+        module, fn = SUBCOMMANDS[argv[0]]
+        run = lambda: getattr(importlib.import_module(module), fn)(argv[1:])  # noqa: E731
+    else:
+        args = parser().parse_args(argv)
+        run = lambda: _run(args)  # noqa: E731
     try:
-        return _run(args)
+        return run()
     except RtError as e:
         print(str(e).replace("\n", " "), file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -118,48 +137,102 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_INTERRUPTED
 
 
-def _run(args) -> int:
-    import time
+def scene_files(patterns: list[str]) -> list[str]:
+    """The scene arguments with globs expanded (sorted); a name that exists is taken as it is."""
+    import glob
+    out = []
+    for pat in patterns:
+        if Path(pat).exists() or not glob.has_magic(pat):
+            out.append(pat)
+            continue
+        hits = sorted(glob.glob(pat, recursive=True))
+        if not hits:
+            raise RtError(f"{pat}: no scene file matches")
+        out += hits
+    return out
 
-    from raytracer.api import load
-    from raytracer.imageio.write import check_writable, write_image
-    from raytracer.render import RenderSettings, render_job
+
+def _run(args) -> int:
+    from raytracer.animation import parse_frames
 
     if args.output and not args.output.lower().endswith((".png", ".exr")):
         raise RtError(f"-o: a file name ending in .png or .exr expected, got '{args.output}'")
-    if not Path(args.scene).is_file():
-        raise RtError(f"{args.scene}: no such scene file")
-    jobs = load(args.scene, bounds=args.bounds, asset_path=args.asset_path)
-    names = output_names(args.output, [j.output for j in jobs])
-    for job, name in zip(jobs, names):
-        try:
-            check_writable(name)
-        except RtError as e:
-            if args.output:
-                raise
-            raise RtError(f"gr.render: {e.message}", job.where.path, job.where.line) from None
+    scenes = scene_files(args.scene)
+    for scene in scenes:
+        if not Path(scene).is_file():
+            raise RtError(f"{scene}: no such scene file")
+    if len(scenes) > 1 and args.output and "{scene}" not in args.output:
+        raise RtError(f"-o: with {len(scenes)} scenes the name must contain {{scene}} (the scene's "
+                      f"file name without .lua), like 'out/{{scene}}.png', got '{args.output}'")
+    frames = parse_frames(args.frames) if args.frames else None
+    if args.fps <= 0:
+        raise RtError(f"--fps: a number above 0 expected, got {args.fps:g}")
+    for scene in scenes:
+        output = args.output.replace("{scene}", Path(scene).stem) if args.output else None
+        status = _render_scene(args, scene, output, frames)
+        if status:
+            return status
+    return 0
+
+
+def _render_scene(args, scene: str, output: str | None, frames: list[int] | None) -> int:
+    """Every frame (one, without --frames) of one scene; the meshes are parsed once."""
+    import time
+
+    from raytracer.animation import frame_output
+    from raytracer.api import load, provenance_for
+    from raytracer.batch.hashing import RecordingAssetCache
+    from raytracer.imageio.write import check_writable, write_image
+    from raytracer.render import RenderSettings, render_job
+    from raytracer.scene.assets import asset_search_path
+
+    assets = RecordingAssetCache(asset_search_path(args.asset_path))
     w, h = args.size or (None, None)
     settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
                               background=args.background, threads=args.threads)
-    for job, name in zip(jobs, names):
-        t0 = time.perf_counter()
-        with _Progress(h or job.height, Path(name).name, enabled=not args.quiet) as progress:
-            result = render_job(job, settings, progress)
-        if result.rows_done < result.height:
-            if result.rows_done == 0:
-                print(f"rt: interrupted before the first rows of {name} were finished; nothing written",
-                      file=sys.stderr)
+    for frame in frames or [1]:
+        loaded = load(scene, bounds=args.bounds, assets=assets, frame=frame,
+                      frames=len(frames) if frames else 1, fps=args.fps)
+        script_names = [j.output for j in loaded]
+        if frames:
+            pattern = output
+            if pattern is None:
+                script_names = [frame_output(n, frame, True) for n in script_names]
+            elif len(frames) > 1 and "%" not in pattern:
+                raise RtError(f"-o: with --frames the name needs the frame number as %d or %04d, "
+                              f"like 'out_%04d.png', got '{pattern}'")
+            else:
+                pattern = frame_output(pattern, frame, True)
+            names = output_names(pattern, script_names)
+        else:
+            names = output_names(output, script_names)
+        for job, name in zip(loaded, names):
+            try:
+                check_writable(name)
+            except RtError as e:
+                if output:
+                    raise
+                raise RtError(f"gr.render: {e.message}", job.where.path, job.where.line) from None
+        for index, (job, name) in enumerate(zip(loaded, names)):
+            t0 = time.perf_counter()
+            with _Progress(h or job.height, Path(name).name, enabled=not args.quiet) as progress:
+                result = render_job(job, settings, progress)
+            meta = provenance_for(loaded, index, settings, result, time.perf_counter() - t0)
+            if result.rows_done < result.height:
+                if result.rows_done == 0:
+                    print(f"rt: interrupted before the first rows of {name} were finished; nothing written",
+                          file=sys.stderr)
+                    return EXIT_INTERRUPTED
+                write_image(name, result.image, meta)
+                print(f"rt: interrupted after {result.rows_done} of {result.height} rows; "
+                      f"wrote what was finished to {name}", file=sys.stderr)
                 return EXIT_INTERRUPTED
-            write_image(name, result.image)
-            print(f"rt: interrupted after {result.rows_done} of {result.height} rows; "
-                  f"wrote what was finished to {name}", file=sys.stderr)
-            return EXIT_INTERRUPTED
-        write_image(name, result.image)
-        if not args.quiet:
-            secs = time.perf_counter() - t0
-            mrays = result.ray_count / 1e6
-            print(f"{name}: {result.width}x{result.height}, {result.spp} spp, {mrays:.2f} M rays, "
-                  f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s")
+            write_image(name, result.image, meta)
+            if not args.quiet:
+                secs = time.perf_counter() - t0
+                mrays = result.ray_count / 1e6
+                print(f"{name}: {result.width}x{result.height}, {result.spp} spp, {mrays:.2f} M rays, "
+                      f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s")
     return 0
 
 

@@ -82,9 +82,12 @@ def build_core_scene(job: RenderJob) -> "_core.Scene":
     return scene
 
 
-def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=None) -> RenderResult:
+def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=None,
+               rows: tuple[int, int] | None = None) -> RenderResult:
     """Render `job`; `progress(rows)` is called with the rows done after each batch. On
-    KeyboardInterrupt the rows finished so far are returned (rows_done says how many)."""
+    KeyboardInterrupt the rows finished so far are returned (rows_done says how many).
+    `rows=(y0, y1)` renders only image rows y0..y1 (a tile): the result's image and height
+    hold just those rows, pixel for pixel the same as those rows of a full render."""
     s = settings or RenderSettings()
     width = s.width or job.width
     height = s.height or job.height
@@ -92,7 +95,10 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     seed = s.seed if s.seed is not None else job.options.get("seed", 0)
     max_depth = s.max_depth if s.max_depth is not None else job.options.get("max_depth", DEFAULT_MAX_DEPTH)
     top, bottom = s.background or job.options.get("background", DEFAULT_BACKGROUND)
-    check_memory(job, width, height, spp)
+    r0, r1 = rows if rows is not None else (0, height)
+    if not 0 <= r0 < r1 <= height:
+        raise ValueError(f"rows {rows} outside the image's 0..{height}")
+    check_memory(job, width, r1 - r0, spp)
 
     start = time.perf_counter()
     scene = build_core_scene(job)
@@ -100,14 +106,14 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     options = {"ambient": job.ambient, "background_top": top, "background_bottom": bottom,
                "max_depth": max_depth, "threads": s.threads}
     sampler = FilmSampler(width, spp, seed)
-    image = np.zeros((height, width, 3), dtype=np.float32)
+    image = np.zeros((r1 - r0, width, 3), dtype=np.float32)
     rays = {"primary": 0, "shadow": 0, "secondary": 0}
     rows_per_batch = max(1, BATCH_SAMPLES // (width * spp))
-    batches = [(y, min(height, y + rows_per_batch)) for y in range(0, height, rows_per_batch)]
+    batches = [(y, min(r1, y + rows_per_batch)) for y in range(r0, r1, rows_per_batch)]
 
     def reconstruct(y0: int, y1: int, radiance: np.ndarray) -> int:
-        image[y0:y1] = box_filter(radiance, width, spp)
-        return y1
+        image[y0 - r0:y1 - r0] = box_filter(radiance, width, spp)
+        return y1 - r0
 
     # One helper thread makes the next batch's samples and filters the last batch's
     # radiance while the core (GIL released) traces the current one; two sets of buffers
@@ -146,4 +152,4 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
             # finish (milliseconds) so rows_done counts every row written into `image`.
             if filtering is not None:
                 rows_done = filtering.result()
-    return RenderResult(image, width, height, spp, rays, time.perf_counter() - start, rows_done)
+    return RenderResult(image, width, r1 - r0, spp, rays, time.perf_counter() - start, rows_done)

@@ -167,4 +167,5 @@ def test_threads_do_not_change_the_image(tmp_path):
     a, b = tmp_path / "t1.png", tmp_path / "t2.png"
     for out, threads in ((a, 1), (b, 2)):
         rt(SCENES / "mirrors.lua", "--size", "96x72", "--spp", "4", "--threads", threads, "-o", out)
-    assert a.read_bytes() == b.read_bytes()
+    # Pixels, not bytes: the files' provenance records each render's own time.
+    assert np.array_equal(load_png(a), load_png(b))

@@ -27,25 +27,30 @@ def check_writable(path: str | Path) -> None:
         raise RtError(f"cannot write '{p}': it is a folder")
 
 
-def _write_png(tmp: Path, rgb: np.ndarray) -> None:
+def _write_png(tmp: Path, rgb: np.ndarray, metadata: dict[str, str] | None = None) -> None:
     from PIL import Image
-    Image.fromarray(to_8bit(rgb), mode="RGB").save(tmp, format="PNG")
+
+    from raytracer.imageio.metadata import png_info
+    Image.fromarray(to_8bit(rgb), mode="RGB").save(tmp, format="PNG", pnginfo=png_info(metadata))
 
 
-def _write_exr(tmp: Path, rgb: np.ndarray) -> None:
+def _write_exr(tmp: Path, rgb: np.ndarray, metadata: dict[str, str] | None = None) -> None:
     import OpenEXR
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    header.update(metadata or {})  # string attributes in the EXR header
     with OpenEXR.File(header, {"RGB": np.ascontiguousarray(rgb, dtype=np.float32)}) as f:
         f.write(str(tmp))
 
 
-def write_image(path: str | Path, rgb: np.ndarray) -> None:
-    """Write (H, W, 3) linear RGB to `path`: EXR when it ends in .exr, PNG otherwise."""
+def write_image(path: str | Path, rgb: np.ndarray, metadata: dict[str, str] | None = None) -> None:
+    """Write (H, W, 3) linear RGB to `path`: EXR when it ends in .exr, PNG otherwise.
+    `metadata` (provenance, see imageio/metadata.py) goes into PNG text chunks or EXR
+    header attributes."""
     p = Path(path)
     tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
     writer = _write_exr if p.suffix.lower() == ".exr" else _write_png
     try:
-        writer(tmp, rgb)
+        writer(tmp, rgb, metadata)
         os.replace(tmp, p)
     except OSError as e:
         raise RtError(f"cannot write '{p}': {e.strerror or e}") from None

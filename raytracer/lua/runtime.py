@@ -39,8 +39,10 @@ def _deny_attributes(obj, name, is_setting):
 class ScriptRun:
     """One run of one scene script. `run()` returns its gr.render calls, in order."""
 
-    def __init__(self, path: str | Path, *, bounds: bool = False, assets: AssetCache | None = None):
+    def __init__(self, path: str | Path, *, bounds: bool = False, assets: AssetCache | None = None,
+                 globals: dict | None = None):
         self.path = Path(path)
+        self.globals = dict(globals or {})   # extra script globals: the animation's frame, time, frames
         self.display = str(path)
         self.bounds = bounds
         self.assets = assets or AssetCache()
@@ -153,6 +155,8 @@ class ScriptRun:
             raise RtError("precompiled Lua bytecode is not accepted; give the scene's source", self.display, 1)
         lua, api = self._runtime()
         env = api.make_env()
+        for name, value in self.globals.items():
+            env[name] = value
         chunk = self._token(self.display, self.path)
         loaded = lua.globals().load(text, "@" + chunk, "t", env)
         if isinstance(loaded, tuple):  # (nil, message): a syntax error

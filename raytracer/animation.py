@@ -1,0 +1,42 @@
+"""Animation: the globals a scene script reads, frame ranges and per-frame file names.
+
+A script sees `frame` (the frame number, an integer), `frames` (how many frames the
+animation has) and `time` (seconds: (frame - 1) / fps, so the first frame is at 0). A plain
+`rt scene.lua` is frame 1 of 1, at time 0.
+"""
+from __future__ import annotations
+
+import re
+
+from raytracer.errors import RtError
+
+DEFAULT_FPS = 24.0
+_RANGE = re.compile(r"\s*(\d+)\s*(?:-\s*(\d+)\s*)?")
+FRAME_PATTERN = re.compile(r"%0?(\d*)d")
+
+
+def frame_globals(frame: int, frames: int = 1, fps: float = DEFAULT_FPS) -> dict:
+    return {"frame": int(frame), "frames": int(frames), "time": (int(frame) - 1) / float(fps)}
+
+
+def parse_frames(text: str) -> list[int]:
+    """'1-120' -> [1, ..., 120]; '7' -> [7]."""
+    m = _RANGE.fullmatch(text)
+    if not m:
+        raise RtError(f"--frames: expected FIRST-LAST or N (like 1-120), got '{text}'")
+    first = int(m.group(1))
+    last = int(m.group(2)) if m.group(2) else first
+    if last < first:
+        raise RtError(f"--frames: the last frame must not come before the first, got '{text}'")
+    return list(range(first, last + 1))
+
+
+def frame_output(pattern: str, frame: int, animated: bool) -> str:
+    """The file of one frame: a printf-style %d / %04d in the name is the frame number.
+    Without one, an animation of several frames gets _NNNN (4 digits) before the suffix."""
+    if FRAME_PATTERN.search(pattern):
+        return FRAME_PATTERN.sub(lambda m: f"{frame:0{m.group(1) or 1}d}", pattern, count=1)
+    if not animated:
+        return pattern
+    stem, dot, suffix = pattern.rpartition(".")
+    return f"{stem}_{frame:04d}.{suffix}" if dot else f"{pattern}_{frame:04d}"

@@ -1,0 +1,116 @@
+"""Provenance: what made an image, stored in the image itself. PNG files carry it as text
+chunks (tEXt, or iTXt for text outside Latin-1), EXR files as string attributes of the
+header. Every key starts with `rt.`; `rt info IMAGE` prints them.
+
+Keys written (all values are strings):
+  rt.version      rt's version                       rt.scene        the scene file as given
+  rt.scene_hash   sha256 of the script and every file it read (Lua modules, meshes)
+  rt.seed, rt.spp, rt.size (WxH), rt.render_time (seconds, wall clock of the render)
+  rt.settings     JSON: the settings that decide the pixels (overrides and script options)
+  rt.frame, rt.time, rt.frames   the animation globals the script saw
+  rt.tiles        how many row bands it was rendered in, when more than one
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from raytracer import __version__
+from raytracer.errors import RtError
+
+PREFIX = "rt."
+# The order `rt info` prints the keys in; unknown rt.* keys follow, sorted.
+KEY_ORDER = ["version", "scene", "scene_hash", "size", "spp", "seed", "render_time", "frame", "time",
+             "frames", "tiles", "settings"]
+
+
+def provenance(*, scene: str, scene_hash: str, width: int, height: int, spp: int, seed: int,
+               seconds: float, settings: dict, animation: dict | None = None, **extra) -> dict[str, str]:
+    """The metadata dict for write_image(..., metadata=...)."""
+    meta = {
+        "rt.version": __version__,
+        "rt.scene": str(scene),
+        "rt.scene_hash": scene_hash,
+        "rt.size": f"{width}x{height}",
+        "rt.spp": str(spp),
+        "rt.seed": str(seed),
+        "rt.render_time": f"{seconds:.3f}",
+        "rt.settings": json.dumps(settings, sort_keys=True),
+    }
+    for k, v in (animation or {}).items():
+        meta[f"rt.{k}"] = str(v)
+    for k, v in extra.items():
+        meta[f"rt.{k}"] = str(v)
+    return meta
+
+
+def png_info(metadata: dict[str, str] | None):
+    """A PngInfo holding the metadata (None when there is none)."""
+    if not metadata:
+        return None
+    from PIL.PngImagePlugin import PngInfo
+    info = PngInfo()
+    info.add_text("Software", f"rt {__version__}")
+    for k, v in metadata.items():
+        info.add_text(k, v)   # Pillow writes iTXt when the value is not Latin-1
+    return info
+
+
+def read_metadata(path: str | Path) -> dict[str, str]:
+    """Every rt.* entry of a PNG's text chunks or an EXR's header."""
+    p = Path(path)
+    if not p.is_file():
+        raise RtError(f"{p}: no such image file")
+    if p.suffix.lower() == ".exr":
+        import OpenEXR
+        try:
+            header = OpenEXR.File(str(p), header_only=True).header()
+        except Exception as e:  # OpenEXR raises RuntimeError/IOError with its own wording
+            raise RtError(f"{p}: not a readable EXR file ({e})") from None
+        return {k: str(v) for k, v in header.items() if k.startswith(PREFIX)}
+    from PIL import Image, UnidentifiedImageError
+    try:
+        with Image.open(p) as im:
+            im.load()
+            text = dict(getattr(im, "text", {}) or {})
+    except (UnidentifiedImageError, OSError) as e:
+        raise RtError(f"{p}: not a readable PNG or EXR image ({e})") from None
+    return {k: str(v) for k, v in text.items() if k.startswith(PREFIX)}
+
+
+def format_metadata(meta: dict[str, str]) -> list[str]:
+    keys = [PREFIX + k for k in KEY_ORDER if PREFIX + k in meta]
+    keys += sorted(k for k in meta if k not in keys)
+    width = max(len(k) - len(PREFIX) for k in keys)
+    return [f"{k[len(PREFIX):]:<{width}}  {meta[k]}" for k in keys]
+
+
+def info_main(argv: list[str]) -> int:
+    """`rt info IMAGE...`: print each image's provenance. Exit 0; 1 when an image has none;
+    2 when a file is missing or not an image."""
+    p = argparse.ArgumentParser(prog="rt info", description="Print the provenance rt recorded in images.")
+    p.add_argument("images", nargs="+", metavar="IMAGE", help="PNG or EXR files")
+    p.add_argument("--json", action="store_true", help="print one JSON object per image instead")
+    args = p.parse_args(argv)
+    status = 0
+    for i, image in enumerate(args.images):
+        try:
+            meta = read_metadata(image)
+        except RtError as e:
+            print(str(e), file=sys.stderr)
+            return 2
+        if args.json:
+            print(json.dumps({"image": image, **{k[len(PREFIX):]: v for k, v in meta.items()}}, sort_keys=True))
+            continue
+        if len(args.images) > 1:
+            print(("\n" if i else "") + f"{image}:")
+        if not meta:
+            print(f"{image}: no rt provenance recorded (not written by rt, or by an rt before 0.1.0)",
+                  file=sys.stderr)
+            status = 1
+            continue
+        for line in format_metadata(meta):
+            print(line)
+    return status
