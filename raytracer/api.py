@@ -12,6 +12,7 @@ is `path:line: message`), nothing is printed, and nothing is written unless aske
 from __future__ import annotations
 
 import dataclasses
+import sys
 import time
 from pathlib import Path
 
@@ -29,8 +30,9 @@ from raytracer.scene.job import RenderJob
 
 class LoadedScene(list):
     """What a scene script made: a list of its gr.render calls (RenderJob, in order), plus
-    `path`, `globals` (the frame, time and frames the script saw), `files` (every file it
-    read: the script, Lua modules, meshes), `digests` (their sha256) and `scene_hash`."""
+    `path`, `globals` (the frame, time and frames the script saw), `fps`, `bounds`,
+    `asset_path`, `files` (every file it read: the script, Lua modules, meshes), `digests`
+    (their sha256) and `scene_hash`."""
 
     def __init__(self, jobs: list[RenderJob], path: Path, globals: dict, files: list[Path], bounds: bool):
         super().__init__(jobs)
@@ -59,7 +61,9 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
     files = [f for _, f in run.chunks.values() if f is not None]
     # Every asset lookup goes through find(), also for meshes parsed on an earlier frame.
     files += [f for f in getattr(cache, "found", []) if f not in files]
-    return LoadedScene(jobs, Path(scene), g, files, bounds)
+    loaded = LoadedScene(jobs, Path(scene), g, files, bounds)
+    loaded.fps, loaded.asset_path = float(fps), tuple(asset_path or ())   # to load it again elsewhere
+    return loaded
 
 
 def settings_from(overrides: dict) -> RenderSettings:
@@ -138,3 +142,14 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
 
 
 __all__ = ["load", "render", "LoadedScene", "RenderJob", "RenderResult", "RenderSettings", "RtError"]
+
+
+# `raytracer.render` is also the name of the module render.py, which Python sets as an
+# attribute of the package once it is imported; so that `raytracer.render(scene, ...)`
+# always means this function, that module object is made callable (it calls render()).
+class _CallableRenderModule(type(sys.modules[__name__])):
+    def __call__(self, *args, **kwargs) -> np.ndarray:
+        return render(*args, **kwargs)
+
+
+sys.modules["raytracer.render"].__class__ = _CallableRenderModule

@@ -1,0 +1,28 @@
+"""Connecting to a scheduler."""
+from __future__ import annotations
+
+from contextlib import contextmanager
+
+from raytracer.errors import RtError
+
+
+@contextmanager
+def connected(scheduler):
+    """A distributed.Client for an address ('tcp://host:8786', closed afterwards) or the
+    Client given (left open)."""
+    from distributed import Client
+    if isinstance(scheduler, Client):
+        yield scheduler
+        return
+    try:
+        client = Client(str(scheduler), timeout="10s", set_as_default=False)
+    except (OSError, TimeoutError) as e:
+        raise RtError(f"--scheduler: cannot reach a Dask scheduler at '{scheduler}' ({e})") from None
+    try:
+        yield client
+    finally:
+        client.close()
+
+
+def worker_count(client) -> int:
+    return max(1, len(client.scheduler_info(n_workers=-1).get("workers", {})))

@@ -1,0 +1,103 @@
+"""One image in row bands over Dask workers. A band rendered alone is, pixel for pixel,
+the same rows of a full render (the jitter is a function of the global sample index), so
+the assembled image is bit-identical to a local render. Each band is one Dask task: when
+a worker dies, the scheduler runs its tasks again elsewhere, and the client takes each
+band's result exactly once (checked: every row is covered once)."""
+from __future__ import annotations
+
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from raytracer.errors import RtError
+from raytracer.render import RenderResult, RenderSettings
+
+
+@dataclass(frozen=True)
+class TileSpec:
+    scene: str                  # absolute path, the same on every worker
+    scene_hash: str             # what the client loaded; a worker seeing other files refuses
+    bounds: bool
+    asset_path: tuple[str, ...]
+    frame: int
+    frames: int
+    fps: float
+    index: int
+    settings: RenderSettings
+    rows: tuple[int, int]
+
+
+def split_rows(height: int, tiles: int) -> list[tuple[int, int]]:
+    """`tiles` row bands as even as possible (fewer when the image has fewer rows)."""
+    n = max(1, min(tiles, height))
+    edges = [round(i * height / n) for i in range(n + 1)]
+    return [(edges[i], edges[i + 1]) for i in range(n)]
+
+
+# Scenes loaded on this worker process, newest last: the tiles of one image share one load.
+_LOADED: dict[tuple, object] = {}
+_KEEP = 4
+
+
+def _scene_for(spec: TileSpec):
+    from raytracer.api import load
+    key = (spec.scene, spec.scene_hash, spec.bounds, spec.asset_path, spec.frame, spec.frames, spec.fps)
+    scene = _LOADED.pop(key, None)
+    if scene is None:
+        scene = load(spec.scene, bounds=spec.bounds, asset_path=list(spec.asset_path), frame=spec.frame,
+                     frames=spec.frames, fps=spec.fps)
+        if scene.scene_hash != spec.scene_hash:
+            import socket
+            raise RtError(f"{spec.scene}: the files this worker ({socket.gethostname()}) reads differ from "
+                          f"the client's (scene hash {scene.scene_hash[:12]} != {spec.scene_hash[:12]})")
+    _LOADED[key] = scene
+    while len(_LOADED) > _KEEP:
+        _LOADED.pop(next(iter(_LOADED)))
+    return scene
+
+
+def render_tile(spec: TileSpec) -> tuple[tuple[int, int], np.ndarray, dict, float]:
+    """On a worker: the band's pixels, ray counts and seconds."""
+    from raytracer.render import render_job
+    settings = spec.settings
+    if settings.threads == 0:
+        settings = RenderSettings(**{**vars(settings), "threads": 1})   # the worker's threads are the parallelism
+    result = render_job(_scene_for(spec)[spec.index], settings, rows=spec.rows)
+    return spec.rows, result.image, result.rays, result.seconds
+
+
+def render_tiled(scene, index: int, settings: RenderSettings, scheduler, tiles: int | None = None
+                 ) -> tuple[RenderResult, int]:
+    """Render `scene[index]` (a LoadedScene) in row bands on the scheduler's workers."""
+    from distributed import as_completed
+
+    from raytracer.distributed.client import connected, worker_count
+    job = scene[index]
+    width, height = settings.width or job.width, settings.height or job.height
+    spp = settings.spp or job.options.get("spp", 1)
+    with connected(scheduler) as client:
+        bands = split_rows(height, tiles or 2 * worker_count(client))
+        base = dict(scene=str(Path(scene.path).resolve()), scene_hash=scene.scene_hash, bounds=scene.bounds,
+                    asset_path=scene.asset_path, frame=scene.globals["frame"],
+                    frames=scene.globals["frames"], fps=scene.fps, index=index, settings=settings)
+        token = uuid.uuid4().hex[:12]
+        futures = [client.submit(render_tile, TileSpec(**base, rows=b), key=f"rt-tile-{token}-{i}", pure=False)
+                   for i, b in enumerate(bands)]
+        image = np.zeros((height, width, 3), np.float32)
+        covered = np.zeros(height, np.int32)
+        rays: dict[str, int] = {}
+        seconds = 0.0
+        for future in as_completed(futures):
+            (y0, y1), band, band_rays, secs = future.result()
+            image[y0:y1] = band
+            covered[y0:y1] += 1
+            for k, v in band_rays.items():
+                rays[k] = rays.get(k, 0) + int(v)
+            seconds += secs
+        if not (covered == 1).all():
+            raise RuntimeError(f"tiles covered rows {np.flatnonzero(covered != 1)[:5]}... "
+                               f"{'twice' if covered.max() > 1 else 'never'}")
+    return RenderResult(image, width, height, spp, rays, seconds, height), len(bands)
+
