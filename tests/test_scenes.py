@@ -1,7 +1,8 @@
 """End-to-end tests of the bundled scenes: each scene in scenes/ is rendered through the
 CLI (a subprocess, as a user runs it) at a small size and compared with its reference
 image in tests/refs/ by the mean NVIDIA FLIP error. How the references were made and
-how to regenerate them: tests/refs/README.md.
+how to regenerate them: tests/refs/README.md (or `pytest --update-refs`, which rewrites
+only the references that no longer match).
 
 The FLIP threshold was chosen by measurement (see tests/refs/README.md): a re-render of
 the same scene scores 0; perturbations far larger than float rounding (eye moved 1e-3)
@@ -18,6 +19,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
+
+from raytracer.regress import assert_image_matches, compare
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"
@@ -56,12 +59,7 @@ def load_png(path: Path) -> np.ndarray:
 
 
 def mean_flip(reference: Path, test: Path) -> float:
-    import flip_evaluator as flip
-
-    ref, img = load_png(reference), load_png(test)
-    assert ref.shape == img.shape, f"{test.name} is {img.shape}, its reference {ref.shape}"
-    _, mean, _ = flip.evaluate(ref, img, "LDR", applyMagma=False)
-    return float(mean)
+    return compare(reference, test).flip
 
 
 def render_at_ref_size(name: str, out_dir: Path) -> list[Path]:
@@ -75,8 +73,8 @@ def render_at_ref_size(name: str, out_dir: Path) -> list[Path]:
 def test_scene_matches_reference(name, tmp_path):
     for out in render_at_ref_size(name, tmp_path):
         assert out.is_file(), f"{out.name} was not written"
-        err = mean_flip(REFS / out.name, out)
-        assert err < FLIP_THRESHOLD, f"{out.name}: mean FLIP {err:.4f} >= {FLIP_THRESHOLD}"
+        # pytest --update-refs rewrites a reference that no longer matches (look at it after)
+        assert_image_matches(out, REFS / out.name, flip=FLIP_THRESHOLD)
 
 
 def test_flip_threshold_discriminates(tmp_path):
