@@ -111,15 +111,15 @@ def load_manifest(path: str | Path) -> Manifest:
     if unknown:
         raise RtError(f"a top-level [defaults] table and [[job]] tables expected, got '{unknown[0]}'"
                       f"{did_you_mean(unknown[0], ['defaults', 'job'])}", str(p), _key_line(text, 1, unknown[0]))
-    jobs_raw = data.get("job", [])
-    if not isinstance(jobs_raw, list) or not jobs_raw:
-        raise RtError("no jobs: at least one [[job]] table with a scene expected", str(p), 1)
     defaults = data.get("defaults", {})
     if not isinstance(defaults, dict):
         raise RtError("defaults: a table expected", str(p), _key_line(text, 1, "defaults"))
-    starts = _job_lines(text)
     default_line = next((i + 1 for i, ln in enumerate(text.splitlines()) if re.match(r"\s*\[\s*defaults\s*\]", ln)), 1)
     _check_fields(defaults, p, text, default_line, "defaults", allow_scene=False)
+    jobs_raw = data.get("job", [])
+    if not isinstance(jobs_raw, list) or not jobs_raw:
+        raise RtError("no jobs: at least one [[job]] table with a scene expected", str(p), 1)
+    starts = _job_lines(text)
     jobs = []
     for n, raw in enumerate(jobs_raw, 1):
         start = starts[n - 1] if n - 1 < len(starts) else 1

@@ -1,0 +1,186 @@
+"""`rt batch`: manifests with per-job overrides, skipping up-to-date outputs by content hash
+(scene files, the files they read, settings), resuming an interrupted batch; and `rt` with
+several scenes or globs."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import raytracer
+from raytracer.batch.manifest import load_manifest
+from raytracer.batch.runner import run_batch
+from raytracer.errors import RtError
+
+ROOT = Path(__file__).resolve().parent.parent
+
+SCENE = """\
+local lib = require('lib')
+local root = gr.node('root')
+local m = gr.mesh('ico', 'ico.obj')
+m:set_material(gr.material(lib.colour, {0.3, 0.3, 0.3}, 20))
+root:add_child(m)
+gr.render(root, 'ico.png', 32, 24, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 40, {0.3, 0.3, 0.3},
+          {gr.light({2, 3, 5}, {0.9, 0.9, 0.9}, {1, 0, 0})})
+"""
+OTHER = """\
+local s = gr.sphere('s')
+s:set_material(gr.material({0.2, 0.5, 0.9}, {0.5, 0.5, 0.5}, 30))
+gr.render(s, 'sphere.png', 20, 20, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 40, {0.3, 0.3, 0.3},
+          {gr.light({2, 3, 5}, {0.9, 0.9, 0.9}, {1, 0, 0})}, {spp = 2})
+"""
+MANIFEST = """\
+[defaults]
+size = "24x18"
+
+[[job]]
+name = "ico"
+scene = "ico.lua"
+output = "out/ico.png"
+
+[[job]]
+scene = "sphere.lua"
+output = "out/sphere.png"
+spp = 4
+seed = 3
+
+[[job]]
+scene = "sphere.lua"
+frames = "1-3"
+output = "out/anim_%02d.png"
+"""
+
+
+@pytest.fixture
+def project(write, tmp_path):
+    write("lib.lua", "return {colour = {0.8, 0.4, 0.1}}\n")
+    (tmp_path / "ico.obj").write_bytes((ROOT / "scenes" / "meshes" / "ico.obj").read_bytes())
+    write("ico.lua", SCENE)
+    write("sphere.lua", OTHER)
+    return write("jobs.toml", MANIFEST)
+
+
+def _run(manifest, **kw):
+    lines = []
+    summary = run_batch(load_manifest(manifest), say=lines.append, **kw)
+    return summary, lines
+
+
+def _rendered(summary) -> list[str]:
+    return sorted(Path(o.file).name for o in summary.outputs if o.status == "rendered")
+
+
+ALL = ["anim_01.png", "anim_02.png", "anim_03.png", "ico.png", "sphere.png"]
+
+
+def test_batch_renders_every_job_with_its_overrides(project, tmp_path):
+    summary, _ = _run(project)
+    assert _rendered(summary) == ALL
+    out = tmp_path / "out"
+    png = np.asarray(Image.open(out / "sphere.png").convert("RGB"), dtype=np.int32)
+    img = raytracer.render(tmp_path / "sphere.lua", size=(24, 18), spp=4, seed=3)
+    assert np.array_equal(png, np.floor(np.clip(img, 0, 1) * 255 + 0.5).astype(np.int32))
+    with Image.open(out / "anim_02.png") as im:
+        assert (im.size, im.text["rt.frame"], im.text["rt.frames"]) == ((24, 18), "2", "3")
+        assert im.text["rt.job"] == "sphere"
+    state = json.loads((tmp_path / ".rt-cache" / "batch-state.json").read_text())
+    assert len(state["units"]) == 5
+
+
+def test_second_run_skips_everything(project):
+    _run(project)
+    summary, lines = _run(project)
+    assert _rendered(summary) == [] and summary.skipped_units == 5
+    assert all(line.endswith(": up to date") for line in lines)
+
+
+def test_an_edit_re_renders_only_what_depends_on_it(project, tmp_path):
+    _run(project)
+    (tmp_path / "lib.lua").write_text("return {colour = {0.1, 0.8, 0.1}}\n")     # a Lua module
+    assert _rendered(_run(project)[0]) == ["ico.png"]
+    obj = tmp_path / "ico.obj"                                                  # a mesh
+    obj.write_text(obj.read_text() + "\n# edited\n")
+    assert _rendered(_run(project)[0]) == ["ico.png"]
+    (tmp_path / "sphere.lua").write_text(OTHER.replace("0.2, 0.5, 0.9", "0.9, 0.5, 0.2"))   # the script
+    assert _rendered(_run(project)[0]) == ["anim_01.png", "anim_02.png", "anim_03.png", "sphere.png"]
+    project.write_text(MANIFEST.replace("seed = 3", "seed = 4"))                # a setting
+    assert _rendered(_run(project)[0]) == ["sphere.png"]
+    (tmp_path / "out" / "anim_02.png").unlink()                                 # a deleted output
+    assert _rendered(_run(project)[0]) == ["anim_02.png"]
+    Image.new("RGB", (24, 18)).save(tmp_path / "out" / "ico.png")               # an overwritten output
+    assert _rendered(_run(project)[0]) == ["ico.png"]
+    assert _rendered(_run(project, force=True)[0]) == ALL
+
+
+def test_an_interrupted_batch_resumes(project, tmp_path, monkeypatch):
+    import raytracer.batch.runner as runner
+    real = runner.render_unit
+    done = []
+
+    def interrupt_third(spec):
+        if len(done) == 2:
+            raise KeyboardInterrupt
+        done.append(spec)
+        return real(spec)
+
+    monkeypatch.setattr(runner, "render_unit", interrupt_third)
+    with pytest.raises(KeyboardInterrupt):
+        _run(project)
+    monkeypatch.setattr(runner, "render_unit", real)
+    summary, _ = _run(project)
+    assert summary.skipped_units == 2 and summary.rendered_units == 3
+    assert sorted(Path(o.file).name for o in summary.outputs) == ALL
+
+
+def test_rt_batch_command(project, tmp_path, run_rt):
+    first = run_rt("batch", project, cwd=tmp_path)
+    assert first.returncode == 0, first.stderr
+    assert first.stdout.splitlines()[-1].startswith("rt batch: 5 rendered, 0 up to date")
+    again = run_rt("batch", project, cwd=tmp_path)
+    assert again.stdout.splitlines()[-1].startswith("rt batch: 0 rendered, 5 up to date")
+
+
+@pytest.mark.parametrize("text,line,message", [
+    ("[[job]]\nscene = 'ico.lua'\nsp = 4\n", 3, "job 1: unknown field 'sp' (did you mean 'spp'?)"),
+    ("[[job]]\nscene = 'ico.lua'\n\n[[job]]\nscene = 'sphere.lua'\nspp = 0\n", 6,
+     "job 2: spp: a whole number >= 1 expected, got 0"),
+    ("[[job]]\nscene = 'nope.lua'\n", 2, "job 1: scene 'nope.lua' not found"),
+    ("[[job]]\nscene = 'ico.lua'\nsize = '12by3'\n", 3, "job 1: size: 'WIDTHxHEIGHT' like '512x384' expected"),
+    ("[[job]]\nscene = 'ico.lua'\nframes = '1-5'\noutput = 'a.png'\n", 4,
+     "job 1: output: with several frames the name needs the frame number as %04d"),
+    ("[defaults]\nscene = 'ico.lua'\n", 2, "defaults: 'scene' belongs in a [[job]], not in [defaults]"),
+    ("[[job]]\nscene = 'ico.lua'\nspp = \n", 3, "not valid TOML: "),
+    ("[[jobs]]\nscene = 'ico.lua'\n", 1, "'jobs' (did you mean 'job'?)"),
+    ("[defaults]\nspp = 2\n", 1, "no jobs: at least one [[job]] table with a scene expected"),
+])
+def test_manifest_errors_name_the_line(project, tmp_path, run_rt, text, line, message):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text)
+    with pytest.raises(RtError) as e:
+        load_manifest(bad)
+    assert (e.value.path, e.value.line) == (str(bad), line) and message in e.value.message, str(e.value)
+    proc = run_rt("batch", bad, cwd=tmp_path)
+    assert proc.returncode == 2 and proc.stderr.startswith(f"{bad}:{line}: ")
+    assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
+
+
+def test_several_scenes_and_globs(project, tmp_path, run_rt):
+    proc = run_rt("[is]*.lua", "--size", "8x6", "-o", "many/{scene}.png", "-q", cwd=tmp_path)
+    assert proc.returncode == 2 and "the folder 'many' does not exist" in proc.stderr
+    (tmp_path / "many").mkdir()
+    proc = run_rt("[is]*.lua", "--size", "8x6", "-o", "many/{scene}.png", "-q", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in (tmp_path / "many").iterdir()) == ["ico.png", "sphere.png"]
+    # without -o each writes the name its script gives
+    proc = run_rt("ico.lua", "sphere.lua", "--size", "8x6", "-q", cwd=tmp_path)
+    assert proc.returncode == 0 and (tmp_path / "ico.png").is_file() and (tmp_path / "sphere.png").is_file()
+
+
+def test_several_scenes_need_scene_in_the_output_name(project, tmp_path, run_rt):
+    proc = run_rt("ico.lua", "sphere.lua", "-o", "x.png", cwd=tmp_path)
+    assert proc.returncode == 2 and "with 2 scenes the name must contain {scene}" in proc.stderr
+    proc = run_rt("nomatch*.lua", cwd=tmp_path)
+    assert proc.returncode == 2 and proc.stderr.strip() == "nomatch*.lua: no scene file matches"
