@@ -1,0 +1,126 @@
+"""Dask: tiles of one image and frames of a batch on a LocalCluster (2 worker processes,
+loopback) give the same pixels, bit for bit, as a local render; a worker killed in the
+middle of a job costs nothing: every tile comes back exactly once."""
+from __future__ import annotations
+
+import os
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import raytracer
+from raytracer.distributed import split_rows
+
+pytest.importorskip("distributed")
+
+ROOT = Path(__file__).resolve().parent.parent
+DEMO = ROOT / "scenes" / "demo.lua"
+
+
+@pytest.fixture(scope="module")
+def client():
+    from distributed import Client, LocalCluster
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None, silence_logs=50)
+    c = Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+def test_split_rows_covers_every_row_once():
+    for height, tiles in [(1, 4), (7, 3), (100, 7), (2048, 16), (5, 5)]:
+        bands = split_rows(height, tiles)
+        rows = np.concatenate([np.arange(a, b) for a, b in bands])
+        assert np.array_equal(rows, np.arange(height)) and len(bands) == min(height, tiles)
+
+
+def test_tiles_are_bit_identical_to_a_local_render(client):
+    local = raytracer.render(DEMO, size=(64, 48), spp=4, seed=2)
+    for tiles in (1, 3, 7):
+        remote = raytracer.render(DEMO, size=(64, 48), spp=4, seed=2, scheduler=client, tiles=tiles)
+        assert remote.dtype == local.dtype and np.array_equal(remote, local)
+
+
+def test_scheduler_address_and_provenance(client, tmp_path):
+    from PIL import Image
+    out = tmp_path / "t.png"
+    img = raytracer.render(DEMO, size=(32, 24), scheduler=client.scheduler.address, tiles=4, output=out)
+    assert np.array_equal(img, raytracer.render(DEMO, size=(32, 24)))
+    with Image.open(out) as im:
+        assert im.text["rt.tiles"] == "4"
+
+
+def test_batch_frames_on_workers_match_a_local_batch(client, tmp_path):
+    from PIL import Image
+
+    from raytracer.batch.manifest import load_manifest
+    from raytracer.batch.runner import run_batch
+    spin = ROOT / "scenes" / "animation" / "spin.lua"
+    for name, kw in (("local", {}), ("dask", {"scheduler": client}), ("tiles", {"scheduler": client, "tiles": 3})):
+        folder = tmp_path / name
+        folder.mkdir()
+        (folder / "jobs.toml").write_text(f'[[job]]\nscene = "{spin}"\nframes = "1-4"\nsize = "40x30"\n'
+                                          f'spp = 2\noutput = "out/f_%d.png"\n')
+        summary = run_batch(load_manifest(folder / "jobs.toml"), say=lambda _: None, **kw)
+        assert summary.rendered_units == 4
+    for f in range(1, 5):
+        a, b, c = (np.asarray(Image.open(tmp_path / n / "out" / f"f_{f}.png")) for n in ("local", "dask", "tiles"))
+        assert np.array_equal(a, b) and np.array_equal(a, c)
+    again = run_batch(load_manifest(tmp_path / "dask" / "jobs.toml"), scheduler=client, say=lambda _: None)
+    assert again.rendered_units == 0 and again.skipped_units == 4
+
+
+def test_a_worker_killed_mid_job_loses_and_duplicates_nothing(client):
+    """render_tiled in the main thread; another thread kills one worker process once the
+    first tiles are back and others are still running. The scheduler re-runs the dead
+    worker's tiles on the other one (the nanny restarts the dead one); render_tiled takes
+    each band once (it checks every row is covered exactly once) and the image is
+    identical to a local render."""
+    import threading
+
+    from raytracer.distributed.tiles import render_tiled
+    from raytracer.render import RenderSettings
+    scene = raytracer.load(DEMO)
+    settings = RenderSettings(width=96, height=96, spp=16, seed=1)
+    pids = client.run(os.getpid)   # worker address -> process id
+    seen = {}
+
+    def tile_states(dask_scheduler):
+        return [ts.state for key, ts in dask_scheduler.tasks.items() if str(key).startswith("rt-tile-")]
+
+    def killer():
+        deadline = time.time() + 30
+        while time.time() < deadline:
+            states = client.run_on_scheduler(tile_states)
+            done = states.count("memory")
+            processing = client.processing()
+            victim = max(processing, key=lambda w: len(processing[w]), default=None)
+            if len(states) == 24 and done >= 2 and victim and processing[victim]:
+                seen.update(done=done, total=len(states), running=len(processing[victim]))
+                os.kill(pids[victim], signal.SIGKILL)
+                return
+            time.sleep(0.005)
+
+    thread = threading.Thread(target=killer)
+    thread.start()
+    result, n = render_tiled(scene, 0, settings, client, tiles=24)
+    thread.join()
+    assert seen and seen["done"] < seen["total"] == 24 and seen["running"] > 0, seen
+    local = raytracer.render(DEMO, size=(96, 96), spp=16, seed=1)
+    assert n == 24 and result.rows_done == 96 and np.array_equal(result.image, local)
+    # The cluster goes on rendering (the nanny restarts the dead worker meanwhile).
+    assert np.array_equal(raytracer.render(DEMO, size=(96, 96), spp=16, seed=1, scheduler=client, tiles=4), local)
+
+
+def test_a_worker_that_sees_other_files_refuses(client, tmp_path, write):
+    from raytracer.errors import RtError
+    scene_file = write("s.lua", 'gr.render(gr.sphere("s"), "s.png", 8, 8, {0,0,5}, {0,0,-1}, {0,1,0}, 40, '
+                                '{0.2,0.2,0.2}, {})\n')
+    scene = raytracer.load(scene_file)
+    scene_file.write_text(scene_file.read_text() + "-- edited after loading\n")
+    with pytest.raises(RtError, match="the files this worker .* reads differ from the client's"):
+        raytracer.render(scene, scheduler=client, tiles=2)
