@@ -4,7 +4,7 @@
 # `python3` runs, as an editable install: the Python code runs from this folder (so `rt`,
 # `python3 -m raytracer` and the tests work from anywhere, the repository root included),
 # and the compiled core is built once into site-packages. Run it again after changing ext/.
-# `--test` adds the test dependencies.
+# `--test` adds the test dependencies (and Debian's chromium, for the HTML report's test).
 # Run as root (or as a user who may sudo).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -16,6 +16,8 @@ sudo=""
 if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
 
 packages="libembree-dev cmake g++ make python3-dev python3-pip"
+# The batch report's test renders it in a headless browser.
+if [ -n "$extras" ]; then packages="$packages chromium"; fi
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -40,3 +40,43 @@ def frame_output(pattern: str, frame: int, animated: bool) -> str:
         return pattern
     stem, dot, suffix = pattern.rpartition(".")
     return f"{stem}_{frame:04d}.{suffix}" if dot else f"{pattern}_{frame:04d}"
+
+
+class FrameWriter:
+    """Writes a frame's images on a helper thread while the next frame renders (PNG
+    encoding takes about a fifth of a 512x512 frame's render time; zlib releases the GIL).
+    One write is in flight at a time; wait() re-raises its error. Without `background` it
+    writes at once."""
+
+    def __init__(self, background: bool):
+        from concurrent.futures import ThreadPoolExecutor
+        self.pool = ThreadPoolExecutor(max_workers=1) if background else None
+        self.pending = None
+
+    def write(self, name: str, image, metadata: dict, then=None) -> None:
+        from raytracer.imageio.write import write_image
+
+        def job():
+            write_image(name, image, metadata)
+            if then:
+                then()
+        if self.pool is None:
+            job()
+            return
+        self.wait()
+        self.pending = self.pool.submit(job)
+
+    def wait(self) -> None:
+        if self.pending is not None:
+            pending, self.pending = self.pending, None
+            pending.result()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        try:
+            self.wait()
+        finally:
+            if self.pool is not None:
+                self.pool.shutdown()

@@ -176,63 +176,78 @@ def _run(args) -> int:
 
 
 def _render_scene(args, scene: str, output: str | None, frames: list[int] | None) -> int:
-    """Every frame (one, without --frames) of one scene; the meshes are parsed once."""
-    import time
-
-    from raytracer.animation import frame_output
-    from raytracer.api import load, provenance_for
+    """Every frame (one, without --frames) of one scene; the meshes are parsed once, and
+    each frame's files are written while the next one renders."""
+    from raytracer.animation import FrameWriter
     from raytracer.batch.hashing import RecordingAssetCache
-    from raytracer.imageio.write import check_writable, write_image
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.render import RenderSettings
     from raytracer.scene.assets import asset_search_path
 
     assets = RecordingAssetCache(asset_search_path(args.asset_path))
     w, h = args.size or (None, None)
     settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
                               background=args.background, threads=args.threads)
-    for frame in frames or [1]:
-        loaded = load(scene, bounds=args.bounds, assets=assets, frame=frame,
-                      frames=len(frames) if frames else 1, fps=args.fps)
-        script_names = [j.output for j in loaded]
-        if frames:
-            pattern = output
-            if pattern is None:
-                script_names = [frame_output(n, frame, True) for n in script_names]
-            elif len(frames) > 1 and "%" not in pattern:
-                raise RtError(f"-o: with --frames the name needs the frame number as %d or %04d, "
-                              f"like 'out_%04d.png', got '{pattern}'")
-            else:
-                pattern = frame_output(pattern, frame, True)
-            names = output_names(pattern, script_names)
+    with FrameWriter(background=bool(frames) and len(frames) > 1) as writer:
+        for frame in frames or [1]:
+            status = _render_frame(args, scene, output, frames, frame, assets, settings, writer)
+            if status:
+                return status
+    return 0
+
+
+def _render_frame(args, scene, output, frames, frame, assets, settings, writer) -> int:
+    import time
+
+    from raytracer.animation import frame_output
+    from raytracer.api import load, provenance_for
+    from raytracer.imageio.write import check_writable, write_image
+    from raytracer.render import render_job
+
+    loaded = load(scene, bounds=args.bounds, assets=assets, frame=frame,
+                  frames=len(frames) if frames else 1, fps=args.fps)
+    script_names = [j.output for j in loaded]
+    if frames:
+        pattern = output
+        if pattern is None:
+            script_names = [frame_output(n, frame, True) for n in script_names]
+        elif len(frames) > 1 and "%" not in pattern:
+            raise RtError(f"-o: with --frames the name needs the frame number as %d or %04d, "
+                          f"like 'out_%04d.png', got '{pattern}'")
         else:
-            names = output_names(output, script_names)
-        for job, name in zip(loaded, names):
-            try:
-                check_writable(name)
-            except RtError as e:
-                if output:
-                    raise
-                raise RtError(f"gr.render: {e.message}", job.where.path, job.where.line) from None
-        for index, (job, name) in enumerate(zip(loaded, names)):
-            t0 = time.perf_counter()
-            with _Progress(h or job.height, Path(name).name, enabled=not args.quiet) as progress:
-                result = render_job(job, settings, progress)
-            meta = provenance_for(loaded, index, settings, result, time.perf_counter() - t0)
-            if result.rows_done < result.height:
-                if result.rows_done == 0:
-                    print(f"rt: interrupted before the first rows of {name} were finished; nothing written",
-                          file=sys.stderr)
-                    return EXIT_INTERRUPTED
-                write_image(name, result.image, meta)
-                print(f"rt: interrupted after {result.rows_done} of {result.height} rows; "
-                      f"wrote what was finished to {name}", file=sys.stderr)
+            pattern = frame_output(pattern, frame, True)
+        names = output_names(pattern, script_names)
+    else:
+        names = output_names(output, script_names)
+    for job, name in zip(loaded, names):
+        try:
+            check_writable(name)
+        except RtError as e:
+            if output:
+                raise
+            raise RtError(f"gr.render: {e.message}", job.where.path, job.where.line) from None
+    for index, (job, name) in enumerate(zip(loaded, names)):
+        t0 = time.perf_counter()
+        with _Progress(settings.height or job.height, Path(name).name, enabled=not args.quiet) as progress:
+            result = render_job(job, settings, progress)
+        meta = provenance_for(loaded, index, settings, result, time.perf_counter() - t0)
+        if result.rows_done < result.height:
+            writer.wait()
+            if result.rows_done == 0:
+                print(f"rt: interrupted before the first rows of {name} were finished; nothing written",
+                      file=sys.stderr)
                 return EXIT_INTERRUPTED
             write_image(name, result.image, meta)
+            print(f"rt: interrupted after {result.rows_done} of {result.height} rows; "
+                  f"wrote what was finished to {name}", file=sys.stderr)
+            return EXIT_INTERRUPTED
+
+        def closing_line(name=name, result=result, t0=t0):
             if not args.quiet:
                 secs = time.perf_counter() - t0
                 mrays = result.ray_count / 1e6
                 print(f"{name}: {result.width}x{result.height}, {result.spp} spp, {mrays:.2f} M rays, "
                       f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s")
+        writer.write(name, result.image, meta, closing_line)
     return 0
 
 
