@@ -40,7 +40,9 @@ gr.render(root, 'spin.png', 512, 512, {0, 0, 3.2}, {0, 0, -1}, {0, 1, 0}, 45,
 
 
 def bench_animation(cache: Path) -> None:
-    from run import mesh_files   # the suite's cached 1M-triangle mesh (generated on first use)
+    from run import (
+        mesh_files,  # the suite's cached 1M-triangle mesh (generated on first use)
+    )
 
     from raytracer import _core, cli
     from raytracer.imageio.metadata import read_metadata

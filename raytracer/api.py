@@ -141,7 +141,7 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
     return result.image
 
 
-__all__ = ["load", "render", "LoadedScene", "RenderJob", "RenderResult", "RenderSettings", "RtError"]
+__all__ = ["LoadedScene", "RenderJob", "RenderResult", "RenderSettings", "RtError", "load", "render"]
 
 
 # `raytracer.render` is also the name of the module render.py, which Python sets as an

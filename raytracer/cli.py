@@ -7,6 +7,7 @@ file), 130 interrupted (the rows finished so far are written)."""
 from __future__ import annotations
 
 import argparse
+import functools
 import re
 import sys
 from pathlib import Path
@@ -123,10 +124,9 @@ def main(argv: list[str] | None = None) -> int:
     if argv and argv[0] in SUBCOMMANDS:
         import importlib
         module, fn = SUBCOMMANDS[argv[0]]
-        run = lambda: getattr(importlib.import_module(module), fn)(argv[1:])  # noqa: E731
+        run = functools.partial(getattr(importlib.import_module(module), fn), argv[1:])
     else:
-        args = parser().parse_args(argv)
-        run = lambda: _run(args)  # noqa: E731
+        run = functools.partial(_run, parser().parse_args(argv))
     try:
         return run()
     except RtError as e:

@@ -116,7 +116,7 @@ def test_an_edit_re_renders_only_what_depends_on_it(project, tmp_path):
 
 
 def test_an_interrupted_batch_resumes(project, tmp_path, monkeypatch):
-    import raytracer.batch.runner as runner
+    from raytracer.batch import runner
     real = runner.render_unit
     done = []
 

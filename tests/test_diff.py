@@ -122,7 +122,7 @@ GOLDEN_TEST = """\
 
 
 def _pytest(folder, *args):
-    return subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "test_golden.py", *args],
+    return subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "test_golden.py", *args], check=False,
                           cwd=folder, capture_output=True, text=True, timeout=120)
 
 

@@ -77,7 +77,7 @@ def test_report_renders_in_headless_chromium(batch, tmp_path, run_rt):
                            "--no-first-run", "--disable-background-networking", "--disable-component-update",
                            "--disable-sync", f"--user-data-dir={profile}", "--window-size=1000,700",
                            "--hide-scrollbars", f"--screenshot={shot}", report.as_uri()],
-                          capture_output=True, text=True, timeout=90)
+                          capture_output=True, text=True, timeout=90, check=False)
     assert shot.is_file(), proc.stderr
     if os.environ.get("RT_KEEP_SCREENSHOT"):   # to look at it: RT_KEEP_SCREENSHOT=/tmp/shot.png
         shutil.copyfile(shot, os.environ["RT_KEEP_SCREENSHOT"])

@@ -19,6 +19,7 @@ Errors name the manifest's line: `jobs.toml:7: job 2: spp: a whole number >= 1 e
 """
 from __future__ import annotations
 
+import argparse
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -162,14 +163,14 @@ def _job(f: dict, p: Path, text: str, start: int, n: int) -> Job:
     if "size" in f:
         try:
             job.size = _size(f["size"]) if isinstance(f["size"], str) else None
-        except Exception:
+        except argparse.ArgumentTypeError:
             job.size = None
         if job.size is None:
             raise fail("size", "'WIDTHxHEIGHT' like '512x384'")
     if "background" in f:
         try:
             job.background = _background(f["background"]) if isinstance(f["background"], str) else None
-        except Exception:
+        except argparse.ArgumentTypeError:
             job.background = None
         if job.background is None:
             raise fail("background", "'R,G,B' or 'R,G,B:R,G,B'")

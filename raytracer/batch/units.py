@@ -71,10 +71,11 @@ def names_for(spec: UnitSpec, script_names: list[str], pattern: str | None) -> l
                         script_names)
 
 
-def render_unit(spec: UnitSpec) -> UnitResult:
-    """Load the frame's scene and render each gr.render call (on any process)."""
+def render_unit(spec: UnitSpec, render_image=None) -> UnitResult:
+    """Load the frame's scene and render each gr.render call (on any process).
+    `render_image(scene, index, settings) -> (RenderResult, tiles)` renders one image;
+    the default renders it here, in one piece."""
     from raytracer.api import load, provenance_for
-    from raytracer.render import render_job
 
     settings = spec.settings
     if settings.threads == 0 and _on_dask_worker():
@@ -87,15 +88,20 @@ def render_unit(spec: UnitSpec) -> UnitResult:
     out = UnitResult(spec, deps=[(str(f), d) for f, d in zip(scene.files, scene.digests)])
     for index, (name, ref) in enumerate(zip(names, refs)):
         t0 = time.perf_counter()
-        result = render_job(scene[index], settings)
+        result, tiles = (render_image or _render_here)(scene, index, settings)
         if result.rows_done < result.height:
             raise KeyboardInterrupt
         secs = time.perf_counter() - t0
-        meta = provenance_for(scene, index, settings, result, secs)
+        meta = provenance_for(scene, index, settings, result, secs, tiles)
         meta["rt.job"] = spec.job
         out.images.append(RenderedImage(name, result.image, meta, secs, result.width, result.height,
                                         result.spp, ref))
     return out
+
+
+def _render_here(scene, index: int, settings: RenderSettings):
+    from raytracer.render import render_job
+    return render_job(scene[index], settings), 1
 
 
 def _on_dask_worker() -> bool:

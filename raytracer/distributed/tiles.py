@@ -79,9 +79,9 @@ def render_tiled(scene, index: int, settings: RenderSettings, scheduler, tiles: 
     spp = settings.spp or job.options.get("spp", 1)
     with connected(scheduler) as client:
         bands = split_rows(height, tiles or 2 * worker_count(client))
-        base = dict(scene=str(Path(scene.path).resolve()), scene_hash=scene.scene_hash, bounds=scene.bounds,
-                    asset_path=scene.asset_path, frame=scene.globals["frame"],
-                    frames=scene.globals["frames"], fps=scene.fps, index=index, settings=settings)
+        base = {"scene": str(Path(scene.path).resolve()), "scene_hash": scene.scene_hash, "bounds": scene.bounds,
+                "asset_path": scene.asset_path, "frame": scene.globals["frame"],
+                "frames": scene.globals["frames"], "fps": scene.fps, "index": index, "settings": settings}
         token = uuid.uuid4().hex[:12]
         futures = [client.submit(render_tile, TileSpec(**base, rows=b), key=f"rt-tile-{token}-{i}", pure=False)
                    for i, b in enumerate(bands)]

@@ -67,7 +67,7 @@ def read_metadata(path: str | Path) -> dict[str, str]:
         import OpenEXR
         try:
             header = OpenEXR.File(str(p), header_only=True).header()
-        except Exception as e:  # OpenEXR raises RuntimeError/IOError with its own wording
+        except (RuntimeError, OSError) as e:   # OpenEXR's own wording follows
             raise RtError(f"{p}: not a readable EXR file ({e})") from None
         return {k: str(v) for k, v in header.items() if k.startswith(PREFIX)}
     from PIL import Image, UnidentifiedImageError

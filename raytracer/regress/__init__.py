@@ -3,4 +3,4 @@ pixel, heat map), `rt diff`, and `assert_image_matches` for golden-image tests."
 from raytracer.regress.golden import assert_image_matches
 from raytracer.regress.metrics import ImageDiff, compare, load_image
 
-__all__ = ["assert_image_matches", "compare", "load_image", "ImageDiff"]
+__all__ = ["ImageDiff", "assert_image_matches", "compare", "load_image"]

@@ -20,6 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
+from raytracer.errors import RtError
+
 # Set by the pytest plugin's --update-refs (or RT_UPDATE_REFS=1).
 UPDATE_REFS = False
 
@@ -60,7 +62,7 @@ def assert_image_matches(img, ref: str | Path, flip: float = 0.02, *, heatmap_di
     heatmap = folder / f"{ref.stem}-flip.png"
     try:
         d = compare(ref, img, heatmap=heatmap)
-    except Exception as e:   # e.g. a size mismatch: the reference is just as out of date
+    except RtError as e:   # e.g. a size mismatch: the reference is just as out of date
         if updating():
             _write_reference(img, ref)
             warnings.warn(f"rewrote the reference {ref} ({e})", stacklevel=2)

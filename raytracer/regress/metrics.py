@@ -37,18 +37,17 @@ class ImageDiff:
         r = ", ".join(f"{v:.3f}" for v in self.worst_ref)
         o = ", ".join(f"{v:.3f}" for v in self.worst_out)
         psnr = "inf (identical)" if math.isinf(self.psnr) else f"{self.psnr:.2f} dB"
+        worst = (f"worst  pixel x={self.worst_xy[0]} y={self.worst_xy[1]}: FLIP {self.worst_flip:.4f}, "
+                 f"reference ({r}), image ({o})")
         return [f"flip   {self.flip:.5f}  (mean, {self.mode}, {self.width}x{self.height})",
-                f"rmse   {self.rmse:.5f}",
-                f"psnr   {psnr}",
-                f"worst  pixel x={self.worst_xy[0]} y={self.worst_xy[1]}: FLIP {self.worst_flip:.4f}, "
-                f"reference ({r}), image ({o})"]
+                f"rmse   {self.rmse:.5f}", f"psnr   {psnr}", worst]
 
 
 def _read_exr(path: Path) -> np.ndarray:
     import OpenEXR
     try:
         channels = OpenEXR.File(str(path)).channels()
-    except Exception as e:
+    except (RuntimeError, OSError) as e:
         raise RtError(f"{path}: not a readable EXR file ({e})") from None
     if "RGB" in channels:
         rgb = channels["RGB"].pixels
