@@ -184,3 +184,41 @@ def test_several_scenes_need_scene_in_the_output_name(project, tmp_path, run_rt)
     assert proc.returncode == 2 and "with 2 scenes the name must contain {scene}" in proc.stderr
     proc = run_rt("nomatch*.lua", cwd=tmp_path)
     assert proc.returncode == 2 and proc.stderr.strip() == "nomatch*.lua: no scene file matches"
+
+
+SLOW = """\
+local m = gr.material({0.8, 0.8, 0.8}, {0.5, 0.5, 0.5}, 30, 0.5)
+local root = gr.node('root')
+for i = 0, 9 do
+  local s = gr.nh_sphere('s' .. i, {i * 2.5 - 11, 0, 0}, 1)
+  s:set_material(m)
+  root:add_child(s)
+end
+gr.render(root, 'slow.png', 1600, 1200, {0, 0, 20}, {0, 0, -1}, {0, 1, 0}, 50, {0.2, 0.2, 0.2},
+          {gr.light({0, 10, 10}, {1, 1, 1}, {1, 0, 0})}, {spp = 64})
+"""
+
+
+def test_ctrl_c_stops_a_batch_keeping_what_was_finished(project, tmp_path):
+    """SIGINT while the second job renders: exit 130, the first image written and recorded,
+    no half-finished second image."""
+    import signal
+    import subprocess
+    import sys
+    import time
+    (tmp_path / "slow.lua").write_text(SLOW)
+    manifest = tmp_path / "two.toml"
+    manifest.write_text('[[job]]\nscene = "sphere.lua"\noutput = "out/quick.png"\n\n'
+                        '[[job]]\nscene = "slow.lua"\noutput = "out/slow.png"\n')
+    proc = subprocess.Popen([sys.executable, "-m", "raytracer", "batch", str(manifest)], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().startswith(f"{tmp_path / 'out' / 'quick.png'}: 20x20")
+    time.sleep(0.5)   # into the slow render (tens of seconds in all)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines()[-1].startswith("rt batch: interrupted; the images finished so far are written")
+    assert "Traceback" not in err
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["quick.png"]
+    state = json.loads((tmp_path / ".rt-cache" / "batch-state.json").read_text())
+    assert [o["file"] for u in state["units"].values() for o in u["outputs"]] == [str(tmp_path / "out" / "quick.png")]

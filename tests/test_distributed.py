@@ -124,3 +124,34 @@ def test_a_worker_that_sees_other_files_refuses(client, tmp_path, write):
     scene_file.write_text(scene_file.read_text() + "-- edited after loading\n")
     with pytest.raises(RtError, match="the files this worker .* reads differ from the client's"):
         raytracer.render(scene, scheduler=client, tiles=2)
+
+
+def test_rt_batch_scheduler_flag(client, tmp_path, run_rt):
+    """The command line: `rt batch JOBS.toml --scheduler ADDRESS [--tiles N]` against the
+    test cluster's address, pixels equal to a local batch of the same manifest."""
+    from PIL import Image
+    manifest = tmp_path / "jobs.toml"
+    manifest.write_text(f'[[job]]\nscene = "{DEMO}"\nsize = "48x36"\noutput = "out/d.png"\n\n'
+                        f'[[job]]\nscene = "{DEMO}"\nsize = "48x36"\nspp = 2\noutput = "out/d2.png"\n')
+    address = client.scheduler.address
+    proc = run_rt("batch", manifest, "--scheduler", address, "--tiles", "3", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.splitlines()[-1].startswith("rt batch: 2 rendered")
+    for name, spp in (("d.png", None), ("d2.png", 2)):
+        png = np.asarray(Image.open(tmp_path / "out" / name).convert("RGB"), dtype=np.int32)
+        kw = {"spp": spp} if spp else {}
+        img = raytracer.render(DEMO, size=(48, 36), **kw)
+        assert np.array_equal(png, np.floor(np.clip(img, 0, 1) * 255 + 0.5).astype(np.int32))
+        with Image.open(tmp_path / "out" / name) as im:
+            assert im.text["rt.tiles"] == "3"
+    proc = run_rt("batch", manifest, "--tiles", "3", cwd=tmp_path)
+    assert proc.returncode == 2 and proc.stderr.strip() == "--tiles needs --scheduler (tiles are spread over Dask workers)"
+
+
+@pytest.mark.parametrize("address", ["nonsense", "127.0.0.1:x", "tcp://host"])
+def test_a_malformed_scheduler_address_is_a_one_line_error(tmp_path, run_rt, address):
+    manifest = tmp_path / "jobs.toml"
+    manifest.write_text(f'[[job]]\nscene = "{DEMO}"\nsize = "8x8"\noutput = "o.png"\n')
+    proc = run_rt("batch", manifest, "--scheduler", address, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert proc.stderr == f"--scheduler: an address like tcp://host:8786 expected, got '{address}'\n"

@@ -1,9 +1,12 @@
 """Connecting to a scheduler."""
 from __future__ import annotations
 
+import re
 from contextlib import contextmanager
 
 from raytracer.errors import RtError
+
+_ADDRESS = re.compile(r"^([a-z]+://)?(\[[0-9a-fA-F:]+\]|[^:/\s]+):\d+$")
 
 
 @contextmanager
@@ -14,9 +17,11 @@ def connected(scheduler):
     if isinstance(scheduler, Client):
         yield scheduler
         return
+    if not _ADDRESS.match(str(scheduler)):
+        raise RtError(f"--scheduler: an address like tcp://host:8786 expected, got '{scheduler}'")
     try:
         client = Client(str(scheduler), timeout="10s", set_as_default=False)
-    except (OSError, TimeoutError) as e:
+    except (OSError, TimeoutError, ValueError) as e:
         raise RtError(f"--scheduler: cannot reach a Dask scheduler at '{scheduler}' ({e})") from None
     try:
         yield client

@@ -20,7 +20,7 @@ def render_units(specs: list[UnitSpec], scheduler, tiles: int | None = None):
         token = uuid.uuid4().hex[:12]
         futures = [client.submit(render_unit, spec, key=f"rt-frame-{token}-{i}", pure=False)
                    for i, spec in enumerate(specs)]
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=client.loop):
             yield future.result()
 
 

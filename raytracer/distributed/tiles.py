@@ -89,7 +89,7 @@ def render_tiled(scene, index: int, settings: RenderSettings, scheduler, tiles: 
         covered = np.zeros(height, np.int32)
         rays: dict[str, int] = {}
         seconds = 0.0
-        for future in as_completed(futures):
+        for future in as_completed(futures, loop=client.loop):
             (y0, y1), band, band_rays, secs = future.result()
             image[y0:y1] = band
             covered[y0:y1] += 1
