@@ -113,6 +113,8 @@ def test_an_edit_re_renders_only_what_depends_on_it(project, tmp_path):
     Image.new("RGB", (24, 18)).save(tmp_path / "out" / "ico.png")               # an overwritten output
     assert _rendered(_run(project)[0]) == ["ico.png"]
     assert _rendered(_run(project, force=True)[0]) == ALL
+    # Superseded entries are dropped: one per unit is left.
+    assert len(json.loads((tmp_path / ".rt-cache" / "batch-state.json").read_text())["units"]) == 5
 
 
 def test_an_interrupted_batch_resumes(project, tmp_path, monkeypatch):
@@ -155,6 +157,8 @@ def test_rt_batch_command(project, tmp_path, run_rt):
     ("[[job]]\nscene = 'ico.lua'\nspp = \n", 3, "not valid TOML: "),
     ("[[jobs]]\nscene = 'ico.lua'\n", 1, "'jobs' (did you mean 'job'?)"),
     ("[defaults]\nspp = 2\n", 1, "no jobs: at least one [[job]] table with a scene expected"),
+    ("[[job]]\nscene = 'ico.lua'\noutput = 'a.png'\n[[job]]\nscene = 'sphere.lua'\noutput = 'a.png'\n", 6,
+     "job 2: output 'a.png' is job 1's too; each job needs its own output"),
 ])
 def test_manifest_errors_name_the_line(project, tmp_path, run_rt, text, line, message):
     bad = tmp_path / "bad.toml"

@@ -85,7 +85,7 @@ def test_a_worker_killed_mid_job_loses_and_duplicates_nothing(client):
     from raytracer.distributed.tiles import render_tiled
     from raytracer.render import RenderSettings
     scene = raytracer.load(DEMO)
-    settings = RenderSettings(width=96, height=96, spp=16, seed=1)
+    settings = RenderSettings(width=96, height=96, spp=64, seed=1)   # about 0.1 s a tile: time to act
     pids = client.run(os.getpid)   # worker address -> process id
     seen = {}
 
@@ -93,27 +93,31 @@ def test_a_worker_killed_mid_job_loses_and_duplicates_nothing(client):
         return [ts.state for key, ts in dask_scheduler.tasks.items() if str(key).startswith("rt-tile-")]
 
     def killer():
-        deadline = time.time() + 30
-        while time.time() < deadline:
+        deadline = time.time() + 60
+        while time.time() < deadline and not finished.is_set():
             states = client.run_on_scheduler(tile_states)
             done = states.count("memory")
             processing = client.processing()
             victim = max(processing, key=lambda w: len(processing[w]), default=None)
-            if len(states) == 24 and done >= 2 and victim and processing[victim]:
+            if len(states) == 24 and done >= 1 and victim and processing[victim]:
                 seen.update(done=done, total=len(states), running=len(processing[victim]))
                 os.kill(pids[victim], signal.SIGKILL)
                 return
             time.sleep(0.005)
 
+    finished = threading.Event()
     thread = threading.Thread(target=killer)
     thread.start()
-    result, n = render_tiled(scene, 0, settings, client, tiles=24)
-    thread.join()
+    try:
+        result, n = render_tiled(scene, 0, settings, client, tiles=24)
+    finally:
+        finished.set()
+        thread.join()
     assert seen and seen["done"] < seen["total"] == 24 and seen["running"] > 0, seen
-    local = raytracer.render(DEMO, size=(96, 96), spp=16, seed=1)
+    local = raytracer.render(DEMO, size=(96, 96), spp=64, seed=1)
     assert n == 24 and result.rows_done == 96 and np.array_equal(result.image, local)
     # The cluster goes on rendering (the nanny restarts the dead worker meanwhile).
-    assert np.array_equal(raytracer.render(DEMO, size=(96, 96), spp=16, seed=1, scheduler=client, tiles=4), local)
+    assert np.array_equal(raytracer.render(DEMO, size=(96, 96), spp=64, seed=1, scheduler=client, tiles=4), local)
 
 
 def test_a_worker_that_sees_other_files_refuses(client, tmp_path, write):
@@ -155,3 +159,16 @@ def test_a_malformed_scheduler_address_is_a_one_line_error(tmp_path, run_rt, add
     proc = run_rt("batch", manifest, "--scheduler", address, cwd=tmp_path)
     assert proc.returncode == 2
     assert proc.stderr == f"--scheduler: an address like tcp://host:8786 expected, got '{address}'\n"
+
+
+def test_a_scene_error_on_a_worker_reaches_the_command_line(client, tmp_path, run_rt):
+    """A frame whose script fails on a worker: the batch stops with the script's own
+    one-line `file:line: message`, exit 2."""
+    scene = tmp_path / "bad.lua"
+    scene.write_text("if frame == 2 then gr.sphere(5) end\n"
+                     "gr.render(gr.sphere('s'), 'b.png', 8, 8, {0,0,5}, {0,0,-1}, {0,1,0}, 40, {0.2,0.2,0.2}, {})\n")
+    manifest = tmp_path / "jobs.toml"
+    manifest.write_text('[[job]]\nscene = "bad.lua"\nframes = "1-3"\noutput = "out/b_%d.png"\n')
+    proc = run_rt("batch", manifest, "--scheduler", client.scheduler.address, cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.strip().splitlines()[-1].startswith(f"{scene}:1: gr.sphere: argument 1 (name): string expected")

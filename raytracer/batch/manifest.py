@@ -126,7 +126,12 @@ def load_manifest(path: str | Path) -> Manifest:
         start = starts[n - 1] if n - 1 < len(starts) else 1
         _check_fields(raw, p, text, start, f"job {n}", allow_scene=True)
         merged = {**defaults, **raw}
-        jobs.append(_job(merged, p, text, start, n))
+        job = _job(merged, p, text, start, n)
+        same = next((i for i, other in enumerate(jobs, 1) if job.output and other.output == job.output), None)
+        if same:
+            raise RtError(f"job {n}: output {raw.get('output', defaults.get('output'))!r} is job {same}'s too; "
+                          f"each job needs its own output", str(p), _key_line(text, start, "output"))
+        jobs.append(job)
     return Manifest(p, jobs)
 
 

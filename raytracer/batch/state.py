@@ -38,6 +38,10 @@ class BatchState:
     def record(self, key: str, deps: list[tuple[str, str]], outputs: list[dict]) -> None:
         for o in outputs:
             o["sha256"] = file_sha256(o["file"])
+        # An entry that wrote one of these files is superseded (its settings changed).
+        files = {o["file"] for o in outputs}
+        for old in [k for k, u in self.units.items() if files & {o["file"] for o in u["outputs"]}]:
+            del self.units[old]
         self.units[key] = {"deps": [list(d) for d in deps], "outputs": outputs}
         self.save()
 
