@@ -97,3 +97,13 @@ def test_meshes_are_parsed_once_for_all_frames(tmp_path, monkeypatch):
     assert calls == ["torus.obj"]
     assert len(list(tmp_path.glob("f_0?.png"))) == 5
     assets.clear_mesh_cache()
+
+
+def test_a_frame_matches_its_reference():
+    """Frame 7 of 48 of spin.lua (torus turned 45 degrees, ball at the top of its bounce)
+    against tests/refs/spin-7of48.png; the next frame is already over the threshold, so the
+    reference pins the frame globals down, not just the scene."""
+    from raytracer.regress import assert_image_matches, compare
+    ref = Path(__file__).resolve().parent / "refs" / "spin-7of48.png"
+    assert_image_matches(raytracer.render(SPIN, frame=7, frames=48, size=(160, 120)), ref, flip=0.02)
+    assert compare(ref, raytracer.render(SPIN, frame=8, frames=48, size=(160, 120))).flip > 0.02
