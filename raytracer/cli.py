@@ -154,6 +154,7 @@ def scene_files(patterns: list[str]) -> list[str]:
 
 def _run(args) -> int:
     from raytracer.animation import parse_frames
+    from raytracer.render import RenderSettings
 
     if args.output and not args.output.lower().endswith((".png", ".exr")):
         raise RtError(f"-o: a file name ending in .png or .exr expected, got '{args.output}'")
@@ -167,26 +168,25 @@ def _run(args) -> int:
     frames = parse_frames(args.frames) if args.frames else None
     if args.fps <= 0:
         raise RtError(f"--fps: a number above 0 expected, got {args.fps:g}")
+    w, h = args.size or (None, None)
+    settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
+                              background=args.background, threads=args.threads)
     for scene in scenes:
         output = args.output.replace("{scene}", Path(scene).stem) if args.output else None
-        status = _render_scene(args, scene, output, frames)
+        status = _render_scene(args, scene, output, frames, settings)
         if status:
             return status
     return 0
 
 
-def _render_scene(args, scene: str, output: str | None, frames: list[int] | None) -> int:
+def _render_scene(args, scene: str, output: str | None, frames: list[int] | None, settings) -> int:
     """Every frame (one, without --frames) of one scene; the meshes are parsed once, and
     each frame's files are written while the next one renders."""
     from raytracer.animation import FrameWriter
     from raytracer.batch.hashing import RecordingAssetCache
-    from raytracer.render import RenderSettings
     from raytracer.scene.assets import asset_search_path
 
     assets = RecordingAssetCache(asset_search_path(args.asset_path))
-    w, h = args.size or (None, None)
-    settings = RenderSettings(width=w, height=h, spp=args.spp, seed=args.seed, max_depth=args.max_depth,
-                              background=args.background, threads=args.threads)
     with FrameWriter(background=bool(frames) and len(frames) > 1) as writer:
         for frame in frames or [1]:
             status = _render_frame(args, scene, output, frames, frame, assets, settings, writer)

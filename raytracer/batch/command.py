@@ -36,6 +36,9 @@ def main(argv: list[str]) -> int:
         raise RtError(f"--report: a file name ending in .html expected, got '{args.report}'")
     if args.tiles and not args.scheduler:
         raise RtError("--tiles needs --scheduler (tiles are spread over Dask workers)")
+    if args.scheduler:
+        from raytracer.distributed.client import check_address
+        check_address(args.scheduler)
     manifest = load_manifest(args.manifest)
     say = (lambda _msg: None) if args.quiet else print
     try:

@@ -9,6 +9,12 @@ from raytracer.errors import RtError
 _ADDRESS = re.compile(r"^([a-z]+://)?(\[[0-9a-fA-F:]+\]|[^:/\s]+):\d+$")
 
 
+def check_address(address) -> None:
+    """Refuse a malformed address before anything is imported or rendered."""
+    if not _ADDRESS.match(str(address)):
+        raise RtError(f"--scheduler: an address like tcp://host:8786 expected, got '{address}'")
+
+
 @contextmanager
 def connected(scheduler):
     """A distributed.Client for an address ('tcp://host:8786', closed afterwards) or the
@@ -17,8 +23,7 @@ def connected(scheduler):
     if isinstance(scheduler, Client):
         yield scheduler
         return
-    if not _ADDRESS.match(str(scheduler)):
-        raise RtError(f"--scheduler: an address like tcp://host:8786 expected, got '{scheduler}'")
+    check_address(scheduler)
     try:
         client = Client(str(scheduler), timeout="10s", set_as_default=False)
     except (OSError, TimeoutError, ValueError) as e:
