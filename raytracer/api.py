@@ -74,8 +74,13 @@ def settings_from(overrides: dict) -> RenderSettings:
     size = kw.pop("size", None)
     if size is not None:
         if isinstance(size, str):
+            import argparse
+
             from raytracer.cli import _size
-            size = _size(size)
+            try:
+                size = _size(size)
+            except argparse.ArgumentTypeError as e:
+                raise ValueError(f"size: {e}") from None
         kw["width"], kw["height"] = int(size[0]), int(size[1])
     for k in kw:
         if k not in names:
@@ -134,6 +139,8 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
         result, n_tiles = render_tiled(scene, index, settings, scheduler, tiles)
     else:
         result, n_tiles = render_job(scene[index], settings), 1
+        if result.rows_done < result.height:
+            raise KeyboardInterrupt   # render_job kept the rows done; a caller of render() wants the stop
     if output is not None:
         from raytracer.imageio.write import write_image
         write_image(output, result.image,

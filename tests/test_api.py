@@ -63,6 +63,11 @@ def test_unknown_override_names_the_close_one():
         raytracer.render(SCENES / "demo.lua", sppp=4)
 
 
+def test_a_bad_size_string_is_a_value_error():
+    with pytest.raises(ValueError, match="size: expected WIDTHxHEIGHT with both at least 1, like 512x384, got '0x4'"):
+        raytracer.render(SCENES / "demo.lua", size="0x4")
+
+
 def test_output_must_be_png_or_exr(tmp_path):
     with pytest.raises(RtError, match="ending in .png or .exr"):
         raytracer.render(SCENES / "demo.lua", size=(8, 8), output=tmp_path / "x.jpg")
