@@ -12,7 +12,8 @@ figures; asserts nothing about time.
    about 59 times that.
 2. Tiles: scenes/demo.lua at 2048x2048, 1 and 4 spp, in 16 row bands on a 2-worker
    LocalCluster (1 thread each) against one local process with one thread. Goal: faster,
-   and the pixels identical. The cluster's start-up is shown apart and not counted.
+   and the pixels identical. The cluster's start-up is shown apart and not counted. Each
+   side is timed --runs times, alternating, and the best is shown (the machine is shared).
 """
 from __future__ import annotations
 
@@ -72,7 +73,7 @@ def bench_animation(cache: Path) -> None:
           f"{59 * parse:.1f} s (ratio {(total + 59 * parse) / s:.2f})")
 
 
-def bench_tiles() -> None:
+def bench_tiles(runs: int) -> None:
     import numpy as np
     from distributed import Client, LocalCluster
 
@@ -88,14 +89,16 @@ def bench_tiles() -> None:
         client.run(lambda: __import__("raytracer.api"))   # rt imported on the workers, as on a warm cluster
         for spp in (1, 4):
             settings = RenderSettings(width=2048, height=2048, spp=spp, threads=1)
-            t0 = time.perf_counter()
-            local = render_job(scene[0], settings)
-            t_local = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            tiled, n = render_tiled(scene, 0, settings, client, tiles=16)
-            t_tiles = time.perf_counter() - t0
+            t_local = t_tiles = float("inf")
+            for _ in range(runs):   # alternating, best of `runs` each: the machine is shared
+                t0 = time.perf_counter()
+                local = render_job(scene[0], settings)
+                t_local = min(t_local, time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                tiled, n = render_tiled(scene, 0, settings, client, tiles=16)
+                t_tiles = min(t_tiles, time.perf_counter() - t0)
             same = np.array_equal(local.image, tiled.image)
-            print(f"   {spp} spp: local, 1 thread     {t_local:.2f} s")
+            print(f"   {spp} spp: local, 1 thread     {t_local:.2f} s  (best of {runs})")
             print(f"   {spp} spp: {n} tiles, 2 workers   {t_tiles:.2f} s  (speed-up {t_local / t_tiles:.2f}x; "
                   f"goal faster: {'PASS' if t_tiles < t_local else 'FAIL'})")
             print(f"   {spp} spp: pixels identical    {same}  ({'PASS' if same else 'FAIL'})")
@@ -104,13 +107,14 @@ def bench_tiles() -> None:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--only", choices=["anim", "tiles"])
+    ap.add_argument("--runs", type=int, default=3, help="tiles: best of this many runs of each side (default 3)")
     ap.add_argument("--cache", type=Path, default=Path(tempfile.gettempdir()) / "rt-bench-cache",
                     help="where the generated 1M-triangle mesh is kept (shared with run.py)")
     args = ap.parse_args()
     if args.only in (None, "anim"):
         bench_animation(args.cache)
     if args.only in (None, "tiles"):
-        bench_tiles()
+        bench_tiles(args.runs)
     return 0
 
 
