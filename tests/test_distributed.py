@@ -74,50 +74,90 @@ def test_batch_frames_on_workers_match_a_local_batch(client, tmp_path):
     assert again.rendered_units == 0 and again.skipped_units == 4
 
 
-def test_a_worker_killed_mid_job_loses_and_duplicates_nothing(client):
-    """render_tiled in the main thread; another thread kills one worker process once the
-    first tiles are back and others are still running. The scheduler re-runs the dead
-    worker's tiles on the other one (the nanny restarts the dead one); render_tiled takes
-    each band once (it checks every row is covered exactly once) and the image is
-    identical to a local render."""
-    import threading
+class WorkerKiller:
+    """Kills one worker process (SIGKILL) from a thread, once `total` tasks whose keys start
+    with `prefix` are known to the scheduler, at least one is finished and the worker with
+    the most of them still has some running: a failure in the middle of a job."""
 
+    def __init__(self, client, prefix: str, total: int):
+        import threading
+        self.client, self.prefix, self.total = client, prefix, total
+        self.pids = client.run(os.getpid)   # worker address -> process id
+        self.seen: dict = {}
+        self.finished = threading.Event()
+        self.thread = threading.Thread(target=self._run)
+
+    def _states(self):
+        prefix = self.prefix
+        return self.client.run_on_scheduler(
+            lambda dask_scheduler: [ts.state for k, ts in dask_scheduler.tasks.items() if str(k).startswith(prefix)])
+
+    def _run(self):
+        deadline = time.time() + 60
+        while time.time() < deadline and not self.finished.is_set():
+            states = self._states()
+            processing = self.client.processing()
+            victim = max(processing, key=lambda w: len(processing[w]), default=None)
+            if len(states) == self.total and "memory" in states and victim and processing[victim]:
+                self.seen.update(done=states.count("memory"), running=len(processing[victim]))
+                os.kill(self.pids[victim], signal.SIGKILL)
+                return
+            time.sleep(0.005)
+
+    def __enter__(self):
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        self.finished.set()
+        self.thread.join()
+
+    def killed_mid_job(self) -> bool:
+        return bool(self.seen) and 0 < self.seen["done"] < self.total and self.seen["running"] > 0
+
+
+def test_a_worker_killed_mid_job_loses_and_duplicates_nothing(client):
+    """render_tiled in the main thread while one worker process is killed with tiles still
+    running. The scheduler re-runs the dead worker's tiles on the other one (the nanny
+    restarts the dead one); render_tiled takes each band once (it checks every row is
+    covered exactly once) and the image is identical to a local render."""
     from raytracer.distributed.tiles import render_tiled
     from raytracer.render import RenderSettings
     scene = raytracer.load(DEMO)
     settings = RenderSettings(width=96, height=96, spp=64, seed=1)   # about 0.1 s a tile: time to act
-    pids = client.run(os.getpid)   # worker address -> process id
-    seen = {}
-
-    def tile_states(dask_scheduler):
-        return [ts.state for key, ts in dask_scheduler.tasks.items() if str(key).startswith("rt-tile-")]
-
-    def killer():
-        deadline = time.time() + 60
-        while time.time() < deadline and not finished.is_set():
-            states = client.run_on_scheduler(tile_states)
-            done = states.count("memory")
-            processing = client.processing()
-            victim = max(processing, key=lambda w: len(processing[w]), default=None)
-            if len(states) == 24 and done >= 1 and victim and processing[victim]:
-                seen.update(done=done, total=len(states), running=len(processing[victim]))
-                os.kill(pids[victim], signal.SIGKILL)
-                return
-            time.sleep(0.005)
-
-    finished = threading.Event()
-    thread = threading.Thread(target=killer)
-    thread.start()
-    try:
+    with WorkerKiller(client, "rt-tile-", 24) as killer:
         result, n = render_tiled(scene, 0, settings, client, tiles=24)
-    finally:
-        finished.set()
-        thread.join()
-    assert seen and seen["done"] < seen["total"] == 24 and seen["running"] > 0, seen
+    assert killer.killed_mid_job(), killer.seen
     local = raytracer.render(DEMO, size=(96, 96), spp=64, seed=1)
     assert n == 24 and result.rows_done == 96 and np.array_equal(result.image, local)
     # The cluster goes on rendering (the nanny restarts the dead worker meanwhile).
     assert np.array_equal(raytracer.render(DEMO, size=(96, 96), spp=64, seed=1, scheduler=client, tiles=4), local)
+
+
+def test_a_worker_killed_mid_batch_loses_and_duplicates_nothing(client, tmp_path):
+    """The same for the frames of a batch: every frame written once, identical to a local
+    render of it, recorded once in the state file."""
+    import json
+
+    from PIL import Image
+
+    from raytracer.batch.manifest import load_manifest
+    from raytracer.batch.runner import run_batch
+    spin = ROOT / "scenes" / "animation" / "spin.lua"
+    (tmp_path / "jobs.toml").write_text(f'[[job]]\nscene = "{spin}"\nframes = "1-12"\nsize = "96x72"\n'
+                                        f'spp = 64\noutput = "out/f_%02d.png"\n')
+    written = []
+    with WorkerKiller(client, "rt-frame-", 12) as killer:
+        summary = run_batch(load_manifest(tmp_path / "jobs.toml"), scheduler=client, say=written.append)
+    assert killer.killed_mid_job(), killer.seen
+    assert summary.rendered_units == 12 and len(written) == 12
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == [f"f_{f:02d}.png" for f in range(1, 13)]
+    state = json.loads((tmp_path / ".rt-cache" / "batch-state.json").read_text())
+    assert len(state["units"]) == 12
+    for f in (1, 6, 12):
+        png = np.asarray(Image.open(tmp_path / "out" / f"f_{f:02d}.png").convert("RGB"), dtype=np.int32)
+        img = raytracer.render(spin, size=(96, 72), spp=64, frame=f, frames=12)
+        assert np.array_equal(png, np.floor(np.clip(img, 0, 1) * 255 + 0.5).astype(np.int32))
 
 
 def test_a_worker_that_sees_other_files_refuses(client, tmp_path, write):
