@@ -34,12 +34,15 @@ class LoadedScene(list):
     `asset_path`, `files` (every file it read: the script, Lua modules, meshes), `digests`
     (their sha256) and `scene_hash`."""
 
-    def __init__(self, jobs: list[RenderJob], path: Path, globals: dict, files: list[Path], bounds: bool):
+    def __init__(self, jobs: list[RenderJob], path: Path, globals: dict, files: list[Path], *, bounds: bool,
+                 fps: float, asset_path: tuple[str, ...]):
         super().__init__(jobs)
         self.path = path
         self.globals = globals
         self.files = files
         self.bounds = bounds
+        self.fps = fps                    # with bounds and asset_path: enough to load it again elsewhere
+        self.asset_path = asset_path
         self.digests = [file_sha256(f) for f in files]
         self.scene_hash = files_hash(self.digests)
 
@@ -61,9 +64,8 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
     files = [f for _, f in run.chunks.values() if f is not None]
     # Every asset lookup goes through find(), also for meshes parsed on an earlier frame.
     files += [f for f in getattr(cache, "found", []) if f not in files]
-    loaded = LoadedScene(jobs, Path(scene), g, files, bounds)
-    loaded.fps, loaded.asset_path = float(fps), tuple(asset_path or ())   # to load it again elsewhere
-    return loaded
+    folders = tuple(asset_path) if asset_path else tuple(str(d) for d in cache.search_path)
+    return LoadedScene(jobs, Path(scene), g, files, bounds=bounds, fps=float(fps), asset_path=folders)
 
 
 def settings_from(overrides: dict) -> RenderSettings:
