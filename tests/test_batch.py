@@ -190,16 +190,12 @@ def test_several_scenes_need_scene_in_the_output_name(project, tmp_path, run_rt)
     assert proc.returncode == 2 and proc.stderr.strip() == "nomatch*.lua: no scene file matches"
 
 
+# A mirror sphere at 1600x1200 and 256 spp: tens of seconds, so Ctrl-C lands in the render.
 SLOW = """\
-local m = gr.material({0.8, 0.8, 0.8}, {0.5, 0.5, 0.5}, 30, 0.5)
-local root = gr.node('root')
-for i = 0, 9 do
-  local s = gr.nh_sphere('s' .. i, {i * 2.5 - 11, 0, 0}, 1)
-  s:set_material(m)
-  root:add_child(s)
-end
-gr.render(root, 'slow.png', 1600, 1200, {0, 0, 20}, {0, 0, -1}, {0, 1, 0}, 50, {0.2, 0.2, 0.2},
-          {gr.light({0, 10, 10}, {1, 1, 1}, {1, 0, 0})}, {spp = 64})
+local s = gr.sphere('s')
+s:set_material(gr.material({0.8, 0.8, 0.8}, {0.5, 0.5, 0.5}, 30, 0.5))
+gr.render(s, 'slow.png', 1600, 1200, {0, 0, 4}, {0, 0, -1}, {0, 1, 0}, 50, {0.2, 0.2, 0.2},
+          {gr.light({0, 10, 10}, {1, 1, 1}, {1, 0, 0})}, {spp = 256})
 """
 
 
@@ -219,7 +215,7 @@ def test_ctrl_c_stops_a_batch_keeping_what_was_finished(project, tmp_path):
     assert proc.stdout.readline().startswith(f"{tmp_path / 'out' / 'quick.png'}: 20x20")
     time.sleep(0.5)   # into the slow render (tens of seconds in all)
     proc.send_signal(signal.SIGINT)
-    out, err = proc.communicate(timeout=60)
+    _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert err.strip().splitlines()[-1].startswith("rt batch: interrupted; the images finished so far are written")
     assert "Traceback" not in err
