@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from raytracer.errors import RtError
 
@@ -34,6 +35,8 @@ def main(argv: list[str]) -> int:
     args = parser().parse_args(argv)
     if args.report and not args.report.lower().endswith((".html", ".htm")):
         raise RtError(f"--report: a file name ending in .html expected, got '{args.report}'")
+    if args.report and Path(args.report).is_dir():
+        raise RtError(f"--report: cannot write '{args.report}': it is a folder")
     if args.tiles and not args.scheduler:
         raise RtError("--tiles needs --scheduler (tiles are spread over Dask workers)")
     if args.scheduler:

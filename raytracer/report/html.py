@@ -102,6 +102,7 @@ def write_report(path: str | Path, summary, title: str = "rt batch") -> None:
            f'<div class="sheet">\n' + "\n".join(cards) + "\n</div>\n</body></html>\n")
     tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
     try:
+        p.parent.mkdir(parents=True, exist_ok=True)   # like the batch's output folders
         tmp.write_text(doc, encoding="utf-8")
         os.replace(tmp, p)
     except OSError as err:
