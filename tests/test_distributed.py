@@ -84,6 +84,7 @@ class WorkerKiller:
         self.client, self.prefix, self.total = client, prefix, total
         self.pids = client.run(os.getpid)   # worker address -> process id
         self.seen: dict = {}
+        self.error: Exception | None = None
         self.finished = threading.Event()
         self.thread = threading.Thread(target=self._run)
 
@@ -93,14 +94,26 @@ class WorkerKiller:
             lambda dask_scheduler: [ts.state for k, ts in dask_scheduler.tasks.items() if str(k).startswith(prefix)])
 
     def _run(self):
+        try:
+            self._watch()
+        except Exception as e:  # noqa: BLE001  (kept for the test to report)
+            self.error = e
+
+    def _watch(self):
         deadline = time.time() + 60
         while time.time() < deadline and not self.finished.is_set():
             states = self._states()
             processing = self.client.processing()
             victim = max(processing, key=lambda w: len(processing[w]), default=None)
             if len(states) == self.total and "memory" in states and victim and processing[victim]:
+                if victim not in self.pids:   # a worker the nanny restarted since
+                    self.pids = self.client.run(os.getpid)
+                try:
+                    os.kill(self.pids[victim], signal.SIGKILL)
+                except (KeyError, ProcessLookupError):   # one that died before the scheduler noticed
+                    self.pids = self.client.run(os.getpid)
+                    continue
                 self.seen.update(done=states.count("memory"), running=len(processing[victim]))
-                os.kill(self.pids[victim], signal.SIGKILL)
                 return
             time.sleep(0.005)
 
@@ -113,6 +126,7 @@ class WorkerKiller:
         self.thread.join()
 
     def killed_mid_job(self) -> bool:
+        assert self.error is None, f"the killer thread failed: {self.error!r}"
         return bool(self.seen) and 0 < self.seen["done"] < self.total and self.seen["running"] > 0
 
 
