@@ -1,7 +1,8 @@
 """End-to-end tests of the bundled scenes: each scene in scenes/ is rendered through the
 CLI (a subprocess, as a user runs it) at a small size and compared with its reference
 image in tests/refs/ by the mean NVIDIA FLIP error. How the references were made and
-how to regenerate them: tests/refs/README.md.
+how to regenerate them: tests/refs/README.md (or `pytest --update-refs`, which rewrites
+only the references that no longer match).
 
 The FLIP threshold was chosen by measurement (see tests/refs/README.md): a re-render of
 the same scene scores 0; perturbations far larger than float rounding (eye moved 1e-3)
@@ -18,6 +19,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PIL import Image
+
+from raytracer.regress import assert_image_matches, compare
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENES = ROOT / "scenes"
@@ -64,12 +67,7 @@ def load_png(path: Path) -> np.ndarray:
 
 
 def mean_flip(reference: Path, test: Path) -> float:
-    import flip_evaluator as flip
-
-    ref, img = load_png(reference), load_png(test)
-    assert ref.shape == img.shape, f"{test.name} is {img.shape}, its reference {ref.shape}"
-    _, mean, _ = flip.evaluate(ref, img, "LDR", applyMagma=False)
-    return float(mean)
+    return compare(reference, test).flip
 
 
 def render_at_ref_size(name: str, out_dir: Path) -> list[Path]:
@@ -83,8 +81,8 @@ def render_at_ref_size(name: str, out_dir: Path) -> list[Path]:
 def test_scene_matches_reference(name, tmp_path):
     for out in render_at_ref_size(name, tmp_path):
         assert out.is_file(), f"{out.name} was not written"
-        err = mean_flip(REFS / out.name, out)
-        assert err < FLIP_THRESHOLD, f"{out.name}: mean FLIP {err:.4f} >= {FLIP_THRESHOLD}"
+        # pytest --update-refs rewrites a reference that no longer matches (look at it after)
+        assert_image_matches(out, REFS / out.name, flip=FLIP_THRESHOLD)
 
 
 def test_flip_threshold_discriminates(tmp_path):
@@ -176,4 +174,5 @@ def test_threads_do_not_change_the_image(tmp_path):
     a, b = tmp_path / "t1.png", tmp_path / "t2.png"
     for out, threads in ((a, 1), (b, 2)):
         rt(SCENES / "mirrors.lua", "--size", "96x72", "--spp", "4", "--threads", threads, "-o", out)
-    assert a.read_bytes() == b.read_bytes()
+    # Pixels, not bytes: the files' provenance records each render's own time.
+    assert np.array_equal(load_png(a), load_png(b))

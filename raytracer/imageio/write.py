@@ -57,18 +57,23 @@ def check_writable(path: str | Path) -> None:
         raise RtError(f"cannot write '{p}': it is a folder")
 
 
-def _write_png(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float) -> None:
+def _write_png(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float,
+               metadata: dict[str, str] | None) -> None:
     from PIL import Image
+
+    from raytracer.imageio.metadata import png_info
     if tonemap == "clamp" and exposure == 0:
         pixels = to_8bit(rgb)   # bit for bit the classic curve
     else:
         pixels = to_8bit(tone_map(rgb, tonemap, exposure))
-    Image.fromarray(pixels, mode="RGB").save(tmp, format="PNG")
+    Image.fromarray(pixels, mode="RGB").save(tmp, format="PNG", pnginfo=png_info(metadata))
 
 
-def _write_exr(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float) -> None:
+def _write_exr(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float,
+               metadata: dict[str, str] | None) -> None:
     import OpenEXR
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    header.update(metadata or {})  # string attributes in the EXR header
     channels = {"RGB": np.ascontiguousarray(rgb, dtype=np.float32)}
     # Extra layers: (H, W, 3) ones become NAME.R/G/B, (H, W) ones a single channel NAME.
     for name, a in (layers or {}).items():
@@ -77,16 +82,17 @@ def _write_exr(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure:
         f.write(str(tmp))
 
 
-def write_image(path: str | Path, rgb: np.ndarray, layers: dict | None = None, tonemap: str = "clamp",
-                exposure: float = 0.0) -> None:
+def write_image(path: str | Path, rgb: np.ndarray, *, layers: dict | None = None, tonemap: str = "clamp",
+                exposure: float = 0.0, metadata: dict[str, str] | None = None) -> None:
     """Write (H, W, 3) linear RGB to `path`: EXR when it ends in .exr (scene-linear, plus
     the `layers`, name -> (H, W) or (H, W, 3) float32), PNG otherwise (through
-    tone_map(tonemap, exposure); layers are not written to a PNG)."""
+    tone_map(tonemap, exposure); layers are not written to a PNG). `metadata` (provenance,
+    see imageio/metadata.py) goes into PNG text chunks or EXR header attributes."""
     p = Path(path)
     tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
     writer = _write_exr if p.suffix.lower() == ".exr" else _write_png
     try:
-        writer(tmp, rgb, layers, tonemap, exposure)
+        writer(tmp, rgb, layers, tonemap, exposure, metadata)
         os.replace(tmp, p)
     except OSError as e:
         raise RtError(f"cannot write '{p}': {e.strerror or e}") from None
