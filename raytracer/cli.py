@@ -268,7 +268,9 @@ def _run(args) -> int:
         if not args.quiet:
             secs = time.perf_counter() - t0
             mrays = result.ray_count / 1e6
-            print(f"{name}: {result.width}x{result.height}, {result.spp} spp, {mrays:.2f} M rays, "
+            taken = float(result.layers["samples"].mean()) if "samples" in result.layers else result.spp
+            spp = f"{result.spp} spp" if taken == result.spp else f"{result.spp} spp at most, {taken:.1f} on average"
+            print(f"{name}: {result.width}x{result.height}, {spp}, {mrays:.2f} M rays, "
                   f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s")
     return 0
 

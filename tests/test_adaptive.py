@@ -85,6 +85,8 @@ def test_adaptive_options_in_the_table_and_flags(write, run_rt, tmp_path):
     with OpenEXR.File(str(tmp_path / "a.exr")) as f:
         n = f.channels()["samples"].pixels
     assert n.min() == 4 and n.max() == 32
+    r = run_rt(scene, "-o", tmp_path / "c.png", cwd=tmp_path)
+    assert r.returncode == 0 and "32 spp at most, " in r.stdout and " on average" in r.stdout, r.stdout
     r = run_rt(scene, "-q", "-o", tmp_path / "b.exr", "--min-spp", "2", "--spp", "8", cwd=tmp_path)
     with OpenEXR.File(str(tmp_path / "b.exr")) as f:
         n = f.channels()["samples"].pixels
