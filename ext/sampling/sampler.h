@@ -102,11 +102,21 @@ struct SobolTables {
     }
 };
 
-inline uint32_t reversed_sobol(uint32_t reversed_index, int dim) {
+inline const SobolTables& sobol_tables() {
     static const SobolTables tables;
+    return tables;
+}
+
+// With the tables at hand (a loop over many samples fetches them once, which lets the
+// compiler vectorise it: the lookups become gathers).
+inline uint32_t reversed_sobol(const SobolTables& tables, uint32_t reversed_index, int dim) {
     const auto& t = tables.rev[dim];
     uint32_t r = reversed_index;
     return t[0][r & 0xff] ^ t[1][(r >> 8) & 0xff] ^ t[2][(r >> 16) & 0xff] ^ t[3][r >> 24];
+}
+
+inline uint32_t reversed_sobol(uint32_t reversed_index, int dim) {
+    return reversed_sobol(sobol_tables(), reversed_index, dim);
 }
 
 // 24 random bits to a float in [0, 1): exact in float, never 1.
@@ -149,6 +159,9 @@ struct SobolPixel {
     uint32_t reversed_index(uint32_t sample) const { return laine_karras(reverse_bits(sample), seed); }
     float value(uint32_t reversed_index, uint32_t dim) const {
         return to_unit(reverse_bits(laine_karras(reversed_sobol(reversed_index, (int)dim), dim_seed[dim])));
+    }
+    float value(const SobolTables& t, uint32_t reversed_index, uint32_t dim) const {
+        return to_unit(reverse_bits(laine_karras(reversed_sobol(t, reversed_index, (int)dim), dim_seed[dim])));
     }
 };
 
