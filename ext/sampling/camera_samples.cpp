@@ -22,43 +22,66 @@ inline float place(float corner, float limit, float offset) {
     return x < limit ? x : limit;
 }
 
-void sobol_pixel(const CameraSampleRequest& req, const SobolPixel& g0, const SobolPixel& g1, float cx, float cy,
-                 float lx, float ly, uint32_t pixel, float* f, uint32_t* ids) {
+// The Sobol sampler over samples [o_begin, o_end) of the request (pixel-major), in blocks
+// of 64, one dimension at a time across the block: plain loops over arrays that the compiler
+// vectorises (the table lookups become gathers), whether a pixel takes one sample or many.
+// Per sample it computes exactly sobol_value's values (SobolGroup in sampling/sampler.h).
+void sobol_samples(const CameraSampleRequest& req, size_t o_begin, size_t o_end, float* film, uint32_t* ids) {
     const SobolTables& t = sobol_tables();
-    constexpr uint32_t kBlock = 64;
-    uint32_t r[kBlock];
-    float u[kBlock];
-    for (uint32_t j0 = 0; j0 < req.per_pixel; j0 += kBlock) {
-        const uint32_t n = std::min(kBlock, req.per_pixel - j0);
-        const uint32_t s0 = req.first + j0;
-        for (uint32_t j = 0; j < n; ++j) r[j] = laine_karras(reverse_bits(s0 + j), g0.seed);
-        float* fb = f + 5 * (size_t)j0;
-        // Film x, y (the pixel centre with one sample a pixel), then lens u, v.
+    constexpr size_t kBlock = 64;
+    uint32_t pix[kBlock], smp[kBlock], gs[kBlock], r[kBlock];
+    float cx[kBlock], cy[kBlock], lx[kBlock], ly[kBlock], u[kBlock];
+    const bool centre = req.spp == 1;
+    size_t p = o_begin / req.per_pixel, last = (size_t)-1;
+    uint32_t j = (uint32_t)(o_begin % req.per_pixel);
+    uint32_t c_pix = 0, c_gs = 0;
+    float c_cx = 0, c_cy = 0, c_lx = 0, c_ly = 0;
+    for (size_t o0 = o_begin; o0 < o_end; o0 += kBlock) {
+        const size_t n = std::min(kBlock, o_end - o0);
+        for (size_t k = 0; k < n; ++k) {  // which pixel and sample each slot is (scalar)
+            if (p != last) {  // the per-pixel values, once for each pixel
+                last = p;
+                uint32_t pixel = req.pixels[p];
+                uint32_t px = pixel % (uint32_t)req.width, py = pixel / (uint32_t)req.width;
+                c_pix = pixel, c_gs = hash3(req.seed, pixel, 0);
+                c_cx = (float)px, c_cy = (float)py;
+                c_lx = std::nextafter((float)(px + 1), 0.0f), c_ly = std::nextafter((float)(py + 1), 0.0f);
+            }
+            pix[k] = c_pix, gs[k] = c_gs;
+            smp[k] = req.first + j;
+            cx[k] = c_cx, cy[k] = c_cy, lx[k] = c_lx, ly[k] = c_ly;
+            if (++j == req.per_pixel) j = 0, ++p;
+        }
+        float* f = film + 5 * o0;
+        for (size_t k = 0; k < n; ++k) r[k] = laine_karras(reverse_bits(smp[k]), gs[k]);
         for (uint32_t d = 0; d < 4; ++d) {
-            if (d >= 2 && req.dims < 4) break;
-            if (d < 2 && req.spp == 1) {
-                for (uint32_t j = 0; j < n; ++j) u[j] = 0.5f;
+            if (d >= 2 && req.dims < 4) {
+                for (size_t k = 0; k < n; ++k) f[5 * k + d] = 0.5f;
+                continue;
+            }
+            if (d < 2 && centre) {
+                for (size_t k = 0; k < n; ++k) u[k] = 0.5f;
             } else {
-                for (uint32_t j = 0; j < n; ++j) u[j] = g0.value(t, r[j], d);
+                for (size_t k = 0; k < n; ++k)
+                    u[k] = to_unit(reverse_bits(laine_karras(reversed_sobol(t, r[k], (int)d), mix32(gs[k] ^ d))));
             }
             if (d == 0)
-                for (uint32_t j = 0; j < n; ++j) fb[5 * j] = place(cx, lx, u[j]);
+                for (size_t k = 0; k < n; ++k) f[5 * k] = place(cx[k], lx[k], u[k]);
             else if (d == 1)
-                for (uint32_t j = 0; j < n; ++j) fb[5 * j + 1] = place(cy, ly, u[j]);
+                for (size_t k = 0; k < n; ++k) f[5 * k + 1] = place(cy[k], ly[k], u[k]);
             else
-                for (uint32_t j = 0; j < n; ++j) fb[5 * j + d] = u[j];
+                for (size_t k = 0; k < n; ++k) f[5 * k + d] = u[k];
         }
-        if (req.dims < 4)
-            for (uint32_t j = 0; j < n; ++j) fb[5 * j + 2] = fb[5 * j + 3] = 0.5f;
-        if (req.dims >= 5) {
-            for (uint32_t j = 0; j < n; ++j) fb[5 * j + 4] = g1.value(t, laine_karras(reverse_bits(s0 + j), g1.seed), 0);
+        if (req.dims >= 5) {  // time: dimension 0 of group 1
+            for (size_t k = 0; k < n; ++k) gs[k] = hash3(req.seed, pix[k], 1);
+            for (size_t k = 0; k < n; ++k) r[k] = laine_karras(reverse_bits(smp[k]), gs[k]);
+            for (size_t k = 0; k < n; ++k)
+                f[5 * k + 4] = to_unit(reverse_bits(laine_karras(reversed_sobol(t, r[k], 0), mix32(gs[k]))));
         } else {
-            for (uint32_t j = 0; j < n; ++j) fb[5 * j + 4] = 0.0f;
+            for (size_t k = 0; k < n; ++k) f[5 * k + 4] = 0.0f;
         }
-        for (uint32_t j = 0; j < n; ++j) {
-            ids[2 * (j0 + j)] = pixel;
-            ids[2 * (j0 + j) + 1] = s0 + j;
-        }
+        uint32_t* id = ids + 2 * o0;
+        for (size_t k = 0; k < n; ++k) id[2 * k] = pix[k], id[2 * k + 1] = smp[k];
     }
 }
 
@@ -71,25 +94,17 @@ void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids) 
     size_t items = (req.pixel_count + chunk - 1) / chunk;
     parallel_for(items, req.threads, [&](size_t item, int) {
         size_t end = std::min(req.pixel_count, (item + 1) * chunk);
+        if (req.kind == SamplerKind::Sobol) {
+            sobol_samples(req, item * chunk * req.per_pixel, end * req.per_pixel, film, ids);
+            return;
+        }
         for (size_t p = item * chunk; p < end; ++p) {
             uint32_t pixel = req.pixels[p];
             uint32_t px = pixel % (uint32_t)req.width, py = pixel / (uint32_t)req.width;
-            // Per-pixel hashes, only those this request uses: with progressive passes a call
-            // may take just one or two samples of each pixel, so these are not negligible.
-            const bool sobol = req.kind == SamplerKind::Sobol;
-            const uint32_t stratum_seed = !sobol && req.spp > 1 ? hash3(req.seed, pixel, 0xffffffffu) : 0;
-            SobolPixel g0, g1;  // film + lens; time
-            if (sobol) g0 = SobolPixel(req.seed, pixel, 0, req.dims >= 4 ? 4 : 2);
-            if (sobol && req.dims >= 5) g1 = SobolPixel(req.seed, pixel, 1, 1);
+            // The stratified sampler, one sample at a time.
+            const uint32_t stratum_seed = req.spp > 1 ? hash3(req.seed, pixel, 0xffffffffu) : 0;
             const float cx = (float)px, cy = (float)py;
             const float lx = std::nextafter((float)(px + 1), 0.0f), ly = std::nextafter((float)(py + 1), 0.0f);
-            // Many samples of a pixel: in blocks, dimension by dimension, loops the compiler
-            // vectorises (about 1.7x faster at 16 a call, slower below 8).
-            if (sobol && req.per_pixel >= 8) {
-                sobol_pixel(req, g0, g1, cx, cy, lx, ly, pixel, film + 5 * p * req.per_pixel,
-                            ids + 2 * p * req.per_pixel);
-                continue;
-            }
             for (uint32_t j = 0; j < req.per_pixel; ++j) {
                 uint32_t s = req.first + j;
                 size_t o = p * req.per_pixel + j;
@@ -99,20 +114,13 @@ void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids) 
                 // closed shutter needs film x, y only); the ones it uses do not change.
                 f[2] = f[3] = 0.5f;
                 f[4] = 0.0f;
-                if (req.kind == SamplerKind::Sobol) {
-                    uint32_t r = g0.reversed_index(s);  // film and lens: one 4-D net
-                    if (req.spp > 1) ox = g0.value(r, 0), oy = g0.value(r, 1);
-                    if (req.dims >= 4) f[2] = g0.value(r, 2), f[3] = g0.value(r, 3);
-                    if (req.dims >= 5) f[4] = g1.value(g1.reversed_index(s), 0);
-                } else {
-                    if (req.spp > 1) {
-                        uint32_t k = permute(s % req.spp, req.spp, stratum_seed);
-                        ox = ((float)(k % nx) + random_value(req.seed, pixel, s, 0)) / (float)nx;
-                        oy = ((float)(k / nx) + random_value(req.seed, pixel, s, 1)) / (float)ny;
-                    }
-                    if (req.dims >= 4) f[2] = random_value(req.seed, pixel, s, 2), f[3] = random_value(req.seed, pixel, s, 3);
-                    if (req.dims >= 5) f[4] = random_value(req.seed, pixel, s, 4);
+                if (req.spp > 1) {
+                    uint32_t k = permute(s % req.spp, req.spp, stratum_seed);
+                    ox = ((float)(k % nx) + random_value(req.seed, pixel, s, 0)) / (float)nx;
+                    oy = ((float)(k / nx) + random_value(req.seed, pixel, s, 1)) / (float)ny;
                 }
+                if (req.dims >= 4) f[2] = random_value(req.seed, pixel, s, 2), f[3] = random_value(req.seed, pixel, s, 3);
+                if (req.dims >= 5) f[4] = random_value(req.seed, pixel, s, 4);
                 f[0] = place(cx, lx, ox);
                 f[1] = place(cy, ly, oy);
                 ids[2 * o] = pixel;

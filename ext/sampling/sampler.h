@@ -147,24 +147,6 @@ inline float sobol_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_
     return SobolGroup(seed, pixel, sample, dim >> 2).value(dim & 3);
 }
 
-// The same values for many samples of one pixel and group: the hashes that depend only on
-// (seed, pixel, group) are computed once.
-struct SobolPixel {
-    uint32_t seed = 0, dim_seed[4] = {0, 0, 0, 0};
-    SobolPixel() = default;
-    // dims: how many of the group's four dimensions will be asked for (their seeds only).
-    SobolPixel(uint32_t seed_, uint32_t pixel, uint32_t group, uint32_t dims = 4) : seed(hash3(seed_, pixel, group)) {
-        for (uint32_t d = 0; d < dims; ++d) dim_seed[d] = mix32(seed ^ d);
-    }
-    uint32_t reversed_index(uint32_t sample) const { return laine_karras(reverse_bits(sample), seed); }
-    float value(uint32_t reversed_index, uint32_t dim) const {
-        return to_unit(reverse_bits(laine_karras(reversed_sobol(reversed_index, (int)dim), dim_seed[dim])));
-    }
-    float value(const SobolTables& t, uint32_t reversed_index, uint32_t dim) const {
-        return to_unit(reverse_bits(laine_karras(reversed_sobol(t, reversed_index, (int)dim), dim_seed[dim])));
-    }
-};
-
 inline float sample_value(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
     return kind == SamplerKind::Sobol ? sobol_value(seed, pixel, sample, dim)
                                       : random_value(seed, pixel, sample, dim);
