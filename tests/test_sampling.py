@@ -213,3 +213,13 @@ def test_dimensions_the_camera_does_not_use_are_left_out_not_changed(core):
         part, _ = core.camera_samples(1, 9, 10, 8, pixels, 0, 8, dims=dims)
         assert np.array_equal(part[:, :dims], full[:, :dims])
         assert (part[:, dims:4] == 0.5).all() and (part[:, 4] == 0).all()
+
+
+@pytest.mark.parametrize("per_pixel", [1, 2, 3, 63, 64, 65, 130])
+def test_camera_samples_agree_for_any_pass_size(core, per_pixel):
+    # The core computes Sobol samples in blocks of 64 across pixels: every block edge.
+    pixels = np.array([0, 7, 1234, 99999, 5, 6], np.uint32)
+    for dims in (2, 4, 5):
+        film, ids = core.camera_samples(1, 5, 400, 256, pixels, 3, per_pixel, dims=dims)
+        want, want_ids = camera_samples_reference(1, 5, 400, 256, pixels, 3, per_pixel)
+        assert np.array_equal(film[:, :dims], want[:, :dims]) and np.array_equal(ids, want_ids)
