@@ -3,7 +3,7 @@
 Every value is u(seed, pixel, sample, dimension) from sampling/sequences.py (numpy) and
 ext/sampling/sampler.h (C++), the same pure function, so sample (pixel, s) is the same
 whatever batch, pass, tile or thread computes it. The camera dimensions of a batch are made
-by the core (`_core.camera_samples`, many threads, GIL released: in numpy the Owen-scrambled
+by the core (`_core.camera_samples`, vectorised, GIL released: in numpy the Owen-scrambled
 Sobol costs about 0.75 s per million samples, more than tracing them);
 `camera_samples_reference` below is the numpy definition it is tested against.
 
