@@ -357,7 +357,9 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
             if not args.quiet:
                 secs = time.perf_counter() - t0
                 mrays = result.ray_count / 1e6
-                print(f"{name}: {result.width}x{result.height}, {result.spp} spp, {mrays:.2f} M rays, "
+                taken = float(result.layers["samples"].mean()) if "samples" in result.layers else result.spp
+                spp = f"{result.spp} spp" if taken == result.spp else f"{result.spp} spp at most, {taken:.1f} on average"
+                print(f"{name}: {result.width}x{result.height}, {spp}, {mrays:.2f} M rays, "
                       f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s")
         writer.write(name, result.image, meta, closing_line, layers=result.layers, **tone)
     return 0

@@ -102,11 +102,21 @@ struct SobolTables {
     }
 };
 
-inline uint32_t reversed_sobol(uint32_t reversed_index, int dim) {
+inline const SobolTables& sobol_tables() {
     static const SobolTables tables;
+    return tables;
+}
+
+// With the tables at hand (a loop over many samples fetches them once, which lets the
+// compiler vectorise it: the lookups become gathers).
+inline uint32_t reversed_sobol(const SobolTables& tables, uint32_t reversed_index, int dim) {
     const auto& t = tables.rev[dim];
     uint32_t r = reversed_index;
     return t[0][r & 0xff] ^ t[1][(r >> 8) & 0xff] ^ t[2][(r >> 16) & 0xff] ^ t[3][r >> 24];
+}
+
+inline uint32_t reversed_sobol(uint32_t reversed_index, int dim) {
+    return reversed_sobol(sobol_tables(), reversed_index, dim);
 }
 
 // 24 random bits to a float in [0, 1): exact in float, never 1.
@@ -136,21 +146,6 @@ struct SobolGroup {
 inline float sobol_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
     return SobolGroup(seed, pixel, sample, dim >> 2).value(dim & 3);
 }
-
-// The same values for many samples of one pixel and group: the hashes that depend only on
-// (seed, pixel, group) are computed once.
-struct SobolPixel {
-    uint32_t seed = 0, dim_seed[4] = {0, 0, 0, 0};
-    SobolPixel() = default;
-    // dims: how many of the group's four dimensions will be asked for (their seeds only).
-    SobolPixel(uint32_t seed_, uint32_t pixel, uint32_t group, uint32_t dims = 4) : seed(hash3(seed_, pixel, group)) {
-        for (uint32_t d = 0; d < dims; ++d) dim_seed[d] = mix32(seed ^ d);
-    }
-    uint32_t reversed_index(uint32_t sample) const { return laine_karras(reverse_bits(sample), seed); }
-    float value(uint32_t reversed_index, uint32_t dim) const {
-        return to_unit(reverse_bits(laine_karras(reversed_sobol(reversed_index, (int)dim), dim_seed[dim])));
-    }
-};
 
 inline float sample_value(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
     return kind == SamplerKind::Sobol ? sobol_value(seed, pixel, sample, dim)
