@@ -24,7 +24,7 @@ void load_packet(RTCRay16& p, int* valid, const Ray* rays, size_t m) {
             valid[i] = 0;
         }
         p.tnear[i] = 0.0f;
-        p.time[i] = 0.0f;
+        p.time[i] = i < m ? rays[i].time : 0.0f;
         p.mask[i] = 0xffffffffu;
         p.id[i] = (unsigned)i;
         p.flags[i] = 0;

@@ -13,6 +13,8 @@ namespace rt {
 struct Ray {
     Vec3 o, d;        // d unit length
     double tmax;      // farthest t that counts
+    float time = 0;   // the sample's time within the shutter (motion blur); secondary and
+                      // shadow rays carry their parent's
 };
 
 struct Hit {

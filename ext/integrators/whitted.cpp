@@ -191,7 +191,7 @@ void trace_transparent_shadows(const Scene& scene, Worker& wk, size_t ns) {
             Vec3 o = s.p + r.d * eps;
             double left = r.tmax - h.t - eps;
             if (!(left > 0)) continue;
-            wk.pass_rays[kept] = {o, r.d, left};
+            wk.pass_rays[kept] = {o, r.d, left, r.time};
             wk.pass_index[kept] = k;
             ++kept;
         }
@@ -260,6 +260,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
             if (aov_out) write_miss_aov(aov_out + kAovFloats * (begin + i));
             Ray r;
             if (!camera.generate(f[0], f[1], lu, lv, r)) continue;  // outside a fisheye's circle
+            r.time = samples.stride >= 5 ? f[4] : 0.0f;
             wk.rays.push() = r;
             PathState& ps = wk.state.push();
             ps = {{1, 1, 1}, (uint32_t)i, 0.0, {}};
@@ -329,7 +330,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                             sample_pair(settings.sampler, settings.seed, pixel, index, dim, u1, u2);
                             ConeSample c = sample_sphere_cone(to, dist, light.radius, u1, u2);
                             if (dot(ns, c.dir) <= 0) continue;
-                            wk.shadow_rays.push() = {origin, c.dir, c.dist * (1.0 - 1e-7)};
+                            wk.shadow_rays.push() = {origin, c.dir, c.dist * (1.0 - 1e-7), ray.time};
                             wk.shadow.push() = {point, li, dist, 1.0 / light.samples};
                         }
                         continue;
@@ -337,7 +338,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     Vec3 l = to / dist;
                     if (dot(ns, l) <= 0) continue;
                     // Stop just short of the light, which is not geometry but must not be passed.
-                    wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7)};
+                    wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7), ray.time};
                     wk.shadow.push() = {point, li, dist, 1.0};
                 }
                 if (depth >= settings.max_depth || wk.next_rays.size + 2 > room) continue;
@@ -366,7 +367,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                         mirror += mat.transmit * F;
                         Vec3 tt = tp * mat.transmit * (1.0 - F);
                         if (max_component(tt) >= settings.min_throughput) {
-                            wk.next_rays.push() = {s.p - s.ng * eps, t_dir, INFINITY};
+                            wk.next_rays.push() = {s.p - s.ng * eps, t_dir, INFINITY, ray.time};
                             PathState& ps = wk.next_state.push();
                             ps = {tt, st.sample, cone, after};
                         }
@@ -380,7 +381,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                         Vec3 r = normalize(reflect(ray.d, ns));
                         // A shading normal can mirror a ray below the real surface; use the face.
                         if (dot(r, s.ng) <= 0) r = normalize(reflect(ray.d, s.ng));
-                        wk.next_rays.push() = {origin, r, INFINITY};
+                        wk.next_rays.push() = {origin, r, INFINITY, ray.time};
                         PathState& ps = wk.next_state.push();
                         ps = {tr, st.sample, cone, st.media};
                     }
