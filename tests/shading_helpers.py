@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from matrices import S as scale, T as translate  # noqa: F401  (re-exported for the shading tests)
 from raytracer import _core
 
 
@@ -36,16 +37,6 @@ def render_one(scene, eye, view, up=(0, 1, 0), background=(1, 1, 1), max_depth=3
     xy = np.array([[0.5, 0.5]] if film is None else film, np.float32)
     radiance, _ = _core.render_whitted(scene, cam, xy, opts)
     return radiance
-
-
-def translate(x, y, z):
-    m = np.eye(4)
-    m[:3, 3] = (x, y, z)
-    return m
-
-
-def scale(x, y, z):
-    return np.diag([x, y, z, 1.0])
 
 
 def rotate_y(degrees):
