@@ -45,6 +45,14 @@ std::vector<Affine> affines(const Array<double>& m) {
     return out;
 }
 
+// Optional matrices at shutter close, one per matrix at open (None: nothing moves).
+std::vector<Affine> end_affines(py::object m, size_t n) {
+    if (m.is_none()) return {};
+    auto out = affines(py::cast<Array<double>>(m));
+    if (out.size() != n) throw py::value_error("end_matrices and matrices differ in length");
+    return out;
+}
+
 Camera camera_from(py::dict c) {
     Camera cam = Camera::look(vec3(c["eye"].cast<std::vector<double>>(), "eye"),
                               vec3(c["view"].cast<std::vector<double>>(), "view"),
@@ -219,8 +227,9 @@ PYBIND11_MODULE(_core, mod) {
         .def(py::init<>())
         .def("add_shapes",
              [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats,
-                py::object params_obj) {
+                py::object params_obj, py::object end_matrices) {
                  auto xf = affines(matrices);
+                 auto xf_end = end_affines(end_matrices, xf.size());
                  if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
                      throw py::value_error("kinds, matrices and materials differ in length");
                  Array<double> params;
@@ -237,16 +246,20 @@ PYBIND11_MODULE(_core, mod) {
                      if ((size_t)shape_param_count((ShapeKind)k) > width)
                          throw py::value_error("shape kind " + std::to_string(k) + " needs " +
                                                std::to_string(shape_param_count((ShapeKind)k)) + " params a row");
-                     s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], width ? params.data() + i * width : nullptr);
+                     s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], width ? params.data() + i * width : nullptr,
+                                    xf_end.empty() ? nullptr : &xf_end[i]);
                  }
              },
              py::arg("kinds"), py::arg("matrices"), py::arg("materials"), py::arg("params") = py::none(),
+             py::arg("end_matrices") = py::none(),
              "Analytic shapes; params (N, P) float64 carries a torus's tube radius (column 0) or a quadric's "
-             "a..j and clip box min, max (16 columns)")
+             "a..j and clip box min, max (16 columns); end_matrices, if given, are the world matrices at "
+             "shutter close (motion blur; a row equal to its matrix is static)")
         .def("add_csg",
              [](Scene& s, const Array<int32_t>& nodes, int root, const Array<int32_t>& leaf_kinds,
                 const Array<double>& leaf_matrices, const Array<int32_t>& leaf_materials,
-                const Array<double>& leaf_params, py::list leaf_meshes, const Array<double>& matrices) {
+                const Array<double>& leaf_params, py::list leaf_meshes, const Array<double>& matrices,
+                py::object end_matrices) {
                  auto tree = std::make_unique<CsgTree>();
                  if (nodes.ndim() != 2 || nodes.shape(1) != 3) throw py::value_error("nodes must have shape (K, 3)");
                  for (py::ssize_t i = 0; i < nodes.shape(0); ++i) {
@@ -275,25 +288,31 @@ PYBIND11_MODULE(_core, mod) {
                      tree->leaves.push_back(std::move(leaf));
                  }
                  auto xf = affines(matrices);
+                 auto xf_end = end_affines(end_matrices, xf.size());
                  uint32_t id;
                  {
                      py::gil_scoped_release nogil;   // builds the leaves' mesh BVHs
                      id = s.add_csg(std::move(tree));
                  }
-                 for (const Affine& a : xf) s.add_csg_instance(id, a);
+                 for (size_t i = 0; i < xf.size(); ++i) s.add_csg_instance(id, xf[i], xf_end.empty() ? nullptr : &xf_end[i]);
              },
              py::arg("nodes"), py::arg("root"), py::arg("leaf_kinds"), py::arg("leaf_matrices"),
              py::arg("leaf_materials"), py::arg("leaf_params"), py::arg("leaf_meshes"), py::arg("matrices"),
+             py::arg("end_matrices") = py::none(),
              "One CSG solid placed at each of `matrices`. nodes rows are (op, a, b): op -1 a leaf (a = leaf "
              "index), 0 union, 1 intersection, 2 difference of nodes a and b. Leaf kind -1 is a mesh (from "
              "leaf_meshes); leaf_matrices take each leaf into the solid's frame")
         .def("add_mesh_instances",
-             [](Scene& s, std::shared_ptr<MeshShape> mesh, const Array<double>& matrices, const Array<int32_t>& mats) {
+             [](Scene& s, std::shared_ptr<MeshShape> mesh, const Array<double>& matrices, const Array<int32_t>& mats,
+                py::object end_matrices) {
                  auto xf = affines(matrices);
+                 auto xf_end = end_affines(end_matrices, xf.size());
                  if ((size_t)mats.size() != xf.size()) throw py::value_error("matrices and materials differ in length");
-                 for (size_t i = 0; i < xf.size(); ++i) s.add_mesh_instance(mesh, xf[i], mats.data()[i]);
+                 for (size_t i = 0; i < xf.size(); ++i)
+                     s.add_mesh_instance(mesh, xf[i], mats.data()[i], xf_end.empty() ? nullptr : &xf_end[i]);
              },
-             py::arg("mesh"), py::arg("matrices"), py::arg("materials"))
+             py::arg("mesh"), py::arg("matrices"), py::arg("materials"), py::arg("end_matrices") = py::none(),
+             "Instances of a mesh; end_matrices as in add_shapes (motion-blurred Embree instances)")
         .def("set_materials",
              [](Scene& s, const Array<double>& rows) {
                  // The classic 10 columns (kd ks shininess reflect) or the full row; missing
@@ -352,6 +371,7 @@ PYBIND11_MODULE(_core, mod) {
         }, "Build the BVH over everything added")
         .def_property_readonly("analytic_count", &Scene::analytic_count)
         .def_property_readonly("instance_count", &Scene::instance_count)
+        .def_property_readonly("moving_count", &Scene::moving_count)
         .def("intersect",
              [](Scene& s, const Array<double>& origins, const Array<double>& directions) {
                  if (origins.ndim() != 2 || origins.shape(1) != 3 || directions.ndim() != 2 ||
@@ -390,16 +410,22 @@ PYBIND11_MODULE(_core, mod) {
              "Closest hits along rays (directions are normalised): t, geometric normal facing the ray, "
              "material index; t = inf and material -1 where nothing is hit")
         .def("surface_info",
-             [](Scene& s, const Array<double>& origins, const Array<double>& directions) {
+             [](Scene& s, const Array<double>& origins, const Array<double>& directions, py::object time) {
                  if (origins.ndim() != 2 || origins.shape(1) != 3 || directions.ndim() != 2 ||
                      directions.shape(1) != 3 || origins.shape(0) != directions.shape(0))
                      throw py::value_error("origins and directions must both have shape (N, 3)");
                  size_t n = (size_t)origins.shape(0);
+                 // One time for every ray, or one each: the shutter fraction in [0, 1].
+                 Array<float> times = py::cast<Array<float>>(time);
+                 if (times.ndim() > 1 || (times.ndim() == 1 && (size_t)times.size() != n))
+                     throw py::value_error("time must be a number or have shape (N,)");
                  std::vector<Ray> rays(n);
                  for (size_t i = 0; i < n; ++i) {
                      const double* o = origins.data() + 3 * i;
                      const double* d = directions.data() + 3 * i;
-                     rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY};
+                     float tm = times.data()[times.ndim() == 1 ? i : 0];
+                     if (!(tm >= 0 && tm <= 1)) throw py::value_error("time must be within [0, 1]");
+                     rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY, tm};
                  }
                  std::vector<Hit> hits(n);
                  {
@@ -434,8 +460,9 @@ PYBIND11_MODULE(_core, mod) {
                  d["dpdv"] = dpdv; d["p_obj"] = pobj; d["material"] = material; d["front"] = front;
                  return d;
              },
-             py::arg("origins"), py::arg("directions"),
-             "Everything shading sees at the closest hit along each ray, as a dict of arrays: t, p, "
+             py::arg("origins"), py::arg("directions"), py::arg("time") = 0.0,
+             "Everything shading sees at the closest hit along each ray at shutter fraction `time` (a number "
+             "or one a ray, in [0, 1]), as a dict of arrays: t, p, "
              "ng (facing the ray), ns, uv, dpdu, dpdv, p_obj, material, front (arrived from outside); "
              "t = inf, material -1 and NaNs where nothing is hit");
 

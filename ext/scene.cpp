@@ -48,7 +48,20 @@ Scene::~Scene() {
     if (scene_) rtcReleaseScene(scene_);
 }
 
-void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, const double* params) {
+// A Motion for a primitive that moves; -1 (and nothing stored) for one that does not, so
+// static scenes carry no motion data at all.
+int32_t Scene::add_motion(std::vector<Motion>& to, const Affine& w, const Affine* at_close, const Vec3& pivot) {
+    if (!at_close) return -1;
+    bool same = true;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) same = same && w.m[i][j] == at_close->m[i][j];
+    if (same) return -1;
+    to.emplace_back(w, *at_close, pivot);
+    return (int32_t)to.size() - 1;
+}
+
+void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, const double* params,
+                         const Affine* at_close) {
     if (committed_) throw std::logic_error("scene already committed");
     AnalyticPrim p{kind, material, w, w.inverse(), (uint32_t)analytic_.params.size()};
     int k = shape_param_count(kind);
@@ -57,6 +70,8 @@ void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, cons
         analytic_.params.insert(analytic_.params.end(), params, params + k);
     }
     analytic_.prims.push_back(p);
+    AnalyticPrim& added = analytic_.prims.back();   // its params are in: its centre is known
+    added.motion = add_motion(analytic_.motions, w, at_close, object_centre(analytic_, added));
 }
 
 uint32_t Scene::add_csg(std::unique_ptr<CsgTree> tree) {
@@ -66,15 +81,20 @@ uint32_t Scene::add_csg(std::unique_ptr<CsgTree> tree) {
     return (uint32_t)analytic_.csg.size() - 1;
 }
 
-void Scene::add_csg_instance(uint32_t tree, const Affine& w) {
+void Scene::add_csg_instance(uint32_t tree, const Affine& w, const Affine* at_close) {
     if (committed_) throw std::logic_error("scene already committed");
     if (tree >= analytic_.csg.size()) throw std::invalid_argument("no such CSG tree");
     analytic_.prims.push_back({ShapeKind::Csg, 0, w, w.inverse(), tree});
+    AnalyticPrim& added = analytic_.prims.back();
+    added.motion = add_motion(analytic_.motions, w, at_close, object_centre(analytic_, added));
 }
 
-void Scene::add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& w, int32_t material) {
+void Scene::add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& w, int32_t material,
+                              const Affine* at_close) {
     if (committed_) throw std::logic_error("scene already committed");
     instances_.push_back({std::move(shape), material, w, w.inverse()});
+    const Bounds3& b = instances_.back().shape->mesh().bounds;
+    instances_.back().motion = add_motion(instance_motions_, w, at_close, (b.lo + b.hi) * 0.5);
 }
 
 void Scene::commit() {
@@ -89,11 +109,21 @@ void Scene::commit() {
         const MeshInstance& inst = instances_[i];
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
         rtcSetGeometryInstancedScene(g, inst.shape->bvh());
-        float xf[12];  // row-major 3x4
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 4; ++c) xf[r * 4 + c] = (float)inst.world_from_object.m[r][c];
-        // Embree's FLOAT3X4_ROW_MAJOR wants the 3x4 matrix row by row.
-        rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xf);
+        if (inst.motion >= 0) {
+            // A motion-blurred instance: two time steps (shutter open and close), which
+            // Embree interpolates as motion/motion.h does for analytic shapes.
+            const Motion& mo = instance_motions_[inst.motion];
+            rtcSetGeometryTimeStepCount(g, 2);
+            RTCQuaternionDecomposition q0 = to_embree(mo.open), q1 = to_embree(mo.close);
+            rtcSetGeometryTransformQuaternion(g, 0, &q0);
+            rtcSetGeometryTransformQuaternion(g, 1, &q1);
+        } else {
+            float xf[12];  // row-major 3x4
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 4; ++c) xf[r * 4 + c] = (float)inst.world_from_object.m[r][c];
+            // Embree's FLOAT3X4_ROW_MAJOR wants the 3x4 matrix row by row.
+            rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, xf);
+        }
         rtcCommitGeometry(g);
         unsigned id = rtcAttachGeometry(scene_, g);
         rtcReleaseGeometry(g);
@@ -187,13 +217,13 @@ Affine compose(const Affine& a, const Affine& b) {
 
 // A CSG hit: the leaf's material and parameterisation, the result's outward normal
 // (h.ng, already flipped on subtracted surfaces) as the geometric normal.
-void Scene::csg_surface(const AnalyticPrim& prim, const Hit& h, SurfaceHit& s) const {
+void Scene::csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit& h, SurfaceHit& s) const {
     const CsgTree& tree = *analytic_.csg[prim.data];
     uint32_t code = (uint32_t)h.u;
     const CsgLeaf& leaf = tree.leaves[code / 2];
     bool flipped = code & 1;
-    Affine world_from_leaf = compose(prim.world_from_object, leaf.csg_from_leaf);
-    Affine leaf_from_world = compose(leaf.leaf_from_csg, prim.object_from_world);
+    Affine world_from_leaf = compose(f.world_from_object, leaf.csg_from_leaf);
+    Affine leaf_from_world = compose(leaf.leaf_from_csg, f.object_from_world);
     s.material = leaf.material;
     s.ng = normalize(h.ng);
     Vec3 outward_leaf = flipped ? -s.ng : s.ng;   // the leaf's own outward side
@@ -223,23 +253,30 @@ SurfaceHit Scene::surface(const Ray& r, const Hit& h) const {
         const MeshInstance& inst = instances_[instance_of_geom_[h.inst_id]];
         s.material = inst.material;
         s.solid = (int32_t)(analytic_.prims.size() + (size_t)instance_of_geom_[h.inst_id]);
-        s.ng = normalize(inst.object_from_world.transposed_vector(h.ng));
+        PrimFrame f{inst.world_from_object, inst.object_from_world};
+        if (inst.motion >= 0) {
+            f.world_from_object = instance_motions_[inst.motion].at(r.time);
+            f.object_from_world = f.world_from_object.inverse();
+        }
+        s.ng = normalize(f.object_from_world.transposed_vector(h.ng));
         s.ns = s.ng;
-        mesh_surface(inst.shape->mesh(), h.prim_id, h.u, h.v, inst.world_from_object, inst.object_from_world, s);
+        mesh_surface(inst.shape->mesh(), h.prim_id, h.u, h.v, f.world_from_object, f.object_from_world, s);
     } else {
         const AnalyticPrim& prim = analytic_.prims[h.prim_id];
         s.solid = (int32_t)h.prim_id;
+        // Where the primitive is at the ray's time, as its intersection callback saw it.
+        PrimFrame f = frame_at(analytic_, prim, r.time);
         if (prim.kind == ShapeKind::Csg) {
-            csg_surface(prim, h, s);
+            csg_surface(prim, f, h, s);
         } else {
             s.material = prim.material;
             s.ng = normalize(h.ng);
             s.ns = s.ng;
-            s.p_obj = prim.object_from_world.point(s.p);
-            Vec3 n_obj = prim.world_from_object.transposed_vector(s.ng);
+            s.p_obj = f.object_from_world.point(s.p);
+            Vec3 n_obj = f.world_from_object.transposed_vector(s.ng);
             surface_params(prim.kind, analytic_.params_of(prim), s.p_obj, n_obj, s.u, s.v, s.dpdu, s.dpdv);
-            s.dpdu = prim.world_from_object.vector(s.dpdu);
-            s.dpdv = prim.world_from_object.vector(s.dpdv);
+            s.dpdu = f.world_from_object.vector(s.dpdu);
+            s.dpdv = f.world_from_object.vector(s.dpdv);
         }
     }
     // Face the viewer: classic shading uses the side the ray arrives on. Shapes report

@@ -20,7 +20,8 @@ namespace rt {
 struct MeshInstance {
     std::shared_ptr<MeshShape> shape;
     int32_t material;
-    Affine world_from_object, object_from_world;
+    Affine world_from_object, object_from_world;   // at shutter open
+    int32_t motion = -1;   // index in Scene's instance motions, or -1: static
 };
 
 // What a ray hit, in world space, ready for shading.
@@ -48,12 +49,15 @@ public:
     Scene& operator=(const Scene&) = delete;
 
     // params: shape_param_count(kind) doubles (torus radius, quadric coefficients), or null.
+    // at_close: the transform at shutter close for a moving primitive (motion/motion.h), or
+    // null; one equal to world_from_object is static too.
     void add_analytic(ShapeKind kind, const Affine& world_from_object, int32_t material,
-                      const double* params = nullptr);
+                      const double* params = nullptr, const Affine* at_close = nullptr);
     // A CSG solid, placed by add_csg_instance (as often as the DAG reaches it); returns its id.
     uint32_t add_csg(std::unique_ptr<CsgTree> tree);
-    void add_csg_instance(uint32_t tree, const Affine& world_from_object);
-    void add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& world_from_object, int32_t material);
+    void add_csg_instance(uint32_t tree, const Affine& world_from_object, const Affine* at_close = nullptr);
+    void add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& world_from_object, int32_t material,
+                           const Affine* at_close = nullptr);
     void commit();
 
     std::vector<Material> materials;
@@ -63,14 +67,18 @@ public:
     RTCScene handle() const { return scene_; }
     size_t analytic_count() const { return analytic_.prims.size(); }
     size_t instance_count() const { return instances_.size(); }
-    // Turns an Embree hit of ray r into a world-space surface point.
+    size_t moving_count() const { return analytic_.motions.size() + instance_motions_.size(); }
+    // Turns an Embree hit of ray r into a world-space surface point (moving primitives
+    // where they are at r.time).
     SurfaceHit surface(const Ray& r, const Hit& h) const;
 
 private:
-    void csg_surface(const AnalyticPrim& prim, const Hit& h, SurfaceHit& s) const;
+    void csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit& h, SurfaceHit& s) const;
+    int32_t add_motion(std::vector<Motion>& to, const Affine& at_open, const Affine* at_close, const Vec3& pivot);
     RTCScene scene_ = nullptr;
     AnalyticSet analytic_;
     std::vector<MeshInstance> instances_;
+    std::vector<Motion> instance_motions_;
     unsigned analytic_geom_id_ = RTC_INVALID_GEOMETRY_ID;
     std::vector<int32_t> instance_of_geom_;  // top-level geomID -> index in instances_, or -1
     bool committed_ = false;

@@ -158,17 +158,27 @@ def build_core_scene(job: RenderJob) -> "_core.Scene":
     flat = job.flat
     scene = _core.Scene()
     if len(flat.shape_kinds):
-        scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials, flat.shape_params)
-    for c in flat.csg_groups:
+        scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials, flat.shape_params,
+                         flat.shape_end_matrices)
+    for i, c in enumerate(flat.csg_groups):
+        end = flat.csg_end_matrices[i] if i < len(flat.csg_end_matrices) else None
         scene.add_csg(c.nodes, c.root, c.leaf_kinds, c.leaf_matrices, c.leaf_materials, c.leaf_params,
-                      c.leaf_meshes, c.matrices)
+                      c.leaf_meshes, c.matrices, end)
     for g in flat.mesh_groups:
-        scene.add_mesh_instances(g.mesh, g.matrices, g.materials)
+        scene.add_mesh_instances(g.mesh, g.matrices, g.materials, g.end_matrices)
     rows, textures = material_table(flat.materials)
     scene.set_materials(rows)
     scene.set_textures([t.as_core() for t in textures])
     scene.set_lights(np.array([l.row() for l in job.lights], dtype=np.float64).reshape(-1, 11))
     return scene
+
+
+def core_shutter(shutter: tuple[float, float]) -> tuple[float, float]:
+    """The one place the shutter becomes the core's time: rays carry the fraction of the
+    shutter interval elapsed, 0 at open and 1 at close, which is what Embree's RTCRay.time
+    and the core's motion (ext/motion/motion.h) take. Node motion (n:motion) spans the whole
+    shutter, so its open and close values say only whether it is open (close > open)."""
+    return (0.0, 1.0) if shutter[1] > shutter[0] else (0.0, 0.0)
 
 
 def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler) -> dict:
@@ -209,7 +219,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     # The helper thread makes samples while the core traces on every core: a quarter of
     # the threads (one on a small machine) keeps it ahead without crowding the tracer.
     sampler_threads = max(1, (s.threads or _core.default_threads()) // 4)
-    sampler = CameraSampler(width, spp, r.seed, r.sampler, r.shutter, sampler_threads,
+    sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter), sampler_threads,
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
     options = core_options(job, r, s.threads, sampler)
     margin = filter_margin(r.filter)

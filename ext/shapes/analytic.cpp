@@ -90,13 +90,22 @@ void shape_object_bounds(ShapeKind kind, const double* q, Vec3& lo, Vec3& hi) {
 
 namespace {
 
+// The object box a primitive's world bounds come from.
+void object_box(const AnalyticSet& set, const AnalyticPrim& p, Vec3& lo, Vec3& hi) {
+    if (p.kind == ShapeKind::Csg) {
+        lo = set.csg[p.data]->bounds.lo;
+        hi = set.csg[p.data]->bounds.hi;
+    } else {
+        shape_object_bounds(p.kind, set.params_of(p), lo, hi);
+    }
+}
+
 // World bounds, exact for the round shapes under any affine map (the box of the 8
 // transformed corners of their object box is up to sqrt(3) times wider once rotated, and
 // every ray through the excess costs a callback). With w = A p + t, a unit circle in the
 // xz-plane spans sqrt(A_i0^2 + A_i2^2) about its centre along world axis i, a unit sphere
 // |row i of A|.
-Bounds3 world_bounds(const AnalyticSet& set, const AnalyticPrim& p) {
-    const Affine& a = p.world_from_object;
+Bounds3 world_bounds(const AnalyticSet& set, const AnalyticPrim& p, const Affine& a) {
     Vec3 t(a.m[0][3], a.m[1][3], a.m[2][3]);
     auto circle = [&](int i) { return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][2] * a.m[i][2]); };
     auto sphere = [&](int i) { return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][1] * a.m[i][1] + a.m[i][2] * a.m[i][2]); };
@@ -123,18 +132,48 @@ Bounds3 world_bounds(const AnalyticSet& set, const AnalyticPrim& p) {
         default: break;
     }
     Vec3 lo, hi;
-    if (p.kind == ShapeKind::Csg) {
-        lo = set.csg[p.data]->bounds.lo;
-        hi = set.csg[p.data]->bounds.hi;
-    } else {
-        shape_object_bounds(p.kind, set.params_of(p), lo, hi);
-    }
+    object_box(set, p, lo, hi);
     return transform_bounds(a, lo, hi);
+}
+
+// A moving primitive gets one static box holding it over the whole shutter (the BVH is
+// not a motion BVH, so static scenes trace as before). With motion/motion.h's M(u), a point p of the
+// object box is at T(u) + R(u) (S(u) p + shift(u)): without rotation that is affine in u, so the
+// boxes at the two ends hold it. With rotation, the boxes at kSteps + 1 evenly spaced
+// fractions are united, and over a step of angle a the point strays at most 2 a |S(u) p + shift(u)|
+// from the segment between its two ends (R(u) x - R(u_i) x is at most a |x| long), so the
+// union is padded by that. |S(u) p + shift(u)| is convex in u and p: its most is at a box corner at
+// an end of the shutter.
+Bounds3 moving_bounds(const AnalyticSet& set, const AnalyticPrim& p) {
+    constexpr int kSteps = 64;
+    const Motion& mo = set.motions[p.motion];
+    int steps = mo.angle > 0 ? kSteps : 1;
+    Bounds3 b;
+    for (int k = 0; k <= steps; ++k) {
+        Bounds3 bk = world_bounds(set, p, mo.at((double)k / steps));
+        b.extend(bk.lo);
+        b.extend(bk.hi);
+    }
+    if (mo.angle > 0) {
+        Vec3 lo, hi;
+        object_box(set, p, lo, hi);
+        double reach = 0;
+        for (const Decomposition* d : {&mo.open, &mo.close})
+            for (int i = 0; i < 8; ++i) {
+                Vec3 c((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
+                reach = std::max(reach, length(d->scaled(c)));
+            }
+        double pad = 2 * (mo.angle / steps) * reach;
+        b.lo = b.lo - Vec3(pad, pad, pad);
+        b.hi = b.hi + Vec3(pad, pad, pad);
+    }
+    return b;
 }
 
 void bounds_fn(const RTCBoundsFunctionArguments* args) {
     auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
-    Bounds3 b = world_bounds(set, set.prims[args->primID]);
+    const AnalyticPrim& prim = set.prims[args->primID];
+    Bounds3 b = prim.motion < 0 ? world_bounds(set, prim, prim.world_from_object) : moving_bounds(set, prim);
     // Widen by a relative margin so float rounding never clips a hit off the box.
     double pad = 1e-6 * std::max(max_abs(b.lo), max_abs(b.hi));
     args->bounds_o->lower_x = (float)(b.lo.x - pad);
@@ -145,12 +184,13 @@ void bounds_fn(const RTCBoundsFunctionArguments* args) {
     args->bounds_o->upper_z = (float)(b.hi.z + pad);
 }
 
-// Ray of lane i of an N-wide Embree ray block, moved into the primitive's object frame.
-inline void object_ray(const AnalyticPrim& p, RTCRayN* ray, unsigned N, unsigned i, Vec3& o, Vec3& d) {
+// Ray of lane i of an N-wide Embree ray block, moved into the primitive's object frame
+// (a moving primitive's at the ray's time).
+inline void object_ray(const Affine& object_from_world, RTCRayN* ray, unsigned N, unsigned i, Vec3& o, Vec3& d) {
     Vec3 ow(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
     Vec3 dw(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
-    o = p.object_from_world.point(ow);
-    d = p.object_from_world.vector(dw);
+    o = object_from_world.point(ow);
+    d = object_from_world.vector(dw);
 }
 
 // A CSG hit's part rides in the hit's u and v (unused by analytic shapes) as exact
@@ -165,12 +205,16 @@ void intersect_fn(const RTCIntersectFunctionNArguments* args) {
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
         Vec3 o, d, n;
-        object_ray(p, ray, args->N, i, o, d);
+        // A static primitive's inverse is stored; a moving one's is made for the ray's time.
+        Affine moved;
+        const Affine* inv = &p.object_from_world;
+        if (p.motion >= 0) inv = &(moved = set.motions[p.motion].at(RTCRayN_time(ray, args->N, i)).inverse());
+        object_ray(*inv, ray, args->N, i, o, d);
         double t;
         SubHit sub;
         if (!intersect_prim(set, p, o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), t, n, sub))
             continue;
-        Vec3 nw = world_normal(p, n);
+        Vec3 nw = world_normal(*inv, n);
         RTCRayN_tfar(ray, args->N, i) = (float)t;
         RTCHitN_Ng_x(hit, args->N, i) = (float)nw.x;
         RTCHitN_Ng_y(hit, args->N, i) = (float)nw.y;
@@ -189,7 +233,11 @@ void occluded_fn(const RTCOccludedFunctionNArguments* args) {
     for (unsigned i = 0; i < args->N; ++i) {
         if (args->valid[i] != -1) continue;
         Vec3 o, d, n;
-        object_ray(p, args->ray, args->N, i, o, d);
+        // A static primitive's inverse is stored; a moving one's is made for the ray's time.
+        Affine moved;
+        const Affine* inv = &p.object_from_world;
+        if (p.motion >= 0) inv = &(moved = set.motions[p.motion].at(RTCRayN_time(args->ray, args->N, i)).inverse());
+        object_ray(*inv, args->ray, args->N, i, o, d);
         double t;
         SubHit sub;
         if (intersect_prim(set, p, o, d, RTCRayN_tnear(args->ray, args->N, i), RTCRayN_tfar(args->ray, args->N, i), t,
@@ -199,6 +247,12 @@ void occluded_fn(const RTCOccludedFunctionNArguments* args) {
 }
 
 }  // namespace
+
+Vec3 object_centre(const AnalyticSet& set, const AnalyticPrim& prim) {
+    Vec3 lo, hi;
+    object_box(set, prim, lo, hi);
+    return (lo + hi) * 0.5;
+}
 
 RTCGeometry make_analytic_geometry(RTCDevice device, const AnalyticSet& set) {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "math.h"
+#include "motion/motion.h"
 
 namespace rt {
 
@@ -32,6 +33,7 @@ struct AnalyticPrim {
     Affine world_from_object;
     Affine object_from_world;
     uint32_t data = 0;   // offset of its parameters in AnalyticSet::params, or its CSG tree
+    int32_t motion = -1; // its Motion in AnalyticSet::motions, or -1: static (the two above hold)
 };
 
 struct CsgTree;
@@ -43,6 +45,7 @@ struct AnalyticSet {
     std::vector<AnalyticPrim> prims;
     std::vector<double> params;
     std::vector<std::unique_ptr<CsgTree>> csg;
+    std::vector<Motion> motions;   // of the moving primitives only
     const double* params_of(const AnalyticPrim& p) const { return params.empty() ? nullptr : &params[p.data]; }
 };
 
@@ -65,9 +68,22 @@ void surface_params(ShapeKind kind, const double* params, const Vec3& p_obj, con
 // Object-space bounds of a simple kind (the plane's: kPlaneExtent square, see plane.h).
 void shape_object_bounds(ShapeKind kind, const double* params, Vec3& lo, Vec3& hi);
 
+// The centre of a primitive's object-space bounds: what a moving one turns about.
+Vec3 object_centre(const AnalyticSet& set, const AnalyticPrim& prim);
+
+// A primitive's transforms at shutter fraction `time` (a static one's are fixed).
+struct PrimFrame {
+    Affine world_from_object, object_from_world;
+};
+inline PrimFrame frame_at(const AnalyticSet& set, const AnalyticPrim& prim, float time) {
+    if (prim.motion < 0) return {prim.world_from_object, prim.object_from_world};
+    Affine w = set.motions[prim.motion].at(time);
+    return {w, w.inverse()};
+}
+
 // World-space unit normal from an object-space normal (inverse transpose).
-inline Vec3 world_normal(const AnalyticPrim& prim, const Vec3& n_obj) {
-    return normalize(prim.object_from_world.transposed_vector(n_obj));
+inline Vec3 world_normal(const Affine& object_from_world, const Vec3& n_obj) {
+    return normalize(object_from_world.transposed_vector(n_obj));
 }
 
 // Creates the user geometry over `set` (which must outlive it) on `device`.

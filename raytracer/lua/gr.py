@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import sys
 
+import numpy as np
+
 from raytracer.lua.values import Args, describe, is_table
 from raytracer.lua.values import did_you_mean
 from raytracer.lua.render_options import parse as parse_render_options, sphere_light_fields
@@ -78,7 +80,7 @@ class GrBindings:
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
         names = [*MODELLING_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
-                 "render", "add_child", "set_material", "rotate", "scale", "translate"]
+                 "render", "add_child", "set_material", "rotate", "scale", "translate", "motion"]
         names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
         return {n: getattr(self, "gr_" + n) for n in names}
 
@@ -290,6 +292,50 @@ class GrBindings:
         n = self._self_node(a, node, "translate")
         n.premultiply(translation(a.number(tx, "argument 1 (tx)"), a.number(ty, "argument 2 (ty)"),
                                   a.number(tz, "argument 3 (tz)")))
+
+    # n:motion (gr-api.md, "Motion blur"): what the node does over the shutter.
+    MOTION_FIELDS = {"translate": 0, "rotate": 0, "scale": 0}
+    MAX_MOTION_DEGREES = 180   # the core slerps the short way: a half turn or more would go back
+
+    def _motion_rotations(self, a: Args, v) -> list[tuple[str, float]]:
+        """rotate = {axis, degrees} or {{axis, degrees}, ...}, applied in that order."""
+        what = "argument 1 (motion).rotate"
+        if not is_table(v) or len(list(v.keys())) == 0:
+            raise a.fail(f"{what}: {{axis, degrees}} or a list of them expected, got {describe(v)}")
+        pairs = [v] if not is_table(v[1]) else [v[i] for i in range(1, len(list(v.keys())) + 1)]
+        out = []
+        for k, pair in enumerate(pairs):
+            at = what if pairs[0] is v else f"{what}[{k + 1}]"
+            if not is_table(pair) or set(pair.keys()) != {1, 2}:
+                raise a.fail(f"{at}: {{axis, degrees}} expected, got {describe(pair)}")
+            axis = a.string(pair[1], f"{at}[1] (axis)")
+            if axis.lower() not in ("x", "y", "z"):
+                raise a.fail(f"{at}[1] (axis): x, y or z expected, got '{axis}'")
+            out.append((axis.lower(), a.number(pair[2], f"{at}[2] (degrees)")))
+        total = sum(abs(d) for _, d in out)
+        if total >= self.MAX_MOTION_DEGREES:
+            raise a.fail(f"{what}: less than {self.MAX_MOTION_DEGREES} degrees in all expected (a motion turns the "
+                         f"short way over the shutter), got {total:g}")
+        return out
+
+    def gr_motion(self, w: Where, node=None, spec=None, *extra):
+        a = Args(w, "motion")
+        n = self._self_node(a, node, "motion")
+        f = a.fields(spec, self.MOTION_FIELDS, "argument 1 (motion)")
+        if not f:
+            raise a.fail("argument 1 (motion): at least one of translate, rotate, scale expected, got an empty table")
+        m = np.eye(4)
+        if "scale" in f:
+            sc = a.tuple(f["scale"], 3, "argument 1 (motion).scale")
+            if min(sc) <= 0:
+                raise a.fail(f"argument 1 (motion).scale: factors > 0 expected, got "
+                             f"{{{sc[0]:g}, {sc[1]:g}, {sc[2]:g}}}")
+            m = scaling(*sc) @ m
+        for axis, degrees in self._motion_rotations(a, f["rotate"]) if "rotate" in f else ():
+            m = rotation(axis, degrees) @ m
+        if "translate" in f:
+            m = translation(*a.tuple(f["translate"], 3, "argument 1 (motion).translate")) @ m
+        n.move(m)   # scale, then the rotations in order, then translate, over the shutter
 
     # -- textures (gr-api.md section 3): gr.texture, gr.normal_map, procedural textures,
     #    set_texture, set_bump -----------------------------------------------------------

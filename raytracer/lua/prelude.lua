@@ -183,7 +183,7 @@ function Node.set_material(self, m)
   local src, line = where()
   call(py.set_material, src, line, ref(self), ref(m))
 end
-for _, name in ipairs({ 'rotate', 'scale', 'translate' }) do
+for _, name in ipairs({ 'rotate', 'scale', 'translate', 'motion' }) do
   local f = py[name]
   Node[name] = function(self, ...)
     local src, line = where()

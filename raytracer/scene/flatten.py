@@ -5,7 +5,12 @@ instance level), so instancing in the scene costs one matrix per path, not a cop
 The work is done node by node, not path by path: nodes are put in topological order, the
 number of paths to each is counted first (so a scene that expands exponentially is refused
 before anything is allocated), and then each node's world matrices for all its paths are
-computed at once as one stacked numpy product."""
+computed at once as one stacked numpy product.
+
+Motion blur: below a moving node (n:motion) each path also gets its world matrix at shutter
+close, the same product over the nodes' close matrices (a static node's close matrix is
+its matrix), so a moving parent moves its children. Paths with no moving node on them carry
+no close matrices at all; FlatScene's *end_matrices are None when nothing moves."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -26,6 +31,7 @@ class MeshGroup:
     mesh: object                 # raytracer._core.Mesh
     matrices: np.ndarray         # (K, 3, 4) world_from_object
     materials: np.ndarray        # (K,) int32
+    end_matrices: np.ndarray | None = None   # (K, 3, 4) at shutter close, or None: static
 
 
 @dataclass
@@ -37,6 +43,15 @@ class FlatScene:
     materials: list[Material] = field(default_factory=list)
     shape_params: np.ndarray | None = None   # (N, P) float64 (torus radius, quadric), or None
     csg_groups: list[CsgGroup] = field(default_factory=list)
+    # Motion blur: world matrices at shutter close, the rows of static instances equal to
+    # the open ones; None where nothing of that kind moves.
+    shape_end_matrices: np.ndarray | None = None          # (N, 3, 4)
+    csg_end_matrices: list[np.ndarray | None] = field(default_factory=list)   # per CSG group
+
+    @property
+    def moving(self) -> bool:
+        return (self.shape_end_matrices is not None or any(e is not None for e in self.csg_end_matrices)
+                or any(g.end_matrices is not None for g in self.mesh_groups))
 
     @property
     def instance_count(self) -> int:
@@ -96,6 +111,32 @@ def _check_invertible(matrices: np.ndarray, node: GeometryNode) -> None:
                          "use a small non-zero scale", node.where.path, node.where.line)
 
 
+def _check_csg_operands_static(csg: Node) -> None:
+    """Operands are placed in their solid's frame once; the solid (or a node above it) moves."""
+    seen, stack = set(), list(csg.operands)
+    while stack:
+        n = stack.pop()
+        if id(n) in seen:
+            continue
+        seen.add(id(n))
+        if n.matrix_close is not None:
+            raise SceneError(f"node '{n.name}' moves (n:motion) inside the CSG solid '{csg.name}'; the operands "
+                             "of a solid cannot move: give the motion to the solid or to a node above it",
+                             n.where.path, n.where.line)
+        stack.extend(c for c, _ in n.children)
+        stack.extend(getattr(n, "operands", ()))
+
+
+def _cat_pairs(parts: list[tuple[np.ndarray, np.ndarray | None]]) -> tuple[np.ndarray, np.ndarray | None]:
+    """Stacked open matrices of every incoming path, and the close ones if any path moves."""
+    if len(parts) == 1:
+        return parts[0]
+    opens = np.concatenate([o for o, _ in parts])
+    if all(c is None for _, c in parts):
+        return opens, None
+    return opens, np.concatenate([o if c is None else c for o, c in parts])
+
+
 def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
     """Instances of everything under `root`; `bounds` draws each mesh as its bounding box."""
     order = _topological_order(root)
@@ -115,12 +156,13 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
             paths[id(child)] = paths.get(id(child), 0) + k
 
     # World matrices of every path into each node, parents' first.
-    incoming: dict[int, list[np.ndarray]] = {id(root): [np.eye(4)[None]]}
+    incoming: dict[int, list[tuple[np.ndarray, np.ndarray | None]]] = {id(root): [(np.eye(4)[None], None)]}
     materials: list[Material] = []
     material_index: dict[int, int] = {}
-    kinds, shape_mats, shape_material, shape_params = [], [], [], []
-    groups: dict[int, tuple[object, list[np.ndarray], list[np.ndarray]]] = {}
+    kinds, shape_mats, shape_material, shape_params, shape_ends = [], [], [], [], []
+    groups: dict[int, tuple[object, list[np.ndarray], list[np.ndarray], list]] = {}
     csg_groups: list[CsgGroup] = []
+    csg_ends: list[np.ndarray | None] = []
 
     def index_of(m: Material) -> int:
         if id(m) not in material_index:
@@ -129,20 +171,33 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
         return material_index[id(m)]
 
     for node in order:
-        parts = incoming.pop(id(node))
-        parent_worlds = parts[0] if len(parts) == 1 else np.concatenate(parts)
+        parent_worlds, parent_close = _cat_pairs(incoming.pop(id(node)))
+        moving = parent_close is not None or node.matrix_close is not None
+
+        def at_close(local: np.ndarray, local_close: np.ndarray | None) -> np.ndarray | None:
+            """World matrices at shutter close of this node's paths (None if none moves)."""
+            if not moving:
+                return None
+            pc = parent_worlds if parent_close is None else parent_close
+            world = (pc @ (local if local_close is None else local_close))[:, :3]
+            _check_invertible(world, node)
+            return world
+
         if node.is_geometry and node.shape == CSG:
             world = (parent_worlds @ node.matrix)[:, :3]
             _check_invertible(world, node)
+            _check_csg_operands_static(node)
             csg_groups.append(csg_tree(node, index_of, bounds, _bounds_box, world))
+            csg_ends.append(at_close(node.matrix, node.matrix_close))
         elif node.is_geometry:
             mat_ids = np.full(len(parent_worlds), index_of(surface_material(node)), dtype=np.int32)
             if node.shape == MESH and not bounds:
                 world = (parent_worlds @ node.matrix)[:, :3]
                 _check_invertible(world, node)
-                entry = groups.setdefault(id(node.mesh), (node.mesh, [], []))
+                entry = groups.setdefault(id(node.mesh), (node.mesh, [], [], []))
                 entry[1].append(world)
                 entry[2].append(mat_ids)
+                entry[3].append(at_close(node.matrix, node.matrix_close))
             else:
                 shape = BOX if node.shape == MESH else node.shape
                 obj = _bounds_box(node.mesh) if node.shape == MESH else node.shape_matrix
@@ -152,17 +207,30 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
                 shape_mats.append(world)
                 shape_material.append(mat_ids)
                 shape_params.append((len(world), node.shape_params if node.shape != MESH else ()))
+                shape_ends.append(at_close(node.matrix @ obj,
+                                           None if node.matrix_close is None else node.matrix_close @ obj))
         if node.children:
             child_worlds = parent_worlds @ node.local_for_children()
+            child_close = None
+            if moving:
+                lc = node.local_for_children_close()
+                child_close = (parent_worlds if parent_close is None else parent_close) @ \
+                    (node.local_for_children() if lc is None else lc)
             for child, _ in node.children:
-                incoming.setdefault(id(child), []).append(child_worlds)
+                incoming.setdefault(id(child), []).append((child_worlds, child_close))
 
     def cat(arrays, shape, dtype):
         return np.concatenate(arrays).astype(dtype, copy=False) if arrays else np.zeros(shape, dtype)
 
-    mesh_groups = [MeshGroup(mesh, cat(ms, (0, 3, 4), np.float64), cat(ids, (0,), np.int32))
-                   for mesh, ms, ids in groups.values()]
+    def ends(opens: list[np.ndarray], closes: list[np.ndarray | None]) -> np.ndarray | None:
+        """Close matrices of a kind, or None when none of its instances moves."""
+        if all(c is None for c in closes):
+            return None
+        return np.concatenate([o if c is None else c for o, c in zip(opens, closes)]).astype(np.float64, copy=False)
+
+    mesh_groups = [MeshGroup(mesh, cat(ms, (0, 3, 4), np.float64), cat(ids, (0,), np.int32), ends(ms, es))
+                   for mesh, ms, ids, es in groups.values()]
     return FlatScene(cat(kinds, (0,), np.int32), cat(shape_mats, (0, 3, 4), np.float64),
                      cat(shape_material, (0,), np.int32), mesh_groups, materials,
-                     param_rows(shape_params), csg_groups)
+                     param_rows(shape_params), csg_groups, ends(shape_mats, shape_ends), csg_ends)
 

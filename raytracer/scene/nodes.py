@@ -1,5 +1,9 @@
 """Scene DAG nodes. Every gr transform call pre-multiplies the node's matrix
-(M <- T * M), so calls act in the order written, each in the parent's frame."""
+(M <- T * M), so calls act in the order written, each in the parent's frame.
+
+A moving node (n:motion) also has a matrix at shutter close, `matrix_close`: n:motion
+pre-multiplies only that one, the classic calls both, so the motion is one more step in the
+sequence of calls, the one that happens over the shutter."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -54,15 +58,26 @@ class Node:
     matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
     # (child, where the add_child call was) in the order added
     children: list[tuple["Node", Where]] = field(default_factory=list)
+    matrix_close: np.ndarray | None = None   # the matrix at shutter close; None: static
 
     is_geometry = False
 
     def premultiply(self, m: np.ndarray) -> None:
         self.matrix = m @ self.matrix
+        if self.matrix_close is not None:
+            self.matrix_close = m @ self.matrix_close
+
+    def move(self, m: np.ndarray) -> None:
+        """n:motion: m happens over the shutter (the open matrix stays)."""
+        self.matrix_close = m @ (self.matrix if self.matrix_close is None else self.matrix_close)
 
     def local_for_children(self) -> np.ndarray:
         """The matrix this node's children see (a joint adds its pose)."""
         return self.matrix
+
+    def local_for_children_close(self) -> np.ndarray | None:
+        """The same at shutter close, or None for a static node."""
+        return self.matrix_close
 
 
 @dataclass(eq=False)
@@ -73,6 +88,9 @@ class JointNode(Node):
 
     def local_for_children(self) -> np.ndarray:
         return self.pose @ self.matrix
+
+    def local_for_children_close(self) -> np.ndarray | None:
+        return None if self.matrix_close is None else self.pose @ self.matrix_close
 
 
 @dataclass(eq=False)
