@@ -67,6 +67,20 @@ def test_moving_turning_sphere_hits_match_the_closed_form(core):
         np.testing.assert_allclose(info["p_obj"][inside], p_obj, atol=1e-5)
 
 
+def test_turning_box_corner_is_inside_the_motion_bounds(core):
+    """A unit box turning 90 degrees about its centre: half way its corner reaches
+    x = sqrt(0.5), beyond both end positions' boxes (x <= 0.5), so the BVH box must hold the
+    whole sweep, not just the ends."""
+    m0 = tr(-0.5, -0.5, -0.5)
+    s = white_scene(core, [1], [m0], [ry(90) @ m0])
+    o, d = np.array([[0.7, 0.0, 10.0]]), np.array([[0, 0, -1.0]])
+    assert not np.isfinite(s.surface_info(o, d, 0.0)["t"][0])
+    assert not np.isfinite(s.surface_info(o, d, 1.0)["t"][0])
+    t = s.surface_info(o, d, 0.5)["t"][0]
+    # the 45-degree box's edge near the corner: |x| + |z| = sqrt(0.5), so z = sqrt(0.5) - 0.7
+    assert abs(t - (10 - (math.sqrt(0.5) - 0.7))) < 1e-5
+
+
 def test_static_and_closed_shutter_times_are_the_open_transform(core):
     m = tr(0.5, 0, 0)
     s = white_scene(core, [0, 0], [m, tr(5, 0, 0)], [m, tr(7, 0, 0)])   # the first does not move
@@ -278,3 +292,10 @@ def test_motion_blur_scene_matches_reference(tmp_path):
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert_image_matches(out, REFS / "motion_blur.png", flip=FLIP_THRESHOLD)
+    # FLIP misses the cube's spin (0.018 with it removed, tests/refs/README.md), so its blur
+    # is checked here: the sharpest steps of blue - red across the cube's window are softer
+    # than a still cube's (99th percentile 0.22 in the reference, 0.35 without the spin).
+    from PIL import Image
+    img = np.asarray(Image.open(out).convert("RGB"), dtype=float)[20:60, 90:135] / 255
+    steps = np.abs(np.diff(img[..., 2] - img[..., 0], axis=1))
+    assert np.percentile(steps, 99) < 0.28
