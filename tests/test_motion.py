@@ -147,6 +147,57 @@ def test_motion_composes_down_the_dag_and_reaches_csg(write, load):
         np.testing.assert_allclose(info["t"], [10 - 0.5 - 2 * u], atol=1e-5)
 
 
+def test_flatten_gives_close_matrices_only_below_moving_nodes(write, load):
+    """One ball reached by two paths, one through a moving arm and one not; a static box
+    beside them. Expected matrices are numpy products of the calls as written."""
+    job = load(write("s.lua", """
+        root = gr.node('root')
+        arm = gr.node('arm')
+        arm:translate(1, 0, 0)
+        arm:motion{rotate = {'z', 30}, translate = {0, 2, 0}}
+        arm:scale(2, 2, 2)                    -- after the motion: applies at open and close
+        ball = gr.sphere('ball')
+        ball:translate(0, 0, -1)
+        arm:add_child(ball)
+        root:add_child(arm)
+        root:add_child(ball)
+        box = gr.cube('box')
+        root:add_child(box)
+        gr.render(root, 'x.png', 4, 4, {0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
+    """))[0]
+    f = job.flat
+    rz = np.eye(4)
+    a = math.radians(30)
+    rz[:2, :2] = [[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]]
+    s2 = np.diag([2.0, 2, 2, 1])
+    arm_open = s2 @ tr(1, 0, 0)
+    arm_close = s2 @ tr(0, 2, 0) @ rz @ tr(1, 0, 0)
+    ball = tr(0, 0, -1)
+    want_open = {tuple(np.round((arm_open @ ball)[:3].ravel(), 9)), tuple(np.round(ball[:3].ravel(), 9)),
+                 tuple(np.round(np.eye(4)[:3].ravel(), 9))}
+    got = [(tuple(np.round(o.ravel(), 9)), tuple(np.round(c.ravel(), 9)))
+           for o, c in zip(f.shape_matrices, f.shape_end_matrices)]
+    assert {o for o, _ in got} == want_open
+    pairs = dict(got)
+    np.testing.assert_allclose(np.array(pairs[tuple(np.round((arm_open @ ball)[:3].ravel(), 9))]),
+                               (arm_close @ ball)[:3].ravel(), atol=1e-12)
+    for static in (ball, np.eye(4)):   # the direct path to the ball, and the box: unmoved
+        key = tuple(np.round(static[:3].ravel(), 9))
+        assert pairs[key] == key
+
+
+def test_static_scene_carries_no_close_matrices(write, load):
+    job = load(write("s.lua", """
+        root = gr.node('root')
+        s = gr.sphere('s')
+        s:translate(1, 2, 3)
+        root:add_child(s)
+        gr.render(root, 'x.png', 4, 4, {0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
+    """))[0]
+    assert job.flat.shape_end_matrices is None and not job.flat.moving
+    assert build_core_scene(job).moving_count == 0
+
+
 # -- images -------------------------------------------------------------------------------
 def ortho_scene(motion: str) -> str:
     """A white unit sphere lit only by ambient 1 on black, seen by an orthographic camera
