@@ -81,6 +81,32 @@ def test_turning_box_corner_is_inside_the_motion_bounds(core):
     assert abs(t - (10 - (math.sqrt(0.5) - 0.7))) < 1e-5
 
 
+@pytest.mark.parametrize("mirror", [False, True])
+def test_general_affine_ends_are_reproduced_exactly(core, mirror):
+    """Sheared, non-uniformly scaled, turned (and mirrored) matrices at open and close: at
+    u = 0 and 1 the moving ellipsoid is hit where a static one with that matrix is."""
+    rng = np.random.default_rng(7)
+    ends = []
+    for _ in range(2):
+        m = np.eye(4)
+        m[:3, :3] = rng.normal(size=(3, 3)) * 0.6 + np.eye(3)
+        if (np.linalg.det(m[:3, :3]) < 0) != mirror:   # both ends mirrored, or neither:
+            m[:3, 0] *= -1                              # the motion never flattens it
+        m[:3, 3] = rng.normal(size=3) * 0.3
+        ends.append(m)
+    moving = white_scene(core, [0], [ends[0]], [ends[1]])
+    o = np.column_stack([rng.uniform(-0.8, 0.8, (64, 2)), np.full(64, 20.0)])
+    d = np.tile([0, 0, -1.0], (64, 1))
+    for u, m in ((0.0, ends[0]), (1.0, ends[1])):
+        still = white_scene(core, [0], [m], [m])
+        a, b = moving.surface_info(o, d, u), still.surface_info(o, d, 0.0)
+        assert np.isfinite(b["t"]).sum() > 20
+        np.testing.assert_allclose(a["t"], b["t"], atol=1e-6)
+        hit = np.isfinite(b["t"])
+        np.testing.assert_allclose(a["ng"][hit], b["ng"][hit], atol=1e-6)
+        np.testing.assert_allclose(a["p_obj"][hit], b["p_obj"][hit], atol=1e-6)
+
+
 def test_static_and_closed_shutter_times_are_the_open_transform(core):
     m = tr(0.5, 0, 0)
     s = white_scene(core, [0, 0], [m, tr(5, 0, 0)], [m, tr(7, 0, 0)])   # the first does not move

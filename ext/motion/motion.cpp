@@ -112,7 +112,12 @@ Motion::Motion(const Affine& a, const Affine& b, const Vec3& pivot)
     // Embree slerps the short way: flip the closing quaternion into the opening's half.
     if (qdot(open.q, close.q) < 0)
         for (double& x : close.q) x = -x;
-    angle = 2 * std::acos(std::min(1.0, std::fabs(qdot(open.q, close.q))));
+    double c = std::min(1.0, qdot(open.q, close.q));
+    angle = 2 * std::acos(c);
+    if (c < 0.9999) {   // slerp; nearly equal rotations blend linearly (normalised in compose)
+        half = std::acos(c);
+        inv_sin = 1 / std::sin(half);
+    }
 }
 
 Affine Motion::at(double u) const {
@@ -121,12 +126,10 @@ Affine Motion::at(double u) const {
         for (int j = 0; j < 3; ++j) d.s[i][j] = (1 - u) * open.s[i][j] + u * close.s[i][j];
     d.t = open.t * (1 - u) + close.t * u;
     d.shift = open.shift * (1 - u) + close.shift * u;
-    double c = qdot(open.q, close.q);
     double w0 = 1 - u, w1 = u;
-    if (c < 0.9999) {   // slerp; nearly equal rotations blend linearly (normalised in compose)
-        double th = std::acos(c), sn = std::sin(th);
-        w0 = std::sin((1 - u) * th) / sn;
-        w1 = std::sin(u * th) / sn;
+    if (half > 0) {
+        w0 = std::sin((1 - u) * half) * inv_sin;
+        w1 = std::sin(u * half) * inv_sin;
     }
     for (int k = 0; k < 4; ++k) d.q[k] = w0 * open.q[k] + w1 * close.q[k];
     return compose(d);

@@ -38,6 +38,7 @@ RTCQuaternionDecomposition to_embree(const Decomposition& d);
 struct Motion {
     Decomposition open, close;
     double angle = 0;   // radians turned over the shutter (0: no rotation)
+    double half = 0, inv_sin = 0;   // slerp's angle between the quaternions and 1 / its sine
     Motion() = default;
     // pivot: the object-space point the object turns about (its bounds' centre).
     Motion(const Affine& at_open, const Affine& at_close, const Vec3& pivot);
