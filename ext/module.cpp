@@ -111,6 +111,21 @@ Array<T> rows_of_3(const std::vector<T>& v) {
     return a;
 }
 
+// Rays (directions normalised, unbounded, time 0) from the (N, 3) arrays of the query bindings.
+std::vector<Ray> rays_from(const Array<double>& origins, const Array<double>& directions) {
+    if (origins.ndim() != 2 || origins.shape(1) != 3 || directions.ndim() != 2 || directions.shape(1) != 3 ||
+        origins.shape(0) != directions.shape(0))
+        throw py::value_error("origins and directions must both have shape (N, 3)");
+    size_t n = (size_t)origins.shape(0);
+    std::vector<Ray> rays(n);
+    for (size_t i = 0; i < n; ++i) {
+        const double* o = origins.data() + 3 * i;
+        const double* d = directions.data() + 3 * i;
+        rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY};
+    }
+    return rays;
+}
+
 const float* film_pointer(const Array<float>& xy) {
     if (xy.ndim() != 2 || xy.shape(1) != 2) throw py::value_error("film samples must have shape (N, 2)");
     return xy.data();
@@ -374,16 +389,8 @@ PYBIND11_MODULE(_core, mod) {
         .def_property_readonly("moving_count", &Scene::moving_count)
         .def("intersect",
              [](Scene& s, const Array<double>& origins, const Array<double>& directions) {
-                 if (origins.ndim() != 2 || origins.shape(1) != 3 || directions.ndim() != 2 ||
-                     directions.shape(1) != 3 || origins.shape(0) != directions.shape(0))
-                     throw py::value_error("origins and directions must both have shape (N, 3)");
-                 size_t n = (size_t)origins.shape(0);
-                 std::vector<Ray> rays(n);
-                 for (size_t i = 0; i < n; ++i) {
-                     const double* o = origins.data() + 3 * i;
-                     const double* d = directions.data() + 3 * i;
-                     rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY};
-                 }
+                 std::vector<Ray> rays = rays_from(origins, directions);
+                 size_t n = rays.size();
                  std::vector<Hit> hits(n);
                  Array<double> t({(py::ssize_t)n}), normal({(py::ssize_t)n, (py::ssize_t)3});
                  Array<int32_t> material({(py::ssize_t)n});
@@ -411,21 +418,16 @@ PYBIND11_MODULE(_core, mod) {
              "material index; t = inf and material -1 where nothing is hit")
         .def("surface_info",
              [](Scene& s, const Array<double>& origins, const Array<double>& directions, py::object time) {
-                 if (origins.ndim() != 2 || origins.shape(1) != 3 || directions.ndim() != 2 ||
-                     directions.shape(1) != 3 || origins.shape(0) != directions.shape(0))
-                     throw py::value_error("origins and directions must both have shape (N, 3)");
-                 size_t n = (size_t)origins.shape(0);
+                 std::vector<Ray> rays = rays_from(origins, directions);
+                 size_t n = rays.size();
                  // One time for every ray, or one each: the shutter fraction in [0, 1].
                  Array<float> times = py::cast<Array<float>>(time);
                  if (times.ndim() > 1 || (times.ndim() == 1 && (size_t)times.size() != n))
                      throw py::value_error("time must be a number or have shape (N,)");
-                 std::vector<Ray> rays(n);
                  for (size_t i = 0; i < n; ++i) {
-                     const double* o = origins.data() + 3 * i;
-                     const double* d = directions.data() + 3 * i;
                      float tm = times.data()[times.ndim() == 1 ? i : 0];
                      if (!(tm >= 0 && tm <= 1)) throw py::value_error("time must be within [0, 1]");
-                     rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY, tm};
+                     rays[i].time = tm;
                  }
                  std::vector<Hit> hits(n);
                  {
