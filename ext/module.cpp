@@ -14,6 +14,7 @@
 #include "scene.h"
 #include "shading/bump.h"
 #include "shading/fresnel.h"
+#include "shading/glossy.h"
 
 namespace py = pybind11;
 using namespace rt;
@@ -41,6 +42,27 @@ std::vector<Affine> affines(const Array<double>& m) {
             for (int b = 0; b < 4; ++b) out[i].m[a][b] = r(i, a, b);
         if (!(std::fabs(out[i].determinant()) > 0))
             throw py::value_error("matrix " + std::to_string(i) + " is singular (a scale of 0?)");
+    }
+    return out;
+}
+
+// The emissive primitives Python found (raytracer/render.py area_light_rows): rows of
+// kind, material, then the 3x4 world_from_object matrix row by row.
+std::vector<AreaLight> area_lights_from(const Array<double>& rows, const Scene& scene) {
+    if (rows.ndim() != 2 || rows.shape(1) != 14) throw py::value_error("area_lights must have shape (N, 14)");
+    std::vector<AreaLight> out;
+    auto r = rows.unchecked<2>();
+    for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
+        int kind = (int)r(i, 0), material = (int)r(i, 1);
+        if (kind != (int)AreaShape::Sphere && kind != (int)AreaShape::Disc && kind != (int)AreaShape::Rectangle)
+            throw py::value_error("area light " + std::to_string(i) + ": only spheres, discs and rectangles are sampled");
+        if (material < 0 || (size_t)material >= scene.materials.size())
+            throw py::value_error("area light " + std::to_string(i) + ": material index out of range");
+        Affine m;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 4; ++b) m.m[a][b] = r(i, 2 + 4 * a + b);
+        if (!(std::fabs(m.determinant()) > 0)) throw py::value_error("area light " + std::to_string(i) + ": singular matrix");
+        out.push_back(make_area_light((AreaShape)kind, material, m));
     }
     return out;
 }
@@ -298,9 +320,11 @@ PYBIND11_MODULE(_core, mod) {
              [](Scene& s, const Array<double>& rows) {
                  // The classic 10 columns (kd ks shininess reflect) or the full row; missing
                  // columns keep Material's defaults.
-                 if (rows.ndim() != 2 || (rows.shape(1) != Material::kFields && rows.shape(1) != Material::kClassicFields))
+                 if (rows.ndim() != 2 || (rows.shape(1) != Material::kFields && rows.shape(1) != Material::kClassicFields &&
+                                          rows.shape(1) != Material::kDielectricFields))
                      throw py::value_error("materials must have shape (M, " + std::to_string(Material::kFields) +
-                                           ") or (M, " + std::to_string(Material::kClassicFields) + ")");
+                                           "), (M, " + std::to_string(Material::kDielectricFields) + ") or (M, " +
+                                           std::to_string(Material::kClassicFields) + ")");
                  s.materials.clear();
                  auto r = rows.unchecked<2>();
                  for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
@@ -309,13 +333,19 @@ PYBIND11_MODULE(_core, mod) {
                      m.ks = {r(i, 3), r(i, 4), r(i, 5)};
                      m.shininess = r(i, 6);
                      m.reflect = {r(i, 7), r(i, 8), r(i, 9)};
-                     if (rows.shape(1) == Material::kFields) {
+                     if (rows.shape(1) >= Material::kDielectricFields) {
                          m.transmit = {r(i, 10), r(i, 11), r(i, 12)};
                          m.ior = r(i, 13);
                          m.absorption = {r(i, 14), r(i, 15), r(i, 16)};
                          m.texture = (int32_t)r(i, 17);
                          m.bump = (int32_t)r(i, 18);
                          m.bump_strength = r(i, 19);
+                     }
+                     if (rows.shape(1) == Material::kFields) {
+                         m.emission = {r(i, 20), r(i, 21), r(i, 22)};
+                         m.roughness = std::clamp(r(i, 23), 0.0, 1.0);
+                         m.light_samples = std::max(1, (int)r(i, 24));
+                         m.glossy_samples = std::clamp((int)r(i, 25), 1, kMaxGlossySamples);
                      }
                      if (!(m.ior > 0)) throw py::value_error("material " + std::to_string(i) + ": ior must be > 0");
                      s.materials.push_back(m);
@@ -440,6 +470,53 @@ PYBIND11_MODULE(_core, mod) {
              "t = inf, material -1 and NaNs where nothing is hit");
 
     mod.def(
+        "glossy_directions",
+        [](std::vector<double> d, std::vector<double> n, double roughness, const Array<double>& u, bool transmit,
+           double eta) {
+            if (u.ndim() != 2 || u.shape(1) != 2) throw py::value_error("u must have shape (N, 2)");
+            Vec3 dv = normalize(vec3(d, "d")), nv = normalize(vec3(n, "n"));
+            Vec3 perfect;
+            if (transmit && !refract(dv, nv, eta, perfect)) throw py::value_error("total internal reflection");
+            py::array_t<double> out({(py::ssize_t)u.shape(0), (py::ssize_t)3});
+            auto o = out.mutable_unchecked<2>();
+            auto uu = u.unchecked<2>();
+            double alpha = glossy_alpha(roughness);
+            for (py::ssize_t i = 0; i < u.shape(0); ++i) {
+                Vec3 r = transmit ? glossy_refract(dv, nv, nv, eta, alpha, uu(i, 0), uu(i, 1), perfect)
+                                  : glossy_reflect(dv, nv, nv, alpha, uu(i, 0), uu(i, 1));
+                o(i, 0) = r.x, o(i, 1) = r.y, o(i, 2) = r.z;
+            }
+            return out;
+        },
+        py::arg("d"), py::arg("n"), py::arg("roughness"), py::arg("u"), py::arg("transmit") = false,
+        py::arg("eta") = 1.0,
+        "The glossy lobe's directions (shading/glossy.h) for incident unit d off normal n, one per row of "
+        "sampler values u (N, 2); transmit: the refracted lobe with eta = eta_i / eta_t (tests).");
+
+    mod.def(
+        "sample_area_light",
+        [](const Array<double>& row, std::vector<double> p, const Array<double>& u) {
+            if (row.ndim() != 1 || row.shape(0) != 14) throw py::value_error("row must have 14 values");
+            Affine m;
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 4; ++b) m.m[a][b] = row.data()[2 + 4 * a + b];
+            AreaLight al = make_area_light((AreaShape)(int)row.data()[0], 0, m);
+            Vec3 pv = vec3(p, "p");
+            py::array_t<double> out({(py::ssize_t)u.shape(0), (py::ssize_t)5});
+            auto o = out.mutable_unchecked<2>();
+            auto uu = u.unchecked<2>();
+            for (py::ssize_t i = 0; i < u.shape(0); ++i) {
+                EmitterSample e{{0, 0, 0}, 0, 0};
+                bool ok = sample_area_light(al, pv, uu(i, 0), uu(i, 1), e);
+                o(i, 0) = e.dir.x, o(i, 1) = e.dir.y, o(i, 2) = e.dir.z, o(i, 3) = e.dist, o(i, 4) = ok ? e.weight : 0;
+            }
+            return out;
+        },
+        py::arg("row"), py::arg("p"), py::arg("u"),
+        "Samples of one area light row (kind, material, 3x4 matrix) seen from p: (N, 5) direction, distance, "
+        "solid-angle weight (0 where the sample does not count) (tests).");
+
+    mod.def(
         "render_whitted",
         [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
            py::object ids_obj, py::object aov_obj) {
@@ -454,6 +531,8 @@ PYBIND11_MODULE(_core, mod) {
             if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
             if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
             if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
+            if (options.contains("area_lights") && !options["area_lights"].is_none())
+                st.area_lights = area_lights_from(options["area_lights"].cast<Array<double>>(), scene);
             Array<float> env;  // kept alive for the whole trace
             if (options.contains("environment") && !options["environment"].is_none()) {
                 env = options["environment"].cast<Array<float>>();

@@ -171,9 +171,30 @@ def build_core_scene(job: RenderJob) -> "_core.Scene":
     return scene
 
 
+# Core shape kinds the core samples as area lights (ext/lights/area_light.h): sphere, disc,
+# rectangle. Other emissive shapes, meshes and CSG leaves glow where rays hit them but
+# light nothing (docs/gr-api.md, "Emission").
+AREA_LIGHT_KINDS = (0, 5, 6)
+
+
+def area_light_rows(flat) -> np.ndarray:
+    """(N, 14) float64: kind, material index, 3x4 world_from_object of each emissive
+    sphere, disc and rectangle instance of the flattened scene."""
+    emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
+    kinds, mats = flat.shape_kinds, flat.shape_materials
+    if not len(kinds):
+        return np.zeros((0, 14))
+    pick = np.isin(kinds, AREA_LIGHT_KINDS) & emissive[np.clip(mats, 0, len(emissive) - 1)] & (mats >= 0)
+    rows = np.empty((int(pick.sum()), 14))
+    rows[:, 0] = kinds[pick]
+    rows[:, 1] = mats[pick]
+    rows[:, 2:] = flat.shape_matrices[pick].reshape(-1, 12)
+    return rows
+
+
 def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler) -> dict:
     options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
-               "seed": sampler.seed, "sampler": sampler.kind}
+               "seed": sampler.seed, "sampler": sampler.kind, "area_lights": area_light_rows(job.flat)}
     if isinstance(r.background, str):
         from raytracer.imageio.read import read_environment
         options["environment"] = read_environment(r.background, job.where)

@@ -101,7 +101,8 @@ def test_flip_threshold_discriminates(tmp_path):
 def test_every_scene_has_a_reference():
     scenes = sorted(p.stem for p in SCENES.glob("*.lua"))
     from test_shading_scenes import REF_SIZES as SHADING_REF_SIZES  # glass, textures, bumps: tested there
-    assert scenes == sorted({**REF_SIZES, **SHADING_REF_SIZES})
+    from test_distribution_scenes import REF_SIZES as DISTRIBUTION_REF_SIZES  # area_light, glossy
+    assert scenes == sorted({**REF_SIZES, **SHADING_REF_SIZES, **DISTRIBUTION_REF_SIZES})
     for files in REF_IMAGES.values():
         for f in files:
             assert (REFS / f).is_file(), f"missing reference {f}"

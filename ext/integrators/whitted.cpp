@@ -11,6 +11,7 @@
 #include "parallel.h"
 #include "shading/bump.h"
 #include "shading/fresnel.h"
+#include "shading/glossy.h"
 #include "shading/phong.h"
 
 namespace rt {
@@ -65,6 +66,7 @@ struct PathState {
     uint32_t sample;    // index within the chunk
     double cone_width;  // ray cone width at the ray's origin (scene units), for texture filtering
     MediumStack media;
+    uint32_t branch = 0;  // which of the first bounce's glossy rays this one descends from
 };
 
 // A lit point waiting for its shadow rays: shading is done only for the unblocked ones.
@@ -81,7 +83,8 @@ struct ShadowQuery {
     uint32_t point;   // index into the chunk's ShadePoints
     uint32_t light;
     double distance;  // from the point to the light
-    double weight;    // 1, or 1/samples for one of a spherical light's shadow rays
+    double weight;    // 1, or 1/samples for one of a spherical or area light's shadow rays
+    Vec3 emitted{0, 0, 0};  // area light: L_e times the solid angle the sample stands for
     Vec3 transmittance{1, 1, 1};  // through the transparent surfaces the shadow ray crossed
 };
 
@@ -245,6 +248,19 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
         first_ray.push_back((uint32_t)light_rays);
         light_rays += l.radius > 0 ? (size_t)l.samples : 1;
     }
+    // Area lights (emissive primitives) follow the point lights in the same numbering.
+    const std::vector<AreaLight>& area = settings.area_lights;
+    for (const AreaLight& a : area) {
+        first_ray.push_back((uint32_t)light_rays);
+        light_rays += (size_t)scene.materials[a.material].light_samples;
+    }
+    // Glossy rays a first-bounce hit may spawn, and where their dimensions start: past every
+    // light dimension of every bounce. Ray k of the first bounce (its branch) at depth d
+    // draws its reflected lobe from g0 + 4 (d G + k) (+1) and its refracted lobe from +2, +3.
+    uint32_t glossy = 1;
+    for (const Material& m : scene.materials)
+        if (m.roughness > 0) glossy = std::max(glossy, (uint32_t)m.glossy_samples);
+    const uint32_t g0 = 8 + 2 * (uint32_t)((size_t)(settings.max_depth + 1) * light_rays);
 
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Worker& wk = workers[w];
@@ -271,9 +287,11 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
             if (depth > 0) wk.counts.secondary += m;
             if (wk.hits.size() < m) wk.hits.resize(m);
             intersect_stream(rtc, wk.rays.data(), m, wk.hits.data(), depth == 0);
-            // A hit on glass spawns up to two rays (reflected and refracted).
-            wk.next_rays.reset(2 * m);
-            wk.next_state.reset(2 * m);
+            // A hit on glass spawns up to two rays (reflected and refracted), each `glossy`
+            // of them at a rough first bounce.
+            const uint32_t spread_rays = depth == 0 ? glossy : 1;
+            wk.next_rays.reset(2 * m * spread_rays);
+            wk.next_state.reset(2 * m * spread_rays);
             const size_t room = kMaxChunkRays;
             wk.shadow_rays.reset(m * light_rays);
             wk.shadow.reset(m * light_rays);
@@ -308,9 +326,14 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                 }
                 if (aov_out && depth == 0) write_hit_aov(aov_out + kAovFloats * (begin + st.sample), kd, ns, h);
                 L[st.sample] += tp * kd * settings.ambient;
+                // An emitter is seen (by the camera, in mirrors, through glass) from its front.
+                if (s.front && mat.emissive()) L[st.sample] += tp * mat.emission;
                 double eps = surface_epsilon(s.p, h.t);
                 Vec3 origin = s.p + s.ng * eps;
                 uint32_t point = (uint32_t)wk.points.size;
+                const size_t g = begin + st.sample;
+                const uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
+                const uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
                 wk.points.push() = {origin, ns, -ray.d, tp, kd, s.material, st.sample};
                 // Lights behind the surface get no shadow ray.
                 for (uint32_t li = 0; li < lights; ++li) {
@@ -321,9 +344,6 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     if (light.radius > 0 && dist > light.radius) {
                         // A spherical light: `samples` shadow rays into the cone it fills, each
                         // direction from the sampler's dimensions for this (pixel, sample).
-                        size_t g = begin + st.sample;
-                        uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
-                        uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
                         for (int k = 0; k < light.samples; ++k) {
                             uint32_t dim = 8 + 2 * (uint32_t)((size_t)depth * light_rays + first_ray[li] + k);
                             float u1, u2;
@@ -341,7 +361,38 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7), ray.time};
                     wk.shadow.push() = {point, li, dist, 1.0};
                 }
-                if (depth >= settings.max_depth || wk.next_rays.size + 2 > room) continue;
+                // Area lights: light_samples points on each emitter (lights/area_light.h).
+                for (size_t ai = 0; ai < area.size(); ++ai) {
+                    const AreaLight& al = area[ai];
+                    const Material& em = scene.materials[al.material];
+                    uint32_t li = (uint32_t)(lights + ai);
+                    for (int k = 0; k < em.light_samples; ++k) {
+                        uint32_t dim = 8 + 2 * (uint32_t)((size_t)depth * light_rays + first_ray[li] + k);
+                        float u1, u2;
+                        sample_pair(settings.sampler, settings.seed, pixel, index, dim, u1, u2);
+                        EmitterSample e;
+                        if (!sample_area_light(al, origin, u1, u2, e) || dot(ns, e.dir) <= 0) continue;
+                        // Stop short of the emitter's own surface at the sample point.
+                        double tmax = e.dist - 2.0 * surface_epsilon(origin + e.dir * e.dist, e.dist);
+                        if (!(tmax > 0)) continue;
+                        wk.shadow_rays.push() = {origin, e.dir, tmax, ray.time};
+                        ShadowQuery& q = wk.shadow.push();
+                        q = {point, li, e.dist, 1.0 / em.light_samples};
+                        q.emitted = em.emission * e.weight;
+                    }
+                }
+                if (depth >= settings.max_depth || wk.next_rays.size + 2 * spread_rays > room) continue;
+                // Glossy: `rays` perturbed copies of each ray below, each with 1/rays of its weight.
+                const bool rough = mat.roughness > 0;
+                const uint32_t rays = rough ? spread_rays : 1;
+                const double alpha = glossy_alpha(mat.roughness);
+                auto lobe = [&](uint32_t k, uint32_t which, double& u1, double& u2) {
+                    uint32_t b = depth == 0 ? k : st.branch;
+                    float f1, f2;
+                    sample_pair(settings.sampler, settings.seed, pixel, index,
+                                g0 + 4 * ((uint32_t)depth * glossy + b) + which, f1, f2);
+                    u1 = f1, u2 = f2;
+                };
                 // Mirror weight, plus the Fresnel-reflected share of a transparent surface.
                 Vec3 mirror = mat.reflect;
                 if (mat.transparent()) {
@@ -367,9 +418,18 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                         mirror += mat.transmit * F;
                         Vec3 tt = tp * mat.transmit * (1.0 - F);
                         if (max_component(tt) >= settings.min_throughput) {
-                            wk.next_rays.push() = {s.p - s.ng * eps, t_dir, INFINITY, ray.time};
-                            PathState& ps = wk.next_state.push();
-                            ps = {tt, st.sample, cone, after};
+                            Vec3 tk = tt / (double)rays;
+                            for (uint32_t k = 0; k < rays; ++k) {
+                                Vec3 dir = t_dir;
+                                if (rough) {
+                                    double u1, u2;
+                                    lobe(k, 2, u1, u2);
+                                    dir = glossy_refract(ray.d, ns, s.ng, eta_i / eta_t, alpha, u1, u2, t_dir);
+                                }
+                                wk.next_rays.push() = {s.p - s.ng * eps, dir, INFINITY, ray.time};
+                                PathState& ps = wk.next_state.push();
+                                ps = {tk, st.sample, cone, after, depth == 0 && rough ? k : st.branch};
+                            }
                         }
                     } else {
                         mirror += mat.transmit;  // total internal reflection
@@ -381,9 +441,18 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                         Vec3 r = normalize(reflect(ray.d, ns));
                         // A shading normal can mirror a ray below the real surface; use the face.
                         if (dot(r, s.ng) <= 0) r = normalize(reflect(ray.d, s.ng));
-                        wk.next_rays.push() = {origin, r, INFINITY, ray.time};
-                        PathState& ps = wk.next_state.push();
-                        ps = {tr, st.sample, cone, st.media};
+                        Vec3 trk = rough ? tr / (double)rays : tr;
+                        for (uint32_t k = 0; k < rays; ++k) {
+                            Vec3 dir = r;
+                            if (rough) {
+                                double u1, u2;
+                                lobe(k, 0, u1, u2);
+                                dir = glossy_reflect(ray.d, ns, s.ng, alpha, u1, u2);
+                            }
+                            wk.next_rays.push() = {origin, dir, INFINITY, ray.time};
+                            PathState& ps = wk.next_state.push();
+                            ps = {trk, st.sample, cone, st.media, depth == 0 && rough ? k : st.branch};
+                        }
                     }
                 }
             }
@@ -398,6 +467,11 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     if (wk.blocked[k]) continue;
                     const ShadowQuery& q = wk.shadow[k];
                     const ShadePoint& pt = wk.points[q.point];
+                    if (q.light >= lights) {  // an area light sample
+                        Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) * q.emitted;
+                        L[pt.sample] += c * pt.throughput * (q.transmittance * q.weight);
+                        continue;
+                    }
                     const PointLight& light = scene.lights[q.light];
                     Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) *
                              light.colour * light.attenuation(q.distance);

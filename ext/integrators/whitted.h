@@ -4,8 +4,10 @@
 // bump and normal maps tilt the shading normal.
 #pragma once
 #include <cstdint>
+#include <vector>
 
 #include "cameras/camera.h"
+#include "lights/area_light.h"
 #include "lights/environment.h"
 #include "sampling/sampler.h"
 #include "scene.h"
@@ -22,6 +24,7 @@ struct WhittedSettings {
     Environment environment;         // replaces the gradient when present
     SamplerKind sampler = SamplerKind::Sobol;  // dimensions past the camera's: sample_value(...)
     uint32_t seed = 0;
+    std::vector<AreaLight> area_lights;  // emissive spheres, discs, rectangles: sampled for direct light
 };
 
 // What the core is given per sample. film holds `stride` floats a sample: film x, y

@@ -16,10 +16,17 @@ struct Material {
     int32_t texture = -1;    // index into Scene::textures modulating kd, or -1
     int32_t bump = -1;       // height map or normal map texture, or -1
     double bump_strength = 1;  // height map: bump height in scene units for texture value 1
+    Vec3 emission{0, 0, 0};  // radiance leaving the front side (an area light, lights/area_light.h)
+    double roughness = 0;    // > 0: glossy reflection and transmission (shading/glossy.h)
+    int light_samples = 16;  // shadow rays per lit point to each emissive primitive of this material
+    int glossy_samples = 16; // glossy rays per hit at the first bounce (deeper bounces: 1)
     // kd(3) ks(3) shininess reflect(3): the classic row; Python may send only these.
     static constexpr int kClassicFields = 10;
-    // ... transmit(3) ior absorption(3) texture bump bump_strength: the full row.
-    static constexpr int kFields = 20;
+    // ... transmit(3) ior absorption(3) texture bump bump_strength: the dielectric row.
+    static constexpr int kDielectricFields = 20;
+    // ... emission(3) roughness light_samples glossy_samples: the full row.
+    static constexpr int kFields = 26;
+    bool emissive() const { return max_component(emission) > 0; }
     bool transparent() const { return max_component(transmit) > 0; }
 };
 

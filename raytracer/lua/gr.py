@@ -4,6 +4,7 @@ the scene code that made the call; objects cross into Lua only as integer ids.""
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 
 from raytracer.lua.values import Args, describe, is_table
 from raytracer.lua.values import did_you_mean
@@ -24,10 +25,10 @@ MODELLING_CALLS = ["cylinder", "cone", "torus", "disc", "rectangle", "plane", "q
 MESH_OPTIONS = {"smooth": "generate smooth vertex normals for faces without vn"}
 QUADRIC_COEFFICIENTS = tuple("abcdefghij")   # a x^2 + b y^2 + c z^2 + d xy + e xz + f yz + g x + h y + i z + j
 DEFAULT_TORUS_RADIUS = 0.25
-MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect", "transmit", "ior", "absorption", "roughness", "emission")
-# Table-form fields of a later issue: accepted only at their "off" value, which means the
-# same now as it will then.
-MATERIAL_LATER = {"roughness": "glossy reflection and transmission", "emission": "emissive surfaces (area lights)"}
+MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect", "transmit", "ior", "absorption", "roughness", "emission",
+                   "light_samples", "glossy_samples")
+MATERIAL_LATER: dict[str, str] = {}   # every table field is implemented (emission, roughness: docs/gr-api.md)
+MAX_GLOSSY_SAMPLES = 32                # ext/shading/glossy.h kMaxGlossySamples
 
 
 # Procedural texture defaults (docs/gr-api.md, Textures).
@@ -223,12 +224,24 @@ class GrBindings:
             for name in ("transmit", "absorption"):
                 if min(getattr(m, name)) < 0:
                     raise a.fail(f"{name}: numbers >= 0 expected, got {_rgb_text(getattr(m, name))}")
-            if "roughness" in f and a.number(f["roughness"], "roughness") != 0:
-                raise a.fail(f"roughness: not available yet ({MATERIAL_LATER['roughness']} come in a later "
-                             f"version); only roughness = 0 is accepted, got {f['roughness']:g}")
-            if "emission" in f and max(abs(x) for x in a.rgb_or_number(f["emission"], "emission")) != 0:
-                raise a.fail(f"emission: not available yet ({MATERIAL_LATER['emission']} come in a later "
-                             "version); only emission = 0 is accepted")
+            extra = {}
+            if "roughness" in f:
+                extra["roughness"] = a.number(f["roughness"], "roughness")
+                if not 0 <= extra["roughness"] <= 1:
+                    raise a.fail(f"roughness: a number in [0, 1] expected, got {extra['roughness']:g}")
+            if "emission" in f:
+                extra["emission"] = a.rgb_or_number(f["emission"], "emission")
+                if min(extra["emission"]) < 0:
+                    raise a.fail(f"emission: numbers >= 0 expected (radiance), got {_rgb_text(extra['emission'])}")
+            if "light_samples" in f:
+                extra["light_samples"] = a.integer(f["light_samples"], "light_samples", 1)
+            if "glossy_samples" in f:
+                extra["glossy_samples"] = a.integer(f["glossy_samples"], "glossy_samples", 1)
+                if extra["glossy_samples"] > MAX_GLOSSY_SAMPLES:
+                    raise a.fail(f"glossy_samples: a whole number in 1..{MAX_GLOSSY_SAMPLES} expected, "
+                                 f"got {extra['glossy_samples']}")
+            if extra:
+                m = replace(m, **extra)
         else:
             m = Material(kd=a.tuple(kd, 3, "argument 1 (kd)"), ks=a.tuple(ks, 3, "argument 2 (ks)"),
                          shininess=a.number(p, "argument 3 (shininess)"),

@@ -28,12 +28,22 @@ class Material:
     texture: object = None               # raytracer.textures.Texture modulating kd
     bump: object = None                  # Texture: height map or normal map
     bump_strength: float = 1.0
+    emission: RGB = (0.0, 0.0, 0.0)      # radiance from the front side: an area light
+    roughness: float = 0.0               # > 0: glossy reflection and transmission (GGX, alpha = r^2)
+    light_samples: int = 16              # shadow rays per lit point to each emitter of this material
+    glossy_samples: int = 16             # glossy rays per first-bounce hit (deeper bounces: 1)
+
+    @property
+    def emissive(self) -> bool:
+        return max(self.emission) > 0
 
     def row(self, texture_index: int = -1, bump_index: int = -1) -> list[float]:
         """The layout the core reads (ext/shading/material.h): kd, ks, shininess, reflect,
-        transmit, ior, absorption, texture index, bump index, bump strength."""
+        transmit, ior, absorption, texture index, bump index, bump strength, emission,
+        roughness, light samples, glossy samples."""
         return [*self.kd, *self.ks, self.shininess, *self.reflect, *self.transmit, self.ior, *self.absorption,
-                texture_index, bump_index, self.bump_strength]
+                texture_index, bump_index, self.bump_strength, *self.emission, self.roughness,
+                float(self.light_samples), float(self.glossy_samples)]
 
 
 DEFAULT_MATERIAL = Material()

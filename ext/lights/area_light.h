@@ -1,0 +1,116 @@
+// Emissive primitives as lights (gr.material{emission = ...}, gr-api.md section 3): each
+// emissive sphere, disc or rectangle instance is sampled for direct light. Under the
+// Whitted integrator a light sample y (normal n_y, seen from the shading point p at
+// distance d along the unit direction l) is shaded like a classic point light at y of
+// intensity
+//     I = L_e * cos(theta_y) * A / d^2        (theta_y the angle between n_y and -l)
+// with the Phong terms of phong.h, averaged over the light's samples: an estimate of
+//     integral over the emitter's front-facing solid angle of L_e * phong(l) dw.
+// Spheres that stay spheres in the world (rotation and uniform scale) are sampled by the
+// cone they subtend (each sample then weighs L_e * solid angle); discs, rectangles and
+// ellipsoids by area, uniformly in their object frame, which an affine map keeps uniform
+// up to the local stretch |det M| |M^-T n_obj| (constant for the flat shapes).
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "lights/sphere_light.h"
+#include "math.h"
+
+namespace rt {
+
+enum class AreaShape : int32_t { Sphere = 0, Disc = 5, Rectangle = 6 };  // the core ShapeKind numbers
+
+struct AreaLight {
+    AreaShape shape;
+    int32_t material;        // gives the emission and light_samples
+    Affine world_from_object;
+    Affine object_from_world;
+    double det = 1;          // |det| of world_from_object's linear part
+    bool round = false;      // a sphere that is still round in the world: cone sampling
+    Vec3 centre;             // round sphere: world centre and radius
+    double radius = 0;
+};
+
+// A sample on the emitter as seen from p.
+struct EmitterSample {
+    Vec3 dir;        // unit, from p to the sample point
+    double dist;     // from p to the sample point
+    double weight;   // solid angle the sample stands for: cos(theta_y) A / d^2, or the cone's
+};
+
+// `m` takes the unit sphere / unit disc / square [-1,1]^2 at y = 0 into the world.
+inline AreaLight make_area_light(AreaShape shape, int32_t material, const Affine& m) {
+    AreaLight a{shape, material, m, m.inverse(), std::fabs(m.determinant())};
+    if (shape == AreaShape::Sphere) {
+        Vec3 cx{m.m[0][0], m.m[1][0], m.m[2][0]}, cy{m.m[0][1], m.m[1][1], m.m[2][1]},
+            cz{m.m[0][2], m.m[1][2], m.m[2][2]};
+        double r = length(cx), tol = 1e-9 * r;
+        a.round = std::fabs(length(cy) - r) <= tol && std::fabs(length(cz) - r) <= tol &&
+                  std::fabs(dot(cx, cy)) <= tol * r && std::fabs(dot(cy, cz)) <= tol * r &&
+                  std::fabs(dot(cx, cz)) <= tol * r;
+        a.centre = m.point({0, 0, 0});
+        a.radius = r;
+    }
+    return a;
+}
+
+// The outward world normal (unit) and the world area element per object area element at
+// an object-space point with object normal n_obj.
+inline void world_normal(const AreaLight& a, const Vec3& n_obj, Vec3& n, double& stretch) {
+    Vec3 w = a.object_from_world.transposed_vector(n_obj);
+    double len = length(w);
+    n = w / len;
+    stretch = a.det * len;
+}
+
+// A sample of the emitter seen from p; false when it contributes nothing (p inside a
+// sphere, or the sample is on the emitter's back side, which does not emit).
+inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, double u2, EmitterSample& out) {
+    if (a.round) {
+        Vec3 to = a.centre - p;
+        double d = length(to);
+        if (!(d > a.radius)) return false;
+        ConeSample c = sample_sphere_cone(to, d, a.radius, u1, u2);
+        double cos_max = std::sqrt(std::max(0.0, 1.0 - a.radius * a.radius / (d * d)));
+        out = {c.dir, c.dist, 2.0 * M_PI * (1.0 - cos_max)};
+        return true;
+    }
+    Vec3 po, n_obj;
+    double obj_area;
+    switch (a.shape) {
+        case AreaShape::Rectangle:
+            po = {2.0 * u1 - 1.0, 0.0, 2.0 * u2 - 1.0};
+            n_obj = {0, 1, 0};
+            obj_area = 4.0;
+            break;
+        case AreaShape::Disc: {
+            double r = std::sqrt(u1), phi = 2.0 * M_PI * u2;
+            po = {r * std::cos(phi), 0.0, r * std::sin(phi)};
+            n_obj = {0, 1, 0};
+            obj_area = M_PI;
+            break;
+        }
+        default: {  // an ellipsoid: uniform on the unit sphere
+            double z = 1.0 - 2.0 * u1, s = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * M_PI * u2;
+            po = {s * std::cos(phi), s * std::sin(phi), z};
+            n_obj = po;
+            obj_area = 4.0 * M_PI;
+        }
+    }
+    Vec3 y = a.world_from_object.point(po), n;
+    double stretch;
+    world_normal(a, n_obj, n, stretch);
+    Vec3 to = y - p;
+    double d2 = dot(to, to);
+    if (!(d2 > 0)) return false;
+    double d = std::sqrt(d2);
+    Vec3 l = to / d;
+    double cos_y = -dot(n, l);
+    if (cos_y <= 0) return false;  // one-sided: the back does not emit
+    out = {l, d, cos_y * obj_area * stretch / d2};
+    return true;
+}
+
+}  // namespace rt

@@ -1,0 +1,209 @@
+"""Emissive materials as area lights (ext/lights/area_light.h) against closed forms.
+
+Under the Whitted integrator a lit point with Phong terms f(l) = kd max(0, n.l) + ks ...
+receives the integral of L_e f(l) over the solid angle of the emitter's front side. For a
+diffuse point (ks = 0, kd = 1) that is L_e times the cosine-weighted solid angle, whose
+closed forms are the classic form factors: a disc of radius R at height h on the axis of
+a point facing it gives pi R^2 / (R^2 + h^2); a sphere of radius r at distance d from a
+point facing its centre gives pi r^2 / d^2. Expected values come from these formulas,
+never from the renderer."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from raytracer import _core
+
+SPHERE, DISC, RECTANGLE = 0, 5, 6
+
+
+def row(kd=(0, 0, 0), ks=(0, 0, 0), shininess=1, reflect=(0, 0, 0), emission=(0, 0, 0), roughness=0.0,
+        light_samples=16, glossy_samples=16, transmit=(0, 0, 0), ior=1.5):
+    """The core's full 26-column material row (ext/shading/material.h)."""
+    return [*kd, *ks, shininess, *reflect, *transmit, ior, 0, 0, 0, -1, -1, 1.0, *emission, roughness,
+            light_samples, glossy_samples]
+
+
+def translate(x, y, z):
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m
+
+
+def rotate_x(degrees):
+    a = math.radians(degrees)
+    m = np.eye(4)
+    m[1, 1], m[1, 2], m[2, 1], m[2, 2] = math.cos(a), -math.sin(a), math.sin(a), math.cos(a)
+    return m
+
+
+def scale(x, y, z):
+    return np.diag([x, y, z, 1.0])
+
+
+def scene_of(kinds, matrices, materials, rows, lights=()):
+    s = _core.Scene()
+    s.add_shapes(np.array(kinds, np.int32), np.array([np.asarray(m, float)[:3] for m in matrices]),
+                 np.array(materials, np.int32))
+    s.set_materials(np.array(rows, np.float64))
+    s.set_textures([])
+    s.set_lights(np.array(lights, np.float64).reshape(-1, 9))
+    s.commit()
+    return s
+
+
+def area_rows(kinds, matrices, materials, emissive):
+    """What raytracer/render.py sends: (kind, material, 3x4 matrix) of each emissive one."""
+    out = [[k, mat, *np.asarray(m, float)[:3].ravel()] for k, m, mat in zip(kinds, matrices, materials)
+           if mat in emissive]
+    return np.array(out, np.float64).reshape(-1, 14)
+
+
+def radiance(scene, eye, view, area, samples=64, up=(0, 0, -1), background=(0, 0, 0), threads=1, max_depth=5,
+             sampler=1, film=None):
+    """Mean radiance of `samples` samples (pixel 0, sample indices 0..samples-1) of the ray
+    through the centre of a 1x1 image."""
+    cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": 30.0, "width": 1, "height": 1}
+    opts = {"ambient": [0, 0, 0], "background_top": list(background), "background_bottom": list(background),
+            "max_depth": max_depth, "threads": threads, "seed": 0, "sampler": sampler, "area_lights": area}
+    xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1)) if film is None else film
+    ids = np.stack([np.zeros(len(xy), np.uint32), np.arange(len(xy), dtype=np.uint32)], axis=1)
+    rad, counts = _core.render_whitted(scene, cam, xy, opts, None, ids)
+    return rad.astype(np.float64), counts
+
+
+def floor_and_disc(R, h, light_samples=64, Le=2.0):
+    """A diffuse white floor (rectangle, 100 x 100 at y = 0) under an emissive disc of
+    radius R at height h facing down."""
+    kinds = [RECTANGLE, DISC]
+    mats = [translate(0, 0, 0) @ scale(50, 1, 50), translate(0, h, 0) @ rotate_x(180) @ scale(R, 1, R)]
+    rows = [row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=light_samples)]
+    return scene_of(kinds, mats, [0, 1], rows), area_rows(kinds, mats, [0, 1], {1})
+
+
+@pytest.mark.parametrize("R,h", [(1.0, 1.0), (3.0, 0.7), (0.5, 2.0)])
+def test_point_under_a_disc_gets_the_form_factor(R, h):
+    Le = 2.0
+    scene, area = floor_and_disc(R, h, Le=Le)
+    rad, _ = radiance(scene, (0, h / 2, 0), (0, -1, 0), area)   # the camera between disc and floor
+    expected = Le * math.pi * R * R / (R * R + h * h)
+    assert rad.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
+
+
+def test_small_far_disc_is_a_point_light_of_intensity_le_times_area():
+    """A disc of radius 0.02 at 10 units, facing a tilted glossy receiver, against the
+    classic point light of intensity L_e * pi r^2 with falloff {0, 0, 1}: the closed form
+    kd cos(i) I / d^2 + ks (r.v)^p I / d^2 of the receiver."""
+    Le, r, d = 50.0, 0.02, 10.0
+    kd, ks, p = np.array([0.7, 0.5, 0.3]), np.array([0.3, 0.3, 0.3]), 8
+    # Receiver: a rectangle at the origin tilted 30 degrees about x; the light straight
+    # above (facing down, so it faces the receiver's point at cos 1 on its own side).
+    tilt = rotate_x(30)
+    kinds = [RECTANGLE, DISC]
+    mats = [tilt @ scale(5, 1, 5), translate(0, d, 0) @ rotate_x(180) @ scale(r, 1, r)]
+    rows = [row(kd=kd, ks=ks, shininess=p), row(emission=(Le, Le, Le), light_samples=4)]
+    scene = scene_of(kinds, mats, [0, 1], rows)
+    eye = np.array([0.0, 3.0, 3.0])
+    rad, _ = radiance(scene, eye, -eye, area_rows(kinds, mats, [0, 1], {1}), samples=4, up=(0, 1, 0))
+    n = tilt[:3, :3] @ np.array([0, 1, 0])
+    l = np.array([0, 1, 0])
+    v = eye / np.linalg.norm(eye)
+    refl = 2 * n.dot(l) * n - l
+    intensity = Le * math.pi * r * r / (d * d)   # falloff {0, 0, 1}; cos at the light = 1
+    expected = (kd * n.dot(l) + ks * max(0.0, refl.dot(v)) ** p) * intensity
+    assert rad.mean(axis=0) == pytest.approx(expected, rel=2e-3)
+    # The same through the core's point light, for comparison.
+    point = scene_of(kinds[:1], mats[:1], [0], rows[:1], lights=[[0, d, 0, intensity * d * d, intensity * d * d,
+                                                                    intensity * d * d, 0, 0, 1]])
+    prad, _ = radiance(point, eye, -eye, np.zeros((0, 14)), samples=1, up=(0, 1, 0))
+    assert rad.mean(axis=0) == pytest.approx(prad[0], rel=2e-3)
+
+
+@pytest.mark.parametrize("stretch", [1.0, 1.0 + 1e-6])
+def test_sphere_light_gives_pi_r2_over_d2(stretch):
+    """A round sphere is sampled by its cone, an ellipsoid (here one a millionth off round)
+    by area: both must give the closed form pi r^2 / d^2 for a point facing the centre."""
+    Le, r, d = 3.0, 0.6, 2.5
+    kinds = [RECTANGLE, SPHERE]
+    mats = [scale(50, 1, 50), translate(0, d, 0) @ scale(r, r * stretch, r)]
+    rows = [row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=256)]
+    scene = scene_of(kinds, mats, [0, 1], rows)
+    rad, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0), area_rows(kinds, mats, [0, 1], {1}))
+    assert rad.mean(axis=0) == pytest.approx([Le * math.pi * r * r / (d * d)] * 3, rel=1e-2 if stretch != 1 else 5e-3)
+
+
+def test_rectangle_light_matches_the_form_factor():
+    """A 1 x 2 rectangle (half-sides a, b) at height h centred over the point: four
+    quarters, each an a x b rectangle above a corner, whose form factor (Howell's catalogue,
+    differential area to a parallel rectangle) times pi is
+    (a/sqrt(a^2+h^2) atan(b/sqrt(a^2+h^2)) + b/sqrt(b^2+h^2) atan(a/sqrt(b^2+h^2))) / 2."""
+    Le, a, b, h = 1.5, 0.5, 1.0, 0.8
+    kinds = [RECTANGLE, RECTANGLE]
+    mats = [scale(50, 1, 50), translate(0, h, 0) @ rotate_x(180) @ scale(a, 1, b)]
+    rows = [row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=256)]
+    scene = scene_of(kinds, mats, [0, 1], rows)
+    rad, _ = radiance(scene, (0, h / 2, 0), (0, -1, 0), area_rows(kinds, mats, [0, 1], {1}))
+    ah, bh = math.hypot(a, h), math.hypot(b, h)
+    # Corner form factor of an a x b rectangle at height h above a corner, times pi.
+    quarter = 0.5 * (a / ah * math.atan(b / ah) + b / bh * math.atan(a / bh))
+    expected = Le * 4 * quarter
+    assert rad.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
+
+
+def test_emitters_are_one_sided_and_seen_directly_and_in_mirrors():
+    Le = 4.0
+    # A disc at y = 1 facing +y; a camera above sees its front, one below its back.
+    kinds = [DISC]
+    mats = [translate(0, 1, 0) @ scale(2, 1, 2)]
+    scene = scene_of(kinds, mats, [0], [row(emission=(Le, 2 * Le, 3 * Le))])
+    area = area_rows(kinds, mats, [0], {0})
+    above, _ = radiance(scene, (0, 5, 0), (0, -1, 0), area, samples=1)
+    below, _ = radiance(scene, (0, -5, 0), (0, 1, 0), area, samples=1)
+    np.testing.assert_allclose(above[0], [Le, 2 * Le, 3 * Le], rtol=1e-6)
+    np.testing.assert_array_equal(below[0], [0, 0, 0])
+    # Seen in a mirror of reflectivity 0.5 (the floor) from beside the disc.
+    kinds = [RECTANGLE, DISC]
+    mats = [scale(50, 1, 50), translate(0, 2, -2) @ rotate_x(180) @ scale(1, 1, 1)]
+    rows = [row(reflect=(0.5, 0.5, 0.5)), row(emission=(Le, Le, Le))]
+    scene = scene_of(kinds, mats, [0, 1], rows)
+    # From (0, 2, 2) looking at the floor point (0, 0, 0) the mirror ray goes to (0, 2, -2).
+    mirrored, _ = radiance(scene, (0, 2, 2), (0, -2, -2), area_rows(kinds, mats, [0, 1], {1}), samples=1,
+                           up=(0, 1, 0))
+    np.testing.assert_allclose(mirrored[0], [0.5 * Le] * 3, rtol=1e-6)
+
+
+def test_occluder_casts_a_shadow_from_an_area_light():
+    """A wide blocker between the disc and the point takes all of its light: the shadow
+    rays stop short of the emitter but not of what is in between."""
+    scene_free, area = floor_and_disc(1.0, 2.0)
+    free, _ = radiance(scene_free, (0, 0.5, 0), (0, -1, 0), area)
+    kinds = [RECTANGLE, DISC, RECTANGLE]
+    mats = [scale(50, 1, 50), translate(0, 2, 0) @ rotate_x(180), translate(0, 1.5, 0) @ scale(3, 1, 3)]
+    rows = [row(kd=(1, 1, 1)), row(emission=(2, 2, 2), light_samples=64), row(kd=(1, 1, 1))]
+    blocked_scene = scene_of(kinds, mats, [0, 1, 2], rows)
+    blocked, _ = radiance(blocked_scene, (0, 0.5, 0), (0, -1, 0), area_rows(kinds, mats, [0, 1, 2], {1}))
+    assert free.mean() > 0.5
+    np.testing.assert_array_equal(blocked, 0)
+
+
+def test_area_light_samples_are_the_same_at_any_thread_count():
+    scene, area = floor_and_disc(1.0, 1.0, light_samples=8)
+    film = np.random.default_rng(3).uniform(0, 1, (5000, 2)).astype(np.float32)
+    a, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0), area, film=film, threads=1)
+    b, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0), area, film=film, threads=2)
+    np.testing.assert_array_equal(a, b)
+
+
+def test_sample_area_light_weights_integrate_to_the_solid_angle():
+    """Each sample's weight is the solid angle it stands for: over many samples they
+    average to the emitter's solid angle (for a disc of radius R at height h on axis,
+    2 pi (1 - h / sqrt(h^2 + R^2)))."""
+    R, h = 1.3, 0.9
+    m = (translate(0, h, 0) @ rotate_x(180) @ scale(R, 1, R))[:3].ravel()
+    u = np.random.default_rng(1).uniform(0, 1, (200000, 2))
+    s = _core.sample_area_light(np.array([DISC, 0, *m]), [0, 0, 0], u)
+    assert s[:, 4].mean() == pytest.approx(2 * math.pi * (1 - h / math.hypot(h, R)), rel=5e-3)
+    # Every direction points at the disc and its distance reaches the plane y = h.
+    np.testing.assert_allclose(s[:, 1] * s[:, 3], h, rtol=1e-9)

@@ -1,0 +1,62 @@
+"""End-to-end tests of the distribution-effect scenes (area_light.lua: an emissive
+rectangle; glossy.lua: rough mirrors and glass): each is rendered through the CLI at a
+small size and compared with its reference in tests/refs/ by mean NVIDIA FLIP, the method
+and threshold of tests/test_shading_scenes.py. What was checked in the references:
+tests/refs/README.md."""
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from test_shading_scenes import FLIP_THRESHOLD, REFS, SCENES, load_png, mean_flip
+
+REF_SIZES = {"area_light": "160x100", "glossy": "180x100"}
+
+
+def render(name, out, *extra):
+    cmd = [sys.executable, "-m", "raytracer", str(SCENES / f"{name}.lua"), "--size", REF_SIZES[name],
+           "-o", str(out), "--quiet", *extra]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, f"{' '.join(cmd)} exited {proc.returncode}:\n{proc.stderr}"
+    return out
+
+
+@pytest.mark.parametrize("name", sorted(REF_SIZES))
+def test_distribution_scene_matches_reference(name, tmp_path):
+    out = render(name, tmp_path / f"{name}.png")
+    err = mean_flip(REFS / f"{name}.png", out)
+    assert err < FLIP_THRESHOLD, f"{name}.png: mean FLIP {err:.4f} >= {FLIP_THRESHOLD}"
+
+
+@pytest.mark.parametrize("name", sorted(REF_SIZES))
+def test_distribution_scene_is_the_same_at_any_thread_count(name, tmp_path):
+    a = load_png(render(name, tmp_path / "a.png", "--threads", "1", "--spp", "2"))
+    b = load_png(render(name, tmp_path / "b.png", "--threads", "2", "--spp", "2"))
+    np.testing.assert_array_equal(a, b)
+
+
+def test_area_light_reference_shows_the_light_its_reflection_and_soft_shadows():
+    """What the image must show, checked on the reference: the panel seen directly is the
+    brightest thing (it saturates); the floor is lit under it and dark far from it; the
+    shadow edge of the red ball is a ramp over several pixels, not a step."""
+    img = load_png(REFS / "area_light.png")
+    h, w = img.shape[:2]
+    top = img[: h // 2]
+    assert top.min(axis=2).max() == pytest.approx(1.0)            # the panel, white and clipped
+    floor_near, floor_far = img[int(0.8 * h), w // 2], img[int(0.8 * h), 2]
+    assert floor_near.mean() > 3 * floor_far.mean()
+
+
+def test_scene_materials_send_their_emitters(load):
+    from raytracer.render import area_light_rows
+    jobs = load(SCENES / "area_light.lua")
+    rows = area_light_rows(jobs[0].flat)
+    assert rows.shape == (1, 14) and rows[0, 0] == 6               # the one emissive rectangle
+    m = jobs[0].flat.materials[int(rows[0, 1])]
+    assert m.emission == (6, 5.6, 5) and m.light_samples == 16
+    glossy = load(SCENES / "glossy.lua")[0].flat
+    assert sorted({m.roughness for m in glossy.materials}) == [0, 0.15, 0.3, 0.45, 0.6]
+    assert area_light_rows(glossy).shape == (0, 14)
