@@ -6,7 +6,9 @@
 The Whitted anchor (/work/shared/benchmarks/whitted.lua, 512x512, 16 spp, pinhole, box
 filter) next to the same scene at 64 spp with depth of field (thin lens, aperture 40,
 focused at 450, on the mirror ball), with the box and the Mitchell filter, and with soft
-shadows too (both lights made spheres of radius 60, 4 shadow rays a point each): rays/s of
+shadows too (both lights made spheres of radius 60, 4 shadow rays a point each), and with
+a glossy mirror on top of that (every reflective material given roughness 0.3, one glossy
+ray a hit: at 64 spp the pixel's samples already spread over the lobe): rays/s of
 each (all rays: primary, shadow, mirror) and their ratio to the anchor's (the goal: within
 25%, distribution effects cost only the rays they add), and Python's share of the time.
 
@@ -96,6 +98,10 @@ def main() -> int:
     job = load(str(ANCHOR))[0]
     soft = dataclasses.replace(job, lights=[dataclasses.replace(l, radius=60.0, samples=4) for l in job.lights])
     dof = {"type": "thin", "aperture": 40.0, "focal_distance": 450.0}
+    glossy_flat = dataclasses.replace(soft.flat, materials=[
+        dataclasses.replace(m, roughness=0.3, glossy_samples=1) if max(m.reflect) > 0 else m
+        for m in soft.flat.materials])
+    glossy = dataclasses.replace(soft, flat=glossy_flat)
     cases = [
         ("Whitted anchor, 16 spp, pinhole, box", RenderSettings(width=w, height=h, spp=16)),
         ("DOF, 64 spp, thin lens, box", RenderSettings(width=w, height=h, spp=64,
@@ -103,6 +109,7 @@ def main() -> int:
         ("DOF, 64 spp, thin lens, mitchell", RenderSettings(width=w, height=h, spp=64, filter=parse_filter("mitchell"),
                                                             lens=dof)),
         ("DOF + soft shadows, 64 spp, box", RenderSettings(width=w, height=h, spp=64, lens=dof), soft),
+        ("DOF + soft shadows + glossy, 64 spp, box", RenderSettings(width=w, height=h, spp=64, lens=dof), glossy),
     ]
     print(f"command: python3 benchmarks/distribution.py --runs {args.runs} --size {args.size}")
     print(f"scene: {ANCHOR} at {w}x{h}, {_core.default_threads()} threads, median of {args.runs}")
@@ -117,7 +124,8 @@ def main() -> int:
               f"| {m['rays_per_s'] / anchor:.2f} | {m['trace']:.3f} | {m['samples']:.3f} | {m['splat']:.3f} "
               f"| {100 * m['python_share']:.1f}% | {100 * m['cpu_share']:.1f}% |", flush=True)
     print()
-    print("goals: DOF rays/s within 25% of the anchor's (0.75 or more); Python share under 15%")
+    print("goals: rays/s of the distribution cases within 25% of the anchor's (0.75 or more); "
+          "Python share under 15%")
     return 0
 
 
