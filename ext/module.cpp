@@ -67,6 +67,25 @@ std::vector<AreaLight> area_lights_from(const Array<double>& rows, const Scene& 
     return out;
 }
 
+// Emissive mesh instances: (mesh, matrices (K, 3, 4), materials (K,)) tuples, each
+// instance one light over all its triangles.
+void add_mesh_lights(py::list groups, const Scene& scene, std::vector<AreaLight>& out) {
+    for (py::handle g : groups) {
+        auto t = g.cast<py::tuple>();
+        auto mesh = t[0].cast<std::shared_ptr<MeshShape>>();
+        auto xf = affines(t[1].cast<Array<double>>());
+        auto mats = t[2].cast<Array<int32_t>>();
+        if ((size_t)mats.size() != xf.size()) throw py::value_error("area_meshes: matrices and materials differ in length");
+        const Mesh& m = mesh->mesh();
+        for (size_t i = 0; i < xf.size(); ++i) {
+            int32_t material = mats.data()[i];
+            if (material < 0 || (size_t)material >= scene.materials.size())
+                throw py::value_error("area_meshes: material index out of range");
+            out.push_back(make_mesh_light(m.positions.data(), m.triangles.data(), m.triangle_count(), material, xf[i]));
+        }
+    }
+}
+
 Camera camera_from(py::dict c) {
     Camera cam = Camera::look(vec3(c["eye"].cast<std::vector<double>>(), "eye"),
                               vec3(c["view"].cast<std::vector<double>>(), "view"),
@@ -533,6 +552,8 @@ PYBIND11_MODULE(_core, mod) {
             if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
             if (options.contains("area_lights") && !options["area_lights"].is_none())
                 st.area_lights = area_lights_from(options["area_lights"].cast<Array<double>>(), scene);
+            if (options.contains("area_meshes") && !options["area_meshes"].is_none())
+                add_mesh_lights(options["area_meshes"].cast<py::list>(), scene, st.area_lights);
             Array<float> env;  // kept alive for the whole trace
             if (options.contains("environment") && !options["environment"].is_none()) {
                 env = options["environment"].cast<Array<float>>();

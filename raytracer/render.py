@@ -172,29 +172,80 @@ def build_core_scene(job: RenderJob) -> "_core.Scene":
 
 
 # Core shape kinds the core samples as area lights (ext/lights/area_light.h): sphere, disc,
-# rectangle. Other emissive shapes, meshes and CSG leaves glow where rays hit them but
-# light nothing (docs/gr-api.md, "Emission").
+# rectangle (and boxes, as six rectangles); emissive meshes go separately (area_light_meshes).
+# Other emissive shapes and
+# CSG leaves glow where rays hit them but light nothing (docs/gr-api.md, "Emission").
 AREA_LIGHT_KINDS = (0, 5, 6)
+BOX_KIND, RECTANGLE_KIND = 1, 6
+
+
+def _box_faces() -> np.ndarray:
+    """(6, 4, 4): the rectangle (x, z in [-1, 1] at y = 0, normal +y) onto each face of the
+    unit box [0, 1]^3, its normal outward."""
+    def rot(axis, degrees):
+        c, s = round(math.cos(math.radians(degrees))), round(math.sin(math.radians(degrees)))
+        i, j = {"x": (1, 2), "z": (0, 1)}[axis]
+        m = np.eye(4)
+        m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
+        return m
+    half = np.diag([0.5, 1.0, 0.5, 1.0])
+    faces = []
+    for centre, turn in [((0.5, 1, 0.5), np.eye(4)), ((0.5, 0, 0.5), rot("x", 180)), ((1, 0.5, 0.5), rot("z", -90)),
+                         ((0, 0.5, 0.5), rot("z", 90)), ((0.5, 0.5, 1), rot("x", 90)), ((0.5, 0.5, 0), rot("x", -90))]:
+        t = np.eye(4)
+        t[:3, 3] = centre
+        faces.append(t @ turn @ half)
+    return np.array(faces)
+
+
+BOX_FACES = _box_faces()
 
 
 def area_light_rows(flat) -> np.ndarray:
     """(N, 14) float64: kind, material index, 3x4 world_from_object of each emissive
-    sphere, disc and rectangle instance of the flattened scene."""
+    sphere, disc and rectangle instance of the flattened scene; an emissive box becomes its
+    six faces, as rectangles."""
     emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
     kinds, mats = flat.shape_kinds, flat.shape_materials
     if not len(kinds):
         return np.zeros((0, 14))
-    pick = np.isin(kinds, AREA_LIGHT_KINDS) & emissive[np.clip(mats, 0, len(emissive) - 1)] & (mats >= 0)
+    lit = emissive[np.clip(mats, 0, len(emissive) - 1)] & (mats >= 0)
+    pick = np.isin(kinds, AREA_LIGHT_KINDS) & lit
     rows = np.empty((int(pick.sum()), 14))
     rows[:, 0] = kinds[pick]
     rows[:, 1] = mats[pick]
     rows[:, 2:] = flat.shape_matrices[pick].reshape(-1, 12)
+    boxes = (kinds == BOX_KIND) & lit
+    if boxes.any():
+        m = flat.shape_matrices[boxes]                              # (B, 3, 4)
+        full = np.zeros((len(m), 4, 4))
+        full[:, :3], full[:, 3, 3] = m, 1.0
+        faces = np.einsum("bij,fjk->bfik", full, BOX_FACES)[:, :, :3].reshape(-1, 12)
+        box_rows = np.empty((len(faces), 14))
+        box_rows[:, 0] = RECTANGLE_KIND
+        box_rows[:, 1] = np.repeat(mats[boxes], 6)
+        box_rows[:, 2:] = faces
+        rows = np.concatenate([rows, box_rows])
     return rows
+
+
+def area_light_meshes(flat) -> list:
+    """(mesh, matrices, materials) of the emissive mesh instances: each is one light
+    sampled over all its triangles by area."""
+    emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
+    out = []
+    for g in flat.mesh_groups:
+        mats = np.asarray(g.materials, np.int32)
+        pick = (mats >= 0) & emissive[np.clip(mats, 0, len(emissive) - 1)]
+        if pick.any():
+            out.append((g.mesh, np.ascontiguousarray(g.matrices[pick]), np.ascontiguousarray(mats[pick])))
+    return out
 
 
 def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler) -> dict:
     options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
-               "seed": sampler.seed, "sampler": sampler.kind, "area_lights": area_light_rows(job.flat)}
+               "seed": sampler.seed, "sampler": sampler.kind, "area_lights": area_light_rows(job.flat),
+               "area_meshes": area_light_meshes(job.flat)}
     if isinstance(r.background, str):
         from raytracer.imageio.read import read_environment
         options["environment"] = read_environment(r.background, job.where)

@@ -207,3 +207,109 @@ def test_sample_area_light_weights_integrate_to_the_solid_angle():
     assert s[:, 4].mean() == pytest.approx(2 * math.pi * (1 - h / math.hypot(h, R)), rel=5e-3)
     # Every direction points at the disc and its distance reaches the plane y = h.
     np.testing.assert_allclose(s[:, 1] * s[:, 3], h, rtol=1e-9)
+
+
+# A 2 x 1 quad at y = 0 (x in [-1, 1], z in [-0.5, 0.5]) in two triangles, counter-clockwise
+# seen from above (+y), as OBJ files wind outward faces.
+QUAD_UP = """v -1 0 -0.5
+v -1 0 0.5
+v 1 0 0.5
+v 1 0 -0.5
+f 1 2 3
+f 1 3 4
+"""
+
+
+def mesh_light_scene(h, Le, matrix=None, floor=True):
+    """The emissive quad mesh turned over (facing down) at height h over a white floor."""
+    mesh = _core.Mesh.parse(QUAD_UP, "quad.obj")
+    m = (translate(0, h, 0) @ rotate_x(180)) if matrix is None else matrix
+    s = _core.Scene()
+    s.add_shapes(np.array([RECTANGLE], np.int32), scale(50, 1, 50)[None, :3], np.array([0], np.int32))
+    s.add_mesh_instances(mesh, m[None, :3], np.array([1], np.int32))
+    s.set_materials(np.array([row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=256)], np.float64))
+    s.set_textures([])
+    s.set_lights(np.zeros((0, 9)))
+    s.commit()
+    return s, [(mesh, np.ascontiguousarray(m[None, :3]), np.array([1], np.int32))]
+
+
+def radiance_meshes(scene, eye, view, meshes, samples=64, up=(0, 0, -1)):
+    cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": 30.0, "width": 1, "height": 1}
+    opts = {"ambient": [0, 0, 0], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0], "max_depth": 5,
+            "threads": 1, "seed": 0, "sampler": 1, "area_lights": np.zeros((0, 14)), "area_meshes": meshes}
+    xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1))
+    ids = np.stack([np.zeros(samples, np.uint32), np.arange(samples, dtype=np.uint32)], axis=1)
+    return _core.render_whitted(scene, cam, xy, opts, None, ids)[0].astype(np.float64)
+
+
+@pytest.mark.parametrize("mirrored", [False, True])
+def test_emissive_mesh_is_seen_from_its_front_and_lights_by_its_form_factor(mirrored):
+    """The quad mesh, turned to face down, against the closed form of a 2 x 1 rectangle
+    (half-sides 1, 0.5) centred above the point; seen from below it shows its emission,
+    from above nothing. Mirrored (scale x by -1, which keeps the quad but flips the
+    triangles' winding in the world) it must behave the same."""
+    Le, h, a, b = 2.0, 0.8, 1.0, 0.5
+    flip = scale(-1, 1, 1) if mirrored else np.eye(4)
+    scene, meshes = mesh_light_scene(h, Le, translate(0, h, 0) @ rotate_x(180) @ flip)
+    lit = radiance_meshes(scene, (0, h / 2, 0), (0, -1, 0), meshes)
+    ah, bh = math.hypot(a, h), math.hypot(b, h)
+    expected = Le * 4 * 0.5 * (a / ah * math.atan(b / ah) + b / bh * math.atan(a / bh))
+    assert lit.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
+    seen = radiance_meshes(scene, (0, h / 2, 0), (0, 1, 0), meshes, samples=1)
+    np.testing.assert_allclose(seen[0], [Le] * 3, rtol=1e-6)
+
+
+def test_mesh_light_samples_spread_by_area():
+    """Two triangles of very different size: the samples' weights still average to the
+    quad's solid angle (area-proportional selection is what makes that hold)."""
+    # A B C is half of the 2 x 1 quad; A C E and E C D split the other half 0.95 : 0.05.
+    text = "v -1 0 -0.5\nv -1 0 0.5\nv 1 0 0.5\nv 1 0 -0.5\nv 0.9 0 -0.5\nf 1 2 3\nf 1 3 5\nf 5 3 4\n"
+    mesh = _core.Mesh.parse(text, "uneven.obj")
+    m = translate(0, 1, 0) @ rotate_x(180)
+    s = _core.Scene()
+    s.add_shapes(np.array([RECTANGLE], np.int32), scale(50, 1, 50)[None, :3], np.array([0], np.int32))
+    s.add_mesh_instances(mesh, m[None, :3], np.array([1], np.int32))
+    s.set_materials(np.array([row(kd=(1, 1, 1)), row(emission=(1, 1, 1), light_samples=256)], np.float64))
+    s.set_textures([])
+    s.set_lights(np.zeros((0, 9)))
+    s.commit()
+    lit = radiance_meshes(s, (0, 0.5, 0), (0, -1, 0), [(mesh, np.ascontiguousarray(m[None, :3]), np.array([1], np.int32))])
+    ah, bh = math.hypot(1, 1), math.hypot(0.5, 1)
+    expected = 4 * 0.5 * (1 / ah * math.atan(0.5 / ah) + 0.5 / bh * math.atan(1 / bh))
+    assert lit.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
+
+
+def test_emissive_box_is_six_outward_rectangles():
+    """raytracer.render.area_light_rows turns an emissive box into six rectangle lights:
+    from a point just outside each face, that face (and only faces turned towards the
+    point) has weight; the faces' areas add up to the box's surface; and the bottom face
+    of a box over a floor lights it by the rectangle's form factor."""
+    from raytracer.render import area_light_rows
+    from raytracer.scene.flatten import FlatScene
+    from raytracer.scene.materials import Material
+    box = translate(-1, 0.8, -0.5) @ scale(2, 0.5, 1)          # x in [-1, 1], y in [0.8, 1.3], z in [-0.5, 0.5]
+    flat = FlatScene(np.array([1], np.int32), box[None, :3], np.array([0], np.int32),
+                     materials=[Material(kd=(0, 0, 0), emission=(2.0, 2.0, 2.0), light_samples=256)])
+    rows = area_light_rows(flat)
+    assert rows.shape == (6, 14) and (rows[:, 0] == RECTANGLE).all() and (rows[:, 1] == 0).all()
+    u = np.random.default_rng(0).uniform(0, 1, (4000, 2))
+    centre = np.array([0, 1.05, 0])
+    outside = [centre + np.array(d) for d in ([0, 0.3, 0], [0, -0.3, 0], [1.2, 0, 0], [-1.2, 0, 0], [0, 0, 0.7],
+                                              [0, 0, -0.7])]
+    seen = np.array([[(_core.sample_area_light(r, p, u)[:, 4] > 0).mean() for r in rows] for p in outside])
+    np.testing.assert_array_equal(seen > 0.99, np.eye(6, dtype=bool))  # each point sees exactly its face
+    inside = [(_core.sample_area_light(r, centre, u)[:, 4] > 0).any() for r in rows]
+    assert not any(inside)
+    # Areas: |det| of each face's linear part times the rectangle's 4, summed: 2 (2*0.5 + 2*1 + 0.5*1).
+    areas = [4 * np.linalg.norm(np.cross(r[2:].reshape(3, 4)[:, 0], r[2:].reshape(3, 4)[:, 2])) for r in rows]
+    assert sum(areas) == pytest.approx(2 * (2 * 0.5 + 2 * 1 + 0.5 * 1))
+    # The bottom face (2 x 1 at height 0.8) over a white floor point.
+    kinds, mats = [RECTANGLE, 1], [scale(50, 1, 50), box]
+    scene = scene_of(kinds, mats, [0, 1], [row(kd=(1, 1, 1)), row(emission=(2, 2, 2), light_samples=256)])
+    rows[:, 1] = 1                                               # the box's material in this scene
+    lit, _ = radiance(scene, (0, 0.4, 0), (0, -1, 0), rows)
+    h, a, b = 0.8, 1.0, 0.5
+    ah, bh = math.hypot(a, h), math.hypot(b, h)
+    expected = 2.0 * 4 * 0.5 * (a / ah * math.atan(b / ah) + b / bh * math.atan(a / bh))
+    assert lit.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)

@@ -60,3 +60,40 @@ def test_scene_materials_send_their_emitters(load):
     glossy = load(SCENES / "glossy.lua")[0].flat
     assert sorted({m.roughness for m in glossy.materials}) == [0, 0.15, 0.3, 0.45, 0.6]
     assert area_light_rows(glossy).shape == (0, 14)
+
+
+EMITTER_SCENE = """
+local quad = gr.mesh('quad', 'quad.obj')       -- 2 x 1 in the xz-plane, facing up
+quad:rotate('x', 180)
+quad:translate(0, 0.8, 0)
+quad:set_material(gr.material{kd = {0, 0, 0}, emission = 2, light_samples = 64})
+local floor = gr.rectangle('floor')
+floor:scale(20, 1, 20)
+floor:set_material(gr.material{kd = {1, 1, 1}})
+local root = gr.node('root')
+root:add_child(floor)
+root:add_child(EMITTER)
+gr.render(root, 'x.png', 1, 1, {0, 0.4, 0}, {0, -1, 0}, {0, 0, -1}, 10, {0, 0, 0}, {}, {spp = 64})
+"""
+
+
+@pytest.mark.parametrize("emitter", ["quad", "box"])
+def test_emissive_mesh_and_box_light_a_lua_scene(emitter, tmp_path):
+    """Through the whole pipeline (gr.material{emission}, flatten, render.py's area light
+    lists): a 2 x 1 emissive mesh quad, or the bottom face of a 2 x 0.5 x 1 emissive box, at
+    height 0.8 over the camera's floor point lights it by the rectangle's form factor."""
+    import math
+    from raytracer import api
+    (tmp_path / "quad.obj").write_text("v -1 0 -0.5\nv -1 0 0.5\nv 1 0 0.5\nv 1 0 -0.5\nf 1 2 3\nf 1 3 4\n")
+    box = ("local box = gr.cube('box')\nbox:scale(2, 0.5, 1)\nbox:translate(-1, 0.8, -0.5)\n"
+           "box:set_material(gr.material{kd = {0, 0, 0}, emission = 2, light_samples = 64})\n")
+    text = EMITTER_SCENE.replace("EMITTER", emitter)
+    if emitter == "box":
+        text = box + text
+    path = tmp_path / "emitter.lua"
+    path.write_text(text)
+    img = api.render(path, threads=1)
+    h, a, b = 0.8, 1.0, 0.5
+    ah, bh = math.hypot(a, h), math.hypot(b, h)
+    expected = 2.0 * 4 * 0.5 * (a / ah * math.atan(b / ah) + b / bh * math.atan(a / bh))
+    assert img[0, 0] == pytest.approx([expected] * 3, rel=1e-2)

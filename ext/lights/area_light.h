@@ -11,6 +11,7 @@
 // ellipsoids by area, uniformly in their object frame, which an affine map keeps uniform
 // up to the local stretch |det M| |M^-T n_obj| (constant for the flat shapes).
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -20,7 +21,7 @@
 
 namespace rt {
 
-enum class AreaShape : int32_t { Sphere = 0, Disc = 5, Rectangle = 6 };  // the core ShapeKind numbers
+enum class AreaShape : int32_t { Mesh = -1, Sphere = 0, Disc = 5, Rectangle = 6 };  // the core ShapeKind numbers
 
 struct AreaLight {
     AreaShape shape;
@@ -31,6 +32,13 @@ struct AreaLight {
     bool round = false;      // a sphere that is still round in the world: cone sampling
     Vec3 centre;             // round sphere: world centre and radius
     double radius = 0;
+    // Mesh: its triangles in the world (3 corners each, wound so that (c1 - c0) x (c2 - c0)
+    // points to the side the scene calls front: the side from which the OBJ's vertices run
+    // counter-clockwise; tests/test_area_lights.py checks both agree),
+    // the running sum of their areas over the total, and the total area.
+    std::vector<Vec3> corners;
+    std::vector<double> cdf;
+    double area = 0;
 };
 
 // A sample on the emitter as seen from p.
@@ -56,6 +64,32 @@ inline AreaLight make_area_light(AreaShape shape, int32_t material, const Affine
     return a;
 }
 
+// An emissive mesh instance: one light whose samples are spread over its triangles in
+// proportion to their areas (uniform over the whole surface), so its cost does not grow with
+// the triangle count. `positions` 3 floats a vertex, `triangles` 3 indices each.
+inline AreaLight make_mesh_light(const float* positions, const uint32_t* triangles, size_t count, int32_t material,
+                                 const Affine& m) {
+    AreaLight a{AreaShape::Mesh, material, m, m.inverse(), std::fabs(m.determinant())};
+    a.corners.reserve(3 * count);
+    a.cdf.reserve(count);
+    auto vertex = [&](uint32_t i) {
+        return m.point({positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]});
+    };
+    for (size_t t = 0; t < count; ++t) {
+        Vec3 v0 = vertex(triangles[3 * t]), v1 = vertex(triangles[3 * t + 1]), v2 = vertex(triangles[3 * t + 2]);
+        // The front is fixed in the object frame; a mirroring matrix turns the world
+        // edges' cross product the other way (cross(Ma, Mb) = det(M) M^-T (a x b)).
+        bool flip = m.determinant() < 0;
+        a.corners.push_back(v0);
+        a.corners.push_back(flip ? v2 : v1);
+        a.corners.push_back(flip ? v1 : v2);
+        a.area += 0.5 * length(cross(v1 - v0, v2 - v0));
+        a.cdf.push_back(a.area);
+    }
+    for (double& c : a.cdf) c /= a.area > 0 ? a.area : 1.0;
+    return a;
+}
+
 // The outward world normal (unit) and the world area element per object area element at
 // an object-space point with object normal n_obj.
 inline void world_normal(const AreaLight& a, const Vec3& n_obj, Vec3& n, double& stretch) {
@@ -75,6 +109,27 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
         ConeSample c = sample_sphere_cone(to, d, a.radius, u1, u2);
         double cos_max = std::sqrt(std::max(0.0, 1.0 - a.radius * a.radius / (d * d)));
         out = {c.dir, c.dist, 2.0 * M_PI * (1.0 - cos_max)};
+        return true;
+    }
+    if (a.shape == AreaShape::Mesh) {
+        if (!(a.area > 0)) return false;
+        // Pick a triangle by area with u1, then reuse what is left of u1 inside it.
+        size_t t = (size_t)(std::upper_bound(a.cdf.begin(), a.cdf.end(), u1) - a.cdf.begin());
+        if (t >= a.cdf.size()) t = a.cdf.size() - 1;
+        double lo = t ? a.cdf[t - 1] : 0.0, w = a.cdf[t] - lo;
+        double v = w > 0 ? std::clamp((u1 - lo) / w, 0.0, 1.0) : 0.5;
+        const Vec3 &v0 = a.corners[3 * t], &v1 = a.corners[3 * t + 1], &v2 = a.corners[3 * t + 2];
+        double su = std::sqrt(v);  // uniform on the triangle (Shirley's square-root map)
+        Vec3 y = v0 * (1.0 - su) + v1 * (su * (1.0 - u2)) + v2 * (su * u2);
+        Vec3 n = normalize(cross(v1 - v0, v2 - v0));
+        Vec3 to = y - p;
+        double d2 = dot(to, to);
+        if (!(d2 > 0)) return false;
+        double d = std::sqrt(d2);
+        Vec3 l = to / d;
+        double cos_y = -dot(n, l);
+        if (cos_y <= 0) return false;
+        out = {l, d, cos_y * a.area / d2};
         return true;
     }
     Vec3 po, n_obj;
