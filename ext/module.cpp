@@ -48,7 +48,7 @@ std::vector<Affine> affines(const Array<double>& m) {
 
 // The emissive primitives Python found (raytracer/render.py area_light_rows): rows of
 // kind, material, then the 3x4 world_from_object matrix row by row.
-std::vector<AreaLight> area_lights_from(const Array<double>& rows, const Scene& scene) {
+std::vector<AreaLight> area_lights_from(const Array<double>& rows) {
     if (rows.ndim() != 2 || rows.shape(1) != 14) throw py::value_error("area_lights must have shape (N, 14)");
     std::vector<AreaLight> out;
     auto r = rows.unchecked<2>();
@@ -56,8 +56,7 @@ std::vector<AreaLight> area_lights_from(const Array<double>& rows, const Scene& 
         int kind = (int)r(i, 0), material = (int)r(i, 1);
         if (kind != (int)AreaShape::Sphere && kind != (int)AreaShape::Disc && kind != (int)AreaShape::Rectangle)
             throw py::value_error("area light " + std::to_string(i) + ": only spheres, discs and rectangles are sampled");
-        if (material < 0 || (size_t)material >= scene.materials.size())
-            throw py::value_error("area light " + std::to_string(i) + ": material index out of range");
+        if (material < 0) throw py::value_error("area light " + std::to_string(i) + ": material index out of range");
         Affine m;
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 4; ++b) m.m[a][b] = r(i, 2 + 4 * a + b);
@@ -69,7 +68,7 @@ std::vector<AreaLight> area_lights_from(const Array<double>& rows, const Scene& 
 
 // Emissive mesh instances: (mesh, matrices (K, 3, 4), materials (K,)) tuples, each
 // instance one light over all its triangles.
-void add_mesh_lights(py::list groups, const Scene& scene, std::vector<AreaLight>& out) {
+void add_mesh_lights(py::list groups, std::vector<AreaLight>& out) {
     for (py::handle g : groups) {
         auto t = g.cast<py::tuple>();
         auto mesh = t[0].cast<std::shared_ptr<MeshShape>>();
@@ -79,11 +78,34 @@ void add_mesh_lights(py::list groups, const Scene& scene, std::vector<AreaLight>
         const Mesh& m = mesh->mesh();
         for (size_t i = 0; i < xf.size(); ++i) {
             int32_t material = mats.data()[i];
-            if (material < 0 || (size_t)material >= scene.materials.size())
-                throw py::value_error("area_meshes: material index out of range");
+            if (material < 0) throw py::value_error("area_meshes: material index out of range");
             out.push_back(make_mesh_light(m.positions.data(), m.triangles.data(), m.triangle_count(), material, xf[i]));
         }
     }
+}
+
+// What render_whitted's options["area_lights"] holds: the lights built once (an AreaLights
+// object from raytracer/render.py), or rows (and options["area_meshes"]) to build now.
+struct AreaLightSet {
+    std::shared_ptr<const std::vector<AreaLight>> lights;
+};
+
+std::shared_ptr<const std::vector<AreaLight>> area_lights_of(py::dict options, const Scene& scene) {
+    std::shared_ptr<const std::vector<AreaLight>> lights;
+    if (options.contains("area_lights") && py::isinstance<AreaLightSet>(options["area_lights"])) {
+        lights = options["area_lights"].cast<const AreaLightSet&>().lights;
+    } else {
+        auto built = std::make_shared<std::vector<AreaLight>>();
+        if (options.contains("area_lights") && !options["area_lights"].is_none())
+            *built = area_lights_from(options["area_lights"].cast<Array<double>>());
+        if (options.contains("area_meshes") && !options["area_meshes"].is_none())
+            add_mesh_lights(options["area_meshes"].cast<py::list>(), *built);
+        lights = built;
+    }
+    for (const AreaLight& a : *lights)
+        if ((size_t)a.material >= scene.materials.size())
+            throw py::value_error("area light material " + std::to_string(a.material) + " out of range");
+    return lights->empty() ? nullptr : lights;
 }
 
 Camera camera_from(py::dict c) {
@@ -255,6 +277,18 @@ PYBIND11_MODULE(_core, mod) {
             py::gil_scoped_release nogil;
             m.bvh();
         }, "Build the mesh's BVH now (otherwise on first use)");
+
+    py::class_<AreaLightSet>(mod, "AreaLights",
+                             "Emissive primitives as lights, built once a render (lights/area_light.h)")
+        .def(py::init([](const Array<double>& rows, py::list meshes) {
+                 auto built = std::make_shared<std::vector<AreaLight>>(area_lights_from(rows));
+                 add_mesh_lights(meshes, *built);
+                 return AreaLightSet{built};
+             }),
+             py::arg("rows"), py::arg("meshes"),
+             "rows (N, 14): kind (0 sphere, 5 disc, 6 rectangle), material, 3x4 world_from_object; meshes: "
+             "(mesh, matrices (K, 3, 4), materials (K,)) tuples, each instance one light")
+        .def("__len__", [](const AreaLightSet& a) { return a.lights->size(); });
 
     py::class_<Scene>(mod, "Scene", "Flattened scene: every primitive in one Embree BVH")
         .def(py::init<>())
@@ -550,10 +584,7 @@ PYBIND11_MODULE(_core, mod) {
             if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
             if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
             if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
-            if (options.contains("area_lights") && !options["area_lights"].is_none())
-                st.area_lights = area_lights_from(options["area_lights"].cast<Array<double>>(), scene);
-            if (options.contains("area_meshes") && !options["area_meshes"].is_none())
-                add_mesh_lights(options["area_meshes"].cast<py::list>(), scene, st.area_lights);
+            st.area_lights = area_lights_of(options, scene);
             Array<float> env;  // kept alive for the whole trace
             if (options.contains("environment") && !options["environment"].is_none()) {
                 env = options["environment"].cast<Array<float>>();

@@ -244,8 +244,9 @@ def area_light_meshes(flat) -> list:
 
 def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler) -> dict:
     options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
-               "seed": sampler.seed, "sampler": sampler.kind, "area_lights": area_light_rows(job.flat),
-               "area_meshes": area_light_meshes(job.flat)}
+               "seed": sampler.seed, "sampler": sampler.kind,
+               # built once here, not again for every batch the core is given
+               "area_lights": _core.AreaLights(area_light_rows(job.flat), area_light_meshes(job.flat))}
     if isinstance(r.background, str):
         from raytracer.imageio.read import read_environment
         options["environment"] = read_environment(r.background, job.where)

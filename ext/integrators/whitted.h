@@ -4,6 +4,7 @@
 // bump and normal maps tilt the shading normal.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "cameras/camera.h"
@@ -24,7 +25,9 @@ struct WhittedSettings {
     Environment environment;         // replaces the gradient when present
     SamplerKind sampler = SamplerKind::Sobol;  // dimensions past the camera's: sample_value(...)
     uint32_t seed = 0;
-    std::vector<AreaLight> area_lights;  // emissive spheres, discs, rectangles: sampled for direct light
+    // Emissive primitives sampled for direct light (lights/area_light.h); built once a
+    // render and shared by its batches, or null for none.
+    std::shared_ptr<const std::vector<AreaLight>> area_lights;
 };
 
 // What the core is given per sample. film holds `stride` floats a sample: film x, y
