@@ -134,14 +134,15 @@ def test_sphere_light_gives_pi_r2_over_d2(stretch):
     assert rad.mean(axis=0) == pytest.approx([Le * math.pi * r * r / (d * d)] * 3, rel=1e-2 if stretch != 1 else 5e-3)
 
 
-def test_rectangle_light_matches_the_form_factor():
+@pytest.mark.parametrize("mirror", [1, -1])
+def test_rectangle_light_matches_the_form_factor(mirror):
     """A 1 x 2 rectangle (half-sides a, b) at height h centred over the point: four
     quarters, each an a x b rectangle above a corner, whose form factor (Howell's catalogue,
     differential area to a parallel rectangle) times pi is
     (a/sqrt(a^2+h^2) atan(b/sqrt(a^2+h^2)) + b/sqrt(b^2+h^2) atan(a/sqrt(b^2+h^2))) / 2."""
     Le, a, b, h = 1.5, 0.5, 1.0, 0.8
     kinds = [RECTANGLE, RECTANGLE]
-    mats = [scale(50, 1, 50), translate(0, h, 0) @ rotate_x(180) @ scale(a, 1, b)]
+    mats = [scale(50, 1, 50), translate(0, h, 0) @ rotate_x(180) @ scale(mirror * a, 1, b)]   # -1: mirrored
     rows = [row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=256)]
     scene = scene_of(kinds, mats, [0, 1], rows)
     rad, _ = radiance(scene, (0, h / 2, 0), (0, -1, 0), area_rows(kinds, mats, [0, 1], {1}))
@@ -150,6 +151,9 @@ def test_rectangle_light_matches_the_form_factor():
     quarter = 0.5 * (a / ah * math.atan(b / ah) + b / bh * math.atan(a / bh))
     expected = Le * 4 * quarter
     assert rad.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
+    # The side that lights is the side the camera sees emitting, mirrored or not.
+    seen, _ = radiance(scene, (0, h / 2, 0), (0, 1, 0), np.zeros((0, 14)), samples=1)
+    np.testing.assert_allclose(seen[0], [Le] * 3, rtol=1e-6)
 
 
 def test_emitters_are_one_sided_and_seen_directly_and_in_mirrors():
