@@ -1,5 +1,5 @@
 """End-to-end tests of the distribution-effect scenes (area_light.lua: an emissive
-rectangle; glossy.lua: rough mirrors and glass): each is rendered through the CLI at a
+rectangle; emitters.lua: an emissive sphere and mesh; glossy.lua: rough mirrors and glass): each is rendered through the CLI at a
 small size and compared with its reference in tests/refs/ by mean NVIDIA FLIP, the method
 and threshold of tests/test_shading_scenes.py. What was checked in the references:
 tests/refs/README.md."""
@@ -13,12 +13,12 @@ import pytest
 
 from test_shading_scenes import FLIP_THRESHOLD, REFS, SCENES, load_png, mean_flip
 
-REF_SIZES = {"area_light": "160x100", "glossy": "180x100"}
+REF_SIZES = {"area_light": "160x100", "emitters": "160x100", "glossy": "180x100"}
 
 
 def render(name, out, *extra):
     cmd = [sys.executable, "-m", "raytracer", str(SCENES / f"{name}.lua"), "--size", REF_SIZES[name],
-           "-o", str(out), "--quiet", *extra]
+           "-o", str(out), "--quiet", "--asset-path", str(SCENES), *extra]
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, f"{' '.join(cmd)} exited {proc.returncode}:\n{proc.stderr}"
     return out

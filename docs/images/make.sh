@@ -8,6 +8,7 @@ python3 -m raytracer scenes/cameras.lua -q -o "$D/cameras_%d.png"
 python3 -m raytracer scenes/soft_shadows.lua -q -o "$D/soft_shadows_%d.png"
 python3 -m raytracer scenes/area_light.lua -q -o $D/area_light.png
 python3 -m raytracer scenes/glossy.lua -q -o $D/glossy.png
+python3 -m raytracer scenes/emitters.lua -q -o $D/emitters.png
 # Tone curves: the environment scene through clamp, srgb and filmic, one stop brighter.
 for t in clamp srgb filmic; do
   python3 -m raytracer scenes/environment.lua -q --size 240x120 --tonemap $t --exposure 1 -o $D/tonemap_$t.png
