@@ -6,7 +6,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
 
 from raytracer.render import RenderSettings, render_job
 from raytracer.scene.job import LENS_TYPES

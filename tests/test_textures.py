@@ -4,7 +4,6 @@ of filtering through the whole renderer. Expected values come from numpy (indepe
 bilinear interpolation, block means, brute-force box averages) or closed forms."""
 from __future__ import annotations
 
-from dataclasses import replace
 
 import numpy as np
 import pytest
