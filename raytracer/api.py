@@ -23,7 +23,7 @@ from raytracer.batch.hashing import RecordingAssetCache, file_sha256, files_hash
 from raytracer.errors import RtError
 from raytracer.lua.runtime import ScriptRun
 from raytracer.lua.values import did_you_mean
-from raytracer.render import RenderResult, RenderSettings, render_job
+from raytracer.render import RenderResult, RenderSettings, render_job, tone_for
 from raytracer.scene.assets import AssetCache, asset_search_path
 from raytracer.scene.job import RenderJob
 
@@ -137,6 +137,8 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
         if not str(output).lower().endswith((".png", ".exr")):
             raise RtError(f"output: a file name ending in .png or .exr expected, got '{output}'")
         check_writable(output)
+        if str(output).lower().endswith(".exr"):
+            settings = dataclasses.replace(settings, aovs=True)   # EXR files carry the AOV layers, as with rt
     t0 = time.perf_counter()
     if scheduler is not None:
         from raytracer.distributed import render_tiled
@@ -147,7 +149,7 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
             raise KeyboardInterrupt   # render_job kept the passes done; a caller of render() wants the stop
     if output is not None:
         from raytracer.imageio.write import write_image
-        write_image(output, result.image, layers=result.layers,
+        write_image(output, result.image, layers=result.layers, **tone_for(scene[index], settings),
                     metadata=provenance_for(scene, index, settings, result, time.perf_counter() - t0, n_tiles))
     return result.image
 

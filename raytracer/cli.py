@@ -272,7 +272,7 @@ def _run(args) -> int:
                               background=args.background, threads=args.threads, sampler=args.sampler,
                               filter=args.filter, lens=lens, shutter=args.shutter, integrator=args.integrator,
                               min_spp=args.min_spp, noise_threshold=args.noise_threshold,
-                              preview_every=args.preview_every)
+                              preview_every=args.preview_every, tonemap=args.tonemap, exposure=args.exposure)
     for scene in scenes:
         output = args.output.replace("{scene}", Path(scene).stem) if args.output else None
         status = _render_scene(args, scene, output, frames, settings)
@@ -304,7 +304,7 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
     from raytracer.animation import frame_output
     from raytracer.api import load, provenance_for
     from raytracer.imageio.write import check_writable, write_image
-    from raytracer.render import render_job
+    from raytracer.render import render_job, tone_for
 
     loaded = load(scene, bounds=args.bounds, assets=assets, frame=frame,
                   frames=len(frames) if frames else 1, fps=args.fps)
@@ -332,8 +332,7 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
         t0 = time.perf_counter()
         # EXR files get the AOV layers; PNGs the tone curve.
         job_settings = dataclasses.replace(settings, aovs=name.lower().endswith(".exr"))
-        tone = dict(tonemap=args.tonemap or job.options.get("tonemap", "clamp"),
-                    exposure=args.exposure if args.exposure is not None else job.options.get("exposure", 0.0))
+        tone = tone_for(job, job_settings)
 
         def preview(result, tone=tone):
             write_image(args.preview, result.image, layers=result.layers, **tone)

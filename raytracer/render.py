@@ -54,6 +54,16 @@ class RenderSettings:
     noise_threshold: float | None = None
     aovs: bool = False        # also resolve albedo, normal, depth (EXR layers)
     preview_every: float = 10.0  # seconds between calls of render_job's `preview`
+    tonemap: str | None = None   # the PNG's tone curve (not the render's: see tone_for)
+    exposure: float | None = None
+
+
+def tone_for(job: RenderJob, settings: RenderSettings | None = None) -> dict:
+    """write_image's tone-curve keywords for a job's PNG: the override, else the scene's
+    options table, else the classic clamp at exposure 0. EXR files ignore them."""
+    s = settings or RenderSettings()
+    return {"tonemap": s.tonemap or job.options.get("tonemap", "clamp"),
+            "exposure": s.exposure if s.exposure is not None else job.options.get("exposure", 0.0)}
 
 
 @dataclass

@@ -222,3 +222,28 @@ def test_ctrl_c_stops_a_batch_keeping_what_was_finished(project, tmp_path):
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["quick.png"]
     state = json.loads((tmp_path / ".rt-cache" / "batch-state.json").read_text())
     assert [o["file"] for u in state["units"].values() for o in u["outputs"]] == [str(tmp_path / "out" / "quick.png")]
+
+
+def test_batch_and_the_api_write_the_tone_curve_and_layers_rt_writes(tmp_path, run_rt):
+    """A scene asking for the sRGB curve and exposure in its options table gets the same PNG
+    pixels from `rt`, `rt batch` and raytracer.render(output=); an EXR from a batch carries
+    the AOV layers, as one from `rt` does."""
+    import OpenEXR
+
+    (tmp_path / "toned.lua").write_text(
+        "local s = gr.sphere('s')\n"
+        "s:set_material(gr.material({0.7, 0.5, 0.3}, {0.3, 0.3, 0.3}, 20))\n"
+        "gr.render(s, 'toned.png', 24, 16, {0, 0, 4}, {0, 0, -1}, {0, 1, 0}, 50, {0.2, 0.2, 0.2},\n"
+        "          {gr.light({2, 3, 4}, {0.9, 0.9, 0.9}, {1, 0, 0})}, {tonemap = 'srgb', exposure = 0.5})\n")
+    (tmp_path / "jobs.toml").write_text('[[job]]\nscene = "toned.lua"\noutput = "batch.png"\n\n'
+                                        '[[job]]\nscene = "toned.lua"\noutput = "batch.exr"\n')
+    run_rt(tmp_path / "toned.lua", "-o", tmp_path / "cli.png", cwd=tmp_path)
+    run_rt("batch", tmp_path / "jobs.toml", cwd=tmp_path)
+    raytracer.render(tmp_path / "toned.lua", output=tmp_path / "api.png")
+    cli, batch, api = (np.asarray(Image.open(tmp_path / n)) for n in ("cli.png", "batch.png", "api.png"))
+    np.testing.assert_array_equal(batch, cli)
+    np.testing.assert_array_equal(api, cli)
+    linear = raytracer.render(tmp_path / "toned.lua")
+    assert (cli.astype(float) / 255).mean() > linear.clip(0, 1).mean() + 0.1   # the curve and exposure brighten
+    with OpenEXR.File(str(tmp_path / "batch.exr")) as f:
+        assert {"albedo", "normal", "depth", "samples"} <= set(f.parts[0].channels)

@@ -55,7 +55,7 @@ def _write(result: UnitResult, state: BatchState, summary: BatchSummary, say) ->
     for img in result.images:
         Path(img.name).parent.mkdir(parents=True, exist_ok=True)
         meta = dict(img.metadata, **{"rt.job_key": result.spec.key})
-        write_image(img.name, img.image, metadata=meta)
+        write_image(img.name, img.image, layers=img.layers, metadata=meta, **img.tone)
         outputs.append({"file": img.name, "seconds": img.seconds, "size": f"{img.width}x{img.height}",
                         "spp": img.spp, "reference": img.reference})
         summary.outputs.append(OutputRecord(result.spec.job, img.name, "rendered", img.seconds,

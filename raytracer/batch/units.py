@@ -3,6 +3,7 @@ function renders a unit in this process or on a Dask worker; files are written o
 the process that runs the batch, so a worker that dies leaves nothing half-written."""
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -10,7 +11,7 @@ import numpy as np
 
 from raytracer import __version__
 from raytracer.batch.hashing import settings_hash
-from raytracer.render import RenderSettings
+from raytracer.render import RenderSettings, tone_for
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,8 @@ class RenderedImage:
     height: int
     spp: int
     reference: str | None
+    layers: dict = field(default_factory=dict)   # EXR layers (AOVs, samples)
+    tone: dict = field(default_factory=dict)     # write_image's tone-curve keywords (PNG)
 
 
 @dataclass
@@ -88,14 +91,16 @@ def render_unit(spec: UnitSpec, render_image=None) -> UnitResult:
     out = UnitResult(spec, deps=[(str(f), d) for f, d in zip(scene.files, scene.digests)])
     for index, (name, ref) in enumerate(zip(names, refs)):
         t0 = time.perf_counter()
-        result, tiles = (render_image or _render_here)(scene, index, settings)
+        # EXR files get the AOV layers, as with `rt`.
+        image_settings = dataclasses.replace(settings, aovs=name.lower().endswith(".exr"))
+        result, tiles = (render_image or _render_here)(scene, index, image_settings)
         if not result.complete:
             raise KeyboardInterrupt
         secs = time.perf_counter() - t0
-        meta = provenance_for(scene, index, settings, result, secs, tiles)
+        meta = provenance_for(scene, index, image_settings, result, secs, tiles)
         meta["rt.job"] = spec.job
         out.images.append(RenderedImage(name, result.image, meta, secs, result.width, result.height,
-                                        result.spp, ref))
+                                        result.spp, ref, result.layers, tone_for(scene[index], image_settings)))
     return out
 
 
