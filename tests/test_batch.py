@@ -247,3 +247,29 @@ def test_batch_and_the_api_write_the_tone_curve_and_layers_rt_writes(tmp_path, r
     assert (cli.astype(float) / 255).mean() > linear.clip(0, 1).mean() + 0.1   # the curve and exposure brighten
     with OpenEXR.File(str(tmp_path / "batch.exr")) as f:
         assert {"albedo", "normal", "depth", "samples"} <= set(f.parts[0].channels)
+
+
+def test_manifest_render_options_match_the_rt_flags(tmp_path, run_rt):
+    """A job's render options (filter, lens, tone curve, ...) give the image the same flags
+    give `rt`; a bad value is one line naming the manifest line, in the flag's words."""
+    (tmp_path / "s.lua").write_text(
+        "local s = gr.sphere('s')\n"
+        "gr.render(s, 's.png', 24, 16, {0, 0, 4}, {0, 0, -1}, {0, 1, 0}, 50, {0.3, 0.3, 0.3},\n"
+        "          {gr.light({2, 3, 4}, {0.9, 0.9, 0.9}, {1, 0, 0})})\n")
+    (tmp_path / "jobs.toml").write_text(
+        '[[job]]\nscene = "s.lua"\noutput = "batch.png"\nspp = 8\nfilter = "mitchell:1.5"\n'
+        'tonemap = "filmic"\nexposure = 1\nlens = "thin"\naperture = 0.3\nfocal_distance = 3\n'
+        'shutter = [0, 1]\n')
+    run_rt(tmp_path / "s.lua", "-o", tmp_path / "cli.png", "--spp", 8, "--filter", "mitchell:1.5", "--tonemap",
+           "filmic", "--exposure", 1, "--lens", "thin", "--aperture", 0.3, "--focal-distance", 3,
+           "--shutter", "0,1", cwd=tmp_path)
+    proc = run_rt("batch", tmp_path / "jobs.toml", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    cli, batch = (np.asarray(Image.open(tmp_path / n)) for n in ("cli.png", "batch.png"))
+    np.testing.assert_array_equal(batch, cli)
+    (tmp_path / "bad.toml").write_text('[[job]]\nscene = "s.lua"\noutput = "x.png"\n\nfilter = "mitchel"\n')
+    bad = run_rt("batch", tmp_path / "bad.toml", cwd=tmp_path)
+    assert bad.returncode == 2
+    line = bad.stderr.strip()
+    assert line.startswith(f"{tmp_path / 'bad.toml'}:5: job 1: filter:") and "mitchel" in line, line
+    assert "\n" not in line and "Traceback" not in bad.stderr

@@ -45,6 +45,22 @@ JOB_FIELDS = {
     "reference": "reference image(s) for the report's diffs; %04d is the frame number",
     "asset_path": "list of extra mesh folders",
 }
+# The render options of docs/gr-api.md, each read as its `rt` flag reads its text.
+RENDER_FIELDS = {
+    "sampler": "'sobol' or 'stratified'",
+    "filter": "'NAME' or 'NAME:RADIUS' (box, tent, gaussian, mitchell)",
+    "tonemap": "the PNG's tone curve: 'clamp', 'srgb' or 'filmic'",
+    "exposure": "the PNG's exposure in stops",
+    "lens": "'pinhole', 'thin', 'ortho', 'fisheye' or 'panorama'",
+    "aperture": "thin lens diameter (scene units)",
+    "focal_distance": "thin lens focus / ortho view distance (scene units)",
+    "fov": "fisheye field of view (degrees)",
+    "shutter": "'OPEN,CLOSE' or [open, close]",
+    "integrator": "'whitted'",
+    "min_spp": "adaptive sampling: samples before a pixel may stop",
+    "noise_threshold": "adaptive sampling: relative standard error to stop at (0: off)",
+}
+JOB_FIELDS.update(RENDER_FIELDS)
 _INT_FIELDS = {"spp": 1, "seed": 0, "max_depth": 0}
 
 
@@ -64,6 +80,7 @@ class Job:
     fps: float = DEFAULT_FPS
     reference: str | None = None
     asset_path: list[str] = field(default_factory=list)
+    render: dict = field(default_factory=dict)   # RENDER_FIELDS as the rt flags parse them
 
 
 @dataclass
@@ -204,9 +221,29 @@ def _job(f: dict, p: Path, text: str, start: int, n: int) -> Job:
     if job.frames and len(job.frames) > 1 and job.output and "%" not in job.output:
         raise RtError(f"job {n}: output: with several frames the name needs the frame number as %04d, "
                       f"like 'out/spin_%04d.png', got {f['output']!r}", str(p), _key_line(text, start, "output"))
+    flag_types = _flag_types()
+    for key in RENDER_FIELDS:
+        if key not in f:
+            continue
+        value = f[key]
+        if key == "shutter" and isinstance(value, list):
+            value = ",".join(str(v) for v in value)
+        if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+            raise fail(key, RENDER_FIELDS[key])
+        try:
+            job.render[key] = flag_types[key](str(value))
+        except argparse.ArgumentTypeError as e:
+            raise RtError(f"job {n}: {key}: {e}", str(p), _key_line(text, start, key)) from None
     if "asset_path" in f:
         ap = f["asset_path"]
         if not isinstance(ap, list) or not all(isinstance(x, str) for x in ap):
             raise fail("asset_path", "a list of folder names")
         job.asset_path = [str(folder / x) for x in ap]
     return job
+
+
+def _flag_types() -> dict:
+    """RENDER_FIELDS -> the function `rt` parses that flag's text with."""
+    from raytracer.cli import parser
+    types = {a.dest: a.type for a in parser()._actions}
+    return {k: types[k] for k in RENDER_FIELDS}

@@ -38,8 +38,12 @@ def expand(manifest: Manifest, threads: int = 0) -> list[UnitSpec]:
     units = []
     for job in manifest.jobs:
         w, h = job.size or (None, None)
+        r = dict(job.render)
+        lens = {k: r.pop(k) for k in ("aperture", "focal_distance", "fov") if k in r}
+        if "lens" in r:
+            lens["type"] = r.pop("lens")
         settings = RenderSettings(width=w, height=h, spp=job.spp, seed=job.seed, max_depth=job.max_depth,
-                                  background=job.background, threads=threads)
+                                  background=job.background, threads=threads, lens=lens or None, **r)
         frames = job.frames or [1]
         for frame in frames:
             units.append(UnitSpec(job=job.name, scene=str(job.scene.resolve()), frame=frame, frames=len(frames),
