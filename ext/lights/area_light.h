@@ -99,6 +99,21 @@ inline void world_normal(const AreaLight& a, const Vec3& n_obj, Vec3& n, double&
     stretch = a.det * len;
 }
 
+// The sample at point y (unit normal n, on an emitter sampled uniformly over `area`) seen
+// from p: direction, distance and the area-to-solid-angle weight cos(theta_y) A / d^2.
+// One-sided: a y whose back faces p does not emit.
+inline bool toward_point(const Vec3& p, const Vec3& y, const Vec3& n, double area, EmitterSample& out) {
+    Vec3 to = y - p;
+    double d2 = dot(to, to);
+    if (!(d2 > 0)) return false;
+    double d = std::sqrt(d2);
+    Vec3 l = to / d;
+    double cos_y = -dot(n, l);
+    if (cos_y <= 0) return false;
+    out = {l, d, cos_y * area / d2};
+    return true;
+}
+
 // A sample of the emitter seen from p; false when it contributes nothing (p inside a
 // sphere, or the sample is on the emitter's back side, which does not emit).
 inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, double u2, EmitterSample& out) {
@@ -121,16 +136,7 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
         const Vec3 &v0 = a.corners[3 * t], &v1 = a.corners[3 * t + 1], &v2 = a.corners[3 * t + 2];
         double su = std::sqrt(v);  // uniform on the triangle (Shirley's square-root map)
         Vec3 y = v0 * (1.0 - su) + v1 * (su * (1.0 - u2)) + v2 * (su * u2);
-        Vec3 n = normalize(cross(v1 - v0, v2 - v0));
-        Vec3 to = y - p;
-        double d2 = dot(to, to);
-        if (!(d2 > 0)) return false;
-        double d = std::sqrt(d2);
-        Vec3 l = to / d;
-        double cos_y = -dot(n, l);
-        if (cos_y <= 0) return false;
-        out = {l, d, cos_y * a.area / d2};
-        return true;
+        return toward_point(p, y, normalize(cross(v1 - v0, v2 - v0)), a.area, out);
     }
     Vec3 po, n_obj;
     double obj_area;
@@ -157,15 +163,7 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
     Vec3 y = a.world_from_object.point(po), n;
     double stretch;
     world_normal(a, n_obj, n, stretch);
-    Vec3 to = y - p;
-    double d2 = dot(to, to);
-    if (!(d2 > 0)) return false;
-    double d = std::sqrt(d2);
-    Vec3 l = to / d;
-    double cos_y = -dot(n, l);
-    if (cos_y <= 0) return false;  // one-sided: the back does not emit
-    out = {l, d, cos_y * obj_area * stretch / d2};
-    return true;
+    return toward_point(p, y, n, obj_area * stretch, out);
 }
 
 }  // namespace rt
