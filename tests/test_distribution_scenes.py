@@ -1,40 +1,21 @@
-"""End-to-end tests of the distribution-effect scenes (area_light.lua: an emissive
-rectangle; emitters.lua: an emissive sphere and mesh; glossy.lua: rough mirrors and glass): each is rendered through the CLI at a
-small size and compared with its reference in tests/refs/ by mean NVIDIA FLIP, the method
-and threshold of tests/test_shading_scenes.py. What was checked in the references:
-tests/refs/README.md."""
+"""More tests of the distribution-effect scenes (area_light.lua: an emissive rectangle;
+emitters.lua: an emissive sphere and mesh; glossy.lua: rough mirrors and glass) than the
+reference comparison every bundled scene gets in tests/test_scenes.py: the same image at
+any thread count, what the references must show, and emitters end to end. What was checked
+in the references: tests/refs/README.md."""
 from __future__ import annotations
-
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from test_scenes import REFS, SCENES, load_png, render_scene
 
-from test_shading_scenes import FLIP_THRESHOLD, REFS, SCENES, load_png, mean_flip
-
-REF_SIZES = {"area_light": "160x100", "emitters": "160x100", "glossy": "180x100"}
-
-
-def render(name, out, *extra):
-    cmd = [sys.executable, "-m", "raytracer", str(SCENES / f"{name}.lua"), "--size", REF_SIZES[name],
-           "-o", str(out), "--quiet", "--asset-path", str(SCENES), *extra]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, f"{' '.join(cmd)} exited {proc.returncode}:\n{proc.stderr}"
-    return out
+SCENE_NAMES = ["area_light", "emitters", "glossy"]
 
 
-@pytest.mark.parametrize("name", sorted(REF_SIZES))
-def test_distribution_scene_matches_reference(name, tmp_path):
-    out = render(name, tmp_path / f"{name}.png")
-    err = mean_flip(REFS / f"{name}.png", out)
-    assert err < FLIP_THRESHOLD, f"{name}.png: mean FLIP {err:.4f} >= {FLIP_THRESHOLD}"
-
-
-@pytest.mark.parametrize("name", sorted(REF_SIZES))
+@pytest.mark.parametrize("name", SCENE_NAMES)
 def test_distribution_scene_is_the_same_at_any_thread_count(name, tmp_path):
-    a = load_png(render(name, tmp_path / "a.png", "--threads", "1", "--spp", "2"))
-    b = load_png(render(name, tmp_path / "b.png", "--threads", "2", "--spp", "2"))
+    a = load_png(render_scene(name, tmp_path / "a.png", "--threads", "1", "--spp", "2"))
+    b = load_png(render_scene(name, tmp_path / "b.png", "--threads", "2", "--spp", "2"))
     np.testing.assert_array_equal(a, b)
 
 

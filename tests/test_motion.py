@@ -12,15 +12,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from test_scenes import render_scene
+
 from raytracer.errors import RtError
-from raytracer.regress import assert_image_matches
 from raytracer.render import RenderSettings, build_core_scene, render_job
 
 ROOT = Path(__file__).resolve().parent.parent
-REFS = Path(__file__).resolve().parent / "refs"
 CUBE_OBJ = ROOT / "scenes" / "meshes" / "cube.obj"
-REF_SIZES = {"motion_blur": "160x90"}   # test_scenes.py checks every scene has a reference
-FLIP_THRESHOLD = 0.02                   # as tests/test_scenes.py
 
 
 def ry(deg: float) -> np.ndarray:
@@ -362,13 +360,9 @@ def test_bad_motion_exits_2_without_a_traceback(write):
 
 
 # -- the bundled scene ----------------------------------------------------------------------
-def test_motion_blur_scene_matches_reference(tmp_path):
-    out = tmp_path / "motion_blur.png"
-    cmd = [sys.executable, "-m", "raytracer", str(ROOT / "scenes" / "motion_blur.lua"), "--size",
-           REF_SIZES["motion_blur"], "-o", str(out), "--quiet"]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, proc.stderr
-    assert_image_matches(out, REFS / "motion_blur.png", flip=FLIP_THRESHOLD)
+def test_motion_blur_scene_blurs_the_spinning_cube(tmp_path):
+    # The reference comparison is tests/test_scenes.py's, as for every bundled scene.
+    out = render_scene("motion_blur", tmp_path / "motion_blur.png")
     # FLIP misses the cube's spin (0.018 with it removed, tests/refs/README.md), so its blur
     # is checked here: the sharpest steps of blue - red across the cube's window are softer
     # than a still cube's (99th percentile 0.22 in the reference, 0.35 without the spin).

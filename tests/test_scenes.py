@@ -44,6 +44,15 @@ REF_SIZES = {
     "environment": "160x80",
     "cameras": "96x64",
     "soft_shadows": "160x80",
+    # more tests of these: tests/test_shading_scenes.py, test_distribution_scenes.py, test_motion.py
+    "glass": "192x108",
+    "textures": "192x108",
+    "bumps": "192x108",
+    "showcase": "256x144",
+    "area_light": "160x100",
+    "emitters": "160x100",
+    "glossy": "180x100",
+    "motion_blur": "160x90",
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]
@@ -70,9 +79,15 @@ def mean_flip(reference: Path, test: Path) -> float:
     return compare(reference, test).flip
 
 
+def render_scene(name: str, out: Path, *extra) -> Path:
+    """Render scenes/NAME.lua at its reference size to `out` (extra: more rt flags)."""
+    rt(SCENES / f"{name}.lua", "--size", REF_SIZES[name], "-o", out, *extra)
+    return out
+
+
 def render_at_ref_size(name: str, out_dir: Path) -> list[Path]:
     """Render scenes/NAME.lua at its reference size into out_dir; the files it wrote."""
-    rt(SCENES / f"{name}.lua", "--size", REF_SIZES[name], "-o", out_dir / f"{name}.png")
+    render_scene(name, out_dir / f"{name}.png")
     return [out_dir / f for f in REF_IMAGES[name]]
 
 
@@ -100,10 +115,7 @@ def test_flip_threshold_discriminates(tmp_path):
 
 def test_every_scene_has_a_reference():
     scenes = sorted(p.stem for p in SCENES.glob("*.lua"))
-    from test_shading_scenes import REF_SIZES as SHADING_REF_SIZES  # glass, textures, bumps: tested there
-    from test_motion import REF_SIZES as MOTION_REF_SIZES            # motion_blur: tested there
-    from test_distribution_scenes import REF_SIZES as DISTRIBUTION_REF_SIZES  # area_light, glossy
-    assert scenes == sorted({**REF_SIZES, **SHADING_REF_SIZES, **MOTION_REF_SIZES, **DISTRIBUTION_REF_SIZES})
+    assert scenes == sorted(REF_SIZES)
     for files in REF_IMAGES.values():
         for f in files:
             assert (REFS / f).is_file(), f"missing reference {f}"

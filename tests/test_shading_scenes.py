@@ -1,58 +1,19 @@
-"""End-to-end tests of the shading scenes (glass, textures, bumps): each is rendered through
-the CLI at a small size and compared with its reference image in tests/refs/ by the mean
-NVIDIA FLIP error, with the threshold and method of tests/test_scenes.py. How the
-references were made and what was checked in them: tests/refs/README.md."""
+"""More tests of the shading scenes (glass, textures, bumps, showcase) than the reference
+comparison every bundled scene gets in tests/test_scenes.py: the same image at any thread
+count, and what the images must show where FLIP barely sees it. How the references were
+made and what was checked in them: tests/refs/README.md."""
 from __future__ import annotations
-
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
-from PIL import Image
-
-ROOT = Path(__file__).resolve().parent.parent
-SCENES = ROOT / "scenes"
-REFS = Path(__file__).resolve().parent / "refs"
-FLIP_THRESHOLD = 0.02
-REF_SIZES = {"glass": "192x108", "textures": "192x108", "bumps": "192x108", "showcase": "256x144"}
-
-
-def load_png(path: Path) -> np.ndarray:
-    with Image.open(path) as im:
-        return np.asarray(im.convert("RGB"), dtype=np.float32) / 255.0
-
-
-def mean_flip(reference: Path, test: Path) -> float:
-    import flip_evaluator as flip
-
-    ref, img = load_png(reference), load_png(test)
-    assert ref.shape == img.shape, f"{test.name} is {img.shape}, its reference {ref.shape}"
-    _, mean, _ = flip.evaluate(ref, img, "LDR", applyMagma=False)
-    return float(mean)
-
-
-def render(name: str, out: Path, *extra) -> Path:
-    cmd = [sys.executable, "-m", "raytracer", str(SCENES / f"{name}.lua"), "--size", REF_SIZES[name],
-           "-o", str(out), "--quiet", *extra]
-    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 0, f"{' '.join(cmd)} exited {proc.returncode}:\n{proc.stderr}"
-    return out
-
-
-@pytest.mark.parametrize("name", sorted(REF_SIZES))
-def test_shading_scene_matches_reference(name, tmp_path):
-    out = render(name, tmp_path / f"{name}.png")
-    err = mean_flip(REFS / f"{name}.png", out)
-    assert err < FLIP_THRESHOLD, f"{name}.png: mean FLIP {err:.4f} >= {FLIP_THRESHOLD}"
+from test_scenes import REFS, load_png, render_scene
 
 
 @pytest.mark.parametrize("name", ["glass", "bumps"])
 def test_shading_scene_is_the_same_at_any_thread_count(name, tmp_path):
     """Refraction, textures and bumps keep the image bit-identical across thread counts."""
-    a = load_png(render(name, tmp_path / "a.png", "--threads", "1", "--spp", "2"))
-    b = load_png(render(name, tmp_path / "b.png", "--threads", "2", "--spp", "2"))
+    a = load_png(render_scene(name, tmp_path / "a.png", "--threads", "1", "--spp", "2"))
+    b = load_png(render_scene(name, tmp_path / "b.png", "--threads", "2", "--spp", "2"))
     np.testing.assert_array_equal(a, b)
 
 
@@ -76,7 +37,7 @@ def bump_contrast(img: np.ndarray) -> float:
 def test_renders_and_references_show_what_they_should(tmp_path):
     """What FLIP at this size barely sees (the bump on one small sphere scores 0.005 when
     removed): checked directly, on the references and on fresh renders."""
-    for img in (load_png(REFS / "glass.png"), load_png(render("glass", tmp_path / "g.png"))):
+    for img in (load_png(REFS / "glass.png"), load_png(render_scene("glass", tmp_path / "g.png"))):
         assert glass_ball_shows_the_wall_inverted(img)
-    for img in (load_png(REFS / "bumps.png"), load_png(render("bumps", tmp_path / "b.png"))):
+    for img in (load_png(REFS / "bumps.png"), load_png(render_scene("bumps", tmp_path / "b.png"))):
         assert bump_contrast(img) > 3
