@@ -89,13 +89,19 @@ def write_image(path: str | Path, rgb: np.ndarray, *, layers: dict | None = None
     tone_map(tonemap, exposure); layers are not written to a PNG). `metadata` (provenance,
     see imageio/metadata.py) goes into PNG text chunks or EXR header attributes."""
     p = Path(path)
-    tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
     writer = _write_exr if p.suffix.lower() == ".exr" else _write_png
+    write_atomically(p, lambda tmp: writer(tmp, rgb, layers, tonemap, exposure, metadata))
+
+
+def write_atomically(path: Path, write) -> None:
+    """`write(tmp)` into a temporary file beside `path`, then rename it over `path`: the
+    file is written whole or not at all. An OSError becomes a one-line RtError."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        writer(tmp, rgb, layers, tonemap, exposure, metadata)
-        os.replace(tmp, p)
+        write(tmp)
+        os.replace(tmp, path)
     except OSError as e:
-        raise RtError(f"cannot write '{p}': {e.strerror or e}") from None
+        raise RtError(f"cannot write '{path}': {e.strerror or e}") from None
     finally:
         if tmp.exists():
             tmp.unlink()

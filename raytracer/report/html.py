@@ -14,6 +14,7 @@ import tempfile
 from pathlib import Path
 
 from raytracer.errors import RtError
+from raytracer.imageio.write import write_atomically
 
 THUMB = 240
 FLIP_PASS = 0.02   # the threshold of rt diff and the project's reference tests
@@ -100,13 +101,8 @@ def write_report(path: str | Path, summary, title: str = "rt batch") -> None:
            f"{len(summary.outputs) - rendered} up to date &middot; render time {total:.2f} s "
            f"(this run {summary.seconds:.2f} s wall)</div>\n"
            f'<div class="sheet">\n' + "\n".join(cards) + "\n</div>\n</body></html>\n")
-    tmp = p.with_name(f".{p.name}.{os.getpid()}.tmp")
     try:
         p.parent.mkdir(parents=True, exist_ok=True)   # like the batch's output folders
-        tmp.write_text(doc, encoding="utf-8")
-        os.replace(tmp, p)
     except OSError as err:
         raise RtError(f"cannot write '{p}': {err.strerror or err}") from None
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    write_atomically(p, lambda tmp: tmp.write_text(doc, encoding="utf-8"))
