@@ -79,12 +79,12 @@ struct ShadePoint {
     uint32_t sample;
 };
 
+// What arrives at the point if nothing blocks the ray: emitted * falloff, shaded by Phong.
 struct ShadowQuery {
     uint32_t point;   // index into the chunk's ShadePoints
-    uint32_t light;
-    double distance;  // from the point to the light
     double weight;    // 1, or 1/samples for one of a spherical or area light's shadow rays
-    Vec3 emitted{0, 0, 0};  // area light: L_e times the solid angle the sample stands for
+    Vec3 emitted;     // a point light's colour; an area light's L_e times the solid angle the sample stands for
+    double falloff;   // a point light's 1 / (c0 + c1 d + c2 d^2); 1 for an area light
     Vec3 transmittance{1, 1, 1};  // through the transparent surfaces the shadow ray crossed
 };
 
@@ -352,7 +352,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                             ConeSample c = sample_sphere_cone(to, dist, light.radius, u1, u2);
                             if (dot(ns, c.dir) <= 0) continue;
                             wk.shadow_rays.push() = {origin, c.dir, c.dist * (1.0 - 1e-7), ray.time};
-                            wk.shadow.push() = {point, li, dist, 1.0 / light.samples};
+                            wk.shadow.push() = {point, 1.0 / light.samples, light.colour, light.attenuation(dist)};
                         }
                         continue;
                     }
@@ -360,13 +360,13 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     if (dot(ns, l) <= 0) continue;
                     // Stop just short of the light, which is not geometry but must not be passed.
                     wk.shadow_rays.push() = {origin, l, dist * (1.0 - 1e-7), ray.time};
-                    wk.shadow.push() = {point, li, dist, 1.0};
+                    wk.shadow.push() = {point, 1.0, light.colour, light.attenuation(dist)};
                 }
                 // Area lights: light_samples points on each emitter (lights/area_light.h).
                 for (size_t ai = 0; ai < area.size(); ++ai) {
                     const AreaLight& al = area[ai];
                     const Material& em = scene.materials[al.material];
-                    uint32_t li = (uint32_t)(lights + ai);
+                    const uint32_t li = (uint32_t)(lights + ai);   // its place in first_ray
                     for (int k = 0; k < em.light_samples; ++k) {
                         uint32_t dim = 8 + 2 * (uint32_t)((size_t)depth * light_rays + first_ray[li] + k);
                         float u1, u2;
@@ -377,9 +377,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                         double tmax = e.dist - 2.0 * surface_epsilon(origin + e.dir * e.dist, e.dist);
                         if (!(tmax > 0)) continue;
                         wk.shadow_rays.push() = {origin, e.dir, tmax, ray.time};
-                        ShadowQuery& q = wk.shadow.push();
-                        q = {point, li, e.dist, 1.0 / em.light_samples};
-                        q.emitted = em.emission * e.weight;
+                        wk.shadow.push() = {point, 1.0 / em.light_samples, em.emission * e.weight, 1.0};
                     }
                 }
                 if (depth >= settings.max_depth || wk.next_rays.size + 2 * spread_rays > room) continue;
@@ -468,14 +466,8 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     if (wk.blocked[k]) continue;
                     const ShadowQuery& q = wk.shadow[k];
                     const ShadePoint& pt = wk.points[q.point];
-                    if (q.light >= lights) {  // an area light sample
-                        Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) * q.emitted;
-                        L[pt.sample] += c * pt.throughput * (q.transmittance * q.weight);
-                        continue;
-                    }
-                    const PointLight& light = scene.lights[q.light];
-                    Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) *
-                             light.colour * light.attenuation(q.distance);
+                    Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, wk.shadow_rays[k].d, pt.v) * q.emitted *
+                             q.falloff;
                     L[pt.sample] += c * pt.throughput * (q.transmittance * q.weight);
                 }
                 wk.counts.shadow += ns;
