@@ -23,7 +23,7 @@ from raytracer.batch.hashing import RecordingAssetCache, file_sha256, files_hash
 from raytracer.errors import RtError
 from raytracer.lua.runtime import ScriptRun
 from raytracer.lua.values import did_you_mean
-from raytracer.render import RenderResult, RenderSettings, render_job, tone_for
+from raytracer.render import RenderResult, RenderSettings, render_job, resolve, tone_for
 from raytracer.scene.assets import AssetCache, asset_search_path
 from raytracer.scene.job import RenderJob
 
@@ -102,8 +102,7 @@ def pixel_settings(scene: LoadedScene, index: int, settings: RenderSettings) -> 
 def provenance_for(scene: LoadedScene, index: int, settings: RenderSettings, result: RenderResult,
                    seconds: float, tiles: int = 1) -> dict[str, str]:
     from raytracer.imageio.metadata import provenance
-    job = scene[index]
-    seed = settings.seed if settings.seed is not None else job.options.get("seed", 0)
+    seed = resolve(scene[index], settings).seed
     extra = {"tiles": tiles} if tiles > 1 else {}
     return provenance(scene=str(scene.path), scene_hash=scene.scene_hash, width=result.width,
                       height=result.image.shape[0], spp=result.spp, seed=seed, seconds=seconds,

@@ -58,14 +58,6 @@ class RenderSettings:
     exposure: float | None = None
 
 
-def tone_for(job: RenderJob, settings: RenderSettings | None = None) -> dict:
-    """write_image's tone-curve keywords for a job's PNG: the override, else the scene's
-    options table, else the classic clamp at exposure 0. EXR files ignore them."""
-    s = settings or RenderSettings()
-    return {"tonemap": s.tonemap or job.options.get("tonemap", "clamp"),
-            "exposure": s.exposure if s.exposure is not None else job.options.get("exposure", 0.0)}
-
-
 @dataclass
 class RenderResult:
     image: np.ndarray            # (H, W, 3) float32 linear RGB
@@ -104,6 +96,15 @@ class Resolved:
     shutter: tuple
     min_spp: int
     noise_threshold: float
+    tonemap: str       # the PNG's tone curve and exposure (not the render's)
+    exposure: float
+
+
+def tone_for(job: RenderJob, settings: RenderSettings | None = None) -> dict:
+    """write_image's tone-curve keywords for a job's PNG: the override, else the scene's
+    options table, else the classic clamp at exposure 0. EXR files ignore them."""
+    r = resolve(job, settings or RenderSettings())
+    return {"tonemap": r.tonemap, "exposure": r.exposure}
 
 
 def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
@@ -125,7 +126,8 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
                     background=pick("background", DEFAULT_BACKGROUND), sampler=pick("sampler", DEFAULT_SAMPLER),
                     filter=pick("filter", DEFAULT_FILTER), lens=lens, shutter=pick("shutter", (0.0, 0.0)),
                     min_spp=min(spp, pick("min_spp", DEFAULT_MIN_SPP)),
-                    noise_threshold=pick("noise_threshold", 0.0))
+                    noise_threshold=pick("noise_threshold", 0.0), tonemap=pick("tonemap", "clamp"),
+                    exposure=pick("exposure", 0.0))
 
 
 def pass_sizes(spp: int, first: int = 1) -> list[int]:

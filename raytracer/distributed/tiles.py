@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from raytracer.errors import RtError
-from raytracer.render import RenderResult, RenderSettings
+from raytracer.render import RenderResult, RenderSettings, resolve
 
 
 @dataclass(frozen=True)
@@ -75,8 +75,8 @@ def render_tiled(scene, index: int, settings: RenderSettings, scheduler, tiles: 
 
     from raytracer.distributed.client import connected, worker_count
     job = scene[index]
-    width, height = settings.width or job.width, settings.height or job.height
-    spp = settings.spp or job.options.get("spp", 1)
+    r = resolve(job, settings)
+    width, height, spp = r.width, r.height, r.spp
     with connected(scheduler) as client:
         bands = split_rows(height, tiles or 2 * worker_count(client))
         base = {"scene": str(Path(scene.path).resolve()), "scene_hash": scene.scene_hash, "bounds": scene.bounds,
