@@ -98,13 +98,16 @@ class GrBindings:
         n.pose = rotation("y", n.y_range[1]) @ rotation("x", n.x_range[1])
         return self._new(n)
 
+    def _unit_shape(self, w: Where, fn: str, shape: str, name) -> int:
+        """A canonical shape placed only by node transforms: gr.sphere, gr.cube, gr.cylinder, ..."""
+        a = Args(w, fn)
+        return self._new(GeometryNode(a.string(name, "argument 1 (name)"), w, shape=shape))
+
     def gr_sphere(self, w: Where, name=None, *extra):
-        a = Args(w, "gr.sphere")
-        return self._new(GeometryNode(a.string(name, "argument 1 (name)"), w, shape=SPHERE))
+        return self._unit_shape(w, "gr.sphere", SPHERE, name)
 
     def gr_cube(self, w: Where, name=None, *extra):
-        a = Args(w, "gr.cube")
-        return self._new(GeometryNode(a.string(name, "argument 1 (name)"), w, shape=BOX))
+        return self._unit_shape(w, "gr.cube", BOX, name)
 
     def gr_nh_sphere(self, w: Where, name=None, centre=None, radius=None, *extra):
         a = Args(w, "gr.nh_sphere")
@@ -139,10 +142,6 @@ class GrBindings:
         return self._new(GeometryNode(nm, w, shape=MESH, mesh=mesh, mesh_path=fn))
 
     # -- modelling primitives and CSG (gr-api.md "Modelling") ------------------------------
-    def _unit_shape(self, w: Where, fn: str, shape: str, name) -> int:
-        a = Args(w, fn)
-        return self._new(GeometryNode(a.string(name, "argument 1 (name)"), w, shape=shape))
-
     def gr_cylinder(self, w: Where, name=None, *extra):
         return self._unit_shape(w, "gr.cylinder", CYLINDER, name)
 
