@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from raytracer.errors import SceneError
-from raytracer.scene.materials import MATERIAL_ROW_FIELDS, Material, surface_material
+from raytracer.scene.materials import Material, surface_material
 from raytracer.scene.csg import CsgGroup, csg_tree
 from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, CSG, MESH, GeometryNode, Node, Where, param_rows
 from raytracer.scene.transforms import scaling, translation
@@ -57,9 +57,6 @@ class FlatScene:
     def instance_count(self) -> int:
         return (len(self.shape_kinds) + sum(len(g.materials) for g in self.mesh_groups)
                 + sum(len(g.matrices) for g in self.csg_groups))
-
-    def material_rows(self) -> np.ndarray:
-        return np.array([m.row() for m in self.materials], dtype=np.float64).reshape(-1, MATERIAL_ROW_FIELDS)
 
 
 def _bounds_box(mesh) -> np.ndarray:
