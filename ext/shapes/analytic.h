@@ -85,10 +85,6 @@ inline PrimFrame frame_at(const AnalyticSet& set, const AnalyticPrim& prim, floa
 inline Vec3 world_normal(const Affine& object_from_world, const Vec3& n_obj) {
     return normalize(object_from_world.transposed_vector(n_obj));
 }
-// The same for a primitive where it is at shutter open (a static one: always).
-inline Vec3 world_normal(const AnalyticPrim& prim, const Vec3& n_obj) {
-    return world_normal(prim.object_from_world, n_obj);
-}
 
 // Creates the user geometry over `set` (which must outlive it) on `device`.
 RTCGeometry make_analytic_geometry(RTCDevice device, const AnalyticSet& set);
