@@ -1,0 +1,314 @@
+#!/usr/bin/env python3
+"""rt against Mitsuba 3 on Mitsuba's own Cornell box: prints figures, asserts nothing.
+
+    python3 benchmarks/cornell.py ref [--spp 4096]        the converged Mitsuba reference (cached)
+    python3 benchmarks/cornell.py agree [--spp 1024]      rt's render against it: means, block RMSE
+    python3 benchmarks/cornell.py speed [--spp 16] [--runs 3]   samples/s of both, RMSE of both
+
+The scene is scenes/cornell.lua, mi.cornell_box() rebuilt in gr (tests/test_cornell.py
+checks its geometry against Mitsuba's dump), at 512x512 with max_depth 8. Mitsuba runs
+through /work/shared/benchmarks/cornell.py (variant scalar_rgb), always as a child process;
+rt renders in a child process too (`_rt`, below), so neither shares an interpreter with the
+other. docs/cornell.md explains every figure.
+
+- ref: `cornell.py ref SPP` (seed 7) into benchmarks/out/cornell_ref_SPP.exr, with a
+  sidecar .json recording its spp and time; an existing file is reused. `agree` and `speed`
+  use the reference of the most spp found there.
+- agree: rt at --spp (seed 0, so its noise is independent of the reference's), EXR, linear.
+  Goals (issue 6): each channel's image mean within 1% of the reference's, and the RMSE of
+  4x4-pixel block means under 2% of the reference's mean. Also a table of regions (walls,
+  light, boxes) to say where a difference is. Writes docs/images/cornell_rt.png,
+  cornell_mitsuba.png (the same sRGB curve and exposure) and cornell_diff.png.
+- speed: --runs alternating pairs of renders at --spp (run i uses seed i in both). The time
+  is the render alone: Mitsuba's mi.render() (its scene, BVH included, is loaded before) and
+  rt's render_job() (which also builds its core scene and BVH), neither counting interpreter,
+  Lua or import start-up. Samples/s = 512 * 512 * spp / median render seconds; goal: rt at
+  least 2x Mitsuba. RMSE of each image against the reference, mean over the runs; goal:
+  rt's <= Mitsuba's.
+--max-depth D renders both renderers at another depth (2: direct light only), for finding
+where a disagreement comes from; Mitsuba's dict then gets the same max_depth.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent
+sys.path.insert(0, str(REPO))
+SHARED = Path("/work/shared/benchmarks/cornell.py")
+if not SHARED.is_file():
+    SHARED = REPO.parent / "shared" / "benchmarks" / "cornell.py"
+SCENE = REPO / "scenes" / "cornell.lua"
+OUT = HERE / "out"                       # cache, gitignored
+IMAGES = REPO / "docs" / "images"
+W = H = 512
+DEPTH = 8                                # the dict's max_depth
+
+MEAN_GOAL = 0.01        # per-channel relative difference of the image means
+BLOCK_GOAL = 0.02       # RMSE of 4x4 block means over the reference's mean
+SPEED_GOAL = 2.0        # rt samples/s over Mitsuba's
+
+# Regions of the 512x512 image, (x0, x1, y0, y1) in pixels, row 0 at the top, from the
+# camera's projection (focal length 256 / tan(fovy / 2) = 716.7 pixels): the room's front
+# edge is at x, y = 9 and 503, the back wall's at 110 and 402, the light at x 216-296,
+# y 64-82. Each stays a few pixels inside its surface.
+REGIONS = {
+    "red wall (left)": (20, 95, 150, 350),
+    "green wall (right)": (417, 492, 150, 350),
+    "back wall": (150, 390, 115, 200),
+    "ceiling": (130, 380, 20, 55),
+    "light": (222, 290, 67, 79),
+    "floor, front left": (40, 130, 450, 495),
+    "large box, front faces": (150, 240, 260, 380),
+    "small box, front faces": (270, 370, 360, 460),
+    "floor, small box's shadow": (395, 440, 450, 490),
+}
+
+
+# ---------------------------------------------------------------------------- images
+
+def load_exr(path: Path) -> np.ndarray:
+    """(H, W, 3) float64 linear RGB, row 0 the top: OpenEXR lists scanlines from the data
+    window's top (increasing y), which is how both renderers write them."""
+    import OpenEXR
+    with OpenEXR.File(str(path)) as f:
+        ch = f.channels()
+        if "RGB" in ch or "RGBA" in ch:
+            rgb = np.asarray(ch["RGB" if "RGB" in ch else "RGBA"].pixels)[..., :3]
+        else:
+            rgb = np.stack([np.asarray(ch[c].pixels) for c in "RGB"], axis=-1)
+    return rgb.astype(np.float64)
+
+
+def check_orientation(img: np.ndarray, who: str) -> None:
+    """Refuse a flipped image: the red wall is on the left, the light at the top."""
+    left, right = img[:, 20:60].mean(axis=(0, 1)), img[:, 452:492].mean(axis=(0, 1))
+    top, bottom = img[:H // 2].mean(), img[H // 2:].mean()
+    ok = left[0] > 2 * left[1] and right[1] > 2 * right[0] and img[67:79, 222:290].mean() > 5 * img.mean()
+    if not ok:
+        sys.exit(f"{who}: not the Cornell box the right way round (left {left}, right {right}, "
+                 f"top {top:.3f}, bottom {bottom:.3f})")
+
+
+def block_means(img: np.ndarray, b: int = 4) -> np.ndarray:
+    h, w = img.shape[0] // b * b, img.shape[1] // b * b
+    return img[:h, :w].reshape(h // b, b, w // b, b, 3).mean(axis=(1, 3))
+
+
+def rmse(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.sqrt(np.mean((a - b) ** 2)))
+
+
+def write_png(path: Path, img: np.ndarray) -> None:
+    from raytracer.imageio.write import write_image
+    write_image(path, img.astype(np.float32), tonemap="srgb", exposure=0.0)
+
+
+# ---------------------------------------------------------------------------- renderers
+
+def mitsuba_render(spp: int, out: Path, seed: int, depth: int) -> dict:
+    """One Mitsuba render as a child process: the shared script's `render`, or at another
+    max_depth the same steps with the dict's max_depth changed (`_mitsuba`, below)."""
+    if depth == DEPTH:
+        cmd = [sys.executable, str(SHARED), "render", str(spp), str(out), str(seed)]
+    else:
+        cmd = [sys.executable, __file__, "_mitsuba", str(spp), str(out), str(seed), str(depth)]
+    p = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def rt_render(spp: int, out: Path, seed: int, depth: int, scene: Path) -> dict:
+    cmd = [sys.executable, __file__, "_rt", str(spp), str(out), str(seed), str(depth), str(scene)]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"rt render failed:\n{p.stderr}")
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def _rt_child(spp: int, out: str, seed: int, depth: int, scene: str) -> None:
+    from raytracer.api import load
+    from raytracer.imageio.write import write_image
+    from raytracer.render import RenderSettings, render_job
+    job = load(scene)[0]
+    settings = RenderSettings(width=W, height=H, spp=spp, seed=seed, max_depth=depth)
+    t0, c0 = time.perf_counter(), time.process_time()
+    result = render_job(job, settings)
+    t1, c1 = time.perf_counter(), time.process_time()
+    write_image(out, result.image)
+    print(json.dumps({"spp": spp, "render_s": t1 - t0, "render_cpu_s": c1 - c0, "rays": result.ray_count}))
+
+
+def _mitsuba_child(spp: int, out: str, seed: int, depth: int) -> None:
+    """The shared script's render with the dict's max_depth set to `depth`."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("mitsuba_cornell", SHARED)
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    import mitsuba as mi
+    mi.set_variant("scalar_rgb")
+    d = m.scene_dict()
+    d["integrator"]["max_depth"] = depth
+    scene = mi.load_dict(d)
+    t0, c0 = time.perf_counter(), time.process_time()
+    img = mi.render(scene, spp=spp, seed=seed)
+    t1, c1 = time.perf_counter(), time.process_time()
+    mi.util.write_bitmap(out, img)
+    print(json.dumps({"spp": spp, "render_s": t1 - t0, "render_cpu_s": c1 - c0}))
+
+
+# ---------------------------------------------------------------------------- reference
+
+def ref_path(spp: int, depth: int = DEPTH) -> Path:
+    return OUT / (f"cornell_ref_{spp}.exr" if depth == DEPTH else f"cornell_ref_{spp}_depth{depth}.exr")
+
+
+def make_ref(spp: int, depth: int = DEPTH) -> Path:
+    path = ref_path(spp, depth)
+    if path.is_file():
+        print(f"reference: {path.relative_to(REPO)} (cached)")
+        return path
+    OUT.mkdir(exist_ok=True)
+    print(f"rendering the Mitsuba reference at {spp} spp, max_depth {depth} (seed 7; minutes) ...", flush=True)
+    if depth == DEPTH:
+        cmd = ["nice", "-n", "10", sys.executable, str(SHARED), "ref", str(spp)]
+        p = subprocess.run(cmd, capture_output=True, text=True, check=True,
+                           env={**os.environ, "CORNELL_REF": str(path)})
+        info = json.loads(p.stdout.strip().splitlines()[-1])
+    else:
+        info = mitsuba_render(spp, path, 7, depth)
+    info.update(seed=7, max_depth=depth)
+    path.with_suffix(".json").write_text(json.dumps(info, indent=1))
+    print(f"reference: {path.relative_to(REPO)}, {info['render_s']:.0f} s")
+    return path
+
+
+def find_ref(depth: int = DEPTH) -> tuple[Path, int]:
+    """The cached reference of the most spp at this depth."""
+    pattern = "cornell_ref_*.exr" if depth == DEPTH else f"cornell_ref_*_depth{depth}.exr"
+    found = []
+    for p in OUT.glob(pattern):
+        parts = p.stem.split("_")
+        if (depth == DEPTH) == (len(parts) == 3) and parts[2].isdigit():
+            found.append((int(parts[2]), p))
+    if not found:
+        sys.exit(f"no Mitsuba reference at max_depth {depth} in {OUT}: run "
+                 f"`python3 benchmarks/cornell.py ref{'' if depth == DEPTH else f' --max-depth {depth}'}` first")
+    spp, p = max(found)
+    return p, spp
+
+
+# ---------------------------------------------------------------------------- commands
+
+def cmd_ref(a) -> None:
+    make_ref(a.spp, a.max_depth)
+
+
+def cmd_agree(a) -> None:
+    ref_file, ref_spp = find_ref(a.max_depth)
+    ref = load_exr(ref_file)
+    check_orientation(ref, "Mitsuba reference")
+    OUT.mkdir(exist_ok=True)
+    out = OUT / f"rt_{a.spp}spp_depth{a.max_depth}.exr"
+    info = rt_render(a.spp, out, 0, a.max_depth, a.scene)
+    img = load_exr(out)
+    check_orientation(img, "rt")
+
+    print(f"Cornell box {W}x{H}, max_depth {a.max_depth}: rt at {a.spp} spp ({info['render_s']:.1f} s) "
+          f"against Mitsuba 3 scalar_rgb at {ref_spp} spp ({ref_file.relative_to(REPO)})")
+    print(f"  {'channel':8} {'Mitsuba mean':>13} {'rt mean':>10} {'rt/Mitsuba - 1':>15}")
+    m_ref, m_rt = ref.mean(axis=(0, 1)), img.mean(axis=(0, 1))
+    rel = m_rt / m_ref - 1
+    for c, name in enumerate("RGB"):
+        print(f"  {name:8} {m_ref[c]:13.5f} {m_rt[c]:10.5f} {rel[c]:+15.4%}")
+    block = rmse(block_means(img), block_means(ref)) / ref.mean()
+    full = rmse(img, ref) / ref.mean()
+    print(f"  per-pixel RMSE / mean: {full:.4f} (includes both images' noise)")
+    print()
+    print(f"  {'region':28} {'Mitsuba RGB':>27} {'rt/Mitsuba - 1 (R, G, B)':>30}")
+    for name, (x0, x1, y0, y1) in REGIONS.items():
+        r, t = ref[y0:y1, x0:x1].mean(axis=(0, 1)), img[y0:y1, x0:x1].mean(axis=(0, 1))
+        d = "".join(f" {t[c] / r[c] - 1:+8.2%}" if r[c] > 1e-6 else f" {'(dark)':>8}" for c in range(3))
+        print(f"  {name:28} {r[0]:8.4f} {r[1]:8.4f} {r[2]:8.4f}  {d}")
+    print()
+    worst = float(np.abs(rel).max())
+    print(f"  channel means within {MEAN_GOAL:.0%}: worst {worst:.3%}  {'PASS' if worst <= MEAN_GOAL else 'FAIL'}")
+    print(f"  4x4 block-mean RMSE under {BLOCK_GOAL:.0%} of the mean: {block:.3%}  "
+          f"{'PASS' if block < BLOCK_GOAL else 'FAIL'}")
+    if a.max_depth == DEPTH and not a.no_images:
+        IMAGES.mkdir(parents=True, exist_ok=True)
+        write_png(IMAGES / "cornell_rt.png", img)
+        write_png(IMAGES / "cornell_mitsuba.png", ref)
+        # |rt - Mitsuba| of the 4x4 block means, scaled so 10% of the image mean is white
+        diff = np.abs(block_means(img) - block_means(ref)).mean(axis=2) / (0.1 * ref.mean())
+        diff = np.repeat(np.repeat(diff, 4, axis=0), 4, axis=1)
+        from raytracer.imageio.write import write_image
+        write_image(IMAGES / "cornell_diff.png", np.repeat(diff[..., None], 3, axis=2).astype(np.float32))
+        print(f"  wrote docs/images/cornell_rt.png, cornell_mitsuba.png, cornell_diff.png")
+
+
+def cmd_speed(a) -> None:
+    ref_file, ref_spp = find_ref(a.max_depth)
+    ref = load_exr(ref_file)
+    OUT.mkdir(exist_ok=True)
+    runs = {"Mitsuba 3 scalar_rgb": [], "rt": []}
+    for i in range(a.runs):
+        m = OUT / f"speed_mitsuba_{a.spp}_{i}.exr"
+        info = mitsuba_render(a.spp, m, i, a.max_depth)
+        runs["Mitsuba 3 scalar_rgb"].append((info, rmse(load_exr(m), ref)))
+        r = OUT / f"speed_rt_{a.spp}_{i}.exr"
+        info = rt_render(a.spp, r, i, a.max_depth, a.scene)
+        runs["rt"].append((info, rmse(load_exr(r), ref)))
+    print(f"Cornell box {W}x{H}, max_depth {a.max_depth}, {a.spp} spp, {a.runs} runs each (alternating); "
+          f"RMSE against Mitsuba at {ref_spp} spp, mean RGB {ref.mean():.4f}")
+    print(f"  {'renderer':22} {'render s (median)':>18} {'CPU s':>7} {'Msamples/s':>11} {'RMSE':>9} {'RMSE/mean':>10}")
+    rate, err = {}, {}
+    for name, rs in runs.items():
+        secs = statistics.median(r["render_s"] for r, _ in rs)
+        cpu = statistics.median(r["render_cpu_s"] for r, _ in rs)
+        rate[name] = W * H * a.spp / secs
+        err[name] = statistics.mean(e for _, e in rs)
+        print(f"  {name:22} {secs:18.3f} {cpu:7.2f} {rate[name] / 1e6:11.3f} {err[name]:9.5f} {err[name] / ref.mean():10.4f}")
+    ratio = rate["rt"] / rate["Mitsuba 3 scalar_rgb"]
+    print(f"  rt samples/s over Mitsuba's: {ratio:.2f}x (goal >= {SPEED_GOAL:g}x)  {'PASS' if ratio >= SPEED_GOAL else 'FAIL'}")
+    ok = err["rt"] <= err["Mitsuba 3 scalar_rgb"]
+    print(f"  RMSE rt {err['rt']:.5f} vs Mitsuba {err['Mitsuba 3 scalar_rgb']:.5f} (goal: rt's <= Mitsuba's)  "
+          f"{'PASS' if ok else 'FAIL'}")
+
+
+def main(argv=None) -> None:
+    if argv is None and len(sys.argv) > 1 and sys.argv[1] in ("_rt", "_mitsuba"):   # child processes
+        x = sys.argv[2:]
+        if sys.argv[1] == "_rt":
+            _rt_child(int(x[0]), x[1], int(x[2]), int(x[3]), x[4])
+        else:
+            _mitsuba_child(int(x[0]), x[1], int(x[2]), int(x[3]))
+        return
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    for name, spp, helptext in (("ref", 4096, "render or reuse the converged Mitsuba reference"),
+                                ("agree", 1024, "rt against the reference: means and block RMSE"),
+                                ("speed", 16, "samples/s and RMSE of both renderers")):
+        s = sub.add_parser(name, help=helptext)
+        s.add_argument("--spp", type=int, default=spp)
+        s.add_argument("--max-depth", type=int, default=DEPTH,
+                       help="path length of both renderers (2: direct light only); default 8")
+        s.add_argument("--scene", type=Path, default=SCENE, help=argparse.SUPPRESS)
+        if name == "speed":
+            s.add_argument("--runs", type=int, default=3)
+        if name == "agree":
+            s.add_argument("--no-images", action="store_true", help="do not write docs/images/cornell_*.png")
+    a = p.parse_args(argv)
+    {"ref": cmd_ref, "agree": cmd_agree, "speed": cmd_speed}[a.cmd](a)
+
+
+if __name__ == "__main__":
+    main()
