@@ -105,7 +105,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     xy = np.ascontiguousarray(film[:, :2])
     top, bottom = job.options.get("background", DEFAULT_BACKGROUND)
     options = {"ambient": job.ambient, "background_top": top, "background_bottom": bottom,
-               "max_depth": job.options.get("max_depth", DEFAULT_MAX_DEPTH), "threads": 0}
+               "max_depth": job.options.get("max_depth", DEFAULT_MAX_DEPTH["whitted"]), "threads": 0}
     # Warm-up: commits the scene (builds every BVH) and touches the memory.
     _core.trace_primary_bare(scene, camera, xy, 0)
     _core.render_whitted(scene, camera, xy, options)

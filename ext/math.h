@@ -37,6 +37,14 @@ inline double max_abs(const Vec3& v) {
 inline double max_component(const Vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
 // Mirror direction d about normal n (both pointing any way; n unit length).
 inline Vec3 reflect(const Vec3& d, const Vec3& n) { return d - n * (2.0 * dot(d, n)); }
+// Two unit tangents making (t1, t2, n) an orthonormal frame around unit n, continuous
+// except where n.z changes sign (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
+inline void orthonormal_basis(const Vec3& n, Vec3& t1, Vec3& t2) {
+    double sign = std::copysign(1.0, n.z);
+    double a = -1.0 / (sign + n.z), b = n.x * n.y * a;
+    t1 = {1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
+    t2 = {b, sign + n.y * n.y * a, -n.y};
+}
 
 // Affine transform as the upper 3x4 of a row-major 4x4 matrix: p' = L p + t.
 struct Affine {

@@ -9,6 +9,7 @@
 #include "cameras/camera.h"
 #include "film/film.h"
 #include "sampling/camera_samples.h"
+#include "integrators/path.h"
 #include "integrators/whitted.h"
 #include "parallel.h"
 #include "scene.h"
@@ -116,6 +117,24 @@ std::shared_ptr<const std::vector<AreaLight>> area_lights_of(py::dict options, c
     return lights->empty() ? nullptr : lights;
 }
 
+// The lat-long image of options["environment"], if any; `keep` holds the array while
+// the core reads it.
+Environment environment_of(py::dict options, Array<float>& keep) {
+    if (!options.contains("environment") || options["environment"].is_none()) return {};
+    keep = options["environment"].cast<Array<float>>();
+    if (keep.ndim() != 3 || keep.shape(2) != 3 || keep.shape(0) < 1 || keep.shape(1) < 1)
+        throw py::value_error("environment must have shape (H, W, 3)");
+    return {keep.data(), (int)keep.shape(1), (int)keep.shape(0)};
+}
+
+py::dict ray_counts(const RayCounts& counts) {
+    py::dict c;
+    c["primary"] = counts.primary;
+    c["shadow"] = counts.shadow;
+    c["secondary"] = counts.secondary;
+    return c;
+}
+
 Camera camera_from(py::dict c) {
     Camera cam = Camera::look(vec3(c["eye"].cast<std::vector<double>>(), "eye"),
                               vec3(c["view"].cast<std::vector<double>>(), "view"),
@@ -155,6 +174,28 @@ py::array_t<T> output_array(py::object given, size_t count, int cols, const char
                               std::to_string(cols) + ")");
     return a;
 }
+
+// What both integrators' bindings take besides the options: the samples, the ids that
+// name them, and the buffers the radiance (and AOVs) go to.
+struct RenderBuffers {
+    SampleBatch batch;
+    Array<uint32_t> ids;
+    py::array_t<float> radiance;
+    float* aov = nullptr;
+    RenderBuffers(const Array<float>& film, py::object out_obj, py::object ids_obj, py::object aov_obj)
+        : batch(sample_batch(film)) {
+        if (!ids_obj.is_none()) {
+            ids = ids_obj.cast<Array<uint32_t>>();
+            if (ids.ndim() != 2 || ids.shape(1) != 2 || (size_t)ids.shape(0) != batch.count)
+                throw py::value_error("ids must have shape (N, 2): pixel, sample index");
+            batch.ids = ids.data();
+        }
+        // A caller rendering batch after batch passes the same output buffers again:
+        // fresh ones would be page-faulted and zeroed by the kernel every time.
+        radiance = output_array<float>(out_obj, batch.count, 3, "out");
+        if (!aov_obj.is_none()) aov = output_array<float>(aov_obj, batch.count, kAovFloats, "aov").mutable_data();
+    }
+};
 
 // A writable C-contiguous float64 array of exactly `size` values, or null for None.
 double* double_buffer(py::object given, size_t size, const char* what) {
@@ -303,14 +344,21 @@ PYBIND11_MODULE(_core, mod) {
 
     py::class_<AreaLightSet>(mod, "AreaLights",
                              "Emissive primitives as lights, built once a render (lights/area_light.h)")
-        .def(py::init([](const Array<double>& rows, py::list meshes) {
+        .def(py::init([](const Array<double>& rows, py::list meshes, py::object solids) {
                  auto built = std::make_shared<std::vector<AreaLight>>(area_lights_from(rows));
                  add_mesh_lights(meshes, *built);
+                 if (!solids.is_none()) {
+                     auto ids = solids.cast<Array<int32_t>>();
+                     if (ids.ndim() != 1 || (size_t)ids.shape(0) != built->size())
+                         throw py::value_error("solids: one per light (rows, then mesh instances) expected");
+                     for (size_t i = 0; i < built->size(); ++i) (*built)[i].solid = ids.data()[i];
+                 }
                  return AreaLightSet{built};
              }),
-             py::arg("rows"), py::arg("meshes"),
+             py::arg("rows"), py::arg("meshes"), py::arg("solids") = py::none(),
              "rows (N, 14): kind (0 sphere, 5 disc, 6 rectangle), material, 3x4 world_from_object; meshes: "
-             "(mesh, matrices (K, 3, 4), materials (K,)) tuples, each instance one light")
+             "(mesh, matrices (K, 3, 4), materials (K,)) tuples, each instance one light; solids: each "
+             "light's primitive (SurfaceHit::solid), which the path tracer needs to weigh hits on it")
         .def("__len__", [](const AreaLightSet& a) { return a.lights->size(); });
 
     py::class_<Scene>(mod, "Scene", "Flattened scene: every primitive in one Embree BVH")
@@ -615,43 +663,15 @@ PYBIND11_MODULE(_core, mod) {
             if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
             st.area_lights = area_lights_of(options, scene);
             Array<float> env;  // kept alive for the whole trace
-            if (options.contains("environment") && !options["environment"].is_none()) {
-                env = options["environment"].cast<Array<float>>();
-                if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
-                    throw py::value_error("environment must have shape (H, W, 3)");
-                st.environment = {env.data(), (int)env.shape(1), (int)env.shape(0)};
-            }
-            SampleBatch batch = sample_batch(film);
-            Array<uint32_t> ids;
-            if (!ids_obj.is_none()) {
-                ids = ids_obj.cast<Array<uint32_t>>();
-                if (ids.ndim() != 2 || ids.shape(1) != 2 || (size_t)ids.shape(0) != batch.count)
-                    throw py::value_error("ids must have shape (N, 2): pixel, sample index");
-                batch.ids = ids.data();
-            }
-            size_t n = batch.count;
-            // A caller rendering batch after batch passes the same output buffers again:
-            // fresh ones would be page-faulted and zeroed by the kernel every time.
-            py::array_t<float> radiance = output_array<float>(out_obj, n, 3, "out");
-            float* out = radiance.mutable_data();
-            float* aov = nullptr;
-            py::object aov_result = py::none();
-            if (!aov_obj.is_none()) {
-                auto a = output_array<float>(aov_obj, n, kAovFloats, "aov");
-                aov = a.mutable_data();
-                aov_result = a;
-            }
+            st.environment = environment_of(options, env);
+            RenderBuffers b(film, out_obj, ids_obj, aov_obj);
             RayCounts counts;
             {
                 py::gil_scoped_release nogil;
                 scene.commit();
-                counts = render_whitted(scene, cam, batch, st, out, aov);
+                counts = render_whitted(scene, cam, b.batch, st, b.radiance.mutable_data(), b.aov);
             }
-            py::dict c;
-            c["primary"] = counts.primary;
-            c["shadow"] = counts.shadow;
-            c["secondary"] = counts.secondary;
-            return py::make_tuple(radiance, c);
+            return py::make_tuple(b.radiance, ray_counts(counts));
         },
         py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
         py::arg("ids") = py::none(), py::arg("aov") = py::none(),
@@ -659,6 +679,38 @@ PYBIND11_MODULE(_core, mod) {
         "(radiance float32 (N,3), ray counts). `out`, if given, receives the radiance and is returned; "
         "`ids` (N,2) uint32 pixel, sample index name each sample for the core's own dimensions; "
         "`aov`, a float32 (N,7) array, receives albedo, normal, distance of the primary hit.");
+
+    mod.def(
+        "render_path",
+        [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
+           py::object ids_obj, py::object aov_obj) {
+            Camera cam = camera_from(camera);
+            PathSettings st;
+            st.background.top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
+            st.background.bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
+            st.background.up = cam.up;
+            st.max_depth = options["max_depth"].cast<int>();
+            if (options.contains("rr_depth")) st.rr_depth = options["rr_depth"].cast<int>();
+            st.threads = options["threads"].cast<int>();
+            if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
+            if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
+            if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
+            st.area_lights = area_lights_of(options, scene);
+            Array<float> env;
+            st.background.environment = environment_of(options, env);
+            RenderBuffers b(film, out_obj, ids_obj, aov_obj);
+            RayCounts counts;
+            {
+                py::gil_scoped_release nogil;
+                scene.commit();
+                counts = render_path(scene, cam, b.batch, st, b.radiance.mutable_data(), b.aov);
+            }
+            return py::make_tuple(b.radiance, ray_counts(counts));
+        },
+        py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
+        py::arg("ids") = py::none(), py::arg("aov") = py::none(),
+        "Path-trace one sample per film row (integrators/path.h); arguments and result as render_whitted. "
+        "options: max_depth (longest path in segments), rr_depth, background, seed, sampler, area_lights.");
 
     mod.def(
         "film_add",

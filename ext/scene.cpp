@@ -246,7 +246,7 @@ void Scene::csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit&
     s.dpdv = world_from_leaf.vector(s.dpdv);
 }
 
-SurfaceHit Scene::surface(const Ray& r, const Hit& h) const {
+SurfaceHit Scene::surface(const Ray& r, const Hit& h, bool all_params) const {
     SurfaceHit s;
     s.p = r.o + r.d * (double)h.t;
     if (h.inst_id != RTC_INVALID_GEOMETRY_ID) {
@@ -273,10 +273,13 @@ SurfaceHit Scene::surface(const Ray& r, const Hit& h) const {
             s.ng = normalize(h.ng);
             s.ns = s.ng;
             s.p_obj = f.object_from_world.point(s.p);
-            Vec3 n_obj = f.world_from_object.transposed_vector(s.ng);
-            surface_params(prim.kind, analytic_.params_of(prim), s.p_obj, n_obj, s.u, s.v, s.dpdu, s.dpdv);
-            s.dpdu = f.world_from_object.vector(s.dpdu);
-            s.dpdv = f.world_from_object.vector(s.dpdv);
+            const Material* m = (size_t)prim.material < materials.size() ? &materials[prim.material] : nullptr;
+            if (all_params || (m && (m->texture >= 0 || m->bump >= 0))) {
+                Vec3 n_obj = f.world_from_object.transposed_vector(s.ng);
+                surface_params(prim.kind, analytic_.params_of(prim), s.p_obj, n_obj, s.u, s.v, s.dpdu, s.dpdv);
+                s.dpdu = f.world_from_object.vector(s.dpdu);
+                s.dpdv = f.world_from_object.vector(s.dpdv);
+            }
         }
     }
     // Face the viewer: classic shading uses the side the ray arrives on. Shapes report

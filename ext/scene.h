@@ -69,8 +69,10 @@ public:
     size_t instance_count() const { return instances_.size(); }
     size_t moving_count() const { return analytic_.motions.size() + instance_motions_.size(); }
     // Turns an Embree hit of ray r into a world-space surface point (moving primitives
-    // where they are at r.time).
-    SurfaceHit surface(const Ray& r, const Hit& h) const;
+    // where they are at r.time). With all_params false, an analytic shape's (u, v) and
+    // dp/du, dp/dv are left zero unless its material has a texture or a bump that reads
+    // them (the integrators' hot path skips the work).
+    SurfaceHit surface(const Ray& r, const Hit& h, bool all_params = true) const;
 
 private:
     void csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit& h, SurfaceHit& s) const;

@@ -146,7 +146,7 @@ def parser() -> argparse.ArgumentParser:
                    help="fisheye: field of view across the image circle (default 180)")
     p.add_argument("--shutter", type=_shutter, metavar="OPEN,CLOSE", help="shutter interval (default 0,0)")
     p.add_argument("--integrator", type=_choice(INTEGRATORS), metavar="NAME",
-                   help="whitted (default); path is not available yet")
+                   help="whitted (default: recursive ray tracing, the classic look) or path (physically based path tracing)")
     p.add_argument("--min-spp", type=_positive, metavar="N",
                    help="adaptive sampling: samples every pixel takes first (default 16)")
     p.add_argument("--noise-threshold", type=_at_least(0, False), metavar="X",

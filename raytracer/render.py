@@ -27,7 +27,10 @@ from raytracer.scene.materials import material_table
 
 # The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
 DEFAULT_BACKGROUND = ((0.24, 0.30, 0.42), (0.03, 0.03, 0.05))
-DEFAULT_MAX_DEPTH = 5
+# Under 'whitted' the mirror and refraction bounces after the primary hit; under 'path' the
+# longest path in segments from the camera (Mitsuba's meaning: 2 is direct light only).
+DEFAULT_MAX_DEPTH = {"whitted": 5, "path": 16}
+DEFAULT_TONEMAP = {"whitted": "clamp", "path": "srgb"}   # the classic look; a physical render's
 DEFAULT_MIN_SPP = 16         # adaptive sampling: samples every pixel takes before it may stop
 BATCH_SAMPLES = 1 << 20      # samples handed to the core per call
 FILM_FLOATS = 5              # film x, y, lens u, v, time
@@ -98,6 +101,7 @@ class Resolved:
     noise_threshold: float
     tonemap: str       # the PNG's tone curve and exposure (not the render's)
     exposure: float
+    integrator: str = "whitted"
 
 
 def tone_for(job: RenderJob, settings: RenderSettings | None = None) -> dict:
@@ -115,19 +119,17 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
         return v if v is not None else o.get(name, default)
 
     integrator = pick("integrator", "whitted")
-    if integrator != "whitted":
-        raise SceneError(f"gr.render: integrator '{integrator}' is not available yet (only 'whitted' is)",
-                         job.where.path, job.where.line)
     spp = pick("spp", 1)
     lens = dict(o.get("lens", {}))
     lens.update(s.lens or {})
     return Resolved(width=s.width or job.width, height=s.height or job.height, spp=spp,
-                    seed=pick("seed", 0), max_depth=pick("max_depth", DEFAULT_MAX_DEPTH),
+                    seed=pick("seed", 0), max_depth=pick("max_depth", DEFAULT_MAX_DEPTH[integrator]),
                     background=pick("background", DEFAULT_BACKGROUND), sampler=pick("sampler", DEFAULT_SAMPLER),
                     filter=pick("filter", DEFAULT_FILTER), lens=lens, shutter=pick("shutter", (0.0, 0.0)),
                     min_spp=min(spp, pick("min_spp", DEFAULT_MIN_SPP)),
-                    noise_threshold=pick("noise_threshold", 0.0), tonemap=pick("tonemap", "clamp"),
-                    exposure=pick("exposure", 0.0))
+                    noise_threshold=pick("noise_threshold", 0.0),
+                    tonemap=pick("tonemap", DEFAULT_TONEMAP[integrator]), exposure=pick("exposure", 0.0),
+                    integrator=integrator)
 
 
 def pass_sizes(spp: int, first: int = 1) -> list[int]:
@@ -251,6 +253,26 @@ def area_light_rows(flat) -> np.ndarray:
     return rows
 
 
+def area_light_solids(flat) -> np.ndarray:
+    """Each area light's primitive as the core numbers them (SurfaceHit::solid), in the order
+    of area_light_rows then area_light_meshes: analytic shapes first (flat shapes, then CSG
+    instances), then mesh instances. The path tracer needs it to weigh a ray that hits an
+    emitter against the light samples that could have found the same point."""
+    emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
+    kinds, mats = flat.shape_kinds, flat.shape_materials
+    parts = []
+    if len(kinds):
+        lit = emissive[np.clip(mats, 0, len(emissive) - 1)] & (mats >= 0)
+        parts.append(np.nonzero(np.isin(kinds, AREA_LIGHT_KINDS) & lit)[0])
+        parts.append(np.repeat(np.nonzero((kinds == BOX_KIND) & lit)[0], 6))
+    first = len(kinds) + sum(len(c.matrices) for c in flat.csg_groups)
+    for g in flat.mesh_groups:
+        m = np.asarray(g.materials, np.int32)
+        parts.append(first + np.nonzero((m >= 0) & emissive[np.clip(m, 0, len(emissive) - 1)])[0])
+        first += len(m)
+    return np.concatenate(parts).astype(np.int32) if parts else np.zeros(0, np.int32)
+
+
 def area_light_meshes(flat) -> list:
     """(mesh, matrices, materials) of the emissive mesh instances: each is one light
     sampled over all its triangles by area."""
@@ -268,7 +290,8 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
     options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
                "seed": sampler.seed, "sampler": sampler.kind,
                # built once here, not again for every batch the core is given
-               "area_lights": _core.AreaLights(area_light_rows(job.flat), area_light_meshes(job.flat))}
+               "area_lights": _core.AreaLights(area_light_rows(job.flat), area_light_meshes(job.flat),
+                                               area_light_solids(job.flat))}
     if isinstance(r.background, str):
         from raytracer.imageio.read import read_environment
         options["environment"] = read_environment(r.background, job.where)
@@ -307,6 +330,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter), sampler_threads,
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
     options = core_options(job, r, s.threads, sampler)
+    trace = {"whitted": _core.render_whitted, "path": _core.render_path}[r.integrator]
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
     adaptive = r.noise_threshold > 0 and r.min_spp < spp
@@ -395,7 +419,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
                         next_samples = helper.submit(make, batches[i + 1], (i + 1) % 2)
                     n = len(f)
                     aov = aov_buf[i % 2][:n] if s.aovs else None
-                    radiance, counts = _core.render_whitted(scene, camera, f, options, rad_buf[i % 2][:n], ids, aov)
+                    radiance, counts = trace(scene, camera, f, options, rad_buf[i % 2][:n], ids, aov)
                     for k in rays:
                         rays[k] += counts[k]
                     if splatting is not None:

@@ -9,7 +9,6 @@
 
 #include "lights/sphere_light.h"
 #include "parallel.h"
-#include "shading/bump.h"
 #include "shading/fresnel.h"
 #include "shading/glossy.h"
 #include "shading/phong.h"
@@ -25,41 +24,6 @@ constexpr size_t kChunk = 256;  // samples a work item: 16 packets of primary ra
 // every bounce. Past this many, further secondary rays of the chunk are not traced (the
 // same ones at any thread count: a chunk is processed in order).
 constexpr size_t kMaxChunkRays = 64 * kChunk;
-
-// The transparent solids a ray is inside, innermost last: which solid (SurfaceHit::solid)
-// and the material it was entered through, which gives the ior inside and the absorption
-// along the ray. Entering a solid pushes it, leaving pops it. A CSG solid is one solid: a
-// ray may enter a glass lens through one leaf's surface and leave through another's.
-// Deeper nesting than kMaxMedia forgets the outermost solids.
-constexpr int kMaxMedia = 4;
-struct MediumStack {
-    struct Entry {
-        int32_t solid, material;
-    };
-    Entry media[kMaxMedia];
-    int32_t count = 0;
-    // Material of the innermost medium, -1 outside everything.
-    int32_t top() const { return count ? media[count - 1].material : -1; }
-    void push(int32_t solid, int32_t material) {
-        if (count == kMaxMedia) {
-            for (int i = 1; i < kMaxMedia; ++i) media[i - 1] = media[i];
-            --count;
-        }
-        media[count++] = {solid, material};
-    }
-    // Leaving `solid`: drop its innermost entry and return the material it was entered
-    // through (-1 if the ray started inside it, e.g. a camera inside glass).
-    int32_t leave(int32_t solid) {
-        for (int i = count - 1; i >= 0; --i)
-            if (media[i].solid == solid) {
-                int32_t m = media[i].material;
-                for (int j = i + 1; j < count; ++j) media[j - 1] = media[j];
-                --count;
-                return m;
-            }
-        return -1;
-    }
-};
 
 struct PathState {
     Vec3 throughput;
@@ -88,32 +52,6 @@ struct ShadowQuery {
     Vec3 transmittance{1, 1, 1};  // through the transparent surfaces the shadow ray crossed
 };
 
-// exp(-sigma t) per channel; a channel with no absorption stays 1 even for t = inf.
-inline Vec3 beer_lambert(const Vec3& sigma, double t) {
-    auto f = [t](double s) { return s > 0 ? std::exp(-s * t) : 1.0; };
-    return {f(sigma.x), f(sigma.y), f(sigma.z)};
-}
-
-// Start a ray off a surface far enough that float rounding of the hit point cannot put it
-// back behind the surface: the error of a hit point grows with its coordinates and with
-// the distance travelled, so the offset is relative to both.
-inline double surface_epsilon(const Vec3& p, double t) { return 1e-5 * std::max(max_abs(p), t) + 1e-12; }
-
-// A reusable array with a count. Appending is a store and an increment: the hot loops
-// below ran measurably faster than with std::vector::push_back and its capacity checks.
-template <class T>
-struct Stream {
-    std::vector<T> items;
-    size_t size = 0;
-    void reset(size_t capacity) {
-        if (items.size() < capacity) items.resize(capacity);
-        size = 0;
-    }
-    T& push() { return items[size++]; }
-    T& operator[](size_t i) { return items[i]; }
-    T* data() { return items.data(); }
-};
-
 // What one thread reuses from chunk to chunk. Cache-line aligned so that neighbouring
 // workers in the vector below never share a line.
 struct alignas(64) Worker {
@@ -128,18 +66,6 @@ struct alignas(64) Worker {
     std::vector<Hit> pass_hits;
     RayCounts counts;
 };
-
-inline void write_miss_aov(float* a) {
-    for (int k = 0; k < kAovFloats - 1; ++k) a[k] = 0;
-    a[kAovFloats - 1] = INFINITY;
-}
-
-// Albedo is the diffuse colour after textures, the normal the shading normal after bumps.
-inline void write_hit_aov(float* a, const Vec3& kd, const Vec3& ns, const Hit& h) {
-    a[0] = (float)kd.x, a[1] = (float)kd.y, a[2] = (float)kd.z;
-    a[3] = (float)ns.x, a[4] = (float)ns.y, a[5] = (float)ns.z;
-    a[6] = h.t;
-}
 
 }  // namespace
 
@@ -203,26 +129,6 @@ void trace_transparent_shadows(const Scene& scene, Worker& wk, size_t ns) {
     }
     for (size_t i = 0; i < wk.pass_rays.size; ++i) wk.blocked[wk.pass_index[i]] = 1;  // too many crossings
 }
-
-// The ray cone's footprint at a hit: an ellipse whose short axis is the cone width and
-// whose long axis, width / cos(incidence), lies along the ray's direction projected on
-// the surface; that axis is also given in uv (least squares through dp/du, dp/dv).
-TextureQuery footprint_query(const SurfaceHit& s, const Vec3& d, double cone) {
-    double cos_i = std::max(std::fabs(dot(d, s.ng)), 1e-4);
-    TextureQuery q{s.u, s.v, s.p_obj, s.p, cone / cos_i, length(cross(s.dpdu, s.dpdv))};
-    Vec3 along = d - s.ng * dot(d, s.ng);
-    double a = dot(s.dpdu, s.dpdu), b = dot(s.dpdu, s.dpdv), c = dot(s.dpdv, s.dpdv), det = a * c - b * b;
-    if (cone > 0 && dot(along, along) > 1e-12 && det > 0) {
-        Vec3 axis = normalize(along) * q.footprint;
-        double r1 = dot(s.dpdu, axis), r2 = dot(s.dpdv, axis);
-        q.minor = cone;
-        q.axis_du = (c * r1 - b * r2) / det;
-        q.axis_dv = (a * r2 - b * r1) / det;
-    }
-    return q;
-}
-
-inline double medium_ior(const Scene& scene, int32_t m) { return m < 0 ? 1.0 : scene.materials[m].ior; }
 
 }  // namespace
 
@@ -309,22 +215,11 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     L[st.sample] += tp * background(settings, camera, ray.d);
                     continue;
                 }
-                SurfaceHit s = scene.surface(ray, h);
+                SurfaceHit s = scene.surface(ray, h, false);
                 const Material& mat = scene.materials[s.material];
                 double cone = st.cone_width + spread * h.t;
-                Vec3 kd = mat.kd;
-                Vec3 ns = s.ns;
-                if (mat.texture >= 0 || mat.bump >= 0) {
-                    TextureQuery q = footprint_query(s, ray.d, cone);
-                    if (mat.texture >= 0) kd = kd * evaluate(scene.textures[mat.texture], q);
-                    if (mat.bump >= 0) {
-                        const Texture& bt = scene.textures[mat.bump];
-                        // Bumps displace along the outward normal, whichever side the ray is on.
-                        Vec3 n_out = s.front ? ns : -ns;
-                        Vec3 b = bump_normal(bt, mat.bump_strength, n_out, s.dpdu, s.dpdv, s.u, s.v, mip_level(bt, q));
-                        ns = s.front ? b : -b;
-                    }
-                }
+                Vec3 kd, ns;
+                textured_surface(scene, mat, s, ray.d, cone, kd, ns);
                 if (aov_out && depth == 0) write_hit_aov(aov_out + kAovFloats * (begin + st.sample), kd, ns, h);
                 L[st.sample] += tp * kd * settings.ambient;
                 // An emitter is seen (by the camera, in mirrors, through glass) from its front.

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cameras/camera.h"
+#include "integrators/common.h"
 #include "lights/area_light.h"
 #include "lights/environment.h"
 #include "sampling/sampler.h"
@@ -30,29 +31,9 @@ struct WhittedSettings {
     std::shared_ptr<const std::vector<AreaLight>> area_lights;
 };
 
-// What the core is given per sample. film holds `stride` floats a sample: film x, y
-// (pixels), then with stride 5 lens u, v and time (a stride of 2 means the lens centre,
-// time 0). ids, when given, holds (pixel, sample index) pairs: with the seed they name
-// the sample to sample_value for any further dimension.
-struct SampleBatch {
-    const float* film = nullptr;
-    int stride = 2;
-    const uint32_t* ids = nullptr;
-    size_t count = 0;
-};
-
-// Primary-hit AOVs, kAovFloats a sample: albedo (kd) RGB, shading normal xyz (world),
-// distance along the ray; zeros and an infinite distance where the ray leaves the scene.
-constexpr int kAovFloats = 7;
-
-struct RayCounts {
-    uint64_t primary = 0, shadow = 0, secondary = 0;
-    uint64_t total() const { return primary + shadow + secondary; }
-};
-
 // Traces one sample per film position (x, y pairs, pixels) and writes linear RGB radiance,
 // 3 floats a sample. Samples are independent, so the result is the same at any thread count.
-// aov_out, when not null, receives kAovFloats a sample (see above); null costs nothing.
+// aov_out, when not null, receives kAovFloats a sample (integrators/common.h); null costs nothing.
 RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleBatch& samples,
                          const WhittedSettings& settings, float* radiance_out, float* aov_out = nullptr);
 

@@ -26,6 +26,7 @@ enum class AreaShape : int32_t { Mesh = -1, Sphere = 0, Disc = 5, Rectangle = 6 
 struct AreaLight {
     AreaShape shape;
     int32_t material;        // gives the emission and light_samples
+    int32_t solid = -1;      // SurfaceHit::solid of the primitive, so a ray that hits it finds its light (-1: unknown)
     Affine world_from_object;
     Affine object_from_world;
     double det = 1;          // |det| of world_from_object's linear part
@@ -50,7 +51,7 @@ struct EmitterSample {
 
 // `m` takes the unit sphere / unit disc / square [-1,1]^2 at y = 0 into the world.
 inline AreaLight make_area_light(AreaShape shape, int32_t material, const Affine& m) {
-    AreaLight a{shape, material, m, m.inverse(), std::fabs(m.determinant())};
+    AreaLight a{shape, material, -1, m, m.inverse(), std::fabs(m.determinant())};
     if (shape == AreaShape::Sphere) {
         Vec3 cx{m.m[0][0], m.m[1][0], m.m[2][0]}, cy{m.m[0][1], m.m[1][1], m.m[2][1]},
             cz{m.m[0][2], m.m[1][2], m.m[2][2]};
@@ -69,7 +70,7 @@ inline AreaLight make_area_light(AreaShape shape, int32_t material, const Affine
 // the triangle count. `positions` 3 floats a vertex, `triangles` 3 indices each.
 inline AreaLight make_mesh_light(const float* positions, const uint32_t* triangles, size_t count, int32_t material,
                                  const Affine& m) {
-    AreaLight a{AreaShape::Mesh, material, m, m.inverse(), std::fabs(m.determinant())};
+    AreaLight a{AreaShape::Mesh, material, -1, m, m.inverse(), std::fabs(m.determinant())};
     a.corners.reserve(3 * count);
     a.cdf.reserve(count);
     auto vertex = [&](uint32_t i) {
@@ -164,6 +165,54 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
     double stretch;
     world_normal(a, n_obj, n, stretch);
     return toward_point(p, y, n, obj_area * stretch, out);
+}
+
+// The emitter's world surface area (an ellipsoid's is approximated by the sphere of the
+// same volume): the path tracer picks lights in proportion to emission times area.
+inline double area_light_area(const AreaLight& a) {
+    switch (a.shape) {
+        case AreaShape::Mesh: return a.area;
+        case AreaShape::Sphere:
+            return a.round ? 4.0 * M_PI * a.radius * a.radius : 4.0 * M_PI * std::pow(a.det, 2.0 / 3.0);
+        default: {
+            Vec3 n;
+            double stretch;
+            world_normal(a, {0, 1, 0}, n, stretch);
+            return (a.shape == AreaShape::Disc ? M_PI : 4.0) * stretch;
+        }
+    }
+}
+
+// The solid-angle density with which sample_area_light, called from p, picks the point y
+// (on the emitter, unit normal n_y there): the inverse of the sample's weight. Used to
+// weigh a ray that hit the emitter by chance against light sampling (multiple importance).
+inline double area_light_pdf(const AreaLight& a, const Vec3& p, const Vec3& y, const Vec3& n_y) {
+    if (a.round) {
+        Vec3 to = a.centre - p;
+        double d2 = dot(to, to);
+        if (!(d2 > a.radius * a.radius)) return 0;
+        double cos_max = std::sqrt(std::max(0.0, 1.0 - a.radius * a.radius / d2));
+        return 1.0 / (2.0 * M_PI * (1.0 - cos_max));
+    }
+    Vec3 to = y - p;
+    double d2 = dot(to, to);
+    double cos_y = std::fabs(dot(n_y, to)) / std::sqrt(d2);
+    if (!(cos_y > 0) || !(d2 > 0)) return 0;
+    double pdf_area;
+    if (a.shape == AreaShape::Mesh) {
+        pdf_area = a.area > 0 ? 1.0 / a.area : 0.0;
+    } else {
+        // Uniform in the object frame: the world density is 1 / (object area x the local stretch).
+        Vec3 n_obj{0, 1, 0}, n;
+        double obj_area = a.shape == AreaShape::Disc ? M_PI : 4.0, stretch;
+        if (a.shape == AreaShape::Sphere) {
+            n_obj = normalize(a.object_from_world.point(y));
+            obj_area = 4.0 * M_PI;
+        }
+        world_normal(a, n_obj, n, stretch);
+        pdf_area = 1.0 / (obj_area * stretch);
+    }
+    return pdf_area * d2 / cos_y;
 }
 
 }  // namespace rt

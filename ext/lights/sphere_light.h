@@ -21,11 +21,8 @@ struct ConeSample {
 // u1, u2 in [0, 1): two dimensions of the sampler. `to_centre` = centre - p, length d > r.
 inline ConeSample sample_sphere_cone(const Vec3& to_centre, double d, double r, double u1, double u2) {
     Vec3 w = to_centre / d;
-    // An orthonormal frame around w (Duff et al. 2017, "Building an Orthonormal Basis, Revisited").
-    double sign = std::copysign(1.0, w.z);
-    double a = -1.0 / (sign + w.z), b = w.x * w.y * a;
-    Vec3 t1{1.0 + sign * w.x * w.x * a, sign * b, -sign * w.x};
-    Vec3 t2{b, sign + w.y * w.y * a, -w.y};
+    Vec3 t1, t2;
+    orthonormal_basis(w, t1, t2);
     double sin_max2 = (r * r) / (d * d);
     double cos_max = std::sqrt(std::max(0.0, 1.0 - sin_max2));
     double cos_t = 1.0 - u1 * (1.0 - cos_max);

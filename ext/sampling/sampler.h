@@ -166,6 +166,17 @@ inline void sample_pair(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_
     u2 = sample_value(kind, seed, pixel, sample, dim + 1);
 }
 
+// Dimensions dim .. dim + 3 (dim a multiple of 4): the values of four sample_value calls,
+// with a Sobol group's hashing done once (the path tracer draws a vertex's values so).
+inline void sample_quad(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim, float u[4]) {
+    if (kind == SamplerKind::Sobol && !(dim & 3)) {
+        SobolGroup g(seed, pixel, sample, dim >> 2);
+        for (uint32_t k = 0; k < 4; ++k) u[k] = g.value(k);
+        return;
+    }
+    for (uint32_t k = 0; k < 4; ++k) u[k] = sample_value(kind, seed, pixel, sample, dim + k);
+}
+
 }  // namespace rt
 
 namespace rt {

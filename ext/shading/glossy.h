@@ -29,11 +29,8 @@ inline Vec3 sample_ggx_normal(const Vec3& n, double alpha, double u1, double u2)
     double t2 = alpha * alpha * u1 / std::max(1e-12, 1.0 - u1);
     double cos_t = 1.0 / std::sqrt(1.0 + t2), sin_t = std::sqrt(std::max(0.0, 1.0 - cos_t * cos_t));
     double phi = 2.0 * M_PI * u2;
-    // Orthonormal frame around n (Duff et al. 2017).
-    double sign = std::copysign(1.0, n.z);
-    double a = -1.0 / (sign + n.z), b = n.x * n.y * a;
-    Vec3 t1{1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
-    Vec3 t2v{b, sign + n.y * n.y * a, -n.y};
+    Vec3 t1, t2v;
+    orthonormal_basis(n, t1, t2v);
     return normalize(t1 * (sin_t * std::cos(phi)) + t2v * (sin_t * std::sin(phi)) + n * cos_t);
 }
 

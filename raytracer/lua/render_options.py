@@ -11,9 +11,9 @@ from raytracer.scene.job import LENS_TYPES
 RENDER_OPTIONS = {
     "spp": "samples per pixel (the most, with a noise threshold)",
     "seed": "random seed",
-    "max_depth": "mirror bounces",
+    "max_depth": "whitted: mirror bounces; path: longest path in segments",
     "background": "background colour, {top=, bottom=} gradient or environment image path",
-    "integrator": "'whitted' (or 'path', not available yet)",
+    "integrator": "'whitted' or 'path'",
     "sampler": "'sobol' or 'stratified'",
     "filter": "reconstruction filter 'NAME[:RADIUS]'",
     "tonemap": "'clamp', 'srgb' or 'filmic'",
@@ -90,8 +90,6 @@ def parse(a: Args, options) -> dict:
         opts["background"] = background(a, f["background"])
     if "integrator" in f:
         opts["integrator"] = choice(a, f["integrator"], INTEGRATORS, "options.integrator")
-        if opts["integrator"] == "path":
-            raise a.fail("options.integrator: 'path' is not available yet; use 'whitted' (the default)")
     if "sampler" in f:
         opts["sampler"] = choice(a, f["sampler"], tuple(SAMPLERS), "options.sampler")
     if "filter" in f:

@@ -1,0 +1,209 @@
+// Wavefront over a chunk of samples, like the Whitted integrator: each bounce's rays go to
+// Embree as one stream, and each path carries its throughput, so the estimate
+//     L = sum over vertices of throughput * (emitted, MIS-weighted + light sample, MIS-weighted)
+// is summed straight into its sample. A vertex's light sample becomes a shadow ray traced
+// with the others of its bounce; its contribution counts if nothing blocks it.
+#include "integrators/path.h"
+
+#include <vector>
+
+#include "lights/light_sampler.h"
+#include "parallel.h"
+#include "shading/bsdf.h"
+
+namespace rt {
+
+namespace {
+
+constexpr size_t kChunk = 256;
+
+struct PathState {
+    Vec3 throughput;
+    uint32_t sample;      // index within the chunk
+    double cone_width;    // ray cone width at the ray's origin, for texture filtering
+    MediumStack media;
+    Vec3 prev_p;          // the vertex the ray left, and the BSDF density of its direction:
+    double prev_pdf;      // what an emitter it hits weighs light sampling against
+    bool prev_delta;      // the direction came from a mirror or smooth glass: no light sample could
+    double eta_scale;     // undoes refraction's radiance scaling for the roulette
+};
+
+struct ShadowQuery {
+    uint32_t sample;
+    Vec3 contribution;    // added if the shadow ray reaches the light
+};
+
+struct alignas(64) Worker {
+    Stream<Ray> rays, next_rays, shadow_rays;
+    Stream<PathState> state, next_state;
+    Stream<ShadowQuery> shadow;
+    std::vector<Hit> hits;
+    std::vector<char> blocked;
+    RayCounts counts;
+};
+
+}  // namespace
+
+RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatch& samples,
+                      const PathSettings& settings, float* radiance_out, float* aov_out) {
+    const size_t count = samples.count;
+    int threads = resolve_threads(settings.threads);
+    std::vector<Worker> workers(threads);
+    size_t chunks = (count + kChunk - 1) / kChunk;
+    RTCScene rtc = scene.handle();
+    static const std::vector<AreaLight> no_area_lights;
+    const std::vector<AreaLight>& area = settings.area_lights ? *settings.area_lights : no_area_lights;
+    const Background& sky = settings.background;
+    LightSampler lights(scene.lights, area, scene.materials, sky, scene.analytic_count() + scene.instance_count());
+    const double spread = settings.texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;
+
+    parallel_for(chunks, threads, [&](size_t chunk, int w) {
+        Worker& wk = workers[w];
+        size_t begin = chunk * kChunk, n = std::min(kChunk, count - begin);
+        Vec3 L[kChunk];
+        wk.rays.reset(kChunk);
+        wk.state.reset(kChunk);
+        for (size_t i = 0; i < n; ++i) {
+            const float* f = samples.film + (size_t)samples.stride * (begin + i);
+            double lu = samples.stride >= 4 ? f[2] : 0.5, lv = samples.stride >= 4 ? f[3] : 0.5;
+            L[i] = {0, 0, 0};
+            if (aov_out) write_miss_aov(aov_out + kAovFloats * (begin + i));
+            Ray r;
+            if (!camera.generate(f[0], f[1], lu, lv, r)) continue;
+            r.time = samples.stride >= 5 ? f[4] : 0.0f;
+            wk.rays.push() = r;
+            wk.state.push() = {{1, 1, 1}, (uint32_t)i, 0.0, {}, r.o, 0.0, true, 1.0};
+        }
+        wk.counts.primary += wk.rays.size;
+        for (int depth = 0; wk.rays.size > 0; ++depth) {
+            size_t m = wk.rays.size;
+            if (depth > 0) wk.counts.secondary += m;
+            if (wk.hits.size() < m) wk.hits.resize(m);
+            intersect_stream(rtc, wk.rays.data(), m, wk.hits.data(), depth == 0);
+            wk.next_rays.reset(m);
+            wk.next_state.reset(m);
+            wk.shadow_rays.reset(m);
+            wk.shadow.reset(m);
+            // This bounce's hits are path vertex depth + 1 (counting segments from the camera).
+            const bool last = depth + 1 >= settings.max_depth;
+            const uint32_t dim = kPathDimBase + kPathDimsPerVertex * (uint32_t)depth;
+            for (size_t i = 0; i < m; ++i) {
+                const Ray& ray = wk.rays[i];
+                const PathState& st = wk.state[i];
+                const Hit& h = wk.hits[i];
+                Vec3 tp = st.throughput;
+                int32_t inside = st.media.top();
+                if (inside >= 0) tp *= beer_lambert(scene.materials[inside].absorption, h.hit() ? h.t : INFINITY);
+                if (!h.hit()) {
+                    Vec3 le = sky.radiance(ray.d);
+                    if (max_component(le) > 0) {
+                        double wgt = st.prev_delta ? 1.0 : power_heuristic(st.prev_pdf, lights.background_pdf(ray.d));
+                        L[st.sample] += tp * le * wgt;
+                    }
+                    continue;
+                }
+                SurfaceHit s = scene.surface(ray, h, false);
+                const Material& mat = scene.materials[s.material];
+                double cone = st.cone_width + spread * h.t;
+                Vec3 kd, ns;
+                textured_surface(scene, mat, s, ray.d, cone, kd, ns);
+                if (aov_out && depth == 0) write_hit_aov(aov_out + kAovFloats * (begin + st.sample), kd, ns, h);
+                if (s.front && mat.emissive()) {
+                    double wgt = st.prev_delta ? 1.0
+                                               : power_heuristic(st.prev_pdf, lights.emitter_pdf(s.solid, st.prev_p, s.p, s.ng));
+                    L[st.sample] += tp * mat.emission * wgt;
+                }
+                if (last) continue;
+
+                // The media on either side, for a dielectric (as in the Whitted integrator).
+                double eta_i = 1.0, eta_t = 1.0;
+                MediumStack after = st.media;
+                if (mat.transparent()) {
+                    if (s.front) {
+                        eta_i = medium_ior(scene, st.media.top());
+                        eta_t = mat.ior;
+                        after.push(s.solid, s.material);
+                    } else {
+                        int32_t entered = after.leave(s.solid);
+                        eta_i = entered >= 0 ? scene.materials[entered].ior : mat.ior;
+                        eta_t = medium_ior(scene, after.top());
+                    }
+                }
+                const Vec3 wo = -ray.d;
+                Bsdf bsdf(mat, kd, ns, s.ng, wo, eta_i, eta_t, true);
+                const size_t g = begin + st.sample;
+                const uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
+                const uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
+                float ul[4], ub[4];  // light u1, u2, pick, roulette; BSDF u1, u2, lobe
+                sample_quad(settings.sampler, settings.seed, pixel, index, dim, ul);
+                sample_quad(settings.sampler, settings.seed, pixel, index, dim + 4, ub);
+                const double eps = surface_epsilon(s.p, h.t);
+
+                // Next-event estimation: one light, weighed against the BSDF's own sampling.
+                LightSample ls;
+                if (bsdf.continuous() && lights.sample(s.p, ul[2], ul[0], ul[1], ls)) {
+                    double pdf_bsdf;
+                    Vec3 f = bsdf.eval(ls.dir, pdf_bsdf);
+                    if (max_component(f) > 0) {
+                        double wgt = ls.pdf > 0 ? power_heuristic(ls.pdf, pdf_bsdf) : 1.0;
+                        Vec3 c = tp * f * ls.li * wgt;
+                        if (max_component(c) > 0) {
+                            Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps);
+                            double tmax = ls.dist;
+                            if (std::isfinite(tmax)) tmax -= 2.0 * surface_epsilon(s.p + ls.dir * ls.dist, ls.dist) + eps;
+                            if (tmax > 0) {
+                                wk.shadow_rays.push() = {o, ls.dir, tmax, ray.time};
+                                wk.shadow.push() = {st.sample, c};
+                            }
+                        }
+                    }
+                }
+
+                // Continue the path by sampling the BSDF.
+                BsdfSample bs;
+                if (!bsdf.sample(ub[2], ub[0], ub[1], bs)) continue;
+                Vec3 next = tp * bs.weight;
+                double eta_scale = st.eta_scale;
+                if (bs.transmitted) eta_scale /= bsdf.radiance_scale();
+                // Russian roulette: a path continues with probability q (its throughput,
+                // refraction's scaling undone, at most 0.95) and is weighted by 1/q.
+                if (depth + 1 >= settings.rr_depth) {
+                    double q = std::min(0.95, max_component(next) * eta_scale);
+                    if (!(ul[3] < q)) continue;
+                    next = next / q;
+                }
+                if (!(max_component(next) > 0)) continue;
+                Vec3 o = s.p + s.ng * (bs.transmitted ? -eps : eps);
+                wk.next_rays.push() = {o, bs.wi, INFINITY, ray.time};
+                wk.next_state.push() = {next, st.sample, cone, bs.transmitted ? after : st.media,
+                                        s.p, bs.pdf, bs.delta, eta_scale};
+            }
+            size_t ns = wk.shadow_rays.size;
+            if (ns) {
+                if (wk.blocked.size() < ns) wk.blocked.resize(ns);
+                occluded_stream(rtc, wk.shadow_rays.data(), ns, reinterpret_cast<bool*>(wk.blocked.data()));
+                for (size_t k = 0; k < ns; ++k)
+                    if (!wk.blocked[k]) L[wk.shadow[k].sample] += wk.shadow[k].contribution;
+                wk.counts.shadow += ns;
+            }
+            std::swap(wk.rays, wk.next_rays);
+            std::swap(wk.state, wk.next_state);
+        }
+        for (size_t i = 0; i < n; ++i) {
+            float* out = radiance_out + 3 * (begin + i);
+            out[0] = (float)L[i].x;
+            out[1] = (float)L[i].y;
+            out[2] = (float)L[i].z;
+        }
+    });
+
+    RayCounts total;
+    for (const Worker& wk : workers) {
+        total.primary += wk.counts.primary;
+        total.shadow += wk.counts.shadow;
+        total.secondary += wk.counts.secondary;
+    }
+    return total;
+}
+
+}  // namespace rt

@@ -1,0 +1,42 @@
+// Unidirectional path tracing (integrator='path', gr-api.md section 3): an unbiased
+// estimate of the rendering equation with materials read physically (shading/bsdf.h),
+// next-event estimation toward one light per vertex (lights/light_sampler.h), multiple
+// importance sampling (power heuristic) between light and BSDF sampling, and Russian
+// roulette once a path is rr_depth segments long.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "cameras/camera.h"
+#include "integrators/common.h"
+#include "lights/area_light.h"
+#include "lights/background.h"
+#include "sampling/sampler.h"
+#include "scene.h"
+
+namespace rt {
+
+struct PathSettings {
+    Background background;
+    // The longest path, in segments from the camera (Mitsuba's max_depth): 1 shows only
+    // what emits, 2 adds direct light, 3 one bounce of indirect light, and so on.
+    int max_depth = 16;
+    int rr_depth = 5;               // Russian roulette from paths of this many segments on
+    int threads = 0;                // 0: every core
+    bool texture_filtering = true;
+    SamplerKind sampler = SamplerKind::Sobol;
+    uint32_t seed = 0;
+    std::shared_ptr<const std::vector<AreaLight>> area_lights;  // emissive primitives, or null
+};
+
+// Sampler dimensions of path vertex k (0: the camera ray's hit) start at
+// kPathDimBase + kPathDimsPerVertex * k: light u1, u2, light pick, roulette, then BSDF
+// u1, u2, lobe pick (two groups of four: the Sobol sampler stratifies each jointly).
+constexpr uint32_t kPathDimBase = 8, kPathDimsPerVertex = 8;
+
+// One sample per film position, as render_whitted (integrators/whitted.h).
+RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatch& samples,
+                      const PathSettings& settings, float* radiance_out, float* aov_out = nullptr);
+
+}  // namespace rt

@@ -1,0 +1,33 @@
+// What a ray that leaves the scene sees: a colour, a vertical gradient about the camera's up
+// (the classic look), or a latitude-longitude environment image (lights/environment.h).
+// Under the path tracer it is also a light at infinity, sampled for direct light.
+#pragma once
+#include <cmath>
+
+#include "lights/environment.h"
+#include "math.h"
+
+namespace rt {
+
+struct Background {
+    Vec3 top{0, 0, 0}, bottom{0, 0, 0};
+    Vec3 up{0, 1, 0};
+    Environment environment;  // replaces the gradient when present
+
+    Vec3 radiance(const Vec3& d) const {
+        if (environment.present()) return environment.lookup(d);
+        double t = 0.5 * (dot(d, up) + 1.0);
+        return bottom * (1.0 - t) + top * t;
+    }
+    bool black() const { return !environment.present() && max_component(top) <= 0 && max_component(bottom) <= 0; }
+
+    // A direction to sample it by, and its solid-angle density: uniform over the sphere.
+    Vec3 sample(double u1, double u2, double& pdf) const {
+        double z = 1.0 - 2.0 * u1, r = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * M_PI * u2;
+        pdf = 1.0 / (4.0 * M_PI);
+        return {r * std::cos(phi), r * std::sin(phi), z};
+    }
+    double pdf(const Vec3&) const { return 1.0 / (4.0 * M_PI); }
+};
+
+}  // namespace rt
