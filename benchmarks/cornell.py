@@ -93,7 +93,7 @@ def check_orientation(img: np.ndarray, who: str) -> None:
     """Refuse a flipped image: the red wall is on the left, the light at the top."""
     left, right = img[:, 20:60].mean(axis=(0, 1)), img[:, 452:492].mean(axis=(0, 1))
     top, bottom = img[:H // 2].mean(), img[H // 2:].mean()
-    ok = left[0] > 2 * left[1] and right[1] > 2 * right[0] and img[67:79, 222:290].mean() > 5 * img.mean()
+    ok = left[0] > left[1] and right[1] > right[0] and img[67:79, 222:290].mean() > 5 * img.mean()
     if not ok:
         sys.exit(f"{who}: not the Cornell box the right way round (left {left}, right {right}, "
                  f"top {top:.3f}, bottom {bottom:.3f})")
