@@ -4,6 +4,7 @@
     python3 benchmarks/cornell.py ref [--spp 4096]        the converged Mitsuba reference (cached)
     python3 benchmarks/cornell.py agree [--spp 1024]      rt's render against it: means, block RMSE
     python3 benchmarks/cornell.py speed [--spp 16] [--runs 3]   samples/s of both, RMSE of both
+    python3 benchmarks/cornell.py outline [--spp 1024]    the light's outline: filters or noise
 
 The scene is scenes/cornell.lua, mi.cornell_box() rebuilt in gr (tests/test_cornell.py
 checks its geometry against Mitsuba's dump), at 512x512 with max_depth 8. Mitsuba runs
@@ -25,6 +26,7 @@ other. docs/cornell.md explains every figure.
   Lua or import start-up. Samples/s = 512 * 512 * spp / median render seconds; goal: rt at
   least 2x Mitsuba. RMSE of each image against the reference, mean over the runs; goal:
   rt's <= Mitsuba's.
+- outline: the crop around the light only (cmd_outline), Gaussian and box filters in both.
 --max-depth D renders both renderers at another depth (2: direct light only), for finding
 where a disagreement comes from; Mitsuba's dict then gets the same max_depth.
 """
@@ -126,29 +128,36 @@ def mitsuba_render(spp: int, out: Path, seed: int, depth: int) -> dict:
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def rt_render(spp: int, out: Path, seed: int, depth: int, scene: Path) -> dict:
-    cmd = [sys.executable, __file__, "_rt", str(spp), str(out), str(seed), str(depth), str(scene)]
+def rt_render(spp: int, out: Path, seed: int, depth: int, scene: Path, *extra: str) -> dict:
+    cmd = [sys.executable, __file__, "_rt", str(spp), str(out), str(seed), str(depth), str(scene), *extra]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"rt render failed:\n{p.stderr}")
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def _rt_child(spp: int, out: str, seed: int, depth: int, scene: str) -> None:
+def _rt_child(spp: int, out: str, seed: int, depth: int, scene: str, filt: str = "", rows: str = "") -> None:
+    """`filt` an rt filter ('box:0.5') instead of the scene's; `rows` 'y0,y1' renders only
+    those rows (render_job's band: the same pixels as the full image's)."""
     from raytracer.api import load
     from raytracer.imageio.write import write_image
     from raytracer.render import RenderSettings, render_job
+    from raytracer.sampling.filters import parse_filter
     job = load(scene)[0]
-    settings = RenderSettings(width=W, height=H, spp=spp, seed=seed, max_depth=depth)
+    settings = RenderSettings(width=W, height=H, spp=spp, seed=seed, max_depth=depth,
+                              filter=parse_filter(filt) if filt else None)
+    band = tuple(map(int, rows.split(","))) if rows else None
     t0, c0 = time.perf_counter(), time.process_time()
-    result = render_job(job, settings)
+    result = render_job(job, settings, rows=band)
     t1, c1 = time.perf_counter(), time.process_time()
     write_image(out, result.image)
     print(json.dumps({"spp": spp, "render_s": t1 - t0, "render_cpu_s": c1 - c0, "rays": result.ray_count}))
 
 
-def _mitsuba_child(spp: int, out: str, seed: int, depth: int) -> None:
-    """The shared script's render with the dict's max_depth set to `depth`."""
+def _mitsuba_child(spp: int, out: str, seed: int, depth: int, filt: str = "gaussian", crop: str = "") -> None:
+    """The shared script's render with the dict's max_depth set to `depth`; `filt` 'box'
+    replaces its Gaussian (stddev 0.5, radius 2) by a box of radius 0.5 (rt's box:0.5), and
+    `crop` 'x,y,w,h' renders only that part of the film (the same pixels as the full image's)."""
     import importlib.util
     spec = importlib.util.spec_from_file_location("mitsuba_cornell", SHARED)
     m = importlib.util.module_from_spec(spec)
@@ -157,6 +166,11 @@ def _mitsuba_child(spp: int, out: str, seed: int, depth: int) -> None:
     mi.set_variant("scalar_rgb")
     d = m.scene_dict()
     d["integrator"]["max_depth"] = depth
+    if filt == "box":
+        d["sensor"]["film"]["rfilter"] = {"type": "box"}
+    if crop:
+        x, y, w, h = map(int, crop.split(","))
+        d["sensor"]["film"].update(crop_offset_x=x, crop_offset_y=y, crop_width=w, crop_height=h)
     scene = mi.load_dict(d)
     t0, c0 = time.perf_counter(), time.process_time()
     img = mi.render(scene, spp=spp, seed=seed)
@@ -284,18 +298,65 @@ def cmd_speed(a) -> None:
           f"{'PASS' if ok else 'FAIL'}")
 
 
+# The light and its outline, in 4x4 blocks: (x, y, w, h) on the 512x512 film.
+OUTLINE = (192, 56, 128, 36)
+
+
+def cmd_outline(a) -> None:
+    """Is the block-mean RMSE at the light's outline noise or the pixel filters? Renders the
+    crop around the light: Mitsuba at the reference's spp with another seed (its own noise),
+    Mitsuba with a box filter, rt with the same box filter; each pair's contribution to the
+    whole image's block-mean RMSE / mean (the blocks outside the crop counted as equal)."""
+    ref_file, ref_spp = find_ref(DEPTH)
+    ref = load_exr(ref_file)
+    x, y, w, h = OUTLINE
+    crop = lambda img: img[y:y + h, x:x + w]
+    OUT.mkdir(exist_ok=True)
+    c = ",".join(map(str, OUTLINE))
+    runs = {}
+    for name, filt, seed in (("gaussian", "gaussian", 11), ("box", "box", 11)):
+        f = OUT / f"outline_mitsuba_{name}_{ref_spp}.exr"
+        if not f.is_file():
+            print(f"Mitsuba, {name} filter, {ref_spp} spp, the crop ...", flush=True)
+            subprocess.run([sys.executable, __file__, "_mitsuba", str(ref_spp), str(f), str(seed), str(DEPTH),
+                            filt, c], capture_output=True, text=True, check=True)
+        runs[f"mitsuba {name}"] = load_exr(f)
+    rt_file = OUT / f"outline_rt_box_{a.spp}.exr"
+    rt_render(a.spp, rt_file, 0, DEPTH, a.scene, "box:0.5", f"{y},{y + h}")
+    runs["rt box"] = load_exr(rt_file)[:, x:x + w]
+    full = OUT / f"rt_{a.spp}spp_depth{DEPTH}.exr"
+    mean = ref.mean()
+
+    def share(p, q):
+        d = block_means(p) - block_means(q)
+        return float(np.sqrt((d ** 2).sum() / (W // 4 * H // 4 * 3)) / mean)
+
+    print(f"The light's outline, pixels x {x}-{x + w - 1}, y {y}-{y + h - 1}: its part of the whole image's "
+          f"4x4 block-mean RMSE / mean")
+    if full.is_file():
+        print(f"  rt (gaussian, {a.spp} spp, from agree) vs Mitsuba reference (gaussian) "
+              f"{share(crop(load_exr(full)), crop(ref)):8.4%}")
+    print(f"  Mitsuba seed 11 vs Mitsuba seed 7, both gaussian, {ref_spp} spp   "
+          f"{share(runs['mitsuba gaussian'], crop(ref)):8.4%}   (the reference's own noise)")
+    print(f"  rt box:0.5 {a.spp} spp vs Mitsuba box {ref_spp} spp                 "
+          f"{share(runs['rt box'], runs['mitsuba box']):8.4%}   (the same filter in both)")
+    print(f"  Mitsuba box vs Mitsuba gaussian                          "
+          f"{share(runs['mitsuba box'], runs['mitsuba gaussian']):8.4%}   (what a filter change does here)")
+
+
 def main(argv=None) -> None:
     if argv is None and len(sys.argv) > 1 and sys.argv[1] in ("_rt", "_mitsuba"):   # child processes
         x = sys.argv[2:]
         if sys.argv[1] == "_rt":
-            _rt_child(int(x[0]), x[1], int(x[2]), int(x[3]), x[4])
+            _rt_child(int(x[0]), x[1], int(x[2]), int(x[3]), *x[4:])
         else:
-            _mitsuba_child(int(x[0]), x[1], int(x[2]), int(x[3]))
+            _mitsuba_child(int(x[0]), x[1], int(x[2]), int(x[3]), *x[4:])
         return
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     for name, spp, helptext in (("ref", 4096, "render or reuse the converged Mitsuba reference"),
                                 ("agree", 1024, "rt against the reference: means and block RMSE"),
+                                ("outline", 1024, "the light's outline: noise or the pixel filters"),
                                 ("speed", 16, "samples/s and RMSE of both renderers")):
         s = sub.add_parser(name, help=helptext)
         s.add_argument("--spp", type=int, default=spp)
@@ -307,7 +368,7 @@ def main(argv=None) -> None:
         if name == "agree":
             s.add_argument("--no-images", action="store_true", help="do not write docs/images/cornell_*.png")
     a = p.parse_args(argv)
-    {"ref": cmd_ref, "agree": cmd_agree, "speed": cmd_speed}[a.cmd](a)
+    {"ref": cmd_ref, "agree": cmd_agree, "speed": cmd_speed, "outline": cmd_outline}[a.cmd](a)
 
 
 if __name__ == "__main__":
