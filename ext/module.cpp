@@ -10,6 +10,8 @@
 #include "film/film.h"
 #include "sampling/camera_samples.h"
 #include "integrators/whitted.h"
+#include "integrators/photon_map.h"
+#include "lights/environment_sampling.h"
 #include "parallel.h"
 #include "scene.h"
 #include "shading/bump.h"
@@ -854,4 +856,127 @@ PYBIND11_MODULE(_core, mod) {
         },
         py::arg("texture"), py::arg("strength"), py::arg("n"), py::arg("dpdu"), py::arg("dpdv"), py::arg("u"),
         py::arg("v"), py::arg("lod") = 0.0, "The bumped shading normal the integrator uses");
+
+    // --- Environment importance sampling and the photon map (tests; maps branch) ---
+    auto env_of = [](const Array<float>& env) {
+        if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
+            throw py::value_error("environment must have shape (H, W, 3)");
+        return Environment{env.data(), (int)env.shape(1), (int)env.shape(0)};
+    };
+    auto dirs_of = [](const Array<double>& d, const char* what) {
+        if (d.ndim() != 2 || d.shape(1) != 3) throw py::value_error(std::string(what) + " must have shape (N, 3)");
+        return (size_t)d.shape(0);
+    };
+    mod.def(
+        "environment_sample",
+        [env_of](const Array<float>& env, const Array<double>& u) {
+            if (u.ndim() != 2 || u.shape(1) != 2) throw py::value_error("u must have shape (N, 2)");
+            Environment e = env_of(env);
+            size_t n = (size_t)u.shape(0);
+            Array<double> out({(py::ssize_t)n, (py::ssize_t)4});
+            double* o = out.mutable_data();
+            const double* uu = u.data();
+            {
+                py::gil_scoped_release nogil;
+                EnvironmentSampler s;
+                s.build(e);
+                for (size_t i = 0; i < n; ++i) {
+                    double pdf;
+                    Vec3 d = s.sample(uu[2 * i], uu[2 * i + 1], pdf);
+                    o[4 * i] = d.x, o[4 * i + 1] = d.y, o[4 * i + 2] = d.z, o[4 * i + 3] = pdf;
+                }
+            }
+            return out;
+        },
+        py::arg("env"), py::arg("u"),
+        "Importance-sample an (H, W, 3) float32 environment (lights/environment_sampling.h) with sampler "
+        "values u (N, 2) in [0, 1): (N, 4) direction x, y, z and its solid-angle pdf (tests).");
+    mod.def(
+        "environment_pdf",
+        [env_of, dirs_of](const Array<float>& env, const Array<double>& dirs) {
+            Environment e = env_of(env);
+            size_t n = dirs_of(dirs, "dirs");
+            Array<double> out({(py::ssize_t)n});
+            double* o = out.mutable_data();
+            {
+                py::gil_scoped_release nogil;
+                EnvironmentSampler s;
+                s.build(e);
+                for (size_t i = 0; i < n; ++i) o[i] = s.pdf(row3(dirs, i));
+            }
+            return out;
+        },
+        py::arg("env"), py::arg("dirs"), "Solid-angle pdf of environment_sample producing each unit direction (tests).");
+    mod.def(
+        "environment_mean_luminance",
+        [env_of](const Array<float>& env) {
+            Environment e = env_of(env);
+            EnvironmentSampler s;
+            {
+                py::gil_scoped_release nogil;
+                s.build(e);
+            }
+            return s.mean_luminance();
+        },
+        py::arg("env"), "Solid-angle mean over the sphere of the lookup's luminance (tests).");
+    mod.def(
+        "environment_lookup",
+        [env_of, dirs_of](const Array<float>& env, const Array<double>& dirs) {
+            Environment e = env_of(env);
+            size_t n = dirs_of(dirs, "dirs");
+            Array<double> out({(py::ssize_t)n, (py::ssize_t)3});
+            double* o = out.mutable_data();
+            {
+                py::gil_scoped_release nogil;
+                for (size_t i = 0; i < n; ++i) {
+                    Vec3 c = e.lookup(row3(dirs, i));
+                    o[3 * i] = c.x, o[3 * i + 1] = c.y, o[3 * i + 2] = c.z;
+                }
+            }
+            return out;
+        },
+        py::arg("env"), py::arg("dirs"), "Environment::lookup (bilinear) for each direction: (N, 3) (tests).");
+    mod.def(
+        "photon_knn",
+        [dirs_of](const Array<double>& points, const Array<double>& queries, int k, double max_radius, int threads) {
+            size_t n = dirs_of(points, "points"), m = dirs_of(queries, "queries");
+            if (k < 1) throw py::value_error("k must be at least 1, got " + std::to_string(k));
+            if (!(max_radius >= 0)) throw py::value_error("max_radius must be >= 0");
+            Array<int64_t> idx({(py::ssize_t)m, (py::ssize_t)k});
+            Array<double> d2({(py::ssize_t)m, (py::ssize_t)k});
+            int64_t* oi = idx.mutable_data();
+            double* od = d2.mutable_data();
+            {
+                py::gil_scoped_release nogil;
+                // The photon's power carries its row in `points` through build()'s reordering.
+                std::vector<Photon> ph(n);
+                for (size_t i = 0; i < n; ++i) ph[i] = {row3(points, i), {(double)i, 0, 0}, {0, 0, 1}};
+                PhotonMap map;
+                map.build(std::move(ph));
+                double max_r2 = max_radius * max_radius;
+                threads = resolve_threads(threads);
+                std::vector<std::vector<uint32_t>> scratch(threads);
+                for (auto& s : scratch) s.reserve(k);
+                const size_t chunk = 256;
+                parallel_for((m + chunk - 1) / chunk, threads, [&](size_t c, int worker) {
+                    std::vector<uint32_t>& out = scratch[worker];
+                    for (size_t q = c * chunk; q < std::min(m, (c + 1) * chunk); ++q) {
+                        double r2;
+                        Vec3 x = row3(queries, q);
+                        map.knn(x, k, max_r2, out, r2);
+                        for (int j = 0; j < k; ++j) {
+                            bool have = (size_t)j < out.size();
+                            const Photon* p = have ? &map.photons()[out[j]] : nullptr;
+                            oi[q * k + j] = have ? (int64_t)p->power.x : -1;
+                            od[q * k + j] = have ? dot(p->p - x, p->p - x) : INFINITY;
+                        }
+                    }
+                });
+            }
+            return py::make_tuple(idx, d2);
+        },
+        py::arg("points"), py::arg("queries"), py::arg("k"), py::arg("max_radius") = INFINITY, py::arg("threads") = 0,
+        "k nearest of points (N, 3) to each query (M, 3) within max_radius through PhotonMap "
+        "(integrators/photon_map.h): (indices int64 (M, k) into points, -1 padded; squared distances "
+        "float64 (M, k), inf padded), nearest first (tests).");
 }
