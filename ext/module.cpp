@@ -938,7 +938,8 @@ PYBIND11_MODULE(_core, mod) {
         py::arg("env"), py::arg("dirs"), "Environment::lookup (bilinear) for each direction: (N, 3) (tests).");
     mod.def(
         "photon_knn",
-        [dirs_of](const Array<double>& points, const Array<double>& queries, int k, double max_radius, int threads) {
+        [dirs_of](const Array<double>& points, const Array<double>& queries, int k, double max_radius, int threads,
+                  bool with_r2) {
             size_t n = dirs_of(points, "points"), m = dirs_of(queries, "queries");
             if (k < 1) throw py::value_error("k must be at least 1, got " + std::to_string(k));
             if (!(max_radius >= 0)) throw py::value_error("max_radius must be >= 0");
@@ -946,6 +947,8 @@ PYBIND11_MODULE(_core, mod) {
             Array<double> d2({(py::ssize_t)m, (py::ssize_t)k});
             int64_t* oi = idx.mutable_data();
             double* od = d2.mutable_data();
+            Array<double> radius2({(py::ssize_t)m});
+            double* orr = radius2.mutable_data();
             {
                 py::gil_scoped_release nogil;
                 // The photon's power carries its row in `points` through build()'s reordering.
@@ -964,6 +967,7 @@ PYBIND11_MODULE(_core, mod) {
                         double r2;
                         Vec3 x = row3(queries, q);
                         map.knn(x, k, max_r2, out, r2);
+                        orr[q] = r2;
                         for (int j = 0; j < k; ++j) {
                             bool have = (size_t)j < out.size();
                             const Photon* p = have ? &map.photons()[out[j]] : nullptr;
@@ -973,10 +977,12 @@ PYBIND11_MODULE(_core, mod) {
                     }
                 });
             }
-            return py::make_tuple(idx, d2);
+            if (with_r2) return py::tuple(py::make_tuple(idx, d2, radius2));
+            return py::tuple(py::make_tuple(idx, d2));
         },
         py::arg("points"), py::arg("queries"), py::arg("k"), py::arg("max_radius") = INFINITY, py::arg("threads") = 0,
+        py::arg("with_r2") = false,
         "k nearest of points (N, 3) to each query (M, 3) within max_radius through PhotonMap "
         "(integrators/photon_map.h): (indices int64 (M, k) into points, -1 padded; squared distances "
-        "float64 (M, k), inf padded), nearest first (tests).");
+        "float64 (M, k), inf padded), nearest first; with_r2: also knn's r2 (M,) (tests).");
 }

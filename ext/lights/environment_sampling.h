@@ -117,7 +117,8 @@ struct EnvironmentSampler {
         if (empty()) return 0;
         double u = 0.5 + std::atan2(d.x, -d.z) / (2 * M_PI);
         double theta = std::acos(std::max(-1.0, std::min(1.0, d.y)));
-        double st = std::sin(theta);
+        // sin(theta) from x and z: sin(acos(y)) loses all precision near the poles.
+        double st = std::hypot(d.x, d.z) / length(d);
         if (!(st > 0)) return 0;
         int i = std::min(width - 1, std::max(0, (int)std::floor(u * width)));
         int j = std::min(height - 1, std::max(0, (int)std::floor(theta / M_PI * height)));
