@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace rt {
 
@@ -21,9 +22,9 @@ void PhotonMap::build(std::vector<Photon> photons) {
     build_range(0, photons_.size());
 }
 
-// Each level costs O(n) (bounds + nth_element) and there are log2(n) levels.
+// Each level costs O(n) (bounds + nth_element) and there are log2(n / kLeaf) levels.
 void PhotonMap::build_range(size_t lo, size_t hi) {
-    while (hi - lo > 1) {
+    while (hi - lo > kLeaf) {
         Bounds3 b;
         for (size_t i = lo; i < hi; ++i) b.extend(photons_[i].p);
         Vec3 e = b.hi - b.lo;
@@ -41,26 +42,26 @@ void PhotonMap::knn(const Vec3& x, int k, double max_r2, std::vector<uint32_t>& 
     out.clear();
     r2 = 0;
     if (k <= 0) return;
-    // Max-heap on (distance, index): out.front() is the worst of the candidates kept.
-    auto worse = [&](uint32_t a, uint32_t b) {
-        double da = dist2(photons_[a].p, x), db = dist2(photons_[b].p, x);
-        return da < db || (da == db && a < b);
-    };
+    // Max-heap of (squared distance, index) pairs: front() is the worst candidate kept, and the
+    // pair order breaks ties by index. It lives in a per-thread buffer that only ever grows, so
+    // a query allocates nothing once its thread has seen a k this large.
+    thread_local std::vector<std::pair<double, uint32_t>> heap;
+    heap.clear();
+    heap.reserve((size_t)k);
     double bound = max_r2;  // squared radius still worth searching
     auto consider = [&](uint32_t i) {
-        double d = dist2(photons_[i].p, x);
-        if (!(d <= bound)) return;
-        if (out.size() < (size_t)k) {
-            out.push_back(i);
-            std::push_heap(out.begin(), out.end(), worse);
+        std::pair<double, uint32_t> c{dist2(photons_[i].p, x), i};
+        if (!(c.first <= bound)) return;
+        if (heap.size() < (size_t)k) {
+            heap.push_back(c);
+            std::push_heap(heap.begin(), heap.end());
         } else {
-            double dw = dist2(photons_[out.front()].p, x);
-            if (d == dw && i > out.front()) return;  // same distance, later index: keep the old one
-            std::pop_heap(out.begin(), out.end(), worse);
-            out.back() = i;
-            std::push_heap(out.begin(), out.end(), worse);
+            if (!(c < heap.front())) return;  // same distance, later index: keep the old one
+            std::pop_heap(heap.begin(), heap.end());
+            heap.back() = c;
+            std::push_heap(heap.begin(), heap.end());
         }
-        if (out.size() == (size_t)k) bound = std::min(bound, dist2(photons_[out.front()].p, x));
+        if (heap.size() == (size_t)k) bound = std::min(bound, heap.front().first);
     };
 
     // Depth-first, near side first; a far subtree waits on a fixed stack with the squared
@@ -74,9 +75,12 @@ void PhotonMap::knn(const Vec3& x, int k, double max_r2, std::vector<uint32_t>& 
         Pending n = stack[--top];
         if (n.plane2 > bound) continue;
         while (n.hi > n.lo) {
+            if (n.hi - n.lo <= kLeaf) {  // a small subtree: a straight scan beats descending it
+                for (size_t i = n.lo; i < n.hi; ++i) consider((uint32_t)i);
+                break;
+            }
             size_t mid = n.lo + (n.hi - n.lo) / 2;
             consider((uint32_t)mid);
-            if (n.hi - n.lo == 1) break;
             int axis = axis_[mid];
             double diff = x[axis] - photons_[mid].p[axis];
             Pending near = diff < 0 ? Pending{n.lo, mid, 0.0} : Pending{mid + 1, n.hi, 0.0};
@@ -85,8 +89,10 @@ void PhotonMap::knn(const Vec3& x, int k, double max_r2, std::vector<uint32_t>& 
             n = near;
         }
     }
-    std::sort_heap(out.begin(), out.end(), worse);  // ascending (distance, index)
-    r2 = out.size() == (size_t)k ? dist2(photons_[out.back()].p, x) : max_r2;
+    std::sort_heap(heap.begin(), heap.end());  // ascending (distance, index)
+    out.resize(heap.size());
+    for (size_t j = 0; j < heap.size(); ++j) out[j] = heap[j].second;
+    r2 = heap.size() == (size_t)k ? heap.back().first : max_r2;
 }
 
 }  // namespace rt

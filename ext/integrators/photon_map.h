@@ -4,8 +4,10 @@
 //
 // Layout: build() reorders the photons so that the node of a range [lo, hi) is the photon at
 // mid = (lo + hi) / 2, its left subtree [lo, mid) and its right subtree [mid + 1, hi), split on
-// axis_[mid] (the widest axis of the range's bounds). No per-node allocation, no pointers: the
-// photons themselves are the tree, plus one byte a photon for the axis.
+// axis_[mid] (the widest axis of the range's bounds). A range of at most kLeaf photons is a
+// leaf, left unsorted and scanned straight through (cheaper than descending 3 more levels).
+// No per-node allocation, no pointers: the photons themselves are the tree, plus one byte a
+// photon for the axis.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -34,11 +36,13 @@ public:
     // exactly out.size() photons, the one a density estimate divides by: the k-th distance
     // when k photons were found, otherwise max_r2 (fewer than k photons lie in the whole search
     // ball; with max_r2 = inf that is inf). k <= 0 gives nothing and r2 = 0.
-    // Const and thread-safe; `out` is the bounded max-heap during the search, so a caller that
-    // reuses it (capacity >= k) makes no allocation per query.
+    // Const and thread-safe. The bounded max-heap of the search is a per-thread buffer that
+    // only grows, so a caller that reuses `out` (capacity >= k) makes no allocation per query
+    // once each thread has run one query with this k.
     void knn(const Vec3& x, int k, double max_r2, std::vector<uint32_t>& out, double& r2) const;
 
 private:
+    static constexpr size_t kLeaf = 8;
     void build_range(size_t lo, size_t hi);
     std::vector<Photon> photons_;
     std::vector<uint8_t> axis_;  // split axis of the node at each index
