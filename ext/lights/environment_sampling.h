@@ -95,8 +95,12 @@ struct EnvironmentSampler {
 
     // Sampler values u1 (picks the row, then v inside it) and u2 (the column, then u), each in
     // [0, 1). pdf is in solid angle; it is 0 (and the sample useless) only for a direction
-    // exactly at a pole, where sin(theta) = 0.
+    // exactly at a pole, where sin(theta) = 0, or when nothing was built.
     Vec3 sample(double u1, double u2, double& pdf) const {
+        if (empty()) {  // nothing built: a useless sample rather than a crash
+            pdf = 0;
+            return {0, 1, 0};
+        }
         int j = pick(marginal.data(), height, u1);
         const double* c = &conditional[(size_t)j * (width + 1)];
         int i = pick(c, width, u2);
