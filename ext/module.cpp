@@ -10,6 +10,8 @@
 #include "film/film.h"
 #include "sampling/camera_samples.h"
 #include "integrators/path.h"
+#include "lights/light_sampler.h"
+#include "shading/bsdf.h"
 #include "integrators/whitted.h"
 #include "integrators/photon_map.h"
 #include "lights/environment_sampling.h"
@@ -99,6 +101,17 @@ void add_mesh_lights(py::list groups, std::vector<AreaLight>& out) {
 // object from raytracer/render.py), or rows (and options["area_meshes"]) to build now.
 struct AreaLightSet {
     std::shared_ptr<const std::vector<AreaLight>> lights;
+};
+
+// An environment image's importance sampling, built once a render (lights/environment_sampling.h).
+struct EnvironmentSampling {
+    Array<float> image;   // what the sampler was built from, kept alive with it
+    std::shared_ptr<EnvironmentSampler> sampler = std::make_shared<EnvironmentSampler>();
+};
+
+// The caustic photon map of a render (integrators/photon.h), built once and shared by its batches.
+struct CausticPhotons {
+    std::shared_ptr<const CausticMap> map;
 };
 
 std::shared_ptr<const std::vector<AreaLight>> area_lights_of(py::dict options, const Scene& scene) {
@@ -362,6 +375,52 @@ PYBIND11_MODULE(_core, mod) {
              "(mesh, matrices (K, 3, 4), materials (K,)) tuples, each instance one light; solids: each "
              "light's primitive (SurfaceHit::solid), which the path tracer needs to weigh hits on it")
         .def("__len__", [](const AreaLightSet& a) { return a.lights->size(); });
+
+    py::class_<EnvironmentSampling>(mod, "EnvironmentSampling",
+                                    "An environment image's importance sampling for the path tracer, built once a render")
+        .def(py::init([](const Array<float>& env) {
+                 if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
+                     throw py::value_error("environment must have shape (H, W, 3)");
+                 EnvironmentSampling e{env};
+                 Environment view{e.image.data(), (int)env.shape(1), (int)env.shape(0)};
+                 py::gil_scoped_release nogil;
+                 e.sampler->build(view);
+                 return e;
+             }),
+             py::arg("environment"));
+
+    py::class_<CausticPhotons>(mod, "CausticPhotons",
+                               "The caustic photon map of a render (integrators/photon.h), built once a render")
+        .def(py::init([](Scene& scene, const AreaLightSet& lights, uint64_t photons, int max_depth, uint32_t seed,
+                         int threads) {
+                 PhotonSettings ps;
+                 ps.photons = photons;
+                 ps.max_depth = max_depth;
+                 ps.seed = seed;
+                 ps.threads = threads;
+                 static const std::vector<AreaLight> none;
+                 py::gil_scoped_release nogil;
+                 scene.commit();
+                 return CausticPhotons{trace_caustic_photons(scene, lights.lights ? *lights.lights : none, ps)};
+             }),
+             py::arg("scene"), py::arg("area_lights"), py::arg("photons"), py::arg("max_depth"), py::arg("seed") = 0,
+             py::arg("threads") = 0)
+        .def("__len__", [](const CausticPhotons& c) { return c.map->map.size(); }, "photons stored")
+        .def_property_readonly("emitted", [](const CausticPhotons& c) { return c.map->emitted; })
+        .def_property_readonly("radius", [](const CausticPhotons& c) { return c.map->radius; },
+                               "the farthest photon a caustic estimate takes")
+        .def("positions", [](const CausticPhotons& c) {
+                 const auto& ph = c.map->map.photons();
+                 py::array_t<double> out({(py::ssize_t)ph.size(), (py::ssize_t)7});
+                 auto o = out.mutable_unchecked<2>();
+                 for (size_t i = 0; i < ph.size(); ++i) {
+                     o(i, 0) = ph[i].p.x, o(i, 1) = ph[i].p.y, o(i, 2) = ph[i].p.z;
+                     o(i, 3) = ph[i].power.x, o(i, 4) = ph[i].power.y, o(i, 5) = ph[i].power.z;
+                     o(i, 6) = dot(ph[i].wi, Vec3(0, 1, 0));
+                 }
+                 return out;
+             },
+             "(N, 7): position, power RGB, and the y of the arriving direction, of each stored photon (tests)");
 
     py::class_<Scene>(mod, "Scene", "Flattened scene: every primitive in one Embree BVH")
         .def(py::init<>())
@@ -682,6 +741,66 @@ PYBIND11_MODULE(_core, mod) {
         "`ids` (N,2) uint32 pixel, sample index name each sample for the core's own dimensions; "
         "`aov`, a float32 (N,7) array, receives albedo, normal, distance of the primary hit.");
 
+    // The physical reading of one material (shading/bsdf.h), for tests: a Bsdf built from
+    // the fields as gr.material{} names them, with ng = n.
+    auto bsdf_of = [](py::dict m, const Vec3& n, const Vec3& wo, double eta_i, double eta_t, bool radiance) {
+        Material mat;
+        auto rgb = [&](const char* k, Vec3 d) { return m.contains(k) ? vec3(m[k].cast<std::vector<double>>(), k) : d; };
+        mat.kd = rgb("kd", {0.5, 0.5, 0.5});
+        mat.ks = rgb("ks", {0, 0, 0});
+        mat.reflect = rgb("reflect", {0, 0, 0});
+        mat.transmit = rgb("transmit", {0, 0, 0});
+        if (m.contains("shininess")) mat.shininess = m["shininess"].cast<double>();
+        if (m.contains("roughness")) mat.roughness = m["roughness"].cast<double>();
+        return Bsdf(mat, mat.kd, n, n, wo, eta_i, eta_t, radiance);
+    };
+    mod.def(
+        "bsdf_eval",
+        [bsdf_of](py::dict material, std::vector<double> n, std::vector<double> wo, const Array<double>& wi,
+                  double eta_i, double eta_t, bool radiance) {
+            Bsdf b = bsdf_of(material, normalize(vec3(n, "n")), normalize(vec3(wo, "wo")), eta_i, eta_t, radiance);
+            if (wi.ndim() != 2 || wi.shape(1) != 3) throw py::value_error("wi must have shape (N, 3)");
+            py::array_t<double> out({(py::ssize_t)wi.shape(0), (py::ssize_t)4});
+            auto o = out.mutable_unchecked<2>();
+            auto w = wi.unchecked<2>();
+            for (py::ssize_t i = 0; i < wi.shape(0); ++i) {
+                double pdf;
+                Vec3 f = b.eval(Vec3(w(i, 0), w(i, 1), w(i, 2)), pdf);
+                o(i, 0) = f.x, o(i, 1) = f.y, o(i, 2) = f.z, o(i, 3) = pdf;
+            }
+            return out;
+        },
+        py::arg("material"), py::arg("n"), py::arg("wo"), py::arg("wi"), py::arg("eta_i") = 1.0,
+        py::arg("eta_t") = 1.5, py::arg("radiance") = true,
+        "(N, 4): f |cos theta_i| (RGB) of the material's continuous lobes for each unit wi, and the density "
+        "with which bsdf_sample draws wi through them (shading/bsdf.h; tests)");
+    mod.def(
+        "bsdf_sample",
+        [bsdf_of](py::dict material, std::vector<double> n, std::vector<double> wo, const Array<double>& u,
+                  double eta_i, double eta_t, bool radiance) {
+            Bsdf b = bsdf_of(material, normalize(vec3(n, "n")), normalize(vec3(wo, "wo")), eta_i, eta_t, radiance);
+            if (u.ndim() != 2 || u.shape(1) != 3) throw py::value_error("u must have shape (N, 3): lobe, u1, u2");
+            py::array_t<double> out({(py::ssize_t)u.shape(0), (py::ssize_t)10});
+            auto o = out.mutable_unchecked<2>();
+            auto uu = u.unchecked<2>();
+            for (py::ssize_t i = 0; i < u.shape(0); ++i) {
+                BsdfSample bs;
+                bool ok = b.sample(uu(i, 0), uu(i, 1), uu(i, 2), bs);
+                for (int k = 0; k < 10; ++k) o(i, k) = 0;
+                if (!ok) continue;
+                o(i, 0) = bs.wi.x, o(i, 1) = bs.wi.y, o(i, 2) = bs.wi.z;
+                o(i, 3) = bs.weight.x, o(i, 4) = bs.weight.y, o(i, 5) = bs.weight.z;
+                o(i, 6) = bs.pdf, o(i, 7) = bs.delta ? 1 : 0, o(i, 8) = bs.transmitted ? 1 : 0, o(i, 9) = 1;
+            }
+            return out;
+        },
+        py::arg("material"), py::arg("n"), py::arg("wo"), py::arg("u"), py::arg("eta_i") = 1.0,
+        py::arg("eta_t") = 1.5, py::arg("radiance") = true,
+        "(N, 10) per sampler triple (lobe, u1, u2): wi xyz, weight f|cos|/pdf RGB, pdf (0 for a delta lobe), "
+        "delta, transmitted, ok (0: no sample, the rest zero) (shading/bsdf.h; tests)");
+    mod.def("power_heuristic", &power_heuristic, py::arg("a"), py::arg("b"),
+            "The MIS weight of a strategy of density a against one of density b (lights/light_sampler.h)");
+
     mod.def(
         "render_path",
         [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
@@ -700,6 +819,15 @@ PYBIND11_MODULE(_core, mod) {
             st.area_lights = area_lights_of(options, scene);
             Array<float> env;
             st.background.environment = environment_of(options, env);
+            std::shared_ptr<EnvironmentSampler> env_sampler;  // held for the trace
+            if (options.contains("environment_sampler") && !options["environment_sampler"].is_none()) {
+                env_sampler = options["environment_sampler"].cast<const EnvironmentSampling&>().sampler;
+                st.background.sampler = env_sampler.get();
+            }
+            if (options.contains("caustics") && !options["caustics"].is_none()) {
+                st.caustics = options["caustics"].cast<const CausticPhotons&>().map;
+                st.photon_k = options["photon_k"].cast<int>();
+            }
             RenderBuffers b(film, out_obj, ids_obj, aov_obj);
             RayCounts counts;
             {

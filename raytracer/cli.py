@@ -119,7 +119,9 @@ def parser() -> argparse.ArgumentParser:
                    help="samples per pixel (the most, with --noise-threshold); default 1, the pixel centre")
     p.add_argument("--threads", type=_natural, default=0, metavar="N", help="worker threads (default: every core)")
     p.add_argument("--seed", type=_natural, metavar="N", help="random seed for the jitter (default 0)")
-    p.add_argument("--max-depth", type=_natural, metavar="N", help="mirror bounces at most (default 5)")
+    p.add_argument("--max-depth", type=_natural, metavar="N",
+                   help="whitted: mirror bounces at most (default 5); path, photon: the longest path in "
+                        "segments from the camera, 2 = direct light only (default 16)")
     p.add_argument("--background", type=_background, metavar="R,G,B[:R,G,B]|IMAGE",
                    help="background colour, top:bottom of a vertical gradient (linear RGB), or a "
                         "latitude-longitude environment image (.exr, .png, .jpg)")
@@ -146,7 +148,12 @@ def parser() -> argparse.ArgumentParser:
                    help="fisheye: field of view across the image circle (default 180)")
     p.add_argument("--shutter", type=_shutter, metavar="OPEN,CLOSE", help="shutter interval (default 0,0)")
     p.add_argument("--integrator", type=_choice(INTEGRATORS), metavar="NAME",
-                   help="whitted (default: recursive ray tracing, the classic look) or path (physically based path tracing)")
+                   help="whitted (default: recursive ray tracing, the classic look), path (physically based "
+                        "path tracing) or photon (direct light, mirrors and glass, caustics from a photon map)")
+    p.add_argument("--photons", type=_positive, metavar="N",
+                   help="photon mapping: photons emitted for the caustic map (default 200000)")
+    p.add_argument("--photon-k", type=_positive, metavar="K",
+                   help="photon mapping: nearest photons in each caustic estimate (default 50)")
     p.add_argument("--min-spp", type=_positive, metavar="N",
                    help="adaptive sampling: samples every pixel takes first (default 16)")
     p.add_argument("--noise-threshold", type=_at_least(0, False), metavar="X",
@@ -272,7 +279,8 @@ def _run(args) -> int:
                               background=args.background, threads=args.threads, sampler=args.sampler,
                               filter=args.filter, lens=lens, shutter=args.shutter, integrator=args.integrator,
                               min_spp=args.min_spp, noise_threshold=args.noise_threshold,
-                              preview_every=args.preview_every, tonemap=args.tonemap, exposure=args.exposure)
+                              preview_every=args.preview_every, tonemap=args.tonemap, exposure=args.exposure,
+                              photons=args.photons, photon_k=args.photon_k)
     for scene in scenes:
         output = args.output.replace("{scene}", Path(scene).stem) if args.output else None
         status = _render_scene(args, scene, output, frames, settings)

@@ -29,8 +29,10 @@ from raytracer.scene.materials import material_table
 DEFAULT_BACKGROUND = ((0.24, 0.30, 0.42), (0.03, 0.03, 0.05))
 # Under 'whitted' the mirror and refraction bounces after the primary hit; under 'path' the
 # longest path in segments from the camera (Mitsuba's meaning: 2 is direct light only).
-DEFAULT_MAX_DEPTH = {"whitted": 5, "path": 16}
-DEFAULT_TONEMAP = {"whitted": "clamp", "path": "srgb"}   # the classic look; a physical render's
+DEFAULT_MAX_DEPTH = {"whitted": 5, "path": 16, "photon": 16}
+DEFAULT_TONEMAP = {"whitted": "clamp", "path": "srgb", "photon": "srgb"}   # the classic look; a physical render's
+DEFAULT_PHOTONS = 200_000    # photon mapping: photons emitted for the caustic map
+DEFAULT_PHOTON_K = 50        # ... and the nearest photons a caustic estimate takes
 DEFAULT_MIN_SPP = 16         # adaptive sampling: samples every pixel takes before it may stop
 BATCH_SAMPLES = 1 << 20      # samples handed to the core per call
 FILM_FLOATS = 5              # film x, y, lens u, v, time
@@ -59,6 +61,8 @@ class RenderSettings:
     preview_every: float = 10.0  # seconds between calls of render_job's `preview`
     tonemap: str | None = None   # the PNG's tone curve (not the render's: see tone_for)
     exposure: float | None = None
+    photons: int | None = None
+    photon_k: int | None = None
 
 
 @dataclass
@@ -102,6 +106,8 @@ class Resolved:
     tonemap: str       # the PNG's tone curve and exposure (not the render's)
     exposure: float
     integrator: str = "whitted"
+    photons: int = DEFAULT_PHOTONS
+    photon_k: int = DEFAULT_PHOTON_K
 
 
 def tone_for(job: RenderJob, settings: RenderSettings | None = None) -> dict:
@@ -129,7 +135,8 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
                     min_spp=min(spp, pick("min_spp", DEFAULT_MIN_SPP)),
                     noise_threshold=pick("noise_threshold", 0.0),
                     tonemap=pick("tonemap", DEFAULT_TONEMAP[integrator]), exposure=pick("exposure", 0.0),
-                    integrator=integrator)
+                    integrator=integrator, photons=pick("photons", DEFAULT_PHOTONS),
+                    photon_k=pick("photon_k", DEFAULT_PHOTON_K))
 
 
 def pass_sizes(spp: int, first: int = 1) -> list[int]:
@@ -286,18 +293,29 @@ def area_light_meshes(flat) -> list:
     return out
 
 
-def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler) -> dict:
+def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler, scene=None) -> dict:
+    """The options dict the core's render call takes. What is built once a render (the
+    area lights; under 'path' and 'photon' the environment's importance sampling; under
+    'photon' the caustic photon map of `scene`) is built here, not for every batch."""
     options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
                "seed": sampler.seed, "sampler": sampler.kind,
-               # built once here, not again for every batch the core is given
                "area_lights": _core.AreaLights(area_light_rows(job.flat), area_light_meshes(job.flat),
                                                area_light_solids(job.flat))}
+    physical = r.integrator in ("path", "photon")
     if isinstance(r.background, str):
         from raytracer.imageio.read import read_environment
         options["environment"] = read_environment(r.background, job.where)
         options["background_top"] = options["background_bottom"] = (0.0, 0.0, 0.0)
+        if physical:
+            options["environment_sampler"] = _core.EnvironmentSampling(options["environment"])
     else:
         options["background_top"], options["background_bottom"] = r.background
+    if r.integrator == "photon":
+        if scene is None:
+            raise ValueError("the photon integrator's options need the core scene")
+        options["caustics"] = _core.CausticPhotons(scene, options["area_lights"], r.photons, r.max_depth,
+                                                   sampler.seed, threads)
+        options["photon_k"] = r.photon_k
     return options
 
 
@@ -329,8 +347,8 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     sampler_threads = max(1, (s.threads or _core.default_threads()) // 4)
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter), sampler_threads,
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
-    options = core_options(job, r, s.threads, sampler)
-    trace = {"whitted": _core.render_whitted, "path": _core.render_path}[r.integrator]
+    options = core_options(job, r, s.threads, sampler, scene)
+    trace = _core.render_whitted if r.integrator == "whitted" else _core.render_path
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
     adaptive = r.noise_threshold > 0 and r.min_spp < spp

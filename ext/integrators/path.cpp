@@ -39,8 +39,25 @@ struct alignas(64) Worker {
     Stream<ShadowQuery> shadow;
     std::vector<Hit> hits;
     std::vector<char> blocked;
+    std::vector<uint32_t> nearest;   // photons of a caustic estimate
     RayCounts counts;
 };
+
+// The caustic radiance toward wo at x: sum of f Phi over the k nearest photons / (pi r^2).
+Vec3 caustic_estimate(const CausticMap& c, const Bsdf& bsdf, const Vec3& x, const Vec3& ns, int k, double max_r2,
+                      std::vector<uint32_t>& nearest) {
+    double r2;
+    c.map.knn(x, k, max_r2, nearest, r2);
+    if (nearest.empty() || !(r2 > 0) || !std::isfinite(r2)) return {0, 0, 0};
+    Vec3 sum{0, 0, 0};
+    for (uint32_t i : nearest) {
+        const Photon& p = c.map.photons()[i];
+        double cos_i = dot(p.wi, ns), pdf;
+        if (cos_i <= 0) continue;
+        sum += bsdf.eval(p.wi, pdf) * (1.0 / cos_i) * p.power;   // eval gives f |cos|
+    }
+    return sum / (M_PI * r2);
+}
 
 }  // namespace
 
@@ -56,6 +73,8 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
     const Background& sky = settings.background;
     LightSampler lights(scene.lights, area, scene.materials, sky, scene.analytic_count() + scene.instance_count());
     const double spread = settings.texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;
+    const CausticMap* caustics = settings.caustics.get();
+    const double photon_r2 = caustics ? caustics->radius * caustics->radius : 0.0;
 
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Worker& wk = workers[w];
@@ -145,7 +164,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                     double pdf_bsdf;
                     Vec3 f = bsdf.eval(ls.dir, pdf_bsdf);
                     if (max_component(f) > 0) {
-                        double wgt = ls.pdf > 0 ? power_heuristic(ls.pdf, pdf_bsdf) : 1.0;
+                        double wgt = ls.pdf > 0 && !caustics ? power_heuristic(ls.pdf, pdf_bsdf) : 1.0;
                         Vec3 c = tp * f * ls.li * wgt;
                         if (max_component(c) > 0) {
                             Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps);
@@ -159,9 +178,13 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                     }
                 }
 
-                // Continue the path by sampling the BSDF.
+                if (caustics && bsdf.continuous())
+                    L[st.sample] += tp * caustic_estimate(*caustics, bsdf, s.p, ns, settings.photon_k, photon_r2, wk.nearest);
+
+                // Continue the path by sampling the BSDF (with a caustic map, only through
+                // mirrors and glass: the map and the light sample stand for the rest).
                 BsdfSample bs;
-                if (!bsdf.sample(ub[2], ub[0], ub[1], bs)) continue;
+                if (!bsdf.sample(ub[2], ub[0], ub[1], bs) || (caustics && !bs.delta)) continue;
                 Vec3 next = tp * bs.weight;
                 double eta_scale = st.eta_scale;
                 if (bs.transmitted) eta_scale /= bsdf.radiance_scale();

@@ -2,7 +2,8 @@
 // estimate of the rendering equation with materials read physically (shading/bsdf.h),
 // next-event estimation toward one light per vertex (lights/light_sampler.h), multiple
 // importance sampling (power heuristic) between light and BSDF sampling, and Russian
-// roulette once a path is rr_depth segments long.
+// roulette once a path is rr_depth segments long. The photon-mapping integrator is the
+// same loop with a caustic map (PathSettings::caustics).
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -10,6 +11,7 @@
 
 #include "cameras/camera.h"
 #include "integrators/common.h"
+#include "integrators/photon.h"
 #include "lights/area_light.h"
 #include "lights/background.h"
 #include "sampling/sampler.h"
@@ -28,6 +30,12 @@ struct PathSettings {
     SamplerKind sampler = SamplerKind::Sobol;
     uint32_t seed = 0;
     std::shared_ptr<const std::vector<AreaLight>> area_lights;  // emissive primitives, or null
+    // Set: the photon-mapping integrator (integrators/photon.h). At surfaces with a
+    // continuous lobe the path takes direct light (no MIS: it never continues by such a
+    // lobe) and the caustic estimate from the photon_k nearest photons within the map's
+    // radius, and it continues through mirrors and smooth glass only.
+    std::shared_ptr<const CausticMap> caustics;
+    int photon_k = 50;
 };
 
 // Sampler dimensions of path vertex k (0: the camera ray's hit) start at

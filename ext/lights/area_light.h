@@ -115,18 +115,12 @@ inline bool toward_point(const Vec3& p, const Vec3& y, const Vec3& n, double are
     return true;
 }
 
-// A sample of the emitter seen from p; false when it contributes nothing (p inside a
-// sphere, or the sample is on the emitter's back side, which does not emit).
-inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, double u2, EmitterSample& out) {
-    if (a.round) {
-        Vec3 to = a.centre - p;
-        double d = length(to);
-        if (!(d > a.radius)) return false;
-        ConeSample c = sample_sphere_cone(to, d, a.radius, u1, u2);
-        double cos_max = std::sqrt(std::max(0.0, 1.0 - a.radius * a.radius / (d * d)));
-        out = {c.dir, c.dist, 2.0 * M_PI * (1.0 - cos_max)};
-        return true;
-    }
+// A point y on the emitter, uniform over its object-space surface, its unit outward
+// normal n and the world area the sample stands for, the inverse of its density per area
+// (object area x the local stretch: uniform for the flat shapes and meshes, not for a
+// stretched ellipsoid). Round spheres too are sampled so here (photon emission); seen
+// from a point they use their cone.
+inline bool sample_area_point(const AreaLight& a, double u1, double u2, Vec3& y, Vec3& n, double& area) {
     if (a.shape == AreaShape::Mesh) {
         if (!(a.area > 0)) return false;
         // Pick a triangle by area with u1, then reuse what is left of u1 inside it.
@@ -136,8 +130,10 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
         double v = w > 0 ? std::clamp((u1 - lo) / w, 0.0, 1.0) : 0.5;
         const Vec3 &v0 = a.corners[3 * t], &v1 = a.corners[3 * t + 1], &v2 = a.corners[3 * t + 2];
         double su = std::sqrt(v);  // uniform on the triangle (Shirley's square-root map)
-        Vec3 y = v0 * (1.0 - su) + v1 * (su * (1.0 - u2)) + v2 * (su * u2);
-        return toward_point(p, y, normalize(cross(v1 - v0, v2 - v0)), a.area, out);
+        y = v0 * (1.0 - su) + v1 * (su * (1.0 - u2)) + v2 * (su * u2);
+        n = normalize(cross(v1 - v0, v2 - v0));
+        area = a.area;
+        return true;
     }
     Vec3 po, n_obj;
     double obj_area;
@@ -161,10 +157,28 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
             obj_area = 4.0 * M_PI;
         }
     }
-    Vec3 y = a.world_from_object.point(po), n;
+    y = a.world_from_object.point(po);
     double stretch;
     world_normal(a, n_obj, n, stretch);
-    return toward_point(p, y, n, obj_area * stretch, out);
+    area = obj_area * stretch;
+    return true;
+}
+
+// A sample of the emitter seen from p; false when it contributes nothing (p inside a
+// sphere, or the sample is on the emitter's back side, which does not emit).
+inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, double u2, EmitterSample& out) {
+    if (a.round) {
+        Vec3 to = a.centre - p;
+        double d = length(to);
+        if (!(d > a.radius)) return false;
+        ConeSample c = sample_sphere_cone(to, d, a.radius, u1, u2);
+        double cos_max = std::sqrt(std::max(0.0, 1.0 - a.radius * a.radius / (d * d)));
+        out = {c.dir, c.dist, 2.0 * M_PI * (1.0 - cos_max)};
+        return true;
+    }
+    Vec3 y, n;
+    double area;
+    return sample_area_point(a, u1, u2, y, n, area) && toward_point(p, y, n, area, out);
 }
 
 // The emitter's world surface area (an ellipsoid's is approximated by the sphere of the

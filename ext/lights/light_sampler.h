@@ -5,8 +5,8 @@
 //   area lights       emissive spheres, discs, rectangles, boxes and meshes
 //                     (lights/area_light.h), also hit by rays
 //   the background    a colour, gradient or environment image, hit by rays that leave
-// A light is picked in proportion to its power (mean emission times area; for a point
-// light pi x 4 pi x its mean colour); a non-black background gets half the picks when
+// A light is picked in proportion to its power (pi x mean emission x area; for a point
+// light pi x 4 pi x its mean colour, see below); a non-black background gets half the picks when
 // there are other lights (its power has no finite area to go by), all of them otherwise.
 //
 // A classic point light of colour c and falloff (c0, c1, c2) gives the irradiance
@@ -50,7 +50,7 @@ public:
         }
         for (size_t i = 0; i < area.size(); ++i) {
             entries_.push_back({Area, (int32_t)i});
-            w.push_back(std::max(0.0, mean(materials[area[i].material].emission)) * area_light_area(area[i]));
+            w.push_back(M_PI * std::max(0.0, mean(materials[area[i].material].emission)) * area_light_area(area[i]));
         }
         double total = 0;
         for (double x : w) total += x;

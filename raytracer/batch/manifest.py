@@ -56,7 +56,9 @@ RENDER_FIELDS = {
     "focal_distance": "thin lens focus / ortho view distance (scene units)",
     "fov": "fisheye field of view (degrees)",
     "shutter": "'OPEN,CLOSE' or [open, close]",
-    "integrator": "'whitted'",
+    "integrator": "'whitted', 'path' or 'photon'",
+    "photons": "photon mapping: photons emitted",
+    "photon_k": "photon mapping: photons a caustic estimate takes",
     "min_spp": "adaptive sampling: samples before a pixel may stop",
     "noise_threshold": "adaptive sampling: relative standard error to stop at (0: off)",
 }

@@ -13,7 +13,7 @@ RENDER_OPTIONS = {
     "seed": "random seed",
     "max_depth": "whitted: mirror bounces; path: longest path in segments",
     "background": "background colour, {top=, bottom=} gradient or environment image path",
-    "integrator": "'whitted' or 'path'",
+    "integrator": "'whitted', 'path' or 'photon'",
     "sampler": "'sobol' or 'stratified'",
     "filter": "reconstruction filter 'NAME[:RADIUS]'",
     "tonemap": "'clamp', 'srgb' or 'filmic'",
@@ -22,9 +22,11 @@ RENDER_OPTIONS = {
     "shutter": "{open, close}",
     "min_spp": "adaptive sampling: samples before a pixel may stop",
     "noise_threshold": "adaptive sampling: relative noise at which a pixel stops",
+    "photons": "photon mapping: photons emitted for the caustic map",
+    "photon_k": "photon mapping: photons in each caustic estimate",
 }
 LENS_FIELDS = {"type": 0, "aperture": 0, "focal_distance": 0, "fov": 0}
-INTEGRATORS = ("whitted", "path")
+INTEGRATORS = ("whitted", "path", "photon")
 TONEMAPS = ("clamp", "srgb", "filmic")
 
 
@@ -80,7 +82,7 @@ def shutter(a: Args, v, what: str = "options.shutter") -> tuple[float, float]:
 def parse(a: Args, options) -> dict:
     f = a.fields(options, RENDER_OPTIONS, "argument 11 (options)")
     opts: dict = {}
-    for name in ("spp", "min_spp"):
+    for name in ("spp", "min_spp", "photons", "photon_k"):
         if name in f:
             opts[name] = a.integer(f[name], f"options.{name}", 1)
     for name in ("seed", "max_depth"):
