@@ -154,8 +154,9 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                 const uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
                 const uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
                 float ul[4], ub[4];  // light u1, u2, pick, roulette; BSDF u1, u2, lobe
-                sample_quad(settings.sampler, settings.seed, pixel, index, dim, ul);
-                sample_quad(settings.sampler, settings.seed, pixel, index, dim + 4, ub);
+                const SamplerKind kind = depth < (int)kPathSobolVertices ? settings.sampler : SamplerKind::Stratified;
+                sample_quad(kind, settings.seed, pixel, index, dim, ul);
+                sample_quad(kind, settings.seed, pixel, index, dim + 4, ub);
                 const double eps = surface_epsilon(s.p, h.t);
 
                 // Next-event estimation: one light, weighed against the BSDF's own sampling.

@@ -41,7 +41,11 @@ struct PathSettings {
 // Sampler dimensions of path vertex k (0: the camera ray's hit) start at
 // kPathDimBase + kPathDimsPerVertex * k: light u1, u2, light pick, roulette, then BSDF
 // u1, u2, lobe pick (two groups of four: the Sobol sampler stratifies each jointly).
-constexpr uint32_t kPathDimBase = 8, kPathDimsPerVertex = 8;
+// Vertices from kPathSobolVertices on draw independent hashed values of the same
+// (seed, pixel, sample, dimension) instead: by then a path's contribution is small and
+// spread over many directions, stratifying it gains little, and a scrambled Sobol value
+// costs several times a hash (it was a tenth of the path tracer's time).
+constexpr uint32_t kPathDimBase = 8, kPathDimsPerVertex = 8, kPathSobolVertices = 2;
 
 // One sample per film position, as render_whitted (integrators/whitted.h).
 RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatch& samples,

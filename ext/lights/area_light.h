@@ -33,6 +33,8 @@ struct AreaLight {
     bool round = false;      // a sphere that is still round in the world: cone sampling
     Vec3 centre;             // round sphere: world centre and radius
     double radius = 0;
+    Vec3 flat_normal;        // disc and rectangle: the world normal and area (the same everywhere)
+    double flat_area = 0;
     // Mesh: its triangles in the world (3 corners each, wound so that (c1 - c0) x (c2 - c0)
     // points to the side the scene calls front: the side from which the OBJ's vertices run
     // counter-clockwise; tests/test_area_lights.py checks both agree),
@@ -49,6 +51,15 @@ struct EmitterSample {
     double weight;   // solid angle the sample stands for: cos(theta_y) A / d^2, or the cone's
 };
 
+// The outward world normal (unit) and the world area element per object area element at
+// an object-space point with object normal n_obj.
+inline void world_normal(const AreaLight& a, const Vec3& n_obj, Vec3& n, double& stretch) {
+    Vec3 w = a.object_from_world.transposed_vector(n_obj);
+    double len = length(w);
+    n = w / len;
+    stretch = a.det * len;
+}
+
 // `m` takes the unit sphere / unit disc / square [-1,1]^2 at y = 0 into the world.
 inline AreaLight make_area_light(AreaShape shape, int32_t material, const Affine& m) {
     AreaLight a{shape, material, -1, m, m.inverse(), std::fabs(m.determinant())};
@@ -61,6 +72,10 @@ inline AreaLight make_area_light(AreaShape shape, int32_t material, const Affine
                   std::fabs(dot(cx, cz)) <= tol * r;
         a.centre = m.point({0, 0, 0});
         a.radius = r;
+    } else {
+        double stretch;
+        world_normal(a, {0, 1, 0}, a.flat_normal, stretch);
+        a.flat_area = (shape == AreaShape::Disc ? M_PI : 4.0) * stretch;
     }
     return a;
 }
@@ -89,15 +104,6 @@ inline AreaLight make_mesh_light(const float* positions, const uint32_t* triangl
     }
     for (double& c : a.cdf) c /= a.area > 0 ? a.area : 1.0;
     return a;
-}
-
-// The outward world normal (unit) and the world area element per object area element at
-// an object-space point with object normal n_obj.
-inline void world_normal(const AreaLight& a, const Vec3& n_obj, Vec3& n, double& stretch) {
-    Vec3 w = a.object_from_world.transposed_vector(n_obj);
-    double len = length(w);
-    n = w / len;
-    stretch = a.det * len;
 }
 
 // The sample at point y (unit normal n, on an emitter sampled uniformly over `area`) seen
@@ -135,32 +141,26 @@ inline bool sample_area_point(const AreaLight& a, double u1, double u2, Vec3& y,
         area = a.area;
         return true;
     }
-    Vec3 po, n_obj;
-    double obj_area;
-    switch (a.shape) {
-        case AreaShape::Rectangle:
+    if (a.shape == AreaShape::Rectangle || a.shape == AreaShape::Disc) {
+        Vec3 po;
+        if (a.shape == AreaShape::Rectangle) {
             po = {2.0 * u1 - 1.0, 0.0, 2.0 * u2 - 1.0};
-            n_obj = {0, 1, 0};
-            obj_area = 4.0;
-            break;
-        case AreaShape::Disc: {
+        } else {
             double r = std::sqrt(u1), phi = 2.0 * M_PI * u2;
             po = {r * std::cos(phi), 0.0, r * std::sin(phi)};
-            n_obj = {0, 1, 0};
-            obj_area = M_PI;
-            break;
         }
-        default: {  // an ellipsoid: uniform on the unit sphere
-            double z = 1.0 - 2.0 * u1, s = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * M_PI * u2;
-            po = {s * std::cos(phi), s * std::sin(phi), z};
-            n_obj = po;
-            obj_area = 4.0 * M_PI;
-        }
+        y = a.world_from_object.point(po);
+        n = a.flat_normal;
+        area = a.flat_area;
+        return true;
     }
+    // An ellipsoid: uniform on the unit sphere.
+    double z = 1.0 - 2.0 * u1, s = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * M_PI * u2;
+    Vec3 po{s * std::cos(phi), s * std::sin(phi), z};
     y = a.world_from_object.point(po);
     double stretch;
-    world_normal(a, n_obj, n, stretch);
-    area = obj_area * stretch;
+    world_normal(a, po, n, stretch);
+    area = 4.0 * M_PI * stretch;
     return true;
 }
 

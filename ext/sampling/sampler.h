@@ -174,6 +174,11 @@ inline void sample_quad(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_
         for (uint32_t k = 0; k < 4; ++k) u[k] = g.value(k);
         return;
     }
+    if (kind == SamplerKind::Stratified) {  // random_value's hashing of (seed, pixel, sample) done once
+        uint32_t h = hash3(seed, pixel, sample);
+        for (uint32_t k = 0; k < 4; ++k) u[k] = to_unit(mix32(h ^ mix32((dim + k) * 0x85ebca6bu + 1u)));
+        return;
+    }
     for (uint32_t k = 0; k < 4; ++k) u[k] = sample_value(kind, seed, pixel, sample, dim + k);
 }
 
