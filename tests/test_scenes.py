@@ -53,6 +53,7 @@ REF_SIZES = {
     "emitters": "160x100",
     "glossy": "180x100",
     "motion_blur": "160x90",
+    "caustics": "160x120",   # photon mapping (more tests: tests/test_photon.py)
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]
