@@ -69,7 +69,7 @@ def smooth_sky() -> np.ndarray:
 
 
 def sunny_sky() -> np.ndarray:
-    """A dim sky and a sun of one texel (1.4 degrees), 56 degrees from the zenith: sampled
+    """A dim sky and a sun of one texel (1.4 degrees), 35 degrees from the zenith: sampled
     uniformly over the sphere, 256 samples a pixel miss its irradiance by about 7%; sampled
     by the image's brightness, by 0.1%."""
     env = np.full((64, 128, 3), 0.05)
