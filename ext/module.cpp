@@ -10,7 +10,11 @@
 #include "film/film.h"
 #include "sampling/camera_samples.h"
 #include "integrators/path.h"
+#include "lights/light_sampler.h"
+#include "shading/bsdf.h"
 #include "integrators/whitted.h"
+#include "integrators/photon_map.h"
+#include "lights/environment_sampling.h"
 #include "parallel.h"
 #include "scene.h"
 #include "shading/bump.h"
@@ -97,6 +101,17 @@ void add_mesh_lights(py::list groups, std::vector<AreaLight>& out) {
 // object from raytracer/render.py), or rows (and options["area_meshes"]) to build now.
 struct AreaLightSet {
     std::shared_ptr<const std::vector<AreaLight>> lights;
+};
+
+// An environment image's importance sampling, built once a render (lights/environment_sampling.h).
+struct EnvironmentSampling {
+    Array<float> image;   // what the sampler was built from, kept alive with it
+    std::shared_ptr<EnvironmentSampler> sampler = std::make_shared<EnvironmentSampler>();
+};
+
+// The caustic photon map of a render (integrators/photon.h), built once and shared by its batches.
+struct CausticPhotons {
+    std::shared_ptr<const CausticMap> map;
 };
 
 std::shared_ptr<const std::vector<AreaLight>> area_lights_of(py::dict options, const Scene& scene) {
@@ -360,6 +375,52 @@ PYBIND11_MODULE(_core, mod) {
              "(mesh, matrices (K, 3, 4), materials (K,)) tuples, each instance one light; solids: each "
              "light's primitive (SurfaceHit::solid), which the path tracer needs to weigh hits on it")
         .def("__len__", [](const AreaLightSet& a) { return a.lights->size(); });
+
+    py::class_<EnvironmentSampling>(mod, "EnvironmentSampling",
+                                    "An environment image's importance sampling for the path tracer, built once a render")
+        .def(py::init([](const Array<float>& env) {
+                 if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
+                     throw py::value_error("environment must have shape (H, W, 3)");
+                 EnvironmentSampling e{env};
+                 Environment view{e.image.data(), (int)env.shape(1), (int)env.shape(0)};
+                 py::gil_scoped_release nogil;
+                 e.sampler->build(view);
+                 return e;
+             }),
+             py::arg("environment"));
+
+    py::class_<CausticPhotons>(mod, "CausticPhotons",
+                               "The caustic photon map of a render (integrators/photon.h), built once a render")
+        .def(py::init([](Scene& scene, const AreaLightSet& lights, uint64_t photons, int max_depth, uint32_t seed,
+                         int threads) {
+                 PhotonSettings ps;
+                 ps.photons = photons;
+                 ps.max_depth = max_depth;
+                 ps.seed = seed;
+                 ps.threads = threads;
+                 static const std::vector<AreaLight> none;
+                 py::gil_scoped_release nogil;
+                 scene.commit();
+                 return CausticPhotons{trace_caustic_photons(scene, lights.lights ? *lights.lights : none, ps)};
+             }),
+             py::arg("scene"), py::arg("area_lights"), py::arg("photons"), py::arg("max_depth"), py::arg("seed") = 0,
+             py::arg("threads") = 0)
+        .def("__len__", [](const CausticPhotons& c) { return c.map->map.size(); }, "photons stored")
+        .def_property_readonly("emitted", [](const CausticPhotons& c) { return c.map->emitted; })
+        .def_property_readonly("radius", [](const CausticPhotons& c) { return c.map->radius; },
+                               "the farthest photon a caustic estimate takes")
+        .def("positions", [](const CausticPhotons& c) {
+                 const auto& ph = c.map->map.photons();
+                 py::array_t<double> out({(py::ssize_t)ph.size(), (py::ssize_t)7});
+                 auto o = out.mutable_unchecked<2>();
+                 for (size_t i = 0; i < ph.size(); ++i) {
+                     o(i, 0) = ph[i].p.x, o(i, 1) = ph[i].p.y, o(i, 2) = ph[i].p.z;
+                     o(i, 3) = ph[i].power.x, o(i, 4) = ph[i].power.y, o(i, 5) = ph[i].power.z;
+                     o(i, 6) = dot(ph[i].wi, Vec3(0, 1, 0));
+                 }
+                 return out;
+             },
+             "(N, 7): position, power RGB, and the y of the arriving direction, of each stored photon (tests)");
 
     py::class_<Scene>(mod, "Scene", "Flattened scene: every primitive in one Embree BVH")
         .def(py::init<>())
@@ -680,6 +741,66 @@ PYBIND11_MODULE(_core, mod) {
         "`ids` (N,2) uint32 pixel, sample index name each sample for the core's own dimensions; "
         "`aov`, a float32 (N,7) array, receives albedo, normal, distance of the primary hit.");
 
+    // The physical reading of one material (shading/bsdf.h), for tests: a Bsdf built from
+    // the fields as gr.material{} names them, with ng = n.
+    auto bsdf_of = [](py::dict m, const Vec3& n, const Vec3& wo, double eta_i, double eta_t, bool radiance) {
+        Material mat;
+        auto rgb = [&](const char* k, Vec3 d) { return m.contains(k) ? vec3(m[k].cast<std::vector<double>>(), k) : d; };
+        mat.kd = rgb("kd", {0.5, 0.5, 0.5});
+        mat.ks = rgb("ks", {0, 0, 0});
+        mat.reflect = rgb("reflect", {0, 0, 0});
+        mat.transmit = rgb("transmit", {0, 0, 0});
+        if (m.contains("shininess")) mat.shininess = m["shininess"].cast<double>();
+        if (m.contains("roughness")) mat.roughness = m["roughness"].cast<double>();
+        return Bsdf(mat, mat.kd, n, n, wo, eta_i, eta_t, radiance);
+    };
+    mod.def(
+        "bsdf_eval",
+        [bsdf_of](py::dict material, std::vector<double> n, std::vector<double> wo, const Array<double>& wi,
+                  double eta_i, double eta_t, bool radiance) {
+            Bsdf b = bsdf_of(material, normalize(vec3(n, "n")), normalize(vec3(wo, "wo")), eta_i, eta_t, radiance);
+            if (wi.ndim() != 2 || wi.shape(1) != 3) throw py::value_error("wi must have shape (N, 3)");
+            py::array_t<double> out({(py::ssize_t)wi.shape(0), (py::ssize_t)4});
+            auto o = out.mutable_unchecked<2>();
+            auto w = wi.unchecked<2>();
+            for (py::ssize_t i = 0; i < wi.shape(0); ++i) {
+                double pdf;
+                Vec3 f = b.eval(Vec3(w(i, 0), w(i, 1), w(i, 2)), pdf);
+                o(i, 0) = f.x, o(i, 1) = f.y, o(i, 2) = f.z, o(i, 3) = pdf;
+            }
+            return out;
+        },
+        py::arg("material"), py::arg("n"), py::arg("wo"), py::arg("wi"), py::arg("eta_i") = 1.0,
+        py::arg("eta_t") = 1.5, py::arg("radiance") = true,
+        "(N, 4): f |cos theta_i| (RGB) of the material's continuous lobes for each unit wi, and the density "
+        "with which bsdf_sample draws wi through them (shading/bsdf.h; tests)");
+    mod.def(
+        "bsdf_sample",
+        [bsdf_of](py::dict material, std::vector<double> n, std::vector<double> wo, const Array<double>& u,
+                  double eta_i, double eta_t, bool radiance) {
+            Bsdf b = bsdf_of(material, normalize(vec3(n, "n")), normalize(vec3(wo, "wo")), eta_i, eta_t, radiance);
+            if (u.ndim() != 2 || u.shape(1) != 3) throw py::value_error("u must have shape (N, 3): lobe, u1, u2");
+            py::array_t<double> out({(py::ssize_t)u.shape(0), (py::ssize_t)10});
+            auto o = out.mutable_unchecked<2>();
+            auto uu = u.unchecked<2>();
+            for (py::ssize_t i = 0; i < u.shape(0); ++i) {
+                BsdfSample bs;
+                bool ok = b.sample(uu(i, 0), uu(i, 1), uu(i, 2), bs);
+                for (int k = 0; k < 10; ++k) o(i, k) = 0;
+                if (!ok) continue;
+                o(i, 0) = bs.wi.x, o(i, 1) = bs.wi.y, o(i, 2) = bs.wi.z;
+                o(i, 3) = bs.weight.x, o(i, 4) = bs.weight.y, o(i, 5) = bs.weight.z;
+                o(i, 6) = bs.pdf, o(i, 7) = bs.delta ? 1 : 0, o(i, 8) = bs.transmitted ? 1 : 0, o(i, 9) = 1;
+            }
+            return out;
+        },
+        py::arg("material"), py::arg("n"), py::arg("wo"), py::arg("u"), py::arg("eta_i") = 1.0,
+        py::arg("eta_t") = 1.5, py::arg("radiance") = true,
+        "(N, 10) per sampler triple (lobe, u1, u2): wi xyz, weight f|cos|/pdf RGB, pdf (0 for a delta lobe), "
+        "delta, transmitted, ok (0: no sample, the rest zero) (shading/bsdf.h; tests)");
+    mod.def("power_heuristic", &power_heuristic, py::arg("a"), py::arg("b"),
+            "The MIS weight of a strategy of density a against one of density b (lights/light_sampler.h)");
+
     mod.def(
         "render_path",
         [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
@@ -698,6 +819,15 @@ PYBIND11_MODULE(_core, mod) {
             st.area_lights = area_lights_of(options, scene);
             Array<float> env;
             st.background.environment = environment_of(options, env);
+            std::shared_ptr<EnvironmentSampler> env_sampler;  // held for the trace
+            if (options.contains("environment_sampler") && !options["environment_sampler"].is_none()) {
+                env_sampler = options["environment_sampler"].cast<const EnvironmentSampling&>().sampler;
+                st.background.sampler = env_sampler.get();
+            }
+            if (options.contains("caustics") && !options["caustics"].is_none()) {
+                st.caustics = options["caustics"].cast<const CausticPhotons&>().map;
+                st.photon_k = options["photon_k"].cast<int>();
+            }
             RenderBuffers b(film, out_obj, ids_obj, aov_obj);
             RayCounts counts;
             {
@@ -906,4 +1036,133 @@ PYBIND11_MODULE(_core, mod) {
         },
         py::arg("texture"), py::arg("strength"), py::arg("n"), py::arg("dpdu"), py::arg("dpdv"), py::arg("u"),
         py::arg("v"), py::arg("lod") = 0.0, "The bumped shading normal the integrator uses");
+
+    // --- Environment importance sampling and the photon map (tests; maps branch) ---
+    auto env_of = [](const Array<float>& env) {
+        if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
+            throw py::value_error("environment must have shape (H, W, 3)");
+        return Environment{env.data(), (int)env.shape(1), (int)env.shape(0)};
+    };
+    auto dirs_of = [](const Array<double>& d, const char* what) {
+        if (d.ndim() != 2 || d.shape(1) != 3) throw py::value_error(std::string(what) + " must have shape (N, 3)");
+        return (size_t)d.shape(0);
+    };
+    mod.def(
+        "environment_sample",
+        [env_of](const Array<float>& env, const Array<double>& u) {
+            if (u.ndim() != 2 || u.shape(1) != 2) throw py::value_error("u must have shape (N, 2)");
+            Environment e = env_of(env);
+            size_t n = (size_t)u.shape(0);
+            Array<double> out({(py::ssize_t)n, (py::ssize_t)4});
+            double* o = out.mutable_data();
+            const double* uu = u.data();
+            {
+                py::gil_scoped_release nogil;
+                EnvironmentSampler s;
+                s.build(e);
+                for (size_t i = 0; i < n; ++i) {
+                    double pdf;
+                    Vec3 d = s.sample(uu[2 * i], uu[2 * i + 1], pdf);
+                    o[4 * i] = d.x, o[4 * i + 1] = d.y, o[4 * i + 2] = d.z, o[4 * i + 3] = pdf;
+                }
+            }
+            return out;
+        },
+        py::arg("env"), py::arg("u"),
+        "Importance-sample an (H, W, 3) float32 environment (lights/environment_sampling.h) with sampler "
+        "values u (N, 2) in [0, 1): (N, 4) direction x, y, z and its solid-angle pdf (tests).");
+    mod.def(
+        "environment_pdf",
+        [env_of, dirs_of](const Array<float>& env, const Array<double>& dirs) {
+            Environment e = env_of(env);
+            size_t n = dirs_of(dirs, "dirs");
+            Array<double> out({(py::ssize_t)n});
+            double* o = out.mutable_data();
+            {
+                py::gil_scoped_release nogil;
+                EnvironmentSampler s;
+                s.build(e);
+                for (size_t i = 0; i < n; ++i) o[i] = s.pdf(row3(dirs, i));
+            }
+            return out;
+        },
+        py::arg("env"), py::arg("dirs"), "Solid-angle pdf of environment_sample producing each unit direction (tests).");
+    mod.def(
+        "environment_mean_luminance",
+        [env_of](const Array<float>& env) {
+            Environment e = env_of(env);
+            EnvironmentSampler s;
+            {
+                py::gil_scoped_release nogil;
+                s.build(e);
+            }
+            return s.mean_luminance();
+        },
+        py::arg("env"), "Solid-angle mean over the sphere of the lookup's luminance (tests).");
+    mod.def(
+        "environment_lookup",
+        [env_of, dirs_of](const Array<float>& env, const Array<double>& dirs) {
+            Environment e = env_of(env);
+            size_t n = dirs_of(dirs, "dirs");
+            Array<double> out({(py::ssize_t)n, (py::ssize_t)3});
+            double* o = out.mutable_data();
+            {
+                py::gil_scoped_release nogil;
+                for (size_t i = 0; i < n; ++i) {
+                    Vec3 c = e.lookup(row3(dirs, i));
+                    o[3 * i] = c.x, o[3 * i + 1] = c.y, o[3 * i + 2] = c.z;
+                }
+            }
+            return out;
+        },
+        py::arg("env"), py::arg("dirs"), "Environment::lookup (bilinear) for each direction: (N, 3) (tests).");
+    mod.def(
+        "photon_knn",
+        [dirs_of](const Array<double>& points, const Array<double>& queries, int k, double max_radius, int threads,
+                  bool with_r2) {
+            size_t n = dirs_of(points, "points"), m = dirs_of(queries, "queries");
+            if (k < 1) throw py::value_error("k must be at least 1, got " + std::to_string(k));
+            if (!(max_radius >= 0)) throw py::value_error("max_radius must be >= 0");
+            Array<int64_t> idx({(py::ssize_t)m, (py::ssize_t)k});
+            Array<double> d2({(py::ssize_t)m, (py::ssize_t)k});
+            int64_t* oi = idx.mutable_data();
+            double* od = d2.mutable_data();
+            Array<double> radius2({(py::ssize_t)m});
+            double* orr = radius2.mutable_data();
+            {
+                py::gil_scoped_release nogil;
+                // The photon's power carries its row in `points` through build()'s reordering.
+                std::vector<Photon> ph(n);
+                for (size_t i = 0; i < n; ++i) ph[i] = {row3(points, i), {(double)i, 0, 0}, {0, 0, 1}};
+                PhotonMap map;
+                map.build(std::move(ph));
+                double max_r2 = max_radius * max_radius;
+                threads = resolve_threads(threads);
+                std::vector<std::vector<uint32_t>> scratch(threads);
+                for (auto& s : scratch) s.reserve(k);
+                const size_t chunk = 256;
+                parallel_for((m + chunk - 1) / chunk, threads, [&](size_t c, int worker) {
+                    std::vector<uint32_t>& out = scratch[worker];
+                    for (size_t q = c * chunk; q < std::min(m, (c + 1) * chunk); ++q) {
+                        double r2;
+                        Vec3 x = row3(queries, q);
+                        map.knn(x, k, max_r2, out, r2);
+                        orr[q] = r2;
+                        for (int j = 0; j < k; ++j) {
+                            bool have = (size_t)j < out.size();
+                            const Photon* p = have ? &map.photons()[out[j]] : nullptr;
+                            oi[q * k + j] = have ? (int64_t)p->power.x : -1;
+                            od[q * k + j] = have ? dot(p->p - x, p->p - x) : INFINITY;
+                        }
+                    }
+                });
+            }
+            if (with_r2) return py::tuple(py::make_tuple(idx, d2, radius2));
+            return py::tuple(py::make_tuple(idx, d2));
+        },
+        py::arg("points"), py::arg("queries"), py::arg("k"), py::arg("max_radius") = INFINITY, py::arg("threads") = 0,
+        py::arg("with_r2") = false,
+        "k nearest of points (N, 3) to each query (M, 3) within max_radius through PhotonMap "
+        "(integrators/photon_map.h): (indices int64 (M, k) into points, -1 padded; squared distances "
+        "float64 (M, k), inf padded), nearest first; with_r2: also knn's r2 (M,) (tests).");
 }

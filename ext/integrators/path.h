@@ -2,7 +2,8 @@
 // estimate of the rendering equation with materials read physically (shading/bsdf.h),
 // next-event estimation toward one light per vertex (lights/light_sampler.h), multiple
 // importance sampling (power heuristic) between light and BSDF sampling, and Russian
-// roulette once a path is rr_depth segments long.
+// roulette once a path is rr_depth segments long. The photon-mapping integrator is the
+// same loop with a caustic map (PathSettings::caustics).
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -10,6 +11,7 @@
 
 #include "cameras/camera.h"
 #include "integrators/common.h"
+#include "integrators/photon.h"
 #include "lights/area_light.h"
 #include "lights/background.h"
 #include "sampling/sampler.h"
@@ -22,18 +24,30 @@ struct PathSettings {
     // The longest path, in segments from the camera (Mitsuba's max_depth): 1 shows only
     // what emits, 2 adds direct light, 3 one bounce of indirect light, and so on.
     int max_depth = 16;
-    int rr_depth = 5;               // Russian roulette from paths of this many segments on
+    // Russian roulette from paths of this many segments on (Mitsuba starts at 5; from 3 a
+    // Cornell box traces a fifth fewer rays a sample for an eighth more noise: unbiased either way).
+    int rr_depth = 3;
     int threads = 0;                // 0: every core
     bool texture_filtering = true;
     SamplerKind sampler = SamplerKind::Sobol;
     uint32_t seed = 0;
     std::shared_ptr<const std::vector<AreaLight>> area_lights;  // emissive primitives, or null
+    // Set: the photon-mapping integrator (integrators/photon.h). At surfaces with a
+    // continuous lobe the path takes direct light (no MIS: it never continues by such a
+    // lobe) and the caustic estimate from the photon_k nearest photons within the map's
+    // radius, and it continues through mirrors and smooth glass only.
+    std::shared_ptr<const CausticMap> caustics;
+    int photon_k = 50;
 };
 
 // Sampler dimensions of path vertex k (0: the camera ray's hit) start at
 // kPathDimBase + kPathDimsPerVertex * k: light u1, u2, light pick, roulette, then BSDF
 // u1, u2, lobe pick (two groups of four: the Sobol sampler stratifies each jointly).
-constexpr uint32_t kPathDimBase = 8, kPathDimsPerVertex = 8;
+// Vertices from kPathSobolVertices on draw independent hashed values of the same
+// (seed, pixel, sample, dimension) instead: by then a path's contribution is small and
+// spread over many directions, stratifying it gains little, and a scrambled Sobol value
+// costs several times a hash (it was a tenth of the path tracer's time).
+constexpr uint32_t kPathDimBase = 8, kPathDimsPerVertex = 8, kPathSobolVertices = 2;
 
 // One sample per film position, as render_whitted (integrators/whitted.h).
 RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatch& samples,

@@ -33,6 +33,8 @@ struct AreaLight {
     bool round = false;      // a sphere that is still round in the world: cone sampling
     Vec3 centre;             // round sphere: world centre and radius
     double radius = 0;
+    Vec3 flat_normal;        // disc and rectangle: the world normal and area (the same everywhere)
+    double flat_area = 0;
     // Mesh: its triangles in the world (3 corners each, wound so that (c1 - c0) x (c2 - c0)
     // points to the side the scene calls front: the side from which the OBJ's vertices run
     // counter-clockwise; tests/test_area_lights.py checks both agree),
@@ -49,6 +51,15 @@ struct EmitterSample {
     double weight;   // solid angle the sample stands for: cos(theta_y) A / d^2, or the cone's
 };
 
+// The outward world normal (unit) and the world area element per object area element at
+// an object-space point with object normal n_obj.
+inline void world_normal(const AreaLight& a, const Vec3& n_obj, Vec3& n, double& stretch) {
+    Vec3 w = a.object_from_world.transposed_vector(n_obj);
+    double len = length(w);
+    n = w / len;
+    stretch = a.det * len;
+}
+
 // `m` takes the unit sphere / unit disc / square [-1,1]^2 at y = 0 into the world.
 inline AreaLight make_area_light(AreaShape shape, int32_t material, const Affine& m) {
     AreaLight a{shape, material, -1, m, m.inverse(), std::fabs(m.determinant())};
@@ -61,6 +72,10 @@ inline AreaLight make_area_light(AreaShape shape, int32_t material, const Affine
                   std::fabs(dot(cx, cz)) <= tol * r;
         a.centre = m.point({0, 0, 0});
         a.radius = r;
+    } else {
+        double stretch;
+        world_normal(a, {0, 1, 0}, a.flat_normal, stretch);
+        a.flat_area = (shape == AreaShape::Disc ? M_PI : 4.0) * stretch;
     }
     return a;
 }
@@ -91,15 +106,6 @@ inline AreaLight make_mesh_light(const float* positions, const uint32_t* triangl
     return a;
 }
 
-// The outward world normal (unit) and the world area element per object area element at
-// an object-space point with object normal n_obj.
-inline void world_normal(const AreaLight& a, const Vec3& n_obj, Vec3& n, double& stretch) {
-    Vec3 w = a.object_from_world.transposed_vector(n_obj);
-    double len = length(w);
-    n = w / len;
-    stretch = a.det * len;
-}
-
 // The sample at point y (unit normal n, on an emitter sampled uniformly over `area`) seen
 // from p: direction, distance and the area-to-solid-angle weight cos(theta_y) A / d^2.
 // One-sided: a y whose back faces p does not emit.
@@ -115,6 +121,49 @@ inline bool toward_point(const Vec3& p, const Vec3& y, const Vec3& n, double are
     return true;
 }
 
+// A point y on the emitter, uniform over its object-space surface, its unit outward
+// normal n and the world area the sample stands for, the inverse of its density per area
+// (object area x the local stretch: uniform for the flat shapes and meshes, not for a
+// stretched ellipsoid). Round spheres too are sampled so here (photon emission); seen
+// from a point they use their cone.
+inline bool sample_area_point(const AreaLight& a, double u1, double u2, Vec3& y, Vec3& n, double& area) {
+    if (a.shape == AreaShape::Mesh) {
+        if (!(a.area > 0)) return false;
+        // Pick a triangle by area with u1, then reuse what is left of u1 inside it.
+        size_t t = (size_t)(std::upper_bound(a.cdf.begin(), a.cdf.end(), u1) - a.cdf.begin());
+        if (t >= a.cdf.size()) t = a.cdf.size() - 1;
+        double lo = t ? a.cdf[t - 1] : 0.0, w = a.cdf[t] - lo;
+        double v = w > 0 ? std::clamp((u1 - lo) / w, 0.0, 1.0) : 0.5;
+        const Vec3 &v0 = a.corners[3 * t], &v1 = a.corners[3 * t + 1], &v2 = a.corners[3 * t + 2];
+        double su = std::sqrt(v);  // uniform on the triangle (Shirley's square-root map)
+        y = v0 * (1.0 - su) + v1 * (su * (1.0 - u2)) + v2 * (su * u2);
+        n = normalize(cross(v1 - v0, v2 - v0));
+        area = a.area;
+        return true;
+    }
+    if (a.shape == AreaShape::Rectangle || a.shape == AreaShape::Disc) {
+        Vec3 po;
+        if (a.shape == AreaShape::Rectangle) {
+            po = {2.0 * u1 - 1.0, 0.0, 2.0 * u2 - 1.0};
+        } else {
+            double r = std::sqrt(u1), phi = 2.0 * M_PI * u2;
+            po = {r * std::cos(phi), 0.0, r * std::sin(phi)};
+        }
+        y = a.world_from_object.point(po);
+        n = a.flat_normal;
+        area = a.flat_area;
+        return true;
+    }
+    // An ellipsoid: uniform on the unit sphere.
+    double z = 1.0 - 2.0 * u1, s = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * M_PI * u2;
+    Vec3 po{s * std::cos(phi), s * std::sin(phi), z};
+    y = a.world_from_object.point(po);
+    double stretch;
+    world_normal(a, po, n, stretch);
+    area = 4.0 * M_PI * stretch;
+    return true;
+}
+
 // A sample of the emitter seen from p; false when it contributes nothing (p inside a
 // sphere, or the sample is on the emitter's back side, which does not emit).
 inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, double u2, EmitterSample& out) {
@@ -127,44 +176,9 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
         out = {c.dir, c.dist, 2.0 * M_PI * (1.0 - cos_max)};
         return true;
     }
-    if (a.shape == AreaShape::Mesh) {
-        if (!(a.area > 0)) return false;
-        // Pick a triangle by area with u1, then reuse what is left of u1 inside it.
-        size_t t = (size_t)(std::upper_bound(a.cdf.begin(), a.cdf.end(), u1) - a.cdf.begin());
-        if (t >= a.cdf.size()) t = a.cdf.size() - 1;
-        double lo = t ? a.cdf[t - 1] : 0.0, w = a.cdf[t] - lo;
-        double v = w > 0 ? std::clamp((u1 - lo) / w, 0.0, 1.0) : 0.5;
-        const Vec3 &v0 = a.corners[3 * t], &v1 = a.corners[3 * t + 1], &v2 = a.corners[3 * t + 2];
-        double su = std::sqrt(v);  // uniform on the triangle (Shirley's square-root map)
-        Vec3 y = v0 * (1.0 - su) + v1 * (su * (1.0 - u2)) + v2 * (su * u2);
-        return toward_point(p, y, normalize(cross(v1 - v0, v2 - v0)), a.area, out);
-    }
-    Vec3 po, n_obj;
-    double obj_area;
-    switch (a.shape) {
-        case AreaShape::Rectangle:
-            po = {2.0 * u1 - 1.0, 0.0, 2.0 * u2 - 1.0};
-            n_obj = {0, 1, 0};
-            obj_area = 4.0;
-            break;
-        case AreaShape::Disc: {
-            double r = std::sqrt(u1), phi = 2.0 * M_PI * u2;
-            po = {r * std::cos(phi), 0.0, r * std::sin(phi)};
-            n_obj = {0, 1, 0};
-            obj_area = M_PI;
-            break;
-        }
-        default: {  // an ellipsoid: uniform on the unit sphere
-            double z = 1.0 - 2.0 * u1, s = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * M_PI * u2;
-            po = {s * std::cos(phi), s * std::sin(phi), z};
-            n_obj = po;
-            obj_area = 4.0 * M_PI;
-        }
-    }
-    Vec3 y = a.world_from_object.point(po), n;
-    double stretch;
-    world_normal(a, n_obj, n, stretch);
-    return toward_point(p, y, n, obj_area * stretch, out);
+    Vec3 y, n;
+    double area;
+    return sample_area_point(a, u1, u2, y, n, area) && toward_point(p, y, n, area, out);
 }
 
 // The emitter's world surface area (an ellipsoid's is approximated by the sphere of the
