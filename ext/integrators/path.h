@@ -47,7 +47,7 @@ struct PathSettings {
 // (seed, pixel, sample, dimension) instead: by then a path's contribution is small and
 // spread over many directions, stratifying it gains little, and a scrambled Sobol value
 // costs several times a hash (it was a tenth of the path tracer's time).
-constexpr uint32_t kPathDimBase = 8, kPathDimsPerVertex = 8, kPathSobolVertices = 2;
+constexpr uint32_t kPathDimBase = 8, kPathDimsPerVertex = 8, kPathSobolVertices = 1;
 
 // One sample per film position, as render_whitted (integrators/whitted.h).
 RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatch& samples,
