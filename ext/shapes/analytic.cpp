@@ -197,53 +197,58 @@ inline void object_ray(const Affine& object_from_world, RTCRayN* ray, unsigned N
 // float integers: u = leaf * 2 + flipped, v = the mesh triangle (exact below 2^24).
 inline float as_float(uint32_t x) { return (float)x; }
 
+// Calls lane(i, object_from_world) for each active lane i: a static primitive's stored
+// inverse, a moving one's made for the lane's ray time (the static case, nearly every
+// call, does no per-lane matrix work).
+template <class Lane>
+inline void for_active_lanes(const AnalyticSet& set, const AnalyticPrim& p, const int* valid, unsigned N,
+                             RTCRayN* ray, Lane&& lane) {
+    if (p.motion < 0) {
+        for (unsigned i = 0; i < N; ++i)
+            if (valid[i] == -1) lane(i, p.object_from_world);
+        return;
+    }
+    for (unsigned i = 0; i < N; ++i)
+        if (valid[i] == -1) lane(i, set.motions[p.motion].at(RTCRayN_time(ray, N, i)).inverse());
+}
+
 void intersect_fn(const RTCIntersectFunctionNArguments* args) {
     auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
     const AnalyticPrim& p = set.prims[args->primID];
-    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, args->N);
-    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, args->N);
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] != -1) continue;
+    const unsigned N = args->N;
+    RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
+    RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+    for_active_lanes(set, p, args->valid, N, ray, [&](unsigned i, const Affine& inv) {
         Vec3 o, d, n;
-        // A static primitive's inverse is stored; a moving one's is made for the ray's time.
-        Affine moved;
-        const Affine* inv = &p.object_from_world;
-        if (p.motion >= 0) inv = &(moved = set.motions[p.motion].at(RTCRayN_time(ray, args->N, i)).inverse());
-        object_ray(*inv, ray, args->N, i, o, d);
+        object_ray(inv, ray, N, i, o, d);
         double t;
         SubHit sub;
-        if (!intersect_prim(set, p, o, d, RTCRayN_tnear(ray, args->N, i), RTCRayN_tfar(ray, args->N, i), t, n, sub))
-            continue;
-        Vec3 nw = world_normal(*inv, n);
-        RTCRayN_tfar(ray, args->N, i) = (float)t;
-        RTCHitN_Ng_x(hit, args->N, i) = (float)nw.x;
-        RTCHitN_Ng_y(hit, args->N, i) = (float)nw.y;
-        RTCHitN_Ng_z(hit, args->N, i) = (float)nw.z;
-        RTCHitN_u(hit, args->N, i) = as_float(sub.leaf * 2 + (sub.flipped ? 1 : 0));
-        RTCHitN_v(hit, args->N, i) = as_float(sub.triangle);
-        RTCHitN_primID(hit, args->N, i) = args->primID;
-        RTCHitN_geomID(hit, args->N, i) = args->geomID;
-        RTCHitN_instID(hit, args->N, i, 0) = args->context->instID[0];
-    }
+        if (!intersect_prim(set, p, o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t, n, sub)) return;
+        Vec3 nw = world_normal(inv, n);
+        RTCRayN_tfar(ray, N, i) = (float)t;
+        RTCHitN_Ng_x(hit, N, i) = (float)nw.x;
+        RTCHitN_Ng_y(hit, N, i) = (float)nw.y;
+        RTCHitN_Ng_z(hit, N, i) = (float)nw.z;
+        RTCHitN_u(hit, N, i) = as_float(sub.leaf * 2 + (sub.flipped ? 1 : 0));
+        RTCHitN_v(hit, N, i) = as_float(sub.triangle);
+        RTCHitN_primID(hit, N, i) = args->primID;
+        RTCHitN_geomID(hit, N, i) = args->geomID;
+        RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
+    });
 }
 
 void occluded_fn(const RTCOccludedFunctionNArguments* args) {
     auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
     const AnalyticPrim& p = set.prims[args->primID];
-    for (unsigned i = 0; i < args->N; ++i) {
-        if (args->valid[i] != -1) continue;
+    const unsigned N = args->N;
+    for_active_lanes(set, p, args->valid, N, args->ray, [&](unsigned i, const Affine& inv) {
         Vec3 o, d, n;
-        // A static primitive's inverse is stored; a moving one's is made for the ray's time.
-        Affine moved;
-        const Affine* inv = &p.object_from_world;
-        if (p.motion >= 0) inv = &(moved = set.motions[p.motion].at(RTCRayN_time(args->ray, args->N, i)).inverse());
-        object_ray(*inv, args->ray, args->N, i, o, d);
+        object_ray(inv, args->ray, N, i, o, d);
         double t;
         SubHit sub;
-        if (intersect_prim(set, p, o, d, RTCRayN_tnear(args->ray, args->N, i), RTCRayN_tfar(args->ray, args->N, i), t,
-                           n, sub))
-            RTCRayN_tfar(args->ray, args->N, i) = -INFINITY;
-    }
+        if (intersect_prim(set, p, o, d, RTCRayN_tnear(args->ray, N, i), RTCRayN_tfar(args->ray, N, i), t, n, sub))
+            RTCRayN_tfar(args->ray, N, i) = -INFINITY;
+    });
 }
 
 }  // namespace
