@@ -140,9 +140,13 @@ public:
                 double c = dot(wo_, m);
                 if (c <= 0) return false;
                 double F = fresnel_dielectric(c, eta_i_, eta_t_);
+                // Each event must leave on its own side: a reflection through a steep facet
+                // can point below the surface and a refraction above it. eval() would read
+                // such a direction as the other event, so it is no sample at all.
                 if (u_rest < F) {
                     wi = mirror(m);
-                } else if (!refract(-wo_, m, eta_i_ / eta_t_, wi)) {
+                    if (dot(wi, ng_) <= 0) return false;
+                } else if (!refract(-wo_, m, eta_i_ / eta_t_, wi) || dot(wi, ng_) >= 0) {
                     return false;
                 }
             }
