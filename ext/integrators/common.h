@@ -82,6 +82,25 @@ inline double surface_epsilon(const Vec3& p, double t) { return 1e-5 * std::max(
 // The ior of medium material m (-1: outside everything, air).
 inline double medium_ior(const Scene& scene, int32_t m) { return m < 0 ? 1.0 : scene.materials[m].ior; }
 
+// Crossing the transparent surface s of material mat from inside `media`: the indices of
+// refraction on the near side (eta_i) and the far side (eta_t), and the media a ray that goes
+// through is inside. Entering: from the medium we are in into this solid. Leaving: from this
+// solid into the one around it once this one is popped.
+inline MediumStack cross_interface(const Scene& scene, const MediumStack& media, const SurfaceHit& s,
+                                   const Material& mat, double& eta_i, double& eta_t) {
+    MediumStack after = media;
+    if (s.front) {
+        eta_i = medium_ior(scene, media.top());
+        eta_t = mat.ior;
+        after.push(s.solid, s.material);
+    } else {
+        int32_t entered = after.leave(s.solid);
+        eta_i = entered >= 0 ? scene.materials[entered].ior : mat.ior;
+        eta_t = medium_ior(scene, after.top());
+    }
+    return after;
+}
+
 // A reusable array with a count. Appending is a store and an increment: the hot loops
 // below ran measurably faster than with std::vector::push_back and its capacity checks.
 template <class T>
@@ -96,6 +115,27 @@ struct Stream {
     T& operator[](size_t i) { return items[i]; }
     T* data() { return items.data(); }
 };
+
+// A chunk's radiance, n samples, into the float32 output (3 floats a sample).
+inline void store_radiance(const Vec3* L, size_t n, float* out) {
+    for (size_t i = 0; i < n; ++i) {
+        out[3 * i] = (float)L[i].x;
+        out[3 * i + 1] = (float)L[i].y;
+        out[3 * i + 2] = (float)L[i].z;
+    }
+}
+
+// The rays the workers traced, summed.
+template <class Workers>
+RayCounts total_counts(const Workers& workers) {
+    RayCounts total;
+    for (const auto& wk : workers) {
+        total.primary += wk.counts.primary;
+        total.shadow += wk.counts.shadow;
+        total.secondary += wk.counts.secondary;
+    }
+    return total;
+}
 
 inline void write_miss_aov(float* a) {
     for (int k = 0; k < kAovFloats - 1; ++k) a[k] = 0;

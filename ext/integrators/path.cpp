@@ -136,18 +136,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
 
                 // The media on either side, for a dielectric (as in the Whitted integrator).
                 double eta_i = 1.0, eta_t = 1.0;
-                MediumStack after = st.media;
-                if (mat.transparent()) {
-                    if (s.front) {
-                        eta_i = medium_ior(scene, st.media.top());
-                        eta_t = mat.ior;
-                        after.push(s.solid, s.material);
-                    } else {
-                        int32_t entered = after.leave(s.solid);
-                        eta_i = entered >= 0 ? scene.materials[entered].ior : mat.ior;
-                        eta_t = medium_ior(scene, after.top());
-                    }
-                }
+                MediumStack after = mat.transparent() ? cross_interface(scene, st.media, s, mat, eta_i, eta_t) : st.media;
                 const Vec3 wo = -ray.d;
                 Bsdf bsdf(mat, kd, ns, s.ng, wo, eta_i, eta_t, true);
                 const size_t g = begin + st.sample;
@@ -168,11 +157,20 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                         double wgt = ls.pdf > 0 && !caustics ? power_heuristic(ls.pdf, pdf_bsdf) : 1.0;
                         Vec3 c = tp * f * ls.li * wgt;
                         if (max_component(c) > 0) {
-                            Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps);
+                            // The shadow ray leaves from off the surface; aimed at the light's
+                            // sample point from there (not parallel to ls.dir, which would meet
+                            // a grazing emitter's own surface before the point), and stopping
+                            // short of it.
+                            Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps), dir = ls.dir;
                             double tmax = ls.dist;
-                            if (std::isfinite(tmax)) tmax -= 2.0 * surface_epsilon(s.p + ls.dir * ls.dist, ls.dist) + eps;
+                            if (std::isfinite(tmax)) {
+                                Vec3 y = s.p + ls.dir * ls.dist, to = y - o;
+                                double len = length(to);
+                                dir = to / len;
+                                tmax = len - 2.0 * surface_epsilon(y, ls.dist);
+                            }
                             if (tmax > 0) {
-                                wk.shadow_rays.push() = {o, ls.dir, tmax, ray.time};
+                                wk.shadow_rays.push() = {o, dir, tmax, ray.time};
                                 wk.shadow.push() = {st.sample, c};
                             }
                         }
@@ -213,21 +211,9 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
             std::swap(wk.rays, wk.next_rays);
             std::swap(wk.state, wk.next_state);
         }
-        for (size_t i = 0; i < n; ++i) {
-            float* out = radiance_out + 3 * (begin + i);
-            out[0] = (float)L[i].x;
-            out[1] = (float)L[i].y;
-            out[2] = (float)L[i].z;
-        }
+        store_radiance(L, n, radiance_out + 3 * begin);
     });
-
-    RayCounts total;
-    for (const Worker& wk : workers) {
-        total.primary += wk.counts.primary;
-        total.shadow += wk.counts.shadow;
-        total.secondary += wk.counts.secondary;
-    }
-    return total;
+    return total_counts(workers);
 }
 
 }  // namespace rt

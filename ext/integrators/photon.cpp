@@ -109,18 +109,7 @@ std::shared_ptr<CausticMap> trace_caustic_photons(const Scene& scene, const std:
                 Vec3 kd, ns;
                 textured_surface(scene, mat, sh, ray.d, 0.0, kd, ns);
                 double eta_i = 1.0, eta_t = 1.0;
-                MediumStack after = f.media;
-                if (mat.transparent()) {
-                    if (sh.front) {
-                        eta_i = medium_ior(scene, f.media.top());
-                        eta_t = mat.ior;
-                        after.push(sh.solid, sh.material);
-                    } else {
-                        int32_t entered = after.leave(sh.solid);
-                        eta_i = entered >= 0 ? scene.materials[entered].ior : mat.ior;
-                        eta_t = medium_ior(scene, after.top());
-                    }
-                }
+                MediumStack after = mat.transparent() ? cross_interface(scene, f.media, sh, mat, eta_i, eta_t) : f.media;
                 Bsdf bsdf(mat, kd, ns, sh.ng, -ray.d, eta_i, eta_t, false);
                 if (f.specular && bsdf.continuous()) keep.push_back({sh.p, f.power, -ray.d});
                 if (s + 2 > settings.max_depth) continue;  // a further bounce makes paths too long

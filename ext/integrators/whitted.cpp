@@ -290,19 +290,8 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                 // Mirror weight, plus the Fresnel-reflected share of a transparent surface.
                 Vec3 mirror = mat.reflect;
                 if (mat.transparent()) {
-                    // Entering: from the medium we are in into this solid. Leaving: from this
-                    // solid into the one around it once this one is popped.
-                    MediumStack after = st.media;
                     double eta_i, eta_t;
-                    if (s.front) {
-                        eta_i = medium_ior(scene, st.media.top());
-                        eta_t = mat.ior;
-                        after.push(s.solid, s.material);
-                    } else {
-                        int32_t entered = after.leave(s.solid);
-                        eta_i = entered >= 0 ? scene.materials[entered].ior : mat.ior;
-                        eta_t = medium_ior(scene, after.top());
-                    }
+                    MediumStack after = cross_interface(scene, st.media, s, mat, eta_i, eta_t);
                     double F = fresnel_dielectric(-dot(ray.d, ns), eta_i, eta_t);
                     Vec3 t_dir;
                     bool ok = F < 1.0 && refract(ray.d, ns, eta_i / eta_t, t_dir);
@@ -370,21 +359,9 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
             std::swap(wk.rays, wk.next_rays);
             std::swap(wk.state, wk.next_state);
         }
-        for (size_t i = 0; i < n; ++i) {
-            float* out = radiance_out + 3 * (begin + i);
-            out[0] = (float)L[i].x;
-            out[1] = (float)L[i].y;
-            out[2] = (float)L[i].z;
-        }
+        store_radiance(L, n, radiance_out + 3 * begin);
     });
-
-    RayCounts total;
-    for (const Worker& wk : workers) {
-        total.primary += wk.counts.primary;
-        total.shadow += wk.counts.shadow;
-        total.secondary += wk.counts.secondary;
-    }
-    return total;
+    return total_counts(workers);
 }
 
 }  // namespace rt
