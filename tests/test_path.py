@@ -1,0 +1,329 @@
+"""The path tracer (integrator='path', ext/integrators/path.cpp) against closed forms.
+
+- Furnace: inside a uniform background of radiance B, a surface that conserves energy
+  exactly (albedo 1 Lambert, smooth glass) is invisible: every pixel's expectation is B.
+  A single-scattering GGX conductor loses a little energy (its multiple bounces between
+  microfacets are missing), so its pixels are <= B.
+- Direct light (max_depth = 2): a Lambertian point (kd) facing an emitter of radiance L
+  shows L_o = kd / pi * E, with E the irradiance:
+      disc of radius r at height h on the axis        E = pi L r^2 / (r^2 + h^2)
+      sphere of radius r, centre at distance d         E = pi L (r / d)^2
+      rectangle (half-sizes a, b) at height h above    E = L int int h^2 / (x^2 + y^2 + h^2)^2 dx dy
+                                                       (numpy Gauss-Legendre)
+  Light sampling and BSDF sampling both find these emitters; only a correct MIS
+  combination (weights summing to 1) gives the closed form.
+- A classic point light of colour c, falloff {1, 0, 0}, over a Lambertian plane: c kd cos
+  (the Whitted brightness, lights/light_sampler.h).
+Every scene is seen by a narrow pinhole camera looking straight down at the point the
+closed form is for, so the pixels see (within 1e-4) that one value.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from raytracer import _core
+from raytracer.api import load
+from raytracer.render import RenderSettings, render_job
+
+
+def render(write, lua: str, name="s.lua", **settings) -> np.ndarray:
+    job = load(write(name, lua))[0]
+    return render_job(job, RenderSettings(**settings)).image.astype(np.float64)
+
+
+# ---------------------------------------------------------------- MIS weights
+
+def test_power_heuristic_weights_sum_to_one():
+    rng = np.random.default_rng(3)
+    a = np.exp(rng.uniform(-12, 12, 2000))
+    b = np.exp(rng.uniform(-12, 12, 2000))
+    for x, y in zip(a, b):
+        w1, w2 = _core.power_heuristic(x, y), _core.power_heuristic(y, x)
+        assert abs(w1 + w2 - 1) < 1e-12
+        assert abs(w1 - x * x / (x * x + y * y)) < 1e-12
+    for y in (0.0, 1e-9, 1.0, 1e9):
+        assert _core.power_heuristic(0.0, y) == 0.0
+    assert _core.power_heuristic(1.0, 0.0) == 1.0   # the other strategy cannot produce it
+
+
+# ---------------------------------------------------------------- furnace
+
+FURNACE = """
+root = gr.node('root')
+s = gr.sphere('s')
+s:set_material(gr.material(MATERIAL))
+root:add_child(s)
+gr.render(root, 'o.png', 32, 32, {0, 0, 3.2}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}, {},
+  {integrator = 'path', spp = SPP, max_depth = 64, background = 0.5})
+"""
+
+
+def furnace(write, material: str, spp: int):
+    """Two renders with different seeds, a and b. Returns a, a per-pixel sigma and a mask
+    of the pixels well inside the sphere's silhouette. The difference of two independent
+    estimates has variance 2 sigma^2 whatever their expectation, so sigma comes from a - b,
+    pooled over rings of equal distance from the image centre (the noise grows toward the
+    grazing rim, and every pixel of a ring sees the sphere alike)."""
+    lua = FURNACE.replace("MATERIAL", material).replace("SPP", str(spp))
+    a = render(write, lua, seed=1)
+    b = render(write, lua, seed=2)
+    h = a.shape[0]
+    ys, xs = np.mgrid[0:h, 0:h] + 0.5
+    r = np.hypot(xs - h / 2, ys - h / 2)
+    ring = (r / 2).astype(int)
+    diff = (a - b).mean(axis=2)
+    var = np.bincount(ring.ravel(), weights=(diff ** 2).ravel()) / np.bincount(ring.ravel()) / 2
+    sigma = np.sqrt(var)[ring][..., None]
+    # The sphere (radius 1, seen from 3.2) covers a disc of angular radius asin(1 / 3.2).
+    t = math.tan(math.radians(20)) / (h / 2)
+    inside = np.arctan(r * t) < math.asin(1 / 3.2) - 2 * t
+    return a, sigma, inside
+
+
+def check_furnace(a, sigma, inside, expected=0.5, spp=64):
+    """Per pixel within 6 sigma of `expected`, and (returned) the mean over the sphere with its
+    standard error. Smooth glass is noiseless but for rare paths that Russian roulette ends
+    (a sample of 0 where the others give 0.5): a ring's pooled sigma can miss those, so sigma
+    is at least one such sample's share of a pixel, 0.5 / spp."""
+    sigma = np.maximum(sigma, expected / spp)
+    assert np.all(np.abs(a - expected) <= 6 * sigma + 1e-6), np.abs((a - expected) / sigma).max()
+    m = float(a[inside].mean())
+    se = float(np.sqrt((sigma[inside, 0] ** 2).mean() / inside.sum()))
+    return m, se
+
+
+@pytest.mark.parametrize("material", ["{kd = {1, 1, 1}}", "{kd = {0, 0, 0}, transmit = {1, 1, 1}, ior = 1.5}"])
+def test_furnace_energy_conserving_sphere_is_invisible(write, material):
+    a, sigma, inside = furnace(write, material, 64)
+    assert inside.sum() > 200 and (sigma[inside] > 0).mean() > 0.5   # noisy: the test means something
+    m, se = check_furnace(a, sigma, inside)
+    # The mean within 1% and within 5 standard errors.
+    assert abs(m - 0.5) < 0.005 and abs(m - 0.5) < 5 * se + 1e-5, (m, se)
+    # The outer ring (grazing incidence: where lost or doubled paths would show first).
+    h = a.shape[0]
+    ys, xs = np.mgrid[0:h, 0:h] + 0.5
+    r = np.hypot(xs - h / 2, ys - h / 2)
+    outer = inside & (r > np.percentile(r[inside], 75))
+    se_outer = float(np.sqrt((sigma[outer, 0] ** 2).mean() / outer.sum()))
+    assert abs(a[outer].mean() - 0.5) < 5 * se_outer + 1e-5
+
+
+def test_furnace_rough_conductor_loses_a_little_energy(write):
+    """reflect 1, roughness 0.3 (alpha 0.09): single-scattering GGX returns less than it
+    receives, most at grazing angles (its multiple bounces between facets are missing).
+    Measured (64 spp, seed 1): sphere mean 0.492 (1.6% below 0.5), 0.494 at the centre and
+    0.47-0.48 near the rim; no pixel above 0.5 beyond noise."""
+    a, sigma, inside = furnace(write, "{kd = {0, 0, 0}, reflect = {1, 1, 1}, roughness = 0.3}", 64)
+    m = float(a[inside].mean())
+    se = float(np.sqrt((sigma[inside, 0] ** 2).mean() / inside.sum()))
+    assert m < 0.5 - 5 * se          # it does lose energy, measurably
+    assert m > 0.475                 # but little: alpha 0.09 GGX keeps > 95% on average
+    assert np.all(a <= 0.5 + 6 * sigma + 1e-6)   # and gains none anywhere
+
+
+# ---------------------------------------------------------------- direct light: MIS against closed forms
+
+FLOOR = """
+root = gr.node('root')
+floor = gr.rectangle('floor')
+floor:scale(20, 1, 20)
+floor:set_material(gr.material{kd = {KD, KD, KD}})
+root:add_child(floor)
+"""
+CAMERA = """
+gr.render(root, 'o.png', 8, 8, {0, EYE, 0}, {0, -1, 0}, {0, 0, -1}, 4, {0, 0, 0}, LIGHTS,
+  {integrator = 'path', spp = SPP, max_depth = DEPTH, background = 0})
+"""
+
+
+def lit_floor(write, emitter: str, kd=0.5, eye=0.3, spp=512, depth=2, lights="{}", seed=0):
+    lua = (FLOOR.replace("KD", str(kd)) + emitter +
+           CAMERA.replace("EYE", str(eye)).replace("SPP", str(spp)).replace("DEPTH", str(depth))
+           .replace("LIGHTS", lights))
+    img = render(write, lua, seed=seed)
+    px = img.mean(axis=2).ravel()
+    assert np.allclose(img[..., 0], img[..., 1]) and np.allclose(img[..., 0], img[..., 2])
+    return float(px.mean()), float(px.std() / math.sqrt(px.size))
+
+
+def rectangle_irradiance(L, a, b, h, n=200):
+    x, w = np.polynomial.legendre.leggauss(n)
+    X, Y = np.meshgrid(a * x, b * x, indexing="ij")
+    W = np.outer(a * w, b * w)
+    return L * float((W * h * h / (X ** 2 + Y ** 2 + h * h) ** 2).sum())
+
+
+def check(mean, se, expected):
+    assert abs(mean - expected) < 4 * se + 2e-4 * expected, (mean, se, expected)
+    assert se < 0.01 * expected   # the check is meaningful: the error is under 1%
+
+
+@pytest.mark.parametrize("r, h, L", [(0.5, 1.0, 4.0),    # small and far: light sampling does the work
+                                     (3.0, 0.5, 1.0)])   # wide and near: BSDF sampling does
+def test_disc_light_on_a_lambertian_floor(write, r, h, L):
+    emitter = f"""
+lamp = gr.disc('lamp')
+lamp:rotate('x', 180)
+lamp:scale({r}, 1, {r})
+lamp:translate(0, {h}, 0)
+lamp:set_material(gr.material{{kd = {{0, 0, 0}}, emission = {{{L}, {L}, {L}}}}})
+root:add_child(lamp)
+"""
+    mean, se = lit_floor(write, emitter, kd=0.5, eye=h / 2)
+    E = math.pi * L * r * r / (r * r + h * h)
+    check(mean, se, 0.5 / math.pi * E)
+
+
+def test_rectangle_light_on_a_lambertian_floor(write):
+    a, b, h, L = 0.6, 0.3, 1.0, 5.0
+    emitter = f"""
+lamp = gr.rectangle('lamp')
+lamp:rotate('x', 180)
+lamp:scale({a}, 1, {b})
+lamp:translate(0, {h}, 0)
+lamp:set_material(gr.material{{kd = {{0, 0, 0}}, emission = {{{L}, {L}, {L}}}}})
+root:add_child(lamp)
+"""
+    mean, se = lit_floor(write, emitter, kd=0.8, eye=0.5)
+    E = rectangle_irradiance(L, a, b, h)
+    # The quadrature against the closed form for a point under a corner of a rectangle
+    # (four quarter rectangles): E = L/2 sum [x/sqrt(x^2+h^2) atan(y/sqrt(x^2+h^2)) + (x<->y)].
+    def corner(x, y):
+        return 0.5 * L * (x / math.hypot(x, h) * math.atan(y / math.hypot(x, h)) +
+                          y / math.hypot(y, h) * math.atan(x / math.hypot(y, h)))
+    assert abs(E - 4 * corner(a, b)) < 1e-9 * E
+    check(mean, se, 0.8 / math.pi * E)
+
+
+@pytest.mark.parametrize("r, d", [(0.3, 1.5), (0.8, 1.2)])
+def test_sphere_light_on_a_lambertian_floor(write, r, d):
+    L = 3.0
+    emitter = f"""
+lamp = gr.sphere('lamp')
+lamp:scale({r}, {r}, {r})
+lamp:translate(0, {d}, 0)
+lamp:set_material(gr.material{{kd = {{0, 0, 0}}, emission = {{{L}, {L}, {L}}}}})
+root:add_child(lamp)
+"""
+    # The eye just above the floor: see test_area_light_does_not_depend_on_the_camera_distance.
+    mean, se = lit_floor(write, emitter, kd=0.5, eye=0.02)
+    check(mean, se, 0.5 / math.pi * math.pi * L * (r / d) ** 2)
+
+
+CAMERA_DISTANCE = pytest.mark.xfail(strict=True, reason="light-sample shadow rays measured from the unoffset hit "
+                                    "point: /work/prompts/gitests_findings.md, finding 2")
+
+
+@CAMERA_DISTANCE
+@pytest.mark.parametrize("shape, eye", [("disc", 10.0), ("sphere", 3.0), ("sphere", 10.0)])
+def test_area_light_does_not_depend_on_the_camera_distance(write, shape, eye):
+    """The floor point at the origin, an emitter of radius 0.5 centred at (1, 1, 0): what the
+    point receives cannot depend on how far away the camera looking at it is. The expected
+    values are the closed form (sphere: pi L (r/d)^2 cos 45 degrees, d = sqrt 2) and a numpy
+    quadrature (the disc facing down, off axis)."""
+    L = 3.0
+    if shape == "disc":
+        emitter = (f"lamp = gr.disc('lamp')\nlamp:rotate('x', 180)\nlamp:scale(0.5, 1, 0.5)\n"
+                   f"lamp:translate(1, 1, 0)\n")
+        x, w = np.polynomial.legendre.leggauss(100)
+        rr, wr = 0.25 * (x + 1), 0.25 * w
+        phi = (np.arange(256) + 0.5) * 2 * math.pi / 256
+        R, P = np.meshgrid(rr, phi, indexing="ij")
+        d2 = (1 + R * np.cos(P)) ** 2 + 1 + (R * np.sin(P)) ** 2
+        E = L * float((R / d2 ** 2 * np.outer(wr, np.full(256, 2 * math.pi / 256))).sum())  # cos cos / d^2, h = 1
+    else:
+        emitter = "lamp = gr.sphere('lamp')\nlamp:scale(0.5, 0.5, 0.5)\nlamp:translate(1, 1, 0)\n"
+        E = math.pi * L * 0.25 / 2 * math.cos(math.pi / 4)
+    emitter += f"lamp:set_material(gr.material{{kd = {{0, 0, 0}}, emission = {{{L}, {L}, {L}}}}})\nroot:add_child(lamp)\n"
+    near, se_near = lit_floor(write, emitter, kd=0.5, eye=0.02, spp=1024)
+    check(near, se_near, 0.5 / math.pi * E)
+    far, se_far = lit_floor(write, emitter, kd=0.5, eye=eye, spp=1024)
+    check(far, se_far, 0.5 / math.pi * E)
+
+
+@pytest.mark.parametrize("kd", [1.0, 0.5])
+def test_classic_point_light_keeps_its_whitted_brightness(write, kd):
+    # c * kd * cos(theta); cos within the 4-degree view of a point 2 below the light: > 0.9995.
+    c = (0.7, 0.5, 0.3)
+    lua = (FLOOR.replace("KD", str(kd)) +
+           CAMERA.replace("EYE", "1").replace("SPP", "4").replace("DEPTH", "2")
+           .replace("LIGHTS", "{gr.light({0, 2, 0}, {0.7, 0.5, 0.3}, {1, 0, 0})}"))
+    img = render(write, lua)
+    for ch in range(3):
+        assert np.all(np.abs(img[..., ch] - c[ch] * kd) <= 6e-4 * c[ch] * kd), img[..., ch]
+    # With 1/d^2 falloff the same light at distance 2 is a quarter as bright.
+    lua = lua.replace("{1, 0, 0}", "{0, 0, 1}")
+    img = render(write, lua, name="q.lua")
+    assert np.allclose(img[..., 0], 0.7 * kd / 4, rtol=1.2e-3)   # cos^3 here: > 0.9991
+
+
+# ---------------------------------------------------------------- max_depth
+
+MAX_DEPTH_SCENE = """
+root = gr.node('root')
+floor = gr.rectangle('floor')
+floor:scale(20, 1, 20)
+floor:set_material(gr.material{kd = {0.6, 0.6, 0.6}})
+root:add_child(floor)
+lamp = gr.disc('lamp')
+lamp:rotate('x', 180)
+lamp:translate(0, 1, 0)
+lamp:set_material(gr.material{kd = {0, 0, 0}, emission = {2, 2, 2}})
+root:add_child(lamp)
+gr.render(root, 'o.png', 32, 32, {0, 0.4, 2.5}, {0, 0, -1}, {0, 1, 0}, 60, {0, 0, 0}, {},
+  {integrator = 'path', spp = 16, max_depth = DEPTH, background = 0})
+"""
+
+
+def test_max_depth_one_shows_only_emitters_and_two_adds_direct_light(write):
+    one = render(write, MAX_DEPTH_SCENE.replace("DEPTH", "1"))
+    two = render(write, MAX_DEPTH_SCENE.replace("DEPTH", "2"), name="t.lua")
+    floor_rows = slice(20, 32)     # below the horizon (the eye is 0.4 above the floor)
+    assert np.all(one[floor_rows] == 0)
+    assert np.all(one >= 0) and np.all(one <= 2 + 1e-6)
+    assert np.isclose(one.max(), 2.0, rtol=1e-6)                  # the disc, seen from below, at its radiance
+    assert np.all(two[floor_rows].mean(axis=2) > 0.01)
+    lamp = one.mean(axis=2) > 1.99
+    assert lamp.sum() > 10
+    assert np.allclose(two[lamp], 2.0, rtol=1e-6)                 # the emitter's own pixels do not change
+
+
+# ---------------------------------------------------------------- determinism
+
+DETERMINISM = """
+root = gr.node('root')
+floor = gr.rectangle('floor')
+floor:scale(6, 1, 6)
+floor:set_material(gr.material{kd = {0.8, 0.7, 0.6}})
+root:add_child(floor)
+ball = gr.sphere('ball')
+ball:translate(0, 1, 0)
+ball:set_material(gr.material{kd = {0, 0, 0}, transmit = {1, 1, 1}, ior = 1.5})
+root:add_child(ball)
+rough = gr.sphere('rough')
+rough:scale(0.5, 0.5, 0.5)
+rough:translate(1.6, 0.5, 0.3)
+rough:set_material(gr.material{kd = {0.2, 0.3, 0.6}, ks = {0.4, 0.4, 0.4}, shininess = 30, reflect = {0.3, 0.3, 0.3}, roughness = 0.4})
+root:add_child(rough)
+lamp = gr.sphere('lamp')
+lamp:scale(0.3, 0.3, 0.3)
+lamp:translate(-2.5, 4, -1)
+lamp:set_material(gr.material{kd = {0, 0, 0}, emission = {60, 55, 45}})
+root:add_child(lamp)
+gr.render(root, 'o.png', 40, 30, {0, 5, 7}, {0, -4.2, -7}, {0, 1, 0}, 40, {0, 0, 0},
+  {gr.light({2, 3, 2}, {0.3, 0.3, 0.3}, {1, 0, 0})},
+  {integrator = 'INTEGRATOR', spp = 8, max_depth = 8, photons = 20000, photon_k = 20, background = 0.1})
+"""
+
+
+@pytest.mark.parametrize("integrator", ["path", "photon"])
+def test_same_image_at_one_and_two_threads(write, integrator):
+    lua = DETERMINISM.replace("INTEGRATOR", integrator)
+    one = render(write, lua, threads=1)
+    two = render(write, lua, threads=2)
+    assert np.array_equal(one, two)
+    assert one.max() > 0.05
+    assert not np.array_equal(one, render(write, lua, threads=2, seed=5))   # the seed does change it
