@@ -124,6 +124,18 @@ def test_furnace_rough_conductor_loses_a_little_energy(write):
     assert np.all(a <= 0.5 + 6 * sigma + 1e-6)   # and gains none anywhere
 
 
+@pytest.mark.xfail(strict=True, reason="rough dielectric samples accepted on the wrong side of the surface: "
+                   "/work/prompts/gitests_findings.md, finding 1")
+def test_furnace_rough_glass_creates_no_energy(write):
+    """transmit 1, roughness 0.3: like the rough conductor, single-scattering GGX glass may
+    lose a little energy but can never be brighter than what surrounds it. Measured at
+    de9a177 (64 spp, seeds 1-4): image means 0.52-0.60 and 28-36 pixels above 0.6 (fireflies
+    up to 40): the wrong-side samples of finding 1."""
+    a, sigma, inside = furnace(write, "{kd = {0, 0, 0}, transmit = {1, 1, 1}, ior = 1.5, roughness = 0.3}", 64)
+    assert a.mean() <= 0.505
+    assert (a[..., 0] > 0.55).mean() < 0.01
+
+
 # ---------------------------------------------------------------- direct light: MIS against closed forms
 
 FLOOR = """
@@ -327,3 +339,81 @@ def test_same_image_at_one_and_two_threads(write, integrator):
     assert np.array_equal(one, two)
     assert one.max() > 0.05
     assert not np.array_equal(one, render(write, lua, threads=2, seed=5))   # the seed does change it
+
+
+# ---------------------------------------------------------------- environment lighting
+
+def write_environment(path, rgb):
+    from raytracer.imageio.write import write_image
+    write_image(path, np.asarray(rgb, np.float32))
+
+
+def environment_lookup_numpy(img, d):
+    """The lat-long convention of ext/lights/environment.h (row 0 the zenith, u = 0.5 +
+    atan2(x, -z) / 2 pi), bilinear, wrapping in longitude and clamping at the poles."""
+    h, w = img.shape[:2]
+    u = 0.5 + np.arctan2(d[:, 0], -d[:, 2]) / (2 * math.pi)
+    v = np.arccos(np.clip(d[:, 1], -1, 1)) / math.pi
+    x, y = u * w - 0.5, v * h - 0.5
+    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+    fx, fy = x - x0, y - y0
+    out = np.zeros((len(d), 3))
+    for j in (0, 1):
+        yy = np.clip(y0 + j, 0, h - 1)
+        wy = fy if j else 1 - fy
+        for i in (0, 1):
+            xx = (x0 + i) % w
+            out += img[yy, xx] * (wy * (fx if i else 1 - fx))[:, None]
+    return out
+
+
+def test_furnace_in_a_constant_environment_image(write, tmp_path):
+    """The environment's importance sampling and its MIS with the BSDF: a constant image is a
+    uniform background, so an albedo-1 sphere is again invisible."""
+    write_environment(tmp_path / "grey.exr", np.full((32, 64, 3), 0.5))
+    lua = FURNACE.replace("MATERIAL", "{kd = {1, 1, 1}}").replace("SPP", "64").replace(
+        "background = 0.5", "background = 'grey.exr'")
+    job = load(write("s.lua", lua))[0]
+    a = render_job(job, RenderSettings(seed=1)).image.astype(np.float64)
+    b = render_job(job, RenderSettings(seed=2)).image.astype(np.float64)
+    h = a.shape[0]
+    ys, xs = np.mgrid[0:h, 0:h] + 0.5
+    ring = (np.hypot(xs - h / 2, ys - h / 2) / 2).astype(int)
+    diff = (a - b).mean(axis=2)
+    sigma = np.sqrt(np.bincount(ring.ravel(), weights=(diff ** 2).ravel()) / np.bincount(ring.ravel()) / 2)[ring]
+    assert np.all(np.abs(a - 0.5) <= 6 * np.maximum(sigma, 0.5 / 64)[..., None] + 1e-6)
+    assert abs(a.mean() - 0.5) < 0.003
+
+
+def test_lambertian_floor_under_a_varying_environment(write, tmp_path):
+    """A floor (kd 0.5) lit only by an environment with a bright band 30 degrees from the
+    zenith whose brightness also varies with longitude: L_o = kd / pi * E, E the integral
+    of the image's radiance times cos(theta) over the upper hemisphere (numpy quadrature of
+    the same lat-long lookup)."""
+    h, w = 64, 128
+    y = np.arange(h) + 0.5
+    x = np.arange(w) + 0.5
+    band = 0.05 + 6.0 * np.exp(-((y - h / 6) / 2.5) ** 2)
+    img = band[:, None, None] * (1 + 0.9 * np.cos(2 * math.pi * x / w))[None, :, None] * np.array([1.0, 0.8, 0.6])
+    write_environment(tmp_path / "band.exr", img)
+    lua = (FLOOR.replace("KD", "0.5") +
+           CAMERA.replace("EYE", "0.02").replace("SPP", "512").replace("DEPTH", "2").replace("LIGHTS", "{}")
+           .replace("background = 0", "background = 'band.exr'"))
+    image = render(write, lua)
+    # E over the upper hemisphere: Gauss-Legendre in theta on panels between row centres
+    # (where the bilinear lookup has its kinks), the trapezoid rule in phi.
+    gx, gw = np.polynomial.legendre.leggauss(6)
+    edges = np.concatenate([[0.0], (np.arange(h // 2) + 0.5) * math.pi / h, [math.pi / 2]])
+    half, mid = np.diff(edges) / 2, (edges[1:] + edges[:-1]) / 2
+    theta = (mid[:, None] + half[:, None] * gx).ravel()
+    wt = (half[:, None] * gw).ravel()
+    phi = (np.arange(4 * w) + 0.5) * 2 * math.pi / (4 * w)
+    T, P = np.meshgrid(theta, phi, indexing="ij")
+    d = np.stack([np.sin(T) * np.cos(P), np.cos(T), np.sin(T) * np.sin(P)], axis=-1).reshape(-1, 3)
+    weights = (wt[:, None] * np.sin(T) * np.cos(T) * (2 * math.pi / (4 * w))).ravel()
+    E = (environment_lookup_numpy(img, d) * weights[:, None]).sum(axis=0)
+    expected = 0.5 / math.pi * E
+    mean = image.reshape(-1, 3).mean(axis=0)
+    se = image.reshape(-1, 3).std(axis=0) / math.sqrt(image.shape[0] * image.shape[1])
+    assert np.all(np.abs(mean - expected) < 4 * se + 3e-4 * expected), (mean, se, expected)
+    assert np.all(se < 0.01 * expected)
