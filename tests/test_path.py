@@ -128,12 +128,14 @@ def test_furnace_rough_conductor_loses_a_little_energy(write):
                    "/work/prompts/gitests_findings.md, finding 1")
 def test_furnace_rough_glass_creates_no_energy(write):
     """transmit 1, roughness 0.3: like the rough conductor, single-scattering GGX glass may
-    lose a little energy but can never be brighter than what surrounds it. Measured at
-    de9a177 (64 spp, seeds 1-4): image means 0.52-0.60 and 28-36 pixels above 0.6 (fireflies
-    up to 40): the wrong-side samples of finding 1."""
+    lose energy but can never be brighter than what surrounds it. Measured at de9a177 (64
+    spp, seeds 1-4): image means 0.52-0.60 with fireflies up to 40 (the wrong-side samples of
+    finding 1). With finding 1's suggested fix (built outside the tree): 0.482-0.483 at seeds
+    1-3. Its pixels stay noisy either way (rare weights near 2 / alpha through grazing
+    facets: the normals are drawn from D cos, not the visible normals), so only the mean is
+    checked."""
     a, sigma, inside = furnace(write, "{kd = {0, 0, 0}, transmit = {1, 1, 1}, ior = 1.5, roughness = 0.3}", 64)
-    assert a.mean() <= 0.505
-    assert (a[..., 0] > 0.55).mean() < 0.01
+    assert a.mean() < 0.5
 
 
 # ---------------------------------------------------------------- direct light: MIS against closed forms
@@ -151,10 +153,10 @@ gr.render(root, 'o.png', 8, 8, {0, EYE, 0}, {0, -1, 0}, {0, 0, -1}, 4, {0, 0, 0}
 """
 
 
-def lit_floor(write, emitter: str, kd=0.5, eye=0.3, spp=512, depth=2, lights="{}", seed=0):
+def lit_floor(write, emitter: str, kd=0.5, eye=0.3, spp=512, depth=2, lights="{}", seed=0, fov=4):
     lua = (FLOOR.replace("KD", str(kd)) + emitter +
            CAMERA.replace("EYE", str(eye)).replace("SPP", str(spp)).replace("DEPTH", str(depth))
-           .replace("LIGHTS", lights))
+           .replace("LIGHTS", lights).replace("{0, 0, -1}, 4,", f"{{0, 0, -1}}, {fov},"))
     img = render(write, lua, seed=seed)
     px = img.mean(axis=2).ravel()
     assert np.allclose(img[..., 0], img[..., 1]) and np.allclose(img[..., 0], img[..., 2])
@@ -252,7 +254,7 @@ def test_area_light_does_not_depend_on_the_camera_distance(write, shape, eye):
     emitter += f"lamp:set_material(gr.material{{kd = {{0, 0, 0}}, emission = {{{L}, {L}, {L}}}}})\nroot:add_child(lamp)\n"
     near, se_near = lit_floor(write, emitter, kd=0.5, eye=0.02, spp=1024)
     check(near, se_near, 0.5 / math.pi * E)
-    far, se_far = lit_floor(write, emitter, kd=0.5, eye=eye, spp=1024)
+    far, se_far = lit_floor(write, emitter, kd=0.5, eye=eye, spp=1024, fov=0.2)   # the same footprint size
     check(far, se_far, 0.5 / math.pi * E)
 
 
