@@ -467,3 +467,30 @@ def test_smooth_dielectric_has_no_continuous_part():
     dirs, w, _ = GRID
     ev = _core.bsdf_eval(m, N, wo_at(30.0), dirs)
     assert np.all(ev == 0)
+
+
+@pytest.mark.parametrize("eta_o, eta_b", [(1.0, 1.5), (1.5, 1.0)])
+def test_rough_dielectric_transmission_obeys_generalised_reciprocity(eta_o, eta_b):
+    """Veach (1997, eq. 5.14): for the radiance BTDF, f(wi -> wo) / eta_o^2 = f(wo -> wi) /
+    eta_i^2, each eta the index on that direction's side. And the flux (adjoint) BTDF that
+    photons use, radiance=False, is the radiance one with the directions swapped (eq. 3.20).
+    bsdf_eval(wo, wi) gives f(wi -> wo) |cos_i|; the reverse query looks from wi's side, its
+    normal flipped and the indices swapped."""
+    m = dielectric(0.3)
+    rng = np.random.default_rng(5)
+    checked = 0
+    for _ in range(200):
+        a = rng.normal(size=3)
+        a[2] = abs(a[2]) + 0.1
+        a /= np.linalg.norm(a)
+        b = rng.normal(size=3)
+        b[2] = -abs(b[2]) - 0.1
+        b /= np.linalg.norm(b)
+        fwd = {rad: _core.bsdf_eval(m, N, a, b[None], eta_i=eta_o, eta_t=eta_b, radiance=rad)[0, :3] / abs(b[2])
+               for rad in (True, False)}
+        rev = {rad: _core.bsdf_eval(m, -N, b, a[None], eta_i=eta_b, eta_t=eta_o, radiance=rad)[0, :3] / abs(a[2])
+               for rad in (True, False)}
+        assert np.allclose(fwd[True] / eta_o ** 2, rev[True] / eta_b ** 2, rtol=1e-9, atol=1e-300)
+        assert np.allclose(fwd[False], rev[True], rtol=1e-9, atol=1e-300)
+        checked += bool(fwd[True][0] > 1e-4)
+    assert checked > 30   # pairs where the lobe is not negligible (TIR and grazing give 0)
