@@ -111,17 +111,59 @@ def test_furnace_energy_conserving_sphere_is_invisible(write, material):
     assert abs(a[outer].mean() - 0.5) < 5 * se_outer + 1e-5
 
 
-def test_furnace_rough_conductor_loses_a_little_energy(write):
-    """reflect 1, roughness 0.3 (alpha 0.09): single-scattering GGX returns less than it
-    receives, most at grazing angles (its multiple bounces between facets are missing).
-    Measured (64 spp, seed 1): sphere mean 0.492 (1.6% below 0.5), 0.494 at the centre and
-    0.47-0.48 near the rim; no pixel above 0.5 beyond noise."""
+def ggx_conductor_albedo(cos_o, alpha, n=128):
+    """The albedo of a white single-scattering GGX conductor seen at cos_o: the integral
+    over microfacet normals m (density D(m) cos(theta_m)) of G(wo, wi) (wo.m) / (cos_o cos_m)
+    where wi, the mirror of wo about m, is above the surface (Walter et al. 2007), by
+    Gauss-Legendre in theta_m and the trapezoid rule in phi, in numpy."""
+    x, w = np.polynomial.legendre.leggauss(n)
+    tm = (x + 1) * math.pi / 4
+    wt = w * math.pi / 4
+    ph = (np.arange(2 * n) + 0.5) * 2 * math.pi / (2 * n)
+    T, P = np.meshgrid(tm, ph, indexing="ij")
+    m = np.stack([np.sin(T) * np.cos(P), np.sin(T) * np.sin(P), np.cos(T)], axis=-1)
+    wo = np.array([math.sqrt(max(0.0, 1 - cos_o ** 2)), 0.0, cos_o])
+    om = m @ wo
+    wi = 2 * om[..., None] * m - wo
+    a2 = alpha * alpha
+    D = a2 / (math.pi * (np.cos(T) ** 2 * (a2 - 1) + 1) ** 2)
+
+    def g1(v_n):
+        t2 = np.maximum(0.0, 1 - v_n ** 2) / np.maximum(v_n ** 2, 1e-300)
+        return 2 / (1 + np.sqrt(1 + a2 * t2))
+    ok = (om > 0) & (wi[..., 2] > 0)
+    integrand = np.where(ok, D * g1(cos_o) * g1(wi[..., 2]) * om / cos_o, 0.0)
+    return float((integrand * np.sin(T) * wt[:, None] * (2 * math.pi / (2 * n))).sum())
+
+
+def test_furnace_rough_conductor_shows_its_albedo(write):
+    """reflect 1, roughness 0.3 (alpha 0.09). A camera ray reflected off a convex sphere
+    never meets it again, so in the furnace each pixel's expectation is 0.5 times the
+    conductor's albedo at that pixel's viewing angle: single-scattering GGX loses energy
+    (its bounces between facets are missing), a little at normal incidence and more at
+    grazing angles. The albedo comes from numpy quadrature (ggx_conductor_albedo).
+    Measured (64 spp, seeds 1 and 2): the sphere's pixels average 0.4933 (standard error
+    0.00016) where the albedo predicts 0.4931; the albedo is 0.991 at normal incidence
+    (GGX's tail beyond 45 degrees mirrors below the horizon), 0.912 at cos 0.2."""
     a, sigma, inside = furnace(write, "{kd = {0, 0, 0}, reflect = {1, 1, 1}, roughness = 0.3}", 64)
+    h = a.shape[0]
+    tan = math.tan(math.radians(20))
+    ys, xs = np.mgrid[0:h, 0:h] + 0.5
+    d = np.stack([(xs / h * 2 - 1) * tan, (1 - ys / h * 2) * tan, -np.ones_like(xs)], axis=-1)
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    eye = np.array([0.0, 0.0, 3.2])
+    b = d @ eye
+    t = -b - np.sqrt(np.maximum(0.0, b * b - (eye @ eye - 1)))   # the nearer root of |eye + t d| = 1
+    cos_o = -(d * (eye + t[..., None] * d)).sum(-1)
+    table_cos = np.linspace(0.05, 1.0, 24)
+    table = np.array([ggx_conductor_albedo(c, 0.09) for c in table_cos])
+    expected = 0.5 * np.interp(cos_o, table_cos, table)
     m = float(a[inside].mean())
     se = float(np.sqrt((sigma[inside, 0] ** 2).mean() / inside.sum()))
-    assert m < 0.5 - 5 * se          # it does lose energy, measurably
-    assert m > 0.475                 # but little: alpha 0.09 GGX keeps > 95% on average
-    assert np.all(a <= 0.5 + 6 * sigma + 1e-6)   # and gains none anywhere
+    e = float(expected[inside].mean())
+    assert e < 0.5 and m < 0.5 - 5 * se                       # it does lose energy, measurably
+    assert abs(m - e) < 5 * se + 1e-4, (m, e, se)               # exactly as much as the albedo says
+    assert np.all(a <= 0.5 + 6 * sigma + 1e-6)                  # and gains none anywhere
 
 
 @pytest.mark.xfail(strict=True, reason="rough dielectric samples accepted on the wrong side of the surface: "
