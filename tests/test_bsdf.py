@@ -336,12 +336,10 @@ def histogram_chi2(material, wo, n=200_000, **kw):
     return chi2, len(e) - 1, keep.sum(), expected.sum()
 
 
-WRONG_SIDE = pytest.mark.xfail(strict=True, reason="rough dielectric samples accepted on the wrong side of the "
-                               "surface: /work/prompts/gitests_findings.md, finding 1")
 HISTOGRAM_CASES = [("lambert", 0.0, {}), ("phong1", 35.0, {}), ("phong10", 70.0, {}), ("phong100", 35.0, {}),
                    ("conductor0.2", 35.0, {}), ("conductor0.5", 0.0, {}), ("conductor0.9", 70.0, {}),
-                   pytest.param("dielectric0.3", 35.0, {}, marks=WRONG_SIDE),
-                   pytest.param("dielectric0.3", 70.0, {"eta_i": 1.5, "eta_t": 1.0}, marks=WRONG_SIDE),
+                   ("dielectric0.3", 35.0, {}),
+                   ("dielectric0.3", 70.0, {"eta_i": 1.5, "eta_t": 1.0}),
                    ("lambert+phong", 35.0, {}), ("lambert+conductor", 70.0, {})]
 
 
@@ -355,7 +353,6 @@ def test_sampled_directions_follow_the_pdf(name, theta_o, kw):
     assert abs(count - expected_count) < 5 * math.sqrt(200_000 * p * (1 - p)) + 1
 
 
-@WRONG_SIDE
 @pytest.mark.parametrize("theta_o, eta_i, eta_t", [(35.0, 1.0, 1.5), (70.0, 1.5, 1.0)])
 def test_rough_dielectric_sampler_energy(theta_o, eta_i, eta_t):
     """What bsdf_sample returns for rough glass is what bsdf_eval describes: it returns a

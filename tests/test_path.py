@@ -166,14 +166,12 @@ def test_furnace_rough_conductor_shows_its_albedo(write):
     assert np.all(a <= 0.5 + 6 * sigma + 1e-6)                  # and gains none anywhere
 
 
-@pytest.mark.xfail(strict=True, reason="rough dielectric samples accepted on the wrong side of the surface: "
-                   "/work/prompts/gitests_findings.md, finding 1")
 def test_furnace_rough_glass_creates_no_energy(write):
     """transmit 1, roughness 0.3: like the rough conductor, single-scattering GGX glass may
-    lose energy but can never be brighter than what surrounds it. Measured at de9a177 (64
-    spp, seeds 1-4): image means 0.52-0.60 with fireflies up to 40 (the wrong-side samples of
-    finding 1). With finding 1's suggested fix (built outside the tree): 0.482-0.483 at seeds
-    1-3. Its pixels stay noisy either way (rare weights near 2 / alpha through grazing
+    lose energy but can never be brighter than what surrounds it. Before bsdf.h rejected
+    reflections sampled below the surface and refractions above it, image means were
+    0.52-0.60 with fireflies up to 40 (64 spp, seeds 1-4); since, 0.482-0.483 (seeds 1-3).
+    Its pixels stay noisy (rare weights near 2 / alpha through grazing
     facets: the normals are drawn from D cos, not the visible normals), so only the mean is
     checked."""
     a, sigma, inside = furnace(write, "{kd = {0, 0, 0}, transmit = {1, 1, 1}, ior = 1.5, roughness = 0.3}", 64)
@@ -269,11 +267,6 @@ root:add_child(lamp)
     check(mean, se, 0.5 / math.pi * math.pi * L * (r / d) ** 2)
 
 
-CAMERA_DISTANCE = pytest.mark.xfail(strict=True, reason="light-sample shadow rays measured from the unoffset hit "
-                                    "point: /work/prompts/gitests_findings.md, finding 2")
-
-
-@CAMERA_DISTANCE
 @pytest.mark.parametrize("shape, eye", [("disc", 10.0), ("sphere", 3.0), ("sphere", 10.0)])
 def test_area_light_does_not_depend_on_the_camera_distance(write, shape, eye):
     """The floor point at the origin, an emitter of radius 0.5 centred at (1, 1, 0): what the
