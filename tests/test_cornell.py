@@ -128,8 +128,8 @@ def test_camera_and_options(job):
 # -- (b) a small render against rt's own converged one ---------------------------------
 SMALL = "64x64"
 CONVERGED = REFS / "cornell_64x64_4096spp.png"
-# Mean FLIP of the 64-spp render against the 4096-spp one: 0.031-0.032 for seeds 0-4; the
-# small box turned the wrong way scores 0.066, the light 10% too bright 0.11 (tests/refs/README.md).
+# Mean FLIP of the 64-spp render against the 4096-spp one: 0.036-0.037 for seeds 0-4; the
+# small box turned the wrong way scores 0.067, the light 10% too bright 0.11 (tests/refs/README.md).
 SMALL_FLIP = 0.045
 
 
