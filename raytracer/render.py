@@ -34,7 +34,11 @@ DEFAULT_TONEMAP = {"whitted": "clamp", "path": "srgb", "photon": "srgb"}   # the
 DEFAULT_PHOTONS = 200_000    # photon mapping: photons emitted for the caustic map
 DEFAULT_PHOTON_K = 50        # ... and the nearest photons a caustic estimate takes
 DEFAULT_MIN_SPP = 16         # adaptive sampling: samples every pixel takes before it may stop
-BATCH_SAMPLES = 1 << 20      # samples handed to the core per call
+# Samples handed to the core per call. Big enough that a call's fixed costs vanish (a call
+# is 0.1-0.3 s of tracing), small enough that the per-batch buffers (two sets of about 40
+# bytes a sample) stay near 20 MB: a fresh process pays about 3.5 ms per MB the first time
+# it touches memory here, which at 2^20 samples was a tenth of a short render's time.
+BATCH_SAMPLES = 1 << 18
 FILM_FLOATS = 5              # film x, y, lens u, v, time
 AOV_FLOATS = 7               # albedo RGB, normal xyz, distance
 PASS_CAP = 64                # samples a pixel in one progressive pass, at most
