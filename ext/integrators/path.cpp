@@ -83,13 +83,10 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
         wk.rays.reset(kChunk);
         wk.state.reset(kChunk);
         for (size_t i = 0; i < n; ++i) {
-            const float* f = samples.film + (size_t)samples.stride * (begin + i);
-            double lu = samples.stride >= 4 ? f[2] : 0.5, lv = samples.stride >= 4 ? f[3] : 0.5;
             L[i] = {0, 0, 0};
             if (aov_out) write_miss_aov(aov_out + kAovFloats * (begin + i));
             Ray r;
-            if (!camera.generate(f[0], f[1], lu, lv, r)) continue;
-            r.time = samples.stride >= 5 ? f[4] : 0.0f;
+            if (!camera_ray(camera, samples, begin + i, r)) continue;  // outside a fisheye's circle
             wk.rays.push() = r;
             wk.state.push() = {{1, 1, 1}, (uint32_t)i, 0.0, {}, r.o, 0.0, true, 1.0};
         }
@@ -140,8 +137,8 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                 const Vec3 wo = -ray.d;
                 Bsdf bsdf(mat, kd, ns, s.ng, wo, eta_i, eta_t, true);
                 const size_t g = begin + st.sample;
-                const uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
-                const uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
+                uint32_t pixel, index;
+                sample_id(samples, g, pixel, index);
                 float ul[4], ub[4];  // light u1, u2, pick, roulette; BSDF u1, u2, lobe
                 const SamplerKind kind = depth < (int)kPathSobolVertices ? settings.sampler : SamplerKind::Stratified;
                 sample_quad(kind, settings.seed, pixel, index, dim, ul);

@@ -177,13 +177,10 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
         wk.rays.reset(kChunk);
         wk.state.reset(kChunk);
         for (size_t i = 0; i < n; ++i) {
-            const float* f = samples.film + (size_t)samples.stride * (begin + i);
-            double lu = samples.stride >= 4 ? f[2] : 0.5, lv = samples.stride >= 4 ? f[3] : 0.5;
             L[i] = {0, 0, 0};
             if (aov_out) write_miss_aov(aov_out + kAovFloats * (begin + i));
             Ray r;
-            if (!camera.generate(f[0], f[1], lu, lv, r)) continue;  // outside a fisheye's circle
-            r.time = samples.stride >= 5 ? f[4] : 0.0f;
+            if (!camera_ray(camera, samples, begin + i, r)) continue;  // outside a fisheye's circle
             wk.rays.push() = r;
             PathState& ps = wk.state.push();
             ps = {{1, 1, 1}, (uint32_t)i, 0.0, {}};
@@ -228,8 +225,8 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                 Vec3 origin = s.p + s.ng * eps;
                 uint32_t point = (uint32_t)wk.points.size;
                 const size_t g = begin + st.sample;
-                const uint32_t pixel = samples.ids ? samples.ids[2 * g] : (uint32_t)g;
-                const uint32_t index = samples.ids ? samples.ids[2 * g + 1] : 0;
+                uint32_t pixel, index;
+                sample_id(samples, g, pixel, index);
                 wk.points.push() = {origin, ns, -ray.d, tp, kd, s.material, st.sample};
                 // Lights behind the surface get no shadow ray.
                 for (uint32_t li = 0; li < lights; ++li) {
