@@ -71,7 +71,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
     static const std::vector<AreaLight> no_area_lights;
     const std::vector<AreaLight>& area = settings.area_lights ? *settings.area_lights : no_area_lights;
     const Background& sky = settings.background;
-    LightSampler lights(scene.lights, area, scene.materials, sky, scene.analytic_count() + scene.instance_count());
+    LightSampler lights(scene.lights, area, scene.materials, sky);
     const double spread = settings.texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;
     const CausticMap* caustics = settings.caustics.get();
     const double photon_r2 = caustics ? caustics->radius * caustics->radius : 0.0;

@@ -18,6 +18,7 @@
 #pragma once
 #include <algorithm>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "lights/area_light.h"
@@ -39,10 +40,9 @@ class LightSampler {
 public:
     enum Kind : int32_t { Point = 0, Area = 1, Sky = 2 };
 
-    // solids: how many SurfaceHit::solid values the scene has (for the hit-to-light map).
     LightSampler(const std::vector<PointLight>& points, const std::vector<AreaLight>& area,
-                 const std::vector<Material>& materials, const Background& sky, size_t solids)
-        : points_(points), area_(area), materials_(materials), sky_(sky), light_of_solid_(solids, -1) {
+                 const std::vector<Material>& materials, const Background& sky)
+        : points_(points), area_(area), materials_(materials), sky_(sky) {
         std::vector<double> w;
         for (size_t i = 0; i < points.size(); ++i) {
             entries_.push_back({Point, (int32_t)i});
@@ -66,14 +66,14 @@ public:
             double p = total > 0 ? w[i] / total : 0.0;
             entries_[i].p = p;
             cdf_.push_back((cdf_.empty() ? 0.0 : cdf_.back()) + p);
-            if (entries_[i].kind == Area) {
-                int32_t s = area[entries_[i].index].solid;
-                if (s >= 0 && (size_t)s < light_of_solid_.size() && light_of_solid_[s] < 0)
-                    light_of_solid_[s] = (int32_t)i;
-            }
+            if (entries_[i].kind == Area && area[entries_[i].index].solid >= 0)
+                light_of_solid_.push_back({area[entries_[i].index].solid, (int32_t)i});
             if (entries_[i].kind == Sky) sky_p_ = p;
         }
         if (!cdf_.empty()) cdf_.back() = 1.0;
+        // Sorted by solid, the first of a solid's lights first (a box's faces share one).
+        std::stable_sort(light_of_solid_.begin(), light_of_solid_.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
     }
 
     bool empty() const { return cdf_.empty() || cdf_.back() <= 0; }
@@ -121,9 +121,10 @@ public:
     // The density (solid angle, pick included) with which sample() from p reaches the point
     // y (normal n_y) of the emissive primitive `solid`; 0 for emitters it never samples.
     double emitter_pdf(int32_t solid, const Vec3& p, const Vec3& y, const Vec3& n_y) const {
-        if (solid < 0 || (size_t)solid >= light_of_solid_.size()) return 0;
-        int32_t i = light_of_solid_[solid];
-        if (i < 0) return 0;
+        auto it = std::lower_bound(light_of_solid_.begin(), light_of_solid_.end(), solid,
+                                   [](const auto& a, int32_t s) { return a.first < s; });
+        if (it == light_of_solid_.end() || it->first != solid) return 0;
+        int32_t i = it->second;
         // A box's six faces are six lights picked by area: p_face / area_face is the same
         // for all of them, so the first face's pick and area serve for any face.
         return entries_[i].p * area_light_pdf(area_[entries_[i].index], p, y, n_y);
@@ -144,7 +145,7 @@ private:
     const Background& sky_;
     std::vector<Entry> entries_;
     std::vector<double> cdf_;
-    std::vector<int32_t> light_of_solid_;  // SurfaceHit::solid -> index in entries_, or -1
+    std::vector<std::pair<int32_t, int32_t>> light_of_solid_;  // (SurfaceHit::solid, index in entries_)
     double sky_p_ = 0;
 };
 
