@@ -33,6 +33,7 @@ DEFAULT_MAX_DEPTH = {"whitted": 5, "path": 16, "photon": 16}
 DEFAULT_TONEMAP = {"whitted": "clamp", "path": "srgb", "photon": "srgb"}   # the classic look; a physical render's
 DEFAULT_PHOTONS = 200_000    # photon mapping: photons emitted for the caustic map
 DEFAULT_PHOTON_K = 50        # ... and the nearest photons a caustic estimate takes
+MAX_PHOTONS = 100_000_000
 DEFAULT_MIN_SPP = 16         # adaptive sampling: samples every pixel takes before it may stop
 # Samples handed to the core per call. Big enough that a call's fixed costs vanish (a call
 # is 0.1-0.3 s of tracing), small enough that the per-batch buffers (two sets of about 40
@@ -130,6 +131,10 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
 
     integrator = pick("integrator", "whitted")
     spp = pick("spp", 1)
+    photons = pick("photons", DEFAULT_PHOTONS)
+    if photons > MAX_PHOTONS:   # each stored photon is 72 bytes, and each is traced
+        raise SceneError(f"gr.render: photons: at most {MAX_PHOTONS} expected, got {photons}",
+                         job.where.path, job.where.line)
     lens = dict(o.get("lens", {}))
     lens.update(s.lens or {})
     return Resolved(width=s.width or job.width, height=s.height or job.height, spp=spp,
@@ -139,7 +144,7 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
                     min_spp=min(spp, pick("min_spp", DEFAULT_MIN_SPP)),
                     noise_threshold=pick("noise_threshold", 0.0),
                     tonemap=pick("tonemap", DEFAULT_TONEMAP[integrator]), exposure=pick("exposure", 0.0),
-                    integrator=integrator, photons=pick("photons", DEFAULT_PHOTONS),
+                    integrator=integrator, photons=photons,
                     photon_k=pick("photon_k", DEFAULT_PHOTON_K))
 
 

@@ -218,6 +218,7 @@ BAD = ('root = gr.node("root")\ns = gr.nh_sphere("s", {0, 0, -5}, 1)\nroot:add_c
 @pytest.mark.parametrize("opts, message", [
     ("{integrator = 'photon', photons = 0}", "options.photons: number >= 1 expected, got 0"),
     ("{integrator = 'photon', photons = 2.5}", "options.photons: whole number expected, got 2.5"),
+    ("{integrator = 'photon', photons = 1e9}", "photons: at most 100000000 expected, got 1000000000"),
     ("{integrator = 'photon', photon_k = 'a'}", "options.photon_k: number expected, got"),
     ("{integrator = 'photon', photon_k = 0}", "options.photon_k: number >= 1 expected, got 0"),
     ("{integrator = 'photon', photon_kk = 10}", "unknown field 'photon_kk' (did you mean 'photon_k'?)"),
