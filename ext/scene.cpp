@@ -272,9 +272,9 @@ SurfaceHit Scene::surface(const Ray& r, const Hit& h, bool all_params) const {
             s.material = prim.material;
             s.ng = normalize(h.ng);
             s.ns = s.ng;
-            s.p_obj = f.object_from_world.point(s.p);
             const Material* m = (size_t)prim.material < materials.size() ? &materials[prim.material] : nullptr;
             if (all_params || (m && (m->texture >= 0 || m->bump >= 0))) {
+                s.p_obj = f.object_from_world.point(s.p);
                 Vec3 n_obj = f.world_from_object.transposed_vector(s.ng);
                 surface_params(prim.kind, analytic_.params_of(prim), s.p_obj, n_obj, s.u, s.v, s.dpdu, s.dpdv);
                 s.dpdu = f.world_from_object.vector(s.dpdu);

@@ -115,10 +115,12 @@ public:
         Vec3 wi;
         switch (k) {
             case Diffuse: {
-                double r = std::sqrt(u1), phi = 2.0 * M_PI * u2;
+                double r = std::sqrt(u1);
+                float sp, cp;
+                sincosf(2.0f * (float)M_PI * (float)u2, &sp, &cp);  // float is plenty for a direction
                 Vec3 t1, t2;
                 orthonormal_basis(n_, t1, t2);
-                wi = t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi)) + n_ * std::sqrt(std::max(0.0, 1.0 - u1));
+                wi = t1 * (r * cp) + t2 * (r * sp) + n_ * std::sqrt(std::max(0.0, 1.0 - u1));
                 break;
             }
             case Phong: {
