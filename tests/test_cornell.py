@@ -2,9 +2,9 @@
 
 (a) The geometry: the scene is flattened as rt renders it, and every shape's world corners,
     its facing (the rectangles' normals, the boxes' handedness), material and the camera are
-    compared with what Mitsuba itself reported: tests/data/cornell_box.json, a copy of
-    ../shared/reference-scenes/cornell_box.json (written by `cornell.py dump` from
-    mi.cornell_box() in Mitsuba 3.9.1). Nothing expected here comes from rt.
+    compared with what Mitsuba itself reported: ../shared/reference-scenes/cornell_box.json
+    (the team's shared data beside the checkout, as CI has it; written by `cornell.py dump`
+    from mi.cornell_box() in Mitsuba 3.9.1). Nothing expected here comes from rt.
 (b) A small render of it with the path tracer against a stored high-spp reference
     (tests/refs/cornell_64x64_4096spp.png; how and why it is trusted: tests/refs/README.md).
 """
@@ -20,7 +20,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = ROOT / "scenes" / "cornell.lua"
-MITSUBA = json.loads((Path(__file__).resolve().parent / "data" / "cornell_box.json").read_text())
+MITSUBA_JSON = ROOT.parent / "shared" / "reference-scenes" / "cornell_box.json"
+MITSUBA = json.loads(MITSUBA_JSON.read_text()) if MITSUBA_JSON.exists() else None
+needs_mitsuba_dump = pytest.mark.skipif(MITSUBA is None, reason=f"{MITSUBA_JSON} (the shared data) is not beside the checkout")
 REFS = Path(__file__).resolve().parent / "refs"
 
 # gr's canonical shapes (docs/gr-api.md): the rectangle x, z in [-1, 1] at y = 0, normal +y,
@@ -70,6 +72,7 @@ def match_shapes(job):
     return found
 
 
+@needs_mitsuba_dump
 def test_every_shape_has_mitsubas_world_corners(job):
     found = match_shapes(job)
     assert len(job.flat.shape_kinds) == len(MITSUBA["shapes"]) == 8
@@ -77,6 +80,7 @@ def test_every_shape_has_mitsubas_world_corners(job):
     assert not job.flat.mesh_groups and not job.flat.csg_groups
 
 
+@needs_mitsuba_dump
 def test_rectangles_face_the_way_mitsubas_do(job):
     """The normal decides which side a one-sided emitter lights and which side a wall faces."""
     for name, i in match_shapes(job).items():
@@ -91,6 +95,7 @@ def test_rectangles_face_the_way_mitsubas_do(job):
             assert np.linalg.det(m[:, :3]) > 0, name
 
 
+@needs_mitsuba_dump
 def test_materials_and_the_emitter(job):
     mats = job.flat.materials
     for name, i in match_shapes(job).items():
@@ -102,6 +107,7 @@ def test_materials_and_the_emitter(job):
         assert tuple(mat.ks) == (0, 0, 0) and tuple(mat.reflect) == (0, 0, 0) and tuple(mat.transmit) == (0, 0, 0)
 
 
+@needs_mitsuba_dump
 def test_camera_and_options(job):
     cam = MITSUBA["camera"]
     look = cam["equivalent_look_at"]
