@@ -5,6 +5,7 @@
 // with the others of its bounce; its contribution counts if nothing blocks it.
 #include "integrators/path.h"
 
+#include <cmath>
 #include <vector>
 
 #include "lights/light_sampler.h"
@@ -208,6 +209,10 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
             std::swap(wk.rays, wk.next_rays);
             std::swap(wk.state, wk.next_state);
         }
+        // A sample that went non-finite (a degenerate surface record, say) would spoil its
+        // pixel for good: it counts as black instead, as in pbrt.
+        for (size_t i = 0; i < n; ++i)
+            if (!std::isfinite(L[i].x + L[i].y + L[i].z)) L[i] = {0, 0, 0};
         store_radiance(L, n, radiance_out + 3 * begin);
     });
     return total_counts(workers);
