@@ -25,7 +25,7 @@ struct PathSettings {
     // what emits, 2 adds direct light, 3 one bounce of indirect light, and so on.
     int max_depth = 16;
     // Russian roulette from paths of this many segments on (Mitsuba starts at 5; from 3 a
-    // Cornell box traces a fifth fewer rays a sample for an eighth more noise: unbiased either way).
+    // Cornell box traces a fifth fewer rays a sample for about 8% more RMSE: unbiased either way).
     int rr_depth = 3;
     int threads = 0;                // 0: every core
     bool texture_filtering = true;
