@@ -132,6 +132,18 @@ std::shared_ptr<const std::vector<AreaLight>> area_lights_of(py::dict options, c
     return lights->empty() ? nullptr : lights;
 }
 
+// The options both integrators read, into either's settings (the fields have the same
+// names): the depth limit, threads, texture filtering, sampler and seed, the area lights.
+template <class Settings>
+void read_trace_options(py::dict options, const Scene& scene, Settings& st) {
+    st.max_depth = options["max_depth"].cast<int>();
+    st.threads = options["threads"].cast<int>();
+    if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
+    if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
+    if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
+    st.area_lights = area_lights_of(options, scene);
+}
+
 // The lat-long image of options["environment"], if any; `keep` holds the array while
 // the core reads it.
 Environment environment_of(py::dict options, Array<float>& keep) {
@@ -398,10 +410,9 @@ PYBIND11_MODULE(_core, mod) {
                  ps.max_depth = max_depth;
                  ps.seed = seed;
                  ps.threads = threads;
-                 static const std::vector<AreaLight> none;
                  py::gil_scoped_release nogil;
                  scene.commit();
-                 return CausticPhotons{trace_caustic_photons(scene, lights.lights ? *lights.lights : none, ps)};
+                 return CausticPhotons{trace_caustic_photons(scene, lights_or_none(lights.lights), ps)};
              }),
              py::arg("scene"), py::arg("area_lights"), py::arg("photons"), py::arg("max_depth"), py::arg("seed") = 0,
              py::arg("threads") = 0)
@@ -717,12 +728,7 @@ PYBIND11_MODULE(_core, mod) {
             st.background_top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
             st.background_bottom =
                 vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
-            st.max_depth = options["max_depth"].cast<int>();
-            st.threads = options["threads"].cast<int>();
-            if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
-            if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
-            if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
-            st.area_lights = area_lights_of(options, scene);
+            read_trace_options(options, scene, st);
             Array<float> env;  // kept alive for the whole trace
             st.environment = environment_of(options, env);
             RenderBuffers b(film, out_obj, ids_obj, aov_obj);
@@ -810,13 +816,8 @@ PYBIND11_MODULE(_core, mod) {
             st.background.top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
             st.background.bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
             st.background.up = cam.up;
-            st.max_depth = options["max_depth"].cast<int>();
+            read_trace_options(options, scene, st);
             if (options.contains("rr_depth")) st.rr_depth = options["rr_depth"].cast<int>();
-            st.threads = options["threads"].cast<int>();
-            if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
-            if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
-            if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
-            st.area_lights = area_lights_of(options, scene);
             Array<float> env;
             st.background.environment = environment_of(options, env);
             std::shared_ptr<EnvironmentSampler> env_sampler;  // held for the trace

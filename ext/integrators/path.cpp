@@ -69,8 +69,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
     std::vector<Worker> workers(threads);
     size_t chunks = (count + kChunk - 1) / kChunk;
     RTCScene rtc = scene.handle();
-    static const std::vector<AreaLight> no_area_lights;
-    const std::vector<AreaLight>& area = settings.area_lights ? *settings.area_lights : no_area_lights;
+    const std::vector<AreaLight>& area = lights_or_none(settings.area_lights);
     const Background& sky = settings.background;
     LightSampler lights(scene.lights, area, scene.materials, sky);
     const double spread = settings.texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;

@@ -155,8 +155,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
         light_rays += l.radius > 0 ? (size_t)l.samples : 1;
     }
     // Area lights (emissive primitives) follow the point lights in the same numbering.
-    static const std::vector<AreaLight> no_area_lights;
-    const std::vector<AreaLight>& area = settings.area_lights ? *settings.area_lights : no_area_lights;
+    const std::vector<AreaLight>& area = lights_or_none(settings.area_lights);
     for (const AreaLight& a : area) {
         first_ray.push_back((uint32_t)light_rays);
         light_rays += (size_t)scene.materials[a.material].light_samples;

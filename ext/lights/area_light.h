@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "lights/sphere_light.h"
@@ -179,6 +180,12 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
     Vec3 y, n;
     double area;
     return sample_area_point(a, u1, u2, y, n, area) && toward_point(p, y, n, area, out);
+}
+
+// The lights a render was given, or an empty list for none (settings hold null then).
+inline const std::vector<AreaLight>& lights_or_none(const std::shared_ptr<const std::vector<AreaLight>>& lights) {
+    static const std::vector<AreaLight> none;
+    return lights ? *lights : none;
 }
 
 // The emitter's world surface area (an ellipsoid's is approximated by the sphere of the

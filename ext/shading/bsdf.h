@@ -30,7 +30,6 @@
 
 namespace rt {
 
-inline double luminance(const Vec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
 inline double mean(const Vec3& c) { return (c.x + c.y + c.z) / 3.0; }
 
 struct BsdfSample {
@@ -77,7 +76,6 @@ public:
             if (p_[k] > 0 && !delta_lobe(k)) return true;
         return false;
     }
-    double lobe_probability(int k) const { return p_[k]; }
 
     // f |cos theta_i| of the continuous lobes for direction wi, and the density with which
     // sample() produces wi through them.
