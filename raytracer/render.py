@@ -302,7 +302,7 @@ def area_light_meshes(flat) -> list:
     return out
 
 
-def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler, scene=None) -> dict:
+def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler, scene: "_core.Scene") -> dict:
     """The options dict the core's render call takes. What is built once a render (the
     area lights; under 'path' and 'photon' the environment's importance sampling; under
     'photon' the caustic photon map of `scene`) is built here, not for every batch."""
@@ -320,8 +320,6 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
     else:
         options["background_top"], options["background_bottom"] = r.background
     if r.integrator == "photon":
-        if scene is None:
-            raise ValueError("the photon integrator's options need the core scene")
         options["caustics"] = _core.CausticPhotons(scene, options["area_lights"], r.photons, r.max_depth,
                                                    sampler.seed, threads)
         options["photon_k"] = r.photon_k
