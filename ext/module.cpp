@@ -902,6 +902,22 @@ PYBIND11_MODULE(_core, mod) {
         "sampling/sampler.h's u(seed, pixel, sample, dim): 0 stratified's uniforms, 1 Owen-scrambled Sobol");
 
     mod.def(
+        "sobol_block_values",
+        [](uint32_t seed, const Array<uint32_t>& pixels, const Array<uint32_t>& samples, uint32_t group) {
+            if (pixels.size() != samples.size()) throw py::value_error("pixels and samples differ in length");
+            const size_t n = (size_t)pixels.size();
+            Array<float> u({(size_t)4, n});
+            float* out = u.mutable_data();
+            for (size_t b = 0; b < n; b += kSobolBlock)
+                sobol_group_block(seed, pixels.data() + b, samples.data() + b, std::min(kSobolBlock, n - b), group,
+                                  out + b, n);
+            return u;
+        },
+        py::arg("seed"), py::arg("pixels"), py::arg("samples"), py::arg("group"),
+        "Dimensions 4 group .. 4 group + 3 as the path tracer draws them, a block of samples at once "
+        "(sobol_group_block): shape (4, N), for tests against sample_values");
+
+    mod.def(
         "camera_samples",
         [](int kind, uint32_t seed, int width, uint32_t spp, const Array<uint32_t>& pixels, uint32_t first,
            uint32_t per_pixel, py::object film_obj, py::object ids_obj, int threads, int dims) {

@@ -18,15 +18,17 @@ namespace {
 
 constexpr size_t kChunk = 256;
 
+// Laid out to pack (120 bytes): a continued path writes one a bounce.
 struct PathState {
     Vec3 throughput;
-    uint32_t sample;      // index within the chunk
-    double cone_width;    // ray cone width at the ray's origin, for texture filtering
-    MediumStack media;
     Vec3 prev_p;          // the vertex the ray left, and the BSDF density of its direction:
     double prev_pdf;      // what an emitter it hits weighs light sampling against
-    bool prev_delta;      // the direction came from a mirror or smooth glass: no light sample could
+    double cone_width;    // ray cone width at the ray's origin, for texture filtering
     double eta_scale;     // undoes refraction's radiance scaling for the roulette
+    MediumStack media;
+    uint32_t sample;      // index within the chunk
+    uint32_t hash;        // sample_hash of (seed, pixel, sample index): the hashed vertices' values
+    bool prev_delta;      // the direction came from a mirror or smooth glass: no light sample could
 };
 
 struct ShadowQuery {
@@ -42,7 +44,37 @@ struct alignas(64) Worker {
     std::vector<char> blocked;
     std::vector<uint32_t> nearest;   // photons of a caustic estimate
     RayCounts counts;
+    // The sampler values of a bounce's vertices, u[value][ray]: light u1, u2, pick,
+    // roulette, BSDF u1, u2, lobe (and one unused), drawn by draw_vertex_values.
+    float u[kPathDimsPerVertex][kChunk];
 };
+
+// The sampler values of the m vertices the bounce at `depth` shades, for all of them at
+// once, in loops over the rays that the compiler vectorises: a value a vertex at a time
+// cost the path tracer a sixth of its time. With the Sobol sampler the first vertex draws
+// Sobol values (sobol_group_block); the others hash their sample's hash with each
+// dimension's key (random_value_of), as the stratified sampler does at every vertex.
+void draw_vertex_values(Worker& wk, size_t m, int depth, const SampleBatch& samples, size_t begin,
+                        const PathSettings& settings) {
+    const uint32_t dim = kPathDimBase + kPathDimsPerVertex * (uint32_t)depth;
+    if (depth == 0 && settings.sampler == SamplerKind::Sobol) {
+        for (size_t b = 0; b < m; b += kSobolBlock) {
+            uint32_t pixel[kSobolBlock], index[kSobolBlock];
+            size_t c = std::min(kSobolBlock, m - b);
+            for (size_t k = 0; k < c; ++k) sample_id(samples, begin + wk.state[b + k].sample, pixel[k], index[k]);
+            for (uint32_t g = 0; g < 2; ++g)
+                sobol_group_block(settings.seed, pixel, index, c, dim / 4 + g, &wk.u[4 * g][b], kChunk);
+        }
+        return;
+    }
+    uint32_t hash[kChunk];
+    for (size_t i = 0; i < m; ++i) hash[i] = wk.state[i].hash;
+    for (uint32_t k = 0; k < kPathDimsPerVertex; ++k) {
+        const uint32_t key = dim_key(dim + k);
+        float* u = wk.u[k];
+        for (size_t i = 0; i < m; ++i) u[i] = to_unit(mix32(hash[i] ^ key));
+    }
+}
 
 // The caustic radiance toward wo at x: sum of f Phi over the k nearest photons / (pi r^2).
 Vec3 caustic_estimate(const CausticMap& c, const Bsdf& bsdf, const Vec3& x, const Vec3& ns, int k, double max_r2,
@@ -87,8 +119,11 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
             if (aov_out) write_miss_aov(aov_out + kAovFloats * (begin + i));
             Ray r;
             if (!camera_ray(camera, samples, begin + i, r)) continue;  // outside a fisheye's circle
+            uint32_t pixel, index;
+            sample_id(samples, begin + i, pixel, index);
             wk.rays.push() = r;
-            wk.state.push() = {{1, 1, 1}, (uint32_t)i, 0.0, {}, r.o, 0.0, true, 1.0};
+            wk.state.push() = {{1, 1, 1}, r.o, 0.0, 0.0, 1.0, {}, (uint32_t)i,
+                               sample_hash(settings.seed, pixel, index), true};
         }
         wk.counts.primary += wk.rays.size;
         for (int depth = 0; wk.rays.size > 0; ++depth) {
@@ -102,7 +137,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
             wk.shadow.reset(m);
             // This bounce's hits are path vertex depth + 1 (counting segments from the camera).
             const bool last = depth + 1 >= settings.max_depth;
-            const uint32_t dim = kPathDimBase + kPathDimsPerVertex * (uint32_t)depth;
+            if (!last) draw_vertex_values(wk, m, depth, samples, begin, settings);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = wk.rays[i];
                 const PathState& st = wk.state[i];
@@ -133,16 +168,18 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
 
                 // The media on either side, for a dielectric (as in the Whitted integrator).
                 double eta_i = 1.0, eta_t = 1.0;
-                MediumStack after = mat.transparent() ? cross_interface(scene, st.media, s, mat, eta_i, eta_t) : st.media;
+                // (Built only at a transparent surface: copying a stack for every vertex,
+                // and again into the next state, was a twentieth of the render.)
+                const bool crossing = mat.transparent();
+                MediumStack after;
+                if (crossing) after = cross_interface(scene, st.media, s, mat, eta_i, eta_t);
                 const Vec3 wo = -ray.d;
                 Bsdf bsdf(mat, kd, ns, s.ng, wo, eta_i, eta_t, true);
-                const size_t g = begin + st.sample;
-                uint32_t pixel, index;
-                sample_id(samples, g, pixel, index);
                 float ul[4], ub[4];  // light u1, u2, pick, roulette; BSDF u1, u2, lobe
-                const SamplerKind kind = depth < (int)kPathSobolVertices ? settings.sampler : SamplerKind::Stratified;
-                sample_quad(kind, settings.seed, pixel, index, dim, ul);
-                sample_quad(kind, settings.seed, pixel, index, dim + 4, ub);
+                for (uint32_t k = 0; k < 4; ++k) {
+                    ul[k] = wk.u[k][i];
+                    ub[k] = wk.u[4 + k][i];
+                }
                 const double eps = surface_epsilon(s.p, h.t);
 
                 // Next-event estimation: one light, weighed against the BSDF's own sampling.
@@ -193,9 +230,18 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                 }
                 if (!(max_component(next) > 0)) continue;
                 Vec3 o = s.p + s.ng * (bs.transmitted ? -eps : eps);
-                wk.next_rays.push() = {o, bs.wi, INFINITY, ray.time};
-                wk.next_state.push() = {next, st.sample, cone, bs.transmitted ? after : st.media,
-                                        s.p, bs.pdf, bs.delta, eta_scale};
+                Ray& nr = wk.next_rays.push();
+                nr.o = o, nr.d = bs.wi, nr.tmax = INFINITY, nr.time = ray.time;
+                PathState& nx = wk.next_state.push();   // field by field: no temporary to copy
+                nx.throughput = next;
+                nx.prev_p = s.p;
+                nx.prev_pdf = bs.pdf;
+                nx.cone_width = cone;
+                nx.eta_scale = eta_scale;
+                nx.media = crossing && bs.transmitted ? after : st.media;
+                nx.sample = st.sample;
+                nx.hash = st.hash;
+                nx.prev_delta = bs.delta;
             }
             size_t ns = wk.shadow_rays.size;
             if (ns) {

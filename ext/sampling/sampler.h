@@ -7,6 +7,7 @@
 // integrators (spherical lights' shadow rays, later glossy lobes), which call sample_value
 // or sample_pair with their own dimension numbers.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 
 namespace rt {
@@ -14,7 +15,7 @@ namespace rt {
 enum class SamplerKind : int { Stratified = 0, Sobol = 1 };
 
 // Chris Wellons' "lowbias32" integer hash: full avalanche, cheap.
-inline uint32_t mix32(uint32_t x) {
+constexpr uint32_t mix32(uint32_t x) {
     x ^= x >> 16;
     x *= 0x7feb352du;
     x ^= x >> 15;
@@ -122,9 +123,26 @@ inline uint32_t reversed_sobol(uint32_t reversed_index, int dim) {
 // 24 random bits to a float in [0, 1): exact in float, never 1.
 inline float to_unit(uint32_t x) { return (float)(x >> 8) * (1.0f / 16777216.0f); }
 
+// Each dimension's key, mix32(dim * 0x85ebca6bu + 1u), tabulated for the first kDimKeys
+// dimensions (the path tracer draws eight a vertex): a value then costs one hash.
+constexpr uint32_t kDimKeys = 512;
+struct DimKeys {
+    uint32_t k[kDimKeys];
+    constexpr DimKeys() : k() {
+        for (uint32_t d = 0; d < kDimKeys; ++d) k[d] = mix32(d * 0x85ebca6bu + 1u);
+    }
+};
+inline constexpr DimKeys kDimKeyTable{};
+inline uint32_t dim_key(uint32_t dim) { return dim < kDimKeys ? kDimKeyTable.k[dim] : mix32(dim * 0x85ebca6bu + 1u); }
+
+// The hash of (seed, pixel, sample) every independent value of that sample starts from:
+// a path keeps it, so its further values cost one hash each.
+inline uint32_t sample_hash(uint32_t seed, uint32_t pixel, uint32_t sample) { return hash3(seed, pixel, sample); }
+
 // Independent uniform: the stratified sampler's jitter and all its dimensions past film.
+inline float random_value_of(uint32_t sample_hash, uint32_t dim) { return to_unit(mix32(sample_hash ^ dim_key(dim))); }
 inline float random_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
-    return to_unit(mix32(hash3(seed, pixel, sample) ^ mix32(dim * 0x85ebca6bu + 1u)));
+    return random_value_of(sample_hash(seed, pixel, sample), dim);
 }
 
 // Owen-scrambled Sobol, padded in groups of four dimensions: dimensions 4g..4g+3 share
@@ -142,6 +160,23 @@ struct SobolGroup {
         return to_unit(reverse_bits(r));
     }
 };
+
+// Dimensions 4 group .. 4 group + 3 of n <= kSobolBlock samples at once (sample k is
+// index[k] of pixel[k]), value d of sample k into u[d * stride + k]: sobol_value's values
+// bit for bit, in loops over the samples that the compiler vectorises (the table lookups
+// become gathers), which is several times faster than a SobolGroup a sample. The path
+// tracer draws its first vertex's values so, a chunk at a time.
+constexpr size_t kSobolBlock = 64;
+inline void sobol_group_block(uint32_t seed, const uint32_t* pixel, const uint32_t* index, size_t n, uint32_t group,
+                              float* u, size_t stride) {
+    const SobolTables& t = sobol_tables();
+    uint32_t gs[kSobolBlock], r[kSobolBlock];
+    for (size_t k = 0; k < n; ++k) gs[k] = hash3(seed, pixel[k], group);
+    for (size_t k = 0; k < n; ++k) r[k] = laine_karras(reverse_bits(index[k]), gs[k]);
+    for (uint32_t d = 0; d < 4; ++d)
+        for (size_t k = 0; k < n; ++k)
+            u[d * stride + k] = to_unit(reverse_bits(laine_karras(reversed_sobol(t, r[k], (int)d), mix32(gs[k] ^ d))));
+}
 
 inline float sobol_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
     return SobolGroup(seed, pixel, sample, dim >> 2).value(dim & 3);
@@ -164,22 +199,6 @@ inline void sample_pair(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_
     }
     u1 = sample_value(kind, seed, pixel, sample, dim);
     u2 = sample_value(kind, seed, pixel, sample, dim + 1);
-}
-
-// Dimensions dim .. dim + 3 (dim a multiple of 4): the values of four sample_value calls,
-// with a Sobol group's hashing done once (the path tracer draws a vertex's values so).
-inline void sample_quad(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim, float u[4]) {
-    if (kind == SamplerKind::Sobol && !(dim & 3)) {
-        SobolGroup g(seed, pixel, sample, dim >> 2);
-        for (uint32_t k = 0; k < 4; ++k) u[k] = g.value(k);
-        return;
-    }
-    if (kind == SamplerKind::Stratified) {  // random_value's hashing of (seed, pixel, sample) done once
-        uint32_t h = hash3(seed, pixel, sample);
-        for (uint32_t k = 0; k < 4; ++k) u[k] = to_unit(mix32(h ^ mix32((dim + k) * 0x85ebca6bu + 1u)));
-        return;
-    }
-    for (uint32_t k = 0; k < 4; ++k) u[k] = sample_value(kind, seed, pixel, sample, dim + k);
 }
 
 }  // namespace rt
