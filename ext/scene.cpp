@@ -264,16 +264,17 @@ SurfaceHit Scene::surface(const Ray& r, const Hit& h, bool all_params) const {
     } else {
         const AnalyticPrim& prim = analytic_.prims[h.prim_id];
         s.solid = (int32_t)h.prim_id;
-        // Where the primitive is at the ray's time, as its intersection callback saw it.
-        PrimFrame f = frame_at(analytic_, prim, r.time);
+        // Where the primitive is at the ray's time, as its intersection callback saw it
+        // (made only where it is used: an untextured hit, the common one, needs no frame).
         if (prim.kind == ShapeKind::Csg) {
-            csg_surface(prim, f, h, s);
+            csg_surface(prim, frame_at(analytic_, prim, r.time), h, s);
         } else {
             s.material = prim.material;
             s.ng = normalize(h.ng);
             s.ns = s.ng;
             const Material* m = (size_t)prim.material < materials.size() ? &materials[prim.material] : nullptr;
             if (all_params || (m && (m->texture >= 0 || m->bump >= 0))) {
+                PrimFrame f = frame_at(analytic_, prim, r.time);
                 s.p_obj = f.object_from_world.point(s.p);
                 Vec3 n_obj = f.world_from_object.transposed_vector(s.ng);
                 surface_params(prim.kind, analytic_.params_of(prim), s.p_obj, n_obj, s.u, s.v, s.dpdu, s.dpdv);

@@ -184,13 +184,12 @@ void bounds_fn(const RTCBoundsFunctionArguments* args) {
     args->bounds_o->upper_z = (float)(b.hi.z + pad);
 }
 
-// Ray of lane i of an N-wide Embree ray block, moved into the primitive's object frame
-// (a moving primitive's at the ray's time).
-inline void object_ray(const Affine& object_from_world, RTCRayN* ray, unsigned N, unsigned i, Vec3& o, Vec3& d) {
-    Vec3 ow(RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i));
-    Vec3 dw(RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i));
-    o = object_from_world.point(ow);
-    d = object_from_world.vector(dw);
+// The world origin and direction of lane i of an N-wide Embree ray block.
+inline Vec3 world_origin(RTCRayN* ray, unsigned N, unsigned i) {
+    return {RTCRayN_org_x(ray, N, i), RTCRayN_org_y(ray, N, i), RTCRayN_org_z(ray, N, i)};
+}
+inline Vec3 world_direction(RTCRayN* ray, unsigned N, unsigned i) {
+    return {RTCRayN_dir_x(ray, N, i), RTCRayN_dir_y(ray, N, i), RTCRayN_dir_z(ray, N, i)};
 }
 
 // A CSG hit's part rides in the hit's u and v (unused by analytic shapes) as exact
@@ -200,16 +199,58 @@ inline float as_float(uint32_t x) { return (float)x; }
 // Calls lane(i, object_from_world) for each active lane i: a static primitive's stored
 // inverse, a moving one's made for the lane's ray time (the static case, nearly every
 // call, does no per-lane matrix work).
+// The active lanes are gathered into a bit mask first and visited by their set bits: of an
+// incoherent packet's 16 lanes only a few reach a given primitive, and a branch a lane on
+// which of them do was mispredicted often.
 template <class Lane>
 inline void for_active_lanes(const AnalyticSet& set, const AnalyticPrim& p, const int* valid, unsigned N,
                              RTCRayN* ray, Lane&& lane) {
-    if (p.motion < 0) {
-        for (unsigned i = 0; i < N; ++i)
-            if (valid[i] == -1) lane(i, p.object_from_world);
-        return;
+    uint32_t active = 0;   // N is at most 16
+    for (unsigned i = 0; i < N; ++i) active |= (uint32_t)(valid[i] == -1) << i;
+    for (; active; active &= active - 1) {
+        unsigned i = (unsigned)__builtin_ctz(active);
+        if (p.motion < 0) lane(i, p.object_from_world);
+        else lane(i, set.motions[p.motion].at(RTCRayN_time(ray, N, i)).inverse());
     }
-    for (unsigned i = 0; i < N; ++i)
-        if (valid[i] == -1) lane(i, set.motions[p.motion].at(RTCRayN_time(ray, N, i)).inverse());
+}
+
+// Calls fn(test) with the primitive's shape test on a world ray,
+//     test(object_from_world, o, d, tmin, tmax, t, n_world, sub),
+// n_world its world normal, not normalised (Scene::surface normalises the normal of the
+// hit that wins, and most candidates lose to a nearer one). The common simple kinds'
+// tests are chosen once a callback and inlined into its loop over the lanes, instead of a
+// call and a switch a lane; rectangles and discs solve on the world ray directly.
+template <class Fn>
+inline void with_shape_test(const AnalyticSet& set, const AnalyticPrim& p, Fn&& fn) {
+    // The general way: the ray into the object frame, the normal back out.
+    auto in_object = [](auto shape) {
+        return [shape](const Affine& inv, const Vec3& ow, const Vec3& dw, double t0, double t1, double& t, Vec3& nw,
+                       SubHit& sub) {
+            Vec3 n;
+            if (!shape(inv.point(ow), inv.vector(dw), t0, t1, t, n, sub)) return false;
+            nw = inv.transposed_vector(n);
+            return true;
+        };
+    };
+    switch (p.kind) {
+        case ShapeKind::Rectangle:
+            return fn([](const Affine& inv, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& nw,
+                         SubHit&) { return intersect_flat_world(inv, o, d, t0, t1, t, nw, rectangle_inside); });
+        case ShapeKind::Disc:
+            return fn([](const Affine& inv, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& nw,
+                         SubHit&) { return intersect_flat_world(inv, o, d, t0, t1, t, nw, disc_inside); });
+        case ShapeKind::Box:
+            return fn(in_object([](const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n, SubHit&) {
+                return intersect_unit_box(o, d, t0, t1, t, n);
+            }));
+        case ShapeKind::Sphere:
+            return fn(in_object([](const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n, SubHit&) {
+                return intersect_unit_sphere(o, d, t0, t1, t, n);
+            }));
+        default:
+            return fn(in_object([&](const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n,
+                                    SubHit& sub) { return intersect_prim(set, p, o, d, t0, t1, t, n, sub); }));
+    }
 }
 
 void intersect_fn(const RTCIntersectFunctionNArguments* args) {
@@ -218,13 +259,14 @@ void intersect_fn(const RTCIntersectFunctionNArguments* args) {
     const unsigned N = args->N;
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
     RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+    with_shape_test(set, p, [&](auto test) {
     for_active_lanes(set, p, args->valid, N, ray, [&](unsigned i, const Affine& inv) {
-        Vec3 o, d, n;
-        object_ray(inv, ray, N, i, o, d);
         double t;
+        Vec3 nw;
         SubHit sub;
-        if (!intersect_prim(set, p, o, d, RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t, n, sub)) return;
-        Vec3 nw = world_normal(inv, n);
+        if (!test(inv, world_origin(ray, N, i), world_direction(ray, N, i), RTCRayN_tnear(ray, N, i),
+                  RTCRayN_tfar(ray, N, i), t, nw, sub))
+            return;
         RTCRayN_tfar(ray, N, i) = (float)t;
         RTCHitN_Ng_x(hit, N, i) = (float)nw.x;
         RTCHitN_Ng_y(hit, N, i) = (float)nw.y;
@@ -235,19 +277,22 @@ void intersect_fn(const RTCIntersectFunctionNArguments* args) {
         RTCHitN_geomID(hit, N, i) = args->geomID;
         RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
     });
+    });
 }
 
 void occluded_fn(const RTCOccludedFunctionNArguments* args) {
     auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
     const AnalyticPrim& p = set.prims[args->primID];
     const unsigned N = args->N;
+    with_shape_test(set, p, [&](auto test) {
     for_active_lanes(set, p, args->valid, N, args->ray, [&](unsigned i, const Affine& inv) {
-        Vec3 o, d, n;
-        object_ray(inv, args->ray, N, i, o, d);
         double t;
+        Vec3 nw;
         SubHit sub;
-        if (intersect_prim(set, p, o, d, RTCRayN_tnear(args->ray, N, i), RTCRayN_tfar(args->ray, N, i), t, n, sub))
+        if (test(inv, world_origin(args->ray, N, i), world_direction(args->ray, N, i), RTCRayN_tnear(args->ray, N, i),
+                 RTCRayN_tfar(args->ray, N, i), t, nw, sub))
             RTCRayN_tfar(args->ray, N, i) = -INFINITY;
+    });
     });
 }
 

@@ -81,11 +81,6 @@ inline PrimFrame frame_at(const AnalyticSet& set, const AnalyticPrim& prim, floa
     return {w, w.inverse()};
 }
 
-// World-space unit normal from an object-space normal (inverse transpose).
-inline Vec3 world_normal(const Affine& object_from_world, const Vec3& n_obj) {
-    return normalize(object_from_world.transposed_vector(n_obj));
-}
-
 // Creates the user geometry over `set` (which must outlive it) on `device`.
 RTCGeometry make_analytic_geometry(RTCDevice device, const AnalyticSet& set);
 

@@ -7,6 +7,8 @@
 namespace rt {
 
 // Slab test. On a hit, n_obj is the outward normal of the face the ray crosses at t_hit.
+// Written with selects rather than branches: which slab is entered last depends on the
+// ray, and mispredicted branches were most of this test's cost in a Cornell box.
 inline bool intersect_unit_box(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit,
                                Vec3& n_obj) {
     double t_enter = -INFINITY, t_exit = INFINITY;
@@ -20,20 +22,24 @@ inline bool intersect_unit_box(const Vec3& o, const Vec3& d, double tmin, double
         }
         double inv = 1.0 / da;
         double t0 = (0.0 - oa) * inv, t1 = (1.0 - oa) * inv;
-        // Entering through the low face when travelling +a, the high face otherwise.
-        double s0 = -1.0, s1 = 1.0;
-        if (t0 > t1) { std::swap(t0, t1); std::swap(s0, s1); }
-        if (t0 > t_enter) { t_enter = t0; axis_enter = a; sign_enter = s0; }
-        if (t1 < t_exit) { t_exit = t1; axis_exit = a; sign_exit = s1; }
+        // Travelling +a the ray enters through the low face (normal -a) and leaves through
+        // the high one (normal +a); travelling -a the other way round.
+        bool neg = inv < 0;
+        double tn = neg ? t1 : t0, tf = neg ? t0 : t1, sn = neg ? 1.0 : -1.0;
+        bool later = tn > t_enter, sooner = tf < t_exit;
+        t_enter = later ? tn : t_enter;
+        axis_enter = later ? a : axis_enter;
+        sign_enter = later ? sn : sign_enter;
+        t_exit = sooner ? tf : t_exit;
+        axis_exit = sooner ? a : axis_exit;
+        sign_exit = sooner ? -sn : sign_exit;
     }
     if (t_enter > t_exit) return false;
-    double t;
-    int axis;
-    double sign;
-    if (t_enter > tmin && t_enter < tmax) { t = t_enter; axis = axis_enter; sign = sign_enter; }
-    else if (t_exit > tmin && t_exit < tmax) { t = t_exit; axis = axis_exit; sign = sign_exit; }
-    else return false;
-    t_hit = t;
+    bool enter = t_enter > tmin && t_enter < tmax;
+    if (!enter && !(t_exit > tmin && t_exit < tmax)) return false;
+    t_hit = enter ? t_enter : t_exit;
+    int axis = enter ? axis_enter : axis_exit;
+    double sign = enter ? sign_enter : sign_exit;
     n_obj = Vec3(axis == 0 ? sign : 0, axis == 1 ? sign : 0, axis == 2 ? sign : 0);
     return true;
 }

@@ -27,8 +27,34 @@ inline bool intersect_flat(const Vec3& o, const Vec3& d, double tmin, double tma
     return true;
 }
 
+// intersect_flat for a world-space ray (o, d) and the shape's object_from_world `inv`:
+// only the object y of the origin and direction is needed to find t, and only then the
+// object x and z of the point. The world normal (not normalised) is the inverse transpose
+// of +y, row 1 of inv. The same hits as moving the ray into the object frame first, with
+// a third of the arithmetic for rays that miss the plane's t range (the intersection
+// callbacks of a Cornell box's walls run this for nearly every ray).
+template <class Inside>
+inline bool intersect_flat_world(const Affine& inv, const Vec3& o, const Vec3& d, double tmin, double tmax,
+                                 double& t_hit, Vec3& n_world, Inside inside) {
+    const auto& m = inv.m;
+    double oy = m[1][0] * o.x + m[1][1] * o.y + m[1][2] * o.z + m[1][3];
+    double dy = m[1][0] * d.x + m[1][1] * d.y + m[1][2] * d.z;
+    if (dy == 0) return false;
+    double t = -oy / dy;
+    if (!(t > tmin && t < tmax)) return false;
+    Vec3 p = o + d * t;
+    Vec3 q{m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3], 0.0,
+           m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]};
+    if (!inside(q)) return false;
+    t_hit = t;
+    n_world = Vec3(m[1][0], m[1][1], m[1][2]);
+    return true;
+}
+
+inline bool disc_inside(const Vec3& p) { return p.x * p.x + p.z * p.z <= 1.0; }
+
 inline bool intersect_disc(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit, Vec3& n_obj) {
-    return intersect_flat(o, d, tmin, tmax, t_hit, n_obj, [](const Vec3& p) { return p.x * p.x + p.z * p.z <= 1.0; });
+    return intersect_flat(o, d, tmin, tmax, t_hit, n_obj, disc_inside);
 }
 
 // Planar, as seen from above with -z up: u = (x + 1) / 2, v = (1 - z) / 2.

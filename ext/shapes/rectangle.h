@@ -6,10 +6,11 @@
 
 namespace rt {
 
+inline bool rectangle_inside(const Vec3& p) { return std::fabs(p.x) <= 1.0 && std::fabs(p.z) <= 1.0; }
+
 inline bool intersect_rectangle(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit,
                                 Vec3& n_obj) {
-    return intersect_flat(o, d, tmin, tmax, t_hit, n_obj,
-                          [](const Vec3& p) { return std::fabs(p.x) <= 1.0 && std::fabs(p.z) <= 1.0; });
+    return intersect_flat(o, d, tmin, tmax, t_hit, n_obj, rectangle_inside);
 }
 
 // The whole texture once, seen from above with -z up (as the disc).
