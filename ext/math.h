@@ -17,7 +17,12 @@ struct Vec3 {
     Vec3 operator-() const { return {-x, -y, -z}; }
     Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
     Vec3 operator*(const Vec3& b) const { return {x * b.x, y * b.y, z * b.z}; }
-    Vec3 operator/(double s) const { return {x / s, y / s, z / s}; }
+    // One division and three multiplies: three divisions cost several times more, and the
+    // path tracer divides by lengths and densities at every vertex.
+    Vec3 operator/(double s) const {
+        double r = 1.0 / s;
+        return {x * r, y * r, z * r};
+    }
     Vec3& operator+=(const Vec3& b) { x += b.x; y += b.y; z += b.z; return *this; }
     Vec3& operator*=(const Vec3& b) { x *= b.x; y *= b.y; z *= b.z; return *this; }
 };

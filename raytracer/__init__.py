@@ -1,6 +1,13 @@
 """rt: an offline recursive ray tracer driven by Lua scene scripts."""
 __version__ = "0.1.0"
 
+import os
+
+# The core's threads are rt's parallelism. OpenBLAS's own (numpy's matrix products while a
+# scene is flattened) spin-wait after each call and took a core's share from the render:
+# one thread, unless the user asked for more, and only if numpy is not loaded yet.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 try:
     from raytracer import _core  # noqa: F401  (the compiled core; every render needs it)
 except ImportError as e:  # pragma: no cover - only without a build

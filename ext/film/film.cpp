@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace rt {
 
@@ -9,15 +10,37 @@ namespace {
 
 constexpr int kMaxTaps = 64;  // per axis: radius up to 31.5 pixels
 
+// The Gaussian's normalised profile at kSteps + 1 evenly spaced |x| in [0, r], read with
+// linear interpolation: within 1e-6 of the exact weight (relative to its peak), and a
+// lookup instead of an exp per tap, which was a twentieth of a path-traced render's time.
+struct GaussianTable {
+    static constexpr int kSteps = 1024;
+    double per_step;                  // kSteps / r
+    double v[kSteps + 2];             // one past the end, so that |x| = r interpolates
+    explicit GaussianTable(const Filter& f) : per_step(kSteps / f.radius) {
+        for (int i = 0; i <= kSteps; ++i) v[i] = f.weight_of<FilterKind::Gaussian>(i / per_step);
+        v[kSteps] = v[kSteps + 1] = 0;
+    }
+    double operator()(double x) const {
+        double a = std::fabs(x) * per_step;
+        if (!(a < kSteps)) return 0;
+        int i = (int)a;
+        double t = a - i;
+        return v[i] + t * (v[i + 1] - v[i]);
+    }
+};
+
 // The pixels p with centre p + 0.5 in [x - r, x + r) ... written as p in (x - r - 0.5, x + r - 0.5],
 // clipped to [lo_limit, hi_limit); their weights go to w.
 template <FilterKind K>
-inline void taps(const Filter& f, double x, int lo_limit, int hi_limit, int& lo, int& n, double* w) {
+inline void taps(const Filter& f, const GaussianTable* g, double x, int lo_limit, int hi_limit, int& lo, int& n,
+                 double* w) {
     int first = (int)std::floor(x - f.radius - 0.5) + 1;
     int last = (int)std::floor(x + f.radius - 0.5);
     int a = std::max(first, lo_limit), b = std::min(last, hi_limit - 1);
     n = 0;
-    for (int p = a; p <= b && n < kMaxTaps; ++p) w[n++] = f.weight_of<K>(p + 0.5 - x);
+    for (int p = a; p <= b && n < kMaxTaps; ++p)
+        w[n++] = K == FilterKind::Gaussian ? (*g)(p + 0.5 - x) : f.weight_of<K>(p + 0.5 - x);
     lo = a;
 }
 
@@ -26,6 +49,8 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
                size_t count, const FilmRows& rows) {
     const int W = rows.width;
     const bool box = K == FilterKind::Box && filter.radius == 0.5;
+    std::unique_ptr<GaussianTable> gauss;
+    if (K == FilterKind::Gaussian) gauss = std::make_unique<GaussianTable>(filter);
     double wx[kMaxTaps], wy[kMaxTaps];
     // The box's run of consecutive samples in one pixel (a pixel's samples of a pass come
     // together, never split between calls): summed here, then added to the pixel once.
@@ -72,8 +97,8 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
             continue;
         }
         int x0, nx, y0, ny;
-        taps<K>(filter, x, 0, W, x0, nx, wx);
-        taps<K>(filter, y, rows.y_begin, rows.y_end, y0, ny, wy);
+        taps<K>(filter, gauss.get(), x, 0, W, x0, nx, wx);
+        taps<K>(filter, gauss.get(), y, rows.y_begin, rows.y_end, y0, ny, wy);
         // (R, G, B, 1) times the weight into (sum wR, wG, wB, w): a 4-wide loop the
         // compiler turns into one vector multiply-add a tap.
         const double l4[4] = {L[0], L[1], L[2], 1.0};

@@ -114,11 +114,11 @@ inline bool toward_point(const Vec3& p, const Vec3& y, const Vec3& n, double are
     Vec3 to = y - p;
     double d2 = dot(to, to);
     if (!(d2 > 0)) return false;
-    double d = std::sqrt(d2);
-    Vec3 l = to / d;
+    double d = std::sqrt(d2), inv_d = 1.0 / d;   // one division: this runs at every path vertex
+    Vec3 l = to * inv_d;
     double cos_y = -dot(n, l);
     if (cos_y <= 0) return false;
-    out = {l, d, cos_y * area / d2};
+    out = {l, d, cos_y * area * (inv_d * inv_d)};
     return true;
 }
 

@@ -65,6 +65,7 @@ public:
         for (size_t i = 0; i < w.size(); ++i) {
             double p = total > 0 ? w[i] / total : 0.0;
             entries_[i].p = p;
+            entries_[i].inv_p = p > 0 ? 1.0 / p : 0.0;
             cdf_.push_back((cdf_.empty() ? 0.0 : cdf_.back()) + p);
             if (entries_[i].kind == Area && area[entries_[i].index].solid >= 0)
                 light_of_solid_.push_back({area[entries_[i].index].solid, (int32_t)i});
@@ -81,7 +82,7 @@ public:
     // A light sample seen from p. False when the picked light sends nothing toward p.
     bool sample(const Vec3& p, double u_pick, double u1, double u2, LightSample& s) const {
         if (empty()) return false;
-        size_t i = (size_t)(std::upper_bound(cdf_.begin(), cdf_.end(), u_pick) - cdf_.begin());
+        size_t i = cdf_.size() == 1 ? 0 : (size_t)(std::upper_bound(cdf_.begin(), cdf_.end(), u_pick) - cdf_.begin());
         if (i >= entries_.size()) i = entries_.size() - 1;
         const Entry& e = entries_[i];
         if (!(e.p > 0)) return false;
@@ -105,7 +106,7 @@ public:
                 EmitterSample es;
                 if (!sample_area_light(a, p, u1, u2, es) || !(es.weight > 0)) return false;
                 const Vec3& le = materials_[a.material].emission;
-                s = {es.dir, es.dist, le * (es.weight / e.p), e.p / es.weight};
+                s = {es.dir, es.dist, le * (es.weight * e.inv_p), e.p / es.weight};
                 return true;
             }
             default: {
@@ -137,7 +138,8 @@ private:
     struct Entry {
         Kind kind;
         int32_t index;
-        double p = 0;  // probability of being picked
+        double p = 0;      // probability of being picked
+        double inv_p = 0;  // and its inverse
     };
     const std::vector<PointLight>& points_;
     const std::vector<AreaLight>& area_;

@@ -58,14 +58,17 @@ public:
         w_[Dielectric] = m.transmit;
         Vec3 sum = kd + m.ks + m.reflect + m.transmit;
         double s = max_component(sum);
+        const double cap = s > 1 ? 1.0 / s : 1.0;   // (multiplies: this runs at every path vertex)
         double total = 0;
         for (int k = 0; k < kLobes; ++k) {
-            if (s > 1) w_[k] = w_[k] / s;
+            w_[k] = w_[k] * cap;
             w_[k] = {std::max(0.0, w_[k].x), std::max(0.0, w_[k].y), std::max(0.0, w_[k].z)};
             p_[k] = mean(w_[k]);
             total += p_[k];
         }
-        for (int k = 0; k < kLobes; ++k) p_[k] = total > 0 ? p_[k] / total : 0.0;
+        const double inv_total = total > 0 ? 1.0 / total : 0.0;
+        for (int k = 0; k < kLobes; ++k) p_[k] *= inv_total;
+        lambert_ = p_[Diffuse] > 0 && p_[Phong] == 0 && p_[Conductor] == 0 && p_[Dielectric] == 0;
         cos_o_ = dot(wo, n);
     }
 
@@ -85,6 +88,7 @@ public:
         if (cos_o_ <= 0) return f;
         double cos_i = dot(wi, n_);
         bool same_side = dot(wi, ng_) > 0;
+        if (lambert_) return lobe_eval(Diffuse, wi, cos_i, same_side, pdf);
         for (int k = 0; k < kLobes; ++k) {
             if (p_[k] <= 0 || delta_lobe(k)) continue;
             double lp = 0;
@@ -99,6 +103,7 @@ public:
     // direction. False when the sample carries nothing (the path ends).
     bool sample(double u_lobe, double u1, double u2, BsdfSample& s) const {
         if (cos_o_ <= 0) return false;
+        if (lambert_) return sample_lambert(u1, u2, s);
         int k = 0;
         double lo = 0;
         for (; k < kLobes - 1; ++k) {
@@ -112,15 +117,7 @@ public:
         if (s.delta) return sample_delta(k, u_rest, s);
         Vec3 wi;
         switch (k) {
-            case Diffuse: {
-                double r = std::sqrt(u1);
-                float sp, cp;
-                sincosf(2.0f * (float)M_PI * (float)u2, &sp, &cp);  // float is plenty for a direction
-                Vec3 t1, t2;
-                orthonormal_basis(n_, t1, t2);
-                wi = t1 * (r * cp) + t2 * (r * sp) + n_ * std::sqrt(std::max(0.0, 1.0 - u1));
-                break;
-            }
+            case Diffuse: wi = cosine_direction(u1, u2); break;
             case Phong: {
                 double c = std::pow(u1, 1.0 / (exponent_ + 1.0)), sn = std::sqrt(std::max(0.0, 1.0 - c * c));
                 double phi = 2.0 * M_PI * u2;
@@ -166,6 +163,30 @@ public:
 private:
     Vec3 mirror(const Vec3& m) const { return m * (2.0 * dot(wo_, m)) - wo_; }
 
+    // A cosine-distributed direction about n.
+    Vec3 cosine_direction(double u1, double u2) const {
+        double r = std::sqrt(u1);
+        float sp, cp;
+        sincosf(2.0f * (float)M_PI * (float)u2, &sp, &cp);  // float is plenty for a direction
+        Vec3 t1, t2;
+        orthonormal_basis(n_, t1, t2);
+        return t1 * (r * cp) + t2 * (r * sp) + n_ * std::sqrt(std::max(0.0, 1.0 - u1));
+    }
+
+    // sample() of a purely Lambertian surface (most of a Cornell box): f cos / pdf is kd,
+    // without the mixture's lobe pick and evaluation.
+    bool sample_lambert(double u1, double u2, BsdfSample& s) const {
+        // Unit to rounding already (an orthonormal frame's combination with r^2 + z^2 = 1).
+        Vec3 wi = cosine_direction(u1, u2);
+        double cos_i = dot(wi, n_);
+        if (!(cos_i > 0) || dot(wi, ng_) <= 0 || max_component(w_[Diffuse]) <= 0) return false;
+        s.wi = wi;
+        s.pdf = cos_i * M_1_PI;
+        s.weight = w_[Diffuse];
+        s.delta = s.transmitted = false;
+        return true;
+    }
+
     bool sample_delta(int k, double u, BsdfSample& s) const {
         s.pdf = 0;
         Vec3 r = normalize(mirror(n_));
@@ -199,8 +220,8 @@ private:
         switch (k) {
             case Diffuse:
                 if (!same_side || cos_i <= 0) return zero;
-                pdf = cos_i / M_PI;
-                return w_[k] * (cos_i / M_PI);
+                pdf = cos_i * M_1_PI;
+                return w_[k] * pdf;
             case Phong: {
                 if (!same_side || cos_i <= 0) return zero;
                 double c = dot(wi, mirror(n_));
@@ -261,6 +282,7 @@ private:
     bool radiance_;
     double exponent_, alpha_;
     double cos_o_;
+    bool lambert_;       // the diffuse lobe alone has weight
     Vec3 w_[kLobes];
     double p_[kLobes];
 };
