@@ -5,6 +5,7 @@
 // with the others of its bounce; its contribution counts if nothing blocks it.
 #include "integrators/path.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -54,8 +55,14 @@ struct alignas(64) Worker {
 // cost the path tracer a sixth of its time. With the Sobol sampler the first vertex draws
 // Sobol values (sobol_group_block); the others hash their sample's hash with each
 // dimension's key (random_value_of), as the stratified sampler does at every vertex.
+//
+// Only the values whose bit is set in `used` are drawn (a Cornell box's first vertex needs
+// five of the eight: one light leaves the pick unused, and the roulette waits); the others
+// are set to 0.5, which nothing reads.
 void draw_vertex_values(Worker& wk, size_t m, int depth, const SampleBatch& samples, size_t begin,
-                        const PathSettings& settings) {
+                        const PathSettings& settings, uint32_t used) {
+    for (uint32_t k = 0; k < kPathDimsPerVertex; ++k)
+        if (!(used >> k & 1)) std::fill(wk.u[k], wk.u[k] + m, 0.5f);
     const uint32_t dim = kPathDimBase + kPathDimsPerVertex * (uint32_t)depth;
     if (depth == 0 && settings.sampler == SamplerKind::Sobol) {
         for (size_t b = 0; b < m; b += kSobolBlock) {
@@ -63,13 +70,15 @@ void draw_vertex_values(Worker& wk, size_t m, int depth, const SampleBatch& samp
             size_t c = std::min(kSobolBlock, m - b);
             for (size_t k = 0; k < c; ++k) sample_id(samples, begin + wk.state[b + k].sample, pixel[k], index[k]);
             for (uint32_t g = 0; g < 2; ++g)
-                sobol_group_block(settings.seed, pixel, index, c, dim / 4 + g, &wk.u[4 * g][b], kChunk);
+                sobol_group_block(settings.seed, pixel, index, c, dim / 4 + g, &wk.u[4 * g][b], kChunk,
+                                  used >> (4 * g) & 0xf);
         }
         return;
     }
     uint32_t hash[kChunk];
     for (size_t i = 0; i < m; ++i) hash[i] = wk.state[i].hash;
     for (uint32_t k = 0; k < kPathDimsPerVertex; ++k) {
+        if (!(used >> k & 1)) continue;
         const uint32_t key = dim_key(dim + k);
         float* u = wk.u[k];
         for (size_t i = 0; i < m; ++i) u[i] = to_unit(mix32(hash[i] ^ key));
@@ -137,7 +146,12 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
             wk.shadow.reset(m);
             // This bounce's hits are path vertex depth + 1 (counting segments from the camera).
             const bool last = depth + 1 >= settings.max_depth;
-            if (!last) draw_vertex_values(wk, m, depth, samples, begin, settings);
+            if (!last) {
+                // Light u1, u2, BSDF u1, u2 and lobe always; the pick with several lights,
+                // the roulette once it plays.
+                uint32_t used = 0x73u | (lights.picks() ? 1u << 2 : 0u) | (depth + 1 >= settings.rr_depth ? 1u << 3 : 0u);
+                draw_vertex_values(wk, m, depth, samples, begin, settings, used);
+            }
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = wk.rays[i];
                 const PathState& st = wk.state[i];

@@ -78,11 +78,13 @@ public:
     }
 
     bool empty() const { return cdf_.empty() || cdf_.back() <= 0; }
+    // Whether sample() reads its u_pick: with one light it has nothing to pick.
+    bool picks() const { return cdf_.size() > 1; }
 
     // A light sample seen from p. False when the picked light sends nothing toward p.
     bool sample(const Vec3& p, double u_pick, double u1, double u2, LightSample& s) const {
         if (empty()) return false;
-        size_t i = cdf_.size() == 1 ? 0 : (size_t)(std::upper_bound(cdf_.begin(), cdf_.end(), u_pick) - cdf_.begin());
+        size_t i = picks() ? (size_t)(std::upper_bound(cdf_.begin(), cdf_.end(), u_pick) - cdf_.begin()) : 0;
         if (i >= entries_.size()) i = entries_.size() - 1;
         const Entry& e = entries_[i];
         if (!(e.p > 0)) return false;

@@ -167,13 +167,15 @@ struct SobolGroup {
 // become gathers), which is several times faster than a SobolGroup a sample. The path
 // tracer draws its first vertex's values so, a chunk at a time.
 constexpr size_t kSobolBlock = 64;
+// Only the dimensions d whose bit (1 << d) is set in `dims` are written.
 inline void sobol_group_block(uint32_t seed, const uint32_t* pixel, const uint32_t* index, size_t n, uint32_t group,
-                              float* u, size_t stride) {
+                              float* u, size_t stride, uint32_t dims = 0xf) {
     const SobolTables& t = sobol_tables();
     uint32_t gs[kSobolBlock], r[kSobolBlock];
     for (size_t k = 0; k < n; ++k) gs[k] = hash3(seed, pixel[k], group);
     for (size_t k = 0; k < n; ++k) r[k] = laine_karras(reverse_bits(index[k]), gs[k]);
     for (uint32_t d = 0; d < 4; ++d)
+        if (dims >> d & 1)
         for (size_t k = 0; k < n; ++k)
             u[d * stride + k] = to_unit(reverse_bits(laine_karras(reversed_sobol(t, r[k], (int)d), mix32(gs[k] ^ d))));
 }
