@@ -52,9 +52,9 @@ struct alignas(64) Worker {
 
 // The sampler values of the m vertices the bounce at `depth` shades, for all of them at
 // once, in loops over the rays that the compiler vectorises: a value a vertex at a time
-// cost the path tracer a sixth of its time. With the Sobol sampler the first vertex draws
-// Sobol values (sobol_group_block); the others hash their sample's hash with each
-// dimension's key (random_value_of), as the stratified sampler does at every vertex.
+// cost the path tracer about a seventh of its time. With the Sobol sampler the first
+// vertex draws Sobol values (sobol_group_block); the others hash their sample's hash with
+// each dimension's key (random_value_of), as the stratified sampler does at every vertex.
 //
 // Only the values whose bit is set in `used` are drawn (a Cornell box's first vertex needs
 // five of the eight: one light leaves the pick unused, and the roulette waits); the others

@@ -198,10 +198,9 @@ inline float as_float(uint32_t x) { return (float)x; }
 
 // Calls lane(i, object_from_world) for each active lane i: a static primitive's stored
 // inverse, a moving one's made for the lane's ray time (the static case, nearly every
-// call, does no per-lane matrix work).
-// The active lanes are gathered into a bit mask first and visited by their set bits: of an
-// incoherent packet's 16 lanes only a few reach a given primitive, and a branch a lane on
-// which of them do was mispredicted often.
+// call, does no per-lane matrix work). The active lanes are gathered into a bit mask
+// first and visited by their set bits: of an incoherent packet's 16 lanes only a few
+// reach a given primitive, and a branch a lane on which of them do was often mispredicted.
 template <class Lane>
 inline void for_active_lanes(const AnalyticSet& set, const AnalyticPrim& p, const int* valid, unsigned N,
                              RTCRayN* ray, Lane&& lane) {
@@ -260,23 +259,23 @@ void intersect_fn(const RTCIntersectFunctionNArguments* args) {
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
     RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
     with_shape_test(set, p, [&](auto test) {
-    for_active_lanes(set, p, args->valid, N, ray, [&](unsigned i, const Affine& inv) {
-        double t;
-        Vec3 nw;
-        SubHit sub;
-        if (!test(inv, world_origin(ray, N, i), world_direction(ray, N, i), RTCRayN_tnear(ray, N, i),
-                  RTCRayN_tfar(ray, N, i), t, nw, sub))
-            return;
-        RTCRayN_tfar(ray, N, i) = (float)t;
-        RTCHitN_Ng_x(hit, N, i) = (float)nw.x;
-        RTCHitN_Ng_y(hit, N, i) = (float)nw.y;
-        RTCHitN_Ng_z(hit, N, i) = (float)nw.z;
-        RTCHitN_u(hit, N, i) = as_float(sub.leaf * 2 + (sub.flipped ? 1 : 0));
-        RTCHitN_v(hit, N, i) = as_float(sub.triangle);
-        RTCHitN_primID(hit, N, i) = args->primID;
-        RTCHitN_geomID(hit, N, i) = args->geomID;
-        RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
-    });
+        for_active_lanes(set, p, args->valid, N, ray, [&](unsigned i, const Affine& inv) {
+            double t;
+            Vec3 nw;
+            SubHit sub;
+            if (!test(inv, world_origin(ray, N, i), world_direction(ray, N, i), RTCRayN_tnear(ray, N, i),
+                      RTCRayN_tfar(ray, N, i), t, nw, sub))
+                return;
+            RTCRayN_tfar(ray, N, i) = (float)t;
+            RTCHitN_Ng_x(hit, N, i) = (float)nw.x;
+            RTCHitN_Ng_y(hit, N, i) = (float)nw.y;
+            RTCHitN_Ng_z(hit, N, i) = (float)nw.z;
+            RTCHitN_u(hit, N, i) = as_float(sub.leaf * 2 + (sub.flipped ? 1 : 0));
+            RTCHitN_v(hit, N, i) = as_float(sub.triangle);
+            RTCHitN_primID(hit, N, i) = args->primID;
+            RTCHitN_geomID(hit, N, i) = args->geomID;
+            RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
+        });
     });
 }
 
@@ -285,14 +284,14 @@ void occluded_fn(const RTCOccludedFunctionNArguments* args) {
     const AnalyticPrim& p = set.prims[args->primID];
     const unsigned N = args->N;
     with_shape_test(set, p, [&](auto test) {
-    for_active_lanes(set, p, args->valid, N, args->ray, [&](unsigned i, const Affine& inv) {
-        double t;
-        Vec3 nw;
-        SubHit sub;
-        if (test(inv, world_origin(args->ray, N, i), world_direction(args->ray, N, i), RTCRayN_tnear(args->ray, N, i),
-                 RTCRayN_tfar(args->ray, N, i), t, nw, sub))
-            RTCRayN_tfar(args->ray, N, i) = -INFINITY;
-    });
+        for_active_lanes(set, p, args->valid, N, args->ray, [&](unsigned i, const Affine& inv) {
+            double t;
+            Vec3 nw;
+            SubHit sub;
+            if (test(inv, world_origin(args->ray, N, i), world_direction(args->ray, N, i), RTCRayN_tnear(args->ray, N, i),
+                     RTCRayN_tfar(args->ray, N, i), t, nw, sub))
+                RTCRayN_tfar(args->ray, N, i) = -INFINITY;
+        });
     });
 }
 
