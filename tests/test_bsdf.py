@@ -114,7 +114,8 @@ def refract_through(wo, m, eta):
 
 def microfacet_integrals(wo, alpha, kind, eta_i=1.0, eta_t=1.5):
     """(albedo, pdf integral, transmitted albedo) of a GGX lobe by integrating over the
-    microfacet normal m, with normals drawn at density D(m) cos(theta_m). For each m:
+    microfacet normal m, with normals drawn from the distribution of normals visible from
+    wo (Heitz 2018), density G1(wo, m) max(0, wo.m) D(m) / cos_o. For each m:
     the mirror direction counts (weight F for a dielectric, 1 for a conductor) where it is
     above the surface and wo sees m's front; the refracted direction (weight 1 - F) where
     it exists and is below the surface. f |cos_i| d(omega_i) = D G (wo.m) / cos_o d(omega_m)
@@ -123,7 +124,7 @@ def microfacet_integrals(wo, alpha, kind, eta_i=1.0, eta_t=1.5):
     wo = np.broadcast_to(wo, m.shape)
     cos_o = wo[:, 2]
     om = (wo * m).sum(-1)
-    dm = ggx_d(m[:, 2], alpha) * m[:, 2]          # sampling density of m
+    dm = smith_g1(wo, m, alpha) * np.maximum(om, 0) * ggx_d(m[:, 2], alpha) / cos_o   # sampling density of m
     ok = om > 0
     r = reflect_about(wo, m)
     refl = ok & (r[:, 2] > 0)
@@ -193,6 +194,12 @@ def test_the_quadrature_is_accurate_on_closed_forms():
     m, wm, _ = M_GRID
     for alpha in (0.04, 0.25, 0.81):   # D(m) cos(theta_m) is a density over the hemisphere
         assert abs((wm * ggx_d(m[:, 2], alpha) * m[:, 2]).sum() - 1) < 1e-5
+        # and so is the visible normals' G1(wo, m) (wo.m) D(m) / cos_o, from any wo
+        for theta in (0.0, 45.0, 80.0):
+            wo = np.broadcast_to(wo_at(theta), m.shape)
+            om = np.maximum((wo * m).sum(-1), 0)
+            dv = smith_g1(wo, m, alpha) * om * ggx_d(m[:, 2], alpha) / wo[:, 2]
+            assert abs((wm * dv).sum() - 1) < 1e-3, (alpha, theta)
 
 
 # ---------------------------------------------------------------- (a) the pdf integrates to what it should

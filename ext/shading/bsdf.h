@@ -127,13 +127,13 @@ public:
                 break;
             }
             case Conductor: {
-                Vec3 m = sample_ggx_normal(n_, alpha_, u1, u2);
+                Vec3 m = sample_ggx_visible_normal(n_, wo_, alpha_, u1, u2);
                 if (dot(wo_, m) <= 0) return false;
                 wi = mirror(m);
                 break;
             }
             default: {  // rough dielectric: reflect with probability F at the drawn facet
-                Vec3 m = sample_ggx_normal(n_, alpha_, u1, u2);
+                Vec3 m = sample_ggx_visible_normal(n_, wo_, alpha_, u1, u2);
                 double c = dot(wo_, m);
                 if (c <= 0) return false;
                 double F = fresnel_dielectric(c, eta_i_, eta_t_);
@@ -235,9 +235,9 @@ private:
                 Vec3 m = normalize(wo_ + wi);
                 double om = dot(wo_, m);
                 if (om <= 0) return zero;
-                double D = ggx_d(dot(m, n_), alpha_);
-                pdf = D * dot(m, n_) / (4.0 * om);
-                double G = ggx_g1(wo_, m, n_, alpha_) * ggx_g1(wi, m, n_, alpha_);
+                double D = ggx_d(dot(m, n_), alpha_), g_o = ggx_g1(wo_, m, n_, alpha_);
+                pdf = g_o * D / (4.0 * cos_o_);   // visible normals' G1 (wo.m) D / cos_o, over 4 (wo.m)
+                double G = g_o * ggx_g1(wi, m, n_, alpha_);
                 return w_[k] * (D * G / (4.0 * cos_o_));
             }
             default:
@@ -254,9 +254,9 @@ private:
             double om = dot(wo_, m);
             if (om <= 0) return zero;
             double F = fresnel_dielectric(om, eta_i_, eta_t_);
-            double D = ggx_d(dot(m, n_), alpha_);
-            pdf = F * D * dot(m, n_) / (4.0 * om);
-            double G = ggx_g1(wo_, m, n_, alpha_) * ggx_g1(wi, m, n_, alpha_);
+            double D = ggx_d(dot(m, n_), alpha_), g_o = ggx_g1(wo_, m, n_, alpha_);
+            pdf = F * g_o * D / (4.0 * cos_o_);
+            double G = g_o * ggx_g1(wi, m, n_, alpha_);
             return w * (F * D * G / (4.0 * cos_o_));
         }
         if (cos_i >= 0) return zero;
@@ -267,12 +267,12 @@ private:
         if (om <= 0 || im >= 0) return zero;
         double F = fresnel_dielectric(om, eta_i_, eta_t_);
         if (F >= 1.0) return zero;
-        double D = ggx_d(dot(m, n_), alpha_);
+        double D = ggx_d(dot(m, n_), alpha_), g_o = ggx_g1(wo_, m, n_, alpha_);
         double denom = eta_i_ * om + eta_t_ * im;
         denom *= denom;
         double jacobian = eta_t_ * eta_t_ * std::fabs(im) / denom;  // d omega_m / d omega_i
-        pdf = (1.0 - F) * D * dot(m, n_) * jacobian;
-        double G = ggx_g1(wo_, m, n_, alpha_) * ggx_g1(wi, m, n_, alpha_);
+        pdf = (1.0 - F) * (g_o * om * D / cos_o_) * jacobian;     // visible normals' density
+        double G = g_o * ggx_g1(wi, m, n_, alpha_);
         // f |cos_i| = (1 - F) D G |wi.m| |wo.m| eta_t^2 / (|cos_o| denom), times the radiance scale.
         return w * ((1.0 - F) * D * G * om * jacobian / cos_o_ * radiance_scale());
     }
