@@ -97,6 +97,18 @@ struct Affine {
     }
 };
 
+// a after b: (a o b) p = a (b p).
+inline Affine compose(const Affine& a, const Affine& b) {
+    Affine r;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) {
+            double x = j == 3 ? a.m[i][3] : 0;
+            for (int k = 0; k < 3; ++k) x += a.m[i][k] * b.m[k][j];
+            r.m[i][j] = x;
+        }
+    return r;
+}
+
 struct Bounds3 {
     Vec3 lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
     void extend(const Vec3& p) {

@@ -371,7 +371,7 @@ PYBIND11_MODULE(_core, mod) {
 
     py::class_<AreaLightSet>(mod, "AreaLights",
                              "Emissive primitives as lights, built once a render (lights/area_light.h)")
-        .def(py::init([](const Array<double>& rows, py::list meshes, py::object solids) {
+        .def(py::init([](const Array<double>& rows, py::list meshes, py::object solids, const Scene* scene) {
                  auto built = std::make_shared<std::vector<AreaLight>>(area_lights_from(rows));
                  add_mesh_lights(meshes, *built);
                  if (!solids.is_none()) {
@@ -380,12 +380,24 @@ PYBIND11_MODULE(_core, mod) {
                          throw py::value_error("solids: one per light (rows, then mesh instances) expected");
                      for (size_t i = 0; i < built->size(); ++i) (*built)[i].solid = ids.data()[i];
                  }
+                 // A light on a moving analytic primitive moves with it (motion blur).
+                 if (scene)
+                     for (AreaLight& a : *built) {
+                         Affine prim_from_world;
+                         if (a.shape == AreaShape::Mesh) continue;
+                         if (const Motion* m = scene->analytic_motion(a.solid, prim_from_world)) {
+                             a.moving = true;
+                             a.motion = *m;
+                             a.prim_from_light = compose(prim_from_world, a.world_from_object);
+                         }
+                     }
                  return AreaLightSet{built};
              }),
-             py::arg("rows"), py::arg("meshes"), py::arg("solids") = py::none(),
+             py::arg("rows"), py::arg("meshes"), py::arg("solids") = py::none(), py::arg("scene") = nullptr,
              "rows (N, 14): kind (0 sphere, 5 disc, 6 rectangle), material, 3x4 world_from_object; meshes: "
              "(mesh, matrices (K, 3, 4), materials (K,)) tuples, each instance one light; solids: each "
-             "light's primitive (SurfaceHit::solid), which the path tracer needs to weigh hits on it")
+             "light's primitive (SurfaceHit::solid), which the path tracer needs to weigh hits on it; scene: "
+             "the committed core scene, whose moving primitives' lights then move with them")
         .def("__len__", [](const AreaLightSet& a) { return a.lights->size(); });
 
     py::class_<EnvironmentSampling>(mod, "EnvironmentSampling",

@@ -202,17 +202,6 @@ void barycentrics(const Mesh& m, uint32_t tri, const Vec3& p, double& b1, double
     b2 = (d11 * q2 - d12 * q1) / det;
 }
 
-Affine compose(const Affine& a, const Affine& b) {
-    Affine r;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 4; ++j) {
-            double x = j == 3 ? a.m[i][3] : 0;
-            for (int k = 0; k < 3; ++k) x += a.m[i][k] * b.m[k][j];
-            r.m[i][j] = x;
-        }
-    return r;
-}
-
 }  // namespace
 
 // A CSG hit: the leaf's material and parameterisation, the result's outward normal

@@ -68,6 +68,15 @@ public:
     size_t analytic_count() const { return analytic_.prims.size(); }
     size_t instance_count() const { return instances_.size(); }
     size_t moving_count() const { return analytic_.motions.size() + instance_motions_.size(); }
+    // The motion of analytic primitive `solid` (SurfaceHit::solid), or null if it is not
+    // an analytic primitive or does not move; object_from_world gets its frame at open.
+    const Motion* analytic_motion(int32_t solid, Affine& object_from_world) const {
+        if (solid < 0 || (size_t)solid >= analytic_.prims.size()) return nullptr;
+        const AnalyticPrim& p = analytic_.prims[solid];
+        if (p.motion < 0) return nullptr;
+        object_from_world = p.object_from_world;
+        return &analytic_.motions[p.motion];
+    }
     // Turns an Embree hit of ray r into a world-space surface point (moving primitives
     // where they are at r.time). With all_params false, an analytic shape's (u, v) and
     // dp/du, dp/dv are left zero unless its material has a texture or a bump that reads

@@ -309,7 +309,7 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
     options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
                "seed": sampler.seed, "sampler": sampler.kind,
                "area_lights": _core.AreaLights(area_light_rows(job.flat), area_light_meshes(job.flat),
-                                               area_light_solids(job.flat))}
+                                               area_light_solids(job.flat), scene)}
     physical = r.integrator in ("path", "photon")
     if isinstance(r.background, str):
         from raytracer.imageio.read import read_environment

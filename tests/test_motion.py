@@ -370,3 +370,56 @@ def test_motion_blur_scene_blurs_the_spinning_cube(tmp_path):
     img = np.asarray(Image.open(out).convert("RGB"), dtype=float)[20:60, 90:135] / 255
     steps = np.abs(np.diff(img[..., 2] - img[..., 0], axis=1))
     assert np.percentile(steps, 99) < 0.28
+
+
+# -- a moving emitter lights from where it is at each sample's time ----------------------
+LAMP_SCENE = """
+local root = gr.node('root')
+local floor = gr.rectangle('floor')
+floor:scale(4, 1, 4)
+floor:set_material(gr.material{{kd = {{0.8, 0.8, 0.8}}}})
+root:add_child(floor)
+local lamp_at = gr.node('lamp_at')
+lamp_at:translate({x}, 3, 0)
+{motion}
+root:add_child(lamp_at)
+local lamp = gr.{shape}('lamp')
+lamp:rotate('x', 180)     -- facing down
+lamp:scale(0.4, 0.4, 0.4)
+lamp:set_material(gr.material{{kd = {{0, 0, 0}}, emission = {{30, 30, 30}}, light_samples = 4}})
+lamp_at:add_child(lamp)
+gr.render(root, 'lamp.png', 96, 64, {{0, 1.2, 5}}, {{0, -1.2, -5}}, {{0, 1, 0}}, 40, {{0, 0, 0}}, {{}},
+          {{integrator = '{integrator}', max_depth = 2, shutter = {{0, 1}}, background = {{0, 0, 0}}, seed = {seed}}})
+"""
+
+
+def lamp_render(tmp_path, integrator, shape, x, motion, spp, seed=1):
+    from raytracer.api import load
+    path = tmp_path / f"lamp_{integrator}_{shape}_{x}_{bool(motion)}_{seed}.lua"
+    path.write_text(LAMP_SCENE.format(x=x, motion=motion, shape=shape, integrator=integrator, seed=seed))
+    job = load(path)[0]
+    return render_job(job, RenderSettings(spp=spp)).image
+
+
+@pytest.mark.parametrize("integrator", ["path", "whitted"])
+@pytest.mark.parametrize("shape", ["rectangle", "disc", "cube"])
+def test_a_moving_emitter_lights_the_floor_as_its_positions_over_the_shutter_do(tmp_path, integrator, shape):
+    """A lamp 3 above a floor moves 2 to the right over the shutter. Its light on the floor
+    is the average over the shutter of the light of the lamp standing still at each
+    position, which 8 still renders at the middles of eighths of the move approximate (the
+    floor's light changes smoothly with the lamp's place). Light taken where the lamp is at
+    shutter open, as before, left the floor's right half 29% darker and its left half 19%
+    brighter than this."""
+    moving = lamp_render(tmp_path, integrator, shape, -1.0, "lamp_at:motion{translate = {2, 0, 0}}", 256)
+    still = np.mean([lamp_render(tmp_path, integrator, shape, -1.0 + 2 * (k + 0.5) / 8, "", 32, seed=k + 5)
+                     for k in range(8)], axis=0)
+    at_open = lamp_render(tmp_path, integrator, shape, -1.0, "", 32)
+    lum = lambda img: img.mean(axis=2)
+    # Column profile of the floor (the lower two thirds of the image), left and right halves.
+    rows = slice(22, 64)
+    prof_m, prof_s, prof_o = (lum(i)[rows].mean(axis=0) for i in (moving, still, at_open))
+    halves = lambda p: np.array([p[:48].mean(), p[48:].mean()])
+    hm, hs, ho = halves(prof_m), halves(prof_s), halves(prof_o)
+    assert np.all(np.abs(hm / hs - 1) < 0.03), (hm, hs)
+    # The check can tell: at open the light is left of where it should be.
+    assert ho[1] / hs[1] < 0.85, (ho, hs)

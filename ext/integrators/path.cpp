@@ -175,7 +175,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                 if (aov_out && depth == 0) write_hit_aov(aov_out + kAovFloats * (begin + st.sample), kd, ns, h);
                 if (s.front && mat.emissive()) {
                     double wgt = st.prev_delta ? 1.0
-                                               : power_heuristic(st.prev_pdf, lights.emitter_pdf(s.solid, st.prev_p, s.p, s.ng));
+                                               : power_heuristic(st.prev_pdf, lights.emitter_pdf(s.solid, ray.time, st.prev_p, s.p, s.ng));
                     L[st.sample] += tp * mat.emission * wgt;
                 }
                 if (last) continue;
@@ -198,7 +198,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
 
                 // Next-event estimation: one light, weighed against the BSDF's own sampling.
                 LightSample ls;
-                if (bsdf.continuous() && lights.sample(s.p, ul[2], ul[0], ul[1], ls)) {
+                if (bsdf.continuous() && lights.sample(s.p, ray.time, ul[2], ul[0], ul[1], ls)) {
                     double pdf_bsdf;
                     Vec3 f = bsdf.eval(ls.dir, pdf_bsdf);
                     if (max_component(f) > 0) {

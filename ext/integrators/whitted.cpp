@@ -255,7 +255,8 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                 }
                 // Area lights: light_samples points on each emitter (lights/area_light.h).
                 for (size_t ai = 0; ai < area.size(); ++ai) {
-                    const AreaLight& al = area[ai];
+                    std::optional<AreaLight> scratch;
+                    const AreaLight& al = at_time(area[ai], ray.time, scratch);   // a moving one where it is now
                     const Material& em = scene.materials[al.material];
                     const uint32_t li = (uint32_t)(lights + ai);   // its place in first_ray
                     for (int k = 0; k < em.light_samples; ++k) {

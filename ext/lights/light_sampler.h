@@ -81,8 +81,9 @@ public:
     // Whether sample() reads its u_pick: with one light it has nothing to pick.
     bool picks() const { return cdf_.size() > 1; }
 
-    // A light sample seen from p. False when the picked light sends nothing toward p.
-    bool sample(const Vec3& p, double u_pick, double u1, double u2, LightSample& s) const {
+    // A light sample seen from p by a ray at shutter fraction `time` (a moving emitter is
+    // sampled where it is then). False when the picked light sends nothing toward p.
+    bool sample(const Vec3& p, double time, double u_pick, double u1, double u2, LightSample& s) const {
         if (empty()) return false;
         size_t i = picks() ? (size_t)(std::upper_bound(cdf_.begin(), cdf_.end(), u_pick) - cdf_.begin()) : 0;
         if (i >= entries_.size()) i = entries_.size() - 1;
@@ -104,7 +105,8 @@ public:
                 return true;
             }
             case Area: {
-                const AreaLight& a = area_[e.index];
+                std::optional<AreaLight> scratch;
+                const AreaLight& a = at_time(area_[e.index], time, scratch);
                 EmitterSample es;
                 if (!sample_area_light(a, p, u1, u2, es) || !(es.weight > 0)) return false;
                 const Vec3& le = materials_[a.material].emission;
@@ -121,16 +123,17 @@ public:
         }
     }
 
-    // The density (solid angle, pick included) with which sample() from p reaches the point
-    // y (normal n_y) of the emissive primitive `solid`; 0 for emitters it never samples.
-    double emitter_pdf(int32_t solid, const Vec3& p, const Vec3& y, const Vec3& n_y) const {
+    // The density (solid angle, pick included) with which sample() from p at `time` reaches
+    // the point y (normal n_y) of the emissive primitive `solid`; 0 for emitters it never samples.
+    double emitter_pdf(int32_t solid, double time, const Vec3& p, const Vec3& y, const Vec3& n_y) const {
         auto it = std::lower_bound(light_of_solid_.begin(), light_of_solid_.end(), solid,
                                    [](const auto& a, int32_t s) { return a.first < s; });
         if (it == light_of_solid_.end() || it->first != solid) return 0;
         int32_t i = it->second;
         // A box's six faces are six lights picked by area: p_face / area_face is the same
         // for all of them, so the first face's pick and area serve for any face.
-        return entries_[i].p * area_light_pdf(area_[entries_[i].index], p, y, n_y);
+        std::optional<AreaLight> scratch;
+        return entries_[i].p * area_light_pdf(at_time(area_[entries_[i].index], time, scratch), p, y, n_y);
     }
 
     // The density with which sample() picks background direction d.
