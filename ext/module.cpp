@@ -385,11 +385,9 @@ PYBIND11_MODULE(_core, mod) {
                      for (AreaLight& a : *built) {
                          Affine prim_from_world;
                          if (a.shape == AreaShape::Mesh) continue;
-                         if (const Motion* m = scene->analytic_motion(a.solid, prim_from_world)) {
-                             a.moving = true;
-                             a.motion = *m;
-                             a.prim_from_light = compose(prim_from_world, a.world_from_object);
-                         }
+                         if (const Motion* m = scene->analytic_motion(a.solid, prim_from_world))
+                             a.motion = std::make_shared<AreaLightMotion>(
+                                 AreaLightMotion{*m, compose(prim_from_world, a.world_from_object)});
                      }
                  return AreaLightSet{built};
              }),

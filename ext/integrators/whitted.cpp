@@ -185,6 +185,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
             ps = {{1, 1, 1}, (uint32_t)i, 0.0, {}};
         }
         wk.counts.primary += wk.rays.size;
+        AreaLight moving_now;   // a moving area light where it is at the current ray's time
         for (int depth = 0; wk.rays.size > 0; ++depth) {
             size_t m = wk.rays.size;
             if (depth > 0) wk.counts.secondary += m;
@@ -255,8 +256,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                 }
                 // Area lights: light_samples points on each emitter (lights/area_light.h).
                 for (size_t ai = 0; ai < area.size(); ++ai) {
-                    std::optional<AreaLight> scratch;
-                    const AreaLight& al = at_time(area[ai], ray.time, scratch);   // a moving one where it is now
+                    const AreaLight& al = area[ai].motion ? (moving_now = moved(area[ai], ray.time)) : area[ai];
                     const Material& em = scene.materials[al.material];
                     const uint32_t li = (uint32_t)(lights + ai);   // its place in first_ray
                     for (int k = 0; k < em.light_samples; ++k) {

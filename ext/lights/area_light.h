@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include "lights/sphere_light.h"
@@ -45,11 +44,14 @@ struct AreaLight {
     std::vector<Vec3> corners;
     std::vector<double> cdf;
     double area = 0;
-    // A moving analytic emitter (motion blur): its primitive's motion and the light's frame
-    // in the primitive's object frame (the identity, or a box's face), so that it is
-    // sampled where it is at a ray's time (at_time, below). Mesh lights stay where they are
-    // at open.
-    bool moving = false;
+    // A moving analytic emitter (motion blur), or null: sampled where it is at a ray's time
+    // (moved, below). Mesh lights stay where they are at open.
+    std::shared_ptr<const struct AreaLightMotion> motion;
+};
+
+// A moving emitter's primitive's motion and the light's frame in the primitive's object
+// frame (the identity, or a box's face).
+struct AreaLightMotion {
     Motion motion;
     Affine prim_from_light;
 };
@@ -191,14 +193,14 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
     return sample_area_point(a, u1, u2, y, n, area) && toward_point(p, y, n, area, out);
 }
 
-// Light a, where it is at shutter fraction `time`: a itself unless it moves, else the
-// light made anew in scratch (its frame, normal, area and centre at that time). An empty
-// optional costs nothing to make, which matters at every path vertex.
-inline const AreaLight& at_time(const AreaLight& a, double time, std::optional<AreaLight>& scratch) {
-    if (!a.moving) return a;
-    scratch.emplace(make_area_light(a.shape, a.material, compose(a.motion.at(time), a.prim_from_light)));
-    scratch->solid = a.solid;
-    return *scratch;
+// Moving light a where it is at shutter fraction `time`: made anew (its frame, normal,
+// area and centre then). Callers test a.motion first and keep the static light's path
+// free of this (out of line: a copy of it inlined in the light sampler slowed every
+// path vertex).
+[[gnu::noinline]] inline AreaLight moved(const AreaLight& a, double time) {
+    AreaLight m = make_area_light(a.shape, a.material, compose(a.motion->motion.at(time), a.motion->prim_from_light));
+    m.solid = a.solid;
+    return m;
 }
 
 // The lights a render was given, or an empty list for none (settings hold null then).

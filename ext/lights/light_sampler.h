@@ -105,10 +105,10 @@ public:
                 return true;
             }
             case Area: {
-                std::optional<AreaLight> scratch;
-                const AreaLight& a = at_time(area_[e.index], time, scratch);
+                const AreaLight& a = area_[e.index];
                 EmitterSample es;
-                if (!sample_area_light(a, p, u1, u2, es) || !(es.weight > 0)) return false;
+                bool ok = a.motion ? sample_area_light(moved(a, time), p, u1, u2, es) : sample_area_light(a, p, u1, u2, es);
+                if (!ok || !(es.weight > 0)) return false;
                 const Vec3& le = materials_[a.material].emission;
                 s = {es.dir, es.dist, le * (es.weight * e.inv_p), e.p / es.weight};
                 return true;
@@ -132,8 +132,8 @@ public:
         int32_t i = it->second;
         // A box's six faces are six lights picked by area: p_face / area_face is the same
         // for all of them, so the first face's pick and area serve for any face.
-        std::optional<AreaLight> scratch;
-        return entries_[i].p * area_light_pdf(at_time(area_[entries_[i].index], time, scratch), p, y, n_y);
+        const AreaLight& a = area_[entries_[i].index];
+        return entries_[i].p * (a.motion ? area_light_pdf(moved(a, time), p, y, n_y) : area_light_pdf(a, p, y, n_y));
     }
 
     // The density with which sample() picks background direction d.
