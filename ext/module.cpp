@@ -144,14 +144,19 @@ void read_trace_options(py::dict options, const Scene& scene, Settings& st) {
     st.area_lights = area_lights_of(options, scene);
 }
 
+// A view of an (H, W, 3) float32 lat-long image (the array must outlive it).
+Environment environment_view(const Array<float>& env) {
+    if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
+        throw py::value_error("environment must have shape (H, W, 3)");
+    return {env.data(), (int)env.shape(1), (int)env.shape(0)};
+}
+
 // The lat-long image of options["environment"], if any; `keep` holds the array while
 // the core reads it.
 Environment environment_of(py::dict options, Array<float>& keep) {
     if (!options.contains("environment") || options["environment"].is_none()) return {};
     keep = options["environment"].cast<Array<float>>();
-    if (keep.ndim() != 3 || keep.shape(2) != 3 || keep.shape(0) < 1 || keep.shape(1) < 1)
-        throw py::value_error("environment must have shape (H, W, 3)");
-    return {keep.data(), (int)keep.shape(1), (int)keep.shape(0)};
+    return environment_view(keep);
 }
 
 py::dict ray_counts(const RayCounts& counts) {
@@ -401,10 +406,8 @@ PYBIND11_MODULE(_core, mod) {
     py::class_<EnvironmentSampling>(mod, "EnvironmentSampling",
                                     "An environment image's importance sampling for the path tracer, built once a render")
         .def(py::init([](const Array<float>& env) {
-                 if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
-                     throw py::value_error("environment must have shape (H, W, 3)");
                  EnvironmentSampling e{env};
-                 Environment view{e.image.data(), (int)env.shape(1), (int)env.shape(0)};
+                 Environment view = environment_view(e.image);
                  py::gil_scoped_release nogil;
                  e.sampler->build(view);
                  return e;
@@ -1064,21 +1067,16 @@ PYBIND11_MODULE(_core, mod) {
         py::arg("texture"), py::arg("strength"), py::arg("n"), py::arg("dpdu"), py::arg("dpdv"), py::arg("u"),
         py::arg("v"), py::arg("lod") = 0.0, "The bumped shading normal the integrator uses");
 
-    // --- Environment importance sampling and the photon map (tests; maps branch) ---
-    auto env_of = [](const Array<float>& env) {
-        if (env.ndim() != 3 || env.shape(2) != 3 || env.shape(0) < 1 || env.shape(1) < 1)
-            throw py::value_error("environment must have shape (H, W, 3)");
-        return Environment{env.data(), (int)env.shape(1), (int)env.shape(0)};
-    };
+    // --- Environment importance sampling and the photon map (tests) ---
     auto dirs_of = [](const Array<double>& d, const char* what) {
         if (d.ndim() != 2 || d.shape(1) != 3) throw py::value_error(std::string(what) + " must have shape (N, 3)");
         return (size_t)d.shape(0);
     };
     mod.def(
         "environment_sample",
-        [env_of](const Array<float>& env, const Array<double>& u) {
+        [](const Array<float>& env, const Array<double>& u) {
             if (u.ndim() != 2 || u.shape(1) != 2) throw py::value_error("u must have shape (N, 2)");
-            Environment e = env_of(env);
+            Environment e = environment_view(env);
             size_t n = (size_t)u.shape(0);
             Array<double> out({(py::ssize_t)n, (py::ssize_t)4});
             double* o = out.mutable_data();
@@ -1100,8 +1098,8 @@ PYBIND11_MODULE(_core, mod) {
         "values u (N, 2) in [0, 1): (N, 4) direction x, y, z and its solid-angle pdf (tests).");
     mod.def(
         "environment_pdf",
-        [env_of, dirs_of](const Array<float>& env, const Array<double>& dirs) {
-            Environment e = env_of(env);
+        [dirs_of](const Array<float>& env, const Array<double>& dirs) {
+            Environment e = environment_view(env);
             size_t n = dirs_of(dirs, "dirs");
             Array<double> out({(py::ssize_t)n});
             double* o = out.mutable_data();
@@ -1116,8 +1114,8 @@ PYBIND11_MODULE(_core, mod) {
         py::arg("env"), py::arg("dirs"), "Solid-angle pdf of environment_sample producing each unit direction (tests).");
     mod.def(
         "environment_mean_luminance",
-        [env_of](const Array<float>& env) {
-            Environment e = env_of(env);
+        [](const Array<float>& env) {
+            Environment e = environment_view(env);
             EnvironmentSampler s;
             {
                 py::gil_scoped_release nogil;
@@ -1128,8 +1126,8 @@ PYBIND11_MODULE(_core, mod) {
         py::arg("env"), "Solid-angle mean over the sphere of the lookup's luminance (tests).");
     mod.def(
         "environment_lookup",
-        [env_of, dirs_of](const Array<float>& env, const Array<double>& dirs) {
-            Environment e = env_of(env);
+        [dirs_of](const Array<float>& env, const Array<double>& dirs) {
+            Environment e = environment_view(env);
             size_t n = dirs_of(dirs, "dirs");
             Array<double> out({(py::ssize_t)n, (py::ssize_t)3});
             double* o = out.mutable_data();
