@@ -167,6 +167,14 @@ inline void write_hit_aov(float* a, const Vec3& kd, const Vec3& ns, const Hit& h
     a[6] = h.t;
 }
 
+// Ray cones (Akenine-Moller et al. 2021): a primary ray's cone grows by one pixel's angle
+// per unit distance, its width at a hit is the width it left with plus this spread times
+// the distance. Mirror and refraction bounces keep the spread (the surfaces are treated as
+// locally flat), so the width keeps growing with the distance travelled. 0: no filtering.
+inline double cone_spread(const Camera& camera, bool texture_filtering) {
+    return texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;
+}
+
 // The ray cone's footprint at a hit: an ellipse whose short axis is the cone width and
 // whose long axis, width / cos(incidence), lies along the ray's direction projected on
 // the surface; that axis is also given in uv (least squares through dp/du, dp/dv).

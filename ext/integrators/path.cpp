@@ -113,7 +113,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
     const std::vector<AreaLight>& area = lights_or_none(settings.area_lights);
     const Background& sky = settings.background;
     LightSampler lights(scene.lights, area, scene.materials, sky);
-    const double spread = settings.texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;
+    const double spread = cone_spread(camera, settings.texture_filtering);
     const CausticMap* caustics = settings.caustics.get();
     const double photon_r2 = caustics ? caustics->radius * caustics->radius : 0.0;
 

@@ -141,10 +141,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
     RTCScene rtc = scene.handle();
     bool any_transparent = false;
     for (const Material& m : scene.materials) any_transparent |= m.transparent();
-    // Ray cones (Akenine-Moller et al. 2021): a primary ray's cone grows by one pixel's
-    // angle per unit distance. Mirror and refraction bounces keep the spread (the surfaces
-    // are treated as locally flat), so the width keeps growing with the distance travelled.
-    const double spread = settings.texture_filtering ? 2.0 * camera.tan_half_fovy / camera.height : 0.0;
+    const double spread = cone_spread(camera, settings.texture_filtering);
     // Shadow rays a lit point may need (a spherical light takes `samples` of them), and
     // each light's first sampler dimension pair within a bounce: the dimensions of light li,
     // shadow ray k, bounce depth are 8 + 2 (depth * light_rays + first_ray[li] + k) and +1.

@@ -216,12 +216,7 @@ inline double area_light_area(const AreaLight& a) {
         case AreaShape::Mesh: return a.area;
         case AreaShape::Sphere:
             return a.round ? 4.0 * M_PI * a.radius * a.radius : 4.0 * M_PI * std::pow(a.det, 2.0 / 3.0);
-        default: {
-            Vec3 n;
-            double stretch;
-            world_normal(a, {0, 1, 0}, n, stretch);
-            return (a.shape == AreaShape::Disc ? M_PI : 4.0) * stretch;
-        }
+        default: return a.flat_area;   // disc, rectangle: made with the light
     }
 }
 
@@ -243,16 +238,14 @@ inline double area_light_pdf(const AreaLight& a, const Vec3& p, const Vec3& y, c
     double pdf_area;
     if (a.shape == AreaShape::Mesh) {
         pdf_area = a.area > 0 ? 1.0 / a.area : 0.0;
-    } else {
+    } else if (a.shape == AreaShape::Sphere) {
         // Uniform in the object frame: the world density is 1 / (object area x the local stretch).
-        Vec3 n_obj{0, 1, 0}, n;
-        double obj_area = a.shape == AreaShape::Disc ? M_PI : 4.0, stretch;
-        if (a.shape == AreaShape::Sphere) {
-            n_obj = normalize(a.object_from_world.point(y));
-            obj_area = 4.0 * M_PI;
-        }
-        world_normal(a, n_obj, n, stretch);
-        pdf_area = 1.0 / (obj_area * stretch);
+        Vec3 n;
+        double stretch;
+        world_normal(a, normalize(a.object_from_world.point(y)), n, stretch);
+        pdf_area = 1.0 / (4.0 * M_PI * stretch);
+    } else {
+        pdf_area = 1.0 / a.flat_area;   // the same for a flat shape everywhere
     }
     return pdf_area * d2 / cos_y;
 }
