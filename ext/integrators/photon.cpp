@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "integrators/common.h"
+#include "lights/light_sampler.h"
 #include "parallel.h"
 #include "sampling/sampler.h"
 #include "shading/bsdf.h"
@@ -26,13 +27,6 @@ struct Flight {
     bool specular = false;   // has bounced off a mirror or through glass since the light
 };
 
-Vec3 cosine_direction(const Vec3& n, double u1, double u2) {
-    double r = std::sqrt(u1), phi = 2.0 * M_PI * u2;
-    Vec3 t1, t2;
-    orthonormal_basis(n, t1, t2);
-    return normalize(t1 * (r * std::cos(phi)) + t2 * (r * std::sin(phi)) + n * std::sqrt(std::max(0.0, 1.0 - u1)));
-}
-
 }  // namespace
 
 std::shared_ptr<CausticMap> trace_caustic_photons(const Scene& scene, const std::vector<AreaLight>& area,
@@ -41,11 +35,9 @@ std::shared_ptr<CausticMap> trace_caustic_photons(const Scene& scene, const std:
     std::vector<Emitter> emitters;
     std::vector<double> cdf;
     double total = 0;
-    for (size_t i = 0; i < scene.lights.size(); ++i) {
-        emitters.push_back({true, (int32_t)i, scene.lights[i].colour * (4.0 * M_PI * M_PI)});
-    }
+    for (size_t i = 0; i < scene.lights.size(); ++i) emitters.push_back({true, (int32_t)i, point_light_flux(scene.lights[i])});
     for (size_t i = 0; i < area.size(); ++i)
-        emitters.push_back({false, (int32_t)i, scene.materials[area[i].material].emission * (M_PI * area_light_area(area[i]))});
+        emitters.push_back({false, (int32_t)i, area_light_flux(area[i], scene.materials)});
     for (const Emitter& e : emitters) cdf.push_back(total += std::max(0.0, mean(e.flux)));
     if (!(total > 0) || settings.photons == 0) return out;
     for (double& c : cdf) c /= total;

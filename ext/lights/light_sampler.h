@@ -36,6 +36,14 @@ struct LightSample {
     double pdf;     // solid-angle density including the pick (0 for a delta light)
 };
 
+// What a light sends, its flux (RGB): light picking and photon emission both go by it.
+// A point light's follows from its irradiance E = pi c cos / falloff (above), 4 pi x pi c;
+// an emitter's is pi L_e A (a Lambertian emitter's radiant exitance times its area).
+inline Vec3 point_light_flux(const PointLight& l) { return l.colour * (4.0 * M_PI * M_PI); }
+inline Vec3 area_light_flux(const AreaLight& a, const std::vector<Material>& materials) {
+    return materials[a.material].emission * (M_PI * area_light_area(a));
+}
+
 class LightSampler {
 public:
     enum Kind : int32_t { Point = 0, Area = 1, Sky = 2 };
@@ -46,11 +54,11 @@ public:
         std::vector<double> w;
         for (size_t i = 0; i < points.size(); ++i) {
             entries_.push_back({Point, (int32_t)i});
-            w.push_back(4.0 * M_PI * M_PI * std::max(0.0, mean(points[i].colour)));
+            w.push_back(std::max(0.0, mean(point_light_flux(points[i]))));
         }
         for (size_t i = 0; i < area.size(); ++i) {
             entries_.push_back({Area, (int32_t)i});
-            w.push_back(M_PI * std::max(0.0, mean(materials[area[i].material].emission)) * area_light_area(area[i]));
+            w.push_back(std::max(0.0, mean(area_light_flux(area[i], materials))));
         }
         double total = 0;
         for (double x : w) total += x;

@@ -32,6 +32,17 @@ namespace rt {
 
 inline double mean(const Vec3& c) { return (c.x + c.y + c.z) / 3.0; }
 
+// A cosine-distributed direction about unit n (Lambertian sampling; photons leaving an area
+// light): unit to rounding, since r^2 + z^2 = 1 in an orthonormal frame.
+inline Vec3 cosine_direction(const Vec3& n, double u1, double u2) {
+    double r = std::sqrt(u1);
+    float sp, cp;
+    sincosf(2.0f * (float)M_PI * (float)u2, &sp, &cp);  // float is plenty for a direction
+    Vec3 t1, t2;
+    orthonormal_basis(n, t1, t2);
+    return t1 * (r * cp) + t2 * (r * sp) + n * std::sqrt(std::max(0.0, 1.0 - u1));
+}
+
 struct BsdfSample {
     Vec3 wi;
     Vec3 weight;        // f |cos theta_i| / pdf: what the throughput is multiplied by
@@ -117,7 +128,7 @@ public:
         if (s.delta) return sample_delta(k, u_rest, s);
         Vec3 wi;
         switch (k) {
-            case Diffuse: wi = cosine_direction(u1, u2); break;
+            case Diffuse: wi = cosine_direction(n_, u1, u2); break;
             case Phong: {
                 double c = std::pow(u1, 1.0 / (exponent_ + 1.0)), sn = std::sqrt(std::max(0.0, 1.0 - c * c));
                 double phi = 2.0 * M_PI * u2;
@@ -163,21 +174,10 @@ public:
 private:
     Vec3 mirror(const Vec3& m) const { return m * (2.0 * dot(wo_, m)) - wo_; }
 
-    // A cosine-distributed direction about n.
-    Vec3 cosine_direction(double u1, double u2) const {
-        double r = std::sqrt(u1);
-        float sp, cp;
-        sincosf(2.0f * (float)M_PI * (float)u2, &sp, &cp);  // float is plenty for a direction
-        Vec3 t1, t2;
-        orthonormal_basis(n_, t1, t2);
-        return t1 * (r * cp) + t2 * (r * sp) + n_ * std::sqrt(std::max(0.0, 1.0 - u1));
-    }
-
     // sample() of a purely Lambertian surface (most of a Cornell box): f cos / pdf is kd,
     // without the mixture's lobe pick and evaluation.
     bool sample_lambert(double u1, double u2, BsdfSample& s) const {
-        // Unit to rounding already (an orthonormal frame's combination with r^2 + z^2 = 1).
-        Vec3 wi = cosine_direction(u1, u2);
+        Vec3 wi = cosine_direction(n_, u1, u2);   // unit already
         double cos_i = dot(wi, n_);
         if (!(cos_i > 0) || dot(wi, ng_) <= 0 || max_component(w_[Diffuse]) <= 0) return false;
         s.wi = wi;
