@@ -241,15 +241,22 @@ def _box_faces() -> np.ndarray:
 BOX_FACES = _box_faces()
 
 
+def emits(flat, mats) -> np.ndarray:
+    """Which of the material indices `mats` (-1: none) name an emissive material of `flat`:
+    the one test of what is an area light, for its rows, its primitives and its meshes."""
+    emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
+    mats = np.asarray(mats, np.int32)
+    return emissive[np.clip(mats, 0, len(emissive) - 1)] & (mats >= 0)
+
+
 def area_light_rows(flat) -> np.ndarray:
     """(N, 14) float64: kind, material index, 3x4 world_from_object of each emissive
     sphere, disc and rectangle instance of the flattened scene; an emissive box becomes its
     six faces, as rectangles."""
-    emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
     kinds, mats = flat.shape_kinds, flat.shape_materials
     if not len(kinds):
         return np.zeros((0, 14))
-    lit = emissive[np.clip(mats, 0, len(emissive) - 1)] & (mats >= 0)
+    lit = emits(flat, mats)
     pick = np.isin(kinds, AREA_LIGHT_KINDS) & lit
     rows = np.empty((int(pick.sum()), 14))
     rows[:, 0] = kinds[pick]
@@ -274,29 +281,26 @@ def area_light_solids(flat) -> np.ndarray:
     of area_light_rows then area_light_meshes: analytic shapes first (flat shapes, then CSG
     instances), then mesh instances. The path tracer needs it to weigh a ray that hits an
     emitter against the light samples that could have found the same point."""
-    emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
     kinds, mats = flat.shape_kinds, flat.shape_materials
     parts = []
     if len(kinds):
-        lit = emissive[np.clip(mats, 0, len(emissive) - 1)] & (mats >= 0)
+        lit = emits(flat, mats)
         parts.append(np.nonzero(np.isin(kinds, AREA_LIGHT_KINDS) & lit)[0])
         parts.append(np.repeat(np.nonzero((kinds == BOX_KIND) & lit)[0], 6))
     first = len(kinds) + sum(len(c.matrices) for c in flat.csg_groups)
     for g in flat.mesh_groups:
-        m = np.asarray(g.materials, np.int32)
-        parts.append(first + np.nonzero((m >= 0) & emissive[np.clip(m, 0, len(emissive) - 1)])[0])
-        first += len(m)
+        parts.append(first + np.nonzero(emits(flat, g.materials))[0])
+        first += len(g.materials)
     return np.concatenate(parts).astype(np.int32) if parts else np.zeros(0, np.int32)
 
 
 def area_light_meshes(flat) -> list:
     """(mesh, matrices, materials) of the emissive mesh instances: each is one light
     sampled over all its triangles by area."""
-    emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
     out = []
     for g in flat.mesh_groups:
         mats = np.asarray(g.materials, np.int32)
-        pick = (mats >= 0) & emissive[np.clip(mats, 0, len(emissive) - 1)]
+        pick = emits(flat, mats)
         if pick.any():
             out.append((g.mesh, np.ascontiguousarray(g.matrices[pick]), np.ascontiguousarray(mats[pick])))
     return out
