@@ -63,7 +63,7 @@ void sobol_samples(const CameraSampleRequest& req, size_t o_begin, size_t o_end,
                 for (size_t k = 0; k < n; ++k) u[k] = 0.5f;
             } else {
                 for (size_t k = 0; k < n; ++k)
-                    u[k] = to_unit(reverse_bits(laine_karras(reversed_sobol(t, r[k], (int)d), mix32(gs[k] ^ d))));
+                    u[k] = sobol_group_value(t, r[k], gs[k], d);
             }
             if (d == 0)
                 for (size_t k = 0; k < n; ++k) f[5 * k] = place(cx[k], lx[k], u[k]);
@@ -76,7 +76,7 @@ void sobol_samples(const CameraSampleRequest& req, size_t o_begin, size_t o_end,
             for (size_t k = 0; k < n; ++k) gs[k] = hash3(req.seed, pix[k], 1);
             for (size_t k = 0; k < n; ++k) r[k] = laine_karras(reverse_bits(smp[k]), gs[k]);
             for (size_t k = 0; k < n; ++k)
-                f[5 * k + 4] = to_unit(reverse_bits(laine_karras(reversed_sobol(t, r[k], 0), mix32(gs[k]))));
+                f[5 * k + 4] = sobol_group_value(t, r[k], gs[k], 0);
         } else {
             for (size_t k = 0; k < n; ++k) f[5 * k + 4] = 0.0f;
         }

@@ -151,13 +151,19 @@ inline float random_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32
 //   index = owen_scramble(sample, group_seed)
 //   u     = to_unit(owen_scramble(sobol(index, dim & 3), mix32(group_seed ^ (dim & 3))))
 // computed in the reversed domain (see SobolTables).
+// The u of dimension d (0..3) of a group with scramble seed group_seed and reversed
+// shuffled index reversed_index: the one formula every caller computes the values by (the
+// camera's samples, a SobolGroup, the path tracer's blocks).
+inline float sobol_group_value(const SobolTables& t, uint32_t reversed_index, uint32_t group_seed, uint32_t d) {
+    return to_unit(reverse_bits(laine_karras(reversed_sobol(t, reversed_index, (int)d), mix32(group_seed ^ d))));
+}
+
 struct SobolGroup {
     uint32_t seed, reversed_index;  // the group's scramble seed and rev(shuffled sample index)
     SobolGroup(uint32_t seed_, uint32_t pixel, uint32_t sample, uint32_t group)
         : seed(hash3(seed_, pixel, group)), reversed_index(laine_karras(reverse_bits(sample), seed)) {}
     float value(uint32_t dim) const {  // dim within the group, 0..3
-        uint32_t r = laine_karras(reversed_sobol(reversed_index, (int)dim), mix32(seed ^ dim));
-        return to_unit(reverse_bits(r));
+        return sobol_group_value(sobol_tables(), reversed_index, seed, dim);
     }
 };
 
@@ -177,7 +183,7 @@ inline void sobol_group_block(uint32_t seed, const uint32_t* pixel, const uint32
     for (uint32_t d = 0; d < 4; ++d)
         if (dims >> d & 1)
         for (size_t k = 0; k < n; ++k)
-            u[d * stride + k] = to_unit(reverse_bits(laine_karras(reversed_sobol(t, r[k], (int)d), mix32(gs[k] ^ d))));
+            u[d * stride + k] = sobol_group_value(t, r[k], gs[k], d);
 }
 
 inline float sobol_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
