@@ -16,10 +16,18 @@ file(GLOB_RECURSE RT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 pybind11_add_module(_core ${RT_CORE_SOURCES})
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ext)
 target_link_libraries(_core PRIVATE embree Threads::Threads)
-# -O3 and the host's vector units: the core is built on the machine that runs it.
-option(RT_NATIVE "tune the core for the building machine's CPU" ON)
-target_compile_options(_core PRIVATE -O3 -Wall -Wextra -Wno-unused-parameter)
+# A portable, deterministic build: one baseline x86-64 level (x86-64-v2: SSE4.2 and POPCNT,
+# which every x86-64 machine of the last decade has) and no floating-point contraction, so
+# the same scene, seed and settings give the same bits on any such machine. RT_NATIVE=ON
+# tunes for the building machine instead (faster, but its images may differ in the last bits).
+option(RT_NATIVE "tune the core for the building machine's CPU (images may differ across machines)" OFF)
+if(DEFINED ENV{RT_NATIVE} AND "$ENV{RT_NATIVE}" STREQUAL "1")
+  set(RT_NATIVE ON)
+endif()
+target_compile_options(_core PRIVATE -O3 -Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
 if(RT_NATIVE)
   target_compile_options(_core PRIVATE -march=native)
+else()
+  target_compile_options(_core PRIVATE -march=x86-64-v2 -mtune=generic)
 endif()
 install(TARGETS _core LIBRARY DESTINATION raytracer)

@@ -266,7 +266,7 @@ def cmd_agree(a) -> None:
         diff = np.repeat(np.repeat(diff, 4, axis=0), 4, axis=1)
         from raytracer.imageio.write import write_image
         write_image(IMAGES / "cornell_diff.png", np.repeat(diff[..., None], 3, axis=2).astype(np.float32))
-        print(f"  wrote docs/images/cornell_rt.png, cornell_mitsuba.png, cornell_diff.png")
+        print("  wrote docs/images/cornell_rt.png, cornell_mitsuba.png, cornell_diff.png")
 
 
 def cmd_speed(a) -> None:

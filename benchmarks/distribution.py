@@ -88,12 +88,12 @@ def main() -> int:
     args = ap.parse_args()
     w, h = (int(x) for x in args.size.lower().split("x"))
 
+    import dataclasses
+
     from raytracer import _core
     from raytracer.api import load
     from raytracer.render import RenderSettings
     from raytracer.sampling.filters import parse_filter
-
-    import dataclasses
 
     job = load(str(ANCHOR))[0]
     soft = dataclasses.replace(job, lights=[dataclasses.replace(l, radius=60.0, samples=4) for l in job.lights])

@@ -16,7 +16,6 @@ import statistics
 import sys
 import time
 
-
 MIN_SECONDS = 2.0
 MAX_RUNS = 41
 
@@ -92,10 +91,10 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     """The core's whole Whitted trace (_core.render_whitted: primary, shadow and mirror rays,
     shading) against trace_primary_bare (the same primary rays through the same Embree
     scene, closest hit only), both on every core, on the same film positions."""
-    from raytracer import _core, api
-    from raytracer.render import DEFAULT_BACKGROUND, DEFAULT_MAX_DEPTH, RenderSettings, build_core_scene, render_job
     import numpy as np
 
+    from raytracer import _core, api
+    from raytracer.render import DEFAULT_BACKGROUND, DEFAULT_MAX_DEPTH, RenderSettings, build_core_scene, render_job
     from raytracer.sampling.samplers import CameraSampler
 
     job = api.load(path)[0]

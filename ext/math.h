@@ -23,8 +23,18 @@ struct Vec3 {
         double r = 1.0 / s;
         return {x * r, y * r, z * r};
     }
-    Vec3& operator+=(const Vec3& b) { x += b.x; y += b.y; z += b.z; return *this; }
-    Vec3& operator*=(const Vec3& b) { x *= b.x; y *= b.y; z *= b.z; return *this; }
+    Vec3& operator+=(const Vec3& b) {
+        x += b.x;
+        y += b.y;
+        z += b.z;
+        return *this;
+    }
+    Vec3& operator*=(const Vec3& b) {
+        x *= b.x;
+        y *= b.y;
+        z *= b.z;
+        return *this;
+    }
 };
 inline Vec3 operator*(double s, const Vec3& v) { return v * s; }
 inline double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
@@ -36,9 +46,7 @@ inline Vec3 normalize(const Vec3& v) {
     double l = length(v);
     return l > 0 ? v / l : v;
 }
-inline double max_abs(const Vec3& v) {
-    return std::max(std::fabs(v.x), std::max(std::fabs(v.y), std::fabs(v.z)));
-}
+inline double max_abs(const Vec3& v) { return std::max(std::fabs(v.x), std::max(std::fabs(v.y), std::fabs(v.z))); }
 inline double max_component(const Vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
 // Mirror direction d about normal n (both pointing any way; n unit length).
 inline Vec3 reflect(const Vec3& d, const Vec3& n) { return d - n * (2.0 * dot(d, n)); }
@@ -61,20 +69,17 @@ struct Affine {
                 m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]};
     }
     Vec3 vector(const Vec3& v) const {
-        return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-                m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+        return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
                 m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
     }
     // Multiply by the transpose of the linear part: with the inverse matrix this maps
     // object-space normals to world space (the inverse transpose rule).
     Vec3 transposed_vector(const Vec3& v) const {
-        return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z,
-                m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
+        return {m[0][0] * v.x + m[1][0] * v.y + m[2][0] * v.z, m[0][1] * v.x + m[1][1] * v.y + m[2][1] * v.z,
                 m[0][2] * v.x + m[1][2] * v.y + m[2][2] * v.z};
     }
     double determinant() const {
-        return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-               m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+        return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
     }
     // Inverse of an affine map; the caller has checked the determinant is not zero.
@@ -91,8 +96,7 @@ struct Affine {
         r.m[2][0] = (m[1][0] * m[2][1] - m[1][1] * m[2][0]) * inv;
         r.m[2][1] = (m[0][1] * m[2][0] - m[0][0] * m[2][1]) * inv;
         r.m[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) * inv;
-        for (int i = 0; i < 3; ++i)
-            r.m[i][3] = -(r.m[i][0] * m[0][3] + r.m[i][1] * m[1][3] + r.m[i][2] * m[2][3]);
+        for (int i = 0; i < 3; ++i) r.m[i][3] = -(r.m[i][0] * m[0][3] + r.m[i][1] * m[1][3] + r.m[i][2] * m[2][3]);
         return r;
     }
 };

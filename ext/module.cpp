@@ -8,15 +8,15 @@
 
 #include "cameras/camera.h"
 #include "film/film.h"
-#include "sampling/camera_samples.h"
 #include "integrators/path.h"
-#include "lights/light_sampler.h"
-#include "shading/bsdf.h"
-#include "integrators/whitted.h"
 #include "integrators/photon_map.h"
+#include "integrators/whitted.h"
 #include "lights/environment_sampling.h"
+#include "lights/light_sampler.h"
 #include "parallel.h"
+#include "sampling/camera_samples.h"
 #include "scene.h"
+#include "shading/bsdf.h"
 #include "shading/bump.h"
 #include "shading/fresnel.h"
 #include "shading/glossy.h"
@@ -68,12 +68,14 @@ std::vector<AreaLight> area_lights_from(const Array<double>& rows) {
     for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
         int kind = (int)r(i, 0), material = (int)r(i, 1);
         if (kind != (int)AreaShape::Sphere && kind != (int)AreaShape::Disc && kind != (int)AreaShape::Rectangle)
-            throw py::value_error("area light " + std::to_string(i) + ": only spheres, discs and rectangles are sampled");
+            throw py::value_error("area light " + std::to_string(i) +
+                                  ": only spheres, discs and rectangles are sampled");
         if (material < 0) throw py::value_error("area light " + std::to_string(i) + ": material index out of range");
         Affine m;
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 4; ++b) m.m[a][b] = r(i, 2 + 4 * a + b);
-        if (!(std::fabs(m.determinant()) > 0)) throw py::value_error("area light " + std::to_string(i) + ": singular matrix");
+        if (!(std::fabs(m.determinant()) > 0))
+            throw py::value_error("area light " + std::to_string(i) + ": singular matrix");
         out.push_back(make_area_light((AreaShape)kind, material, m));
     }
     return out;
@@ -87,7 +89,8 @@ void add_mesh_lights(py::list groups, std::vector<AreaLight>& out) {
         auto mesh = t[0].cast<std::shared_ptr<MeshShape>>();
         auto xf = affines(t[1].cast<Array<double>>());
         auto mats = t[2].cast<Array<int32_t>>();
-        if ((size_t)mats.size() != xf.size()) throw py::value_error("area_meshes: matrices and materials differ in length");
+        if ((size_t)mats.size() != xf.size())
+            throw py::value_error("area_meshes: matrices and materials differ in length");
         const Mesh& m = mesh->mesh();
         for (size_t i = 0; i < xf.size(); ++i) {
             int32_t material = mats.data()[i];
@@ -105,7 +108,7 @@ struct AreaLightSet {
 
 // An environment image's importance sampling, built once a render (lights/environment_sampling.h).
 struct EnvironmentSampling {
-    Array<float> image;   // what the sampler was built from, kept alive with it
+    Array<float> image;  // what the sampler was built from, kept alive with it
     std::shared_ptr<EnvironmentSampler> sampler = std::make_shared<EnvironmentSampler>();
 };
 
@@ -234,8 +237,8 @@ double* double_buffer(py::object given, size_t size, const char* what) {
     if (given.is_none()) return nullptr;
     auto a = py::array_t<double>::ensure(given);
     if (!a || (size_t)a.size() != size || !(a.flags() & py::array::c_style) || !a.writeable())
-        throw py::value_error(std::string(what) + ": a writable C-contiguous float64 array of " +
-                              std::to_string(size) + " values expected");
+        throw py::value_error(std::string(what) + ": a writable C-contiguous float64 array of " + std::to_string(size) +
+                              " values expected");
     return a.mutable_data();
 }
 
@@ -271,7 +274,8 @@ const float* film_pointer(const Array<float>& xy) {
 Texture texture_from(py::dict d) {
     Texture t;
     int kind = d["kind"].cast<int>();
-    if (kind < 0 || kind > (int)TextureKind::Wood) throw py::value_error("unknown texture kind " + std::to_string(kind));
+    if (kind < 0 || kind > (int)TextureKind::Wood)
+        throw py::value_error("unknown texture kind " + std::to_string(kind));
     t.kind = (TextureKind)kind;
     t.scale = vec3(d["scale"].cast<std::vector<double>>(), "scale");
     t.offset = vec3(d["offset"].cast<std::vector<double>>(), "offset");
@@ -355,24 +359,30 @@ PYBIND11_MODULE(_core, mod) {
                  std::copy(m.mesh().triangles.begin(), m.mesh().triangles.end(), a.mutable_data());
                  return a;
              })
-        .def("with_smooth_normals",
-             [](const MeshShape& m) {
-                 Mesh copy = m.mesh();
-                 {
-                     py::gil_scoped_release nogil;
-                     generate_smooth_normals(copy);
-                 }
-                 return std::make_shared<MeshShape>(std::move(copy));
-             },
-             "A copy whose faces without vn get angle-weighted vertex normals")
-        .def("normals", [](const MeshShape& m) { return rows_of_3(m.mesh().normals); },
-             "(K, 3) float32: the vn of the file, then any generated ones")
-        .def("normal_index", [](const MeshShape& m) { return rows_of_3(m.mesh().normal_index); },
-             "(T, 3) uint32 normal of each triangle corner (0xffffffff: none); empty when no face has one")
-        .def("build", [](MeshShape& m) {
-            py::gil_scoped_release nogil;
-            m.bvh();
-        }, "Build the mesh's BVH now (otherwise on first use)");
+        .def(
+            "with_smooth_normals",
+            [](const MeshShape& m) {
+                Mesh copy = m.mesh();
+                {
+                    py::gil_scoped_release nogil;
+                    generate_smooth_normals(copy);
+                }
+                return std::make_shared<MeshShape>(std::move(copy));
+            },
+            "A copy whose faces without vn get angle-weighted vertex normals")
+        .def(
+            "normals", [](const MeshShape& m) { return rows_of_3(m.mesh().normals); },
+            "(K, 3) float32: the vn of the file, then any generated ones")
+        .def(
+            "normal_index", [](const MeshShape& m) { return rows_of_3(m.mesh().normal_index); },
+            "(T, 3) uint32 normal of each triangle corner (0xffffffff: none); empty when no face has one")
+        .def(
+            "build",
+            [](MeshShape& m) {
+                py::gil_scoped_release nogil;
+                m.bvh();
+            },
+            "Build the mesh's BVH now (otherwise on first use)");
 
     py::class_<AreaLightSet>(mod, "AreaLights",
                              "Emissive primitives as lights, built once a render (lights/area_light.h)")
@@ -403,8 +413,9 @@ PYBIND11_MODULE(_core, mod) {
              "the committed core scene, whose moving primitives' lights then move with them")
         .def("__len__", [](const AreaLightSet& a) { return a.lights->size(); });
 
-    py::class_<EnvironmentSampling>(mod, "EnvironmentSampling",
-                                    "An environment image's importance sampling for the path tracer, built once a render")
+    py::class_<EnvironmentSampling>(
+        mod, "EnvironmentSampling",
+        "An environment image's importance sampling for the path tracer, built once a render")
         .def(py::init([](const Array<float>& env) {
                  EnvironmentSampling e{env};
                  Environment view = environment_view(e.image);
@@ -429,119 +440,128 @@ PYBIND11_MODULE(_core, mod) {
              }),
              py::arg("scene"), py::arg("area_lights"), py::arg("photons"), py::arg("max_depth"), py::arg("seed") = 0,
              py::arg("threads") = 0)
-        .def("__len__", [](const CausticPhotons& c) { return c.map->map.size(); }, "photons stored")
+        .def(
+            "__len__", [](const CausticPhotons& c) { return c.map->map.size(); }, "photons stored")
         .def_property_readonly("emitted", [](const CausticPhotons& c) { return c.map->emitted; })
-        .def_property_readonly("radius", [](const CausticPhotons& c) { return c.map->radius; },
-                               "the farthest photon a caustic estimate takes")
-        .def("positions", [](const CausticPhotons& c) {
-                 const auto& ph = c.map->map.photons();
-                 py::array_t<double> out({(py::ssize_t)ph.size(), (py::ssize_t)7});
-                 auto o = out.mutable_unchecked<2>();
-                 for (size_t i = 0; i < ph.size(); ++i) {
-                     o(i, 0) = ph[i].p.x, o(i, 1) = ph[i].p.y, o(i, 2) = ph[i].p.z;
-                     o(i, 3) = ph[i].power.x, o(i, 4) = ph[i].power.y, o(i, 5) = ph[i].power.z;
-                     o(i, 6) = dot(ph[i].wi, Vec3(0, 1, 0));
-                 }
-                 return out;
-             },
-             "(N, 7): position, power RGB, and the y of the arriving direction, of each stored photon (tests)");
+        .def_property_readonly(
+            "radius", [](const CausticPhotons& c) { return c.map->radius; },
+            "the farthest photon a caustic estimate takes")
+        .def(
+            "positions",
+            [](const CausticPhotons& c) {
+                const auto& ph = c.map->map.photons();
+                py::array_t<double> out({(py::ssize_t)ph.size(), (py::ssize_t)7});
+                auto o = out.mutable_unchecked<2>();
+                for (size_t i = 0; i < ph.size(); ++i) {
+                    o(i, 0) = ph[i].p.x, o(i, 1) = ph[i].p.y, o(i, 2) = ph[i].p.z;
+                    o(i, 3) = ph[i].power.x, o(i, 4) = ph[i].power.y, o(i, 5) = ph[i].power.z;
+                    o(i, 6) = dot(ph[i].wi, Vec3(0, 1, 0));
+                }
+                return out;
+            },
+            "(N, 7): position, power RGB, and the y of the arriving direction, of each stored photon (tests)");
 
     py::class_<Scene>(mod, "Scene", "Flattened scene: every primitive in one Embree BVH")
         .def(py::init<>())
-        .def("add_shapes",
-             [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats,
-                py::object params_obj, py::object end_matrices) {
-                 auto xf = affines(matrices);
-                 auto xf_end = end_affines(end_matrices, xf.size());
-                 if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
-                     throw py::value_error("kinds, matrices and materials differ in length");
-                 Array<double> params;
-                 size_t width = 0;
-                 if (!params_obj.is_none()) {
-                     params = py::cast<Array<double>>(params_obj);
-                     if (params.ndim() != 2 || (size_t)params.shape(0) != xf.size())
-                         throw py::value_error("params must have shape (N, P)");
-                     width = (size_t)params.shape(1);
-                 }
-                 for (size_t i = 0; i < xf.size(); ++i) {
-                     int k = kinds.data()[i];
-                     if (k < 0 || k > kLastSimpleShape) throw py::value_error("unknown shape kind " + std::to_string(k));
-                     if ((size_t)shape_param_count((ShapeKind)k) > width)
-                         throw py::value_error("shape kind " + std::to_string(k) + " needs " +
-                                               std::to_string(shape_param_count((ShapeKind)k)) + " params a row");
-                     s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], width ? params.data() + i * width : nullptr,
-                                    xf_end.empty() ? nullptr : &xf_end[i]);
-                 }
-             },
-             py::arg("kinds"), py::arg("matrices"), py::arg("materials"), py::arg("params") = py::none(),
-             py::arg("end_matrices") = py::none(),
-             "Analytic shapes; params (N, P) float64 carries a torus's tube radius (column 0) or a quadric's "
-             "a..j and clip box min, max (16 columns); end_matrices, if given, are the world matrices at "
-             "shutter close (motion blur; a row equal to its matrix is static)")
-        .def("add_csg",
-             [](Scene& s, const Array<int32_t>& nodes, int root, const Array<int32_t>& leaf_kinds,
-                const Array<double>& leaf_matrices, const Array<int32_t>& leaf_materials,
-                const Array<double>& leaf_params, py::list leaf_meshes, const Array<double>& matrices,
-                py::object end_matrices) {
-                 auto tree = std::make_unique<CsgTree>();
-                 if (nodes.ndim() != 2 || nodes.shape(1) != 3) throw py::value_error("nodes must have shape (K, 3)");
-                 for (py::ssize_t i = 0; i < nodes.shape(0); ++i) {
-                     const int32_t* r = nodes.data() + 3 * i;
-                     tree->nodes.push_back({r[0], r[1], r[2]});
-                 }
-                 tree->root = root;
-                 auto lx = affines(leaf_matrices);
-                 size_t nl = lx.size();
-                 if ((size_t)leaf_kinds.size() != nl || (size_t)leaf_materials.size() != nl ||
-                     (size_t)py::len(leaf_meshes) != nl || leaf_params.ndim() != 2 || (size_t)leaf_params.shape(0) != nl)
-                     throw py::value_error("leaf arrays differ in length");
-                 size_t width = (size_t)leaf_params.shape(1);
-                 for (size_t i = 0; i < nl; ++i) {
-                     CsgLeaf leaf;
-                     int k = leaf_kinds.data()[i];
-                     if (k < -1 || k > kLastSimpleShape) throw py::value_error("unknown leaf kind " + std::to_string(k));
-                     if (k < 0) {
-                         leaf.mesh = leaf_meshes[i].cast<std::shared_ptr<MeshShape>>();
-                     } else {
-                         leaf.kind = (ShapeKind)k;
-                         leaf.params.assign(leaf_params.data() + i * width, leaf_params.data() + (i + 1) * width);
-                     }
-                     leaf.material = leaf_materials.data()[i];
-                     leaf.csg_from_leaf = lx[i];
-                     tree->leaves.push_back(std::move(leaf));
-                 }
-                 auto xf = affines(matrices);
-                 auto xf_end = end_affines(end_matrices, xf.size());
-                 uint32_t id;
-                 {
-                     py::gil_scoped_release nogil;   // builds the leaves' mesh BVHs
-                     id = s.add_csg(std::move(tree));
-                 }
-                 for (size_t i = 0; i < xf.size(); ++i) s.add_csg_instance(id, xf[i], xf_end.empty() ? nullptr : &xf_end[i]);
-             },
-             py::arg("nodes"), py::arg("root"), py::arg("leaf_kinds"), py::arg("leaf_matrices"),
-             py::arg("leaf_materials"), py::arg("leaf_params"), py::arg("leaf_meshes"), py::arg("matrices"),
-             py::arg("end_matrices") = py::none(),
-             "One CSG solid placed at each of `matrices`. nodes rows are (op, a, b): op -1 a leaf (a = leaf "
-             "index), 0 union, 1 intersection, 2 difference of nodes a and b. Leaf kind -1 is a mesh (from "
-             "leaf_meshes); leaf_matrices take each leaf into the solid's frame")
-        .def("add_mesh_instances",
-             [](Scene& s, std::shared_ptr<MeshShape> mesh, const Array<double>& matrices, const Array<int32_t>& mats,
-                py::object end_matrices) {
-                 auto xf = affines(matrices);
-                 auto xf_end = end_affines(end_matrices, xf.size());
-                 if ((size_t)mats.size() != xf.size()) throw py::value_error("matrices and materials differ in length");
-                 for (size_t i = 0; i < xf.size(); ++i)
-                     s.add_mesh_instance(mesh, xf[i], mats.data()[i], xf_end.empty() ? nullptr : &xf_end[i]);
-             },
-             py::arg("mesh"), py::arg("matrices"), py::arg("materials"), py::arg("end_matrices") = py::none(),
-             "Instances of a mesh; end_matrices as in add_shapes (motion-blurred Embree instances)")
+        .def(
+            "add_shapes",
+            [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats,
+               py::object params_obj, py::object end_matrices) {
+                auto xf = affines(matrices);
+                auto xf_end = end_affines(end_matrices, xf.size());
+                if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
+                    throw py::value_error("kinds, matrices and materials differ in length");
+                Array<double> params;
+                size_t width = 0;
+                if (!params_obj.is_none()) {
+                    params = py::cast<Array<double>>(params_obj);
+                    if (params.ndim() != 2 || (size_t)params.shape(0) != xf.size())
+                        throw py::value_error("params must have shape (N, P)");
+                    width = (size_t)params.shape(1);
+                }
+                for (size_t i = 0; i < xf.size(); ++i) {
+                    int k = kinds.data()[i];
+                    if (k < 0 || k > kLastSimpleShape) throw py::value_error("unknown shape kind " + std::to_string(k));
+                    if ((size_t)shape_param_count((ShapeKind)k) > width)
+                        throw py::value_error("shape kind " + std::to_string(k) + " needs " +
+                                              std::to_string(shape_param_count((ShapeKind)k)) + " params a row");
+                    s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], width ? params.data() + i * width : nullptr,
+                                   xf_end.empty() ? nullptr : &xf_end[i]);
+                }
+            },
+            py::arg("kinds"), py::arg("matrices"), py::arg("materials"), py::arg("params") = py::none(),
+            py::arg("end_matrices") = py::none(),
+            "Analytic shapes; params (N, P) float64 carries a torus's tube radius (column 0) or a quadric's "
+            "a..j and clip box min, max (16 columns); end_matrices, if given, are the world matrices at "
+            "shutter close (motion blur; a row equal to its matrix is static)")
+        .def(
+            "add_csg",
+            [](Scene& s, const Array<int32_t>& nodes, int root, const Array<int32_t>& leaf_kinds,
+               const Array<double>& leaf_matrices, const Array<int32_t>& leaf_materials,
+               const Array<double>& leaf_params, py::list leaf_meshes, const Array<double>& matrices,
+               py::object end_matrices) {
+                auto tree = std::make_unique<CsgTree>();
+                if (nodes.ndim() != 2 || nodes.shape(1) != 3) throw py::value_error("nodes must have shape (K, 3)");
+                for (py::ssize_t i = 0; i < nodes.shape(0); ++i) {
+                    const int32_t* r = nodes.data() + 3 * i;
+                    tree->nodes.push_back({r[0], r[1], r[2]});
+                }
+                tree->root = root;
+                auto lx = affines(leaf_matrices);
+                size_t nl = lx.size();
+                if ((size_t)leaf_kinds.size() != nl || (size_t)leaf_materials.size() != nl ||
+                    (size_t)py::len(leaf_meshes) != nl || leaf_params.ndim() != 2 || (size_t)leaf_params.shape(0) != nl)
+                    throw py::value_error("leaf arrays differ in length");
+                size_t width = (size_t)leaf_params.shape(1);
+                for (size_t i = 0; i < nl; ++i) {
+                    CsgLeaf leaf;
+                    int k = leaf_kinds.data()[i];
+                    if (k < -1 || k > kLastSimpleShape) throw py::value_error("unknown leaf kind " + std::to_string(k));
+                    if (k < 0) {
+                        leaf.mesh = leaf_meshes[i].cast<std::shared_ptr<MeshShape>>();
+                    } else {
+                        leaf.kind = (ShapeKind)k;
+                        leaf.params.assign(leaf_params.data() + i * width, leaf_params.data() + (i + 1) * width);
+                    }
+                    leaf.material = leaf_materials.data()[i];
+                    leaf.csg_from_leaf = lx[i];
+                    tree->leaves.push_back(std::move(leaf));
+                }
+                auto xf = affines(matrices);
+                auto xf_end = end_affines(end_matrices, xf.size());
+                uint32_t id;
+                {
+                    py::gil_scoped_release nogil;  // builds the leaves' mesh BVHs
+                    id = s.add_csg(std::move(tree));
+                }
+                for (size_t i = 0; i < xf.size(); ++i)
+                    s.add_csg_instance(id, xf[i], xf_end.empty() ? nullptr : &xf_end[i]);
+            },
+            py::arg("nodes"), py::arg("root"), py::arg("leaf_kinds"), py::arg("leaf_matrices"),
+            py::arg("leaf_materials"), py::arg("leaf_params"), py::arg("leaf_meshes"), py::arg("matrices"),
+            py::arg("end_matrices") = py::none(),
+            "One CSG solid placed at each of `matrices`. nodes rows are (op, a, b): op -1 a leaf (a = leaf "
+            "index), 0 union, 1 intersection, 2 difference of nodes a and b. Leaf kind -1 is a mesh (from "
+            "leaf_meshes); leaf_matrices take each leaf into the solid's frame")
+        .def(
+            "add_mesh_instances",
+            [](Scene& s, std::shared_ptr<MeshShape> mesh, const Array<double>& matrices, const Array<int32_t>& mats,
+               py::object end_matrices) {
+                auto xf = affines(matrices);
+                auto xf_end = end_affines(end_matrices, xf.size());
+                if ((size_t)mats.size() != xf.size()) throw py::value_error("matrices and materials differ in length");
+                for (size_t i = 0; i < xf.size(); ++i)
+                    s.add_mesh_instance(mesh, xf[i], mats.data()[i], xf_end.empty() ? nullptr : &xf_end[i]);
+            },
+            py::arg("mesh"), py::arg("matrices"), py::arg("materials"), py::arg("end_matrices") = py::none(),
+            "Instances of a mesh; end_matrices as in add_shapes (motion-blurred Embree instances)")
         .def("set_materials",
              [](Scene& s, const Array<double>& rows) {
                  // The classic 10 columns (kd ks shininess reflect) or the full row; missing
                  // columns keep Material's defaults.
-                 if (rows.ndim() != 2 || (rows.shape(1) != Material::kFields && rows.shape(1) != Material::kClassicFields &&
-                                          rows.shape(1) != Material::kDielectricFields))
+                 if (rows.ndim() != 2 ||
+                     (rows.shape(1) != Material::kFields && rows.shape(1) != Material::kClassicFields &&
+                      rows.shape(1) != Material::kDielectricFields))
                      throw py::value_error("materials must have shape (M, " + std::to_string(Material::kFields) +
                                            "), (M, " + std::to_string(Material::kDielectricFields) + ") or (M, " +
                                            std::to_string(Material::kClassicFields) + ")");
@@ -571,12 +591,13 @@ PYBIND11_MODULE(_core, mod) {
                      s.materials.push_back(m);
                  }
              })
-        .def("set_textures",
-             [](Scene& s, py::list textures) {
-                 s.textures.clear();
-                 for (py::handle t : textures) s.textures.push_back(texture_from(t.cast<py::dict>()));
-             },
-             py::arg("textures"), "Textures as dicts (raytracer/textures: kind, scale, offset, a, b, ..., levels)")
+        .def(
+            "set_textures",
+            [](Scene& s, py::list textures) {
+                s.textures.clear();
+                for (py::handle t : textures) s.textures.push_back(texture_from(t.cast<py::dict>()));
+            },
+            py::arg("textures"), "Textures as dicts (raytracer/textures: kind, scale, offset, a, b, ..., levels)")
         .def("set_lights",
              [](Scene& s, const Array<double>& rows) {
                  if (rows.ndim() != 2 ||
@@ -588,7 +609,9 @@ PYBIND11_MODULE(_core, mod) {
                      PointLight l;
                      l.position = {r(i, 0), r(i, 1), r(i, 2)};
                      l.colour = {r(i, 3), r(i, 4), r(i, 5)};
-                     l.c0 = r(i, 6); l.c1 = r(i, 7); l.c2 = r(i, 8);
+                     l.c0 = r(i, 6);
+                     l.c1 = r(i, 7);
+                     l.c2 = r(i, 8);
                      if (rows.shape(1) > PointLight::kFields) {  // a spherical light: radius, samples
                          l.radius = r(i, 9);
                          l.samples = std::max(1, (int)r(i, 10));
@@ -596,93 +619,116 @@ PYBIND11_MODULE(_core, mod) {
                      s.lights.push_back(l);
                  }
              })
-        .def("commit", [](Scene& s) {
-            py::gil_scoped_release nogil;
-            s.commit();
-        }, "Build the BVH over everything added")
+        .def(
+            "commit",
+            [](Scene& s) {
+                py::gil_scoped_release nogil;
+                s.commit();
+            },
+            "Build the BVH over everything added")
         .def_property_readonly("analytic_count", &Scene::analytic_count)
         .def_property_readonly("instance_count", &Scene::instance_count)
         .def_property_readonly("moving_count", &Scene::moving_count)
-        .def("intersect",
-             [](Scene& s, const Array<double>& origins, const Array<double>& directions) {
-                 std::vector<Ray> rays = rays_from(origins, directions);
-                 size_t n = rays.size();
-                 std::vector<Hit> hits(n);
-                 Array<double> t({(py::ssize_t)n}), normal({(py::ssize_t)n, (py::ssize_t)3});
-                 Array<int32_t> material({(py::ssize_t)n});
-                 {
-                     py::gil_scoped_release nogil;
-                     intersect_stream(s.handle(), rays.data(), n, hits.data(), false);
-                 }
-                 for (size_t i = 0; i < n; ++i) {
-                     double* nrm = normal.mutable_data() + 3 * i;
-                     if (!hits[i].hit()) {
-                         t.mutable_data()[i] = INFINITY;
-                         nrm[0] = nrm[1] = nrm[2] = 0;
-                         material.mutable_data()[i] = -1;
-                         continue;
-                     }
-                     SurfaceHit sh = s.surface(rays[i], hits[i]);
-                     t.mutable_data()[i] = hits[i].t;
-                     nrm[0] = sh.ng.x; nrm[1] = sh.ng.y; nrm[2] = sh.ng.z;
-                     material.mutable_data()[i] = sh.material;
-                 }
-                 return py::make_tuple(t, normal, material);
-             },
-             py::arg("origins"), py::arg("directions"),
-             "Closest hits along rays (directions are normalised): t, geometric normal facing the ray, "
-             "material index; t = inf and material -1 where nothing is hit")
-        .def("surface_info",
-             [](Scene& s, const Array<double>& origins, const Array<double>& directions, py::object time) {
-                 std::vector<Ray> rays = rays_from(origins, directions);
-                 size_t n = rays.size();
-                 // One time for every ray, or one each: the shutter fraction in [0, 1].
-                 Array<float> times = py::cast<Array<float>>(time);
-                 if (times.ndim() > 1 || (times.ndim() == 1 && (size_t)times.size() != n))
-                     throw py::value_error("time must be a number or have shape (N,)");
-                 for (size_t i = 0; i < n; ++i) {
-                     float tm = times.data()[times.ndim() == 1 ? i : 0];
-                     if (!(tm >= 0 && tm <= 1)) throw py::value_error("time must be within [0, 1]");
-                     rays[i].time = tm;
-                 }
-                 std::vector<Hit> hits(n);
-                 {
-                     py::gil_scoped_release nogil;
-                     s.commit();
-                     intersect_stream(s.handle(), rays.data(), n, hits.data(), false);
-                 }
-                 auto vecs = [n]() { return Array<double>({(py::ssize_t)n, (py::ssize_t)3}); };
-                 Array<double> t({(py::ssize_t)n}), uv({(py::ssize_t)n, (py::ssize_t)2});
-                 Array<double> p = vecs(), ng = vecs(), ns = vecs(), dpdu = vecs(), dpdv = vecs(), pobj = vecs();
-                 Array<int32_t> material({(py::ssize_t)n});
-                 Array<bool> front({(py::ssize_t)n});
-                 auto put = [](Array<double>& a, size_t i, const Vec3& v) {
-                     double* q = a.mutable_data() + 3 * i;
-                     q[0] = v.x; q[1] = v.y; q[2] = v.z;
-                 };
-                 for (size_t i = 0; i < n; ++i) {
-                     SurfaceHit sh;
-                     bool hit = hits[i].hit();
-                     if (hit) sh = s.surface(rays[i], hits[i]);
-                     else sh.p = sh.ng = sh.ns = sh.p_obj = Vec3(NAN, NAN, NAN), sh.material = -1, sh.u = sh.v = NAN;
-                     t.mutable_data()[i] = hit ? hits[i].t : INFINITY;
-                     put(p, i, sh.p); put(ng, i, sh.ng); put(ns, i, sh.ns);
-                     put(dpdu, i, sh.dpdu); put(dpdv, i, sh.dpdv); put(pobj, i, sh.p_obj);
-                     uv.mutable_data()[2 * i] = sh.u;
-                     uv.mutable_data()[2 * i + 1] = sh.v;
-                     material.mutable_data()[i] = sh.material;
-                     front.mutable_data()[i] = hit && sh.front;
-                 }
-                 py::dict d;
-                 d["t"] = t; d["p"] = p; d["ng"] = ng; d["ns"] = ns; d["uv"] = uv; d["dpdu"] = dpdu;
-                 d["dpdv"] = dpdv; d["p_obj"] = pobj; d["material"] = material; d["front"] = front;
-                 return d;
-             },
-             py::arg("origins"), py::arg("directions"), py::arg("time") = 0.0,
-             "Everything shading sees at the closest hit along each ray at shutter fraction `time` (a number "
-             "or one a ray, in [0, 1]), as a dict of arrays: t, p, "
-             "ng (facing the ray), ns, uv, dpdu, dpdv, p_obj, material, front (arrived from outside); "
-             "t = inf, material -1 and NaNs where nothing is hit");
+        .def(
+            "intersect",
+            [](Scene& s, const Array<double>& origins, const Array<double>& directions) {
+                std::vector<Ray> rays = rays_from(origins, directions);
+                size_t n = rays.size();
+                std::vector<Hit> hits(n);
+                Array<double> t({(py::ssize_t)n}), normal({(py::ssize_t)n, (py::ssize_t)3});
+                Array<int32_t> material({(py::ssize_t)n});
+                {
+                    py::gil_scoped_release nogil;
+                    intersect_stream(s.handle(), rays.data(), n, hits.data(), false);
+                }
+                for (size_t i = 0; i < n; ++i) {
+                    double* nrm = normal.mutable_data() + 3 * i;
+                    if (!hits[i].hit()) {
+                        t.mutable_data()[i] = INFINITY;
+                        nrm[0] = nrm[1] = nrm[2] = 0;
+                        material.mutable_data()[i] = -1;
+                        continue;
+                    }
+                    SurfaceHit sh = s.surface(rays[i], hits[i]);
+                    t.mutable_data()[i] = hits[i].t;
+                    nrm[0] = sh.ng.x;
+                    nrm[1] = sh.ng.y;
+                    nrm[2] = sh.ng.z;
+                    material.mutable_data()[i] = sh.material;
+                }
+                return py::make_tuple(t, normal, material);
+            },
+            py::arg("origins"), py::arg("directions"),
+            "Closest hits along rays (directions are normalised): t, geometric normal facing the ray, "
+            "material index; t = inf and material -1 where nothing is hit")
+        .def(
+            "surface_info",
+            [](Scene& s, const Array<double>& origins, const Array<double>& directions, py::object time) {
+                std::vector<Ray> rays = rays_from(origins, directions);
+                size_t n = rays.size();
+                // One time for every ray, or one each: the shutter fraction in [0, 1].
+                Array<float> times = py::cast<Array<float>>(time);
+                if (times.ndim() > 1 || (times.ndim() == 1 && (size_t)times.size() != n))
+                    throw py::value_error("time must be a number or have shape (N,)");
+                for (size_t i = 0; i < n; ++i) {
+                    float tm = times.data()[times.ndim() == 1 ? i : 0];
+                    if (!(tm >= 0 && tm <= 1)) throw py::value_error("time must be within [0, 1]");
+                    rays[i].time = tm;
+                }
+                std::vector<Hit> hits(n);
+                {
+                    py::gil_scoped_release nogil;
+                    s.commit();
+                    intersect_stream(s.handle(), rays.data(), n, hits.data(), false);
+                }
+                auto vecs = [n]() { return Array<double>({(py::ssize_t)n, (py::ssize_t)3}); };
+                Array<double> t({(py::ssize_t)n}), uv({(py::ssize_t)n, (py::ssize_t)2});
+                Array<double> p = vecs(), ng = vecs(), ns = vecs(), dpdu = vecs(), dpdv = vecs(), pobj = vecs();
+                Array<int32_t> material({(py::ssize_t)n});
+                Array<bool> front({(py::ssize_t)n});
+                auto put = [](Array<double>& a, size_t i, const Vec3& v) {
+                    double* q = a.mutable_data() + 3 * i;
+                    q[0] = v.x;
+                    q[1] = v.y;
+                    q[2] = v.z;
+                };
+                for (size_t i = 0; i < n; ++i) {
+                    SurfaceHit sh;
+                    bool hit = hits[i].hit();
+                    if (hit)
+                        sh = s.surface(rays[i], hits[i]);
+                    else
+                        sh.p = sh.ng = sh.ns = sh.p_obj = Vec3(NAN, NAN, NAN), sh.material = -1, sh.u = sh.v = NAN;
+                    t.mutable_data()[i] = hit ? hits[i].t : INFINITY;
+                    put(p, i, sh.p);
+                    put(ng, i, sh.ng);
+                    put(ns, i, sh.ns);
+                    put(dpdu, i, sh.dpdu);
+                    put(dpdv, i, sh.dpdv);
+                    put(pobj, i, sh.p_obj);
+                    uv.mutable_data()[2 * i] = sh.u;
+                    uv.mutable_data()[2 * i + 1] = sh.v;
+                    material.mutable_data()[i] = sh.material;
+                    front.mutable_data()[i] = hit && sh.front;
+                }
+                py::dict d;
+                d["t"] = t;
+                d["p"] = p;
+                d["ng"] = ng;
+                d["ns"] = ns;
+                d["uv"] = uv;
+                d["dpdu"] = dpdu;
+                d["dpdv"] = dpdv;
+                d["p_obj"] = pobj;
+                d["material"] = material;
+                d["front"] = front;
+                return d;
+            },
+            py::arg("origins"), py::arg("directions"), py::arg("time") = 0.0,
+            "Everything shading sees at the closest hit along each ray at shutter fraction `time` (a number "
+            "or one a ray, in [0, 1]), as a dict of arrays: t, p, "
+            "ng (facing the ray), ns, uv, dpdu, dpdv, p_obj, material, front (arrived from outside); "
+            "t = inf, material -1 and NaNs where nothing is hit");
 
     mod.def(
         "glossy_directions",
@@ -739,8 +785,7 @@ PYBIND11_MODULE(_core, mod) {
             WhittedSettings st;
             st.ambient = vec3(options["ambient"].cast<std::vector<double>>(), "ambient");
             st.background_top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
-            st.background_bottom =
-                vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
+            st.background_bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
             read_trace_options(options, scene, st);
             Array<float> env;  // kept alive for the whole trace
             st.environment = environment_of(options, env);
@@ -789,8 +834,8 @@ PYBIND11_MODULE(_core, mod) {
             }
             return out;
         },
-        py::arg("material"), py::arg("n"), py::arg("wo"), py::arg("wi"), py::arg("eta_i") = 1.0,
-        py::arg("eta_t") = 1.5, py::arg("radiance") = true,
+        py::arg("material"), py::arg("n"), py::arg("wo"), py::arg("wi"), py::arg("eta_i") = 1.0, py::arg("eta_t") = 1.5,
+        py::arg("radiance") = true,
         "(N, 4): f |cos theta_i| (RGB) of the material's continuous lobes for each unit wi, and the density "
         "with which bsdf_sample draws wi through them (shading/bsdf.h; tests)");
     mod.def(
@@ -813,8 +858,8 @@ PYBIND11_MODULE(_core, mod) {
             }
             return out;
         },
-        py::arg("material"), py::arg("n"), py::arg("wo"), py::arg("u"), py::arg("eta_i") = 1.0,
-        py::arg("eta_t") = 1.5, py::arg("radiance") = true,
+        py::arg("material"), py::arg("n"), py::arg("wo"), py::arg("u"), py::arg("eta_i") = 1.0, py::arg("eta_t") = 1.5,
+        py::arg("radiance") = true,
         "(N, 10) per sampler triple (lobe, u1, u2): wi xyz, weight f|cos|/pdf RGB, pdf (0 for a delta lobe), "
         "delta, transmitted, ok (0: no sample, the rest zero) (shading/bsdf.h; tests)");
     mod.def("power_heuristic", &power_heuristic, py::arg("a"), py::arg("b"),
@@ -1032,7 +1077,8 @@ PYBIND11_MODULE(_core, mod) {
             return py::make_tuple(out.x, out.y, out.z);
         },
         py::arg("d"), py::arg("n"), py::arg("eta"),
-        "Snell refraction of direction d at normal n (facing d), eta = eta_i / eta_t; None on total internal reflection");
+        "Snell refraction of direction d at normal n (facing d), eta = eta_i / eta_t; None on total internal "
+        "reflection");
     mod.def(
         "texture_lookup",
         [](py::dict tex, const Array<double>& uv, const Array<double>& p_obj, const Array<double>& footprint,
@@ -1045,11 +1091,13 @@ PYBIND11_MODULE(_core, mod) {
             Array<double> colour({(py::ssize_t)n, (py::ssize_t)3}), lod({(py::ssize_t)n});
             for (size_t i = 0; i < n; ++i) {
                 // Solid textures in world space read the same point: the test frame is the world.
-                TextureQuery q{uv.data()[2 * i], uv.data()[2 * i + 1], row3(p_obj, i), row3(p_obj, i), footprint.data()[i],
-                               area.data()[i]};
+                TextureQuery q{uv.data()[2 * i], uv.data()[2 * i + 1], row3(p_obj, i),
+                               row3(p_obj, i),   footprint.data()[i],  area.data()[i]};
                 Vec3 c = evaluate(t, q);
                 double* o = colour.mutable_data() + 3 * i;
-                o[0] = c.x; o[1] = c.y; o[2] = c.z;
+                o[0] = c.x;
+                o[1] = c.y;
+                o[2] = c.z;
                 lod.mutable_data()[i] = mip_level(t, q);
             }
             return py::make_tuple(colour, lod);
@@ -1061,7 +1109,8 @@ PYBIND11_MODULE(_core, mod) {
         [](py::dict tex, double strength, const std::vector<double>& n, const std::vector<double>& dpdu,
            const std::vector<double>& dpdv, double u, double v, double lod) {
             Texture t = texture_from(tex);
-            Vec3 r = bump_normal(t, strength, normalize(vec3(n, "n")), vec3(dpdu, "dpdu"), vec3(dpdv, "dpdv"), u, v, lod);
+            Vec3 r =
+                bump_normal(t, strength, normalize(vec3(n, "n")), vec3(dpdu, "dpdu"), vec3(dpdv, "dpdv"), u, v, lod);
             return py::make_tuple(r.x, r.y, r.z);
         },
         py::arg("texture"), py::arg("strength"), py::arg("n"), py::arg("dpdu"), py::arg("dpdv"), py::arg("u"),
@@ -1111,7 +1160,8 @@ PYBIND11_MODULE(_core, mod) {
             }
             return out;
         },
-        py::arg("env"), py::arg("dirs"), "Solid-angle pdf of environment_sample producing each unit direction (tests).");
+        py::arg("env"), py::arg("dirs"),
+        "Solid-angle pdf of environment_sample producing each unit direction (tests).");
     mod.def(
         "environment_mean_luminance",
         [](const Array<float>& env) {

@@ -1,5 +1,6 @@
 #include "scene.h"
 
+#include <cstdlib>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -8,7 +9,13 @@ namespace rt {
 
 RTCDevice embree_device() {
     static RTCDevice device = [] {
-        RTCDevice d = rtcNewDevice(nullptr);
+        // Embree picks its kernels by the CPU it runs on, and its AVX2 and AVX-512 kernels
+        // round hits differently from its SSE ones: pinned to SSE4.2 (x86-64-v2, the core's
+        // own baseline), a hit's t is the same bits on every machine. RT_EMBREE_ISA names
+        // another (avx2, avx512, or "native" for Embree's own choice) for speed over bits.
+        const char* isa = std::getenv("RT_EMBREE_ISA");
+        std::string config = isa && std::string(isa) == "native" ? "" : "isa=" + std::string(isa && *isa ? isa : "sse4.2");
+        RTCDevice d = rtcNewDevice(config.empty() ? nullptr : config.c_str());
         if (!d) throw std::runtime_error("Embree could not create a device");
         return d;
     }();
@@ -70,7 +77,7 @@ void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, cons
         analytic_.params.insert(analytic_.params.end(), params, params + k);
     }
     analytic_.prims.push_back(p);
-    AnalyticPrim& added = analytic_.prims.back();   // its params are in: its centre is known
+    AnalyticPrim& added = analytic_.prims.back();  // its params are in: its centre is known
     added.motion = add_motion(analytic_.motions, w, at_close, object_centre(analytic_, added));
 }
 
@@ -168,7 +175,6 @@ void mesh_uv(const Mesh& m, uint32_t tri, double b1, double b2, double& u, doubl
     dpdv = (e2 * du1 - e1 * du2) * inv;
 }
 
-
 // Everything of a mesh hit on triangle `tri` at barycentrics (b1, b2) except the
 // geometric normal: material-independent surface data in world space.
 void mesh_surface(const Mesh& m, uint32_t tri, double b1, double b2, const Affine& world_from_object,
@@ -197,7 +203,10 @@ void barycentrics(const Mesh& m, uint32_t tri, const Vec3& p, double& b1, double
     Vec3 p0 = pos(vi[0]), e1 = pos(vi[1]) - p0, e2 = pos(vi[2]) - p0, q = p - p0;
     double d11 = dot(e1, e1), d12 = dot(e1, e2), d22 = dot(e2, e2), q1 = dot(q, e1), q2 = dot(q, e2);
     double det = d11 * d22 - d12 * d12;
-    if (!(std::fabs(det) > 0)) { b1 = b2 = 0; return; }
+    if (!(std::fabs(det) > 0)) {
+        b1 = b2 = 0;
+        return;
+    }
     b1 = (d22 * q1 - d12 * q2) / det;
     b2 = (d11 * q2 - d12 * q1) / det;
 }
@@ -215,7 +224,7 @@ void Scene::csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit&
     Affine leaf_from_world = compose(leaf.leaf_from_csg, f.object_from_world);
     s.material = leaf.material;
     s.ng = normalize(h.ng);
-    Vec3 outward_leaf = flipped ? -s.ng : s.ng;   // the leaf's own outward side
+    Vec3 outward_leaf = flipped ? -s.ng : s.ng;  // the leaf's own outward side
     s.ns = s.ng;
     if (leaf.mesh) {
         const Mesh& m = leaf.mesh->mesh();

@@ -20,29 +20,29 @@ namespace rt {
 struct MeshInstance {
     std::shared_ptr<MeshShape> shape;
     int32_t material;
-    Affine world_from_object, object_from_world;   // at shutter open
-    int32_t motion = -1;   // index in Scene's instance motions, or -1: static
+    Affine world_from_object, object_from_world;  // at shutter open
+    int32_t motion = -1;                          // index in Scene's instance motions, or -1: static
 };
 
 // What a ray hit, in world space, ready for shading.
 struct SurfaceHit {
-    Vec3 p;        // hit point
-    Vec3 ng;       // geometric normal, unit, facing the incoming ray
-    Vec3 ns;       // shading normal, unit, same side as ng
+    Vec3 p;   // hit point
+    Vec3 ng;  // geometric normal, unit, facing the incoming ray
+    Vec3 ns;  // shading normal, unit, same side as ng
     int32_t material;
     // Which solid was hit (one per top-level primitive or mesh instance; a CSG solid is one
     // solid whatever leaf was hit): refraction tracks the media a ray is inside by solid.
     int32_t solid = -1;
-    bool front = true;   // the ray arrived from the outside (against the outward normal)
+    bool front = true;  // the ray arrived from the outside (against the outward normal)
     // Surface parameterisation for textures and bumps: (u, v) texture coordinates and the
     // world-space derivatives of the hit point along them (not normalised; zero if unknown).
     double u = 0, v = 0;
     Vec3 dpdu, dpdv;
-    Vec3 p_obj;    // hit point in the primitive's object frame (solid textures)
+    Vec3 p_obj;  // hit point in the primitive's object frame (solid textures)
 };
 
 class Scene {
-public:
+  public:
     Scene();
     ~Scene();
     Scene(const Scene&) = delete;
@@ -51,8 +51,8 @@ public:
     // params: shape_param_count(kind) doubles (torus radius, quadric coefficients), or null.
     // at_close: the transform at shutter close for a moving primitive (motion/motion.h), or
     // null; one equal to world_from_object is static too.
-    void add_analytic(ShapeKind kind, const Affine& world_from_object, int32_t material,
-                      const double* params = nullptr, const Affine* at_close = nullptr);
+    void add_analytic(ShapeKind kind, const Affine& world_from_object, int32_t material, const double* params = nullptr,
+                      const Affine* at_close = nullptr);
     // A CSG solid, placed by add_csg_instance (as often as the DAG reaches it); returns its id.
     uint32_t add_csg(std::unique_ptr<CsgTree> tree);
     void add_csg_instance(uint32_t tree, const Affine& world_from_object, const Affine* at_close = nullptr);
@@ -83,7 +83,7 @@ public:
     // them (the integrators' hot path skips the work).
     SurfaceHit surface(const Ray& r, const Hit& h, bool all_params = true) const;
 
-private:
+  private:
     void csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit& h, SurfaceHit& s) const;
     int32_t add_motion(std::vector<Motion>& to, const Affine& at_open, const Affine* at_close, const Vec3& pivot);
     RTCScene scene_ = nullptr;

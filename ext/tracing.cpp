@@ -11,15 +11,20 @@ void load_packet(RTCRay16& p, int* valid, const Ray* rays, size_t m) {
     for (size_t i = 0; i < 16; ++i) {
         if (i < m) {
             const Ray& r = rays[i];
-            p.org_x[i] = (float)r.o.x; p.org_y[i] = (float)r.o.y; p.org_z[i] = (float)r.o.z;
-            p.dir_x[i] = (float)r.d.x; p.dir_y[i] = (float)r.d.y; p.dir_z[i] = (float)r.d.z;
+            p.org_x[i] = (float)r.o.x;
+            p.org_y[i] = (float)r.o.y;
+            p.org_z[i] = (float)r.o.z;
+            p.dir_x[i] = (float)r.d.x;
+            p.dir_y[i] = (float)r.d.y;
+            p.dir_z[i] = (float)r.d.z;
             p.tfar[i] = (float)r.tmax;
             valid[i] = -1;
         } else {
             // Inactive lanes still get finite values: Embree reads every lane, and stack
             // garbage there (NaN, inf) is asking for trouble.
             p.org_x[i] = p.org_y[i] = p.org_z[i] = 0.0f;
-            p.dir_x[i] = p.dir_y[i] = 0.0f; p.dir_z[i] = 1.0f;
+            p.dir_x[i] = p.dir_y[i] = 0.0f;
+            p.dir_z[i] = 1.0f;
             p.tfar[i] = -1.0f;
             valid[i] = 0;
         }

@@ -11,16 +11,16 @@
 namespace rt {
 
 struct Ray {
-    Vec3 o, d;        // d unit length
-    double tmax;      // farthest t that counts
-    float time = 0;   // the sample's time within the shutter (motion blur); secondary and
-                      // shadow rays carry their parent's
+    Vec3 o, d;       // d unit length
+    double tmax;     // farthest t that counts
+    float time = 0;  // the sample's time within the shutter (motion blur); secondary and
+                     // shadow rays carry their parent's
 };
 
 struct Hit {
     float t;
     float u, v;
-    Vec3 ng;          // geometric normal as Embree reports it (object space for instances)
+    Vec3 ng;  // geometric normal as Embree reports it (object space for instances)
     unsigned geom_id, prim_id, inst_id;
     bool hit() const { return geom_id != RTC_INVALID_GEOMETRY_ID; }
 };

@@ -184,7 +184,7 @@ def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
                          job.where.path, job.where.line)
 
 
-def build_core_scene(job: RenderJob) -> "_core.Scene":
+def build_core_scene(job: RenderJob) -> _core.Scene:
     flat = job.flat
     scene = _core.Scene()
     if len(flat.shape_kinds):
@@ -306,7 +306,7 @@ def area_light_meshes(flat) -> list:
     return out
 
 
-def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler, scene: "_core.Scene") -> dict:
+def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler, scene: _core.Scene) -> dict:
     """The options dict the core's render call takes. What is built once a render (the
     area lights; under 'path' and 'photon' the environment's importance sampling; under
     'photon' the caustic photon map of `scene`) is built here, not for every batch."""

@@ -3,10 +3,12 @@ test_refraction.py, test_textures.py and test_bumps.py). Only plumbing: no expec
 values are made here."""
 from __future__ import annotations
 
+import matrices
 import numpy as np
 
-from matrices import S as scale, T as translate  # noqa: F401  (re-exported for the shading tests)
 from raytracer import _core
+
+scale, translate = matrices.S, matrices.T   # re-exported for the shading tests
 
 
 def material_row(kd=(0, 0, 0), ks=(0, 0, 0), shininess=1, reflect=(0, 0, 0), transmit=(0, 0, 0), ior=1.5,
@@ -15,7 +17,7 @@ def material_row(kd=(0, 0, 0), ks=(0, 0, 0), shininess=1, reflect=(0, 0, 0), tra
     return [*kd, *ks, shininess, *reflect, *transmit, ior, *absorption, texture, bump, bump_strength]
 
 
-def box_scene(matrices, rows, textures=(), lights=()) -> "_core.Scene":
+def box_scene(matrices, rows, textures=(), lights=()) -> _core.Scene:
     """Unit boxes ([0,1]^3) placed by 4x4 matrices; box i gets material rows[i]."""
     s = _core.Scene()
     m = np.array([np.asarray(x, float)[:3] for x in matrices])

@@ -5,6 +5,7 @@ the same at any thread count, batch size or row band."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from raytracer import render as render_module
 from raytracer.render import RenderSettings, render_job
@@ -77,6 +78,7 @@ def test_threshold_zero_or_min_at_spp_is_plain_sampling(write, load):
     assert (plain.layers["samples"] == 16).all()
 
 
+@pytest.mark.slow
 def test_adaptive_options_in_the_table_and_flags(write, run_rt, tmp_path):
     import OpenEXR
     scene = write("a.lua", SCENE.replace("{1, 0, 0})})", "{1, 0, 0})}, {spp = 32, min_spp = 4, noise_threshold = 0.05})"))

@@ -40,6 +40,7 @@ def test_frame_time_and_frames_reach_the_script(write, frame, frames, fps):
     assert _sphere_x(job) == pytest.approx((frame - 1) / fps, abs=1e-12)
 
 
+@pytest.mark.slow
 def test_frames_option_writes_numbered_files_with_their_frame(tmp_path, run_rt):
     proc = run_rt(SPIN, "--frames", "3-5", "--size", "40x30", "-o", "out_%04d.png", "-q", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr

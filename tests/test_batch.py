@@ -137,6 +137,7 @@ def test_an_interrupted_batch_resumes(project, tmp_path, monkeypatch):
     assert sorted(Path(o.file).name for o in summary.outputs) == ALL
 
 
+@pytest.mark.slow
 def test_rt_batch_command(project, tmp_path, run_rt):
     first = run_rt("batch", project, cwd=tmp_path)
     assert first.returncode == 0, first.stderr
@@ -171,6 +172,7 @@ def test_manifest_errors_name_the_line(project, tmp_path, run_rt, text, line, me
     assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
 
 
+@pytest.mark.slow
 def test_several_scenes_and_globs(project, tmp_path, run_rt):
     proc = run_rt("[is]*.lua", "--size", "8x6", "-o", "many/{scene}.png", "-q", cwd=tmp_path)
     assert proc.returncode == 2 and "the folder 'many' does not exist" in proc.stderr
@@ -183,6 +185,7 @@ def test_several_scenes_and_globs(project, tmp_path, run_rt):
     assert proc.returncode == 0 and (tmp_path / "ico.png").is_file() and (tmp_path / "sphere.png").is_file()
 
 
+@pytest.mark.slow
 def test_several_scenes_need_scene_in_the_output_name(project, tmp_path, run_rt):
     proc = run_rt("ico.lua", "sphere.lua", "-o", "x.png", cwd=tmp_path)
     assert proc.returncode == 2 and "with 2 scenes the name must contain {scene}" in proc.stderr
@@ -199,6 +202,7 @@ gr.render(s, 'slow.png', 1600, 1200, {0, 0, 4}, {0, 0, -1}, {0, 1, 0}, 50, {0.2,
 """
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_a_batch_keeping_what_was_finished(project, tmp_path):
     """SIGINT while the second job renders: exit 130, the first image written and recorded,
     no half-finished second image."""
@@ -224,6 +228,7 @@ def test_ctrl_c_stops_a_batch_keeping_what_was_finished(project, tmp_path):
     assert [o["file"] for u in state["units"].values() for o in u["outputs"]] == [str(tmp_path / "out" / "quick.png")]
 
 
+@pytest.mark.slow
 def test_batch_and_the_api_write_the_tone_curve_and_layers_rt_writes(tmp_path, run_rt):
     """A scene asking for the sRGB curve and exposure in its options table gets the same PNG
     pixels from `rt`, `rt batch` and raytracer.render(output=); an EXR from a batch carries
@@ -249,6 +254,7 @@ def test_batch_and_the_api_write_the_tone_curve_and_layers_rt_writes(tmp_path, r
         assert {"albedo", "normal", "depth", "samples"} <= set(f.parts[0].channels)
 
 
+@pytest.mark.slow
 def test_manifest_render_options_match_the_rt_flags(tmp_path, run_rt):
     """A job's render options (filter, lens, tone curve, ...) give the image the same flags
     give `rt`; a bad value is one line naming the manifest line, in the flag's words."""

@@ -183,6 +183,7 @@ ANGLES = [0.0, 35.0, 70.0]
 
 # ---------------------------------------------------------------- the quadrature itself
 
+@pytest.mark.slow
 def test_the_quadrature_is_accurate_on_closed_forms():
     dirs, w, _ = GRID
     assert abs(w.sum() - 4 * math.pi) < 1e-9
@@ -259,6 +260,7 @@ def test_rough_conductor_pdf_and_albedo_against_microfacet_space(roughness, thet
         assert abs(pdf - 1 / (1 + alpha ** 2)) < 2e-4
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("theta_o", ANGLES)
 @pytest.mark.parametrize("side", ["outside", "inside"])
 def test_rough_dielectric_pdf_and_albedo_against_microfacet_space(theta_o, side):

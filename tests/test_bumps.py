@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from shading_helpers import box_scene, material_row, render_one, scale, texture_dict, translate
 
 from raytracer import _core
-from shading_helpers import box_scene, material_row, render_one, scale, texture_dict, translate
 
 
 def ramp(w=16, h=4):

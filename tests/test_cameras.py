@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from raytracer.render import RenderSettings, render_job
 from raytracer.scene.job import LENS_TYPES
@@ -174,6 +175,7 @@ def test_ortho_images_do_not_shrink_with_distance(write, load):
     assert abs(rows - 32 * 1.0 / (4 * math.tan(math.radians(15)))) <= 1.5
 
 
+@pytest.mark.slow
 def test_fisheye_corners_are_black_and_lens_errors_are_clear(write, load, run_rt, tmp_path):
     job = load(write("f.lua", DOF_SCENE.format(near=5, far=9, opts=", lens = {type = 'fisheye'}")))[0]
     img = render_job(job, RenderSettings(background=((1, 1, 1), (1, 1, 1)))).image
@@ -186,6 +188,7 @@ def test_fisheye_corners_are_black_and_lens_errors_are_clear(write, load, run_rt
     assert r.returncode == 2 and "aperture: a lens diameter >= 0 expected, got -1" in r.stderr
 
 
+@pytest.mark.slow
 def test_cli_lens_flags_override_the_table(write, tmp_path, run_rt):
     from PIL import Image
     scene = write("c.lua", DOF_SCENE.format(near=5, far=9, opts=", lens = {type = 'thin', aperture = 1}"))

@@ -91,6 +91,7 @@ def results(tmp_path_factory):
     return {c[0]: r for c, r in zip(CASES, done)}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cid,path,line,fragment", [(c[0], c[3], c[4], c[5]) for c in CASES],
                          ids=[c[0] for c in CASES])
 def test_bad_input(results, cid, path, line, fragment):
@@ -187,6 +188,7 @@ def test_good_render(run_rt, write, tmp_path):
     assert png_size(tmp_path / "out.png") == (8, 6)
 
 
+@pytest.mark.slow
 def test_good_render_reports_on_stdout(run_rt, write, tmp_path):
     write("scene.lua", scene())
     r = run_rt("scene.lua", "-o", "picture.png", cwd=tmp_path)

@@ -146,6 +146,7 @@ def rt_png(out: Path, *flags) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_small_cornell_matches_its_converged_reference(tmp_path):
     """64x64 at the scene's 64 spp against the same view at 4096 spp. The reference is not
     rewritten by `pytest --update-refs` (compare, not assert_image_matches): a 64-spp image
@@ -155,6 +156,7 @@ def test_small_cornell_matches_its_converged_reference(tmp_path):
     assert flip < SMALL_FLIP, f"mean FLIP {flip:.4f} against {CONVERGED.name}"
 
 
+@pytest.mark.slow
 def test_small_cornell_threshold_sees_missing_indirect_light(tmp_path):
     """Direct light only (max_depth 2: no colour bleeding, black ceiling) is far outside it."""
     from raytracer.regress import compare

@@ -179,6 +179,7 @@ PAIRS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("op", [UNION, INTERSECTION, DIFFERENCE], ids=["union", "intersection", "difference"])
 @pytest.mark.parametrize("pair", PAIRS)
 def test_truth_tables_on_random_rays(pair, op):
@@ -290,9 +291,10 @@ gr.render(root, 'x.png', 4, 4, {0, 0, 30}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0},
 
 
 def test_csg_scene_is_the_same_at_any_thread_count(tmp_path):
+    from pathlib import Path
+
     from raytracer.api import load
     from raytracer.render import RenderSettings, render_job
-    from pathlib import Path
     scene = Path(__file__).resolve().parent.parent / "scenes" / "csg.lua"
     job = load(str(scene))[0]
     one = render_job(job, RenderSettings(width=96, height=72, threads=1)).image
@@ -328,6 +330,7 @@ def test_a_csg_error_through_the_cli_is_one_line_and_exit_2(tmp_path):
     assert lines[0].startswith(f"{p}:2: gr.union: argument 2 (operand 2): a solid expected, got the disc 'flat'")
 
 
+@pytest.mark.slow
 def test_many_leaves_each_solved_only_near_the_ray():
     """A union of 40 small spheres (as a plain node's subtree becomes) minus a slab: the
     leaves a ray does not pass near are skipped, and the answer must not change."""

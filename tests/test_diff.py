@@ -53,6 +53,7 @@ def test_identical_images(pair):
     assert d.flip == 0 and d.rmse == 0 and math.isinf(d.psnr)
 
 
+@pytest.mark.slow
 def test_rt_diff_exit_codes_and_heatmap(pair, tmp_path, run_rt):
     ref_p, out_p, _, _ = pair
     heat = tmp_path / "heat.png"
@@ -70,6 +71,7 @@ def test_rt_diff_exit_codes_and_heatmap(pair, tmp_path, run_rt):
     assert failing.returncode == 1 and failing.stdout.splitlines()[-1].startswith("FAIL: mean FLIP")
 
 
+@pytest.mark.slow
 def test_rt_diff_bad_input_exits_2_with_one_line(pair, tmp_path, run_rt):
     ref_p = pair[0]
     small = _png(tmp_path / "small.png", np.zeros((3, 4, 3)))
@@ -126,6 +128,7 @@ def _pytest(folder, *args):
                           cwd=folder, capture_output=True, text=True, timeout=120)
 
 
+@pytest.mark.slow
 def test_update_refs_switch_rewrites_references_only_when_asked(tmp_path):
     """A user's own golden test: fails without a reference, --update-refs writes it, a
     changed image fails without the switch (the reference is left alone) and is taken

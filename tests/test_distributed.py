@@ -38,6 +38,7 @@ def test_split_rows_covers_every_row_once():
         assert np.array_equal(rows, np.arange(height)) and len(bands) == min(height, tiles)
 
 
+@pytest.mark.slow
 def test_tiles_are_bit_identical_to_a_local_render(client):
     local = raytracer.render(DEMO, size=(64, 48), spp=4, seed=2)
     for tiles in (1, 3, 7):
@@ -130,6 +131,7 @@ class WorkerKiller:
         return bool(self.seen) and 0 < self.seen["done"] < self.total and self.seen["running"] > 0
 
 
+@pytest.mark.slow
 def test_a_worker_killed_mid_job_loses_and_duplicates_nothing(client):
     """render_tiled in the main thread while one worker process is killed with tiles still
     running. The scheduler re-runs the dead worker's tiles on the other one (the nanny
@@ -148,6 +150,7 @@ def test_a_worker_killed_mid_job_loses_and_duplicates_nothing(client):
     assert np.array_equal(raytracer.render(DEMO, size=(96, 96), spp=64, seed=1, scheduler=client, tiles=4), local)
 
 
+@pytest.mark.slow
 def test_a_worker_killed_mid_batch_loses_and_duplicates_nothing(client, tmp_path):
     """The same for the frames of a batch: every frame written once, identical to a local
     render of it, recorded once in the state file."""
@@ -184,6 +187,7 @@ def test_a_worker_that_sees_other_files_refuses(client, tmp_path, write):
         raytracer.render(scene, scheduler=client, tiles=2)
 
 
+@pytest.mark.slow
 def test_rt_batch_scheduler_flag(client, tmp_path, run_rt):
     """The command line: `rt batch JOBS.toml --scheduler ADDRESS [--tiles N]` against the
     test cluster's address, pixels equal to a local batch of the same manifest."""
@@ -215,6 +219,7 @@ def test_a_malformed_scheduler_address_is_a_one_line_error(tmp_path, run_rt, add
     assert proc.stderr == f"--scheduler: an address like tcp://host:8786 expected, got '{address}'\n"
 
 
+@pytest.mark.slow
 def test_a_scene_error_on_a_worker_reaches_the_command_line(client, tmp_path, run_rt):
     """A frame whose script fails on a worker: the batch stops with the script's own
     one-line `file:line: message`, exit 2."""

@@ -12,6 +12,7 @@ from test_scenes import REFS, SCENES, load_png, render_scene
 SCENE_NAMES = ["area_light", "emitters", "glossy"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", SCENE_NAMES)
 def test_distribution_scene_is_the_same_at_any_thread_count(name, tmp_path):
     a = load_png(render_scene(name, tmp_path / "a.png", "--threads", "1", "--spp", "2"))
@@ -64,6 +65,7 @@ def test_emissive_mesh_and_box_light_a_lua_scene(emitter, tmp_path):
     lists): a 2 x 1 emissive mesh quad, or the bottom face of a 2 x 0.5 x 1 emissive box, at
     height 0.8 over the camera's floor point lights it by the rectangle's form factor."""
     import math
+
     from raytracer import api
     (tmp_path / "quad.obj").write_text("v -1 0 -0.5\nv -1 0 0.5\nv 1 0 0.5\nv 1 0 -0.5\nf 1 2 3\nf 1 3 4\n")
     box = ("local box = gr.cube('box')\nbox:scale(2, 0.5, 1)\nbox:translate(-1, 0.8, -0.5)\n"

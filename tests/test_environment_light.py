@@ -77,6 +77,7 @@ def sunny_sky() -> np.ndarray:
     return env
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("make, spp, tol", [(smooth_sky, 64, 0.01), (sunny_sky, 256, 0.01)])
 def test_a_diffuse_floor_under_an_environment_gets_its_irradiance(tmp_path, make, spp, tol):
     env = make()

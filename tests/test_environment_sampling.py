@@ -253,6 +253,7 @@ def test_mean_luminance_is_the_sphere_average_of_the_lookup():
     assert _core.environment_mean_luminance(np.zeros((4, 8, 3), np.float32)) == 0.0
 
 
+@pytest.mark.slow
 def test_irradiance_estimate_agrees_with_quadrature_and_beats_uniform_sampling():
     env = sky_image()
     d, dw = grid(768, 1536)

@@ -132,6 +132,7 @@ def test_bad_filters_are_refused(text, message):
         parse_filter(text)
 
 
+@pytest.mark.slow
 def test_cli_and_table_filter_errors(write, run_rt, tmp_path, render_nothing):
     scene = write("s.lua", render_nothing.replace("{})", "{}, {filter = 'mitchel'})"))
     r = run_rt(scene, "-q", cwd=tmp_path)

@@ -29,6 +29,7 @@ print('scene built')
 """
 
 
+@pytest.mark.slow
 def test_ctrl_c_during_a_render_writes_the_finished_passes(write, tmp_path):
     scene = write("slow.lua", SLOW_SCENE)
     preview = tmp_path / "preview.png"

@@ -11,6 +11,7 @@ from test_scenes import FLIP_THRESHOLD, REF_SIZES, REFS, SCENES, mean_flip, rt
 MODELLING_SIZES = {name: REF_SIZES[name] for name in ("shapes", "csg")}
 
 
+@pytest.mark.slow
 def test_a_wrong_operation_is_far_from_the_reference(tmp_path):
     """csg.lua with its difference made a union: the carved cube turns solid."""
     text = (SCENES / "csg.lua").read_text()

@@ -11,7 +11,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from test_scenes import render_scene
 
 from raytracer.errors import RtError
@@ -360,6 +359,7 @@ def test_bad_motion_exits_2_without_a_traceback(write):
 
 
 # -- the bundled scene ----------------------------------------------------------------------
+@pytest.mark.slow
 def test_motion_blur_scene_blurs_the_spinning_cube(tmp_path):
     # The reference comparison is tests/test_scenes.py's, as for every bundled scene.
     out = render_scene("motion_blur", tmp_path / "motion_blur.png")
@@ -401,6 +401,7 @@ def lamp_render(tmp_path, integrator, shape, x, motion, spp, seed=1):
     return render_job(job, RenderSettings(spp=spp)).image
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("integrator", ["path", "whitted"])
 @pytest.mark.parametrize("shape", ["rectangle", "disc", "cube"])
 def test_a_moving_emitter_lights_the_floor_as_its_positions_over_the_shutter_do(tmp_path, integrator, shape):

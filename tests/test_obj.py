@@ -210,7 +210,8 @@ def test_face_with_normals_on_some_corners_only():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, f"child died with status {r.returncode}: {r.stderr[-500:]}"
     out = r.stdout.split()
-    assert out in (["OBJERROR", "5"], ["HIT", "3.0"])
+    # Embree's robust triangle test rounds t in float32: within 1e-6 relative of 3.
+    assert out == ["OBJERROR", "5"] or (out[0] == "HIT" and abs(float(out[1]) - 3.0) < 3e-6), out
 
 
 # -- bad files ---------------------------------------------------------------------------------

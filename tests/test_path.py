@@ -275,8 +275,8 @@ def test_area_light_does_not_depend_on_the_camera_distance(write, shape, eye):
     quadrature (the disc facing down, off axis)."""
     L = 3.0
     if shape == "disc":
-        emitter = (f"lamp = gr.disc('lamp')\nlamp:rotate('x', 180)\nlamp:scale(0.5, 1, 0.5)\n"
-                   f"lamp:translate(1, 1, 0)\n")
+        emitter = ("lamp = gr.disc('lamp')\nlamp:rotate('x', 180)\nlamp:scale(0.5, 1, 0.5)\n"
+                   "lamp:translate(1, 1, 0)\n")
         x, w = np.polynomial.legendre.leggauss(100)
         rr, wr = 0.25 * (x + 1), 0.25 * w
         phi = (np.arange(256) + 0.5) * 2 * math.pi / 256

@@ -187,6 +187,7 @@ def test_photon_map_is_the_same_at_any_thread_count(write):
     assert not np.array_equal(one, other)
 
 
+@pytest.mark.slow
 def test_caustic_energy_agrees_with_the_path_tracer():
     """benchmarks/caustics.py's measure(): the caustic of scenes/caustics.lua by photon mapping
     against the path tracer, at 80x60 (path 2048 spp, photon 16 spp, the scene's 400k

@@ -73,6 +73,7 @@ def test_metadata_does_not_change_the_pixels(tmp_path):
         assert im.text["rt.scene"] == "naïve ☃ scene.lua"   # iTXt for text outside Latin-1
 
 
+@pytest.mark.slow
 def test_rt_info_prints_every_key(tmp_path, run_rt):
     out = tmp_path / "d.png"
     run_rt(DEMO, "--size", "16x16", "-o", out, "-q", cwd=tmp_path)
@@ -87,6 +88,7 @@ def test_rt_info_prints_every_key(tmp_path, run_rt):
     assert as_json["spp"] == "4" and as_json["image"] == str(out)
 
 
+@pytest.mark.slow
 def test_rt_info_without_provenance_or_file(tmp_path, run_rt):
     plain = tmp_path / "plain.png"
     Image.new("RGB", (2, 2)).save(plain)

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from shading_helpers import box_scene, material_row, render_one, rotate_y, scale, translate
 
 from raytracer import _core
-from shading_helpers import box_scene, material_row, render_one, rotate_y, scale, translate
 
 
 def fresnel_numpy(theta_i, n1, n2):

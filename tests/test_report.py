@@ -53,6 +53,7 @@ def _run_batch(batch, tmp_path, run_rt) -> Path:
     return report
 
 
+@pytest.mark.slow
 def test_report_is_one_self_contained_file(batch, tmp_path, run_rt):
     html = _run_batch(batch, tmp_path, run_rt).read_text()
     uris = re.findall(r'src="data:image/png;base64,([^"]+)"', html)
@@ -68,6 +69,7 @@ def test_report_is_one_self_contained_file(batch, tmp_path, run_rt):
     assert html2.count('class="badge uptodate"') == 2 and "0 rendered now, 2 up to date" in html2
 
 
+@pytest.mark.slow
 def test_report_folder_is_created_and_a_bad_name_refused(batch, tmp_path, run_rt):
     proc = run_rt("batch", batch, "--report", tmp_path / "new" / "sheet.html", "-q", cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
@@ -77,6 +79,7 @@ def test_report_folder_is_created_and_a_bad_name_refused(batch, tmp_path, run_rt
     assert proc.stderr == "--report: a file name ending in .html expected, got 'sheet.txt'\n"
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed (install.sh --test installs it)")
 def test_report_renders_in_headless_chromium(batch, tmp_path, run_rt):
     report = _run_batch(batch, tmp_path, run_rt)

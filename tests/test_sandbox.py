@@ -282,6 +282,7 @@ def test_coroutines_work_and_keep_their_errors(run, capsys):
     assert "/scene.lua:3: inner" in printed
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_a_loop_inside_a_coroutine(write, tmp_path):
     import signal
     import subprocess

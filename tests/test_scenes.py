@@ -94,6 +94,7 @@ def render_at_ref_size(name: str, out_dir: Path) -> list[Path]:
 
 
 # -- the scenes against their references -----------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(REF_SIZES))
 def test_scene_matches_reference(name, tmp_path):
     for out in render_at_ref_size(name, tmp_path):
@@ -102,6 +103,7 @@ def test_scene_matches_reference(name, tmp_path):
         assert_image_matches(out, REFS / out.name, flip=FLIP_THRESHOLD)
 
 
+@pytest.mark.slow
 def test_flip_threshold_discriminates(tmp_path):
     """A deliberately wrong render (primitives.lua with its white light moved 2 units)
     is far above the threshold, and so is a different scene of the same size."""
@@ -153,6 +155,7 @@ def test_output_option_numbers_several_renders(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["OUT-1.png", "OUT-2.png"]
 
 
+@pytest.mark.slow
 def test_size_1x1(tmp_path):
     """One pixel, through the centre of the view: the centre pixel of an odd-sized render
     (primitives.lua is classic: one ray through each pixel centre)."""
@@ -166,6 +169,7 @@ def test_size_1x1(tmp_path):
 
 
 # -- EXR output ------------------------------------------------------------------------
+@pytest.mark.slow
 def test_exr_is_float32_linear_and_matches_png(tmp_path):
     import OpenEXR
 
@@ -186,6 +190,7 @@ def test_exr_is_float32_linear_and_matches_png(tmp_path):
 
 
 # -- determinism -----------------------------------------------------------------------
+@pytest.mark.slow
 def test_threads_do_not_change_the_image(tmp_path):
     a, b = tmp_path / "t1.png", tmp_path / "t2.png"
     for out, threads in ((a, 1), (b, 2)):

@@ -9,6 +9,7 @@ import pytest
 from test_scenes import REFS, load_png, render_scene
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["glass", "bumps"])
 def test_shading_scene_is_the_same_at_any_thread_count(name, tmp_path):
     """Refraction, textures and bumps keep the image bit-identical across thread counts."""
@@ -34,6 +35,7 @@ def bump_contrast(img: np.ndarray) -> float:
     return rough(bumpy_ball) / rough(smooth_ball)
 
 
+@pytest.mark.slow
 def test_renders_and_references_show_what_they_should(tmp_path):
     """What FLIP at this size barely sees (the bump on one small sphere scores 0.005 when
     removed): checked directly, on the references and on fresh renders."""

@@ -3,7 +3,6 @@ closed-form answers computed here in numpy: unit sphere, unit cube, triangle mes
 nh-placed primitives, and all of them under rotation and non-uniform scale."""
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 from matrices import R, S, T
@@ -591,6 +590,7 @@ def test_torus_grazing_rays_and_the_hole(r):
     np.testing.assert_allclose(hole, [np.inf, 5 - r], rtol=1e-6)
 
 
+@pytest.mark.slow
 def test_torus_seen_edge_on_has_no_speckles():
     """A grid of parallel rays over a torus tilted 80 degrees (mostly grazing): each ray's
     hit or miss agrees with numpy's own quartic roots wherever those are unambiguous."""

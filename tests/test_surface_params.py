@@ -11,7 +11,7 @@ from raytracer import _core
 GREY = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
 
 
-def scene_of(kind: int, matrix=None) -> "_core.Scene":
+def scene_of(kind: int, matrix=None) -> _core.Scene:
     s = _core.Scene()
     m = np.eye(4)[:3] if matrix is None else np.asarray(matrix, float)[:3]
     s.add_shapes(np.array([kind], np.int32), m[None], np.array([0], np.int32))

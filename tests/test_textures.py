@@ -4,14 +4,13 @@ of filtering through the whole renderer. Expected values come from numpy (indepe
 bilinear interpolation, block means, brute-force box averages) or closed forms."""
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 from PIL import Image
+from shading_helpers import texture_dict
 
 from raytracer import _core
 from raytracer.textures.image import load_levels, mip_pyramid, read_image, srgb_to_linear
-from shading_helpers import texture_dict
 
 
 def lookup(tex, uv, p=None, footprint=0.0, area=1.0):

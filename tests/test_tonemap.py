@@ -65,6 +65,7 @@ def test_bad_tone_options(write, run_rt, tmp_path, render_nothing, table, flag, 
     assert "Traceback" not in r.stderr and (flag or r.stderr.count("\n") == 1)
 
 
+@pytest.mark.slow
 def test_scene_table_tone_reaches_the_png(write, run_rt, tmp_path):
     # A grey sphere-free scene: the background 0.18 everywhere, through the table's srgb.
     scene = write("g.lua", 'gr.render(gr.node("n"), "g.png", 4, 4, {0,0,0}, {0,0,-1}, {0,1,0}, 50, {0,0,0}, {}, '

@@ -25,12 +25,11 @@ struct Camera {
     Vec3 eye, forward, right, up;  // orthonormal frame; up re-orthogonalised
     double width = 1, height = 1;
     double tan_half_fovy = 1;
-    double lens_radius = 0;        // thin: aperture / 2
-    double focal_distance = 1;     // thin, ortho
-    double half_fov = M_PI / 2;    // fisheye: half its field of view, radians
+    double lens_radius = 0;      // thin: aperture / 2
+    double focal_distance = 1;   // thin, ortho
+    double half_fov = M_PI / 2;  // fisheye: half its field of view, radians
 
-    static Camera look(const Vec3& eye, const Vec3& view, const Vec3& up_hint, double fovy_degrees, int w,
-                       int h) {
+    static Camera look(const Vec3& eye, const Vec3& view, const Vec3& up_hint, double fovy_degrees, int w, int h) {
         Camera c;
         c.eye = eye;
         c.forward = normalize(view);

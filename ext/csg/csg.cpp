@@ -17,14 +17,14 @@ namespace {
 
 struct Event {
     double t;
-    Vec3 n;            // outward normal in the leaf's frame
+    Vec3 n;  // outward normal in the leaf's frame
     uint32_t leaf;
     uint32_t triangle;
     bool entering;
     bool operator<(const Event& e) const {
         if (t != e.t) return t < e.t;
         if (leaf != e.leaf) return leaf < e.leaf;
-        return entering && !e.entering;   // a tangent touch enters, then leaves
+        return entering && !e.entering;  // a tangent touch enters, then leaves
     }
 };
 
@@ -55,11 +55,18 @@ void mesh_crossings(const CsgLeaf& leaf, uint32_t index, const Vec3& o, const Ve
     int k = 0;
     for (int guard = 0; guard < 100000; ++guard) {
         RTCRayHit rh;
-        rh.ray.org_x = (float)org.x; rh.ray.org_y = (float)org.y; rh.ray.org_z = (float)org.z;
-        rh.ray.dir_x = (float)u.x; rh.ray.dir_y = (float)u.y; rh.ray.dir_z = (float)u.z;
+        rh.ray.org_x = (float)org.x;
+        rh.ray.org_y = (float)org.y;
+        rh.ray.org_z = (float)org.z;
+        rh.ray.dir_x = (float)u.x;
+        rh.ray.dir_y = (float)u.y;
+        rh.ray.dir_z = (float)u.z;
         rh.ray.tnear = (float)tnear;
         rh.ray.tfar = (float)s_end;
-        rh.ray.time = 0; rh.ray.mask = 0xffffffffu; rh.ray.id = 0; rh.ray.flags = 0;
+        rh.ray.time = 0;
+        rh.ray.mask = 0xffffffffu;
+        rh.ray.id = 0;
+        rh.ray.flags = 0;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(leaf.mesh_bvh, &ctx, &rh);
@@ -72,7 +79,7 @@ void mesh_crossings(const CsgLeaf& leaf, uint32_t index, const Vec3& o, const Ve
         ++k;
         tnear = s + step;
     }
-    if (k % 2) out.pop_back();   // an open mesh or a lost crossing: ignore the odd one
+    if (k % 2) out.pop_back();  // an open mesh or a lost crossing: ignore the odd one
 }
 
 // Crossings of one leaf along the line given in the solid's frame; returns whether the
@@ -88,14 +95,29 @@ bool leaf_crossings(const CsgLeaf& leaf, uint32_t index, const Vec3& o_csg, cons
     int n = 0;
     bool inside = false;
     switch (leaf.kind) {
-        case ShapeKind::Sphere: n = unit_sphere_crossings(o, d, c); break;
-        case ShapeKind::Box: n = unit_box_crossings(o, d, c); break;
-        case ShapeKind::Cylinder: n = cylinder_crossings(o, d, c); break;
-        case ShapeKind::Cone: n = cone_crossings(o, d, c); break;
-        case ShapeKind::Torus: n = torus_crossings(leaf.params[0], o, d, c); break;
-        case ShapeKind::Plane: n = half_space_crossings(o, d, c, inside); break;
-        case ShapeKind::Quadric: n = quadric_solid_crossings(leaf.params.data(), o, d, c); break;
-        default: break;
+        case ShapeKind::Sphere:
+            n = unit_sphere_crossings(o, d, c);
+            break;
+        case ShapeKind::Box:
+            n = unit_box_crossings(o, d, c);
+            break;
+        case ShapeKind::Cylinder:
+            n = cylinder_crossings(o, d, c);
+            break;
+        case ShapeKind::Cone:
+            n = cone_crossings(o, d, c);
+            break;
+        case ShapeKind::Torus:
+            n = torus_crossings(leaf.params[0], o, d, c);
+            break;
+        case ShapeKind::Plane:
+            n = half_space_crossings(o, d, c, inside);
+            break;
+        case ShapeKind::Quadric:
+            n = quadric_solid_crossings(leaf.params.data(), o, d, c);
+            break;
+        default:
+            break;
     }
     for (int i = 0; i < n; ++i) out.push_back({c[i].t, c[i].n, index, 0, c[i].entering});
     return inside;
@@ -106,9 +128,12 @@ bool eval(const CsgTree& tree, int32_t node, const std::vector<uint8_t>& inside)
     if (r.op < 0) return inside[r.a] != 0;
     bool a = eval(tree, r.a, inside);
     switch ((CsgOp)r.op) {
-        case CsgOp::Union: return a || eval(tree, r.b, inside);
-        case CsgOp::Intersection: return a && eval(tree, r.b, inside);
-        case CsgOp::Difference: return a && !eval(tree, r.b, inside);
+        case CsgOp::Union:
+            return a || eval(tree, r.b, inside);
+        case CsgOp::Intersection:
+            return a && eval(tree, r.b, inside);
+        case CsgOp::Difference:
+            return a && !eval(tree, r.b, inside);
     }
     return false;
 }
@@ -147,11 +172,15 @@ Bounds3 node_bounds(const CsgTree& tree, int32_t node, int depth) {
     if (r.op < 0) return tree.leaves[r.a].bounds;
     Bounds3 a = node_bounds(tree, r.a, depth + 1), b = node_bounds(tree, r.b, depth + 1);
     switch ((CsgOp)r.op) {
-        case CsgOp::Union: a.extend(b.lo); a.extend(b.hi); return a;
+        case CsgOp::Union:
+            a.extend(b.lo);
+            a.extend(b.hi);
+            return a;
         case CsgOp::Intersection:
             return Bounds3{{std::max(a.lo.x, b.lo.x), std::max(a.lo.y, b.lo.y), std::max(a.lo.z, b.lo.z)},
                            {std::min(a.hi.x, b.hi.x), std::min(a.hi.y, b.hi.y), std::min(a.hi.z, b.hi.z)}};
-        case CsgOp::Difference: return a;
+        case CsgOp::Difference:
+            return a;
     }
     return a;
 }

@@ -31,14 +31,14 @@ constexpr double kCsgCoincident = 1e-9;
 enum class CsgOp : int32_t { Union = 0, Intersection = 1, Difference = 2 };
 
 struct CsgLeaf {
-    ShapeKind kind = ShapeKind::Sphere;   // ignored for a mesh leaf
-    std::shared_ptr<MeshShape> mesh;      // set for a mesh leaf
+    ShapeKind kind = ShapeKind::Sphere;  // ignored for a mesh leaf
+    std::shared_ptr<MeshShape> mesh;     // set for a mesh leaf
     RTCScene mesh_bvh = nullptr;
     int32_t material = 0;
     std::vector<double> params;
     Affine csg_from_leaf, leaf_from_csg;
-    Bounds3 bounds;        // in the solid's frame (set by csg_prepare)
-    bool cull = true;      // a line missing `bounds` has no crossing (not so for a half-space)
+    Bounds3 bounds;    // in the solid's frame (set by csg_prepare)
+    bool cull = true;  // a line missing `bounds` has no crossing (not so for a half-space)
 };
 
 // A node of the expression: op < 0 is a leaf (a = its index in leaves), else a and b are
@@ -52,14 +52,14 @@ struct CsgTree {
     std::vector<CsgLeaf> leaves;
     std::vector<CsgNodeRec> nodes;
     int32_t root = 0;
-    Bounds3 bounds;   // in the CSG solid's own frame
+    Bounds3 bounds;  // in the CSG solid's own frame
 };
 
 // Checks the tree (indices, solid leaves, no cycles), builds the mesh BVHs and the bounds.
 // Throws std::invalid_argument.
 void csg_prepare(CsgTree& tree);
 // Nearest surface of the result along o + t d (the solid's frame) in (tmin, tmax).
-bool csg_intersect(const CsgTree& tree, const Vec3& o, const Vec3& d, double tmin, double tmax, double& t,
-                   Vec3& n_obj, SubHit& sub);
+bool csg_intersect(const CsgTree& tree, const Vec3& o, const Vec3& d, double tmin, double tmax, double& t, Vec3& n_obj,
+                   SubHit& sub);
 
 }  // namespace rt

@@ -15,8 +15,8 @@ constexpr int kMaxTaps = 64;  // per axis: radius up to 31.5 pixels
 // lookup instead of an exp per tap, which was a twentieth of a path-traced render's time.
 struct GaussianTable {
     static constexpr int kSteps = 1024;
-    double per_step;                  // kSteps / r
-    double v[kSteps + 2];             // one past the end, so that |x| = r interpolates
+    double per_step;       // kSteps / r
+    double v[kSteps + 2];  // one past the end, so that |x| = r interpolates
     explicit GaussianTable(const Filter& f) : per_step(kSteps / f.radius) {
         for (int i = 0; i <= kSteps; ++i) v[i] = f.weight_of<FilterKind::Gaussian>(i / per_step);
         v[kSteps] = v[kSteps + 1] = 0;
@@ -119,8 +119,10 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
 void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
               size_t count, const FilmRows& rows) {
     switch (filter.kind) {
-        case FilterKind::Box: return splat_all<FilterKind::Box>(filter, film, stride, radiance, aov, count, rows);
-        case FilterKind::Tent: return splat_all<FilterKind::Tent>(filter, film, stride, radiance, aov, count, rows);
+        case FilterKind::Box:
+            return splat_all<FilterKind::Box>(filter, film, stride, radiance, aov, count, rows);
+        case FilterKind::Tent:
+            return splat_all<FilterKind::Tent>(filter, film, stride, radiance, aov, count, rows);
         case FilterKind::Gaussian:
             return splat_all<FilterKind::Gaussian>(filter, film, stride, radiance, aov, count, rows);
         case FilterKind::Mitchell:

@@ -15,10 +15,10 @@ namespace rt {
 
 struct FilmRows {
     int width = 0;
-    int y_begin = 0, y_end = 0;      // the image rows these buffers hold
-    double* accum = nullptr;         // (rows, width, 4): sum w R, w G, w B, sum w
-    double* stats = nullptr;         // optional (rows, width, 3): n, sum Y, sum Y^2 of the pixel's own samples
-    double* aov = nullptr;           // optional (rows, width, 8): albedo, normal, depth sums, hit count
+    int y_begin = 0, y_end = 0;  // the image rows these buffers hold
+    double* accum = nullptr;     // (rows, width, 4): sum w R, w G, w B, sum w
+    double* stats = nullptr;     // optional (rows, width, 3): n, sum Y, sum Y^2 of the pixel's own samples
+    double* aov = nullptr;       // optional (rows, width, 8): albedo, normal, depth sums, hit count
 };
 
 // film: `stride` floats a sample, x and y first; radiance 3 floats a sample; aov (optional)

@@ -31,23 +31,33 @@ struct Filter {
         f.inv_2s2 = 1.0 / (2 * s * s);
         f.gauss_floor = std::exp(-r * r * f.inv_2s2);
         switch (kind) {
-            case FilterKind::Box: f.scale = 1.0 / (2 * r); break;
-            case FilterKind::Tent: f.scale = 1.0 / r; break;
+            case FilterKind::Box:
+                f.scale = 1.0 / (2 * r);
+                break;
+            case FilterKind::Tent:
+                f.scale = 1.0 / r;
+                break;
             case FilterKind::Gaussian:
                 f.scale = 1.0 / (s * std::sqrt(2 * M_PI) * std::erf(r / (s * std::sqrt(2.0))) -
                                  2 * r * std::exp(-r * r / (2 * s * s)));
                 break;
-            case FilterKind::Mitchell: f.scale = 2.0 / r; break;  // the [-2, 2] kernel integrates to 1
+            case FilterKind::Mitchell:
+                f.scale = 2.0 / r;
+                break;  // the [-2, 2] kernel integrates to 1
         }
         return f;
     }
 
     double raw(double x) const {
         switch (kind) {
-            case FilterKind::Box: return raw_of<FilterKind::Box>(x);
-            case FilterKind::Tent: return raw_of<FilterKind::Tent>(x);
-            case FilterKind::Gaussian: return raw_of<FilterKind::Gaussian>(x);
-            case FilterKind::Mitchell: return raw_of<FilterKind::Mitchell>(x);
+            case FilterKind::Box:
+                return raw_of<FilterKind::Box>(x);
+            case FilterKind::Tent:
+                return raw_of<FilterKind::Tent>(x);
+            case FilterKind::Gaussian:
+                return raw_of<FilterKind::Gaussian>(x);
+            case FilterKind::Mitchell:
+                return raw_of<FilterKind::Mitchell>(x);
         }
         return 0;
     }
@@ -59,9 +69,12 @@ struct Filter {
         double a = std::fabs(x);
         if (a > radius) return 0;
         switch (K) {
-            case FilterKind::Box: return 1;
-            case FilterKind::Tent: return 1 - a * inv_radius;
-            case FilterKind::Gaussian: return std::exp(-a * a * inv_2s2) - gauss_floor;
+            case FilterKind::Box:
+                return 1;
+            case FilterKind::Tent:
+                return 1 - a * inv_radius;
+            case FilterKind::Gaussian:
+                return std::exp(-a * a * inv_2s2) - gauss_floor;
             case FilterKind::Mitchell: {
                 // B = C = 1/3: the standard piecewise cubic's coefficients, divided by 6.
                 constexpr double B = 1.0 / 3, C = 1.0 / 3;
@@ -78,7 +91,9 @@ struct Filter {
     // The normalised 1-D profile.
     double weight(double x) const { return raw(x) * scale; }
     template <FilterKind K>
-    double weight_of(double x) const { return raw_of<K>(x) * scale; }
+    double weight_of(double x) const {
+        return raw_of<K>(x) * scale;
+    }
 };
 
 }  // namespace rt

@@ -195,8 +195,8 @@ inline TextureQuery footprint_query(const SurfaceHit& s, const Vec3& d, double c
 
 // The diffuse colour after the material's texture and the shading normal after its bump
 // or normal map, at hit s of a ray along d whose cone is `cone` wide there.
-inline void textured_surface(const Scene& scene, const Material& mat, const SurfaceHit& s, const Vec3& d,
-                             double cone, Vec3& kd, Vec3& ns) {
+inline void textured_surface(const Scene& scene, const Material& mat, const SurfaceHit& s, const Vec3& d, double cone,
+                             Vec3& kd, Vec3& ns) {
     kd = mat.kd;
     ns = s.ns;
     if (mat.texture < 0 && mat.bump < 0) return;

@@ -22,19 +22,19 @@ constexpr size_t kChunk = 256;
 // Laid out to pack (120 bytes): a continued path writes one a bounce.
 struct PathState {
     Vec3 throughput;
-    Vec3 prev_p;          // the vertex the ray left, and the BSDF density of its direction:
-    double prev_pdf;      // what an emitter it hits weighs light sampling against
-    double cone_width;    // ray cone width at the ray's origin, for texture filtering
-    double eta_scale;     // undoes refraction's radiance scaling for the roulette
+    Vec3 prev_p;        // the vertex the ray left, and the BSDF density of its direction:
+    double prev_pdf;    // what an emitter it hits weighs light sampling against
+    double cone_width;  // ray cone width at the ray's origin, for texture filtering
+    double eta_scale;   // undoes refraction's radiance scaling for the roulette
     MediumStack media;
-    uint32_t sample;      // index within the chunk
-    uint32_t hash;        // sample_hash of (seed, pixel, sample index): the hashed vertices' values
-    bool prev_delta;      // the direction came from a mirror or smooth glass: no light sample could
+    uint32_t sample;  // index within the chunk
+    uint32_t hash;    // sample_hash of (seed, pixel, sample index): the hashed vertices' values
+    bool prev_delta;  // the direction came from a mirror or smooth glass: no light sample could
 };
 
 struct ShadowQuery {
     uint32_t sample;
-    Vec3 contribution;    // added if the shadow ray reaches the light
+    Vec3 contribution;  // added if the shadow ray reaches the light
 };
 
 struct alignas(64) Worker {
@@ -43,7 +43,7 @@ struct alignas(64) Worker {
     Stream<ShadowQuery> shadow;
     std::vector<Hit> hits;
     std::vector<char> blocked;
-    std::vector<uint32_t> nearest;   // photons of a caustic estimate
+    std::vector<uint32_t> nearest;  // photons of a caustic estimate
     RayCounts counts;
     // The sampler values of a bounce's vertices, u[value][ray]: light u1, u2, pick,
     // roulette, BSDF u1, u2, lobe (and one unused), drawn by draw_vertex_values.
@@ -96,7 +96,7 @@ Vec3 caustic_estimate(const CausticMap& c, const Bsdf& bsdf, const Vec3& x, cons
         const Photon& p = c.map.photons()[i];
         double cos_i = dot(p.wi, ns), pdf;
         if (cos_i <= 0) continue;
-        sum += bsdf.eval(p.wi, pdf) * (1.0 / cos_i) * p.power;   // eval gives f |cos|
+        sum += bsdf.eval(p.wi, pdf) * (1.0 / cos_i) * p.power;  // eval gives f |cos|
     }
     return sum / (M_PI * r2);
 }
@@ -131,8 +131,8 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
             uint32_t pixel, index;
             sample_id(samples, begin + i, pixel, index);
             wk.rays.push() = r;
-            wk.state.push() = {{1, 1, 1}, r.o, 0.0, 0.0, 1.0, {}, (uint32_t)i,
-                               sample_hash(settings.seed, pixel, index), true};
+            wk.state.push() = {{1, 1, 1}, r.o, 0.0, 0.0, 1.0, {}, (uint32_t)i, sample_hash(settings.seed, pixel, index),
+                               true};
         }
         wk.counts.primary += wk.rays.size;
         for (int depth = 0; wk.rays.size > 0; ++depth) {
@@ -149,7 +149,8 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
             if (!last) {
                 // Light u1, u2, BSDF u1, u2 and lobe always; the pick with several lights,
                 // the roulette once it plays.
-                uint32_t used = 0x73u | (lights.picks() ? 1u << 2 : 0u) | (depth + 1 >= settings.rr_depth ? 1u << 3 : 0u);
+                uint32_t used =
+                    0x73u | (lights.picks() ? 1u << 2 : 0u) | (depth + 1 >= settings.rr_depth ? 1u << 3 : 0u);
                 draw_vertex_values(wk, m, depth, samples, begin, settings, used);
             }
             for (size_t i = 0; i < m; ++i) {
@@ -174,8 +175,10 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                 textured_surface(scene, mat, s, ray.d, cone, kd, ns);
                 if (aov_out && depth == 0) write_hit_aov(aov_out + kAovFloats * (begin + st.sample), kd, ns, h);
                 if (s.front && mat.emissive()) {
-                    double wgt = st.prev_delta ? 1.0
-                                               : power_heuristic(st.prev_pdf, lights.emitter_pdf(s.solid, ray.time, st.prev_p, s.p, s.ng));
+                    double wgt =
+                        st.prev_delta
+                            ? 1.0
+                            : power_heuristic(st.prev_pdf, lights.emitter_pdf(s.solid, ray.time, st.prev_p, s.p, s.ng));
                     L[st.sample] += tp * mat.emission * wgt;
                 }
                 if (last) continue;
@@ -226,7 +229,8 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                 }
 
                 if (caustics && bsdf.continuous())
-                    L[st.sample] += tp * caustic_estimate(*caustics, bsdf, s.p, ns, settings.photon_k, photon_r2, wk.nearest);
+                    L[st.sample] +=
+                        tp * caustic_estimate(*caustics, bsdf, s.p, ns, settings.photon_k, photon_r2, wk.nearest);
 
                 // Continue the path by sampling the BSDF (with a caustic map, only through
                 // mirrors and glass: the map and the light sample stand for the rest).
@@ -246,7 +250,7 @@ RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatc
                 Vec3 o = s.p + s.ng * (bs.transmitted ? -eps : eps);
                 Ray& nr = wk.next_rays.push();
                 nr.o = o, nr.d = bs.wi, nr.tmax = INFINITY, nr.time = ray.time;
-                PathState& nx = wk.next_state.push();   // field by field: no temporary to copy
+                PathState& nx = wk.next_state.push();  // field by field: no temporary to copy
                 nx.throughput = next;
                 nx.prev_p = s.p;
                 nx.prev_pdf = bs.pdf;

@@ -27,7 +27,7 @@ struct PathSettings {
     // Russian roulette from paths of this many segments on (Mitsuba starts at 5; from 3 a
     // Cornell box traces a fifth fewer rays a sample for about 8% more RMSE: unbiased either way).
     int rr_depth = 3;
-    int threads = 0;                // 0: every core
+    int threads = 0;  // 0: every core
     bool texture_filtering = true;
     SamplerKind sampler = SamplerKind::Sobol;
     uint32_t seed = 0;

@@ -17,14 +17,14 @@ constexpr size_t kPhotonChunk = 1024;
 // What one light sends: its flux (RGB) and how it emits.
 struct Emitter {
     bool point;
-    int32_t index;   // into scene.lights or the area lights
+    int32_t index;  // into scene.lights or the area lights
     Vec3 flux;
 };
 
 struct Flight {
     Vec3 power;
     MediumStack media;
-    bool specular = false;   // has bounced off a mirror or through glass since the light
+    bool specular = false;  // has bounced off a mirror or through glass since the light
 };
 
 }  // namespace
@@ -35,7 +35,8 @@ std::shared_ptr<CausticMap> trace_caustic_photons(const Scene& scene, const std:
     std::vector<Emitter> emitters;
     std::vector<double> cdf;
     double total = 0;
-    for (size_t i = 0; i < scene.lights.size(); ++i) emitters.push_back({true, (int32_t)i, point_light_flux(scene.lights[i])});
+    for (size_t i = 0; i < scene.lights.size(); ++i)
+        emitters.push_back({true, (int32_t)i, point_light_flux(scene.lights[i])});
     for (size_t i = 0; i < area.size(); ++i)
         emitters.push_back({false, (int32_t)i, area_light_flux(area[i], scene.materials)});
     for (const Emitter& e : emitters) cdf.push_back(total += std::max(0.0, mean(e.flux)));
@@ -101,7 +102,8 @@ std::shared_ptr<CausticMap> trace_caustic_photons(const Scene& scene, const std:
                 Vec3 kd, ns;
                 textured_surface(scene, mat, sh, ray.d, 0.0, kd, ns);
                 double eta_i = 1.0, eta_t = 1.0;
-                MediumStack after = mat.transparent() ? cross_interface(scene, f.media, sh, mat, eta_i, eta_t) : f.media;
+                MediumStack after =
+                    mat.transparent() ? cross_interface(scene, f.media, sh, mat, eta_i, eta_t) : f.media;
                 Bsdf bsdf(mat, kd, ns, sh.ng, -ray.d, eta_i, eta_t, false);
                 if (f.specular && bsdf.continuous()) keep.push_back({sh.p, f.power, -ray.d});
                 if (s + 2 > settings.max_depth) continue;  // a further bounce makes paths too long

@@ -32,8 +32,8 @@ struct PhotonSettings {
 
 struct CausticMap {
     PhotonMap map;
-    uint64_t emitted = 0;   // photons sent out (each stored photon's power is already divided by it)
-    double radius = 0;      // farthest photon a caustic estimate takes (see trace_caustic_photons)
+    uint64_t emitted = 0;  // photons sent out (each stored photon's power is already divided by it)
+    double radius = 0;     // farthest photon a caustic estimate takes (see trace_caustic_photons)
 };
 
 // Traces the photons in parallel; the map is the same at any thread count (photon i's

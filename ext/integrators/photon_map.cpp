@@ -67,7 +67,10 @@ void PhotonMap::knn(const Vec3& x, int k, double max_r2, std::vector<uint32_t>& 
     // Depth-first, near side first; a far subtree waits on a fixed stack with the squared
     // distance to its splitting plane, a lower bound for everything in it. A balanced tree of
     // < 2^32 photons is at most 32 levels deep, one pending far side a level.
-    struct Pending { size_t lo, hi; double plane2; };
+    struct Pending {
+        size_t lo, hi;
+        double plane2;
+    };
     Pending stack[64];
     int top = 0;
     stack[top++] = {0, photons_.size(), 0.0};

@@ -23,7 +23,7 @@ struct Photon {
 };
 
 class PhotonMap {
-public:
+  public:
     // O(n log n): std::nth_element median splits. Throws std::length_error past 2^32 - 1 photons
     // (indices are uint32_t). The photons are reordered; photons() is that order.
     void build(std::vector<Photon> photons);
@@ -41,7 +41,7 @@ public:
     // once each thread has run one query with this k.
     void knn(const Vec3& x, int k, double max_r2, std::vector<uint32_t>& out, double& r2) const;
 
-private:
+  private:
     static constexpr size_t kLeaf = 8;
     void build_range(size_t lo, size_t hi);
     std::vector<Photon> photons_;

@@ -35,20 +35,20 @@ struct PathState {
 
 // A lit point waiting for its shadow rays: shading is done only for the unblocked ones.
 struct ShadePoint {
-    Vec3 origin;      // hit point moved off the surface
-    Vec3 ns, v;       // shading normal (after bumps), unit vector to the viewer
+    Vec3 origin;  // hit point moved off the surface
+    Vec3 ns, v;   // shading normal (after bumps), unit vector to the viewer
     Vec3 throughput;
-    Vec3 kd;          // diffuse colour after the texture
+    Vec3 kd;  // diffuse colour after the texture
     int32_t material;
     uint32_t sample;
 };
 
 // What arrives at the point if nothing blocks the ray: emitted * falloff, shaded by Phong.
 struct ShadowQuery {
-    uint32_t point;   // index into the chunk's ShadePoints
-    double weight;    // 1, or 1/samples for one of a spherical or area light's shadow rays
-    Vec3 emitted;     // a point light's colour; an area light's L_e times the solid angle the sample stands for
-    double falloff;   // a point light's 1 / (c0 + c1 d + c2 d^2); 1 for an area light
+    uint32_t point;  // index into the chunk's ShadePoints
+    double weight;   // 1, or 1/samples for one of a spherical or area light's shadow rays
+    Vec3 emitted;    // a point light's colour; an area light's L_e times the solid angle the sample stands for
+    double falloff;  // a point light's 1 / (c0 + c1 d + c2 d^2); 1 for an area light
     Vec3 transmittance{1, 1, 1};  // through the transparent surfaces the shadow ray crossed
 };
 
@@ -61,8 +61,8 @@ struct alignas(64) Worker {
     Stream<ShadowQuery> shadow;
     std::vector<Hit> hits;
     std::vector<char> blocked;
-    Stream<Ray> pass_rays;            // shadow rays continuing past transparent surfaces
-    Stream<uint32_t> pass_index;      // ... and the shadow query each continues
+    Stream<Ray> pass_rays;        // shadow rays continuing past transparent surfaces
+    Stream<uint32_t> pass_index;  // ... and the shadow query each continues
     std::vector<Hit> pass_hits;
     RayCounts counts;
 };
@@ -182,7 +182,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
             ps = {{1, 1, 1}, (uint32_t)i, 0.0, {}};
         }
         wk.counts.primary += wk.rays.size;
-        AreaLight moving_now;   // a moving area light where it is at the current ray's time
+        AreaLight moving_now;  // a moving area light where it is at the current ray's time
         for (int depth = 0; wk.rays.size > 0; ++depth) {
             size_t m = wk.rays.size;
             if (depth > 0) wk.counts.secondary += m;
@@ -255,7 +255,7 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                 for (size_t ai = 0; ai < area.size(); ++ai) {
                     const AreaLight& al = area[ai].motion ? (moving_now = moved(area[ai], ray.time)) : area[ai];
                     const Material& em = scene.materials[al.material];
-                    const uint32_t li = (uint32_t)(lights + ai);   // its place in first_ray
+                    const uint32_t li = (uint32_t)(lights + ai);  // its place in first_ray
                     for (int k = 0; k < em.light_samples; ++k) {
                         uint32_t dim = 8 + 2 * (uint32_t)((size_t)depth * light_rays + first_ray[li] + k);
                         float u1, u2;
@@ -290,7 +290,8 @@ RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleB
                     Vec3 t_dir;
                     bool ok = F < 1.0 && refract(ray.d, ns, eta_i / eta_t, t_dir);
                     // A bumped normal can bend the refracted ray back out: use the face.
-                    if (ok && dot(t_dir, s.ng) >= 0) ok = refract(ray.d, s.ng, eta_i / eta_t, t_dir) && dot(t_dir, s.ng) < 0;
+                    if (ok && dot(t_dir, s.ng) >= 0)
+                        ok = refract(ray.d, s.ng, eta_i / eta_t, t_dir) && dot(t_dir, s.ng) < 0;
                     if (ok) {
                         mirror += mat.transmit * F;
                         Vec3 tt = tp * mat.transmit * (1.0 - F);

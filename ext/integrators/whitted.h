@@ -19,11 +19,11 @@ namespace rt {
 struct WhittedSettings {
     Vec3 ambient{0, 0, 0};
     Vec3 background_top{0, 0, 0}, background_bottom{0, 0, 0};  // vertical gradient over view directions
-    int max_depth = 5;               // mirror / refraction bounces after the primary hit
-    double min_throughput = 1e-3;    // a reflected or refracted ray weighing less than this is not traced
-    int threads = 0;                 // 0: every core
-    bool texture_filtering = true;   // false: textures point-sampled (tests' and benchmarks' baseline)
-    Environment environment;         // replaces the gradient when present
+    int max_depth = 5;                                         // mirror / refraction bounces after the primary hit
+    double min_throughput = 1e-3;              // a reflected or refracted ray weighing less than this is not traced
+    int threads = 0;                           // 0: every core
+    bool texture_filtering = true;             // false: textures point-sampled (tests' and benchmarks' baseline)
+    Environment environment;                   // replaces the gradient when present
     SamplerKind sampler = SamplerKind::Sobol;  // dimensions past the camera's: sample_value(...)
     uint32_t seed = 0;
     // Emissive primitives sampled for direct light (lights/area_light.h); built once a

@@ -27,15 +27,15 @@ enum class AreaShape : int32_t { Mesh = -1, Sphere = 0, Disc = 5, Rectangle = 6 
 
 struct AreaLight {
     AreaShape shape;
-    int32_t material;        // gives the emission and light_samples
-    int32_t solid = -1;      // SurfaceHit::solid of the primitive, so a ray that hits it finds its light (-1: unknown)
+    int32_t material;    // gives the emission and light_samples
+    int32_t solid = -1;  // SurfaceHit::solid of the primitive, so a ray that hits it finds its light (-1: unknown)
     Affine world_from_object;
     Affine object_from_world;
-    double det = 1;          // |det| of world_from_object's linear part
-    bool round = false;      // a sphere that is still round in the world: cone sampling
-    Vec3 centre;             // round sphere: world centre and radius
+    double det = 1;      // |det| of world_from_object's linear part
+    bool round = false;  // a sphere that is still round in the world: cone sampling
+    Vec3 centre;         // round sphere: world centre and radius
     double radius = 0;
-    Vec3 flat_normal;        // disc and rectangle: the world normal and area (the same everywhere)
+    Vec3 flat_normal;  // disc and rectangle: the world normal and area (the same everywhere)
     double flat_area = 0;
     // Mesh: its triangles in the world (3 corners each, wound so that (c1 - c0) x (c2 - c0)
     // points to the side the scene calls front: the side from which the OBJ's vertices run
@@ -58,9 +58,9 @@ struct AreaLightMotion {
 
 // A sample on the emitter as seen from p.
 struct EmitterSample {
-    Vec3 dir;        // unit, from p to the sample point
-    double dist;     // from p to the sample point
-    double weight;   // solid angle the sample stands for: cos(theta_y) A / d^2, or the cone's
+    Vec3 dir;       // unit, from p to the sample point
+    double dist;    // from p to the sample point
+    double weight;  // solid angle the sample stands for: cos(theta_y) A / d^2, or the cone's
 };
 
 // The outward world normal (unit) and the world area element per object area element at
@@ -100,9 +100,7 @@ inline AreaLight make_mesh_light(const float* positions, const uint32_t* triangl
     AreaLight a{AreaShape::Mesh, material, -1, m, m.inverse(), std::fabs(m.determinant())};
     a.corners.reserve(3 * count);
     a.cdf.reserve(count);
-    auto vertex = [&](uint32_t i) {
-        return m.point({positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]});
-    };
+    auto vertex = [&](uint32_t i) { return m.point({positions[3 * i], positions[3 * i + 1], positions[3 * i + 2]}); };
     for (size_t t = 0; t < count; ++t) {
         Vec3 v0 = vertex(triangles[3 * t]), v1 = vertex(triangles[3 * t + 1]), v2 = vertex(triangles[3 * t + 2]);
         // The front is fixed in the object frame; a mirroring matrix turns the world
@@ -125,7 +123,7 @@ inline bool toward_point(const Vec3& p, const Vec3& y, const Vec3& n, double are
     Vec3 to = y - p;
     double d2 = dot(to, to);
     if (!(d2 > 0)) return false;
-    double d = std::sqrt(d2), inv_d = 1.0 / d;   // one division: this runs at every path vertex
+    double d = std::sqrt(d2), inv_d = 1.0 / d;  // one division: this runs at every path vertex
     Vec3 l = to * inv_d;
     double cos_y = -dot(n, l);
     if (cos_y <= 0) return false;
@@ -213,10 +211,12 @@ inline const std::vector<AreaLight>& lights_or_none(const std::shared_ptr<const 
 // same volume): the path tracer picks lights in proportion to emission times area.
 inline double area_light_area(const AreaLight& a) {
     switch (a.shape) {
-        case AreaShape::Mesh: return a.area;
+        case AreaShape::Mesh:
+            return a.area;
         case AreaShape::Sphere:
             return a.round ? 4.0 * M_PI * a.radius * a.radius : 4.0 * M_PI * std::pow(a.det, 2.0 / 3.0);
-        default: return a.flat_area;   // disc, rectangle: made with the light
+        default:
+            return a.flat_area;  // disc, rectangle: made with the light
     }
 }
 
@@ -245,7 +245,7 @@ inline double area_light_pdf(const AreaLight& a, const Vec3& p, const Vec3& y, c
         world_normal(a, normalize(a.object_from_world.point(y)), n, stretch);
         pdf_area = 1.0 / (4.0 * M_PI * stretch);
     } else {
-        pdf_area = 1.0 / a.flat_area;   // the same for a flat shape everywhere
+        pdf_area = 1.0 / a.flat_area;  // the same for a flat shape everywhere
     }
     return pdf_area * d2 / cos_y;
 }

@@ -38,7 +38,7 @@ struct Background {
     }
     double pdf(const Vec3& d) const { return importance() ? sampler->pdf(d) : 1.0 / (4.0 * M_PI); }
 
-private:
+  private:
     bool importance() const { return environment.present() && sampler && !sampler->empty(); }
 };
 

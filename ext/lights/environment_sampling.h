@@ -26,11 +26,11 @@ namespace rt {
 
 struct EnvironmentSampler {
     int width = 0, height = 0;
-    std::vector<float> func;         // (height, width) texel weights w(j, i), sin(theta) included
-    std::vector<double> conditional; // (height, width + 1) CDF over each row's columns, 0 .. 1
-    std::vector<double> marginal;    // height + 1 CDF over rows, 0 .. 1
-    double total = 0;                // sum of func
-    double mean_lum = 0;             // see mean_luminance()
+    std::vector<float> func;          // (height, width) texel weights w(j, i), sin(theta) included
+    std::vector<double> conditional;  // (height, width + 1) CDF over each row's columns, 0 .. 1
+    std::vector<double> marginal;     // height + 1 CDF over rows, 0 .. 1
+    double total = 0;                 // sum of func
+    double mean_lum = 0;              // see mean_luminance()
 
     static double luminance(const float* p) {
         double l = 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
@@ -133,7 +133,7 @@ struct EnvironmentSampler {
     // bilinear lookup (not the texel average, which over-weights the poles' rows).
     double mean_luminance() const { return mean_lum; }
 
-private:
+  private:
     double texel_pdf_uv(int j, int i) const { return func[(size_t)j * width + i] / total * width * height; }
 
     // The bin k of an (n + 1)-entry CDF with cdf[k] <= u < cdf[k + 1]: std::upper_bound never
@@ -151,10 +151,8 @@ private:
     double integrate_lookup(const std::vector<double>& lum) const {
         const size_t W = (size_t)width, H = (size_t)height;
         std::vector<double> row_weight(H, 0.0);  // integral of the row's y-weight * sin(theta) dtheta
-        static const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                                     0.8611363115940526};
-        static const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                                     0.3478548451374538};
+        static const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+        static const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
         auto piece = [&](double y0, double y1, int row_a, int row_b) {  // weight of row_a 1 at y0, 0 at y1
             for (int q = 0; q < 4; ++q) {
                 double y = 0.5 * (y0 + y1) + 0.5 * (y1 - y0) * gx[q];

@@ -30,10 +30,10 @@
 namespace rt {
 
 struct LightSample {
-    Vec3 dir;       // unit, toward the light
-    double dist;    // to the light (a shadow ray stops short of it); INFINITY: the background
-    Vec3 li;        // what f |cos| is multiplied by: the arriving radiance over the sample's density
-    double pdf;     // solid-angle density including the pick (0 for a delta light)
+    Vec3 dir;     // unit, toward the light
+    double dist;  // to the light (a shadow ray stops short of it); INFINITY: the background
+    Vec3 li;      // what f |cos| is multiplied by: the arriving radiance over the sample's density
+    double pdf;   // solid-angle density including the pick (0 for a delta light)
 };
 
 // What a light sends, its flux (RGB): light picking and photon emission both go by it.
@@ -45,7 +45,7 @@ inline Vec3 area_light_flux(const AreaLight& a, const std::vector<Material>& mat
 }
 
 class LightSampler {
-public:
+  public:
     enum Kind : int32_t { Point = 0, Area = 1, Sky = 2 };
 
     LightSampler(const std::vector<PointLight>& points, const std::vector<AreaLight>& area,
@@ -115,7 +115,8 @@ public:
             case Area: {
                 const AreaLight& a = area_[e.index];
                 EmitterSample es;
-                bool ok = a.motion ? sample_area_light(moved(a, time), p, u1, u2, es) : sample_area_light(a, p, u1, u2, es);
+                bool ok =
+                    a.motion ? sample_area_light(moved(a, time), p, u1, u2, es) : sample_area_light(a, p, u1, u2, es);
                 if (!ok || !(es.weight > 0)) return false;
                 const Vec3& le = materials_[a.material].emission;
                 s = {es.dir, es.dist, le * (es.weight * e.inv_p), e.p / es.weight};
@@ -147,7 +148,7 @@ public:
     // The density with which sample() picks background direction d.
     double background_pdf(const Vec3& d) const { return sky_p_ > 0 ? sky_p_ * sky_.pdf(d) : 0.0; }
 
-private:
+  private:
     struct Entry {
         Kind kind;
         int32_t index;

@@ -39,9 +39,15 @@ void quaternion_of(const double r[3][3], double q[4]) {
 void rotation_of(const double q[4], double r[3][3]) {
     double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     double w = q[0] / n, x = q[1] / n, y = q[2] / n, z = q[3] / n;
-    r[0][0] = 1 - 2 * (y * y + z * z); r[0][1] = 2 * (x * y - w * z);     r[0][2] = 2 * (x * z + w * y);
-    r[1][0] = 2 * (x * y + w * z);     r[1][1] = 1 - 2 * (x * x + z * z); r[1][2] = 2 * (y * z - w * x);
-    r[2][0] = 2 * (x * z - w * y);     r[2][1] = 2 * (y * z + w * x);     r[2][2] = 1 - 2 * (x * x + y * y);
+    r[0][0] = 1 - 2 * (y * y + z * z);
+    r[0][1] = 2 * (x * y - w * z);
+    r[0][2] = 2 * (x * z + w * y);
+    r[1][0] = 2 * (x * y + w * z);
+    r[1][1] = 1 - 2 * (x * x + z * z);
+    r[1][2] = 2 * (y * z - w * x);
+    r[2][0] = 2 * (x * z - w * y);
+    r[2][1] = 2 * (y * z + w * x);
+    r[2][2] = 1 - 2 * (x * x + y * y);
 }
 
 double qdot(const double a[4], const double b[4]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]; }
@@ -63,7 +69,7 @@ Decomposition decompose(const Affine& m, const Vec3& pivot) {
         e[c] = v / d.s[c][c];
         for (int k = c + 1; k < 3; ++k) d.s[k][c] = 0;
     }
-    if (dot(cross(e[0], e[1]), e[2]) < 0) {   // a mirror: Q must be a rotation
+    if (dot(cross(e[0], e[1]), e[2]) < 0) {  // a mirror: Q must be a rotation
         e[2] = -e[2];
         d.s[2][2] = -d.s[2][2];
     }
@@ -92,7 +98,9 @@ Affine compose(const Decomposition& d) {
     Vec3 t = d.t + Vec3(r[0][0] * d.shift.x + r[0][1] * d.shift.y + r[0][2] * d.shift.z,
                         r[1][0] * d.shift.x + r[1][1] * d.shift.y + r[1][2] * d.shift.z,
                         r[2][0] * d.shift.x + r[2][1] * d.shift.y + r[2][2] * d.shift.z);
-    a.m[0][3] = t.x; a.m[1][3] = t.y; a.m[2][3] = t.z;
+    a.m[0][3] = t.x;
+    a.m[1][3] = t.y;
+    a.m[2][3] = t.z;
     return a;
 }
 
@@ -114,7 +122,7 @@ Motion::Motion(const Affine& a, const Affine& b, const Vec3& pivot)
         for (double& x : close.q) x = -x;
     double c = std::min(1.0, qdot(open.q, close.q));
     angle = 2 * std::acos(c);
-    if (c < 0.9999) {   // slerp; nearly equal rotations blend linearly (normalised in compose)
+    if (c < 0.9999) {  // slerp; nearly equal rotations blend linearly (normalised in compose)
         half = std::acos(c);
         inv_sin = 1 / std::sin(half);
     }

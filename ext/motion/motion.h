@@ -19,11 +19,11 @@ namespace rt {
 // M p = t + R (S p + shift) with S = [[sx, sxy, sxz], [0, sy, syz], [0, 0, sz]] and R the
 // unit quaternion q = (r, i, j, k).
 struct Decomposition {
-    double s[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};   // upper triangular
+    double s[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};  // upper triangular
     Vec3 shift;
     double q[4] = {1, 0, 0, 0};
     Vec3 t;
-    Vec3 scaled(const Vec3& p) const {   // S p + shift
+    Vec3 scaled(const Vec3& p) const {  // S p + shift
         return Vec3(s[0][0] * p.x + s[0][1] * p.y + s[0][2] * p.z, s[1][1] * p.y + s[1][2] * p.z, s[2][2] * p.z) +
                shift;
     }
@@ -37,8 +37,8 @@ RTCQuaternionDecomposition to_embree(const Decomposition& d);
 
 struct Motion {
     Decomposition open, close;
-    double angle = 0;   // radians turned over the shutter (0: no rotation)
-    double half = 0, inv_sin = 0;   // slerp's angle between the quaternions and 1 / its sine
+    double angle = 0;              // radians turned over the shutter (0: no rotation)
+    double half = 0, inv_sin = 0;  // slerp's angle between the quaternions and 1 / its sine
     Motion() = default;
     // pivot: the object-space point the object turns about (its bounds' centre).
     Motion(const Affine& at_open, const Affine& at_close, const Vec3& pivot);

@@ -39,7 +39,7 @@ void sobol_samples(const CameraSampleRequest& req, size_t o_begin, size_t o_end,
     for (size_t o0 = o_begin; o0 < o_end; o0 += kBlock) {
         const size_t n = std::min(kBlock, o_end - o0);
         for (size_t k = 0; k < n; ++k) {  // which pixel and sample each slot is (scalar)
-            if (p != last) {  // the per-pixel values, once for each pixel
+            if (p != last) {              // the per-pixel values, once for each pixel
                 last = p;
                 uint32_t pixel = req.pixels[p];
                 uint32_t px = pixel % (uint32_t)req.width, py = pixel / (uint32_t)req.width;
@@ -62,8 +62,7 @@ void sobol_samples(const CameraSampleRequest& req, size_t o_begin, size_t o_end,
             if (d < 2 && centre) {
                 for (size_t k = 0; k < n; ++k) u[k] = 0.5f;
             } else {
-                for (size_t k = 0; k < n; ++k)
-                    u[k] = sobol_group_value(t, r[k], gs[k], d);
+                for (size_t k = 0; k < n; ++k) u[k] = sobol_group_value(t, r[k], gs[k], d);
             }
             if (d == 0)
                 for (size_t k = 0; k < n; ++k) f[5 * k] = place(cx[k], lx[k], u[k]);
@@ -75,8 +74,7 @@ void sobol_samples(const CameraSampleRequest& req, size_t o_begin, size_t o_end,
         if (req.dims >= 5) {  // time: dimension 0 of group 1
             for (size_t k = 0; k < n; ++k) gs[k] = hash3(req.seed, pix[k], 1);
             for (size_t k = 0; k < n; ++k) r[k] = laine_karras(reverse_bits(smp[k]), gs[k]);
-            for (size_t k = 0; k < n; ++k)
-                f[5 * k + 4] = sobol_group_value(t, r[k], gs[k], 0);
+            for (size_t k = 0; k < n; ++k) f[5 * k + 4] = sobol_group_value(t, r[k], gs[k], 0);
         } else {
             for (size_t k = 0; k < n; ++k) f[5 * k + 4] = 0.0f;
         }
@@ -119,7 +117,8 @@ void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids) 
                     ox = ((float)(k % nx) + random_value(req.seed, pixel, s, 0)) / (float)nx;
                     oy = ((float)(k / nx) + random_value(req.seed, pixel, s, 1)) / (float)ny;
                 }
-                if (req.dims >= 4) f[2] = random_value(req.seed, pixel, s, 2), f[3] = random_value(req.seed, pixel, s, 3);
+                if (req.dims >= 4)
+                    f[2] = random_value(req.seed, pixel, s, 2), f[3] = random_value(req.seed, pixel, s, 3);
                 if (req.dims >= 5) f[4] = random_value(req.seed, pixel, s, 4);
                 f[0] = place(cx, lx, ox);
                 f[1] = place(cy, ly, oy);

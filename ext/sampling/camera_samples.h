@@ -22,11 +22,11 @@ struct CameraSampleRequest {
     SamplerKind kind = SamplerKind::Sobol;
     uint32_t seed = 0;
     int width = 1;
-    uint32_t spp = 1;             // the pixel's full sample budget (sets the strata)
+    uint32_t spp = 1;                  // the pixel's full sample budget (sets the strata)
     const uint32_t* pixels = nullptr;  // pixel indices y * width + x
     size_t pixel_count = 0;
     uint32_t first = 0, per_pixel = 1;  // sample indices first .. first + per_pixel - 1 of each
-    int dims = 5;                 // 2: film only (lens 0.5, 0.5 and time 0 written), 4: film and lens, 5: all
+    int dims = 5;                       // 2: film only (lens 0.5, 0.5 and time 0 written), 4: film and lens, 5: all
     int threads = 0;
 };
 

@@ -25,9 +25,7 @@ constexpr uint32_t mix32(uint32_t x) {
 }
 
 // One 32-bit hash of three words; the order matters (hash3(a,b,c) != hash3(b,a,c)).
-inline uint32_t hash3(uint32_t a, uint32_t b, uint32_t c) {
-    return mix32(a ^ mix32(b ^ mix32(c + 0x9e3779b9u)));
-}
+inline uint32_t hash3(uint32_t a, uint32_t b, uint32_t c) { return mix32(a ^ mix32(b ^ mix32(c + 0x9e3779b9u))); }
 
 inline uint32_t reverse_bits(uint32_t x) {
     x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
@@ -48,9 +46,7 @@ inline uint32_t laine_karras(uint32_t x, uint32_t seed) {
     x ^= x * 0x8d22f6e6u;
     return x;
 }
-inline uint32_t owen_scramble(uint32_t x, uint32_t seed) {
-    return reverse_bits(laine_karras(reverse_bits(x), seed));
-}
+inline uint32_t owen_scramble(uint32_t x, uint32_t seed) { return reverse_bits(laine_karras(reverse_bits(x), seed)); }
 
 // Generator matrices (as 32 column words) of the first four Sobol dimensions: dimension 0
 // is van der Corput, 1-3 are Joe and Kuo's d = 2, 3, 4 (degree s, coefficients a, m_1..m_s).
@@ -182,8 +178,7 @@ inline void sobol_group_block(uint32_t seed, const uint32_t* pixel, const uint32
     for (size_t k = 0; k < n; ++k) r[k] = laine_karras(reverse_bits(index[k]), gs[k]);
     for (uint32_t d = 0; d < 4; ++d)
         if (dims >> d & 1)
-        for (size_t k = 0; k < n; ++k)
-            u[d * stride + k] = sobol_group_value(t, r[k], gs[k], d);
+            for (size_t k = 0; k < n; ++k) u[d * stride + k] = sobol_group_value(t, r[k], gs[k], d);
 }
 
 inline float sobol_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
@@ -191,8 +186,7 @@ inline float sobol_value(uint32_t seed, uint32_t pixel, uint32_t sample, uint32_
 }
 
 inline float sample_value(SamplerKind kind, uint32_t seed, uint32_t pixel, uint32_t sample, uint32_t dim) {
-    return kind == SamplerKind::Sobol ? sobol_value(seed, pixel, sample, dim)
-                                      : random_value(seed, pixel, sample, dim);
+    return kind == SamplerKind::Sobol ? sobol_value(seed, pixel, sample, dim) : random_value(seed, pixel, sample, dim);
 }
 
 // Dimensions dim and dim + 1 (dim even): the same values as two sample_value calls, with
@@ -221,10 +215,24 @@ inline uint32_t permute(uint32_t i, uint32_t n, uint32_t p) {
     uint32_t w = n - 1;
     w |= w >> 1, w |= w >> 2, w |= w >> 4, w |= w >> 8, w |= w >> 16;
     do {
-        i ^= p; i *= 0xe170893du; i ^= p >> 16; i ^= (i & w) >> 4; i ^= p >> 8; i *= 0x0929eb3fu;
-        i ^= p >> 23; i ^= (i & w) >> 1; i *= 1 | p >> 27; i *= 0x6935fa69u; i ^= (i & w) >> 11;
-        i *= 0x74dcb303u; i ^= (i & w) >> 2; i *= 0x9e501cc3u; i ^= (i & w) >> 2; i *= 0xc860a3dfu;
-        i &= w; i ^= i >> 5;
+        i ^= p;
+        i *= 0xe170893du;
+        i ^= p >> 16;
+        i ^= (i & w) >> 4;
+        i ^= p >> 8;
+        i *= 0x0929eb3fu;
+        i ^= p >> 23;
+        i ^= (i & w) >> 1;
+        i *= 1 | p >> 27;
+        i *= 0x6935fa69u;
+        i ^= (i & w) >> 11;
+        i *= 0x74dcb303u;
+        i ^= (i & w) >> 2;
+        i *= 0x9e501cc3u;
+        i ^= (i & w) >> 2;
+        i *= 0xc860a3dfu;
+        i &= w;
+        i ^= i >> 5;
     } while (i >= n);
     return (i + p) % n;
 }

@@ -45,14 +45,14 @@ inline Vec3 cosine_direction(const Vec3& n, double u1, double u2) {
 
 struct BsdfSample {
     Vec3 wi;
-    Vec3 weight;        // f |cos theta_i| / pdf: what the throughput is multiplied by
-    double pdf = 0;     // of the continuous mixture (0 for a delta lobe)
+    Vec3 weight;     // f |cos theta_i| / pdf: what the throughput is multiplied by
+    double pdf = 0;  // of the continuous mixture (0 for a delta lobe)
     bool delta = false;
     bool transmitted = false;  // wi went through the surface (the ray changes medium)
 };
 
 class Bsdf {
-public:
+  public:
     enum Lobe { Diffuse = 0, Phong = 1, Conductor = 2, Dielectric = 3, kLobes = 4 };
 
     // n, ng: shading and geometric normals on wo's side. eta_i, eta_t: the indices of
@@ -61,15 +61,21 @@ public:
     // does not scale.
     Bsdf(const Material& m, const Vec3& kd, const Vec3& n, const Vec3& ng, const Vec3& wo, double eta_i = 1.0,
          double eta_t = 1.0, bool radiance = true)
-        : n_(n), ng_(ng), wo_(wo), eta_i_(eta_i), eta_t_(eta_t), radiance_(radiance),
-          exponent_(m.shininess), alpha_(m.roughness > 0 ? std::max(1e-4, glossy_alpha(m.roughness)) : 0.0) {
+        : n_(n),
+          ng_(ng),
+          wo_(wo),
+          eta_i_(eta_i),
+          eta_t_(eta_t),
+          radiance_(radiance),
+          exponent_(m.shininess),
+          alpha_(m.roughness > 0 ? std::max(1e-4, glossy_alpha(m.roughness)) : 0.0) {
         w_[Diffuse] = kd;
         w_[Phong] = m.ks;
         w_[Conductor] = m.reflect;
         w_[Dielectric] = m.transmit;
         Vec3 sum = kd + m.ks + m.reflect + m.transmit;
         double s = max_component(sum);
-        const double cap = s > 1 ? 1.0 / s : 1.0;   // (multiplies: this runs at every path vertex)
+        const double cap = s > 1 ? 1.0 / s : 1.0;  // (multiplies: this runs at every path vertex)
         double total = 0;
         for (int k = 0; k < kLobes; ++k) {
             w_[k] = w_[k] * cap;
@@ -128,7 +134,9 @@ public:
         if (s.delta) return sample_delta(k, u_rest, s);
         Vec3 wi;
         switch (k) {
-            case Diffuse: wi = cosine_direction(n_, u1, u2); break;
+            case Diffuse:
+                wi = cosine_direction(n_, u1, u2);
+                break;
             case Phong: {
                 double c = std::pow(u1, 1.0 / (exponent_ + 1.0)), sn = std::sqrt(std::max(0.0, 1.0 - c * c));
                 double phi = 2.0 * M_PI * u2;
@@ -171,13 +179,13 @@ public:
     // The refraction factor a radiance path picks up crossing into eta_t: (eta_i / eta_t)^2.
     double radiance_scale() const { return radiance_ ? (eta_i_ * eta_i_) / (eta_t_ * eta_t_) : 1.0; }
 
-private:
+  private:
     Vec3 mirror(const Vec3& m) const { return m * (2.0 * dot(wo_, m)) - wo_; }
 
     // sample() of a purely Lambertian surface (most of a Cornell box): f cos / pdf is kd,
     // without the mixture's lobe pick and evaluation.
     bool sample_lambert(double u1, double u2, BsdfSample& s) const {
-        Vec3 wi = cosine_direction(n_, u1, u2);   // unit already
+        Vec3 wi = cosine_direction(n_, u1, u2);  // unit already
         double cos_i = dot(wi, n_);
         if (!(cos_i > 0) || dot(wi, ng_) <= 0 || max_component(w_[Diffuse]) <= 0) return false;
         s.wi = wi;
@@ -236,7 +244,7 @@ private:
                 double om = dot(wo_, m);
                 if (om <= 0) return zero;
                 double D = ggx_d(dot(m, n_), alpha_), g_o = ggx_g1(wo_, m, n_, alpha_);
-                pdf = g_o * D / (4.0 * cos_o_);   // visible normals' G1 (wo.m) D / cos_o, over 4 (wo.m)
+                pdf = g_o * D / (4.0 * cos_o_);  // visible normals' G1 (wo.m) D / cos_o, over 4 (wo.m)
                 double G = g_o * ggx_g1(wi, m, n_, alpha_);
                 return w_[k] * (D * G / (4.0 * cos_o_));
             }
@@ -271,7 +279,7 @@ private:
         double denom = eta_i_ * om + eta_t_ * im;
         denom *= denom;
         double jacobian = eta_t_ * eta_t_ * std::fabs(im) / denom;  // d omega_m / d omega_i
-        pdf = (1.0 - F) * (g_o * om * D / cos_o_) * jacobian;     // visible normals' density
+        pdf = (1.0 - F) * (g_o * om * D / cos_o_) * jacobian;       // visible normals' density
         double G = g_o * ggx_g1(wi, m, n_, alpha_);
         // f |cos_i| = (1 - F) D G |wi.m| |wo.m| eta_t^2 / (|cos_o| denom), times the radiance scale.
         return w * ((1.0 - F) * D * G * om * jacobian / cos_o_ * radiance_scale());
@@ -282,7 +290,7 @@ private:
     bool radiance_;
     double exponent_, alpha_;
     double cos_o_;
-    bool lambert_;       // the diffuse lobe alone has weight
+    bool lambert_;  // the diffuse lobe alone has weight
     Vec3 w_[kLobes];
     double p_[kLobes];
 };

@@ -10,8 +10,8 @@ namespace rt {
 // n: the unit outward shading normal; dpdu, dpdv: world derivatives of the hit point;
 // lod: the mip level of the colour lookup. Returns the perturbed unit normal on n's side.
 // Without a surface frame (dp/du or dp/dv zero) n is returned unchanged.
-inline Vec3 bump_normal(const Texture& t, double strength, const Vec3& n, const Vec3& dpdu, const Vec3& dpdv,
-                        double u, double v, double lod) {
+inline Vec3 bump_normal(const Texture& t, double strength, const Vec3& n, const Vec3& dpdu, const Vec3& dpdv, double u,
+                        double v, double lod) {
     if (!(dot(dpdu, dpdu) > 0) || !(dot(dpdv, dpdv) > 0)) return n;
     if (t.normal_map) {
         // OpenGL convention: red +u, green +v, blue the normal; texel c means 2c - 1.

@@ -47,8 +47,8 @@ inline Vec3 glossy_reflect(const Vec3& d, const Vec3& n, const Vec3& ng, double 
 
 // The glossy refracted direction; `fallback` (the perfect refraction, already checked to
 // go below the surface) is used when the microfacet refracts totally or above ng.
-inline Vec3 glossy_refract(const Vec3& d, const Vec3& n, const Vec3& ng, double eta, double alpha, double u1,
-                           double u2, const Vec3& fallback) {
+inline Vec3 glossy_refract(const Vec3& d, const Vec3& n, const Vec3& ng, double eta, double alpha, double u1, double u2,
+                           const Vec3& fallback) {
     Vec3 m = sample_ggx_normal(n, alpha, u1, u2);
     Vec3 t;
     if (dot(m, d) < 0 && refract(d, m, eta, t) && dot(t, ng) < 0) return t;

@@ -6,20 +6,20 @@ namespace rt {
 
 struct Material {
     // Defaults match gr.material{} (raytracer/scene/materials.py); Python always sends all fields.
-    Vec3 kd{0.5, 0.5, 0.5};  // diffuse (multiplied by the texture, if any)
-    Vec3 ks{0, 0, 0};        // specular
-    double shininess = 1;    // Phong exponent
-    Vec3 reflect{0, 0, 0};   // mirror reflectivity (gr.material's 4th argument)
-    Vec3 transmit{0, 0, 0};  // weight of the smooth dielectric interface (Fresnel-split)
-    double ior = 1.5;        // index of refraction of the solid's inside
+    Vec3 kd{0.5, 0.5, 0.5};    // diffuse (multiplied by the texture, if any)
+    Vec3 ks{0, 0, 0};          // specular
+    double shininess = 1;      // Phong exponent
+    Vec3 reflect{0, 0, 0};     // mirror reflectivity (gr.material's 4th argument)
+    Vec3 transmit{0, 0, 0};    // weight of the smooth dielectric interface (Fresnel-split)
+    double ior = 1.5;          // index of refraction of the solid's inside
     Vec3 absorption{0, 0, 0};  // Beer-Lambert coefficient inside the solid, per scene unit
-    int32_t texture = -1;    // index into Scene::textures modulating kd, or -1
-    int32_t bump = -1;       // height map or normal map texture, or -1
+    int32_t texture = -1;      // index into Scene::textures modulating kd, or -1
+    int32_t bump = -1;         // height map or normal map texture, or -1
     double bump_strength = 1;  // height map: bump height in scene units for texture value 1
-    Vec3 emission{0, 0, 0};  // radiance leaving the front side (an area light, lights/area_light.h)
-    double roughness = 0;    // > 0: glossy reflection and transmission (shading/glossy.h)
-    int light_samples = 16;  // shadow rays per lit point to each emissive primitive of this material
-    int glossy_samples = 16; // glossy rays per hit at the first bounce (deeper bounces: 1)
+    Vec3 emission{0, 0, 0};    // radiance leaving the front side (an area light, lights/area_light.h)
+    double roughness = 0;      // > 0: glossy reflection and transmission (shading/glossy.h)
+    int light_samples = 16;    // shadow rays per lit point to each emissive primitive of this material
+    int glossy_samples = 16;   // glossy rays per hit at the first bounce (deeper bounces: 1)
     // kd(3) ks(3) shininess reflect(3): the classic row; Python may send only these.
     static constexpr int kClassicFields = 10;
     // ... transmit(3) ior absorption(3) texture bump bump_strength: the dielectric row.
@@ -34,8 +34,8 @@ struct Material {
 struct PointLight {
     Vec3 position, colour;
     double c0 = 1, c1 = 0, c2 = 0;
-    double radius = 0;   // > 0: a spherical light with soft shadows (lights/sphere_light.h)
-    int samples = 1;     // shadow rays per lit point for a spherical light
+    double radius = 0;                 // > 0: a spherical light with soft shadows (lights/sphere_light.h)
+    int samples = 1;                   // shadow rays per lit point for a spherical light
     static constexpr int kFields = 9;  // position(3) colour(3) falloff(3) [+ radius, samples]
     double attenuation(double d) const { return 1.0 / (c0 + c1 * d + c2 * d * d); }
 };

@@ -18,9 +18,12 @@ AnalyticSet::~AnalyticSet() = default;
 
 int shape_param_count(ShapeKind kind) {
     switch (kind) {
-        case ShapeKind::Torus: return 1;
-        case ShapeKind::Quadric: return kQuadricParams;
-        default: return 0;
+        case ShapeKind::Torus:
+            return 1;
+        case ShapeKind::Quadric:
+            return kQuadricParams;
+        default:
+            return 0;
     }
 }
 
@@ -28,8 +31,10 @@ bool shape_is_solid(ShapeKind kind) {
     switch (kind) {
         case ShapeKind::Disc:
         case ShapeKind::Rectangle:
-        case ShapeKind::Csg: return false;
-        default: return true;
+        case ShapeKind::Csg:
+            return false;
+        default:
+            return true;
     }
 }
 
@@ -42,49 +47,94 @@ bool intersect_prim(const AnalyticSet& set, const AnalyticPrim& prim, const Vec3
         return first_in_range(c, crossings(c), tmin, tmax, t, n);
     };
     switch (prim.kind) {
-        case ShapeKind::Sphere: return intersect_unit_sphere(o, d, tmin, tmax, t, n);
-        case ShapeKind::Box: return intersect_unit_box(o, d, tmin, tmax, t, n);
-        case ShapeKind::Cylinder: return first([&](Crossing* c) { return cylinder_crossings(o, d, c); });
-        case ShapeKind::Cone: return first([&](Crossing* c) { return cone_crossings(o, d, c); });
-        case ShapeKind::Torus: return first([&](Crossing* c) { return torus_crossings(q[0], o, d, c); });
-        case ShapeKind::Disc: return intersect_disc(o, d, tmin, tmax, t, n);
-        case ShapeKind::Rectangle: return intersect_rectangle(o, d, tmin, tmax, t, n);
-        case ShapeKind::Plane: return intersect_plane(o, d, tmin, tmax, t, n);
-        case ShapeKind::Quadric: return intersect_quadric(q, o, d, tmin, tmax, t, n);
-        case ShapeKind::Csg: return csg_intersect(*set.csg[prim.data], o, d, tmin, tmax, t, n, sub);
+        case ShapeKind::Sphere:
+            return intersect_unit_sphere(o, d, tmin, tmax, t, n);
+        case ShapeKind::Box:
+            return intersect_unit_box(o, d, tmin, tmax, t, n);
+        case ShapeKind::Cylinder:
+            return first([&](Crossing* c) { return cylinder_crossings(o, d, c); });
+        case ShapeKind::Cone:
+            return first([&](Crossing* c) { return cone_crossings(o, d, c); });
+        case ShapeKind::Torus:
+            return first([&](Crossing* c) { return torus_crossings(q[0], o, d, c); });
+        case ShapeKind::Disc:
+            return intersect_disc(o, d, tmin, tmax, t, n);
+        case ShapeKind::Rectangle:
+            return intersect_rectangle(o, d, tmin, tmax, t, n);
+        case ShapeKind::Plane:
+            return intersect_plane(o, d, tmin, tmax, t, n);
+        case ShapeKind::Quadric:
+            return intersect_quadric(q, o, d, tmin, tmax, t, n);
+        case ShapeKind::Csg:
+            return csg_intersect(*set.csg[prim.data], o, d, tmin, tmax, t, n, sub);
     }
     return false;
 }
 
-void surface_params(ShapeKind kind, const double* q, const Vec3& p, const Vec3& n, double& u, double& v,
-                    Vec3& dpdu, Vec3& dpdv) {
+void surface_params(ShapeKind kind, const double* q, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu,
+                    Vec3& dpdv) {
     switch (kind) {
-        case ShapeKind::Sphere: sphere_uv(p, u, v, dpdu, dpdv); return;
-        case ShapeKind::Box: box_uv(p, n, u, v, dpdu, dpdv); return;
-        case ShapeKind::Cylinder: cylinder_uv(p, n, u, v, dpdu, dpdv); return;
-        case ShapeKind::Cone: cone_uv(p, n, u, v, dpdu, dpdv); return;
-        case ShapeKind::Torus: torus_uv(q[0], p, u, v, dpdu, dpdv); return;
-        case ShapeKind::Disc: disc_uv(p, u, v, dpdu, dpdv); return;
-        case ShapeKind::Rectangle: rectangle_uv(p, u, v, dpdu, dpdv); return;
-        case ShapeKind::Plane: plane_uv(p, u, v, dpdu, dpdv); return;
-        case ShapeKind::Quadric: quadric_uv(q, p, n, u, v, dpdu, dpdv); return;
-        case ShapeKind::Csg: return;   // the leaf's own parameterisation applies (scene.cpp)
+        case ShapeKind::Sphere:
+            sphere_uv(p, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Box:
+            box_uv(p, n, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Cylinder:
+            cylinder_uv(p, n, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Cone:
+            cone_uv(p, n, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Torus:
+            torus_uv(q[0], p, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Disc:
+            disc_uv(p, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Rectangle:
+            rectangle_uv(p, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Plane:
+            plane_uv(p, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Quadric:
+            quadric_uv(q, p, n, u, v, dpdu, dpdv);
+            return;
+        case ShapeKind::Csg:
+            return;  // the leaf's own parameterisation applies (scene.cpp)
     }
 }
 
 void shape_object_bounds(ShapeKind kind, const double* q, Vec3& lo, Vec3& hi) {
     switch (kind) {
-        case ShapeKind::Box: lo = Vec3(0, 0, 0); hi = Vec3(1, 1, 1); return;
+        case ShapeKind::Box:
+            lo = Vec3(0, 0, 0);
+            hi = Vec3(1, 1, 1);
+            return;
         case ShapeKind::Torus: {
             double r = q[0];
-            lo = Vec3(-1 - r, -r, -1 - r); hi = Vec3(1 + r, r, 1 + r);
+            lo = Vec3(-1 - r, -r, -1 - r);
+            hi = Vec3(1 + r, r, 1 + r);
             return;
         }
         case ShapeKind::Disc:
-        case ShapeKind::Rectangle: lo = Vec3(-1, 0, -1); hi = Vec3(1, 0, 1); return;
-        case ShapeKind::Plane: lo = Vec3(-kPlaneExtent, 0, -kPlaneExtent); hi = Vec3(kPlaneExtent, 0, kPlaneExtent); return;
-        case ShapeKind::Quadric: lo = Vec3(q[10], q[11], q[12]); hi = Vec3(q[13], q[14], q[15]); return;
-        default: lo = Vec3(-1, -1, -1); hi = Vec3(1, 1, 1); return;   // sphere, cylinder, cone
+        case ShapeKind::Rectangle:
+            lo = Vec3(-1, 0, -1);
+            hi = Vec3(1, 0, 1);
+            return;
+        case ShapeKind::Plane:
+            lo = Vec3(-kPlaneExtent, 0, -kPlaneExtent);
+            hi = Vec3(kPlaneExtent, 0, kPlaneExtent);
+            return;
+        case ShapeKind::Quadric:
+            lo = Vec3(q[10], q[11], q[12]);
+            hi = Vec3(q[13], q[14], q[15]);
+            return;
+        default:
+            lo = Vec3(-1, -1, -1);
+            hi = Vec3(1, 1, 1);
+            return;  // sphere, cylinder, cone
     }
 }
 
@@ -108,7 +158,9 @@ void object_box(const AnalyticSet& set, const AnalyticPrim& p, Vec3& lo, Vec3& h
 Bounds3 world_bounds(const AnalyticSet& set, const AnalyticPrim& p, const Affine& a) {
     Vec3 t(a.m[0][3], a.m[1][3], a.m[2][3]);
     auto circle = [&](int i) { return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][2] * a.m[i][2]); };
-    auto sphere = [&](int i) { return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][1] * a.m[i][1] + a.m[i][2] * a.m[i][2]); };
+    auto sphere = [&](int i) {
+        return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][1] * a.m[i][1] + a.m[i][2] * a.m[i][2]);
+    };
     auto around = [&](const Vec3& c, auto half) {
         Bounds3 b;
         b.lo = Vec3(c.x - half(0), c.y - half(1), c.z - half(2));
@@ -116,20 +168,23 @@ Bounds3 world_bounds(const AnalyticSet& set, const AnalyticPrim& p, const Affine
         return b;
     };
     switch (p.kind) {
-        case ShapeKind::Sphere: return around(t, sphere);
+        case ShapeKind::Sphere:
+            return around(t, sphere);
         case ShapeKind::Cylinder:
             return around(t, [&](int i) { return std::fabs(a.m[i][1]) + circle(i); });
         case ShapeKind::Torus: {
             double r = set.params_of(p)[0];
             return around(t, [&](int i) { return circle(i) + r * sphere(i); });
         }
-        case ShapeKind::Disc: return around(t, circle);
+        case ShapeKind::Disc:
+            return around(t, circle);
         case ShapeKind::Cone: {
-            Bounds3 b = around(a.point(Vec3(0, -1, 0)), circle);   // the base
-            b.extend(a.point(Vec3(0, 1, 0)));                       // the apex
+            Bounds3 b = around(a.point(Vec3(0, -1, 0)), circle);  // the base
+            b.extend(a.point(Vec3(0, 1, 0)));                     // the apex
             return b;
         }
-        default: break;
+        default:
+            break;
     }
     Vec3 lo, hi;
     object_box(set, p, lo, hi);
@@ -202,14 +257,16 @@ inline float as_float(uint32_t x) { return (float)x; }
 // first and visited by their set bits: of an incoherent packet's 16 lanes only a few
 // reach a given primitive, and a branch a lane on which of them do was often mispredicted.
 template <class Lane>
-inline void for_active_lanes(const AnalyticSet& set, const AnalyticPrim& p, const int* valid, unsigned N,
-                             RTCRayN* ray, Lane&& lane) {
-    uint32_t active = 0;   // N is at most 16
+inline void for_active_lanes(const AnalyticSet& set, const AnalyticPrim& p, const int* valid, unsigned N, RTCRayN* ray,
+                             Lane&& lane) {
+    uint32_t active = 0;  // N is at most 16
     for (unsigned i = 0; i < N; ++i) active |= (uint32_t)(valid[i] == -1) << i;
     for (; active; active &= active - 1) {
         unsigned i = (unsigned)__builtin_ctz(active);
-        if (p.motion < 0) lane(i, p.object_from_world);
-        else lane(i, set.motions[p.motion].at(RTCRayN_time(ray, N, i)).inverse());
+        if (p.motion < 0)
+            lane(i, p.object_from_world);
+        else
+            lane(i, set.motions[p.motion].at(RTCRayN_time(ray, N, i)).inverse());
     }
 }
 
@@ -288,8 +345,8 @@ void occluded_fn(const RTCOccludedFunctionNArguments* args) {
             double t;
             Vec3 nw;
             SubHit sub;
-            if (test(inv, world_origin(args->ray, N, i), world_direction(args->ray, N, i), RTCRayN_tnear(args->ray, N, i),
-                     RTCRayN_tfar(args->ray, N, i), t, nw, sub))
+            if (test(inv, world_origin(args->ray, N, i), world_direction(args->ray, N, i),
+                     RTCRayN_tnear(args->ray, N, i), RTCRayN_tfar(args->ray, N, i), t, nw, sub))
                 RTCRayN_tfar(args->ray, N, i) = -INFINITY;
         });
     });

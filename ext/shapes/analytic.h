@@ -16,7 +16,15 @@ namespace rt {
 
 // The values are the ones Python sends (raytracer/scene/nodes.py CORE_SHAPE_KIND).
 enum class ShapeKind : int32_t {
-    Sphere = 0, Box = 1, Cylinder = 2, Cone = 3, Torus = 4, Disc = 5, Rectangle = 6, Plane = 7, Quadric = 8,
+    Sphere = 0,
+    Box = 1,
+    Cylinder = 2,
+    Cone = 3,
+    Torus = 4,
+    Disc = 5,
+    Rectangle = 6,
+    Plane = 7,
+    Quadric = 8,
     Csg = 9,  // a CSG solid: its leaves are solved inside (csg/csg.h)
 };
 constexpr int32_t kLastSimpleShape = 8;  // add_shapes takes kinds 0..8
@@ -32,8 +40,8 @@ struct AnalyticPrim {
     int32_t material;
     Affine world_from_object;
     Affine object_from_world;
-    uint32_t data = 0;   // offset of its parameters in AnalyticSet::params, or its CSG tree
-    int32_t motion = -1; // its Motion in AnalyticSet::motions, or -1: static (the two above hold)
+    uint32_t data = 0;    // offset of its parameters in AnalyticSet::params, or its CSG tree
+    int32_t motion = -1;  // its Motion in AnalyticSet::motions, or -1: static (the two above hold)
 };
 
 struct CsgTree;
@@ -45,7 +53,7 @@ struct AnalyticSet {
     std::vector<AnalyticPrim> prims;
     std::vector<double> params;
     std::vector<std::unique_ptr<CsgTree>> csg;
-    std::vector<Motion> motions;   // of the moving primitives only
+    std::vector<Motion> motions;  // of the moving primitives only
     const double* params_of(const AnalyticPrim& p) const { return params.empty() ? nullptr : &params[p.data]; }
 };
 
@@ -59,12 +67,12 @@ struct SubHit {
 
 // Object-space nearest hit of one primitive in (tmin, tmax); n_obj is the unnormalised
 // outward object normal (for CSG, in the solid's frame, already flipped where subtracted).
-bool intersect_prim(const AnalyticSet& set, const AnalyticPrim& prim, const Vec3& o_obj, const Vec3& d_obj,
-                    double tmin, double tmax, double& t, Vec3& n_obj, SubHit& sub);
+bool intersect_prim(const AnalyticSet& set, const AnalyticPrim& prim, const Vec3& o_obj, const Vec3& d_obj, double tmin,
+                    double tmax, double& t, Vec3& n_obj, SubHit& sub);
 // Texture coordinates and object-space derivatives dp/du, dp/dv at an object-space point
 // on the shape; n_obj is the outward object normal there (it tells a box which face).
-void surface_params(ShapeKind kind, const double* params, const Vec3& p_obj, const Vec3& n_obj, double& u,
-                    double& v, Vec3& dpdu, Vec3& dpdv);
+void surface_params(ShapeKind kind, const double* params, const Vec3& p_obj, const Vec3& n_obj, double& u, double& v,
+                    Vec3& dpdu, Vec3& dpdv);
 // Object-space bounds of a simple kind (the plane's: kPlaneExtent square, see plane.h).
 void shape_object_bounds(ShapeKind kind, const double* params, Vec3& lo, Vec3& hi);
 

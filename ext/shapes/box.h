@@ -9,8 +9,7 @@ namespace rt {
 // Slab test. On a hit, n_obj is the outward normal of the face the ray crosses at t_hit.
 // Written with selects rather than branches: which slab is entered last depends on the
 // ray, and mispredicted branches were most of this test's cost in a Cornell box.
-inline bool intersect_unit_box(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit,
-                               Vec3& n_obj) {
+inline bool intersect_unit_box(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit, Vec3& n_obj) {
     double t_enter = -INFINITY, t_exit = INFINITY;
     int axis_enter = 0, axis_exit = 0;
     double sign_enter = 0, sign_exit = 0;
@@ -51,8 +50,14 @@ inline int unit_box_crossings(const Vec3& o, const Vec3& d, Crossing* out) {
     for (int a = 0; a < 3; ++a) {
         double t0, t1, s0, s1;
         if (!slab_interval(o[a], d[a], 0.0, 1.0, t0, t1, s0, s1)) return 0;
-        if (t0 > t_in) { t_in = t0; n_in = Vec3(a == 0 ? s0 : 0, a == 1 ? s0 : 0, a == 2 ? s0 : 0); }
-        if (t1 < t_out) { t_out = t1; n_out = Vec3(a == 0 ? s1 : 0, a == 1 ? s1 : 0, a == 2 ? s1 : 0); }
+        if (t0 > t_in) {
+            t_in = t0;
+            n_in = Vec3(a == 0 ? s0 : 0, a == 1 ? s0 : 0, a == 2 ? s0 : 0);
+        }
+        if (t1 < t_out) {
+            t_out = t1;
+            n_out = Vec3(a == 0 ? s1 : 0, a == 1 ? s1 : 0, a == 2 ? s1 : 0);
+        }
     }
     if (!(t_in <= t_out) || !std::isfinite(t_in)) return 0;
     out[0] = {t_in, n_in, true};
@@ -64,20 +69,26 @@ inline int unit_box_crossings(const Vec3& o, const Vec3& d, Crossing* out) {
 // top face reads with -z up, the bottom with +z up. n is the face's outward normal.
 inline void box_uv(const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
     int axis = std::fabs(n.x) >= std::fabs(n.y) ? (std::fabs(n.x) >= std::fabs(n.z) ? 0 : 2)
-                                                 : (std::fabs(n.y) >= std::fabs(n.z) ? 1 : 2);
+                                                : (std::fabs(n.y) >= std::fabs(n.z) ? 1 : 2);
     bool pos = n[axis] > 0;
     switch (axis) {
         case 0:
-            u = pos ? 1 - p.z : p.z; v = p.y;
-            dpdu = Vec3(0, 0, pos ? -1 : 1); dpdv = Vec3(0, 1, 0);
+            u = pos ? 1 - p.z : p.z;
+            v = p.y;
+            dpdu = Vec3(0, 0, pos ? -1 : 1);
+            dpdv = Vec3(0, 1, 0);
             break;
         case 1:
-            u = p.x; v = pos ? 1 - p.z : p.z;
-            dpdu = Vec3(1, 0, 0); dpdv = Vec3(0, 0, pos ? -1 : 1);
+            u = p.x;
+            v = pos ? 1 - p.z : p.z;
+            dpdu = Vec3(1, 0, 0);
+            dpdv = Vec3(0, 0, pos ? -1 : 1);
             break;
         default:
-            u = pos ? p.x : 1 - p.x; v = p.y;
-            dpdu = Vec3(pos ? 1 : -1, 0, 0); dpdv = Vec3(0, 1, 0);
+            u = pos ? p.x : 1 - p.x;
+            v = p.y;
+            dpdu = Vec3(pos ? 1 : -1, 0, 0);
+            dpdv = Vec3(0, 1, 0);
             break;
     }
 }

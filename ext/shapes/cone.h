@@ -11,7 +11,7 @@ namespace rt {
 // g(p) = x^2 + z^2 - ((1 - y) / 2)^2 <= 0 is the double cone; in the slab only the lower
 // nappe (y <= 1) remains. Its gradient (2x, (1 - y) / 2, 2z) is the outward side normal.
 inline Vec3 cone_side_normal(const Vec3& p) {
-    if (p.y >= 1.0 - 1e-12) return Vec3(0, 1, 0);   // the apex: any upward normal
+    if (p.y >= 1.0 - 1e-12) return Vec3(0, 1, 0);  // the apex: any upward normal
     return Vec3(2 * p.x, (1 - p.y) / 2, 2 * p.z);
 }
 
@@ -29,21 +29,37 @@ inline int cone_crossings(const Vec3& o, const Vec3& d, Crossing* out) {
     if (a == 0) {
         if (b == 0) {
             if (c > 0) return 0;
-            lo[0] = -INFINITY; hi[0] = INFINITY; parts = 1;
+            lo[0] = -INFINITY;
+            hi[0] = INFINITY;
+            parts = 1;
         } else {
             double r = -c / (2 * b);
-            if (b > 0) { lo[0] = -INFINITY; hi[0] = r; } else { lo[0] = r; hi[0] = INFINITY; }
+            if (b > 0) {
+                lo[0] = -INFINITY;
+                hi[0] = r;
+            } else {
+                lo[0] = r;
+                hi[0] = INFINITY;
+            }
             parts = 1;
         }
     } else {
         double t0, t1;
         if (solve_quadratic_half(a, b, c, t0, t1) != 2) {
             if (a > 0) return 0;
-            lo[0] = -INFINITY; hi[0] = INFINITY; parts = 1;
+            lo[0] = -INFINITY;
+            hi[0] = INFINITY;
+            parts = 1;
         } else if (a > 0) {
-            lo[0] = t0; hi[0] = t1; parts = 1;
+            lo[0] = t0;
+            hi[0] = t1;
+            parts = 1;
         } else {
-            lo[0] = -INFINITY; hi[0] = t0; lo[1] = t1; hi[1] = INFINITY; parts = 2;
+            lo[0] = -INFINITY;
+            hi[0] = t0;
+            lo[1] = t1;
+            hi[1] = INFINITY;
+            parts = 2;
         }
     }
     // The part inside the slab (the other nappe lies above y = 1, outside it).
@@ -54,7 +70,13 @@ inline int cone_crossings(const Vec3& o, const Vec3& d, Crossing* out) {
         bool ci = ty0 > lo[i], co = ty1 < hi[i];
         double a0 = ci ? ty0 : lo[i], a1 = co ? ty1 : hi[i];
         if (!(a0 <= a1)) continue;
-        if (!found || a1 - a0 > t_out - t_in) { t_in = a0; t_out = a1; cap_in = ci; cap_out = co; found = true; }
+        if (!found || a1 - a0 > t_out - t_in) {
+            t_in = a0;
+            t_out = a1;
+            cap_in = ci;
+            cap_out = co;
+            found = true;
+        }
     }
     if (!found || !std::isfinite(t_in) || !std::isfinite(t_out)) return 0;
     auto normal = [&](double t, bool cap, double s) { return cap ? Vec3(0, s, 0) : cone_side_normal(o + d * t); };

@@ -37,20 +37,31 @@ inline int solve_quadratic_half(double a, double b, double c, double& t0, double
 inline bool slab_interval(double o, double d, double lo, double hi, double& t0, double& t1, double& s0, double& s1) {
     if (d == 0) {
         if (o < lo || o > hi) return false;
-        t0 = -INFINITY; t1 = INFINITY; s0 = s1 = 0;
+        t0 = -INFINITY;
+        t1 = INFINITY;
+        s0 = s1 = 0;
         return true;
     }
     double inv = 1.0 / d;
-    t0 = (lo - o) * inv; t1 = (hi - o) * inv;
-    s0 = -1; s1 = 1;   // travelling +axis: in through the low face, out through the high one
-    if (t0 > t1) { std::swap(t0, t1); std::swap(s0, s1); }
+    t0 = (lo - o) * inv;
+    t1 = (hi - o) * inv;
+    s0 = -1;
+    s1 = 1;  // travelling +axis: in through the low face, out through the high one
+    if (t0 > t1) {
+        std::swap(t0, t1);
+        std::swap(s0, s1);
+    }
     return true;
 }
 
 // The first crossing of a list (ascending) with t in (tmin, tmax).
 inline bool first_in_range(const Crossing* c, int n, double tmin, double tmax, double& t, Vec3& n_obj) {
     for (int i = 0; i < n; ++i)
-        if (c[i].t > tmin && c[i].t < tmax) { t = c[i].t; n_obj = c[i].n; return true; }
+        if (c[i].t > tmin && c[i].t < tmax) {
+            t = c[i].t;
+            n_obj = c[i].n;
+            return true;
+        }
     return false;
 }
 

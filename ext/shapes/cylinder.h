@@ -13,7 +13,7 @@ inline int cylinder_crossings(const Vec3& o, const Vec3& d, Crossing* out) {
     double a = d.x * d.x + d.z * d.z, b = o.x * d.x + o.z * d.z, c = o.x * o.x + o.z * o.z - 1.0;
     double ts0 = -INFINITY, ts1 = INFINITY;
     if (a == 0) {
-        if (c > 0) return 0;           // parallel to the axis, outside the side
+        if (c > 0) return 0;  // parallel to the axis, outside the side
     } else if (solve_quadratic_half(a, b, c, ts0, ts1) != 2) {
         return 0;
     }

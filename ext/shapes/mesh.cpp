@@ -62,7 +62,10 @@ struct Parser {
                      std::to_string(count) + " defined before this line");
             return (uint32_t)r;
         }
-        if (idx > max_seen) { max_seen = idx; max_line = line; }
+        if (idx > max_seen) {
+            max_seen = idx;
+            max_line = line;
+        }
         return (uint32_t)(idx - 1);
     }
 
@@ -103,10 +106,19 @@ struct Parser {
                 fail(std::string("unexpected character '") + *c.p + "' in a face corner");
             if (count == 64 && !big) {
                 big = true;
-                vv.assign(v, v + 64); tt.assign(t, t + 64); nn.assign(n, n + 64);
+                vv.assign(v, v + 64);
+                tt.assign(t, t + 64);
+                nn.assign(n, n + 64);
             }
-            if (big) { vv.push_back(cv); tt.push_back(ct); nn.push_back(cn); }
-            else { v[count] = cv; t[count] = ct; n[count] = cn; }
+            if (big) {
+                vv.push_back(cv);
+                tt.push_back(ct);
+                nn.push_back(cn);
+            } else {
+                v[count] = cv;
+                t[count] = ct;
+                n[count] = cn;
+            }
             ++count;
         }
         if (count < 3) fail("a face needs at least 3 vertices, got " + std::to_string(count));
@@ -116,7 +128,10 @@ struct Parser {
         // A face interpolates normals (or texture coordinates) only when every corner has
         // one; a face that gives them for some corners only is flat-shaded.
         bool all_n = true, all_t = true;
-        for (int i = 0; i < count; ++i) { all_n &= N[i] != kNoIndex; all_t &= T[i] != kNoIndex; }
+        for (int i = 0; i < count; ++i) {
+            all_n &= N[i] != kNoIndex;
+            all_t &= T[i] != kNoIndex;
+        }
         for (int i = 1; i + 1 < count; ++i) {  // fan from corner 0
             int k[3] = {0, i, i + 1};
             for (int j : k) {
@@ -152,7 +167,10 @@ struct Parser {
             }
             // Anything else (o, g, s, usemtl, mtllib, l, p, vp, comments) is tolerated.
             while (c.p < c.end && *c.p != '\n') ++c.p;
-            if (c.p < c.end) { ++c.p; ++line; }
+            if (c.p < c.end) {
+                ++c.p;
+                ++line;
+            }
         }
         auto check = [&](long long mx, size_t count, long at, const char* kind, const char* plural) {
             if ((size_t)mx > count) {
@@ -164,12 +182,30 @@ struct Parser {
         check(max_v, nv, max_v_line, "vertex", "vertices (v)");
         check(max_vt, nvt, max_vt_line, "texture", "texture coordinates (vt)");
         check(max_vn, nvn, max_vn_line, "normal", "normals (vn)");
-        if (mesh.triangles.empty()) { line = 1; fail("the file has no faces"); }
+        if (mesh.triangles.empty()) {
+            line = 1;
+            fail("the file has no faces");
+        }
         bool any_n = false, any_t = false;
-        for (uint32_t i : mesh.normal_index) if (i != kNoIndex) { any_n = true; break; }
-        for (uint32_t i : mesh.texcoord_index) if (i != kNoIndex) { any_t = true; break; }
-        if (!any_n) { mesh.normal_index.clear(); mesh.normal_index.shrink_to_fit(); mesh.normals.clear(); }
-        if (!any_t) { mesh.texcoord_index.clear(); mesh.texcoord_index.shrink_to_fit(); }
+        for (uint32_t i : mesh.normal_index)
+            if (i != kNoIndex) {
+                any_n = true;
+                break;
+            }
+        for (uint32_t i : mesh.texcoord_index)
+            if (i != kNoIndex) {
+                any_t = true;
+                break;
+            }
+        if (!any_n) {
+            mesh.normal_index.clear();
+            mesh.normal_index.shrink_to_fit();
+            mesh.normals.clear();
+        }
+        if (!any_t) {
+            mesh.texcoord_index.clear();
+            mesh.texcoord_index.shrink_to_fit();
+        }
         for (size_t i = 0; i < nv; ++i)
             mesh.bounds.extend({mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]});
         mesh.positions.push_back(0.0f);  // padding for Embree's 16-byte vertex loads
@@ -210,7 +246,7 @@ void generate_smooth_normals(Mesh& m) {
         const uint32_t* v = &m.triangles[3 * t];
         Vec3 p[3] = {pos(v[0]), pos(v[1]), pos(v[2])};
         Vec3 n = normalize(cross(p[1] - p[0], p[2] - p[0]));
-        if (!(dot(n, n) > 0.5)) continue;   // degenerate: no direction to give
+        if (!(dot(n, n) > 0.5)) continue;  // degenerate: no direction to give
         for (int c = 0; c < 3; ++c) {
             Vec3 e1 = normalize(p[(c + 1) % 3] - p[c]), e2 = normalize(p[(c + 2) % 3] - p[c]);
             double angle = std::acos(std::clamp(dot(e1, e2), -1.0, 1.0));

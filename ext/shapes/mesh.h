@@ -14,8 +14,7 @@ namespace rt {
 struct ObjError : std::runtime_error {
     std::string path;
     long line;
-    ObjError(std::string p, long l, const std::string& what)
-        : std::runtime_error(what), path(std::move(p)), line(l) {}
+    ObjError(std::string p, long l, const std::string& what) : std::runtime_error(what), path(std::move(p)), line(l) {}
 };
 
 constexpr uint32_t kNoIndex = 0xffffffffu;

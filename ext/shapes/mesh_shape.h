@@ -10,14 +10,14 @@ namespace rt {
 RTCDevice embree_device();  // one device for the process
 
 class MeshShape {
-public:
+  public:
     explicit MeshShape(Mesh m);
     ~MeshShape();
     MeshShape(const MeshShape&) = delete;
     MeshShape& operator=(const MeshShape&) = delete;
     const Mesh& mesh() const { return mesh_; }
     RTCScene bvh();  // built on first use
-private:
+  private:
     Mesh mesh_;
     RTCScene bvh_ = nullptr;
 };

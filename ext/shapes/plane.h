@@ -28,7 +28,7 @@ inline int half_space_crossings(const Vec3& o, const Vec3& d, Crossing* out, boo
         return 0;
     }
     double t = -o.y / d.y;
-    inside_at_start = d.y > 0;     // coming up from y = -infinity
+    inside_at_start = d.y > 0;  // coming up from y = -infinity
     out[0] = {t, Vec3(0, 1, 0), d.y < 0};
     return 1;
 }

@@ -27,7 +27,11 @@ inline double poly_bracketed_root(const double* c, int n, double a, double b, do
     for (int it = 0; it < 100; ++it) {
         double px = poly_eval(c, n, x);
         if (px == 0) return x;
-        if ((px < 0) == (pa < 0)) { a = x; pa = px; } else b = x;
+        if ((px < 0) == (pa < 0)) {
+            a = x;
+            pa = px;
+        } else
+            b = x;
         double dpx = poly_eval(dc, n - 1, x);
         double nx = dpx != 0 ? x - px / dpx : 0.5 * (a + b);
         // Newton's step when it stays inside the bracket, bisection otherwise.
@@ -43,7 +47,10 @@ inline double poly_bracketed_root(const double* c, int n, double a, double b, do
 inline int poly_roots(const double* c, int n, double lo, double hi, double* roots) {
     if (n == 1) {
         double r = -c[0] / c[1];
-        if (r >= lo && r <= hi) { roots[0] = r; return 1; }
+        if (r >= lo && r <= hi) {
+            roots[0] = r;
+            return 1;
+        }
         return 0;
     }
     if (n == 2) {

@@ -25,22 +25,29 @@ inline Vec3 quadric_gradient(const double* q, const Vec3& p) {
 
 // f(o + t d) = A t^2 + 2 B t + C.
 inline void quadric_along(const double* q, const Vec3& o, const Vec3& d, double& A, double& B, double& C) {
-    A = q[0] * d.x * d.x + q[1] * d.y * d.y + q[2] * d.z * d.z + q[3] * d.x * d.y + q[4] * d.x * d.z +
-        q[5] * d.y * d.z;
-    B = q[0] * o.x * d.x + q[1] * o.y * d.y + q[2] * o.z * d.z + 0.5 * (q[3] * (o.x * d.y + o.y * d.x) +
-        q[4] * (o.x * d.z + o.z * d.x) + q[5] * (o.y * d.z + o.z * d.y) + q[6] * d.x + q[7] * d.y + q[8] * d.z);
+    A = q[0] * d.x * d.x + q[1] * d.y * d.y + q[2] * d.z * d.z + q[3] * d.x * d.y + q[4] * d.x * d.z + q[5] * d.y * d.z;
+    B = q[0] * o.x * d.x + q[1] * o.y * d.y + q[2] * o.z * d.z +
+        0.5 * (q[3] * (o.x * d.y + o.y * d.x) + q[4] * (o.x * d.z + o.z * d.x) + q[5] * (o.y * d.z + o.z * d.y) +
+               q[6] * d.x + q[7] * d.y + q[8] * d.z);
     C = quadric_value(q, o);
 }
 
 // The line's interval inside the clip box, with the faces' outward normals.
 inline bool quadric_box_interval(const double* q, const Vec3& o, const Vec3& d, double& t0, double& t1, Vec3& n0,
                                  Vec3& n1) {
-    t0 = -INFINITY; t1 = INFINITY;
+    t0 = -INFINITY;
+    t1 = INFINITY;
     for (int a = 0; a < 3; ++a) {
         double a0, a1, s0, s1;
         if (!slab_interval(o[a], d[a], q[10 + a], q[13 + a], a0, a1, s0, s1)) return false;
-        if (a0 > t0) { t0 = a0; n0 = Vec3(a == 0 ? s0 : 0, a == 1 ? s0 : 0, a == 2 ? s0 : 0); }
-        if (a1 < t1) { t1 = a1; n1 = Vec3(a == 0 ? s1 : 0, a == 1 ? s1 : 0, a == 2 ? s1 : 0); }
+        if (a0 > t0) {
+            t0 = a0;
+            n0 = Vec3(a == 0 ? s0 : 0, a == 1 ? s0 : 0, a == 2 ? s0 : 0);
+        }
+        if (a1 < t1) {
+            t1 = a1;
+            n1 = Vec3(a == 0 ? s1 : 0, a == 1 ? s1 : 0, a == 2 ? s1 : 0);
+        }
     }
     return t0 <= t1;
 }
@@ -61,8 +68,8 @@ inline int quadric_roots(const double* q, const Vec3& o, const Vec3& d, double t
     return n;
 }
 
-inline bool intersect_quadric(const double* q, const Vec3& o, const Vec3& d, double tmin, double tmax,
-                              double& t_hit, Vec3& n_obj) {
+inline bool intersect_quadric(const double* q, const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit,
+                              Vec3& n_obj) {
     double tb0, tb1;
     Vec3 n0, n1;
     if (!quadric_box_interval(q, o, d, tb0, tb1, n0, n1)) return false;
@@ -72,7 +79,7 @@ inline bool intersect_quadric(const double* q, const Vec3& o, const Vec3& d, dou
         if (r[i] > tmin && r[i] < tmax) {
             t_hit = r[i];
             n_obj = quadric_gradient(q, o + d * r[i]);
-            if (dot(n_obj, n_obj) == 0) n_obj = -d;   // a singular point (a cone's apex)
+            if (dot(n_obj, n_obj) == 0) n_obj = -d;  // a singular point (a cone's apex)
             return true;
         }
     return false;
@@ -97,7 +104,7 @@ inline int quadric_solid_crossings(const double* q, const Vec3& o, const Vec3& d
             return box_face ? face : quadric_gradient(q, o + d * t);
         };
         if (n > 0 && out[n - 1].t == a) {
-            --n;   // touching pieces merge
+            --n;  // touching pieces merge
         } else {
             out[n++] = {a, normal(a, i == 0, n0), true};
         }
@@ -109,16 +116,18 @@ inline int quadric_solid_crossings(const double* q, const Vec3& o, const Vec3& d
 // Projected along the axis the normal leans on most, over the box normalised to [0, 1]:
 // (x, y) -> (u, v) on a z-facing part, (x, -z) on a y-facing one, (z, y) on an x-facing
 // one. dp/du and dp/dv follow the surface: the surface as a graph over that plane.
-inline void quadric_uv(const double* q, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu,
-                       Vec3& dpdv) {
+inline void quadric_uv(const double* q, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
     int w = std::fabs(n.x) >= std::fabs(n.y) ? (std::fabs(n.x) >= std::fabs(n.z) ? 0 : 2)
-                                              : (std::fabs(n.y) >= std::fabs(n.z) ? 1 : 2);
+                                             : (std::fabs(n.y) >= std::fabs(n.z) ? 1 : 2);
     int ua = w == 0 ? 2 : 0, va = w == 1 ? 2 : 1;
     double su = q[13 + ua] - q[10 + ua], sv = q[13 + va] - q[10 + va];
     u = (p[ua] - q[10 + ua]) / su;
     v = (p[va] - q[10 + va]) / sv;
     double sign_v = 1;
-    if (w == 1) { v = 1 - v; sign_v = -1; }   // y-facing: read with -z up
+    if (w == 1) {
+        v = 1 - v;
+        sign_v = -1;
+    }  // y-facing: read with -z up
     double eu[3] = {0, 0, 0}, ev[3] = {0, 0, 0};
     eu[ua] = su;
     ev[va] = sign_v * sv;

@@ -8,8 +8,7 @@ namespace rt {
 
 inline bool rectangle_inside(const Vec3& p) { return std::fabs(p.x) <= 1.0 && std::fabs(p.z) <= 1.0; }
 
-inline bool intersect_rectangle(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit,
-                                Vec3& n_obj) {
+inline bool intersect_rectangle(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit, Vec3& n_obj) {
     return intersect_flat(o, d, tmin, tmax, t_hit, n_obj, rectangle_inside);
 }
 

@@ -8,8 +8,7 @@ namespace rt {
 
 // Nearest t in (tmin, tmax) where o + t d meets the unit sphere; d need not be unit
 // length (object-space rays keep the world t). Returns false on a miss.
-inline bool intersect_unit_sphere(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit,
-                                  Vec3& n_obj) {
+inline bool intersect_unit_sphere(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit, Vec3& n_obj) {
     double a = dot(d, d), b = dot(o, d), c = dot(o, o) - 1.0;
     double disc = b * b - a * c;
     if (disc < 0) return false;

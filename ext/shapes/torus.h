@@ -15,7 +15,7 @@ namespace rt {
 
 inline Vec3 torus_normal(const Vec3& p) {
     double rho = std::sqrt(p.x * p.x + p.z * p.z);
-    if (rho < 1e-12) return Vec3(0, p.y >= 0 ? 1 : -1, 0);   // only a self-crossing torus (r >= 1)
+    if (rho < 1e-12) return Vec3(0, p.y >= 0 ? 1 : -1, 0);  // only a self-crossing torus (r >= 1)
     // From the nearest point of the core circle to p: exact, unlike the gradient near it.
     return Vec3(p.x - p.x / rho, p.y, p.z - p.z / rho);
 }
@@ -26,7 +26,7 @@ inline int torus_crossings(double r, const Vec3& o_in, const Vec3& d_in, Crossin
     double tc = -dot(o_in, d);
     Vec3 o = o_in + d * tc;
     double R = 1 + r, m = dot(o, o);
-    if (m > R * R) return 0;             // misses the bounding sphere
+    if (m > R * R) return 0;  // misses the bounding sphere
     double half = std::sqrt(R * R - m) * (1 + 1e-9) + 1e-12;
     double lo = -half, hi = half;
     // Only the slab |y| <= r can hold roots: a far tighter interval for the solver.

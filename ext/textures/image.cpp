@@ -41,8 +41,7 @@ double mip_level(const Texture& t, const TextureQuery& q) {
     if (t.levels.empty() || !(q.footprint > 0) || !(q.area > 0)) return 0;
     const MipLevel& l0 = t.levels[0];
     // Texels per scene unit along the surface, from the uv area the texels cover there.
-    double texels_per_unit =
-        std::sqrt((double)l0.width * l0.height * std::fabs(t.scale.x * t.scale.y) / q.area);
+    double texels_per_unit = std::sqrt((double)l0.width * l0.height * std::fabs(t.scale.x * t.scale.y) / q.area);
     // Each anisotropic tap covers the short extent, or its share of the long one.
     double extent = q.minor > 0 ? std::max(q.minor, q.footprint / anisotropic_taps(q)) : q.footprint;
     return std::log2(extent * texels_per_unit);

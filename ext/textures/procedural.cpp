@@ -39,7 +39,8 @@ Vec3 checker(const Texture& t, const Vec3& p, double width) {
 
 Vec3 solid(const Texture& t, const Vec3& p, double width) {
     switch (t.kind) {
-        case TextureKind::Checker: return checker(t, p, width);
+        case TextureKind::Checker:
+            return checker(t, p, width);
         case TextureKind::Noise: {
             // Turbulence over its full range: sum of 2^-i for the octaves used.
             double norm = 2.0 - std::ldexp(1.0, 1 - t.octaves);
@@ -55,7 +56,8 @@ Vec3 solid(const Texture& t, const Vec3& p, double width) {
             // Smooth rise, sharp fall: late wood is a thin dark band.
             return mix(t.a, t.b, std::pow(ring, 3.0));
         }
-        case TextureKind::Image: break;
+        case TextureKind::Image:
+            break;
     }
     return t.a;
 }

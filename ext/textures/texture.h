@@ -25,13 +25,13 @@ struct MipLevel {
 struct Texture {
     TextureKind kind = TextureKind::Image;
     Vec3 scale{1, 1, 1}, offset{0, 0, 0};
-    Vec3 a{0, 0, 0}, b{1, 1, 1};     // the two colours procedural textures blend between
-    int octaves = 4;                  // noise octaves (turbulence)
-    double frequency = 1;             // marble stripes / wood rings per unit of p'
-    double turbulence = 1;            // how far noise displaces marble stripes and wood rings
-    std::vector<MipLevel> levels;     // images: level 0 full size, each next half as big
-    bool normal_map = false;          // an image of tangent-space normals (for set_bump)
-    bool world_space = false;         // solid textures: read at the world point, not the object's
+    Vec3 a{0, 0, 0}, b{1, 1, 1};   // the two colours procedural textures blend between
+    int octaves = 4;               // noise octaves (turbulence)
+    double frequency = 1;          // marble stripes / wood rings per unit of p'
+    double turbulence = 1;         // how far noise displaces marble stripes and wood rings
+    std::vector<MipLevel> levels;  // images: level 0 full size, each next half as big
+    bool normal_map = false;       // an image of tangent-space normals (for set_bump)
+    bool world_space = false;      // solid textures: read at the world point, not the object's
 };
 
 // Where a texture is read, and how large the ray's footprint is there.

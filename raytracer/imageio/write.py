@@ -9,7 +9,6 @@ import numpy as np
 
 from raytracer.errors import RtError
 
-
 TONEMAPS = ("clamp", "srgb", "filmic")
 
 

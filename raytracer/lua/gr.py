@@ -8,17 +8,34 @@ from dataclasses import replace
 
 import numpy as np
 
-from raytracer.lua.values import Args, describe, is_table
-from raytracer.lua.values import did_you_mean
-from raytracer.lua.render_options import parse as parse_render_options, sphere_light_fields
+from raytracer.lua.render_options import parse as parse_render_options
+from raytracer.lua.render_options import sphere_light_fields
+from raytracer.lua.values import Args, describe, did_you_mean, is_table
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import Material, PointLight
-from raytracer.scene.nodes import (BOX, CONE, CYLINDER, DISC, MESH, NOT_SOLID, PLANE, QUADRIC, RECTANGLE, SPHERE,
-                                   TORUS, CsgNode, GeometryNode, JointNode, Node, Where)
+from raytracer.scene.nodes import (
+    BOX,
+    CONE,
+    CYLINDER,
+    DISC,
+    MESH,
+    NOT_SOLID,
+    PLANE,
+    QUADRIC,
+    RECTANGLE,
+    SPHERE,
+    TORUS,
+    CsgNode,
+    GeometryNode,
+    JointNode,
+    Node,
+    Where,
+)
 from raytracer.scene.transforms import rotation, scaling, translation
 from raytracer.textures import Texture
-from raytracer.textures.image import IMAGE_SUFFIXES as TEXTURE_SUFFIXES, ImageError, load_levels
+from raytracer.textures.image import IMAGE_SUFFIXES as TEXTURE_SUFFIXES
+from raytracer.textures.image import ImageError, load_levels
 
 IMAGE_SUFFIXES = (".png", ".exr")
 # Modelling (gr-api.md "Modelling"): primitives, CSG, mesh options.

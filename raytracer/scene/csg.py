@@ -10,8 +10,18 @@ import numpy as np
 
 from raytracer.errors import SceneError
 from raytracer.scene.materials import surface_material
-from raytracer.scene.nodes import (BOX, CORE_MESH_LEAF, CORE_SHAPE_KIND, CSG_OPS, MESH, NOT_SOLID,
-                                   CsgNode, GeometryNode, Node, param_rows)
+from raytracer.scene.nodes import (
+    BOX,
+    CORE_MESH_LEAF,
+    CORE_SHAPE_KIND,
+    CSG_OPS,
+    MESH,
+    NOT_SOLID,
+    CsgNode,
+    GeometryNode,
+    Node,
+    param_rows,
+)
 
 MAX_CSG_LEAVES = 100_000
 

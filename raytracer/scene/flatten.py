@@ -18,8 +18,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from raytracer.errors import SceneError
-from raytracer.scene.materials import Material, surface_material
 from raytracer.scene.csg import CsgGroup, csg_tree
+from raytracer.scene.materials import Material, surface_material
 from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, CSG, MESH, GeometryNode, Node, Where, param_rows
 from raytracer.scene.transforms import scaling, translation
 

@@ -54,7 +54,7 @@ MATERIAL_ROW_FIELDS = len(DEFAULT_MATERIAL.row())
 # nodes sharing them share one row in the core, so the table stays as small as the scene's
 # variety. Weak values: an entry (and the texture images its key holds) goes when the last
 # flattened scene using it does, so a long-running process does not accumulate them.
-_WITH_SURFACE: "weakref.WeakValueDictionary[tuple, Material]" = weakref.WeakValueDictionary()
+_WITH_SURFACE: weakref.WeakValueDictionary[tuple, Material] = weakref.WeakValueDictionary()
 
 
 def _with_surface(base: Material, texture, bump, bump_strength: float) -> Material:

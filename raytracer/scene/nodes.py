@@ -57,7 +57,7 @@ class Node:
     where: Where
     matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
     # (child, where the add_child call was) in the order added
-    children: list[tuple["Node", Where]] = field(default_factory=list)
+    children: list[tuple[Node, Where]] = field(default_factory=list)
     matrix_close: np.ndarray | None = None   # the matrix at shutter close; None: static
 
     is_geometry = False
