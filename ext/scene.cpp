@@ -14,7 +14,8 @@ RTCDevice embree_device() {
         // own baseline), a hit's t is the same bits on every machine. RT_EMBREE_ISA names
         // another (avx2, avx512, or "native" for Embree's own choice) for speed over bits.
         const char* isa = std::getenv("RT_EMBREE_ISA");
-        std::string config = isa && std::string(isa) == "native" ? "" : "isa=" + std::string(isa && *isa ? isa : "sse4.2");
+        std::string config =
+            isa && std::string(isa) == "native" ? "" : "isa=" + std::string(isa && *isa ? isa : "sse4.2");
         RTCDevice d = rtcNewDevice(config.empty() ? nullptr : config.c_str());
         if (!d) throw std::runtime_error("Embree could not create a device");
         return d;
