@@ -3,11 +3,11 @@
 
     python3 benchmarks/maps.py [--runs N] [--threads T]
 
-1. PhotonMap (ext/integrators/photon_map.{h,cpp}) through _core.photon_knn: kd-tree build
+1. PhotonMap (ext/integrators/photon_map.{h,cpp}) through _core.testing.photon_knn: kd-tree build
    time for n photons on a noisy floor plus a box of volume-like photons, then 100,000
    k = 50 queries within a radius that holds ~50 photons, per second; against the same
    queries by numpy brute force on a sample of them (what the tree saves).
-2. EnvironmentSampler (ext/lights/environment_sampling.h) through _core.environment_sample:
+2. EnvironmentSampler (ext/lights/environment_sampling.h) through _core.testing.environment_sample:
    build time of the distribution for a 2048x1024 image, and samples per second.
 Each figure is the median of --runs (default 3).
 """
@@ -48,8 +48,8 @@ def main() -> None:
         pts = np.concatenate([floor, box])
         q = np.column_stack([rng.uniform(-5, 5, 100_000), np.zeros(100_000), rng.uniform(-5, 5, 100_000)])
         radius = float(np.sqrt(50 / (np.pi * (n / 2) / 100)))  # ~50 floor photons in the disc
-        build = median_time(lambda: _core.photon_knn(pts, q[:1], 1, 0.0, threads=args.threads), args.runs)
-        both = median_time(lambda: _core.photon_knn(pts, q, 50, radius, threads=args.threads), args.runs)
+        build = median_time(lambda: _core.testing.photon_knn(pts, q[:1], 1, 0.0, threads=args.threads), args.runs)
+        both = median_time(lambda: _core.testing.photon_knn(pts, q, 50, radius, threads=args.threads), args.runs)
         sub = q[:200]
         t0 = time.perf_counter()
         for x in sub:
@@ -61,8 +61,8 @@ def main() -> None:
 
     env = (rng.random((1024, 2048, 3)) ** 8).astype(np.float32)
     u = rng.random((1_000_000, 2))
-    build = median_time(lambda: _core.environment_sample(env, u[:1]), args.runs)
-    both = median_time(lambda: _core.environment_sample(env, u), args.runs)
+    build = median_time(lambda: _core.testing.environment_sample(env, u[:1]), args.runs)
+    both = median_time(lambda: _core.testing.environment_sample(env, u), args.runs)
     print(f"environment 2048x1024: distribution build {build * 1e3:.1f} ms; "
           f"{1.0 / max(both - build, 1e-9):.1f} M samples/s (one thread)")
 

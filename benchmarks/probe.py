@@ -106,7 +106,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     options = {"ambient": job.ambient, "background_top": top, "background_bottom": bottom,
                "max_depth": job.options.get("max_depth", DEFAULT_MAX_DEPTH["whitted"]), "threads": 0}
     # Warm-up: commits the scene (builds every BVH) and touches the memory.
-    _core.trace_primary_bare(scene, camera, xy, 0)
+    _core.testing.trace_primary_bare(scene, camera, xy, 0)
     _core.render_whitted(scene, camera, xy, options)
     bare, core = [], []
     counts = None
@@ -114,7 +114,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     # MIN_SECONDS of core time in all, at most MAX_RUNS), since the medians of a few
     # 30 ms runs on a shared 2-core machine are mostly noise.
     while len(core) < runs or (sum(core) < MIN_SECONDS and len(core) < MAX_RUNS):
-        n, hits, secs = _core.trace_primary_bare(scene, camera, xy, 0)
+        n, hits, secs = _core.testing.trace_primary_bare(scene, camera, xy, 0)
         bare.append(secs)
         t0 = time.perf_counter()
         _, counts = _core.render_whitted(scene, camera, xy, options)

@@ -207,7 +207,7 @@ def test_sample_area_light_weights_integrate_to_the_solid_angle():
     R, h = 1.3, 0.9
     m = (translate(0, h, 0) @ rotate_x(180) @ scale(R, 1, R))[:3].ravel()
     u = np.random.default_rng(1).uniform(0, 1, (200000, 2))
-    s = _core.sample_area_light(np.array([DISC, 0, *m]), [0, 0, 0], u)
+    s = _core.testing.sample_area_light(np.array([DISC, 0, *m]), [0, 0, 0], u)
     assert s[:, 4].mean() == pytest.approx(2 * math.pi * (1 - h / math.hypot(h, R)), rel=5e-3)
     # Every direction points at the disc and its distance reaches the plane y = h.
     np.testing.assert_allclose(s[:, 1] * s[:, 3], h, rtol=1e-9)
@@ -301,9 +301,9 @@ def test_emissive_box_is_six_outward_rectangles():
     centre = np.array([0, 1.05, 0])
     outside = [centre + np.array(d) for d in ([0, 0.3, 0], [0, -0.3, 0], [1.2, 0, 0], [-1.2, 0, 0], [0, 0, 0.7],
                                               [0, 0, -0.7])]
-    seen = np.array([[(_core.sample_area_light(r, p, u)[:, 4] > 0).mean() for r in rows] for p in outside])
+    seen = np.array([[(_core.testing.sample_area_light(r, p, u)[:, 4] > 0).mean() for r in rows] for p in outside])
     np.testing.assert_array_equal(seen > 0.99, np.eye(6, dtype=bool))  # each point sees exactly its face
-    inside = [(_core.sample_area_light(r, centre, u)[:, 4] > 0).any() for r in rows]
+    inside = [(_core.testing.sample_area_light(r, centre, u)[:, 4] > 0).any() for r in rows]
     assert not any(inside)
     # Areas: |det| of each face's linear part times the rectangle's 4, summed: 2 (2*0.5 + 2*1 + 0.5*1).
     areas = [4 * np.linalg.norm(np.cross(r[2:].reshape(3, 4)[:, 0], r[2:].reshape(3, 4)[:, 2])) for r in rows]

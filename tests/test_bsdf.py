@@ -1,6 +1,6 @@
 """The path tracer's physical reading of a gr material (ext/shading/bsdf.h), through the
-test bindings _core.bsdf_eval (f |cos theta_i| and the sampling pdf of the continuous
-lobes) and _core.bsdf_sample (wi, weight, pdf, delta, transmitted, ok).
+test bindings _core.testing.bsdf_eval (f |cos theta_i| and the sampling pdf of the continuous
+lobes) and _core.testing.bsdf_sample (wi, weight, pdf, delta, transmitted, ok).
 
 Expected values never come from the code under test. They are
   - closed forms: Lambert's albedo kd; the normalised Phong lobe (e + 2) / (2 pi) cos^e
@@ -62,13 +62,13 @@ def integrals(material, wo, **kw):
     """(albedo RGB, pdf integral) of the continuous lobes: the integrals over the sphere of
     bsdf_eval's f |cos| and pdf."""
     dirs, w, _ = GRID
-    ev = _core.bsdf_eval(material, N, wo, dirs, **kw)
+    ev = _core.testing.bsdf_eval(material, N, wo, dirs, **kw)
     return (ev[:, :3] * w[:, None]).sum(axis=0), float((ev[:, 3] * w).sum())
 
 
 def draw(material, wo, n=200_000, seed=RNG_SEED, **kw):
     u = np.random.default_rng(seed).random((n, 3))
-    return _core.bsdf_sample(material, N, wo, u, **kw)
+    return _core.testing.bsdf_sample(material, N, wo, u, **kw)
 
 
 # ---------------------------------------------------------------- independent formulas (numpy)
@@ -229,7 +229,7 @@ def test_phong_oblique_pdf_is_the_lobe_above_the_horizon(e, theta_o):
     fraction of bsdf_sample calls that return a sample is that same integral."""
     wo = wo_at(theta_o)
     dirs, w, _ = GRID
-    ev = _core.bsdf_eval(phong(e), N, wo, dirs)
+    ev = _core.testing.bsdf_eval(phong(e), N, wo, dirs)
     expected = phong_pdf_numpy(wo, dirs, e)
     assert np.allclose(ev[:, 3], expected, rtol=1e-9, atol=1e-12)
     kept = float((w * expected).sum())
@@ -275,11 +275,11 @@ def test_rough_dielectric_pdf_and_albedo_against_microfacet_space(theta_o, side)
     assert np.allclose(albedo, e_albedo, atol=1e-3)
     assert np.all(albedo <= 1 + 1e-3)
     dirs, w, _ = GRID
-    ev = _core.bsdf_eval(dielectric(0.3), N, wo, dirs, eta_i=eta_i, eta_t=eta_t, radiance=False)
+    ev = _core.testing.bsdf_eval(dielectric(0.3), N, wo, dirs, eta_i=eta_i, eta_t=eta_t, radiance=False)
     below = dirs[:, 2] < 0
     assert abs((ev[below, 0] * w[below]).sum() - e_trans) < 1e-3
     # radiance=True scales only the transmitted side, by (eta_i / eta_t)^2.
-    ev_r = _core.bsdf_eval(dielectric(0.3), N, wo, dirs, eta_i=eta_i, eta_t=eta_t, radiance=True)
+    ev_r = _core.testing.bsdf_eval(dielectric(0.3), N, wo, dirs, eta_i=eta_i, eta_t=eta_t, radiance=True)
     assert np.allclose(ev_r[below, :3], ev[below, :3] * (eta_i / eta_t) ** 2, rtol=1e-9, atol=1e-300)
     assert np.array_equal(ev_r[~below], ev[~below])
 
@@ -311,7 +311,7 @@ def test_sample_weight_and_pdf_match_eval(name, theta_o):
     assert ok.sum() > 1000
     wi = s[ok, :3]
     assert np.allclose(np.linalg.norm(wi, axis=1), 1, atol=1e-9)
-    ev = _core.bsdf_eval(m, N, wo, wi)
+    ev = _core.testing.bsdf_eval(m, N, wo, wi)
     assert np.all(ev[:, 3] > 0)
     assert np.allclose(s[ok, 6], ev[:, 3], rtol=1e-9)
     assert np.allclose(s[ok, 3:6], ev[:, :3] / ev[:, 3:4], rtol=1e-9)
@@ -325,7 +325,7 @@ def histogram_chi2(material, wo, n=200_000, **kw):
     of 2 theta-panels x 16 phi-nodes of GRID (the pdf integrated exactly over each cell by
     the grid's own nodes). Cells expecting fewer than 20 samples are pooled."""
     dirs, w, cells = GRID
-    pdf = _core.bsdf_eval(material, N, wo, dirs, **kw)[:, 3]
+    pdf = _core.testing.bsdf_eval(material, N, wo, dirs, **kw)[:, 3]
     cell = (cells[:, 0] // 2) * 32 + cells[:, 1] // 16
     expected = np.bincount(cell, weights=pdf * w, minlength=32 * 32) * n
     s = draw(material, wo, n=n, **kw)
@@ -433,8 +433,8 @@ def test_reciprocity(name):
         pairs.append((a, b))
     nonzero = 0
     for a, b in pairs:
-        f_ab = _core.bsdf_eval(m, N, a, b[None, :])[0, :3] / b[2]   # f(wo=a, wi=b)
-        f_ba = _core.bsdf_eval(m, N, b, a[None, :])[0, :3] / a[2]
+        f_ab = _core.testing.bsdf_eval(m, N, a, b[None, :])[0, :3] / b[2]   # f(wo=a, wi=b)
+        f_ba = _core.testing.bsdf_eval(m, N, b, a[None, :])[0, :3] / a[2]
         assert np.allclose(f_ab, f_ba, rtol=1e-9, atol=1e-12)
         nonzero += bool(np.any(f_ab > 1e-6))
     assert nonzero > 30
@@ -464,14 +464,14 @@ def test_smooth_dielectric_reflects_with_fresnel_probability(eta_i, eta_t, theta
             assert np.allclose(s[~refl, 3:6], scale)
     # The choice is u_lobe < F: on an even grid of u the reflected fraction is F to 1 / n.
     u = np.column_stack([(np.arange(n) + 0.5) / n, np.full(n, 0.5), np.full(n, 0.5)])
-    s = _core.bsdf_sample(m, N, wo, u, eta_i=eta_i, eta_t=eta_t)
+    s = _core.testing.bsdf_sample(m, N, wo, u, eta_i=eta_i, eta_t=eta_t)
     assert abs((s[:, 8] == 0).mean() - F) <= 2.0 / n
 
 
 def test_smooth_dielectric_has_no_continuous_part():
     m = {"kd": [0, 0, 0], "transmit": [1, 1, 1]}
     dirs, w, _ = GRID
-    ev = _core.bsdf_eval(m, N, wo_at(30.0), dirs)
+    ev = _core.testing.bsdf_eval(m, N, wo_at(30.0), dirs)
     assert np.all(ev == 0)
 
 
@@ -492,9 +492,9 @@ def test_rough_dielectric_transmission_obeys_generalised_reciprocity(eta_o, eta_
         b = rng.normal(size=3)
         b[2] = -abs(b[2]) - 0.1
         b /= np.linalg.norm(b)
-        fwd = {rad: _core.bsdf_eval(m, N, a, b[None], eta_i=eta_o, eta_t=eta_b, radiance=rad)[0, :3] / abs(b[2])
+        fwd = {rad: _core.testing.bsdf_eval(m, N, a, b[None], eta_i=eta_o, eta_t=eta_b, radiance=rad)[0, :3] / abs(b[2])
                for rad in (True, False)}
-        rev = {rad: _core.bsdf_eval(m, -N, b, a[None], eta_i=eta_b, eta_t=eta_o, radiance=rad)[0, :3] / abs(a[2])
+        rev = {rad: _core.testing.bsdf_eval(m, -N, b, a[None], eta_i=eta_b, eta_t=eta_o, radiance=rad)[0, :3] / abs(a[2])
                for rad in (True, False)}
         assert np.allclose(fwd[True] / eta_o ** 2, rev[True] / eta_b ** 2, rtol=1e-9, atol=1e-300)
         assert np.allclose(fwd[False], rev[True], rtol=1e-9, atol=1e-300)

@@ -26,7 +26,7 @@ def test_height_ramp_tilts_the_normal_as_the_displaced_plane(strength):
     """p(u, v) = u dpdu + v dpdv + strength h(u, v) n with h = u: its normal is
     cross(dpdu + strength n, dpdv), on n's side."""
     n, dpdu, dpdv = np.array([0, 1.0, 0]), np.array([2.0, 0, 0]), np.array([0, 0, -3.0])
-    got = _core.bump_normal(texture_dict(levels=[ramp()]), strength, n, dpdu, dpdv, 0.5, 0.5, 0.0)
+    got = _core.testing.bump_normal(texture_dict(levels=[ramp()]), strength, n, dpdu, dpdv, 0.5, 0.5, 0.0)
     want = unit(np.cross(dpdu + strength * n, dpdv))
     want *= np.sign(want @ n)
     np.testing.assert_allclose(got, want, atol=1e-9)
@@ -35,9 +35,9 @@ def test_height_ramp_tilts_the_normal_as_the_displaced_plane(strength):
 def test_flat_height_or_zero_strength_keeps_the_normal():
     n, dpdu, dpdv = (0, 0, 1.0), (1.0, 0, 0), (0, 1.0, 0)
     flat = np.full((4, 4, 3), 0.7, np.float32)
-    np.testing.assert_allclose(_core.bump_normal(texture_dict(levels=[flat]), 5.0, n, dpdu, dpdv, 0.3, 0.3), n,
+    np.testing.assert_allclose(_core.testing.bump_normal(texture_dict(levels=[flat]), 5.0, n, dpdu, dpdv, 0.3, 0.3), n,
                                atol=1e-12)
-    np.testing.assert_allclose(_core.bump_normal(texture_dict(levels=[ramp()]), 0.0, n, dpdu, dpdv, 0.3, 0.3), n,
+    np.testing.assert_allclose(_core.testing.bump_normal(texture_dict(levels=[ramp()]), 0.0, n, dpdu, dpdv, 0.3, 0.3), n,
                                atol=1e-12)
 
 
@@ -49,14 +49,14 @@ def test_procedural_bump_matches_its_finite_difference():
     u, v, s = 0.37, 0.61, 0.05
 
     def h(uu, vv):
-        c, _ = _core.texture_lookup(tex, np.array([[0, 0]], float), np.array([[uu, vv, 0]], float), np.zeros(1),
+        c, _ = _core.testing.texture_lookup(tex, np.array([[0, 0]], float), np.array([[uu, vv, 0]], float), np.zeros(1),
                                     np.ones(1))
         return c[0].mean()
     e = 1e-6
     dhdu, dhdv = (h(u + e, v) - h(u - e, v)) / (2 * e), (h(u, v + e) - h(u, v - e)) / (2 * e)
     want = unit(np.cross(dpdu + s * dhdu * n, dpdv + s * dhdv * n))
     want *= np.sign(want @ n)
-    got = _core.bump_normal(tex, s, n, dpdu, dpdv, u, v, 0.0)
+    got = _core.testing.bump_normal(tex, s, n, dpdu, dpdv, u, v, 0.0)
     # The core steps 1/1000 of a pattern unit; the reference 1e-6: they agree to O(step^2).
     np.testing.assert_allclose(got, want, atol=1e-3)
     assert np.degrees(np.arccos(np.clip(got @ n, -1, 1))) > 0.5  # it does tilt
@@ -69,7 +69,7 @@ def test_normal_map_reads_tangent_space_normals(colour):
     n, dpdu, dpdv = np.array([0, 1.0, 0]), np.array([2.0, 0, 0]), np.array([0, 0, -3.0])
     m = 2 * np.array(colour) - 1
     want = unit(m[0] * unit(dpdu) + m[1] * unit(dpdv) + m[2] * n)
-    got = _core.bump_normal(texture_dict(levels=[img], normal_map=True), 1.0, n, dpdu, dpdv, 0.5, 0.5)
+    got = _core.testing.bump_normal(texture_dict(levels=[img], normal_map=True), 1.0, n, dpdu, dpdv, 0.5, 0.5)
     np.testing.assert_allclose(got, want, atol=1e-6)
 
 

@@ -1,4 +1,4 @@
-"""Camera models (ext/cameras/camera.h), through _core.camera_rays and whole renders:
+"""Camera models (ext/cameras/camera.h), through _core.testing.camera_rays and whole renders:
 thin lens focuses at focal_distance, ortho has no perspective, the panorama covers the
 sphere, the fisheye is equidistant. Expected values come from the formulas in numpy."""
 from __future__ import annotations
@@ -53,7 +53,7 @@ def test_thin_lens_rays_from_every_lens_point_meet_on_the_focal_plane(core):
     for fx, fy in [(0.5, 0.5), (32, 24), (63.9, 10.25)]:
         samples = film(np.tile([fx, fy], (200, 1)))
         samples[:, 2:4] = lens_uv
-        o, d, ok = core.camera_rays(camera("thin", aperture=0.8, focal_distance=fd), samples)
+        o, d, ok = core.testing.camera_rays(camera("thin", aperture=0.8, focal_distance=fd), samples)
         assert ok.all()
         # Every origin lies on the lens disc (radius 0.4 in the plane through the eye).
         off = o - np.array(EYE)
@@ -73,15 +73,15 @@ def test_concentric_disc_covers_the_lens_uniformly(core):
     uv = np.stack(np.meshgrid(g, g), -1).reshape(-1, 2).astype(np.float32)
     samples = film(np.tile([32, 24], (len(uv), 1)))
     samples[:, 2:4] = uv
-    o, _, _ = core.camera_rays(camera("thin", aperture=2.0, focal_distance=3), samples)
+    o, _, _ = core.testing.camera_rays(camera("thin", aperture=2.0, focal_distance=3), samples)
     r2 = np.sum((o - np.array(EYE)) ** 2, axis=1)
     assert abs(r2.mean() - 0.5) < 0.01
 
 
 def test_pinhole_and_zero_aperture_thin_lens_agree(core):
     xy = np.random.default_rng(1).random((100, 2)) * [W, H]
-    o1, d1, _ = core.camera_rays(camera("pinhole"), film(xy))
-    o2, d2, _ = core.camera_rays(camera("thin", aperture=0.0, focal_distance=4.0), film(xy))
+    o1, d1, _ = core.testing.camera_rays(camera("pinhole"), film(xy))
+    o2, d2, _ = core.testing.camera_rays(camera("thin", aperture=0.0, focal_distance=4.0), film(xy))
     assert np.allclose(o1, o2) and np.allclose(d1, d2, atol=1e-12)
     want = np.array([pinhole_direction(x, y) for x, y in xy])
     assert np.allclose(d1, want, atol=1e-6)
@@ -91,7 +91,7 @@ def test_ortho_rays_are_parallel_and_span_the_pinhole_view_at_the_focal_distance
     fd = 5.0
     f, r, u = frame()
     xy = np.array([[0, 0], [W, 0], [0, H], [W, H], [W / 2, H / 2]], np.float32)
-    o, d, ok = core.camera_rays(camera("ortho", focal_distance=fd), film(xy))
+    o, d, ok = core.testing.camera_rays(camera("ortho", focal_distance=fd), film(xy))
     assert ok.all() and np.allclose(d, f)
     half_h = fd * math.tan(math.radians(25))
     half_w = half_h * W / H
@@ -104,7 +104,7 @@ def test_ortho_rays_are_parallel_and_span_the_pinhole_view_at_the_focal_distance
 def test_panorama_covers_the_whole_sphere(core):
     ys, xs = np.mgrid[0:180, 0:360]
     xy = np.stack([(xs + 0.5) * W / 360, (ys + 0.5) * H / 180], -1).reshape(-1, 2)
-    _, d, ok = core.camera_rays(camera("panorama"), film(xy))
+    _, d, ok = core.testing.camera_rays(camera("panorama"), film(xy))
     assert ok.all()
     f, r, u = frame()
     lon = np.degrees(np.arctan2(d @ r, d @ f))
@@ -117,7 +117,7 @@ def test_panorama_covers_the_whole_sphere(core):
     v = np.random.default_rng(2).normal(size=(300, 3))
     v /= np.linalg.norm(v, axis=1, keepdims=True)
     assert np.degrees(np.arccos(np.clip((v @ d.T).max(axis=1), -1, 1))).max() < 1.0
-    _, centre, _ = core.camera_rays(camera("panorama"), film([[W / 2, H / 2]]))
+    _, centre, _ = core.testing.camera_rays(camera("panorama"), film([[W / 2, H / 2]]))
     assert np.allclose(centre[0], f)
 
 
@@ -126,7 +126,7 @@ def test_fisheye_is_equidistant_inside_its_circle(core):
     f, r, u = frame()
     radius_px = min(W, H) / 2
     xy = np.array([[W / 2 + k * radius_px / 4, H / 2] for k in range(5)] + [[1, 1]], np.float32)
-    _, d, ok = core.camera_rays(camera("fisheye", fov=fov), film(xy))
+    _, d, ok = core.testing.camera_rays(camera("fisheye", fov=fov), film(xy))
     assert ok.tolist() == [True] * 5 + [False]   # the corner is outside the image circle
     angles = np.degrees(np.arccos(np.clip(d[:5] @ f, -1, 1)))
     assert np.allclose(angles, [0, fov / 8, fov / 4, 3 * fov / 8, fov / 2], atol=1e-6)

@@ -122,7 +122,7 @@ IMAGES = {
 def test_lookup_binding_matches_numpy_reference():
     env = noise_image()
     d = random_dirs(np.random.default_rng(2), 2000)
-    assert np.allclose(_core.environment_lookup(env, d), lookup(env, d), rtol=1e-6, atol=1e-7)
+    assert np.allclose(_core.testing.environment_lookup(env, d), lookup(env, d), rtol=1e-6, atol=1e-7)
 
 
 @pytest.mark.parametrize("name", sorted(IMAGES))
@@ -130,7 +130,7 @@ def test_pdf_matches_independent_construction(name):
     env = IMAGES[name]()
     d = random_dirs(np.random.default_rng(3), 5000)
     # func is stored as float32: relative error ~1e-7
-    assert np.allclose(_core.environment_pdf(env, d), reference_pdf(env, d), rtol=1e-5)
+    assert np.allclose(_core.testing.environment_pdf(env, d), reference_pdf(env, d), rtol=1e-5)
 
 
 @pytest.mark.parametrize("name", sorted(IMAGES))
@@ -139,7 +139,7 @@ def test_pdf_integrates_to_one(name):
     h, w, _ = env.shape
     # 4x the texel grid: every cell lies in one texel, where pdf * sin(theta) is constant.
     d, dw = grid(4 * h, 4 * w)
-    total = (_core.environment_pdf(env, d) * dw).sum()
+    total = (_core.testing.environment_pdf(env, d) * dw).sum()
     # pdf = p_uv / (2 pi^2 sin(theta)) and dw = sin(theta) dtheta dphi: the product is p_uv du dv,
     # constant over each cell, so this midpoint sum is exact to rounding.
     assert total == pytest.approx(1.0, rel=1e-9)
@@ -149,11 +149,11 @@ def test_pdf_integrates_to_one(name):
 def test_samples_are_unit_and_carry_their_pdf(name):
     env = IMAGES[name]()
     u = np.random.default_rng(4).random((20000, 2))
-    s = _core.environment_sample(env, u)
+    s = _core.testing.environment_sample(env, u)
     d, pdf = s[:, :3], s[:, 3]
     assert np.allclose(np.linalg.norm(d, axis=1), 1.0, atol=1e-12)
     assert np.all(pdf > 0)
-    assert np.allclose(pdf, _core.environment_pdf(env, d), rtol=1e-9)
+    assert np.allclose(pdf, _core.testing.environment_pdf(env, d), rtol=1e-9)
 
 
 def test_sample_inverts_the_lookup_mapping():
@@ -161,7 +161,7 @@ def test_sample_inverts_the_lookup_mapping():
     # itself, and its row is picked with probability proportional to sin(row centre).
     env = np.ones((8, 16, 3), np.float32)
     u = np.random.default_rng(5).uniform(1e-6, 1 - 1e-6, size=(5000, 2))
-    s = _core.environment_sample(env, u)
+    s = _core.testing.environment_sample(env, u)
     uu, vv = uv_of(s[:, :3])
     assert np.allclose(uu, u[:, 1], atol=1e-12)
     sin_c = np.sin(np.pi * (np.arange(8) + 0.5) / 8)
@@ -177,14 +177,14 @@ def test_histogram_matches_pdf_integral_over_cells(name):
     h, w, _ = env.shape
     nt, nphi = 12, 24  # cells not aligned with the texels
     n = 300_000
-    s = _core.environment_sample(env, np.random.default_rng(6).random((n, 2)))
+    s = _core.testing.environment_sample(env, np.random.default_rng(6).random((n, 2)))
     u, v = uv_of(s[:, :3])
     ci = np.clip((v * nt).astype(int), 0, nt - 1) * nphi + np.clip((u * nphi).astype(int), 0, nphi - 1)
     counts = np.bincount(ci, minlength=nt * nphi)
     # integral of pdf over each cell: a grid fine enough to be aligned with both cells and texels
     ft, fp = math.lcm(nt, h) * 2, math.lcm(nphi, w) * 2
     d, dw = grid(ft, fp)
-    p = (_core.environment_pdf(env, d) * dw).reshape(nt, ft // nt, nphi, fp // nphi).sum(axis=(1, 3)).ravel()
+    p = (_core.testing.environment_pdf(env, d) * dw).reshape(nt, ft // nt, nphi, fp // nphi).sum(axis=(1, 3)).ravel()
     expected = p * n
     keep = expected > 5
     assert keep.sum() > 100
@@ -202,7 +202,7 @@ def test_pdf_positive_and_bounded_wherever_lookup_is_lit():
         env[j, i] = rng.random(3) * 5 + 0.1
     d = random_dirs(rng, 200_000)
     lum = lookup(env, d) @ LUM
-    pdf = _core.environment_pdf(env, d)
+    pdf = _core.testing.environment_pdf(env, d)
     lit = lum > 0
     assert lit.sum() > 1000
     assert np.all(pdf[lit] > 0)
@@ -215,7 +215,7 @@ def test_pdf_positive_and_bounded_wherever_lookup_is_lit():
 def test_single_bright_texel_draws_nearly_all_samples():
     j0, i0 = 5, 10
     env = single_texel_image(j=j0, i=i0)
-    s = _core.environment_sample(env, np.random.default_rng(8).random((50_000, 2)))
+    s = _core.testing.environment_sample(env, np.random.default_rng(8).random((50_000, 2)))
     u, v = uv_of(s[:, :3])
     j, i = (v * 16).astype(int), (u * 32).astype(int)
     near = (np.abs(j - j0) <= 1) & (np.abs(i - i0) <= 1)
@@ -249,8 +249,8 @@ def test_mean_luminance_is_the_sphere_average_of_the_lookup():
         direct = lookup(env, dirs_of(t, p).reshape(-1, 3)) @ LUM
         assert np.allclose(grid_lum[np.ix_(a, b)].ravel(), direct, rtol=1e-9)
         expected = (grid_lum * dw).sum() / (4 * np.pi)
-        assert _core.environment_mean_luminance(env) == pytest.approx(expected, rel=1e-6)
-    assert _core.environment_mean_luminance(np.zeros((4, 8, 3), np.float32)) == 0.0
+        assert _core.testing.environment_mean_luminance(env) == pytest.approx(expected, rel=1e-6)
+    assert _core.testing.environment_mean_luminance(np.zeros((4, 8, 3), np.float32)) == 0.0
 
 
 @pytest.mark.slow
@@ -261,7 +261,7 @@ def test_irradiance_estimate_agrees_with_quadrature_and_beats_uniform_sampling()
 
     n = 20_000
     rng = np.random.default_rng(9)
-    s = _core.environment_sample(env, rng.random((n, 2)))
+    s = _core.testing.environment_sample(env, rng.random((n, 2)))
     f_is = lookup(env, s[:, :3]) * np.maximum(s[:, 1:2], 0) / s[:, 3:4]
     du = random_dirs(rng, n)
     f_uni = lookup(env, du) * np.maximum(du[:, 1:2], 0) * (4 * np.pi)
@@ -273,6 +273,6 @@ def test_irradiance_estimate_agrees_with_quadrature_and_beats_uniform_sampling()
 
 def test_bad_environment_shape_is_refused():
     with pytest.raises(ValueError, match="shape"):
-        _core.environment_pdf(np.zeros((4, 8), np.float32), np.zeros((1, 3)))
+        _core.testing.environment_pdf(np.zeros((4, 8), np.float32), np.zeros((1, 3)))
     with pytest.raises(ValueError, match="shape"):
-        _core.environment_sample(np.zeros((4, 8, 3), np.float32), np.zeros((3, 3)))
+        _core.testing.environment_sample(np.zeros((4, 8, 3), np.float32), np.zeros((3, 3)))

@@ -37,11 +37,11 @@ def test_each_filter_integrates_to_one(core, name, radius):
     # Midpoint rule on a fine grid over the support, in 1-D and (separable) 2-D.
     n = 20000
     x = (np.arange(n) + 0.5) / n * 2 * spec.radius - spec.radius
-    w = core.filter_weight(spec.kind, spec.radius, x)
+    w = core.testing.filter_weight(spec.kind, spec.radius, x)
     dx = 2 * spec.radius / n
     assert abs(w.sum() * dx - 1) < 1e-4
     assert abs((w.sum() * dx) ** 2 - 1) < 2e-4
-    assert (core.filter_weight(spec.kind, spec.radius, np.array([spec.radius * 1.001, -spec.radius * 1.5])) == 0).all()
+    assert (core.testing.filter_weight(spec.kind, spec.radius, np.array([spec.radius * 1.001, -spec.radius * 1.5])) == 0).all()
     # The shape is the definition's (up to the normalising constant).
     raw = profile(name, spec.radius, x)
     assert np.allclose(w / w.max(), raw / raw.max(), atol=1e-9)
@@ -49,7 +49,7 @@ def test_each_filter_integrates_to_one(core, name, radius):
 
 def test_mitchell_has_its_negative_lobes(core):
     x = np.array([1.5, 0.0])
-    w = core.filter_weight(3, 2.0, x)
+    w = core.testing.filter_weight(3, 2.0, x)
     assert w[0] < 0 < w[1]
 
 

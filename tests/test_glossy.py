@@ -29,7 +29,7 @@ def closed_form_cdf(t, alpha):
 def test_reflected_lobe_angles_follow_ggx(roughness):
     alpha = roughness ** 2
     u = np.random.default_rng(7).uniform(0, 1, (200000, 2))
-    r = _core.glossy_directions([0, -1, 0], [0, 1, 0], roughness, u)
+    r = _core.testing.glossy_directions([0, -1, 0], [0, 1, 0], roughness, u)
     np.testing.assert_allclose(np.linalg.norm(r, axis=1), 1, rtol=1e-12)
     assert (r[:, 1] > 0).all()                          # never below the surface
     theta_r = np.arccos(np.clip(r[:, 1], -1, 1))
@@ -50,7 +50,7 @@ def test_reflected_lobe_angles_follow_ggx(roughness):
 def test_oblique_lobe_is_centred_on_the_mirror_direction_at_low_roughness():
     d = np.array([1.0, -1.0, 0.0]) / math.sqrt(2)
     u = np.random.default_rng(2).uniform(0, 1, (100000, 2))
-    r = _core.glossy_directions(d, [0, 1, 0], 0.1, u)
+    r = _core.testing.glossy_directions(d, [0, 1, 0], 0.1, u)
     mean = r.mean(axis=0) / np.linalg.norm(r.mean(axis=0))
     np.testing.assert_allclose(mean, [1 / math.sqrt(2), 1 / math.sqrt(2), 0], atol=2e-3)
     # Spread: alpha = 0.01, so the half-vectors stay within a few hundredths of a radian.
@@ -63,12 +63,12 @@ def test_refracted_lobe_is_centred_on_snells_direction():
     sin_t = eta * math.sin(0.5)
     snell = np.array([sin_t, -math.sqrt(1 - sin_t ** 2), 0])
     u = np.random.default_rng(4).uniform(0, 1, (100000, 2))
-    t = _core.glossy_directions(d, [0, 1, 0], 0.1, u, transmit=True, eta=eta)
+    t = _core.testing.glossy_directions(d, [0, 1, 0], 0.1, u, transmit=True, eta=eta)
     assert (t[:, 1] < 0).all()
     mean = t.mean(axis=0) / np.linalg.norm(t.mean(axis=0))
     np.testing.assert_allclose(mean, snell, atol=3e-3)
     # Rougher glass spreads the refracted rays wider.
-    wide = _core.glossy_directions(d, [0, 1, 0], 0.6, u, transmit=True, eta=eta)
+    wide = _core.testing.glossy_directions(d, [0, 1, 0], 0.6, u, transmit=True, eta=eta)
     spread = lambda x: np.arccos(np.clip(x @ snell, -1, 1)).mean()
     assert spread(wide) > 4 * spread(t)
 

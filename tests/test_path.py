@@ -41,12 +41,12 @@ def test_power_heuristic_weights_sum_to_one():
     a = np.exp(rng.uniform(-12, 12, 2000))
     b = np.exp(rng.uniform(-12, 12, 2000))
     for x, y in zip(a, b):
-        w1, w2 = _core.power_heuristic(x, y), _core.power_heuristic(y, x)
+        w1, w2 = _core.testing.power_heuristic(x, y), _core.testing.power_heuristic(y, x)
         assert abs(w1 + w2 - 1) < 1e-12
         assert abs(w1 - x * x / (x * x + y * y)) < 1e-12
     for y in (0.0, 1e-9, 1.0, 1e9):
-        assert _core.power_heuristic(0.0, y) == 0.0
-    assert _core.power_heuristic(1.0, 0.0) == 1.0   # the other strategy cannot produce it
+        assert _core.testing.power_heuristic(0.0, y) == 0.0
+    assert _core.testing.power_heuristic(1.0, 0.0) == 1.0   # the other strategy cannot produce it
 
 
 # ---------------------------------------------------------------- furnace

@@ -1,7 +1,7 @@
 """The photon map's kd-tree k-nearest-neighbour search (ext/integrators/photon_map.{h,cpp})
 against numpy brute force.
 
-_core.photon_knn builds a PhotonMap over the points and queries it; the expected answer is
+_core.testing.photon_knn builds a PhotonMap over the points and queries it; the expected answer is
 every point's squared distance computed in numpy, filtered by the radius and sorted. With
 ties (duplicate points) the choice among equally distant points is free, so the comparison
 is on the sorted distances plus a check that each returned index really is at the distance
@@ -25,7 +25,7 @@ def brute_force(points, queries, k, max_radius):
 
 
 def check(points, queries, k, max_radius=np.inf):
-    idx, dist2, r2 = _core.photon_knn(points, queries, k, max_radius, with_r2=True)
+    idx, dist2, r2 = _core.testing.photon_knn(points, queries, k, max_radius, with_r2=True)
     assert idx.shape == dist2.shape == (len(queries), k) and r2.shape == (len(queries),)
     all_d2, expected = brute_force(points, queries, k, max_radius)
     found = idx >= 0
@@ -112,22 +112,22 @@ def test_clustered_points():
 
 
 def test_empty_map_returns_nothing():
-    idx, dist2, r2 = _core.photon_knn(np.zeros((0, 3)), RNG.random((5, 3)), 4, 1.0, with_r2=True)
+    idx, dist2, r2 = _core.testing.photon_knn(np.zeros((0, 3)), RNG.random((5, 3)), 4, 1.0, with_r2=True)
     assert np.all(idx == -1) and np.all(np.isinf(dist2)) and np.all(r2 == 1.0)
 
 
 def test_same_answer_on_any_thread_count():
     pts = RNG.random((5000, 3))
     q = RNG.random((2000, 3))
-    a = _core.photon_knn(pts, q, 12, 0.1, threads=1)
-    b = _core.photon_knn(pts, q, 12, 0.1, threads=2)
+    a = _core.testing.photon_knn(pts, q, 12, 0.1, threads=1)
+    b = _core.testing.photon_knn(pts, q, 12, 0.1, threads=2)
     assert np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
 
 
 def test_bad_arguments_are_refused():
     with pytest.raises(ValueError, match="k must be"):
-        _core.photon_knn(UNIFORM, QUERIES, 0)
+        _core.testing.photon_knn(UNIFORM, QUERIES, 0)
     with pytest.raises(ValueError, match="max_radius"):
-        _core.photon_knn(UNIFORM, QUERIES, 3, -1.0)
+        _core.testing.photon_knn(UNIFORM, QUERIES, 3, -1.0)
     with pytest.raises(ValueError, match="points"):
-        _core.photon_knn(UNIFORM[:, :2], QUERIES, 3)
+        _core.testing.photon_knn(UNIFORM[:, :2], QUERIES, 3)

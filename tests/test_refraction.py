@@ -28,7 +28,7 @@ def fresnel_numpy(theta_i, n1, n2):
 def test_fresnel_reflectance_plus_transmittance_is_one(n1, n2):
     crit = np.arcsin(min(1.0, n2 / n1))
     theta = np.linspace(0, crit - 1e-3, 200)
-    R = _core.fresnel_dielectric(np.cos(theta), n1, n2)
+    R = _core.testing.fresnel_dielectric(np.cos(theta), n1, n2)
     R_ref, T_ref = fresnel_numpy(theta, n1, n2)
     np.testing.assert_allclose(R, R_ref, atol=1e-12)
     np.testing.assert_allclose(R + T_ref, 1.0, atol=1e-12)
@@ -36,23 +36,23 @@ def test_fresnel_reflectance_plus_transmittance_is_one(n1, n2):
 
 def test_fresnel_known_values():
     # Normal incidence ((n1-n2)/(n1+n2))^2; Brewster's angle: p vanishes, R = rs^2 / 2.
-    assert _core.fresnel_dielectric(1.0, 1.0, 1.5) == pytest.approx(0.04, abs=1e-15)
+    assert _core.testing.fresnel_dielectric(1.0, 1.0, 1.5) == pytest.approx(0.04, abs=1e-15)
     brewster = np.arctan(1.5)
     tt = np.arcsin(np.sin(brewster) / 1.5)
     rs = -np.sin(brewster - tt) / np.sin(brewster + tt)
-    assert _core.fresnel_dielectric(np.cos(brewster), 1.0, 1.5) == pytest.approx(0.5 * rs ** 2, abs=1e-12)
-    assert _core.fresnel_dielectric(0.0, 1.0, 1.5) == pytest.approx(1.0)
+    assert _core.testing.fresnel_dielectric(np.cos(brewster), 1.0, 1.5) == pytest.approx(0.5 * rs ** 2, abs=1e-12)
+    assert _core.testing.fresnel_dielectric(0.0, 1.0, 1.5) == pytest.approx(1.0)
 
 
 def test_total_internal_reflection_beyond_the_critical_angle():
     crit = np.arcsin(1 / 1.5)
     for theta in [crit + 1e-4, crit + 0.1, 1.2, np.pi / 2 - 1e-6]:
-        assert _core.fresnel_dielectric(np.cos(theta), 1.5, 1.0) == 1.0
+        assert _core.testing.fresnel_dielectric(np.cos(theta), 1.5, 1.0) == 1.0
         d = (np.sin(theta), -np.cos(theta), 0.0)
-        assert _core.refract(d, (0, 1, 0), 1.5) is None
+        assert _core.testing.refract(d, (0, 1, 0), 1.5) is None
     theta = crit - 1e-3
-    assert _core.fresnel_dielectric(np.cos(theta), 1.5, 1.0) < 1.0
-    assert _core.refract((np.sin(theta), -np.cos(theta), 0), (0, 1, 0), 1.5) is not None
+    assert _core.testing.fresnel_dielectric(np.cos(theta), 1.5, 1.0) < 1.0
+    assert _core.testing.refract((np.sin(theta), -np.cos(theta), 0), (0, 1, 0), 1.5) is not None
 
 
 @pytest.mark.parametrize("theta_deg", [0.0, 20.0, 45.0, 70.0])
@@ -60,7 +60,7 @@ def test_snell_law_directions(theta_deg):
     th = np.radians(theta_deg)
     for eta in (1 / 1.5, 1 / 1.33, 1 / 2.4, 1.33 / 1.5):
         d = np.array([np.sin(th), -np.cos(th), 0.0])
-        t = np.array(_core.refract(d, (0, 1, 0), eta))
+        t = np.array(_core.testing.refract(d, (0, 1, 0), eta))
         assert np.linalg.norm(t) == pytest.approx(1.0)
         # n1 sin(theta_i) = n2 sin(theta_t), in the plane of incidence, going on through.
         assert t[0] == pytest.approx(eta * np.sin(th), abs=1e-12)
@@ -77,10 +77,10 @@ def test_ray_through_a_glass_slab_comes_out_parallel_and_displaced(theta_deg):
     o0, d0 = np.array([0.0, 0.3, 5.0]), np.array([0.0, 0.0, -1.0])
     t1, n1, _ = scene.intersect(o0[None], d0[None])
     p1 = o0 + t1[0] * d0
-    d1 = np.array(_core.refract(d0, n1[0], 1 / n))
+    d1 = np.array(_core.testing.refract(d0, n1[0], 1 / n))
     t2, n2, _ = scene.intersect((p1 + 1e-7 * d1)[None], d1[None])
     p2 = p1 + 1e-7 * d1 + t2[0] * d1
-    d2 = np.array(_core.refract(d1, n2[0], n))
+    d2 = np.array(_core.testing.refract(d1, n2[0], n))
     np.testing.assert_allclose(d2, d0, atol=1e-12)
     i, t = np.radians(theta_deg), np.arcsin(np.sin(np.radians(theta_deg)) / n)
     shift = np.linalg.norm(np.cross(p2 - o0, d0))   # distance of the exit line from the entry line

@@ -41,7 +41,7 @@ def test_strata_factor_spp_as_squarely_as_possible(spp, expected):
 @pytest.mark.parametrize("kind", [sq.STRATIFIED, sq.SOBOL])
 def test_python_and_cpp_sample_values_agree_bit_for_bit(core, kind):
     for dim in range(12):
-        cpp = core.sample_values(kind, 987654321, PIXELS, INDICES, dim)
+        cpp = core.testing.sample_values(kind, 987654321, PIXELS, INDICES, dim)
         py = sq.sample_value(kind, 987654321, PIXELS, INDICES, dim)
         assert np.array_equal(cpp, py), f"dimension {dim}"
         assert cpp.min() >= 0 and cpp.max() < 1
@@ -51,7 +51,7 @@ def test_python_and_cpp_sample_values_agree_bit_for_bit(core, kind):
 def test_hashed_values_agree_past_the_tabulated_dimension_keys(core, dim):
     # The core tabulates each dimension's key for dimensions below 512 (sampler.h DimKeys)
     # and hashes it on the fly above: both must give the definition's values.
-    cpp = core.sample_values(sq.STRATIFIED, 987654321, PIXELS, INDICES, dim)
+    cpp = core.testing.sample_values(sq.STRATIFIED, 987654321, PIXELS, INDICES, dim)
     assert np.array_equal(cpp, sq.sample_value(sq.STRATIFIED, 987654321, PIXELS, INDICES, dim))
 
 
@@ -59,10 +59,10 @@ def test_hashed_values_agree_past_the_tabulated_dimension_keys(core, dim):
 def test_the_path_tracers_block_of_sobol_values_is_sobol_value(core, group):
     # The path tracer draws its first vertex's values (groups 2 and 3) for a chunk at once;
     # 2000 samples end in a part-filled block of 64.
-    block = core.sobol_block_values(987654321, PIXELS, INDICES, group)
+    block = core.testing.sobol_block_values(987654321, PIXELS, INDICES, group)
     assert block.shape == (4, len(PIXELS))
     for d in range(4):
-        want = core.sample_values(sq.SOBOL, 987654321, PIXELS, INDICES, 4 * group + d)
+        want = core.testing.sample_values(sq.SOBOL, 987654321, PIXELS, INDICES, 4 * group + d)
         assert np.array_equal(block[d], want), f"dimension {4 * group + d}"
 
 

@@ -17,7 +17,7 @@ def lookup(tex, uv, p=None, footprint=0.0, area=1.0):
     uv = np.atleast_2d(np.asarray(uv, float))
     n = len(uv)
     p = np.zeros((n, 3)) if p is None else np.atleast_2d(np.asarray(p, float))
-    return _core.texture_lookup(tex, uv, p, np.full(n, footprint, float), np.full(n, area, float))
+    return _core.testing.texture_lookup(tex, uv, p, np.full(n, footprint, float), np.full(n, area, float))
 
 
 def bilinear_numpy(img, u, v):

@@ -1,4 +1,4 @@
-"""The texture object of the gr API and the dict the core reads (ext/module.cpp
+"""The texture object of the gr API and the dict the core reads (ext/bindings/convert.cpp
 texture_from). A texture is a value: once made it never changes, and one texture may be
 given to any number of nodes."""
 from __future__ import annotations

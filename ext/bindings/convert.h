@@ -1,0 +1,94 @@
+// What every binding file shares: the numpy array alias, conversions from Python values
+// to the core's types, and the handles that more than one concept's bindings pass around.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cameras/camera.h"
+#include "integrators/common.h"
+#include "integrators/photon.h"
+#include "lights/environment_sampling.h"
+#include "lights/light_sampler.h"
+#include "sampling/camera_samples.h"
+#include "scene.h"
+#include "textures/texture.h"
+
+namespace rt::bind {
+
+namespace py = pybind11;
+
+template <class T>
+using Array = py::array_t<T, py::array::c_style | py::array::forcecast>;
+
+Vec3 vec3(const std::vector<double>& v, const char* what);
+
+// Rows of an (N, 3, 4) or (N, 4, 4) float64 array as affine maps.
+std::vector<Affine> affines(const Array<double>& m);
+
+// Optional matrices at shutter close, one per matrix at open (None: nothing moves).
+std::vector<Affine> end_affines(py::object m, size_t n);
+
+// Row i of an (N, 3) float64 array.
+Vec3 row3(const Array<double>& a, size_t i);
+
+// A view of an (H, W, 3) float32 lat-long image (the array must outlive it).
+Environment environment_view(const Array<float>& env);
+
+// The camera of the dict raytracer/scene/job.py builds.
+Camera camera_from(py::dict c);
+
+// (N, 2) film positions or (N, 5) film x, y, lens u, v, time.
+SampleBatch sample_batch(const Array<float>& film);
+
+// A texture from the dict raytracer/textures/ builds (Texture::as_core).
+Texture texture_from(py::dict d);
+
+// A writable C-contiguous array of `dtype` with `count` rows of `cols`, or a fresh one.
+template <class T>
+py::array_t<T> output_array(py::object given, size_t count, int cols, const char* what) {
+    if (given.is_none()) return Array<T>({(py::ssize_t)count, (py::ssize_t)cols});
+    auto a = py::array_t<T>::ensure(given);
+    if (!a || a.ndim() != 2 || a.shape(0) != (py::ssize_t)count || a.shape(1) != cols ||
+        !(a.flags() & py::array::c_style) || !a.writeable())
+        throw py::value_error(std::string(what) + " must be a writable C-contiguous array of shape (N, " +
+                              std::to_string(cols) + ")");
+    return a;
+}
+
+// What render_whitted's options["area_lights"] holds: the lights built once (an AreaLights
+// object from raytracer/render.py), or rows (and options["area_meshes"]) to build now.
+struct AreaLightSet {
+    std::shared_ptr<const std::vector<AreaLight>> lights;
+};
+
+// An environment image's importance sampling, built once a render (lights/environment_sampling.h).
+struct EnvironmentSampling {
+    Array<float> image;  // what the sampler was built from, kept alive with it
+    std::shared_ptr<EnvironmentSampler> sampler = std::make_shared<EnvironmentSampler>();
+};
+
+// The caustic photon map of a render (integrators/photon.h), built once and shared by its batches.
+struct CausticPhotons {
+    std::shared_ptr<const CausticMap> map;
+};
+
+// The area lights of options["area_lights"] (an AreaLights, or rows and options["area_meshes"]
+// to build now; lights.cpp), checked against the scene's materials; null when there are none.
+std::shared_ptr<const std::vector<AreaLight>> area_lights_of(py::dict options, const Scene& scene);
+
+// One function a concept, each defining its classes and functions on the module (module.cpp).
+void bind_scene(py::module_& m);
+void bind_materials(py::module_& m);
+void bind_lights(py::module_& m);
+void bind_integrators(py::module_& m);
+void bind_film(py::module_& m);
+void bind_sampling(py::module_& m);
+void bind_testing(py::module_& m);
+
+}  // namespace rt::bind

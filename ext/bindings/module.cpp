@@ -1,0 +1,19 @@
+// The _core module: one bind_<concept> a file (ext/bindings/), the test and benchmark
+// probes in the submodule _core.testing. Numpy arrays in, numpy arrays out, the GIL
+// released around every long call (mesh parsing, BVH builds, rendering).
+#include "bindings/convert.h"
+
+PYBIND11_MODULE(_core, m) {
+    using namespace rt::bind;
+    m.doc() = "rt's compiled core: Embree scene, analytic shapes, meshes, integrators";
+    // Classes before the functions whose signatures name them.
+    bind_scene(m);
+    bind_materials(m);
+    bind_lights(m);
+    bind_integrators(m);
+    bind_film(m);
+    bind_sampling(m);
+    py::module_ testing =
+        m.def_submodule("testing", "Probes of the core's building blocks, for tests and benchmarks only");
+    bind_testing(testing);
+}

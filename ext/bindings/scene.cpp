@@ -1,0 +1,317 @@
+// The scene and its shapes: meshes, analytic shapes, CSG solids, motion, and the ray
+// queries the tests use to look at surfaces.
+#include "bindings/convert.h"
+
+namespace rt::bind {
+
+namespace {
+
+PyObject* g_obj_error = nullptr;
+
+// A flat vector of 3-tuples as an (N, 3) array (a copy).
+template <class T>
+Array<T> rows_of_3(const std::vector<T>& v) {
+    Array<T> a({(py::ssize_t)(v.size() / 3), (py::ssize_t)3});
+    std::copy(v.begin(), v.begin() + 3 * (v.size() / 3), a.mutable_data());
+    return a;
+}
+
+// Rays (directions normalised, unbounded, time 0) from the (N, 3) arrays of the query bindings.
+std::vector<Ray> rays_from(const Array<double>& origins, const Array<double>& directions) {
+    if (origins.ndim() != 2 || origins.shape(1) != 3 || directions.ndim() != 2 || directions.shape(1) != 3 ||
+        origins.shape(0) != directions.shape(0))
+        throw py::value_error("origins and directions must both have shape (N, 3)");
+    size_t n = (size_t)origins.shape(0);
+    std::vector<Ray> rays(n);
+    for (size_t i = 0; i < n; ++i) {
+        const double* o = origins.data() + 3 * i;
+        const double* d = directions.data() + 3 * i;
+        rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY};
+    }
+    return rays;
+}
+
+}  // namespace
+
+void bind_scene(py::module_& m) {
+    g_obj_error = PyErr_NewException("raytracer._core.ObjError", PyExc_ValueError, nullptr);
+    m.attr("ObjError") = py::handle(g_obj_error);
+    py::register_exception_translator([](std::exception_ptr p) {
+        try {
+            if (p) std::rethrow_exception(p);
+        } catch (const ObjError& e) {
+            py::tuple args = py::make_tuple(e.path, e.line, std::string(e.what()));
+            PyErr_SetObject(g_obj_error, args.ptr());
+        }
+    });
+
+    py::class_<MeshShape, std::shared_ptr<MeshShape>>(m, "Mesh", "A triangle mesh with its own BVH")
+        .def_static(
+            "load",
+            [](const std::string& path) {
+                py::gil_scoped_release nogil;
+                return std::make_shared<MeshShape>(load_obj(path));
+            },
+            py::arg("path"), "Parse a Wavefront OBJ file; raises ObjError(path, line, message)")
+        .def_static(
+            "parse",
+            [](const std::string& text, const std::string& name) {
+                return std::make_shared<MeshShape>(parse_obj(text, name));
+            },
+            py::arg("text"), py::arg("name") = "<text>", "Parse OBJ text held in memory")
+        .def_property_readonly("path", [](const MeshShape& m) { return m.mesh().path; })
+        .def_property_readonly("vertex_count", [](const MeshShape& m) { return m.mesh().vertex_count(); })
+        .def_property_readonly("triangle_count", [](const MeshShape& m) { return m.mesh().triangle_count(); })
+        .def_property_readonly("has_normals", [](const MeshShape& m) { return m.mesh().has_normals(); })
+        .def_property_readonly("bounds",
+                               [](const MeshShape& m) {
+                                   const Bounds3& b = m.mesh().bounds;
+                                   return py::make_tuple(py::make_tuple(b.lo.x, b.lo.y, b.lo.z),
+                                                         py::make_tuple(b.hi.x, b.hi.y, b.hi.z));
+                               })
+        .def("positions",
+             [](const MeshShape& m) {
+                 size_t n = m.mesh().vertex_count();
+                 Array<float> a({(py::ssize_t)n, (py::ssize_t)3});
+                 std::copy(m.mesh().positions.begin(), m.mesh().positions.begin() + 3 * n, a.mutable_data());
+                 return a;
+             })
+        .def("triangles",
+             [](const MeshShape& m) {
+                 size_t n = m.mesh().triangle_count();
+                 Array<uint32_t> a({(py::ssize_t)n, (py::ssize_t)3});
+                 std::copy(m.mesh().triangles.begin(), m.mesh().triangles.end(), a.mutable_data());
+                 return a;
+             })
+        .def(
+            "with_smooth_normals",
+            [](const MeshShape& m) {
+                Mesh copy = m.mesh();
+                {
+                    py::gil_scoped_release nogil;
+                    generate_smooth_normals(copy);
+                }
+                return std::make_shared<MeshShape>(std::move(copy));
+            },
+            "A copy whose faces without vn get angle-weighted vertex normals")
+        .def(
+            "normals", [](const MeshShape& m) { return rows_of_3(m.mesh().normals); },
+            "(K, 3) float32: the vn of the file, then any generated ones")
+        .def(
+            "normal_index", [](const MeshShape& m) { return rows_of_3(m.mesh().normal_index); },
+            "(T, 3) uint32 normal of each triangle corner (0xffffffff: none); empty when no face has one")
+        .def(
+            "build",
+            [](MeshShape& m) {
+                py::gil_scoped_release nogil;
+                m.bvh();
+            },
+            "Build the mesh's BVH now (otherwise on first use)");
+
+    py::class_<Scene>(m, "Scene", "Flattened scene: every primitive in one Embree BVH")
+        .def(py::init<>())
+        .def(
+            "add_shapes",
+            [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats,
+               py::object params_obj, py::object end_matrices) {
+                auto xf = affines(matrices);
+                auto xf_end = end_affines(end_matrices, xf.size());
+                if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
+                    throw py::value_error("kinds, matrices and materials differ in length");
+                Array<double> params;
+                size_t width = 0;
+                if (!params_obj.is_none()) {
+                    params = py::cast<Array<double>>(params_obj);
+                    if (params.ndim() != 2 || (size_t)params.shape(0) != xf.size())
+                        throw py::value_error("params must have shape (N, P)");
+                    width = (size_t)params.shape(1);
+                }
+                for (size_t i = 0; i < xf.size(); ++i) {
+                    int k = kinds.data()[i];
+                    if (k < 0 || k > kLastSimpleShape) throw py::value_error("unknown shape kind " + std::to_string(k));
+                    if ((size_t)shape_param_count((ShapeKind)k) > width)
+                        throw py::value_error("shape kind " + std::to_string(k) + " needs " +
+                                              std::to_string(shape_param_count((ShapeKind)k)) + " params a row");
+                    s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], width ? params.data() + i * width : nullptr,
+                                   xf_end.empty() ? nullptr : &xf_end[i]);
+                }
+            },
+            py::arg("kinds"), py::arg("matrices"), py::arg("materials"), py::arg("params") = py::none(),
+            py::arg("end_matrices") = py::none(),
+            "Analytic shapes; params (N, P) float64 carries a torus's tube radius (column 0) or a quadric's "
+            "a..j and clip box min, max (16 columns); end_matrices, if given, are the world matrices at "
+            "shutter close (motion blur; a row equal to its matrix is static)")
+        .def(
+            "add_csg",
+            [](Scene& s, const Array<int32_t>& nodes, int root, const Array<int32_t>& leaf_kinds,
+               const Array<double>& leaf_matrices, const Array<int32_t>& leaf_materials,
+               const Array<double>& leaf_params, py::list leaf_meshes, const Array<double>& matrices,
+               py::object end_matrices) {
+                auto tree = std::make_unique<CsgTree>();
+                if (nodes.ndim() != 2 || nodes.shape(1) != 3) throw py::value_error("nodes must have shape (K, 3)");
+                for (py::ssize_t i = 0; i < nodes.shape(0); ++i) {
+                    const int32_t* r = nodes.data() + 3 * i;
+                    tree->nodes.push_back({r[0], r[1], r[2]});
+                }
+                tree->root = root;
+                auto lx = affines(leaf_matrices);
+                size_t nl = lx.size();
+                if ((size_t)leaf_kinds.size() != nl || (size_t)leaf_materials.size() != nl ||
+                    (size_t)py::len(leaf_meshes) != nl || leaf_params.ndim() != 2 || (size_t)leaf_params.shape(0) != nl)
+                    throw py::value_error("leaf arrays differ in length");
+                size_t width = (size_t)leaf_params.shape(1);
+                for (size_t i = 0; i < nl; ++i) {
+                    CsgLeaf leaf;
+                    int k = leaf_kinds.data()[i];
+                    if (k < -1 || k > kLastSimpleShape) throw py::value_error("unknown leaf kind " + std::to_string(k));
+                    if (k < 0) {
+                        leaf.mesh = leaf_meshes[i].cast<std::shared_ptr<MeshShape>>();
+                    } else {
+                        leaf.kind = (ShapeKind)k;
+                        leaf.params.assign(leaf_params.data() + i * width, leaf_params.data() + (i + 1) * width);
+                    }
+                    leaf.material = leaf_materials.data()[i];
+                    leaf.csg_from_leaf = lx[i];
+                    tree->leaves.push_back(std::move(leaf));
+                }
+                auto xf = affines(matrices);
+                auto xf_end = end_affines(end_matrices, xf.size());
+                uint32_t id;
+                {
+                    py::gil_scoped_release nogil;  // builds the leaves' mesh BVHs
+                    id = s.add_csg(std::move(tree));
+                }
+                for (size_t i = 0; i < xf.size(); ++i)
+                    s.add_csg_instance(id, xf[i], xf_end.empty() ? nullptr : &xf_end[i]);
+            },
+            py::arg("nodes"), py::arg("root"), py::arg("leaf_kinds"), py::arg("leaf_matrices"),
+            py::arg("leaf_materials"), py::arg("leaf_params"), py::arg("leaf_meshes"), py::arg("matrices"),
+            py::arg("end_matrices") = py::none(),
+            "One CSG solid placed at each of `matrices`. nodes rows are (op, a, b): op -1 a leaf (a = leaf "
+            "index), 0 union, 1 intersection, 2 difference of nodes a and b. Leaf kind -1 is a mesh (from "
+            "leaf_meshes); leaf_matrices take each leaf into the solid's frame")
+        .def(
+            "add_mesh_instances",
+            [](Scene& s, std::shared_ptr<MeshShape> mesh, const Array<double>& matrices, const Array<int32_t>& mats,
+               py::object end_matrices) {
+                auto xf = affines(matrices);
+                auto xf_end = end_affines(end_matrices, xf.size());
+                if ((size_t)mats.size() != xf.size()) throw py::value_error("matrices and materials differ in length");
+                for (size_t i = 0; i < xf.size(); ++i)
+                    s.add_mesh_instance(mesh, xf[i], mats.data()[i], xf_end.empty() ? nullptr : &xf_end[i]);
+            },
+            py::arg("mesh"), py::arg("matrices"), py::arg("materials"), py::arg("end_matrices") = py::none(),
+            "Instances of a mesh; end_matrices as in add_shapes (motion-blurred Embree instances)")
+        .def(
+            "commit",
+            [](Scene& s) {
+                py::gil_scoped_release nogil;
+                s.commit();
+            },
+            "Build the BVH over everything added")
+        .def_property_readonly("analytic_count", &Scene::analytic_count)
+        .def_property_readonly("instance_count", &Scene::instance_count)
+        .def_property_readonly("moving_count", &Scene::moving_count)
+        .def(
+            "intersect",
+            [](Scene& s, const Array<double>& origins, const Array<double>& directions) {
+                std::vector<Ray> rays = rays_from(origins, directions);
+                size_t n = rays.size();
+                std::vector<Hit> hits(n);
+                Array<double> t({(py::ssize_t)n}), normal({(py::ssize_t)n, (py::ssize_t)3});
+                Array<int32_t> material({(py::ssize_t)n});
+                {
+                    py::gil_scoped_release nogil;
+                    intersect_stream(s.handle(), rays.data(), n, hits.data(), false);
+                }
+                for (size_t i = 0; i < n; ++i) {
+                    double* nrm = normal.mutable_data() + 3 * i;
+                    if (!hits[i].hit()) {
+                        t.mutable_data()[i] = INFINITY;
+                        nrm[0] = nrm[1] = nrm[2] = 0;
+                        material.mutable_data()[i] = -1;
+                        continue;
+                    }
+                    SurfaceHit sh = s.surface(rays[i], hits[i]);
+                    t.mutable_data()[i] = hits[i].t;
+                    nrm[0] = sh.ng.x;
+                    nrm[1] = sh.ng.y;
+                    nrm[2] = sh.ng.z;
+                    material.mutable_data()[i] = sh.material;
+                }
+                return py::make_tuple(t, normal, material);
+            },
+            py::arg("origins"), py::arg("directions"),
+            "Closest hits along rays (directions are normalised): t, geometric normal facing the ray, "
+            "material index; t = inf and material -1 where nothing is hit")
+        .def(
+            "surface_info",
+            [](Scene& s, const Array<double>& origins, const Array<double>& directions, py::object time) {
+                std::vector<Ray> rays = rays_from(origins, directions);
+                size_t n = rays.size();
+                // One time for every ray, or one each: the shutter fraction in [0, 1].
+                Array<float> times = py::cast<Array<float>>(time);
+                if (times.ndim() > 1 || (times.ndim() == 1 && (size_t)times.size() != n))
+                    throw py::value_error("time must be a number or have shape (N,)");
+                for (size_t i = 0; i < n; ++i) {
+                    float tm = times.data()[times.ndim() == 1 ? i : 0];
+                    if (!(tm >= 0 && tm <= 1)) throw py::value_error("time must be within [0, 1]");
+                    rays[i].time = tm;
+                }
+                std::vector<Hit> hits(n);
+                {
+                    py::gil_scoped_release nogil;
+                    s.commit();
+                    intersect_stream(s.handle(), rays.data(), n, hits.data(), false);
+                }
+                auto vecs = [n]() { return Array<double>({(py::ssize_t)n, (py::ssize_t)3}); };
+                Array<double> t({(py::ssize_t)n}), uv({(py::ssize_t)n, (py::ssize_t)2});
+                Array<double> p = vecs(), ng = vecs(), ns = vecs(), dpdu = vecs(), dpdv = vecs(), pobj = vecs();
+                Array<int32_t> material({(py::ssize_t)n});
+                Array<bool> front({(py::ssize_t)n});
+                auto put = [](Array<double>& a, size_t i, const Vec3& v) {
+                    double* q = a.mutable_data() + 3 * i;
+                    q[0] = v.x;
+                    q[1] = v.y;
+                    q[2] = v.z;
+                };
+                for (size_t i = 0; i < n; ++i) {
+                    SurfaceHit sh;
+                    bool hit = hits[i].hit();
+                    if (hit)
+                        sh = s.surface(rays[i], hits[i]);
+                    else
+                        sh.p = sh.ng = sh.ns = sh.p_obj = Vec3(NAN, NAN, NAN), sh.material = -1, sh.u = sh.v = NAN;
+                    t.mutable_data()[i] = hit ? hits[i].t : INFINITY;
+                    put(p, i, sh.p);
+                    put(ng, i, sh.ng);
+                    put(ns, i, sh.ns);
+                    put(dpdu, i, sh.dpdu);
+                    put(dpdv, i, sh.dpdv);
+                    put(pobj, i, sh.p_obj);
+                    uv.mutable_data()[2 * i] = sh.u;
+                    uv.mutable_data()[2 * i + 1] = sh.v;
+                    material.mutable_data()[i] = sh.material;
+                    front.mutable_data()[i] = hit && sh.front;
+                }
+                py::dict d;
+                d["t"] = t;
+                d["p"] = p;
+                d["ng"] = ng;
+                d["ns"] = ns;
+                d["uv"] = uv;
+                d["dpdu"] = dpdu;
+                d["dpdv"] = dpdv;
+                d["p_obj"] = pobj;
+                d["material"] = material;
+                d["front"] = front;
+                return d;
+            },
+            py::arg("origins"), py::arg("directions"), py::arg("time") = 0.0,
+            "Everything shading sees at the closest hit along each ray at shutter fraction `time` (a number "
+            "or one a ray, in [0, 1]), as a dict of arrays: t, p, "
+            "ng (facing the ray), ns, uv, dpdu, dpdv, p_obj, material, front (arrived from outside); "
+            "t = inf, material -1 and NaNs where nothing is hit");
+}
+
+}  // namespace rt::bind
