@@ -79,7 +79,7 @@ def bench_tiles(runs: int) -> None:
 
     import raytracer
     from raytracer.distributed import render_tiled
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
     print("2. scenes/demo.lua at 2048x2048: 16 tiles on a 2-worker LocalCluster vs 1 local thread")
     scene = raytracer.load(REPO / "scenes" / "demo.lua")
     t0 = time.perf_counter()

@@ -140,8 +140,8 @@ def _rt_child(spp: int, out: str, seed: int, depth: int, scene: str, filt: str =
     """`filt` an rt filter ('box:0.5') instead of the scene's; `rows` 'y0,y1' renders only
     those rows (render_job's band: the same pixels as the full image's)."""
     from raytracer.api import load
+    from raytracer.driver import RenderSettings, render_job
     from raytracer.imageio.write import write_image
-    from raytracer.render import RenderSettings, render_job
     from raytracer.sampling.filters import parse_filter
     job = load(scene)[0]
     settings = RenderSettings(width=W, height=H, spp=spp, seed=seed, max_depth=depth,

@@ -40,7 +40,7 @@ if not ANCHOR.is_file():
 
 def measure(job, settings, runs: int) -> dict:
     from raytracer import _core
-    from raytracer import render as R
+    from raytracer import driver as R
 
     timings = {"trace": 0.0, "samples": 0.0, "splat": 0.0, "trace_cpu": 0.0, "helper_cpu": 0.0}
     real = {"trace": _core.render_whitted, "samples": _core.camera_samples, "splat": _core.film_add}
@@ -92,7 +92,7 @@ def main() -> int:
 
     from raytracer import _core
     from raytracer.api import load
-    from raytracer.render import RenderSettings
+    from raytracer.driver import RenderSettings
     from raytracer.sampling.filters import parse_filter
 
     job = load(str(ANCHOR))[0]

@@ -76,7 +76,7 @@ def measure(path: str, runs: int, threads: int) -> tuple[float, float, int, int]
     time (every thread of the process) moves far less than the wall time when other jobs
     share the machine."""
     from raytracer import api
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
     times, cpu, rays, count = [], [], 0, 0
     for _ in range(runs):
         job = api.load(path)[0]

@@ -28,7 +28,7 @@ if not ANCHOR.is_file():
 
 def core_rays_per_second(job, settings, runs: int) -> tuple[float, int]:
     from raytracer import _core
-    from raytracer import render as R
+    from raytracer import driver as R
 
     spent = [0.0]
     real = _core.render_whitted
@@ -58,7 +58,7 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=5)
     args = ap.parse_args()
     from raytracer.api import load
-    from raytracer.render import RenderSettings
+    from raytracer.driver import RenderSettings
 
     anchor = load(str(ANCHOR))[0]
     rate, rays = core_rays_per_second(anchor, RenderSettings(spp=16), args.runs)

@@ -29,7 +29,7 @@ def probe_scene(path: str, w: int, h: int, runs: int) -> dict:
     OBJ parsing, flattening) then render_job for every gr.render call. A fresh load per run,
     so each render includes the mesh BVH builds the CLI would do."""
     from raytracer import api
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
 
     loads, renders, first = [], [], None
     for _ in range(runs):
@@ -58,7 +58,7 @@ def probe_scene(path: str, w: int, h: int, runs: int) -> dict:
 def probe_mesh(obj: str, lua: str, w: int, h: int, runs: int) -> dict:
     """OBJ parse and BVH build of the mesh on their own, then the scene as the CLI runs it."""
     from raytracer import _core, api
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
 
     loads, builds = [], []
     tris = None
@@ -94,7 +94,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     import numpy as np
 
     from raytracer import _core, api
-    from raytracer.render import DEFAULT_BACKGROUND, DEFAULT_MAX_DEPTH, RenderSettings, build_core_scene, render_job
+    from raytracer.driver import DEFAULT_BACKGROUND, DEFAULT_MAX_DEPTH, RenderSettings, build_core_scene, render_job
     from raytracer.sampling.samplers import CameraSampler
 
     job = api.load(path)[0]

@@ -41,7 +41,7 @@ def variant(text: str, textures: bool, glass: bool) -> str:
 
 def measure(path: Path, spp: int, runs: int, size: int) -> dict:
     from raytracer import api
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
 
     job = api.load(path, asset_path=[str(HERE)])[0]
     secs, rays = [], None

@@ -12,7 +12,6 @@ is `path:line: message`), nothing is printed, and nothing is written unless aske
 from __future__ import annotations
 
 import dataclasses
-import sys
 import time
 from pathlib import Path
 
@@ -20,10 +19,10 @@ import numpy as np
 
 from raytracer.animation import frame_globals
 from raytracer.batch.hashing import RecordingAssetCache, file_sha256, files_hash
+from raytracer.driver import RenderResult, RenderSettings, render_job, resolve, tone_for
 from raytracer.errors import RtError
 from raytracer.lua.runtime import ScriptRun
 from raytracer.lua.values import did_you_mean
-from raytracer.render import RenderResult, RenderSettings, render_job, resolve, tone_for
 from raytracer.scene.assets import AssetCache, asset_search_path
 from raytracer.scene.job import RenderJob
 
@@ -155,13 +154,3 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
 
 __all__ = ["LoadedScene", "RenderJob", "RenderResult", "RenderSettings", "RtError", "load", "render"]
 
-
-# `raytracer.render` is also the name of the module render.py, which Python sets as an
-# attribute of the package once it is imported; so that `raytracer.render(scene, ...)`
-# always means this function, that module object is made callable (it calls render()).
-class _CallableRenderModule(type(sys.modules[__name__])):
-    def __call__(self, *args, **kwargs) -> np.ndarray:
-        return render(*args, **kwargs)
-
-
-sys.modules["raytracer.render"].__class__ = _CallableRenderModule

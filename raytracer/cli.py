@@ -253,7 +253,7 @@ def scene_files(patterns: list[str]) -> list[str]:
 
 def _run(args) -> int:
     from raytracer.animation import parse_frames
-    from raytracer.render import RenderSettings
+    from raytracer.driver import RenderSettings
 
     if args.output and not args.output.lower().endswith((".png", ".exr")):
         raise RtError(f"-o: a file name ending in .png or .exr expected, got '{args.output}'")
@@ -311,8 +311,8 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
 
     from raytracer.animation import frame_output
     from raytracer.api import load, provenance_for
+    from raytracer.driver import render_job, tone_for
     from raytracer.imageio.write import check_writable, write_image
-    from raytracer.render import render_job, tone_for
 
     loaded = load(scene, bounds=args.bounds, assets=assets, frame=frame,
                   frames=len(frames) if frames else 1, fps=args.fps)

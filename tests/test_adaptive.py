@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from raytracer import render as render_module
-from raytracer.render import RenderSettings, render_job
+from raytracer import driver as render_module
+from raytracer.driver import RenderSettings, render_job
 
 # Left: a flat grey wall (every sample the same); right: a wall of small mirrored spheres
 # in front of the gradient (edges and reflections: noisy pixels).

@@ -10,7 +10,7 @@ import OpenEXR
 import pytest
 from PIL import Image
 
-from raytracer.render import RenderSettings, render_job
+from raytracer.driver import RenderSettings, render_job
 
 # One red sphere of radius 1 at z = -5 seen head-on; the camera at the origin.
 SPHERE = """\

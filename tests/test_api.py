@@ -110,7 +110,7 @@ def test_render_errors_are_located(write):
 
 @pytest.mark.parametrize("rows", [(0, 7), (7, 19), (19, 40), (0, 40)])
 def test_a_band_of_rows_equals_those_rows_of_a_full_render(rows):
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
     job = raytracer.load(SCENES / "demo.lua")[0]
     s = RenderSettings(width=33, height=40, spp=5, seed=3)
     full = render_job(job, s).image
@@ -121,7 +121,7 @@ def test_a_band_of_rows_equals_those_rows_of_a_full_render(rows):
 
 
 def test_rows_outside_the_image_are_refused():
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
     job = raytracer.load(SCENES / "demo.lua")[0]
     for rows in [(0, 41), (5, 5), (-1, 3)]:
         with pytest.raises(ValueError):

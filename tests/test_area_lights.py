@@ -55,7 +55,7 @@ def scene_of(kinds, matrices, materials, rows, lights=()):
 
 
 def area_rows(kinds, matrices, materials, emissive):
-    """What raytracer/render.py sends: (kind, material, 3x4 matrix) of each emissive one."""
+    """What raytracer/driver.py sends: (kind, material, 3x4 matrix) of each emissive one."""
     out = [[k, mat, *np.asarray(m, float)[:3].ravel()] for k, m, mat in zip(kinds, matrices, materials)
            if mat in emissive]
     return np.array(out, np.float64).reshape(-1, 14)
@@ -285,11 +285,11 @@ def test_mesh_light_samples_spread_by_area():
 
 
 def test_emissive_box_is_six_outward_rectangles():
-    """raytracer.render.area_light_rows turns an emissive box into six rectangle lights:
+    """raytracer.driver.area_light_rows turns an emissive box into six rectangle lights:
     from a point just outside each face, that face (and only faces turned towards the
     point) has weight; the faces' areas add up to the box's surface; and the bottom face
     of a box over a floor lights it by the rectangle's form factor."""
-    from raytracer.render import area_light_rows
+    from raytracer.driver import area_light_rows
     from raytracer.scene.flatten import FlatScene
     from raytracer.scene.materials import Material
     box = translate(-1, 0.8, -0.5) @ scale(2, 0.5, 1)          # x in [-1, 1], y in [0.8, 1.3], z in [-0.5, 0.5]

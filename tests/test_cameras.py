@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from raytracer.render import RenderSettings, render_job
+from raytracer.driver import RenderSettings, render_job
 from raytracer.scene.job import LENS_TYPES
 
 W, H = 64, 48

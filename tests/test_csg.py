@@ -294,7 +294,7 @@ def test_csg_scene_is_the_same_at_any_thread_count(tmp_path):
     from pathlib import Path
 
     from raytracer.api import load
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
     scene = Path(__file__).resolve().parent.parent / "scenes" / "csg.lua"
     job = load(str(scene))[0]
     one = render_job(job, RenderSettings(width=96, height=72, threads=1)).image

@@ -138,7 +138,7 @@ def test_a_worker_killed_mid_job_loses_and_duplicates_nothing(client):
     restarts the dead one); render_tiled takes each band once (it checks every row is
     covered exactly once) and the image is identical to a local render."""
     from raytracer.distributed.tiles import render_tiled
-    from raytracer.render import RenderSettings
+    from raytracer.driver import RenderSettings
     scene = raytracer.load(DEMO)
     settings = RenderSettings(width=96, height=96, spp=64, seed=1)   # about 0.1 s a tile: time to act
     with WorkerKiller(client, "rt-tile-", 24) as killer:

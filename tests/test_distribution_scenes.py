@@ -33,7 +33,7 @@ def test_area_light_reference_shows_the_light_its_reflection_and_soft_shadows():
 
 
 def test_scene_materials_send_their_emitters(load):
-    from raytracer.render import area_light_rows
+    from raytracer.driver import area_light_rows
     jobs = load(SCENES / "area_light.lua")
     rows = area_light_rows(jobs[0].flat)
     assert rows.shape == (1, 14) and rows[0, 0] == 6               # the one emissive rectangle
@@ -61,7 +61,7 @@ gr.render(root, 'x.png', 1, 1, {0, 0.4, 0}, {0, -1, 0}, {0, 0, -1}, 10, {0, 0, 0
 
 @pytest.mark.parametrize("emitter", ["quad", "box"])
 def test_emissive_mesh_and_box_light_a_lua_scene(emitter, tmp_path):
-    """Through the whole pipeline (gr.material{emission}, flatten, render.py's area light
+    """Through the whole pipeline (gr.material{emission}, flatten, driver.py's area light
     lists): a 2 x 1 emissive mesh quad, or the bottom face of a 2 x 0.5 x 1 emissive box, at
     height 0.8 over the camera's floor point lights it by the rectangle's form factor."""
     import math

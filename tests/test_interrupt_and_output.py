@@ -60,7 +60,7 @@ def test_ctrl_c_during_a_render_writes_the_finished_passes(write, tmp_path):
 def test_interrupted_render_is_the_render_of_the_passes_done(write, load, monkeypatch):
     """Ctrl-C in the middle of a pass keeps the passes before it, and they are exactly a
     render with that many samples a pixel (sample values do not depend on spp)."""
-    import raytracer.render as render
+    import raytracer.driver as render
 
     job = load(write("slow.lua", SLOW_SCENE))[0]
     real_trace = render._core.render_whitted
@@ -85,7 +85,7 @@ def test_interrupted_render_is_the_render_of_the_passes_done(write, load, monkey
 
 
 def test_interrupt_before_the_first_pass_keeps_nothing(write, load, monkeypatch):
-    import raytracer.render as render
+    import raytracer.driver as render
 
     job = load(write("slow.lua", SLOW_SCENE))[0]
 

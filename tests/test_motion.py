@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 from test_scenes import render_scene
 
+from raytracer.driver import RenderSettings, build_core_scene, render_job
 from raytracer.errors import RtError
-from raytracer.render import RenderSettings, build_core_scene, render_job
 
 ROOT = Path(__file__).resolve().parent.parent
 CUBE_OBJ = ROOT / "scenes" / "meshes" / "cube.obj"

@@ -26,7 +26,7 @@ import pytest
 
 from raytracer import _core
 from raytracer.api import load
-from raytracer.render import RenderSettings, render_job
+from raytracer.driver import RenderSettings, render_job
 
 
 def render(write, lua: str, name="s.lua", **settings) -> np.ndarray:

@@ -33,7 +33,7 @@ import pytest
 
 from raytracer import _core
 from raytracer.api import load
-from raytracer.render import area_light_meshes, area_light_rows, area_light_solids, build_core_scene
+from raytracer.driver import area_light_meshes, area_light_rows, area_light_solids, build_core_scene
 
 BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from raytracer.render import RenderSettings, render_job
+from raytracer.driver import RenderSettings, render_job
 from raytracer.sampling.filters import parse_filter
 
 SCENE = """\

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from raytracer.render import RenderSettings, render_job
+from raytracer.driver import RenderSettings, render_job
 
 BASE = ('root = gr.node("root")\ns = gr.nh_sphere("s", {0, 0, -5}, 1)\nroot:add_child(s)\n'
         'gr.render(root, "o.png", 12, 8, {0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 40, {0.3, 0.3, 0.3}, {}, OPTS)\n')

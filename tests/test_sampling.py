@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from raytracer import render as render_module
-from raytracer.render import RenderSettings, pass_sizes, render_job
+from raytracer import driver as render_module
+from raytracer.driver import RenderSettings, pass_sizes, render_job
 from raytracer.sampling import sequences as sq
 from raytracer.sampling.samplers import CameraSampler, camera_samples_reference, strata
 

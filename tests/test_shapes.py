@@ -174,7 +174,7 @@ class TestSphere:
         np.testing.assert_allclose(np.einsum("ij,ij->i", tan1, n[hit]), 0.0, atol=1e-5)
 
     def test_nh_sphere_placed(self, write, load):
-        from raytracer.render import build_core_scene
+        from raytracer.driver import build_core_scene
 
         scene = write("s.lua", """
             local r = gr.node('root')
@@ -306,7 +306,7 @@ class TestBox:
                 np.testing.assert_allclose(n[on_face] @ e, 0.0, atol=1e-6)
 
     def test_nh_box_placed(self, write, load):
-        from raytracer.render import build_core_scene
+        from raytracer.driver import build_core_scene
 
         scene = write("b.lua", """
             local r = gr.node('root')

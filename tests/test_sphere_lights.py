@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from raytracer import render as render_module
-from raytracer.render import RenderSettings, render_job
+from raytracer import driver as render_module
+from raytracer.driver import RenderSettings, render_job
 
 # A diffuse floor (top at y = 0) lit from straight above P = (0, 0, 0) by a light at
 # (0, 5, 0). SLAB, when present, is a thin horizontal plate over x < 0 at y = 2: it hides

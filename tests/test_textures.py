@@ -230,7 +230,7 @@ def test_receding_checkerboard_does_not_alias(tmp_path):
     each pixel covers many checks, point sampling at 1 spp is noise (it aliases and would
     shimmer as the camera moves) and the filtered image stays close to the average."""
     from raytracer.api import load
-    from raytracer.render import build_core_scene
+    from raytracer.driver import build_core_scene
 
     cells = np.indices((64, 64)).sum(axis=0) // 8 % 2
     Image.fromarray((cells[..., None] * 255).repeat(3, -1).astype(np.uint8), "RGB").save(tmp_path / "checker.png")
@@ -268,7 +268,7 @@ def test_mip_levels_rise_towards_the_horizon(tmp_path):
     """Along the receding plane the level chosen grows steadily with distance: probed with
     a pyramid whose level k is filled with the value k (the image shows the level)."""
     from raytracer.api import load
-    from raytracer.render import build_core_scene
+    from raytracer.driver import build_core_scene
 
     Image.fromarray(np.zeros((64, 64, 3), np.uint8), "RGB").save(tmp_path / "checker.png")
     (tmp_path / "plane.lua").write_text(PLANE_SCENE)

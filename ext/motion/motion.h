@@ -1,5 +1,5 @@
 // Motion blur: a primitive whose world transform changes over the shutter. Time 0 is the
-// shutter opening, 1 its closing (raytracer/render.py hands the core the shutter fraction,
+// shutter opening, 1 its closing (raytracer/driver.py hands the core the shutter fraction,
 // which is also Embree's RTCRay.time). In between, the transform is interpolated the way
 // Embree interpolates a quaternion-decomposed instance (rtcSetGeometryTransformQuaternion):
 //   M(t) p = T(t) + R(t) (S(t) p + shift(t)),

@@ -10,8 +10,8 @@ from pathlib import Path
 from raytracer.batch.manifest import Manifest
 from raytracer.batch.state import BatchState
 from raytracer.batch.units import UnitResult, UnitSpec, render_unit
+from raytracer.driver import RenderSettings
 from raytracer.errors import RtError
-from raytracer.render import RenderSettings
 
 
 @dataclass

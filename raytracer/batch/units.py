@@ -11,7 +11,7 @@ import numpy as np
 
 from raytracer import __version__
 from raytracer.batch.hashing import settings_hash
-from raytracer.render import RenderSettings, tone_for
+from raytracer.driver import RenderSettings, tone_for
 
 
 @dataclass(frozen=True)
@@ -105,7 +105,7 @@ def render_unit(spec: UnitSpec, render_image=None) -> UnitResult:
 
 
 def _render_here(scene, index: int, settings: RenderSettings):
-    from raytracer.render import render_job
+    from raytracer.driver import render_job
     return render_job(scene[index], settings), 1
 
 

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
+from raytracer.driver import RenderResult, RenderSettings, resolve
 from raytracer.errors import RtError
-from raytracer.render import RenderResult, RenderSettings, resolve
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ def _scene_for(spec: TileSpec):
 
 def render_tile(spec: TileSpec) -> tuple[tuple[int, int], np.ndarray, dict, float]:
     """On a worker: the band's pixels, ray counts and seconds."""
-    from raytracer.render import render_job
+    from raytracer.driver import render_job
     settings = spec.settings
     if settings.threads == 0:
         settings = RenderSettings(**{**vars(settings), "threads": 1})   # the worker's threads are the parallelism

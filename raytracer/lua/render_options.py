@@ -1,5 +1,5 @@
 """The 11th argument of gr.render, the render-options table (gr-api.md section 3), checked
-field by field into plain Python values for raytracer/render.py. Every field has a CLI
+field by field into plain Python values for raytracer/driver.py. Every field has a CLI
 flag of the same name (raytracer/cli.py) that overrides it."""
 from __future__ import annotations
 
