@@ -62,7 +62,7 @@ py::array_t<T> output_array(py::object given, size_t count, int cols, const char
 }
 
 // What render_whitted's options["area_lights"] holds: the lights built once (an AreaLights
-// object from raytracer/render.py), or rows (and options["area_meshes"]) to build now.
+// object from raytracer/driver.py), or rows (and options["area_meshes"]) to build now.
 struct AreaLightSet {
     std::shared_ptr<const std::vector<AreaLight>> lights;
 };

@@ -6,7 +6,7 @@ namespace rt::bind {
 
 namespace {
 
-// The emissive primitives Python found (raytracer/render.py area_light_rows): rows of
+// The emissive primitives Python found (raytracer/driver.py area_light_rows): rows of
 // kind, material, then the 3x4 world_from_object matrix row by row.
 std::vector<AreaLight> area_lights_from(const Array<double>& rows) {
     if (rows.ndim() != 2 || rows.shape(1) != 14) throw py::value_error("area_lights must have shape (N, 14)");
