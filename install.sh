@@ -38,5 +38,5 @@ fi
 # The build tools are installed beside rt and the build reuses them (no isolated build
 # environment), so build/ stays valid and running this again after a change to ext/
 # recompiles only what changed.
-python3 -m pip install -q $pipflags --disable-pip-version-check "scikit-build-core>=0.10" "pybind11>=2.12"
+python3 -m pip install -q $pipflags --disable-pip-version-check "scikit-build-core>=0.10" "pybind11>=3.0"
 python3 -m pip install -q $pipflags --disable-pip-version-check --no-build-isolation -e ".$extras"

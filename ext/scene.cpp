@@ -1,5 +1,7 @@
 #include "scene.h"
 
+#include "lights/scene_lights.h"
+
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
@@ -71,6 +73,7 @@ int32_t Scene::add_motion(std::vector<Motion>& to, const Affine& w, const Affine
 void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, const double* params,
                          const Affine* at_close) {
     if (committed_) throw std::logic_error("scene already committed");
+    forget_area_lights();
     AnalyticPrim p{kind, material, w, w.inverse(), (uint32_t)analytic_.params.size()};
     int k = shape_param_count(kind);
     if (k > 0) {
@@ -84,6 +87,7 @@ void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, cons
 
 uint32_t Scene::add_csg(std::unique_ptr<CsgTree> tree) {
     if (committed_) throw std::logic_error("scene already committed");
+    forget_area_lights();
     csg_prepare(*tree);
     analytic_.csg.push_back(std::move(tree));
     return (uint32_t)analytic_.csg.size() - 1;
@@ -91,6 +95,7 @@ uint32_t Scene::add_csg(std::unique_ptr<CsgTree> tree) {
 
 void Scene::add_csg_instance(uint32_t tree, const Affine& w, const Affine* at_close) {
     if (committed_) throw std::logic_error("scene already committed");
+    forget_area_lights();
     if (tree >= analytic_.csg.size()) throw std::invalid_argument("no such CSG tree");
     analytic_.prims.push_back({ShapeKind::Csg, 0, w, w.inverse(), tree});
     AnalyticPrim& added = analytic_.prims.back();
@@ -100,9 +105,26 @@ void Scene::add_csg_instance(uint32_t tree, const Affine& w, const Affine* at_cl
 void Scene::add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& w, int32_t material,
                               const Affine* at_close) {
     if (committed_) throw std::logic_error("scene already committed");
+    forget_area_lights();
     instances_.push_back({std::move(shape), material, w, w.inverse()});
     const Bounds3& b = instances_.back().shape->mesh().bounds;
     instances_.back().motion = add_motion(instance_motions_, w, at_close, (b.lo + b.hi) * 0.5);
+}
+
+void Scene::set_materials(std::vector<Material> m) {
+    materials = std::move(m);
+    forget_area_lights();
+}
+
+void Scene::forget_area_lights() {
+    std::lock_guard<std::mutex> lock(area_lights_mutex_);
+    area_lights_.reset();
+}
+
+std::shared_ptr<const std::vector<AreaLight>> Scene::area_lights() const {
+    std::lock_guard<std::mutex> lock(area_lights_mutex_);
+    if (!area_lights_) area_lights_ = std::make_shared<const std::vector<AreaLight>>(find_area_lights(*this));
+    return area_lights_;
 }
 
 void Scene::commit() {

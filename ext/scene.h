@@ -5,9 +5,11 @@
 #include <embree3/rtcore.h>
 
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "csg/csg.h"  // CSG trees, and MeshShape (shapes/mesh_shape.h)
+#include "lights/area_light.h"
 #include "math.h"
 #include "shading/material.h"
 #include "shapes/analytic.h"
@@ -59,8 +61,10 @@ class Scene {
     void add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& world_from_object, int32_t material,
                            const Affine* at_close = nullptr);
     void commit();
+    // Replaces the materials (and forgets the area lights found with the old ones).
+    void set_materials(std::vector<Material> m);
 
-    std::vector<Material> materials;
+    std::vector<Material> materials;  // set through set_materials
     std::vector<PointLight> lights;
     std::vector<Texture> textures;  // indexed by Material::texture and Material::bump
 
@@ -68,6 +72,11 @@ class Scene {
     size_t analytic_count() const { return analytic_.prims.size(); }
     size_t instance_count() const { return instances_.size(); }
     size_t moving_count() const { return analytic_.motions.size() + instance_motions_.size(); }
+    const AnalyticSet& analytic() const { return analytic_; }
+    const std::vector<MeshInstance>& instances() const { return instances_; }
+    // The scene's emissive primitives as lights (lights/scene_lights.h), found once from its
+    // primitives and materials and kept until either changes; never null.
+    std::shared_ptr<const std::vector<AreaLight>> area_lights() const;
     // The motion of analytic primitive `solid` (SurfaceHit::solid), or null if it is not
     // an analytic primitive or does not move; object_from_world gets its frame at open.
     const Motion* analytic_motion(int32_t solid, Affine& object_from_world) const {
@@ -84,6 +93,7 @@ class Scene {
     SurfaceHit surface(const Ray& r, const Hit& h, bool all_params = true) const;
 
   private:
+    void forget_area_lights();
     void csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit& h, SurfaceHit& s) const;
     int32_t add_motion(std::vector<Motion>& to, const Affine& at_open, const Affine* at_close, const Vec3& pivot);
     RTCScene scene_ = nullptr;
@@ -93,6 +103,8 @@ class Scene {
     unsigned analytic_geom_id_ = RTC_INVALID_GEOMETRY_ID;
     std::vector<int32_t> instance_of_geom_;  // top-level geomID -> index in instances_, or -1
     bool committed_ = false;
+    mutable std::mutex area_lights_mutex_;
+    mutable std::shared_ptr<const std::vector<AreaLight>> area_lights_;
 };
 
 }  // namespace rt

@@ -211,109 +211,13 @@ def core_shutter(shutter: tuple[float, float]) -> tuple[float, float]:
     return (0.0, 1.0) if shutter[1] > shutter[0] else (0.0, 0.0)
 
 
-# Core shape kinds the core samples as area lights (ext/lights/area_light.h): sphere, disc,
-# rectangle (and boxes, as six rectangles); emissive meshes go separately (area_light_meshes).
-# Other emissive shapes and
-# CSG leaves glow where rays hit them but light nothing (docs/gr-api.md, "Emission").
-AREA_LIGHT_KINDS = (0, 5, 6)
-BOX_KIND, RECTANGLE_KIND = 1, 6
-
-
-def _box_faces() -> np.ndarray:
-    """(6, 4, 4): the rectangle (x, z in [-1, 1] at y = 0, normal +y) onto each face of the
-    unit box [0, 1]^3, its normal outward."""
-    def rot(axis, degrees):
-        c, s = round(math.cos(math.radians(degrees))), round(math.sin(math.radians(degrees)))
-        i, j = {"x": (1, 2), "z": (0, 1)}[axis]
-        m = np.eye(4)
-        m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
-        return m
-    half = np.diag([0.5, 1.0, 0.5, 1.0])
-    faces = []
-    for centre, turn in [((0.5, 1, 0.5), np.eye(4)), ((0.5, 0, 0.5), rot("x", 180)), ((1, 0.5, 0.5), rot("z", -90)),
-                         ((0, 0.5, 0.5), rot("z", 90)), ((0.5, 0.5, 1), rot("x", 90)), ((0.5, 0.5, 0), rot("x", -90))]:
-        t = np.eye(4)
-        t[:3, 3] = centre
-        faces.append(t @ turn @ half)
-    return np.array(faces)
-
-
-BOX_FACES = _box_faces()
-
-
-def emits(flat, mats) -> np.ndarray:
-    """Which of the material indices `mats` (-1: none) name an emissive material of `flat`:
-    the one test of what is an area light, for its rows, its primitives and its meshes."""
-    emissive = np.array([m.emissive for m in flat.materials] or [False], dtype=bool)
-    mats = np.asarray(mats, np.int32)
-    return emissive[np.clip(mats, 0, len(emissive) - 1)] & (mats >= 0)
-
-
-def area_light_rows(flat) -> np.ndarray:
-    """(N, 14) float64: kind, material index, 3x4 world_from_object of each emissive
-    sphere, disc and rectangle instance of the flattened scene; an emissive box becomes its
-    six faces, as rectangles."""
-    kinds, mats = flat.shape_kinds, flat.shape_materials
-    if not len(kinds):
-        return np.zeros((0, 14))
-    lit = emits(flat, mats)
-    pick = np.isin(kinds, AREA_LIGHT_KINDS) & lit
-    rows = np.empty((int(pick.sum()), 14))
-    rows[:, 0] = kinds[pick]
-    rows[:, 1] = mats[pick]
-    rows[:, 2:] = flat.shape_matrices[pick].reshape(-1, 12)
-    boxes = (kinds == BOX_KIND) & lit
-    if boxes.any():
-        m = flat.shape_matrices[boxes]                              # (B, 3, 4)
-        full = np.zeros((len(m), 4, 4))
-        full[:, :3], full[:, 3, 3] = m, 1.0
-        faces = np.einsum("bij,fjk->bfik", full, BOX_FACES)[:, :, :3].reshape(-1, 12)
-        box_rows = np.empty((len(faces), 14))
-        box_rows[:, 0] = RECTANGLE_KIND
-        box_rows[:, 1] = np.repeat(mats[boxes], 6)
-        box_rows[:, 2:] = faces
-        rows = np.concatenate([rows, box_rows])
-    return rows
-
-
-def area_light_solids(flat) -> np.ndarray:
-    """Each area light's primitive as the core numbers them (SurfaceHit::solid), in the order
-    of area_light_rows then area_light_meshes: analytic shapes first (flat shapes, then CSG
-    instances), then mesh instances. The path tracer needs it to weigh a ray that hits an
-    emitter against the light samples that could have found the same point."""
-    kinds, mats = flat.shape_kinds, flat.shape_materials
-    parts = []
-    if len(kinds):
-        lit = emits(flat, mats)
-        parts.append(np.nonzero(np.isin(kinds, AREA_LIGHT_KINDS) & lit)[0])
-        parts.append(np.repeat(np.nonzero((kinds == BOX_KIND) & lit)[0], 6))
-    first = len(kinds) + sum(len(c.matrices) for c in flat.csg_groups)
-    for g in flat.mesh_groups:
-        parts.append(first + np.nonzero(emits(flat, g.materials))[0])
-        first += len(g.materials)
-    return np.concatenate(parts).astype(np.int32) if parts else np.zeros(0, np.int32)
-
-
-def area_light_meshes(flat) -> list:
-    """(mesh, matrices, materials) of the emissive mesh instances: each is one light
-    sampled over all its triangles by area."""
-    out = []
-    for g in flat.mesh_groups:
-        mats = np.asarray(g.materials, np.int32)
-        pick = emits(flat, mats)
-        if pick.any():
-            out.append((g.mesh, np.ascontiguousarray(g.matrices[pick]), np.ascontiguousarray(mats[pick])))
-    return out
-
-
 def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler, scene: _core.Scene) -> dict:
-    """The options dict the core's render call takes. What is built once a render (the
-    area lights; under 'path' and 'photon' the environment's importance sampling; under
-    'photon' the caustic photon map of `scene`) is built here, not for every batch."""
+    """The options dict the core's render call takes. What is built once a render (under
+    'path' and 'photon' the environment's importance sampling; under 'photon' the caustic
+    photon map of `scene`) is built here, not for every batch. The area lights are the
+    scene's own: the core finds them from its primitives and materials."""
     options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
-               "seed": sampler.seed, "sampler": sampler.kind,
-               "area_lights": _core.AreaLights(area_light_rows(job.flat), area_light_meshes(job.flat),
-                                               area_light_solids(job.flat), scene)}
+               "seed": sampler.seed, "sampler": sampler.kind}
     physical = r.integrator in ("path", "photon")
     if isinstance(r.background, str):
         from raytracer.imageio.read import read_environment
@@ -324,7 +228,7 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
     else:
         options["background_top"], options["background_bottom"] = r.background
     if r.integrator == "photon":
-        options["caustics"] = _core.CausticPhotons(scene, options["area_lights"], r.photons, r.max_depth,
+        options["caustics"] = _core.CausticPhotons(scene, r.photons, r.max_depth,
                                                    sampler.seed, threads)
         options["photon_k"] = r.photon_k
     return options

@@ -16,7 +16,7 @@ import pytest
 
 from raytracer import _core
 
-SPHERE, DISC, RECTANGLE = 0, 5, 6
+SPHERE, BOX, DISC, RECTANGLE, MESH = 0, 1, 5, 6, -1
 
 
 def row(kd=(0, 0, 0), ks=(0, 0, 0), shininess=1, reflect=(0, 0, 0), emission=(0, 0, 0), roughness=0.0,
@@ -54,20 +54,14 @@ def scene_of(kinds, matrices, materials, rows, lights=()):
     return s
 
 
-def area_rows(kinds, matrices, materials, emissive):
-    """What raytracer/driver.py sends: (kind, material, 3x4 matrix) of each emissive one."""
-    out = [[k, mat, *np.asarray(m, float)[:3].ravel()] for k, m, mat in zip(kinds, matrices, materials)
-           if mat in emissive]
-    return np.array(out, np.float64).reshape(-1, 14)
-
-
-def radiance(scene, eye, view, area, samples=64, up=(0, 0, -1), background=(0, 0, 0), threads=1, max_depth=5,
+def radiance(scene, eye, view, samples=64, up=(0, 0, -1), background=(0, 0, 0), threads=1, max_depth=5,
              sampler=1, film=None):
     """Mean radiance of `samples` samples (pixel 0, sample indices 0..samples-1) of the ray
-    through the centre of a 1x1 image."""
+    through the centre of a 1x1 image. The area lights are the scene's emissive primitives,
+    which the core finds itself."""
     cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": 30.0, "width": 1, "height": 1}
     opts = {"ambient": [0, 0, 0], "background_top": list(background), "background_bottom": list(background),
-            "max_depth": max_depth, "threads": threads, "seed": 0, "sampler": sampler, "area_lights": area}
+            "max_depth": max_depth, "threads": threads, "seed": 0, "sampler": sampler}
     xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1)) if film is None else film
     ids = np.stack([np.zeros(len(xy), np.uint32), np.arange(len(xy), dtype=np.uint32)], axis=1)
     rad, counts = _core.render_whitted(scene, cam, xy, opts, None, ids)
@@ -80,14 +74,14 @@ def floor_and_disc(R, h, light_samples=64, Le=2.0):
     kinds = [RECTANGLE, DISC]
     mats = [translate(0, 0, 0) @ scale(50, 1, 50), translate(0, h, 0) @ rotate_x(180) @ scale(R, 1, R)]
     rows = [row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=light_samples)]
-    return scene_of(kinds, mats, [0, 1], rows), area_rows(kinds, mats, [0, 1], {1})
+    return scene_of(kinds, mats, [0, 1], rows)
 
 
 @pytest.mark.parametrize("R,h", [(1.0, 1.0), (3.0, 0.7), (0.5, 2.0)])
 def test_point_under_a_disc_gets_the_form_factor(R, h):
     Le = 2.0
-    scene, area = floor_and_disc(R, h, Le=Le)
-    rad, _ = radiance(scene, (0, h / 2, 0), (0, -1, 0), area)   # the camera between disc and floor
+    scene = floor_and_disc(R, h, Le=Le)
+    rad, _ = radiance(scene, (0, h / 2, 0), (0, -1, 0))   # the camera between disc and floor
     expected = Le * math.pi * R * R / (R * R + h * h)
     assert rad.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
 
@@ -106,7 +100,7 @@ def test_small_far_disc_is_a_point_light_of_intensity_le_times_area():
     rows = [row(kd=kd, ks=ks, shininess=p), row(emission=(Le, Le, Le), light_samples=4)]
     scene = scene_of(kinds, mats, [0, 1], rows)
     eye = np.array([0.0, 3.0, 3.0])
-    rad, _ = radiance(scene, eye, -eye, area_rows(kinds, mats, [0, 1], {1}), samples=4, up=(0, 1, 0))
+    rad, _ = radiance(scene, eye, -eye, samples=4, up=(0, 1, 0))
     n = tilt[:3, :3] @ np.array([0, 1, 0])
     l = np.array([0, 1, 0])
     v = eye / np.linalg.norm(eye)
@@ -117,7 +111,7 @@ def test_small_far_disc_is_a_point_light_of_intensity_le_times_area():
     # The same through the core's point light, for comparison.
     point = scene_of(kinds[:1], mats[:1], [0], rows[:1], lights=[[0, d, 0, intensity * d * d, intensity * d * d,
                                                                     intensity * d * d, 0, 0, 1]])
-    prad, _ = radiance(point, eye, -eye, np.zeros((0, 14)), samples=1, up=(0, 1, 0))
+    prad, _ = radiance(point, eye, -eye, samples=1, up=(0, 1, 0))
     assert rad.mean(axis=0) == pytest.approx(prad[0], rel=2e-3)
 
 
@@ -130,7 +124,7 @@ def test_sphere_light_gives_pi_r2_over_d2(stretch):
     mats = [scale(50, 1, 50), translate(0, d, 0) @ scale(r, r * stretch, r)]
     rows = [row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=256)]
     scene = scene_of(kinds, mats, [0, 1], rows)
-    rad, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0), area_rows(kinds, mats, [0, 1], {1}))
+    rad, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0))
     assert rad.mean(axis=0) == pytest.approx([Le * math.pi * r * r / (d * d)] * 3, rel=1e-2 if stretch != 1 else 5e-3)
 
 
@@ -145,14 +139,14 @@ def test_rectangle_light_matches_the_form_factor(mirror):
     mats = [scale(50, 1, 50), translate(0, h, 0) @ rotate_x(180) @ scale(mirror * a, 1, b)]   # -1: mirrored
     rows = [row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=256)]
     scene = scene_of(kinds, mats, [0, 1], rows)
-    rad, _ = radiance(scene, (0, h / 2, 0), (0, -1, 0), area_rows(kinds, mats, [0, 1], {1}))
+    rad, _ = radiance(scene, (0, h / 2, 0), (0, -1, 0))
     ah, bh = math.hypot(a, h), math.hypot(b, h)
     # Corner form factor of an a x b rectangle at height h above a corner, times pi.
     quarter = 0.5 * (a / ah * math.atan(b / ah) + b / bh * math.atan(a / bh))
     expected = Le * 4 * quarter
     assert rad.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
     # The side that lights is the side the camera sees emitting, mirrored or not.
-    seen, _ = radiance(scene, (0, h / 2, 0), (0, 1, 0), np.zeros((0, 14)), samples=1)
+    seen, _ = radiance(scene, (0, h / 2, 0), (0, 1, 0), samples=1)
     np.testing.assert_allclose(seen[0], [Le] * 3, rtol=1e-6)
 
 
@@ -162,9 +156,8 @@ def test_emitters_are_one_sided_and_seen_directly_and_in_mirrors():
     kinds = [DISC]
     mats = [translate(0, 1, 0) @ scale(2, 1, 2)]
     scene = scene_of(kinds, mats, [0], [row(emission=(Le, 2 * Le, 3 * Le))])
-    area = area_rows(kinds, mats, [0], {0})
-    above, _ = radiance(scene, (0, 5, 0), (0, -1, 0), area, samples=1)
-    below, _ = radiance(scene, (0, -5, 0), (0, 1, 0), area, samples=1)
+    above, _ = radiance(scene, (0, 5, 0), (0, -1, 0), samples=1)
+    below, _ = radiance(scene, (0, -5, 0), (0, 1, 0), samples=1)
     np.testing.assert_allclose(above[0], [Le, 2 * Le, 3 * Le], rtol=1e-6)
     np.testing.assert_array_equal(below[0], [0, 0, 0])
     # Seen in a mirror of reflectivity 0.5 (the floor) from beside the disc.
@@ -173,7 +166,7 @@ def test_emitters_are_one_sided_and_seen_directly_and_in_mirrors():
     rows = [row(reflect=(0.5, 0.5, 0.5)), row(emission=(Le, Le, Le))]
     scene = scene_of(kinds, mats, [0, 1], rows)
     # From (0, 2, 2) looking at the floor point (0, 0, 0) the mirror ray goes to (0, 2, -2).
-    mirrored, _ = radiance(scene, (0, 2, 2), (0, -2, -2), area_rows(kinds, mats, [0, 1], {1}), samples=1,
+    mirrored, _ = radiance(scene, (0, 2, 2), (0, -2, -2), samples=1,
                            up=(0, 1, 0))
     np.testing.assert_allclose(mirrored[0], [0.5 * Le] * 3, rtol=1e-6)
 
@@ -181,22 +174,21 @@ def test_emitters_are_one_sided_and_seen_directly_and_in_mirrors():
 def test_occluder_casts_a_shadow_from_an_area_light():
     """A wide blocker between the disc and the point takes all of its light: the shadow
     rays stop short of the emitter but not of what is in between."""
-    scene_free, area = floor_and_disc(1.0, 2.0)
-    free, _ = radiance(scene_free, (0, 0.5, 0), (0, -1, 0), area)
+    free, _ = radiance(floor_and_disc(1.0, 2.0), (0, 0.5, 0), (0, -1, 0))
     kinds = [RECTANGLE, DISC, RECTANGLE]
     mats = [scale(50, 1, 50), translate(0, 2, 0) @ rotate_x(180), translate(0, 1.5, 0) @ scale(3, 1, 3)]
     rows = [row(kd=(1, 1, 1)), row(emission=(2, 2, 2), light_samples=64), row(kd=(1, 1, 1))]
     blocked_scene = scene_of(kinds, mats, [0, 1, 2], rows)
-    blocked, _ = radiance(blocked_scene, (0, 0.5, 0), (0, -1, 0), area_rows(kinds, mats, [0, 1, 2], {1}))
+    blocked, _ = radiance(blocked_scene, (0, 0.5, 0), (0, -1, 0))
     assert free.mean() > 0.5
     np.testing.assert_array_equal(blocked, 0)
 
 
 def test_area_light_samples_are_the_same_at_any_thread_count():
-    scene, area = floor_and_disc(1.0, 1.0, light_samples=8)
+    scene = floor_and_disc(1.0, 1.0, light_samples=8)
     film = np.random.default_rng(3).uniform(0, 1, (5000, 2)).astype(np.float32)
-    a, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0), area, film=film, threads=1)
-    b, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0), area, film=film, threads=2)
+    a, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0), film=film, threads=1)
+    b, _ = radiance(scene, (0, 0.5, 0), (0, -1, 0), film=film, threads=2)
     np.testing.assert_array_equal(a, b)
 
 
@@ -205,9 +197,9 @@ def test_sample_area_light_weights_integrate_to_the_solid_angle():
     average to the emitter's solid angle (for a disc of radius R at height h on axis,
     2 pi (1 - h / sqrt(h^2 + R^2)))."""
     R, h = 1.3, 0.9
-    m = (translate(0, h, 0) @ rotate_x(180) @ scale(R, 1, R))[:3].ravel()
+    m = (translate(0, h, 0) @ rotate_x(180) @ scale(R, 1, R))[:3]
     u = np.random.default_rng(1).uniform(0, 1, (200000, 2))
-    s = _core.testing.sample_area_light(np.array([DISC, 0, *m]), [0, 0, 0], u)
+    s = _core.testing.sample_area_light(DISC, m, [0, 0, 0], u)
     assert s[:, 4].mean() == pytest.approx(2 * math.pi * (1 - h / math.hypot(h, R)), rel=5e-3)
     # Every direction points at the disc and its distance reaches the plane y = h.
     np.testing.assert_allclose(s[:, 1] * s[:, 3], h, rtol=1e-9)
@@ -235,13 +227,13 @@ def mesh_light_scene(h, Le, matrix=None, floor=True):
     s.set_textures([])
     s.set_lights(np.zeros((0, 9)))
     s.commit()
-    return s, [(mesh, np.ascontiguousarray(m[None, :3]), np.array([1], np.int32))]
+    return s
 
 
-def radiance_meshes(scene, eye, view, meshes, samples=64, up=(0, 0, -1)):
+def radiance_meshes(scene, eye, view, samples=64, up=(0, 0, -1)):
     cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": 30.0, "width": 1, "height": 1}
     opts = {"ambient": [0, 0, 0], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0], "max_depth": 5,
-            "threads": 1, "seed": 0, "sampler": 1, "area_lights": np.zeros((0, 14)), "area_meshes": meshes}
+            "threads": 1, "seed": 0, "sampler": 1}
     xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1))
     ids = np.stack([np.zeros(samples, np.uint32), np.arange(samples, dtype=np.uint32)], axis=1)
     return _core.render_whitted(scene, cam, xy, opts, None, ids)[0].astype(np.float64)
@@ -255,12 +247,13 @@ def test_emissive_mesh_is_seen_from_its_front_and_lights_by_its_form_factor(mirr
     triangles' winding in the world) it must behave the same."""
     Le, h, a, b = 2.0, 0.8, 1.0, 0.5
     flip = scale(-1, 1, 1) if mirrored else np.eye(4)
-    scene, meshes = mesh_light_scene(h, Le, translate(0, h, 0) @ rotate_x(180) @ flip)
-    lit = radiance_meshes(scene, (0, h / 2, 0), (0, -1, 0), meshes)
+    scene = mesh_light_scene(h, Le, translate(0, h, 0) @ rotate_x(180) @ flip)
+    assert list(scene.area_lights.kinds) == [MESH] and list(scene.area_lights.solids) == [1]
+    lit = radiance_meshes(scene, (0, h / 2, 0), (0, -1, 0))
     ah, bh = math.hypot(a, h), math.hypot(b, h)
     expected = Le * 4 * 0.5 * (a / ah * math.atan(b / ah) + b / bh * math.atan(a / bh))
     assert lit.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
-    seen = radiance_meshes(scene, (0, h / 2, 0), (0, 1, 0), meshes, samples=1)
+    seen = radiance_meshes(scene, (0, h / 2, 0), (0, 1, 0), samples=1)
     np.testing.assert_allclose(seen[0], [Le] * 3, rtol=1e-6)
 
 
@@ -278,41 +271,38 @@ def test_mesh_light_samples_spread_by_area():
     s.set_textures([])
     s.set_lights(np.zeros((0, 9)))
     s.commit()
-    lit = radiance_meshes(s, (0, 0.5, 0), (0, -1, 0), [(mesh, np.ascontiguousarray(m[None, :3]), np.array([1], np.int32))])
+    lit = radiance_meshes(s, (0, 0.5, 0), (0, -1, 0))
     ah, bh = math.hypot(1, 1), math.hypot(0.5, 1)
     expected = 4 * 0.5 * (1 / ah * math.atan(0.5 / ah) + 0.5 / bh * math.atan(1 / bh))
     assert lit.mean(axis=0) == pytest.approx([expected] * 3, rel=5e-3)
 
 
 def test_emissive_box_is_six_outward_rectangles():
-    """raytracer.driver.area_light_rows turns an emissive box into six rectangle lights:
+    """The core turns an emissive box into six rectangle lights (lights/scene_lights.cpp):
     from a point just outside each face, that face (and only faces turned towards the
     point) has weight; the faces' areas add up to the box's surface; and the bottom face
     of a box over a floor lights it by the rectangle's form factor."""
-    from raytracer.driver import area_light_rows
-    from raytracer.scene.flatten import FlatScene
-    from raytracer.scene.materials import Material
     box = translate(-1, 0.8, -0.5) @ scale(2, 0.5, 1)          # x in [-1, 1], y in [0.8, 1.3], z in [-0.5, 0.5]
-    flat = FlatScene(np.array([1], np.int32), box[None, :3], np.array([0], np.int32),
-                     materials=[Material(kd=(0, 0, 0), emission=(2.0, 2.0, 2.0), light_samples=256)])
-    rows = area_light_rows(flat)
-    assert rows.shape == (6, 14) and (rows[:, 0] == RECTANGLE).all() and (rows[:, 1] == 0).all()
+    kinds, mats = [RECTANGLE, BOX], [scale(50, 1, 50), box]
+    scene = scene_of(kinds, mats, [0, 1], [row(kd=(1, 1, 1)), row(emission=(2, 2, 2), light_samples=256)])
+    lights = scene.area_lights
+    assert len(lights) == 6 and (lights.kinds == RECTANGLE).all() and (lights.materials == 1).all()
+    assert (lights.solids == 1).all()                            # each face's primitive: the box
     u = np.random.default_rng(0).uniform(0, 1, (4000, 2))
     centre = np.array([0, 1.05, 0])
     outside = [centre + np.array(d) for d in ([0, 0.3, 0], [0, -0.3, 0], [1.2, 0, 0], [-1.2, 0, 0], [0, 0, 0.7],
                                               [0, 0, -0.7])]
-    seen = np.array([[(_core.testing.sample_area_light(r, p, u)[:, 4] > 0).mean() for r in rows] for p in outside])
+    faces = lights.matrices
+    seen = np.array([[(_core.testing.sample_area_light(RECTANGLE, f, p, u)[:, 4] > 0).mean() for f in faces]
+                     for p in outside])
     np.testing.assert_array_equal(seen > 0.99, np.eye(6, dtype=bool))  # each point sees exactly its face
-    inside = [(_core.testing.sample_area_light(r, centre, u)[:, 4] > 0).any() for r in rows]
+    inside = [(_core.testing.sample_area_light(RECTANGLE, f, centre, u)[:, 4] > 0).any() for f in faces]
     assert not any(inside)
     # Areas: |det| of each face's linear part times the rectangle's 4, summed: 2 (2*0.5 + 2*1 + 0.5*1).
-    areas = [4 * np.linalg.norm(np.cross(r[2:].reshape(3, 4)[:, 0], r[2:].reshape(3, 4)[:, 2])) for r in rows]
+    areas = [4 * np.linalg.norm(np.cross(f[:, 0], f[:, 2])) for f in faces]
     assert sum(areas) == pytest.approx(2 * (2 * 0.5 + 2 * 1 + 0.5 * 1))
     # The bottom face (2 x 1 at height 0.8) over a white floor point.
-    kinds, mats = [RECTANGLE, 1], [scale(50, 1, 50), box]
-    scene = scene_of(kinds, mats, [0, 1], [row(kd=(1, 1, 1)), row(emission=(2, 2, 2), light_samples=256)])
-    rows[:, 1] = 1                                               # the box's material in this scene
-    lit, _ = radiance(scene, (0, 0.4, 0), (0, -1, 0), rows)
+    lit, _ = radiance(scene, (0, 0.4, 0), (0, -1, 0))
     h, a, b = 0.8, 1.0, 0.5
     ah, bh = math.hypot(a, h), math.hypot(b, h)
     expected = 2.0 * 4 * 0.5 * (a / ah * math.atan(b / ah) + b / bh * math.atan(a / bh))

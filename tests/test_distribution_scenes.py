@@ -33,15 +33,16 @@ def test_area_light_reference_shows_the_light_its_reflection_and_soft_shadows():
 
 
 def test_scene_materials_send_their_emitters(load):
-    from raytracer.driver import area_light_rows
+    from raytracer import _core
+    from raytracer.driver import build_core_scene
     jobs = load(SCENES / "area_light.lua")
-    rows = area_light_rows(jobs[0].flat)
-    assert rows.shape == (1, 14) and rows[0, 0] == 6               # the one emissive rectangle
-    m = jobs[0].flat.materials[int(rows[0, 1])]
+    lights = build_core_scene(jobs[0]).area_lights
+    assert len(lights) == 1 and lights.kinds[0] == _core.ShapeKind.rectangle    # the one emissive rectangle
+    m = jobs[0].flat.materials[int(lights.materials[0])]
     assert m.emission == (6, 5.6, 5) and m.light_samples == 16
-    glossy = load(SCENES / "glossy.lua")[0].flat
-    assert sorted({m.roughness for m in glossy.materials}) == [0, 0.15, 0.3, 0.45, 0.6]
-    assert area_light_rows(glossy).shape == (0, 14)
+    glossy = load(SCENES / "glossy.lua")[0]
+    assert sorted({m.roughness for m in glossy.flat.materials}) == [0, 0.15, 0.3, 0.45, 0.6]
+    assert len(build_core_scene(glossy).area_lights) == 0
 
 
 EMITTER_SCENE = """

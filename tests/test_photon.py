@@ -33,16 +33,14 @@ import pytest
 
 from raytracer import _core
 from raytracer.api import load
-from raytracer.driver import area_light_meshes, area_light_rows, area_light_solids, build_core_scene
+from raytracer.driver import build_core_scene
 
 BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 
 
 def photon_map(write, lua: str, photons=100_000, max_depth=8, seed=0, threads=0):
     job = load(write("s.lua", lua))[0]
-    scene = build_core_scene(job)
-    lights = _core.AreaLights(area_light_rows(job.flat), area_light_meshes(job.flat), area_light_solids(job.flat))
-    return _core.CausticPhotons(scene, lights, photons, max_depth, seed, threads)
+    return _core.CausticPhotons(build_core_scene(job), photons, max_depth, seed, threads)
 
 
 RENDER = ("gr.render(root, 'o.png', 8, 8, {0, 3, 8}, {0, -3, -8}, {0, 1, 0}, 40, {0, 0, 0}, LIGHTS, "

@@ -2,6 +2,7 @@
 // to the core's types, and the handles that more than one concept's bindings pass around.
 #pragma once
 
+#include <pybind11/native_enum.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -61,12 +62,6 @@ py::array_t<T> output_array(py::object given, size_t count, int cols, const char
     return a;
 }
 
-// What render_whitted's options["area_lights"] holds: the lights built once (an AreaLights
-// object from raytracer/driver.py), or rows (and options["area_meshes"]) to build now.
-struct AreaLightSet {
-    std::shared_ptr<const std::vector<AreaLight>> lights;
-};
-
 // An environment image's importance sampling, built once a render (lights/environment_sampling.h).
 struct EnvironmentSampling {
     Array<float> image;  // what the sampler was built from, kept alive with it
@@ -77,10 +72,6 @@ struct EnvironmentSampling {
 struct CausticPhotons {
     std::shared_ptr<const CausticMap> map;
 };
-
-// The area lights of options["area_lights"] (an AreaLights, or rows and options["area_meshes"]
-// to build now; lights.cpp), checked against the scene's materials; null when there are none.
-std::shared_ptr<const std::vector<AreaLight>> area_lights_of(py::dict options, const Scene& scene);
 
 // One function a concept, each defining its classes and functions on the module (module.cpp).
 void bind_scene(py::module_& m);

@@ -19,7 +19,8 @@ void read_trace_options(py::dict options, const Scene& scene, Settings& st) {
     if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
     if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
     if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
-    st.area_lights = area_lights_of(options, scene);
+    auto area = scene.area_lights();  // found by the scene, once
+    st.area_lights = area->empty() ? nullptr : area;
 }
 
 // The lat-long image of options["environment"], if any; `keep` holds the array while
@@ -65,8 +66,7 @@ struct RenderBuffers {
 void bind_integrators(py::module_& m) {
     py::class_<CausticPhotons>(m, "CausticPhotons",
                                "The caustic photon map of a render (integrators/photon.h), built once a render")
-        .def(py::init([](Scene& scene, const AreaLightSet& lights, uint64_t photons, int max_depth, uint32_t seed,
-                         int threads) {
+        .def(py::init([](Scene& scene, uint64_t photons, int max_depth, uint32_t seed, int threads) {
                  PhotonSettings ps;
                  ps.photons = photons;
                  ps.max_depth = max_depth;
@@ -74,10 +74,10 @@ void bind_integrators(py::module_& m) {
                  ps.threads = threads;
                  py::gil_scoped_release nogil;
                  scene.commit();
-                 return CausticPhotons{trace_caustic_photons(scene, lights_or_none(lights.lights), ps)};
+                 auto lights = scene.area_lights();
+                 return CausticPhotons{trace_caustic_photons(scene, *lights, ps)};
              }),
-             py::arg("scene"), py::arg("area_lights"), py::arg("photons"), py::arg("max_depth"), py::arg("seed") = 0,
-             py::arg("threads") = 0)
+             py::arg("scene"), py::arg("photons"), py::arg("max_depth"), py::arg("seed") = 0, py::arg("threads") = 0)
         .def(
             "__len__", [](const CausticPhotons& c) { return c.map->map.size(); }, "photons stored")
         .def_property_readonly("emitted", [](const CausticPhotons& c) { return c.map->emitted; })
@@ -161,7 +161,8 @@ void bind_integrators(py::module_& m) {
         py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
         py::arg("ids") = py::none(), py::arg("aov") = py::none(),
         "Path-trace one sample per film row (integrators/path.h); arguments and result as render_whitted. "
-        "options: max_depth (longest path in segments), rr_depth, background, seed, sampler, area_lights.");
+        "options: max_depth (longest path in segments), rr_depth, background, seed, sampler (the area lights are the "
+        "scene's own).");
 
     m.def("default_threads", []() { return resolve_threads(0); });
 }

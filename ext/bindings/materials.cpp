@@ -16,7 +16,7 @@ void bind_materials(py::module_& m) {
                      throw py::value_error("materials must have shape (M, " + std::to_string(Material::kFields) +
                                            "), (M, " + std::to_string(Material::kDielectricFields) + ") or (M, " +
                                            std::to_string(Material::kClassicFields) + ")");
-                 s.materials.clear();
+                 std::vector<Material> materials;
                  auto r = rows.unchecked<2>();
                  for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
                      Material m;
@@ -39,8 +39,9 @@ void bind_materials(py::module_& m) {
                          m.glossy_samples = std::clamp((int)r(i, 25), 1, kMaxGlossySamples);
                      }
                      if (!(m.ior > 0)) throw py::value_error("material " + std::to_string(i) + ": ior must be > 0");
-                     s.materials.push_back(m);
+                     materials.push_back(m);
                  }
+                 s.set_materials(std::move(materials));
              })
         .def(
             "set_textures",

@@ -34,6 +34,20 @@ std::vector<Ray> rays_from(const Array<double>& origins, const Array<double>& di
 }  // namespace
 
 void bind_scene(py::module_& m) {
+    py::native_enum<ShapeKind>(m, "ShapeKind", "enum.IntEnum", "Every kind of primitive (shapes/analytic.h)")
+        .value("mesh", ShapeKind::Mesh)
+        .value("sphere", ShapeKind::Sphere)
+        .value("box", ShapeKind::Box)
+        .value("cylinder", ShapeKind::Cylinder)
+        .value("cone", ShapeKind::Cone)
+        .value("torus", ShapeKind::Torus)
+        .value("disc", ShapeKind::Disc)
+        .value("rectangle", ShapeKind::Rectangle)
+        .value("plane", ShapeKind::Plane)
+        .value("quadric", ShapeKind::Quadric)
+        .value("csg", ShapeKind::Csg)
+        .finalize();
+
     g_obj_error = PyErr_NewException("raytracer._core.ObjError", PyExc_ValueError, nullptr);
     m.attr("ObjError") = py::handle(g_obj_error);
     py::register_exception_translator([](std::exception_ptr p) {

@@ -52,12 +52,15 @@ void bind_testing(py::module_& m) {
 
     m.def(
         "sample_area_light",
-        [](const Array<double>& row, std::vector<double> p, const Array<double>& u) {
-            if (row.ndim() != 1 || row.shape(0) != 14) throw py::value_error("row must have 14 values");
+        [](int kind, const Array<double>& matrix, std::vector<double> p, const Array<double>& u) {
+            if (kind != (int)AreaShape::Sphere && kind != (int)AreaShape::Disc && kind != (int)AreaShape::Rectangle)
+                throw py::value_error("only spheres, discs and rectangles are sampled this way");
+            if (matrix.ndim() != 2 || matrix.shape(0) != 3 || matrix.shape(1) != 4)
+                throw py::value_error("matrix must have shape (3, 4)");
             Affine m;
             for (int a = 0; a < 3; ++a)
-                for (int b = 0; b < 4; ++b) m.m[a][b] = row.data()[2 + 4 * a + b];
-            AreaLight al = make_area_light((AreaShape)(int)row.data()[0], 0, m);
+                for (int b = 0; b < 4; ++b) m.m[a][b] = matrix.data()[4 * a + b];
+            AreaLight al = make_area_light((AreaShape)kind, 0, m);
             Vec3 pv = vec3(p, "p");
             py::array_t<double> out({(py::ssize_t)u.shape(0), (py::ssize_t)5});
             auto o = out.mutable_unchecked<2>();
@@ -69,8 +72,8 @@ void bind_testing(py::module_& m) {
             }
             return out;
         },
-        py::arg("row"), py::arg("p"), py::arg("u"),
-        "Samples of one area light row (kind, material, 3x4 matrix) seen from p: (N, 5) direction, distance, "
+        py::arg("kind"), py::arg("matrix"), py::arg("p"), py::arg("u"),
+        "Samples of one area light (its shape kind and 3x4 world_from_object) seen from p: (N, 5) direction, distance, "
         "solid-angle weight (0 where the sample does not count) (tests).");
 
     // The physical reading of one material (shading/bsdf.h), for tests: a Bsdf built from

@@ -20,10 +20,13 @@
 #include "lights/sphere_light.h"
 #include "math.h"
 #include "motion/motion.h"
+#include "shapes/analytic.h"
 
 namespace rt {
 
-enum class AreaShape : int32_t { Mesh = -1, Sphere = 0, Disc = 5, Rectangle = 6 };  // the core ShapeKind numbers
+// How a light is sampled: as a Sphere, a Disc, a Rectangle or a Mesh (lights/scene_lights.h
+// says which primitives become which).
+using AreaShape = ShapeKind;
 
 struct AreaLight {
     AreaShape shape;

@@ -67,6 +67,8 @@ bool intersect_prim(const AnalyticSet& set, const AnalyticPrim& prim, const Vec3
             return intersect_quadric(q, o, d, tmin, tmax, t, n);
         case ShapeKind::Csg:
             return csg_intersect(*set.csg[prim.data], o, d, tmin, tmax, t, n, sub);
+        case ShapeKind::Mesh:
+            break;  // meshes are Embree's own geometry
     }
     return false;
 }
@@ -102,7 +104,8 @@ void surface_params(ShapeKind kind, const double* q, const Vec3& p, const Vec3& 
             quadric_uv(q, p, n, u, v, dpdu, dpdv);
             return;
         case ShapeKind::Csg:
-            return;  // the leaf's own parameterisation applies (scene.cpp)
+        case ShapeKind::Mesh:
+            return;  // the leaf's own parameterisation applies (scene.cpp); meshes have theirs
     }
 }
 

@@ -14,8 +14,9 @@
 
 namespace rt {
 
-// The values are the ones Python sends (raytracer/scene/nodes.py CORE_SHAPE_KIND).
+// Every kind of primitive, as Python reads them (_core.ShapeKind, bindings/scene.cpp).
 enum class ShapeKind : int32_t {
+    Mesh = -1,  // a triangle mesh (an instance, a CSG leaf, or an area light over its triangles)
     Sphere = 0,
     Box = 1,
     Cylinder = 2,
