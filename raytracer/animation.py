@@ -7,8 +7,10 @@ animation has) and `time` (seconds: (frame - 1) / fps, so the first frame is at 
 from __future__ import annotations
 
 import re
+from concurrent.futures import ThreadPoolExecutor
 
 from raytracer.errors import RtError
+from raytracer.imageio.write import write_image
 
 DEFAULT_FPS = 24.0
 _RANGE = re.compile(r"\s*(\d+)\s*(?:-\s*(\d+)\s*)?")
@@ -49,14 +51,11 @@ class FrameWriter:
     writes at once."""
 
     def __init__(self, background: bool):
-        from concurrent.futures import ThreadPoolExecutor
         self.pool = ThreadPoolExecutor(max_workers=1) if background else None
         self.pending = None
 
     def write(self, name: str, image, metadata: dict, then=None, **write_kw) -> None:
         """write_image(name, image, metadata=metadata, **write_kw), then `then()`."""
-        from raytracer.imageio.write import write_image
-
         def job():
             write_image(name, image, metadata=metadata, **write_kw)
             if then:

@@ -8,104 +8,23 @@ file), 130 interrupted (the passes finished so far are written)."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
-import re
+import glob
+import importlib
 import sys
+import time
 from pathlib import Path
 
-from raytracer import __version__
+from raytracer import __version__, options
 from raytracer.errors import RtError
+
+# The render stack (raytracer.api, driver, animation, imageio.write: numpy, lupa, about
+# 0.2 s) is imported inside the functions that render, not here: `rt info` and `rt diff`
+# start in this module too and need none of it. tqdm (0.09 s) only when a bar is shown.
 
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
-
-
-def _size(text: str) -> tuple[int, int]:
-    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
-    if not m or int(m.group(1)) < 1 or int(m.group(2)) < 1:
-        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT with both at least 1, like 512x384, got '{text}'")
-    return int(m.group(1)), int(m.group(2))
-
-
-def _positive(text: str) -> int:
-    if not re.fullmatch(r"\d+", text.strip()) or int(text) < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got '{text}'")
-    return int(text)
-
-
-def _natural(text: str) -> int:
-    if not re.fullmatch(r"\d+", text.strip()):
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got '{text}'")
-    return int(text)
-
-
-def _background(text: str):
-    if text.lower().endswith((".exr", ".png", ".jpg", ".jpeg")):
-        return text   # an environment image
-    parts = text.split(":")
-    try:
-        colours = [tuple(float(x) for x in part.split(",")) for part in parts]
-    except ValueError:
-        colours = []
-    if len(colours) not in (1, 2) or any(len(c) != 3 for c in colours):
-        raise argparse.ArgumentTypeError(f"expected R,G,B, R,G,B:R,G,B (top:bottom) or an image path "
-                                         f"(.exr, .png, .jpg), got '{text}'")
-    return (colours[0], colours[-1])
-
-
-def _number(text: str) -> float:
-    try:
-        x = float(text)
-    except ValueError:
-        x = float("nan")
-    if x != x or x in (float("inf"), float("-inf")):
-        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'")
-    return x
-
-
-def _at_least(low: float, strict: bool):
-    def check(text: str) -> float:
-        x = _number(text)
-        if x < low or (strict and x == low):
-            raise argparse.ArgumentTypeError(f"expected a number {'>' if strict else '>='} {low:g}, got '{text}'")
-        return x
-    return check
-
-
-def _fov(text: str) -> float:
-    x = _number(text)
-    if not 0 < x <= 360:
-        raise argparse.ArgumentTypeError(f"expected degrees above 0 and at most 360, got '{text}'")
-    return x
-
-
-def _filter(text: str):
-    from raytracer.sampling.filters import parse_filter
-    try:
-        return parse_filter(text)
-    except ValueError as e:
-        raise argparse.ArgumentTypeError(str(e)) from None
-
-
-def _choice(choices):
-    def check(text: str) -> str:
-        if text not in choices:
-            from raytracer.lua.values import did_you_mean
-            raise argparse.ArgumentTypeError(f"expected one of {', '.join(choices)}, got '{text}'"
-                                             f"{did_you_mean(text, choices)}")
-        return text
-    return check
-
-
-def _shutter(text: str) -> tuple[float, float]:
-    parts = text.split(",")
-    try:
-        t = tuple(float(x) for x in parts)
-    except ValueError:
-        t = ()
-    if len(t) != 2 or t[1] < t[0]:
-        raise argparse.ArgumentTypeError(f"expected OPEN,CLOSE with CLOSE >= OPEN, like 0,1, got '{text}'")
-    return t
 
 
 def parser() -> argparse.ArgumentParser:
@@ -114,53 +33,51 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", metavar="OUT",
                    help="output file (.png or .exr) instead of the name the script gives; with several "
                         "gr.render calls, OUT-1.png, OUT-2.png, ... (or OUT with %%d filled in)")
-    p.add_argument("--size", type=_size, metavar="WxH", help="image size instead of the script's")
-    p.add_argument("--spp", type=_positive, metavar="N",
+    p.add_argument("--size", type=options.size, metavar="WxH", help="image size instead of the script's")
+    p.add_argument("--spp", type=options.positive, metavar="N",
                    help="samples per pixel (the most, with --noise-threshold); default 1, the pixel centre")
-    p.add_argument("--threads", type=_natural, default=0, metavar="N", help="worker threads (default: every core)")
-    p.add_argument("--seed", type=_natural, metavar="N", help="random seed for the jitter (default 0)")
-    p.add_argument("--max-depth", type=_natural, metavar="N",
+    p.add_argument("--threads", type=options.natural, default=0, metavar="N", help="worker threads (default: every core)")
+    p.add_argument("--seed", type=options.natural, metavar="N", help="random seed for the jitter (default 0)")
+    p.add_argument("--max-depth", type=options.natural, metavar="N",
                    help="whitted: mirror bounces at most (default 5); path, photon: the longest path in "
                         "segments from the camera, 2 = direct light only (default 16)")
-    p.add_argument("--background", type=_background, metavar="R,G,B[:R,G,B]|IMAGE",
+    p.add_argument("--background", type=options.background, metavar="R,G,B[:R,G,B]|IMAGE",
                    help="background colour, top:bottom of a vertical gradient (linear RGB), or a "
                         "latitude-longitude environment image (.exr, .png, .jpg)")
     # The render-options table of gr.render (docs/gr-api.md); each flag overrides its field.
-    from raytracer.lua.render_options import INTEGRATORS, TONEMAPS
-    from raytracer.sampling.samplers import SAMPLERS
-    from raytracer.scene.job import LENS_TYPES
-    p.add_argument("--sampler", type=_choice(tuple(SAMPLERS)), metavar="NAME",
+    t = options.render_option_types()
+    p.add_argument("--sampler", type=t["sampler"], metavar="NAME",
                    help="sobol (default: Owen-scrambled Sobol) or stratified (jittered strata)")
-    p.add_argument("--filter", type=_filter, metavar="NAME[:RADIUS]",
+    p.add_argument("--filter", type=t["filter"], metavar="NAME[:RADIUS]",
                    help="reconstruction filter: box (default, radius 0.5), tent (1), gaussian (1.5), "
                         "mitchell (2); radius in pixels")
-    p.add_argument("--tonemap", type=_choice(TONEMAPS), metavar="NAME",
+    p.add_argument("--tonemap", type=t["tonemap"], metavar="NAME",
                    help="PNG tone curve: clamp (default, classic), srgb or filmic")
-    p.add_argument("--exposure", type=_number, metavar="STOPS", help="scale the PNG by 2^STOPS first (default 0)")
-    p.add_argument("--lens", type=_choice(tuple(LENS_TYPES)), metavar="TYPE",
+    p.add_argument("--exposure", type=t["exposure"], metavar="STOPS", help="scale the PNG by 2^STOPS first (default 0)")
+    p.add_argument("--lens", type=t["lens"], metavar="TYPE",
                    help="camera: pinhole (default), thin, ortho, fisheye or panorama")
-    p.add_argument("--aperture", type=_at_least(0, False), metavar="D",
+    p.add_argument("--aperture", type=t["aperture"], metavar="D",
                    help="thin lens: lens diameter in scene units (default 0, a pinhole)")
-    p.add_argument("--focal-distance", type=_at_least(0, True), metavar="D",
+    p.add_argument("--focal-distance", type=t["focal_distance"], metavar="D",
                    help="thin lens: distance of the sharp plane; ortho: where the view is as wide as "
                         "the pinhole's (default: the length of the view vector)")
-    p.add_argument("--fov", type=_fov, metavar="DEGREES",
+    p.add_argument("--fov", type=t["fov"], metavar="DEGREES",
                    help="fisheye: field of view across the image circle (default 180)")
-    p.add_argument("--shutter", type=_shutter, metavar="OPEN,CLOSE", help="shutter interval (default 0,0)")
-    p.add_argument("--integrator", type=_choice(INTEGRATORS), metavar="NAME",
+    p.add_argument("--shutter", type=t["shutter"], metavar="OPEN,CLOSE", help="shutter interval (default 0,0)")
+    p.add_argument("--integrator", type=t["integrator"], metavar="NAME",
                    help="whitted (default: recursive ray tracing, the classic look), path (physically based "
                         "path tracing) or photon (direct light, mirrors and glass, caustics from a photon map)")
-    p.add_argument("--photons", type=_positive, metavar="N",
+    p.add_argument("--photons", type=t["photons"], metavar="N",
                    help="photon mapping: photons emitted for the caustic map (default 200000)")
-    p.add_argument("--photon-k", type=_positive, metavar="K",
+    p.add_argument("--photon-k", type=t["photon_k"], metavar="K",
                    help="photon mapping: nearest photons in each caustic estimate (default 50)")
-    p.add_argument("--min-spp", type=_positive, metavar="N",
+    p.add_argument("--min-spp", type=t["min_spp"], metavar="N",
                    help="adaptive sampling: samples every pixel takes first (default 16)")
-    p.add_argument("--noise-threshold", type=_at_least(0, False), metavar="X",
+    p.add_argument("--noise-threshold", type=t["noise_threshold"], metavar="X",
                    help="adaptive sampling: a pixel stops when the standard error of its brightness is "
                         "below X times that brightness (default 0: off)")
     p.add_argument("--preview", metavar="PATH", help="rewrite this image with the passes done so far")
-    p.add_argument("--preview-every", type=_at_least(0, True), default=10.0, metavar="SECONDS",
+    p.add_argument("--preview-every", type=options.at_least(0, True), default=10.0, metavar="SECONDS",
                    help="seconds between preview rewrites (default 10)")
     p.add_argument("--bounds", action="store_true", help="draw each mesh as its bounding box")
     p.add_argument("--asset-path", action="append", metavar="DIR", default=[],
@@ -174,18 +91,6 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-def output_names(override: str | None, script_names: list[str]) -> list[str]:
-    """The file each gr.render call writes, given -o."""
-    if override is None:
-        return script_names
-    if len(script_names) == 1:
-        return [override.replace("%d", "1") if "%d" in override else override]
-    if "%d" in override:
-        return [override.replace("%d", str(i)) for i in range(1, len(script_names) + 1)]
-    p = Path(override)
-    return [str(p.with_name(f"{p.stem}-{i}{p.suffix}")) for i in range(1, len(script_names) + 1)]
-
-
 class _Progress:
     """A tqdm bar on stderr counting finished rows; it appears only for renders that take
     longer than a second, and is erased when done. Called with the rows done so far."""
@@ -194,7 +99,7 @@ class _Progress:
         self.bar = None
         self.done = 0
         if enabled:
-            from tqdm import tqdm
+            from tqdm import tqdm  # deferred: 0.09 s, and only for a bar (see the imports above)
             self.bar = tqdm(total=rows, unit="row", delay=1.0, leave=False, file=sys.stderr, desc=label,
                             dynamic_ncols=True)
 
@@ -212,7 +117,8 @@ class _Progress:
 
 
 # `rt WORD ...` with one of these words runs a subcommand. A scene file with such a name
-# is rendered as `rt ./batch`.
+# is rendered as `rt ./batch`. Each module is imported by name when its word is given, so
+# `rt info` loads only what reading a file's metadata needs.
 SUBCOMMANDS = {"batch": ("raytracer.batch.command", "main"),
                "diff": ("raytracer.regress.command", "main"),
                "info": ("raytracer.imageio.metadata", "info_main")}
@@ -221,7 +127,6 @@ SUBCOMMANDS = {"batch": ("raytracer.batch.command", "main"),
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in SUBCOMMANDS:
-        import importlib
         module, fn = SUBCOMMANDS[argv[0]]
         run = functools.partial(getattr(importlib.import_module(module), fn), argv[1:])
     else:
@@ -238,7 +143,6 @@ def main(argv: list[str] | None = None) -> int:
 
 def scene_files(patterns: list[str]) -> list[str]:
     """The scene arguments with globs expanded (sorted); a name that exists is taken as it is."""
-    import glob
     out = []
     for pat in patterns:
         if Path(pat).exists() or not glob.has_magic(pat):
@@ -252,8 +156,8 @@ def scene_files(patterns: list[str]) -> list[str]:
 
 
 def _run(args) -> int:
-    from raytracer.animation import parse_frames
-    from raytracer.driver import RenderSettings
+    from raytracer.animation import parse_frames  # deferred: the render stack (see the imports above)
+    from raytracer.api import RenderSettings
 
     if args.output and not args.output.lower().endswith((".png", ".exr")):
         raise RtError(f"-o: a file name ending in .png or .exr expected, got '{args.output}'")
@@ -268,7 +172,7 @@ def _run(args) -> int:
     if args.fps <= 0:
         raise RtError(f"--fps: a number above 0 expected, got {args.fps:g}")
     if args.preview:
-        from raytracer.imageio.write import check_writable
+        from raytracer.imageio.write import check_writable  # deferred: the render stack
         if not args.preview.lower().endswith((".png", ".exr")):
             raise RtError(f"--preview: a file name ending in .png or .exr expected, got '{args.preview}'")
         check_writable(args.preview)
@@ -292,6 +196,7 @@ def _run(args) -> int:
 def _render_scene(args, scene: str, output: str | None, frames: list[int] | None, settings) -> int:
     """Every frame (one, without --frames) of one scene; the meshes are parsed once, and
     each frame's files are written while the next one renders."""
+    # deferred: the render stack (see the imports above)
     from raytracer.animation import FrameWriter
     from raytracer.batch.hashing import RecordingAssetCache
     from raytracer.scene.assets import asset_search_path
@@ -306,9 +211,7 @@ def _render_scene(args, scene: str, output: str | None, frames: list[int] | None
 
 
 def _render_frame(args, scene, output, frames, frame, assets, settings, writer) -> int:
-    import dataclasses
-    import time
-
+    # deferred: the render stack (see the imports above)
     from raytracer.animation import frame_output
     from raytracer.api import load, provenance_for
     from raytracer.driver import render_job, tone_for
@@ -326,9 +229,9 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
                           f"like 'out_%04d.png', got '{pattern}'")
         else:
             pattern = frame_output(pattern, frame, True)
-        names = output_names(pattern, script_names)
+        names = options.output_names(pattern, script_names)
     else:
-        names = output_names(output, script_names)
+        names = options.output_names(output, script_names)
     for job, name in zip(loaded, names):
         try:
             check_writable(name)

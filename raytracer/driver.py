@@ -19,6 +19,7 @@ import numpy as np
 
 from raytracer import _core
 from raytracer.errors import SceneError
+from raytracer.imageio.read import read_environment
 from raytracer.sampling.film import Film
 from raytracer.sampling.filters import DEFAULT_FILTER, FilterSpec
 from raytracer.sampling.samplers import DEFAULT_SAMPLER, CameraSampler
@@ -316,7 +317,6 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
                                                area_light_solids(job.flat), scene)}
     physical = r.integrator in ("path", "photon")
     if isinstance(r.background, str):
-        from raytracer.imageio.read import read_environment
         options["environment"] = read_environment(r.background, job.where)
         options["background_top"] = options["background_bottom"] = (0.0, 0.0, 0.0)
         if physical:

@@ -8,30 +8,31 @@ import argparse
 import sys
 from pathlib import Path
 
+from raytracer import options
+from raytracer.batch.manifest import load_manifest
+from raytracer.batch.runner import run_batch
+from raytracer.distributed.client import check_address
 from raytracer.errors import RtError
+from raytracer.report import write_report
 
 
 def parser() -> argparse.ArgumentParser:
-    from raytracer.cli import _natural, _positive
     p = argparse.ArgumentParser(prog="rt batch", description="Render the jobs of a TOML manifest, skipping "
                                 "outputs that are up to date (same scene files, assets and settings).")
     p.add_argument("manifest", metavar="JOBS.toml", help="the manifest (docs/batch.md)")
     p.add_argument("--report", metavar="HTML", help="write a contact sheet of every output here")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a Dask scheduler (tcp://host:8786): send the frames to its workers")
-    p.add_argument("--tiles", type=_positive, metavar="N",
+    p.add_argument("--tiles", type=options.positive, metavar="N",
                    help="with --scheduler: split each image into N row bands over the workers")
     p.add_argument("--force", action="store_true", help="render every job, up to date or not")
-    p.add_argument("--threads", type=_natural, default=0, metavar="N",
+    p.add_argument("--threads", type=options.natural, default=0, metavar="N",
                    help="worker threads of a local render (default: every core; Dask workers use 1 each)")
     p.add_argument("-q", "--quiet", action="store_true", help="print only errors")
     return p
 
 
 def main(argv: list[str]) -> int:
-    from raytracer.batch.manifest import load_manifest
-    from raytracer.batch.runner import run_batch
-
     args = parser().parse_args(argv)
     if args.report and not args.report.lower().endswith((".html", ".htm")):
         raise RtError(f"--report: a file name ending in .html expected, got '{args.report}'")
@@ -40,7 +41,6 @@ def main(argv: list[str]) -> int:
     if args.tiles and not args.scheduler:
         raise RtError("--tiles needs --scheduler (tiles are spread over Dask workers)")
     if args.scheduler:
-        from raytracer.distributed.client import check_address
         check_address(args.scheduler)
     manifest = load_manifest(args.manifest)
     say = (lambda _msg: None) if args.quiet else print
@@ -54,7 +54,6 @@ def main(argv: list[str]) -> int:
     say(f"rt batch: {summary.rendered_units} rendered, {summary.skipped_units} up to date, "
         f"{summary.seconds:.2f} s")
     if args.report:
-        from raytracer.report import write_report
         write_report(args.report, summary, title=f"rt batch {args.manifest}")
         say(f"report: {args.report}")
     return 0

@@ -25,6 +25,7 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from raytracer import options
 from raytracer.animation import DEFAULT_FPS, parse_frames
 from raytracer.errors import RtError
 from raytracer.lua.values import did_you_mean
@@ -45,7 +46,8 @@ JOB_FIELDS = {
     "reference": "reference image(s) for the report's diffs; %04d is the frame number",
     "asset_path": "list of extra mesh folders",
 }
-# The render options of docs/gr-api.md, each read as its `rt` flag reads its text.
+# The render options of docs/gr-api.md, each read as its `rt` flag reads its text
+# (options.render_option_types).
 RENDER_FIELDS = {
     "sampler": "'sobol' or 'stratified'",
     "filter": "'NAME' or 'NAME:RADIUS' (box, tent, gaussian, mitchell)",
@@ -164,8 +166,6 @@ def _check_fields(raw: dict, p: Path, text: str, start: int, what: str, allow_sc
 
 
 def _job(f: dict, p: Path, text: str, start: int, n: int) -> Job:
-    from raytracer.cli import _background, _size
-
     def fail(key: str, expected: str) -> RtError:
         return RtError(f"job {n}: {key}: {expected} expected, got {f[key]!r}", str(p), _key_line(text, start, key))
 
@@ -186,14 +186,14 @@ def _job(f: dict, p: Path, text: str, start: int, n: int) -> Job:
             setattr(job, key, f[key])
     if "size" in f:
         try:
-            job.size = _size(f["size"]) if isinstance(f["size"], str) else None
+            job.size = options.size(f["size"]) if isinstance(f["size"], str) else None
         except argparse.ArgumentTypeError:
             job.size = None
         if job.size is None:
             raise fail("size", "'WIDTHxHEIGHT' like '512x384'")
     if "background" in f:
         try:
-            job.background = _background(f["background"]) if isinstance(f["background"], str) else None
+            job.background = options.background(f["background"]) if isinstance(f["background"], str) else None
         except argparse.ArgumentTypeError:
             job.background = None
         if job.background is None:
@@ -223,7 +223,7 @@ def _job(f: dict, p: Path, text: str, start: int, n: int) -> Job:
     if job.frames and len(job.frames) > 1 and job.output and "%" not in job.output:
         raise RtError(f"job {n}: output: with several frames the name needs the frame number as %04d, "
                       f"like 'out/spin_%04d.png', got {f['output']!r}", str(p), _key_line(text, start, "output"))
-    flag_types = _flag_types()
+    flag_types = options.render_option_types()
     for key in RENDER_FIELDS:
         if key not in f:
             continue
@@ -243,9 +243,3 @@ def _job(f: dict, p: Path, text: str, start: int, n: int) -> Job:
         job.asset_path = [str(folder / x) for x in ap]
     return job
 
-
-def _flag_types() -> dict:
-    """RENDER_FIELDS -> the function `rt` parses that flag's text with."""
-    from raytracer.cli import parser
-    types = {a.dest: a.type for a in parser()._actions}
-    return {k: types[k] for k in RENDER_FIELDS}

@@ -10,8 +10,10 @@ from pathlib import Path
 from raytracer.batch.manifest import Manifest
 from raytracer.batch.state import BatchState
 from raytracer.batch.units import UnitResult, UnitSpec, render_unit
+from raytracer.distributed import render_units
 from raytracer.driver import RenderSettings
 from raytracer.errors import RtError
+from raytracer.imageio.write import write_image
 
 
 @dataclass
@@ -54,7 +56,6 @@ def expand(manifest: Manifest, threads: int = 0) -> list[UnitSpec]:
 
 
 def _write(result: UnitResult, state: BatchState, summary: BatchSummary, say) -> None:
-    from raytracer.imageio.write import write_image
     outputs = []
     for img in result.images:
         Path(img.name).parent.mkdir(parents=True, exist_ok=True)
@@ -87,7 +88,6 @@ def run_batch(manifest: Manifest, *, force: bool = False, scheduler=None, tiles:
                                                 o["spp"], o.get("reference")))
             say(f"{o['file']}: up to date")
     if pending and scheduler is not None:
-        from raytracer.distributed import render_units
         for result in render_units(pending, scheduler, tiles=tiles):
             _write(result, state, summary, say)
     else:

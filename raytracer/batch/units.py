@@ -6,12 +6,16 @@ from __future__ import annotations
 import dataclasses
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from raytracer import __version__
+from raytracer.animation import frame_output
 from raytracer.batch.hashing import settings_hash
-from raytracer.driver import RenderSettings, tone_for
+from raytracer.driver import RenderSettings, render_job, tone_for
+from raytracer.loading import load, provenance_for
+from raytracer.options import output_names
 
 
 @dataclass(frozen=True)
@@ -63,10 +67,6 @@ class UnitResult:
 
 def names_for(spec: UnitSpec, script_names: list[str], pattern: str | None) -> list[str]:
     """Output (or reference) files of a unit's gr.render calls, as `rt --frames` names them."""
-    from pathlib import Path
-
-    from raytracer.animation import frame_output
-    from raytracer.cli import output_names
     if pattern is None:
         names = [str(Path(spec.base_dir) / n) for n in script_names]
         return [frame_output(n, spec.frame, spec.animated) for n in names]
@@ -78,8 +78,6 @@ def render_unit(spec: UnitSpec, render_image=None) -> UnitResult:
     """Load the frame's scene and render each gr.render call (on any process).
     `render_image(scene, index, settings) -> (RenderResult, tiles)` renders one image;
     the default renders it here, in one piece."""
-    from raytracer.api import load, provenance_for
-
     settings = spec.settings
     if settings.threads == 0 and _on_dask_worker():
         settings = RenderSettings(**{**vars(settings), "threads": 1})   # the worker's threads are the parallelism
@@ -105,13 +103,12 @@ def render_unit(spec: UnitSpec, render_image=None) -> UnitResult:
 
 
 def _render_here(scene, index: int, settings: RenderSettings):
-    from raytracer.driver import render_job
     return render_job(scene[index], settings), 1
 
 
 def _on_dask_worker() -> bool:
     try:
-        from distributed import get_worker
+        from distributed import get_worker  # deferred: Dask is optional, and 0.7 s to import
         get_worker()
         return True
     except (ImportError, ValueError):

@@ -19,7 +19,7 @@ def check_address(address) -> None:
 def connected(scheduler):
     """A distributed.Client for an address ('tcp://host:8786', closed afterwards) or the
     Client given (left open)."""
-    from distributed import Client
+    from distributed import Client  # deferred: Dask is optional, and 0.7 s to import
     if isinstance(scheduler, Client):
         yield scheduler
         return

@@ -5,13 +5,13 @@ from __future__ import annotations
 import uuid
 
 from raytracer.batch.units import UnitSpec, render_unit
+from raytracer.distributed.client import connected
+from raytracer.distributed.tiles import render_tiled
 
 
 def render_units(specs: list[UnitSpec], scheduler, tiles: int | None = None):
     """Yield a UnitResult for each spec as the workers finish them (any order)."""
-    from distributed import as_completed
-
-    from raytracer.distributed.client import connected
+    from distributed import as_completed  # deferred: Dask is optional, and 0.7 s to import
     with connected(scheduler) as client:
         if tiles:
             for spec in specs:
@@ -26,5 +26,4 @@ def render_units(specs: list[UnitSpec], scheduler, tiles: int | None = None):
 
 def _tiled_unit(spec: UnitSpec, client, tiles: int):
     """A unit whose images are each rendered in `tiles` row bands on the workers."""
-    from raytracer.distributed.tiles import render_tiled
     return render_unit(spec, lambda scene, index, settings: render_tiled(scene, index, settings, client, tiles))

@@ -5,14 +5,17 @@ a worker dies, the scheduler runs its tasks again elsewhere, and the client take
 band's result exactly once (checked: every row is covered once)."""
 from __future__ import annotations
 
+import socket
 import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from raytracer.driver import RenderResult, RenderSettings, resolve
+from raytracer.distributed.client import connected, worker_count
+from raytracer.driver import RenderResult, RenderSettings, render_job, resolve
 from raytracer.errors import RtError
+from raytracer.loading import LoadedScene, load
 
 
 @dataclass(frozen=True)
@@ -37,19 +40,17 @@ def split_rows(height: int, tiles: int) -> list[tuple[int, int]]:
 
 
 # Scenes loaded on this worker process, newest last: the tiles of one image share one load.
-_LOADED: dict[tuple, object] = {}
+_LOADED: dict[tuple, LoadedScene] = {}
 _KEEP = 4
 
 
-def _scene_for(spec: TileSpec):
-    from raytracer.api import load
+def _scene_for(spec: TileSpec) -> LoadedScene:
     key = (spec.scene, spec.scene_hash, spec.bounds, spec.asset_path, spec.frame, spec.frames, spec.fps)
     scene = _LOADED.pop(key, None)
     if scene is None:
         scene = load(spec.scene, bounds=spec.bounds, asset_path=list(spec.asset_path), frame=spec.frame,
                      frames=spec.frames, fps=spec.fps)
         if scene.scene_hash != spec.scene_hash:
-            import socket
             raise RtError(f"{spec.scene}: the files this worker ({socket.gethostname()}) reads differ from "
                           f"the client's (scene hash {scene.scene_hash[:12]} != {spec.scene_hash[:12]})")
     _LOADED[key] = scene
@@ -60,7 +61,6 @@ def _scene_for(spec: TileSpec):
 
 def render_tile(spec: TileSpec) -> tuple[tuple[int, int], np.ndarray, dict, float]:
     """On a worker: the band's pixels, ray counts and seconds."""
-    from raytracer.driver import render_job
     settings = spec.settings
     if settings.threads == 0:
         settings = RenderSettings(**{**vars(settings), "threads": 1})   # the worker's threads are the parallelism
@@ -68,12 +68,10 @@ def render_tile(spec: TileSpec) -> tuple[tuple[int, int], np.ndarray, dict, floa
     return spec.rows, result.image, result.rays, result.seconds
 
 
-def render_tiled(scene, index: int, settings: RenderSettings, scheduler, tiles: int | None = None
+def render_tiled(scene: LoadedScene, index: int, settings: RenderSettings, scheduler, tiles: int | None = None
                  ) -> tuple[RenderResult, int]:
     """Render `scene[index]` (a LoadedScene) in row bands on the scheduler's workers."""
-    from distributed import as_completed
-
-    from raytracer.distributed.client import connected, worker_count
+    from distributed import as_completed  # deferred: Dask is optional, and 0.7 s to import
     job = scene[index]
     r = resolve(job, settings)
     width, height, spp = r.width, r.height, r.spp

@@ -50,7 +50,7 @@ def png_info(metadata: dict[str, str] | None):
     """A PngInfo holding the metadata (None when there is none)."""
     if not metadata:
         return None
-    from PIL.PngImagePlugin import PngInfo
+    from PIL.PngImagePlugin import PngInfo  # deferred: 0.04 s, only when an image file is read or written
     info = PngInfo()
     info.add_text("Software", f"rt {__version__}")
     for k, v in metadata.items():
@@ -64,13 +64,13 @@ def read_metadata(path: str | Path) -> dict[str, str]:
     if not p.is_file():
         raise RtError(f"{p}: no such image file")
     if p.suffix.lower() == ".exr":
-        import OpenEXR
+        import OpenEXR  # deferred: only EXR files need it, and it takes 0.2 s to import
         try:
             header = OpenEXR.File(str(p), header_only=True).header()
         except (RuntimeError, OSError) as e:   # OpenEXR's own wording follows
             raise RtError(f"{p}: not a readable EXR file ({e})") from None
         return {k: str(v) for k, v in header.items() if k.startswith(PREFIX)}
-    from PIL import Image, UnidentifiedImageError
+    from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
         with Image.open(p) as im:
             im.load()

@@ -34,7 +34,7 @@ def read_environment(name: str, where=None) -> np.ndarray:
     loc = (getattr(where, "path", None), getattr(where, "line", None))
     try:
         if path.suffix.lower() == ".exr":
-            import OpenEXR
+            import OpenEXR  # deferred: only EXR files need it, and it takes 0.2 s to import
             with OpenEXR.File(str(path)) as f:
                 ch = f.channels()
                 if "RGB" in ch or "RGBA" in ch:
@@ -45,7 +45,7 @@ def read_environment(name: str, where=None) -> np.ndarray:
                     raise SceneError(f"gr.render: background: '{path}' has no R, G, B channels (it has "
                                      f"{', '.join(sorted(ch))})", *loc)
         else:
-            from PIL import Image
+            from PIL import Image  # deferred: 0.04 s, only when an image file is read or written
             with Image.open(path) as im:
                 rgb = srgb_to_linear(np.asarray(im.convert("RGB"), np.float32) / 255.0).astype(np.float32)
     except SceneError:

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from raytracer.errors import RtError
+from raytracer.imageio.metadata import png_info
 
 TONEMAPS = ("clamp", "srgb", "filmic")
 
@@ -58,9 +59,7 @@ def check_writable(path: str | Path) -> None:
 
 def _write_png(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float,
                metadata: dict[str, str] | None) -> None:
-    from PIL import Image
-
-    from raytracer.imageio.metadata import png_info
+    from PIL import Image  # deferred: 0.04 s, only when an image file is read or written
     if tonemap == "clamp" and exposure == 0:
         pixels = to_8bit(rgb)   # bit for bit the classic curve
     else:
@@ -70,7 +69,7 @@ def _write_png(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure:
 
 def _write_exr(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float,
                metadata: dict[str, str] | None) -> None:
-    import OpenEXR
+    import OpenEXR  # deferred: only EXR files need it, and it takes 0.2 s to import
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     header.update(metadata or {})  # string attributes in the EXR header
     channels = {"RGB": np.ascontiguousarray(rgb, dtype=np.float32)}

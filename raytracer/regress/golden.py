@@ -21,6 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from raytracer.errors import RtError
+from raytracer.imageio.write import write_image
+from raytracer.regress.metrics import compare
 
 # Set by the pytest plugin's --update-refs (or RT_UPDATE_REFS=1).
 UPDATE_REFS = False
@@ -39,7 +41,6 @@ def _write_reference(img, ref: Path) -> None:
     if isinstance(img, (str, Path)):
         shutil.copyfile(img, ref)
     else:
-        from raytracer.imageio.write import write_image
         write_image(ref, np.asarray(img, dtype=np.float32))
 
 
@@ -47,8 +48,6 @@ def assert_image_matches(img, ref: str | Path, flip: float = 0.02, *, heatmap_di
     """Fail unless `img` (a path, or an (H, W, 3) linear image as render() returns) has a
     mean FLIP error of at most `flip` against the reference file `ref`. Returns the
     ImageDiff (None when the reference was just written)."""
-    from raytracer.regress.metrics import compare
-
     ref = Path(ref)
     if not ref.is_file():
         if updating():

@@ -15,9 +15,11 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import flip_evaluator as flip
 import numpy as np
 
 from raytracer.errors import RtError
+from raytracer.imageio.write import to_8bit
 
 
 @dataclass
@@ -44,7 +46,7 @@ class ImageDiff:
 
 
 def _read_exr(path: Path) -> np.ndarray:
-    import OpenEXR
+    import OpenEXR  # deferred: only EXR files need it, and it takes 0.2 s to import
     try:
         channels = OpenEXR.File(str(path)).channels()
     except (RuntimeError, OSError) as e:
@@ -65,7 +67,7 @@ def load_image(path: str | Path) -> tuple[np.ndarray, str]:
         raise RtError(f"{p}: no such image file")
     if p.suffix.lower() == ".exr":
         return _read_exr(p), "HDR"
-    from PIL import Image, UnidentifiedImageError
+    from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
         with Image.open(p) as im:
             return np.asarray(im.convert("RGB"), dtype=np.float32) / 255.0, "LDR"
@@ -83,14 +85,12 @@ def _as_image(img, hdr: bool) -> tuple[np.ndarray, str, str]:
         raise RtError(f"an (H, W, 3) image expected, got an array of shape {a.shape}")
     if hdr:
         return a, "HDR", "the image"
-    from raytracer.imageio.write import to_8bit
     return to_8bit(a).astype(np.float32) / 255.0, "LDR", "the image"
 
 
 def compare(reference, image, *, heatmap: str | Path | None = None) -> ImageDiff:
     """Compare `image` with `reference` (paths, or (H, W, 3) arrays for `image`); write
     the FLIP error map as a magma heat map PNG to `heatmap` when given."""
-    import flip_evaluator as flip
 
     hdr = any(isinstance(x, (str, Path)) and str(x).lower().endswith(".exr") for x in (reference, image))
     ref, ref_mode, ref_label = _as_image(reference, hdr)
@@ -119,8 +119,7 @@ def compare(reference, image, *, heatmap: str | Path | None = None) -> ImageDiff
 
 def write_heatmap(path: str | Path, ref: np.ndarray, out: np.ndarray, mode: str) -> None:
     """FLIP's error map through the magma colour map (black: no error, yellow: most)."""
-    import flip_evaluator as flip
-    from PIL import Image
+    from PIL import Image  # deferred: 0.04 s, only when an image file is read or written
 
     coloured, _, _ = flip.evaluate(ref, out, mode, applyMagma=True, computeMeanError=False)
     rgb8 = (np.clip(coloured, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)

@@ -10,5 +10,7 @@ def pytest_addoption(parser):
 
 
 def pytest_configure(config):
+    # deferred: pytest loads this plugin in every run in the environment; rt's modules only
+    # when the run is configured
     from raytracer.regress import golden
     golden.UPDATE_REFS = bool(config.getoption("--update-refs"))

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from raytracer.errors import RtError
 from raytracer.imageio.write import write_atomically
+from raytracer.regress.metrics import compare, load_image
 
 THUMB = 240
 FLIP_PASS = 0.02   # the threshold of rt diff and the project's reference tests
@@ -38,9 +39,7 @@ img { display: block; image-rendering: pixelated; background: #000; }
 
 
 def _thumb_uri(path: str | Path) -> str:
-    from PIL import Image
-
-    from raytracer.regress.metrics import load_image
+    from PIL import Image  # deferred: 0.04 s, only when an image file is read or written
     pixels, mode = load_image(path)
     if mode == "HDR":   # the PNG look: clamp, no gamma
         pixels = pixels.clip(0, 1)
@@ -57,7 +56,6 @@ def _figure(uri: str, caption: str) -> str:
 
 
 def _card(rec, base: Path) -> str:
-    from raytracer.regress.metrics import compare
     e = html.escape
     rel = os.path.relpath(rec.file, base)
     figures = [_figure(_thumb_uri(rec.file), "image")]

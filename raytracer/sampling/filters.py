@@ -11,6 +11,7 @@ The 2-D weight is f(dx) f(dy), each profile scaled to integrate to 1.
 """
 from __future__ import annotations
 
+import difflib
 import re
 from dataclasses import dataclass
 
@@ -42,7 +43,6 @@ def parse_filter(text: str) -> FilterSpec:
         raise ValueError(f"a filter NAME or NAME:RADIUS expected ({names}), got '{text}'")
     name = m.group(1).lower()
     if name not in FILTERS:
-        import difflib
         close = difflib.get_close_matches(name, FILTERS, n=1)
         hint = f" (did you mean '{close[0]}'?)" if close else ""
         raise ValueError(f"a filter name ({names}) expected, got '{m.group(1)}'{hint}")

@@ -1,0 +1,78 @@
+"""Loading a scene script: `load()` runs it with the animation globals and returns a
+`LoadedScene`, its gr.render calls plus what the image's provenance and `rt batch` need (the
+files it read and their hashes); `provenance_for` makes that metadata for one image.
+
+Everything that renders a loaded scene builds on this module: the API (api.py re-exports it),
+`rt` (cli.py), the batch units (batch/units.py) and the Dask workers (distributed/), so it
+imports none of them."""
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+from raytracer.animation import frame_globals
+from raytracer.batch.hashing import RecordingAssetCache, file_sha256, files_hash
+from raytracer.driver import RenderResult, RenderSettings, resolve
+from raytracer.imageio.metadata import provenance
+from raytracer.lua.runtime import ScriptRun
+from raytracer.scene.assets import AssetCache, asset_search_path
+from raytracer.scene.job import RenderJob
+
+
+class LoadedScene(list):
+    """What a scene script made: a list of its gr.render calls (RenderJob, in order), plus
+    `path`, `globals` (the frame, time and frames the script saw), `fps`, `bounds`,
+    `asset_path`, `files` (every file it read: the script, Lua modules, meshes), `digests`
+    (their sha256) and `scene_hash`."""
+
+    def __init__(self, jobs: list[RenderJob], path: Path, globals: dict, files: list[Path], *, bounds: bool,
+                 fps: float, asset_path: tuple[str, ...]):
+        super().__init__(jobs)
+        self.path = path
+        self.globals = globals
+        self.files = files
+        self.bounds = bounds
+        self.fps = fps                    # with bounds and asset_path: enough to load it again elsewhere
+        self.asset_path = asset_path
+        self.digests = [file_sha256(f) for f in files]
+        self.scene_hash = files_hash(self.digests)
+
+
+def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | None = None,
+         assets: AssetCache | None = None, frame: int = 1, frames: int = 1,
+         fps: float = 24.0) -> LoadedScene:
+    """Run a scene script and return its gr.render calls (a LoadedScene, a list of RenderJob).
+
+    frame, frames, fps: the animation globals the script sees (`frame`, `frames`, and
+    `time` = (frame - 1) / fps seconds); see docs/animation.md. Meshes are parsed once per
+    process however many times a scene is loaded."""
+    cache = assets if assets is not None else RecordingAssetCache(asset_search_path(asset_path))
+    if isinstance(cache, RecordingAssetCache):
+        cache.found = []   # a cache shared by the frames of an animation: this run's files only
+    g = frame_globals(frame, frames, fps)
+    run = ScriptRun(scene, bounds=bounds, assets=cache, globals=g)
+    jobs = run.run()
+    files = [f for _, f in run.chunks.values() if f is not None]
+    # Every asset lookup goes through find(), also for meshes parsed on an earlier frame.
+    files += [f for f in getattr(cache, "found", []) if f not in files]
+    folders = tuple(asset_path) if asset_path else tuple(str(d) for d in cache.search_path)
+    return LoadedScene(jobs, Path(scene), g, files, bounds=bounds, fps=float(fps), asset_path=folders)
+
+
+def pixel_settings(scene: LoadedScene, index: int, settings: RenderSettings) -> dict:
+    """The settings that decide an image's pixels (not threads, not where it is written):
+    recorded in the file's provenance and hashed by `rt batch`."""
+    job = scene[index]
+    overrides = {k: v for k, v in dataclasses.asdict(settings).items() if v is not None and k != "threads"}
+    return {"index": index, "bounds": scene.bounds, "overrides": overrides, "options": job.options,
+            "globals": scene.globals}
+
+
+def provenance_for(scene: LoadedScene, index: int, settings: RenderSettings, result: RenderResult,
+                   seconds: float, tiles: int = 1) -> dict[str, str]:
+    """The provenance metadata of the `index`-th image of `scene` (imageio/metadata.py)."""
+    seed = resolve(scene[index], settings).seed
+    extra = {"tiles": tiles} if tiles > 1 else {}
+    return provenance(scene=str(scene.path), scene_hash=scene.scene_hash, width=result.width,
+                      height=result.image.shape[0], spp=result.spp, seed=seed, seconds=seconds,
+                      settings=pixel_settings(scene, index, settings), animation=scene.globals, **extra)

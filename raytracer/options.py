@@ -1,0 +1,136 @@
+"""The text forms of render settings, parsed and checked once for every place that reads
+them: the `rt` flags (cli.py), `raytracer.render(size='WxH')` (api.py) and the fields of an
+`rt batch` manifest (batch/manifest.py, batch/command.py). Each parser takes the text and
+returns the value, or raises argparse.ArgumentTypeError with a one-line reason (argparse
+prints it after the flag's name; the others put it after a file name and line).
+
+This module is imported by `rt` before it knows what to do, so it loads nothing heavy:
+`rt info` and `rt diff` do not need the Lua runtime or the render stack."""
+from __future__ import annotations
+
+import argparse
+import re
+from pathlib import Path
+
+from raytracer.sampling.filters import parse_filter
+
+
+def size(text: str) -> tuple[int, int]:
+    """'WxH' -> (width, height), both at least 1."""
+    m = re.fullmatch(r"\s*(\d+)\s*[xX]\s*(\d+)\s*", text)
+    if not m or int(m.group(1)) < 1 or int(m.group(2)) < 1:
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT with both at least 1, like 512x384, got '{text}'")
+    return int(m.group(1)), int(m.group(2))
+
+
+def positive(text: str) -> int:
+    if not re.fullmatch(r"\d+", text.strip()) or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got '{text}'")
+    return int(text)
+
+
+def natural(text: str) -> int:
+    if not re.fullmatch(r"\d+", text.strip()):
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got '{text}'")
+    return int(text)
+
+
+def background(text: str):
+    """'R,G,B', 'R,G,B:R,G,B' (top:bottom) -> (top, bottom); an image path stays a path."""
+    if text.lower().endswith((".exr", ".png", ".jpg", ".jpeg")):
+        return text   # an environment image
+    parts = text.split(":")
+    try:
+        colours = [tuple(float(x) for x in part.split(",")) for part in parts]
+    except ValueError:
+        colours = []
+    if len(colours) not in (1, 2) or any(len(c) != 3 for c in colours):
+        raise argparse.ArgumentTypeError(f"expected R,G,B, R,G,B:R,G,B (top:bottom) or an image path "
+                                         f"(.exr, .png, .jpg), got '{text}'")
+    return (colours[0], colours[-1])
+
+
+def number(text: str) -> float:
+    """A finite number."""
+    try:
+        x = float(text)
+    except ValueError:
+        x = float("nan")
+    if x != x or x in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"expected a number, got '{text}'")
+    return x
+
+
+def at_least(low: float, strict: bool):
+    """A parser of numbers >= low (> low when strict)."""
+    def check(text: str) -> float:
+        x = number(text)
+        if x < low or (strict and x == low):
+            raise argparse.ArgumentTypeError(f"expected a number {'>' if strict else '>='} {low:g}, got '{text}'")
+        return x
+    return check
+
+
+def fov(text: str) -> float:
+    x = number(text)
+    if not 0 < x <= 360:
+        raise argparse.ArgumentTypeError(f"expected degrees above 0 and at most 360, got '{text}'")
+    return x
+
+
+def filter_spec(text: str):
+    """'NAME[:RADIUS]' -> sampling.filters.FilterSpec."""
+    try:
+        return parse_filter(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def choice(choices):
+    """A parser that accepts one of `choices`."""
+    def check(text: str) -> str:
+        if text not in choices:
+            # Deferred: lua.values loads the Lua package (lupa, numpy); only a wrong name needs it.
+            from raytracer.lua.values import did_you_mean
+            raise argparse.ArgumentTypeError(f"expected one of {', '.join(choices)}, got '{text}'"
+                                             f"{did_you_mean(text, choices)}")
+        return text
+    return check
+
+
+def shutter(text: str) -> tuple[float, float]:
+    parts = text.split(",")
+    try:
+        t = tuple(float(x) for x in parts)
+    except ValueError:
+        t = ()
+    if len(t) != 2 or t[1] < t[0]:
+        raise argparse.ArgumentTypeError(f"expected OPEN,CLOSE with CLOSE >= OPEN, like 0,1, got '{text}'")
+    return t
+
+
+def render_option_types() -> dict:
+    """The fields of gr.render's options table that a flag (`--sampler`) or a manifest field
+    (`sampler = ...`) overrides -> the parser of its text, in the order `rt --help` lists them."""
+    # Deferred: the lists of names live beside what they name (the Lua layer, the samplers,
+    # the cameras), which load lupa, numpy and the core; `rt info` and `rt diff` import this
+    # module without them.
+    from raytracer.lua.render_options import INTEGRATORS, TONEMAPS
+    from raytracer.sampling.samplers import SAMPLERS
+    from raytracer.scene.job import LENS_TYPES
+    return {"sampler": choice(tuple(SAMPLERS)), "filter": filter_spec, "tonemap": choice(TONEMAPS),
+            "exposure": number, "lens": choice(tuple(LENS_TYPES)), "aperture": at_least(0, False),
+            "focal_distance": at_least(0, True), "fov": fov, "shutter": shutter, "integrator": choice(INTEGRATORS),
+            "photons": positive, "photon_k": positive, "min_spp": positive, "noise_threshold": at_least(0, False)}
+
+
+def output_names(override: str | None, script_names: list[str]) -> list[str]:
+    """The file each gr.render call writes, given -o (or a manifest's output)."""
+    if override is None:
+        return script_names
+    if len(script_names) == 1:
+        return [override.replace("%d", "1") if "%d" in override else override]
+    if "%d" in override:
+        return [override.replace("%d", str(i)) for i in range(1, len(script_names) + 1)]
+    p = Path(override)
+    return [str(p.with_name(f"{p.stem}-{i}{p.suffix}")) for i in range(1, len(script_names) + 1)]
