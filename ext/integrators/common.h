@@ -1,6 +1,7 @@
-// What both integrators need at a surface: the media a ray is inside, the offset that
-// starts a ray off a surface, the texture footprint of a ray cone, the textured diffuse
-// colour and bumped normal, AOV records, and a reusable array for the ray streams.
+// What the integrators and their driver (integrators/driver.h) share: the samples a batch
+// is given, the media a ray is inside, the offset that starts a ray off a surface, the
+// texture footprint of a ray cone, the textured diffuse colour and bumped normal, AOV
+// records, and a reusable array for the ray streams.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -28,23 +29,6 @@ struct SampleBatch {
     const uint32_t* ids = nullptr;
     size_t count = 0;
 };
-
-// The camera ray of sample g: its film position, and its lens position and time when the
-// batch carries them (the lens centre and time 0 otherwise). False outside a fisheye's circle.
-inline bool camera_ray(const Camera& camera, const SampleBatch& b, size_t g, Ray& r) {
-    const float* f = b.film + (size_t)b.stride * g;
-    double lu = b.stride >= 4 ? f[2] : 0.5, lv = b.stride >= 4 ? f[3] : 0.5;
-    if (!camera.generate(f[0], f[1], lu, lv, r)) return false;
-    r.time = b.stride >= 5 ? f[4] : 0.0f;
-    return true;
-}
-
-// Sample g's (pixel, sample index), which with the seed name its values for the sampler's
-// further dimensions (sampling/sampler.h).
-inline void sample_id(const SampleBatch& b, size_t g, uint32_t& pixel, uint32_t& index) {
-    pixel = b.ids ? b.ids[2 * g] : (uint32_t)g;
-    index = b.ids ? b.ids[2 * g + 1] : 0;
-}
 
 struct RayCounts {
     uint64_t primary = 0, shadow = 0, secondary = 0;

@@ -40,18 +40,20 @@ struct PathSettings {
     int photon_k = 50;
 };
 
-// Sampler dimensions of path vertex k (0: the camera ray's hit) start at
-// kPathDimBase + kPathDimsPerVertex * k: light u1, u2, light pick, roulette, then BSDF
-// u1, u2, lobe pick (two groups of four: the Sobol sampler stratifies each jointly).
+// Sampler dimensions (sampling/dimensions.h): each path vertex takes the next eight from
+// its sample's cursor, in this order: light u1, u2, light pick, roulette, then BSDF u1,
+// u2, lobe pick and one spare (two groups of four: the Sobol sampler stratifies each
+// jointly), so vertex k (0: the camera ray's hit) reads kCameraDims + 8 k onwards.
 // With the Sobol sampler only the first vertex draws Sobol values (a chunk's at once,
 // sobol_group_block); the later ones draw independent hashed values of the same
 // (seed, pixel, sample, dimension): by then a path's contribution is small and spread
 // over many directions, stratifying it gains little (the Cornell box's RMSE at 16 spp was
 // the same), and a scrambled Sobol value costs several times a hash. At the first
 // vertex it pays: without it the Cornell box's RMSE at 16 spp is 8% higher.
-constexpr uint32_t kPathDimBase = 8, kPathDimsPerVertex = 8;
+constexpr uint32_t kPathDimsPerVertex = 8;
 
-// One sample per film position, as render_whitted (integrators/whitted.h).
+// One sample per film position, as render_whitted (integrators/whitted.h); the loop is the
+// driver's (integrators/driver.h), path.cpp the kernel it calls at each hit.
 RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatch& samples,
                       const PathSettings& settings, float* radiance_out, float* aov_out = nullptr);
 

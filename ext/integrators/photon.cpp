@@ -2,17 +2,16 @@
 
 #include <algorithm>
 
-#include "integrators/common.h"
+#include "integrators/driver.h"
 #include "lights/light_sampler.h"
 #include "parallel.h"
+#include "sampling/dimensions.h"
 #include "sampling/sampler.h"
 #include "shading/bsdf.h"
 
 namespace rt {
 
 namespace {
-
-constexpr size_t kPhotonChunk = 1024;
 
 // What one light sends: its flux (RGB) and how it emits.
 struct Emitter {
@@ -21,10 +20,112 @@ struct Emitter {
     Vec3 flux;
 };
 
-struct Flight {
-    Vec3 power;
-    MediumStack media;
-    bool specular = false;  // has bounced off a mirror or through glass since the light
+// A photon's dimensions as it leaves its light; each bounce then takes a lobe pick and a pair.
+struct EmissionDims {
+    uint32_t pick, point, direction, count;
+};
+constexpr EmissionDims emission_layout() {
+    Dims d(0);
+    EmissionDims e{};
+    e.pick = d.next_1d();
+    e.point = d.next_2d();  // on an area light
+    e.direction = d.next_2d();
+    e.count = d.first();
+    return e;
+}
+constexpr EmissionDims kEmission = emission_layout();
+
+// The photon pass as a kernel of the wavefront driver (integrators/driver.h): chunks of
+// photons leave the lights; at a hit a photon is stored if it has come through a mirror or
+// glass, and continues only through them.
+struct Photons {
+    static constexpr size_t kChunk = 1024;
+    static constexpr bool kCamera = false, kCoherentPrimary = false;
+    struct State {
+        Vec3 throughput;  // the photon's power
+        MediumStack media;
+        double cone_width = 0;  // (no ray cones: photons filter nothing)
+        uint64_t id;
+        Dims dims{0};           // its next sampler dimension
+        bool specular = false;  // has bounced off a mirror or through glass since the light
+    };
+    struct Shadow {};
+    struct Scratch {};
+
+    const Scene& scene;
+    const std::vector<AreaLight>& area;
+    const PhotonSettings& settings;
+    const std::vector<Emitter>& emitters;
+    const std::vector<double>& cdf;
+    std::vector<std::vector<Photon>>& stored;  // a chunk's photons, chunks in order
+    uint32_t seed;
+    double spread = 0;
+    bool transparent_shadows = false;
+
+    double u(uint64_t photon, uint32_t dim) const {
+        return (double)random_value(seed, (uint32_t)photon, (uint32_t)(photon >> 32), dim);
+    }
+    size_t next_capacity(size_t m, int) const { return m; }
+    size_t shadow_capacity(size_t) const { return 0; }
+    void bounce(Lane<Photons>&, size_t, int) {}
+    void miss(Lane<Photons>&, const Ray&, const State&, const Vec3&, int) {}
+    void unblocked(Lane<Photons>&, size_t, const Vec3*) {}
+    void finish(Lane<Photons>&) {}
+
+    void start(Lane<Photons>& ln) {
+        const uint64_t count = settings.photons;
+        const uint64_t begin = (uint64_t)ln.chunk * kChunk, n = std::min<uint64_t>(kChunk, count - begin);
+        // Segment s of a photon path (1 from the light) makes camera paths of s + 1.
+        if (settings.max_depth < 2) return;
+        for (uint64_t k = 0; k < n; ++k) {
+            uint64_t id = begin + k;
+            size_t e = (size_t)(std::upper_bound(cdf.begin(), cdf.end(), u(id, kEmission.pick)) - cdf.begin());
+            e = std::min(e, emitters.size() - 1);
+            double pick = cdf[e] - (e ? cdf[e - 1] : 0.0);
+            if (!(pick > 0)) continue;
+            const Emitter& em = emitters[e];
+            const uint32_t d = kEmission.direction;
+            Ray r;
+            if (em.point) {
+                r.o = scene.lights[em.index].position;
+                double z = 1.0 - 2.0 * u(id, d), s = std::sqrt(std::max(0.0, 1.0 - z * z)),
+                       phi = 2.0 * M_PI * u(id, d + 1);
+                r.d = {s * std::cos(phi), s * std::sin(phi), z};
+            } else {
+                Vec3 y, nrm;
+                double a;
+                if (!sample_area_point(area[em.index], u(id, kEmission.point), u(id, kEmission.point + 1), y, nrm, a))
+                    continue;
+                r.d = cosine_direction(nrm, u(id, d), u(id, d + 1));
+                r.o = y + nrm * surface_epsilon(y, 0.0);
+            }
+            r.tmax = INFINITY;
+            ln.rays.push() = r;
+            State& st = ln.state.push();
+            st = {em.flux / (pick * (double)count), {}, 0.0, id, Dims(kEmission.count), false};
+        }
+    }
+
+    void hit(Lane<Photons>& ln, const Vertex<State>& v) {
+        const SurfaceHit& sh = v.s;
+        const Material& mat = v.mat;
+        const State& f = v.st;
+        double eta_i = 1.0, eta_t = 1.0;
+        MediumStack after = mat.transparent() ? cross_interface(scene, f.media, sh, mat, eta_i, eta_t) : f.media;
+        Bsdf bsdf(mat, v.kd, v.ns, sh.ng, -v.ray.d, eta_i, eta_t, false);
+        if (f.specular && bsdf.continuous()) stored[ln.chunk].push_back({sh.p, v.tp, -v.ray.d});
+        const int s = v.depth + 1;               // the segment just travelled
+        if (s + 2 > settings.max_depth) return;  // a further bounce makes paths too long
+        Dims dims = f.dims;
+        const uint32_t lobe = dims.next_1d(), dir = dims.next_2d();
+        BsdfSample bs;
+        if (!bsdf.sample(u(f.id, lobe), u(f.id, dir), u(f.id, dir + 1), bs) || !bs.delta) return;
+        Vec3 power = v.tp * bs.weight;
+        if (!(max_component(power) > 0)) return;
+        double eps = surface_epsilon(sh.p, v.hit.t);
+        ln.next_rays.push() = {sh.p + sh.ng * (bs.transmitted ? -eps : eps), bs.wi, INFINITY, v.ray.time};
+        ln.next_state.push() = {power, bs.transmitted ? after : f.media, 0.0, f.id, dims, true};
+    }
 };
 
 }  // namespace
@@ -46,84 +147,11 @@ std::shared_ptr<CausticMap> trace_caustic_photons(const Scene& scene, const std:
 
     const uint64_t count = settings.photons;
     out->emitted = count;
-    const size_t chunks = (size_t)((count + kPhotonChunk - 1) / kPhotonChunk);
+    const size_t chunks = (size_t)((count + Photons::kChunk - 1) / Photons::kChunk);
     std::vector<std::vector<Photon>> stored(chunks);
-    RTCScene rtc = scene.handle();
     const uint32_t seed = mix32(settings.seed ^ 0x70686f74u);  // photons' own stream ("phot")
-    parallel_for(chunks, settings.threads, [&](size_t chunk, int) {
-        uint64_t begin = (uint64_t)chunk * kPhotonChunk, n = std::min<uint64_t>(kPhotonChunk, count - begin);
-        auto u = [&](uint64_t photon, uint32_t dim) {
-            return (double)random_value(seed, (uint32_t)photon, (uint32_t)(photon >> 32), dim);
-        };
-        std::vector<Ray> rays, next_rays;
-        std::vector<Flight> flights, next_flights;
-        std::vector<uint64_t> ids, next_ids;
-        std::vector<Hit> hits;
-        for (uint64_t k = 0; k < n; ++k) {
-            uint64_t id = begin + k;
-            size_t e = (size_t)(std::upper_bound(cdf.begin(), cdf.end(), u(id, 0)) - cdf.begin());
-            e = std::min(e, emitters.size() - 1);
-            double pick = cdf[e] - (e ? cdf[e - 1] : 0.0);
-            if (!(pick > 0)) continue;
-            const Emitter& em = emitters[e];
-            Ray r;
-            if (em.point) {
-                r.o = scene.lights[em.index].position;
-                double z = 1.0 - 2.0 * u(id, 3), s = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * M_PI * u(id, 4);
-                r.d = {s * std::cos(phi), s * std::sin(phi), z};
-            } else {
-                Vec3 y, nrm;
-                double a;
-                if (!sample_area_point(area[em.index], u(id, 1), u(id, 2), y, nrm, a)) continue;
-                r.d = cosine_direction(nrm, u(id, 3), u(id, 4));
-                r.o = y + nrm * surface_epsilon(y, 0.0);
-            }
-            r.tmax = INFINITY;
-            rays.push_back(r);
-            flights.push_back({em.flux / (pick * (double)count), {}, false});
-            ids.push_back(id);
-        }
-        std::vector<Photon>& keep = stored[chunk];
-        // Segment s of a photon path (1 from the light); a photon stored after s segments
-        // makes camera paths of s + 1.
-        for (int s = 1; !rays.empty() && s + 1 <= settings.max_depth; ++s) {
-            hits.resize(rays.size());
-            intersect_stream(rtc, rays.data(), rays.size(), hits.data(), false);
-            next_rays.clear(), next_flights.clear(), next_ids.clear();
-            for (size_t i = 0; i < rays.size(); ++i) {
-                const Hit& h = hits[i];
-                if (!h.hit()) continue;
-                const Ray& ray = rays[i];
-                Flight f = flights[i];
-                int32_t inside = f.media.top();
-                if (inside >= 0) f.power *= beer_lambert(scene.materials[inside].absorption, h.t);
-                SurfaceHit sh = scene.surface(ray, h, false);
-                const Material& mat = scene.materials[sh.material];
-                Vec3 kd, ns;
-                textured_surface(scene, mat, sh, ray.d, 0.0, kd, ns);
-                double eta_i = 1.0, eta_t = 1.0;
-                MediumStack after =
-                    mat.transparent() ? cross_interface(scene, f.media, sh, mat, eta_i, eta_t) : f.media;
-                Bsdf bsdf(mat, kd, ns, sh.ng, -ray.d, eta_i, eta_t, false);
-                if (f.specular && bsdf.continuous()) keep.push_back({sh.p, f.power, -ray.d});
-                if (s + 2 > settings.max_depth) continue;  // a further bounce makes paths too long
-                const uint32_t dim = 5 + 3 * (uint32_t)(s - 1);
-                BsdfSample bs;
-                if (!bsdf.sample(u(ids[i], dim), u(ids[i], dim + 1), u(ids[i], dim + 2), bs) || !bs.delta) continue;
-                f.power *= bs.weight;
-                if (!(max_component(f.power) > 0)) continue;
-                f.specular = true;
-                if (bs.transmitted) f.media = after;
-                double eps = surface_epsilon(sh.p, h.t);
-                next_rays.push_back({sh.p + sh.ng * (bs.transmitted ? -eps : eps), bs.wi, INFINITY, ray.time});
-                next_flights.push_back(f);
-                next_ids.push_back(ids[i]);
-            }
-            std::swap(rays, next_rays);
-            std::swap(flights, next_flights);
-            std::swap(ids, next_ids);
-        }
-    });
+    Photons kernel{scene, area, settings, emitters, cdf, stored, seed};
+    run_wavefront(scene, kernel, chunks, settings.threads);
     std::vector<Photon> all;
     size_t total_stored = 0;
     for (const auto& v : stored) total_stored += v.size();

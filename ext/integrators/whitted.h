@@ -24,7 +24,7 @@ struct WhittedSettings {
     int threads = 0;                           // 0: every core
     bool texture_filtering = true;             // false: textures point-sampled (tests' and benchmarks' baseline)
     Environment environment;                   // replaces the gradient when present
-    SamplerKind sampler = SamplerKind::Sobol;  // dimensions past the camera's: sample_value(...)
+    SamplerKind sampler = SamplerKind::Sobol;  // dimensions past the camera's: sampling/dimensions.h
     uint32_t seed = 0;
     // Emissive primitives sampled for direct light (lights/area_light.h); built once a
     // render and shared by its batches, or null for none.
@@ -32,7 +32,8 @@ struct WhittedSettings {
 };
 
 // Traces one sample per film position (x, y pairs, pixels) and writes linear RGB radiance,
-// 3 floats a sample. Samples are independent, so the result is the same at any thread count.
+// 3 floats a sample, through the wavefront driver (integrators/driver.h; whitted.cpp is
+// the kernel it calls at each hit). Samples are independent, so the result is the same at any thread count.
 // aov_out, when not null, receives kAovFloats a sample (integrators/common.h); null costs nothing.
 RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleBatch& samples,
                          const WhittedSettings& settings, float* radiance_out, float* aov_out = nullptr);

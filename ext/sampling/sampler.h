@@ -4,8 +4,8 @@
 // the camera dimensions); tests/test_sampling.py checks the two agree bit for bit.
 //
 // Dimensions: 0,1 film x,y; 2,3 lens u,v; 4 time; 5-7 reserved; 8 and up belong to the
-// integrators (spherical lights' shadow rays, later glossy lobes), which call sample_value
-// or sample_pair with their own dimension numbers.
+// integrators, which get their numbers from a cursor (sampling/dimensions.h) and call
+// sample_value or sample_pair with them.
 #pragma once
 #include <cstddef>
 #include <cstdint>

@@ -1,0 +1,75 @@
+#include "integrators/driver.h"
+
+namespace rt {
+
+void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* film, uint32_t* pixel, uint32_t* index) {
+    for (size_t i = 0; i < n; ++i) {
+        const size_t g = begin + i;
+        const float* f = b.film + (size_t)b.stride * g;
+        float* o = film + 5 * i;
+        o[0] = f[0], o[1] = f[1];
+        o[2] = b.stride >= 4 ? f[2] : 0.5f;
+        o[3] = b.stride >= 4 ? f[3] : 0.5f;
+        o[4] = b.stride >= 5 ? f[4] : 0.0f;
+        pixel[i] = b.ids ? b.ids[2 * g] : (uint32_t)g;
+        index[i] = b.ids ? b.ids[2 * g + 1] : 0;
+    }
+}
+
+// Shadow rays where the scene has transparent solids: each is traced surface by surface.
+// A transparent surface lets the light through, tinted by its transmit colour (and, on
+// leaving a solid, by its absorption along the stretch inside); an opaque one blocks it.
+// Light is not bent on the way (no caustics) and Fresnel loss is not counted.
+constexpr int kMaxShadowCrossings = 8;
+
+void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_t ns, char* blocked, ShadowCrossings& x,
+                               RayCounts& counts) {
+    RTCScene rtc = scene.handle();
+    x.rays.reset(ns);
+    x.index.reset(ns);
+    if (x.transmittance.size() < ns) x.transmittance.resize(ns);
+    for (size_t k = 0; k < ns; ++k) {
+        blocked[k] = 0;
+        x.transmittance[k] = {1, 1, 1};
+        x.rays.push() = shadow_rays[k];
+        x.index.push() = (uint32_t)k;
+    }
+    for (int round = 0; round < kMaxShadowCrossings && x.rays.size; ++round) {
+        size_t m = x.rays.size;
+        if (x.hits.size() < m) x.hits.resize(m);
+        intersect_stream(rtc, x.rays.data(), m, x.hits.data(), false);
+        if (round > 0) counts.shadow += m;
+        size_t kept = 0;
+        for (size_t i = 0; i < m; ++i) {
+            const Ray& r = x.rays[i];
+            const Hit& h = x.hits[i];
+            uint32_t k = x.index[i];
+            if (!h.hit()) continue;  // reached the light
+            SurfaceHit s = scene.surface(r, h);
+            const Material& mat = scene.materials[s.material];
+            Vec3& t = x.transmittance[k];
+            if (!mat.transparent()) {
+                blocked[k] = 1;
+                continue;
+            }
+            t *= mat.transmit;
+            if (!s.front) t *= beer_lambert(mat.absorption, h.t);
+            if (max_component(t) <= 0) {
+                blocked[k] = 1;
+                continue;
+            }
+            double eps = surface_epsilon(s.p, h.t);
+            Vec3 o = s.p + r.d * eps;
+            double left = r.tmax - h.t - eps;
+            if (!(left > 0)) continue;
+            x.rays[kept] = {o, r.d, left, r.time};
+            x.index[kept] = k;
+            ++kept;
+        }
+        x.rays.size = kept;
+        x.index.size = kept;
+    }
+    for (size_t i = 0; i < x.rays.size; ++i) blocked[x.index[i]] = 1;  // too many crossings
+}
+
+}  // namespace rt

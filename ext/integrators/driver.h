@@ -1,0 +1,214 @@
+// The one wavefront loop every integrator runs (pbrt-v4's RayIntegrator idea, in streams):
+// work is cut into chunks, dealt to worker threads (parallel.h); a chunk's rays go to
+// Embree as one stream a bounce (packets of 16, tracing.h), and the shadow rays its hits
+// ask for as a second stream, through rtcOccluded16 or surface by surface past
+// transparent solids. The driver owns the chunks, workers, streams, shadow passes, the
+// absorption along each ray, the surface record with its texture and bump, the camera's
+// samples and rays, the primary-hit AOVs and the ray counts. An integrator (a kernel)
+// supplies only what happens where a ray ends: at a hit and at a miss, and what an
+// unblocked shadow ray adds.
+//
+// Each ray carries its throughput, so what a path finds is added straight into its
+// sample: "colour = local + throughput * colour(next ray)" is linear. A chunk's result
+// depends only on its own samples, so the image is the same at any thread count.
+//
+// A kernel K is a struct the driver calls through templates (every call inlines; the hot
+// loop is as fast as when each integrator wrote it out):
+//   static constexpr size_t kChunk;        work items of kChunk samples (or photons)
+//   static constexpr bool kCamera;         true: the driver makes camera rays and radiance
+//   static constexpr bool kCoherentPrimary the first bounce's rays start together
+//   State, Shadow, Scratch                 a ray's state (fields throughput, media,
+//                                          cone_width, sample), a shadow ray's payload,
+//                                          a worker's own storage
+//   double spread; bool transparent_shadows;
+//   size_t next_capacity(m, depth), shadow_capacity(m)   rays a bounce of m may queue
+//   kCamera: void primary(Lane&, State&, const Ray&, uint32_t sample)  a camera ray's state
+//   otherwise: void start(Lane&)           queues the chunk's first rays
+//   void bounce(Lane&, size_t m, int depth)                before a bounce is shaded
+//   void miss(Lane&, const Ray&, const State&, const Vec3& tp, int depth)
+//   void hit(Lane&, const Vertex<State>&)
+//   void unblocked(Lane&, size_t k, const Vec3* transmittance)  shadow ray k got through
+//   void finish(Lane&)                     the chunk is traced
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+#include "cameras/camera.h"
+#include "integrators/common.h"
+#include "parallel.h"
+#include "scene.h"
+#include "tracing.h"
+
+namespace rt {
+
+// Where the driver puts a camera render's results, sample by sample (null: not wanted).
+struct SampleOutputs {
+    float* radiance = nullptr;  // 3 floats a sample
+    float* aov = nullptr;       // kAovFloats a sample
+};
+
+// A chunk's camera samples beside its rays: film x, y, lens u, v, time, and (pixel,
+// sample index), which with the seed name the sample's further dimensions.
+template <size_t N>
+struct CameraChunk {
+    float film[5 * N];
+    uint32_t pixel[N], index[N];
+    Vec3 L[N];  // each sample's radiance
+};
+struct NoCamera {};
+
+// Samples [begin, begin + n) of the batch into the chunk's arrays (lens centre and time 0
+// where the batch has film positions only).
+void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* film, uint32_t* pixel, uint32_t* index);
+
+// Shadow rays past transparent solids, traced surface by surface (driver.cpp).
+struct ShadowCrossings {
+    Stream<Ray> rays;        // shadow rays continuing past transparent surfaces
+    Stream<uint32_t> index;  // ... and the shadow ray each continues
+    std::vector<Hit> hits;
+    std::vector<Vec3> transmittance;  // through the transparent surfaces each crossed
+};
+void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_t ns, char* blocked, ShadowCrossings& x,
+                               RayCounts& counts);
+
+// One worker's streams, reused from chunk to chunk. Cache-line aligned so that
+// neighbouring workers never share a line.
+template <class K>
+struct alignas(64) Lane {
+    using State = typename K::State;
+    using Shadow = typename K::Shadow;
+    size_t chunk = 0, begin = 0, n = 0;  // the chunk being traced: items [begin, begin + n)
+    Stream<Ray> rays, next_rays, shadow_rays;
+    Stream<State> state, next_state;
+    Stream<Shadow> shadow;
+    std::vector<Hit> hits;
+    std::vector<char> blocked;
+    ShadowCrossings crossings;
+    RayCounts counts;
+    std::conditional_t<K::kCamera, CameraChunk<K::kChunk>, NoCamera> cam;
+    typename K::Scratch scratch;
+    // A shadow ray for this bounce's shadow pass.
+    void shadow_ray(const Ray& r, const Shadow& q) {
+        shadow_rays.push() = r;
+        shadow.push() = q;
+    }
+};
+
+// What the driver knows at a hit when it hands it to the kernel.
+template <class State>
+struct Vertex {
+    const Ray& ray;
+    const Hit& hit;
+    const State& st;
+    const SurfaceHit& s;
+    const Material& mat;
+    const Vec3& kd;  // the diffuse colour after the texture
+    const Vec3& ns;  // the shading normal after the bump
+    const Vec3& tp;  // the throughput arriving, absorption along the ray included
+    double cone;     // the ray cone's width here (texture filtering)
+    int depth;       // 0: the first ray's hit
+    size_t index;    // the ray's place in this bounce's stream
+};
+
+// The wavefront loop over `chunks` chunks. camera, samples and out: a camera kernel's.
+template <class K>
+RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int threads, const Camera* camera = nullptr,
+                        const SampleBatch* samples = nullptr, const SampleOutputs& out = {}) {
+    constexpr size_t kChunk = K::kChunk;
+    threads = resolve_threads(threads);
+    std::vector<Lane<K>> lanes(threads);
+    RTCScene rtc = scene.handle();
+    parallel_for(chunks, threads, [&](size_t chunk, int w) {
+        Lane<K>& ln = lanes[w];
+        ln.chunk = chunk;
+        ln.rays.reset(kChunk);
+        ln.state.reset(kChunk);
+        if constexpr (K::kCamera) {
+            ln.begin = chunk * kChunk;
+            ln.n = std::min(kChunk, samples->count - ln.begin);
+            auto& c = ln.cam;
+            fill_chunk_samples(*samples, ln.begin, ln.n, c.film, c.pixel, c.index);
+            for (size_t i = 0; i < ln.n; ++i) {
+                c.L[i] = {0, 0, 0};
+                if (out.aov) write_miss_aov(out.aov + kAovFloats * (ln.begin + i));
+                Ray r;
+                const float* f = c.film + 5 * i;
+                if (!camera->generate(f[0], f[1], f[2], f[3], r)) continue;  // outside a fisheye's circle
+                r.time = f[4];
+                ln.rays.push() = r;
+                kernel.primary(ln, ln.state.push(), r, (uint32_t)i);
+            }
+        } else {
+            kernel.start(ln);
+        }
+        ln.counts.primary += ln.rays.size;
+        for (int depth = 0; ln.rays.size > 0; ++depth) {
+            const size_t m = ln.rays.size;
+            if (depth > 0) ln.counts.secondary += m;
+            if (ln.hits.size() < m) ln.hits.resize(m);
+            intersect_stream(rtc, ln.rays.data(), m, ln.hits.data(), K::kCoherentPrimary && depth == 0);
+            const size_t next = kernel.next_capacity(m, depth), shadows = kernel.shadow_capacity(m);
+            ln.next_rays.reset(next);
+            ln.next_state.reset(next);
+            ln.shadow_rays.reset(shadows);
+            ln.shadow.reset(shadows);
+            kernel.bounce(ln, m, depth);
+            for (size_t i = 0; i < m; ++i) {
+                const Ray& ray = ln.rays[i];
+                const auto& st = ln.state[i];
+                const Hit& h = ln.hits[i];
+                // Beer-Lambert along the stretch just travelled, inside the innermost solid.
+                Vec3 tp = st.throughput;
+                int32_t inside = st.media.top();
+                if (inside >= 0) tp *= beer_lambert(scene.materials[inside].absorption, h.hit() ? h.t : INFINITY);
+                if (!h.hit()) {
+                    kernel.miss(ln, ray, st, tp, depth);
+                    continue;
+                }
+                SurfaceHit s = scene.surface(ray, h, false);
+                const Material& mat = scene.materials[s.material];
+                const double cone = st.cone_width + kernel.spread * h.t;
+                Vec3 kd, ns;
+                textured_surface(scene, mat, s, ray.d, cone, kd, ns);
+                if constexpr (K::kCamera)
+                    if (out.aov && depth == 0) write_hit_aov(out.aov + kAovFloats * (ln.begin + st.sample), kd, ns, h);
+                kernel.hit(ln, Vertex<typename K::State>{ray, h, st, s, mat, kd, ns, tp, cone, depth, i});
+            }
+            const size_t ns = ln.shadow_rays.size;
+            if (ns) {
+                if (ln.blocked.size() < ns) ln.blocked.resize(ns);
+                const Vec3* transmittance = nullptr;
+                if (kernel.transparent_shadows) {
+                    trace_transparent_shadows(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), ln.crossings,
+                                              ln.counts);
+                    transmittance = ln.crossings.transmittance.data();
+                } else {
+                    occluded_stream(rtc, ln.shadow_rays.data(), ns, reinterpret_cast<bool*>(ln.blocked.data()));
+                }
+                for (size_t k = 0; k < ns; ++k)
+                    if (!ln.blocked[k]) kernel.unblocked(ln, k, transmittance);
+                ln.counts.shadow += ns;
+            }
+            std::swap(ln.rays, ln.next_rays);
+            std::swap(ln.state, ln.next_state);
+        }
+        kernel.finish(ln);
+        if constexpr (K::kCamera)
+            if (out.radiance) store_radiance(ln.cam.L, ln.n, out.radiance + 3 * ln.begin);
+    });
+    return total_counts(lanes);
+}
+
+// A camera kernel over every sample of a batch.
+template <class K>
+RayCounts render_samples(const Scene& scene, const Camera& camera, const SampleBatch& samples, K& kernel, int threads,
+                         const SampleOutputs& out) {
+    static_assert(K::kCamera, "a camera kernel");
+    const size_t chunks = (samples.count + K::kChunk - 1) / K::kChunk;
+    return run_wavefront(scene, kernel, chunks, threads, &camera, &samples, out);
+}
+
+}  // namespace rt
