@@ -55,7 +55,7 @@ def scene_of(kinds, matrices, materials, rows, lights=()):
 
 
 def area_rows(kinds, matrices, materials, emissive):
-    """What raytracer/render.py sends: (kind, material, 3x4 matrix) of each emissive one."""
+    """What raytracer/driver.py sends: (kind, material, 3x4 matrix) of each emissive one."""
     out = [[k, mat, *np.asarray(m, float)[:3].ravel()] for k, m, mat in zip(kinds, matrices, materials)
            if mat in emissive]
     return np.array(out, np.float64).reshape(-1, 14)
@@ -207,7 +207,7 @@ def test_sample_area_light_weights_integrate_to_the_solid_angle():
     R, h = 1.3, 0.9
     m = (translate(0, h, 0) @ rotate_x(180) @ scale(R, 1, R))[:3].ravel()
     u = np.random.default_rng(1).uniform(0, 1, (200000, 2))
-    s = _core.sample_area_light(np.array([DISC, 0, *m]), [0, 0, 0], u)
+    s = _core.testing.sample_area_light(np.array([DISC, 0, *m]), [0, 0, 0], u)
     assert s[:, 4].mean() == pytest.approx(2 * math.pi * (1 - h / math.hypot(h, R)), rel=5e-3)
     # Every direction points at the disc and its distance reaches the plane y = h.
     np.testing.assert_allclose(s[:, 1] * s[:, 3], h, rtol=1e-9)
@@ -285,11 +285,11 @@ def test_mesh_light_samples_spread_by_area():
 
 
 def test_emissive_box_is_six_outward_rectangles():
-    """raytracer.render.area_light_rows turns an emissive box into six rectangle lights:
+    """raytracer.driver.area_light_rows turns an emissive box into six rectangle lights:
     from a point just outside each face, that face (and only faces turned towards the
     point) has weight; the faces' areas add up to the box's surface; and the bottom face
     of a box over a floor lights it by the rectangle's form factor."""
-    from raytracer.render import area_light_rows
+    from raytracer.driver import area_light_rows
     from raytracer.scene.flatten import FlatScene
     from raytracer.scene.materials import Material
     box = translate(-1, 0.8, -0.5) @ scale(2, 0.5, 1)          # x in [-1, 1], y in [0.8, 1.3], z in [-0.5, 0.5]
@@ -301,9 +301,9 @@ def test_emissive_box_is_six_outward_rectangles():
     centre = np.array([0, 1.05, 0])
     outside = [centre + np.array(d) for d in ([0, 0.3, 0], [0, -0.3, 0], [1.2, 0, 0], [-1.2, 0, 0], [0, 0, 0.7],
                                               [0, 0, -0.7])]
-    seen = np.array([[(_core.sample_area_light(r, p, u)[:, 4] > 0).mean() for r in rows] for p in outside])
+    seen = np.array([[(_core.testing.sample_area_light(r, p, u)[:, 4] > 0).mean() for r in rows] for p in outside])
     np.testing.assert_array_equal(seen > 0.99, np.eye(6, dtype=bool))  # each point sees exactly its face
-    inside = [(_core.sample_area_light(r, centre, u)[:, 4] > 0).any() for r in rows]
+    inside = [(_core.testing.sample_area_light(r, centre, u)[:, 4] > 0).any() for r in rows]
     assert not any(inside)
     # Areas: |det| of each face's linear part times the rectangle's 4, summed: 2 (2*0.5 + 2*1 + 0.5*1).
     areas = [4 * np.linalg.norm(np.cross(r[2:].reshape(3, 4)[:, 0], r[2:].reshape(3, 4)[:, 2])) for r in rows]
