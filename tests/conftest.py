@@ -61,7 +61,7 @@ def core():
 def make_scene(core):
     """make_scene(shapes=[(kind, M)], meshes=[(mesh, [M, ...])]) -> committed _core.Scene.
 
-    kind: 0 sphere, 1 box. M: 4x4 or 3x4 world_from_object. Material index = position in
+    kind: a _core.ShapeKind (sphere, box). M: 4x4 or 3x4 world_from_object. Material index = position in
     the list (shapes first, then mesh instances), so tests can tell what was hit."""
     def _make(shapes=(), meshes=()):
         s = core.Scene()

@@ -21,7 +21,7 @@ def box_scene(matrices, rows, textures=(), lights=()) -> _core.Scene:
     """Unit boxes ([0,1]^3) placed by 4x4 matrices; box i gets material rows[i]."""
     s = _core.Scene()
     m = np.array([np.asarray(x, float)[:3] for x in matrices])
-    s.add_shapes(np.ones(len(m), np.int32), m, np.arange(len(m), dtype=np.int32))
+    s.add_shapes(np.full(len(m), _core.ShapeKind.box, np.int32), m, np.arange(len(m), dtype=np.int32))
     s.set_materials(np.array(rows, dtype=np.float64))
     s.set_textures(list(textures))
     s.set_lights(np.array(lights, dtype=np.float64).reshape(-1, 9))
@@ -41,6 +41,24 @@ def render_one(scene, eye, view, up=(0, 1, 0), background=(1, 1, 1), max_depth=3
     return radiance
 
 
+def shape_params(kind: str, **values) -> list[float]:
+    """A row of add_shapes' params for `kind`: its parameters by name, in the order the core
+    reads them (_core.shapes[kind].params), 0 for those not given."""
+    names = _core.shapes[kind].params
+    unknown = set(values) - set(names)
+    if unknown:
+        raise ValueError(f"{kind} has no parameters {sorted(unknown)} (it has {names})")
+    return [float(values.get(n, 0.0)) for n in names]
+
+
+def quadric_params(coefficients, lo=(-1, -1, -1), hi=(1, 1, 1)) -> list[float]:
+    """The quadric's row: coefficients a..j of a x^2 + b y^2 + c z^2 + d xy + e xz + f yz +
+    g x + h y + i z + j, clipped to the box lo..hi."""
+    named = dict(zip("abcdefghij", coefficients))
+    named.update({f"{end}_{axis}": v for end, corner in (("min", lo), ("max", hi)) for axis, v in zip("xyz", corner)})
+    return shape_params("quadric", **named)
+
+
 def rotate_y(degrees):
     a = np.radians(degrees)
     m = np.eye(4)
@@ -48,8 +66,8 @@ def rotate_y(degrees):
     return m
 
 
-def texture_dict(kind=0, levels=(), scale=(1, 1, 1), offset=(0, 0, 0), a=(0, 0, 0), b=(1, 1, 1), octaves=4,
+def texture_dict(kind="image", levels=(), scale=(1, 1, 1), offset=(0, 0, 0), a=(0, 0, 0), b=(1, 1, 1), octaves=4,
                  frequency=1.0, turbulence=1.0, normal_map=False, world_space=False) -> dict:
-    return {"kind": kind, "scale": list(scale), "offset": list(offset), "a": list(a), "b": list(b),
+    return {"kind": _core.TextureKind[kind], "scale": list(scale), "offset": list(offset), "a": list(a), "b": list(b),
             "octaves": octaves, "frequency": frequency, "turbulence": turbulence, "normal_map": normal_map,
             "world_space": world_space, "levels": [np.asarray(l, np.float32) for l in levels]}

@@ -16,7 +16,7 @@ import pytest
 
 from raytracer import _core
 
-SPHERE, BOX, DISC, RECTANGLE, MESH = 0, 1, 5, 6, -1
+SPHERE, BOX, DISC, RECTANGLE, MESH = _core.ShapeKind.sphere, _core.ShapeKind.box, _core.ShapeKind.disc, _core.ShapeKind.rectangle, _core.ShapeKind.mesh
 
 
 def row(kd=(0, 0, 0), ks=(0, 0, 0), shininess=1, reflect=(0, 0, 0), emission=(0, 0, 0), roughness=0.0,
@@ -55,7 +55,7 @@ def scene_of(kinds, matrices, materials, rows, lights=()):
 
 
 def radiance(scene, eye, view, samples=64, up=(0, 0, -1), background=(0, 0, 0), threads=1, max_depth=5,
-             sampler=1, film=None):
+             sampler=_core.SamplerKind.sobol, film=None):
     """Mean radiance of `samples` samples (pixel 0, sample indices 0..samples-1) of the ray
     through the centre of a 1x1 image. The area lights are the scene's emissive primitives,
     which the core finds itself."""
@@ -233,7 +233,7 @@ def mesh_light_scene(h, Le, matrix=None, floor=True):
 def radiance_meshes(scene, eye, view, samples=64, up=(0, 0, -1)):
     cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": 30.0, "width": 1, "height": 1}
     opts = {"ambient": [0, 0, 0], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0], "max_depth": 5,
-            "threads": 1, "seed": 0, "sampler": 1}
+            "threads": 1, "seed": 0, "sampler": _core.SamplerKind.sobol}
     xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1))
     ids = np.stack([np.zeros(samples, np.uint32), np.arange(samples, dtype=np.uint32)], axis=1)
     return _core.render_whitted(scene, cam, xy, opts, None, ids)[0].astype(np.float64)

@@ -44,7 +44,7 @@ def test_flat_height_or_zero_strength_keeps_the_normal():
 def test_procedural_bump_matches_its_finite_difference():
     """A noise bump read in texture space (u, v, 0): the normal from the noise's own
     slope, estimated here by central differences of the texture itself."""
-    tex = texture_dict(kind=2, scale=(8, 8, 8))
+    tex = texture_dict(kind="noise", scale=(8, 8, 8))
     n, dpdu, dpdv = np.array([0, 1.0, 0]), np.array([1.0, 0, 0]), np.array([0, 0, -1.0])
     u, v, s = 0.37, 0.61, 0.05
 

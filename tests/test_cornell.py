@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from raytracer import _core
+
 ROOT = Path(__file__).resolve().parent.parent
 SCENE = ROOT / "scenes" / "cornell.lua"
 MITSUBA_JSON = ROOT.parent / "shared" / "reference-scenes" / "cornell_box.json"
@@ -29,7 +31,7 @@ REFS = Path(__file__).resolve().parent / "refs"
 # and the unit cube [0, 1]^3.
 GR_RECTANGLE = np.array([[-1, 0, -1], [1, 0, -1], [1, 0, 1], [-1, 0, 1]], dtype=float)
 GR_CUBE = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], dtype=float)
-KIND_RECTANGLE, KIND_BOX = 6, 1        # the core's ShapeKind numbers (ext/shapes/analytic.h)
+KIND_RECTANGLE, KIND_BOX = _core.ShapeKind.rectangle, _core.ShapeKind.box
 TOL = 2e-6                             # the JSON's corners are rounded to 6 decimals
 
 

@@ -10,14 +10,17 @@ import zlib
 import numpy as np
 import pytest
 from matrices import R, S, T
+from shading_helpers import quadric_params, shape_params
 
 from raytracer import _core
 from raytracer.errors import RtError
 
-SPHERE, BOX, CYLINDER, CONE, TORUS, PLANE, QUADRIC = 0, 1, 2, 3, 4, 7, 8
+SPHERE, BOX, CYLINDER, CONE, TORUS, PLANE, QUADRIC = (_core.ShapeKind[k] for k in (
+    "sphere", "box", "cylinder", "cone", "torus", "plane", "quadric"))
 # x^2 - y^2 / 2 + z^2 <= 0.15 inside [-1, 1]^3 (a waisted column, closed by the box)
-HYPERBOLOID = (1, -0.5, 1, 0, 0, 0, 0, 0, 0, -0.15, -1, -1, -1, 1, 1, 1)
-LEAF, UNION, INTERSECTION, DIFFERENCE = -1, 0, 1, 2
+HYPERBOLOID = quadric_params((1, -0.5, 1, 0, 0, 0, 0, 0, 0, -0.15))
+LEAF, UNION, INTERSECTION, DIFFERENCE = _core.CsgOp.leaf, _core.CsgOp.union, _core.CsgOp.intersection, \
+    _core.CsgOp.difference
 ROW = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
 
 
@@ -43,7 +46,7 @@ def inside(kind, p, r=0.3):
 CUBE_OBJ = "\n".join(["v -.5 -.5 -.5", "v .5 -.5 -.5", "v .5 .5 -.5", "v -.5 .5 -.5",
                       "v -.5 -.5 .5", "v .5 -.5 .5", "v .5 .5 .5", "v -.5 .5 .5",
                       "f 1 4 3 2", "f 5 6 7 8", "f 1 2 6 5", "f 3 4 8 7", "f 2 3 7 6", "f 1 5 8 4"])
-MESH = -10  # marker in the leaf lists below
+MESH = _core.ShapeKind.mesh
 
 
 class Tree:
@@ -73,9 +76,9 @@ class Tree:
     def scene(self, root, world=np.eye(4)):
         s = _core.Scene()
         mesh = _core.Mesh.parse(CUBE_OBJ, "cube.obj")
-        kinds = np.array([-1 if k == MESH else k for k, _, _ in self.leaves], np.int32)
-        params = np.zeros((len(self.leaves), 16))
-        params[kinds == TORUS, 0] = 0.3
+        kinds = np.array([k for k, _, _ in self.leaves], np.int32)
+        params = np.zeros((len(self.leaves), len(HYPERBOLOID)))
+        params[kinds == TORUS, :1] = shape_params("torus", tube_radius=0.3)
         params[kinds == QUADRIC] = HYPERBOLOID
         s.add_csg(np.array(self.nodes, np.int32), root, kinds, np.array([m[:3] for _, m, _ in self.leaves]),
                   np.array([mat for _, _, mat in self.leaves], np.int32), params,

@@ -33,7 +33,7 @@ def profile(name: str, r: float, x: np.ndarray) -> np.ndarray:
 @pytest.mark.parametrize("name", sorted(FILTERS))
 @pytest.mark.parametrize("radius", [None, 0.8, 2.5])
 def test_each_filter_integrates_to_one(core, name, radius):
-    spec = FilterSpec(name, radius or FILTERS[name][1])
+    spec = FilterSpec(name, radius or FILTERS[name])
     # Midpoint rule on a fine grid over the support, in 1-D and (separable) 2-D.
     n = 20000
     x = (np.arange(n) + 0.5) / n * 2 * spec.radius - spec.radius
@@ -49,7 +49,7 @@ def test_each_filter_integrates_to_one(core, name, radius):
 
 def test_mitchell_has_its_negative_lobes(core):
     x = np.array([1.5, 0.0])
-    w = core.testing.filter_weight(3, 2.0, x)
+    w = core.testing.filter_weight(core.FilterKind.mitchell, 2.0, x)
     assert w[0] < 0 < w[1]
 
 

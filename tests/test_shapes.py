@@ -6,8 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from matrices import R, S, T
+from shading_helpers import quadric_params, shape_params
 
-SPHERE, BOX = 0, 1
+from raytracer import _core
+
+SPHERE, BOX = _core.ShapeKind.sphere, _core.ShapeKind.box
 RNG_SEED = 488
 
 
@@ -456,16 +459,16 @@ def test_negative_scale(core, make_scene, M):
 # -- the modelling primitives (gr-api.md "Modelling") -----------------------------------------
 # Kinds as the core numbers them, and the independent numpy descriptions each is checked
 # against: an inside test for the solids, closed-form crossings for the flat shapes.
-CYLINDER, CONE, TORUS, DISC, RECTANGLE, PLANE, QUADRIC = range(2, 9)
+CYLINDER, CONE, TORUS, DISC, RECTANGLE, PLANE, QUADRIC = (_core.ShapeKind[k] for k in (
+    "cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric"))
 GREY_ROW = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
 
 
 def modelling_scene(kind, matrix=None, params=()):
-    from raytracer import _core
+    """One primitive of `kind`; params: its row (shading_helpers.shape_params), or none."""
     s = _core.Scene()
     m = (np.eye(4) if matrix is None else np.asarray(matrix, float))[:3]
-    p = np.zeros((1, 16))
-    p[0, :len(params)] = params
+    p = np.array([list(params) or [0.0]], float)
     s.add_shapes(np.array([kind], np.int32), m[None], np.array([0], np.int32), p)
     s.set_materials(np.array([GREY_ROW]))
     s.commit()
@@ -511,7 +514,7 @@ def first_entry_by_marching(inside, o, d, t_max, steps=4000):
 
 
 SOLIDS = {"cylinder": (CYLINDER, inside_cylinder, ()), "cone": (CONE, inside_cone, ()),
-          "torus": (TORUS, inside_torus(0.25), (0.25,))}
+          "torus": (TORUS, inside_torus(0.25), shape_params("torus", tube_radius=0.25))}
 
 
 @pytest.mark.parametrize("name", SOLIDS)
@@ -573,7 +576,7 @@ def test_torus_grazing_rays_and_the_hole(r):
     """Horizontal rays along x at height h through z = 0 cross the tube where
     (|x| - 1)^2 + h^2 = r^2: for h creeping up to r the two crossings near |x| = 1 close in,
     and the reported hit must follow the closed form until they vanish (no speckles)."""
-    sc = modelling_scene(TORUS, None, (r,))
+    sc = modelling_scene(TORUS, None, shape_params("torus", tube_radius=r))
     h = r * (1 - np.geomspace(1e-1, 1e-9, 60))
     o = np.stack([np.full_like(h, -5), h, np.zeros_like(h)], -1)
     d = np.tile([1.0, 0, 0], (len(h), 1))
@@ -596,7 +599,7 @@ def test_torus_seen_edge_on_has_no_speckles():
     hit or miss agrees with numpy's own quartic roots wherever those are unambiguous."""
     r = 0.3
     M = R("x", 80)
-    sc = modelling_scene(TORUS, M, (r,))
+    sc = modelling_scene(TORUS, M, shape_params("torus", tube_radius=r))
     xs, ys = np.meshgrid(np.linspace(-1.4, 1.4, 90), np.linspace(-1.4, 1.4, 90))
     o = np.stack([xs.ravel(), ys.ravel(), np.full(xs.size, 4.0)], -1)
     d = np.tile([0, 0, -1.0], (len(o), 1))
@@ -655,7 +658,7 @@ def test_quadric_matches_its_equation_and_clip_box():
     rng = np.random.default_rng(5)
     M = T(1, 0, 0) @ R("y", 30) @ S(1, 2, 1)
     for q, box in cases:
-        sc = modelling_scene(QUADRIC, M, (*q, *box))
+        sc = modelling_scene(QUADRIC, M, quadric_params(q, box[:3], box[3:]))
         o, d = random_rays_at(M[:3, 3], 6.0, 500, rng, spread=1.2)
         t, n, _ = sc.intersect(o, d)
         oo, dd = to_object(M, o, d)

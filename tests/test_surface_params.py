@@ -5,16 +5,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from shading_helpers import quadric_params, shape_params
 
 from raytracer import _core
 
 GREY = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
 
 
-def scene_of(kind: int, matrix=None) -> _core.Scene:
+def scene_of(kind: str, matrix=None) -> _core.Scene:
     s = _core.Scene()
     m = np.eye(4)[:3] if matrix is None else np.asarray(matrix, float)[:3]
-    s.add_shapes(np.array([kind], np.int32), m[None], np.array([0], np.int32))
+    s.add_shapes(np.array([_core.ShapeKind[kind]], np.int32), m[None], np.array([0], np.int32))
     s.set_materials(np.array([GREY]))
     return s
 
@@ -31,7 +32,7 @@ def test_sphere_uv_and_derivatives_match_the_closed_form():
     v = rng.uniform(0.05, 0.95, 200)
     target = sphere_point(u, v)
     origins = target * 3.0                      # shoot straight at each point from outside
-    info = scene_of(0).surface_info(origins, target - origins)
+    info = scene_of("sphere").surface_info(origins, target - origins)
     np.testing.assert_allclose(info["p"], target, atol=1e-6)
     np.testing.assert_allclose(info["uv"][:, 0], u, atol=1e-6)
     np.testing.assert_allclose(info["uv"][:, 1], v, atol=1e-6)
@@ -42,7 +43,7 @@ def test_sphere_uv_and_derivatives_match_the_closed_form():
 
 
 def test_a_ray_from_inside_is_not_front_facing_and_its_normal_faces_it():
-    info = scene_of(0).surface_info(np.array([[0.3, 0.2, 0.0]]), np.array([[0.0, 0.0, -1.0]]))
+    info = scene_of("sphere").surface_info(np.array([[0.3, 0.2, 0.0]]), np.array([[0.0, 0.0, -1.0]]))
     assert not info["front"][0]
     assert info["ng"][0] @ np.array([0, 0, -1.0]) < 0
 
@@ -62,7 +63,7 @@ FACES = {
 @pytest.mark.parametrize("face", FACES)
 def test_box_faces_carry_one_upright_copy_of_the_texture(face):
     o, d, dpdu, dpdv = FACES[face]
-    info = scene_of(1).surface_info(np.array([o], float), np.array([d], float))
+    info = scene_of("box").surface_info(np.array([o], float), np.array([d], float))
     np.testing.assert_allclose(info["uv"][0], [0.7, 0.6], atol=1e-9)
     np.testing.assert_allclose(info["dpdu"][0], dpdu, atol=1e-12)
     np.testing.assert_allclose(info["dpdv"][0], dpdv, atol=1e-12)
@@ -73,7 +74,7 @@ def test_box_faces_carry_one_upright_copy_of_the_texture(face):
 def test_derivatives_follow_the_world_transform():
     m = np.diag([2.0, 3.0, 1.0, 1.0])
     m[:3, 3] = (1, 0, 0)
-    info = scene_of(1, m).surface_info(np.array([[2.4, 1.8, 5.0]]), np.array([[0, 0, -1.0]]))
+    info = scene_of("box", m).surface_info(np.array([[2.4, 1.8, 5.0]]), np.array([[0, 0, -1.0]]))
     np.testing.assert_allclose(info["uv"][0], [0.7, 0.6], atol=1e-9)
     np.testing.assert_allclose(info["dpdu"][0], [2, 0, 0], atol=1e-12)
     np.testing.assert_allclose(info["dpdv"][0], [0, 3, 0], atol=1e-12)
@@ -93,17 +94,17 @@ def test_mesh_uv_interpolates_vt_and_derivatives_solve_the_triangle():
 
 
 def test_misses_report_no_surface():
-    info = scene_of(0).surface_info(np.array([[0, 5, 5.0]]), np.array([[0, 0, -1.0]]))
+    info = scene_of("sphere").surface_info(np.array([[0, 5, 5.0]]), np.array([[0, 0, -1.0]]))
     assert info["t"][0] == np.inf and info["material"][0] == -1 and not info["front"][0]
 
 
 # -- the modelling primitives --------------------------------------------------------------
-def shape_scene(kind, params=(), matrix=None):
+def shape_scene(kind: str, params=None, matrix=None):
+    """One `kind` primitive; params: its row (shape_params, quadric_params), or none."""
     s = _core.Scene()
     m = np.eye(4)[:3] if matrix is None else np.asarray(matrix, float)[:3]
-    p = np.zeros((1, 16))
-    p[0, :len(params)] = params
-    s.add_shapes(np.array([kind], np.int32), m[None], np.array([0], np.int32), p)
+    p = np.array([params or shape_params(kind)], float).reshape(1, -1)
+    s.add_shapes(np.array([_core.ShapeKind[kind]], np.int32), m[None], np.array([0], np.int32), p)
     s.set_materials(np.array([GREY]))
     return s
 
@@ -131,7 +132,7 @@ def around(u):
 
 
 def test_cylinder_side_and_caps():
-    sc = shape_scene(2)
+    sc = shape_scene("cylinder")
     side = lambda u, v: np.stack([np.sin(around(u)), 2 * v - 1, np.cos(around(u))], -1)  # noqa: E731
     side_n = lambda u, v: np.stack([np.sin(around(u)), 0 * u, np.cos(around(u))], -1)  # noqa: E731
     check_parameterisation(sc, side, side_n, U, V)
@@ -143,7 +144,7 @@ def test_cylinder_side_and_caps():
 
 
 def test_cone_side_and_base():
-    sc = shape_scene(3)
+    sc = shape_scene("cone")
     side = lambda u, v: np.stack([(1 - v) * np.sin(around(u)), 2 * v - 1, (1 - v) * np.cos(around(u))], -1)  # noqa: E731
     side_n = lambda u, v: (lambda n: n / np.linalg.norm(n, axis=-1, keepdims=True))(  # noqa: E731
         np.stack([2 * np.sin(around(u)), 0.5 + 0 * u, 2 * np.cos(around(u))], -1))
@@ -155,7 +156,7 @@ def test_cone_side_and_base():
 
 def test_torus():
     r = 0.3
-    sc = shape_scene(4, (r,))
+    sc = shape_scene("torus", shape_params("torus", tube_radius=r))
 
     def point(u, v):
         phi, theta = around(u), around(v)
@@ -170,10 +171,10 @@ def test_torus():
     check_parameterisation(sc, point, normal, U, 0.3 + 0.4 * V)
 
 
-@pytest.mark.parametrize("kind,size", [(5, 0.5), (6, 1.0), (7, 4.0)], ids=["disc", "rectangle", "plane"])
+@pytest.mark.parametrize("kind,size", [("disc", 0.5), ("rectangle", 1.0), ("plane", 4.0)])
 def test_flat_shapes_planar_uv(kind, size):
     uc, vc = U * size / 2 + (0.5 - size / 4), V * size / 2 + (0.5 - size / 4)
-    if kind == 7:      # the plane: u = x, v = -z, unscaled
+    if kind == "plane":      # the plane: u = x, v = -z, unscaled
         point = lambda u, v: np.stack([u, 0 * u, -v], -1)  # noqa: E731
     else:
         point = lambda u, v: np.stack([2 * u - 1, 0 * u, 1 - 2 * v], -1)  # noqa: E731
@@ -183,7 +184,7 @@ def test_flat_shapes_planar_uv(kind, size):
 def test_quadric_derivatives_are_tangent_and_follow_the_projection():
     """A sphere as a quadric (x^2 + y^2 + z^2 = 1 in [-1, 1]^3), seen from +z: the z-facing
     projection u = (x + 1) / 2, v = (y + 1) / 2; dp/du, dp/dv lie in the tangent plane."""
-    sc = shape_scene(8, (1, 1, 1, 0, 0, 0, 0, 0, 0, -1, -1, -1, -1, 1, 1, 1))
+    sc = shape_scene("quadric", quadric_params((1, 1, 1, 0, 0, 0, 0, 0, 0, -1)))
     x, y = RNG.uniform(-0.5, 0.5, 100), RNG.uniform(-0.5, 0.5, 100)
     z = np.sqrt(1 - x * x - y * y)
     target = np.stack([x, y, z], -1)
@@ -204,7 +205,9 @@ def test_a_csg_hit_carries_its_leafs_parameterisation_and_material():
     s = _core.Scene()
     box = np.diag([2.0, 2.0, 3.0, 1.0]); box[:3, 3] = (-1, -1, -2)
     sph = np.diag([1.2, 1.2, 1.2, 1.0])
-    s.add_csg(np.array([[-1, 0, 0], [-1, 1, 0], [2, 0, 1]], np.int32), 2, np.array([1, 0], np.int32),
+    op, kind = _core.CsgOp, _core.ShapeKind
+    s.add_csg(np.array([[op.leaf, 0, 0], [op.leaf, 1, 0], [op.difference, 0, 1]], np.int32), 2,
+              np.array([kind.box, kind.sphere], np.int32),
               np.stack([box[:3], sph[:3]]), np.array([0, 1], np.int32), np.zeros((2, 1)), [None, None],
               np.eye(4)[None, :3])
     s.set_materials(np.array([GREY, GREY]))

@@ -166,10 +166,10 @@ def checker_numpy(p):
 def test_checker_unfiltered_is_the_3d_parity():
     rng = np.random.default_rng(5)
     p = rng.uniform(-3, 3, (400, 3))
-    c, _ = lookup(texture_dict(kind=1, a=(1, 1, 1), b=(0, 0, 0)), np.zeros((400, 2)), p)
+    c, _ = lookup(texture_dict(kind="checker", a=(1, 1, 1), b=(0, 0, 0)), np.zeros((400, 2)), p)
     np.testing.assert_array_equal(c[:, 0], checker_numpy(p))
     # scale 2 halves the cells; a and b are the two colours.
-    c, _ = lookup(texture_dict(kind=1, scale=(2, 2, 2), a=(0.2, 0.4, 0.6), b=(1, 0, 0)), np.zeros((400, 2)), p)
+    c, _ = lookup(texture_dict(kind="checker", scale=(2, 2, 2), a=(0.2, 0.4, 0.6), b=(1, 0, 0)), np.zeros((400, 2)), p)
     want = checker_numpy(2 * p)[:, None]
     np.testing.assert_allclose(c, want * [0.2, 0.4, 0.6] + (1 - want) * [1, 0, 0], atol=1e-12)
 
@@ -182,29 +182,29 @@ def test_checker_filtered_is_its_box_average():
     grid = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
     for _ in range(6):
         p, w = rng.uniform(-2, 2, 3), rng.uniform(0.3, 1.7)
-        c, _ = lookup(texture_dict(kind=1, a=(1, 1, 1), b=(0, 0, 0)), [[0, 0]], [p], footprint=w)
+        c, _ = lookup(texture_dict(kind="checker", a=(1, 1, 1), b=(0, 0, 0)), [[0, 0]], [p], footprint=w)
         assert c[0, 0] == pytest.approx(checker_numpy(p + w * grid).mean(), abs=0.02)
-    c, _ = lookup(texture_dict(kind=1), [[0, 0]], [[0.3, 0.1, 0.7]], footprint=50.0)
+    c, _ = lookup(texture_dict(kind="checker"), [[0, 0]], [[0.3, 0.1, 0.7]], footprint=50.0)
     assert c[0, 0] == pytest.approx(0.5, abs=0.02)  # far away: the mean colour, not noise
 
 
 def test_perlin_noise_vanishes_on_the_lattice_and_is_deterministic():
     lattice = np.array([[0, 0, 0], [1, 2, 3], [-4, 5, 7], [10, -3, 2]], float)
-    c, _ = lookup(texture_dict(kind=2, octaves=1, a=(0.3, 0.3, 0.3), b=(1, 1, 1)), np.zeros((4, 2)), lattice)
+    c, _ = lookup(texture_dict(kind="noise", octaves=1, a=(0.3, 0.3, 0.3), b=(1, 1, 1)), np.zeros((4, 2)), lattice)
     np.testing.assert_allclose(c, 0.3, atol=1e-12)   # turbulence |noise| = 0 there: colour a
     p = np.random.default_rng(7).uniform(-5, 5, (2000, 3))
-    c1, _ = lookup(texture_dict(kind=2), np.zeros((2000, 2)), p)
-    c2, _ = lookup(texture_dict(kind=2), np.zeros((2000, 2)), p)
+    c1, _ = lookup(texture_dict(kind="noise"), np.zeros((2000, 2)), p)
+    c2, _ = lookup(texture_dict(kind="noise"), np.zeros((2000, 2)), p)
     np.testing.assert_array_equal(c1, c2)
     assert c1.min() >= 0 and c1.max() <= 1 and c1.std() > 0.05
     # Continuity: neighbours 1e-4 apart differ by little.
-    c3, _ = lookup(texture_dict(kind=2), np.zeros((2000, 2)), p + 1e-4)
+    c3, _ = lookup(texture_dict(kind="noise"), np.zeros((2000, 2)), p + 1e-4)
     assert np.abs(c3 - c1).max() < 5e-3
 
 
 def test_marble_and_wood_stay_between_their_colours():
     p = np.random.default_rng(8).uniform(-3, 3, (1000, 3))
-    for kind in (3, 4):
+    for kind in ("marble", "wood"):
         c, _ = lookup(texture_dict(kind=kind, a=(0.1, 0.2, 0.3), b=(0.9, 0.8, 0.7)), np.zeros((1000, 2)), p)
         t = (c - [0.1, 0.2, 0.3]) / [0.8, 0.6, 0.4]
         assert t.min() >= -1e-9 and t.max() <= 1 + 1e-9 and t.std() > 0.1
@@ -293,7 +293,7 @@ def test_solid_textures_move_with_their_object_unless_in_world_space():
     move = translate(0.37, -0.21, 0.6) @ rotate_y(30)
 
     def image(world_space: bool, m):
-        tex = texture_dict(kind=1, scale=(4, 4, 4), a=(1, 1, 1), b=(0, 0, 0), world_space=world_space)
+        tex = texture_dict(kind="checker", scale=(4, 4, 4), a=(1, 1, 1), b=(0, 0, 0), world_space=world_space)
         scene = box_scene([m @ translate(-0.5, -0.5, -0.5)], [material_row(kd=(1, 1, 1), texture=0)], [tex])
         eye = (m @ [0.2, 0.9, 2.5, 1])[:3]
         view = (m[:3, :3] @ np.array([-0.1, -0.35, -1.0]))

@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 from matrices import R, S, T
 
-SPHERE, BOX = 0, 1
+from raytracer import _core
+
+SPHERE, BOX = _core.ShapeKind.sphere, _core.ShapeKind.box
 RENDER = "gr.render({root}, 'x.png', 4, 4, {{0, 0, 0}}, {{0, 0, -1}}, {{0, 1, 0}}, 50, {{0, 0, 0}}, {{}})"
 
 

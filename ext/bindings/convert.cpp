@@ -50,7 +50,8 @@ Camera camera_from(py::dict c) {
     // The lens fields (raytracer/scene/job.py); a dict without them is the classic pinhole.
     if (c.contains("lens")) {
         int t = c["lens"].cast<int>();
-        if (t < 0 || t > 4) throw py::value_error("unknown lens type " + std::to_string(t));
+        if (t < (int)LensType::Pinhole || t > (int)LensType::Panorama)
+            throw py::value_error("unknown lens type " + std::to_string(t));
         cam.type = (LensType)t;
     }
     if (c.contains("aperture")) cam.lens_radius = 0.5 * c["aperture"].cast<double>();

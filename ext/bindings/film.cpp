@@ -20,12 +20,23 @@ double* double_buffer(py::object given, size_t size, const char* what) {
 }  // namespace
 
 void bind_film(py::module_& m) {
+    py::native_enum<FilterKind> kinds(m, "FilterKind", "enum.IntEnum", "The reconstruction filters (film/filter.h)");
+    py::dict radii;
+    for (const FilterInfo& f : kFilters) {
+        kinds.value(f.name, f.kind);
+        radii[f.name] = f.default_radius;
+    }
+    kinds.finalize();
+    m.attr("filter_radius") = radii;  // each filter's default radius in pixels
+    m.attr("MAX_FILTER_RADIUS") = kMaxFilterRadius;
+
     m.def(
         "film_add",
         [](int kind, double radius, const Array<float>& film, const Array<float>& radiance, py::object aov_obj,
            int width, int y_begin, int y_end, py::object accum, py::object stats, py::object aov_accum) {
-            if (kind < 0 || kind > 3) throw py::value_error("unknown filter kind");
-            if (!(radius > 0) || radius > 31.5) throw py::value_error("filter radius must be in (0, 31.5]");
+            if (kind < 0 || kind >= kFilterKinds) throw py::value_error("unknown filter kind");
+            if (!(radius > 0) || radius > kMaxFilterRadius)
+                throw py::value_error("filter radius must be in (0, " + std::to_string(kMaxFilterRadius) + "]");
             SampleBatch b = sample_batch(film);
             if (radiance.ndim() != 2 || radiance.shape(1) != 3 || (size_t)radiance.shape(0) != b.count)
                 throw py::value_error("radiance must have shape (N, 3)");

@@ -2,6 +2,7 @@
 // samples a call.
 #include "bindings/convert.h"
 
+#include "integrators/kinds.h"
 #include "integrators/path.h"
 #include "integrators/whitted.h"
 #include "parallel.h"
@@ -64,6 +65,19 @@ struct RenderBuffers {
 }  // namespace
 
 void bind_integrators(py::module_& m) {
+    py::native_enum<IntegratorKind>(m, "IntegratorKind", "enum.IntEnum", "The integrators (integrators/kinds.h)")
+        .value("whitted", IntegratorKind::Whitted)
+        .value("path", IntegratorKind::Path)
+        .value("photon", IntegratorKind::Photon)
+        .finalize();
+    py::native_enum<LensType>(m, "LensType", "enum.IntEnum", "The camera models (cameras/camera.h)")
+        .value("pinhole", LensType::Pinhole)
+        .value("thin", LensType::Thin)
+        .value("ortho", LensType::Ortho)
+        .value("fisheye", LensType::Fisheye)
+        .value("panorama", LensType::Panorama)
+        .finalize();
+
     py::class_<CausticPhotons>(m, "CausticPhotons",
                                "The caustic photon map of a render (integrators/photon.h), built once a render")
         .def(py::init([](Scene& scene, uint64_t photons, int max_depth, uint32_t seed, int threads) {

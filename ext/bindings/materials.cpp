@@ -4,6 +4,14 @@
 namespace rt::bind {
 
 void bind_materials(py::module_& m) {
+    py::native_enum<TextureKind>(m, "TextureKind", "enum.IntEnum", "The textures (textures/texture.h)")
+        .value("image", TextureKind::Image)
+        .value("checker", TextureKind::Checker)
+        .value("noise", TextureKind::Noise)
+        .value("marble", TextureKind::Marble)
+        .value("wood", TextureKind::Wood)
+        .finalize();
+
     auto scene = py::reinterpret_borrow<py::class_<Scene>>(m.attr("Scene"));
     scene
         .def("set_materials",

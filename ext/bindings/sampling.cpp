@@ -4,11 +4,17 @@
 namespace rt::bind {
 
 void bind_sampling(py::module_& m) {
+    py::native_enum<SamplerKind>(m, "SamplerKind", "enum.IntEnum", "The samplers (sampling/sampler.h)")
+        .value("stratified", SamplerKind::Stratified)
+        .value("sobol", SamplerKind::Sobol)
+        .finalize();
+
     m.def(
         "camera_samples",
         [](int kind, uint32_t seed, int width, uint32_t spp, const Array<uint32_t>& pixels, uint32_t first,
            uint32_t per_pixel, py::object film_obj, py::object ids_obj, int threads, int dims) {
-            if (kind < 0 || kind > 1) throw py::value_error("unknown sampler kind");
+            if (kind != (int)SamplerKind::Stratified && kind != (int)SamplerKind::Sobol)
+                throw py::value_error("unknown sampler kind");
             if (dims != 2 && dims != 4 && dims != 5) throw py::value_error("dims must be 2, 4 or 5");
             if (width < 1 || spp < 1 || per_pixel < 1) throw py::value_error("width, spp and per_pixel must be >= 1");
             size_t n = (size_t)pixels.size() * per_pixel;

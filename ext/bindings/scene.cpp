@@ -34,19 +34,35 @@ std::vector<Ray> rays_from(const Array<double>& origins, const Array<double>& di
 }  // namespace
 
 void bind_scene(py::module_& m) {
-    py::native_enum<ShapeKind>(m, "ShapeKind", "enum.IntEnum", "Every kind of primitive (shapes/analytic.h)")
-        .value("mesh", ShapeKind::Mesh)
-        .value("sphere", ShapeKind::Sphere)
-        .value("box", ShapeKind::Box)
-        .value("cylinder", ShapeKind::Cylinder)
-        .value("cone", ShapeKind::Cone)
-        .value("torus", ShapeKind::Torus)
-        .value("disc", ShapeKind::Disc)
-        .value("rectangle", ShapeKind::Rectangle)
-        .value("plane", ShapeKind::Plane)
-        .value("quadric", ShapeKind::Quadric)
-        .value("csg", ShapeKind::Csg)
+    // The kinds and what each is, from the registry (shapes/registry.h).
+    py::native_enum<ShapeKind> kinds(m, "ShapeKind", "enum.IntEnum",
+                                     "Every kind of primitive (shapes/registry.h): mesh, the analytic shapes, csg");
+    for (const ShapeInfo& info : shape_registry()) kinds.value(info.name, info.kind);
+    kinds.finalize();
+    py::native_enum<CsgOp>(m, "CsgOp", "enum.IntEnum", "A CSG node's operation (csg/csg.h)")
+        .value("leaf", CsgOp::Leaf)
+        .value("union", CsgOp::Union)
+        .value("intersection", CsgOp::Intersection)
+        .value("difference", CsgOp::Difference)
         .finalize();
+    py::class_<ShapeInfo>(m, "ShapeInfo", "What a kind of primitive is (shapes/shape.h)")
+        .def_readonly("name", &ShapeInfo::name)
+        .def_readonly("kind", &ShapeInfo::kind)
+        .def_property_readonly(
+            "params",
+            [](const ShapeInfo& s) {
+                py::tuple names(s.param_count);
+                for (int i = 0; i < s.param_count; ++i) names[i] = s.params[i];
+                return names;
+            },
+            "names of the numbers each primitive carries (a row of add_shapes' params, in this order)")
+        .def_readonly("solid", &ShapeInfo::solid, "bounds a volume: a CSG operand")
+        .def_readonly("area_light", &ShapeInfo::area_light, "sampled as a light when emissive")
+        .def_readonly("analytic", &ShapeInfo::analytic, "solved by the core's own test (Scene.add_shapes)")
+        .def("__repr__", [](const ShapeInfo& s) { return std::string("<ShapeInfo ") + s.name + ">"; });
+    py::dict shapes;
+    for (const ShapeInfo& info : shape_registry()) shapes[info.name] = info;
+    m.attr("shapes") = shapes;
 
     g_obj_error = PyErr_NewException("raytracer._core.ObjError", PyExc_ValueError, nullptr);
     m.attr("ObjError") = py::handle(g_obj_error);
@@ -142,18 +158,20 @@ void bind_scene(py::module_& m) {
                 }
                 for (size_t i = 0; i < xf.size(); ++i) {
                     int k = kinds.data()[i];
-                    if (k < 0 || k > kLastSimpleShape) throw py::value_error("unknown shape kind " + std::to_string(k));
-                    if ((size_t)shape_param_count((ShapeKind)k) > width)
-                        throw py::value_error("shape kind " + std::to_string(k) + " needs " +
-                                              std::to_string(shape_param_count((ShapeKind)k)) + " params a row");
+                    const ShapeInfo* info = shape_info(k);
+                    if (!info || !info->analytic) throw py::value_error("unknown shape kind " + std::to_string(k));
+                    if ((size_t)info->param_count > width)
+                        throw py::value_error(std::string(info->name) + " needs " + std::to_string(info->param_count) +
+                                              " params a row");
                     s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], width ? params.data() + i * width : nullptr,
                                    xf_end.empty() ? nullptr : &xf_end[i]);
                 }
             },
             py::arg("kinds"), py::arg("matrices"), py::arg("materials"), py::arg("params") = py::none(),
             py::arg("end_matrices") = py::none(),
-            "Analytic shapes; params (N, P) float64 carries a torus's tube radius (column 0) or a quadric's "
-            "a..j and clip box min, max (16 columns); end_matrices, if given, are the world matrices at "
+            "Analytic shapes (kinds: ShapeKind values); params (N, P) float64 carries each kind's "
+            "_core.shapes[name].params in that order (zeros after them); end_matrices, if given, are the world "
+            "matrices at "
             "shutter close (motion blur; a row equal to its matrix is static)")
         .def(
             "add_csg",
@@ -177,8 +195,10 @@ void bind_scene(py::module_& m) {
                 for (size_t i = 0; i < nl; ++i) {
                     CsgLeaf leaf;
                     int k = leaf_kinds.data()[i];
-                    if (k < -1 || k > kLastSimpleShape) throw py::value_error("unknown leaf kind " + std::to_string(k));
-                    if (k < 0) {
+                    const ShapeInfo* info = shape_info(k);
+                    if (!info || !(info->analytic || info->kind == ShapeKind::Mesh))
+                        throw py::value_error("unknown leaf kind " + std::to_string(k));
+                    if (info->kind == ShapeKind::Mesh) {
                         leaf.mesh = leaf_meshes[i].cast<std::shared_ptr<MeshShape>>();
                     } else {
                         leaf.kind = (ShapeKind)k;
@@ -201,8 +221,9 @@ void bind_scene(py::module_& m) {
             py::arg("nodes"), py::arg("root"), py::arg("leaf_kinds"), py::arg("leaf_matrices"),
             py::arg("leaf_materials"), py::arg("leaf_params"), py::arg("leaf_meshes"), py::arg("matrices"),
             py::arg("end_matrices") = py::none(),
-            "One CSG solid placed at each of `matrices`. nodes rows are (op, a, b): op -1 a leaf (a = leaf "
-            "index), 0 union, 1 intersection, 2 difference of nodes a and b. Leaf kind -1 is a mesh (from "
+            "One CSG solid placed at each of `matrices`. nodes rows are (op, a, b), op a CsgOp: a leaf "
+            "(a = leaf index), or the union, intersection or difference of nodes a and b. Leaf kind ShapeKind.mesh is "
+            "a mesh (from "
             "leaf_meshes); leaf_matrices take each leaf into the solid's frame")
         .def(
             "add_mesh_instances",

@@ -139,7 +139,7 @@ void bind_testing(py::module_& m) {
     m.def(
         "filter_weight",
         [](int kind, double radius, const Array<double>& x) {
-            if (kind < 0 || kind > 3) throw py::value_error("unknown filter kind");
+            if (kind < 0 || kind >= kFilterKinds) throw py::value_error("unknown filter kind");
             Filter f = Filter::make((FilterKind)kind, radius);
             Array<double> w({x.size()});
             for (py::ssize_t i = 0; i < x.size(); ++i) w.mutable_data()[i] = f.weight(x.data()[i]);

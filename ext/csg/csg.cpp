@@ -4,14 +4,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "shapes/box.h"
-#include "shapes/cone.h"
-#include "shapes/cylinder.h"
-#include "shapes/plane.h"
-#include "shapes/quadric.h"
-#include "shapes/sphere.h"
-#include "shapes/torus.h"
-
 namespace rt {
 namespace {
 
@@ -92,33 +84,10 @@ bool leaf_crossings(const CsgLeaf& leaf, uint32_t index, const Vec3& o_csg, cons
         return false;
     }
     Crossing c[kMaxCrossings];
-    int n = 0;
     bool inside = false;
-    switch (leaf.kind) {
-        case ShapeKind::Sphere:
-            n = unit_sphere_crossings(o, d, c);
-            break;
-        case ShapeKind::Box:
-            n = unit_box_crossings(o, d, c);
-            break;
-        case ShapeKind::Cylinder:
-            n = cylinder_crossings(o, d, c);
-            break;
-        case ShapeKind::Cone:
-            n = cone_crossings(o, d, c);
-            break;
-        case ShapeKind::Torus:
-            n = torus_crossings(leaf.params[0], o, d, c);
-            break;
-        case ShapeKind::Plane:
-            n = half_space_crossings(o, d, c, inside);
-            break;
-        case ShapeKind::Quadric:
-            n = quadric_solid_crossings(leaf.params.data(), o, d, c);
-            break;
-        default:
-            break;
-    }
+    const double* q = leaf.params.data();
+    int n = with_shape(
+        leaf.kind, [&](auto s) { return decltype(s)::crossings(q, o, d, c, inside); }, [] { return 0; });
     for (int i = 0; i < n; ++i) out.push_back({c[i].t, c[i].n, index, 0, c[i].entering});
     return inside;
 }
@@ -134,6 +103,8 @@ bool eval(const CsgTree& tree, int32_t node, const std::vector<uint8_t>& inside)
             return a && eval(tree, r.b, inside);
         case CsgOp::Difference:
             return a && !eval(tree, r.b, inside);
+        case CsgOp::Leaf:
+            break;  // handled above
     }
     return false;
 }
@@ -144,11 +115,9 @@ Bounds3 leaf_bounds(const CsgLeaf& leaf) {
     if (leaf.mesh) {
         lo = leaf.mesh->mesh().bounds.lo;
         hi = leaf.mesh->mesh().bounds.hi;
-    } else if (leaf.kind == ShapeKind::Plane) {
-        lo = Vec3(-kPlaneExtent, -kPlaneExtent, -kPlaneExtent);
-        hi = Vec3(kPlaneExtent, 0, kPlaneExtent);
     } else {
-        shape_object_bounds(leaf.kind, leaf.params.data(), lo, hi);
+        with_shape(
+            leaf.kind, [&](auto s) { decltype(s)::csg_bounds(leaf.params.data(), lo, hi); }, [] {});
     }
     return transform_bounds(leaf.csg_from_leaf, lo, hi);
 }
@@ -180,6 +149,7 @@ Bounds3 node_bounds(const CsgTree& tree, int32_t node, int depth) {
             return Bounds3{{std::max(a.lo.x, b.lo.x), std::max(a.lo.y, b.lo.y), std::max(a.lo.z, b.lo.z)},
                            {std::min(a.hi.x, b.hi.x), std::min(a.hi.y, b.hi.y), std::min(a.hi.z, b.hi.z)}};
         case CsgOp::Difference:
+        case CsgOp::Leaf:  // handled above
             return a;
     }
     return a;
@@ -202,7 +172,8 @@ void csg_prepare(CsgTree& tree) {
         }
         leaf.leaf_from_csg = leaf.csg_from_leaf.inverse();
         leaf.bounds = leaf_bounds(leaf);
-        leaf.cull = leaf.mesh || leaf.kind != ShapeKind::Plane;
+        leaf.cull = leaf.mesh || with_shape(
+                                     leaf.kind, [](auto s) { return decltype(s)::bounded; }, [] { return true; });
     }
     tree.bounds = node_bounds(tree, tree.root, 0);
     // An empty intersection: a point box, never entered by the sweep anyway.

@@ -28,7 +28,8 @@ namespace rt {
 
 constexpr double kCsgCoincident = 1e-9;
 
-enum class CsgOp : int32_t { Union = 0, Intersection = 1, Difference = 2 };
+// A node's operation (_core.CsgOp): a leaf, or the boolean of its two operands.
+enum class CsgOp : int32_t { Leaf = -1, Union = 0, Intersection = 1, Difference = 2 };
 
 struct CsgLeaf {
     ShapeKind kind = ShapeKind::Sphere;  // ignored for a mesh leaf

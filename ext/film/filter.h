@@ -14,6 +14,19 @@ namespace rt {
 
 enum class FilterKind : int { Box = 0, Tent = 1, Gaussian = 2, Mitchell = 3 };
 
+// Each filter's name (--filter NAME[:RADIUS], _core.FilterKind) and default radius in pixels.
+struct FilterInfo {
+    FilterKind kind;
+    const char* name;
+    double default_radius;
+};
+constexpr FilterInfo kFilters[] = {{FilterKind::Box, "box", 0.5},
+                                   {FilterKind::Tent, "tent", 1.0},
+                                   {FilterKind::Gaussian, "gaussian", 1.5},
+                                   {FilterKind::Mitchell, "mitchell", 2.0}};
+constexpr int kFilterKinds = sizeof(kFilters) / sizeof(kFilters[0]);
+constexpr double kMaxFilterRadius = 31.5;  // the splat's tap table holds 64 taps an axis
+
 struct Filter {
     FilterKind kind = FilterKind::Box;
     double radius = 0.5;

@@ -1,7 +1,8 @@
 // The area lights of a scene, found by the core from the primitives and materials it holds
-// (gr-api.md, "Emission"): every emissive sphere, disc and rectangle one light, every
-// emissive box six (its faces, as rectangles), every emissive mesh instance one (over all
-// its triangles). CSG solids and the other shapes glow where rays hit them but light nothing.
+// (gr-api.md, "Emission"): what each kind's trait says (shapes/shape.h, emitters): every
+// emissive sphere, disc and rectangle one light, every emissive box six (its faces, as
+// rectangles); every emissive mesh instance one (over all its triangles). CSG solids and
+// the other shapes glow where rays hit them but light nothing.
 #pragma once
 #include <vector>
 

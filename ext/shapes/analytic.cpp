@@ -1,15 +1,6 @@
 #include "shapes/analytic.h"
 
 #include "csg/csg.h"
-#include "shapes/box.h"
-#include "shapes/cone.h"
-#include "shapes/cylinder.h"
-#include "shapes/disc.h"
-#include "shapes/plane.h"
-#include "shapes/quadric.h"
-#include "shapes/rectangle.h"
-#include "shapes/sphere.h"
-#include "shapes/torus.h"
 
 namespace rt {
 
@@ -17,128 +8,33 @@ AnalyticSet::AnalyticSet() = default;
 AnalyticSet::~AnalyticSet() = default;
 
 int shape_param_count(ShapeKind kind) {
-    switch (kind) {
-        case ShapeKind::Torus:
-            return 1;
-        case ShapeKind::Quadric:
-            return kQuadricParams;
-        default:
-            return 0;
-    }
+    return with_shape(
+        kind, [](auto s) { return (int)decltype(s)::params.size(); }, [] { return 0; });
 }
 
 bool shape_is_solid(ShapeKind kind) {
-    switch (kind) {
-        case ShapeKind::Disc:
-        case ShapeKind::Rectangle:
-        case ShapeKind::Csg:
-            return false;
-        default:
-            return true;
-    }
+    return with_shape(
+        kind, [](auto s) { return decltype(s)::solid; }, [] { return false; });
 }
 
 bool intersect_prim(const AnalyticSet& set, const AnalyticPrim& prim, const Vec3& o, const Vec3& d, double tmin,
                     double tmax, double& t, Vec3& n, SubHit& sub) {
+    if (prim.kind == ShapeKind::Csg) return csg_intersect(*set.csg[prim.data], o, d, tmin, tmax, t, n, sub);
     const double* q = set.params_of(prim);
-    // The crossings' scratch only where a shape lists them (its Vec3s zero-initialise).
-    auto first = [&](auto crossings) {
-        Crossing c[kMaxCrossings];
-        return first_in_range(c, crossings(c), tmin, tmax, t, n);
-    };
-    switch (prim.kind) {
-        case ShapeKind::Sphere:
-            return intersect_unit_sphere(o, d, tmin, tmax, t, n);
-        case ShapeKind::Box:
-            return intersect_unit_box(o, d, tmin, tmax, t, n);
-        case ShapeKind::Cylinder:
-            return first([&](Crossing* c) { return cylinder_crossings(o, d, c); });
-        case ShapeKind::Cone:
-            return first([&](Crossing* c) { return cone_crossings(o, d, c); });
-        case ShapeKind::Torus:
-            return first([&](Crossing* c) { return torus_crossings(q[0], o, d, c); });
-        case ShapeKind::Disc:
-            return intersect_disc(o, d, tmin, tmax, t, n);
-        case ShapeKind::Rectangle:
-            return intersect_rectangle(o, d, tmin, tmax, t, n);
-        case ShapeKind::Plane:
-            return intersect_plane(o, d, tmin, tmax, t, n);
-        case ShapeKind::Quadric:
-            return intersect_quadric(q, o, d, tmin, tmax, t, n);
-        case ShapeKind::Csg:
-            return csg_intersect(*set.csg[prim.data], o, d, tmin, tmax, t, n, sub);
-        case ShapeKind::Mesh:
-            break;  // meshes are Embree's own geometry
-    }
-    return false;
+    return with_shape(
+        prim.kind, [&](auto s) { return decltype(s)::intersect(q, o, d, tmin, tmax, t, n); }, [] { return false; });
 }
 
 void surface_params(ShapeKind kind, const double* q, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu,
                     Vec3& dpdv) {
-    switch (kind) {
-        case ShapeKind::Sphere:
-            sphere_uv(p, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Box:
-            box_uv(p, n, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Cylinder:
-            cylinder_uv(p, n, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Cone:
-            cone_uv(p, n, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Torus:
-            torus_uv(q[0], p, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Disc:
-            disc_uv(p, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Rectangle:
-            rectangle_uv(p, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Plane:
-            plane_uv(p, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Quadric:
-            quadric_uv(q, p, n, u, v, dpdu, dpdv);
-            return;
-        case ShapeKind::Csg:
-        case ShapeKind::Mesh:
-            return;  // the leaf's own parameterisation applies (scene.cpp); meshes have theirs
-    }
+    // A CSG solid's leaf has its own parameterisation (scene.cpp), a mesh its own.
+    with_shape(
+        kind, [&](auto s) { decltype(s)::uv(q, p, n, u, v, dpdu, dpdv); }, [] {});
 }
 
 void shape_object_bounds(ShapeKind kind, const double* q, Vec3& lo, Vec3& hi) {
-    switch (kind) {
-        case ShapeKind::Box:
-            lo = Vec3(0, 0, 0);
-            hi = Vec3(1, 1, 1);
-            return;
-        case ShapeKind::Torus: {
-            double r = q[0];
-            lo = Vec3(-1 - r, -r, -1 - r);
-            hi = Vec3(1 + r, r, 1 + r);
-            return;
-        }
-        case ShapeKind::Disc:
-        case ShapeKind::Rectangle:
-            lo = Vec3(-1, 0, -1);
-            hi = Vec3(1, 0, 1);
-            return;
-        case ShapeKind::Plane:
-            lo = Vec3(-kPlaneExtent, 0, -kPlaneExtent);
-            hi = Vec3(kPlaneExtent, 0, kPlaneExtent);
-            return;
-        case ShapeKind::Quadric:
-            lo = Vec3(q[10], q[11], q[12]);
-            hi = Vec3(q[13], q[14], q[15]);
-            return;
-        default:
-            lo = Vec3(-1, -1, -1);
-            hi = Vec3(1, 1, 1);
-            return;  // sphere, cylinder, cone
-    }
+    with_shape(
+        kind, [&](auto s) { decltype(s)::bounds(q, lo, hi); }, [] {});
 }
 
 namespace {
@@ -153,45 +49,16 @@ void object_box(const AnalyticSet& set, const AnalyticPrim& p, Vec3& lo, Vec3& h
     }
 }
 
-// World bounds, exact for the round shapes under any affine map (the box of the 8
-// transformed corners of their object box is up to sqrt(3) times wider once rotated, and
-// every ray through the excess costs a callback). With w = A p + t, a unit circle in the
-// xz-plane spans sqrt(A_i0^2 + A_i2^2) about its centre along world axis i, a unit sphere
-// |row i of A|.
+// World bounds: the shape's own (shapes/shape.h: exact for the round shapes), a CSG
+// solid's box in the world.
 Bounds3 world_bounds(const AnalyticSet& set, const AnalyticPrim& p, const Affine& a) {
-    Vec3 t(a.m[0][3], a.m[1][3], a.m[2][3]);
-    auto circle = [&](int i) { return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][2] * a.m[i][2]); };
-    auto sphere = [&](int i) {
-        return std::sqrt(a.m[i][0] * a.m[i][0] + a.m[i][1] * a.m[i][1] + a.m[i][2] * a.m[i][2]);
-    };
-    auto around = [&](const Vec3& c, auto half) {
-        Bounds3 b;
-        b.lo = Vec3(c.x - half(0), c.y - half(1), c.z - half(2));
-        b.hi = Vec3(c.x + half(0), c.y + half(1), c.z + half(2));
-        return b;
-    };
-    switch (p.kind) {
-        case ShapeKind::Sphere:
-            return around(t, sphere);
-        case ShapeKind::Cylinder:
-            return around(t, [&](int i) { return std::fabs(a.m[i][1]) + circle(i); });
-        case ShapeKind::Torus: {
-            double r = set.params_of(p)[0];
-            return around(t, [&](int i) { return circle(i) + r * sphere(i); });
-        }
-        case ShapeKind::Disc:
-            return around(t, circle);
-        case ShapeKind::Cone: {
-            Bounds3 b = around(a.point(Vec3(0, -1, 0)), circle);  // the base
-            b.extend(a.point(Vec3(0, 1, 0)));                     // the apex
-            return b;
-        }
-        default:
-            break;
-    }
-    Vec3 lo, hi;
-    object_box(set, p, lo, hi);
-    return transform_bounds(a, lo, hi);
+    return with_shape(
+        p.kind, [&](auto s) { return decltype(s)::world_bounds(set.params_of(p), a); },
+        [&] {
+            Vec3 lo, hi;
+            object_box(set, p, lo, hi);
+            return transform_bounds(a, lo, hi);
+        });
 }
 
 // A moving primitive gets one static box holding it over the whole shutter (the BVH is
@@ -276,9 +143,9 @@ inline void for_active_lanes(const AnalyticSet& set, const AnalyticPrim& p, cons
 // Calls fn(test) with the primitive's shape test on a world ray,
 //     test(object_from_world, o, d, tmin, tmax, t, n_world, sub),
 // n_world its world normal, not normalised (Scene::surface normalises the normal of the
-// hit that wins, and most candidates lose to a nearer one). The common simple kinds'
-// tests are chosen once a callback and inlined into its loop over the lanes, instead of a
-// call and a switch a lane; rectangles and discs solve on the world ray directly.
+// hit that wins, and most candidates lose to a nearer one). The kind's test is chosen once
+// a callback and inlined into its loop over the lanes, instead of a call and a switch a
+// lane; flat shapes (rectangles, discs) solve on the world ray directly.
 template <class Fn>
 inline void with_shape_test(const AnalyticSet& set, const AnalyticPrim& p, Fn&& fn) {
     // The general way: the ray into the object frame, the normal back out.
@@ -291,25 +158,25 @@ inline void with_shape_test(const AnalyticSet& set, const AnalyticPrim& p, Fn&& 
             return true;
         };
     };
-    switch (p.kind) {
-        case ShapeKind::Rectangle:
-            return fn([](const Affine& inv, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& nw,
-                         SubHit&) { return intersect_flat_world(inv, o, d, t0, t1, t, nw, rectangle_inside); });
-        case ShapeKind::Disc:
-            return fn([](const Affine& inv, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& nw,
-                         SubHit&) { return intersect_flat_world(inv, o, d, t0, t1, t, nw, disc_inside); });
-        case ShapeKind::Box:
-            return fn(in_object([](const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n, SubHit&) {
-                return intersect_unit_box(o, d, t0, t1, t, n);
+    const double* q = set.params_of(p);
+    with_shape(
+        p.kind,
+        [&](auto s) {
+            using S = decltype(s);
+            if constexpr (S::flat) {
+                fn([](const Affine& inv, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& nw,
+                      SubHit&) { return intersect_flat_world(inv, o, d, t0, t1, t, nw, S::inside); });
+            } else {
+                fn(in_object([q](const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n, SubHit&) {
+                    return S::intersect(q, o, d, t0, t1, t, n);
+                }));
+            }
+        },
+        [&] {
+            fn(in_object([&](const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n, SubHit& sub) {
+                return intersect_prim(set, p, o, d, t0, t1, t, n, sub);
             }));
-        case ShapeKind::Sphere:
-            return fn(in_object([](const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n, SubHit&) {
-                return intersect_unit_sphere(o, d, t0, t1, t, n);
-            }));
-        default:
-            return fn(in_object([&](const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n,
-                                    SubHit& sub) { return intersect_prim(set, p, o, d, t0, t1, t, n, sub); }));
-    }
+        });
 }
 
 void intersect_fn(const RTCIntersectFunctionNArguments* args) {

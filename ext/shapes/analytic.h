@@ -11,29 +11,13 @@
 
 #include "math.h"
 #include "motion/motion.h"
+#include "shapes/registry.h"
 
 namespace rt {
 
-// Every kind of primitive, as Python reads them (_core.ShapeKind, bindings/scene.cpp).
-enum class ShapeKind : int32_t {
-    Mesh = -1,  // a triangle mesh (an instance, a CSG leaf, or an area light over its triangles)
-    Sphere = 0,
-    Box = 1,
-    Cylinder = 2,
-    Cone = 3,
-    Torus = 4,
-    Disc = 5,
-    Rectangle = 6,
-    Plane = 7,
-    Quadric = 8,
-    Csg = 9,  // a CSG solid: its leaves are solved inside (csg/csg.h)
-};
-constexpr int32_t kLastSimpleShape = 8;  // add_shapes takes kinds 0..8
-
-// Doubles of per-primitive parameters a kind needs (torus: tube radius; quadric: 10
-// coefficients and its clip box).
+// Doubles of per-primitive parameters an analytic kind needs (its trait's params).
 int shape_param_count(ShapeKind kind);
-// Whether a kind bounds a solid CSG can use (disc and rectangle do not).
+// Whether an analytic kind bounds a solid CSG can use (its trait's solid).
 bool shape_is_solid(ShapeKind kind);
 
 struct AnalyticPrim {

@@ -3,6 +3,8 @@
 #pragma once
 #include "math.h"
 #include "shapes/crossing.h"
+#include "shapes/rectangle.h"
+#include "shapes/shape.h"
 
 namespace rt {
 
@@ -92,5 +94,45 @@ inline void box_uv(const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpd
             break;
     }
 }
+
+// The rectangle (x, z in [-1, 1] at y = 0, normal +y) onto each face of the unit box, its
+// normal outward: top, bottom, +x, -x, +z, -z (rows of a 4x4 whose last row is 0 0 0 1).
+constexpr double kBoxFaces[6][3][4] = {
+    {{0.5, 0, 0, 0.5}, {0, 1, 0, 1}, {0, 0, 0.5, 0.5}},  {{0.5, 0, 0, 0.5}, {0, -1, 0, 0}, {0, 0, -0.5, 0.5}},
+    {{0, 1, 0, 1}, {-0.5, 0, 0, 0.5}, {0, 0, 0.5, 0.5}}, {{0, -1, 0, 0}, {0.5, 0, 0, 0.5}, {0, 0, 0.5, 0.5}},
+    {{0.5, 0, 0, 0.5}, {0, 0, -0.5, 0.5}, {0, 1, 0, 1}}, {{0.5, 0, 0, 0.5}, {0, 0, 0.5, 0.5}, {0, -1, 0, 0}},
+};
+
+struct BoxShape : ShapeDefaults<BoxShape> {
+    static constexpr const char* name = "box";  // gr.cube and gr.nh_box
+    static constexpr int emitters = 6;          // an emissive box lights as its six faces
+    using Emitter = RectangleShape;
+    static bool intersect(const double*, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return intersect_unit_box(o, d, t0, t1, t, n);
+    }
+    static int crossings(const double*, const Vec3& o, const Vec3& d, Crossing* c, bool&) {
+        return unit_box_crossings(o, d, c);
+    }
+    static void uv(const double*, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        box_uv(p, n, u, v, dpdu, dpdv);
+    }
+    static void bounds(const double*, Vec3& lo, Vec3& hi) {
+        lo = Vec3(0, 0, 0);
+        hi = Vec3(1, 1, 1);
+    }
+    // Face i's rectangle in the world: the 4x4 product summed from its first term, starting
+    // at 0 (as the lights were always made, so each face's matrix keeps its bits).
+    static Affine emitter(const Affine& w, int i) {
+        Affine r;
+        for (int a = 0; a < 3; ++a)
+            for (int k = 0; k < 4; ++k) {
+                double x = 0;
+                for (int j = 0; j < 3; ++j) x += w.m[a][j] * kBoxFaces[i][j][k];
+                x += w.m[a][3] * (k == 3 ? 1.0 : 0.0);
+                r.m[a][k] = x;
+            }
+        return r;
+    }
+};
 
 }  // namespace rt

@@ -100,4 +100,22 @@ inline void cone_uv(const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dp
     dpdv = Vec3(-std::sin(phi), 2, -std::cos(phi));
 }
 
+struct ConeShape : ShapeDefaults<ConeShape> {
+    static constexpr const char* name = "cone";
+    static bool intersect(const double*, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return first_crossing([&](Crossing* c) { return cone_crossings(o, d, c); }, t0, t1, t, n);
+    }
+    static int crossings(const double*, const Vec3& o, const Vec3& d, Crossing* c, bool&) {
+        return cone_crossings(o, d, c);
+    }
+    static void uv(const double*, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        cone_uv(p, n, u, v, dpdu, dpdv);
+    }
+    static Bounds3 world_bounds(const double*, const Affine& a) {
+        Bounds3 b = around(a.point(Vec3(0, -1, 0)), [&](int i) { return circle_half(a, i); });  // the base
+        b.extend(a.point(Vec3(0, 1, 0)));                                                       // the apex
+        return b;
+    }
+};
+
 }  // namespace rt

@@ -3,6 +3,7 @@
 #pragma once
 #include "math.h"
 #include "shapes/crossing.h"
+#include "shapes/shape.h"
 
 namespace rt {
 
@@ -50,5 +51,21 @@ inline void cylinder_uv(const Vec3& p, const Vec3& n, double& u, double& v, Vec3
     dpdu = Vec3(p.z, 0, -p.x) * (2 * M_PI);
     dpdv = Vec3(0, 2, 0);
 }
+
+struct CylinderShape : ShapeDefaults<CylinderShape> {
+    static constexpr const char* name = "cylinder";
+    static bool intersect(const double*, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return first_crossing([&](Crossing* c) { return cylinder_crossings(o, d, c); }, t0, t1, t, n);
+    }
+    static int crossings(const double*, const Vec3& o, const Vec3& d, Crossing* c, bool&) {
+        return cylinder_crossings(o, d, c);
+    }
+    static void uv(const double*, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        cylinder_uv(p, n, u, v, dpdu, dpdv);
+    }
+    static Bounds3 world_bounds(const double*, const Affine& a) {
+        return around(translation_of(a), [&](int i) { return std::fabs(a.m[i][1]) + circle_half(a, i); });
+    }
+};
 
 }  // namespace rt

@@ -2,6 +2,7 @@
 #pragma once
 #include "math.h"
 #include "shapes/cylinder.h"
+#include "shapes/shape.h"
 
 namespace rt {
 
@@ -61,5 +62,27 @@ inline bool intersect_disc(const Vec3& o, const Vec3& d, double tmin, double tma
 inline void disc_uv(const Vec3& p, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
     planar_cap_uv(p, true, u, v, dpdu, dpdv);
 }
+
+struct DiscShape : ShapeDefaults<DiscShape> {
+    static constexpr const char* name = "disc";
+    static constexpr bool solid = false;
+    static constexpr bool flat = true;
+    static constexpr int emitters = 1;
+    using Emitter = DiscShape;
+    static bool inside(const Vec3& p) { return disc_inside(p); }
+    static bool intersect(const double*, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return intersect_disc(o, d, t0, t1, t, n);
+    }
+    static void uv(const double*, const Vec3& p, const Vec3&, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        disc_uv(p, u, v, dpdu, dpdv);
+    }
+    static void bounds(const double*, Vec3& lo, Vec3& hi) {
+        lo = Vec3(-1, 0, -1);
+        hi = Vec3(1, 0, 1);
+    }
+    static Bounds3 world_bounds(const double*, const Affine& a) {
+        return around(translation_of(a), [&](int i) { return circle_half(a, i); });
+    }
+};
 
 }  // namespace rt

@@ -41,4 +41,26 @@ inline void plane_uv(const Vec3& p, double& u, double& v, Vec3& dpdu, Vec3& dpdv
     dpdv = Vec3(0, 0, -1);
 }
 
+struct PlaneShape : ShapeDefaults<PlaneShape> {
+    static constexpr const char* name = "plane";
+    static constexpr bool bounded = false;  // a half-space: a line far from its box can be inside it
+    static bool intersect(const double*, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return intersect_plane(o, d, t0, t1, t, n);
+    }
+    static int crossings(const double*, const Vec3& o, const Vec3& d, Crossing* c, bool& inside) {
+        return half_space_crossings(o, d, c, inside);
+    }
+    static void uv(const double*, const Vec3& p, const Vec3&, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        plane_uv(p, u, v, dpdu, dpdv);
+    }
+    static void bounds(const double*, Vec3& lo, Vec3& hi) {
+        lo = Vec3(-kPlaneExtent, 0, -kPlaneExtent);
+        hi = Vec3(kPlaneExtent, 0, kPlaneExtent);
+    }
+    static void csg_bounds(const double*, Vec3& lo, Vec3& hi) {  // the half-space below, clipped
+        lo = Vec3(-kPlaneExtent, -kPlaneExtent, -kPlaneExtent);
+        hi = Vec3(kPlaneExtent, 0, kPlaneExtent);
+    }
+};
+
 }  // namespace rt

@@ -8,6 +8,7 @@
 #pragma once
 #include "math.h"
 #include "shapes/crossing.h"
+#include "shapes/shape.h"
 
 namespace rt {
 
@@ -139,5 +140,24 @@ inline void quadric_uv(const double* q, const Vec3& p, const Vec3& n, double& u,
     dpdu = Vec3(eu[0], eu[1], eu[2]);
     dpdv = Vec3(ev[0], ev[1], ev[2]);
 }
+
+struct QuadricShape : ShapeDefaults<QuadricShape> {
+    static constexpr const char* name = "quadric";
+    static constexpr std::array<const char*, kQuadricParams> params{
+        "a", "b", "c", "d", "e", "f", "g", "h", "i", "j", "min_x", "min_y", "min_z", "max_x", "max_y", "max_z"};
+    static bool intersect(const double* q, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return intersect_quadric(q, o, d, t0, t1, t, n);
+    }
+    static int crossings(const double* q, const Vec3& o, const Vec3& d, Crossing* c, bool&) {
+        return quadric_solid_crossings(q, o, d, c);
+    }
+    static void uv(const double* q, const Vec3& p, const Vec3& n, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        quadric_uv(q, p, n, u, v, dpdu, dpdv);
+    }
+    static void bounds(const double* q, Vec3& lo, Vec3& hi) {  // the clip box
+        lo = Vec3(q[10], q[11], q[12]);
+        hi = Vec3(q[13], q[14], q[15]);
+    }
+};
 
 }  // namespace rt

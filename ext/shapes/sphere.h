@@ -3,6 +3,7 @@
 #pragma once
 #include "math.h"
 #include "shapes/crossing.h"
+#include "shapes/shape.h"
 
 namespace rt {
 
@@ -51,5 +52,23 @@ inline void sphere_uv(const Vec3& p, double& u, double& v, Vec3& dpdu, Vec3& dpd
     }
     dpdv = Vec3(-y * std::sin(phi), r, -y * std::cos(phi)) * M_PI;
 }
+
+struct SphereShape : ShapeDefaults<SphereShape> {
+    static constexpr const char* name = "sphere";
+    static constexpr int emitters = 1;  // sampled by the cone it subtends while it stays round
+    using Emitter = SphereShape;
+    static bool intersect(const double*, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return intersect_unit_sphere(o, d, t0, t1, t, n);
+    }
+    static int crossings(const double*, const Vec3& o, const Vec3& d, Crossing* c, bool&) {
+        return unit_sphere_crossings(o, d, c);
+    }
+    static void uv(const double*, const Vec3& p, const Vec3&, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        sphere_uv(p, u, v, dpdu, dpdv);
+    }
+    static Bounds3 world_bounds(const double*, const Affine& a) {
+        return around(translation_of(a), [&](int i) { return sphere_half(a, i); });
+    }
+};
 
 }  // namespace rt

@@ -10,6 +10,7 @@
 #include "math.h"
 #include "shapes/crossing.h"
 #include "shapes/polynomial.h"
+#include "shapes/shape.h"
 
 namespace rt {
 
@@ -74,5 +75,28 @@ inline void torus_uv(double r, const Vec3& p, double& u, double& v, Vec3& dpdu, 
     dpdv = Vec3(-r * std::sin(theta) * std::sin(phi), r * std::cos(theta), -r * std::sin(theta) * std::cos(phi)) *
            (2 * M_PI);
 }
+
+struct TorusShape : ShapeDefaults<TorusShape> {
+    static constexpr const char* name = "torus";
+    static constexpr std::array<const char*, 1> params{"tube_radius"};
+    static bool intersect(const double* q, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return first_crossing([&](Crossing* c) { return torus_crossings(q[0], o, d, c); }, t0, t1, t, n);
+    }
+    static int crossings(const double* q, const Vec3& o, const Vec3& d, Crossing* c, bool&) {
+        return torus_crossings(q[0], o, d, c);
+    }
+    static void uv(const double* q, const Vec3& p, const Vec3&, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        torus_uv(q[0], p, u, v, dpdu, dpdv);
+    }
+    static void bounds(const double* q, Vec3& lo, Vec3& hi) {
+        double r = q[0];
+        lo = Vec3(-1 - r, -r, -1 - r);
+        hi = Vec3(1 + r, r, 1 + r);
+    }
+    static Bounds3 world_bounds(const double* q, const Affine& a) {
+        double r = q[0];
+        return around(translation_of(a), [&](int i) { return circle_half(a, i) + r * sphere_half(a, i); });
+    }
+};
 
 }  // namespace rt

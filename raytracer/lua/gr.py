@@ -14,24 +14,7 @@ from raytracer.lua.values import Args, describe, did_you_mean, is_table
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import Material, PointLight
-from raytracer.scene.nodes import (
-    BOX,
-    CONE,
-    CYLINDER,
-    DISC,
-    MESH,
-    NOT_SOLID,
-    PLANE,
-    QUADRIC,
-    RECTANGLE,
-    SPHERE,
-    TORUS,
-    CsgNode,
-    GeometryNode,
-    JointNode,
-    Node,
-    Where,
-)
+from raytracer.scene.nodes import BOX, MESH, SHAPES, SPHERE, CsgNode, GeometryNode, JointNode, Node, Where
 from raytracer.scene.transforms import rotation, scaling, translation
 from raytracer.textures import Texture
 from raytracer.textures.image import IMAGE_SUFFIXES as TEXTURE_SUFFIXES
@@ -160,19 +143,19 @@ class GrBindings:
 
     # -- modelling primitives and CSG (gr-api.md "Modelling") ------------------------------
     def gr_cylinder(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.cylinder", CYLINDER, name)
+        return self._unit_shape(w, "gr.cylinder", "cylinder", name)
 
     def gr_cone(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.cone", CONE, name)
+        return self._unit_shape(w, "gr.cone", "cone", name)
 
     def gr_disc(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.disc", DISC, name)
+        return self._unit_shape(w, "gr.disc", "disc", name)
 
     def gr_rectangle(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.rectangle", RECTANGLE, name)
+        return self._unit_shape(w, "gr.rectangle", "rectangle", name)
 
     def gr_plane(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.plane", PLANE, name)
+        return self._unit_shape(w, "gr.plane", "plane", name)
 
     def gr_torus(self, w: Where, name=None, r=None, *extra):
         a = Args(w, "gr.torus")
@@ -180,7 +163,7 @@ class GrBindings:
         tube = DEFAULT_TORUS_RADIUS if r is None else a.number(r, "argument 2 (tube radius)")
         if tube <= 0:
             raise a.fail(f"argument 2 (tube radius): positive number expected, got {tube:g}")
-        return self._new(GeometryNode(nm, w, shape=TORUS, shape_params=(tube,)))
+        return self._new(GeometryNode(nm, w, shape="torus", shape_params={"tube_radius": tube}))
 
     def gr_quadric(self, w: Where, name=None, coefficients=None, box=None, *extra):
         a = Args(w, "gr.quadric")
@@ -198,7 +181,9 @@ class GrBindings:
             if not all(x < y for x, y in zip(lo, hi)):
                 raise a.fail(f"argument 3 (clip box): min < max on every axis expected, got "
                              f"min {{{', '.join(f'{x:g}' for x in lo)}}}, max {{{', '.join(f'{x:g}' for x in hi)}}}")
-        return self._new(GeometryNode(nm, w, shape=QUADRIC, shape_params=(*q, *lo, *hi)))
+        box_params = {f"{end}_{axis}": v for end, corner in (("min", lo), ("max", hi)) for axis, v in zip("xyz", corner)}
+        return self._new(GeometryNode(nm, w, shape="quadric", shape_params={**dict(zip(QUADRIC_COEFFICIENTS, q)),
+                                                                          **box_params}))
 
     def _csg(self, w: Where, op: str, name, left, right, extra):
         a = Args(w, "gr." + op)
@@ -209,7 +194,7 @@ class GrBindings:
         operands = []
         for i, ref in enumerate((left, right)):
             n = self._obj(a, ref, Node, f"argument {first + i} (operand {i + 1})", "node")
-            if isinstance(n, GeometryNode) and n.shape in NOT_SOLID:
+            if isinstance(n, GeometryNode) and not SHAPES[n.shape].solid:
                 raise a.fail(f"argument {first + i} (operand {i + 1}): a solid expected, got the {n.shape} "
                              f"'{n.name}', which bounds no volume (use a thin box or cylinder)")
             operands.append(n)

@@ -3,6 +3,7 @@ field by field into plain Python values for raytracer/driver.py. Every field has
 flag of the same name (raytracer/cli.py) that overrides it."""
 from __future__ import annotations
 
+from raytracer import _core
 from raytracer.lua.values import Args, did_you_mean, is_table
 from raytracer.sampling.filters import parse_filter
 from raytracer.sampling.samplers import SAMPLERS
@@ -26,7 +27,7 @@ RENDER_OPTIONS = {
     "photon_k": "photon mapping: photons in each caustic estimate",
 }
 LENS_FIELDS = {"type": 0, "aperture": 0, "focal_distance": 0, "fov": 0}
-INTEGRATORS = ("whitted", "path", "photon")
+INTEGRATORS = tuple(_core.IntegratorKind.__members__)
 TONEMAPS = ("clamp", "srgb", "filmic")
 
 

@@ -15,8 +15,10 @@ import difflib
 import re
 from dataclasses import dataclass
 
-FILTERS = {"box": (0, 0.5), "tent": (1, 1.0), "gaussian": (2, 1.5), "mitchell": (3, 2.0)}
-MAX_RADIUS = 31.5
+from raytracer import _core
+
+FILTERS = _core.filter_radius          # name -> default radius (ext/film/filter.h)
+MAX_RADIUS = _core.MAX_FILTER_RADIUS
 
 
 @dataclass(frozen=True)
@@ -25,8 +27,8 @@ class FilterSpec:
     radius: float = 0.5
 
     @property
-    def kind(self) -> int:
-        return FILTERS[self.name][0]
+    def kind(self) -> _core.FilterKind:
+        return _core.FilterKind[self.name]
 
     def __str__(self) -> str:
         return f"{self.name}:{self.radius:g}"
@@ -46,7 +48,7 @@ def parse_filter(text: str) -> FilterSpec:
         close = difflib.get_close_matches(name, FILTERS, n=1)
         hint = f" (did you mean '{close[0]}'?)" if close else ""
         raise ValueError(f"a filter name ({names}) expected, got '{m.group(1)}'{hint}")
-    radius = FILTERS[name][1]
+    radius = FILTERS[name]
     if m.group(2) is not None:
         try:
             radius = float(m.group(2))

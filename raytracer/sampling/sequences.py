@@ -17,11 +17,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from raytracer import _core
+
 U32 = np.uint32
 # uint32 wrap-around is the definition; numpy warns about it for 0-d (scalar) operands.
 _wraps = np.errstate(over="ignore")
-STRATIFIED, SOBOL = 0, 1
-SAMPLERS = {"stratified": STRATIFIED, "sobol": SOBOL}
+SAMPLERS = _core.SamplerKind.__members__        # name -> kind (ext/sampling/sampler.h)
+STRATIFIED, SOBOL = _core.SamplerKind.stratified, _core.SamplerKind.sobol
 
 
 def fold_seed(seed: int) -> int:

@@ -8,29 +8,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from raytracer import _core
 from raytracer.errors import SceneError
 from raytracer.scene.materials import surface_material
-from raytracer.scene.nodes import (
-    BOX,
-    CORE_MESH_LEAF,
-    CORE_SHAPE_KIND,
-    CSG_OPS,
-    MESH,
-    NOT_SOLID,
-    CsgNode,
-    GeometryNode,
-    Node,
-    param_rows,
-)
+from raytracer.scene.nodes import BOX, MESH, SHAPES, CsgNode, GeometryNode, Node, param_rows, shape_params
 
 MAX_CSG_LEAVES = 100_000
 
 
 @dataclass
 class CsgGroup:
-    nodes: np.ndarray            # (K, 3) int32: (op, a, b); op -1 = leaf a
+    nodes: np.ndarray            # (K, 3) int32: (op, a, b), op a _core.CsgOp (leaf: a is its index)
     root: int
-    leaf_kinds: np.ndarray       # (L,) int32, CORE_MESH_LEAF for meshes
+    leaf_kinds: np.ndarray       # (L,) int32 _core.ShapeKind (mesh for meshes)
     leaf_matrices: np.ndarray    # (L, 3, 4) leaf -> CSG frame
     leaf_materials: np.ndarray   # (L,) int32
     leaf_params: np.ndarray      # (L, P) float64
@@ -47,7 +37,7 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
         return SceneError(f"gr.{csg.op} '{csg.name}': {message}", csg.where.path, csg.where.line)
 
     def leaf(node: GeometryNode, m: np.ndarray, inherited: Node | None) -> int:
-        if node.shape in NOT_SOLID:
+        if not SHAPES[node.shape].solid:
             raise fail(f"the {node.shape} '{node.name}' bounds no solid and cannot be a CSG operand "
                        "(use a thin box or cylinder)")
         if len(kinds) >= MAX_CSG_LEAVES:
@@ -55,18 +45,18 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
         use = node if node.material is not None or inherited is None else inherited
         mat_ids.append(index_of(surface_material(use)))
         if node.shape == MESH and not bounds:
-            kinds.append(CORE_MESH_LEAF)
+            kinds.append(_core.ShapeKind.mesh)
             mats.append(m @ node.matrix)
             meshes.append(node.mesh)
             params.append(())
         else:
             shape = BOX if node.shape == MESH else node.shape
             obj = bounds_box(node.mesh) if node.shape == MESH else node.shape_matrix
-            kinds.append(CORE_SHAPE_KIND[shape])
+            kinds.append(_core.ShapeKind[shape])
             mats.append(m @ node.matrix @ obj)
             meshes.append(None)
-            params.append(node.shape_params if node.shape != MESH else ())
-        rows.append((-1, len(kinds) - 1, 0))
+            params.append(shape_params(node) if node.shape != MESH else ())
+        rows.append((_core.CsgOp.leaf, len(kinds) - 1, 0))
         return len(rows) - 1
 
     def combine(op: int, a: int, b: int) -> int:
@@ -89,7 +79,7 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
         parts = [r for c, _ in node.children if (r := operand(c, mm, inherited, path)) is not None]
         # A balanced union keeps the expression shallow however many children there are.
         while len(parts) > 1:
-            parts = [combine(0, parts[i], parts[i + 1]) if i + 1 < len(parts) else parts[i]
+            parts = [combine(_core.CsgOp.union, parts[i], parts[i + 1]) if i + 1 < len(parts) else parts[i]
                      for i in range(0, len(parts), 2)]
         return parts[0] if parts else None
 
@@ -98,7 +88,7 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
         for i, x in enumerate(r):
             if x is None:
                 raise fail(f"operand {i + 1} ('{node.operands[i].name}') of '{node.name}' holds no geometry")
-        return combine(CSG_OPS[node.op], r[0], r[1])
+        return combine(_core.CsgOp[node.op], r[0], r[1])
 
     root = solid(csg, np.eye(4), csg if csg.material is not None else None, [csg])
     leaf_mats = np.array(mats, dtype=np.float64)[:, :3]

@@ -17,10 +17,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from raytracer import _core
 from raytracer.errors import SceneError
 from raytracer.scene.csg import CsgGroup, csg_tree
 from raytracer.scene.materials import Material, surface_material
-from raytracer.scene.nodes import BOX, CORE_SHAPE_KIND, CSG, MESH, GeometryNode, Node, Where, param_rows
+from raytracer.scene.nodes import BOX, CSG, MESH, GeometryNode, Node, Where, param_rows, shape_params
 from raytracer.scene.transforms import scaling, translation
 
 MAX_INSTANCES = 10_000_000   # about 1 GiB of matrices in Python and again in the core
@@ -36,12 +37,12 @@ class MeshGroup:
 
 @dataclass
 class FlatScene:
-    shape_kinds: np.ndarray      # (N,) int32, core ShapeKind
+    shape_kinds: np.ndarray      # (N,) int32, _core.ShapeKind
     shape_matrices: np.ndarray   # (N, 3, 4)
     shape_materials: np.ndarray  # (N,) int32
     mesh_groups: list[MeshGroup] = field(default_factory=list)
     materials: list[Material] = field(default_factory=list)
-    shape_params: np.ndarray | None = None   # (N, P) float64 (torus radius, quadric), or None
+    shape_params: np.ndarray | None = None   # (N, P) float64: each kind's params in registry order, or None
     csg_groups: list[CsgGroup] = field(default_factory=list)
     # Motion blur: world matrices at shutter close, the rows of static instances equal to
     # the open ones; None where nothing of that kind moves.
@@ -156,7 +157,7 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
     incoming: dict[int, list[tuple[np.ndarray, np.ndarray | None]]] = {id(root): [(np.eye(4)[None], None)]}
     materials: list[Material] = []
     material_index: dict[int, int] = {}
-    kinds, shape_mats, shape_material, shape_params, shape_ends = [], [], [], [], []
+    kinds, shape_mats, shape_material, params, shape_ends = [], [], [], [], []
     groups: dict[int, tuple[object, list[np.ndarray], list[np.ndarray], list]] = {}
     csg_groups: list[CsgGroup] = []
     csg_ends: list[np.ndarray | None] = []
@@ -200,10 +201,10 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
                 obj = _bounds_box(node.mesh) if node.shape == MESH else node.shape_matrix
                 world = (parent_worlds @ (node.matrix @ obj))[:, :3]
                 _check_invertible(world, node)
-                kinds.append(np.full(len(world), CORE_SHAPE_KIND[shape], dtype=np.int32))
+                kinds.append(np.full(len(world), _core.ShapeKind[shape], dtype=np.int32))
                 shape_mats.append(world)
                 shape_material.append(mat_ids)
-                shape_params.append((len(world), node.shape_params if node.shape != MESH else ()))
+                params.append((len(world), shape_params(node) if node.shape != MESH else ()))
                 shape_ends.append(at_close(node.matrix @ obj,
                                            None if node.matrix_close is None else node.matrix_close @ obj))
         if node.children:
@@ -229,5 +230,5 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
                    for mesh, ms, ids, es in groups.values()]
     return FlatScene(cat(kinds, (0,), np.int32), cat(shape_mats, (0, 3, 4), np.float64),
                      cat(shape_material, (0,), np.int32), mesh_groups, materials,
-                     param_rows(shape_params), csg_groups, ends(shape_mats, shape_ends), csg_ends)
+                     param_rows(params), csg_groups, ends(shape_mats, shape_ends), csg_ends)
 

@@ -4,14 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from raytracer import _core
 from raytracer.scene.flatten import FlatScene
 from raytracer.scene.materials import PointLight
 from raytracer.scene.nodes import Where
 
 Vec3 = tuple[float, float, float]
 
-# gr.render's lens types, as ext/cameras/camera.h numbers them.
-LENS_TYPES = {"pinhole": 0, "thin": 1, "ortho": 2, "fisheye": 3, "panorama": 4}
+# gr.render's lens types: name -> the core's LensType (ext/cameras/camera.h).
+LENS_TYPES = _core.LensType.__members__
 DEFAULT_FISHEYE_FOV = 180.0   # degrees across the image circle
 
 

@@ -11,20 +11,19 @@ from typing import Any
 
 import numpy as np
 
+from raytracer import _core
 from raytracer.scene.materials import Material
 
-# Geometry kinds; the analytic ones match the core's ShapeKind values (shapes/analytic.h).
-SPHERE, BOX, MESH = "sphere", "box", "mesh"
-CYLINDER, CONE, TORUS, DISC, RECTANGLE, PLANE, QUADRIC = (
-    "cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric")
-CSG = "csg"
-CORE_SHAPE_KIND = {SPHERE: 0, BOX: 1, CYLINDER: 2, CONE: 3, TORUS: 4, DISC: 5, RECTANGLE: 6, PLANE: 7, QUADRIC: 8}
-CORE_MESH_LEAF = -1          # a mesh leaf of a CSG tree
-# Doubles of shape parameters each kind carries to the core (GeometryNode.shape_params).
-SHAPE_PARAM_COUNT = {TORUS: 1, QUADRIC: 16}
-# Kinds that bound a solid, usable as CSG operands (a plane is its lower half-space).
-NOT_SOLID = (DISC, RECTANGLE)
-CSG_OPS = {"union": 0, "intersection": 1, "difference": 2}
+# Every kind of primitive and what it is (name, kind, parameter names, solid, area light):
+# the core's registry (ext/shapes/registry.h). GeometryNode.shape is a name of it.
+SHAPES = _core.shapes
+SPHERE, BOX, MESH, CSG = "sphere", "box", "mesh", "csg"   # the kinds Python itself treats apart
+
+
+def shape_params(node) -> tuple:
+    """A node's shape parameters as the core reads them: its kind's parameter names
+    (_core.shapes[kind].params), in that order."""
+    return tuple(node.shape_params[name] for name in SHAPES[node.shape].params)
 
 
 def param_rows(runs: list[tuple[int, tuple]], min_width: int = 0) -> np.ndarray | None:
@@ -100,7 +99,7 @@ class GeometryNode(Node):
     # the identity. Applied after the node's own matrix: world = parent * M * shape_matrix.
     shape_matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
     material: Material | None = None
-    shape_params: tuple = ()  # SHAPE_PARAM_COUNT[shape] numbers: torus tube radius, quadric a..j, box
+    shape_params: dict = field(default_factory=dict)  # its kind's parameters by name (SHAPES[shape].params)
     mesh: Any = None          # raytracer._core.Mesh for MESH nodes
     mesh_path: str = ""
     texture: Any = None       # raytracer.textures.Texture modulating kd (n:set_texture)

@@ -7,10 +7,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from raytracer import _core
+
 RGB = tuple[float, float, float]
 
-# The core's TextureKind values (ext/textures/texture.h).
-KINDS = {"image": 0, "checker": 1, "noise": 2, "marble": 3, "wood": 4}
+KINDS = _core.TextureKind.__members__   # name -> the core's TextureKind (ext/textures/texture.h)
 
 
 @dataclass(eq=False)

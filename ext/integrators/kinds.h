@@ -1,0 +1,10 @@
+// The integrators a render can use (gr.render's options.integrator, _core.IntegratorKind;
+// docs/integrators.md): Whitted (whitted.h), path (path.h), and path with a caustic photon
+// map (photon.h).
+#pragma once
+
+namespace rt {
+
+enum class IntegratorKind : int { Whitted = 0, Path = 1, Photon = 2 };
+
+}  // namespace rt
