@@ -55,7 +55,8 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
 
     scene: a script path, or what load() returned (then bounds, asset_path and the frame
         arguments are the ones it was loaded with).
-    output: also write the image there (.png or .exr, with provenance metadata).
+    output: also write the image there (.png or .exr, with provenance metadata); missing
+        folders are made.
     overrides: RenderSettings fields: size=(w, h) or 'WxH', width, height, spp, seed,
         max_depth, background=((r,g,b), (r,g,b)) or an environment image path, threads
         (0: every core), and the render options (sampler, filter, lens, shutter, min_spp,
@@ -72,7 +73,7 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
     if output is not None:
         if not str(output).lower().endswith((".png", ".exr")):
             raise RtError(f"output: a file name ending in .png or .exr expected, got '{output}'")
-        check_writable(output)
+        check_writable(output, make_folders=True)
         if str(output).lower().endswith(".exr"):
             settings = dataclasses.replace(settings, aovs=True)   # EXR files carry the AOV layers, as with rt
     t0 = time.perf_counter()
@@ -83,7 +84,7 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
         if not result.complete:
             raise KeyboardInterrupt   # render_job kept the passes done; a caller of render() wants the stop
     if output is not None:
-        write_image(output, result.image, layers=result.layers, **tone_for(scene[index], settings),
+        write_image(output, result.image, layers=result.layers, **tone_for(scene[index], settings), make_folders=True,
                     metadata=provenance_for(scene, index, settings, result, time.perf_counter() - t0, n_tiles))
     return result.image
 

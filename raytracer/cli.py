@@ -27,8 +27,31 @@ EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
 
 
+# `rt WORD ...` with one of these words runs a subcommand. A scene file with such a name
+# is rendered as `rt ./batch`. Each module is imported by name when its word is given, so
+# `rt info` loads only what reading a file's metadata needs. The arguments and the line are
+# what `rt --help` lists.
+SUBCOMMANDS = {"batch": ("raytracer.batch.command", "main", "JOBS.toml",
+                         "render a manifest of jobs; up-to-date ones are skipped"),
+               "diff": ("raytracer.regress.command", "main", "REF OUT",
+                        "compare an image with its reference (FLIP, RMSE, PSNR)"),
+               "info": ("raytracer.imageio.metadata", "info_main", "IMAGE...",
+                        "print how an image was made (its recorded provenance)")}
+
+
+def _description() -> str:
+    calls = {word: f"rt {word} {args}" for word, (_, _, args, _) in SUBCOMMANDS.items()}
+    width = max(map(len, calls.values()))
+    lines = [f"  {calls[word]:<{width}}  {line}" for word, (_, _, _, line) in SUBCOMMANDS.items()]
+    return ("Render Lua scene scripts (the CS488 gr API): one image per gr.render call.\n\n"
+            "subcommands (rt WORD --help for their flags; docs/batch.md, docs/regression.md):\n"
+            + "\n".join(lines))
+
+
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="rt", description="Render a Lua scene script (the CS488 gr API).")
+    # The description keeps its layout (the subcommand table); the flags' help is wrapped.
+    p = argparse.ArgumentParser(prog="rt", description=_description(),
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("scene", nargs="+", help="the scene script(s) (.lua); globs like 'scenes/*.lua' are expanded")
     p.add_argument("-o", "--output", metavar="OUT",
                    help="output file (.png or .exr) instead of the name the script gives; with several "
@@ -116,25 +139,20 @@ class _Progress:
             self.bar.close()
 
 
-# `rt WORD ...` with one of these words runs a subcommand. A scene file with such a name
-# is rendered as `rt ./batch`. Each module is imported by name when its word is given, so
-# `rt info` loads only what reading a file's metadata needs.
-SUBCOMMANDS = {"batch": ("raytracer.batch.command", "main"),
-               "diff": ("raytracer.regress.command", "main"),
-               "info": ("raytracer.imageio.metadata", "info_main")}
-
-
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv and argv[0] in SUBCOMMANDS:
-        module, fn = SUBCOMMANDS[argv[0]]
+        module, fn, _, _ = SUBCOMMANDS[argv[0]]
         run = functools.partial(getattr(importlib.import_module(module), fn), argv[1:])
     else:
         run = functools.partial(_run, parser().parse_args(argv))
     try:
         return run()
     except RtError as e:
-        print(str(e).replace("\n", " "), file=sys.stderr)
+        # `path:line: message`, or `rt: message` for an error tied to no file (a flag, an
+        # output folder), so that a line in a log says who wrote it.
+        line = str(e).replace("\n", " ")
+        print(line if e.path is not None else f"rt: {line}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         print("rt: interrupted", file=sys.stderr)
@@ -150,7 +168,7 @@ def scene_files(patterns: list[str]) -> list[str]:
             continue
         hits = sorted(glob.glob(pat, recursive=True))
         if not hits:
-            raise RtError(f"{pat}: no scene file matches")
+            raise RtError("no scene file matches", pat)
         out += hits
     return out
 
@@ -164,7 +182,7 @@ def _run(args) -> int:
     scenes = scene_files(args.scene)
     for scene in scenes:
         if not Path(scene).is_file():
-            raise RtError(f"{scene}: no such scene file")
+            raise RtError("no such scene file", scene)
     if len(scenes) > 1 and args.output and "{scene}" not in args.output:
         raise RtError(f"-o: with {len(scenes)} scenes the name must contain {{scene}} (the scene's "
                       f"file name without .lua), like 'out/{{scene}}.png', got '{args.output}'")
@@ -175,7 +193,7 @@ def _run(args) -> int:
         from raytracer.imageio.write import check_writable  # deferred: the render stack
         if not args.preview.lower().endswith((".png", ".exr")):
             raise RtError(f"--preview: a file name ending in .png or .exr expected, got '{args.preview}'")
-        check_writable(args.preview)
+        check_writable(args.preview, make_folders=True)
     w, h = args.size or (None, None)
     lens = {k: v for k, v in (("type", args.lens), ("aperture", args.aperture),
                               ("focal_distance", args.focal_distance), ("fov", args.fov)) if v is not None}
@@ -232,9 +250,13 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
         names = options.output_names(pattern, script_names)
     else:
         names = options.output_names(output, script_names)
+    # Folders in a name the user gave (-o) are made when its image is written, as `rt batch`
+    # does; a script's own names must be in folders that exist (a scene from elsewhere does
+    # not get to make folders where it is run).
+    make_folders = output is not None
     for job, name in zip(loaded, names):
         try:
-            check_writable(name)
+            check_writable(name, make_folders=make_folders)
         except RtError as e:
             if output:
                 raise
@@ -246,7 +268,7 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
         tone = tone_for(job, job_settings)
 
         def preview(result, tone=tone):
-            write_image(args.preview, result.image, layers=result.layers, **tone)
+            write_image(args.preview, result.image, layers=result.layers, make_folders=True, **tone)
 
         with _Progress(settings.height or job.height, Path(name).name, enabled=not args.quiet) as progress:
             result = render_job(job, job_settings, progress, preview=preview if args.preview else None)
@@ -257,7 +279,7 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
                 print(f"rt: interrupted before the first pass of {name} was finished; nothing written",
                       file=sys.stderr)
                 return EXIT_INTERRUPTED
-            write_image(name, result.image, layers=result.layers, metadata=meta, **tone)
+            write_image(name, result.image, layers=result.layers, metadata=meta, make_folders=make_folders, **tone)
             print(f"rt: interrupted after pass {result.passes_done} of {result.passes_total} "
                   f"({result.spp_done} of {result.spp} samples per pixel); wrote what was finished to {name}",
                   file=sys.stderr)
@@ -271,7 +293,8 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
                 spp = f"{result.spp} spp" if taken == result.spp else f"{result.spp} spp at most, {taken:.1f} on average"
                 print(f"{name}: {result.width}x{result.height}, {spp}, {mrays:.2f} M rays, "
                       f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s")
-        writer.write(name, result.image, meta, closing_line, layers=result.layers, **tone)
+        writer.write(name, result.image, meta, closing_line, layers=result.layers, make_folders=make_folders,
+                     **tone)
     return 0
 
 

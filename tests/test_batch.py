@@ -175,10 +175,7 @@ def test_manifest_errors_name_the_line(project, tmp_path, run_rt, text, line, me
 @pytest.mark.slow
 def test_several_scenes_and_globs(project, tmp_path, run_rt):
     proc = run_rt("[is]*.lua", "--size", "8x6", "-o", "many/{scene}.png", "-q", cwd=tmp_path)
-    assert proc.returncode == 2 and "the folder 'many' does not exist" in proc.stderr
-    (tmp_path / "many").mkdir()
-    proc = run_rt("[is]*.lua", "--size", "8x6", "-o", "many/{scene}.png", "-q", cwd=tmp_path)
-    assert proc.returncode == 0, proc.stderr
+    assert proc.returncode == 0, proc.stderr   # -o's folder is made (tests/test_output_folders.py)
     assert sorted(p.name for p in (tmp_path / "many").iterdir()) == ["ico.png", "sphere.png"]
     # without -o each writes the name its script gives
     proc = run_rt("ico.lua", "sphere.lua", "--size", "8x6", "-q", cwd=tmp_path)

@@ -123,10 +123,11 @@ def test_missing_scene_file(run_rt, tmp_path):
 
 def test_unwritable_output_folder(run_rt, write, tmp_path):
     write("scene.lua", scene())
+    write("no", "a file where -o wants a folder")
     r = run_rt("scene.lua", "-q", "-o", "no/such/folder/out.png", cwd=tmp_path)
     assert r.returncode == 2 and "Traceback" not in r.stderr
-    assert len(r.stderr.splitlines()) == 1 and "no/such/folder" in r.stderr
-    assert sorted(os.listdir(tmp_path)) == ["scene.lua"]
+    assert len(r.stderr.splitlines()) == 1 and r.stderr.startswith("rt: cannot write 'no/such/folder/out.png'")
+    assert sorted(os.listdir(tmp_path)) == ["no", "scene.lua"]
 
 
 def test_unwritable_output_from_the_script_names_the_render_line(run_rt, write, tmp_path):

@@ -207,7 +207,7 @@ def test_rt_batch_scheduler_flag(client, tmp_path, run_rt):
         with Image.open(tmp_path / "out" / name) as im:
             assert im.text["rt.tiles"] == "3"
     proc = run_rt("batch", manifest, "--tiles", "3", cwd=tmp_path)
-    assert proc.returncode == 2 and proc.stderr.strip() == "--tiles needs --scheduler (tiles are spread over Dask workers)"
+    assert proc.returncode == 2 and proc.stderr.strip() == "rt: --tiles needs --scheduler (tiles are spread over Dask workers)"
 
 
 @pytest.mark.parametrize("address", ["nonsense", "127.0.0.1:x", "tcp://host"])
@@ -216,7 +216,7 @@ def test_a_malformed_scheduler_address_is_a_one_line_error(tmp_path, run_rt, add
     manifest.write_text(f'[[job]]\nscene = "{DEMO}"\nsize = "8x8"\noutput = "o.png"\n')
     proc = run_rt("batch", manifest, "--scheduler", address, cwd=tmp_path)
     assert proc.returncode == 2
-    assert proc.stderr == f"--scheduler: an address like tcp://host:8786 expected, got '{address}'\n"
+    assert proc.stderr == f"rt: --scheduler: an address like tcp://host:8786 expected, got '{address}'\n"
 
 
 @pytest.mark.slow

@@ -76,7 +76,7 @@ def test_report_folder_is_created_and_a_bad_name_refused(batch, tmp_path, run_rt
     assert (tmp_path / "new" / "sheet.html").read_text().startswith("<!DOCTYPE html>")
     proc = run_rt("batch", batch, "--report", "sheet.txt", cwd=tmp_path)
     assert proc.returncode == 2
-    assert proc.stderr == "--report: a file name ending in .html expected, got 'sheet.txt'\n"
+    assert proc.stderr == "rt: --report: a file name ending in .html expected, got 'sheet.txt'\n"
 
 
 @pytest.mark.slow

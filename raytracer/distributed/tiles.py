@@ -51,8 +51,8 @@ def _scene_for(spec: TileSpec) -> LoadedScene:
         scene = load(spec.scene, bounds=spec.bounds, asset_path=list(spec.asset_path), frame=spec.frame,
                      frames=spec.frames, fps=spec.fps)
         if scene.scene_hash != spec.scene_hash:
-            raise RtError(f"{spec.scene}: the files this worker ({socket.gethostname()}) reads differ from "
-                          f"the client's (scene hash {scene.scene_hash[:12]} != {spec.scene_hash[:12]})")
+            raise RtError(f"the files this worker ({socket.gethostname()}) reads differ from the client's "
+                          f"(scene hash {scene.scene_hash[:12]} != {spec.scene_hash[:12]})", spec.scene)
     _LOADED[key] = scene
     while len(_LOADED) > _KEEP:
         _LOADED.pop(next(iter(_LOADED)))

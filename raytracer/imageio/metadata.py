@@ -62,13 +62,13 @@ def read_metadata(path: str | Path) -> dict[str, str]:
     """Every rt.* entry of a PNG's text chunks or an EXR's header."""
     p = Path(path)
     if not p.is_file():
-        raise RtError(f"{p}: no such image file")
+        raise RtError("no such image file", str(p))
     if p.suffix.lower() == ".exr":
         import OpenEXR  # deferred: only EXR files need it, and it takes 0.2 s to import
         try:
             header = OpenEXR.File(str(p), header_only=True).header()
         except (RuntimeError, OSError) as e:   # OpenEXR's own wording follows
-            raise RtError(f"{p}: not a readable EXR file ({e})") from None
+            raise RtError(f"not a readable EXR file ({e})", str(p)) from None
         return {k: str(v) for k, v in header.items() if k.startswith(PREFIX)}
     from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
@@ -76,7 +76,7 @@ def read_metadata(path: str | Path) -> dict[str, str]:
             im.load()
             text = dict(getattr(im, "text", {}) or {})
     except (UnidentifiedImageError, OSError) as e:
-        raise RtError(f"{p}: not a readable PNG or EXR image ({e})") from None
+        raise RtError(f"not a readable PNG or EXR image ({e})", str(p)) from None
     return {k: str(v) for k, v in text.items() if k.startswith(PREFIX)}
 
 

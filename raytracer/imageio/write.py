@@ -45,16 +45,37 @@ def tone_map(rgb: np.ndarray, tonemap: str = "clamp", exposure: float = 0.0) -> 
     raise ValueError(f"unknown tone curve '{tonemap}' ({', '.join(TONEMAPS)})")
 
 
-def check_writable(path: str | Path) -> None:
-    """Fail before rendering, not after, when the output cannot be written."""
+def check_writable(path: str | Path, *, make_folders: bool = False) -> None:
+    """Fail before rendering, not after, when the output cannot be written. With
+    `make_folders` a missing folder is fine when it can be made (write_image(make_folders=True)
+    makes it when the image is written, so a render that fails or is stopped leaves none)."""
     p = Path(path)
-    parent = p.parent if str(p.parent) else Path(".")
+    parent = p.parent   # Path('x.png').parent is Path('.')
     if not parent.is_dir():
-        raise RtError(f"cannot write '{p}': the folder '{parent}' does not exist")
+        if os.path.lexists(parent) or not make_folders:
+            raise RtError(f"cannot write '{p}': {_why_no_folder(parent)}")
+        existing = parent.parent
+        while not os.path.lexists(existing) and existing != existing.parent:
+            existing = existing.parent
+        if not existing.is_dir():
+            raise RtError(f"cannot write '{p}': cannot make the folder '{parent}': {_why_no_folder(existing)}")
+        if not os.access(existing, os.W_OK | os.X_OK):
+            raise RtError(f"cannot write '{p}': cannot make the folder '{parent}': the folder '{existing}' "
+                          f"is not writable")
+        return
     if not os.access(parent, os.W_OK):
         raise RtError(f"cannot write '{p}': the folder '{parent}' is not writable")
     if p.is_dir():
         raise RtError(f"cannot write '{p}': it is a folder")
+
+
+def _why_no_folder(folder: Path) -> str:
+    """Why `folder`, which is not a folder, cannot hold a file."""
+    if folder.is_symlink() and not folder.exists():
+        return f"'{folder}' is a broken symbolic link"
+    if os.path.lexists(folder):
+        return f"'{folder}' is a file, not a folder"
+    return f"the folder '{folder}' does not exist"
 
 
 def _write_png(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure: float,
@@ -81,19 +102,27 @@ def _write_exr(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure:
 
 
 def write_image(path: str | Path, rgb: np.ndarray, *, layers: dict | None = None, tonemap: str = "clamp",
-                exposure: float = 0.0, metadata: dict[str, str] | None = None) -> None:
+                exposure: float = 0.0, metadata: dict[str, str] | None = None, make_folders: bool = False) -> None:
     """Write (H, W, 3) linear RGB to `path`: EXR when it ends in .exr (scene-linear, plus
     the `layers`, name -> (H, W) or (H, W, 3) float32), PNG otherwise (through
     tone_map(tonemap, exposure); layers are not written to a PNG). `metadata` (provenance,
-    see imageio/metadata.py) goes into PNG text chunks or EXR header attributes."""
+    see imageio/metadata.py) goes into PNG text chunks or EXR header attributes.
+    `make_folders`: make the missing folders of `path` first (for names the user gave: -o,
+    --preview, render(output=); check_writable(make_folders=True) checked them)."""
     p = Path(path)
     writer = _write_exr if p.suffix.lower() == ".exr" else _write_png
-    write_atomically(p, lambda tmp: writer(tmp, rgb, layers, tonemap, exposure, metadata))
+    write_atomically(p, lambda tmp: writer(tmp, rgb, layers, tonemap, exposure, metadata), make_folders)
 
 
-def write_atomically(path: Path, write) -> None:
+def write_atomically(path: Path, write, make_folders: bool = False) -> None:
     """`write(tmp)` into a temporary file beside `path`, then rename it over `path`: the
     file is written whole or not at all. An OSError becomes a one-line RtError."""
+    if make_folders:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as e:   # a file in the way, no permission, a full disk
+            raise RtError(f"cannot write '{path}': cannot make the folder '{path.parent}': "
+                          f"{e.strerror or e}") from None
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         write(tmp)

@@ -50,13 +50,13 @@ def _read_exr(path: Path) -> np.ndarray:
     try:
         channels = OpenEXR.File(str(path)).channels()
     except (RuntimeError, OSError) as e:
-        raise RtError(f"{path}: not a readable EXR file ({e})") from None
+        raise RtError(f"not a readable EXR file ({e})", str(path)) from None
     if "RGB" in channels:
         rgb = channels["RGB"].pixels
     elif all(c in channels for c in "RGB"):
         rgb = np.stack([channels[c].pixels for c in "RGB"], axis=-1)
     else:
-        raise RtError(f"{path}: an EXR with R, G and B channels expected, it has {', '.join(sorted(channels))}")
+        raise RtError(f"an EXR with R, G and B channels expected, it has {', '.join(sorted(channels))}", str(path))
     return np.asarray(rgb, dtype=np.float32)
 
 
@@ -64,7 +64,7 @@ def load_image(path: str | Path) -> tuple[np.ndarray, str]:
     """(H, W, 3) float32 and 'LDR' (PNG and other 8-bit images, in [0, 1]) or 'HDR' (EXR)."""
     p = Path(path)
     if not p.is_file():
-        raise RtError(f"{p}: no such image file")
+        raise RtError("no such image file", str(p))
     if p.suffix.lower() == ".exr":
         return _read_exr(p), "HDR"
     from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
@@ -72,7 +72,7 @@ def load_image(path: str | Path) -> tuple[np.ndarray, str]:
         with Image.open(p) as im:
             return np.asarray(im.convert("RGB"), dtype=np.float32) / 255.0, "LDR"
     except (UnidentifiedImageError, OSError) as e:
-        raise RtError(f"{p}: not a readable image ({e})") from None
+        raise RtError(f"not a readable image ({e})", str(p)) from None
 
 
 def _as_image(img, hdr: bool) -> tuple[np.ndarray, str, str]:

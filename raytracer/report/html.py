@@ -72,7 +72,7 @@ def _card(rec, base: Path) -> str:
                     d = compare(rec.reference, rec.file, heatmap=heat)
                 except RtError as err:
                     d = None
-                    diff_line = f'<span class="badge failed">cannot compare</span> {e(err.message)}'
+                    diff_line = f'<span class="badge failed">cannot compare</span> {e(str(err))}'
                 if d is not None:
                     figures += [_figure(_thumb_uri(rec.reference), "reference"), _figure(_thumb_uri(heat), "FLIP heat map")]
                     fail = d.flip > FLIP_PASS
