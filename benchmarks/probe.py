@@ -123,7 +123,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     # Diagnostic: the same trace with the lights taken away (no shadow rays), to split the
     # core's time into shadow rays and everything else (shading, ray bookkeeping).
     dark = build_core_scene(job)
-    dark.set_lights(np.zeros((0, 9)))
+    dark.set_lights([])
     _core.render_whitted(dark, camera, xy, options)
     unlit = []
     for _ in range(len(core)):

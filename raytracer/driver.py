@@ -24,7 +24,7 @@ from raytracer.sampling.film import Film
 from raytracer.sampling.filters import DEFAULT_FILTER, FilterSpec
 from raytracer.sampling.samplers import DEFAULT_SAMPLER, CameraSampler
 from raytracer.scene.job import RenderJob
-from raytracer.scene.materials import material_table
+from raytracer.scene.materials import light_table, material_table
 
 # The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
 DEFAULT_BACKGROUND = ((0.24, 0.30, 0.42), (0.03, 0.03, 0.05))
@@ -197,10 +197,10 @@ def build_core_scene(job: RenderJob) -> _core.Scene:
                       c.leaf_meshes, c.matrices, end)
     for g in flat.mesh_groups:
         scene.add_mesh_instances(g.mesh, g.matrices, g.materials, g.end_matrices)
-    rows, textures = material_table(flat.materials)
-    scene.set_materials(rows)
+    materials, textures = material_table(flat.materials)
+    scene.set_materials(materials)
     scene.set_textures([t.as_core() for t in textures])
-    scene.set_lights(np.array([l.row() for l in job.lights], dtype=np.float64).reshape(-1, 11))
+    scene.set_lights(light_table(job.lights))
     return scene
 
 

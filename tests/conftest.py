@@ -75,9 +75,8 @@ def make_scene(core):
             arr = np.array([np.asarray(m, dtype=np.float64)[:3] for m in ms])
             s.add_mesh_instances(mesh, arr, np.arange(mat, mat + len(ms), dtype=np.int32))
             mat += len(ms)
-        rows = np.tile([0.5, 0.5, 0.5, 0, 0, 0, 1, 0, 0, 0], (max(mat, 1), 1)).astype(np.float64)
-        s.set_materials(rows)
-        s.set_lights(np.zeros((0, 9)))
+        s.set_materials([core.Material()] * max(mat, 1))   # grey: the core's default material
+        s.set_lights([])
         s.commit()
         return s
     return _make

@@ -1,6 +1,6 @@
-"""Building small core scenes with full material rows for the shading tests (shared by
-test_refraction.py, test_textures.py and test_bumps.py). Only plumbing: no expected
-values are made here."""
+"""Building small core scenes for the shading tests (shared by test_refraction.py,
+test_textures.py, test_bumps.py and the shape tests): materials, lights and textures as the
+core's own records, shape parameters by name. Only plumbing: no expected values are made here."""
 from __future__ import annotations
 
 import matrices
@@ -11,20 +11,24 @@ from raytracer import _core
 scale, translate = matrices.S, matrices.T   # re-exported for the shading tests
 
 
-def material_row(kd=(0, 0, 0), ks=(0, 0, 0), shininess=1, reflect=(0, 0, 0), transmit=(0, 0, 0), ior=1.5,
-                 absorption=(0, 0, 0), texture=-1, bump=-1, bump_strength=1.0) -> list[float]:
-    """The core's 20-column material row (ext/shading/material.h)."""
-    return [*kd, *ks, shininess, *reflect, *transmit, ior, *absorption, texture, bump, bump_strength]
+def material(kd=(0, 0, 0), **fields) -> _core.Material:
+    """A core material (_core.Material: every other field the core's default), black unless
+    kd is given."""
+    return _core.Material(kd=kd, **fields)
 
 
-def box_scene(matrices, rows, textures=(), lights=()) -> _core.Scene:
-    """Unit boxes ([0,1]^3) placed by 4x4 matrices; box i gets material rows[i]."""
+def point_light(position, colour=(1, 1, 1), falloff=(1, 0, 0)) -> _core.PointLight:
+    return _core.PointLight(position=position, colour=colour, falloff=falloff)
+
+
+def box_scene(matrices, materials, textures=(), lights=()) -> _core.Scene:
+    """Unit boxes ([0,1]^3) placed by 4x4 matrices; box i gets materials[i] (_core.Material)."""
     s = _core.Scene()
     m = np.array([np.asarray(x, float)[:3] for x in matrices])
     s.add_shapes(np.full(len(m), _core.ShapeKind.box, np.int32), m, np.arange(len(m), dtype=np.int32))
-    s.set_materials(np.array(rows, dtype=np.float64))
+    s.set_materials(list(materials))
     s.set_textures(list(textures))
-    s.set_lights(np.array(lights, dtype=np.float64).reshape(-1, 9))
+    s.set_lights(list(lights))
     s.commit()
     return s
 
@@ -66,8 +70,8 @@ def rotate_y(degrees):
     return m
 
 
-def texture_dict(kind="image", levels=(), scale=(1, 1, 1), offset=(0, 0, 0), a=(0, 0, 0), b=(1, 1, 1), octaves=4,
-                 frequency=1.0, turbulence=1.0, normal_map=False, world_space=False) -> dict:
-    return {"kind": _core.TextureKind[kind], "scale": list(scale), "offset": list(offset), "a": list(a), "b": list(b),
-            "octaves": octaves, "frequency": frequency, "turbulence": turbulence, "normal_map": normal_map,
-            "world_space": world_space, "levels": [np.asarray(l, np.float32) for l in levels]}
+def core_texture(kind="image", levels=(), a=(0, 0, 0), **fields) -> _core.Texture:
+    """A core texture (_core.Texture: every other field the core's default) of kind `kind`
+    (a name), an image's mip levels as float32 arrays."""
+    return _core.Texture(kind=_core.TextureKind[kind], levels=[np.asarray(l, np.float32) for l in levels], a=a,
+                         **fields)

@@ -19,11 +19,9 @@ from raytracer import _core
 SPHERE, BOX, DISC, RECTANGLE, MESH = _core.ShapeKind.sphere, _core.ShapeKind.box, _core.ShapeKind.disc, _core.ShapeKind.rectangle, _core.ShapeKind.mesh
 
 
-def row(kd=(0, 0, 0), ks=(0, 0, 0), shininess=1, reflect=(0, 0, 0), emission=(0, 0, 0), roughness=0.0,
-        light_samples=16, glossy_samples=16, transmit=(0, 0, 0), ior=1.5):
-    """The core's full 26-column material row (ext/shading/material.h)."""
-    return [*kd, *ks, shininess, *reflect, *transmit, ior, 0, 0, 0, -1, -1, 1.0, *emission, roughness,
-            light_samples, glossy_samples]
+def row(kd=(0, 0, 0), **fields):
+    """A core material (_core.Material), black unless kd is given."""
+    return _core.Material(kd=kd, **fields)
 
 
 def translate(x, y, z):
@@ -47,9 +45,9 @@ def scene_of(kinds, matrices, materials, rows, lights=()):
     s = _core.Scene()
     s.add_shapes(np.array(kinds, np.int32), np.array([np.asarray(m, float)[:3] for m in matrices]),
                  np.array(materials, np.int32))
-    s.set_materials(np.array(rows, np.float64))
+    s.set_materials(rows)
     s.set_textures([])
-    s.set_lights(np.array(lights, np.float64).reshape(-1, 9))
+    s.set_lights(list(lights))
     s.commit()
     return s
 
@@ -109,8 +107,8 @@ def test_small_far_disc_is_a_point_light_of_intensity_le_times_area():
     expected = (kd * n.dot(l) + ks * max(0.0, refl.dot(v)) ** p) * intensity
     assert rad.mean(axis=0) == pytest.approx(expected, rel=2e-3)
     # The same through the core's point light, for comparison.
-    point = scene_of(kinds[:1], mats[:1], [0], rows[:1], lights=[[0, d, 0, intensity * d * d, intensity * d * d,
-                                                                    intensity * d * d, 0, 0, 1]])
+    point = scene_of(kinds[:1], mats[:1], [0], rows[:1], lights=[_core.PointLight(
+        position=(0, d, 0), colour=(intensity * d * d,) * 3, falloff=(0, 0, 1))])
     prad, _ = radiance(point, eye, -eye, samples=1, up=(0, 1, 0))
     assert rad.mean(axis=0) == pytest.approx(prad[0], rel=2e-3)
 
@@ -223,9 +221,9 @@ def mesh_light_scene(h, Le, matrix=None, floor=True):
     s = _core.Scene()
     s.add_shapes(np.array([RECTANGLE], np.int32), scale(50, 1, 50)[None, :3], np.array([0], np.int32))
     s.add_mesh_instances(mesh, m[None, :3], np.array([1], np.int32))
-    s.set_materials(np.array([row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=256)], np.float64))
+    s.set_materials([row(kd=(1, 1, 1)), row(emission=(Le, Le, Le), light_samples=256)])
     s.set_textures([])
-    s.set_lights(np.zeros((0, 9)))
+    s.set_lights([])
     s.commit()
     return s
 
@@ -267,9 +265,9 @@ def test_mesh_light_samples_spread_by_area():
     s = _core.Scene()
     s.add_shapes(np.array([RECTANGLE], np.int32), scale(50, 1, 50)[None, :3], np.array([0], np.int32))
     s.add_mesh_instances(mesh, m[None, :3], np.array([1], np.int32))
-    s.set_materials(np.array([row(kd=(1, 1, 1)), row(emission=(1, 1, 1), light_samples=256)], np.float64))
+    s.set_materials([row(kd=(1, 1, 1)), row(emission=(1, 1, 1), light_samples=256)])
     s.set_textures([])
-    s.set_lights(np.zeros((0, 9)))
+    s.set_lights([])
     s.commit()
     lit = radiance_meshes(s, (0, 0.5, 0), (0, -1, 0))
     ah, bh = math.hypot(1, 1), math.hypot(0.5, 1)

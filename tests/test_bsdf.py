@@ -155,19 +155,19 @@ def phong_pdf_numpy(wo, wi, e):
 # ---------------------------------------------------------------- the materials
 
 def lambert(kd=(1, 1, 1)):
-    return {"kd": list(kd)}
+    return _core.Material(kd=list(kd))
 
 
 def phong(e, ks=(1, 1, 1)):
-    return {"kd": [0, 0, 0], "ks": list(ks), "shininess": e}
+    return _core.Material(kd=[0, 0, 0], ks=list(ks), shininess=e)
 
 
 def conductor(r, reflect=(1, 1, 1)):
-    return {"kd": [0, 0, 0], "reflect": list(reflect), "roughness": r}
+    return _core.Material(kd=[0, 0, 0], reflect=list(reflect), roughness=r)
 
 
 def dielectric(r):
-    return {"kd": [0, 0, 0], "transmit": [1, 1, 1], "roughness": r}
+    return _core.Material(kd=[0, 0, 0], transmit=[1, 1, 1], roughness=r)
 
 
 CONTINUOUS = {
@@ -175,8 +175,8 @@ CONTINUOUS = {
     "phong1": phong(1), "phong10": phong(10), "phong100": phong(100),
     "conductor0.2": conductor(0.2), "conductor0.5": conductor(0.5), "conductor0.9": conductor(0.9),
     "dielectric0.3": dielectric(0.3),
-    "lambert+phong": {"kd": [0.4, 0.4, 0.4], "ks": [0.4, 0.4, 0.4], "shininess": 20},
-    "lambert+conductor": {"kd": [0.5, 0.3, 0.2], "reflect": [0.3, 0.3, 0.3], "roughness": 0.5},
+    "lambert+phong": _core.Material(kd=[0.4, 0.4, 0.4], ks=[0.4, 0.4, 0.4], shininess=20),
+    "lambert+conductor": _core.Material(kd=[0.5, 0.3, 0.2], reflect=[0.3, 0.3, 0.3], roughness=0.5),
 }
 ANGLES = [0.0, 35.0, 70.0]
 
@@ -288,7 +288,7 @@ def test_mixture_pdf_integrates_to_the_continuous_lobes_share():
     """kd 0.3, ks 0.3 (Phong 10), reflect 0.2 (a smooth mirror, a delta lobe): lobes are
     picked by their mean weight, so the continuous ones get 0.6 / 0.8 of the picks, and at
     normal incidence neither loses anything below the horizon."""
-    m = {"kd": [0.3, 0.3, 0.3], "ks": [0.3, 0.3, 0.3], "shininess": 10, "reflect": [0.2, 0.2, 0.2]}
+    m = _core.Material(kd=[0.3, 0.3, 0.3], ks=[0.3, 0.3, 0.3], shininess=10, reflect=[0.2, 0.2, 0.2])
     albedo, pdf = integrals(m, wo_at(0.0))
     assert abs(pdf - 0.75) < 1e-6
     assert np.allclose(albedo, 0.6, atol=1e-6)
@@ -400,14 +400,14 @@ def test_energy_cap_kd_07_ks_05():
     """Classic scenes have kd 0.7 and ks 0.5: every lobe is divided by the largest channel
     of kd + ks (1.2), so at normal incidence the albedo is (0.7 + 0.5) / 1.2 = 1 exactly,
     and below 1 elsewhere."""
-    m = {"kd": [0.7, 0.7, 0.7], "ks": [0.5, 0.5, 0.5], "shininess": 10}
+    m = _core.Material(kd=[0.7, 0.7, 0.7], ks=[0.5, 0.5, 0.5], shininess=10)
     albedo, pdf = integrals(m, wo_at(0.0))
     assert np.allclose(albedo, 1.0, atol=1e-6) and abs(pdf - 1) < 1e-6
     for t in (35.0, 70.0, 85.0):
         albedo, _ = integrals(m, wo_at(t))
         assert np.all(albedo <= 1 + 1e-9)
     # A red mixture: only the channel over 1 decides the scale (kd + ks = 1.4 in red).
-    m = {"kd": [0.9, 0.2, 0.1], "ks": [0.5, 0.5, 0.5], "shininess": 10}
+    m = _core.Material(kd=[0.9, 0.2, 0.1], ks=[0.5, 0.5, 0.5], shininess=10)
     albedo, _ = integrals(m, wo_at(0.0))
     assert np.allclose(albedo, np.array([1.4, 0.7, 0.6]) / 1.4, atol=1e-6)
 
@@ -445,7 +445,7 @@ def test_reciprocity(name):
 @pytest.mark.parametrize("eta_i, eta_t", [(1.0, 1.5), (1.5, 1.0)])
 @pytest.mark.parametrize("theta_o", [0.0, 30.0, 45.0, 60.0, 80.0])
 def test_smooth_dielectric_reflects_with_fresnel_probability(eta_i, eta_t, theta_o):
-    m = {"kd": [0, 0, 0], "transmit": [1, 1, 1]}
+    m = _core.Material(kd=[0, 0, 0], transmit=[1, 1, 1])
     wo = wo_at(theta_o)
     F = float(fresnel(math.cos(math.radians(theta_o)), eta_i, eta_t))
     n = 100_000
@@ -469,7 +469,7 @@ def test_smooth_dielectric_reflects_with_fresnel_probability(eta_i, eta_t, theta
 
 
 def test_smooth_dielectric_has_no_continuous_part():
-    m = {"kd": [0, 0, 0], "transmit": [1, 1, 1]}
+    m = _core.Material(kd=[0, 0, 0], transmit=[1, 1, 1])
     dirs, w, _ = GRID
     ev = _core.testing.bsdf_eval(m, N, wo_at(30.0), dirs)
     assert np.all(ev == 0)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from shading_helpers import box_scene, material_row, render_one, scale, texture_dict, translate
+from shading_helpers import box_scene, core_texture, material, point_light, render_one, scale, translate
 
 from raytracer import _core
 
@@ -26,7 +26,7 @@ def test_height_ramp_tilts_the_normal_as_the_displaced_plane(strength):
     """p(u, v) = u dpdu + v dpdv + strength h(u, v) n with h = u: its normal is
     cross(dpdu + strength n, dpdv), on n's side."""
     n, dpdu, dpdv = np.array([0, 1.0, 0]), np.array([2.0, 0, 0]), np.array([0, 0, -3.0])
-    got = _core.testing.bump_normal(texture_dict(levels=[ramp()]), strength, n, dpdu, dpdv, 0.5, 0.5, 0.0)
+    got = _core.testing.bump_normal(core_texture(levels=[ramp()]), strength, n, dpdu, dpdv, 0.5, 0.5, 0.0)
     want = unit(np.cross(dpdu + strength * n, dpdv))
     want *= np.sign(want @ n)
     np.testing.assert_allclose(got, want, atol=1e-9)
@@ -35,16 +35,16 @@ def test_height_ramp_tilts_the_normal_as_the_displaced_plane(strength):
 def test_flat_height_or_zero_strength_keeps_the_normal():
     n, dpdu, dpdv = (0, 0, 1.0), (1.0, 0, 0), (0, 1.0, 0)
     flat = np.full((4, 4, 3), 0.7, np.float32)
-    np.testing.assert_allclose(_core.testing.bump_normal(texture_dict(levels=[flat]), 5.0, n, dpdu, dpdv, 0.3, 0.3), n,
+    np.testing.assert_allclose(_core.testing.bump_normal(core_texture(levels=[flat]), 5.0, n, dpdu, dpdv, 0.3, 0.3), n,
                                atol=1e-12)
-    np.testing.assert_allclose(_core.testing.bump_normal(texture_dict(levels=[ramp()]), 0.0, n, dpdu, dpdv, 0.3, 0.3), n,
+    np.testing.assert_allclose(_core.testing.bump_normal(core_texture(levels=[ramp()]), 0.0, n, dpdu, dpdv, 0.3, 0.3), n,
                                atol=1e-12)
 
 
 def test_procedural_bump_matches_its_finite_difference():
     """A noise bump read in texture space (u, v, 0): the normal from the noise's own
     slope, estimated here by central differences of the texture itself."""
-    tex = texture_dict(kind="noise", scale=(8, 8, 8))
+    tex = core_texture(kind="noise", scale=(8, 8, 8))
     n, dpdu, dpdv = np.array([0, 1.0, 0]), np.array([1.0, 0, 0]), np.array([0, 0, -1.0])
     u, v, s = 0.37, 0.61, 0.05
 
@@ -69,7 +69,7 @@ def test_normal_map_reads_tangent_space_normals(colour):
     n, dpdu, dpdv = np.array([0, 1.0, 0]), np.array([2.0, 0, 0]), np.array([0, 0, -3.0])
     m = 2 * np.array(colour) - 1
     want = unit(m[0] * unit(dpdu) + m[1] * unit(dpdv) + m[2] * n)
-    got = _core.testing.bump_normal(texture_dict(levels=[img], normal_map=True), 1.0, n, dpdu, dpdv, 0.5, 0.5)
+    got = _core.testing.bump_normal(core_texture(levels=[img], normal_map=True), 1.0, n, dpdu, dpdv, 0.5, 0.5)
     np.testing.assert_allclose(got, want, atol=1e-6)
 
 
@@ -77,10 +77,10 @@ def test_integrator_shades_with_the_bumped_normal():
     """A floor with a height ramp under a light far above: the diffuse term is kd (n'.l),
     n' the bumped normal built from the hit's own dp/du, dp/dv (Scene.surface_info)."""
     floor = translate(-5, -1, -5) @ scale(10, 1, 10)
-    light = [0, 1e4, 0, 1, 1, 1, 1, 0, 0]
+    light = point_light((0, 1e4, 0))
     strength = 3.0  # the floor spans 10 units per unit of u: a ramp of 3 tilts it by 17 degrees
-    row = material_row(kd=(1, 1, 1), bump=0, bump_strength=strength)
-    scene = box_scene([floor], [row], textures=[texture_dict(levels=[ramp()])], lights=[light])
+    row = material(kd=(1, 1, 1), bump=0, bump_strength=strength)
+    scene = box_scene([floor], [row], textures=[core_texture(levels=[ramp()])], lights=[light])
     eye, view = np.array([0.3, 2.0, 0.2]), np.array([0.0, -1.0, 0.0])
     got = render_one(scene, eye=eye, view=view, up=(0, 0, -1), max_depth=0, background=(0, 0, 0))[0]
     info = scene.surface_info(eye[None], view[None])
@@ -88,7 +88,7 @@ def test_integrator_shades_with_the_bumped_normal():
     n = np.array([0, 1.0, 0])
     nb = unit(np.cross(dpdu + strength * n, dpdv))   # h = u: dh/du = 1, dh/dv = 0
     nb *= np.sign(nb @ n)
-    l = unit(np.array(light[:3]) - p)
+    l = unit(np.array(light.position) - p)
     np.testing.assert_allclose(got, nb @ l, atol=1e-4)
     assert nb @ l < 0.999  # the bump visibly changes the shading
 
@@ -114,10 +114,10 @@ def test_normal_map_on_a_mesh_follows_its_vt_frame(colour):
     mesh = _core.Mesh.parse(QUAD, "quad.obj")
     s = _core.Scene()
     s.add_mesh_instances(mesh, np.eye(4)[None, :3], np.array([0], np.int32))
-    s.set_materials(np.array([material_row(kd=(1, 1, 1), bump=0)], float))
+    s.set_materials([material(kd=(1, 1, 1), bump=0)])
     img = np.tile(np.array(colour, np.float32), (4, 4, 1))
-    s.set_textures([texture_dict(levels=[img], normal_map=True)])
-    s.set_lights(np.array([[0, 1e6, -1e6, 1, 1, 1, 1, 0, 0]], float))
+    s.set_textures([core_texture(levels=[img], normal_map=True)])
+    s.set_lights([point_light((0, 1e6, -1e6))])
     s.commit()
     got = render_one(s, eye=(0.5, 3, 0.5), view=(0, -1, 0), up=(0, 0, -1), max_depth=0, background=(0, 0, 0))[0]
     m = 2 * np.array(colour) - 1

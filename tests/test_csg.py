@@ -21,7 +21,6 @@ SPHERE, BOX, CYLINDER, CONE, TORUS, PLANE, QUADRIC = (_core.ShapeKind[k] for k i
 HYPERBOLOID = quadric_params((1, -0.5, 1, 0, 0, 0, 0, 0, 0, -0.15))
 LEAF, UNION, INTERSECTION, DIFFERENCE = _core.CsgOp.leaf, _core.CsgOp.union, _core.CsgOp.intersection, \
     _core.CsgOp.difference
-ROW = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
 
 
 def inside(kind, p, r=0.3):
@@ -83,7 +82,7 @@ class Tree:
         s.add_csg(np.array(self.nodes, np.int32), root, kinds, np.array([m[:3] for _, m, _ in self.leaves]),
                   np.array([mat for _, _, mat in self.leaves], np.int32), params,
                   [mesh if k == MESH else None for k, _, _ in self.leaves], np.asarray(world, float)[None, :3])
-        s.set_materials(np.array([ROW] * 4))
+        s.set_materials([_core.Material()] * 4)
         s.commit()
         return s
 

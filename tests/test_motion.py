@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from test_scenes import render_scene
 
+from raytracer import _core
 from raytracer.driver import RenderSettings, build_core_scene, render_job
 from raytracer.errors import RtError
 
@@ -37,8 +38,8 @@ def white_scene(core, kinds, opens, closes):
     s = core.Scene()
     s.add_shapes(np.array(kinds, np.int32), np.array([m[:3] for m in opens]), np.zeros(len(kinds), np.int32),
                  None, np.array([m[:3] for m in closes]))
-    s.set_materials(np.tile([0.5, 0.5, 0.5, 0, 0, 0, 1, 0, 0, 0], (1, 1)).astype(np.float64))
-    s.set_lights(np.zeros((0, 9)))
+    s.set_materials([_core.Material()])
+    s.set_lights([])
     return s
 
 
@@ -132,8 +133,8 @@ def test_mesh_instance_turns_with_embree_motion(core):
     s = core.Scene()
     m0 = tr(-0.5, -0.5, -0.5)
     s.add_mesh_instances(mesh, m0[None, :3], np.zeros(1, np.int32), (ry(60) @ m0)[None, :3])
-    s.set_materials(np.tile([0.5, 0.5, 0.5, 0, 0, 0, 1, 0, 0, 0], (1, 1)).astype(np.float64))
-    s.set_lights(np.zeros((0, 9)))
+    s.set_materials([_core.Material()])
+    s.set_lights([])
     for u in (0.0, 0.3, 0.6):
         phi = math.radians(60 * u)
         info = s.surface_info(np.array([[0, 0.1, 10.0]]), np.array([[0, 0, -1.0]]), u)

@@ -202,7 +202,7 @@ def test_face_with_normals_on_some_corners_only():
             raise SystemExit(0)
         s = _core.Scene()
         s.add_mesh_instances(m, np.eye(4)[None, :3], np.zeros(1, np.int32))
-        s.set_materials(np.zeros((1, 10)))
+        s.set_materials([_core.Material()])
         s.commit()
         t, n, mat = s.intersect(np.array([[0.0, 0, 3]]), np.array([[0.0, 0, -1]]))
         print("HIT", float(t[0]))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from shading_helpers import box_scene, material_row, render_one, rotate_y, scale, translate
+from shading_helpers import box_scene, material, point_light, render_one, rotate_y, scale, translate
 
 from raytracer import _core
 
@@ -73,7 +73,7 @@ def test_ray_through_a_glass_slab_comes_out_parallel_and_displaced(theta_deg):
     it leaves parallel to how it came, shifted sideways by d sin(i - t) / cos(t)."""
     d_slab, n = 0.4, 1.5
     slab = rotate_y(theta_deg) @ translate(-10, -10, -d_slab / 2) @ scale(20, 20, d_slab)
-    scene = box_scene([slab], [material_row(transmit=(1, 1, 1), ior=n)])
+    scene = box_scene([slab], [material(transmit=(1, 1, 1), ior=n)])
     o0, d0 = np.array([0.0, 0.3, 5.0]), np.array([0.0, 0.0, -1.0])
     t1, n1, _ = scene.intersect(o0[None], d0[None])
     p1 = o0 + t1[0] * d0
@@ -90,7 +90,7 @@ def test_ray_through_a_glass_slab_comes_out_parallel_and_displaced(theta_deg):
 def slab_seen_through(theta_deg, n, sigma, d_slab=0.5):
     """Whitted radiance of one ray through a tilted slab in a uniform white background."""
     slab = rotate_y(theta_deg) @ translate(-10, -10, -d_slab / 2) @ scale(20, 20, d_slab)
-    scene = box_scene([slab], [material_row(transmit=(1, 1, 1), ior=n, absorption=sigma)])
+    scene = box_scene([slab], [material(transmit=(1, 1, 1), ior=n, absorption=sigma)])
     return render_one(scene, eye=(0, 0.1, 5), view=(0, 0, -1))[0]
 
 
@@ -130,12 +130,12 @@ def test_nested_solids_use_the_surrounding_medium():
     and a ray ending inside both solids is absorbed by the innermost one only."""
     glass = rotate_y(0) @ translate(-10, -10, -1) @ scale(20, 20, 2)
     water = translate(-5, -5, -0.5) @ scale(10, 10, 1)
-    rows = [material_row(transmit=(1, 1, 1), ior=1.5), material_row(transmit=(1, 1, 1), ior=1.33)]
+    rows = [material(transmit=(1, 1, 1), ior=1.5), material(transmit=(1, 1, 1), ior=1.33)]
     L = render_one(box_scene([glass, water], rows), eye=(0, 0.1, 5), view=(0.3, 0, -1))[0]
     np.testing.assert_allclose(L, 1.0, atol=2e-3)
     # The same pair absorbing in the water only: attenuation over the water's path alone.
-    rows = [material_row(transmit=(1, 1, 1), ior=1.0),
-            material_row(transmit=(1, 1, 1), ior=1.0, absorption=(1.0, 1.0, 1.0))]
+    rows = [material(transmit=(1, 1, 1), ior=1.0),
+            material(transmit=(1, 1, 1), ior=1.0, absorption=(1.0, 1.0, 1.0))]
     L = render_one(box_scene([glass, water], rows), eye=(0, 0.1, 5), view=(0, 0, -1))[0]
     np.testing.assert_allclose(L, np.exp(-1.0), rtol=2e-4)
 
@@ -145,10 +145,10 @@ def test_total_internal_reflection_traps_light_in_a_glass_cube():
     below cos(critical) = 0.745 reflects totally at every wall: no background gets in.
     A ray at near-normal incidence escapes with (1 - R) of the background."""
     cube = translate(-1, -1, -1) @ scale(2, 2, 2)
-    scene = box_scene([cube], [material_row(transmit=(1, 1, 1), ior=1.5)])
+    scene = box_scene([cube], [material(transmit=(1, 1, 1), ior=1.5)])
     trapped = render_one(scene, eye=(0.1, 0.05, 0.02), view=(1, 0.9, 0.8), up=(0, 0, 1), max_depth=8)[0]
     assert np.all(trapped == 0)
-    scene = box_scene([cube], [material_row(transmit=(1, 1, 1), ior=1.5)])
+    scene = box_scene([cube], [material(transmit=(1, 1, 1), ior=1.5)])
     out = render_one(scene, eye=(0, 0, 0), view=(0, 0, -1), max_depth=1)[0]
     np.testing.assert_allclose(out, 1 - 0.04, atol=1e-9)
 
@@ -159,13 +159,13 @@ def test_transparent_shadow_is_tinted_by_transmit():
     sheet's two faces (shadow rays pass transparent surfaces, unbent)."""
     floor = translate(-5, -1, -5) @ scale(10, 1, 10)          # top face at y = 0
     sheet = translate(-5, 1, -5) @ scale(10, 0.1, 10)
-    light = [0, 3, 0, 1, 1, 1, 1, 0, 0]
-    rows = [material_row(kd=(1, 1, 1)), material_row(transmit=(0.5, 0.25, 1.0), ior=1.0)]
+    light = point_light((0, 3, 0))
+    rows = [material(kd=(1, 1, 1)), material(transmit=(0.5, 0.25, 1.0), ior=1.0)]
     lit = render_one(box_scene([floor, sheet], rows, lights=[light]), eye=(0, 0.5, 0.01), view=(0, -1, 0),
                      up=(0, 0, -1), max_depth=0, background=(0, 0, 0))[0]
     # Directly below the light: n.l = 1, distance 3 (falloff 1: no attenuation).
     np.testing.assert_allclose(lit, np.array([0.5, 0.25, 1.0]) ** 2, atol=1e-5)
-    rows[1] = material_row(kd=(0.5, 0.5, 0.5))
+    rows[1] = material(kd=(0.5, 0.5, 0.5))
     dark = render_one(box_scene([floor, sheet], rows, lights=[light]), eye=(0, 0.5, 0.01), view=(0, -1, 0),
                       up=(0, 0, -1), max_depth=0, background=(0, 0, 0))[0]
     assert np.all(dark == 0)
@@ -175,7 +175,7 @@ def test_an_amplifying_material_cannot_explode_the_ray_count():
     """reflect 1 plus transmit 1 doubles the energy at every hit, so the throughput cut-off
     never stops it; the per-chunk ray cap does (64 rays a sample a bounce at most)."""
     cube = translate(-1, -1, -1) @ scale(2, 2, 2)
-    scene = box_scene([cube], [material_row(reflect=(1, 1, 1), transmit=(1, 1, 1), ior=1.5)])
+    scene = box_scene([cube], [material(reflect=(1, 1, 1), transmit=(1, 1, 1), ior=1.5)])
     cam = {"eye": [0.1, 0.2, 0.05], "view": [1, 0.9, 0.8], "up": [0, 0, 1], "fovy": 30.0, "width": 16, "height": 16}
     opts = {"ambient": [0, 0, 0], "background_top": [1, 1, 1], "background_bottom": [1, 1, 1],
             "max_depth": 60, "threads": 1}

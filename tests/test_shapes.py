@@ -461,7 +461,6 @@ def test_negative_scale(core, make_scene, M):
 # against: an inside test for the solids, closed-form crossings for the flat shapes.
 CYLINDER, CONE, TORUS, DISC, RECTANGLE, PLANE, QUADRIC = (_core.ShapeKind[k] for k in (
     "cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric"))
-GREY_ROW = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
 
 
 def modelling_scene(kind, matrix=None, params=()):
@@ -470,7 +469,7 @@ def modelling_scene(kind, matrix=None, params=()):
     m = (np.eye(4) if matrix is None else np.asarray(matrix, float))[:3]
     p = np.array([list(params) or [0.0]], float)
     s.add_shapes(np.array([kind], np.int32), m[None], np.array([0], np.int32), p)
-    s.set_materials(np.array([GREY_ROW]))
+    s.set_materials([_core.Material()])   # grey
     s.commit()
     return s
 

@@ -9,14 +9,14 @@ from shading_helpers import quadric_params, shape_params
 
 from raytracer import _core
 
-GREY = [0.5] * 3 + [0] * 3 + [1] + [0] * 3
+GREY = _core.Material()   # the core's default: grey diffuse
 
 
 def scene_of(kind: str, matrix=None) -> _core.Scene:
     s = _core.Scene()
     m = np.eye(4)[:3] if matrix is None else np.asarray(matrix, float)[:3]
     s.add_shapes(np.array([_core.ShapeKind[kind]], np.int32), m[None], np.array([0], np.int32))
-    s.set_materials(np.array([GREY]))
+    s.set_materials([GREY])
     return s
 
 
@@ -85,7 +85,7 @@ def test_mesh_uv_interpolates_vt_and_derivatives_solve_the_triangle():
     mesh = _core.Mesh.parse("v 0 0 0\nv 2 0 0\nv 0 4 0\nvt 0.1 0.2\nvt 0.9 0.2\nvt 0.1 1.0\nf 1/1 2/2 3/3\n")
     s = _core.Scene()
     s.add_mesh_instances(mesh, np.eye(4)[None, :3], np.array([0], np.int32))
-    s.set_materials(np.array([GREY]))
+    s.set_materials([GREY])
     info = s.surface_info(np.array([[0.5, 1.0, 3.0]]), np.array([[0, 0, -1.0]]))
     # Barycentrics of (0.5, 1): b1 = 0.25, b2 = 0.25.
     np.testing.assert_allclose(info["uv"][0], [0.1 + 0.8 * 0.25, 0.2 + 0.8 * 0.25], atol=1e-6)
@@ -105,7 +105,7 @@ def shape_scene(kind: str, params=None, matrix=None):
     m = np.eye(4)[:3] if matrix is None else np.asarray(matrix, float)[:3]
     p = np.array([params or shape_params(kind)], float).reshape(1, -1)
     s.add_shapes(np.array([_core.ShapeKind[kind]], np.int32), m[None], np.array([0], np.int32), p)
-    s.set_materials(np.array([GREY]))
+    s.set_materials([GREY])
     return s
 
 
@@ -210,7 +210,7 @@ def test_a_csg_hit_carries_its_leafs_parameterisation_and_material():
               np.array([kind.box, kind.sphere], np.int32),
               np.stack([box[:3], sph[:3]]), np.array([0, 1], np.int32), np.zeros((2, 1)), [None, None],
               np.eye(4)[None, :3])
-    s.set_materials(np.array([GREY, GREY]))
+    s.set_materials([GREY, GREY])
     info = s.surface_info(np.array([[0.1, 0.2, 5.0]]), np.array([[0, 0, -1.0]]))
     z = -np.sqrt(1.44 - 0.05)
     np.testing.assert_allclose(info["p"][0], [0.1, 0.2, z], atol=1e-6)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from PIL import Image
-from shading_helpers import texture_dict
+from shading_helpers import core_texture
 
 from raytracer import _core
 from raytracer.textures.image import load_levels, mip_pyramid, read_image, srgb_to_linear
@@ -83,7 +83,7 @@ def test_nodes_sharing_material_and_texture_share_one_row(write, load):
     job = load(path)[0]
     rows, textures = material_table(job.flat.materials)
     assert len(rows) == 2 and len(textures) == 2
-    assert sorted(rows[:, 17]) == [0, 1]
+    assert sorted(rows["texture"]) == [0, 1]
 
 
 def test_images_are_read_once(tmp_path):
@@ -115,14 +115,14 @@ def test_bilinear_lookup_matches_numpy():
     rng = np.random.default_rng(3)
     img = rng.uniform(size=(5, 7, 3)).astype(np.float32)
     uv = rng.uniform(-1.5, 2.5, size=(300, 2))
-    colour, lod = lookup(texture_dict(levels=[img]), uv)
+    colour, lod = lookup(core_texture(levels=[img]), uv)
     np.testing.assert_allclose(colour, bilinear_numpy(img.astype(float), uv[:, 0], uv[:, 1]), atol=1e-6)
     assert np.all(lod == 0)
 
 
 def test_texel_centres_are_exact_and_v_runs_up():
     img = np.arange(12, dtype=np.float32).reshape(2, 2, 3)
-    c, _ = lookup(texture_dict(levels=[img]), [[0.25, 0.75], [0.75, 0.75], [0.25, 0.25]])
+    c, _ = lookup(core_texture(levels=[img]), [[0.25, 0.75], [0.75, 0.75], [0.25, 0.25]])
     np.testing.assert_allclose(c, [img[0, 0], img[0, 1], img[1, 0]])
 
 
@@ -130,8 +130,8 @@ def test_scale_and_offset_move_the_lookup():
     rng = np.random.default_rng(4)
     img = rng.uniform(size=(6, 6, 3)).astype(np.float32)
     uv = rng.uniform(0, 1, (50, 2))
-    plain, _ = lookup(texture_dict(levels=[img]), uv * [3, 2] + [0.1, 0.3])
-    moved, _ = lookup(texture_dict(levels=[img], scale=(3, 2, 1), offset=(0.1, 0.3, 0)), uv)
+    plain, _ = lookup(core_texture(levels=[img]), uv * [3, 2] + [0.1, 0.3])
+    moved, _ = lookup(core_texture(levels=[img], scale=(3, 2, 1), offset=(0.1, 0.3, 0)), uv)
     np.testing.assert_allclose(moved, plain, atol=1e-6)
 
 
@@ -141,17 +141,17 @@ def test_mip_level_from_the_footprint():
     levels = mip_pyramid(np.zeros((64, 64, 3), np.float32))
     f = np.array([1 / 64, 1 / 32, 1 / 8, 1.0, 4.0])
     for fp in f:
-        _, lod = lookup(texture_dict(levels=levels), [[0.5, 0.5]], footprint=fp, area=4.0)
+        _, lod = lookup(core_texture(levels=levels), [[0.5, 0.5]], footprint=fp, area=4.0)
         assert lod[0] == pytest.approx(np.log2(32 * fp))
         # Repeating the image twice in u and v packs twice the texels per unit: one level up.
-        _, lod2 = lookup(texture_dict(levels=levels, scale=(2, 2, 1)), [[0.5, 0.5]], footprint=fp, area=4.0)
+        _, lod2 = lookup(core_texture(levels=levels, scale=(2, 2, 1)), [[0.5, 0.5]], footprint=fp, area=4.0)
         assert lod2[0] == pytest.approx(np.log2(32 * fp) + 1)
 
 
 def test_trilinear_blends_the_two_nearest_levels():
     # Level k is filled with the value k: the lookup returns the level, clamped to 0..3.
     levels = [np.full((8 >> k, 8 >> k, 3), float(k), np.float32) for k in range(4)]
-    tex = texture_dict(levels=levels)
+    tex = core_texture(levels=levels)
     for fp, want in [(1 / 16, 0.0), (1 / 8, 0.0), (0.2, np.log2(8 * 0.2)), (0.5, 2.0), (0.7, np.log2(5.6)), (5, 3.0)]:
         c, lod = lookup(tex, [[0.3, 0.6]], footprint=fp, area=1.0)
         assert lod[0] == pytest.approx(np.log2(8 * fp))
@@ -166,10 +166,10 @@ def checker_numpy(p):
 def test_checker_unfiltered_is_the_3d_parity():
     rng = np.random.default_rng(5)
     p = rng.uniform(-3, 3, (400, 3))
-    c, _ = lookup(texture_dict(kind="checker", a=(1, 1, 1), b=(0, 0, 0)), np.zeros((400, 2)), p)
+    c, _ = lookup(core_texture(kind="checker", a=(1, 1, 1), b=(0, 0, 0)), np.zeros((400, 2)), p)
     np.testing.assert_array_equal(c[:, 0], checker_numpy(p))
     # scale 2 halves the cells; a and b are the two colours.
-    c, _ = lookup(texture_dict(kind="checker", scale=(2, 2, 2), a=(0.2, 0.4, 0.6), b=(1, 0, 0)), np.zeros((400, 2)), p)
+    c, _ = lookup(core_texture(kind="checker", scale=(2, 2, 2), a=(0.2, 0.4, 0.6), b=(1, 0, 0)), np.zeros((400, 2)), p)
     want = checker_numpy(2 * p)[:, None]
     np.testing.assert_allclose(c, want * [0.2, 0.4, 0.6] + (1 - want) * [1, 0, 0], atol=1e-12)
 
@@ -182,30 +182,30 @@ def test_checker_filtered_is_its_box_average():
     grid = np.stack(np.meshgrid(g, g, g, indexing="ij"), -1).reshape(-1, 3)
     for _ in range(6):
         p, w = rng.uniform(-2, 2, 3), rng.uniform(0.3, 1.7)
-        c, _ = lookup(texture_dict(kind="checker", a=(1, 1, 1), b=(0, 0, 0)), [[0, 0]], [p], footprint=w)
+        c, _ = lookup(core_texture(kind="checker", a=(1, 1, 1), b=(0, 0, 0)), [[0, 0]], [p], footprint=w)
         assert c[0, 0] == pytest.approx(checker_numpy(p + w * grid).mean(), abs=0.02)
-    c, _ = lookup(texture_dict(kind="checker"), [[0, 0]], [[0.3, 0.1, 0.7]], footprint=50.0)
+    c, _ = lookup(core_texture(kind="checker"), [[0, 0]], [[0.3, 0.1, 0.7]], footprint=50.0)
     assert c[0, 0] == pytest.approx(0.5, abs=0.02)  # far away: the mean colour, not noise
 
 
 def test_perlin_noise_vanishes_on_the_lattice_and_is_deterministic():
     lattice = np.array([[0, 0, 0], [1, 2, 3], [-4, 5, 7], [10, -3, 2]], float)
-    c, _ = lookup(texture_dict(kind="noise", octaves=1, a=(0.3, 0.3, 0.3), b=(1, 1, 1)), np.zeros((4, 2)), lattice)
+    c, _ = lookup(core_texture(kind="noise", octaves=1, a=(0.3, 0.3, 0.3), b=(1, 1, 1)), np.zeros((4, 2)), lattice)
     np.testing.assert_allclose(c, 0.3, atol=1e-12)   # turbulence |noise| = 0 there: colour a
     p = np.random.default_rng(7).uniform(-5, 5, (2000, 3))
-    c1, _ = lookup(texture_dict(kind="noise"), np.zeros((2000, 2)), p)
-    c2, _ = lookup(texture_dict(kind="noise"), np.zeros((2000, 2)), p)
+    c1, _ = lookup(core_texture(kind="noise"), np.zeros((2000, 2)), p)
+    c2, _ = lookup(core_texture(kind="noise"), np.zeros((2000, 2)), p)
     np.testing.assert_array_equal(c1, c2)
     assert c1.min() >= 0 and c1.max() <= 1 and c1.std() > 0.05
     # Continuity: neighbours 1e-4 apart differ by little.
-    c3, _ = lookup(texture_dict(kind="noise"), np.zeros((2000, 2)), p + 1e-4)
+    c3, _ = lookup(core_texture(kind="noise"), np.zeros((2000, 2)), p + 1e-4)
     assert np.abs(c3 - c1).max() < 5e-3
 
 
 def test_marble_and_wood_stay_between_their_colours():
     p = np.random.default_rng(8).uniform(-3, 3, (1000, 3))
     for kind in ("marble", "wood"):
-        c, _ = lookup(texture_dict(kind=kind, a=(0.1, 0.2, 0.3), b=(0.9, 0.8, 0.7)), np.zeros((1000, 2)), p)
+        c, _ = lookup(core_texture(kind=kind, a=(0.1, 0.2, 0.3), b=(0.9, 0.8, 0.7)), np.zeros((1000, 2)), p)
         t = (c - [0.1, 0.2, 0.3]) / [0.8, 0.6, 0.4]
         assert t.min() >= -1e-9 and t.max() <= 1 + 1e-9 and t.std() > 0.1
         np.testing.assert_allclose(t[:, 0], t[:, 1], atol=1e-9)  # one blend factor for all channels
@@ -287,14 +287,14 @@ def test_mip_levels_rise_towards_the_horizon(tmp_path):
 def test_solid_textures_move_with_their_object_unless_in_world_space():
     """An object-space checker is carved through the object: moving and turning the box and
     the camera together leaves the image as it was. In world space it changes."""
-    from shading_helpers import box_scene, material_row, render_one, rotate_y, translate
+    from shading_helpers import box_scene, material, render_one, rotate_y, translate
 
     xy = [[x + 0.5, y + 0.5] for y in range(12) for x in range(12)]
     move = translate(0.37, -0.21, 0.6) @ rotate_y(30)
 
     def image(world_space: bool, m):
-        tex = texture_dict(kind="checker", scale=(4, 4, 4), a=(1, 1, 1), b=(0, 0, 0), world_space=world_space)
-        scene = box_scene([m @ translate(-0.5, -0.5, -0.5)], [material_row(kd=(1, 1, 1), texture=0)], [tex])
+        tex = core_texture(kind="checker", scale=(4, 4, 4), a=(1, 1, 1), b=(0, 0, 0), world_space=world_space)
+        scene = box_scene([m @ translate(-0.5, -0.5, -0.5)], [material(kd=(1, 1, 1), texture=0)], [tex])
         eye = (m @ [0.2, 0.9, 2.5, 1])[:3]
         view = (m[:3, :3] @ np.array([-0.1, -0.35, -1.0]))
         up = m[:3, :3] @ np.array([0, 1.0, 0])

@@ -70,33 +70,4 @@ SampleBatch sample_batch(const Array<float>& film) {
     return b;
 }
 
-Texture texture_from(py::dict d) {
-    Texture t;
-    int kind = d["kind"].cast<int>();
-    if (kind < 0 || kind > (int)TextureKind::Wood)
-        throw py::value_error("unknown texture kind " + std::to_string(kind));
-    t.kind = (TextureKind)kind;
-    t.scale = vec3(d["scale"].cast<std::vector<double>>(), "scale");
-    t.offset = vec3(d["offset"].cast<std::vector<double>>(), "offset");
-    t.a = vec3(d["a"].cast<std::vector<double>>(), "a");
-    t.b = vec3(d["b"].cast<std::vector<double>>(), "b");
-    t.octaves = d["octaves"].cast<int>();
-    t.frequency = d["frequency"].cast<double>();
-    t.turbulence = d["turbulence"].cast<double>();
-    t.normal_map = d["normal_map"].cast<bool>();
-    t.world_space = d["world_space"].cast<bool>();
-    for (py::handle lv : d["levels"].cast<py::list>()) {
-        Array<float> a = lv.cast<Array<float>>();
-        if (a.ndim() != 3 || a.shape(2) != 3 || a.shape(0) < 1 || a.shape(1) < 1)
-            throw py::value_error("texture levels must have shape (H, W, 3)");
-        MipLevel m;
-        m.height = (int)a.shape(0);
-        m.width = (int)a.shape(1);
-        m.rgb.assign(a.data(), a.data() + a.size());
-        t.levels.push_back(std::move(m));
-    }
-    if (t.kind == TextureKind::Image && t.levels.empty()) throw py::value_error("an image texture needs levels");
-    return t;
-}
-
 }  // namespace rt::bind

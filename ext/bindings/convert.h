@@ -47,9 +47,6 @@ Camera camera_from(py::dict c);
 // (N, 2) film positions or (N, 5) film x, y, lens u, v, time.
 SampleBatch sample_batch(const Array<float>& film);
 
-// A texture from the dict raytracer/textures/ builds (Texture::as_core).
-Texture texture_from(py::dict d);
-
 // A writable C-contiguous array of `dtype` with `count` rows of `cols`, or a fresh one.
 template <class T>
 py::array_t<T> output_array(py::object given, size_t count, int cols, const char* what) {

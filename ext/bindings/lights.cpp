@@ -1,6 +1,6 @@
 // Lights: the point lights of a Scene, its area lights (the emissive primitives the core
 // finds, lights/scene_lights.h), and the environment's importance sampling.
-#include "bindings/convert.h"
+#include "bindings/records.h"
 
 namespace rt::bind {
 
@@ -12,6 +12,17 @@ struct AreaLightSet {
     std::shared_ptr<const std::vector<AreaLight>> lights;
 };
 
+const Fields<PointLight>& point_light_fields() {
+    static const Fields<PointLight> f = {
+        {"position", &PointLight::position, "where it is (the centre of a spherical light)"},
+        {"colour", &PointLight::colour, "intensity, linear RGB"},
+        {"falloff", &PointLight::falloff, "c0, c1, c2 of the falloff colour / (c0 + c1 d + c2 d^2)"},
+        {"radius", &PointLight::radius, "> 0: a spherical light with soft shadows"},
+        {"samples", &PointLight::samples, "shadow rays per lit point for a spherical light"},
+    };
+    return f;
+}
+
 template <class T, class Get>
 Array<T> per_light(const AreaLightSet& a, Get get) {
     Array<T> out({(py::ssize_t)a.lights->size()});
@@ -22,26 +33,16 @@ Array<T> per_light(const AreaLightSet& a, Get get) {
 }  // namespace
 
 void bind_lights(py::module_& m) {
+    py::class_<PointLight> light(m, "PointLight", "A point or spherical light (shading/material.h)");
+    def_fields(light, point_light_fields(), [](PointLight&, const std::string&, py::handle) { return false; });
     auto scene = py::reinterpret_borrow<py::class_<Scene>>(m.attr("Scene"));
-    scene.def("set_lights", [](Scene& s, const Array<double>& rows) {
-        if (rows.ndim() != 2 || (rows.shape(1) != PointLight::kFields && rows.shape(1) != PointLight::kFields + 2))
-            throw py::value_error("lights must have shape (L, 9) or (L, 11)");
-        s.lights.clear();
-        auto r = rows.unchecked<2>();
-        for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
-            PointLight l;
-            l.position = {r(i, 0), r(i, 1), r(i, 2)};
-            l.colour = {r(i, 3), r(i, 4), r(i, 5)};
-            l.c0 = r(i, 6);
-            l.c1 = r(i, 7);
-            l.c2 = r(i, 8);
-            if (rows.shape(1) > PointLight::kFields) {  // a spherical light: radius, samples
-                l.radius = r(i, 9);
-                l.samples = std::max(1, (int)r(i, 10));
-            }
-            s.lights.push_back(l);
-        }
-    });
+    scene.def(
+        "set_lights",
+        [](Scene& s, py::handle records) {
+            s.lights = records_from(records, point_light_fields());
+            for (PointLight& l : s.lights) l.samples = std::max(1, l.samples);
+        },
+        py::arg("lights"), "The point lights: a list of PointLight or an array of PointLight.dtype");
 
     py::class_<AreaLightSet>(m, "AreaLights", "A scene's emissive primitives as lights (lights/scene_lights.h)")
         .def("__len__", [](const AreaLightSet& a) { return a.lights->size(); })

@@ -1,7 +1,74 @@
-// Materials and textures, set on a Scene.
-#include "bindings/convert.h"
+// Materials and textures, set on a Scene: _core.Material and _core.Texture are the core's
+// own structs (shading/material.h, textures/texture.h), their fields named once here.
+#include "bindings/records.h"
+#include "shading/glossy.h"
 
 namespace rt::bind {
+
+namespace {
+
+// In gr.material{}'s order (its error messages list them so), then what the node adds
+// (set_texture, set_bump).
+const Fields<Material>& material_fields() {
+    static const Fields<Material> f = {
+        {"kd", &Material::kd, "diffuse reflectance (multiplied by the texture, if any)"},
+        {"ks", &Material::ks, "specular reflectance"},
+        {"shininess", &Material::shininess, "Phong exponent"},
+        {"reflect", &Material::reflect, "mirror reflectivity (gr.material's 4th argument)"},
+        {"transmit", &Material::transmit, "weight of the smooth dielectric interface (Fresnel-split)"},
+        {"ior", &Material::ior, "index of refraction of the solid's inside"},
+        {"absorption", &Material::absorption, "Beer-Lambert coefficient inside the solid, per scene unit"},
+        {"roughness", &Material::roughness, "> 0: glossy reflection and transmission (GGX, alpha = r^2)"},
+        {"emission", &Material::emission, "radiance leaving the front side: an area light"},
+        {"light_samples", &Material::light_samples, "shadow rays per lit point to each emitter of this material"},
+        {"glossy_samples", &Material::glossy_samples, "glossy rays per first-bounce hit (deeper bounces: 1)"},
+        {"texture", &Material::texture, "index into the scene's textures modulating kd, or -1"},
+        {"bump", &Material::bump, "height map or normal map texture index, or -1"},
+        {"bump_strength", &Material::bump_strength, "height map: bump height in scene units for texture value 1"},
+    };
+    return f;
+}
+
+const Fields<Texture>& texture_fields() {
+    static const Fields<Texture> f = {
+        {"scale", &Texture::scale, "applied before the lookup: uv * scale.xy, or p * scale for solid textures"},
+        {"offset", &Texture::offset, "added after the scale"},
+        {"a", &Texture::a, "procedural: the first colour"},
+        {"b", &Texture::b, "procedural: the second colour"},
+        {"octaves", &Texture::octaves, "noise octaves (turbulence)"},
+        {"frequency", &Texture::frequency, "marble stripes / wood rings per unit"},
+        {"turbulence", &Texture::turbulence, "how far noise displaces marble stripes and wood rings"},
+        {"normal_map", &Texture::normal_map, "an image of tangent-space normals (for set_bump)"},
+        {"world_space", &Texture::world_space, "solid textures: read at the world point, not the object's"},
+    };
+    return f;
+}
+
+// A texture's kind and mip levels, which are not plain fields.
+bool set_texture_extra(Texture& t, const std::string& name, py::handle v) {
+    if (name == "kind") {
+        int k = v.cast<int>();
+        if (k < (int)TextureKind::Image || k > (int)TextureKind::Wood)
+            throw py::value_error("unknown texture kind " + std::to_string(k));
+        t.kind = (TextureKind)k;
+        return true;
+    }
+    if (name != "levels") return false;
+    t.levels.clear();
+    for (py::handle lv : v) {
+        Array<float> a = lv.cast<Array<float>>();
+        if (a.ndim() != 3 || a.shape(2) != 3 || a.shape(0) < 1 || a.shape(1) < 1)
+            throw py::value_error("texture levels must have shape (H, W, 3)");
+        MipLevel m;
+        m.height = (int)a.shape(0);
+        m.width = (int)a.shape(1);
+        m.rgb.assign(a.data(), a.data() + a.size());
+        t.levels.push_back(std::move(m));
+    }
+    return true;
+}
+
+}  // namespace
 
 void bind_materials(py::module_& m) {
     py::native_enum<TextureKind>(m, "TextureKind", "enum.IntEnum", "The textures (textures/texture.h)")
@@ -11,53 +78,60 @@ void bind_materials(py::module_& m) {
         .value("marble", TextureKind::Marble)
         .value("wood", TextureKind::Wood)
         .finalize();
+    m.attr("MAX_GLOSSY_SAMPLES") = kMaxGlossySamples;
+
+    py::class_<Material> material(m, "Material", "A surface as the core shades it (shading/material.h)");
+    def_fields(material, material_fields(), [](Material&, const std::string&, py::handle) { return false; });
+
+    py::class_<Texture> texture(m, "Texture", "A texture as the core reads it (textures/texture.h)");
+    def_fields(texture, texture_fields(), set_texture_extra, {"kind", "levels"});
+    texture.def_property(
+        "kind", [](const Texture& t) { return t.kind; },
+        [](Texture& t, py::handle v) { set_texture_extra(t, "kind", v); }, "a TextureKind");
+    texture.def_property(
+        "levels",
+        [](const Texture& t) {
+            py::list out;
+            for (const MipLevel& l : t.levels) {
+                Array<float> a({(py::ssize_t)l.height, (py::ssize_t)l.width, (py::ssize_t)3});
+                std::copy(l.rgb.begin(), l.rgb.end(), a.mutable_data());
+                out.append(a);
+            }
+            return out;
+        },
+        [](Texture& t, py::handle v) { set_texture_extra(t, "levels", v); },
+        "images: the mip pyramid, float32 (H, W, 3) linear RGB each, level 0 full size (a copy)");
 
     auto scene = py::reinterpret_borrow<py::class_<Scene>>(m.attr("Scene"));
     scene
-        .def("set_materials",
-             [](Scene& s, const Array<double>& rows) {
-                 // The classic 10 columns (kd ks shininess reflect) or the full row; missing
-                 // columns keep Material's defaults.
-                 if (rows.ndim() != 2 ||
-                     (rows.shape(1) != Material::kFields && rows.shape(1) != Material::kClassicFields &&
-                      rows.shape(1) != Material::kDielectricFields))
-                     throw py::value_error("materials must have shape (M, " + std::to_string(Material::kFields) +
-                                           "), (M, " + std::to_string(Material::kDielectricFields) + ") or (M, " +
-                                           std::to_string(Material::kClassicFields) + ")");
-                 std::vector<Material> materials;
-                 auto r = rows.unchecked<2>();
-                 for (py::ssize_t i = 0; i < rows.shape(0); ++i) {
-                     Material m;
-                     m.kd = {r(i, 0), r(i, 1), r(i, 2)};
-                     m.ks = {r(i, 3), r(i, 4), r(i, 5)};
-                     m.shininess = r(i, 6);
-                     m.reflect = {r(i, 7), r(i, 8), r(i, 9)};
-                     if (rows.shape(1) >= Material::kDielectricFields) {
-                         m.transmit = {r(i, 10), r(i, 11), r(i, 12)};
-                         m.ior = r(i, 13);
-                         m.absorption = {r(i, 14), r(i, 15), r(i, 16)};
-                         m.texture = (int32_t)r(i, 17);
-                         m.bump = (int32_t)r(i, 18);
-                         m.bump_strength = r(i, 19);
-                     }
-                     if (rows.shape(1) == Material::kFields) {
-                         m.emission = {r(i, 20), r(i, 21), r(i, 22)};
-                         m.roughness = std::clamp(r(i, 23), 0.0, 1.0);
-                         m.light_samples = std::max(1, (int)r(i, 24));
-                         m.glossy_samples = std::clamp((int)r(i, 25), 1, kMaxGlossySamples);
-                     }
-                     if (!(m.ior > 0)) throw py::value_error("material " + std::to_string(i) + ": ior must be > 0");
-                     materials.push_back(m);
-                 }
-                 s.set_materials(std::move(materials));
-             })
+        .def(
+            "set_materials",
+            [](Scene& s, py::handle records) {
+                std::vector<Material> materials = records_from(records, material_fields());
+                for (size_t i = 0; i < materials.size(); ++i) {
+                    Material& mat = materials[i];
+                    mat.roughness = std::clamp(mat.roughness, 0.0, 1.0);
+                    mat.light_samples = std::max(1, mat.light_samples);
+                    mat.glossy_samples = std::clamp(mat.glossy_samples, 1, kMaxGlossySamples);
+                    if (!(mat.ior > 0)) throw py::value_error("material " + std::to_string(i) + ": ior must be > 0");
+                }
+                s.set_materials(std::move(materials));
+            },
+            py::arg("materials"),
+            "The materials, indexed by the primitives: a list of Material or an array of Material.dtype")
         .def(
             "set_textures",
-            [](Scene& s, py::list textures) {
-                s.textures.clear();
-                for (py::handle t : textures) s.textures.push_back(texture_from(t.cast<py::dict>()));
+            [](Scene& s, py::handle textures) {
+                std::vector<Texture> out;
+                for (py::handle t : textures) {
+                    const Texture& tex = t.cast<const Texture&>();
+                    if (tex.kind == TextureKind::Image && tex.levels.empty())
+                        throw py::value_error("an image texture needs levels");
+                    out.push_back(tex);
+                }
+                s.textures = std::move(out);
             },
-            py::arg("textures"), "Textures as dicts (raytracer/textures: kind, scale, offset, a, b, ..., levels)");
+            py::arg("textures"), "The textures the materials index: a list of Texture");
 }
 
 }  // namespace rt::bind

@@ -78,20 +78,13 @@ void bind_testing(py::module_& m) {
 
     // The physical reading of one material (shading/bsdf.h), for tests: a Bsdf built from
     // the fields as gr.material{} names them, with ng = n.
-    auto bsdf_of = [](py::dict m, const Vec3& n, const Vec3& wo, double eta_i, double eta_t, bool radiance) {
-        Material mat;
-        auto rgb = [&](const char* k, Vec3 d) { return m.contains(k) ? vec3(m[k].cast<std::vector<double>>(), k) : d; };
-        mat.kd = rgb("kd", {0.5, 0.5, 0.5});
-        mat.ks = rgb("ks", {0, 0, 0});
-        mat.reflect = rgb("reflect", {0, 0, 0});
-        mat.transmit = rgb("transmit", {0, 0, 0});
-        if (m.contains("shininess")) mat.shininess = m["shininess"].cast<double>();
-        if (m.contains("roughness")) mat.roughness = m["roughness"].cast<double>();
+    // The physical reading of one material (shading/bsdf.h), with ng = n.
+    auto bsdf_of = [](const Material& mat, const Vec3& n, const Vec3& wo, double eta_i, double eta_t, bool radiance) {
         return Bsdf(mat, mat.kd, n, n, wo, eta_i, eta_t, radiance);
     };
     m.def(
         "bsdf_eval",
-        [bsdf_of](py::dict material, std::vector<double> n, std::vector<double> wo, const Array<double>& wi,
+        [bsdf_of](const Material& material, std::vector<double> n, std::vector<double> wo, const Array<double>& wi,
                   double eta_i, double eta_t, bool radiance) {
             Bsdf b = bsdf_of(material, normalize(vec3(n, "n")), normalize(vec3(wo, "wo")), eta_i, eta_t, radiance);
             if (wi.ndim() != 2 || wi.shape(1) != 3) throw py::value_error("wi must have shape (N, 3)");
@@ -111,7 +104,7 @@ void bind_testing(py::module_& m) {
         "with which bsdf_sample draws wi through them (shading/bsdf.h; tests)");
     m.def(
         "bsdf_sample",
-        [bsdf_of](py::dict material, std::vector<double> n, std::vector<double> wo, const Array<double>& u,
+        [bsdf_of](const Material& material, std::vector<double> n, std::vector<double> wo, const Array<double>& u,
                   double eta_i, double eta_t, bool radiance) {
             Bsdf b = bsdf_of(material, normalize(vec3(n, "n")), normalize(vec3(wo, "wo")), eta_i, eta_t, radiance);
             if (u.ndim() != 2 || u.shape(1) != 3) throw py::value_error("u must have shape (N, 3): lobe, u1, u2");
@@ -244,9 +237,8 @@ void bind_testing(py::module_& m) {
         "reflection");
     m.def(
         "texture_lookup",
-        [](py::dict tex, const Array<double>& uv, const Array<double>& p_obj, const Array<double>& footprint,
+        [](const Texture& t, const Array<double>& uv, const Array<double>& p_obj, const Array<double>& footprint,
            const Array<double>& area) {
-            Texture t = texture_from(tex);
             size_t n = (size_t)uv.shape(0);
             if (uv.ndim() != 2 || uv.shape(1) != 2 || p_obj.ndim() != 2 || p_obj.shape(1) != 3 ||
                 (size_t)p_obj.shape(0) != n || (size_t)footprint.size() != n || (size_t)area.size() != n)
@@ -269,9 +261,8 @@ void bind_testing(py::module_& m) {
         "Evaluate a texture at N points as the integrator does: (colour (N, 3), mip level (N,))");
     m.def(
         "bump_normal",
-        [](py::dict tex, double strength, const std::vector<double>& n, const std::vector<double>& dpdu,
+        [](const Texture& t, double strength, const std::vector<double>& n, const std::vector<double>& dpdu,
            const std::vector<double>& dpdv, double u, double v, double lod) {
-            Texture t = texture_from(tex);
             Vec3 r =
                 bump_normal(t, strength, normalize(vec3(n, "n")), vec3(dpdu, "dpdu"), vec3(dpdv, "dpdv"), u, v, lod);
             return py::make_tuple(r.x, r.y, r.z);

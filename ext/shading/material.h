@@ -5,7 +5,8 @@
 namespace rt {
 
 struct Material {
-    // Defaults match gr.material{} (raytracer/scene/materials.py); Python always sends all fields.
+    // The defaults are gr.material{}'s: Python reads them, and every field's name, from
+    // _core.Material (bindings/materials.cpp).
     Vec3 kd{0.5, 0.5, 0.5};    // diffuse (multiplied by the texture, if any)
     Vec3 ks{0, 0, 0};          // specular
     double shininess = 1;      // Phong exponent
@@ -20,24 +21,18 @@ struct Material {
     double roughness = 0;      // > 0: glossy reflection and transmission (shading/glossy.h)
     int light_samples = 16;    // shadow rays per lit point to each emissive primitive of this material
     int glossy_samples = 16;   // glossy rays per hit at the first bounce (deeper bounces: 1)
-    // kd(3) ks(3) shininess reflect(3): the classic row; Python may send only these.
-    static constexpr int kClassicFields = 10;
-    // ... transmit(3) ior absorption(3) texture bump bump_strength: the dielectric row.
-    static constexpr int kDielectricFields = 20;
-    // ... emission(3) roughness light_samples glossy_samples: the full row.
-    static constexpr int kFields = 26;
     bool emissive() const { return max_component(emission) > 0; }
     bool transparent() const { return max_component(transmit) > 0; }
 };
 
-// Point light with the classic falloff I / (c0 + c1 d + c2 d^2).
+// Point light with the classic falloff I / (c0 + c1 d + c2 d^2), falloff = (c0, c1, c2)
+// (_core.PointLight, bindings/lights.cpp).
 struct PointLight {
     Vec3 position, colour;
-    double c0 = 1, c1 = 0, c2 = 0;
-    double radius = 0;                 // > 0: a spherical light with soft shadows (lights/sphere_light.h)
-    int samples = 1;                   // shadow rays per lit point for a spherical light
-    static constexpr int kFields = 9;  // position(3) colour(3) falloff(3) [+ radius, samples]
-    double attenuation(double d) const { return 1.0 / (c0 + c1 * d + c2 * d * d); }
+    Vec3 falloff{1, 0, 0};
+    double radius = 0;  // > 0: a spherical light with soft shadows (lights/sphere_light.h)
+    int samples = 1;    // shadow rays per lit point for a spherical light
+    double attenuation(double d) const { return 1.0 / (falloff.x + falloff.y * d + falloff.z * d * d); }
 };
 
 }  // namespace rt

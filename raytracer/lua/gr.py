@@ -8,12 +8,13 @@ from dataclasses import replace
 
 import numpy as np
 
+from raytracer import _core
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
-from raytracer.scene.materials import Material, PointLight
+from raytracer.scene.materials import SURFACE_FIELDS, Material, PointLight
 from raytracer.scene.nodes import BOX, MESH, SHAPES, SPHERE, CsgNode, GeometryNode, JointNode, Node, Where
 from raytracer.scene.transforms import rotation, scaling, translation
 from raytracer.textures import Texture
@@ -27,10 +28,10 @@ MODELLING_CALLS = ["cylinder", "cone", "torus", "disc", "rectangle", "plane", "q
 MESH_OPTIONS = {"smooth": "generate smooth vertex normals for faces without vn"}
 QUADRIC_COEFFICIENTS = tuple("abcdefghij")   # a x^2 + b y^2 + c z^2 + d xy + e xz + f yz + g x + h y + i z + j
 DEFAULT_TORUS_RADIUS = 0.25
-MATERIAL_FIELDS = ("kd", "ks", "shininess", "reflect", "transmit", "ior", "absorption", "roughness", "emission",
-                   "light_samples", "glossy_samples")
+# gr.material{}'s fields: the core's (_core.Material, in its order) but what the node adds.
+MATERIAL_FIELDS = tuple(f for f in _core.Material.fields if f not in SURFACE_FIELDS)
 MATERIAL_LATER: dict[str, str] = {}   # every table field is implemented (emission, roughness: docs/gr-api.md)
-MAX_GLOSSY_SAMPLES = 32                # ext/shading/glossy.h kMaxGlossySamples
+MAX_GLOSSY_SAMPLES = _core.MAX_GLOSSY_SAMPLES
 
 
 # Procedural texture defaults (docs/gr-api.md, Textures).

@@ -1,53 +1,55 @@
-"""Materials and lights as the gr API describes them (linear RGB)."""
+"""Materials and lights as the gr API describes them (linear RGB).
+
+Their fields, in order, and their defaults are the core's own (_core.Material and
+_core.PointLight, ext/shading/material.h): the classes here are made from them, so a field
+is added in C++ only. A Python Material holds texture objects where the core holds texture
+indices; `material_table` turns a scene's materials into the core's records."""
 from __future__ import annotations
 
+import dataclasses
+import functools
+import itertools
 import weakref
-from dataclasses import dataclass, replace
 
 import numpy as np
 
+from raytracer import _core
+
 RGB = tuple[float, float, float]
 
+# What a geometry node adds to its material (set_texture, set_bump), never gr.material: the
+# texture and bump are raytracer.textures.Texture objects here, indices in the core.
+SURFACE_FIELDS = ("texture", "bump", "bump_strength")
+TEXTURE_FIELDS = ("texture", "bump")
 
-@dataclass(frozen=True)
-class Material:
-    """Classic Phong material plus mirror reflectivity (gr.material's 4th argument) and the
-    table form's dielectric fields. `texture`, `bump` and `bump_strength` come from the
-    node (set_texture, set_bump), never from gr.material: see `surface_material`.
 
-    The defaults are those of the table form `gr.material{}`; a geometry node with no
-    material is drawn with `DEFAULT_MATERIAL`."""
+def _record_class(name: str, core, doc: str, python_defaults: dict, namespace: dict | None = None):
+    """A frozen dataclass with the fields of the core's record class `core`, in its order,
+    with its defaults (except those python_defaults replaces)."""
+    default = core()
+    fields = [(f, object, dataclasses.field(default=python_defaults.get(f, getattr(default, f))))
+              for f in core.fields]
+    cls = dataclasses.make_dataclass(name, fields, frozen=True, namespace={"__doc__": doc, **(namespace or {})})
+    cls.__module__ = __name__   # pickled (Dask) by its place here
+    return cls
 
-    kd: RGB = (0.5, 0.5, 0.5)
-    ks: RGB = (0.0, 0.0, 0.0)
-    shininess: float = 1.0
-    reflect: RGB = (0.0, 0.0, 0.0)
-    transmit: RGB = (0.0, 0.0, 0.0)      # weight of the smooth dielectric interface
-    ior: float = 1.5                     # index of refraction of the inside
-    absorption: RGB = (0.0, 0.0, 0.0)    # Beer-Lambert coefficient, per scene unit
-    texture: object = None               # raytracer.textures.Texture modulating kd
-    bump: object = None                  # Texture: height map or normal map
-    bump_strength: float = 1.0
-    emission: RGB = (0.0, 0.0, 0.0)      # radiance from the front side: an area light
-    roughness: float = 0.0               # > 0: glossy reflection and transmission (GGX, alpha = r^2)
-    light_samples: int = 16              # shadow rays per lit point to each emitter of this material
-    glossy_samples: int = 16             # glossy rays per first-bounce hit (deeper bounces: 1)
 
-    @property
-    def emissive(self) -> bool:
-        return max(self.emission) > 0
+Material = _record_class(
+    "Material", _core.Material,
+    "A surface: the classic Phong material plus mirror reflectivity (gr.material's 4th "
+    "argument), the table form's fields, and what its node adds (texture, bump, "
+    "bump_strength: see `surface_material`). The defaults are the table form's, "
+    "gr.material{}; a geometry node with no material is drawn with DEFAULT_MATERIAL.",
+    {f: None for f in TEXTURE_FIELDS},
+    {"emissive": property(lambda self: max(self.emission) > 0, doc="emits light: an area light")})
 
-    def row(self, texture_index: int = -1, bump_index: int = -1) -> list[float]:
-        """The layout the core reads (ext/shading/material.h): kd, ks, shininess, reflect,
-        transmit, ior, absorption, texture index, bump index, bump strength, emission,
-        roughness, light samples, glossy samples."""
-        return [*self.kd, *self.ks, self.shininess, *self.reflect, *self.transmit, self.ior, *self.absorption,
-                texture_index, bump_index, self.bump_strength, *self.emission, self.roughness,
-                float(self.light_samples), float(self.glossy_samples)]
-
+PointLight = _record_class(
+    "PointLight", _core.PointLight,
+    "Point light: intensity at distance d is colour / (c0 + c1 d + c2 d^2), falloff = (c0, c1, "
+    "c2); a radius > 0 makes it a spherical light with soft shadows (gr.light's 4th argument), "
+    "`samples` its shadow rays per lit point.", {})
 
 DEFAULT_MATERIAL = Material()
-MATERIAL_ROW_FIELDS = len(DEFAULT_MATERIAL.row())
 
 
 # One Material per distinct (material, texture, bump, strength) while any scene uses it:
@@ -61,7 +63,7 @@ def _with_surface(base: Material, texture, bump, bump_strength: float) -> Materi
     key = (base, texture, bump, bump_strength)
     m = _WITH_SURFACE.get(key)
     if m is None:
-        m = replace(base, texture=texture, bump=bump, bump_strength=bump_strength)
+        m = dataclasses.replace(base, texture=texture, bump=bump, bump_strength=bump_strength)
         _WITH_SURFACE[key] = m
     return m
 
@@ -76,8 +78,38 @@ def surface_material(node) -> Material:
     return _with_surface(base, texture, bump, float(getattr(node, "bump_strength", 1.0)))
 
 
+@functools.cache
+def _reader(core, names: tuple[str, ...]):
+    """(read, width): read(x) is the tuple of the numbers of record x's fields `names`, a
+    3-vector's three in a row; width its length. Made from the core's dtype, once: one flat
+    tuple a record is the fastest way Python has to take 1e5 of them apart."""
+    dtype = core.dtype
+    source = "lambda r: (" + "".join(f"*r.{n}, " if dtype[n].shape else f"r.{n}, " for n in names) + ")"
+    return eval(source), sum(dtype[n].shape[0] if dtype[n].shape else 1 for n in names)
+
+
+def records(core, items: list, columns: dict | None = None) -> np.ndarray:
+    """The core's records (an array of core.dtype, ext/bindings/records.h) of the Python
+    records `items`; `columns` gives some fields' values instead of the items' attributes."""
+    table = core.records(len(items))
+    columns = columns or {}
+    names = tuple(n for n in table.dtype.names if n not in columns)
+    read, width = _reader(core, names)
+    flat = np.fromiter(itertools.chain.from_iterable(map(read, items)), np.float64, count=len(items) * width)
+    flat = flat.reshape(len(items), width)
+    at = 0
+    for name in names:
+        k = table.dtype[name].shape[0] if table.dtype[name].shape else 1
+        table[name] = flat[:, at:at + k].reshape(table[name].shape)
+        at += k
+    for name, values in columns.items():
+        table[name] = values
+    return table
+
+
 def material_table(materials: list[Material]) -> tuple[np.ndarray, list]:
-    """The core's material rows and the textures they index (each distinct texture once)."""
+    """The core's material records and the textures they index (each distinct texture once,
+    in the order the materials first use them)."""
     textures: list = []
     index: dict[int, int] = {}
 
@@ -89,20 +121,13 @@ def material_table(materials: list[Material]) -> tuple[np.ndarray, list]:
             textures.append(t)
         return index[id(t)]
 
-    rows = [m.row(tex_id(m.texture), tex_id(m.bump)) for m in materials]
-    return np.array(rows, dtype=np.float64).reshape(-1, MATERIAL_ROW_FIELDS), textures
+    ids = np.full((len(materials), len(TEXTURE_FIELDS)), -1, np.int32)
+    for i, m in enumerate(materials):
+        if m.texture is not None or m.bump is not None:
+            ids[i] = [tex_id(getattr(m, f)) for f in TEXTURE_FIELDS]
+    return records(_core.Material, materials, {f: ids[:, k] for k, f in enumerate(TEXTURE_FIELDS)}), textures
 
 
-@dataclass(frozen=True)
-class PointLight:
-    """Point light: intensity at distance d is colour / (c0 + c1 d + c2 d^2)."""
-
-    position: tuple[float, float, float]
-    colour: RGB
-    falloff: tuple[float, float, float] = (1.0, 0.0, 0.0)
-    radius: float = 0.0   # > 0: a spherical light with soft shadows (gr.light's 4th argument)
-    samples: int = 1      # its shadow rays per lit point
-
-    def row(self) -> list[float]:
-        """The layout the core reads: position, colour, falloff, radius, samples."""
-        return [*self.position, *self.colour, *self.falloff, self.radius, float(self.samples)]
+def light_table(lights: list[PointLight]) -> np.ndarray:
+    """The core's point-light records."""
+    return records(_core.PointLight, lights)

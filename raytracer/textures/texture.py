@@ -1,37 +1,43 @@
-"""The texture object of the gr API and the dict the core reads (ext/bindings/convert.cpp
-texture_from). A texture is a value: once made it never changes, and one texture may be
-given to any number of nodes."""
+"""The texture object of the gr API and the core's texture it becomes (_core.Texture,
+ext/textures/texture.h). A texture is a value: once made it never changes, and one texture
+may be given to any number of nodes.
+
+Its fields and their defaults are the core's (_core.Texture.fields): the class is made
+from them; here `kind` is the name (a key of KINDS) and `path` the image file it came from."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
-import numpy as np
+import dataclasses
 
 from raytracer import _core
 
 RGB = tuple[float, float, float]
 
-KINDS = _core.TextureKind.__members__   # name -> the core's TextureKind (ext/textures/texture.h)
+KINDS = _core.TextureKind.__members__   # name -> the core's TextureKind
 
 
-@dataclass(eq=False)
-class Texture:
-    kind: str                                  # a key of KINDS
-    scale: tuple[float, float, float] = (1.0, 1.0, 1.0)
-    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    a: RGB = (0.0, 0.0, 0.0)                   # procedural: the two colours blended
-    b: RGB = (1.0, 1.0, 1.0)
-    octaves: int = 4
-    frequency: float = 1.0                     # marble stripes / wood rings per unit
-    turbulence: float = 1.0
-    levels: list[np.ndarray] = field(default_factory=list)   # image: mip pyramid, float32 (H, W, 3)
-    normal_map: bool = False
-    world_space: bool = False                  # solid textures: space = 'world'
-    path: str = ""                             # image: the file it came from
+def _texture_class():
+    default = _core.Texture()
+    fields = [("kind", str)]
+    for f in _core.Texture.fields:
+        if f == "kind":
+            continue
+        value = getattr(default, f)
+        fields.append((f, object, dataclasses.field(default_factory=list) if isinstance(value, list)
+                       else dataclasses.field(default=value)))
+    fields.append(("path", str, dataclasses.field(default="")))
 
-    def as_core(self) -> dict:
-        return {"kind": KINDS[self.kind], "scale": list(self.scale), "offset": list(self.offset),
-                "a": list(self.a), "b": list(self.b), "octaves": int(self.octaves),
-                "frequency": float(self.frequency), "turbulence": float(self.turbulence),
-                "normal_map": bool(self.normal_map),
-                "world_space": bool(self.world_space), "levels": self.levels}
+    def as_core(self) -> _core.Texture:
+        """The core's texture: every field, the kind by its TextureKind."""
+        values = {f: getattr(self, f) for f in _core.Texture.fields}
+        values["kind"] = KINDS[self.kind]
+        return _core.Texture(**values)
+
+    cls = dataclasses.make_dataclass("Texture", fields, eq=False, namespace={"as_core": as_core, "__doc__": (
+        "A texture: an image (its mip pyramid in `levels`, float32 (H, W, 3) each) or a "
+        "procedural solid texture (checker, noise, marble, wood: colours a and b, octaves, "
+        "frequency, turbulence), placed by scale and offset.")})
+    cls.__module__ = __name__
+    return cls
+
+
+Texture = _texture_class()
