@@ -1,13 +1,16 @@
-// Real roots of a polynomial of degree <= 4 on a closed interval, by isolation: the roots
+// Real roots of a polynomial of degree <= 6 on a closed interval, by isolation: the roots
 // of the derivative (found the same way, recursively) cut the interval into pieces on which
 // the polynomial is monotone, and each piece with a sign change holds exactly one root,
 // found by Newton steps safeguarded by bisection. No closed-form (Ferrari) cancellation, no
-// missed root where two are close: what the torus needs at grazing angles.
+// missed root where two are close: what the torus (degree 4) needs at grazing angles and a
+// blob's summed field (degree 6, shapes/blob.h) on each stretch of the ray.
 #pragma once
 #include <algorithm>
 #include <cmath>
 
 namespace rt {
+
+constexpr int kMaxPolyDegree = 6;
 
 // p(x) for coefficients c[0..n] (c[i] multiplies x^i).
 inline double poly_eval(const double* c, int n, double x) {
@@ -18,7 +21,7 @@ inline double poly_eval(const double* c, int n, double x) {
 
 // The one root of c on [a, b], where p(a) and p(b) have opposite signs, to within tol.
 inline double poly_bracketed_root(const double* c, int n, double a, double b, double pa, double pb, double tol) {
-    double dc[4];
+    double dc[kMaxPolyDegree];
     for (int i = 0; i < n; ++i) dc[i] = (i + 1) * c[i + 1];
     // Start where the chord crosses zero: on a monotone piece it is close, and Newton then
     // converges in a few steps (from the midpoint it can creep along a flat stretch).
@@ -42,7 +45,7 @@ inline double poly_bracketed_root(const double* c, int n, double a, double b, do
     return x;
 }
 
-// Roots of c[0..n] (n <= 4, c[n] != 0) in [lo, hi], ascending, into roots (room for n);
+// Roots of c[0..n] (n <= kMaxPolyDegree, c[n] != 0) in [lo, hi], ascending, into roots (room for n);
 // returns the count.
 inline int poly_roots(const double* c, int n, double lo, double hi, double* roots) {
     if (n == 1) {
@@ -65,9 +68,9 @@ inline int poly_roots(const double* c, int n, double lo, double hi, double* root
         if (r1 >= lo && r1 <= hi && (k == 0 || r1 != roots[0])) roots[k++] = r1;
         return k;
     }
-    double dc[4];
+    double dc[kMaxPolyDegree];
     for (int i = 0; i < n; ++i) dc[i] = (i + 1) * c[i + 1];
-    double cuts[5];
+    double cuts[kMaxPolyDegree + 1];
     int k = poly_roots(dc, n - 1, lo, hi, cuts + 1);
     cuts[0] = lo;
     cuts[k + 1] = hi;
