@@ -75,10 +75,9 @@ void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, cons
     if (committed_) throw std::logic_error("scene already committed");
     forget_area_lights();
     AnalyticPrim p{kind, material, w, w.inverse(), (uint32_t)analytic_.params.size()};
-    int k = shape_param_count(kind);
-    if (k > 0) {
+    if (shape_param_count(kind) > 0) {
         if (!params) throw std::invalid_argument("shape kind " + std::to_string((int)kind) + " needs parameters");
-        analytic_.params.insert(analytic_.params.end(), params, params + k);
+        analytic_.params.insert(analytic_.params.end(), params, params + shape_params_length(kind, params));
     }
     analytic_.prims.push_back(p);
     AnalyticPrim& added = analytic_.prims.back();  // its params are in: its centre is known

@@ -190,7 +190,7 @@ def build_core_scene(job: RenderJob) -> _core.Scene:
     scene = _core.Scene()
     if len(flat.shape_kinds):
         scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials, flat.shape_params,
-                         flat.shape_end_matrices)
+                         flat.shape_end_matrices, flat.shape_param_start)
     for i, c in enumerate(flat.csg_groups):
         end = flat.csg_end_matrices[i] if i < len(flat.csg_end_matrices) else None
         scene.add_csg(c.nodes, c.root, c.leaf_kinds, c.leaf_matrices, c.leaf_materials, c.leaf_params,

@@ -59,6 +59,8 @@ void bind_scene(py::module_& m) {
         .def_readonly("solid", &ShapeInfo::solid, "bounds a volume: a CSG operand")
         .def_readonly("area_light", &ShapeInfo::area_light, "sampled as a light when emissive")
         .def_readonly("analytic", &ShapeInfo::analytic, "solved by the core's own test (Scene.add_shapes)")
+        .def_readonly("tail", &ShapeInfo::tail, "the variable run after params (a blob's balls), or None")
+        .def_readonly("tail_fields", &ShapeInfo::tail_fields, "numbers an entry of the tail")
         .def("__repr__", [](const ShapeInfo& s) { return std::string("<ShapeInfo ") + s.name + ">"; });
     py::dict shapes;
     for (const ShapeInfo& info : shape_registry()) shapes[info.name] = info;
@@ -143,34 +145,61 @@ void bind_scene(py::module_& m) {
         .def(
             "add_shapes",
             [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats,
-               py::object params_obj, py::object end_matrices) {
+               py::object params_obj, py::object end_matrices, py::object start_obj) {
                 auto xf = affines(matrices);
                 auto xf_end = end_affines(end_matrices, xf.size());
                 if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
                     throw py::value_error("kinds, matrices and materials differ in length");
+                // Either rows, (N, P), or one flat run with each primitive's start in it
+                // (param_start): shapes with a variable tail (a blob's balls) and primitives
+                // that share their params (instances) need no padding then.
                 Array<double> params;
-                size_t width = 0;
+                Array<int64_t> start;
+                size_t width = 0, total = 0;
                 if (!params_obj.is_none()) {
                     params = py::cast<Array<double>>(params_obj);
-                    if (params.ndim() != 2 || (size_t)params.shape(0) != xf.size())
-                        throw py::value_error("params must have shape (N, P)");
-                    width = (size_t)params.shape(1);
+                    total = (size_t)params.size();
+                    if (!start_obj.is_none()) {
+                        start = py::cast<Array<int64_t>>(start_obj);
+                        if (params.ndim() != 1 || (size_t)start.size() != xf.size())
+                            throw py::value_error("with param_start, params is flat and param_start has one per shape");
+                    } else {
+                        if (params.ndim() != 2 || (size_t)params.shape(0) != xf.size())
+                            throw py::value_error("params must have shape (N, P)");
+                        width = (size_t)params.shape(1);
+                    }
                 }
                 for (size_t i = 0; i < xf.size(); ++i) {
                     int k = kinds.data()[i];
                     const ShapeInfo* info = shape_info(k);
                     if (!info || !info->analytic) throw py::value_error("unknown shape kind " + std::to_string(k));
-                    if ((size_t)info->param_count > width)
+                    const double* q = nullptr;
+                    size_t room = 0;  // doubles readable at q
+                    if (start.size()) {
+                        int64_t at = start.data()[i];
+                        if (at < 0 || (size_t)at > total) throw py::value_error("param_start out of range");
+                        q = params.data() + at;
+                        room = total - (size_t)at;
+                    } else if (width) {
+                        q = params.data() + i * width;
+                        room = width;
+                    }
+                    bool fits = (size_t)info->param_count <= room &&
+                                (info->param_count == 0 || (size_t)shape_params_length((ShapeKind)k, q) <= room);
+                    if (!fits)
                         throw py::value_error(std::string(info->name) + " needs " + std::to_string(info->param_count) +
-                                              " params a row");
-                    s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], width ? params.data() + i * width : nullptr,
+                                              (info->tail ? std::string(" params and its ") + info->tail : " params") +
+                                              " a row");
+                    s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], info->param_count ? q : nullptr,
                                    xf_end.empty() ? nullptr : &xf_end[i]);
                 }
             },
             py::arg("kinds"), py::arg("matrices"), py::arg("materials"), py::arg("params") = py::none(),
-            py::arg("end_matrices") = py::none(),
+            py::arg("end_matrices") = py::none(), py::arg("param_start") = py::none(),
             "Analytic shapes (kinds: ShapeKind values); params (N, P) float64 carries each kind's "
-            "_core.shapes[name].params in that order (zeros after them); end_matrices, if given, are the world "
+            "_core.shapes[name].params in that order (zeros after them), or a flat float64 run with param_start "
+            "(N,) int64 each shape's first number in it (then a kind's tail follows its params); end_matrices, if "
+            "given, are the world "
             "matrices at "
             "shutter close (motion blur; a row equal to its matrix is static)")
         .def(

@@ -12,6 +12,11 @@ int shape_param_count(ShapeKind kind) {
         kind, [](auto s) { return (int)decltype(s)::params.size(); }, [] { return 0; });
 }
 
+int shape_params_length(ShapeKind kind, const double* q) {
+    return with_shape(
+        kind, [&](auto s) { return decltype(s)::param_count(q); }, [] { return 0; });
+}
+
 bool shape_is_solid(ShapeKind kind) {
     return with_shape(
         kind, [](auto s) { return decltype(s)::solid; }, [] { return false; });

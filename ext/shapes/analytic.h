@@ -17,6 +17,9 @@ namespace rt {
 
 // Doubles of per-primitive parameters an analytic kind needs (its trait's params).
 int shape_param_count(ShapeKind kind);
+// All the doubles a primitive of `kind` carries, its fixed params then any tail (a blob's
+// balls), read from q, its params (which hold at least the fixed ones).
+int shape_params_length(ShapeKind kind, const double* q);
 // Whether an analytic kind bounds a solid CSG can use (its trait's solid).
 bool shape_is_solid(ShapeKind kind);
 

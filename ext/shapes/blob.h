@@ -20,6 +20,7 @@
 #include "math.h"
 #include "shapes/crossing.h"
 #include "shapes/polynomial.h"
+#include "shapes/shape.h"
 #include "shapes/sphere.h"
 
 namespace rt {
@@ -174,5 +175,25 @@ inline void blob_uv(const double* params, const Vec3& p, double& u, double& v, V
     dpdu = dpdu * len;
     dpdv = dpdv * len;
 }
+
+// The registry's trait (shapes/shape.h). Its parameters are count and threshold, then the
+// balls: a variable tail of 5 numbers a ball, so param_count reads the count.
+struct BlobShape : ShapeDefaults<BlobShape> {
+    static constexpr const char* name = "blob";
+    static constexpr std::array<const char*, 2> params{"count", "threshold"};
+    static constexpr const char* tail = "balls";  // cx, cy, cz, radius, strength each
+    static constexpr int tail_fields = kBlobBallFields;
+    // Not a CSG operand yet: CSG lists at most kMaxCrossings crossings a leaf, and a blob
+    // has up to six a stretch of the ray.
+    static constexpr bool solid = false;
+    static int param_count(const double* q) { return kBlobHeader + kBlobBallFields * blob_ball_count(q); }
+    static bool intersect(const double* q, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
+        return intersect_blob(q, o, d, t0, t1, t, n);
+    }
+    static void uv(const double* q, const Vec3& p, const Vec3&, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
+        blob_uv(q, p, u, v, dpdu, dpdv);
+    }
+    static void bounds(const double* q, Vec3& lo, Vec3& hi) { blob_bounds(q, lo, hi); }
+};
 
 }  // namespace rt

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "shapes/blob.h"
 #include "shapes/box.h"
 #include "shapes/cone.h"
 #include "shapes/cylinder.h"
@@ -28,7 +29,8 @@
     X(Disc)                   \
     X(Rectangle)              \
     X(Plane)                  \
-    X(Quadric)
+    X(Quadric)                \
+    X(Blob)
 // clang-format on
 
 namespace rt {
@@ -73,9 +75,11 @@ struct ShapeInfo {
     const char* name;
     const char* const* params;  // param_count names
     int param_count;
-    bool solid;       // a CSG operand
-    bool area_light;  // sampled as a light when emissive
-    bool analytic;    // one of RT_ANALYTIC_SHAPES (Scene::add_analytic), not a mesh or CSG solid
+    bool solid;        // a CSG operand
+    bool area_light;   // sampled as a light when emissive
+    bool analytic;     // one of RT_ANALYTIC_SHAPES (Scene::add_analytic), not a mesh or CSG solid
+    const char* tail;  // the variable run after params (a blob's balls), or null
+    int tail_fields;   // numbers an entry of the tail
 };
 
 // Mesh, every analytic shape in kind order, CSG.
@@ -87,10 +91,12 @@ inline const std::vector<ShapeInfo>& shape_registry() {
               (int)N##Shape::params.size(), \
               N##Shape::solid,              \
               N##Shape::emitters > 0,       \
-              true},
+              true,                         \
+              N##Shape::tail,               \
+              N##Shape::tail_fields},
     static const std::vector<ShapeInfo> all = {
-        ShapeInfo{ShapeKind::Mesh, "mesh", nullptr, 0, true, true, false},
-        RT_ANALYTIC_SHAPES(RT_SHAPE_INFO) ShapeInfo{ShapeKind::Csg, "csg", nullptr, 0, true, false, false},
+        ShapeInfo{ShapeKind::Mesh, "mesh", nullptr, 0, true, true, false, nullptr, 0},
+        RT_ANALYTIC_SHAPES(RT_SHAPE_INFO) ShapeInfo{ShapeKind::Csg, "csg", nullptr, 0, true, false, false, nullptr, 0},
     };
 #undef RT_SHAPE_INFO
     return all;

@@ -6,6 +6,8 @@
 //
 //   name                    the gr name (gr.<name> in Lua, the kind's name in _core.ShapeKind)
 //   params                  names of the doubles each primitive carries (AnalyticSet::params)
+//   tail, tail_fields       a variable run of entries after params (a blob's balls), and
+//   param_count(q)          the whole count, read from the params (default: params' size)
 //   solid                   bounds a volume, so CSG can use it (crossings lists them)
 //   bounded                 a line that misses its box never crosses it (not a half-space)
 //   flat                    a flat shape tested on the world ray (intersect_flat_world with `inside`)
@@ -32,6 +34,11 @@ struct ShapeDefaults {
     static constexpr bool bounded = true;
     static constexpr bool flat = false;
     static constexpr int emitters = 0;
+    // A variable tail after params (its name, and numbers an entry), as a blob's balls:
+    // param_count(q) then reads the length from the fixed params.
+    static constexpr const char* tail = nullptr;
+    static constexpr int tail_fields = 0;
+    static int param_count(const double*) { return (int)S::params.size(); }
     static bool inside(const Vec3&) { return false; }
     static Affine emitter(const Affine& world_from_object, int) { return world_from_object; }
     static int crossings(const double*, const Vec3&, const Vec3&, Crossing*, bool&) { return 0; }

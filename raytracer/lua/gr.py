@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
@@ -46,7 +47,7 @@ def _rgb_text(c) -> str:
     return "{" + ", ".join(f"{x:g}" for x in c) + "}"
 
 
-class GrBindings:
+class GrBindings(ImplicitCalls):
     def __init__(self, runtime):
         self.rt = runtime            # raytracer.lua.runtime.ScriptRun: locations, assets, options
         self.objects: list = []      # id -> Node | Material | PointLight
@@ -80,7 +81,7 @@ class GrBindings:
 
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
-        names = [*MODELLING_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
+        names = [*MODELLING_CALLS, *IMPLICIT_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate", "motion"]
         names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
         return {n: getattr(self, "gr_" + n) for n in names}

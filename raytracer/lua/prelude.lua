@@ -103,7 +103,7 @@ node_ctor('nh_sphere', true)
 node_ctor('nh_box', true)
 node_ctor('mesh', true)
 -- Modelling primitives and CSG (gr-api.md "Modelling").
-for _, name in ipairs({ 'cylinder', 'cone', 'torus', 'disc', 'rectangle', 'plane', 'quadric' }) do
+for _, name in ipairs({ 'cylinder', 'cone', 'torus', 'disc', 'rectangle', 'plane', 'quadric', 'blob' }) do
   node_ctor(name, true)
 end
 -- gr.union(a, b) or gr.union(name, a, b): a leading string is the name, the rest operands.

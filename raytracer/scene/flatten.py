@@ -21,7 +21,7 @@ from raytracer import _core
 from raytracer.errors import SceneError
 from raytracer.scene.csg import CsgGroup, csg_tree
 from raytracer.scene.materials import Material, surface_material
-from raytracer.scene.nodes import BOX, CSG, MESH, GeometryNode, Node, Where, param_rows, shape_params
+from raytracer.scene.nodes import BOX, CSG, MESH, GeometryNode, Node, Where, param_run, shape_params
 from raytracer.scene.transforms import scaling, translation
 
 MAX_INSTANCES = 10_000_000   # about 1 GiB of matrices in Python and again in the core
@@ -42,7 +42,8 @@ class FlatScene:
     shape_materials: np.ndarray  # (N,) int32
     mesh_groups: list[MeshGroup] = field(default_factory=list)
     materials: list[Material] = field(default_factory=list)
-    shape_params: np.ndarray | None = None   # (N, P) float64: each kind's params in registry order, or None
+    shape_params: np.ndarray | None = None   # flat float64: each kind's params in registry order, or None
+    shape_param_start: np.ndarray | None = None   # (N,) int64: where each shape's params start in it
     csg_groups: list[CsgGroup] = field(default_factory=list)
     # Motion blur: world matrices at shutter close, the rows of static instances equal to
     # the open ones; None where nothing of that kind moves.
@@ -228,7 +229,9 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
 
     mesh_groups = [MeshGroup(mesh, cat(ms, (0, 3, 4), np.float64), cat(ids, (0,), np.int32), ends(ms, es))
                    for mesh, ms, ids, es in groups.values()]
+    flat_params, param_start = param_run(params)
     return FlatScene(cat(kinds, (0,), np.int32), cat(shape_mats, (0, 3, 4), np.float64),
                      cat(shape_material, (0,), np.int32), mesh_groups, materials,
-                     param_rows(params), csg_groups, ends(shape_mats, shape_ends), csg_ends)
+                     shape_params=flat_params, shape_param_start=param_start, csg_groups=csg_groups,
+                     shape_end_matrices=ends(shape_mats, shape_ends), csg_end_matrices=csg_ends)
 

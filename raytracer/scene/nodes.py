@@ -22,8 +22,26 @@ SPHERE, BOX, MESH, CSG = "sphere", "box", "mesh", "csg"   # the kinds Python its
 
 def shape_params(node) -> tuple:
     """A node's shape parameters as the core reads them: its kind's parameter names
-    (_core.shapes[kind].params), in that order."""
-    return tuple(node.shape_params[name] for name in SHAPES[node.shape].params)
+    (_core.shapes[kind].params), in that order, then its kind's variable tail (a blob's
+    balls, _core.shapes[kind].tail: a list of tail_fields-tuples), flattened."""
+    info = SHAPES[node.shape]
+    named = tuple(node.shape_params[name] for name in info.params)
+    return named + tuple(x for entry in node.shape_params[info.tail] for x in entry) if info.tail else named
+
+
+def param_run(runs: list[tuple[int, tuple]]) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The flat float64 run of parameters the core reads (Scene.add_shapes' params with
+    param_start), from runs of (count, params): each run's params stored once and its
+    count shapes all starting there, so instances share them and no shape is padded.
+    (None, None) when no shape has parameters."""
+    if not any(p for _, p in runs):
+        return None, None
+    flat, start, at = [], [], 0
+    for k, p in runs:
+        start.append(np.full(k, at, np.int64))
+        flat.extend(p)
+        at += len(p)
+    return np.array(flat, np.float64), np.concatenate(start)
 
 
 def param_rows(runs: list[tuple[int, tuple]], min_width: int = 0) -> np.ndarray | None:

@@ -1,0 +1,150 @@
+"""gr.blob (metaballs) through the core, against the field evaluated here in numpy: the
+first root along each ray found by dense sampling and bisection of the Wyvill sum, the
+normal from the field's numerical gradient; and the Lua constructor's checks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from shading_helpers import material_row
+
+from raytracer import _core
+from raytracer.errors import RtError
+
+BLOB = _core.ShapeKind.blob
+
+
+def field(balls: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The Wyvill sum at points p (..., 3) for balls (B, 5): x, y, z, radius, strength."""
+    r2 = ((p[..., None, :] - balls[:, :3]) ** 2).sum(-1) / balls[:, 3] ** 2
+    return (balls[:, 4] * np.clip(1 - r2, 0, None) ** 3).sum(-1)
+
+
+def first_root(balls, threshold, o, d, t_far=20.0, steps=20000) -> float:
+    """The first t > 0 where field(o + t d) reaches threshold: sampled, then bisected."""
+    t = np.linspace(1e-6, t_far, steps)
+    f = field(balls, o + t[:, None] * d) - threshold
+    above = np.nonzero(f > 0)[0]
+    if not len(above):
+        return np.inf
+    lo, hi = t[above[0] - 1], t[above[0]]
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if field(balls, o + mid * d) > threshold:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+def blob_scene(balls, threshold, matrix=None, copies=1):
+    s = _core.Scene()
+    params = np.concatenate([[len(balls), threshold], np.asarray(balls, float).ravel()])
+    m = (np.eye(4) if matrix is None else np.asarray(matrix, float))[:3]
+    s.add_shapes(np.full(copies, BLOB, np.int32), np.repeat(m[None], copies, 0), np.zeros(copies, np.int32),
+                 params, None, np.zeros(copies, np.int64))
+    s.set_materials(np.array([material_row(kd=(1, 1, 1))], float))
+    s.commit()
+    return s
+
+
+BALLS = np.array([[-0.8, 0, 0, 1.0, 1.0], [0.8, 0.2, 0, 1.0, 1.0], [0, 1.0, 0.3, 0.8, 1.0],
+                  [0.2, 0.1, 0.6, 0.5, -0.8]])
+THRESHOLD = 0.3
+
+
+def random_rays(n, seed):
+    rng = np.random.default_rng(seed)
+    o = rng.normal(size=(n, 3))
+    o = 6 * o / np.linalg.norm(o, axis=1, keepdims=True)
+    target = rng.uniform(-1.2, 1.2, size=(n, 3))
+    d = target - o
+    return o, d / np.linalg.norm(d, axis=1, keepdims=True)
+
+
+def test_hits_are_the_first_root_of_the_summed_field():
+    o, d = random_rays(300, 1)
+    t, n, mat = blob_scene(BALLS, THRESHOLD).intersect(o, d)
+    expect = np.array([first_root(BALLS, THRESHOLD, o[i], d[i]) for i in range(len(o))])
+    assert np.isfinite(expect).sum() > 100, "many of the rays should hit"
+    np.testing.assert_array_equal(np.isfinite(t), np.isfinite(expect))
+    hit = np.isfinite(expect)
+    np.testing.assert_allclose(t[hit], expect[hit], atol=1e-6)
+    assert (mat[hit] == 0).all()
+
+
+def test_normal_is_the_field_gradient_facing_the_ray():
+    o, d = random_rays(200, 2)
+    t, n, _ = blob_scene(BALLS, THRESHOLD).intersect(o, d)
+    hit = np.isfinite(t)
+    p = o[hit] + t[hit, None] * d[hit]
+    h = 1e-6
+    grad = np.stack([(field(BALLS, p + h * e) - field(BALLS, p - h * e)) / (2 * h) for e in np.eye(3)], axis=1)
+    expect = -grad / np.linalg.norm(grad, axis=1, keepdims=True)
+    expect *= np.where(np.einsum("ij,ij->i", expect, d[hit]) > 0, -1, 1)[:, None]
+    got = n[hit] / np.linalg.norm(n[hit], axis=1, keepdims=True)
+    np.testing.assert_allclose(got, expect, atol=1e-5)
+
+
+def test_one_ball_is_the_sphere_its_field_says():
+    """(1 - r^2/R^2)^3 = T/s: a sphere of radius R sqrt(1 - (T/s)^(1/3)); grazing rays too."""
+    R, s, T = 1.5, 2.0, 0.4
+    rho = R * np.sqrt(1 - (T / s) ** (1 / 3))
+    # Rays along -z at heights up to just inside the silhouette: t = 10 - sqrt(rho^2 - y^2).
+    y = rho * np.concatenate([np.linspace(0, 0.999, 50), [0.99999, 0.9999999]])
+    o = np.stack([np.zeros_like(y), y, np.full_like(y, 10.0)], axis=1)
+    d = np.tile([0.0, 0, -1], (len(y), 1))
+    t, _, _ = blob_scene(np.array([[0, 0, 0, R, s]]), T).intersect(o, d)
+    expect = 10 - np.sqrt(rho**2 - y**2)
+    # Embree returns t in float32 (an ulp of 1e-6 at 10); at the last two, a few 1e-7 of the
+    # radius from the silhouette, the entry and exit roots nearly coincide and a double
+    # root's position is only as good as the square root of the field's rounding.
+    np.testing.assert_allclose(t[:50], expect[:50], atol=3e-6)
+    np.testing.assert_allclose(t[50:], expect[50:], atol=1e-4)
+    miss, _, _ = blob_scene(np.array([[0, 0, 0, R, s]]), T).intersect(o[:1] + [0, 1.000001 * rho, 0], d[:1])
+    assert np.isinf(miss[0])
+
+
+def test_a_thin_neck_between_two_balls_is_not_missed():
+    """Two balls just far enough apart that the merged surface has a neck a few thousandths
+    wide: rays across it, side on, hit where numpy's dense sampling does."""
+    balls = np.array([[-0.5, 0, 0, 1.0, 1.0], [0.5, 0, 0, 1.0, 1.0]])
+    T = 2 * (1 - 0.25) ** 3 * 0.9999   # the field at the midpoint is just above T
+    o = np.array([[0.0, y, 5.0] for y in np.linspace(-0.02, 0.02, 21)])
+    d = np.tile([0.0, 0, -1], (len(o), 1))
+    t, _, _ = blob_scene(balls, T).intersect(o, d)
+    expect = np.array([first_root(balls, T, o[i], d[i], steps=200001) for i in range(len(o))])
+    assert np.isfinite(expect).sum() >= 3
+    np.testing.assert_array_equal(np.isfinite(t), np.isfinite(expect))
+    np.testing.assert_allclose(t[np.isfinite(t)], expect[np.isfinite(expect)], atol=1e-6)
+
+
+def test_instances_share_one_parameter_run_and_move_with_their_matrix():
+    m = np.eye(4)
+    m[:3, 3] = [3, 0, 0]
+    o, d = np.array([[3.0, 0.1, 6]]), np.array([[0.0, 0, -1]])
+    t, _, _ = blob_scene(BALLS, THRESHOLD, m, copies=3).intersect(o, d)
+    assert np.isclose(t[0], first_root(BALLS, THRESHOLD, o[0] - [3, 0, 0], d[0]), atol=1e-6)
+
+
+@pytest.mark.parametrize("args, message", [
+    ("{}, 0.5", "argument 2 (balls {{x, y, z, radius, strength}, ...}): a non-empty list expected"),
+    ("{{0, 0, 0, 0, 1}}, 0.5", "ball 1: radius (4th number) > 0 expected, got 0"),
+    ("{{0, 0, 0, 1}}, 0.5", "ball 1: 5-tuple expected"),
+    ("{{0, 0, 0, 1, -1}}, 0.5", "at least one ball of positive strength expected"),
+    ("{{0, 0, 0, 1, 1}}, 0", "argument 3 (threshold): positive number expected, got 0"),
+    ("{{0, 0, 0, 1, 1}}", "argument 3 (threshold): number expected, got nil"),
+])
+def test_bad_blobs_name_the_line_and_what_was_wrong(write, load, args, message):
+    p = write("bad.lua", f"local r = gr.node('r')\nlocal b = gr.blob('b', {args})\n")
+    with pytest.raises(RtError) as e:
+        load(p)
+    assert e.value.line == 2 and message in e.value.message, str(e.value)
+
+
+def test_a_blob_is_refused_as_a_csg_operand_with_a_clear_message(write, load):
+    p = write("csg.lua", "local b = gr.blob('b', {{0, 0, 0, 1, 1}}, 0.5)\n"
+                         "local u = gr.union(b, gr.sphere('s'))\n")
+    with pytest.raises(RtError) as e:
+        load(p)
+    assert e.value.line == 2 and "blob" in e.value.message, str(e.value)
