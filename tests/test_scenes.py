@@ -54,6 +54,7 @@ REF_SIZES = {
     "glossy": "180x100",
     "motion_blur": "160x90",
     "caustics": "160x120",   # photon mapping (more tests: tests/test_photon.py)
+    "blob": "192x128",       # metaballs (more tests: tests/test_blob.py)
     "cornell": "64x64",      # path traced, 64 spp; against a converged render: tests/test_cornell.py
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
