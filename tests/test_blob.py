@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from shading_helpers import material_row
+from shading_helpers import material
 
 from raytracer import _core
 from raytracer.errors import RtError
@@ -43,7 +43,7 @@ def blob_scene(balls, threshold, matrix=None, copies=1):
     m = (np.eye(4) if matrix is None else np.asarray(matrix, float))[:3]
     s.add_shapes(np.full(copies, BLOB, np.int32), np.repeat(m[None], copies, 0), np.zeros(copies, np.int32),
                  params, None, np.zeros(copies, np.int64))
-    s.set_materials(np.array([material_row(kd=(1, 1, 1))], float))
+    s.set_materials([material(kd=(1, 1, 1))])
     s.commit()
     return s
 
