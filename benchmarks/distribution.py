@@ -13,14 +13,13 @@ each (all rays: primary, shadow, mirror) and their ratio to the anchor's (the go
 25%, distribution effects cost only the rays they add), and Python's share of the time.
 
 Python's share, two ways:
-- wall: the part of render_job's wall time in which the core is not tracing, wall - (sum
-  of the _core.render_whitted calls) over wall. Sample generation (_core.camera_samples)
-  and splatting (_core.film_add) run on the helper thread while the core traces, so they
-  count here only where they hold the pipeline up.
-- CPU: the CPU time of sample generation, splatting and everything Python does outside the
-  core's trace, over the process's CPU time. On a machine whose cores the tracer fills,
-  that CPU is taken from tracing. Thread CPU clocks (time.thread_time) measure the helper's
-  calls and the main thread's Python.
+- wall: the part of render_job's wall time spent outside the core's batch calls
+  (driver.trace_batch: one call makes a batch's samples, traces and splats them), wall -
+  (sum of those calls) over wall.
+- CPU: the CPU time of everything Python does outside those calls, over the process's CPU
+  time. On a machine whose cores the tracer fills, that CPU is taken from tracing. The main
+  thread's CPU clock (time.thread_time) outside the calls measures it (inside them the main
+  thread is one of the core's workers).
 Each figure is the median of --runs renders (default 3) in this process.
 """
 from __future__ import annotations
@@ -39,45 +38,37 @@ if not ANCHOR.is_file():
 
 
 def measure(job, settings, runs: int) -> dict:
-    from raytracer import _core
     from raytracer import driver as R
 
-    timings = {"trace": 0.0, "samples": 0.0, "splat": 0.0, "trace_cpu": 0.0, "helper_cpu": 0.0}
-    real = {"trace": _core.render_whitted, "samples": _core.camera_samples, "splat": _core.film_add}
+    timings = {"core": 0.0, "core_cpu": 0.0}
+    real = R.trace_batch
 
-    def timed(name):
-        def call(*a, **k):
-            t0, c0 = time.perf_counter(), time.thread_time()
-            try:
-                return real[name](*a, **k)
-            finally:
-                timings[name] += time.perf_counter() - t0
-                timings["trace_cpu" if name == "trace" else "helper_cpu"] += time.thread_time() - c0
-        return call
+    def timed(*a, **k):
+        t0, c0 = time.perf_counter(), time.thread_time()
+        try:
+            return real(*a, **k)
+        finally:
+            timings["core"] += time.perf_counter() - t0
+            timings["core_cpu"] += time.thread_time() - c0
 
     rows = []
     R.render_job(job, settings)   # warm-up: BVH build paths, page faults
     for _ in range(runs):
         for k in timings:
             timings[k] = 0.0
-        _core.render_whitted, _core.camera_samples, _core.film_add = (timed("trace"), timed("samples"),
-                                                                      timed("splat"))
+        R.trace_batch = timed
         try:
             t0, p0, m0 = time.perf_counter(), time.process_time(), time.thread_time()
             r = R.render_job(job, settings)
             wall, cpu, main = time.perf_counter() - t0, time.process_time() - p0, time.thread_time() - m0
         finally:
-            _core.render_whitted, _core.camera_samples, _core.film_add = (real["trace"], real["samples"],
-                                                                          real["splat"])
-        # Python on the main thread = its CPU outside the trace calls (in which it is one of
-        # the core's workers).
-        python_cpu = timings["helper_cpu"] + main - timings["trace_cpu"]
+            R.trace_batch = real
+        python_cpu = main - timings["core_cpu"]
         rows.append({"wall": wall, "rays": r.ray_count, "cpu_share": python_cpu / cpu, **timings})
     med = lambda k: statistics.median(x[k] for x in rows)
     wall = med("wall")
-    return {"wall": wall, "rays": rows[0]["rays"], "rays_per_s": rows[0]["rays"] / wall,
-            "trace": med("trace"), "samples": med("samples"), "splat": med("splat"),
-            "python_share": statistics.median((x["wall"] - x["trace"]) / x["wall"] for x in rows),
+    return {"wall": wall, "rays": rows[0]["rays"], "rays_per_s": rows[0]["rays"] / wall, "core": med("core"),
+            "python_share": statistics.median((x["wall"] - x["core"]) / x["wall"] for x in rows),
             "cpu_share": med("cpu_share")}
 
 
@@ -114,14 +105,14 @@ def main() -> int:
     print(f"command: python3 benchmarks/distribution.py --runs {args.runs} --size {args.size}")
     print(f"scene: {ANCHOR} at {w}x{h}, {_core.default_threads()} threads, median of {args.runs}")
     print()
-    print("| case | wall s | rays | rays/s | vs anchor | trace s | samples s | splat s | Python share: wall | CPU |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| case | wall s | rays | rays/s | vs anchor | core s | Python share: wall | CPU |")
+    print("|---|---|---|---|---|---|---|---|")
     anchor = None
     for name, s, *scene in cases:
         m = measure(scene[0] if scene else job, s, args.runs)
         anchor = anchor or m["rays_per_s"]
         print(f"| {name} | {m['wall']:.3f} | {m['rays'] / 1e6:.2f} M | {m['rays_per_s'] / 1e6:.2f} M "
-              f"| {m['rays_per_s'] / anchor:.2f} | {m['trace']:.3f} | {m['samples']:.3f} | {m['splat']:.3f} "
+              f"| {m['rays_per_s'] / anchor:.2f} | {m['core']:.3f} "
               f"| {100 * m['python_share']:.1f}% | {100 * m['cpu_share']:.1f}% |", flush=True)
     print()
     print("goals: rays/s of the distribution cases within 25% of the anchor's (0.75 or more); "

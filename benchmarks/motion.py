@@ -4,7 +4,8 @@
     python3 benchmarks/motion.py [--runs N]
 
 1. The Whitted anchor (/work/shared/benchmarks/whitted.lua, 512x512, 16 spp), a static
-   scene: core rays/s (all rays over the time inside _core.render_whitted). Motion must not
+   scene: core rays/s (all rays over the time inside the core's batch calls, driver.trace_batch:
+   sample values, tracing, splatting). Motion must not
    slow static scenes down; run this at two commits to compare.
 2. scenes/motion_blur.lua at 640x360, 64 spp, shutter closed and open: what moving a ball
    (analytic, moved in the intersection callback), a mesh (a motion-blurred Embree instance)
@@ -27,11 +28,10 @@ if not ANCHOR.is_file():
 
 
 def core_rays_per_second(job, settings, runs: int) -> tuple[float, int]:
-    from raytracer import _core
     from raytracer import driver as R
 
     spent = [0.0]
-    real = _core.render_whitted
+    real = R.trace_batch
 
     def timed(*a, **k):
         t0 = time.perf_counter()
@@ -40,7 +40,7 @@ def core_rays_per_second(job, settings, runs: int) -> tuple[float, int]:
         finally:
             spent[0] += time.perf_counter() - t0
 
-    R._core.render_whitted = timed
+    R.trace_batch = timed
     try:
         R.render_job(job, settings)   # warm-up
         rates = []
@@ -50,7 +50,7 @@ def core_rays_per_second(job, settings, runs: int) -> tuple[float, int]:
             rates.append(res.ray_count / spent[0])
         return statistics.median(rates), res.ray_count
     finally:
-        R._core.render_whitted = real
+        R.trace_batch = real
 
 
 def main() -> None:

@@ -88,7 +88,7 @@ def probe_mesh(obj: str, lua: str, w: int, h: int, runs: int) -> dict:
 
 
 def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
-    """The core's whole Whitted trace (_core.render_whitted: primary, shadow and mirror rays,
+    """The core's whole Whitted trace (_core.testing.render_whitted: primary, shadow and mirror rays,
     shading) against trace_primary_bare (the same primary rays through the same Embree
     scene, closest hit only), both on every core, on the same film positions."""
     import numpy as np
@@ -107,7 +107,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
                "max_depth": job.options.get("max_depth", DEFAULT_MAX_DEPTH["whitted"]), "threads": 0}
     # Warm-up: commits the scene (builds every BVH) and touches the memory.
     _core.testing.trace_primary_bare(scene, camera, xy, 0)
-    _core.render_whitted(scene, camera, xy, options)
+    _core.testing.render_whitted(scene, camera, xy, options)
     bare, core = [], []
     counts = None
     # Interleaved, so both see the same machine; short timings get more runs (about
@@ -117,18 +117,18 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
         n, hits, secs = _core.testing.trace_primary_bare(scene, camera, xy, 0)
         bare.append(secs)
         t0 = time.perf_counter()
-        _, counts = _core.render_whitted(scene, camera, xy, options)
+        _, counts = _core.testing.render_whitted(scene, camera, xy, options)
         core.append(time.perf_counter() - t0)
     total = int(sum(counts.values()))
     # Diagnostic: the same trace with the lights taken away (no shadow rays), to split the
     # core's time into shadow rays and everything else (shading, ray bookkeeping).
     dark = build_core_scene(job)
     dark.set_lights(np.zeros((0, 9)))
-    _core.render_whitted(dark, camera, xy, options)
+    _core.testing.render_whitted(dark, camera, xy, options)
     unlit = []
     for _ in range(len(core)):
         t0 = time.perf_counter()
-        _core.render_whitted(dark, camera, xy, options)
+        _core.testing.render_whitted(dark, camera, xy, options)
         unlit.append(time.perf_counter() - t0)
     end_to_end = [render_job(job, RenderSettings(width=w, height=h, spp=spp)) for _ in range(max(3, len(core) // 2))]
     e2e = _median([r.seconds for r in end_to_end])

@@ -1,6 +1,8 @@
-"""Rendering one captured gr.render call: build the core scene, hand it camera samples in
-large batches, splat the radiance into the film. Python owns sampling; the core owns
-tracing (docs/sampling.md describes the design).
+"""Rendering one captured gr.render call: build the core scene, then ask the core for
+batches of samples: which pixels, which sample indices. The core makes the samples' values,
+traces them and splats them into the film it holds (`_core.Integrator.render`, one call a
+batch). Python owns what drives sampling: passes, adaptive stops, row bands, progress,
+previews and interruption (docs/sampling.md describes the design).
 
 A render is a sequence of progressive passes: pass 1 gives every pixel its first samples,
 pass 2 the next ones, and so on (1, 1, 2, 4, 8, ... samples a pixel, doubling up to spp).
@@ -12,7 +14,6 @@ from __future__ import annotations
 
 import math
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,12 +37,13 @@ DEFAULT_PHOTONS = 200_000    # photon mapping: photons emitted for the caustic m
 DEFAULT_PHOTON_K = 50        # ... and the nearest photons a caustic estimate takes
 MAX_PHOTONS = 100_000_000
 DEFAULT_MIN_SPP = 16         # adaptive sampling: samples every pixel takes before it may stop
-# Samples handed to the core per call. Big enough that a call's fixed costs vanish (a call
-# is 0.1-0.3 s of tracing), small enough that the per-batch buffers (two sets of about 40
-# bytes a sample) stay near 20 MB: a fresh process pays about 3.5 ms per MB the first time
-# it touches memory here, which at 2^20 samples was a tenth of a short render's time.
+# Samples the core takes per call. Big enough that a call's fixed costs vanish (a call is
+# 0.1-0.3 s of tracing), small enough that Ctrl-C, which Python sees between calls, is
+# answered within about a second, and that the core's per-batch buffers (about 20 bytes a
+# sample, 48 with AOVs) stay small: a fresh process pays about 3.5 ms per MB the first time
+# it touches memory here.
 BATCH_SAMPLES = 1 << 18
-FILM_FLOATS = 5              # film x, y, lens u, v, time
+BATCH_FLOATS = 2 + 3         # a sample's film x, y and radiance between tracing and splatting
 AOV_FLOATS = 7               # albedo RGB, normal xyz, distance
 PASS_CAP = 64                # samples a pixel in one progressive pass, at most
 
@@ -176,8 +178,9 @@ def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
     """Refuse, before allocating, an image that cannot fit in memory."""
     pixels = width * height
     batch = min(pixels * spp, max(BATCH_SAMPLES, width))
-    # Film sums (4 + 3 + 8 doubles), two resolved images, per-sample buffers twice over.
-    need = pixels * (15 * 8 + 2 * 3 * 4) + batch * (FILM_FLOATS * 4 + 2 * 4 + 3 * 4 + AOV_FLOATS * 4) * 2
+    # Film sums and their snapshot (4 + 3 + 8 doubles each), two resolved images, the core's
+    # per-sample buffers.
+    need = pixels * (2 * 15 * 8 + 2 * 3 * 4) + batch * (BATCH_FLOATS + AOV_FLOATS) * 4
     have = _available_memory()
     if need > have:
         raise SceneError(f"gr.render: an image of {width}x{height} pixels at {spp} spp needs about "
@@ -353,13 +356,9 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     start = time.perf_counter()
     scene = build_core_scene(job)
     camera = job.camera(width, height, r.lens)
-    # The helper thread makes samples while the core traces on every core: a quarter of
-    # the threads (one on a small machine) keeps it ahead without crowding the tracer.
-    sampler_threads = max(1, (s.threads or _core.default_threads()) // 4)
-    sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter), sampler_threads,
+    sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
-    options = core_options(job, r, s.threads, sampler, scene)
-    trace = _core.render_whitted if r.integrator == "whitted" else _core.render_path
+    integrator = _core.Integrator(scene, camera, core_options(job, r, s.threads, sampler, scene), r.integrator)
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
     adaptive = r.noise_threshold > 0 and r.min_spp < spp
@@ -369,67 +368,13 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     rays = {"primary": 0, "shadow": 0, "secondary": 0}
     total_work = (b1 - b0) * width * spp
     work_done = 0
-
-    n_max = min(BATCH_SAMPLES, len(active) * max(sizes)) if sizes else 1
-    n_max = max(n_max, max(sizes))
-    film_buf = [np.empty((n_max, FILM_FLOATS), np.float32) for _ in range(2)]
-    ids_buf = [np.empty((n_max, 2), np.uint32) for _ in range(2)]
-    rad_buf = [np.empty((n_max, 3), np.float32) for _ in range(2)]
-    aov_buf = [np.empty((n_max, AOV_FLOATS), np.float32) for _ in range(2)] if s.aovs else [None, None]
-
     result = RenderResult(np.zeros((y1 - y0, width, 3), np.float32), width, y1 - y0, spp,
                           passes_total=len(sizes), y0=y0)
-    firsts = np.cumsum([0] + sizes[:-1]).tolist()
+    last_preview, previewed = time.perf_counter(), 0
 
-    def plan(pixels: np.ndarray, p: int) -> list[tuple]:
-        """Pass p over `pixels` in batches: (pixels, first sample, samples each, pass, ends the pass)."""
-        per_batch = max(1, n_max // sizes[p])
-        # The render's first batch is an eighth of the others: nothing overlaps making its
-        # samples, so a small one gets the core going sooner. Batch sizes change nothing
-        # in the image.
-        head = max(1, per_batch // 8) if p == 0 else 0
-        chunks = ([pixels[:head]] if head else []) + [pixels[k:k + per_batch]
-                                                      for k in range(head, len(pixels), per_batch)]
-        return [(c, firsts[p], sizes[p], p, k == len(chunks) - 1) for k, c in enumerate(chunks)]
-
-    def segments():
-        """Runs of batches the pipeline goes through without a pause: every pass at once,
-        or with adaptive sampling one pass at a time (the next pass's pixels depend on the
-        statistics of this one, so its splats must be in first)."""
-        nonlocal active
-        if not adaptive:
-            yield [b for p in range(len(sizes)) for b in plan(active, p)]
-            return
-        for p in range(len(sizes)):
-            if p:
-                active = film.unconverged(active, r.noise_threshold)
-                if not len(active):
-                    return
-            yield plan(active, p)
-
-    def make(batch, slot: int):
-        pixels, first, size = batch[:3]
-        n = len(pixels) * size
-        return sampler.samples(pixels, first, size, film_buf[slot][:n], ids_buf[slot][:n])
-
-    def splat(batch, f, radiance, aov) -> int:
-        film.add(f, radiance, aov)
-        if batch[4]:   # the pass is complete: what previews and Ctrl-C see from now on
-            film.snapshot(batch[3] + 1, firsts[batch[3]] + sizes[batch[3]])
-        return len(f)
-
-    # One helper thread makes the next batch's samples and splats the last batch's radiance
-    # while the core (GIL released) traces the current one. Two sets of buffers alternate;
-    # the helper runs its jobs in order, so a batch's buffers are splatted before the
-    # samples two batches on overwrite them.
-    last_preview = time.perf_counter()
-    previewed = 0
-
-    def collect(splatting) -> None:
-        nonlocal work_done, last_preview, previewed
-        work_done += splatting.result()
-        if progress:
-            progress(int(height * work_done / total_work))
+    def maybe_preview() -> None:
+        """Show the last finished pass once preview_every has gone by since the last preview."""
+        nonlocal last_preview, previewed
         if (preview and film.snap_passes > previewed and film.snap_spp < spp
                 and time.perf_counter() - last_preview >= s.preview_every):
             result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
@@ -437,26 +382,31 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
             preview(result)
             previewed, last_preview = film.snap_passes, time.perf_counter()
 
-    with ThreadPoolExecutor(max_workers=1) as helper:
-        try:
-            for batches in segments():
-                next_samples = helper.submit(make, batches[0], 0)
-                splatting = None
-                for i, batch in enumerate(batches):
-                    f, ids = next_samples.result()
-                    if i + 1 < len(batches):
-                        next_samples = helper.submit(make, batches[i + 1], (i + 1) % 2)
-                    n = len(f)
-                    aov = aov_buf[i % 2][:n] if s.aovs else None
-                    radiance, counts = trace(scene, camera, f, options, rad_buf[i % 2][:n], ids, aov)
-                    for k in rays:
-                        rays[k] += counts[k]
-                    if splatting is not None:
-                        collect(splatting)
-                    splatting = helper.submit(splat, batch, f, radiance, aov)
-                collect(splatting)
-        except KeyboardInterrupt:
-            pass   # the film's snapshot holds the passes finished; the helper's queue drains on exit
+    try:
+        first = 0
+        for p, size in enumerate(sizes):
+            if adaptive and p:
+                # The next pass's pixels are those whose own statistics are still noisy.
+                active = film.unconverged(active, r.noise_threshold)
+                if not len(active):
+                    break
+            # Batches of whole pixels (a pixel's samples of a pass in one batch: the box
+            # filter sums them as one run). Batch sizes change nothing in the image.
+            per_batch = max(1, BATCH_SAMPLES // size)
+            for k in range(0, len(active), per_batch):
+                pixels = active[k:k + per_batch]
+                counts = trace_batch(integrator, film, sampler, pixels, first, size)
+                for name in rays:
+                    rays[name] += counts[name]
+                work_done += len(pixels) * size
+                if progress:
+                    progress(int(height * work_done / total_work))
+                maybe_preview()
+            first += size
+            film.snapshot(p + 1, first)   # the pass is complete: what previews and Ctrl-C see from now on
+            maybe_preview()
+    except KeyboardInterrupt:
+        pass   # the film's snapshot holds the passes finished
     result.passes_done, result.spp_done = film.snap_passes, film.snap_spp
     if result.passes_done and not len(active):
         result.passes_done = result.passes_total   # every pixel converged early: nothing left
@@ -465,3 +415,10 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     result.rays = rays
     result.seconds = time.perf_counter() - start
     return result
+
+
+def trace_batch(integrator: _core.Integrator, film: Film, sampler: CameraSampler, pixels: np.ndarray, first: int,
+                per_pixel: int) -> dict:
+    """Samples first .. first + per_pixel - 1 of each of `pixels`, traced and splatted into
+    the film by one core call (the GIL released); the ray counts."""
+    return integrator.render(film.core, sampler.core, pixels, first, per_pixel)

@@ -70,7 +70,7 @@ def radiance(scene, eye, view, area, samples=64, up=(0, 0, -1), background=(0, 0
             "max_depth": max_depth, "threads": threads, "seed": 0, "sampler": sampler, "area_lights": area}
     xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1)) if film is None else film
     ids = np.stack([np.zeros(len(xy), np.uint32), np.arange(len(xy), dtype=np.uint32)], axis=1)
-    rad, counts = _core.render_whitted(scene, cam, xy, opts, None, ids)
+    rad, counts = _core.testing.render_whitted(scene, cam, xy, opts, None, ids)
     return rad.astype(np.float64), counts
 
 
@@ -244,7 +244,7 @@ def radiance_meshes(scene, eye, view, meshes, samples=64, up=(0, 0, -1)):
             "threads": 1, "seed": 0, "sampler": 1, "area_lights": np.zeros((0, 14)), "area_meshes": meshes}
     xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1))
     ids = np.stack([np.zeros(samples, np.uint32), np.arange(samples, dtype=np.uint32)], axis=1)
-    return _core.render_whitted(scene, cam, xy, opts, None, ids)[0].astype(np.float64)
+    return _core.testing.render_whitted(scene, cam, xy, opts, None, ids)[0].astype(np.float64)
 
 
 @pytest.mark.parametrize("mirrored", [False, True])

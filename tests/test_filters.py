@@ -57,7 +57,7 @@ def splat(core, spec, xy, L, width, y0, y1):
     accum = np.zeros((y1 - y0, width, 4))
     f = np.zeros((len(xy), 5), np.float32)
     f[:, :2] = xy
-    core.film_add(spec.kind, spec.radius, f, np.asarray(L, np.float32), None, width, y0, y1, accum)
+    core.testing.film_add(spec.kind, spec.radius, f, np.asarray(L, np.float32), None, width, y0, y1, accum)
     return accum
 
 

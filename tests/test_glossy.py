@@ -102,7 +102,7 @@ def test_rough_mirror_blurs_a_sharp_edge():
         opts = {"ambient": [0, 0, 0], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0],
                 "max_depth": 3, "threads": 1, "seed": 0, "sampler": 1}
         ids = np.stack([np.arange(64, dtype=np.uint32), np.zeros(64, np.uint32)], 1)
-        lines.append(_core.render_whitted(scene, c, film, opts, None, ids)[0][:, 0])
+        lines.append(_core.testing.render_whitted(scene, c, film, opts, None, ids)[0][:, 0])
     sharp, blurred = lines
     between = lambda x: ((x > 0.05) & (x < 0.95)).sum()
     assert sharp.max() == pytest.approx(1) and between(sharp) <= 2

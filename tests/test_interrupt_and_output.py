@@ -63,22 +63,22 @@ def test_interrupted_render_is_the_render_of_the_passes_done(write, load, monkey
     import raytracer.driver as render
 
     job = load(write("slow.lua", SLOW_SCENE))[0]
-    real_trace = render._core.render_whitted
+    real_trace = render.trace_batch
     calls = []
 
     def trace_then_interrupt(*args):
         calls.append(1)
-        if len(calls) == 6:   # 6400-sample batches: passes of 1, 1, 2, 4 spp take 2 (a small first batch), 1, 2, 3 calls
+        if len(calls) == 6:   # 6400-sample batches: passes of 1, 1, 2, 4 spp take 1, 1, 2, 3 calls
             raise KeyboardInterrupt
         return real_trace(*args)
 
     monkeypatch.setattr(render, "BATCH_SAMPLES", 160 * 10 * 4)
-    monkeypatch.setattr(render._core, "render_whitted", trace_then_interrupt)
+    monkeypatch.setattr(render, "trace_batch", trace_then_interrupt)
     settings = render.RenderSettings(width=160, height=30, spp=8)
     result = render.render_job(job, settings)
     assert (result.passes_done, result.passes_total, result.spp_done) == (3, 4, 4)
     assert not result.complete
-    monkeypatch.setattr(render._core, "render_whitted", real_trace)
+    monkeypatch.setattr(render, "trace_batch", real_trace)
     four = render.render_job(job, render.RenderSettings(width=160, height=30, spp=4))
     assert np.array_equal(result.image, four.image)
     assert (result.layers["samples"] == 4).all()
@@ -92,7 +92,7 @@ def test_interrupt_before_the_first_pass_keeps_nothing(write, load, monkeypatch)
     def interrupt(*args):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(render._core, "render_whitted", interrupt)
+    monkeypatch.setattr(render, "trace_batch", interrupt)
     result = render.render_job(job, render.RenderSettings(width=16, height=12, spp=4))
     assert result.passes_done == 0 and not result.complete
 

@@ -180,7 +180,7 @@ def test_an_amplifying_material_cannot_explode_the_ray_count():
     opts = {"ambient": [0, 0, 0], "background_top": [1, 1, 1], "background_bottom": [1, 1, 1],
             "max_depth": 60, "threads": 1}
     xy = np.array([[x + 0.5, y + 0.5] for y in range(16) for x in range(16)], np.float32)
-    radiance, counts = _core.render_whitted(scene, cam, xy, opts)
+    radiance, counts = _core.testing.render_whitted(scene, cam, xy, opts)
     assert np.all(np.isfinite(radiance))
     assert counts["secondary"] <= 60 * 64 * 256
 

@@ -70,7 +70,7 @@ def test_the_path_tracers_block_of_sobol_values_is_sobol_value(core, group):
 @pytest.mark.parametrize("spp", [1, 4, 6, 7, 64])
 def test_python_and_cpp_camera_samples_agree(core, kind, spp):
     pixels = np.array([0, 1, 399, 400, 5555, 119999], np.uint32)
-    film, ids = core.camera_samples(kind, 77, 400, spp, pixels, 2, spp + 3)
+    film, ids = core.testing.camera_samples(kind, 77, 400, spp, pixels, 2, spp + 3)
     want_film, want_ids = camera_samples_reference(kind, 77, 400, spp, pixels, 2, spp + 3)
     assert np.array_equal(film, want_film)
     assert np.array_equal(ids, want_ids)
@@ -205,12 +205,14 @@ def test_image_is_the_same_for_any_batch_size_and_thread_count(write, load, monk
     from raytracer.sampling.filters import parse_filter
     job = load(write("scene.lua", SCENE))[0]
     spec = parse_filter(filt) if filt else None
-    settings = lambda t: RenderSettings(spp=4, threads=t, sampler=sampler, filter=spec)
-    reference = render_job(job, settings(1)).image
+    settings = lambda t: RenderSettings(spp=4, threads=t, sampler=sampler, filter=spec, aovs=True)
+    reference = render_job(job, settings(1))
     monkeypatch.setattr(render_module, "BATCH_SAMPLES", 37 * 4 * 3 + 5)  # batches end mid-row
     for threads in (1, 2, 3):
-        img = render_job(job, settings(threads)).image
-        assert np.array_equal(img, reference), f"threads={threads} with small batches differs"
+        r = render_job(job, settings(threads))   # the film's bands of rows differ with the threads
+        assert np.array_equal(r.image, reference.image), f"threads={threads} with small batches differs"
+        for name, layer in reference.layers.items():
+            assert np.array_equal(r.layers[name], layer), f"{name} at threads={threads} differs"
 
 
 @pytest.mark.parametrize("sampler", ["stratified", "sobol"])
@@ -227,9 +229,9 @@ def test_noise_falls_at_least_as_one_over_sqrt_spp(write, load, sampler):
 
 def test_dimensions_the_camera_does_not_use_are_left_out_not_changed(core):
     pixels = np.arange(50, dtype=np.uint32)
-    full, _ = core.camera_samples(1, 9, 10, 8, pixels, 0, 8, dims=5)
+    full, _ = core.testing.camera_samples(1, 9, 10, 8, pixels, 0, 8, dims=5)
     for dims in (2, 4):
-        part, _ = core.camera_samples(1, 9, 10, 8, pixels, 0, 8, dims=dims)
+        part, _ = core.testing.camera_samples(1, 9, 10, 8, pixels, 0, 8, dims=dims)
         assert np.array_equal(part[:, :dims], full[:, :dims])
         assert (part[:, dims:4] == 0.5).all() and (part[:, 4] == 0).all()
 
@@ -239,6 +241,6 @@ def test_camera_samples_agree_for_any_pass_size(core, per_pixel):
     # The core computes Sobol samples in blocks of 64 across pixels: every block edge.
     pixels = np.array([0, 7, 1234, 99999, 5, 6], np.uint32)
     for dims in (2, 4, 5):
-        film, ids = core.camera_samples(1, 5, 400, 256, pixels, 3, per_pixel, dims=dims)
+        film, ids = core.testing.camera_samples(1, 5, 400, 256, pixels, 3, per_pixel, dims=dims)
         want, want_ids = camera_samples_reference(1, 5, 400, 256, pixels, 3, per_pixel)
         assert np.array_equal(film[:, :dims], want[:, :dims]) and np.array_equal(ids, want_ids)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cameras/camera.h"
+#include "integrators/batch.h"
 #include "integrators/common.h"
 #include "integrators/photon.h"
 #include "lights/environment_sampling.h"
@@ -86,9 +87,10 @@ std::shared_ptr<const std::vector<AreaLight>> area_lights_of(py::dict options, c
 void bind_scene(py::module_& m);
 void bind_materials(py::module_& m);
 void bind_lights(py::module_& m);
-void bind_integrators(py::module_& m);
-void bind_film(py::module_& m);
-void bind_sampling(py::module_& m);
+// Those with probes for tests also define them on `testing` (_core.testing).
+void bind_integrators(py::module_& m, py::module_& testing);
+void bind_film(py::module_& m, py::module_& testing);
+void bind_sampling(py::module_& m, py::module_& testing);
 void bind_testing(py::module_& m);
 
 }  // namespace rt::bind

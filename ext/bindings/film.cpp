@@ -1,11 +1,27 @@
-// The film: splatting samples into the float64 sums Python keeps.
+// The film: _core.Film holds a render's float64 sums (film/film.h), which Python reads
+// through numpy views; _core.testing.film_add splats into sums the caller holds.
 #include "bindings/convert.h"
 
 #include "film/film.h"
 
+#include <memory>
+
 namespace rt::bind {
 
 namespace {
+
+void check_filter(int kind, double radius) {
+    if (kind < 0 || kind > 3) throw py::value_error("unknown filter kind");
+    if (!(radius > 0) || radius > 31.5) throw py::value_error("filter radius must be in (0, 31.5]");
+}
+
+// Film sums as a (rows, width, channels) numpy view that keeps the film alive; None when
+// the film does not keep them.
+py::object view(py::handle owner, std::vector<double>& v, const Film& f, int channels) {
+    if (v.empty()) return py::none();
+    return py::array_t<double>({(py::ssize_t)(f.y_end - f.y_begin), (py::ssize_t)f.width, (py::ssize_t)channels},
+                               v.data(), owner);
+}
 
 // A writable C-contiguous float64 array of exactly `size` values, or null for None.
 double* double_buffer(py::object given, size_t size, const char* what) {
@@ -19,13 +35,65 @@ double* double_buffer(py::object given, size_t size, const char* what) {
 
 }  // namespace
 
-void bind_film(py::module_& m) {
-    m.def(
+void bind_film(py::module_& m, py::module_& testing) {
+    py::class_<Film, std::shared_ptr<Film>>(
+        m, "Film",
+        "A render's film held by the core (film/film.h): float64 sums of image rows y_begin..y_end, "
+        "splatted into by Integrator.render; numpy views of them, live and at the last snapshot()")
+        .def(py::init([](int width, int y_begin, int y_end, int kind, double radius, bool stats, bool aovs) {
+                 check_filter(kind, radius);
+                 if (width < 1 || y_end <= y_begin || y_begin < 0) throw py::value_error("empty film rows");
+                 return std::make_shared<Film>(width, y_begin, y_end, Filter::make((FilterKind)kind, radius), stats,
+                                               aovs);
+             }),
+             py::arg("width"), py::arg("y_begin"), py::arg("y_end"), py::arg("filter_kind"), py::arg("filter_radius"),
+             py::arg("stats") = true, py::arg("aovs") = false)
+        .def_readonly("width", &Film::width)
+        .def_readonly("y_begin", &Film::y_begin)
+        .def_readonly("y_end", &Film::y_end)
+        .def_property_readonly(
+            "accum",
+            [](py::object self) {
+                Film& f = self.cast<Film&>();
+                return view(self, f.accum, f, 4);
+            },
+            "(rows, width, 4): sum w R, w G, w B, sum w")
+        .def_property_readonly(
+            "stats",
+            [](py::object self) {
+                Film& f = self.cast<Film&>();
+                return view(self, f.stats, f, 3);
+            },
+            "(rows, width, 3): n, sum Y, sum Y^2 of each pixel's own samples, or None")
+        .def_property_readonly(
+            "aov",
+            [](py::object self) {
+                Film& f = self.cast<Film&>();
+                return view(self, f.aov, f, 8);
+            },
+            "(rows, width, 8): albedo, normal, depth sums and hit count of the primary hits, or None")
+        .def_property_readonly("snapshot_accum",
+                               [](py::object self) {
+                                   Film& f = self.cast<Film&>();
+                                   return view(self, f.snap_accum, f, 4);
+                               })
+        .def_property_readonly("snapshot_stats",
+                               [](py::object self) {
+                                   Film& f = self.cast<Film&>();
+                                   return view(self, f.snap_stats, f, 3);
+                               })
+        .def_property_readonly("snapshot_aov",
+                               [](py::object self) {
+                                   Film& f = self.cast<Film&>();
+                                   return view(self, f.snap_aov, f, 8);
+                               })
+        .def("snapshot", &Film::snapshot, "Keep the sums as they are now (the end of a pass)");
+
+    testing.def(
         "film_add",
         [](int kind, double radius, const Array<float>& film, const Array<float>& radiance, py::object aov_obj,
            int width, int y_begin, int y_end, py::object accum, py::object stats, py::object aov_accum) {
-            if (kind < 0 || kind > 3) throw py::value_error("unknown filter kind");
-            if (!(radius > 0) || radius > 31.5) throw py::value_error("filter radius must be in (0, 31.5]");
+            check_filter(kind, radius);
             SampleBatch b = sample_batch(film);
             if (radiance.ndim() != 2 || radiance.shape(1) != 3 || (size_t)radiance.shape(0) != b.count)
                 throw py::value_error("radiance must have shape (N, 3)");

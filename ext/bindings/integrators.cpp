@@ -1,9 +1,9 @@
-// The integrators: Whitted, path and photon (with its caustic map), one batch of
-// samples a call.
+// The integrators: Whitted, path and photon (with its caustic map). _core.Integrator
+// renders a batch end to end into a _core.Film (integrators/batch.h); the probes
+// _core.testing.render_whitted and render_path trace samples the caller made.
 #include "bindings/convert.h"
 
-#include "integrators/path.h"
-#include "integrators/whitted.h"
+#include "integrators/batch.h"
 #include "parallel.h"
 
 namespace rt::bind {
@@ -60,9 +60,54 @@ struct RenderBuffers {
     }
 };
 
+// What an integrator keeps alive while it renders: the environment image its settings
+// view, its importance sampling, and the scene it traces.
+struct Held {
+    Array<float> environment;
+    std::shared_ptr<EnvironmentSampler> environment_sampler;
+};
+
+WhittedSettings whitted_settings(py::dict options, const Scene& scene, Held& held) {
+    WhittedSettings st;
+    st.ambient = vec3(options["ambient"].cast<std::vector<double>>(), "ambient");
+    st.background_top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
+    st.background_bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
+    read_trace_options(options, scene, st);
+    st.environment = environment_of(options, held.environment);
+    return st;
+}
+
+PathSettings path_settings(py::dict options, const Scene& scene, const Camera& cam, Held& held) {
+    PathSettings st;
+    st.background.top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
+    st.background.bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
+    st.background.up = cam.up;
+    read_trace_options(options, scene, st);
+    if (options.contains("rr_depth")) st.rr_depth = options["rr_depth"].cast<int>();
+    st.background.environment = environment_of(options, held.environment);
+    if (options.contains("environment_sampler") && !options["environment_sampler"].is_none()) {
+        held.environment_sampler = options["environment_sampler"].cast<const EnvironmentSampling&>().sampler;
+        st.background.sampler = held.environment_sampler.get();
+    }
+    if (options.contains("caustics") && !options["caustics"].is_none()) {
+        st.caustics = options["caustics"].cast<const CausticPhotons&>().map;
+        st.photon_k = options["photon_k"].cast<int>();
+    }
+    return st;
+}
+
+// A render's integrator with its settings, camera and scene, built once a render.
+struct Integrator {
+    py::object scene_handle;  // keeps the scene alive
+    Scene* scene;
+    Camera camera;
+    Held held;
+    IntegratorSettings settings;
+};
+
 }  // namespace
 
-void bind_integrators(py::module_& m) {
+void bind_integrators(py::module_& m, py::module_& testing) {
     py::class_<CausticPhotons>(m, "CausticPhotons",
                                "The caustic photon map of a render (integrators/photon.h), built once a render")
         .def(py::init([](Scene& scene, const AreaLightSet& lights, uint64_t photons, int max_depth, uint32_t seed,
@@ -99,65 +144,75 @@ void bind_integrators(py::module_& m) {
             },
             "(N, 7): position, power RGB, and the y of the arriving direction, of each stored photon (tests)");
 
-    m.def(
+    py::class_<Integrator>(m, "Integrator",
+                           "A render's integrator, settings and camera (integrators/batch.h), built once a render")
+        .def(py::init([](py::object scene_obj, py::dict camera, py::dict options, const std::string& kind) {
+                 Scene& scene = scene_obj.cast<Scene&>();
+                 Integrator it{scene_obj, &scene, camera_from(camera), {}, WhittedSettings{}};
+                 if (kind == "whitted")
+                     it.settings = whitted_settings(options, scene, it.held);
+                 else if (kind == "path" || kind == "photon")
+                     it.settings = path_settings(options, scene, it.camera, it.held);
+                 else
+                     throw py::value_error("unknown integrator '" + kind + "'");
+                 return it;
+             }),
+             py::arg("scene"), py::arg("camera"), py::arg("options"), py::arg("integrator"),
+             "integrator: 'whitted', 'path' or 'photon' (options['caustics'] holds its map); options as "
+             "testing.render_whitted and render_path read them")
+        .def(
+            "render",
+            [](Integrator& it, Film& film, const CameraSampling& sampler, const Array<uint32_t>& pixels, uint32_t first,
+               uint32_t per_pixel) {
+                if (per_pixel < 1) throw py::value_error("per_pixel must be >= 1");
+                if (sampler.request.width != film.width) throw py::value_error("the sampler's width is not the film's");
+                const size_t rows = (size_t)(film.y_end - film.y_begin);
+                for (py::ssize_t i = 0; i < pixels.size(); ++i)
+                    if (pixels.data()[i] / (uint32_t)film.width >= (uint32_t)film.y_begin + rows)
+                        throw py::value_error("pixel " + std::to_string(pixels.data()[i]) + " below the film");
+                RayCounts counts;
+                {
+                    py::gil_scoped_release nogil;
+                    it.scene->commit();
+                    counts = render_batch(*it.scene, it.camera, it.settings, sampler, pixels.data(),
+                                          (size_t)pixels.size(), first, per_pixel, film);
+                }
+                return ray_counts(counts);
+            },
+            py::arg("film"), py::arg("sampler"), py::arg("pixels"), py::arg("first"), py::arg("per_pixel"),
+            "Samples first .. first + per_pixel - 1 of each pixel (y * width + x): their values, camera rays, "
+            "tracing, shading and the splat into `film`, in one call (GIL released); returns the ray counts");
+
+    // Traces samples the caller made, with the settings an Integrator would hold.
+    auto trace = [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
+                    py::object ids_obj, py::object aov_obj, const char* kind) {
+        Camera cam = camera_from(camera);
+        Held held;  // kept alive for the whole trace
+        IntegratorSettings st = kind[0] == 'w' ? IntegratorSettings(whitted_settings(options, scene, held))
+                                               : IntegratorSettings(path_settings(options, scene, cam, held));
+        RenderBuffers b(film, out_obj, ids_obj, aov_obj);
+        RayCounts counts;
+        {
+            py::gil_scoped_release nogil;
+            scene.commit();
+            counts = trace_samples(scene, cam, st, b.batch, {b.radiance.mutable_data(), b.aov});
+        }
+        return py::make_tuple(b.radiance, ray_counts(counts));
+    };
+    testing.def(
         "render_whitted",
-        [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
-           py::object ids_obj, py::object aov_obj) {
-            Camera cam = camera_from(camera);
-            WhittedSettings st;
-            st.ambient = vec3(options["ambient"].cast<std::vector<double>>(), "ambient");
-            st.background_top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
-            st.background_bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
-            read_trace_options(options, scene, st);
-            Array<float> env;  // kept alive for the whole trace
-            st.environment = environment_of(options, env);
-            RenderBuffers b(film, out_obj, ids_obj, aov_obj);
-            RayCounts counts;
-            {
-                py::gil_scoped_release nogil;
-                scene.commit();
-                counts = render_whitted(scene, cam, b.batch, st, b.radiance.mutable_data(), b.aov);
-            }
-            return py::make_tuple(b.radiance, ray_counts(counts));
-        },
+        [trace](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out,
+                py::object ids, py::object aov) { return trace(scene, camera, film, options, out, ids, aov, "w"); },
         py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
         py::arg("ids") = py::none(), py::arg("aov") = py::none(),
         "Whitted-trace one sample per film row ((N,2) x, y or (N,5) x, y, lens u, v, time); returns "
         "(radiance float32 (N,3), ray counts). `out`, if given, receives the radiance and is returned; "
         "`ids` (N,2) uint32 pixel, sample index name each sample for the core's own dimensions; "
         "`aov`, a float32 (N,7) array, receives albedo, normal, distance of the primary hit.");
-
-    m.def(
+    testing.def(
         "render_path",
-        [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
-           py::object ids_obj, py::object aov_obj) {
-            Camera cam = camera_from(camera);
-            PathSettings st;
-            st.background.top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
-            st.background.bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
-            st.background.up = cam.up;
-            read_trace_options(options, scene, st);
-            if (options.contains("rr_depth")) st.rr_depth = options["rr_depth"].cast<int>();
-            Array<float> env;
-            st.background.environment = environment_of(options, env);
-            std::shared_ptr<EnvironmentSampler> env_sampler;  // held for the trace
-            if (options.contains("environment_sampler") && !options["environment_sampler"].is_none()) {
-                env_sampler = options["environment_sampler"].cast<const EnvironmentSampling&>().sampler;
-                st.background.sampler = env_sampler.get();
-            }
-            if (options.contains("caustics") && !options["caustics"].is_none()) {
-                st.caustics = options["caustics"].cast<const CausticPhotons&>().map;
-                st.photon_k = options["photon_k"].cast<int>();
-            }
-            RenderBuffers b(film, out_obj, ids_obj, aov_obj);
-            RayCounts counts;
-            {
-                py::gil_scoped_release nogil;
-                scene.commit();
-                counts = render_path(scene, cam, b.batch, st, b.radiance.mutable_data(), b.aov);
-            }
-            return py::make_tuple(b.radiance, ray_counts(counts));
-        },
+        [trace](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out,
+                py::object ids, py::object aov) { return trace(scene, camera, film, options, out, ids, aov, "p"); },
         py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
         py::arg("ids") = py::none(), py::arg("aov") = py::none(),
         "Path-trace one sample per film row (integrators/path.h); arguments and result as render_whitted. "

@@ -10,10 +10,10 @@ PYBIND11_MODULE(_core, m) {
     bind_scene(m);
     bind_materials(m);
     bind_lights(m);
-    bind_integrators(m);
-    bind_film(m);
-    bind_sampling(m);
     py::module_ testing =
         m.def_submodule("testing", "Probes of the core's building blocks, for tests and benchmarks only");
+    bind_film(m, testing);
+    bind_sampling(m, testing);
+    bind_integrators(m, testing);
     bind_testing(testing);
 }

@@ -1,16 +1,46 @@
-// Sampling: the camera dimensions of a batch of samples.
+// Sampling: _core.CameraSampler, how a render's camera samples are made (the core makes
+// them batch by batch, integrators/batch.h); the probe _core.testing.camera_samples makes
+// a batch's camera dimensions for the caller.
 #include "bindings/convert.h"
 
 namespace rt::bind {
 
-void bind_sampling(py::module_& m) {
-    m.def(
+namespace {
+
+void check_sampler(int kind, int width, uint32_t spp, int dims) {
+    if (kind < 0 || kind > 1) throw py::value_error("unknown sampler kind");
+    if (dims != 2 && dims != 4 && dims != 5) throw py::value_error("dims must be 2, 4 or 5");
+    if (width < 1 || spp < 1) throw py::value_error("width and spp must be >= 1");
+}
+
+}  // namespace
+
+void bind_sampling(py::module_& m, py::module_& testing) {
+    py::class_<CameraSampling>(m, "CameraSampler",
+                               "How a render's camera samples are made: sampler kind, seed, image width, spp (the "
+                               "stratified sampler's strata), camera dimensions (2 film, 4 and lens, 5 and time) and "
+                               "the shutter the time is mapped onto")
+        .def(py::init([](int kind, uint32_t seed, int width, uint32_t spp, int dims, double open, double close) {
+                 check_sampler(kind, width, spp, dims);
+                 CameraSampling s;
+                 s.request.kind = (SamplerKind)kind;
+                 s.request.seed = seed;
+                 s.request.width = width;
+                 s.request.spp = spp;
+                 s.request.dims = dims;
+                 s.shutter_open = open;
+                 s.shutter_close = close;
+                 return s;
+             }),
+             py::arg("kind"), py::arg("seed"), py::arg("width"), py::arg("spp"), py::arg("dims") = 5,
+             py::arg("shutter_open") = 0.0, py::arg("shutter_close") = 0.0);
+
+    testing.def(
         "camera_samples",
         [](int kind, uint32_t seed, int width, uint32_t spp, const Array<uint32_t>& pixels, uint32_t first,
            uint32_t per_pixel, py::object film_obj, py::object ids_obj, int threads, int dims) {
-            if (kind < 0 || kind > 1) throw py::value_error("unknown sampler kind");
-            if (dims != 2 && dims != 4 && dims != 5) throw py::value_error("dims must be 2, 4 or 5");
-            if (width < 1 || spp < 1 || per_pixel < 1) throw py::value_error("width, spp and per_pixel must be >= 1");
+            check_sampler(kind, width, spp, dims);
+            if (per_pixel < 1) throw py::value_error("per_pixel must be >= 1");
             size_t n = (size_t)pixels.size() * per_pixel;
             auto film = output_array<float>(film_obj, n, 5, "film");
             auto ids = output_array<uint32_t>(ids_obj, n, 2, "ids");

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include "parallel.h"
+
 namespace rt {
 
 namespace {
@@ -44,9 +46,12 @@ inline void taps(const Filter& f, const GaussianTable* g, double x, int lo_limit
     lo = a;
 }
 
+// The samples' share of rows [band_begin, band_end) of `rows`: what film_add does, for
+// those rows only, so that threads given disjoint bands add every pixel's samples in the
+// same order as one thread given them all (a box run is broken where it would be then).
 template <FilterKind K>
 void splat_all(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
-               size_t count, const FilmRows& rows) {
+               size_t count, const FilmRows& rows, int band_begin, int band_end) {
     const int W = rows.width;
     const bool box = K == FilterKind::Box && filter.radius == 0.5;
     std::unique_ptr<GaussianTable> gauss;
@@ -67,7 +72,8 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
         // The pixel the sample lies in: its own statistics and AOVs (never splatted).
         int px = std::min(W - 1, std::max(0, (int)std::floor(x)));
         int py = (int)std::floor(y);
-        bool own = py >= rows.y_begin && py < rows.y_end;
+        bool in_rows = py >= rows.y_begin && py < rows.y_end;
+        bool own = py >= band_begin && py < band_end;
         if (own && rows.stats) {
             double Y = (L[0] + L[1] + L[2]) / 3.0;
             double* s = rows.stats + 3 * ((size_t)(py - rows.y_begin) * W + px);
@@ -85,7 +91,12 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
             }
         }
         if (box) {  // the classic case: weight 1 to the pixel it lies in
-            if (!own) continue;
+            if (!in_rows) continue;
+            if (!own) {  // another band's pixel: it ends this run, as it would on one thread
+                flush();
+                run_acc = nullptr;
+                continue;
+            }
             double* acc = rows.accum + 4 * ((size_t)(py - rows.y_begin) * W + px);
             if (acc != run_acc) {
                 flush();
@@ -97,8 +108,9 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
             continue;
         }
         int x0, nx, y0, ny;
+        taps<K>(filter, gauss.get(), y, band_begin, band_end, y0, ny, wy);
+        if (ny <= 0) continue;
         taps<K>(filter, gauss.get(), x, 0, W, x0, nx, wx);
-        taps<K>(filter, gauss.get(), y, rows.y_begin, rows.y_end, y0, ny, wy);
         // (R, G, B, 1) times the weight into (sum wR, wG, wB, w): a 4-wide loop the
         // compiler turns into one vector multiply-add a tap.
         const double l4[4] = {L[0], L[1], L[2], 1.0};
@@ -117,17 +129,63 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
 }  // namespace
 
 void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
-              size_t count, const FilmRows& rows) {
+              size_t count, const FilmRows& rows, int band_begin, int band_end) {
     switch (filter.kind) {
         case FilterKind::Box:
-            return splat_all<FilterKind::Box>(filter, film, stride, radiance, aov, count, rows);
+            return splat_all<FilterKind::Box>(filter, film, stride, radiance, aov, count, rows, band_begin, band_end);
         case FilterKind::Tent:
-            return splat_all<FilterKind::Tent>(filter, film, stride, radiance, aov, count, rows);
+            return splat_all<FilterKind::Tent>(filter, film, stride, radiance, aov, count, rows, band_begin, band_end);
         case FilterKind::Gaussian:
-            return splat_all<FilterKind::Gaussian>(filter, film, stride, radiance, aov, count, rows);
+            return splat_all<FilterKind::Gaussian>(filter, film, stride, radiance, aov, count, rows, band_begin,
+                                                   band_end);
         case FilterKind::Mitchell:
-            return splat_all<FilterKind::Mitchell>(filter, film, stride, radiance, aov, count, rows);
+            return splat_all<FilterKind::Mitchell>(filter, film, stride, radiance, aov, count, rows, band_begin,
+                                                   band_end);
     }
+}
+
+void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
+              size_t count, const FilmRows& rows) {
+    film_add(filter, film, stride, radiance, aov, count, rows, rows.y_begin, rows.y_end);
+}
+
+Film::Film(int width_, int y_begin_, int y_end_, const Filter& filter_, bool stats, bool aovs)
+    : width(width_), y_begin(y_begin_), y_end(y_end_), filter(filter_) {
+    const size_t pixels = (size_t)width * (size_t)(y_end - y_begin);
+    accum.assign(4 * pixels, 0.0);
+    if (stats) this->stats.assign(3 * pixels, 0.0);
+    if (aovs) aov.assign(8 * pixels, 0.0);
+    snap_accum = accum, snap_stats = this->stats, snap_aov = aov;
+}
+
+FilmRows Film::rows() {
+    FilmRows r;
+    r.width = width;
+    r.y_begin = y_begin;
+    r.y_end = y_end;
+    r.accum = accum.data();
+    r.stats = stats.empty() ? nullptr : stats.data();
+    r.aov = aov.empty() ? nullptr : aov.data();
+    return r;
+}
+
+void Film::add(const float* film, int stride, const float* radiance, const float* aov_in, size_t count, int threads) {
+    const FilmRows r = rows();
+    const int height = y_end - y_begin;
+    // Bands of whole rows, one work item each: a pixel's sums belong to one band, which
+    // takes the samples in their order, so the sums do not depend on the thread count.
+    const int bands = std::max(1, std::min(height, 4 * resolve_threads(threads)));
+    parallel_for((size_t)bands, threads, [&](size_t b, int) {
+        const int lo = y_begin + (int)((int64_t)height * (int64_t)b / bands);
+        const int hi = y_begin + (int)((int64_t)height * (int64_t)(b + 1) / bands);
+        film_add(filter, film, stride, radiance, aov_in, count, r, lo, hi);
+    });
+}
+
+void Film::snapshot() {
+    std::copy(accum.begin(), accum.end(), snap_accum.begin());
+    std::copy(stats.begin(), stats.end(), snap_stats.begin());
+    std::copy(aov.begin(), aov.end(), snap_aov.begin());
 }
 
 }  // namespace rt

@@ -1,13 +1,15 @@
 // The film: samples splatted into per-pixel sums. A sample at film position (x, y) adds
 // w * L and w to every pixel whose centre c has c - r <= x < c + r in both axes (half-open,
 // so a box of radius 0.5 gives each sample to exactly the pixel it lies in), w the
-// filter's weight of the offset. Pixel = sum(w L) / sum(w). Samples are added in the order
-// given, one thread, so the float sums are the same whatever thread count traced them
-// (with the box of radius 0.5, a run of samples in one pixel is summed first and added
-// once: the caller keeps a pixel's samples of a pass in one call, so runs are fixed too).
+// filter's weight of the offset. Pixel = sum(w L) / sum(w). Each pixel takes the samples in
+// the order given (Film::add deals bands of rows to threads, each pixel's sums one band's),
+// so the float sums are the same whatever thread count traced or splatted them (with the
+// box of radius 0.5, a run of samples in one pixel is summed first and added once: the
+// caller keeps a pixel's samples of a pass in one call, so runs are fixed too).
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "film/filter.h"
 
@@ -22,8 +24,32 @@ struct FilmRows {
 };
 
 // film: `stride` floats a sample, x and y first; radiance 3 floats a sample; aov (optional)
-// kAovFloats a sample (integrators/whitted.h).
+// kAovFloats a sample (integrators/common.h).
 void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
               size_t count, const FilmRows& rows);
+// The same for rows [band_begin, band_end) of `rows` only: the sums of those rows come out
+// exactly as film_add over all rows would leave them.
+void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
+              size_t count, const FilmRows& rows, int band_begin, int band_end);
+
+// The film a render splats into, held by the core: image rows [y_begin, y_end) (a band of
+// the image and the rows its filter reaches), float64 sums as FilmRows lays them out, the
+// statistics and AOV sums when asked for, and a snapshot of them all taken at the end of
+// each pass (what previews and an interrupted render show).
+class Film {
+  public:
+    Film(int width, int y_begin, int y_end, const Filter& filter, bool stats, bool aovs);
+    const int width, y_begin, y_end;
+    const Filter filter;
+    std::vector<double> accum, stats, aov;                 // live: empty when not kept
+    std::vector<double> snap_accum, snap_stats, snap_aov;  // at the last snapshot()
+    // Splats samples as film_add does, over `threads` threads in bands of rows.
+    void add(const float* film, int stride, const float* radiance, const float* aov, size_t count, int threads);
+    void snapshot();
+    FilmRows rows();
+    // A batch's samples between tracing and splatting (integrators/batch.h), kept from batch
+    // to batch: fresh buffers would be page-faulted and zeroed by the kernel every time.
+    std::vector<float> batch_film, batch_radiance, batch_aov;
+};
 
 }  // namespace rt

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cameras/camera.h"
+#include "sampling/camera_samples.h"
 #include "scene.h"
 #include "shading/bump.h"
 #include "textures/texture.h"
@@ -22,12 +23,23 @@ constexpr int kAovFloats = 7;
 // What the core is given per sample. film holds `stride` floats a sample: film x, y
 // (pixels), then with stride 5 lens u, v and time (a stride of 2 means the lens centre,
 // time 0). ids, when given, holds (pixel, sample index) pairs: with the seed they name
-// the sample to sample_value for any further dimension.
+// the sample to sample_value for any further dimension. Or, with `generate`, the core
+// makes the samples itself, chunk by chunk (camera_samples_range), and maps their time
+// onto [shutter_open, shutter_close] as raytracer/sampling/samplers.py's shutter_time does.
 struct SampleBatch {
     const float* film = nullptr;
     int stride = 2;
     const uint32_t* ids = nullptr;
     size_t count = 0;
+    const CameraSampleRequest* generate = nullptr;
+    double shutter_open = 0, shutter_close = 0;
+};
+
+// Where the driver puts a camera render's results, sample by sample (null: not wanted).
+struct SampleOutputs {
+    float* radiance = nullptr;  // 3 floats a sample
+    float* aov = nullptr;       // kAovFloats a sample
+    float* film = nullptr;      // film x, y (2 floats a sample): where a sample the core made lies
 };
 
 struct RayCounts {

@@ -2,7 +2,22 @@
 
 namespace rt {
 
-void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* film, uint32_t* pixel, uint32_t* index) {
+void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* film, uint32_t* ids) {
+    if (b.generate) {
+        camera_samples_range(*b.generate, begin, begin + n, film, ids);
+        // In float32, as numpy does it (samplers.shutter_time), so that both agree.
+        const float open = (float)b.shutter_open, length = (float)(b.shutter_close - b.shutter_open);
+        for (size_t i = 0; i < n; ++i) {
+            float& t = film[5 * i + 4];
+            if (b.shutter_close == b.shutter_open) {
+                t = open;
+            } else {
+                t *= length;
+                t += open;
+            }
+        }
+        return;
+    }
     for (size_t i = 0; i < n; ++i) {
         const size_t g = begin + i;
         const float* f = b.film + (size_t)b.stride * g;
@@ -11,8 +26,8 @@ void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* fil
         o[2] = b.stride >= 4 ? f[2] : 0.5f;
         o[3] = b.stride >= 4 ? f[3] : 0.5f;
         o[4] = b.stride >= 5 ? f[4] : 0.0f;
-        pixel[i] = b.ids ? b.ids[2 * g] : (uint32_t)g;
-        index[i] = b.ids ? b.ids[2 * g + 1] : 0;
+        ids[2 * i] = b.ids ? b.ids[2 * g] : (uint32_t)g;
+        ids[2 * i + 1] = b.ids ? b.ids[2 * g + 1] : 0;
     }
 }
 

@@ -44,25 +44,21 @@
 
 namespace rt {
 
-// Where the driver puts a camera render's results, sample by sample (null: not wanted).
-struct SampleOutputs {
-    float* radiance = nullptr;  // 3 floats a sample
-    float* aov = nullptr;       // kAovFloats a sample
-};
-
 // A chunk's camera samples beside its rays: film x, y, lens u, v, time, and (pixel,
 // sample index), which with the seed name the sample's further dimensions.
 template <size_t N>
 struct CameraChunk {
     float film[5 * N];
-    uint32_t pixel[N], index[N];
+    uint32_t ids[2 * N];
     Vec3 L[N];  // each sample's radiance
+    uint32_t pixel(size_t i) const { return ids[2 * i]; }
+    uint32_t index(size_t i) const { return ids[2 * i + 1]; }
 };
 struct NoCamera {};
 
-// Samples [begin, begin + n) of the batch into the chunk's arrays (lens centre and time 0
-// where the batch has film positions only).
-void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* film, uint32_t* pixel, uint32_t* index);
+// Samples [begin, begin + n) of the batch into the chunk's arrays: copied (the lens centre
+// and time 0 where the batch has film positions only), or made (SampleBatch::generate).
+void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* film, uint32_t* ids);
 
 // Shadow rays past transparent solids, traced surface by surface (driver.cpp).
 struct ShadowCrossings {
@@ -130,8 +126,10 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             ln.begin = chunk * kChunk;
             ln.n = std::min(kChunk, samples->count - ln.begin);
             auto& c = ln.cam;
-            fill_chunk_samples(*samples, ln.begin, ln.n, c.film, c.pixel, c.index);
+            fill_chunk_samples(*samples, ln.begin, ln.n, c.film, c.ids);
             for (size_t i = 0; i < ln.n; ++i) {
+                if (out.film)
+                    out.film[2 * (ln.begin + i)] = c.film[5 * i], out.film[2 * (ln.begin + i) + 1] = c.film[5 * i + 1];
                 c.L[i] = {0, 0, 0};
                 if (out.aov) write_miss_aov(out.aov + kAovFloats * (ln.begin + i));
                 Ray r;

@@ -103,7 +103,7 @@ struct PathKernel {
           photon_r2(caustics ? caustics->radius * caustics->radius : 0.0) {}
 
     void primary(Lane<PathKernel>& ln, State& st, const Ray& r, uint32_t i) {
-        st = {{1, 1, 1}, r.o, 0.0, 0.0, 1.0, {}, i, sample_hash(settings.seed, ln.cam.pixel[i], ln.cam.index[i]), true};
+        st = {{1, 1, 1}, r.o, 0.0, 0.0, 1.0, {}, i, sample_hash(settings.seed, ln.cam.pixel(i), ln.cam.index(i)), true};
     }
     size_t next_capacity(size_t m, int) const { return m; }
     size_t shadow_capacity(size_t m) const { return m; }
@@ -127,7 +127,7 @@ struct PathKernel {
                 size_t c = std::min(kSobolBlock, m - b);
                 for (size_t k = 0; k < c; ++k) {
                     const uint32_t s = ln.state[b + k].sample;
-                    pixel[k] = ln.cam.pixel[s], index[k] = ln.cam.index[s];
+                    pixel[k] = ln.cam.pixel(s), index[k] = ln.cam.index(s);
                 }
                 for (uint32_t g = 0; g < kVertex.count / 4; ++g)
                     sobol_group_block(settings.seed, pixel, index, c, first / 4 + g, &u[4 * g][b], kChunk,
@@ -270,9 +270,9 @@ struct PathKernel {
 }  // namespace
 
 RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatch& samples,
-                      const PathSettings& settings, float* radiance_out, float* aov_out) {
+                      const PathSettings& settings, const SampleOutputs& out) {
     PathKernel kernel(scene, camera, settings);
-    return render_samples(scene, camera, samples, kernel, settings.threads, {radiance_out, aov_out});
+    return render_samples(scene, camera, samples, kernel, settings.threads, out);
 }
 
 }  // namespace rt

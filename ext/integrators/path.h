@@ -55,6 +55,6 @@ constexpr uint32_t kPathDimsPerVertex = 8;
 // One sample per film position, as render_whitted (integrators/whitted.h); the loop is the
 // driver's (integrators/driver.h), path.cpp the kernel it calls at each hit.
 RayCounts render_path(const Scene& scene, const Camera& camera, const SampleBatch& samples,
-                      const PathSettings& settings, float* radiance_out, float* aov_out = nullptr);
+                      const PathSettings& settings, const SampleOutputs& out);
 
 }  // namespace rt

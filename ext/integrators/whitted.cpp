@@ -127,7 +127,7 @@ struct Whitted {
         Vec3 origin = s.p + s.ng * eps;
         Stream<ShadePoint>& points = ln.scratch.points;
         uint32_t point = (uint32_t)points.size;
-        const uint32_t pixel = ln.cam.pixel[st.sample], index = ln.cam.index[st.sample];
+        const uint32_t pixel = ln.cam.pixel(st.sample), index = ln.cam.index(st.sample);
         points.push() = {origin, v.ns, -ray.d, tp, v.kd, s.material, st.sample};
         Dims dims = ln.scratch.bounce_lights;
         // Lights behind the surface get no shadow ray.
@@ -254,9 +254,9 @@ struct Whitted {
 }  // namespace
 
 RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleBatch& samples,
-                         const WhittedSettings& settings, float* radiance_out, float* aov_out) {
+                         const WhittedSettings& settings, const SampleOutputs& out) {
     Whitted kernel(scene, camera, settings);
-    return render_samples(scene, camera, samples, kernel, settings.threads, {radiance_out, aov_out});
+    return render_samples(scene, camera, samples, kernel, settings.threads, out);
 }
 
 }  // namespace rt

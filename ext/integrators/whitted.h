@@ -31,12 +31,12 @@ struct WhittedSettings {
     std::shared_ptr<const std::vector<AreaLight>> area_lights;
 };
 
-// Traces one sample per film position (x, y pairs, pixels) and writes linear RGB radiance,
-// 3 floats a sample, through the wavefront driver (integrators/driver.h; whitted.cpp is
-// the kernel it calls at each hit). Samples are independent, so the result is the same at any thread count.
-// aov_out, when not null, receives kAovFloats a sample (integrators/common.h); null costs nothing.
+// Traces each sample of the batch through the wavefront driver (integrators/driver.h;
+// whitted.cpp is the kernel it calls at each hit) and writes its linear RGB radiance, AOVs
+// and film position to `out` (integrators/common.h; a null output costs nothing). Samples
+// are independent, so the result is the same at any thread count.
 RayCounts render_whitted(const Scene& scene, const Camera& camera, const SampleBatch& samples,
-                         const WhittedSettings& settings, float* radiance_out, float* aov_out = nullptr);
+                         const WhittedSettings& settings, const SampleOutputs& out);
 
 // Background radiance seen along unit direction d.
 Vec3 background(const WhittedSettings& s, const Camera& c, const Vec3& d);

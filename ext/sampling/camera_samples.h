@@ -27,11 +27,15 @@ struct CameraSampleRequest {
     size_t pixel_count = 0;
     uint32_t first = 0, per_pixel = 1;  // sample indices first .. first + per_pixel - 1 of each
     int dims = 5;                       // 2: film only (lens 0.5, 0.5 and time 0 written), 4: film and lens, 5: all
-    int threads = 0;
+    int threads = 0;                    // camera_samples only
 };
 
 // Writes pixel_count * per_pixel samples, pixel-major: film (5 floats) and ids (pixel, sample).
 void camera_samples(const CameraSampleRequest& req, float* film, uint32_t* ids);
+// Samples [o_begin, o_end) of the request (o = pixel * per_pixel + j, as camera_samples
+// numbers them) into film and ids from their start, on the calling thread: the values are
+// camera_samples's, whatever the range.
+void camera_samples_range(const CameraSampleRequest& req, size_t o_begin, size_t o_end, float* film, uint32_t* ids);
 
 // nx x ny strata with nx * ny = spp, nx the largest divisor of spp not above sqrt(spp).
 void strata(uint32_t spp, uint32_t& nx, uint32_t& ny);

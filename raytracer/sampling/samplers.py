@@ -2,10 +2,11 @@
 
 Every value is u(seed, pixel, sample, dimension) from sampling/sequences.py (numpy) and
 ext/sampling/sampler.h (C++), the same pure function, so sample (pixel, s) is the same
-whatever batch, pass, tile or thread computes it. The camera dimensions of a batch are made
-by the core (`_core.camera_samples`, vectorised, GIL released: in numpy the Owen-scrambled
-Sobol costs about 0.75 s per million samples, more than tracing them);
-`camera_samples_reference` below is the numpy definition it is tested against.
+whatever batch, pass, tile or thread computes it. A render's camera dimensions are made by
+the core as it traces (`_core.CameraSampler` says how; in numpy the Owen-scrambled Sobol
+costs about 0.75 s per million samples, more than tracing them); `CameraSampler.samples`
+gets them for the caller (`_core.testing.camera_samples`), and `camera_samples_reference`
+below is the numpy definition both are tested against.
 
 Samplers:
   sobol        Owen-scrambled Sobol (the default: its error falls faster than 1/sqrt(spp)
@@ -42,7 +43,8 @@ class CameraSampler:
 
     def __init__(self, width: int, spp: int, seed: int = 0, sampler: str = DEFAULT_SAMPLER,
                  shutter: tuple[float, float] = (0.0, 0.0), threads: int = 0, lens: bool = True):
-        """lens=False: the camera ignores lens u, v (they are left at 0.5, saving their cost)."""
+        """lens=False: the camera ignores lens u, v (they are left at 0.5, saving their cost).
+        threads: samples() only (a render makes its samples on the tracing threads)."""
         self.width, self.spp = width, spp
         self.seed = sq.fold_seed(seed)
         self.kind = SAMPLERS[sampler]
@@ -51,11 +53,12 @@ class CameraSampler:
         # The dimensions worth computing: time only with an open shutter (which also needs
         # the lens pair before it), lens only for a camera with a lens.
         self.dims = 5 if self.shutter[1] > self.shutter[0] else 4 if lens else 2
+        self.core = _core.CameraSampler(self.kind, self.seed, width, spp, self.dims, *self.shutter)
 
     def samples(self, pixels: np.ndarray, first: int, per_pixel: int, film: np.ndarray | None = None,
                 ids: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """(film (N, 5) float32: x, y, lens u, v, time; ids (N, 2) uint32: pixel, sample)."""
-        film, ids = _core.camera_samples(self.kind, self.seed, self.width, self.spp,
+        film, ids = _core.testing.camera_samples(self.kind, self.seed, self.width, self.spp,
                                          np.ascontiguousarray(pixels, np.uint32), first, per_pixel,
                                          film, ids, self.threads, self.dims)
         shutter_time(film[:, 4], self.shutter)
@@ -74,7 +77,7 @@ def shutter_time(u: np.ndarray, shutter: tuple[float, float]) -> None:
 
 def camera_samples_reference(kind: int, seed: int, width: int, spp: int, pixels: np.ndarray,
                              first: int, per_pixel: int) -> tuple[np.ndarray, np.ndarray]:
-    """numpy definition of _core.camera_samples (ext/sampling/camera_samples.h)."""
+    """numpy definition of _core.testing.camera_samples (ext/sampling/camera_samples.h)."""
     pixels = np.asarray(pixels, np.uint32)
     pix = np.repeat(pixels, per_pixel)
     s = np.tile(np.arange(first, first + per_pixel, dtype=np.uint32), len(pixels))
