@@ -262,7 +262,8 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     camera = job.camera(width, height, r.lens)
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
-    integrator = _core.Integrator(scene, camera, core_options(job, r, s.threads, sampler, scene), r.integrator)
+    integrator = _core.Integrator(scene, camera, core_options(job, r, s.threads, sampler, scene),
+                                  _core.IntegratorKind[r.integrator])
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
     adaptive = r.noise_threshold > 0 and r.min_spp < spp

@@ -11,8 +11,9 @@ namespace rt::bind {
 namespace {
 
 void check_filter(int kind, double radius) {
-    if (kind < 0 || kind > 3) throw py::value_error("unknown filter kind");
-    if (!(radius > 0) || radius > 31.5) throw py::value_error("filter radius must be in (0, 31.5]");
+    if (kind < 0 || kind >= kFilterKinds) throw py::value_error("unknown filter kind");
+    if (!(radius > 0) || radius > kMaxFilterRadius)
+        throw py::value_error("filter radius must be in (0, " + std::to_string(kMaxFilterRadius) + "]");
 }
 
 // Film sums as a (rows, width, channels) numpy view that keeps the film alive; None when
@@ -36,6 +37,16 @@ double* double_buffer(py::object given, size_t size, const char* what) {
 }  // namespace
 
 void bind_film(py::module_& m, py::module_& testing) {
+    py::native_enum<FilterKind> kinds(m, "FilterKind", "enum.IntEnum", "The reconstruction filters (film/filter.h)");
+    py::dict radii;
+    for (const FilterInfo& f : kFilters) {
+        kinds.value(f.name, f.kind);
+        radii[f.name] = f.default_radius;
+    }
+    kinds.finalize();
+    m.attr("filter_radius") = radii;  // each filter's default radius in pixels
+    m.attr("MAX_FILTER_RADIUS") = kMaxFilterRadius;
+
     py::class_<Film, std::shared_ptr<Film>>(
         m, "Film",
         "A render's film held by the core (film/film.h): float64 sums of image rows y_begin..y_end, "

@@ -4,6 +4,7 @@
 #include "bindings/convert.h"
 
 #include "integrators/batch.h"
+#include "integrators/kinds.h"
 #include "parallel.h"
 
 namespace rt::bind {
@@ -109,6 +110,19 @@ struct Integrator {
 }  // namespace
 
 void bind_integrators(py::module_& m, py::module_& testing) {
+    py::native_enum<IntegratorKind>(m, "IntegratorKind", "enum.IntEnum", "The integrators (integrators/kinds.h)")
+        .value("whitted", IntegratorKind::Whitted)
+        .value("path", IntegratorKind::Path)
+        .value("photon", IntegratorKind::Photon)
+        .finalize();
+    py::native_enum<LensType>(m, "LensType", "enum.IntEnum", "The camera models (cameras/camera.h)")
+        .value("pinhole", LensType::Pinhole)
+        .value("thin", LensType::Thin)
+        .value("ortho", LensType::Ortho)
+        .value("fisheye", LensType::Fisheye)
+        .value("panorama", LensType::Panorama)
+        .finalize();
+
     py::class_<CausticPhotons>(m, "CausticPhotons",
                                "The caustic photon map of a render (integrators/photon.h), built once a render")
         .def(py::init([](Scene& scene, uint64_t photons, int max_depth, uint32_t seed, int threads) {
@@ -146,19 +160,17 @@ void bind_integrators(py::module_& m, py::module_& testing) {
 
     py::class_<Integrator>(m, "Integrator",
                            "A render's integrator, settings and camera (integrators/batch.h), built once a render")
-        .def(py::init([](py::object scene_obj, py::dict camera, py::dict options, const std::string& kind) {
+        .def(py::init([](py::object scene_obj, py::dict camera, py::dict options, IntegratorKind kind) {
                  Scene& scene = scene_obj.cast<Scene&>();
                  Integrator it{scene_obj, &scene, camera_from(camera), {}, WhittedSettings{}};
-                 if (kind == "whitted")
+                 if (kind == IntegratorKind::Whitted)
                      it.settings = whitted_settings(options, scene, it.held);
-                 else if (kind == "path" || kind == "photon")
+                 else  // path, and photon: path with options['caustics'], the caustic map
                      it.settings = path_settings(options, scene, it.camera, it.held);
-                 else
-                     throw py::value_error("unknown integrator '" + kind + "'");
                  return it;
              }),
              py::arg("scene"), py::arg("camera"), py::arg("options"), py::arg("integrator"),
-             "integrator: 'whitted', 'path' or 'photon' (options['caustics'] holds its map); options as "
+             "integrator: an IntegratorKind (photon: options['caustics'] holds its map); options as "
              "testing.render_whitted and render_path read them")
         .def(
             "render",

@@ -8,7 +8,8 @@ namespace rt::bind {
 namespace {
 
 void check_sampler(int kind, int width, uint32_t spp, int dims) {
-    if (kind < 0 || kind > 1) throw py::value_error("unknown sampler kind");
+    if (kind != (int)SamplerKind::Stratified && kind != (int)SamplerKind::Sobol)
+        throw py::value_error("unknown sampler kind");
     if (dims != 2 && dims != 4 && dims != 5) throw py::value_error("dims must be 2, 4 or 5");
     if (width < 1 || spp < 1) throw py::value_error("width and spp must be >= 1");
 }
@@ -16,6 +17,11 @@ void check_sampler(int kind, int width, uint32_t spp, int dims) {
 }  // namespace
 
 void bind_sampling(py::module_& m, py::module_& testing) {
+    py::native_enum<SamplerKind>(m, "SamplerKind", "enum.IntEnum", "The samplers (sampling/sampler.h)")
+        .value("stratified", SamplerKind::Stratified)
+        .value("sobol", SamplerKind::Sobol)
+        .finalize();
+
     py::class_<CameraSampling>(m, "CameraSampler",
                                "How a render's camera samples are made: sampler kind, seed, image width, spp (the "
                                "stratified sampler's strata), camera dimensions (2 film, 4 and lens, 5 and time) and "
