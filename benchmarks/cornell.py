@@ -2,8 +2,8 @@
 """rt against Mitsuba 3 on Mitsuba's own Cornell box: prints figures, asserts nothing.
 
     python3 benchmarks/cornell.py ref [--spp 4096]        the converged Mitsuba reference (cached)
-    python3 benchmarks/cornell.py agree [--spp 1024]      rt's render against it: means, block RMSE
-    python3 benchmarks/cornell.py speed [--spp 16] [--runs 3]   samples/s of both, RMSE of both
+    python3 benchmarks/cornell.py agree [--spp 1024] [--cycles]   rt's (and Cycles') render against it
+    python3 benchmarks/cornell.py speed [--spp 16] [--runs 3]   samples/s and RMSE: Mitsuba, Cycles, rt
     python3 benchmarks/cornell.py outline [--spp 1024]    the light's outline: filters or noise
 
 The scene is scenes/cornell.lua, mi.cornell_box() rebuilt in gr (tests/test_cornell.py
@@ -20,14 +20,22 @@ other. docs/cornell.md explains every figure.
   4x4-pixel block means under 2% of the reference's mean. Also a table of regions (walls,
   light, boxes) to say where a difference is. Writes docs/images/cornell_rt.png,
   cornell_mitsuba.png (the same sRGB curve and exposure) and cornell_diff.png.
-- speed: --runs alternating pairs of renders at --spp (run i uses seed i in both). The time
-  is the render alone: Mitsuba's mi.render() (its scene, BVH included, is loaded before) and
-  rt's render_job() (which also builds its core scene and BVH), neither counting interpreter,
-  Lua or import start-up. Samples/s = 512 * 512 * spp / median render seconds; goal: rt at
+- speed: --runs rounds at --spp, each one fresh process per renderer in turn (Mitsuba,
+  Cycles with and without its light tree, rt; round i uses seed i in all). The time is the
+  render alone: Mitsuba's mi.render() (its scene, BVH included, is loaded before), Cycles'
+  bpy.ops.render.render() (which syncs the scene and builds its BVH, as rt's does; bpy's
+  import and the bpy scene are made before) and rt's render_job() (which also builds its
+  core scene and BVH), none counting interpreter, Lua or import start-up. Samples/s = 512 * 512 * spp / median render seconds; goal: rt at
   least 2x Mitsuba. RMSE of each image against the reference, mean over the runs; goal:
   rt's <= Mitsuba's.
 - outline: the crop around the light only (cmd_outline), Gaussian and box filters in both.
---max-depth D renders both renderers at another depth (2: direct light only), for finding
+- Cycles (Blender 5.0's, pip `bpy`), the second anchor: the same box built in bpy from
+  ../shared/reference-scenes/cornell_box.json by cycles_cornell.py (which says how each
+  setting matches Mitsuba's), rendered in a child process too (`_cycles`), CPU, 2 threads,
+  no adaptive sampling, no denoiser, with its light tree (the default) and without. `speed`
+  runs it beside the others when bpy is installed (--no-cycles to leave it out); `agree
+  --cycles` compares its image with the reference too, as rt's.
+--max-depth D renders every renderer at another depth (2: direct light only), for finding
 where a disagreement comes from; Mitsuba's dict then gets the same max_depth.
 """
 from __future__ import annotations
@@ -58,6 +66,9 @@ DEPTH = 8                                # the dict's max_depth
 MEAN_GOAL = 0.01        # per-channel relative difference of the image means
 BLOCK_GOAL = 0.02       # RMSE of 4x4 block means over the reference's mean
 SPEED_GOAL = 2.0        # rt samples/s over Mitsuba's
+MITSUBA = "Mitsuba 3 scalar_rgb"
+CYCLES = {"Cycles, light tree": True, "Cycles, no light tree": False}   # name: use_light_tree
+MARK = "CORNELL_JSON "   # the child's result line: Blender prints to stdout too
 
 # Regions of the 512x512 image, (x0, x1, y0, y1) in pixels, row 0 at the top, from the
 # camera's projection (focal length 256 / tan(fovy / 2) = 716.7 pixels): the room's front
@@ -134,6 +145,28 @@ def rt_render(spp: int, out: Path, seed: int, depth: int, scene: Path, *extra: s
     if p.returncode != 0:
         sys.exit(f"rt render failed:\n{p.stderr}")
     return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def have_bpy() -> bool:
+    import importlib.util
+    return importlib.util.find_spec("bpy") is not None
+
+
+def cycles_render(spp: int, out: Path, seed: int, depth: int, light_tree: bool = True) -> dict:
+    cmd = [sys.executable, __file__, "_cycles", str(spp), str(out), str(seed), str(depth),
+           "tree" if light_tree else "notree"]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    found = [ln[len(MARK):] for ln in p.stdout.splitlines() if ln.startswith(MARK)]
+    if p.returncode != 0 or not found:
+        sys.exit(f"Cycles render failed:\n{p.stdout[-2000:]}\n{p.stderr[-3000:]}")
+    return json.loads(found[-1])
+
+
+def _cycles_child(spp: int, out: str, seed: int, depth: int, tree: str = "tree") -> None:
+    sys.path.insert(0, str(HERE))
+    from cycles_cornell import render
+    info = render(out, spp, seed, depth, light_tree=tree == "tree", width=W, height=H, threads=2)
+    print(MARK + json.dumps(info), flush=True)
 
 
 def _rt_child(spp: int, out: str, seed: int, depth: int, scene: str, filt: str = "", rows: str = "") -> None:
@@ -226,28 +259,18 @@ def cmd_ref(a) -> None:
     make_ref(a.spp, a.max_depth)
 
 
-def cmd_agree(a) -> None:
-    ref_file, ref_spp = find_ref(a.max_depth)
-    ref = load_exr(ref_file)
-    check_orientation(ref, "Mitsuba reference")
-    OUT.mkdir(exist_ok=True)
-    out = OUT / f"rt_{a.spp}spp_depth{a.max_depth}.exr"
-    info = rt_render(a.spp, out, 0, a.max_depth, a.scene)
-    img = load_exr(out)
-    check_orientation(img, "rt")
-
-    print(f"Cornell box {W}x{H}, max_depth {a.max_depth}: rt at {a.spp} spp ({info['render_s']:.1f} s) "
-          f"against Mitsuba 3 scalar_rgb at {ref_spp} spp ({ref_file.relative_to(REPO)})")
-    print(f"  {'channel':8} {'Mitsuba mean':>13} {'rt mean':>10} {'rt/Mitsuba - 1':>15}")
-    m_ref, m_rt = ref.mean(axis=(0, 1)), img.mean(axis=(0, 1))
-    rel = m_rt / m_ref - 1
+def agreement(who: str, img: np.ndarray, ref: np.ndarray) -> tuple[float, float]:
+    """Print `who`'s channel means and regions against the reference; (worst mean, block RMSE)."""
+    print(f"  {'channel':8} {'Mitsuba mean':>13} {who + ' mean':>10} {who + '/Mitsuba - 1':>15}")
+    m_ref, m_img = ref.mean(axis=(0, 1)), img.mean(axis=(0, 1))
+    rel = m_img / m_ref - 1
     for c, name in enumerate("RGB"):
-        print(f"  {name:8} {m_ref[c]:13.5f} {m_rt[c]:10.5f} {rel[c]:+15.4%}")
+        print(f"  {name:8} {m_ref[c]:13.5f} {m_img[c]:10.5f} {rel[c]:+15.4%}")
     block = rmse(block_means(img), block_means(ref)) / ref.mean()
     full = rmse(img, ref) / ref.mean()
     print(f"  per-pixel RMSE / mean: {full:.4f} (includes both images' noise)")
     print()
-    print(f"  {'region':28} {'Mitsuba RGB':>27} {'rt/Mitsuba - 1 (R, G, B)':>30}")
+    print(f"  {'region':28} {'Mitsuba RGB':>27} {who + '/Mitsuba - 1 (R, G, B)':>30}")
     for name, (x0, x1, y0, y1) in REGIONS.items():
         r, t = ref[y0:y1, x0:x1].mean(axis=(0, 1)), img[y0:y1, x0:x1].mean(axis=(0, 1))
         d = "".join(f" {t[c] / r[c] - 1:+8.2%}" if r[c] > 1e-6 else f" {'(dark)':>8}" for c in range(3))
@@ -257,6 +280,21 @@ def cmd_agree(a) -> None:
     print(f"  channel means within {MEAN_GOAL:.0%}: worst {worst:.3%}  {'PASS' if worst <= MEAN_GOAL else 'FAIL'}")
     print(f"  4x4 block-mean RMSE under {BLOCK_GOAL:.0%} of the mean: {block:.3%}  "
           f"{'PASS' if block < BLOCK_GOAL else 'FAIL'}")
+    return worst, block
+
+
+def cmd_agree(a) -> None:
+    ref_file, ref_spp = find_ref(a.max_depth)
+    ref = load_exr(ref_file)
+    check_orientation(ref, "Mitsuba reference")
+    OUT.mkdir(exist_ok=True)
+    out = OUT / f"rt_{a.spp}spp_depth{a.max_depth}.exr"
+    info = rt_render(a.spp, out, 0, a.max_depth, a.scene)
+    img = load_exr(out)
+    check_orientation(img, "rt")
+    print(f"Cornell box {W}x{H}, max_depth {a.max_depth}: rt at {a.spp} spp ({info['render_s']:.1f} s) "
+          f"against Mitsuba 3 scalar_rgb at {ref_spp} spp ({ref_file.relative_to(REPO)})")
+    agreement("rt", img, ref)
     if a.max_depth == DEPTH and not a.no_images:
         IMAGES.mkdir(parents=True, exist_ok=True)
         write_png(IMAGES / "cornell_rt.png", img)
@@ -267,34 +305,73 @@ def cmd_agree(a) -> None:
         from raytracer.imageio.write import write_image
         write_image(IMAGES / "cornell_diff.png", np.repeat(diff[..., None], 3, axis=2).astype(np.float32))
         print("  wrote docs/images/cornell_rt.png, cornell_mitsuba.png, cornell_diff.png")
+    if not a.cycles:
+        return
+    if not have_bpy():
+        sys.exit("bpy is not installed: pip install bpy (docs/cornell.md)")
+    cy_out = OUT / f"cycles_{a.spp}spp_depth{a.max_depth}.exr"
+    info = cycles_render(a.spp, cy_out, 0, a.max_depth)
+    cy = load_exr(cy_out)
+    check_orientation(cy, "Cycles")
+    print()
+    print(f"Cycles {info['blender']} (light tree, max_bounces {info['max_bounces']}) at {a.spp} spp "
+          f"({info['render_s']:.1f} s), the same reference")
+    agreement("Cycles", cy, ref)
+    print("  Cycles/rt - 1 of the channel means: "
+          + ", ".join(f"{v:+.3%}" for v in cy.mean(axis=(0, 1)) / img.mean(axis=(0, 1)) - 1))
+    side = OUT / "cornell_side_by_side.png"
+    gap = np.ones((H, 8, 3))
+    write_png(side, np.concatenate([ref, gap, img, gap, cy], axis=1))
+    print(f"  wrote {side.relative_to(REPO)}: Mitsuba {ref_spp} spp | rt {a.spp} | Cycles {a.spp}")
 
 
 def cmd_speed(a) -> None:
     ref_file, ref_spp = find_ref(a.max_depth)
     ref = load_exr(ref_file)
+    m_ref = ref.mean(axis=(0, 1))
     OUT.mkdir(exist_ok=True)
-    runs = {"Mitsuba 3 scalar_rgb": [], "rt": []}
-    for i in range(a.runs):
+    cycles = {} if a.no_cycles else CYCLES
+    if cycles and not have_bpy():
+        print("bpy is not installed: Cycles left out (pip install bpy; docs/cornell.md)")
+        cycles = {}
+    runs = {MITSUBA: [], **{name: [] for name in cycles}, "rt": []}
+
+    def measure(name, info, path):
+        img = load_exr(path)
+        runs[name].append((info, rmse(img, ref), img.mean(axis=(0, 1)) / m_ref - 1))
+
+    for i in range(a.runs):     # one render of each, in this order, run after run
         m = OUT / f"speed_mitsuba_{a.spp}_{i}.exr"
-        info = mitsuba_render(a.spp, m, i, a.max_depth)
-        runs["Mitsuba 3 scalar_rgb"].append((info, rmse(load_exr(m), ref)))
+        measure(MITSUBA, mitsuba_render(a.spp, m, i, a.max_depth), m)
+        for name, tree in cycles.items():
+            c = OUT / f"speed_cycles{'' if tree else '_notree'}_{a.spp}_{i}.exr"
+            measure(name, cycles_render(a.spp, c, i, a.max_depth, tree), c)
         r = OUT / f"speed_rt_{a.spp}_{i}.exr"
-        info = rt_render(a.spp, r, i, a.max_depth, a.scene)
-        runs["rt"].append((info, rmse(load_exr(r), ref)))
+        measure("rt", rt_render(a.spp, r, i, a.max_depth, a.scene), r)
     print(f"Cornell box {W}x{H}, max_depth {a.max_depth}, {a.spp} spp, {a.runs} runs each (alternating); "
           f"RMSE against Mitsuba at {ref_spp} spp, mean RGB {ref.mean():.4f}")
-    print(f"  {'renderer':22} {'render s (median)':>18} {'CPU s':>7} {'Msamples/s':>11} {'RMSE':>9} {'RMSE/mean':>10}")
+    print(f"  {'renderer':22} {'render s (median)':>18} {'CPU s':>7} {'Msamples/s':>11} {'RMSE':>9} "
+          f"{'RMSE/mean':>10}  {'mean/ref - 1 (R, G, B)':>24}")
     rate, err = {}, {}
     for name, rs in runs.items():
-        secs = statistics.median(r["render_s"] for r, _ in rs)
-        cpu = statistics.median(r["render_cpu_s"] for r, _ in rs)
+        secs = statistics.median(r["render_s"] for r, _, _ in rs)
+        cpu = statistics.median(r["render_cpu_s"] for r, _, _ in rs)
         rate[name] = W * H * a.spp / secs
-        err[name] = statistics.mean(e for _, e in rs)
-        print(f"  {name:22} {secs:18.3f} {cpu:7.2f} {rate[name] / 1e6:11.3f} {err[name]:9.5f} {err[name] / ref.mean():10.4f}")
-    ratio = rate["rt"] / rate["Mitsuba 3 scalar_rgb"]
+        err[name] = statistics.mean(e for _, e, _ in rs)
+        rel = np.mean([m for _, _, m in rs], axis=0)
+        print(f"  {name:22} {secs:18.3f} {cpu:7.2f} {rate[name] / 1e6:11.3f} {err[name]:9.5f} "
+              f"{err[name] / ref.mean():10.4f}  {rel[0]:+8.2%}{rel[1]:+8.2%}{rel[2]:+8.2%}")
+    for name in cycles:
+        setup = statistics.median(r["setup_s"] for r, _, _ in runs[name])
+        print(f"  {name}: of its render s, {setup:.3f} s (median) before its first sample (Cycles' "
+              f"session, scene sync, BVH)")
+    ratio = rate["rt"] / rate[MITSUBA]
     print(f"  rt samples/s over Mitsuba's: {ratio:.2f}x (goal >= {SPEED_GOAL:g}x)  {'PASS' if ratio >= SPEED_GOAL else 'FAIL'}")
-    ok = err["rt"] <= err["Mitsuba 3 scalar_rgb"]
-    print(f"  RMSE rt {err['rt']:.5f} vs Mitsuba {err['Mitsuba 3 scalar_rgb']:.5f} (goal: rt's <= Mitsuba's)  "
+    for name in cycles:
+        print(f"  rt samples/s over {name}'s: {rate['rt'] / rate[name]:.2f}x; "
+              f"{name} over Mitsuba's: {rate[name] / rate[MITSUBA]:.2f}x")
+    ok = err["rt"] <= err[MITSUBA]
+    print(f"  RMSE rt {err['rt']:.5f} vs Mitsuba {err[MITSUBA]:.5f} (goal: rt's <= Mitsuba's)  "
           f"{'PASS' if ok else 'FAIL'}")
 
 
@@ -345,28 +422,29 @@ def cmd_outline(a) -> None:
 
 
 def main(argv=None) -> None:
-    if argv is None and len(sys.argv) > 1 and sys.argv[1] in ("_rt", "_mitsuba"):   # child processes
+    children = {"_rt": _rt_child, "_mitsuba": _mitsuba_child, "_cycles": _cycles_child}
+    if argv is None and len(sys.argv) > 1 and sys.argv[1] in children:   # child processes
         x = sys.argv[2:]
-        if sys.argv[1] == "_rt":
-            _rt_child(int(x[0]), x[1], int(x[2]), int(x[3]), *x[4:])
-        else:
-            _mitsuba_child(int(x[0]), x[1], int(x[2]), int(x[3]), *x[4:])
+        children[sys.argv[1]](int(x[0]), x[1], int(x[2]), int(x[3]), *x[4:])
         return
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     for name, spp, helptext in (("ref", 4096, "render or reuse the converged Mitsuba reference"),
                                 ("agree", 1024, "rt against the reference: means and block RMSE"),
                                 ("outline", 1024, "the light's outline: noise or the pixel filters"),
-                                ("speed", 16, "samples/s and RMSE of both renderers")):
+                                ("speed", 16, "samples/s and RMSE of each renderer")):
         s = sub.add_parser(name, help=helptext)
         s.add_argument("--spp", type=int, default=spp)
         s.add_argument("--max-depth", type=int, default=DEPTH,
-                       help="path length of both renderers (2: direct light only); default 8")
+                       help="path length of every renderer (2: direct light only); default 8")
         s.add_argument("--scene", type=Path, default=SCENE, help=argparse.SUPPRESS)
         if name == "speed":
             s.add_argument("--runs", type=int, default=3)
+            s.add_argument("--no-cycles", action="store_true", help="leave Cycles out")
         if name == "agree":
             s.add_argument("--no-images", action="store_true", help="do not write docs/images/cornell_*.png")
+            s.add_argument("--cycles", action="store_true",
+                           help="Cycles too: its means and regions, out/cornell_side_by_side.png")
     a = p.parse_args(argv)
     {"ref": cmd_ref, "agree": cmd_agree, "speed": cmd_speed, "outline": cmd_outline}[a.cmd](a)
 
