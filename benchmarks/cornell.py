@@ -147,14 +147,16 @@ def rt_render(spp: int, out: Path, seed: int, depth: int, scene: Path, *extra: s
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def have_bpy() -> bool:
-    import importlib.util
-    return importlib.util.find_spec("bpy") is not None
+def bpy_python(a) -> str | None:
+    """The interpreter for Cycles' child, if it has bpy: --bpy-python, $RT_BPY_PYTHON or this
+    one (bpy pins numpy < 2, so it may live in a venv of its own; docs/cornell.md)."""
+    py = a.bpy_python or os.environ.get("RT_BPY_PYTHON") or sys.executable
+    probe = "import importlib.util, sys; sys.exit(importlib.util.find_spec('bpy') is None)"
+    return py if subprocess.run([py, "-c", probe], capture_output=True).returncode == 0 else None
 
 
-def cycles_render(spp: int, out: Path, seed: int, depth: int, light_tree: bool = True) -> dict:
-    cmd = [sys.executable, __file__, "_cycles", str(spp), str(out), str(seed), str(depth),
-           "tree" if light_tree else "notree"]
+def cycles_render(py: str, spp: int, out: Path, seed: int, depth: int, light_tree: bool = True) -> dict:
+    cmd = [py, __file__, "_cycles", str(spp), str(out), str(seed), str(depth), "tree" if light_tree else "notree"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     found = [ln[len(MARK):] for ln in p.stdout.splitlines() if ln.startswith(MARK)]
     if p.returncode != 0 or not found:
@@ -307,10 +309,11 @@ def cmd_agree(a) -> None:
         print("  wrote docs/images/cornell_rt.png, cornell_mitsuba.png, cornell_diff.png")
     if not a.cycles:
         return
-    if not have_bpy():
-        sys.exit("bpy is not installed: pip install bpy (docs/cornell.md)")
+    py = bpy_python(a)
+    if py is None:
+        sys.exit("bpy is not installed: pip install bpy, or --bpy-python (docs/cornell.md)")
     cy_out = OUT / f"cycles_{a.spp}spp_depth{a.max_depth}.exr"
-    info = cycles_render(a.spp, cy_out, 0, a.max_depth)
+    info = cycles_render(py, a.spp, cy_out, 0, a.max_depth)
     cy = load_exr(cy_out)
     check_orientation(cy, "Cycles")
     print()
@@ -330,10 +333,10 @@ def cmd_speed(a) -> None:
     ref = load_exr(ref_file)
     m_ref = ref.mean(axis=(0, 1))
     OUT.mkdir(exist_ok=True)
-    cycles = {} if a.no_cycles else CYCLES
-    if cycles and not have_bpy():
-        print("bpy is not installed: Cycles left out (pip install bpy; docs/cornell.md)")
-        cycles = {}
+    py = None if a.no_cycles else bpy_python(a)
+    cycles = CYCLES if py else {}
+    if py is None and not a.no_cycles:
+        print("bpy is not installed: Cycles left out (pip install bpy, or --bpy-python; docs/cornell.md)")
     runs = {MITSUBA: [], **{name: [] for name in cycles}, "rt": []}
 
     def measure(name, info, path):
@@ -345,7 +348,7 @@ def cmd_speed(a) -> None:
         measure(MITSUBA, mitsuba_render(a.spp, m, i, a.max_depth), m)
         for name, tree in cycles.items():
             c = OUT / f"speed_cycles{'' if tree else '_notree'}_{a.spp}_{i}.exr"
-            measure(name, cycles_render(a.spp, c, i, a.max_depth, tree), c)
+            measure(name, cycles_render(py, a.spp, c, i, a.max_depth, tree), c)
         r = OUT / f"speed_rt_{a.spp}_{i}.exr"
         measure("rt", rt_render(a.spp, r, i, a.max_depth, a.scene), r)
     print(f"Cornell box {W}x{H}, max_depth {a.max_depth}, {a.spp} spp, {a.runs} runs each (alternating); "
@@ -438,6 +441,7 @@ def main(argv=None) -> None:
         s.add_argument("--max-depth", type=int, default=DEPTH,
                        help="path length of every renderer (2: direct light only); default 8")
         s.add_argument("--scene", type=Path, default=SCENE, help=argparse.SUPPRESS)
+        s.add_argument("--bpy-python", help="Python with bpy for Cycles (default $RT_BPY_PYTHON, or this one)")
         if name == "speed":
             s.add_argument("--runs", type=int, default=3)
             s.add_argument("--no-cycles", action="store_true", help="leave Cycles out")

@@ -8,8 +8,9 @@ Everything comes from ../shared/reference-scenes/cornell_box.json, Mitsuba's own
   so the world corners are Mitsuba's. Blender's "up" is +z, but nothing here depends on
   which way is up (no sky, no sun): the scene keeps Mitsuba's y-up coordinates as they are.
 - Materials: a Diffuse BSDF (roughness 0, Lambertian) of the dump's reflectance, linear RGB.
-  Blender's scene-linear space is Linear Rec.709, the same primaries as Mitsuba scalar_rgb's
-  RGB, so the values go in as they are.
+  Blender's working (scene-linear) space is Linear Rec.709 (`bpy.data.colorspace`, recorded
+  in the result), the primaries of Mitsuba scalar_rgb's RGB, so the values go in as they are
+  and the EXR is written in the same space.
 - The light: the white diffuse BSDF plus an Emission shader of strength 1 and colour the
   dump's radiance (a mesh emitter of strength 1 has radiance equal to its colour), on the
   front side only: Cycles' mesh emission is two-sided, so a Backfacing mix keeps the back
@@ -42,9 +43,10 @@ SCENE_JSON = Path("/work/shared/reference-scenes/cornell_box.json")
 if not SCENE_JSON.is_file():
     SCENE_JSON = HERE.parent.parent / "shared" / "reference-scenes" / "cornell_box.json"
 
-INSTALL = ("bpy (Blender as a Python module) is not installed: `python -m pip install bpy` "
-           "(Blender 5.0.x, Python 3.11 only; it pins numpy 1.26) into the venv that runs "
-           "benchmarks/cornell.py; it is a benchmark anchor, not an rt dependency")
+INSTALL = ("bpy (Blender as a Python module) is not installed in this Python: `python -m pip "
+           "install bpy==5.0.1` (Python 3.11 only), here or in a venv of its own given to "
+           "benchmarks/cornell.py as --bpy-python or $RT_BPY_PYTHON (bpy pins numpy < 2, which "
+           "rt's tests need); a benchmark anchor, not an rt dependency (docs/cornell.md)")
 
 # The cube's faces as corner indices into the dump's corner list (index 4 x + 2 y + z for
 # x, y, z in {0, 1}), each wound counter-clockwise seen from outside (outward normal).
@@ -153,6 +155,7 @@ def build(scene_json: dict, width: int, height: int, spp: int, seed: int, max_de
     r.image_settings.color_mode = "RGB"
     r.image_settings.color_depth = "32"
     r.image_settings.exr_codec = "ZIP"
+    r.image_settings.linear_colorspace_settings.name = "Linear Rec.709"   # as rendered, no conversion
     scene.view_settings.view_transform = "Standard"
     scene.view_settings.look = "None"
     scene.view_settings.exposure = 0.0
@@ -200,4 +203,6 @@ def render(out: str | Path, spp: int, seed: int, max_depth: int, light_tree: boo
     bpy.data.images["Render Result"].save_render(str(out), scene=scene)
     return {"spp": spp, "render_s": t1 - t0, "render_cpu_s": c1 - c0,
             "setup_s": (started[0] - t0) if started else None, "light_tree": light_tree,
-            "max_bounces": scene.cycles.max_bounces, "blender": bpy.app.version_string}
+            "max_bounces": scene.cycles.max_bounces, "blender": bpy.app.version_string,
+            "working_space": bpy.data.colorspace.working_space,
+            "sampling_pattern": scene.cycles.sampling_pattern}
