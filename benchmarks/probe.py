@@ -29,7 +29,7 @@ def probe_scene(path: str, w: int, h: int, runs: int) -> dict:
     OBJ parsing, flattening) then render_job for every gr.render call. A fresh load per run,
     so each render includes the mesh BVH builds the CLI would do."""
     from raytracer import api
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
 
     loads, renders, first = [], [], None
     for _ in range(runs):
@@ -58,7 +58,7 @@ def probe_scene(path: str, w: int, h: int, runs: int) -> dict:
 def probe_mesh(obj: str, lua: str, w: int, h: int, runs: int) -> dict:
     """OBJ parse and BVH build of the mesh on their own, then the scene as the CLI runs it."""
     from raytracer import _core, api
-    from raytracer.render import RenderSettings, render_job
+    from raytracer.driver import RenderSettings, render_job
 
     loads, builds = [], []
     tris = None
@@ -94,7 +94,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     import numpy as np
 
     from raytracer import _core, api
-    from raytracer.render import DEFAULT_BACKGROUND, DEFAULT_MAX_DEPTH, RenderSettings, build_core_scene, render_job
+    from raytracer.driver import DEFAULT_BACKGROUND, DEFAULT_MAX_DEPTH, RenderSettings, build_core_scene, render_job
     from raytracer.sampling.samplers import CameraSampler
 
     job = api.load(path)[0]
@@ -106,7 +106,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     options = {"ambient": job.ambient, "background_top": top, "background_bottom": bottom,
                "max_depth": job.options.get("max_depth", DEFAULT_MAX_DEPTH["whitted"]), "threads": 0}
     # Warm-up: commits the scene (builds every BVH) and touches the memory.
-    _core.trace_primary_bare(scene, camera, xy, 0)
+    _core.testing.trace_primary_bare(scene, camera, xy, 0)
     _core.render_whitted(scene, camera, xy, options)
     bare, core = [], []
     counts = None
@@ -114,7 +114,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     # MIN_SECONDS of core time in all, at most MAX_RUNS), since the medians of a few
     # 30 ms runs on a shared 2-core machine are mostly noise.
     while len(core) < runs or (sum(core) < MIN_SECONDS and len(core) < MAX_RUNS):
-        n, hits, secs = _core.trace_primary_bare(scene, camera, xy, 0)
+        n, hits, secs = _core.testing.trace_primary_bare(scene, camera, xy, 0)
         bare.append(secs)
         t0 = time.perf_counter()
         _, counts = _core.render_whitted(scene, camera, xy, options)
