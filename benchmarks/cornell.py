@@ -25,9 +25,9 @@ other. docs/cornell.md explains every figure.
   render alone: Mitsuba's mi.render() (its scene, BVH included, is loaded before), Cycles'
   bpy.ops.render.render() (which syncs the scene and builds its BVH, as rt's does; bpy's
   import and the bpy scene are made before) and rt's render_job() (which also builds its
-  core scene and BVH), none counting interpreter, Lua or import start-up. Samples/s = 512 * 512 * spp / median render seconds; goal: rt at
-  least 2x Mitsuba. RMSE of each image against the reference, mean over the runs; goal:
-  rt's <= Mitsuba's.
+  core scene and BVH), none counting interpreter, Lua or import start-up. Samples/s =
+  512 * 512 * spp / median render seconds; goal: rt at least 2x Mitsuba. RMSE of each image
+  against the reference, mean over the runs, and its channel means; goal: rt's <= Mitsuba's.
 - outline: the crop around the light only (cmd_outline), Gaussian and box filters in both.
 - Cycles (Blender 5.0's, pip `bpy`), the second anchor: the same box built in bpy from
   ../shared/reference-scenes/cornell_box.json by cycles_cornell.py (which says how each
