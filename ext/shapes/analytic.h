@@ -11,28 +11,13 @@
 
 #include "math.h"
 #include "motion/motion.h"
+#include "shapes/registry.h"
 
 namespace rt {
 
-// The values are the ones Python sends (raytracer/scene/nodes.py CORE_SHAPE_KIND).
-enum class ShapeKind : int32_t {
-    Sphere = 0,
-    Box = 1,
-    Cylinder = 2,
-    Cone = 3,
-    Torus = 4,
-    Disc = 5,
-    Rectangle = 6,
-    Plane = 7,
-    Quadric = 8,
-    Csg = 9,  // a CSG solid: its leaves are solved inside (csg/csg.h)
-};
-constexpr int32_t kLastSimpleShape = 8;  // add_shapes takes kinds 0..8
-
-// Doubles of per-primitive parameters a kind needs (torus: tube radius; quadric: 10
-// coefficients and its clip box).
+// Doubles of per-primitive parameters an analytic kind needs (its trait's params).
 int shape_param_count(ShapeKind kind);
-// Whether a kind bounds a solid CSG can use (disc and rectangle do not).
+// Whether an analytic kind bounds a solid CSG can use (its trait's solid).
 bool shape_is_solid(ShapeKind kind);
 
 struct AnalyticPrim {

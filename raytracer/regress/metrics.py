@@ -15,9 +15,11 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import flip_evaluator as flip
 import numpy as np
 
 from raytracer.errors import RtError
+from raytracer.imageio.write import to_8bit
 
 
 @dataclass
@@ -44,17 +46,17 @@ class ImageDiff:
 
 
 def _read_exr(path: Path) -> np.ndarray:
-    import OpenEXR
+    import OpenEXR  # deferred: only EXR files need it, and it takes 0.2 s to import
     try:
         channels = OpenEXR.File(str(path)).channels()
     except (RuntimeError, OSError) as e:
-        raise RtError(f"{path}: not a readable EXR file ({e})") from None
+        raise RtError(f"not a readable EXR file ({e})", str(path)) from None
     if "RGB" in channels:
         rgb = channels["RGB"].pixels
     elif all(c in channels for c in "RGB"):
         rgb = np.stack([channels[c].pixels for c in "RGB"], axis=-1)
     else:
-        raise RtError(f"{path}: an EXR with R, G and B channels expected, it has {', '.join(sorted(channels))}")
+        raise RtError(f"an EXR with R, G and B channels expected, it has {', '.join(sorted(channels))}", str(path))
     return np.asarray(rgb, dtype=np.float32)
 
 
@@ -62,15 +64,15 @@ def load_image(path: str | Path) -> tuple[np.ndarray, str]:
     """(H, W, 3) float32 and 'LDR' (PNG and other 8-bit images, in [0, 1]) or 'HDR' (EXR)."""
     p = Path(path)
     if not p.is_file():
-        raise RtError(f"{p}: no such image file")
+        raise RtError("no such image file", str(p))
     if p.suffix.lower() == ".exr":
         return _read_exr(p), "HDR"
-    from PIL import Image, UnidentifiedImageError
+    from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
         with Image.open(p) as im:
             return np.asarray(im.convert("RGB"), dtype=np.float32) / 255.0, "LDR"
     except (UnidentifiedImageError, OSError) as e:
-        raise RtError(f"{p}: not a readable image ({e})") from None
+        raise RtError(f"not a readable image ({e})", str(p)) from None
 
 
 def _as_image(img, hdr: bool) -> tuple[np.ndarray, str, str]:
@@ -83,14 +85,12 @@ def _as_image(img, hdr: bool) -> tuple[np.ndarray, str, str]:
         raise RtError(f"an (H, W, 3) image expected, got an array of shape {a.shape}")
     if hdr:
         return a, "HDR", "the image"
-    from raytracer.imageio.write import to_8bit
     return to_8bit(a).astype(np.float32) / 255.0, "LDR", "the image"
 
 
 def compare(reference, image, *, heatmap: str | Path | None = None) -> ImageDiff:
     """Compare `image` with `reference` (paths, or (H, W, 3) arrays for `image`); write
     the FLIP error map as a magma heat map PNG to `heatmap` when given."""
-    import flip_evaluator as flip
 
     hdr = any(isinstance(x, (str, Path)) and str(x).lower().endswith(".exr") for x in (reference, image))
     ref, ref_mode, ref_label = _as_image(reference, hdr)
@@ -119,8 +119,7 @@ def compare(reference, image, *, heatmap: str | Path | None = None) -> ImageDiff
 
 def write_heatmap(path: str | Path, ref: np.ndarray, out: np.ndarray, mode: str) -> None:
     """FLIP's error map through the magma colour map (black: no error, yellow: most)."""
-    import flip_evaluator as flip
-    from PIL import Image
+    from PIL import Image  # deferred: 0.04 s, only when an image file is read or written
 
     coloured, _, _ = flip.evaluate(ref, out, mode, applyMagma=True, computeMeanError=False)
     rgb8 = (np.clip(coloured, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)

@@ -11,11 +11,14 @@ The 2-D weight is f(dx) f(dy), each profile scaled to integrate to 1.
 """
 from __future__ import annotations
 
+import difflib
 import re
 from dataclasses import dataclass
 
-FILTERS = {"box": (0, 0.5), "tent": (1, 1.0), "gaussian": (2, 1.5), "mitchell": (3, 2.0)}
-MAX_RADIUS = 31.5
+from raytracer import _core
+
+FILTERS = _core.filter_radius          # name -> default radius (ext/film/filter.h)
+MAX_RADIUS = _core.MAX_FILTER_RADIUS
 
 
 @dataclass(frozen=True)
@@ -24,8 +27,8 @@ class FilterSpec:
     radius: float = 0.5
 
     @property
-    def kind(self) -> int:
-        return FILTERS[self.name][0]
+    def kind(self) -> _core.FilterKind:
+        return _core.FilterKind[self.name]
 
     def __str__(self) -> str:
         return f"{self.name}:{self.radius:g}"
@@ -42,11 +45,10 @@ def parse_filter(text: str) -> FilterSpec:
         raise ValueError(f"a filter NAME or NAME:RADIUS expected ({names}), got '{text}'")
     name = m.group(1).lower()
     if name not in FILTERS:
-        import difflib
         close = difflib.get_close_matches(name, FILTERS, n=1)
         hint = f" (did you mean '{close[0]}'?)" if close else ""
         raise ValueError(f"a filter name ({names}) expected, got '{m.group(1)}'{hint}")
-    radius = FILTERS[name][1]
+    radius = FILTERS[name]
     if m.group(2) is not None:
         try:
             radius = float(m.group(2))
