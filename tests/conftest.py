@@ -6,6 +6,7 @@ with numpy); these helpers only write files and run things.
 """
 from __future__ import annotations
 
+import importlib.metadata
 import subprocess
 import sys
 import textwrap
@@ -13,6 +14,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+# rt's --update-refs (raytracer/regress/pytest_plugin.py), loaded the way users load it. An
+# install made while rt still declared a pytest11 entry point loads it by that until
+# `pip install -e .` runs again, and pytest refuses a plugin loaded twice.
+_BY_ENTRY_POINT = any(ep.value == "raytracer.regress.pytest_plugin"
+                      for ep in importlib.metadata.entry_points(group="pytest11"))
+pytest_plugins = [] if _BY_ENTRY_POINT else ["raytracer.regress.pytest_plugin"]
 
 SHARED = Path(__file__).resolve().parents[2] / "shared"
 MESHES = SHARED / "meshes"

@@ -1,18 +1,14 @@
-"""`rt diff` and assert_image_matches. Expected numbers come from numpy (RMSE, PSNR, the
+"""`rt diff` (assert_image_matches: tests/test_golden.py). Expected numbers come from numpy (RMSE, PSNR, the
 pixel we changed) and from flip_evaluator called directly (FLIP)."""
 from __future__ import annotations
 
 import math
-import subprocess
-import sys
-import textwrap
 
 import numpy as np
 import pytest
 from PIL import Image
 
-from raytracer.regress import assert_image_matches, compare
-from raytracer.regress.golden import ImageMismatch
+from raytracer.regress import compare
 
 
 def _png(path, rgb8: np.ndarray):
@@ -100,50 +96,3 @@ def test_rt_diff_exr_uses_hdr(tmp_path, run_rt):
     assert d.mode == "HDR" and d.worst_xy == (5, 3)
     assert d.rmse == pytest.approx(math.sqrt(np.mean((a.astype(np.float64) - b) ** 2)), rel=1e-6)
     assert run_rt("diff", tmp_path / "a.exr", tmp_path / "a.exr", cwd=tmp_path).returncode == 0
-
-
-def test_assert_image_matches_array_and_path(pair, tmp_path):
-    ref_p, out_p, ref8, _ = pair
-    d = assert_image_matches(ref8 / 255.0, ref_p, flip=0.0)   # a linear array: compared as its PNG
-    assert d.flip == 0
-    with pytest.raises(ImageMismatch, match=r"ref.png: mean FLIP 0\.\d+ > 0\.001; rmse .*; heat map "):
-        assert_image_matches(out_p, ref_p, flip=0.001, heatmap_dir=tmp_path / "heat")
-    assert (tmp_path / "heat" / "ref-flip.png").is_file()
-    with pytest.raises(ImageMismatch, match="does not exist; run pytest with --update-refs"):
-        assert_image_matches(out_p, tmp_path / "missing.png")
-
-
-GOLDEN_TEST = """\
-    import numpy as np
-    from raytracer.regress import assert_image_matches
-
-    def test_golden():
-        img = np.full((6, 8, 3), {value}, dtype=np.float32)
-        assert_image_matches(img, "refs/golden.png", flip=0.01)
-"""
-
-
-def _pytest(folder, *args):
-    return subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "test_golden.py", *args], check=False,
-                          cwd=folder, capture_output=True, text=True, timeout=120)
-
-
-@pytest.mark.slow
-def test_update_refs_switch_rewrites_references_only_when_asked(tmp_path):
-    """A user's own golden test: fails without a reference, --update-refs writes it, a
-    changed image fails without the switch (the reference is left alone) and is taken
-    with it."""
-    test = tmp_path / "test_golden.py"
-    test.write_text(textwrap.dedent(GOLDEN_TEST.format(value=0.25)))
-    ref = tmp_path / "refs" / "golden.png"
-    first = _pytest(tmp_path)
-    assert first.returncode == 1 and "--update-refs" in first.stdout and not ref.exists()
-    assert _pytest(tmp_path, "--update-refs").returncode == 0
-    assert np.asarray(Image.open(ref))[0, 0].tolist() == [64, 64, 64]    # round(0.25 * 255)
-    assert _pytest(tmp_path).returncode == 0
-    test.write_text(textwrap.dedent(GOLDEN_TEST.format(value=0.75)))
-    failed = _pytest(tmp_path)
-    assert failed.returncode == 1 and "mean FLIP" in failed.stdout
-    assert np.asarray(Image.open(ref))[0, 0].tolist() == [64, 64, 64]
-    assert _pytest(tmp_path, "--update-refs").returncode == 0
-    assert np.asarray(Image.open(ref))[0, 0].tolist() == [191, 191, 191]

@@ -383,7 +383,10 @@ def shell_env(tmp_path):
     """PATH with this install's rt and python3 first, a fixed terminal width for usage texts."""
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir()
-    (bin_dir / "python3").symlink_to(sys.executable)
+    # A script, not a symlink: a venv's python run through a link outside the venv does not
+    # find its pyvenv.cfg and runs as the base interpreter, with whatever rt that has.
+    (bin_dir / "python3").write_text(f'#!/bin/sh\nexec {shlex.quote(sys.executable)} "$@"\n')
+    (bin_dir / "python3").chmod(0o755)
     rt = Path(sys.executable).parent / "rt"
     if rt.exists():
         (bin_dir / "rt").symlink_to(rt)
