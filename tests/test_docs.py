@@ -383,8 +383,8 @@ def shell_env(tmp_path):
     """PATH with this install's rt and python3 first, a fixed terminal width for usage texts."""
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir()
-    # A script, not a symlink: a venv's python run through a link outside the venv does not
-    # find its pyvenv.cfg and runs as the base interpreter, with whatever rt that has.
+    # A wrapper, not a symlink: a venv's Python finds its pyvenv.cfg beside the path it is
+    # run by, so a link in another folder would run the base interpreter without the venv.
     (bin_dir / "python3").write_text(f'#!/bin/sh\nexec {shlex.quote(sys.executable)} "$@"\n')
     (bin_dir / "python3").chmod(0o755)
     rt = Path(sys.executable).parent / "rt"
