@@ -80,7 +80,7 @@ def test_white_glossy_mirror_in_a_uniform_environment_stays_uniform():
     mats = [translate(0, 0, -3)]
     scene = scene_of(kinds, mats, [0], [row(reflect=(1, 1, 1), roughness=0.7, glossy_samples=8)])
     film = np.random.default_rng(5).uniform(0.3, 0.7, (2000, 2)).astype(np.float32)
-    rad, counts = radiance(scene, (0, 0, 0), (0, 0, -1), np.zeros((0, 14)), film=film, up=(0, 1, 0),
+    rad, counts = radiance(scene, (0, 0, 0), (0, 0, -1), film=film, up=(0, 1, 0),
                            background=(1, 1, 1))
     assert counts["secondary"] > 4 * len(film)   # the ball is hit and its rays fan out
     np.testing.assert_allclose(rad, 1, rtol=1e-6)
