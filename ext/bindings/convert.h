@@ -7,8 +7,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <initializer_list>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cameras/camera.h"
@@ -70,6 +72,15 @@ struct EnvironmentSampling {
 struct CausticPhotons {
     std::shared_ptr<const CausticMap> map;
 };
+
+// A C++ enum as a Python enum.IntEnum named `name` of the given members (name, value).
+template <class E>
+void bind_enum(py::module_& m, const char* name, const char* doc,
+               std::initializer_list<std::pair<const char*, E>> values) {
+    py::native_enum<E> e(m, name, "enum.IntEnum", doc);
+    for (const auto& [n, v] : values) e.value(n, v);
+    e.finalize();
+}
 
 // One function a concept, each defining its classes and functions on the module (module.cpp).
 void bind_scene(py::module_& m);

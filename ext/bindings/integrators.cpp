@@ -110,18 +110,15 @@ struct Integrator {
 }  // namespace
 
 void bind_integrators(py::module_& m, py::module_& testing) {
-    py::native_enum<IntegratorKind>(m, "IntegratorKind", "enum.IntEnum", "The integrators (integrators/kinds.h)")
-        .value("whitted", IntegratorKind::Whitted)
-        .value("path", IntegratorKind::Path)
-        .value("photon", IntegratorKind::Photon)
-        .finalize();
-    py::native_enum<LensType>(m, "LensType", "enum.IntEnum", "The camera models (cameras/camera.h)")
-        .value("pinhole", LensType::Pinhole)
-        .value("thin", LensType::Thin)
-        .value("ortho", LensType::Ortho)
-        .value("fisheye", LensType::Fisheye)
-        .value("panorama", LensType::Panorama)
-        .finalize();
+    bind_enum<IntegratorKind>(
+        m, "IntegratorKind", "The integrators (integrators/kinds.h)",
+        {{"whitted", IntegratorKind::Whitted}, {"path", IntegratorKind::Path}, {"photon", IntegratorKind::Photon}});
+    bind_enum<LensType>(m, "LensType", "The camera models (cameras/camera.h)",
+                        {{"pinhole", LensType::Pinhole},
+                         {"thin", LensType::Thin},
+                         {"ortho", LensType::Ortho},
+                         {"fisheye", LensType::Fisheye},
+                         {"panorama", LensType::Panorama}});
 
     py::class_<CausticPhotons>(m, "CausticPhotons",
                                "The caustic photon map of a render (integrators/photon.h), built once a render")

@@ -71,13 +71,12 @@ bool set_texture_extra(Texture& t, const std::string& name, py::handle v) {
 }  // namespace
 
 void bind_materials(py::module_& m) {
-    py::native_enum<TextureKind>(m, "TextureKind", "enum.IntEnum", "The textures (textures/texture.h)")
-        .value("image", TextureKind::Image)
-        .value("checker", TextureKind::Checker)
-        .value("noise", TextureKind::Noise)
-        .value("marble", TextureKind::Marble)
-        .value("wood", TextureKind::Wood)
-        .finalize();
+    bind_enum<TextureKind>(m, "TextureKind", "The textures (textures/texture.h)",
+                           {{"image", TextureKind::Image},
+                            {"checker", TextureKind::Checker},
+                            {"noise", TextureKind::Noise},
+                            {"marble", TextureKind::Marble},
+                            {"wood", TextureKind::Wood}});
     m.attr("MAX_GLOSSY_SAMPLES") = kMaxGlossySamples;
 
     py::class_<Material> material(m, "Material", "A surface as the core shades it (shading/material.h)");

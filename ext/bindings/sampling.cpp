@@ -17,10 +17,8 @@ void check_sampler(int kind, int width, uint32_t spp, int dims) {
 }  // namespace
 
 void bind_sampling(py::module_& m, py::module_& testing) {
-    py::native_enum<SamplerKind>(m, "SamplerKind", "enum.IntEnum", "The samplers (sampling/sampler.h)")
-        .value("stratified", SamplerKind::Stratified)
-        .value("sobol", SamplerKind::Sobol)
-        .finalize();
+    bind_enum<SamplerKind>(m, "SamplerKind", "The samplers (sampling/sampler.h)",
+                           {{"stratified", SamplerKind::Stratified}, {"sobol", SamplerKind::Sobol}});
 
     py::class_<CameraSampling>(m, "CameraSampler",
                                "How a render's camera samples are made: sampler kind, seed, image width, spp (the "

@@ -39,12 +39,11 @@ void bind_scene(py::module_& m) {
                                      "Every kind of primitive (shapes/registry.h): mesh, the analytic shapes, csg");
     for (const ShapeInfo& info : shape_registry()) kinds.value(info.name, info.kind);
     kinds.finalize();
-    py::native_enum<CsgOp>(m, "CsgOp", "enum.IntEnum", "A CSG node's operation (csg/csg.h)")
-        .value("leaf", CsgOp::Leaf)
-        .value("union", CsgOp::Union)
-        .value("intersection", CsgOp::Intersection)
-        .value("difference", CsgOp::Difference)
-        .finalize();
+    bind_enum<CsgOp>(m, "CsgOp", "A CSG node's operation (csg/csg.h)",
+                     {{"leaf", CsgOp::Leaf},
+                      {"union", CsgOp::Union},
+                      {"intersection", CsgOp::Intersection},
+                      {"difference", CsgOp::Difference}});
     py::class_<ShapeInfo>(m, "ShapeInfo", "What a kind of primitive is (shapes/shape.h)")
         .def_readonly("name", &ShapeInfo::name)
         .def_readonly("kind", &ShapeInfo::kind)

@@ -52,34 +52,31 @@ inline bool intersect_flat_world(const Affine& inv, const Vec3& o, const Vec3& d
     return true;
 }
 
-inline bool disc_inside(const Vec3& p) { return p.x * p.x + p.z * p.z <= 1.0; }
-
-inline bool intersect_disc(const Vec3& o, const Vec3& d, double tmin, double tmax, double& t_hit, Vec3& n_obj) {
-    return intersect_flat(o, d, tmin, tmax, t_hit, n_obj, disc_inside);
-}
-
-// Planar, as seen from above with -z up: u = (x + 1) / 2, v = (1 - z) / 2.
-inline void disc_uv(const Vec3& p, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
-    planar_cap_uv(p, true, u, v, dpdu, dpdv);
-}
-
-struct DiscShape : ShapeDefaults<DiscShape> {
-    static constexpr const char* name = "disc";
+// What the unit flat shapes (the disc, the rectangle) share: the part of the plane y = 0
+// where S::inside holds, within [-1, 1]^2, normal +y; a surface, not a solid; tested on the
+// world ray (intersect_flat_world); planar texture coordinates seen from above with -z up,
+// u = (x + 1) / 2, v = (1 - z) / 2 (the whole texture once); an emissive one is one light.
+template <class S>
+struct FlatShape : ShapeDefaults<S> {
     static constexpr bool solid = false;
     static constexpr bool flat = true;
     static constexpr int emitters = 1;
-    using Emitter = DiscShape;
-    static bool inside(const Vec3& p) { return disc_inside(p); }
+    using Emitter = S;
     static bool intersect(const double*, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
-        return intersect_disc(o, d, t0, t1, t, n);
+        return intersect_flat(o, d, t0, t1, t, n, S::inside);
     }
     static void uv(const double*, const Vec3& p, const Vec3&, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
-        disc_uv(p, u, v, dpdu, dpdv);
+        planar_cap_uv(p, true, u, v, dpdu, dpdv);
     }
     static void bounds(const double*, Vec3& lo, Vec3& hi) {
         lo = Vec3(-1, 0, -1);
         hi = Vec3(1, 0, 1);
     }
+};
+
+struct DiscShape : FlatShape<DiscShape> {
+    static constexpr const char* name = "disc";
+    static bool inside(const Vec3& p) { return p.x * p.x + p.z * p.z <= 1.0; }
     static Bounds3 world_bounds(const double*, const Affine& a) {
         return around(translation_of(a), [&](int i) { return circle_half(a, i); });
     }
