@@ -114,6 +114,12 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+def _show_progress(args) -> bool:
+    """A bar only where someone watches: not with -q, and only when stderr is a terminal
+    (redrawn in a log file, it was a hundred lines of bars)."""
+    return not args.quiet and sys.stderr.isatty()
+
+
 class _Progress:
     """A tqdm bar on stderr counting finished rows; it appears only for renders that take
     longer than a second, and is erased when done. Called with the rows done so far."""
@@ -270,7 +276,7 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
         def preview(result, tone=tone):
             write_image(args.preview, result.image, layers=result.layers, make_folders=True, **tone)
 
-        with _Progress(settings.height or job.height, Path(name).name, enabled=not args.quiet) as progress:
+        with _Progress(settings.height or job.height, Path(name).name, enabled=_show_progress(args)) as progress:
             result = render_job(job, job_settings, progress, preview=preview if args.preview else None)
         meta = provenance_for(loaded, index, job_settings, result, time.perf_counter() - t0)
         if not result.complete:
