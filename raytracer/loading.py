@@ -70,9 +70,13 @@ def pixel_settings(scene: LoadedScene, index: int, settings: RenderSettings) -> 
 
 def provenance_for(scene: LoadedScene, index: int, settings: RenderSettings, result: RenderResult,
                    seconds: float, tiles: int = 1) -> dict[str, str]:
-    """The provenance metadata of the `index`-th image of `scene` (imageio/metadata.py)."""
+    """The provenance metadata of the `index`-th image of `scene` (imageio/metadata.py). The
+    image of an interrupted render says it is partial and has the samples it finished."""
     seed = resolve(scene[index], settings).seed
     extra = {"tiles": tiles} if tiles > 1 else {}
+    if not result.complete:
+        extra.update(partial=True, spp_requested=result.spp)
     return provenance(scene=str(scene.path), scene_hash=scene.scene_hash, width=result.width,
-                      height=result.image.shape[0], spp=result.spp, seed=seed, seconds=seconds,
-                      settings=pixel_settings(scene, index, settings), animation=scene.globals, **extra)
+                      height=result.image.shape[0], spp=result.spp if result.complete else result.spp_done,
+                      seed=seed, seconds=seconds, settings=pixel_settings(scene, index, settings),
+                      animation=scene.globals, **extra)

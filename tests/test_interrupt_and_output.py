@@ -55,6 +55,11 @@ def test_ctrl_c_during_a_render_writes_the_finished_passes(write, tmp_path):
     assert img.shape == (1200, 1600, 3)
     # Whole passes only: every pixel has its samples (the background gradient is never black).
     assert img.reshape(-1, 3).max(axis=1).min() > 0
+    # and the file says it is partial, with the samples it has (tests/test_info_types.py)
+    from raytracer.imageio.metadata import read_metadata
+    spp_done = int(line.split("(")[1].split(" of ")[0])
+    meta = read_metadata(tmp_path / "slow.png")
+    assert (meta["rt.partial"], meta["rt.spp"], meta["rt.spp_requested"]) == ("true", str(spp_done), "64")
 
 
 def test_interrupted_render_is_the_render_of_the_passes_done(write, load, monkeypatch):

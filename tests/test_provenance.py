@@ -85,7 +85,7 @@ def test_rt_info_prints_every_key(tmp_path, run_rt):
     for key in ("seed", "render_time", "frame", "time", "frames", "settings", "scene"):
         assert key in rows
     as_json = json.loads(run_rt("info", "--json", out, cwd=tmp_path).stdout)
-    assert as_json["spp"] == "4" and as_json["image"] == str(out)
+    assert as_json["spp"] == 4 and as_json["image"] == str(out)   # types: tests/test_info_types.py
 
 
 @pytest.mark.slow

@@ -2,10 +2,14 @@
 chunks (tEXt, or iTXt for text outside Latin-1), EXR files as string attributes of the
 header. Every key starts with `rt.`; `rt info IMAGE` prints them.
 
-Keys written (all values are strings):
+Keys written (all values are strings in the file; `rt info --json` gives them their types,
+KEY_TYPES):
   rt.version      rt's version                       rt.scene        the scene file as given
   rt.scene_hash   sha256 of the script and every file it read (Lua modules, meshes)
   rt.seed, rt.spp, rt.size (WxH), rt.render_time (seconds, wall clock of the render)
+  rt.spp          the samples per pixel the image has: for a partial image, those finished
+  rt.partial      "true" on the image of an interrupted render (Ctrl-C), absent otherwise
+  rt.spp_requested  a partial image's samples per pixel asked for
   rt.settings     JSON: the settings that decide the pixels (overrides and script options)
   rt.frame, rt.time, rt.frames   the animation globals the script saw
   rt.tiles        how many row bands it was rendered in, when more than one
@@ -14,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -22,13 +27,20 @@ from raytracer.errors import RtError
 
 PREFIX = "rt."
 # The order `rt info` prints the keys in; unknown rt.* keys follow, sorted.
-KEY_ORDER = ["version", "scene", "scene_hash", "size", "spp", "seed", "render_time", "frame", "time",
-             "frames", "tiles", "settings"]
+KEY_ORDER = ["version", "scene", "scene_hash", "size", "spp", "partial", "spp_requested", "seed", "render_time",
+             "frame", "time", "frames", "tiles", "settings"]
+# The type of each key's value, for `rt info --json` (the files hold text). Keys not named
+# here (rt.job, rt.job_key, keys of other versions) stay text: a hex digest of digits only is
+# still a string.
+KEY_TYPES = {"spp": int, "spp_requested": int, "seed": int, "render_time": float, "frame": int, "time": float,
+             "frames": int, "tiles": int, "partial": bool, "settings": dict}
 
 
 def provenance(*, scene: str, scene_hash: str, width: int, height: int, spp: int, seed: int,
-               seconds: float, settings: dict, animation: dict | None = None, **extra) -> dict[str, str]:
-    """The metadata dict for write_image(..., metadata=...)."""
+               seconds: float, settings: dict, animation: dict | None = None, partial: bool = False,
+               spp_requested: int | None = None, **extra) -> dict[str, str]:
+    """The metadata dict for write_image(..., metadata=...). A partial image (an interrupted
+    render's passes so far) gives `spp` the samples it has and `spp_requested` those asked for."""
     meta = {
         "rt.version": __version__,
         "rt.scene": str(scene),
@@ -39,6 +51,9 @@ def provenance(*, scene: str, scene_hash: str, width: int, height: int, spp: int
         "rt.render_time": f"{seconds:.3f}",
         "rt.settings": json.dumps(settings, sort_keys=True, default=str),  # a FilterSpec as "box:0.5"
     }
+    if partial:
+        meta["rt.partial"] = "true"
+        meta["rt.spp_requested"] = str(spp_requested if spp_requested is not None else spp)
     for k, v in (animation or {}).items():
         meta[f"rt.{k}"] = str(v)
     for k, v in extra.items():
@@ -80,6 +95,31 @@ def read_metadata(path: str | Path) -> dict[str, str]:
     return {k: str(v) for k, v in text.items() if k.startswith(PREFIX)}
 
 
+def typed(meta: dict[str, str]) -> dict:
+    """The metadata with KEY_TYPES' values as numbers, booleans and the settings object, and
+    the rt. prefix dropped. A value that does not parse as its type (a file edited by hand)
+    stays the text it is."""
+    out = {}
+    for key, text in meta.items():
+        name = key[len(PREFIX):] if key.startswith(PREFIX) else key
+        kind = KEY_TYPES.get(name)
+        try:
+            if kind is bool:
+                value = {"true": True, "false": False}[text.strip().lower()]
+            elif kind is dict:
+                value = json.loads(text)
+            elif kind is not None:
+                value = kind(text)
+                if kind is float and not math.isfinite(value):   # JSON has no inf or nan
+                    value = text
+            else:
+                value = text
+        except (KeyError, ValueError):
+            value = text
+        out[name] = value
+    return out
+
+
 def format_metadata(meta: dict[str, str]) -> list[str]:
     keys = [PREFIX + k for k in KEY_ORDER if PREFIX + k in meta]
     keys += sorted(k for k in meta if k not in keys)
@@ -102,7 +142,7 @@ def info_main(argv: list[str]) -> int:
             print(str(e), file=sys.stderr)
             return 2
         if args.json:
-            print(json.dumps({"image": image, **{k[len(PREFIX):]: v for k, v in meta.items()}}, sort_keys=True))
+            print(json.dumps({"image": image, **typed(meta)}, sort_keys=True))
             continue
         if len(args.images) > 1:
             print(("\n" if i else "") + f"{image}:")
