@@ -147,4 +147,4 @@ def test_a_blob_is_refused_as_a_csg_operand_with_a_clear_message(write, load):
                          "local u = gr.union(b, gr.sphere('s'))\n")
     with pytest.raises(RtError) as e:
         load(p)
-    assert e.value.line == 2 and "blob" in e.value.message, str(e.value)
+    assert e.value.line == 2 and "the blob 'b', which CSG cannot use as an operand yet" in e.value.message, str(e.value)

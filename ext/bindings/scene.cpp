@@ -59,6 +59,7 @@ void bind_scene(py::module_& m) {
         .def_readonly("solid", &ShapeInfo::solid, "bounds a volume: a CSG operand")
         .def_readonly("area_light", &ShapeInfo::area_light, "sampled as a light when emissive")
         .def_readonly("analytic", &ShapeInfo::analytic, "solved by the core's own test (Scene.add_shapes)")
+        .def_readonly("flat", &ShapeInfo::flat, "a surface with no inside (disc, rectangle)")
         .def_readonly("tail", &ShapeInfo::tail, "the variable run after params (a blob's balls), or None")
         .def_readonly("tail_fields", &ShapeInfo::tail_fields, "numbers an entry of the tail")
         .def("__repr__", [](const ShapeInfo& s) { return std::string("<ShapeInfo ") + s.name + ">"; });

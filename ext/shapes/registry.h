@@ -78,6 +78,7 @@ struct ShapeInfo {
     bool solid;        // a CSG operand
     bool area_light;   // sampled as a light when emissive
     bool analytic;     // one of RT_ANALYTIC_SHAPES (Scene::add_analytic), not a mesh or CSG solid
+    bool flat;         // a surface with no inside (disc, rectangle): never a CSG operand
     const char* tail;  // the variable run after params (a blob's balls), or null
     int tail_fields;   // numbers an entry of the tail
 };
@@ -92,11 +93,13 @@ inline const std::vector<ShapeInfo>& shape_registry() {
               N##Shape::solid,              \
               N##Shape::emitters > 0,       \
               true,                         \
+              N##Shape::flat,               \
               N##Shape::tail,               \
               N##Shape::tail_fields},
     static const std::vector<ShapeInfo> all = {
-        ShapeInfo{ShapeKind::Mesh, "mesh", nullptr, 0, true, true, false, nullptr, 0},
-        RT_ANALYTIC_SHAPES(RT_SHAPE_INFO) ShapeInfo{ShapeKind::Csg, "csg", nullptr, 0, true, false, false, nullptr, 0},
+        ShapeInfo{ShapeKind::Mesh, "mesh", nullptr, 0, true, true, false, false, nullptr, 0},
+        RT_ANALYTIC_SHAPES(RT_SHAPE_INFO)
+            ShapeInfo{ShapeKind::Csg, "csg", nullptr, 0, true, false, false, false, nullptr, 0},
     };
 #undef RT_SHAPE_INFO
     return all;
