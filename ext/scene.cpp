@@ -199,12 +199,17 @@ void mesh_uv(const Mesh& m, uint32_t tri, double b1, double b2, double& u, doubl
 
 // Everything of a mesh hit on triangle `tri` at barycentrics (b1, b2) except the
 // geometric normal: material-independent surface data in world space.
+// params false: an untextured, unbumped hit, which reads no (u, v), derivatives or object
+// point; they are left unset, as for the analytic shapes (fetching the triangle's corners
+// for them was a cache miss a hit on a large mesh, an eighth of its render).
 void mesh_surface(const Mesh& m, uint32_t tri, double b1, double b2, const Affine& world_from_object,
-                  const Affine& object_from_world, SurfaceHit& s) {
-    s.p_obj = object_from_world.point(s.p);
-    mesh_uv(m, tri, b1, b2, s.u, s.v, s.dpdu, s.dpdv);
-    s.dpdu = world_from_object.vector(s.dpdu);
-    s.dpdv = world_from_object.vector(s.dpdv);
+                  const Affine& object_from_world, SurfaceHit& s, bool params = true) {
+    if (params) {
+        s.p_obj = object_from_world.point(s.p);
+        mesh_uv(m, tri, b1, b2, s.u, s.v, s.dpdu, s.dpdv);
+        s.dpdu = world_from_object.vector(s.dpdu);
+        s.dpdv = world_from_object.vector(s.dpdv);
+    }
     if (!m.normal_index.empty()) {
         const uint32_t* ni = &m.normal_index[3 * (size_t)tri];
         if (ni[0] != kNoIndex) {
@@ -280,7 +285,9 @@ SurfaceHit Scene::surface(const Ray& r, const Hit& h, bool all_params) const {
         }
         s.ng = normalize(f.object_from_world.transposed_vector(h.ng));
         s.ns = s.ng;
-        mesh_surface(inst.shape->mesh(), h.prim_id, h.u, h.v, f.world_from_object, f.object_from_world, s);
+        const Material* m = (size_t)inst.material < materials.size() ? &materials[inst.material] : nullptr;
+        const bool params = all_params || (m && (m->texture >= 0 || m->bump >= 0));
+        mesh_surface(inst.shape->mesh(), h.prim_id, h.u, h.v, f.world_from_object, f.object_from_world, s, params);
     } else {
         const AnalyticPrim& prim = analytic_.prims[h.prim_id];
         s.solid = (int32_t)h.prim_id;

@@ -208,8 +208,10 @@ void bind_testing(py::module_& m) {
                     size_t b = c * chunk, m = std::min(chunk, n - b);
                     Ray rays[chunk];
                     Hit hits[chunk];
-                    for (size_t i = 0; i < m; ++i)
-                        rays[i] = {cam.eye, cam.direction(xy[2 * (b + i)], xy[2 * (b + i) + 1]), INFINITY};
+                    Vec3 dir[chunk];
+                    cam.directions(xy + 2 * b, 2, m, dir);  // as the integrators make them
+                    for (size_t i = 0; i < m; ++i)          // field by field, as the driver does
+                        rays[i].o = cam.eye, rays[i].d = dir[i], rays[i].tmax = INFINITY, rays[i].time = 0;
                     intersect_stream(scene.handle(), rays, m, hits, true);
                     uint64_t k = 0;
                     for (size_t i = 0; i < m; ++i) k += hits[i].hit();

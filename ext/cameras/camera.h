@@ -11,6 +11,8 @@
 //   panorama  equirectangular: x spans 360 degrees of longitude (the view direction at
 //             the centre), y 180 degrees of latitude (up at the top)
 #pragma once
+#include <emmintrin.h>
+
 #include <cmath>
 
 #include "math.h"
@@ -52,6 +54,44 @@ struct Camera {
         double sx, sy;
         screen(fx, fy, sx, sy);
         return normalize(forward + right * sx + up * sy);
+    }
+
+    // direction() for n film positions at once (x, y at film[stride k], film[stride k + 1]),
+    // the same bits, two samples a step in SSE2 registers: a square root and a division
+    // each (correctly rounded, lane by lane, as the scalar ones are), which one ray at a
+    // time waited on in turn. One call a camera ray was a tenth of a Whitted render.
+    void directions(const float* film, int stride, size_t n, Vec3* d) const {
+        const __m128d w = _mm_set1_pd(width), h = _mm_set1_pd(height), t = _mm_set1_pd(tan_half_fovy);
+        const __m128d aspect = _mm_set1_pd(width / height), one = _mm_set1_pd(1.0), two = _mm_set1_pd(2.0);
+        const __m128d fx = _mm_set1_pd(forward.x), fy = _mm_set1_pd(forward.y), fz = _mm_set1_pd(forward.z);
+        const __m128d rx = _mm_set1_pd(right.x), ry = _mm_set1_pd(right.y), rz = _mm_set1_pd(right.z);
+        const __m128d ux = _mm_set1_pd(up.x), uy = _mm_set1_pd(up.y), uz = _mm_set1_pd(up.z);
+        size_t k = 0;
+        for (; k + 2 <= n; k += 2) {
+            const float* a = film + (size_t)stride * k;
+            const float* b = a + stride;
+            const __m128d px = _mm_set_pd(b[0], a[0]), py = _mm_set_pd(b[1], a[1]);
+            // screen(): sy = (1 - 2 fy / h) t, sx = (2 fx / w - 1) t (w / h)
+            const __m128d sy = _mm_mul_pd(_mm_sub_pd(one, _mm_div_pd(_mm_mul_pd(two, py), h)), t);
+            const __m128d sx = _mm_mul_pd(_mm_mul_pd(_mm_sub_pd(_mm_div_pd(_mm_mul_pd(two, px), w), one), t), aspect);
+            // forward + right sx + up sy, then normalize(): v * (1 / |v|) where |v| > 0
+            const __m128d x = _mm_add_pd(_mm_add_pd(fx, _mm_mul_pd(rx, sx)), _mm_mul_pd(ux, sy));
+            const __m128d y = _mm_add_pd(_mm_add_pd(fy, _mm_mul_pd(ry, sx)), _mm_mul_pd(uy, sy));
+            const __m128d z = _mm_add_pd(_mm_add_pd(fz, _mm_mul_pd(rz, sx)), _mm_mul_pd(uz, sy));
+            const __m128d l =
+                _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z)));
+            const __m128d r = _mm_div_pd(one, l);
+            const __m128d ok = _mm_cmpgt_pd(l, _mm_setzero_pd());
+            const __m128d ox = _mm_or_pd(_mm_and_pd(ok, _mm_mul_pd(x, r)), _mm_andnot_pd(ok, x));
+            const __m128d oy = _mm_or_pd(_mm_and_pd(ok, _mm_mul_pd(y, r)), _mm_andnot_pd(ok, y));
+            const __m128d oz = _mm_or_pd(_mm_and_pd(ok, _mm_mul_pd(z, r)), _mm_andnot_pd(ok, z));
+            // Vec3 is three doubles: lane 0 to d[k], lane 1 to d[k + 1].
+            _mm_storeu_pd(&d[k].x, _mm_unpacklo_pd(ox, oy));
+            _mm_store_sd(&d[k].z, oz);
+            _mm_storeu_pd(&d[k + 1].x, _mm_unpackhi_pd(ox, oy));
+            _mm_storeh_pd(&d[k + 1].z, oz);
+        }
+        for (; k < n; ++k) d[k] = direction(film[(size_t)stride * k], film[(size_t)stride * k + 1]);
     }
 
     // The ray for film position (fx, fy) and lens sample (lu, lv); false: no ray (the

@@ -49,9 +49,10 @@ inline void taps(const Filter& f, const GaussianTable* g, double x, int lo_limit
 // The samples' share of rows [band_begin, band_end) of `rows`: what film_add does, for
 // those rows only, so that threads given disjoint bands add every pixel's samples in the
 // same order as one thread given them all (a box run is broken where it would be then).
+// index: the samples to take, in order (nullptr: all of [0, count)), count of them.
 template <FilterKind K>
 void splat_all(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
-               size_t count, const FilmRows& rows, int band_begin, int band_end) {
+               const uint32_t* index, size_t count, const FilmRows& rows, int band_begin, int band_end) {
     const int W = rows.width;
     const bool box = K == FilterKind::Box && filter.radius == 0.5;
     std::unique_ptr<GaussianTable> gauss;
@@ -59,14 +60,17 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
     double wx[kMaxTaps], wy[kMaxTaps];
     // The box's run of consecutive samples in one pixel (a pixel's samples of a pass come
     // together, never split between calls): summed here, then added to the pixel once.
-    // Adding sample by sample would chain every add on the previous one's store.
+    // Adding sample by sample would chain every add on the previous one's store. A run is
+    // consecutive in the whole batch, so it is the same whichever band takes it.
     double* run_acc = nullptr;
+    size_t run_last = 0;  // the run's last sample
     double run[4] = {0, 0, 0, 0};
     auto flush = [&]() {
         if (run_acc)
             for (int c = 0; c < 4; ++c) run_acc[c] += run[c];
     };
-    for (size_t i = 0; i < count; ++i) {
+    for (size_t k = 0; k < count; ++k) {
+        const size_t i = index ? index[k] : k;
         const double x = film[(size_t)stride * i], y = film[(size_t)stride * i + 1];
         const float* L = radiance + 3 * i;
         // The pixel the sample lies in: its own statistics and AOVs (never splatted).
@@ -91,14 +95,11 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
             }
         }
         if (box) {  // the classic case: weight 1 to the pixel it lies in
-            if (!in_rows) continue;
-            if (!own) {  // another band's pixel: it ends this run, as it would on one thread
-                flush();
-                run_acc = nullptr;
-                continue;
-            }
+            if (!in_rows || !own) continue;
             double* acc = rows.accum + 4 * ((size_t)(py - rows.y_begin) * W + px);
-            if (acc != run_acc) {
+            const bool next = run_acc && i == run_last + 1;
+            run_last = i;
+            if (acc != run_acc || !next) {
                 flush();
                 run_acc = acc;
                 run[0] = L[0], run[1] = L[1], run[2] = L[2], run[3] = 1;
@@ -126,22 +127,30 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
     flush();
 }
 
+// The samples `index` (or all) of rows [band_begin, band_end).
+void splat(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
+           const uint32_t* index, size_t count, const FilmRows& rows, int band_begin, int band_end) {
+    switch (filter.kind) {
+        case FilterKind::Box:
+            return splat_all<FilterKind::Box>(filter, film, stride, radiance, aov, index, count, rows, band_begin,
+                                              band_end);
+        case FilterKind::Tent:
+            return splat_all<FilterKind::Tent>(filter, film, stride, radiance, aov, index, count, rows, band_begin,
+                                               band_end);
+        case FilterKind::Gaussian:
+            return splat_all<FilterKind::Gaussian>(filter, film, stride, radiance, aov, index, count, rows, band_begin,
+                                                   band_end);
+        case FilterKind::Mitchell:
+            return splat_all<FilterKind::Mitchell>(filter, film, stride, radiance, aov, index, count, rows, band_begin,
+                                                   band_end);
+    }
+}
+
 }  // namespace
 
 void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
               size_t count, const FilmRows& rows, int band_begin, int band_end) {
-    switch (filter.kind) {
-        case FilterKind::Box:
-            return splat_all<FilterKind::Box>(filter, film, stride, radiance, aov, count, rows, band_begin, band_end);
-        case FilterKind::Tent:
-            return splat_all<FilterKind::Tent>(filter, film, stride, radiance, aov, count, rows, band_begin, band_end);
-        case FilterKind::Gaussian:
-            return splat_all<FilterKind::Gaussian>(filter, film, stride, radiance, aov, count, rows, band_begin,
-                                                   band_end);
-        case FilterKind::Mitchell:
-            return splat_all<FilterKind::Mitchell>(filter, film, stride, radiance, aov, count, rows, band_begin,
-                                                   band_end);
-    }
+    splat(filter, film, stride, radiance, aov, nullptr, count, rows, band_begin, band_end);
 }
 
 void film_add(const Filter& filter, const float* film, int stride, const float* radiance, const float* aov,
@@ -175,10 +184,61 @@ void Film::add(const float* film, int stride, const float* radiance, const float
     // Bands of whole rows, one work item each: a pixel's sums belong to one band, which
     // takes the samples in their order, so the sums do not depend on the thread count.
     const int bands = std::max(1, std::min(height, 4 * resolve_threads(threads)));
+    auto band_row = [&](int b) { return y_begin + (int)((int64_t)height * (int64_t)b / bands); };
+    if (bands == 1 || count < 4096) {
+        parallel_for((size_t)bands, threads, [&](size_t b, int) {
+            splat(filter, film, stride, radiance, aov_in, nullptr, count, r, band_row((int)b), band_row((int)b + 1));
+        });
+        return;
+    }
+    // Each band takes only the samples that reach its rows (its own pixel's, for statistics
+    // and AOVs, and the filter's taps), found in one pass: every band scanning every sample
+    // was a twelfth of a Whitted render. The lists keep the samples' order (slices of the
+    // batch in order, each slice's entries in order), so each pixel's sums are as before.
+    std::vector<int> band_of(height);
+    for (int b = 0; b < bands; ++b)
+        for (int y = band_row(b); y < band_row(b + 1); ++y) band_of[y - y_begin] = b;
+    const size_t slices = (size_t)bands;
+    std::vector<uint32_t>& reach = splat_reach;  // a sample's first and last band, or last < first
+    if (reach.size() < 2 * count) reach.resize(2 * count);
+    std::vector<size_t> counts(slices * bands, 0);  // [slice][band]
+    auto slice_begin = [&](size_t c) { return count * c / slices; };
+    const double rad = filter.radius;
+    parallel_for(slices, threads, [&](size_t c, int) {
+        size_t* n = counts.data() + c * bands;
+        for (size_t i = slice_begin(c); i < slice_begin(c + 1); ++i) {
+            const double y = film[(size_t)stride * i + 1];
+            const int py = (int)std::floor(y);
+            int lo = std::min(py, (int)std::floor(y - rad - 0.5) + 1),
+                hi = std::max(py, (int)std::floor(y + rad - 0.5));
+            lo = std::max(lo, y_begin), hi = std::min(hi, y_end - 1);
+            uint32_t* e = reach.data() + 2 * i;
+            if (lo > hi) {
+                e[0] = 1, e[1] = 0;
+                continue;
+            }
+            e[0] = (uint32_t)band_of[lo - y_begin], e[1] = (uint32_t)band_of[hi - y_begin];
+            for (uint32_t b = e[0]; b <= e[1]; ++b) ++n[b];
+        }
+    });
+    // Band b's list: slice 0's entries of b, then slice 1's, ...
+    std::vector<size_t> start(slices * bands + 1, 0), band_start(bands + 1, 0);
+    size_t at = 0;
+    for (int b = 0; b < bands; ++b) {
+        band_start[b] = at;
+        for (size_t c = 0; c < slices; ++c) start[c * bands + b] = at, at += counts[c * bands + b];
+    }
+    band_start[bands] = at;
+    std::vector<uint32_t>& index = splat_index;
+    if (index.size() < at) index.resize(at);
+    parallel_for(slices, threads, [&](size_t c, int) {
+        size_t* pos = start.data() + c * bands;
+        for (size_t i = slice_begin(c); i < slice_begin(c + 1); ++i)
+            for (uint32_t b = reach[2 * i]; b <= reach[2 * i + 1]; ++b) index[pos[b]++] = (uint32_t)i;
+    });
     parallel_for((size_t)bands, threads, [&](size_t b, int) {
-        const int lo = y_begin + (int)((int64_t)height * (int64_t)b / bands);
-        const int hi = y_begin + (int)((int64_t)height * (int64_t)(b + 1) / bands);
-        film_add(filter, film, stride, radiance, aov_in, count, r, lo, hi);
+        splat(filter, film, stride, radiance, aov_in, index.data() + band_start[b], band_start[b + 1] - band_start[b],
+              r, band_row((int)b), band_row((int)b + 1));
     });
 }
 

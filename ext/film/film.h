@@ -50,6 +50,7 @@ class Film {
     // A batch's samples between tracing and splatting (integrators/batch.h), kept from batch
     // to batch: fresh buffers would be page-faulted and zeroed by the kernel every time.
     std::vector<float> batch_film, batch_radiance, batch_aov;
+    std::vector<uint32_t> splat_reach, splat_index;  // add()'s bands of samples, kept likewise
 };
 
 }  // namespace rt

@@ -126,6 +126,7 @@ struct Stream {
         size = 0;
     }
     T& push() { return items[size++]; }
+    void pop() { --size; }
     T& operator[](size_t i) { return items[i]; }
     T* data() { return items.data(); }
 };

@@ -50,7 +50,8 @@ template <size_t N>
 struct CameraChunk {
     float film[5 * N];
     uint32_t ids[2 * N];
-    Vec3 L[N];  // each sample's radiance
+    Vec3 L[N];    // each sample's radiance
+    Vec3 dir[N];  // a pinhole camera's ray directions (Camera::directions)
     uint32_t pixel(size_t i) const { return ids[2 * i]; }
     uint32_t index(size_t i) const { return ids[2 * i + 1]; }
 };
@@ -127,16 +128,24 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             ln.n = std::min(kChunk, samples->count - ln.begin);
             auto& c = ln.cam;
             fill_chunk_samples(*samples, ln.begin, ln.n, c.film, c.ids);
+            const bool pinhole = camera->type == LensType::Pinhole;
+            if (pinhole) camera->directions(c.film, 5, ln.n, c.dir);  // the classic camera's, all at once
             for (size_t i = 0; i < ln.n; ++i) {
                 if (out.film)
                     out.film[2 * (ln.begin + i)] = c.film[5 * i], out.film[2 * (ln.begin + i) + 1] = c.film[5 * i + 1];
                 c.L[i] = {0, 0, 0};
                 if (out.aov) write_miss_aov(out.aov + kAovFloats * (ln.begin + i));
-                Ray r;
+                // Made in place, field by field: a Ray built aside and copied in was read
+                // back in wider pieces than it was written, a stalled store forward a ray.
+                Ray& r = ln.rays.push();
                 const float* f = c.film + 5 * i;
-                if (!camera->generate(f[0], f[1], f[2], f[3], r)) continue;  // outside a fisheye's circle
+                if (pinhole) {
+                    r.o = camera->eye, r.d = c.dir[i], r.tmax = INFINITY;
+                } else if (!camera->generate(f[0], f[1], f[2], f[3], r)) {
+                    ln.rays.pop();
+                    continue;  // outside a fisheye's circle
+                }
                 r.time = f[4];
-                ln.rays.push() = r;
                 kernel.primary(ln, ln.state.push(), r, (uint32_t)i);
             }
         } else {
