@@ -94,7 +94,7 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     import numpy as np
 
     from raytracer import _core, api
-    from raytracer.driver import DEFAULT_BACKGROUND, DEFAULT_MAX_DEPTH, RenderSettings, build_core_scene, render_job
+    from raytracer.driver import RenderSettings, build_core_scene, render_job
     from raytracer.sampling.samplers import CameraSampler
 
     job = api.load(path)[0]
@@ -102,9 +102,9 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     camera = job.camera(w, h)
     film, _ = CameraSampler(w, spp, 0).samples(np.arange(w * h, dtype=np.uint32), 0, spp)
     xy = np.ascontiguousarray(film[:, :2])
-    top, bottom = job.options.get("background", DEFAULT_BACKGROUND)
-    options = {"ambient": job.ambient, "background_top": top, "background_bottom": bottom,
-               "max_depth": job.options.get("max_depth", DEFAULT_MAX_DEPTH["whitted"]), "threads": 0}
+    top, bottom = job.options.get("background", _core.render_settings["background"].default)
+    options = _core.IntegratorOptions(ambient=job.ambient, background_top=top, background_bottom=bottom,
+                                      max_depth=job.options.get("max_depth"), threads=0)
     # Warm-up: commits the scene (builds every BVH) and touches the memory.
     _core.testing.trace_primary_bare(scene, camera, xy, 0)
     _core.testing.render_whitted(scene, camera, xy, options)

@@ -215,25 +215,24 @@ def core_shutter(shutter: tuple[float, float]) -> tuple[float, float]:
     return (0.0, 1.0) if shutter[1] > shutter[0] else (0.0, 0.0)
 
 
-def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler, scene: _core.Scene) -> dict:
-    """The options dict the core's render call takes. What is built once a render (under
+def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler,
+                 scene: _core.Scene) -> _core.IntegratorOptions:
+    """The options the core's integrator is built from. What is built once a render (under
     'path' and 'photon' the environment's importance sampling; under 'photon' the caustic
     photon map of `scene`) is built here, not for every batch. The area lights are the
     scene's own: the core finds them from its primitives and materials."""
-    options = {"ambient": job.ambient, "max_depth": r.max_depth, "threads": threads,
-               "seed": sampler.seed, "sampler": sampler.kind}
+    options = _core.IntegratorOptions(ambient=job.ambient, max_depth=r.max_depth, threads=threads,
+                                      seed=sampler.seed, sampler=sampler.kind)
     physical = r.integrator in ("path", "photon")
     if isinstance(r.background, str):
-        options["environment"] = read_environment(r.background, job.where)
-        options["background_top"] = options["background_bottom"] = (0.0, 0.0, 0.0)
+        options.environment = read_environment(r.background, job.where)
         if physical:
-            options["environment_sampler"] = _core.EnvironmentSampling(options["environment"])
+            options.environment_sampler = _core.EnvironmentSampling(options.environment)
     else:
-        options["background_top"], options["background_bottom"] = r.background
+        options.background_top, options.background_bottom = r.background
     if r.integrator == "photon":
-        options["caustics"] = _core.CausticPhotons(scene, r.photons, r.max_depth,
-                                                   sampler.seed, threads)
-        options["photon_k"] = r.photon_k
+        options.caustics = _core.CausticPhotons(scene, r.photons, r.max_depth, sampler.seed, threads)
+        options.photon_k = r.photon_k
     return options
 
 

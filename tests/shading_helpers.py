@@ -38,8 +38,8 @@ def render_one(scene, eye, view, up=(0, 1, 0), background=(1, 1, 1), max_depth=3
     """Radiance of one sample per film position (default: the centre of a 1x1 image, the
     ray straight along `view`)."""
     cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": fovy, "width": width, "height": height}
-    opts = {"ambient": list(ambient), "background_top": list(background), "background_bottom": list(background),
-            "max_depth": max_depth, "threads": 1}
+    opts = _core.IntegratorOptions(ambient=list(ambient), background_top=list(background), background_bottom=list(background),
+                                   max_depth=max_depth, threads=1)
     xy = np.array([[0.5, 0.5]] if film is None else film, np.float32)
     radiance, _ = _core.testing.render_whitted(scene, cam, xy, opts)
     return radiance

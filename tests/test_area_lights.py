@@ -58,8 +58,8 @@ def radiance(scene, eye, view, samples=64, up=(0, 0, -1), background=(0, 0, 0), 
     through the centre of a 1x1 image. The area lights are the scene's emissive primitives,
     which the core finds itself."""
     cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": 30.0, "width": 1, "height": 1}
-    opts = {"ambient": [0, 0, 0], "background_top": list(background), "background_bottom": list(background),
-            "max_depth": max_depth, "threads": threads, "seed": 0, "sampler": sampler}
+    opts = _core.IntegratorOptions(ambient=[0, 0, 0], background_top=list(background), background_bottom=list(background),
+                                   max_depth=max_depth, threads=threads, seed=0, sampler=sampler)
     xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1)) if film is None else film
     ids = np.stack([np.zeros(len(xy), np.uint32), np.arange(len(xy), dtype=np.uint32)], axis=1)
     rad, counts = _core.testing.render_whitted(scene, cam, xy, opts, None, ids)
@@ -230,8 +230,8 @@ def mesh_light_scene(h, Le, matrix=None, floor=True):
 
 def radiance_meshes(scene, eye, view, samples=64, up=(0, 0, -1)):
     cam = {"eye": list(eye), "view": list(view), "up": list(up), "fovy": 30.0, "width": 1, "height": 1}
-    opts = {"ambient": [0, 0, 0], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0], "max_depth": 5,
-            "threads": 1, "seed": 0, "sampler": _core.SamplerKind.sobol}
+    opts = _core.IntegratorOptions(ambient=[0, 0, 0], background_top=[0, 0, 0], background_bottom=[0, 0, 0], max_depth=5,
+                                   threads=1, seed=0, sampler=_core.SamplerKind.sobol)
     xy = np.tile(np.array([[0.5, 0.5]], np.float32), (samples, 1))
     ids = np.stack([np.zeros(samples, np.uint32), np.arange(samples, dtype=np.uint32)], axis=1)
     return _core.testing.render_whitted(scene, cam, xy, opts, None, ids)[0].astype(np.float64)

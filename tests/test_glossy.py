@@ -99,8 +99,8 @@ def test_rough_mirror_blurs_a_sharp_edge():
         scene = scene_of(kinds, [scale(5, 1, 5), wall], [0, 1], rr)
         c = {"eye": list(cam["eye"]), "view": list(cam["view"]), "up": [0, 1, 0], "fovy": 60.0, "width": 64,
              "height": 64}
-        opts = {"ambient": [0, 0, 0], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0],
-                "max_depth": 3, "threads": 1, "seed": 0, "sampler": _core.SamplerKind.sobol}
+        opts = _core.IntegratorOptions(ambient=[0, 0, 0], background_top=[0, 0, 0], background_bottom=[0, 0, 0],
+                                       max_depth=3, threads=1, seed=0, sampler=_core.SamplerKind.sobol)
         ids = np.stack([np.arange(64, dtype=np.uint32), np.zeros(64, np.uint32)], 1)
         lines.append(_core.testing.render_whitted(scene, c, film, opts, None, ids)[0][:, 0])
     sharp, blurred = lines

@@ -177,8 +177,8 @@ def test_an_amplifying_material_cannot_explode_the_ray_count():
     cube = translate(-1, -1, -1) @ scale(2, 2, 2)
     scene = box_scene([cube], [material(reflect=(1, 1, 1), transmit=(1, 1, 1), ior=1.5)])
     cam = {"eye": [0.1, 0.2, 0.05], "view": [1, 0.9, 0.8], "up": [0, 0, 1], "fovy": 30.0, "width": 16, "height": 16}
-    opts = {"ambient": [0, 0, 0], "background_top": [1, 1, 1], "background_bottom": [1, 1, 1],
-            "max_depth": 60, "threads": 1}
+    opts = _core.IntegratorOptions(ambient=[0, 0, 0], background_top=[1, 1, 1], background_bottom=[1, 1, 1],
+                                   max_depth=60, threads=1)
     xy = np.array([[x + 0.5, y + 0.5] for y in range(16) for x in range(16)], np.float32)
     radiance, counts = _core.testing.render_whitted(scene, cam, xy, opts)
     assert np.all(np.isfinite(radiance))

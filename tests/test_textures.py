@@ -248,8 +248,8 @@ def test_receding_checkerboard_does_not_alias(tmp_path):
         else:
             offsets = np.random.default_rng(seed).random((64 * 48, spp, 2))
         xy = (corner + offsets).reshape(-1, 2).astype(np.float32)
-        opts = {"ambient": [1, 1, 1], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0],
-                "max_depth": 0, "threads": 0, "texture_filtering": filtering}
+        opts = _core.IntegratorOptions(ambient=[1, 1, 1], background_top=[0, 0, 0], background_bottom=[0, 0, 0],
+                                       max_depth=0, threads=0, texture_filtering=filtering)
         radiance = _core.testing.render_whitted(scene, camera, xy, opts)[0]
         return radiance.reshape(48, 64, spp, 3).mean(axis=2)
 
@@ -277,8 +277,8 @@ def test_mip_levels_rise_towards_the_horizon(tmp_path):
     tex.levels = [np.full_like(l, k) for k, l in enumerate(tex.levels)]
     scene, camera = build_core_scene(job), job.camera(64, 48)
     xy = np.array([[32.5, y + 0.5] for y in range(18, 48)], np.float32)  # row 17 is the horizon
-    opts = {"ambient": [1, 1, 1], "background_top": [0, 0, 0], "background_bottom": [0, 0, 0],
-            "max_depth": 0, "threads": 1}
+    opts = _core.IntegratorOptions(ambient=[1, 1, 1], background_top=[0, 0, 0], background_bottom=[0, 0, 0],
+                                   max_depth=0, threads=1)
     level = _core.testing.render_whitted(scene, camera, xy, opts)[0][:, 0]
     assert np.all(np.diff(level) <= 1e-6), level          # rows further down are nearer
     assert level[0] > 3 and level[-1] < 1.5, level

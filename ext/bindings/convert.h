@@ -17,6 +17,7 @@
 #include "integrators/batch.h"
 #include "integrators/common.h"
 #include "integrators/photon.h"
+#include "integrators/settings.h"
 #include "lights/environment_sampling.h"
 #include "lights/light_sampler.h"
 #include "sampling/camera_samples.h"
@@ -73,6 +74,25 @@ struct CausticPhotons {
     std::shared_ptr<const CausticMap> map;
 };
 
+// _core.IntegratorOptions: the core's typed options (integrators/settings.h) and, beside
+// them, what is built once a render and held as Python objects until an integrator reads them.
+struct BoundOptions : IntegratorOptions {
+    py::object environment = py::none();          // an (H, W, 3) float32 lat-long image, or None
+    py::object environment_sampler = py::none();  // its EnvironmentSampling (path, photon), or None
+    py::object caustics = py::none();             // CausticPhotons (photon), or None
+};
+
+// What an integrator keeps alive while it renders: the environment image its settings
+// view and its importance sampling.
+struct Held {
+    Array<float> environment;
+    std::shared_ptr<EnvironmentSampler> environment_sampler;
+};
+
+// The settings of integrator `kind` from `options` (integrator_settings, integrators/settings.h).
+IntegratorSettings settings_of(IntegratorKind kind, const BoundOptions& options, const Scene& scene,
+                               const Camera& camera, Held& held);
+
 // A C++ enum as a Python enum.IntEnum named `name` of the given members (name, value).
 template <class E>
 void bind_enum(py::module_& m, const char* name, const char* doc,
@@ -87,9 +107,11 @@ void bind_scene(py::module_& m);
 void bind_materials(py::module_& m);
 void bind_lights(py::module_& m);
 // Those with probes for tests also define them on `testing` (_core.testing).
+void bind_integrator_options(py::module_& m);  // before the integrators, whose signatures name it
 void bind_integrators(py::module_& m, py::module_& testing);
 void bind_film(py::module_& m, py::module_& testing);
 void bind_sampling(py::module_& m, py::module_& testing);
 void bind_testing(py::module_& m);
+void bind_settings(py::module_& m);  // last: the schema names every enum
 
 }  // namespace rt::bind

@@ -11,27 +11,6 @@ namespace rt::bind {
 
 namespace {
 
-// The options both integrators read, into either's settings (the fields have the same
-// names): the depth limit, threads, texture filtering, sampler and seed, the area lights.
-template <class Settings>
-void read_trace_options(py::dict options, const Scene& scene, Settings& st) {
-    st.max_depth = options["max_depth"].cast<int>();
-    st.threads = options["threads"].cast<int>();
-    if (options.contains("texture_filtering")) st.texture_filtering = options["texture_filtering"].cast<bool>();
-    if (options.contains("seed")) st.seed = options["seed"].cast<uint32_t>();
-    if (options.contains("sampler")) st.sampler = (SamplerKind)options["sampler"].cast<int>();
-    auto area = scene.area_lights();  // found by the scene, once
-    st.area_lights = area->empty() ? nullptr : area;
-}
-
-// The lat-long image of options["environment"], if any; `keep` holds the array while
-// the core reads it.
-Environment environment_of(py::dict options, Array<float>& keep) {
-    if (!options.contains("environment") || options["environment"].is_none()) return {};
-    keep = options["environment"].cast<Array<float>>();
-    return environment_view(keep);
-}
-
 py::dict ray_counts(const RayCounts& counts) {
     py::dict c;
     c["primary"] = counts.primary;
@@ -61,42 +40,6 @@ struct RenderBuffers {
         if (!aov_obj.is_none()) aov = output_array<float>(aov_obj, batch.count, kAovFloats, "aov").mutable_data();
     }
 };
-
-// What an integrator keeps alive while it renders: the environment image its settings
-// view, its importance sampling, and the scene it traces.
-struct Held {
-    Array<float> environment;
-    std::shared_ptr<EnvironmentSampler> environment_sampler;
-};
-
-WhittedSettings whitted_settings(py::dict options, const Scene& scene, Held& held) {
-    WhittedSettings st;
-    st.ambient = vec3(options["ambient"].cast<std::vector<double>>(), "ambient");
-    st.background_top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
-    st.background_bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
-    read_trace_options(options, scene, st);
-    st.environment = environment_of(options, held.environment);
-    return st;
-}
-
-PathSettings path_settings(py::dict options, const Scene& scene, const Camera& cam, Held& held) {
-    PathSettings st;
-    st.background.top = vec3(options["background_top"].cast<std::vector<double>>(), "background_top");
-    st.background.bottom = vec3(options["background_bottom"].cast<std::vector<double>>(), "background_bottom");
-    st.background.up = cam.up;
-    read_trace_options(options, scene, st);
-    if (options.contains("rr_depth")) st.rr_depth = options["rr_depth"].cast<int>();
-    st.background.environment = environment_of(options, held.environment);
-    if (options.contains("environment_sampler") && !options["environment_sampler"].is_none()) {
-        held.environment_sampler = options["environment_sampler"].cast<const EnvironmentSampling&>().sampler;
-        st.background.sampler = held.environment_sampler.get();
-    }
-    if (options.contains("caustics") && !options["caustics"].is_none()) {
-        st.caustics = options["caustics"].cast<const CausticPhotons&>().map;
-        st.photon_k = options["photon_k"].cast<int>();
-    }
-    return st;
-}
 
 // A render's integrator with its settings, camera and scene, built once a render.
 struct Integrator {
@@ -157,18 +100,14 @@ void bind_integrators(py::module_& m, py::module_& testing) {
 
     py::class_<Integrator>(m, "Integrator",
                            "A render's integrator, settings and camera (integrators/batch.h), built once a render")
-        .def(py::init([](py::object scene_obj, py::dict camera, py::dict options, IntegratorKind kind) {
+        .def(py::init([](py::object scene_obj, py::dict camera, const BoundOptions& options, IntegratorKind kind) {
                  Scene& scene = scene_obj.cast<Scene&>();
                  Integrator it{scene_obj, &scene, camera_from(camera), {}, WhittedSettings{}};
-                 if (kind == IntegratorKind::Whitted)
-                     it.settings = whitted_settings(options, scene, it.held);
-                 else  // path, and photon: path with options['caustics'], the caustic map
-                     it.settings = path_settings(options, scene, it.camera, it.held);
+                 it.settings = settings_of(kind, options, scene, it.camera, it.held);
                  return it;
              }),
              py::arg("scene"), py::arg("camera"), py::arg("options"), py::arg("integrator"),
-             "integrator: an IntegratorKind (photon: options['caustics'] holds its map); options as "
-             "testing.render_whitted and render_path read them")
+             "integrator: an IntegratorKind (photon: options.caustics holds its map); options: an IntegratorOptions")
         .def(
             "render",
             [](Integrator& it, Film& film, const CameraSampling& sampler, const Array<uint32_t>& pixels, uint32_t first,
@@ -193,12 +132,11 @@ void bind_integrators(py::module_& m, py::module_& testing) {
             "tracing, shading and the splat into `film`, in one call (GIL released); returns the ray counts");
 
     // Traces samples the caller made, with the settings an Integrator would hold.
-    auto trace = [](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out_obj,
-                    py::object ids_obj, py::object aov_obj, const char* kind) {
+    auto trace = [](Scene& scene, py::dict camera, const Array<float>& film, const BoundOptions& options,
+                    py::object out_obj, py::object ids_obj, py::object aov_obj, IntegratorKind kind) {
         Camera cam = camera_from(camera);
         Held held;  // kept alive for the whole trace
-        IntegratorSettings st = kind[0] == 'w' ? IntegratorSettings(whitted_settings(options, scene, held))
-                                               : IntegratorSettings(path_settings(options, scene, cam, held));
+        IntegratorSettings st = settings_of(kind, options, scene, cam, held);
         RenderBuffers b(film, out_obj, ids_obj, aov_obj);
         RayCounts counts;
         {
@@ -210,23 +148,25 @@ void bind_integrators(py::module_& m, py::module_& testing) {
     };
     testing.def(
         "render_whitted",
-        [trace](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out,
-                py::object ids, py::object aov) { return trace(scene, camera, film, options, out, ids, aov, "w"); },
+        [trace](Scene& scene, py::dict camera, const Array<float>& film, const BoundOptions& options, py::object out,
+                py::object ids,
+                py::object aov) { return trace(scene, camera, film, options, out, ids, aov, IntegratorKind::Whitted); },
         py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
         py::arg("ids") = py::none(), py::arg("aov") = py::none(),
-        "Whitted-trace one sample per film row ((N,2) x, y or (N,5) x, y, lens u, v, time); returns "
+        "Whitted-trace one sample per film row ((N,2) x, y or (N,5) x, y, lens u, v, time) with an "
+        "IntegratorOptions; returns "
         "(radiance float32 (N,3), ray counts). `out`, if given, receives the radiance and is returned; "
         "`ids` (N,2) uint32 pixel, sample index name each sample for the core's own dimensions; "
         "`aov`, a float32 (N,7) array, receives albedo, normal, distance of the primary hit.");
     testing.def(
         "render_path",
-        [trace](Scene& scene, py::dict camera, const Array<float>& film, py::dict options, py::object out,
-                py::object ids, py::object aov) { return trace(scene, camera, film, options, out, ids, aov, "p"); },
+        [trace](Scene& scene, py::dict camera, const Array<float>& film, const BoundOptions& options, py::object out,
+                py::object ids,
+                py::object aov) { return trace(scene, camera, film, options, out, ids, aov, IntegratorKind::Path); },
         py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("options"), py::arg("out") = py::none(),
         py::arg("ids") = py::none(), py::arg("aov") = py::none(),
         "Path-trace one sample per film row (integrators/path.h); arguments and result as render_whitted. "
-        "options: max_depth (longest path in segments), rr_depth, background, seed, sampler (the area lights are the "
-        "scene's own).");
+        "options: an IntegratorOptions (the area lights are the scene's own).");
 
     m.def("default_threads", []() { return resolve_threads(0); });
 }

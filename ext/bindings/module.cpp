@@ -14,6 +14,8 @@ PYBIND11_MODULE(_core, m) {
         m.def_submodule("testing", "Probes of the core's building blocks, for tests and benchmarks only");
     bind_film(m, testing);
     bind_sampling(m, testing);
+    bind_integrator_options(m);
     bind_integrators(m, testing);
     bind_testing(testing);
+    bind_settings(m);
 }

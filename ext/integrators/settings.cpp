@@ -1,0 +1,151 @@
+// The render settings' schema and the integrators' settings from IntegratorOptions
+// (settings.h). Adding a render setting: one entry below (and its field in IntegratorOptions
+// if the core reads it), then the code that uses it (docs/architecture.md).
+#include "integrators/settings.h"
+
+#include "film/filter.h"
+
+namespace rt {
+
+RenderSetting& RenderSetting::at_least(double low, bool exclusive) {
+    minimum = low;
+    minimum_exclusive = exclusive;
+    return *this;
+}
+RenderSetting& RenderSetting::at_most(double high) {
+    maximum = high;
+    return *this;
+}
+RenderSetting& RenderSetting::under(IntegratorKind kind, SettingValue value) {
+    by[(int)kind] = std::move(value);
+    return *this;
+}
+RenderSetting& RenderSetting::called(const std::string& n) {
+    noun = n;
+    return *this;
+}
+RenderSetting& RenderSetting::with_flag(const std::string& f) {
+    flag = f;
+    return *this;
+}
+
+namespace {
+
+// A setting with the same default under every integrator, set by the flag of its name.
+RenderSetting setting(const char* name, SettingType type, SettingValue value, const char* doc) {
+    RenderSetting s{name, type, doc, {value, value, value}};
+    s.flag = name;
+    return s;
+}
+
+RenderSetting choice(const char* name, const char* choices, int64_t value, const char* doc) {
+    RenderSetting s = setting(name, SettingType::Choice, value, doc);
+    s.choices = choices;
+    return s;
+}
+
+std::vector<RenderSetting> make_settings() {
+    using T = SettingType;
+    const WhittedSettings whitted;
+    const PathSettings path;
+    const PhotonSettings photon;
+    RenderSetting filter =
+        choice("filter", "FilterKind", (int64_t)FilterKind::Box, "reconstruction filter 'NAME[:RADIUS]'");
+    filter.type = T::Filter;  // a name, then optionally a radius
+    RenderSetting lens = setting("lens", T::Table, std::monostate{}, "the camera model and its lens");
+    lens.flag = "";  // each field has its flag
+    lens.fields = {
+        choice("type", "LensType", (int64_t)LensType::Pinhole, "the camera model").with_flag("lens"),
+        setting("aperture", T::Number, 0.0, "thin lens: lens diameter in scene units (0: a pinhole)")
+            .at_least(0)
+            .called("a lens diameter"),
+        setting("focal_distance", T::Number, std::monostate{},
+                "thin lens: distance of the sharp plane; ortho: where the view is as wide as the pinhole's "
+                "(default: the length of the view vector)")
+            .at_least(0, true)
+            .called("a distance"),
+        // The fisheye's default is Camera::half_fov's (cameras/camera.h): a half sphere.
+        setting("fov", T::Number, 180.0, "fisheye: field of view across the image circle, degrees")
+            .at_least(0, true)
+            .at_most(360)
+            .called("degrees"),
+    };
+    return {
+        setting("spp", T::Integer, int64_t{1}, "samples per pixel (the most, with a noise threshold)").at_least(1),
+        setting("seed", T::Integer, int64_t{0}, "random seed").at_least(0),
+        setting("max_depth", T::Integer, int64_t{whitted.max_depth},
+                "whitted: mirror bounces; path: longest path in segments")
+            .at_least(0)
+            .under(IntegratorKind::Path, int64_t{path.max_depth})
+            .under(IntegratorKind::Photon, int64_t{path.max_depth}),
+        // The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
+        setting("background", T::Background, std::array<Vec3, 2>{Vec3(0.24, 0.30, 0.42), Vec3(0.03, 0.03, 0.05)},
+                "background colour, {top=, bottom=} gradient or environment image path"),
+        choice("integrator", "IntegratorKind", (int64_t)IntegratorKind::Whitted, "the integrator"),
+        choice("sampler", "SamplerKind", (int64_t)path.sampler, "the sampler of the pixels' samples"),
+        filter,
+        // The classic look under Whitted; a physical render's under path and photon.
+        choice("tonemap", "ToneMap", (int64_t)ToneMap::Clamp, "the PNG's tone curve")
+            .under(IntegratorKind::Path, (int64_t)ToneMap::Srgb)
+            .under(IntegratorKind::Photon, (int64_t)ToneMap::Srgb),
+        setting("exposure", T::Number, 0.0, "exposure in stops"),
+        lens,
+        setting("shutter", T::Interval, std::array<double, 2>{0, 0}, "{open, close}"),
+        setting("min_spp", T::Integer, int64_t{16}, "adaptive sampling: samples before a pixel may stop").at_least(1),
+        setting("noise_threshold", T::Number, 0.0, "adaptive sampling: relative noise at which a pixel stops")
+            .at_least(0),
+        // At most: each stored photon is 72 bytes, and each is traced.
+        setting("photons", T::Integer, (int64_t)photon.photons, "photon mapping: photons emitted for the caustic map")
+            .at_least(1)
+            .at_most(1e8),
+        setting("photon_k", T::Integer, int64_t{path.photon_k}, "photon mapping: photons in each caustic estimate")
+            .at_least(1),
+    };
+}
+
+}  // namespace
+
+const std::vector<RenderSetting>& render_settings() {
+    static const std::vector<RenderSetting> settings = make_settings();
+    return settings;
+}
+
+IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOptions& o, const Scene& scene,
+                                       const Camera& camera, const IntegratorInputs& in) {
+    auto area = scene.area_lights();  // found by the scene, once
+    auto lights = area->empty() ? nullptr : area;
+    if (kind == IntegratorKind::Whitted) {
+        WhittedSettings st;
+        st.ambient = o.ambient;
+        st.background_top = o.background_top;
+        st.background_bottom = o.background_bottom;
+        st.max_depth = o.max_depth.value_or(st.max_depth);
+        st.threads = o.threads;
+        st.texture_filtering = o.texture_filtering;
+        st.sampler = o.sampler;
+        st.seed = o.seed;
+        st.area_lights = lights;
+        st.environment = in.environment;
+        return st;
+    }
+    PathSettings st;  // path, and photon: path with the caustic map
+    st.background.top = o.background_top;
+    st.background.bottom = o.background_bottom;
+    st.background.up = camera.up;
+    st.background.environment = in.environment;
+    st.background.sampler = in.environment_sampler;
+    st.max_depth = o.max_depth.value_or(st.max_depth);
+    st.rr_depth = o.rr_depth;
+    st.threads = o.threads;
+    st.texture_filtering = o.texture_filtering;
+    st.sampler = o.sampler;
+    st.seed = o.seed;
+    st.area_lights = lights;
+    if (in.caustics) {
+        st.caustics = in.caustics;
+        st.photon_k = o.photon_k;
+    }
+    return st;
+}
+
+}  // namespace rt
