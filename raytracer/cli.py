@@ -16,7 +16,7 @@ import sys
 import time
 from pathlib import Path
 
-from raytracer import __version__, options
+from raytracer import __version__, options, settings
 from raytracer.errors import RtError
 
 # The render stack (raytracer.api, driver, animation, imageio.write: numpy, lupa, about
@@ -57,18 +57,24 @@ def parser() -> argparse.ArgumentParser:
                    help="output file (.png or .exr) instead of the name the script gives; with several "
                         "gr.render calls, OUT-1.png, OUT-2.png, ... (or OUT with %%d filled in)")
     p.add_argument("--size", type=options.size, metavar="WxH", help="image size instead of the script's")
-    p.add_argument("--spp", type=options.positive, metavar="N",
-                   help="samples per pixel (the most, with --noise-threshold); default 1, the pixel centre")
+    # The render settings (gr.render's options table, docs/gr-api.md; the core's schema,
+    # raytracer/settings.py): each flag overrides its field, its text parsed and checked by
+    # the schema's parser, its default the schema's.
+    t = options.render_option_types()
+    d = {flag: s.defaults for flag, s in settings.flags().items()}
+    p.add_argument("--spp", type=t["spp"], metavar="N",
+                   help=f"samples per pixel (the most, with --noise-threshold); default {d['spp']['whitted']}, "
+                        "the pixel centre")
     p.add_argument("--threads", type=options.natural, default=0, metavar="N", help="worker threads (default: every core)")
-    p.add_argument("--seed", type=options.natural, metavar="N", help="random seed for the jitter (default 0)")
-    p.add_argument("--max-depth", type=options.natural, metavar="N",
-                   help="whitted: mirror bounces at most (default 5); path, photon: the longest path in "
-                        "segments from the camera, 2 = direct light only (default 16)")
-    p.add_argument("--background", type=options.background, metavar="R,G,B[:R,G,B]|IMAGE",
+    p.add_argument("--seed", type=t["seed"], metavar="N",
+                   help=f"random seed for the jitter (default {d['seed']['whitted']})")
+    p.add_argument("--max-depth", type=t["max_depth"], metavar="N",
+                   help=f"whitted: mirror bounces at most (default {d['max_depth']['whitted']}); path, photon: the "
+                        "longest path in segments from the camera, 2 = direct light only "
+                        f"(default {d['max_depth']['path']})")
+    p.add_argument("--background", type=t["background"], metavar="R,G,B[:R,G,B]|IMAGE",
                    help="background colour, top:bottom of a vertical gradient (linear RGB), or a "
                         "latitude-longitude environment image (.exr, .png, .jpg)")
-    # The render-options table of gr.render (docs/gr-api.md); each flag overrides its field.
-    t = options.render_option_types()
     p.add_argument("--sampler", type=t["sampler"], metavar="NAME",
                    help="sobol (default: Owen-scrambled Sobol) or stratified (jittered strata)")
     p.add_argument("--filter", type=t["filter"], metavar="NAME[:RADIUS]",
@@ -76,29 +82,31 @@ def parser() -> argparse.ArgumentParser:
                         "mitchell (2); radius in pixels")
     p.add_argument("--tonemap", type=t["tonemap"], metavar="NAME",
                    help="PNG tone curve: clamp (default, classic), srgb or filmic")
-    p.add_argument("--exposure", type=t["exposure"], metavar="STOPS", help="scale the PNG by 2^STOPS first (default 0)")
+    p.add_argument("--exposure", type=t["exposure"], metavar="STOPS",
+                   help=f"scale the PNG by 2^STOPS first (default {d['exposure']['whitted']:g})")
     p.add_argument("--lens", type=t["lens"], metavar="TYPE",
                    help="camera: pinhole (default), thin, ortho, fisheye or panorama")
     p.add_argument("--aperture", type=t["aperture"], metavar="D",
-                   help="thin lens: lens diameter in scene units (default 0, a pinhole)")
+                   help=f"thin lens: lens diameter in scene units (default {d['aperture']['whitted']:g}, a pinhole)")
     p.add_argument("--focal-distance", type=t["focal_distance"], metavar="D",
                    help="thin lens: distance of the sharp plane; ortho: where the view is as wide as "
                         "the pinhole's (default: the length of the view vector)")
     p.add_argument("--fov", type=t["fov"], metavar="DEGREES",
-                   help="fisheye: field of view across the image circle (default 180)")
-    p.add_argument("--shutter", type=t["shutter"], metavar="OPEN,CLOSE", help="shutter interval (default 0,0)")
+                   help=f"fisheye: field of view across the image circle (default {d['fov']['whitted']:g})")
+    p.add_argument("--shutter", type=t["shutter"], metavar="OPEN,CLOSE",
+                   help="shutter interval (default {:g},{:g})".format(*d["shutter"]["whitted"]))
     p.add_argument("--integrator", type=t["integrator"], metavar="NAME",
                    help="whitted (default: recursive ray tracing, the classic look), path (physically based "
                         "path tracing) or photon (direct light, mirrors and glass, caustics from a photon map)")
     p.add_argument("--photons", type=t["photons"], metavar="N",
-                   help="photon mapping: photons emitted for the caustic map (default 200000)")
+                   help=f"photon mapping: photons emitted for the caustic map (default {d['photons']['photon']})")
     p.add_argument("--photon-k", type=t["photon_k"], metavar="K",
-                   help="photon mapping: nearest photons in each caustic estimate (default 50)")
+                   help=f"photon mapping: nearest photons in each caustic estimate (default {d['photon_k']['photon']})")
     p.add_argument("--min-spp", type=t["min_spp"], metavar="N",
-                   help="adaptive sampling: samples every pixel takes first (default 16)")
+                   help=f"adaptive sampling: samples every pixel takes first (default {d['min_spp']['whitted']})")
     p.add_argument("--noise-threshold", type=t["noise_threshold"], metavar="X",
                    help="adaptive sampling: a pixel stops when the standard error of its brightness is "
-                        "below X times that brightness (default 0: off)")
+                        f"below X times that brightness (default {d['noise_threshold']['whitted']:g}: off)")
     p.add_argument("--preview", metavar="PATH", help="rewrite this image with the passes done so far")
     p.add_argument("--preview-every", type=options.at_least(0, True), default=10.0, metavar="SECONDS",
                    help="seconds between preview rewrites (default 10)")

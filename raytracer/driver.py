@@ -14,29 +14,20 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, make_dataclass
 
 import numpy as np
 
-from raytracer import _core
+from raytracer import _core, settings
 from raytracer.errors import SceneError
 from raytracer.imageio.read import read_environment
 from raytracer.sampling.film import Film
-from raytracer.sampling.filters import DEFAULT_FILTER, FilterSpec
-from raytracer.sampling.samplers import DEFAULT_SAMPLER, CameraSampler
+from raytracer.sampling.filters import FilterSpec, parse_filter
+from raytracer.sampling.samplers import CameraSampler
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import light_table, material_table
+from raytracer.settings import SETTINGS, Type
 
-# The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
-DEFAULT_BACKGROUND = ((0.24, 0.30, 0.42), (0.03, 0.03, 0.05))
-# Under 'whitted' the mirror and refraction bounces after the primary hit; under 'path' the
-# longest path in segments from the camera (Mitsuba's meaning: 2 is direct light only).
-DEFAULT_MAX_DEPTH = {"whitted": 5, "path": 16, "photon": 16}
-DEFAULT_TONEMAP = {"whitted": "clamp", "path": "srgb", "photon": "srgb"}   # the classic look; a physical render's
-DEFAULT_PHOTONS = 200_000    # photon mapping: photons emitted for the caustic map
-DEFAULT_PHOTON_K = 50        # ... and the nearest photons a caustic estimate takes
-MAX_PHOTONS = 100_000_000
-DEFAULT_MIN_SPP = 16         # adaptive sampling: samples every pixel takes before it may stop
 # Samples the core takes per call. Big enough that a call's fixed costs vanish (a call is
 # 0.1-0.3 s of tracing), small enough that Ctrl-C, which Python sees between calls, is
 # answered within about a second, and that the core's per-batch buffers (about 20 bytes a
@@ -48,29 +39,23 @@ AOV_FLOATS = 7               # albedo RGB, normal xyz, distance
 PASS_CAP = 64                # samples a pixel in one progressive pass, at most
 
 
-@dataclass
-class RenderSettings:
-    """What the command line (or a script) overrides; None keeps the scene's value."""
-    width: int | None = None
-    height: int | None = None
-    spp: int | None = None
-    seed: int | None = None
-    max_depth: int | None = None
-    background: tuple | str | None = None   # (top RGB, bottom RGB) or an environment image path
-    threads: int = 0          # 0: every core
-    sampler: str | None = None
-    filter: FilterSpec | None = None
-    lens: dict | None = None              # fields merged over the scene's lens table
-    shutter: tuple | None = None
-    integrator: str | None = None
-    min_spp: int | None = None
-    noise_threshold: float | None = None
-    aovs: bool = False        # also resolve albedo, normal, depth (EXR layers)
-    preview_every: float = 10.0  # seconds between calls of render_job's `preview`
-    tonemap: str | None = None   # the PNG's tone curve (not the render's: see tone_for)
-    exposure: float | None = None
-    photons: int | None = None
-    photon_k: int | None = None
+# The Python value of each kind of setting (the Lua layer's and the parsers' results).
+_TYPES = {Type.integer: "int", Type.number: "float", Type.choice: "str", Type.background: "tuple | str",
+          Type.filter: "FilterSpec", Type.table: "dict", Type.interval: "tuple"}
+
+# What the command line (or a script) overrides; None keeps the scene's value. A field a
+# render setting (the core's schema, raytracer/settings.py; `lens`: its fields merged over
+# the scene's lens table), and the image size, the threads and what a render also makes.
+# Both classes are pickled (Dask) by their place here (__module__).
+RenderSettings = make_dataclass("RenderSettings", [
+    ("width", "int | None", field(default=None)), ("height", "int | None", field(default=None)),
+    *[(name, f"{_TYPES[s.type]} | None", field(default=None)) for name, s in SETTINGS.items()],
+    ("threads", int, field(default=0)),              # 0: every core
+    ("aovs", bool, field(default=False)),            # also resolve albedo, normal, depth (EXR layers)
+    ("preview_every", float, field(default=10.0)),   # seconds between calls of render_job's `preview`
+], namespace={"__module__": __name__, "__doc__": "What the command line (or a script) overrides; None keeps the scene's value "
+                         "(raytracer.settings.SETTINGS lists the render settings). tonemap and exposure are "
+                         "the PNG's (see tone_for), not the render's."})
 
 
 @dataclass
@@ -96,26 +81,11 @@ class RenderResult:
         return int(sum(self.rays.values()))
 
 
-@dataclass
-class Resolved:
-    """Every render option after the settings, the scene's table and the defaults."""
-    width: int
-    height: int
-    spp: int
-    seed: int
-    max_depth: int
-    background: tuple | str
-    sampler: str
-    filter: FilterSpec
-    lens: dict
-    shutter: tuple
-    min_spp: int
-    noise_threshold: float
-    tonemap: str       # the PNG's tone curve and exposure (not the render's)
-    exposure: float
-    integrator: str = "whitted"
-    photons: int = DEFAULT_PHOTONS
-    photon_k: int = DEFAULT_PHOTON_K
+# Every render setting after the overrides, the scene's table and the defaults; and the size.
+Resolved = make_dataclass("Resolved", [("width", int), ("height", int),
+                                       *[(name, _TYPES[s.type]) for name, s in SETTINGS.items()]],
+                          namespace={"__module__": __name__, "__doc__": "Every render option after the settings, the scene's table and "
+                                                "the defaults (tonemap, exposure: the PNG's, not the render's)."})
 
 
 def tone_for(job: RenderJob, settings: RenderSettings | None = None) -> dict:
@@ -126,29 +96,25 @@ def tone_for(job: RenderJob, settings: RenderSettings | None = None) -> dict:
 
 
 def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
+    """The override, else the scene's options table, else the schema's default under the
+    integrator chosen so (max_depth and tonemap differ by integrator)."""
     o = job.options
 
-    def pick(name, default):
+    def pick(name, integrator):
         v = getattr(s, name)
-        return v if v is not None else o.get(name, default)
+        return v if v is not None else o.get(name, settings.default(name, integrator))
 
     integrator = pick("integrator", "whitted")
-    spp = pick("spp", 1)
-    photons = pick("photons", DEFAULT_PHOTONS)
-    if photons > MAX_PHOTONS:   # each stored photon is 72 bytes, and each is traced
-        raise SceneError(f"gr.render: photons: at most {MAX_PHOTONS} expected, got {photons}",
-                         job.where.path, job.where.line)
-    lens = dict(o.get("lens", {}))
-    lens.update(s.lens or {})
-    return Resolved(width=s.width or job.width, height=s.height or job.height, spp=spp,
-                    seed=pick("seed", 0), max_depth=pick("max_depth", DEFAULT_MAX_DEPTH[integrator]),
-                    background=pick("background", DEFAULT_BACKGROUND), sampler=pick("sampler", DEFAULT_SAMPLER),
-                    filter=pick("filter", DEFAULT_FILTER), lens=lens, shutter=pick("shutter", (0.0, 0.0)),
-                    min_spp=min(spp, pick("min_spp", DEFAULT_MIN_SPP)),
-                    noise_threshold=pick("noise_threshold", 0.0),
-                    tonemap=pick("tonemap", DEFAULT_TONEMAP[integrator]), exposure=pick("exposure", 0.0),
-                    integrator=integrator, photons=photons,
-                    photon_k=pick("photon_k", DEFAULT_PHOTON_K))
+    values = {name: pick(name, integrator) for name in SETTINGS}
+    for name, x in values.items():
+        m = SETTINGS[name].maximum   # the core's limits a parser cannot see (e.g. photons)
+        if m is not None and x > m:
+            raise SceneError(f"gr.render: {name}: at most {m} expected, got {x}", job.where.path, job.where.line)
+    if isinstance(values["filter"], str):
+        values["filter"] = parse_filter(values["filter"])
+    values["lens"] = {**o.get("lens", {}), **(s.lens or {})}
+    values["min_spp"] = min(values["spp"], values["min_spp"])
+    return Resolved(width=s.width or job.width, height=s.height or job.height, **values)
 
 
 def pass_sizes(spp: int, first: int = 1) -> list[int]:

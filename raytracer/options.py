@@ -4,14 +4,18 @@ them: the `rt` flags (cli.py), `raytracer.render(size='WxH')` (api.py) and the f
 returns the value, or raises argparse.ArgumentTypeError with a one-line reason (argparse
 prints it after the flag's name; the others put it after a file name and line).
 
-This module is imported by `rt` before it knows what to do, so it loads nothing heavy:
-`rt info` and `rt diff` do not need the Lua runtime or the render stack."""
+The render settings' parsers follow the core's schema (raytracer/settings.py): a setting's
+value type, bounds and choices pick its parser. This module is imported by `rt` before it
+knows what to do, so it loads nothing heavy: `rt info` and `rt diff` do not need the Lua
+runtime or the render stack (the core, which the schema comes from, `import raytracer` has
+loaded already)."""
 from __future__ import annotations
 
 import argparse
 import re
 from pathlib import Path
 
+from raytracer import settings
 from raytracer.sampling.filters import parse_filter
 
 
@@ -23,16 +27,17 @@ def size(text: str) -> tuple[int, int]:
     return int(m.group(1)), int(m.group(2))
 
 
-def positive(text: str) -> int:
-    if not re.fullmatch(r"\d+", text.strip()) or int(text) < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got '{text}'")
-    return int(text)
+def whole(low: int = 0):
+    """A parser of whole numbers >= low (written without a sign)."""
+    def check(text: str) -> int:
+        if not re.fullmatch(r"\d+", text.strip()) or int(text) < low:
+            raise argparse.ArgumentTypeError(f"expected a whole number >= {low}, got '{text}'")
+        return int(text)
+    return check
 
 
-def natural(text: str) -> int:
-    if not re.fullmatch(r"\d+", text.strip()):
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got '{text}'")
-    return int(text)
+positive = whole(1)
+natural = whole(0)
 
 
 def background(text: str):
@@ -71,11 +76,18 @@ def at_least(low: float, strict: bool):
     return check
 
 
-def fov(text: str) -> float:
-    x = number(text)
-    if not 0 < x <= 360:
-        raise argparse.ArgumentTypeError(f"expected degrees above 0 and at most 360, got '{text}'")
-    return x
+def bounded(s):
+    """A parser of numbers within setting s's bounds. Its message says 'a number' (a flag's
+    text is one) unless the range is closed on both sides, which is told in the setting's
+    unit ('degrees above 0 and at most 360')."""
+    noun = s.noun if s.minimum is not None and s.maximum is not None else "a number"
+
+    def check(text: str) -> float:
+        x = number(text)
+        if not settings.within(s, x):
+            raise argparse.ArgumentTypeError(f"expected {noun} {settings.bounds(s)}, got '{text}'")
+        return x
+    return check
 
 
 def filter_spec(text: str):
@@ -109,19 +121,23 @@ def shutter(text: str) -> tuple[float, float]:
     return t
 
 
+def setting_parser(s):
+    """The parser of the text of render setting s (a _core.RenderSetting)."""
+    T = settings.Type
+    if s.type == T.integer:
+        return whole(int(s.minimum or 0))
+    if s.type == T.number:
+        return number if s.minimum is None and s.maximum is None else bounded(s)
+    if s.type == T.choice:
+        return choice(s.choices)
+    return {T.background: background, T.filter: filter_spec, T.interval: shutter}[s.type]
+
+
 def render_option_types() -> dict:
-    """The fields of gr.render's options table that a flag (`--sampler`) or a manifest field
-    (`sampler = ...`) overrides -> the parser of its text, in the order `rt --help` lists them."""
-    # Deferred: the lists of names live beside what they name (the Lua layer, the samplers,
-    # the cameras), which load lupa, numpy and the core; `rt info` and `rt diff` import this
-    # module without them.
-    from raytracer.lua.render_options import INTEGRATORS, TONEMAPS
-    from raytracer.sampling.samplers import SAMPLERS
-    from raytracer.scene.job import LENS_TYPES
-    return {"sampler": choice(tuple(SAMPLERS)), "filter": filter_spec, "tonemap": choice(TONEMAPS),
-            "exposure": number, "lens": choice(tuple(LENS_TYPES)), "aperture": at_least(0, False),
-            "focal_distance": at_least(0, True), "fov": fov, "shutter": shutter, "integrator": choice(INTEGRATORS),
-            "photons": positive, "photon_k": positive, "min_spp": positive, "noise_threshold": at_least(0, False)}
+    """The render settings a flag (`--sampler`) or a manifest field (`sampler = ...`) sets,
+    by flag name (the lens fields' own: `lens` is its type, `aperture`, ...) -> the parser
+    of its text, in the schema's order."""
+    return {flag: setting_parser(s) for flag, s in settings.flags().items()}
 
 
 def output_names(override: str | None, script_names: list[str]) -> list[str]:

@@ -29,6 +29,7 @@ from raytracer import options
 from raytracer.animation import DEFAULT_FPS, parse_frames
 from raytracer.errors import RtError
 from raytracer.lua.values import did_you_mean
+from raytracer.settings import SETTINGS
 
 # field -> what it is (for the did-you-mean and docs/batch.md)
 JOB_FIELDS = {
@@ -65,7 +66,7 @@ RENDER_FIELDS = {
     "noise_threshold": "adaptive sampling: relative standard error to stop at (0: off)",
 }
 JOB_FIELDS.update(RENDER_FIELDS)
-_INT_FIELDS = {"spp": 1, "seed": 0, "max_depth": 0}
+_INT_FIELDS = {name: SETTINGS[name].minimum for name in ("spp", "seed", "max_depth")}   # -> the least allowed
 
 
 @dataclass

@@ -7,10 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
+from raytracer import _core
 from raytracer.errors import RtError
 from raytracer.imageio.metadata import png_info
 
-TONEMAPS = ("clamp", "srgb", "filmic")
+TONEMAPS = tuple(_core.ToneMap.__members__)   # the tone curves' names (ext/integrators/settings.h)
 
 
 def to_8bit(rgb: np.ndarray) -> np.ndarray:

@@ -1,34 +1,14 @@
 """The 11th argument of gr.render, the render-options table (gr-api.md section 3), checked
-field by field into plain Python values for raytracer/driver.py. Every field has a CLI
-flag of the same name (raytracer/cli.py) that overrides it."""
+field by field into plain Python values for raytracer/driver.py. The fields, their types,
+bounds and choices are the core's schema (raytracer/settings.py, ext/integrators/settings.h);
+every field has a CLI flag of the same name (raytracer/cli.py) that overrides it."""
 from __future__ import annotations
 
-from raytracer import _core
+from raytracer import settings
 from raytracer.lua.values import Args, did_you_mean, is_table
 from raytracer.sampling.filters import parse_filter
-from raytracer.sampling.samplers import SAMPLERS
-from raytracer.scene.job import LENS_TYPES
 
-RENDER_OPTIONS = {
-    "spp": "samples per pixel (the most, with a noise threshold)",
-    "seed": "random seed",
-    "max_depth": "whitted: mirror bounces; path: longest path in segments",
-    "background": "background colour, {top=, bottom=} gradient or environment image path",
-    "integrator": "'whitted', 'path' or 'photon'",
-    "sampler": "'sobol' or 'stratified'",
-    "filter": "reconstruction filter 'NAME[:RADIUS]'",
-    "tonemap": "'clamp', 'srgb' or 'filmic'",
-    "exposure": "exposure in stops",
-    "lens": "{type=, aperture=, focal_distance=, fov=}",
-    "shutter": "{open, close}",
-    "min_spp": "adaptive sampling: samples before a pixel may stop",
-    "noise_threshold": "adaptive sampling: relative noise at which a pixel stops",
-    "photons": "photon mapping: photons emitted for the caustic map",
-    "photon_k": "photon mapping: photons in each caustic estimate",
-}
-LENS_FIELDS = {"type": 0, "aperture": 0, "focal_distance": 0, "fov": 0}
-INTEGRATORS = tuple(_core.IntegratorKind.__members__)
-TONEMAPS = ("clamp", "srgb", "filmic")
+Type = settings.Type
 
 
 def choice(a: Args, v, choices, what: str) -> str:
@@ -37,6 +17,14 @@ def choice(a: Args, v, choices, what: str) -> str:
         names = ", ".join(f"'{c}'" for c in choices)
         raise a.fail(f"{what}: one of {names} expected, got '{s}'{did_you_mean(s, choices)}")
     return s
+
+
+def number(a: Args, s, v, what: str) -> float:
+    """A number within setting s's bounds."""
+    x = a.number(v, what)
+    if not settings.within(s, x):
+        raise a.fail(f"{what}: {s.noun} {settings.bounds(s)} expected, got {x:g}")
+    return x
 
 
 def background(a: Args, bg, what: str = "options.background"):
@@ -53,24 +41,10 @@ def background(a: Args, bg, what: str = "options.background"):
     return (c, c)
 
 
-def lens(a: Args, v, what: str = "options.lens") -> dict:
-    f = a.fields(v, LENS_FIELDS, what)
-    out: dict = {}
-    if "type" in f:
-        out["type"] = choice(a, f["type"], tuple(LENS_TYPES), f"{what}.type")
-    if "aperture" in f:
-        out["aperture"] = a.number(f["aperture"], f"{what}.aperture")
-        if out["aperture"] < 0:
-            raise a.fail(f"{what}.aperture: a lens diameter >= 0 expected, got {out['aperture']:g}")
-    if "focal_distance" in f:
-        out["focal_distance"] = a.number(f["focal_distance"], f"{what}.focal_distance")
-        if out["focal_distance"] <= 0:
-            raise a.fail(f"{what}.focal_distance: a distance > 0 expected, got {out['focal_distance']:g}")
-    if "fov" in f:
-        out["fov"] = a.number(f["fov"], f"{what}.fov")
-        if not 0 < out["fov"] <= 360:
-            raise a.fail(f"{what}.fov: degrees above 0 and at most 360 expected, got {out['fov']:g}")
-    return out
+def table(a: Args, s, v, what: str) -> dict:
+    """A table setting (the lens): each field given, checked as its own setting."""
+    f = a.fields(v, s.fields, what)
+    return {name: value(a, s.fields[name], f[name], f"{what}.{name}") for name in s.fields if name in f}
 
 
 def shutter(a: Args, v, what: str = "options.shutter") -> tuple[float, float]:
@@ -80,39 +54,31 @@ def shutter(a: Args, v, what: str = "options.shutter") -> tuple[float, float]:
     return (t0, t1)
 
 
-def parse(a: Args, options) -> dict:
-    f = a.fields(options, RENDER_OPTIONS, "argument 11 (options)")
-    opts: dict = {}
-    for name in ("spp", "min_spp", "photons", "photon_k"):
-        if name in f:
-            opts[name] = a.integer(f[name], f"options.{name}", 1)
-    for name in ("seed", "max_depth"):
-        if name in f:
-            opts[name] = a.integer(f[name], f"options.{name}", 0)
-    if "background" in f:
-        opts["background"] = background(a, f["background"])
-    if "integrator" in f:
-        opts["integrator"] = choice(a, f["integrator"], INTEGRATORS, "options.integrator")
-    if "sampler" in f:
-        opts["sampler"] = choice(a, f["sampler"], tuple(SAMPLERS), "options.sampler")
-    if "filter" in f:
+def value(a: Args, s, v, what: str):
+    """The Lua value v of render setting s, checked by its type."""
+    if s.type == Type.integer:
+        return a.integer(v, what, s.minimum)
+    if s.type == Type.number:
+        return number(a, s, v, what)
+    if s.type == Type.choice:
+        return choice(a, v, s.choices, what)
+    if s.type == Type.filter:
         try:
-            opts["filter"] = parse_filter(a.string(f["filter"], "options.filter"))
+            return parse_filter(a.string(v, what))
         except ValueError as e:
-            raise a.fail(f"options.filter: {e}") from None
-    if "tonemap" in f:
-        opts["tonemap"] = choice(a, f["tonemap"], TONEMAPS, "options.tonemap")
-    if "exposure" in f:
-        opts["exposure"] = a.number(f["exposure"], "options.exposure")
-    if "lens" in f:
-        opts["lens"] = lens(a, f["lens"])
-    if "shutter" in f:
-        opts["shutter"] = shutter(a, f["shutter"])
-    if "noise_threshold" in f:
-        opts["noise_threshold"] = a.number(f["noise_threshold"], "options.noise_threshold")
-        if opts["noise_threshold"] < 0:
-            raise a.fail(f"options.noise_threshold: a number >= 0 expected, got {opts['noise_threshold']:g}")
-    return opts
+            raise a.fail(f"{what}: {e}") from None
+    if s.type == Type.background:
+        return background(a, v, what)
+    if s.type == Type.table:
+        return table(a, s, v, what)
+    if s.type == Type.interval:
+        return shutter(a, v, what)
+    raise TypeError(f"no check for a setting of type {s.type!r}")   # a new SettingType needs one here
+
+
+def parse(a: Args, options) -> dict:
+    f = a.fields(options, settings.SETTINGS, "argument 11 (options)")
+    return {name: value(a, s, f[name], f"options.{name}") for name, s in settings.SETTINGS.items() if name in f}
 
 
 SPHERE_LIGHT_FIELDS = {"radius": 0, "samples": 0}

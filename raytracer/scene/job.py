@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from raytracer import _core
+from raytracer import _core, settings
 from raytracer.scene.flatten import FlatScene
 from raytracer.scene.materials import PointLight
 from raytracer.scene.nodes import Where
@@ -13,7 +13,6 @@ Vec3 = tuple[float, float, float]
 
 # gr.render's lens types: name -> the core's LensType (ext/cameras/camera.h).
 LENS_TYPES = _core.LensType.__members__
-DEFAULT_FISHEYE_FOV = 180.0   # degrees across the image circle
 
 
 @dataclass
@@ -34,10 +33,9 @@ class RenderJob:
     def camera(self, width: int | None = None, height: int | None = None, lens: dict | None = None) -> dict:
         """The core's camera dict. `lens` holds the lens table's fields (type, aperture,
         focal_distance, fov); focal_distance defaults to the length of the view vector."""
-        lens = lens or {}
+        lens = {**{k: s.default for k, s in settings.LENS.items() if s.default is not None}, **(lens or {})}
         view_length = sum(x * x for x in self.view) ** 0.5
         return {"eye": self.eye, "view": self.view, "up": self.up, "fovy": self.fovy,
                 "width": width or self.width, "height": height or self.height,
-                "lens": LENS_TYPES[lens.get("type", "pinhole")], "aperture": lens.get("aperture", 0.0),
-                "focal_distance": lens.get("focal_distance", view_length),
-                "fov": lens.get("fov", DEFAULT_FISHEYE_FOV)}
+                "lens": LENS_TYPES[lens["type"]], "aperture": lens["aperture"],
+                "focal_distance": lens.get("focal_distance", view_length), "fov": lens["fov"]}
