@@ -65,7 +65,7 @@ DEPTH = 8                                # the dict's max_depth
 
 MEAN_GOAL = 0.01        # per-channel relative difference of the image means
 BLOCK_GOAL = 0.02       # RMSE of 4x4 block means over the reference's mean
-SPEED_GOAL = 2.0        # rt samples/s over Mitsuba's
+SPEED_GOAL = 3.0        # rt samples/s over Mitsuba's (issue 12)
 MITSUBA = "Mitsuba 3 scalar_rgb"
 CYCLES = {"Cycles, light tree": True, "Cycles, no light tree": False}   # name: use_light_tree
 MARK = "CORNELL_JSON "   # the child's result line: Blender prints to stdout too

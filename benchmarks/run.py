@@ -38,6 +38,11 @@ PROBE = HERE / "probe.py"
 GIB = 1 << 30
 POV_MISSING = "POV-Ray not installed and could not be installed"
 
+# The speed goals of issue 12: the Whitted anchor's marginal time against POV-Ray's, and the
+# core's ray rate against a bare Embree loop over the same primary rays.
+WHITTED_GOAL = 0.2
+CORE_GOAL = 0.8
+
 POV_FLAGS = ["-D", "+WT2", "File_Gamma=1.0", "-V"]
 POV_AA16 = ["+A0.0", "+AM1", "+R4"]  # 16 jittered samples a pixel, non-adaptive
 
@@ -276,7 +281,8 @@ def bench_whitted(t: Table, tmp: Path, runs: int, pov: str | None):
     t.add("2 whitted", "POV-Ray wall 512x512 / 1x1",
           f"{s(median(walls['pov', 512]))} / {s(median(walls['pov', 1]))} (median of {len(walls['pov', 512])})")
     t.check("2 whitted", "rt marginal vs POV-Ray marginal", rt_m,
-            f"{s(rt_m)} vs {s(pov_m)} (rt/POV-Ray = {rt_m / pov_m:.2f}x)", rt_m <= pov_m, "rt <= POV-Ray")
+            f"{s(rt_m)} vs {s(pov_m)} (rt/POV-Ray = {rt_m / pov_m:.2f}x)", rt_m <= WHITTED_GOAL * pov_m,
+            f"rt <= {WHITTED_GOAL:g}x POV-Ray (issue 12)")
     agreement(t, "2 whitted", tmp / "whitted512.png", tmp / "whitted_pov512.png")
 
 
@@ -383,7 +389,8 @@ def bench_bare(t: Table, mesh_dir: Path | None, runs: int):
               f"lights removed); render_job end to end {rate(p['render_job_rays_per_s'])}")
         t.check("4 core vs bare", f"{label}: core / bare", ratio,
                 f"{ratio:.2f}x (median of run-by-run ratios, quartiles {q[0]:.2f}-{q[2]:.2f}x; "
-                f"ratio of the medians {p['core_rays_per_s'] / p['bare_rays_per_s']:.2f}x)", ratio >= 0.5, ">= 0.5x")
+                f"ratio of the medians {p['core_rays_per_s'] / p['bare_rays_per_s']:.2f}x)", ratio >= CORE_GOAL,
+                f">= {CORE_GOAL:g}x (issue 12)")
 
 
 def bench_instanced(t: Table, tmp: Path, runs: int):

@@ -78,8 +78,7 @@ struct Camera {
             const __m128d x = _mm_add_pd(_mm_add_pd(fx, _mm_mul_pd(rx, sx)), _mm_mul_pd(ux, sy));
             const __m128d y = _mm_add_pd(_mm_add_pd(fy, _mm_mul_pd(ry, sx)), _mm_mul_pd(uy, sy));
             const __m128d z = _mm_add_pd(_mm_add_pd(fz, _mm_mul_pd(rz, sx)), _mm_mul_pd(uz, sy));
-            const __m128d l =
-                _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z)));
+            const __m128d l = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z)));
             const __m128d r = _mm_div_pd(one, l);
             const __m128d ok = _mm_cmpgt_pd(l, _mm_setzero_pd());
             const __m128d ox = _mm_or_pd(_mm_and_pd(ok, _mm_mul_pd(x, r)), _mm_andnot_pd(ok, x));
