@@ -180,11 +180,27 @@ FilmRows Film::rows() {
 
 void Film::add(const float* film, int stride, const float* radiance, const float* aov_in, size_t count, int threads) {
     const FilmRows r = rows();
-    const int height = y_end - y_begin;
+    const double rad = filter.radius;
+    // The rows this batch's samples reach: a batch of a later pass (more samples a pixel)
+    // covers a few rows of the film, and bands over the whole film left all of it to one.
+    // (The rows below are monotonic in y, so the extreme samples give them.)
+    float ymin = INFINITY, ymax = -INFINITY;
+    for (size_t i = 0; i < count; ++i) {
+        const float y = film[(size_t)stride * i + 1];
+        ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+    }
+    if (!(ymin <= ymax)) return;  // no samples (or no finite ones)
+    const double lo_y = ymin, hi_y = ymax;
+    int row0 = std::min((int)std::floor(lo_y), (int)std::floor(lo_y - rad - 0.5) + 1);
+    int row1 = std::max((int)std::floor(hi_y), (int)std::floor(hi_y + rad - 0.5)) + 1;
+    row0 = std::max(row0, y_begin), row1 = std::min(row1, y_end);
+    if (row0 >= row1) return;  // nothing lands on the film
+    const int height = row1 - row0;
     // Bands of whole rows, one work item each: a pixel's sums belong to one band, which
-    // takes the samples in their order, so the sums do not depend on the thread count.
+    // takes the samples in their order, so the sums do not depend on the thread count or
+    // on where the bands fall.
     const int bands = std::max(1, std::min(height, 4 * resolve_threads(threads)));
-    auto band_row = [&](int b) { return y_begin + (int)((int64_t)height * (int64_t)b / bands); };
+    auto band_row = [&](int b) { return row0 + (int)((int64_t)height * (int64_t)b / bands); };
     if (bands == 1 || count < 4096) {
         parallel_for((size_t)bands, threads, [&](size_t b, int) {
             splat(filter, film, stride, radiance, aov_in, nullptr, count, r, band_row((int)b), band_row((int)b + 1));
@@ -197,29 +213,31 @@ void Film::add(const float* film, int stride, const float* radiance, const float
     // batch in order, each slice's entries in order), so each pixel's sums are as before.
     std::vector<int> band_of(height);
     for (int b = 0; b < bands; ++b)
-        for (int y = band_row(b); y < band_row(b + 1); ++y) band_of[y - y_begin] = b;
+        for (int y = band_row(b); y < band_row(b + 1); ++y) band_of[y - row0] = b;
     const size_t slices = (size_t)bands;
     std::vector<uint32_t>& reach = splat_reach;  // a sample's first and last band, or last < first
     if (reach.size() < 2 * count) reach.resize(2 * count);
     std::vector<size_t> counts(slices * bands, 0);  // [slice][band]
     auto slice_begin = [&](size_t c) { return count * c / slices; };
-    const double rad = filter.radius;
+    // Each slice counts (and below, places) in its own storage, copied out once: counters
+    // shared between threads' cache lines were most of this function's time.
     parallel_for(slices, threads, [&](size_t c, int) {
-        size_t* n = counts.data() + c * bands;
+        std::vector<size_t> n(bands, 0);
         for (size_t i = slice_begin(c); i < slice_begin(c + 1); ++i) {
             const double y = film[(size_t)stride * i + 1];
             const int py = (int)std::floor(y);
             int lo = std::min(py, (int)std::floor(y - rad - 0.5) + 1),
                 hi = std::max(py, (int)std::floor(y + rad - 0.5));
-            lo = std::max(lo, y_begin), hi = std::min(hi, y_end - 1);
+            lo = std::max(lo, row0), hi = std::min(hi, row1 - 1);
             uint32_t* e = reach.data() + 2 * i;
             if (lo > hi) {
                 e[0] = 1, e[1] = 0;
                 continue;
             }
-            e[0] = (uint32_t)band_of[lo - y_begin], e[1] = (uint32_t)band_of[hi - y_begin];
+            e[0] = (uint32_t)band_of[lo - row0], e[1] = (uint32_t)band_of[hi - row0];
             for (uint32_t b = e[0]; b <= e[1]; ++b) ++n[b];
         }
+        std::copy(n.begin(), n.end(), counts.begin() + c * bands);
     });
     // Band b's list: slice 0's entries of b, then slice 1's, ...
     std::vector<size_t> start(slices * bands + 1, 0), band_start(bands + 1, 0);
@@ -232,9 +250,10 @@ void Film::add(const float* film, int stride, const float* radiance, const float
     std::vector<uint32_t>& index = splat_index;
     if (index.size() < at) index.resize(at);
     parallel_for(slices, threads, [&](size_t c, int) {
-        size_t* pos = start.data() + c * bands;
+        std::vector<size_t> pos(start.begin() + c * bands, start.begin() + (c + 1) * bands);
+        uint32_t* out = index.data();
         for (size_t i = slice_begin(c); i < slice_begin(c + 1); ++i)
-            for (uint32_t b = reach[2 * i]; b <= reach[2 * i + 1]; ++b) index[pos[b]++] = (uint32_t)i;
+            for (uint32_t b = reach[2 * i]; b <= reach[2 * i + 1]; ++b) out[pos[b]++] = (uint32_t)i;
     });
     parallel_for((size_t)bands, threads, [&](size_t b, int) {
         splat(filter, film, stride, radiance, aov_in, index.data() + band_start[b], band_start[b + 1] - band_start[b],
