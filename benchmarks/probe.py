@@ -105,9 +105,12 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     top, bottom = job.options.get("background", _core.render_settings["background"].default)
     options = _core.IntegratorOptions(ambient=job.ambient, background_top=top, background_bottom=bottom,
                                       max_depth=job.options.get("max_depth"), threads=0)
+    # One radiance buffer for every run, as render_job keeps its batch buffers: a fresh
+    # 50 MB array a run would time the kernel zeroing its pages, not the core.
+    radiance = np.empty((len(xy), 3), np.float32)
     # Warm-up: commits the scene (builds every BVH) and touches the memory.
     _core.testing.trace_primary_bare(scene, camera, xy, 0)
-    _core.testing.render_whitted(scene, camera, xy, options)
+    _core.testing.render_whitted(scene, camera, xy, options, out=radiance)
     bare, core = [], []
     counts = None
     # Interleaved, so both see the same machine; short timings get more runs (about
@@ -117,18 +120,18 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
         n, hits, secs = _core.testing.trace_primary_bare(scene, camera, xy, 0)
         bare.append(secs)
         t0 = time.perf_counter()
-        _, counts = _core.testing.render_whitted(scene, camera, xy, options)
+        _, counts = _core.testing.render_whitted(scene, camera, xy, options, out=radiance)
         core.append(time.perf_counter() - t0)
     total = int(sum(counts.values()))
     # Diagnostic: the same trace with the lights taken away (no shadow rays), to split the
     # core's time into shadow rays and everything else (shading, ray bookkeeping).
     dark = build_core_scene(job)
     dark.set_lights([])
-    _core.testing.render_whitted(dark, camera, xy, options)
+    _core.testing.render_whitted(dark, camera, xy, options, out=radiance)
     unlit = []
     for _ in range(len(core)):
         t0 = time.perf_counter()
-        _core.testing.render_whitted(dark, camera, xy, options)
+        _core.testing.render_whitted(dark, camera, xy, options, out=radiance)
         unlit.append(time.perf_counter() - t0)
     end_to_end = [render_job(job, RenderSettings(width=w, height=h, spp=spp)) for _ in range(max(3, len(core) // 2))]
     e2e = _median([r.seconds for r in end_to_end])

@@ -93,7 +93,11 @@ struct Whitted {
     }
     static uint32_t light_pairs(const PointLight& l) { return l.radius > 0 ? (uint32_t)l.samples : 1; }
 
-    void primary(Lane<Whitted>&, State& ps, const Ray&, uint32_t i) { ps = {{1, 1, 1}, i, 0.0, {}}; }
+    // Field by field (a State built aside and copied in stalled on its store forwards);
+    // the media stack is empty, its entries past `count` never read.
+    void primary(Lane<Whitted>&, State& ps, const Ray&, uint32_t i) {
+        ps.throughput = {1, 1, 1}, ps.sample = i, ps.cone_width = 0.0, ps.media.count = 0, ps.branch = 0;
+    }
     size_t next_capacity(size_t m, int depth) const { return 2 * m * (depth == 0 ? glossy : 1); }
     size_t shadow_capacity(size_t m) const { return m * light_rays; }
     void bounce(Lane<Whitted>& ln, size_t m, int depth) {

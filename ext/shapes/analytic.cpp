@@ -1,6 +1,7 @@
 #include "shapes/analytic.h"
 
 #include "csg/csg.h"
+#include "shapes/sphere_pair.h"
 
 namespace rt {
 
@@ -184,12 +185,56 @@ inline void with_shape_test(const AnalyticSet& set, const AnalyticPrim& p, Fn&& 
         });
 }
 
+// A static sphere's active lanes two at a time (shapes/sphere_pair.h), a lone last one by
+// the one-ray test: hit(i, t, n_obj) for each lane that meets it, n_obj its object normal.
+template <class Hit>
+inline void sphere_lanes(const AnalyticPrim& p, const int* valid, unsigned N, RTCRayN* ray, Hit&& hit) {
+    unsigned lane[16], n = 0;
+    for (unsigned i = 0; i < N; ++i)
+        if (valid[i] == -1) lane[n++] = i;
+    const Affine& inv = p.object_from_world;
+    unsigned k = 0;
+    for (; k + 2 <= n; k += 2) {
+        const unsigned i0 = lane[k], i1 = lane[k + 1];
+        const Vec3 o[2] = {world_origin(ray, N, i0), world_origin(ray, N, i1)};
+        const Vec3 d[2] = {world_direction(ray, N, i0), world_direction(ray, N, i1)};
+        const double t0[2] = {RTCRayN_tnear(ray, N, i0), RTCRayN_tnear(ray, N, i1)};
+        const double t1[2] = {RTCRayN_tfar(ray, N, i0), RTCRayN_tfar(ray, N, i1)};
+        const SpherePair r = intersect_unit_sphere_pair(inv, o, d, t0, t1);
+        for (int j = 0; j < 2; ++j)
+            if (r.hit[j]) hit(j ? i1 : i0, r.t[j], r.o_obj[j] + r.d_obj[j] * r.t[j]);
+    }
+    if (k < n) {
+        const unsigned i = lane[k];
+        double t;
+        Vec3 n_obj;
+        if (intersect_unit_sphere(inv.point(world_origin(ray, N, i)), inv.vector(world_direction(ray, N, i)),
+                                  RTCRayN_tnear(ray, N, i), RTCRayN_tfar(ray, N, i), t, n_obj))
+            hit(i, t, n_obj);
+    }
+}
+
 void intersect_fn(const RTCIntersectFunctionNArguments* args) {
     auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
     const AnalyticPrim& p = set.prims[args->primID];
     const unsigned N = args->N;
     RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, N);
     RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, N);
+    if (p.kind == ShapeKind::Sphere && p.motion < 0) {
+        sphere_lanes(p, args->valid, N, ray, [&](unsigned i, double t, const Vec3& n_obj) {
+            const Vec3 nw = p.object_from_world.transposed_vector(n_obj);
+            RTCRayN_tfar(ray, N, i) = (float)t;
+            RTCHitN_Ng_x(hit, N, i) = (float)nw.x;
+            RTCHitN_Ng_y(hit, N, i) = (float)nw.y;
+            RTCHitN_Ng_z(hit, N, i) = (float)nw.z;
+            RTCHitN_u(hit, N, i) = as_float(0);
+            RTCHitN_v(hit, N, i) = as_float(0);
+            RTCHitN_primID(hit, N, i) = args->primID;
+            RTCHitN_geomID(hit, N, i) = args->geomID;
+            RTCHitN_instID(hit, N, i, 0) = args->context->instID[0];
+        });
+        return;
+    }
     with_shape_test(set, p, [&](auto test) {
         for_active_lanes(set, p, args->valid, N, ray, [&](unsigned i, const Affine& inv) {
             double t;
@@ -215,6 +260,11 @@ void occluded_fn(const RTCOccludedFunctionNArguments* args) {
     auto& set = *static_cast<const AnalyticSet*>(args->geometryUserPtr);
     const AnalyticPrim& p = set.prims[args->primID];
     const unsigned N = args->N;
+    if (p.kind == ShapeKind::Sphere && p.motion < 0) {
+        sphere_lanes(p, args->valid, N, args->ray,
+                     [&](unsigned i, double, const Vec3&) { RTCRayN_tfar(args->ray, N, i) = -INFINITY; });
+        return;
+    }
     with_shape_test(set, p, [&](auto test) {
         for_active_lanes(set, p, args->valid, N, args->ray, [&](unsigned i, const Affine& inv) {
             double t;
