@@ -5,6 +5,7 @@ crash or a leak in one measurement cannot touch the others. Prints one JSON obje
     probe.py scene   SCENE.lua W H RUNS        load + render_job timings, ray counts
     probe.py mesh    OBJ SCENE.lua W H RUNS    Mesh.load, mesh.build, render_job
     probe.py bare    SCENE.lua W H SPP RUNS    render_whitted vs trace_primary_bare, same rays
+    probe.py cpu     SCENE.lua W H SPP RUNS    the same three on one thread, in CPU seconds
 
 Times are seconds (time.perf_counter), medians over RUNS unless the key says otherwise.
 Not a test: it only reports what it measured.
@@ -145,6 +146,44 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
             "runs": len(core), "threads": _core.default_threads()}
 
 
+def probe_cpu(path: str, w: int, h: int, spp: int, runs: int) -> dict:
+    """bare, core and render_job as probe_bare has them, but on one thread and timed by that
+    thread's CPU seconds (time.thread_time), the least of RUNS: figures a busy machine moves
+    far less than wall times, for comparing builds (A/B) rather than for the goals."""
+    import numpy as np
+
+    from raytracer import _core, api
+    from raytracer.driver import RenderSettings, build_core_scene, render_job
+    from raytracer.sampling.samplers import CameraSampler
+
+    job = api.load(path)[0]
+    scene = build_core_scene(job)
+    camera = job.camera(w, h)
+    film, _ = CameraSampler(w, spp, 0).samples(np.arange(w * h, dtype=np.uint32), 0, spp)
+    xy = np.ascontiguousarray(film[:, :2])
+    top, bottom = job.options.get("background", _core.render_settings["background"].default)
+    options = _core.IntegratorOptions(ambient=job.ambient, background_top=top, background_bottom=bottom,
+                                      max_depth=job.options.get("max_depth"), threads=1)
+    radiance = np.empty((len(xy), 3), np.float32)
+    _core.testing.trace_primary_bare(scene, camera, xy, 1)
+    _core.testing.render_whitted(scene, camera, xy, options, out=radiance)
+    bare, core, e2e = [], [], []
+    counts = None
+    for _ in range(runs):
+        t0 = time.thread_time()
+        n, _, _ = _core.testing.trace_primary_bare(scene, camera, xy, 1)
+        bare.append(time.thread_time() - t0)
+        t0 = time.thread_time()
+        _, counts = _core.testing.render_whitted(scene, camera, xy, options, out=radiance)
+        core.append(time.thread_time() - t0)
+        t0 = time.thread_time()
+        render_job(job, RenderSettings(width=w, height=h, spp=spp, threads=1))
+        e2e.append(time.thread_time() - t0)
+    total = int(sum(counts.values()))
+    return {"primary": int(n), "core_rays": total, "bare_cpu_s": min(bare), "core_cpu_s": min(core),
+            "render_job_cpu_s": min(e2e), "core_over_bare": (total / min(core)) / (n / min(bare)), "runs": runs}
+
+
 def main(argv: list[str]) -> int:
     kind, args = argv[0], argv[1:]
     if kind == "scene":
@@ -153,6 +192,8 @@ def main(argv: list[str]) -> int:
         out = probe_mesh(args[0], args[1], int(args[2]), int(args[3]), int(args[4]))
     elif kind == "bare":
         out = probe_bare(args[0], int(args[1]), int(args[2]), int(args[3]), int(args[4]))
+    elif kind == "cpu":
+        out = probe_cpu(args[0], int(args[1]), int(args[2]), int(args[3]), int(args[4]))
     else:
         print(f"probe.py: unknown probe '{kind}'", file=sys.stderr)
         return 2
