@@ -14,6 +14,7 @@ import glob
 import importlib
 import sys
 import time
+import warnings
 from pathlib import Path
 
 from raytracer import __version__, options, settings
@@ -161,7 +162,9 @@ def main(argv: list[str] | None = None) -> int:
     else:
         run = functools.partial(_run, parser().parse_args(argv))
     try:
-        return run()
+        with warnings.catch_warnings():
+            warnings.showwarning = _warning_line(warnings.showwarning)
+            return run()
     except RtError as e:
         # `path:line: message`, or `rt: message` for an error tied to no file (a flag, an
         # output folder), so that a line in a log says who wrote it.
@@ -171,6 +174,22 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("rt: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def _warning_line(fallback):
+    """A scene's warning (errors.SceneWarning) as one line, `path:line: warning: message`,
+    each distinct line once per command: the frames of an animation run the script again."""
+    from raytracer.errors import SceneWarning
+    shown = set()
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if not issubclass(category, SceneWarning):
+            return fallback(message, category, filename, lineno, file, line)
+        text = f"{filename}:{lineno}: warning: {message}"
+        if text not in shown:
+            shown.add(text)
+            print(text, file=sys.stderr)
+    return show
 
 
 def scene_files(patterns: list[str]) -> list[str]:

@@ -21,3 +21,16 @@ class RtError(Exception):
 
 class SceneError(RtError):
     """An error in a scene script, located at the line of the call that caused it."""
+
+
+class SceneWarning(UserWarning):
+    """A likely mistake in a scene that still renders (geometry that no gr.render reaches).
+    Issued through Python's `warnings` at the scene's file and line, so the API's users can
+    filter it (`warnings.simplefilter("ignore", SceneWarning)`); `rt` prints it as one line,
+    `path:line: warning: message`, also with --quiet (like errors and the script's print)."""
+
+
+def warn_scene(message: str, path: str, line: int) -> None:
+    import warnings
+    # No registry: shown once for every script run that has it, not once per process.
+    warnings.warn_explicit(message, SceneWarning, path, line, registry=None)

@@ -14,6 +14,7 @@ from raytracer.animation import frame_globals
 from raytracer.batch.hashing import RecordingAssetCache, file_sha256, files_hash
 from raytracer.driver import RenderResult, RenderSettings, resolve
 from raytracer.imageio.metadata import provenance
+from raytracer.lua.reach import warn_unreached
 from raytracer.lua.runtime import ScriptRun
 from raytracer.scene.assets import AssetCache, asset_search_path
 from raytracer.scene.job import RenderJob
@@ -52,6 +53,7 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
     g = frame_globals(frame, frames, fps)
     run = ScriptRun(scene, bounds=bounds, assets=cache, globals=g)
     jobs = run.run()
+    warn_unreached(run.gr.objects, run.gr.reached)   # once per script run, not per render
     files = [f for _, f in run.chunks.values() if f is not None]
     # Every asset lookup goes through find(), also for meshes parsed on an earlier frame.
     files += [f for f in getattr(cache, "found", []) if f not in files]

@@ -11,6 +11,7 @@ import numpy as np
 from raytracer import _core
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
+from raytracer.lua.reach import mark_reached
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
@@ -49,6 +50,7 @@ class GrBindings(ModellingCalls, ImplicitCalls):
         self.rt = runtime            # raytracer.lua.runtime.ScriptRun: locations, assets, options
         self.objects: list = []      # id -> Node | Material | PointLight
         self.renders: list[RenderJob] = []
+        self.reached: set[int] = set()   # id() of every node a gr.render root reached (lua/reach.py)
 
     # -- plumbing ------------------------------------------------------------------------
     def _new(self, obj) -> int:
@@ -419,6 +421,7 @@ class GrBindings(ModellingCalls, ImplicitCalls):
                          f"got {{{u[0]:g}, {u[1]:g}, {u[2]:g}}}")
         opts = self._render_options(a, options)
         flat = flatten(r, w, bounds=self.rt.bounds)
+        mark_reached(r, self.reached)
         self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts))
 
     def _render_options(self, a: Args, options) -> dict:
