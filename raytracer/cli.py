@@ -18,7 +18,7 @@ import warnings
 from pathlib import Path
 
 from raytracer import __version__, options, settings
-from raytracer.errors import RtError
+from raytracer.errors import RtError, SceneWarning
 
 # The render stack (raytracer.api, driver, animation, imageio.write: numpy, lupa, about
 # 0.2 s) is imported inside the functions that render, not here: `rt info` and `rt diff`
@@ -179,7 +179,6 @@ def main(argv: list[str] | None = None) -> int:
 def _warning_line(fallback):
     """A scene's warning (errors.SceneWarning) as one line, `path:line: warning: message`,
     each distinct line once per command: the frames of an animation run the script again."""
-    from raytracer.errors import SceneWarning
     shown = set()
 
     def show(message, category, filename, lineno, file=None, line=None):

@@ -1,6 +1,8 @@
 """Errors a user can cause, each reported as one line: `path:line: message`."""
 from __future__ import annotations
 
+import warnings
+
 
 class RtError(Exception):
     """A user-facing error: bad input, never a bug. The CLI prints `str(err)` and exits 2."""
@@ -31,6 +33,5 @@ class SceneWarning(UserWarning):
 
 
 def warn_scene(message: str, path: str, line: int) -> None:
-    import warnings
     # No registry: shown once for every script run that has it, not once per process.
     warnings.warn_explicit(message, SceneWarning, path, line, registry=None)
