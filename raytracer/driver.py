@@ -154,7 +154,10 @@ def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
                          job.where.path, job.where.line)
 
 
-def build_core_scene(job: RenderJob) -> _core.Scene:
+def build_core_scene(job: RenderJob, tonemap: str | None = None) -> _core.Scene:
+    """The core's scene of `job`. tonemap: the output curve the image will be written with
+    (the resolved one); 'auto' image textures are read as stored under the linear 'clamp'
+    and decoded from sRGB under the others (default: the job's own resolved curve)."""
     flat = job.flat
     scene = _core.Scene()
     if len(flat.shape_kinds):
@@ -168,7 +171,9 @@ def build_core_scene(job: RenderJob) -> _core.Scene:
         scene.add_mesh_instances(g.mesh, g.matrices, g.materials, g.end_matrices)
     materials, textures = material_table(flat.materials)
     scene.set_materials(materials)
-    scene.set_textures([t.as_core() for t in textures])
+    if tonemap is None:
+        tonemap = resolve(job, RenderSettings()).tonemap
+    scene.set_textures([t.as_core(linear_output=tonemap == "clamp") for t in textures])
     scene.set_lights(light_table(job.lights))
     return scene
 
@@ -223,7 +228,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     check_memory(job, width, y1 - y0, spp)
 
     start = time.perf_counter()
-    scene = build_core_scene(job)
+    scene = build_core_scene(job, r.tonemap)
     camera = job.camera(width, height, r.lens)
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)

@@ -275,6 +275,7 @@ def test_mip_levels_rise_towards_the_horizon(tmp_path):
     job = load(tmp_path / "plane.lua")[0]
     tex = next(m.texture for m in job.flat.materials if m.texture is not None)
     tex.levels = [np.full_like(l, k) for k, l in enumerate(tex.levels)]
+    tex.colorspace = "linear"   # these levels as they are (an 'auto' image is re-read as stored)
     scene, camera = build_core_scene(job), job.camera(64, 48)
     xy = np.array([[32.5, y + 0.5] for y in range(18, 48)], np.float32)  # row 17 is the horizon
     opts = _core.IntegratorOptions(ambient=[1, 1, 1], background_top=[0, 0, 0], background_bottom=[0, 0, 0],

@@ -32,6 +32,7 @@ MATERIAL_LATER: dict[str, str] = {}   # every table field is implemented (emissi
 MAX_GLOSSY_SAMPLES = _core.MAX_GLOSSY_SAMPLES
 
 
+COLORSPACES = ("auto", "srgb", "linear")   # gr.texture's colorspace option (gr-api.md section 3)
 # Procedural texture defaults (docs/gr-api.md, Textures).
 PROCEDURAL_DEFAULTS = {
     "checker": {"a": (1.0, 1.0, 1.0), "b": (0.0, 0.0, 0.0)},
@@ -285,7 +286,8 @@ class GrBindings(ModellingCalls, ImplicitCalls):
 
     # -- textures (gr-api.md section 3): gr.texture, gr.normal_map, procedural textures,
     #    set_texture, set_bump -----------------------------------------------------------
-    def _image(self, a: Args, w: Where, path: str, decode_srgb: bool) -> list:
+    def _image(self, a: Args, w: Where, path: str, decode_srgb: bool) -> tuple[list, object]:
+        """The image's mip pyramid (decoded from sRGB or not) and the file found."""
         if not path.lower().endswith(TEXTURE_SUFFIXES):
             raise a.fail(f"an image file ({', '.join(TEXTURE_SUFFIXES)}) expected, got '{path}'")
         found, looked = self.rt.assets.find(path, [self.rt.dir_of(w), self.rt.scene_dir])
@@ -293,7 +295,7 @@ class GrBindings(ModellingCalls, ImplicitCalls):
             places = ", ".join(str(x.parent) for x in looked)
             raise a.fail(f"cannot find image file '{path}' (looked in {places})")
         try:
-            return load_levels(found, decode_srgb)
+            return load_levels(found, decode_srgb), found
         except ImageError as e:
             raise a.fail(f"cannot read image file '{path}': {e}") from None
 
@@ -313,10 +315,18 @@ class GrBindings(ModellingCalls, ImplicitCalls):
     def _image_texture(self, w: Where, fn: str, path, options, normal_map: bool) -> int:
         a = Args(w, fn)
         p = a.string(path, "argument 1 (image file name)")
-        f = {} if options is None else a.fields(options, {"scale": 0, "offset": 0}, "argument 2 (options)")
+        names = {"scale": 0, "offset": 0} if normal_map else {"scale": 0, "offset": 0, "colorspace": 0}
+        f = {} if options is None else a.fields(options, names, "argument 2 (options)")
         place = self._placement(a, f, 2, "options")
-        levels = self._image(a, w, p, decode_srgb=not normal_map)
-        return self._new(Texture("image", levels=levels, normal_map=normal_map, path=p, **place))
+        colorspace = "linear" if normal_map else "auto"   # a normal map is data, never colour
+        if "colorspace" in f:
+            colorspace = a.string(f["colorspace"], "options.colorspace")
+            if colorspace not in COLORSPACES:
+                raise a.fail(f"options.colorspace: 'auto', 'srgb' or 'linear' expected, got '{colorspace}'"
+                             f"{did_you_mean(colorspace.lower(), COLORSPACES)}")
+        levels, found = self._image(a, w, p, decode_srgb=colorspace != "linear")
+        return self._new(Texture("image", levels=levels, normal_map=normal_map, path=p, colorspace=colorspace,
+                                 source=found, **place))
 
     def gr_texture(self, w: Where, path=None, options=None, *extra):
         return self._image_texture(w, "gr.texture", path, options, normal_map=False)
@@ -366,7 +376,10 @@ class GrBindings(ModellingCalls, ImplicitCalls):
             if not path.lower().endswith(TEXTURE_SUFFIXES):
                 raise a.fail(f"{what}: a texture or an image file name ({', '.join(TEXTURE_SUFFIXES)}) expected, "
                              f"got '{path}'")
-            return Texture("image", levels=self._image(a, w, path, decode_srgb), path=path)
+            levels, found = self._image(a, w, path, decode_srgb)
+            # A colour image named by file is 'auto', as gr.texture's default; a height map is data.
+            return Texture("image", levels=levels, path=path, colorspace="auto" if decode_srgb else "linear",
+                           source=found)
         return self._obj(a, ref, Texture, what, "texture or image file name")
 
     def gr_set_texture(self, w: Where, node=None, tex=None, path=None, *extra):

@@ -25,11 +25,22 @@ def _texture_class():
         fields.append((f, object, dataclasses.field(default_factory=list) if isinstance(value, list)
                        else dataclasses.field(default=value)))
     fields.append(("path", str, dataclasses.field(default="")))
+    # An image's colour space (gr-api.md section 3, "Colour of image textures"): 'srgb'
+    # decodes its 8-bit values to linear, 'linear' takes them as stored, 'auto' decides by
+    # the render's output (decoded where the output encodes back to sRGB). `source` is the
+    # file found, and `linear_levels` its pyramid read as stored, for 'auto'.
+    fields.append(("colorspace", str, dataclasses.field(default="srgb")))
+    fields.append(("source", object, dataclasses.field(default=None)))
 
-    def as_core(self) -> _core.Texture:
-        """The core's texture: every field, the kind by its TextureKind."""
+    def as_core(self, linear_output: bool = False) -> _core.Texture:
+        """The core's texture: every field, the kind by its TextureKind. linear_output: the
+        render's output curve is the classic linear clamp (an 'auto' image is then read as
+        stored, so that its pixel values come out as they were)."""
         values = {f: getattr(self, f) for f in _core.Texture.fields}
         values["kind"] = KINDS[self.kind]
+        if self.colorspace == "auto" and linear_output and self.source is not None:
+            from raytracer.textures.image import load_levels  # deferred: Pillow, only for images
+            values["levels"] = load_levels(self.source, decode_srgb=False)
         return _core.Texture(**values)
 
     cls = dataclasses.make_dataclass("Texture", fields, eq=False, namespace={"as_core": as_core, "__doc__": (
