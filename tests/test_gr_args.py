@@ -59,8 +59,8 @@ CASES = [
     ("zero-size box", "gr.nh_box('n', {0, 0, 0}, 0)", []),
     ("dot for colon: translate", "s.translate(1, 2, 3)", ["colon"]),
     ("dot for colon: rotate", "s.rotate('x', 10)", ["colon"]),
-    # root.add_child(s) is s:add_child(nil): located, though it cannot know a colon was meant
-    ("dot for colon: add_child", "root.add_child(s)", []),
+    # root.add_child(s) is s:add_child(nil): the line shows the dot (tests/test_nil_hints.py)
+    ("dot for colon: add_child", "root.add_child(s)", ["colon"]),
     ("dot for colon: set_material", "s.set_material(mat)", ["colon"]),
     ("misspelt gr function", "gr.sphree('x')", ["sphere"]),
     ("misspelt nh_box", "gr.nh_bx('x', {0, 0, 0}, 1)", ["nh_box"]),

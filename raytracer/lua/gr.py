@@ -9,6 +9,7 @@ from dataclasses import replace
 import numpy as np
 
 from raytracer import _core
+from raytracer.lua.hints import Hints
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
 from raytracer.lua.reach import mark_reached
@@ -50,6 +51,7 @@ class GrBindings(ModellingCalls, ImplicitCalls):
         self.rt = runtime            # raytracer.lua.runtime.ScriptRun: locations, assets, options
         self.objects: list = []      # id -> Node | Material | PointLight
         self.renders: list[RenderJob] = []
+        self.hints = Hints(runtime)      # what a nil argument's error says about its source
         self.reached: set[int] = set()   # id() of every node a gr.render root reached (lua/reach.py)
 
     # -- plumbing ------------------------------------------------------------------------
@@ -70,6 +72,9 @@ class GrBindings(ModellingCalls, ImplicitCalls):
         obj, given = self._lookup(ref)
         if isinstance(obj, cls):
             return obj
+        if given == "nil":
+            raise a.nil(what, expected, tuple(k for k in ("node", "material", "light", "texture") if k in expected)
+                        + (("string",) if "file name" in expected else ()))
         raise a.fail(f"{what}: {expected} expected, got {given}")
 
     def _self_node(self, a: Args, ref, method: str) -> Node:
@@ -83,7 +88,7 @@ class GrBindings(ModellingCalls, ImplicitCalls):
         names = [*MODELLING_CALLS, *IMPLICIT_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate", "motion"]
         names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
-        return {n: getattr(self, "gr_" + n) for n in names}
+        return {n: self.hints.wrap(getattr(self, "gr_" + n)) for n in names}
 
     # -- constructors --------------------------------------------------------------------
     def gr_node(self, w: Where, name=None, *extra):
@@ -201,8 +206,8 @@ class GrBindings(ModellingCalls, ImplicitCalls):
         a = Args(w, "add_child")
         p = self._self_node(a, parent, "add_child")
         if child == "nil":
-            raise a.fail(f"argument 1 (child): node expected, got nil (to add a child to '{p.name}', "
-                         "call parent:add_child(child), with a colon)")
+            raise a.nil("argument 1 (child)", "node", ("node",), dot_hint=f"to add a child to '{p.name}', "
+                        "call parent:add_child(child), with a colon")
         c = self._obj(a, child, Node, "argument 1 (child)", "node")
         if isinstance(p, CsgNode):
             raise a.fail(f"the CSG node '{p.name}' takes no children (its solid is made of its operands; "
@@ -213,8 +218,8 @@ class GrBindings(ModellingCalls, ImplicitCalls):
         a = Args(w, "set_material")
         n = self._self_node(a, node, "set_material")
         if material == "nil":
-            raise a.fail("argument 1 (material): material expected, got nil (call node:set_material(m), "
-                         "with a colon)")
+            raise a.nil("argument 1 (material)", "material", ("material",),
+                        dot_hint="call node:set_material(m), with a colon")
         if not isinstance(n, GeometryNode):
             raise a.fail(f"Geometry node expected, got the plain node '{n.name}'")
         n.material = self._obj(a, material, Material, "argument 1 (material)", "material")

@@ -143,6 +143,7 @@ class ScriptRun:
         bridge["suggest"] = lambda name, candidates: did_you_mean(name, candidates.split())
         prelude = resources.files("raytracer.lua").joinpath("prelude.lua").read_text(encoding="utf-8")
         api = lua.execute(prelude, lua.table_from(bridge))
+        self.lua = lua   # lua/hints.py reads the frame of a gr call that got nil
         lua.execute("python = nil; package.loaded.python = nil")
         return lua, api
 

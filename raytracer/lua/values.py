@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 
 import lupa.lua54 as lupa
 
@@ -31,6 +32,19 @@ def describe(v) -> str:
     return f"a {lupa.lua_type(v) or type(v).__name__}"
 
 
+_ARGUMENT = re.compile(r"^argument (\d+)(?: \([^()]*\))?$")   # a whole argument, not a field of one
+
+
+class NilArgument(SceneError):
+    """A gr call got nil for one of its arguments. The bridge (lua/hints.py) adds what the
+    scene's source says about it before the error leaves."""
+
+    def __init__(self, message: str, path: str, line: int, *, where: Where, fn: str, position: int,
+                 expect: tuple[str, ...], dot_hint: str | None):
+        super().__init__(message, path, line)
+        self.where, self.fn, self.position, self.expect, self.dot_hint = where, fn, position, expect, dot_hint
+
+
 def did_you_mean(name: str, candidates) -> str:
     close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""
@@ -48,7 +62,20 @@ class Args:
             message += f" (the {self.fn} call is a tail call, `return {self.fn}(...)`, in a function called here)"
         return SceneError(f"{self.fn}: {message}", self.where.path, self.where.line)
 
+    def nil(self, what: str, expected: str, expect: tuple[str, ...], dot_hint: str | None = None) -> SceneError:
+        """The error for nil given as `what`: "WHAT: EXPECTED expected, got nil". `expect`: the
+        kinds of value that fit (node, material, light, texture, string, number, table), for
+        suggesting a name; dot_hint: what to say when the source shows a dot for the colon."""
+        err = self.fail(f"{what}: {expected} expected, got nil")
+        m = _ARGUMENT.match(what)
+        if m is None:
+            return err
+        return NilArgument(err.message, err.path, err.line, where=self.where, fn=self.fn, position=int(m.group(1)),
+                           expect=expect, dot_hint=dot_hint)
+
     def number(self, v, what: str) -> float:
+        if v is None:
+            raise self.nil(what, "number", ("number",))
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise self.fail(f"{what}: number expected, got {describe(v)}")
         if not math.isfinite(v):
@@ -64,12 +91,16 @@ class Args:
         return int(x)
 
     def string(self, v, what: str) -> str:
+        if v is None:
+            raise self.nil(what, "string", ("string",))
         if not isinstance(v, str):
             raise self.fail(f"{what}: string expected, got {describe(v)}")
         return v
 
     def tuple(self, v, n: int, what: str) -> tuple[float, ...]:
         """A Lua list of exactly n finite numbers ({1, 2, 3}, trailing comma allowed)."""
+        if v is None:
+            raise self.nil(what, f"{n}-tuple", ("table",))
         if not is_table(v):
             raise self.fail(f"{what}: {n}-tuple expected, got {describe(v)}")
         keys = list(v.keys())
@@ -80,6 +111,8 @@ class Args:
 
     def rgb_or_number(self, v, what: str) -> tuple[float, float, float]:
         """A colour: {r, g, b}, or one number for grey."""
+        if v is None:
+            raise self.nil(what, "number", ("table", "number"))
         if is_table(v):
             return self.tuple(v, 3, what)
         x = self.number(v, what)
@@ -87,6 +120,8 @@ class Args:
 
     def fields(self, v, known: dict, what: str) -> dict:
         """A table with string keys, each among `known`; returns {key: raw value}."""
+        if v is None:
+            raise self.nil(what, "table", ("table",))
         if not is_table(v):
             raise self.fail(f"{what}: table expected, got {describe(v)}")
         out = {}
