@@ -36,10 +36,13 @@ import shlex
 import shutil
 import subprocess
 import sys
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+
+from raytracer.errors import SceneWarning
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC_FILES = sorted((ROOT / "docs").glob("*.md")) + [ROOT / "README.md"]
@@ -234,14 +237,20 @@ def test_lua_block(block: Block, lua_workspace, monkeypatch):
     scene = lua_workspace / "scenes" / f"{stem}.lua"
     if is_whole_scene(block.text):
         scene.write_text(block.text, encoding="utf-8")
-        loaded = raytracer.load(scene)
+        with warnings.catch_warnings():
+            # A docs scene draws all it makes (a forgotten add_child warns: tests/test_unreached.py).
+            warnings.simplefilter("error", SceneWarning)
+            loaded = raytracer.load(scene)
         assert len(loaded) >= 1
         for index in range(len(loaded)):
             img = raytracer.render(loaded, index=index, size=SCENE_SIZE, spp=1)
             assert img.shape == (SCENE_SIZE[1], SCENE_SIZE[0], 3)
     else:
         scene.write_text(STAGE + block.text + TRIVIAL_RENDER, encoding="utf-8")
-        raytracer.load(scene)
+        with warnings.catch_warnings():
+            # The trivial render draws none of STAGE's or the fragment's geometry.
+            warnings.simplefilter("ignore", SceneWarning)
+            raytracer.load(scene)
 
 
 # --- toml and obj -----------------------------------------------------------------------------

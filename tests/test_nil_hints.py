@@ -51,6 +51,9 @@ CASES = [
      "gr.node: argument 1 (name): string expected, got nil (the global 'nme' is not defined; did you mean 'name'?)"),
     ("render root", "gr.render(roo, 'x.png', 4, 4, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})",
      "gr.render: argument 1 (root): node expected, got nil (the global 'roo' is not defined; did you mean 'root'?)"),
+    ("render lights", "local lights = {}; gr.render(root, 'x.png', 4, 4, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 50, "
+     "{0, 0, 0}, light)", "gr.render: argument 10 (lights): a list of lights expected, got nil (the global 'light' "
+     "is not defined; did you mean 'lights'?)"),
     ("csg operand", "local u = gr.union(s1, sl)",
      "gr.union: argument 2 (operand 2): node expected, got nil (the global 'sl' is not defined; did you mean 's1'?)"),
     ("case slip", "root:add_child(Ball)",

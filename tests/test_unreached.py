@@ -112,3 +112,16 @@ def test_cli_animation_warns_once(write, tmp_path):
                        cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert sum("warning" in ln for ln in r.stderr.splitlines()) == 1, r.stderr
+
+
+@pytest.mark.slow
+def test_bundled_scenes_draw_all_they_make(load):
+    """No scene rt ships warns (docs/*.md's scenes are checked by tests/test_docs.py)."""
+    from pathlib import Path
+    scenes = sorted((Path(__file__).resolve().parents[1] / "scenes").rglob("*.lua"))
+    assert scenes
+    for scene in scenes:
+        with warnings.catch_warnings(record=True) as got:
+            warnings.simplefilter("always")
+            load(scene)
+        assert not [w for w in got if issubclass(w.category, SceneWarning)], scene

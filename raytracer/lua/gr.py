@@ -409,6 +409,8 @@ class GrBindings(ModellingCalls, ImplicitCalls):
         if single is not None:
             raise a.fail(f"argument 10 (lights): a list of lights expected, got {given}"
                          " (put a single light in braces: {light})")
+        if lights is None:
+            raise a.nil("argument 10 (lights)", "a list of lights", ("table",))
         if not is_table(lights):
             raise a.fail(f"argument 10 (lights): a list of lights expected, got {describe(lights)}")
         light_list = []
