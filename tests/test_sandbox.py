@@ -28,7 +28,8 @@ def run(write, load):
 # -- what is not there ---------------------------------------------------------------------
 UNREACHABLE = [
     "os.execute", "os.exit", "os.remove", "os.rename", "os.getenv", "os.tmpname", "os.setlocale",
-    "io", "io.open", "io.popen", "io.lines", "io.output",
+    "io.popen", "io.output", "io.write", "io.read", "io.input", "io.tmpfile", "io.stdout", "io.stderr",
+    "io.close", "io.type",
     "package.loadlib", "package.searchers", "package.cpath", "package.path", "package.preload",
     "debug", "debug.getinfo", "debug.sethook", "debug.getregistry", "debug.getupvalue",
     "loadfile", "string.dump", "collectgarbage",
@@ -124,7 +125,7 @@ def test_caught_gr_error_is_a_lua_value(run, capsys):
 
 def test_the_loaded_chunks_get_the_sandbox_too(run):
     jobs, err = run("""
-        local f = load("return os.execute, io, debug, loadfile, python")
+        local f = load("return os.execute, rawget(io, 'popen'), debug, loadfile, python")
         local a, b, c, d, e = f()
         assert(a == nil and b == nil and c == nil and d == nil and e == nil, 'load escaped')
         local g = load("return os, io, gr", "chunk", "t", {})
@@ -176,7 +177,7 @@ def test_require_and_dofile_next_to_the_scene(write, load, capsys):
           s:scale(r, r, r)
           return s
         end
-        assert(os.execute == nil and io == nil, 'modules get the sandbox too')
+        assert(os.execute == nil and rawget(io, 'popen') == nil, 'modules get the sandbox too')
         return M
     """)
     write("lib/extra.lua", "return {answer = 42}\n")

@@ -91,6 +91,17 @@ void bind_scene(py::module_& m) {
                 return std::make_shared<MeshShape>(parse_obj(text, name));
             },
             py::arg("text"), py::arg("name") = "<text>", "Parse OBJ text held in memory")
+        .def_static(
+            "from_arrays",
+            [](const Array<double>& positions, const Array<int64_t>& triangles, const std::string& name) {
+                if (positions.ndim() != 2 || positions.shape(1) != 3 || triangles.ndim() != 2 ||
+                    triangles.shape(1) != 3)
+                    throw py::value_error("positions and triangles must have shape (N, 3) and (T, 3)");
+                return std::make_shared<MeshShape>(mesh_from_arrays(
+                    positions.data(), (size_t)positions.shape(0), triangles.data(), (size_t)triangles.shape(0), name));
+            },
+            py::arg("positions"), py::arg("triangles"), py::arg("name") = "<arrays>",
+            "A flat-shaded mesh from (N, 3) positions and (T, 3) 0-based vertex indices")
         .def_property_readonly("path", [](const MeshShape& m) { return m.mesh().path; })
         .def_property_readonly("vertex_count", [](const MeshShape& m) { return m.mesh().vertex_count(); })
         .def_property_readonly("triangle_count", [](const MeshShape& m) { return m.mesh().triangle_count(); })

@@ -238,6 +238,29 @@ Mesh load_obj(const std::string& path) {
     return parse_obj(text, path);
 }
 
+Mesh mesh_from_arrays(const double* pos, size_t nv, const int64_t* tri, size_t nt, const std::string& name) {
+    if (nv == 0 || nt == 0) throw std::invalid_argument("a mesh needs at least one vertex and one triangle");
+    Mesh m;
+    m.path = name;
+    m.positions.reserve(3 * nv + 1);
+    for (size_t i = 0; i < 3 * nv; ++i) {
+        if (!(std::fabs(pos[i]) <= 3.4028234663852886e38))
+            throw std::invalid_argument("vertex " + std::to_string(i / 3) + ": coordinate outside single precision");
+        m.positions.push_back((float)pos[i]);
+    }
+    m.triangles.reserve(3 * nt);
+    for (size_t i = 0; i < 3 * nt; ++i) {
+        if (tri[i] < 0 || (uint64_t)tri[i] >= nv)
+            throw std::invalid_argument("triangle " + std::to_string(i / 3) + ": vertex index " +
+                                        std::to_string(tri[i]) + " out of range 0.." + std::to_string(nv - 1));
+        m.triangles.push_back((uint32_t)tri[i]);
+    }
+    for (size_t i = 0; i < nv; ++i)
+        m.bounds.extend({m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]});
+    m.positions.push_back(0.0f);  // padding for Embree's 16-byte vertex loads
+    return m;
+}
+
 void generate_smooth_normals(Mesh& m) {
     size_t nv = m.vertex_count(), nt = m.triangle_count();
     std::vector<double> acc(3 * nv, 0.0);

@@ -40,6 +40,12 @@ struct Mesh {
 Mesh load_obj(const std::string& path);
 // The same parser over text in memory (tests, generated meshes).
 Mesh parse_obj(const std::string& text, const std::string& name);
+// A flat-shaded mesh from arrays (the older gr.mesh(name, vertices, faces) form):
+// `positions` 3 doubles a vertex, `triangles` 3 0-based indices a triangle. Throws
+// std::invalid_argument for an index out of range or a coordinate outside float range
+// (the Lua side reports these first, with the scene line).
+Mesh mesh_from_arrays(const double* positions, size_t vertex_count, const int64_t* triangles, size_t triangle_count,
+                      const std::string& name);
 // Gives every face without `vn` interpolated vertex normals: at each vertex the unit face
 // normals of the faces around it, each weighted by the face's angle at that vertex (so a
 // vertex's normal does not depend on how its faces were cut into triangles).

@@ -11,6 +11,7 @@ import numpy as np
 from raytracer import _core
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
+from raytracer.lua.older import OLDER_CALLS, OlderCalls, mesh_options
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
@@ -24,7 +25,6 @@ from raytracer.textures.image import IMAGE_SUFFIXES as TEXTURE_SUFFIXES
 from raytracer.textures.image import ImageError, load_levels
 
 IMAGE_SUFFIXES = (".png", ".exr")
-MESH_OPTIONS = {"smooth": "generate smooth vertex normals for faces without vn"}
 # gr.material{}'s fields: the core's (_core.Material, in its order) but what the node adds.
 MATERIAL_FIELDS = tuple(f for f in _core.Material.fields if f not in SURFACE_FIELDS)
 MATERIAL_LATER: dict[str, str] = {}   # every table field is implemented (emission, roughness: docs/gr-api.md)
@@ -44,7 +44,7 @@ def _rgb_text(c) -> str:
     return "{" + ", ".join(f"{x:g}" for x in c) + "}"
 
 
-class GrBindings(ModellingCalls, ImplicitCalls):
+class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
     def __init__(self, runtime):
         self.rt = runtime            # raytracer.lua.runtime.ScriptRun: locations, assets, options
         self.objects: list = []      # id -> Node | Material | PointLight
@@ -78,7 +78,7 @@ class GrBindings(ModellingCalls, ImplicitCalls):
 
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
-        names = [*MODELLING_CALLS, *IMPLICIT_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
+        names = [*MODELLING_CALLS, *IMPLICIT_CALLS, *OLDER_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate", "motion"]
         names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
         return {n: getattr(self, "gr_" + n) for n in names}
@@ -129,13 +129,7 @@ class GrBindings(ModellingCalls, ImplicitCalls):
         a = Args(w, "gr.mesh")
         nm = a.string(name, "argument 1 (name)")
         fn = a.string(filename, "argument 2 (OBJ file name)")
-        smooth = False
-        if options is not None:
-            f = a.fields(options, MESH_OPTIONS, "argument 3 (options)")
-            if "smooth" in f:
-                if not isinstance(f["smooth"], bool):
-                    raise a.fail(f"options.smooth: true or false expected, got {describe(f['smooth'])}")
-                smooth = f["smooth"]
+        smooth = mesh_options(a, options, "argument 3 (options)")
         mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w, smooth=smooth)
         return self._new(GeometryNode(nm, w, shape=MESH, mesh=mesh, mesh_path=fn))
 

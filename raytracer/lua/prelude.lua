@@ -101,7 +101,17 @@ node_ctor('sphere', true)
 node_ctor('cube', true)
 node_ctor('nh_sphere', true)
 node_ctor('nh_box', true)
-node_ctor('mesh', true)
+-- gr.mesh(name, 'file.obj' [, options]), or the older gr.mesh(name, vertices, faces
+-- [, options]) with the mesh inline (older.lua packs the tables for Python).
+local older = load(py.older_lua, '=older.lua', 't')(py, where, call)
+function gr.mesh(name, a, ...)
+  local src, line = where()
+  if type(a) ~= 'table' then return wrap(call(py.mesh, src, line, name, a, ...), geometry_mt, 'geometry node') end
+  local faces, options = ...
+  local vtext, ttext, at, expected, value, given = older.pack_mesh(a, faces)
+  return wrap(call(py.mesh_inline, src, line, name, vtext, ttext, options, at, expected, value, given, select('#', ...) - 2),
+              geometry_mt, 'geometry node')
+end
 -- Modelling primitives and CSG (gr-api.md "Modelling").
 for _, name in ipairs({ 'cylinder', 'cone', 'torus', 'disc', 'rectangle', 'plane', 'quadric', 'blob' }) do
   node_ctor(name, true)
@@ -257,6 +267,7 @@ local function make_env()
   end
   env.math = copy(math)
   env.string = copy(string, { dump = true })
+  env.string.gfind = string.gmatch  -- the Lua 5.0 name the older course helpers use
   -- Method calls on strings ("x"):rep(3) go through the string metatable: point it at the
   -- sandbox's copy, so string.dump is not reachable that way either.
   getmetatable('').__index = env.string
@@ -278,6 +289,7 @@ local function make_env()
       return tunpack(r, 2, r.n)
     end
   end
+  env.io = older.make_io()  -- read-only io.open and io.lines, inside the scene's folders
   env.os = { clock = os.clock, time = os.time, date = os.date, difftime = os.difftime }
   env.unpack = table.unpack  -- Lua 5.1 scenes call the global unpack
   env.gr = gr

@@ -3,8 +3,9 @@
 Scene scripts are untrusted. They run in a fresh Lua 5.4 state (lupa) in an environment
 holding only: the base functions that cannot reach outside (no loadfile, no bytecode),
 math, string (without dump), table, utf8, coroutine, a read-only os.clock/time/date,
-print (to stderr), require/dofile of Lua files in the scene's own folder, and `gr`.
-They get no io, os.execute, package.loadlib or debug, and no Python objects: lupa's
+print (to stderr), require/dofile of Lua files in the scene's own folder, a read-only
+io.open/io.lines of files in that folder and on the asset search path, and `gr`.
+They get no other io, os.execute, package.loadlib or debug, and no Python objects: lupa's
 `python` module is removed, attribute access on Python objects is refused, and the gr
 functions hand Lua nothing but numbers, strings and plain tables.
 """
@@ -20,6 +21,7 @@ import lupa.lua54 as lupa
 
 from raytracer.errors import RtError, SceneError
 from raytracer.lua.gr import GrBindings
+from raytracer.lua.older import read_file
 from raytracer.lua.values import describe, did_you_mean
 from raytracer.scene.assets import AssetCache
 from raytracer.scene.job import RenderJob
@@ -138,6 +140,8 @@ class ScriptRun:
                               attribute_filter=_deny_attributes, max_memory=LUA_MEMORY_LIMIT)
         bridge = {name: self._wrap(fn) for name, fn in self.gr.bridge().items()}
         bridge["read_lua"] = self._wrap(self._read_lua)
+        bridge["read_file"] = self._wrap(lambda w, *args: read_file(self, w, *args))
+        bridge["older_lua"] = resources.files("raytracer.lua").joinpath("older.lua").read_text(encoding="utf-8")
         bridge["print"] = self.gr.print
         bridge["tick"] = self._tick
         bridge["suggest"] = lambda name, candidates: did_you_mean(name, candidates.split())

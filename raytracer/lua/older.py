@@ -1,0 +1,91 @@
+"""The older course API (gr-api.md, "The older course API"): gr.mesh(name, vertices, faces)
+with the mesh inline, and the read-only io.open / io.lines that course helpers such as
+readobj.lua use. older.lua does the Lua side; this is the Python side."""
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import numpy as np
+
+from raytracer import _core
+from raytracer.lua.values import Args, describe
+from raytracer.scene.nodes import MESH, GeometryNode, Where
+
+OLDER_CALLS = ["mesh_inline"]
+READ_MODES = (None, "r", "rb")
+MAX_READ_BYTES = 1 << 30   # io.open reads the whole file at once; more is not a scene's helper file
+
+MESH_OPTIONS = {"smooth": "generate smooth vertex normals for faces without vn"}
+# Inline meshes by content: a scene that makes the same gr.mesh(name, verts, faces) in a loop
+# gets one core mesh (one BVH), as an OBJ file named many times does.
+_INLINE: dict[tuple[str, bool], object] = {}
+
+
+class OlderCalls:
+    """A mixin of GrBindings (lua/gr.py)."""
+
+    def gr_mesh_inline(self, w: Where, name=None, vtext=None, ttext=None, options=None, at=None, expected=None,
+                       value=None, given=None, *extra):
+        a = Args(w, "gr.mesh")
+        nm = a.string(name, "argument 1 (name)")
+        if vtext is None:   # older.lua found a problem in the tables
+            raise a.fail(f"{at}: {expected} expected, got {given or describe(value)}")
+        smooth = mesh_options(a, options, "argument 4 (options)")
+        key = (hashlib.sha256(f"{vtext}\n{ttext}".encode()).hexdigest(), smooth)
+        mesh = _INLINE.get(key)
+        if mesh is None:
+            positions = np.fromstring(vtext, sep=" ").reshape(-1, 3)
+            triangles = np.fromstring(ttext, dtype=np.int64, sep=" ").reshape(-1, 3)
+            mesh = _core.Mesh.from_arrays(positions, triangles, f"{w.path}:{w.line} (gr.mesh '{nm}')")
+            if smooth:
+                mesh = mesh.with_smooth_normals()
+            _INLINE[key] = mesh
+        return self._new(GeometryNode(nm, w, shape=MESH, mesh=mesh, mesh_path=""))
+
+
+def mesh_options(a: Args, options, what: str) -> bool:
+    """gr.mesh's options table (both forms): whether to smooth."""
+    if options is None:
+        return False
+    f = a.fields(options, MESH_OPTIONS, what)
+    if "smooth" in f and not isinstance(f["smooth"], bool):
+        raise a.fail(f"options.smooth: true or false expected, got {describe(f['smooth'])}")
+    return f.get("smooth", False)
+
+
+def _inside(path: Path, roots: list[Path]) -> bool:
+    return any(path.is_relative_to(r) for r in roots)
+
+
+def read_file(run, w: Where, fn: str, name=None, mode=None) -> bytes | tuple[None, str]:
+    """io.open / io.lines: the bytes of a file inside the folders the scene may read (its own
+    folder and the asset search path, as for meshes, but not the current directory), or
+    (None, message) when there is no such file (io.open then returns nil, message)."""
+    a = Args(w, fn)
+    if not isinstance(name, str):
+        raise a.fail(f"argument 1 (file name): string expected, got {describe(name)}")
+    if mode not in READ_MODES:
+        shown = f"'{mode}'" if isinstance(mode, str) else describe(mode)
+        raise a.fail(f"argument 2 (mode): 'r' or 'rb' expected (scene scripts can only read files), got {shown}")
+    roots = [run.scene_dir.resolve(), *(d.resolve() for d in run.assets.search_path)]
+    p = Path(name)
+    bases = [None] if p.is_absolute() else [run.dir_of(w), run.scene_dir, *run.assets.search_path]
+    looked = []
+    for base in bases:
+        cand = p if base is None else base / p
+        real = cand.resolve()
+        # Refused by where the name points, found or not: a script cannot probe other folders.
+        if not _inside(real, roots):
+            folders = ", ".join(str(r) for r in roots)
+            raise a.fail(f"argument 1 (file name): '{name}' is outside the folders a scene may read ({folders}); "
+                         "a scene may read files in its own folder and on the asset search path (rt --asset-path DIR)")
+        if not real.is_file():
+            looked.append(str(cand.parent))
+            continue
+        size = real.stat().st_size
+        if size > MAX_READ_BYTES:
+            raise a.fail(f"'{name}' is {size >> 20} MiB; a scene may read files of at most {MAX_READ_BYTES >> 30} GiB")
+        run.assets.find(str(real), [])   # recorded as a file the scene read (rt batch hashes it)
+        return real.read_bytes()
+    return None, f"{name}: No such file in the folders a scene may read (looked in {', '.join(dict.fromkeys(looked))})"
