@@ -368,3 +368,13 @@ def test_io_has_only_open_and_lines(write, load, capsys):
     load(write("k.lua", "local k = {} for n in pairs(io) do k[#k + 1] = n end table.sort(k)\n"
                         "print(table.concat(k, ' '))\nlocal root = gr.node('root')\n" + RENDER))
     assert capsys.readouterr().err.strip() == "lines open"
+
+
+@pytest.mark.parametrize("name,why", [("a\\0b", "a NUL character in the name"), ("x" * 5000, "File name too long"),
+                                      ("loop1", "a loop of symbolic links")])
+def test_names_that_cannot_be_opened_give_nil_and_a_reason(write, load, tmp_path, capsys, name, why):
+    os.symlink(tmp_path / "loop2", tmp_path / "loop1")
+    os.symlink(tmp_path / "loop1", tmp_path / "loop2")
+    load(write("o.lua", f"print(io.open('{name}'))\nlocal root = gr.node('root')\n" + RENDER))
+    out = capsys.readouterr().err.strip()
+    assert out.startswith("nil\t") and f"cannot be opened ({why})" in out and out.endswith("\t2") and len(out) < 200

@@ -72,20 +72,27 @@ def read_file(run, w: Where, fn: str, name=None, mode=None) -> bytes | tuple[Non
     p = Path(name)
     bases = [None] if p.is_absolute() else [run.dir_of(w), run.scene_dir, *run.assets.search_path]
     looked = []
+    shown = name if len(name) <= 80 else name[:77] + "..."
     for base in bases:
         cand = p if base is None else base / p
-        real = cand.resolve()
+        try:
+            real = cand.resolve()
+            inside = _inside(real, roots)
+            found = inside and real.is_file()
+        except (OSError, RuntimeError, ValueError) as e:   # too long, a symlink loop, a NUL in the name
+            why = {RuntimeError: "a loop of symbolic links", ValueError: "a NUL character in the name"}
+            return None, f"{shown}: cannot be opened ({why.get(type(e)) or e.strerror or e})"
         # Refused by where the name points, found or not: a script cannot probe other folders.
-        if not _inside(real, roots):
+        if not inside:
             folders = ", ".join(str(r) for r in roots)
-            raise a.fail(f"argument 1 (file name): '{name}' is outside the folders a scene may read ({folders}); "
+            raise a.fail(f"argument 1 (file name): '{shown}' is outside the folders a scene may read ({folders}); "
                          "a scene may read files in its own folder and on the asset search path (rt --asset-path DIR)")
-        if not real.is_file():
+        if not found:
             looked.append(str(cand.parent))
             continue
         size = real.stat().st_size
         if size > MAX_READ_BYTES:
-            raise a.fail(f"'{name}' is {size >> 20} MiB; a scene may read files of at most {MAX_READ_BYTES >> 30} GiB")
+            raise a.fail(f"'{shown}' is {size >> 20} MiB; a scene may read files of at most {MAX_READ_BYTES >> 30} GiB")
         run.assets.find(str(real), [])   # recorded as a file the scene read (rt batch hashes it)
         return real.read_bytes()
-    return None, f"{name}: No such file in the folders a scene may read (looked in {', '.join(dict.fromkeys(looked))})"
+    return None, f"{shown}: No such file in the folders a scene may read (looked in {', '.join(dict.fromkeys(looked))})"
