@@ -284,7 +284,7 @@ def test_read_formats_and_io_lines(write, load, capsys):
         print(f:read('L'))            -- keeps its end of line
         print(f:read(2), f:read(0))
         print(f:read('a'))
-        print(f:read('a'), f:read('l'), f:read(1))
+        print(f:read('a'), f:read('l'), f:read(1), f:read(0))
         print(f:close(), tostring(f))
         print(pcall(f.read, f))
         local n = 0
@@ -296,7 +296,7 @@ def test_read_formats_and_io_lines(write, load, capsys):
     load(path)
     out = capsys.readouterr().err.split("\n")
     assert out[:6] == ["1\t2.5\t-300.0", "", "second line\r", "", "la\t", "st"]
-    assert out[6:8] == ["\tnil\tnil", "true\tfile (closed)"]
+    assert out[6:8] == ["\tnil\tnil\tnil", "true\tfile (closed)"]
     assert out[8].startswith("false\t") and "attempt to use a closed file" in out[8]
     assert out[9:12] == ["1\t 2.5 -3e2", "s\tecond line\r", "l\tast"]
     assert out[12:15] == ["[1 2.5 -3e2]", "[second line\r]", "[last]"]

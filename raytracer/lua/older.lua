@@ -84,7 +84,7 @@ local function read_one(h, fmt)
   local s, pos = h.text, h.pos
   if mtype(fmt) == 'integer' or (type(fmt) == 'number' and tointeger(fmt)) then
     local n = tointeger(fmt)
-    if pos > #s then return nil end
+    if pos > #s then return nil end  -- at the end even read(0) fails, as in Lua
     if n <= 0 then return '' end
     h.pos = pos + n
     return ssub(s, pos, pos + n - 1)
