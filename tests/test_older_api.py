@@ -284,7 +284,7 @@ def test_read_formats_and_io_lines(write, load, capsys):
         print(f:read('L'))            -- keeps its end of line
         print(f:read(2), f:read(0))
         print(f:read('a'))
-        print(f:read('a'), f:read('l'), f:read(1))
+        print(f:read('a'), f:read('l'), f:read(1), f:read(0))
         print(f:close(), tostring(f))
         print(pcall(f.read, f))
         local n = 0
@@ -296,7 +296,7 @@ def test_read_formats_and_io_lines(write, load, capsys):
     load(path)
     out = capsys.readouterr().err.split("\n")
     assert out[:6] == ["1\t2.5\t-300.0", "", "second line\r", "", "la\t", "st"]
-    assert out[6:8] == ["\tnil\tnil", "true\tfile (closed)"]
+    assert out[6:8] == ["\tnil\tnil\tnil", "true\tfile (closed)"]
     assert out[8].startswith("false\t") and "attempt to use a closed file" in out[8]
     assert out[9:12] == ["1\t 2.5 -3e2", "s\tecond line\r", "l\tast"]
     assert out[12:15] == ["[1 2.5 -3e2]", "[second line\r]", "[last]"]
@@ -368,3 +368,13 @@ def test_io_has_only_open_and_lines(write, load, capsys):
     load(write("k.lua", "local k = {} for n in pairs(io) do k[#k + 1] = n end table.sort(k)\n"
                         "print(table.concat(k, ' '))\nlocal root = gr.node('root')\n" + RENDER))
     assert capsys.readouterr().err.strip() == "lines open"
+
+
+@pytest.mark.parametrize("name,why", [("a\\0b", "a NUL character in the name"), ("x" * 5000, "File name too long"),
+                                      ("loop1", "a loop of symbolic links")])
+def test_names_that_cannot_be_opened_give_nil_and_a_reason(write, load, tmp_path, capsys, name, why):
+    os.symlink(tmp_path / "loop2", tmp_path / "loop1")
+    os.symlink(tmp_path / "loop1", tmp_path / "loop2")
+    load(write("o.lua", f"print(io.open('{name}'))\nlocal root = gr.node('root')\n" + RENDER))
+    out = capsys.readouterr().err.strip()
+    assert out.startswith("nil\t") and f"cannot be opened ({why})" in out and out.endswith("\t2") and len(out) < 200
