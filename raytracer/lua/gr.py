@@ -17,6 +17,7 @@ from raytracer.lua.reach import mark_reached
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
+from raytracer.scene.assets import not_found
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import SURFACE_FIELDS, Material, PointLight
@@ -31,6 +32,15 @@ IMAGE_SUFFIXES = (".png", ".exr")
 MATERIAL_FIELDS = tuple(f for f in _core.Material.fields if f not in SURFACE_FIELDS)
 MATERIAL_LATER: dict[str, str] = {}   # every table field is implemented (emission, roughness: docs/gr-api.md)
 MAX_GLOSSY_SAMPLES = _core.MAX_GLOSSY_SAMPLES
+
+
+def across(v) -> str:
+    """An up vector for view direction v: the first of +y, -z, +x well away from it."""
+    n = sum(x * x for x in v) ** 0.5
+    for c in ((0, 1, 0), (0, 0, -1), (1, 0, 0)):
+        if abs(sum(a * b for a, b in zip(c, v))) < 0.9 * n:
+            return "{{{}, {}, {}}}".format(*c)
+    return "{0, 1, 0}"
 
 
 COLORSPACES = ("auto", "srgb", "linear")   # gr.texture's colorspace option (gr-api.md section 3)
@@ -291,8 +301,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
             raise a.fail(f"an image file ({', '.join(TEXTURE_SUFFIXES)}) expected, got '{path}'")
         found, looked = self.rt.assets.find(path, [self.rt.dir_of(w), self.rt.scene_dir])
         if found is None:
-            places = ", ".join(str(x.parent) for x in looked)
-            raise a.fail(f"cannot find image file '{path}' (looked in {places})")
+            raise a.fail(not_found("image file", path, looked))
         try:
             return load_levels(found, decode_srgb), found
         except ImageError as e:
@@ -428,11 +437,14 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         if not (0 < fov < 180):
             raise a.fail(f"argument 8 (fovy): degrees between 0 and 180 expected, got {fov:g}")
         if sum(x * x for x in v) == 0:
-            raise a.fail("argument 6 (view direction): a non-zero direction expected, got {0, 0, 0}")
+            raise a.fail("argument 6 (view direction): a non-zero direction expected, got {0, 0, 0} "
+                         "(the direction the camera looks along, not the point it looks at)")
         cx = (v[1] * u[2] - v[2] * u[1], v[2] * u[0] - v[0] * u[2], v[0] * u[1] - v[1] * u[0])
         if sum(x * x for x in cx) <= 1e-20 * sum(x * x for x in v) * max(sum(x * x for x in u), 1e-300):
             raise a.fail(f"argument 7 (up): a direction not parallel to the view direction expected, "
-                         f"got {{{u[0]:g}, {u[1]:g}, {u[2]:g}}}")
+                         f"got {{{u[0]:g}, {u[1]:g}, {u[2]:g}}} along the view {{{v[0]:g}, {v[1]:g}, {v[2]:g}}} "
+                         f"(the view is the direction the camera looks along, not a point; give an up across "
+                         f"it, such as {across(v)})")
         opts = self._render_options(a, options)
         flat = flatten(r, w, bounds=self.rt.bounds)
         mark_reached(r, self.reached)

@@ -30,6 +30,15 @@ def clear_mesh_cache() -> None:
     _SMOOTHED.clear()
 
 
+def not_found(kind: str, name: str, looked: list[Path]) -> str:
+    """The one-line reason a named asset was not found: every place looked (absolute, so
+    the user sees which folder each relative name was tried in) and what to do: scenes
+    that name their assets `Assets/x.obj` were written to be run from the folder above."""
+    places = ", ".join(dict.fromkeys(str(Path(x).absolute()) for x in looked))
+    return (f"cannot find {kind} '{name}' (looked for {places}); run rt from the folder the scene expects "
+            f"its files in, or add that folder with --asset-path DIR")
+
+
 class AssetCache:
     def __init__(self, search_path: list[Path] | None = None):
         self.search_path = list(search_path or [])
@@ -67,8 +76,7 @@ class AssetCache:
     def _parsed(self, name: str, scene_dirs: list[Path], where: Where):
         path, looked = self.find(name, scene_dirs)
         if path is None:
-            places = ", ".join(str(x.parent) for x in looked)
-            raise SceneError(f"gr.mesh: cannot find OBJ file '{name}' (looked in {places})", where.path, where.line)
+            raise SceneError(f"gr.mesh: {not_found('OBJ file', name, looked)}", where.path, where.line)
         st = path.stat()
         key = (str(path.resolve()), st.st_size, st.st_mtime_ns)
         if key not in _MESHES:
