@@ -111,6 +111,9 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--preview", metavar="PATH", help="rewrite this image with the passes done so far")
     p.add_argument("--preview-every", type=options.at_least(0, True), default=10.0, metavar="SECONDS",
                    help="seconds between preview rewrites (default 10)")
+    p.add_argument("--watch", action="store_true",
+                   help="render again whenever the scene or a file it read changes (until Ctrl-C), writing "
+                        "the image as passes finish; an error keeps the last good image")
     p.add_argument("--bounds", action="store_true", help="draw each mesh as its bounding box")
     p.add_argument("--asset-path", action="append", metavar="DIR", default=[],
                    help="also look for meshes here (repeatable; $RT_ASSET_PATH too)")
@@ -235,6 +238,14 @@ def _run(args) -> int:
                               min_spp=args.min_spp, noise_threshold=args.noise_threshold,
                               preview_every=args.preview_every, tonemap=args.tonemap, exposure=args.exposure,
                               photons=args.photons, photon_k=args.photon_k)
+    if args.watch:
+        if len(scenes) != 1 or frames:
+            raise RtError("--watch: one scene and no --frames expected" +
+                          (f", got {len(scenes)} scenes" if len(scenes) != 1 else ", got --frames"))
+        from raytracer import watch  # deferred: watchfiles, only for --watch
+        scene, output = scenes[0], args.output
+        every = dataclasses.replace(settings, preview_every=0.0)   # each finished pass is written
+        return watch.run(scene, lambda files: _render_scene(args, scene, output, None, every, files), args.quiet)
     for scene in scenes:
         output = args.output.replace("{scene}", Path(scene).stem) if args.output else None
         status = _render_scene(args, scene, output, frames, settings)
@@ -243,9 +254,11 @@ def _run(args) -> int:
     return 0
 
 
-def _render_scene(args, scene: str, output: str | None, frames: list[int] | None, settings) -> int:
+def _render_scene(args, scene: str, output: str | None, frames: list[int] | None, settings,
+                  files: list | None = None) -> int:
     """Every frame (one, without --frames) of one scene; the meshes are parsed once, and
-    each frame's files are written while the next one renders."""
+    each frame's files are written while the next one renders. `files`, if given, gets
+    the files the scene read (--watch watches them)."""
     # deferred: the render stack (see the imports above)
     from raytracer.animation import FrameWriter
     from raytracer.batch.hashing import RecordingAssetCache
@@ -254,13 +267,13 @@ def _render_scene(args, scene: str, output: str | None, frames: list[int] | None
     assets = RecordingAssetCache(asset_search_path(args.asset_path))
     with FrameWriter(background=bool(frames) and len(frames) > 1) as writer:
         for frame in frames or [1]:
-            status = _render_frame(args, scene, output, frames, frame, assets, settings, writer)
+            status = _render_frame(args, scene, output, frames, frame, assets, settings, writer, files)
             if status:
                 return status
     return 0
 
 
-def _render_frame(args, scene, output, frames, frame, assets, settings, writer) -> int:
+def _render_frame(args, scene, output, frames, frame, assets, settings, writer, files=None) -> int:
     # deferred: the render stack (see the imports above)
     from raytracer.animation import frame_output
     from raytracer.api import load, provenance_for
@@ -269,6 +282,8 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
 
     loaded = load(scene, bounds=args.bounds, assets=assets, frame=frame,
                   frames=len(frames) if frames else 1, fps=args.fps)
+    if files is not None:
+        files.extend(loaded.files)
     script_names = [j.output for j in loaded]
     if frames:
         pattern = output
@@ -299,11 +314,14 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer) 
         job_settings = dataclasses.replace(settings, aovs=name.lower().endswith(".exr"))
         tone = tone_for(job, job_settings)
 
-        def preview(result, tone=tone):
-            write_image(args.preview, result.image, layers=result.layers, make_folders=True, **tone)
+        # --watch writes the image itself as passes finish; --preview a file of its own.
+        preview_path = name if args.watch else args.preview
+
+        def preview(result, tone=tone, path=preview_path):
+            write_image(path, result.image, layers=result.layers, make_folders=True, **tone)
 
         with _Progress(settings.height or job.height, Path(name).name, enabled=_show_progress(args)) as progress:
-            result = render_job(job, job_settings, progress, preview=preview if args.preview else None)
+            result = render_job(job, job_settings, progress, preview=preview if preview_path else None)
         meta = provenance_for(loaded, index, job_settings, result, time.perf_counter() - t0)
         if not result.complete:
             writer.wait()
