@@ -6,9 +6,13 @@ namespace rt {
 
 namespace {
 
-// Loads rays[0..m) into the lanes of a 16-wide packet; the other lanes are inactive.
+// Loads rays[0..m) into the lanes of a 16-wide packet; the other lanes are inactive. A ray
+// that is not finite in float (an origin beyond 3.4e38, a NaN from a degenerate scene) is
+// inactive too: Embree asserts on such rays and aborts the process. It misses (closest
+// hits), and counts as blocked (shadows: inactive lanes keep tfar = -1).
 void load_packet(RTCRay16& p, int* valid, const Ray* rays, size_t m) {
     for (size_t i = 0; i < 16; ++i) {
+        bool ok = false;
         if (i < m) {
             const Ray& r = rays[i];
             p.org_x[i] = (float)r.o.x;
@@ -18,6 +22,10 @@ void load_packet(RTCRay16& p, int* valid, const Ray* rays, size_t m) {
             p.dir_y[i] = (float)r.d.y;
             p.dir_z[i] = (float)r.d.z;
             p.tfar[i] = (float)r.tmax;
+            ok = std::isfinite(p.org_x[i] + p.org_y[i] + p.org_z[i] + p.dir_x[i] + p.dir_y[i] + p.dir_z[i]) &&
+                 !std::isnan(p.tfar[i]);
+        }
+        if (ok) {
             valid[i] = -1;
         } else {
             // Inactive lanes still get finite values: Embree reads every lane, and stack

@@ -66,7 +66,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--spp", type=t["spp"], metavar="N",
                    help=f"samples per pixel (the most, with --noise-threshold); default {d['spp']['whitted']}, "
                         "the pixel centre")
-    p.add_argument("--threads", type=options.natural, default=0, metavar="N", help="worker threads (default: every core)")
+    p.add_argument("--threads", type=options.threads, default=0, metavar="N", help="worker threads (default: every core)")
     p.add_argument("--seed", type=t["seed"], metavar="N",
                    help=f"random seed for the jitter (default {d['seed']['whitted']})")
     p.add_argument("--max-depth", type=t["max_depth"], metavar="N",
@@ -119,7 +119,7 @@ def parser() -> argparse.ArgumentParser:
                    help="also look for meshes here (repeatable; $RT_ASSET_PATH too)")
     p.add_argument("--frames", metavar="A-B", help="render frames A..B of an animation (the script reads frame, "
                    "time, frames); -o OUT_%%04d.png numbers the files")
-    p.add_argument("--fps", type=float, default=24.0, metavar="F",
+    p.add_argument("--fps", type=options.number, default=24.0, metavar="F",
                    help="frames per second: the script's time is (frame - 1) / F seconds (default 24)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar and no closing line")
     p.add_argument("--version", action="version", version=f"rt {__version__}")

@@ -12,6 +12,7 @@ loaded already)."""
 from __future__ import annotations
 
 import argparse
+import math
 import re
 from pathlib import Path
 
@@ -27,17 +28,21 @@ def size(text: str) -> tuple[int, int]:
     return int(m.group(1)), int(m.group(2))
 
 
-def whole(low: int = 0):
-    """A parser of whole numbers >= low (written without a sign)."""
+def whole(low: int = 0, high: int | None = None):
+    """A parser of whole numbers >= low (written without a sign), and <= high if given."""
     def check(text: str) -> int:
         if not re.fullmatch(r"\d+", text.strip()) or int(text) < low:
             raise argparse.ArgumentTypeError(f"expected a whole number >= {low}, got '{text}'")
+        if high is not None and int(text) > high:
+            raise argparse.ArgumentTypeError(f"expected a whole number from {low} to {high}, got '{text}'")
         return int(text)
     return check
 
 
 positive = whole(1)
 natural = whole(0)
+MAX_THREADS = 4096   # --threads: more than any machine has (each is a thread of the process)
+threads = whole(0, MAX_THREADS)
 
 
 def background(text: str):
@@ -49,9 +54,9 @@ def background(text: str):
         colours = [tuple(float(x) for x in part.split(",")) for part in parts]
     except ValueError:
         colours = []
-    if len(colours) not in (1, 2) or any(len(c) != 3 for c in colours):
-        raise argparse.ArgumentTypeError(f"expected R,G,B, R,G,B:R,G,B (top:bottom) or an image path "
-                                         f"(.exr, .png, .jpg), got '{text}'")
+    if len(colours) not in (1, 2) or any(len(c) != 3 or not all(math.isfinite(x) for x in c) for c in colours):
+        raise argparse.ArgumentTypeError(f"expected R,G,B, R,G,B:R,G,B (top:bottom) of finite numbers or an "
+                                         f"image path (.exr, .png, .jpg), got '{text}'")
     return (colours[0], colours[-1])
 
 
@@ -125,7 +130,7 @@ def setting_parser(s):
     """The parser of the text of render setting s (a _core.RenderSetting)."""
     T = settings.Type
     if s.type == T.integer:
-        return whole(int(s.minimum or 0))
+        return whole(int(s.minimum or 0), None if s.maximum is None else int(s.maximum))
     if s.type == T.number:
         return number if s.minimum is None and s.maximum is None else bounded(s)
     if s.type == T.choice:

@@ -185,7 +185,7 @@ def test_fisheye_corners_are_black_and_lens_errors_are_clear(write, load, run_rt
     assert r.returncode == 2 and "did you mean 'thin'" in r.stderr and r.stderr.count("\n") == 1
     bad = write("bad2.lua", DOF_SCENE.format(near=5, far=9, opts=", lens = {type = 'thin', aperture = -1}"))
     r = run_rt(bad, "-q", cwd=tmp_path)
-    assert r.returncode == 2 and "aperture: a lens diameter >= 0 expected, got -1" in r.stderr
+    assert r.returncode == 2 and "aperture: a lens diameter from 0 to 1e+09 expected, got -1" in r.stderr
 
 
 @pytest.mark.slow

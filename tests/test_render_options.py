@@ -24,7 +24,7 @@ def scene(opts: str) -> str:
     ("{shutter = 0.5}", "options.shutter: 2-tuple expected"),
     ("{lens = {type = 'thin', focal_distanse = 3}}", "unknown field 'focal_distanse' (did you mean 'focal_distance'?)"),
     ("{lens = {type = 'fisheye', fov = 400}}", "options.lens.fov: degrees above 0 and at most 360 expected, got 400"),
-    ("{lens = {focal_distance = 0}}", "options.lens.focal_distance: a distance > 0 expected, got 0"),
+    ("{lens = {focal_distance = 0}}", "options.lens.focal_distance: a distance above 0 and at most 1e+15 expected, got 0"),
     ("{min_spp = 0}", "options.min_spp: number >= 1 expected, got 0"),
     ("{noise_threshold = -1}", "options.noise_threshold: a number >= 0 expected, got -1"),
     ("{background = {top = {1, 1, 1}}}", "options.background.bottom: 3-tuple expected"),
@@ -41,7 +41,7 @@ def test_bad_options_are_one_line_errors_at_the_render_call(write, run_rt, tmp_p
     (["--integrator", "radiosity"], "expected one of whitted, path, photon"),
     (["--shutter", "1,0"], "expected OPEN,CLOSE with CLOSE >= OPEN"),
     (["--sampler", "halton"], "expected one of stratified, sobol"),
-    (["--aperture", "-1"], "expected a number >= 0"),
+    (["--aperture", "-1"], "expected a lens diameter from 0 to 1e+09"),
     (["--preview", "p.jpg"], "--preview: a file name ending in .png or .exr expected"),
 ])
 def test_bad_flags_are_refused(write, run_rt, tmp_path, flags, message):

@@ -126,9 +126,13 @@ def test_values_below_the_minimum_are_refused_by_the_table_and_the_flag(write, l
 
 
 def test_values_above_the_maximum_are_refused(write, load, capsys):
-    job = load(write("s.lua", SCENE.replace("OPTS", "{photons = 1e9}")))[0]
+    # The options table refuses it where it is given; the driver again for a caller that
+    # hands RenderSettings to render_job directly.
+    with pytest.raises(SceneError, match=f"photons: at most {S['photons'].maximum:.0f} expected, got 1000000000"):
+        load(write("s.lua", SCENE.replace("OPTS", "{photons = 1e9}")))
+    job = load(write("ok.lua", SCENE.replace("OPTS", "{}")))[0]
     with pytest.raises(SceneError, match=f"photons: at most {S['photons'].maximum} expected, got 1000000000"):
-        resolve(job, RenderSettings())
+        resolve(job, RenderSettings(photons=1000000000))
     fov = settings.LENS["fov"]
     assert flag_error(capsys, "--fov", "400").endswith("expected degrees above 0 and at most 360, got '400'")
     with pytest.raises(SceneError, match="options.lens.fov: degrees above 0 and at most 360 expected, got 400"):

@@ -44,6 +44,9 @@ RenderSetting choice(const char* name, const char* choices, int64_t value, const
     return s;
 }
 
+constexpr double kMaxSpp = 1 << 20;  // samples a pixel: a million
+constexpr double kMaxDepth = 10000;  // bounces (Whitted's rays a chunk, the path tracer's roulette, end far sooner)
+
 std::vector<RenderSetting> make_settings() {
     using T = SettingType;
     const WhittedSettings whitted;
@@ -58,11 +61,13 @@ std::vector<RenderSetting> make_settings() {
         choice("type", "LensType", (int64_t)LensType::Pinhole, "the camera model").with_flag("lens"),
         setting("aperture", T::Number, 0.0, "thin lens: lens diameter in scene units (0: a pinhole)")
             .at_least(0)
+            .at_most(1e9)
             .called("a lens diameter"),
         setting("focal_distance", T::Number, std::monostate{},
                 "thin lens: distance of the sharp plane; ortho: where the view is as wide as the pinhole's "
                 "(default: the length of the view vector)")
             .at_least(0, true)
+            .at_most(1e15)
             .called("a distance"),
         // The fisheye's default is Camera::half_fov's (cameras/camera.h): a half sphere.
         setting("fov", T::Number, 180.0, "fisheye: field of view across the image circle, degrees")
@@ -71,11 +76,16 @@ std::vector<RenderSetting> make_settings() {
             .called("degrees"),
     };
     return {
-        setting("spp", T::Integer, int64_t{1}, "samples per pixel (the most, with a noise threshold)").at_least(1),
-        setting("seed", T::Integer, int64_t{0}, "random seed").at_least(0),
+        // The integers' maxima keep every value within what the core holds (32-bit counts,
+        // a batch's sample indices) and what a render can finish.
+        setting("spp", T::Integer, int64_t{1}, "samples per pixel (the most, with a noise threshold)")
+            .at_least(1)
+            .at_most(kMaxSpp),
+        setting("seed", T::Integer, int64_t{0}, "random seed").at_least(0).at_most(4294967295.0),
         setting("max_depth", T::Integer, int64_t{whitted.max_depth},
                 "whitted: mirror bounces; path: longest path in segments")
             .at_least(0)
+            .at_most(kMaxDepth)
             .under(IntegratorKind::Path, int64_t{path.max_depth})
             .under(IntegratorKind::Photon, int64_t{path.max_depth}),
         // The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
@@ -88,10 +98,12 @@ std::vector<RenderSetting> make_settings() {
         choice("tonemap", "ToneMap", (int64_t)ToneMap::Clamp, "the PNG's tone curve")
             .under(IntegratorKind::Path, (int64_t)ToneMap::Srgb)
             .under(IntegratorKind::Photon, (int64_t)ToneMap::Srgb),
-        setting("exposure", T::Number, 0.0, "exposure in stops"),
+        setting("exposure", T::Number, 0.0, "exposure in stops").at_least(-64).at_most(64).called("stops"),
         lens,
         setting("shutter", T::Interval, std::array<double, 2>{0, 0}, "{open, close}"),
-        setting("min_spp", T::Integer, int64_t{16}, "adaptive sampling: samples before a pixel may stop").at_least(1),
+        setting("min_spp", T::Integer, int64_t{16}, "adaptive sampling: samples before a pixel may stop")
+            .at_least(1)
+            .at_most(kMaxSpp),
         setting("noise_threshold", T::Number, 0.0, "adaptive sampling: relative noise at which a pixel stops")
             .at_least(0),
         // At most: each stored photon is 72 bytes, and each is traced.
@@ -99,7 +111,8 @@ std::vector<RenderSetting> make_settings() {
             .at_least(1)
             .at_most(1e8),
         setting("photon_k", T::Integer, int64_t{path.photon_k}, "photon mapping: photons in each caustic estimate")
-            .at_least(1),
+            .at_least(1)
+            .at_most(10000),
     };
 }
 

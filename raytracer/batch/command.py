@@ -26,7 +26,7 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--tiles", type=options.positive, metavar="N",
                    help="with --scheduler: split each image into N row bands over the workers")
     p.add_argument("--force", action="store_true", help="render every job, up to date or not")
-    p.add_argument("--threads", type=options.natural, default=0, metavar="N",
+    p.add_argument("--threads", type=options.threads, default=0, metavar="N",
                    help="worker threads of a local render (default: every core; Dask workers use 1 each)")
     p.add_argument("-q", "--quiet", action="store_true", help="print only errors")
     return p

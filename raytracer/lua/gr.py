@@ -43,6 +43,7 @@ def across(v) -> str:
     return "{0, 1, 0}"
 
 
+MAX_COORDINATE = 1e30   # the camera's: Embree traces in float (to 3.4e38), and a ray spans the scene
 COLORSPACES = ("auto", "srgb", "linear")   # gr.texture's colorspace option (gr-api.md section 3)
 # Procedural texture defaults (docs/gr-api.md, Textures).
 PROCEDURAL_DEFAULTS = {
@@ -419,6 +420,10 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         e = a.tuple(eye, 3, "argument 5 (eye)")
         v = a.tuple(view, 3, "argument 6 (view direction)")
         u = a.tuple(up, 3, "argument 7 (up)")
+        for what, t in (("argument 5 (eye)", e), ("argument 6 (view direction)", v), ("argument 7 (up)", u)):
+            if max(abs(x) for x in t) > MAX_COORDINATE:   # rays are traced in single precision
+                raise a.fail(f"{what}: coordinates within +-{MAX_COORDINATE:g} expected, "
+                             f"got {{{t[0]:g}, {t[1]:g}, {t[2]:g}}}")
         fov = a.number(fovy, "argument 8 (fovy, degrees)")
         amb = a.tuple(ambient, 3, "argument 9 (ambient)")
         single, given = self._lookup(lights)

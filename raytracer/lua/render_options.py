@@ -57,7 +57,10 @@ def shutter(a: Args, v, what: str = "options.shutter") -> tuple[float, float]:
 def value(a: Args, s, v, what: str):
     """The Lua value v of render setting s, checked by its type."""
     if s.type == Type.integer:
-        return a.integer(v, what, s.minimum)
+        x = a.integer(v, what, s.minimum)
+        if s.maximum is not None and x > s.maximum:
+            raise a.fail(f"{what}: at most {int(s.maximum)} expected, got {x}")
+        return x
     if s.type == Type.number:
         return number(a, s, v, what)
     if s.type == Type.choice:
