@@ -20,6 +20,8 @@ Errors name the manifest's line: `jobs.toml:7: job 2: spp: a whole number >= 1 e
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import re
 import tomllib
 from dataclasses import dataclass, field
@@ -28,6 +30,7 @@ from pathlib import Path
 from raytracer import options
 from raytracer.animation import DEFAULT_FPS, parse_frames
 from raytracer.errors import RtError
+from raytracer.imageio.write import check_writable
 from raytracer.lua.values import did_you_mean
 from raytracer.settings import SETTINGS
 
@@ -146,6 +149,9 @@ def load_manifest(path: str | Path) -> Manifest:
     jobs = []
     for n, raw in enumerate(jobs_raw, 1):
         start = starts[n - 1] if n - 1 < len(starts) else 1
+        if not isinstance(raw, dict):
+            raise RtError(f"job {n}: a table expected ([[job]] with scene = ...), got {_toml_kind(raw)}", str(p),
+                          start if n - 1 < len(starts) else _key_line(text, 1, "job"))
         _check_fields(raw, p, text, start, f"job {n}", allow_scene=True)
         merged = {**defaults, **raw}
         job = _job(merged, p, text, start, n)
@@ -155,6 +161,17 @@ def load_manifest(path: str | Path) -> Manifest:
                           f"each job needs its own output", str(p), _key_line(text, start, "output"))
         jobs.append(job)
     return Manifest(p, jobs)
+
+
+def _toml_kind(v) -> str:
+    """How a TOML value that is not a table reads in a message."""
+    if isinstance(v, bool):
+        return f"the boolean {str(v).lower()}"
+    if isinstance(v, (int, float)):
+        return f"the number {v}"
+    if isinstance(v, str):
+        return f"the string {v!r}"
+    return f"a {'list' if isinstance(v, list) else type(v).__name__}"
 
 
 def _check_fields(raw: dict, p: Path, text: str, start: int, what: str, allow_scene: bool) -> None:
@@ -213,14 +230,21 @@ def _job(f: dict, p: Path, text: str, start: int, n: int) -> Job:
             raise RtError(f"job {n}: {e.message.replace('--frames: ', 'frames: ')}", str(p),
                           _key_line(text, start, "frames")) from None
     if "fps" in f:
-        if not isinstance(f["fps"], (int, float)) or isinstance(f["fps"], bool) or f["fps"] <= 0:
+        if (not isinstance(f["fps"], (int, float)) or isinstance(f["fps"], bool) or not math.isfinite(f["fps"])
+                or f["fps"] <= 0):
             raise fail("fps", "a number above 0")
         job.fps = float(f["fps"])
     for key in ("output", "reference"):
         if key in f:
             if not isinstance(f[key], str) or not f[key].lower().endswith((".png", ".exr")):
                 raise fail(key, "a file name ending in .png or .exr")
-            setattr(job, key, str(folder / f[key]))
+            # Normalised, so that 'out/a.png' and 'out/../out/a.png' are seen to be one file.
+            setattr(job, key, os.path.normpath(str(folder / f[key])))
+            if key == "output":
+                try:   # a folder in the way (a file named like it) is found now, not after rendering
+                    check_writable(job.output.replace("%", "_"), make_folders=True)
+                except RtError as e:
+                    raise RtError(f"job {n}: output: {e.message}", str(p), _key_line(text, start, key)) from None
     if job.frames and len(job.frames) > 1 and job.output and "%" not in job.output:
         raise RtError(f"job {n}: output: with several frames the name needs the frame number as %04d, "
                       f"like 'out/spin_%04d.png', got {f['output']!r}", str(p), _key_line(text, start, "output"))
