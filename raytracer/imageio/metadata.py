@@ -24,6 +24,7 @@ from pathlib import Path
 
 from raytracer import __version__
 from raytracer.errors import RtError
+from raytracer.imageio.guard import pillow_guard
 
 PREFIX = "rt."
 # The order `rt info` prints the keys in; unknown rt.* keys follow, sorted.
@@ -87,7 +88,7 @@ def read_metadata(path: str | Path) -> dict[str, str]:
         return {k: str(v) for k, v in header.items() if k.startswith(PREFIX)}
     from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
-        with Image.open(p) as im:
+        with pillow_guard(), Image.open(p) as im:
             im.load()
             text = dict(getattr(im, "text", {}) or {})
     except (UnidentifiedImageError, OSError) as e:

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from raytracer.errors import SceneError
+from raytracer.imageio.guard import pillow_guard
 
 ENV_SUFFIXES = (".exr", ".png", ".jpg", ".jpeg")
 
@@ -46,7 +47,7 @@ def read_environment(name: str, where=None) -> np.ndarray:
                                      f"{', '.join(sorted(ch))})", *loc)
         else:
             from PIL import Image  # deferred: 0.04 s, only when an image file is read or written
-            with Image.open(path) as im:
+            with pillow_guard(), Image.open(path) as im:
                 rgb = srgb_to_linear(np.asarray(im.convert("RGB"), np.float32) / 255.0).astype(np.float32)
     except SceneError:
         raise

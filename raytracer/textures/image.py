@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from raytracer.imageio.guard import pillow_guard
+
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".exr")
 
 _IMAGES: dict[tuple, list[np.ndarray]] = {}
@@ -49,7 +51,7 @@ def read_image(path: Path, decode_srgb: bool = True) -> np.ndarray:
         return np.ascontiguousarray(rgb[..., :3], dtype=np.float32)
     from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
-        with Image.open(path) as im:
+        with pillow_guard(), Image.open(path) as im:
             if im.mode.startswith("I"):
                 # 16-bit greyscale (height maps often are): Pillow gives 'I;16' or 'I', and
                 # converting to RGB would clip at 255.
