@@ -98,8 +98,11 @@ def _write_exr(tmp: Path, rgb: np.ndarray, layers: dict, tonemap: str, exposure:
     # Extra layers: (H, W, 3) ones become NAME.R/G/B, (H, W) ones a single channel NAME.
     for name, a in (layers or {}).items():
         channels[name] = np.ascontiguousarray(a, dtype=np.float32)
-    with OpenEXR.File(header, channels) as f:
-        f.write(str(tmp))
+    try:
+        with OpenEXR.File(header, channels) as f:
+            f.write(str(tmp))
+    except RuntimeError as e:   # OpenEXR's own errors (a full disk among them): say it as an OSError does
+        raise OSError(str(e).splitlines()[0] if str(e) else "OpenEXR could not write the file") from None
 
 
 def write_image(path: str | Path, rgb: np.ndarray, *, layers: dict | None = None, tonemap: str = "clamp",
@@ -124,6 +127,7 @@ def write_atomically(path: Path, write, make_folders: bool = False) -> None:
         except OSError as e:   # a file in the way, no permission, a full disk
             raise RtError(f"cannot write '{path}': cannot make the folder '{path.parent}': "
                           f"{e.strerror or e}") from None
+    remove_stale_temporaries(path)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         write(tmp)
@@ -133,3 +137,30 @@ def write_atomically(path: Path, write, make_folders: bool = False) -> None:
     finally:
         if tmp.exists():
             tmp.unlink()
+
+
+def remove_stale_temporaries(path: Path) -> None:
+    """Remove the temporary files of rt's own naming (`.NAME.PID.tmp`) beside `path` whose
+    process is gone: what a SIGKILL during a write left behind (nothing else can remove
+    them: the process died before its `finally`). A live process's file is its write in
+    progress and is left alone."""
+    prefix, suffix = f".{path.name}.", ".tmp"
+    try:
+        names = os.listdir(path.parent if str(path.parent) else ".")
+    except OSError:
+        return
+    for name in names:
+        pid = name[len(prefix):-len(suffix)] if name.startswith(prefix) and name.endswith(suffix) else ""
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            os.kill(int(pid), 0)
+            continue   # alive (ours or another user's: PermissionError below)
+        except ProcessLookupError:
+            pass
+        except (PermissionError, OverflowError, ValueError):
+            continue
+        try:
+            (path.parent / name).unlink()
+        except OSError:
+            pass
