@@ -88,14 +88,14 @@ def probe_mesh(obj: str, lua: str, w: int, h: int, runs: int) -> dict:
             "rays": cold.ray_count, "ray_kinds": cold.rays}
 
 
-def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
-    """The core's whole Whitted trace (_core.testing.render_whitted: primary, shadow and mirror rays,
-    shading) against trace_primary_bare (the same primary rays through the same Embree
-    scene, closest hit only), both on every core, on the same film positions."""
+def _whitted_setup(path: str, w: int, h: int, spp: int, threads: int):
+    """What probe_bare and probe_cpu trace: the scene's job, its core scene, camera, the
+    film positions of spp samples a pixel, the Whitted options and one radiance buffer,
+    warmed up (the scene committed, every BVH built, the memory touched)."""
     import numpy as np
 
     from raytracer import _core, api
-    from raytracer.driver import RenderSettings, build_core_scene, render_job
+    from raytracer.driver import build_core_scene
     from raytracer.sampling.samplers import CameraSampler
 
     job = api.load(path)[0]
@@ -105,13 +105,23 @@ def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     xy = np.ascontiguousarray(film[:, :2])
     top, bottom = job.options.get("background", _core.render_settings["background"].default)
     options = _core.IntegratorOptions(ambient=job.ambient, background_top=top, background_bottom=bottom,
-                                      max_depth=job.options.get("max_depth"), threads=0)
+                                      max_depth=job.options.get("max_depth"), threads=threads)
     # One radiance buffer for every run, as render_job keeps its batch buffers: a fresh
     # 50 MB array a run would time the kernel zeroing its pages, not the core.
     radiance = np.empty((len(xy), 3), np.float32)
-    # Warm-up: commits the scene (builds every BVH) and touches the memory.
-    _core.testing.trace_primary_bare(scene, camera, xy, 0)
+    _core.testing.trace_primary_bare(scene, camera, xy, threads)
     _core.testing.render_whitted(scene, camera, xy, options, out=radiance)
+    return job, scene, camera, xy, options, radiance
+
+
+def probe_bare(path: str, w: int, h: int, spp: int, runs: int) -> dict:
+    """The core's whole Whitted trace (_core.testing.render_whitted: primary, shadow and mirror rays,
+    shading) against trace_primary_bare (the same primary rays through the same Embree
+    scene, closest hit only), both on every core, on the same film positions."""
+    from raytracer import _core
+    from raytracer.driver import RenderSettings, build_core_scene, render_job
+
+    job, scene, camera, xy, options, radiance = _whitted_setup(path, w, h, spp, threads=0)
     bare, core = [], []
     counts = None
     # Interleaved, so both see the same machine; short timings get more runs (about
@@ -150,23 +160,10 @@ def probe_cpu(path: str, w: int, h: int, spp: int, runs: int) -> dict:
     """bare, core and render_job as probe_bare has them, but on one thread and timed by that
     thread's CPU seconds (time.thread_time), the least of RUNS: figures a busy machine moves
     far less than wall times, for comparing builds (A/B) rather than for the goals."""
-    import numpy as np
+    from raytracer import _core
+    from raytracer.driver import RenderSettings, render_job
 
-    from raytracer import _core, api
-    from raytracer.driver import RenderSettings, build_core_scene, render_job
-    from raytracer.sampling.samplers import CameraSampler
-
-    job = api.load(path)[0]
-    scene = build_core_scene(job)
-    camera = job.camera(w, h)
-    film, _ = CameraSampler(w, spp, 0).samples(np.arange(w * h, dtype=np.uint32), 0, spp)
-    xy = np.ascontiguousarray(film[:, :2])
-    top, bottom = job.options.get("background", _core.render_settings["background"].default)
-    options = _core.IntegratorOptions(ambient=job.ambient, background_top=top, background_bottom=bottom,
-                                      max_depth=job.options.get("max_depth"), threads=1)
-    radiance = np.empty((len(xy), 3), np.float32)
-    _core.testing.trace_primary_bare(scene, camera, xy, 1)
-    _core.testing.render_whitted(scene, camera, xy, options, out=radiance)
+    job, scene, camera, xy, options, radiance = _whitted_setup(path, w, h, spp, threads=1)
     bare, core, e2e = [], [], []
     counts = None
     for _ in range(runs):
