@@ -181,6 +181,10 @@ FilmRows Film::rows() {
 void Film::add(const float* film, int stride, const float* radiance, const float* aov_in, size_t count, int threads) {
     const FilmRows r = rows();
     const double rad = filter.radius;
+    // The rows a sample at height y reaches: its own pixel's (statistics, AOVs) and its
+    // filter taps' (taps() above: pixel centres within the radius).
+    auto first_row = [rad](double y) { return std::min((int)std::floor(y), (int)std::floor(y - rad - 0.5) + 1); };
+    auto last_row = [rad](double y) { return std::max((int)std::floor(y), (int)std::floor(y + rad - 0.5)); };
     // The rows this batch's samples reach: a batch of a later pass (more samples a pixel)
     // covers a few rows of the film, and bands over the whole film left all of it to one.
     // (The rows below are monotonic in y, so the extreme samples give them.)
@@ -190,10 +194,7 @@ void Film::add(const float* film, int stride, const float* radiance, const float
         ymin = std::min(ymin, y), ymax = std::max(ymax, y);
     }
     if (!(ymin <= ymax)) return;  // no samples (or no finite ones)
-    const double lo_y = ymin, hi_y = ymax;
-    int row0 = std::min((int)std::floor(lo_y), (int)std::floor(lo_y - rad - 0.5) + 1);
-    int row1 = std::max((int)std::floor(hi_y), (int)std::floor(hi_y + rad - 0.5)) + 1;
-    row0 = std::max(row0, y_begin), row1 = std::min(row1, y_end);
+    const int row0 = std::max(first_row(ymin), y_begin), row1 = std::min(last_row(ymax) + 1, y_end);
     if (row0 >= row1) return;  // nothing lands on the film
     const int height = row1 - row0;
     // Bands of whole rows, one work item each: a pixel's sums belong to one band, which
@@ -225,10 +226,7 @@ void Film::add(const float* film, int stride, const float* radiance, const float
         std::vector<size_t> n(bands, 0);
         for (size_t i = slice_begin(c); i < slice_begin(c + 1); ++i) {
             const double y = film[(size_t)stride * i + 1];
-            const int py = (int)std::floor(y);
-            int lo = std::min(py, (int)std::floor(y - rad - 0.5) + 1),
-                hi = std::max(py, (int)std::floor(y + rad - 0.5));
-            lo = std::max(lo, row0), hi = std::min(hi, row1 - 1);
+            const int lo = std::max(first_row(y), row0), hi = std::min(last_row(y), row1 - 1);
             uint32_t* e = reach.data() + 2 * i;
             if (lo > hi) {
                 e[0] = 1, e[1] = 0;
