@@ -8,6 +8,7 @@ Usage: `with pillow_guard(): ...Image.open(...)...`; the refusal is an OSError, 
 reader's existing handler already turns into its own one-line message."""
 from __future__ import annotations
 
+import re
 import warnings
 from contextlib import contextmanager
 
@@ -26,6 +27,8 @@ def pillow_guard():
         try:
             yield
         except (Image.DecompressionBombError, Image.DecompressionBombWarning) as e:
-            size = str(e).split("(")[1].split(" ")[0] if "(" in str(e) else "too many"
-            raise ImageTooLarge(f"the image claims {size} pixels, more than the {MAX_PIXELS} rt reads "
+            # Pillow says "Image size (N pixels) exceeds limit ...": N, if it still does.
+            m = re.search(r"\((\d+) pixels\)", str(e))
+            size = f"{m.group(1)} pixels" if m else "more pixels"
+            raise ImageTooLarge(f"the image claims {size}, more than the {MAX_PIXELS} rt reads "
                                 f"(a decompression bomb?)") from None

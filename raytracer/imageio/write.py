@@ -146,7 +146,7 @@ def remove_stale_temporaries(path: Path) -> None:
     progress and is left alone."""
     prefix, suffix = f".{path.name}.", ".tmp"
     try:
-        names = os.listdir(path.parent if str(path.parent) else ".")
+        names = os.listdir(path.parent)   # Path('x.png').parent is Path('.')
     except OSError:
         return
     for name in names:
