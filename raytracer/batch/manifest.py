@@ -31,7 +31,7 @@ from raytracer import options
 from raytracer.animation import DEFAULT_FPS, parse_frames
 from raytracer.errors import RtError
 from raytracer.imageio.write import check_writable
-from raytracer.lua.values import did_you_mean
+from raytracer.lua.values import describe, did_you_mean
 from raytracer.settings import SETTINGS
 
 # field -> what it is (for the did-you-mean and docs/batch.md)
@@ -150,7 +150,7 @@ def load_manifest(path: str | Path) -> Manifest:
     for n, raw in enumerate(jobs_raw, 1):
         start = starts[n - 1] if n - 1 < len(starts) else 1
         if not isinstance(raw, dict):
-            raise RtError(f"job {n}: a table expected ([[job]] with scene = ...), got {_toml_kind(raw)}", str(p),
+            raise RtError(f"job {n}: a table expected ([[job]] with scene = ...), got {describe(raw)}", str(p),
                           start if n - 1 < len(starts) else _key_line(text, 1, "job"))
         _check_fields(raw, p, text, start, f"job {n}", allow_scene=True)
         merged = {**defaults, **raw}
@@ -161,17 +161,6 @@ def load_manifest(path: str | Path) -> Manifest:
                           f"each job needs its own output", str(p), _key_line(text, start, "output"))
         jobs.append(job)
     return Manifest(p, jobs)
-
-
-def _toml_kind(v) -> str:
-    """How a TOML value that is not a table reads in a message."""
-    if isinstance(v, bool):
-        return f"the boolean {str(v).lower()}"
-    if isinstance(v, (int, float)):
-        return f"the number {v}"
-    if isinstance(v, str):
-        return f"the string {v!r}"
-    return f"a {'list' if isinstance(v, list) else type(v).__name__}"
 
 
 def _check_fields(raw: dict, p: Path, text: str, start: int, what: str, allow_scene: bool) -> None:
