@@ -15,7 +15,7 @@ find_package(Threads REQUIRED)
 file(GLOB_RECURSE RT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ext/*.cpp)
 pybind11_add_module(_core ${RT_CORE_SOURCES})
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ext)
-target_link_libraries(_core PRIVATE embree Threads::Threads)
+target_link_libraries(_core PRIVATE embree Threads::Threads ${CMAKE_DL_LIBS})
 # A portable, deterministic build: one baseline x86-64 level (x86-64-v2: SSE4.2 and POPCNT,
 # which every x86-64 machine of the last decade has) and no floating-point contraction, so
 # the same scene, seed and settings give the same bits on any such machine. RT_NATIVE=ON

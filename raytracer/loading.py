@@ -53,7 +53,7 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
     g = frame_globals(frame, frames, fps)
     run = ScriptRun(scene, bounds=bounds, assets=cache, globals=g)
     jobs = run.run()
-    warn_unreached(run.gr.objects, run.gr.reached)   # once per script run, not per render
+    warn_unreached(run.gr.dag)   # once per script run, not per render
     files = [f for _, f in run.chunks.values() if f is not None]
     # Every asset lookup goes through find(), also for meshes parsed on an earlier frame.
     files += [f for f in getattr(cache, "found", []) if f not in files]

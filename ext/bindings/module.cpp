@@ -17,5 +17,6 @@ PYBIND11_MODULE(_core, m) {
     bind_integrator_options(m);
     bind_integrators(m, testing);
     bind_testing(testing);
+    bind_lua_interrupt(m);
     bind_settings(m);
 }

@@ -6,14 +6,11 @@ from __future__ import annotations
 import sys
 from dataclasses import replace
 
-import numpy as np
-
 from raytracer import _core
 from raytracer.lua.hints import Hints
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
 from raytracer.lua.older import OLDER_CALLS, OlderCalls, mesh_options
-from raytracer.lua.reach import mark_reached
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
@@ -21,8 +18,7 @@ from raytracer.scene.assets import not_found
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
 from raytracer.scene.materials import SURFACE_FIELDS, Material, PointLight
-from raytracer.scene.nodes import BOX, MESH, SPHERE, CsgNode, GeometryNode, JointNode, Node, Where
-from raytracer.scene.transforms import rotation, scaling, translation
+from raytracer.scene.nodes import MESH, NodeRef, ShapeData, Where
 from raytracer.textures import Texture
 from raytracer.textures.image import IMAGE_SUFFIXES as TEXTURE_SUFFIXES
 from raytracer.textures.image import ImageError, load_levels
@@ -59,12 +55,17 @@ def _rgb_text(c) -> str:
 
 
 class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
+    """The Python twins of the gr calls. Those lua/dag.lua does itself (node and primitive
+    constructors, add_child, set_material, rotate, scale, translate) come here only when
+    its quick checks fail: the twin then raises the error, or returns the checked values."""
+
     def __init__(self, runtime):
         self.rt = runtime            # raytracer.lua.runtime.ScriptRun: locations, assets, options
-        self.objects: list = []      # id -> Node | Material | PointLight
+        self.objects: list = []      # id -> ShapeData | Material | PointLight | Texture
+        self.surfaces: dict[int, tuple] = {}   # node id -> (texture, bump, bump strength)
         self.renders: list[RenderJob] = []
         self.hints = Hints(runtime)      # what a nil argument's error says about its source
-        self.reached: set[int] = set()   # id() of every node a gr.render root reached (lua/reach.py)
+        self.dag = None                  # lua/dagview.LuaDag, once the Lua state exists
 
     # -- plumbing ------------------------------------------------------------------------
     def _new(self, obj) -> int:
@@ -72,10 +73,11 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         return len(self.objects) - 1
 
     def _lookup(self, ref):
-        """(object, description) for what prelude.lua's ref() sent: an integer id is one of
-        our objects (object set), anything else is already a description (object None)."""
+        """(object, description) for what prelude.lua's ref() sent: an integer id >= 0 is one
+        of our objects, a negative one a node of the DAG (object set), anything else is
+        already a description (object None)."""
         if isinstance(ref, int) and not isinstance(ref, bool):
-            obj = self.objects[ref]
+            obj = self.dag.node(-ref) if ref < 0 else self.objects[ref]
             return obj, _kind_name(obj)
         return None, ref
 
@@ -89,9 +91,9 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
                         + (("string",) if "file name" in expected else ()))
         raise a.fail(f"{what}: {expected} expected, got {given}")
 
-    def _self_node(self, a: Args, ref, method: str) -> Node:
+    def _self_node(self, a: Args, ref, method: str) -> NodeRef:
         obj, given = self._lookup(ref)
-        if not isinstance(obj, Node):
+        if not isinstance(obj, NodeRef):
             raise a.fail(f"node expected as self, got {given} (call it as n:{method}(...), with a colon)")
         return obj
 
@@ -104,45 +106,41 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
 
     # -- constructors --------------------------------------------------------------------
     def gr_node(self, w: Where, name=None, *extra):
-        a = Args(w, "gr.node")
-        return self._new(Node(a.string(name, "argument 1 (name)"), w))
+        return Args(w, "gr.node").string(name, "argument 1 (name)")
 
     def gr_joint(self, w: Where, name=None, xr=None, yr=None, *extra):
+        """The name and the initial x and y angles (dag.lua makes the pose Ry(y) Rx(x))."""
         a = Args(w, "gr.joint")
-        n = JointNode(a.string(name, "argument 1 (name)"), w)
-        n.x_range = a.tuple(xr, 3, "argument 2 (x range {min, init, max})")
-        n.y_range = a.tuple(yr, 3, "argument 3 (y range {min, init, max})")
-        n.pose = rotation("y", n.y_range[1]) @ rotation("x", n.x_range[1])
-        return self._new(n)
+        nm = a.string(name, "argument 1 (name)")
+        x_range = a.tuple(xr, 3, "argument 2 (x range {min, init, max})")
+        y_range = a.tuple(yr, 3, "argument 3 (y range {min, init, max})")
+        return nm, x_range[1], y_range[1]
 
-    def _unit_shape(self, w: Where, fn: str, shape: str, name) -> int:
+    def _unit_shape(self, w: Where, fn: str, name) -> str:
         """A canonical shape placed only by node transforms: gr.sphere, gr.cube, gr.cylinder, ..."""
-        a = Args(w, fn)
-        return self._new(GeometryNode(a.string(name, "argument 1 (name)"), w, shape=shape))
+        return Args(w, fn).string(name, "argument 1 (name)")
 
     def gr_sphere(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.sphere", SPHERE, name)
+        return self._unit_shape(w, "gr.sphere", name)
 
     def gr_cube(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.cube", BOX, name)
+        return self._unit_shape(w, "gr.cube", name)
+
+    def _placed(self, w: Where, fn: str, name, centre, size, what: str, size_what: str) -> tuple:
+        """gr.nh_sphere and gr.nh_box: name, x, y, z, size."""
+        a = Args(w, fn)
+        nm = a.string(name, "argument 1 (name)")
+        c = a.tuple(centre, 3, f"argument 2 ({what})")
+        s = a.number(size, f"argument 3 ({size_what})")
+        if s <= 0:
+            raise a.fail(f"argument 3 ({size_what}): positive number expected, got {s:g}")
+        return (nm, *c, s)
 
     def gr_nh_sphere(self, w: Where, name=None, centre=None, radius=None, *extra):
-        a = Args(w, "gr.nh_sphere")
-        nm = a.string(name, "argument 1 (name)")
-        c = a.tuple(centre, 3, "argument 2 (centre)")
-        r = a.number(radius, "argument 3 (radius)")
-        if r <= 0:
-            raise a.fail(f"argument 3 (radius): positive number expected, got {r:g}")
-        return self._new(GeometryNode(nm, w, shape=SPHERE, shape_matrix=translation(*c) @ scaling(r, r, r)))
+        return self._placed(w, "gr.nh_sphere", name, centre, radius, "centre", "radius")
 
     def gr_nh_box(self, w: Where, name=None, corner=None, size=None, *extra):
-        a = Args(w, "gr.nh_box")
-        nm = a.string(name, "argument 1 (name)")
-        c = a.tuple(corner, 3, "argument 2 (corner)")
-        s = a.number(size, "argument 3 (size)")
-        if s <= 0:
-            raise a.fail(f"argument 3 (size): positive number expected, got {s:g}")
-        return self._new(GeometryNode(nm, w, shape=BOX, shape_matrix=translation(*c) @ scaling(s, s, s)))
+        return self._placed(w, "gr.nh_box", name, corner, size, "corner", "size")
 
     def gr_mesh(self, w: Where, name=None, filename=None, options=None, *extra):
         a = Args(w, "gr.mesh")
@@ -150,7 +148,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         fn = a.string(filename, "argument 2 (OBJ file name)")
         smooth = mesh_options(a, options, "argument 3 (options)")
         mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w, smooth=smooth)
-        return self._new(GeometryNode(nm, w, shape=MESH, mesh=mesh, mesh_path=fn))
+        return nm, self._new(ShapeData(MESH, mesh=mesh, mesh_path=fn))
 
     def gr_material(self, w: Where, kd=None, ks=None, p=None, reflect=None, *extra):
         a = Args(w, "gr.material")
@@ -214,11 +212,11 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         if child == "nil":
             raise a.nil("argument 1 (child)", "node", ("node",), dot_hint=f"to add a child to '{p.name}', "
                         "call parent:add_child(child), with a colon")
-        c = self._obj(a, child, Node, "argument 1 (child)", "node")
-        if isinstance(p, CsgNode):
+        self._obj(a, child, NodeRef, "argument 1 (child)", "node")
+        if p.shape == "csg":
             raise a.fail(f"the CSG node '{p.name}' takes no children (its solid is made of its operands; "
                          "put it under a gr.node to group it with others)")
-        p.children.append((c, w))
+        raise AssertionError("add_child: dag.lua's checks let this call through")
 
     def gr_set_material(self, w: Where, node=None, material=None, *extra):
         a = Args(w, "set_material")
@@ -226,29 +224,29 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         if material == "nil":
             raise a.nil("argument 1 (material)", "material", ("material",),
                         dot_hint="call node:set_material(m), with a colon")
-        if not isinstance(n, GeometryNode):
+        if not n.is_geometry:
             raise a.fail(f"Geometry node expected, got the plain node '{n.name}'")
-        n.material = self._obj(a, material, Material, "argument 1 (material)", "material")
+        self._obj(a, material, Material, "argument 1 (material)", "material")
+        return material   # its id: dag.lua sets it
 
+    # The transforms: dag.lua pre-multiplies; these check what its quick checks did not take.
     def gr_rotate(self, w: Where, node=None, axis=None, degrees=None, *extra):
         a = Args(w, "rotate")
-        n = self._self_node(a, node, "rotate")
+        self._self_node(a, node, "rotate")
         ax = a.string(axis, "argument 1 (axis)")
         if ax.lower() not in ("x", "y", "z"):
             raise a.fail(f"Axis must be x, y or z, got '{ax}'")
-        n.premultiply(rotation(ax.lower(), a.number(degrees, "argument 2 (degrees)")))
+        return ax.lower(), a.number(degrees, "argument 2 (degrees)")
 
     def gr_scale(self, w: Where, node=None, sx=None, sy=None, sz=None, *extra):
         a = Args(w, "scale")
-        n = self._self_node(a, node, "scale")
-        n.premultiply(scaling(a.number(sx, "argument 1 (sx)"), a.number(sy, "argument 2 (sy)"),
-                              a.number(sz, "argument 3 (sz)")))
+        self._self_node(a, node, "scale")
+        return a.number(sx, "argument 1 (sx)"), a.number(sy, "argument 2 (sy)"), a.number(sz, "argument 3 (sz)")
 
     def gr_translate(self, w: Where, node=None, tx=None, ty=None, tz=None, *extra):
         a = Args(w, "translate")
-        n = self._self_node(a, node, "translate")
-        n.premultiply(translation(a.number(tx, "argument 1 (tx)"), a.number(ty, "argument 2 (ty)"),
-                                  a.number(tz, "argument 3 (tz)")))
+        self._self_node(a, node, "translate")
+        return a.number(tx, "argument 1 (tx)"), a.number(ty, "argument 2 (ty)"), a.number(tz, "argument 3 (tz)")
 
     # n:motion (gr-api.md, "Motion blur"): what the node does over the shutter.
     MOTION_FIELDS = {"translate": 0, "rotate": 0, "scale": 0}
@@ -276,23 +274,25 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         return out
 
     def gr_motion(self, w: Where, node=None, spec=None, *extra):
+        """What happens over the shutter, as steps dag.lua composes in order: scale ('s', x,
+        y, z), the rotations ('r', axis, degrees), then translate ('t', x, y, z)."""
         a = Args(w, "motion")
-        n = self._self_node(a, node, "motion")
+        self._self_node(a, node, "motion")
         f = a.fields(spec, self.MOTION_FIELDS, "argument 1 (motion)")
         if not f:
             raise a.fail("argument 1 (motion): at least one of translate, rotate, scale expected, got an empty table")
-        m = np.eye(4)
+        steps: list = []
         if "scale" in f:
             sc = a.tuple(f["scale"], 3, "argument 1 (motion).scale")
             if min(sc) <= 0:
                 raise a.fail(f"argument 1 (motion).scale: factors > 0 expected, got "
                              f"{{{sc[0]:g}, {sc[1]:g}, {sc[2]:g}}}")
-            m = scaling(*sc) @ m
+            steps += ["s", *sc]
         for axis, degrees in self._motion_rotations(a, f["rotate"]) if "rotate" in f else ():
-            m = rotation(axis, degrees) @ m
+            steps += ["r", axis, degrees]
         if "translate" in f:
-            m = translation(*a.tuple(f["translate"], 3, "argument 1 (motion).translate")) @ m
-        n.move(m)   # scale, then the rotations in order, then translate, over the shutter
+            steps += ["t", *a.tuple(f["translate"], 3, "argument 1 (motion).translate")]
+        return tuple(steps)
 
     # -- textures (gr-api.md section 3): gr.texture, gr.normal_map, procedural textures,
     #    set_texture, set_bump -----------------------------------------------------------
@@ -394,24 +394,27 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
     def gr_set_texture(self, w: Where, node=None, tex=None, path=None, *extra):
         a = Args(w, "set_texture")
         n = self._self_node(a, node, "set_texture")
-        if not isinstance(n, GeometryNode):
+        if not n.is_geometry:
             raise a.fail(f"Geometry node expected, got the plain node '{n.name}'")
-        n.texture = self._texture_arg(a, w, tex, path, "argument 1 (texture)", decode_srgb=True)
+        texture = self._texture_arg(a, w, tex, path, "argument 1 (texture)", decode_srgb=True)
+        _, bump, strength = self.surfaces.get(n.id, (None, None, 1.0))
+        self.surfaces[n.id] = (texture, bump, strength)
 
     def gr_set_bump(self, w: Where, node=None, tex=None, path=None, strength=None, *extra):
         a = Args(w, "set_bump")
         n = self._self_node(a, node, "set_bump")
-        if not isinstance(n, GeometryNode):
+        if not n.is_geometry:
             raise a.fail(f"Geometry node expected, got the plain node '{n.name}'")
         # A height map named by file is data, not colour: read without sRGB decoding.
-        n.bump = self._texture_arg(a, w, tex, path, "argument 1 (bump map)", decode_srgb=False)
-        n.bump_strength = 1.0 if strength is None else a.number(strength, "argument 2 (strength)")
+        bump = self._texture_arg(a, w, tex, path, "argument 1 (bump map)", decode_srgb=False)
+        strength = 1.0 if strength is None else a.number(strength, "argument 2 (strength)")
+        self.surfaces[n.id] = (self.surfaces.get(n.id, (None,))[0], bump, strength)
 
     # -- rendering -----------------------------------------------------------------------
-    def gr_render(self, w: Where, root=None, filename=None, width=None, height=None, eye=None, view=None,
+    def gr_render(self, w: Where, lights_given="value", root=None, filename=None, width=None, height=None, eye=None, view=None,
                   up=None, fovy=None, ambient=None, lights=None, options=None, *extra):
         a = Args(w, "gr.render")
-        r = self._obj(a, root, Node, "argument 1 (root)", "node")
+        r = self._obj(a, root, NodeRef, "argument 1 (root)", "node")
         out = a.string(filename, "argument 2 (output file name)")
         if not out.lower().endswith(IMAGE_SUFFIXES):
             raise a.fail(f"argument 2 (output file name): a name ending in .png or .exr expected, got '{out}'")
@@ -426,7 +429,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
                              f"got {{{t[0]:g}, {t[1]:g}, {t[2]:g}}}")
         fov = a.number(fovy, "argument 8 (fovy, degrees)")
         amb = a.tuple(ambient, 3, "argument 9 (ambient)")
-        single, given = self._lookup(lights)
+        single, given = self._lookup(lights) if lights_given == "one" else (None, None)
         if single is not None:
             raise a.fail(f"argument 10 (lights): a list of lights expected, got {given}"
                          " (put a single light in braces: {light})")
@@ -451,8 +454,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
                          f"(the view is the direction the camera looks along, not a point; give an up across "
                          f"it, such as {across(v)})")
         opts = self._render_options(a, options)
-        flat = flatten(r, w, bounds=self.rt.bounds)
-        mark_reached(r, self.reached)
+        flat = flatten(self.dag, r, w, bounds=self.rt.bounds)
         self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts))
 
     def _render_options(self, a: Args, options) -> dict:
@@ -466,10 +468,8 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
 
 
 def _kind_name(obj) -> str:
-    if isinstance(obj, GeometryNode):
-        return f"the geometry node '{obj.name}'"
-    if isinstance(obj, Node):
-        return f"the node '{obj.name}'"
+    if isinstance(obj, NodeRef):
+        return f"the geometry node '{obj.name}'" if obj.is_geometry else f"the node '{obj.name}'"
     if isinstance(obj, Texture):
         return "a texture"
     return "a material" if isinstance(obj, Material) else "a light"

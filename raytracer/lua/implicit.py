@@ -4,7 +4,7 @@ GrBindings (lua/gr.py), so each is gr.<name> in Lua like the other constructors.
 from __future__ import annotations
 
 from raytracer.lua.values import Args, describe, is_table
-from raytracer.scene.nodes import GeometryNode, Where
+from raytracer.scene.nodes import ShapeData, Where
 
 IMPLICIT_CALLS = ["blob"]
 BALL_FIELDS = ("x", "y", "z", "radius", "strength")
@@ -35,4 +35,4 @@ class ImplicitCalls:
         if t <= 0:
             raise a.fail(f"argument 3 (threshold): positive number expected, got {t:g}")
         params = {"count": len(entries), "threshold": t, "balls": entries}
-        return self._new(GeometryNode(nm, w, shape="blob", shape_params=params))
+        return nm, self._new(ShapeData("blob", shape_params=params))

@@ -4,7 +4,7 @@ the classic sphere and cube, the quadric, and CSG. A mixin of GrBindings (lua/gr
 from __future__ import annotations
 
 from raytracer.lua.values import Args
-from raytracer.scene.nodes import SHAPES, CsgNode, GeometryNode, Node, Where
+from raytracer.scene.nodes import SHAPES, NodeRef, ShapeData, Where
 
 MODELLING_CALLS = ["cylinder", "cone", "torus", "disc", "rectangle", "plane", "quadric",
                    "union", "intersection", "difference"]
@@ -14,19 +14,19 @@ DEFAULT_TORUS_RADIUS = 0.25
 
 class ModellingCalls:
     def gr_cylinder(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.cylinder", "cylinder", name)
+        return self._unit_shape(w, "gr.cylinder", name)
 
     def gr_cone(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.cone", "cone", name)
+        return self._unit_shape(w, "gr.cone", name)
 
     def gr_disc(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.disc", "disc", name)
+        return self._unit_shape(w, "gr.disc", name)
 
     def gr_rectangle(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.rectangle", "rectangle", name)
+        return self._unit_shape(w, "gr.rectangle", name)
 
     def gr_plane(self, w: Where, name=None, *extra):
-        return self._unit_shape(w, "gr.plane", "plane", name)
+        return self._unit_shape(w, "gr.plane", name)
 
     def gr_torus(self, w: Where, name=None, r=None, *extra):
         a = Args(w, "gr.torus")
@@ -34,7 +34,7 @@ class ModellingCalls:
         tube = DEFAULT_TORUS_RADIUS if r is None else a.number(r, "argument 2 (tube radius)")
         if tube <= 0:
             raise a.fail(f"argument 2 (tube radius): positive number expected, got {tube:g}")
-        return self._new(GeometryNode(nm, w, shape="torus", shape_params={"tube_radius": tube}))
+        return nm, self._new(ShapeData("torus", shape_params={"tube_radius": tube}))
 
     def gr_quadric(self, w: Where, name=None, coefficients=None, box=None, *extra):
         a = Args(w, "gr.quadric")
@@ -53,8 +53,7 @@ class ModellingCalls:
                 raise a.fail(f"argument 3 (clip box): min < max on every axis expected, got "
                              f"min {{{', '.join(f'{x:g}' for x in lo)}}}, max {{{', '.join(f'{x:g}' for x in hi)}}}")
         box_params = {f"{end}_{axis}": v for end, corner in (("min", lo), ("max", hi)) for axis, v in zip("xyz", corner)}
-        return self._new(GeometryNode(nm, w, shape="quadric", shape_params={**dict(zip(QUADRIC_COEFFICIENTS, q)),
-                                                                          **box_params}))
+        return nm, self._new(ShapeData("quadric", shape_params={**dict(zip(QUADRIC_COEFFICIENTS, q)), **box_params}))
 
     def _csg(self, w: Where, op: str, name, left, right, extra):
         a = Args(w, "gr." + op)
@@ -64,14 +63,14 @@ class ModellingCalls:
         first = 1 if name is None else 2
         operands = []
         for i, ref in enumerate((left, right)):
-            n = self._obj(a, ref, Node, f"argument {first + i} (operand {i + 1})", "node")
-            if isinstance(n, GeometryNode) and not SHAPES[n.shape].solid:
+            n = self._obj(a, ref, NodeRef, f"argument {first + i} (operand {i + 1})", "node")
+            if n.is_geometry and not SHAPES[n.shape].solid:
                 why = ("which bounds no volume (use a thin box or cylinder)" if SHAPES[n.shape].flat
                        else "which CSG cannot use as an operand yet")
                 raise a.fail(f"argument {first + i} (operand {i + 1}): a solid expected, got the {n.shape} "
                              f"'{n.name}', {why}")
             operands.append(n)
-        return self._new(CsgNode(nm, w, op=op, operands=tuple(operands)))
+        return nm, self._new(ShapeData("csg", op=op, operands=tuple(operands)))
 
     def gr_union(self, w: Where, name=None, left=None, right=None, extra=0, *rest):
         return self._csg(w, "union", name, left, right, extra)

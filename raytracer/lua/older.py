@@ -10,7 +10,7 @@ import numpy as np
 
 from raytracer import _core
 from raytracer.lua.values import Args, describe
-from raytracer.scene.nodes import MESH, GeometryNode, Where
+from raytracer.scene.nodes import MESH, ShapeData, Where
 
 OLDER_CALLS = ["mesh_inline"]
 READ_MODES = (None, "r", "rb")
@@ -41,7 +41,7 @@ class OlderCalls:
             if smooth:
                 mesh = mesh.with_smooth_normals()
             _INLINE[key] = mesh
-        return self._new(GeometryNode(nm, w, shape=MESH, mesh=mesh, mesh_path=""))
+        return nm, self._new(ShapeData(MESH, mesh=mesh))
 
 
 def mesh_options(a: Args, options, what: str) -> bool:

@@ -35,13 +35,17 @@ local function where()
 end
 
 -- Handles: a weak table from the Lua object given to the script to its Python id, so a
--- table the script forges is never taken for a node.
+-- table the script forges is never taken for a material, light or texture. Nodes are
+-- lua/dag.lua's own (ids into its arrays).
 local handles = setmetatable({}, { __mode = 'k' })
 local kinds = setmetatable({}, { __mode = 'k' })
+local dag   -- lua/dag.lua, loaded below
 
 local function describe(v)
   local k = kinds[v]
   if k then return 'a ' .. k end
+  local id = dag.id_of(v)
+  if id then return getmetatable(v) == 'node' and dag.is_geometry(id) and 'a geometry node' or 'a node' end
   local t = type(v)
   if t == 'nil' then return 'nil' end
   if t == 'number' then return 'the number ' .. tostring(v) end
@@ -51,9 +55,14 @@ local function describe(v)
 end
 
 -- What Python gets for an argument that should be one of our objects: its id (an
--- integer) when it is one, else a description (a string) for the error message.
+-- integer >= 0) when it is one, a node's id negated, else a description (a string) for
+-- the error message.
 local function ref(v)
-  return handles[v] or describe(v)
+  local h = handles[v]
+  if h then return h end
+  local id = dag.id_of(v)
+  if id then return -id end
+  return describe(v)
 end
 
 local Node = {}
@@ -69,8 +78,8 @@ local function wrap(id, mt, kind, name)
   kinds[obj] = kind
   return obj
 end
-node_mt.__tostring = function(n) return 'node #' .. tostring(handles[n]) end
-geometry_mt.__tostring = function(n) return 'geometry node #' .. tostring(handles[n]) end
+node_mt.__tostring = function(n) return 'node #' .. tostring(dag.id_of(n)) end
+geometry_mt.__tostring = function(n) return 'geometry node #' .. tostring(dag.id_of(n)) end
 material_mt.__tostring = function(m) return 'material #' .. tostring(handles[m]) end
 light_mt.__tostring = function(l) return 'light #' .. tostring(handles[l]) end
 texture_mt.__tostring = function(t) return 'texture #' .. tostring(handles[t]) end
@@ -84,37 +93,44 @@ local function call(f, ...)
   return tunpack(r, 2, r.n)
 end
 
-local gr = {}
+-- The DAG: nodes, their constructors and methods (lua/dag.lua, lua/flatten.lua). Loaded
+-- with this chunk's name, so its gr functions are rt's own frames to lua/hints.py.
+local chunkname = getinfo(1, 'S').source
+dag = load(py.dag_lua, chunkname, 't')(py, where, call, describe, node_mt, geometry_mt)
+load(py.flatten_lua, chunkname, 't')(dag, py.max_instances)
+dag.ref = ref
+function dag.material_id(m) return kinds[m] == 'material' and handles[m] or nil end
+local gr = dag.gr
+for k, f in pairs(dag.Node) do Node[k] = f end
 
-local function node_ctor(fname, geometry)
+-- Constructors whose checks and shape data are Python's: it returns the name and the id of
+-- the data (a mesh, a torus's tube radius, a blob's balls).
+local function python_ctor(fname, shape)
   local f = py[fname]
-  local mt = geometry and geometry_mt or node_mt
-  local kind = geometry and 'geometry node' or 'node'
   gr[fname] = function(...)
     local src, line = where()
-    return wrap(call(f, src, line, ...), mt, kind)
+    local name, data = call(f, src, line, ...)
+    return dag.python_node(src, line, name, shape, data)
   end
 end
-node_ctor('node', false)
-node_ctor('joint', false)
-node_ctor('sphere', true)
-node_ctor('cube', true)
-node_ctor('nh_sphere', true)
-node_ctor('nh_box', true)
+python_ctor('torus', 'torus')
+python_ctor('quadric', 'quadric')
+python_ctor('blob', 'blob')
 -- gr.mesh(name, 'file.obj' [, options]), or the older gr.mesh(name, vertices, faces
 -- [, options]) with the mesh inline (older.lua packs the tables for Python).
 local older = load(py.older_lua, '=older.lua', 't')(py, where, call)
 function gr.mesh(name, a, ...)
   local src, line = where()
-  if type(a) ~= 'table' then return wrap(call(py.mesh, src, line, name, a, ...), geometry_mt, 'geometry node') end
-  local faces, options = ...
-  local vtext, ttext, at, expected, value, given = older.pack_mesh(a, faces)
-  return wrap(call(py.mesh_inline, src, line, name, vtext, ttext, options, at, expected, value, given, select('#', ...) - 2),
-              geometry_mt, 'geometry node')
-end
--- Modelling primitives and CSG (gr-api.md "Modelling").
-for _, name in ipairs({ 'cylinder', 'cone', 'torus', 'disc', 'rectangle', 'plane', 'quadric', 'blob' }) do
-  node_ctor(name, true)
+  local nm, data
+  if type(a) ~= 'table' then
+    nm, data = call(py.mesh, src, line, name, a, ...)
+  else
+    local faces, options = ...
+    local vtext, ttext, at, expected, value, given = older.pack_mesh(a, faces)
+    nm, data = call(py.mesh_inline, src, line, name, vtext, ttext, options, at, expected, value, given,
+                    select('#', ...) - 2)
+  end
+  return dag.python_node(src, line, nm, 'mesh', data)
 end
 -- gr.union(a, b) or gr.union(name, a, b): a leading string is the name, the rest operands.
 for _, op in ipairs({ 'union', 'intersection', 'difference' }) do
@@ -131,7 +147,8 @@ for _, op in ipairs({ 'union', 'intersection', 'difference' }) do
       extra = n - 2
     end
     if extra < 0 then extra = 0 end
-    return wrap(call(f, src, line, name, ref(a), ref(b), extra), geometry_mt, 'geometry node')
+    local nm, data = call(f, src, line, name, ref(a), ref(b), extra)
+    return dag.csg_node(src, line, nm, data, dag.id_of(a), dag.id_of(b))
   end
 end
 
@@ -149,55 +166,26 @@ function gr.render(root, ...)
   local src, line = where()
   local args = tpack(...)
   -- The 9th argument after root is the list of lights: hand Python their ids.
-  local lights = args[9]
-  if handles[lights] then
-    args[9] = ref(lights)  -- a single light or a node, not a list: Python says so
+  -- Python is told which it is: one object ('one': a single light or a node, not a list,
+  -- which Python says), a list, or any other value, as given.
+  local lights, given = args[9], 'value'
+  if handles[lights] or dag.id_of(lights) then
+    args[9], given = ref(lights), 'one'
   elseif type(lights) == 'table' then
     local ids = {}
     for k, v in pairs(lights) do ids[k] = ref(v) end
-    args[9] = ids
+    args[9], given = ids, 'list'
   end
-  call(py.render, src, line, ref(root), tunpack(args, 1, args.n))
+  call(py.render, src, line, given, ref(root), tunpack(args, 1, args.n))
 end
 
--- Textures (gr-api.md section 3): image and procedural texture objects, and the node
--- methods that take a texture or an image file name.
+-- Textures (gr-api.md section 3): image and procedural texture objects (the node methods
+-- that take them are lua/dag.lua's).
 for _, name in ipairs({ 'texture', 'normal_map', 'checker', 'noise', 'marble', 'wood' }) do
   local f = py[name]
   gr[name] = function(...)
     local src, line = where()
     return wrap(call(f, src, line, ...), texture_mt, 'texture')
-  end
-end
-local function texture_arg(t)
-  if type(t) == 'string' then return ref(t), t end
-  return ref(t), nil
-end
-function Node.set_texture(self, t)
-  local src, line = where()
-  local id, path = texture_arg(t)
-  call(py.set_texture, src, line, ref(self), id, path)
-end
-function Node.set_bump(self, t, strength)
-  local src, line = where()
-  local id, path = texture_arg(t)
-  call(py.set_bump, src, line, ref(self), id, path, strength)
-end
-
--- Node methods. `self` is checked too: n.rotate('x', 10) (a dot for a colon) is a common slip.
-function Node.add_child(self, child)
-  local src, line = where()
-  call(py.add_child, src, line, ref(self), ref(child))
-end
-function Node.set_material(self, m)
-  local src, line = where()
-  call(py.set_material, src, line, ref(self), ref(m))
-end
-for _, name in ipairs({ 'rotate', 'scale', 'translate', 'motion' }) do
-  local f = py[name]
-  Node[name] = function(self, ...)
-    local src, line = where()
-    call(f, src, line, ref(self), ...)
   end
 end
 
@@ -244,18 +232,22 @@ local function locate(err)
   return text
 end
 
--- A count hook calls back into Python every million VM instructions, so Ctrl-C (which
--- Python only notices while its own code runs) also stops a script stuck in a loop.
+-- No hook runs in the main thread while a script runs (one checked at every instruction
+-- would halve the script's speed): Ctrl-C installs one from another thread
+-- (lua/interrupts.py). A coroutine has a state of its own, which that does not reach: a
+-- count hook calls back into Python every million of its instructions, so Ctrl-C also
+-- stops a script stuck in a loop inside one.
 local tick = py.tick
-local function hook() tick() end
+local function hook() if tick() then error('interrupted') end end
 local sethook = debug.sethook
 
 local function run(fn)
-  sethook(hook, '', 1000000)
   local result = table.pack(xpcall(fn, locate))
-  debug.sethook()
   return tunpack(result, 1, result.n)
 end
+-- The address of the main state, for lua_sethook from the watcher thread.
+local main = coroutine.running()
+local function state() return string.format('%p', main) end
 
 -- Builds the environment of one scene run.
 local function make_env()
@@ -336,4 +328,4 @@ local function make_env()
   env.package = { loaded = loaded }
   return env
 end
-return { make_env = make_env, run = run }
+return { make_env = make_env, run = run, dag = dag, state = state }

@@ -12,7 +12,6 @@ functions hand Lua nothing but numbers, strings and plain tables.
 from __future__ import annotations
 
 import re
-import signal
 import threading
 from importlib import resources
 from pathlib import Path
@@ -20,12 +19,15 @@ from pathlib import Path
 import lupa.lua54 as lupa
 
 from raytracer.errors import RtError, SceneError
+from raytracer.lua.dagview import CODEC, LuaDag
 from raytracer.lua.gr import GrBindings
+from raytracer.lua.interrupts import Interrupts
 from raytracer.lua.older import read_file
 from raytracer.lua.values import describe, did_you_mean
 from raytracer.scene.assets import AssetCache
+from raytracer.scene.flatten import MAX_INSTANCES
 from raytracer.scene.job import RenderJob
-from raytracer.scene.nodes import Where
+from raytracer.scene.nodes import KIND_CODES, Where
 
 LUA_MEMORY_LIMIT = 4 << 30          # bytes of Lua heap a script may use
 _OUT_OF_MEMORY = f"the script ran out of memory (Lua may use at most {LUA_MEMORY_LIMIT >> 30} GiB)"
@@ -127,27 +129,34 @@ class ScriptRun:
         display = str(self.scene_dir / rel) if str(self.scene_dir) != "." else str(rel)
         return "@" + self._token(display, target), text
 
-    def _tick(self):
-        """Called by the Lua count hook: Python runs pending signal handlers here."""
+    def _tick(self) -> bool:
+        """Called by a coroutine's count hook: Python runs pending signal handlers here,
+        and the hook raises when the script was interrupted."""
+        return self.interrupted
 
     def _on_sigint(self, signum, frame):
+        # While the script runs, lua/interrupts.py's watcher stops the Lua side; Python code
+        # the script called returns to it and fails there. Raised once the script is out.
         self.interrupted = True
-        raise KeyboardInterrupt
 
     # -- running ---------------------------------------------------------------------------
     def _runtime(self):
         lua = lupa.LuaRuntime(register_eval=False, register_builtins=False, unpack_returned_tuples=True,
-                              attribute_filter=_deny_attributes, max_memory=LUA_MEMORY_LIMIT)
+                              attribute_filter=_deny_attributes, max_memory=LUA_MEMORY_LIMIT, encoding=CODEC)
         bridge = {name: self._wrap(fn) for name, fn in self.gr.bridge().items()}
         bridge["read_lua"] = self._wrap(self._read_lua)
         bridge["read_file"] = self._wrap(lambda w, *args: read_file(self, w, *args))
-        bridge["older_lua"] = resources.files("raytracer.lua").joinpath("older.lua").read_text(encoding="utf-8")
+        for name in ("older", "dag", "flatten"):
+            bridge[name + "_lua"] = resources.files("raytracer.lua").joinpath(name + ".lua").read_text(encoding="utf-8")
+        bridge["kind_codes"] = lua.table_from(KIND_CODES)
+        bridge["max_instances"] = MAX_INSTANCES
         bridge["print"] = self.gr.print
         bridge["tick"] = self._tick
         bridge["suggest"] = lambda name, candidates: did_you_mean(name, candidates.split())
         prelude = resources.files("raytracer.lua").joinpath("prelude.lua").read_text(encoding="utf-8")
         api = lua.execute(prelude, lua.table_from(bridge))
         self.lua = lua   # lua/hints.py reads the frame of a gr call that got nil
+        self.gr.dag = LuaDag(self, api.dag, self.gr.objects, self.gr.surfaces)
         lua.execute("python = nil; package.loaded.python = nil")
         return lua, api
 
@@ -168,14 +177,18 @@ class ScriptRun:
             raise self._located(str(loaded[1]))
         fn = loaded
         main_thread = threading.current_thread() is threading.main_thread()
-        previous = signal.signal(signal.SIGINT, self._on_sigint) if main_thread else None
+        watcher = Interrupts(self, api.state(), lupa.__file__) if main_thread else None   # lupa: lupa.lua54
         try:
             result = api.run(fn)
         except lupa.LuaMemoryError:
             raise SceneError(_OUT_OF_MEMORY, self.display, 0) from None
+        except lupa.LuaError:
+            if not self.interrupted:   # the interrupt hook fires in rt's own frames too
+                raise
+            result = None
         finally:
-            if main_thread:
-                signal.signal(signal.SIGINT, previous)
+            if watcher is not None:
+                watcher.close()
         if self.interrupted:
             raise KeyboardInterrupt
         if self.internal is not None:

@@ -11,7 +11,8 @@ import numpy as np
 from raytracer import _core
 from raytracer.errors import SceneError
 from raytracer.scene.materials import surface_material
-from raytracer.scene.nodes import BOX, MESH, SHAPES, CsgNode, GeometryNode, Node, param_rows, shape_params
+from raytracer.scene.nodes import BOX, MESH, SHAPES, NodeRef, param_rows, shape_params
+from raytracer.scene.transforms import compose
 
 MAX_CSG_LEAVES = 100_000
 
@@ -28,7 +29,7 @@ class CsgGroup:
     matrices: np.ndarray         # (N, 3, 4) world_from_csg, one per path
 
 
-def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndarray) -> CsgGroup:
+def csg_tree(csg: NodeRef, index_of, bounds: bool, bounds_box, matrices: np.ndarray) -> CsgGroup:
     """The tree of `csg`; index_of(material) -> material row; bounds: meshes as boxes."""
     rows: list[tuple[int, int, int]] = []
     kinds, mats, mat_ids, params, meshes = [], [], [], [], []
@@ -36,7 +37,7 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
     def fail(message: str) -> SceneError:
         return SceneError(f"gr.{csg.op} '{csg.name}': {message}", csg.where.path, csg.where.line)
 
-    def leaf(node: GeometryNode, m: np.ndarray, inherited: Node | None) -> int:
+    def leaf(node: NodeRef, m: np.ndarray, inherited: NodeRef | None) -> int:
         if not SHAPES[node.shape].solid:
             raise fail(f"the {node.shape} '{node.name}' bounds no solid and cannot be a CSG operand "
                        "(use a thin box or cylinder)")
@@ -46,14 +47,14 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
         mat_ids.append(index_of(surface_material(use)))
         if node.shape == MESH and not bounds:
             kinds.append(_core.ShapeKind.mesh)
-            mats.append(m @ node.matrix)
+            mats.append(compose(m, node.matrix))
             meshes.append(node.mesh)
             params.append(())
         else:
             shape = BOX if node.shape == MESH else node.shape
             obj = bounds_box(node.mesh) if node.shape == MESH else node.shape_matrix
             kinds.append(_core.ShapeKind[shape])
-            mats.append(m @ node.matrix @ obj)
+            mats.append(compose(compose(m, node.matrix), obj))
             meshes.append(None)
             params.append(shape_params(node) if node.shape != MESH else ())
         rows.append((_core.CsgOp.leaf, len(kinds) - 1, 0))
@@ -63,19 +64,19 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
         rows.append((op, a, b))
         return len(rows) - 1
 
-    def operand(node: Node, m: np.ndarray, inherited: Node | None, path: list[Node]) -> int | None:
+    def operand(node: NodeRef, m: np.ndarray, inherited: NodeRef | None, path: list[NodeRef]) -> int | None:
         """Row of the node's solid in frame m (None if it holds no geometry)."""
-        if any(p is node for p in path):
-            names = " -> ".join(p.name for p in path[[id(p) for p in path].index(id(node)):])
+        if any(p.id == node.id for p in path):
+            names = " -> ".join(p.name for p in path[[p.id for p in path].index(node.id):])
             raise fail(f"the CSG operands make a cycle ({names} -> {node.name})")
         path = path + [node]
-        if isinstance(node, CsgNode):
+        if node.shape == "csg":
             inner = node if node.material is not None else inherited
-            mm = m @ node.matrix
+            mm = compose(m, node.matrix)
             return solid(node, mm, inner, path)
         if node.is_geometry:
             return leaf(node, m, inherited)
-        mm = m @ node.local_for_children()
+        mm = compose(m, node.local_for_children())
         parts = [r for c, _ in node.children if (r := operand(c, mm, inherited, path)) is not None]
         # A balanced union keeps the expression shallow however many children there are.
         while len(parts) > 1:
@@ -83,7 +84,7 @@ def csg_tree(csg: CsgNode, index_of, bounds: bool, bounds_box, matrices: np.ndar
                      for i in range(0, len(parts), 2)]
         return parts[0] if parts else None
 
-    def solid(node: CsgNode, m: np.ndarray, inherited: Node | None, path: list[Node]) -> int:
+    def solid(node: NodeRef, m: np.ndarray, inherited: NodeRef | None, path: list[NodeRef]) -> int:
         r = [operand(x, m, inherited, path) for x in node.operands]
         for i, x in enumerate(r):
             if x is None:

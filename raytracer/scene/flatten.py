@@ -2,29 +2,34 @@
 with its world matrix. The core takes instances, never the DAG (Debian's Embree allows one
 instance level), so instancing in the scene costs one matrix per path, not a copy of data.
 
-The work is done node by node, not path by path: nodes are put in topological order, the
-number of paths to each is counted first (so a scene that expands exponentially is refused
-before anything is allocated), and then each node's world matrices for all its paths are
-computed at once as one stacked numpy product.
+The DAG lives in Lua (lua/dag.lua). Its walk (lua/flatten.lua) puts the nodes in
+topological order, reports a cycle at the add_child that closed it, counts the paths into
+each node first (a scene that expands too far is refused before anything is allocated) and
+gives, for every instance, its node and the matrix of the path into it. Here the instances'
+world matrices are composed in bulk: world = path * (node matrix * placement), with numpy,
+entry by entry in a fixed order and no fused multiply-add (the same sums as dag.lua's
+mul), so the bits are the same on every machine.
 
 Motion blur: below a moving node (n:motion) each path also gets its world matrix at shutter
-close, the same product over the nodes' close matrices (a static node's close matrix is
-its matrix), so a moving parent moves its children. Paths with no moving node on them carry
-no close matrices at all; FlatScene's *end_matrices are None when nothing moves."""
+close, the same product over the close matrices (a static node's close matrix is its
+matrix). FlatScene's *end_matrices are None when nothing of that kind moves."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from raytracer import _core
 from raytracer.errors import SceneError
 from raytracer.scene.csg import CsgGroup, csg_tree
 from raytracer.scene.materials import Material, surface_material
-from raytracer.scene.nodes import BOX, CSG, MESH, GeometryNode, Node, Where, param_run, shape_params
-from raytracer.scene.transforms import scaling, translation
+from raytracer.scene.nodes import KIND_CODES, SHAPES, NodeRef, Where, param_run, shape_params
+from raytracer.scene.transforms import mul
 
 MAX_INSTANCES = 10_000_000   # about 1 GiB of matrices in Python and again in the core
+MESH, CSG = KIND_CODES["mesh"], KIND_CODES["csg"]
+SPHERE, BOX = KIND_CODES["sphere"], KIND_CODES["box"]
+PARAM_KINDS = [KIND_CODES[k] for k, s in SHAPES.items() if s.params or s.tail]
+CHUNK = 1 << 16   # leaves composed at a time: temporaries stay small
 
 
 @dataclass
@@ -61,107 +66,121 @@ class FlatScene:
                 + sum(len(g.matrices) for g in self.csg_groups))
 
 
-def _bounds_box(mesh) -> np.ndarray:
-    """Object matrix taking the unit cube onto a mesh's bounding box (flat axes padded)."""
+def bounds_box(mesh) -> np.ndarray:
+    """Object matrix (4x4) taking the unit cube onto a mesh's bounding box (flat axes padded)."""
     lo, hi = (np.array(b, dtype=np.float64) for b in mesh.bounds)
     ext = hi - lo
     pad = 1e-3 * max(float(ext.max()), 1e-9)
     ext = np.where(ext > 0, ext, pad)
     lo = np.where(hi - lo > 0, lo, lo - pad / 2)
-    return translation(*lo) @ scaling(*ext)
+    m = np.eye(4)
+    m[0, 0], m[1, 1], m[2, 2] = ext
+    m[:3, 3] = lo + 0.0
+    return m
 
 
-def _topological_order(root: Node) -> list[Node]:
-    """Nodes reachable from root, parents before children. A cycle is reported at the
-    add_child call that closed it."""
-    order: list[Node] = []
-    state: dict[int, int] = {}          # id -> 1 on the current path, 2 finished
-    path: list[Node] = []
-    stack: list[tuple[Node, int, Where | None]] = [(root, 0, None)]
-    while stack:
-        node, i, added_at = stack.pop()
-        if i == 0:
-            mark = state.get(id(node))
-            if mark == 2:
-                continue
-            if mark == 1:
-                names = [n.name for n in path[[id(p) for p in path].index(id(node)):]]
-                at = added_at or node.where
-                raise SceneError(f"add_child makes a cycle: node '{node.name}' is its own ancestor "
-                                 f"({' -> '.join(names)} -> {node.name})", at.path, at.line)
-            state[id(node)] = 1
-            path.append(node)
-        if i < len(node.children):
-            stack.append((node, i + 1, added_at))
-            child, where = node.children[i]
-            stack.append((child, 0, where))
-        else:
-            state[id(node)] = 2
-            path.pop()
-            order.append(node)
-    order.reverse()
-    return order
+def _det3(m: np.ndarray) -> np.ndarray:
+    """Determinants of the 3x3 parts of (N, 12) matrices, in a fixed order."""
+    a, b, c, d, e, f, g, h, i = (m[:, k] for k in (0, 1, 2, 4, 5, 6, 8, 9, 10))
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
 
 
-def _check_invertible(matrices: np.ndarray, node: GeometryNode) -> None:
-    """The core intersects in object space, through the inverse of each world matrix."""
-    if len(matrices) and not (np.abs(np.linalg.det(matrices[:, :, :3])) > 0).all():
-        raise SceneError(f"node '{node.name}' has a singular transform (a scale of 0 flattens it to nothing); "
-                         "use a small non-zero scale", node.where.path, node.where.line)
+class _Store:
+    """The Lua store in bulk (lua/dag.lua's arrays), with each node's local matrix."""
+
+    def __init__(self, dag, bounds: bool):
+        kind, mat, xf, aux, ms, places, xc_ids, xc_blocks, surf = dag.arrays()
+        self.kind, self.mat, self.xf, self.aux = kind, mat, xf, aux
+        self.ms = np.concatenate([np.eye(4)[:3].reshape(1, 12), ms.reshape(-1, 12)])   # block 0: identity
+        self.places = places.reshape(-1, 4)
+        self.xc = np.zeros(len(kind), np.int32)
+        self.xc[xc_ids - 1] = xc_blocks
+        self.surf = surf
+        self.dag, self.bounds = dag, bounds
+        self._boxes: dict[int, np.ndarray] = {}
+
+    def obj(self, nodes: np.ndarray) -> np.ndarray | None:
+        """(N, 12) object placements of these nodes (None: all identity): nh centre and size,
+        a mesh's bounding box in bounds mode."""
+        k, aux = self.kind[nodes], self.aux[nodes]
+        placed = ((k == SPHERE) | (k == BOX)) & (aux > 0)
+        boxed = (k == MESH) & self.bounds
+        if not placed.any() and not boxed.any():
+            return None
+        out = np.tile(np.eye(4)[:3].reshape(12), (len(nodes), 1))
+        if placed.any():
+            p = self.places[aux[placed] - 1]
+            rows = out[placed]
+            rows[:, 0] = rows[:, 5] = rows[:, 10] = p[:, 3]
+            rows[:, 3], rows[:, 7], rows[:, 11] = p[:, 0] + 0.0, p[:, 1] + 0.0, p[:, 2] + 0.0
+            out[placed] = rows
+        for i in np.flatnonzero(boxed):
+            a = int(aux[i])
+            if a not in self._boxes:
+                self._boxes[a] = bounds_box(self.dag.object(a).mesh)[:3].reshape(12)
+            out[i] = self._boxes[a]
+        return out
+
+    def local(self, nodes: np.ndarray, close: bool) -> np.ndarray:
+        """(N, 12) node matrix * placement (meshes and CSG solids: the node matrix alone)."""
+        blocks = self.xf[nodes]
+        if close:
+            blocks = np.where(self.xc[nodes] > 0, self.xc[nodes], blocks)
+        m = self.ms[blocks]
+        obj = self.obj(nodes)
+        if obj is None:
+            return m
+        moved = blocks > 0
+        if moved.any():
+            obj[moved] = mul(m[moved], obj[moved])
+        return obj
 
 
-def _check_csg_operands_static(csg: Node) -> None:
-    """Operands are placed in their solid's frame once; the solid (or a node above it) moves."""
-    seen, stack = set(), list(csg.operands)
-    while stack:
-        n = stack.pop()
-        if id(n) in seen:
-            continue
-        seen.add(id(n))
-        if n.matrix_close is not None:
-            raise SceneError(f"node '{n.name}' moves (n:motion) inside the CSG solid '{csg.name}'; the operands "
-                             "of a solid cannot move: give the motion to the solid or to a node above it",
-                             n.where.path, n.where.line)
-        stack.extend(c for c, _ in n.children)
-        stack.extend(getattr(n, "operands", ()))
+def _compose(store: _Store, paths: np.ndarray, nodes: np.ndarray, refs: np.ndarray, close: bool) -> np.ndarray:
+    """(N, 12) world matrices: path matrix (ref 0: identity) * local."""
+    out = np.empty((len(nodes), 12))
+    for s in range(0, len(nodes), CHUNK):
+        n, r = nodes[s:s + CHUNK], refs[s:s + CHUNK]
+        loc = store.local(n, close)
+        moved = r > 0
+        if moved.any():
+            loc[moved] = mul(paths[r[moved] - 1], loc[moved])
+        out[s:s + CHUNK] = loc
+    return out
 
 
-def _cat_pairs(parts: list[tuple[np.ndarray, np.ndarray | None]]) -> tuple[np.ndarray, np.ndarray | None]:
-    """Stacked open matrices of every incoming path, and the close ones if any path moves."""
-    if len(parts) == 1:
-        return parts[0]
-    opens = np.concatenate([o for o, _ in parts])
-    if all(c is None for _, c in parts):
-        return opens, None
-    return opens, np.concatenate([o if c is None else c for o, c in parts])
+def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False) -> FlatScene:
+    """Instances of everything under `root`; `bounds` draws each mesh as its bounding box.
+    dag: lua/dagview.py's LuaDag (walk, arrays, node, object, surface)."""
+    walked = dag.walk(root.id)
+    if walked[0] == "cycle":
+        _, at, ids = walked
+        names = [dag.node(i).name for i in ids]
+        raise SceneError(f"add_child makes a cycle: node '{names[0]}' is its own ancestor "
+                         f"({' -> '.join(names)} -> {names[0]})", at.path, at.line)
+    if walked[0] == "instances":
+        raise SceneError(f"gr.render: the scene expands to more than {MAX_INSTANCES:,} instances "
+                         "(a node added many times over many levels multiplies); instance less deeply",
+                         render_where.path, render_where.line)
+    _, node_ids, opens, closes, paths = walked
+    store = _Store(dag, bounds)
+    nodes = node_ids - 1
+    world = _compose(store, paths, nodes, opens, close=False)
+    moving = closes >= 0
+    close = world.copy() if moving.any() else None
+    if close is not None:
+        close[moving] = _compose(store, paths, nodes[moving], closes[moving], close=True)
+    kinds = store.kind[nodes]
 
+    # A singular matrix is reported at the first instance (in order) that has one, after the
+    # CSG solids before it, which report their own errors first.
+    singular = ~(np.abs(_det3(world)) > 0)
+    if close is not None:
+        singular |= ~(np.abs(_det3(close)) > 0)
+    first_singular = int(np.argmax(singular)) if singular.any() else len(nodes)
 
-def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
-    """Instances of everything under `root`; `bounds` draws each mesh as its bounding box."""
-    order = _topological_order(root)
-
-    # Count paths first: refuse a scene that expands beyond MAX_INSTANCES before allocating.
-    paths = {id(root): 1}
-    total = 0
-    for node in order:
-        k = paths[id(node)]
-        if node.is_geometry:
-            total += k
-            if total > MAX_INSTANCES:
-                raise SceneError(f"gr.render: the scene expands to more than {MAX_INSTANCES:,} instances "
-                                 "(a node added many times over many levels multiplies); instance less deeply",
-                                 render_where.path, render_where.line)
-        for child, _ in node.children:
-            paths[id(child)] = paths.get(id(child), 0) + k
-
-    # World matrices of every path into each node, parents' first.
-    incoming: dict[int, list[tuple[np.ndarray, np.ndarray | None]]] = {id(root): [(np.eye(4)[None], None)]}
     materials: list[Material] = []
     material_index: dict[int, int] = {}
-    kinds, shape_mats, shape_material, params, shape_ends = [], [], [], [], []
-    groups: dict[int, tuple[object, list[np.ndarray], list[np.ndarray], list]] = {}
-    csg_groups: list[CsgGroup] = []
-    csg_ends: list[np.ndarray | None] = []
 
     def index_of(m: Material) -> int:
         if id(m) not in material_index:
@@ -169,69 +188,119 @@ def flatten(root: Node, render_where: Where, bounds: bool = False) -> FlatScene:
             materials.append(m)
         return material_index[id(m)]
 
-    for node in order:
-        parent_worlds, parent_close = _cat_pairs(incoming.pop(id(node)))
-        moving = parent_close is not None or node.matrix_close is not None
+    # Materials in the order first used: each instance's own (a surfaced node's is its own
+    # material with its texture), and a CSG solid's leaves' at the solid's place.
+    keys = store.mat[nodes].astype(np.int64)
+    surfaced = np.isin(node_ids, store.surf)
+    keys[surfaced] = -2 - node_ids[surfaced].astype(np.int64)
+    is_csg = kinds == CSG
+    uniq, first = np.unique(np.where(is_csg, np.iinfo(np.int64).max, keys), return_index=True)
+    csg_starts = np.flatnonzero(is_csg & np.r_[True, node_ids[1:] != node_ids[:-1]])
+    events = sorted([(int(f), "key", int(k)) for k, f in zip(uniq, first) if not is_csg[f]]
+                    + [(int(s), "csg", 0) for s in csg_starts])
+    key_index: dict[int, int] = {}
+    csg_groups: list[CsgGroup] = []
+    csg_ends: list[np.ndarray | None] = []
+    for at, what, key in events:
+        if what == "key":
+            key_index[key] = index_of(_material_of(dag, key))
+            continue
+        if at >= first_singular:
+            break
+        end = at + 1
+        while end < len(nodes) and node_ids[end] == node_ids[at]:
+            end += 1
+        csg = dag.node(int(node_ids[at]))
+        _check_csg_operands_static(csg)
+        csg_groups.append(csg_tree(csg, index_of, bounds, bounds_box, world[at:end].reshape(-1, 3, 4)))
+        csg_ends.append(None if close is None or not moving[at:end].any() else close[at:end].reshape(-1, 3, 4))
+    if first_singular < len(nodes):
+        node = dag.node(int(node_ids[first_singular]))
+        raise SceneError(f"node '{node.name}' has a singular transform (a scale of 0 flattens it to nothing); "
+                         "use a small non-zero scale", node.where.path, node.where.line)
+    lookup = np.vectorize(key_index.__getitem__, otypes=[np.int32]) if key_index else None
+    mat_ids = np.zeros(len(nodes), np.int32)
+    if lookup is not None and (~is_csg).any():
+        u, inverse = np.unique(keys[~is_csg], return_inverse=True)
+        mat_ids[~is_csg] = lookup(u)[inverse]
 
-        def at_close(local: np.ndarray, local_close: np.ndarray | None) -> np.ndarray | None:
-            """World matrices at shutter close of this node's paths (None if none moves)."""
-            if not moving:
-                return None
-            pc = parent_worlds if parent_close is None else parent_close
-            world = (pc @ (local if local_close is None else local_close))[:, :3]
-            _check_invertible(world, node)
-            return world
-
-        if node.is_geometry and node.shape == CSG:
-            world = (parent_worlds @ node.matrix)[:, :3]
-            _check_invertible(world, node)
-            _check_csg_operands_static(node)
-            csg_groups.append(csg_tree(node, index_of, bounds, _bounds_box, world))
-            csg_ends.append(at_close(node.matrix, node.matrix_close))
-        elif node.is_geometry:
-            mat_ids = np.full(len(parent_worlds), index_of(surface_material(node)), dtype=np.int32)
-            if node.shape == MESH and not bounds:
-                world = (parent_worlds @ node.matrix)[:, :3]
-                _check_invertible(world, node)
-                entry = groups.setdefault(id(node.mesh), (node.mesh, [], [], []))
-                entry[1].append(world)
-                entry[2].append(mat_ids)
-                entry[3].append(at_close(node.matrix, node.matrix_close))
-            else:
-                shape = BOX if node.shape == MESH else node.shape
-                obj = _bounds_box(node.mesh) if node.shape == MESH else node.shape_matrix
-                world = (parent_worlds @ (node.matrix @ obj))[:, :3]
-                _check_invertible(world, node)
-                kinds.append(np.full(len(world), _core.ShapeKind[shape], dtype=np.int32))
-                shape_mats.append(world)
-                shape_material.append(mat_ids)
-                params.append((len(world), shape_params(node) if node.shape != MESH else ()))
-                shape_ends.append(at_close(node.matrix @ obj,
-                                           None if node.matrix_close is None else node.matrix_close @ obj))
-        if node.children:
-            child_worlds = parent_worlds @ node.local_for_children()
-            child_close = None
-            if moving:
-                lc = node.local_for_children_close()
-                child_close = (parent_worlds if parent_close is None else parent_close) @ \
-                    (node.local_for_children() if lc is None else lc)
-            for child, _ in node.children:
-                incoming.setdefault(id(child), []).append((child_worlds, child_close))
-
-    def cat(arrays, shape, dtype):
-        return np.concatenate(arrays).astype(dtype, copy=False) if arrays else np.zeros(shape, dtype)
-
-    def ends(opens: list[np.ndarray], closes: list[np.ndarray | None]) -> np.ndarray | None:
-        """Close matrices of a kind, or None when none of its instances moves."""
-        if all(c is None for c in closes):
-            return None
-        return np.concatenate([o if c is None else c for o, c in zip(opens, closes)]).astype(np.float64, copy=False)
-
-    mesh_groups = [MeshGroup(mesh, cat(ms, (0, 3, 4), np.float64), cat(ids, (0,), np.int32), ends(ms, es))
-                   for mesh, ms, ids, es in groups.values()]
-    flat_params, param_start = param_run(params)
-    return FlatScene(cat(kinds, (0,), np.int32), cat(shape_mats, (0, 3, 4), np.float64),
-                     cat(shape_material, (0,), np.int32), mesh_groups, materials,
+    is_mesh = (kinds == MESH) & (not bounds)
+    is_shape = ~is_csg & ~is_mesh
+    mesh_groups = _mesh_groups(dag, store, nodes, is_mesh, world, close, moving, mat_ids)
+    shape_kinds = np.where(kinds[is_shape] == MESH, BOX, kinds[is_shape]).astype(np.int32)
+    shape_ends = None
+    if close is not None and moving[is_shape].any():
+        shape_ends = close[is_shape].reshape(-1, 3, 4)
+    flat_params, param_start = _params(dag, store, nodes[is_shape], shape_kinds)
+    return FlatScene(shape_kinds, world[is_shape].reshape(-1, 3, 4), mat_ids[is_shape], mesh_groups, materials,
                      shape_params=flat_params, shape_param_start=param_start, csg_groups=csg_groups,
-                     shape_end_matrices=ends(shape_mats, shape_ends), csg_end_matrices=csg_ends)
+                     shape_end_matrices=shape_ends, csg_end_matrices=csg_ends)
 
+
+def _material_of(dag, key: int) -> Material:
+    """The Material of a material key: a material's id, -1 the default, -2 - id a
+    surfaced node's own."""
+    if key <= -2:
+        return surface_material(dag.node(-2 - key))
+    return surface_material(_Plain(None if key < 0 else dag.object(key)))
+
+
+class _Plain:
+    """A node with a material and no texture, for surface_material."""
+
+    def __init__(self, material):
+        self.material = material
+
+
+def _mesh_groups(dag, store, nodes, is_mesh, world, close, moving, mat_ids) -> list[MeshGroup]:
+    """One group per distinct core mesh, in the order first instanced."""
+    idx = np.flatnonzero(is_mesh)
+    if not len(idx):
+        return []
+    aux = store.aux[nodes[idx]]
+    by_mesh: dict[int, list] = {}
+    group_of_aux: dict[int, int] = {}
+    for a in dict.fromkeys(aux.tolist()):
+        mesh = dag.object(a).mesh
+        group_of_aux[a] = list(by_mesh).index(id(mesh)) if id(mesh) in by_mesh else len(by_mesh)
+        by_mesh.setdefault(id(mesh), [mesh])
+    group = np.vectorize(group_of_aux.__getitem__, otypes=[np.int64])(aux)
+    out = []
+    for g, (mesh,) in enumerate(by_mesh.values()):
+        rows = idx[group == g]
+        ends = None
+        if close is not None and moving[rows].any():
+            ends = close[rows].reshape(-1, 3, 4)
+        out.append(MeshGroup(mesh, world[rows].reshape(-1, 3, 4), mat_ids[rows], ends))
+    return out
+
+
+def _params(dag, store, nodes, kinds) -> tuple[np.ndarray | None, np.ndarray | None]:
+    """The shapes' parameter run (param_run): stored once per node, its instances sharing it."""
+    if not np.isin(kinds, PARAM_KINDS).any():
+        return None, None
+    starts = np.r_[True, nodes[1:] != nodes[:-1]]
+    run_nodes = nodes[starts]
+    counts = np.diff(np.r_[np.flatnonzero(starts), len(nodes)])
+    runs = []
+    for n, k in zip(run_nodes.tolist(), counts.tolist()):
+        node = dag.node(n + 1)
+        runs.append((k, shape_params(node) if node.shape != "mesh" else ()))
+    return param_run(runs)
+
+
+def _check_csg_operands_static(csg: NodeRef) -> None:
+    """Operands are placed in their solid's frame once; the solid (or a node above it) moves."""
+    seen, stack = set(), list(csg.operands)
+    while stack:
+        n = stack.pop()
+        if n.id in seen:
+            continue
+        seen.add(n.id)
+        if n.matrix_close is not None:
+            raise SceneError(f"node '{n.name}' moves (n:motion) inside the CSG solid '{csg.name}'; the operands "
+                             "of a solid cannot move: give the motion to the solid or to a node above it",
+                             n.where.path, n.where.line)
+        stack.extend(c for c, _ in n.children)
+        if n.shape == "csg":
+            stack.extend(n.operands)

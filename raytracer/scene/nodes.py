@@ -1,9 +1,12 @@
-"""Scene DAG nodes. Every gr transform call pre-multiplies the node's matrix
-(M <- T * M), so calls act in the order written, each in the parent's frame.
+"""Scene DAG nodes as Python sees them. The DAG itself lives in the script's Lua state
+(lua/dag.lua: integer ids into arrays, filled by the gr calls at Lua speed); Python holds
+only what Lua cannot: the data of meshes, parametric shapes and CSG solids (ShapeData),
+materials, lights and textures. NodeRef reads one node when Python needs it (error
+messages, CSG operands); scene/flatten.py reads the whole store in bulk.
 
-A moving node (n:motion) also has a matrix at shutter close, `matrix_close`: n:motion
-pre-multiplies only that one, the classic calls both, so the motion is one more step in the
-sequence of calls, the one that happens over the shutter."""
+Every gr transform call pre-multiplies the node's matrix (M <- T * M), so calls act in the
+order written, each in the parent's frame. A moving node (n:motion) also has a matrix at
+shutter close: n:motion pre-multiplies only that one, the classic calls both."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -12,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from raytracer import _core
-from raytracer.scene.materials import Material
+from raytracer.scene.transforms import compose
 
 # Every kind of primitive and what it is (name, kind, parameter names, solid, area light):
 # the core's registry (ext/shapes/registry.h). GeometryNode.shape is a name of it.
@@ -69,71 +72,117 @@ class Where:
 
 
 @dataclass(eq=False)
-class Node:
-    name: str
-    where: Where
-    matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
-    # (child, where the add_child call was) in the order added
-    children: list[tuple[Node, Where]] = field(default_factory=list)
-    matrix_close: np.ndarray | None = None   # the matrix at shutter close; None: static
+class ShapeData:
+    """What a mesh, parametric shape or CSG node carries beyond its matrix: its kind's
+    parameters by name (SHAPES[shape].params), the core mesh, or the CSG operation and its
+    two operands."""
 
-    is_geometry = False
+    shape: str
+    shape_params: dict = field(default_factory=dict)
+    mesh: Any = None          # raytracer._core.Mesh for meshes
+    mesh_path: str = ""
+    op: str = ""              # union | intersection | difference
+    operands: tuple = ()      # (NodeRef, NodeRef)
 
-    def premultiply(self, m: np.ndarray) -> None:
-        self.matrix = m @ self.matrix
-        if self.matrix_close is not None:
-            self.matrix_close = m @ self.matrix_close
 
-    def move(self, m: np.ndarray) -> None:
-        """n:motion: m happens over the shutter (the open matrix stays)."""
-        self.matrix_close = m @ (self.matrix if self.matrix_close is None else self.matrix_close)
+class NodeRef:
+    """One node of the Lua DAG. `dag` answers: info(id) -> (kind code, name, where,
+    material id, aux, matrix block, close block, surfaced), matrix(block) -> 12 numbers,
+    place(aux) -> (x, y, z, size), children(id) -> [(id, where)], object(id), surface(id)
+    -> (texture, bump, strength), node(id) -> NodeRef."""
+
+    __slots__ = ("dag", "id", "_info")
+
+    def __init__(self, dag, node_id: int):
+        self.dag, self.id, self._info = dag, node_id, None
+
+    def _get(self, k: int):
+        if self._info is None:
+            self._info = self.dag.info(self.id)
+        return self._info[k]
+
+    kind = property(lambda self: self._get(0))
+    name = property(lambda self: self._get(1))
+    where = property(lambda self: self._get(2))
+
+    @property
+    def is_geometry(self) -> bool:
+        return self.kind >= KIND_CODES[MESH]
+
+    @property
+    def shape(self) -> str | None:
+        return CODE_KINDS.get(self.kind) if self.is_geometry else None
+
+    @property
+    def data(self) -> ShapeData | None:
+        """Mesh, parametric shape and CSG data (None for the shapes Lua places itself)."""
+        return self.dag.object(self._get(4)) if self.shape in PYTHON_SHAPES else None
+
+    @property
+    def material(self):
+        m = self._get(3)
+        return None if m < 0 else self.dag.object(m)
+
+    @property
+    def matrix(self) -> np.ndarray:
+        return _square(self.dag.matrix(self._get(5)))
+
+    @property
+    def matrix_close(self) -> np.ndarray | None:
+        b = self._get(6)
+        return None if b == 0 else _square(self.dag.matrix(b))
+
+    @property
+    def shape_matrix(self) -> np.ndarray:
+        """Object-space placement of the canonical shape (an nh primitive's centre and
+        size), applied after the node's own matrix: world = parent * M * shape_matrix."""
+        if self.shape in PYTHON_SHAPES or self._get(4) == 0:
+            return np.eye(4)
+        x, y, z, s = self.dag.place(self._get(4))
+        return placement(x, y, z, s)
+
+    @property
+    def children(self) -> list:
+        return [(self.dag.node(c), w) for c, w in self.dag.children(self.id)]
+
+    @property
+    def shape_params(self) -> dict:
+        d = self.data
+        return d.shape_params if d is not None else {}
 
     def local_for_children(self) -> np.ndarray:
         """The matrix this node's children see (a joint adds its pose)."""
-        return self.matrix
+        pose = self._get(8)
+        return self.matrix if pose == 0 else compose(_square(self.dag.matrix(pose)), self.matrix)
 
-    def local_for_children_close(self) -> np.ndarray | None:
-        """The same at shutter close, or None for a static node."""
-        return self.matrix_close
+    mesh = property(lambda self: self.data.mesh)
+    operands = property(lambda self: self.data.operands)
+    op = property(lambda self: self.data.op)
 
+    def _surface(self, k: int):
+        return self.dag.surface(self.id)[k] if self._get(7) else (None, None, 1.0)[k]
 
-@dataclass(eq=False)
-class JointNode(Node):
-    x_range: tuple[float, float, float] = (0.0, 0.0, 0.0)  # min, init, max (degrees)
-    y_range: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    pose: np.ndarray = field(default_factory=lambda: np.eye(4))  # Ry(yinit) @ Rx(xinit)
-
-    def local_for_children(self) -> np.ndarray:
-        return self.pose @ self.matrix
-
-    def local_for_children_close(self) -> np.ndarray | None:
-        return None if self.matrix_close is None else self.pose @ self.matrix_close
+    texture = property(lambda self: self._surface(0))
+    bump = property(lambda self: self._surface(1))
+    bump_strength = property(lambda self: self._surface(2))
 
 
-@dataclass(eq=False)
-class GeometryNode(Node):
-    shape: str = SPHERE
-    # Object-space placement of the canonical shape: an nh primitive's centre and size, or
-    # the identity. Applied after the node's own matrix: world = parent * M * shape_matrix.
-    shape_matrix: np.ndarray = field(default_factory=lambda: np.eye(4))
-    material: Material | None = None
-    shape_params: dict = field(default_factory=dict)  # its kind's parameters by name (SHAPES[shape].params)
-    mesh: Any = None          # raytracer._core.Mesh for MESH nodes
-    mesh_path: str = ""
-    texture: Any = None       # raytracer.textures.Texture modulating kd (n:set_texture)
-    bump: Any = None          # Texture used as a height map or normal map (n:set_bump)
-    bump_strength: float = 1.0
-
-    is_geometry = True
+def _square(m12) -> np.ndarray:
+    m = np.eye(4)
+    m[:3] = np.array(m12, dtype=np.float64).reshape(3, 4)
+    return m
 
 
-@dataclass(eq=False)
-class CsgNode(GeometryNode):
-    """gr.union / gr.intersection / gr.difference of two operand nodes. The solid is one
-    leaf of the DAG (it has no children of its own); its operands' subtrees are flattened
-    into its CSG tree, in its frame. Its material, if set, is that of every leaf surface
-    that has none of its own."""
+def placement(x: float, y: float, z: float, s: float) -> np.ndarray:
+    """An nh primitive's object matrix: scale by s, then move to (x, y, z)."""
+    m = np.eye(4)
+    m[0, 0] = m[1, 1] = m[2, 2] = s
+    m[:3, 3] = (x, y, z)
+    return m
 
-    op: str = "union"
-    operands: tuple = ()      # (node, node)
-    shape: str = CSG
+
+# The kind codes of the Lua store (lua/dag.lua): the core's ShapeKind for geometry, and
+# two below them for plain nodes and joints.
+KIND_CODES = {**{k: int(v) for k, v in _core.ShapeKind.__members__.items()}, "node": -3, "joint": -2}
+CODE_KINDS = {v: k for k, v in KIND_CODES.items()}
+PYTHON_SHAPES = frozenset({MESH, CSG, "torus", "quadric", "blob"})   # their data is a ShapeData

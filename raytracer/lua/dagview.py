@@ -1,0 +1,98 @@
+"""Python's view of the script's DAG (lua/dag.lua): one node at a time for messages and CSG
+operands (scene/nodes.NodeRef), the whole store in bulk for scene/flatten.py.
+
+Bulk data crosses from Lua as packed strings (string.pack). The bridge's text codec
+(BINARY below) decodes a string that is not UTF-8 byte for byte, and dag.lua starts every
+packed string with byte 255, which UTF-8 never has, so the bytes arrive whole."""
+from __future__ import annotations
+
+import codecs
+
+import numpy as np
+
+from raytracer.scene.nodes import NodeRef
+
+CODEC = "rt_text"
+
+
+def _decode(data, errors="strict"):
+    """Lua strings to Python: UTF-8 when they are (scene text), else one character a byte
+    (packed data, or text that is not UTF-8, shown rather than refused)."""
+    try:
+        return codecs.utf_8_decode(data, "strict", True)
+    except UnicodeDecodeError:
+        return codecs.latin_1_decode(data)
+
+
+def _encode(text, errors="strict"):
+    return codecs.utf_8_encode(text, "surrogateescape")
+
+
+def _search(name):
+    return codecs.CodecInfo(_encode, _decode, name=CODEC) if name == CODEC else None
+
+
+codecs.register(_search)
+
+
+def binary(s: str, dtype) -> np.ndarray:
+    """The array a packed string of dag.lua's holds (its marker byte dropped)."""
+    return np.frombuffer(s.encode("latin-1"), dtype, offset=1)
+
+
+class LuaDag:
+    def __init__(self, run, lua_dag, objects: list, surfaces: dict):
+        self.run, self.D, self.objects, self.surfaces = run, lua_dag, objects, surfaces
+
+    # -- one node --------------------------------------------------------------------------
+    def node(self, node_id: int) -> NodeRef:
+        return NodeRef(self, node_id)
+
+    def info(self, node_id: int) -> tuple:
+        kind, name, src, line, mat, aux, xf, xc, surf, pose = self.D.info(node_id)
+        return kind, name, self.run.where(src, line), mat, aux, xf, xc, surf, pose
+
+    def matrix(self, block: int) -> tuple:
+        return self.D.matrix(block)
+
+    def place(self, k: int) -> tuple:
+        return self.D.place(k)
+
+    def children(self, node_id: int) -> list:
+        flat = list(self.D.children(node_id).values())
+        return [(flat[i], self.run.where(flat[i + 1], flat[i + 2])) for i in range(0, len(flat), 3)]
+
+    def object(self, k: int):
+        return self.objects[k]
+
+    def surface(self, node_id: int) -> tuple:
+        return self.surfaces.get(node_id, (None, None, 1.0))
+
+    # -- in bulk ---------------------------------------------------------------------------
+    def walk(self, root_id: int) -> tuple:
+        """lua/flatten.lua's walk: ('cycle', where, ids) | ('instances',) | ('ok', node ids,
+        open refs, close refs, path matrices (K, 12))."""
+        parts: list[tuple] = []
+
+        def sink(nodes, opens, closes, count):
+            parts.append((binary(nodes, np.int32), binary(opens, np.int32), binary(closes, np.int32)))
+
+        result = self.D.flatten(root_id, sink)
+        status, a, b = (((result,) if isinstance(result, str) else tuple(result)) + (None, None))[:3]
+        if status == "cycle":
+            src, line = self.D.decode(a)
+            return "cycle", self.run.where(src, line), list(b.values())
+        if status == "instances":
+            return ("instances",)
+        cols = [np.concatenate([p[k] for p in parts]) if parts else np.zeros(0, np.int32) for k in range(3)]
+        return ("ok", *cols, binary(b, np.float64).reshape(-1, 12))
+
+    def arrays(self) -> tuple:
+        kind, mat, xf, aux, ms, places, xc_ids, xc_blocks, surf = self.D.arrays()
+        ints = [binary(x, np.int32) for x in (kind, mat, xf, aux)]
+        return (*ints, binary(ms, np.float64), binary(places, np.float64), binary(xc_ids, np.int32),
+                binary(xc_blocks, np.int32), binary(surf, np.int32))
+
+    def unreached(self) -> tuple[int, NodeRef | None]:
+        n, first = self.D.unreached()
+        return n, (self.node(first) if first else None)

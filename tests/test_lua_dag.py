@@ -1,0 +1,110 @@
+"""The DAG kept in Lua (lua/dag.lua, lua/flatten.lua, issue 13 part 1): the common gr calls
+never cross into Python, the matrices come from one fixed arithmetic (the same bits
+whether Lua or numpy composes them, on any machine), and bulk data crosses whole."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import raytracer.lua.runtime as runtime
+from raytracer.lua.dagview import binary
+from raytracer.scene.transforms import mul
+
+RENDER = "gr.render(root, 'x.png', 4, 4, {0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})\n"
+
+
+def rotation12(axis: str, degrees: float) -> np.ndarray:
+    """lua/dag.lua's rotation, written independently: right-handed, degrees."""
+    a = math.radians(degrees)
+    c, s = math.cos(a), math.sin(a)
+    m = np.eye(4)
+    i, j = {"x": (1, 2), "y": (2, 0), "z": (0, 1)}[axis]
+    m[i, i], m[i, j], m[j, i], m[j, j] = c, -s, s, c
+    return m[:3].reshape(1, 12)
+
+
+def translation12(x, y, z) -> np.ndarray:
+    m = np.eye(4)
+    m[:3, 3] = (x, y, z)
+    return m[:3].reshape(1, 12)
+
+
+def scaling12(x, y, z) -> np.ndarray:
+    return np.diag((x, y, z, 1.0))[:3].reshape(1, 12)
+
+
+def test_common_calls_never_cross_into_python(write, load, monkeypatch):
+    """10^4 boxes (three gr calls each) and transforms: a handful of bridge calls, not one
+    a node (the material, the light, the render)."""
+    calls = []
+    wrap = runtime.ScriptRun._wrap
+
+    def counting(self, fn):
+        inner = wrap(self, fn)
+        return lambda *a: (calls.append(1), inner(*a))[1]
+    monkeypatch.setattr(runtime.ScriptRun, "_wrap", counting)
+    path = write("boxes.lua", "local m = gr.material({1, 0, 0}, {0, 0, 0}, 1)\nroot = gr.node('root')\n"
+                 "for i = 1, 10000 do\n  local b = gr.nh_box('b' .. i, {i, 0, 0}, 1)\n  b:set_material(m)\n"
+                 "  b:rotate('Y', 10); b:scale(1, 2, 1); b:translate(0, 1, 0)\n  root:add_child(b)\nend\n" + RENDER)
+    jobs = load(path)
+    assert len(jobs[0].flat.shape_kinds) == 10000
+    assert len(calls) < 5, len(calls)
+
+
+def test_world_matrices_are_the_fixed_arithmetic_bit_for_bit(write, load):
+    """A chain of transforms on a parent and its child, composed in Lua (the node blocks,
+    the path matrices) and in numpy (the instances): the same bits as transforms.mul in the
+    same order, and the classic product within rounding."""
+    path = write("chain.lua", "root = gr.node('root')\nlocal a = gr.node('a')\n"
+                 "a:rotate('x', 33.3); a:translate(1.25, -2, 0.1); a:scale(0.7, 1.3, 2.1); a:rotate('z', -71)\n"
+                 "local s = gr.nh_sphere('s', {0.3, -0.2, 1.7}, 0.9)\ns:rotate('y', 12.5); s:translate(0.5, 0.25, -3)\n"
+                 "a:add_child(s)\nroot:add_child(a)\n" + RENDER)
+    got = load(path)[0].flat.shape_matrices.reshape(-1, 12)
+    ident = np.eye(4)[:3].reshape(1, 12)
+    a = ident
+    for t in (rotation12("x", 33.3), translation12(1.25, -2, 0.1), scaling12(0.7, 1.3, 2.1), rotation12("z", -71)):
+        a = mul(t, a)
+    s = ident
+    for t in (rotation12("y", 12.5), translation12(0.5, 0.25, -3)):
+        s = mul(t, s)
+    place = np.array([[0.9, 0, 0, 0.3, 0, 0.9, 0, -0.2, 0, 0, 0.9, 1.7]])
+    expected = mul(a, mul(s, place))
+    assert got.tobytes() == expected.tobytes()
+    classic = a.reshape(3, 4)
+    full = np.vstack([classic, [0, 0, 0, 1]]) @ np.vstack([s.reshape(3, 4), [0, 0, 0, 1]]) \
+        @ np.vstack([place.reshape(3, 4), [0, 0, 0, 1]])
+    np.testing.assert_allclose(got.reshape(3, 4), full[:3], rtol=1e-14, atol=1e-14)
+
+
+def test_instances_of_a_subtree_under_two_parents(write, load):
+    path = write("inst.lua", "root = gr.node('root')\nlocal arm = gr.node('arm')\n"
+                 "arm:add_child(gr.sphere('ball'))\narm:add_child(gr.cube('box'))\n"
+                 "for k = 1, 3 do\n  local p = gr.node('p' .. k)\n  p:translate(k, 0, 0)\n  p:add_child(arm)\n"
+                 "  root:add_child(p)\nend\n" + RENDER)
+    flat = load(path)[0].flat
+    assert len(flat.shape_kinds) == 6
+    assert sorted(flat.shape_matrices[:, 0, 3].tolist()) == [1, 1, 2, 2, 3, 3]
+
+
+def test_packed_bytes_cross_whole(write, load):
+    """Packed numbers whose bytes look like UTF-8 text (or are not UTF-8) arrive unchanged:
+    matrices with every byte value, through the bridge's codec."""
+    values = [float.fromhex("0x1.c3a9e282acp+3"), -0.0, 1e-310, float.fromhex("0x1.ffffffffffffp+1023"), 0.1]
+    body = "root = gr.node('root')\n" + "".join(
+        f"do local b = gr.cube('c{i}'); b:translate({v!r}, 0, 0); root:add_child(b) end\n"
+        for i, v in enumerate(values))
+    flat = load(write("bytes.lua", body + RENDER))[0].flat
+    got = sorted(flat.shape_matrices[:, 0, 3].tolist(), key=lambda x: (math.copysign(1, x), abs(x)))
+    want = sorted([v + 0.0 * 0 for v in values], key=lambda x: (math.copysign(1, x), abs(x)))
+    assert [x.hex() for x in got] == [x.hex() for x in want]
+    assert binary("\xff" + "\x00\x00\x80\x3f", np.float32).tolist() == [1.0]
+
+
+def test_a_name_that_is_not_utf8_is_shown_not_refused(write, load):
+    path = write("name.lua", "root = gr.node('root')\nlocal s = gr.sphere('caf\\233')\n"
+                 "s:scale(0, 1, 1)\nroot:add_child(s)\n" + RENDER)
+    with pytest.raises(Exception) as e:
+        load(path)
+    assert "singular transform" in str(e.value) and "caf" in str(e.value)
