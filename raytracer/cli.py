@@ -108,6 +108,10 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--noise-threshold", type=t["noise_threshold"], metavar="X",
                    help="adaptive sampling: a pixel stops when the standard error of its brightness is "
                         f"below X times that brightness (default {d['noise_threshold']['whitted']:g}: off)")
+    p.add_argument("--denoise", action=argparse.BooleanOptionalAction, default=None,
+                   help="denoise the image with Intel Open Image Denoise, guided by the albedo and normal of "
+                        "the primary hits (--no-denoise: not even when the script asks); an EXR keeps the "
+                        "noisy image as its 'noisy' layer")
     p.add_argument("--preview", metavar="PATH", help="rewrite this image with the passes done so far")
     p.add_argument("--preview-every", type=options.at_least(0, True), default=10.0, metavar="SECONDS",
                    help="seconds between preview rewrites (default 10)")
@@ -237,7 +241,7 @@ def _run(args) -> int:
                               filter=args.filter, lens=lens, shutter=args.shutter, integrator=args.integrator,
                               min_spp=args.min_spp, noise_threshold=args.noise_threshold,
                               preview_every=args.preview_every, tonemap=args.tonemap, exposure=args.exposure,
-                              photons=args.photons, photon_k=args.photon_k)
+                              photons=args.photons, photon_k=args.photon_k, denoise=args.denoise)
     if args.watch:
         if len(scenes) != 1 or frames:
             raise RtError("--watch: one scene and no --frames expected" +

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, make_dataclass
 
 import numpy as np
 
-from raytracer import _core, settings
+from raytracer import _core, denoise, settings
 from raytracer.errors import SceneError
 from raytracer.imageio.read import read_environment
 from raytracer.sampling.film import Film
@@ -41,7 +41,7 @@ PASS_CAP = 64                # samples a pixel in one progressive pass, at most
 
 # The Python value of each kind of setting (the Lua layer's and the parsers' results).
 _TYPES = {Type.integer: "int", Type.number: "float", Type.choice: "str", Type.background: "tuple | str",
-          Type.filter: "FilterSpec", Type.table: "dict", Type.interval: "tuple"}
+          Type.filter: "FilterSpec", Type.table: "dict", Type.interval: "tuple", Type.boolean: "bool"}
 
 # What the command line (or a script) overrides; None keeps the scene's value. A field a
 # render setting (the core's schema, raytracer/settings.py; `lens`: its fields merged over
@@ -71,6 +71,8 @@ class RenderResult:
     spp_done: int = 0            # samples a pixel had when the last finished pass ended (at most)
     layers: dict = field(default_factory=dict)   # EXR layers: samples, and albedo/normal/depth when asked
     y0: int = 0                  # the rows rendered: y0 .. y0 + height of the full image
+    denoised: bool = False       # image is OIDN's (denoise=true); layers['noisy'] the render's own
+    denoise_seconds: float = 0.0   # spent denoising (the last image's, and every preview's)
 
     @property
     def complete(self) -> bool:
@@ -144,9 +146,9 @@ def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
     """Refuse, before allocating, an image that cannot fit in memory."""
     pixels = width * height
     batch = min(pixels * spp, max(BATCH_SAMPLES, width))
-    # Film sums and their snapshot (4 + 3 + 8 doubles each), two resolved images, the core's
-    # per-sample buffers.
-    need = pixels * (2 * 15 * 8 + 2 * 3 * 4) + batch * (BATCH_FLOATS + AOV_FLOATS) * 4
+    # Film sums and their snapshot (4 + 3 + 8 doubles each, and 4 for denoising's beauty),
+    # resolved images and layers, the core's per-sample buffers.
+    need = pixels * (2 * 19 * 8 + 6 * 3 * 4) + batch * (BATCH_FLOATS + AOV_FLOATS) * 4
     have = _available_memory()
     if need > have:
         raise SceneError(f"gr.render: an image of {width}x{height} pixels at {spp} spp needs about "
@@ -237,7 +239,10 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
     adaptive = r.noise_threshold > 0 and r.min_spp < spp
-    film = Film(width, b0, b1, r.filter, aovs=s.aovs, stats=adaptive)
+    if r.denoise:
+        denoise.check(s.threads)   # a missing or broken pyoidn is said now, not after the render
+    # Denoising reads the primary hits' albedo and normal and a box-filtered beauty.
+    film = Film(width, b0, b1, r.filter, aovs=s.aovs or r.denoise, stats=adaptive, beauty=r.denoise)
     sizes = pass_sizes(spp, r.min_spp if adaptive else 1)
     active = np.arange(b0 * width, b1 * width, dtype=np.uint32)   # pixels still sampling
     rays = {"primary": 0, "shadow": 0, "secondary": 0}
@@ -252,7 +257,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
         nonlocal last_preview, previewed
         if (preview and film.snap_passes > previewed and film.snap_spp < spp
                 and time.perf_counter() - last_preview >= s.preview_every):
-            result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
+            resolve_film(film, r, y0, y1, s.threads, result)
             result.passes_done, result.spp_done = film.snap_passes, film.snap_spp
             preview(result)
             previewed, last_preview = film.snap_passes, time.perf_counter()
@@ -286,10 +291,28 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     if result.passes_done and not len(active):
         result.passes_done = result.passes_total   # every pixel converged early: nothing left
     if result.passes_done:
-        result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
+        resolve_film(film, r, y0, y1, s.threads, result)
     result.rays = rays
     result.seconds = time.perf_counter() - start
     return result
+
+
+def resolve_film(film: Film, r: Resolved, y0: int, y1: int, threads: int, result: RenderResult) -> None:
+    """The image and layers of rows y0..y1 of the film's last snapshot into `result`. With
+    denoise the image is OIDN's and the layers keep the noisy image ('noisy', and 'noisy_box',
+    OIDN's input, when the filter is not the box); a band of the image is denoised only
+    once it is assembled (distributed/tiles.py), since OIDN looks across rows."""
+    result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
+    if not r.denoise:
+        return
+    result.layers["noisy"] = result.image
+    if not film.boxed:
+        result.layers["noisy_box"] = film.box_image(y0, y1)
+    if (y0, y1) == (0, r.height):
+        t0 = time.perf_counter()
+        result.image = denoise.denoise_layers(result.layers, threads)
+        result.denoised = True
+        result.denoise_seconds += time.perf_counter() - t0
 
 
 def trace_batch(integrator: _core.Integrator, film: Film, sampler: CameraSampler, pixels: np.ndarray, first: int,

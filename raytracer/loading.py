@@ -78,6 +78,9 @@ def provenance_for(scene: LoadedScene, index: int, settings: RenderSettings, res
     extra = {"tiles": tiles} if tiles > 1 else {}
     if not result.complete:
         extra.update(partial=True, spp_requested=result.spp)
+    if result.denoised:
+        from raytracer.denoise import version  # deferred: pyoidn, only for a denoised image
+        extra.update(denoised="true", denoiser=version(), denoise_time=f"{result.denoise_seconds:.3f}")
     return provenance(scene=str(scene.path), scene_hash=scene.scene_hash, width=result.width,
                       height=result.image.shape[0], spp=result.spp if result.complete else result.spp_done,
                       seed=seed, seconds=seconds, settings=pixel_settings(scene, index, settings),

@@ -126,6 +126,17 @@ def shutter(text: str) -> tuple[float, float]:
     return t
 
 
+BOOLEANS = {"true": True, "yes": True, "on": True, "1": True, "false": False, "no": False, "off": False, "0": False}
+
+
+def boolean(text: str) -> bool:
+    """'true' or 'false' (also yes/no, on/off, 1/0; any case)."""
+    x = BOOLEANS.get(text.strip().lower())
+    if x is None:
+        raise argparse.ArgumentTypeError(f"expected true or false, got '{text}'")
+    return x
+
+
 def setting_parser(s):
     """The parser of the text of render setting s (a _core.RenderSetting)."""
     T = settings.Type
@@ -135,7 +146,7 @@ def setting_parser(s):
         return number if s.minimum is None and s.maximum is None else bounded(s)
     if s.type == T.choice:
         return choice(s.choices)
-    return {T.background: background, T.filter: filter_spec, T.interval: shutter}[s.type]
+    return {T.background: background, T.filter: filter_spec, T.interval: shutter, T.boolean: boolean}[s.type]
 
 
 def render_option_types() -> dict:

@@ -35,6 +35,8 @@ def lua(s, v) -> str:
         return f"{{top = {{{top}}}, bottom = {{{bottom}}}}}"
     if s.type == T.interval:
         return f"{{{v[0]!r}, {v[1]!r}}}"
+    if s.type == T.boolean:
+        return "true" if v else "false"
     return repr(v)
 
 
@@ -159,7 +161,7 @@ def test_the_docs_list_every_setting_with_its_default():
             assert (f"'{v}'" if isinstance(v, str) and s.type == T.choice else f"{v:g}" if isinstance(v, float)
                     else str(v)) in default, (name, v, default)
     for flag in settings.flags():
-        assert f"| `--{flag.replace('_', '-')} " in flags, f"docs/cli.md has no row for --{flag}"
+        assert re.search(rf"^\| `--{flag.replace('_', '-')}[ `]", flags, re.M), f"docs/cli.md has no row for --{flag}"
 
 
 def _ray(options, kind="whitted"):

@@ -51,14 +51,15 @@ void bind_film(py::module_& m, py::module_& testing) {
         m, "Film",
         "A render's film held by the core (film/film.h): float64 sums of image rows y_begin..y_end, "
         "splatted into by Integrator.render; numpy views of them, live and at the last snapshot()")
-        .def(py::init([](int width, int y_begin, int y_end, int kind, double radius, bool stats, bool aovs) {
-                 check_filter(kind, radius);
-                 if (width < 1 || y_end <= y_begin || y_begin < 0) throw py::value_error("empty film rows");
-                 return std::make_shared<Film>(width, y_begin, y_end, Filter::make((FilterKind)kind, radius), stats,
-                                               aovs);
-             }),
+        .def(py::init(
+                 [](int width, int y_begin, int y_end, int kind, double radius, bool stats, bool aovs, bool beauty) {
+                     check_filter(kind, radius);
+                     if (width < 1 || y_end <= y_begin || y_begin < 0) throw py::value_error("empty film rows");
+                     return std::make_shared<Film>(width, y_begin, y_end, Filter::make((FilterKind)kind, radius), stats,
+                                                   aovs, beauty);
+                 }),
              py::arg("width"), py::arg("y_begin"), py::arg("y_end"), py::arg("filter_kind"), py::arg("filter_radius"),
-             py::arg("stats") = true, py::arg("aovs") = false)
+             py::arg("stats") = true, py::arg("aovs") = false, py::arg("beauty") = false)
         .def_readonly("width", &Film::width)
         .def_readonly("y_begin", &Film::y_begin)
         .def_readonly("y_end", &Film::y_end)
@@ -83,6 +84,18 @@ void bind_film(py::module_& m, py::module_& testing) {
                 return view(self, f.aov, f, 8);
             },
             "(rows, width, 8): albedo, normal, depth sums and hit count of the primary hits, or None")
+        .def_property_readonly(
+            "beauty",
+            [](py::object self) {
+                Film& f = self.cast<Film&>();
+                return view(self, f.beauty, f, 4);
+            },
+            "(rows, width, 4): sum R, G, B and count of each pixel's own samples (a box-filtered beauty), or None")
+        .def_property_readonly("snapshot_beauty",
+                               [](py::object self) {
+                                   Film& f = self.cast<Film&>();
+                                   return view(self, f.snap_beauty, f, 4);
+                               })
         .def_property_readonly("snapshot_accum",
                                [](py::object self) {
                                    Film& f = self.cast<Film&>();

@@ -21,6 +21,7 @@ py::object value_of(const SettingValue& v, py::object enum_type) {
         return enum_type.is_none() ? py::object(py::int_(x)) : enum_type(x).attr("name");
     }
     if (std::holds_alternative<double>(v)) return py::float_(std::get<double>(v));
+    if (std::holds_alternative<bool>(v)) return py::bool_(std::get<bool>(v));
     if (std::holds_alternative<std::array<Vec3, 2>>(v)) {
         const auto& g = std::get<std::array<Vec3, 2>>(v);
         return py::make_tuple(py::make_tuple(g[0].x, g[0].y, g[0].z), py::make_tuple(g[1].x, g[1].y, g[1].z));
@@ -127,7 +128,8 @@ void bind_settings(py::module_& m) {
                             {"background", SettingType::Background},
                             {"filter", SettingType::Filter},
                             {"table", SettingType::Table},
-                            {"interval", SettingType::Interval}});
+                            {"interval", SettingType::Interval},
+                            {"boolean", SettingType::Boolean}});
     py::class_<SettingRecord>(m, "RenderSetting", "One user-facing render setting (integrators/settings.h)")
         .def_readonly("name", &SettingRecord::name)
         .def_readonly("type", &SettingRecord::type, "a SettingType")

@@ -94,6 +94,10 @@ void splat_all(const Filter& filter, const float* film, int stride, const float*
                 s[7] += 1;
             }
         }
+        if (own && rows.beauty) {
+            double* b = rows.beauty + 4 * ((size_t)(py - rows.y_begin) * W + px);
+            b[0] += L[0], b[1] += L[1], b[2] += L[2], b[3] += 1;
+        }
         if (box) {  // the classic case: weight 1 to the pixel it lies in
             if (!in_rows || !own) continue;
             double* acc = rows.accum + 4 * ((size_t)(py - rows.y_begin) * W + px);
@@ -158,13 +162,14 @@ void film_add(const Filter& filter, const float* film, int stride, const float* 
     film_add(filter, film, stride, radiance, aov, count, rows, rows.y_begin, rows.y_end);
 }
 
-Film::Film(int width_, int y_begin_, int y_end_, const Filter& filter_, bool stats, bool aovs)
+Film::Film(int width_, int y_begin_, int y_end_, const Filter& filter_, bool stats, bool aovs, bool beauty_)
     : width(width_), y_begin(y_begin_), y_end(y_end_), filter(filter_) {
     const size_t pixels = (size_t)width * (size_t)(y_end - y_begin);
     accum.assign(4 * pixels, 0.0);
     if (stats) this->stats.assign(3 * pixels, 0.0);
     if (aovs) aov.assign(8 * pixels, 0.0);
-    snap_accum = accum, snap_stats = this->stats, snap_aov = aov;
+    if (beauty_) beauty.assign(4 * pixels, 0.0);
+    snap_accum = accum, snap_stats = this->stats, snap_aov = aov, snap_beauty = beauty;
 }
 
 FilmRows Film::rows() {
@@ -175,6 +180,7 @@ FilmRows Film::rows() {
     r.accum = accum.data();
     r.stats = stats.empty() ? nullptr : stats.data();
     r.aov = aov.empty() ? nullptr : aov.data();
+    r.beauty = beauty.empty() ? nullptr : beauty.data();
     return r;
 }
 
@@ -263,6 +269,7 @@ void Film::snapshot() {
     std::copy(accum.begin(), accum.end(), snap_accum.begin());
     std::copy(stats.begin(), stats.end(), snap_stats.begin());
     std::copy(aov.begin(), aov.end(), snap_aov.begin());
+    std::copy(beauty.begin(), beauty.end(), snap_beauty.begin());
 }
 
 }  // namespace rt

@@ -21,6 +21,10 @@ struct FilmRows {
     double* accum = nullptr;     // (rows, width, 4): sum w R, w G, w B, sum w
     double* stats = nullptr;     // optional (rows, width, 3): n, sum Y, sum Y^2 of the pixel's own samples
     double* aov = nullptr;       // optional (rows, width, 8): albedo, normal, depth sums, hit count
+    // optional (rows, width, 4): sum R, G, B, n of the pixel's own samples, a box-filtered
+    // beauty beside the filtered one: what the denoiser reads (raytracer/denoise.py), which
+    // needs each pixel's noise to be its own (a wider filter correlates neighbours' noise).
+    double* beauty = nullptr;
 };
 
 // film: `stride` floats a sample, x and y first; radiance 3 floats a sample; aov (optional)
@@ -35,14 +39,15 @@ void film_add(const Filter& filter, const float* film, int stride, const float* 
 // The film a render splats into, held by the core: image rows [y_begin, y_end) (a band of
 // the image and the rows its filter reaches), float64 sums as FilmRows lays them out, the
 // statistics and AOV sums when asked for, and a snapshot of them all taken at the end of
-// each pass (what previews and an interrupted render show).
+// each pass (what previews and an interrupted render show). `beauty`: also the box-filtered
+// beauty (FilmRows::beauty).
 class Film {
   public:
-    Film(int width, int y_begin, int y_end, const Filter& filter, bool stats, bool aovs);
+    Film(int width, int y_begin, int y_end, const Filter& filter, bool stats, bool aovs, bool beauty = false);
     const int width, y_begin, y_end;
     const Filter filter;
-    std::vector<double> accum, stats, aov;                 // live: empty when not kept
-    std::vector<double> snap_accum, snap_stats, snap_aov;  // at the last snapshot()
+    std::vector<double> accum, stats, aov, beauty;                      // live: empty when not kept
+    std::vector<double> snap_accum, snap_stats, snap_aov, snap_beauty;  // at the last snapshot()
     // Splats samples as film_add does, over `threads` threads in bands of rows.
     void add(const float* film, int stride, const float* radiance, const float* aov, size_t count, int threads);
     void snapshot();

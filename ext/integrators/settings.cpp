@@ -113,6 +113,9 @@ std::vector<RenderSetting> make_settings() {
         setting("photon_k", T::Integer, int64_t{path.photon_k}, "photon mapping: photons in each caustic estimate")
             .at_least(1)
             .at_most(10000),
+        // Read by Python (raytracer/denoise.py) and by the film, which then also keeps a box-filtered beauty.
+        setting("denoise", T::Boolean, false,
+                "denoise the image with Intel Open Image Denoise, guided by the primary hits' albedo and normal"),
     };
 }
 

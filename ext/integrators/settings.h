@@ -67,11 +67,12 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
 //   Filter      'NAME[:RADIUS]': a member name of `choices` (FilterKind), a radius
 //   Table       a table of named `fields`, each a setting (the lens)
 //   Interval    {open, close} with close >= open
-enum class SettingType : int { Integer, Number, Choice, Background, Filter, Table, Interval };
+//   Boolean     true or false
+enum class SettingType : int { Integer, Number, Choice, Background, Filter, Table, Interval, Boolean };
 
 // A default: none (the scene's own, e.g. the view vector's length), a whole number (or a
-// Choice's or Filter's enum value), a number, a gradient (top, bottom) or an interval.
-using SettingValue = std::variant<std::monostate, int64_t, double, std::array<Vec3, 2>, std::array<double, 2>>;
+// Choice's or Filter's enum value), a number, a gradient (top, bottom), an interval or a boolean.
+using SettingValue = std::variant<std::monostate, int64_t, double, std::array<Vec3, 2>, std::array<double, 2>, bool>;
 
 struct RenderSetting {
     std::string name;

@@ -32,7 +32,7 @@ from raytracer.animation import DEFAULT_FPS, parse_frames
 from raytracer.errors import RtError
 from raytracer.imageio.write import check_writable
 from raytracer.lua.values import describe, did_you_mean
-from raytracer.settings import SETTINGS
+from raytracer.settings import SETTINGS, Type
 
 # field -> what it is (for the did-you-mean and docs/batch.md)
 JOB_FIELDS = {
@@ -67,6 +67,7 @@ RENDER_FIELDS = {
     "photon_k": "photon mapping: photons a caustic estimate takes",
     "min_spp": "adaptive sampling: samples before a pixel may stop",
     "noise_threshold": "adaptive sampling: relative standard error to stop at (0: off)",
+    "denoise": "true or false: denoise with Intel Open Image Denoise",
 }
 JOB_FIELDS.update(RENDER_FIELDS)
 _INT_FIELDS = {name: SETTINGS[name].minimum for name in ("spp", "seed", "max_depth")}   # -> the least allowed
@@ -244,7 +245,9 @@ def _job(f: dict, p: Path, text: str, start: int, n: int) -> Job:
         value = f[key]
         if key == "shutter" and isinstance(value, list):
             value = ",".join(str(v) for v in value)
-        if isinstance(value, bool) or not isinstance(value, (str, int, float)):
+        if isinstance(value, bool) and key in SETTINGS and SETTINGS[key].type == Type.boolean:
+            value = "true" if value else "false"   # TOML's own true and false
+        elif isinstance(value, bool) or not isinstance(value, (str, int, float)):
             raise fail(key, RENDER_FIELDS[key])
         try:
             job.render[key] = flag_types[key](str(value))

@@ -13,6 +13,9 @@ KEY_TYPES):
   rt.settings     JSON: the settings that decide the pixels (overrides and script options)
   rt.frame, rt.time, rt.frames   the animation globals the script saw
   rt.tiles        how many row bands it was rendered in, when more than one
+  rt.denoised     "true" when the image is the denoiser's output (denoise=true), absent otherwise
+  rt.denoiser     what denoised it ("Intel Open Image Denoise 2.5.1")
+  rt.denoise_time seconds spent denoising (previews included)
 """
 from __future__ import annotations
 
@@ -29,12 +32,13 @@ from raytracer.imageio.guard import pillow_guard
 PREFIX = "rt."
 # The order `rt info` prints the keys in; unknown rt.* keys follow, sorted.
 KEY_ORDER = ["version", "scene", "scene_hash", "size", "spp", "partial", "spp_requested", "seed", "render_time",
-             "frame", "time", "frames", "tiles", "settings"]
+             "frame", "time", "frames", "tiles", "denoised", "denoiser", "denoise_time", "settings"]
 # The type of each key's value, for `rt info --json` (the files hold text). Keys not named
 # here (rt.job, rt.job_key, keys of other versions) stay text: a hex digest of digits only is
 # still a string.
 KEY_TYPES = {"spp": int, "spp_requested": int, "seed": int, "render_time": float, "frame": int, "time": float,
-             "frames": int, "tiles": int, "partial": bool, "settings": dict}
+             "frames": int, "tiles": int, "partial": bool, "settings": dict, "denoised": bool,
+             "denoise_time": float}
 
 
 def provenance(*, scene: str, scene_hash: str, width: int, height: int, spp: int, seed: int,

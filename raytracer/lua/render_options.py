@@ -5,7 +5,7 @@ every field has a CLI flag of the same name (raytracer/cli.py) that overrides it
 from __future__ import annotations
 
 from raytracer import settings
-from raytracer.lua.values import Args, did_you_mean, is_table
+from raytracer.lua.values import Args, describe, did_you_mean, is_table
 from raytracer.sampling.filters import parse_filter
 
 Type = settings.Type
@@ -76,6 +76,10 @@ def value(a: Args, s, v, what: str):
         return table(a, s, v, what)
     if s.type == Type.interval:
         return shutter(a, v, what)
+    if s.type == Type.boolean:
+        if not isinstance(v, bool):
+            raise a.fail(f"{what}: true or false expected, got {describe(v)}")
+        return v
     raise TypeError(f"no check for a setting of type {s.type!r}")   # a new SettingType needs one here
 
 

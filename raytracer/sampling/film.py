@@ -14,17 +14,20 @@ from __future__ import annotations
 import numpy as np
 
 from raytracer import _core
-from raytracer.sampling.filters import FilterSpec
+from raytracer.sampling.filters import DEFAULT_FILTER, FilterSpec
 
 
 class Film:
     """stats=False leaves out the per-pixel statistics (about a third of the splat's work)
-    when every pixel takes the same samples: then each pixel's count is the passes' spp."""
+    when every pixel takes the same samples: then each pixel's count is the passes' spp.
+    beauty=True also keeps the box-filtered beauty (box_image), the denoiser's input, beside
+    the image of the filter `spec`; with the box of radius 0.5 the two are one."""
 
     def __init__(self, width: int, y_begin: int, y_end: int, spec: FilterSpec, aovs: bool = False,
-                 stats: bool = True):
+                 stats: bool = True, beauty: bool = False):
         self.width, self.y_begin, self.y_end, self.spec = width, y_begin, y_end, spec
-        self.core = _core.Film(width, y_begin, y_end, spec.kind, spec.radius, stats, aovs)
+        self.boxed = spec == DEFAULT_FILTER   # the filtered image is the box-filtered one
+        self.core = _core.Film(width, y_begin, y_end, spec.kind, spec.radius, stats, aovs, beauty and not self.boxed)
         self.snap_passes = self.snap_spp = 0   # what the snapshot holds
 
     def snapshot(self, passes: int, spp: int) -> None:
@@ -37,7 +40,15 @@ class Film:
 
     def image(self, y0: int, y1: int) -> np.ndarray:
         """(y1 - y0, W, 3) float32 sum(w L) / sum(w) of the snapshot; 0 where no weight."""
-        acc = self._rows(self.core.snapshot_accum, y0, y1)
+        return self._resolve(self.core.snapshot_accum, y0, y1)
+
+    def box_image(self, y0: int, y1: int) -> np.ndarray:
+        """The box-filtered image of the snapshot (each pixel the mean of its own samples):
+        image() with the box filter, else the beauty the film keeps beside it."""
+        return self.image(y0, y1) if self.boxed else self._resolve(self.core.snapshot_beauty, y0, y1)
+
+    def _resolve(self, sums: np.ndarray, y0: int, y1: int) -> np.ndarray:
+        acc = self._rows(sums, y0, y1)
         w = acc[..., 3:4]
         with np.errstate(divide="ignore", invalid="ignore"):
             img = np.where(w > 0, acc[..., :3] / w, 0.0)
