@@ -3,6 +3,7 @@
     import raytracer
     img = raytracer.render("scenes/demo.lua", size=(320, 320), spp=4)     # (H, W, 3) float32
     raytracer.render("scenes/demo.lua", output="demo.png")                # also writes a file
+    tree = raytracer.api.explain("scenes/demo.lua", 160, 100)            # one pixel's ray tree (rt explain)
     scene = raytracer.load("scenes/animation/spin.lua", frame=12, frames=48)
     scene[0].width, scene.files, scene.scene_hash
 
@@ -22,6 +23,7 @@ from raytracer import options
 from raytracer.distributed import render_tiled
 from raytracer.driver import RenderResult, RenderSettings, render_job, tone_for
 from raytracer.errors import RtError
+from raytracer.explain import tree as explain_tree
 from raytracer.imageio.write import check_writable, write_image
 from raytracer.loading import LoadedScene, load, provenance_for
 from raytracer.lua.values import did_you_mean
@@ -89,7 +91,22 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
     return result.image
 
 
+def explain(scene: str | Path | LoadedScene, x: int, y: int, *, index: int = 0, bounds: bool = False,
+            asset_path: list[str] | None = None, frame: int = 1, frames: int = 1, fps: float = 24.0,
+            **overrides) -> dict:
+    """The ray tree of pixel (x, y) (0, 0 the top-left corner) of the `index`-th gr.render
+    call, as its integrator traces it (raytracer/explain.py; `rt explain`): plain data, each
+    sample's rays, hits, shadow rays and terms. Arguments as render()'s; overrides are
+    RenderSettings fields (spp: the samples explained, integrator, seed, lens, ...)."""
+    if not isinstance(scene, LoadedScene):
+        scene = load(scene, bounds=bounds, asset_path=asset_path, frame=frame, frames=frames, fps=fps)
+    if not 0 <= index < len(scene):
+        raise IndexError(f"index {index}: the scene has {len(scene)} gr.render call(s)")
+    return explain_tree(scene[index], x, y, settings_from(overrides))
+
+
 # load and LoadedScene (with provenance_for) live in loading.py, below the batch units and the
 # Dask workers that use them too; they are this API's as well.
+# explain is not among them: raytracer.explain is its module (raytracer/explain.py).
 __all__ = ["LoadedScene", "RenderJob", "RenderResult", "RenderSettings", "RtError", "load", "render"]
 

@@ -13,6 +13,7 @@ import functools
 import glob
 import importlib
 import sys
+import textwrap
 import time
 import warnings
 from pathlib import Path
@@ -37,7 +38,9 @@ SUBCOMMANDS = {"batch": ("raytracer.batch.command", "main", "JOBS.toml",
                "diff": ("raytracer.regress.command", "main", "REF OUT",
                         "compare an image with its reference (FLIP, RMSE, PSNR)"),
                "info": ("raytracer.imageio.metadata", "info_main", "IMAGE...",
-                        "print how an image was made (its recorded provenance)")}
+                        "print how an image was made (its recorded provenance)"),
+               "explain": ("raytracer.cli", "explain_main", "SCENE X Y",
+                           "the ray tree of one pixel: rays, hits, shadow rays, each term's colour")}
 
 
 def _description() -> str:
@@ -177,6 +180,62 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("rt: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+
+
+def explain_main(argv: list[str]) -> int:
+    """rt explain SCENE X Y [--json] [--call N] [render flags]: the ray tree of one pixel
+    (docs/cli.md, "rt explain"). The render flags are rt's own (the same parser)."""
+    import json  # deferred: only for this subcommand
+
+    from raytracer.api import RenderSettings, explain  # deferred: the render stack (see the imports above)
+    from raytracer.explain import text
+
+    p = parser()
+    p.prog = "rt explain"
+    p.usage = "rt explain SCENE X Y [--json] [--call N] [-h] [render flags: --spp N, --integrator NAME, --seed N, ...]"
+    p.description = textwrap.fill("The ray tree of pixel X, Y, as the integrator traces it: each ray's origin and direction, what "
+                     "it hits (the node and the line of the gr call that made it, the material and its line), the "
+                     "normal, each light's shadow ray and what blocks it, and the colour each term adds. X, Y are "
+                     "pixel coordinates of the rendered image: 0,0 is the top-left corner, X grows to the right, Y "
+                     "down. With --spp N, N samples (paths) are shown.", 88)
+    scene_arg = next(a for a in p._actions if a.dest == "scene")
+    scene_arg.metavar, scene_arg.help = "SCENE X Y", "the scene script, then the pixel's column X and row Y"
+    p.add_argument("--json", action="store_true", help="print the tree as JSON instead")
+    p.add_argument("--call", type=int, default=1, metavar="N",
+                   help="explain the N-th gr.render call of the script (default 1)")
+    args = p.parse_args(argv)
+    if len(args.scene) != 3:
+        raise RtError(f"explain: a scene and the pixel's X and Y expected, got {' '.join(args.scene)!r}")
+    for flag, given in (("-o", args.output), ("--preview", args.preview), ("--watch", args.watch)):
+        if given:
+            raise RtError(f"explain: {flag} does not apply (rt explain writes no image)")
+    scene, *xy = args.scene
+    try:
+        x, y = (int(v) for v in xy)
+    except ValueError:
+        raise RtError(f"explain: the pixel's X and Y must be whole numbers, got {xy[0]!r} {xy[1]!r}") from None
+    if not Path(scene).is_file():
+        raise RtError("no such scene file", scene)
+    fields = {f.name for f in dataclasses.fields(RenderSettings)}
+    overrides = {k: v for k, v in vars(args).items() if k in fields and v is not None}
+    if args.size:
+        overrides["size"] = args.size
+    overrides["lens"] = {k: v for k, v in (("type", args.lens), ("aperture", args.aperture),
+                                           ("focal_distance", args.focal_distance), ("fov", args.fov)) if v is not None}
+    frame, frames = 1, 1
+    if args.frames:
+        from raytracer.animation import parse_frames  # deferred: the render stack (see the imports above)
+        chosen = parse_frames(args.frames)
+        if len(chosen) != 1:
+            raise RtError(f"explain: --frames: one frame expected (like 12-12), got '{args.frames}'")
+        frame = frames = chosen[0]
+    from raytracer.api import load  # deferred: the render stack (see the imports above)
+    loaded = load(scene, bounds=args.bounds, asset_path=args.asset_path, frame=frame, frames=frames, fps=args.fps)
+    if not 1 <= args.call <= len(loaded):
+        raise RtError(f"explain: --call {args.call}: the script makes {len(loaded)} gr.render call(s)")
+    tree = explain(loaded, x, y, index=args.call - 1, **overrides)
+    print(json.dumps(tree, indent=1) if args.json else text(tree))
+    return 0
 
 
 def _warning_line(fallback):

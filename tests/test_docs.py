@@ -360,7 +360,7 @@ def shrink(cmd: str) -> str:
         rest = words[3:]
     else:
         return cmd
-    if not rest or rest[0] in {"batch", "diff", "info"} or {"--version", "-h", "--help"} & set(rest):
+    if not rest or rest[0] in {"batch", "diff", "info", "explain"} or {"--version", "-h", "--help"} & set(rest):
         return cmd
     cmd = re.sub(r"(?<![\w-])--spp\s+(\d+)", lambda m: f"--spp {min(int(m.group(1)), SHELL_MAX_SPP)}", cmd)
     if re.search(r"(?<![\w-])--size\s+\d+[xX]\d+", cmd):

@@ -5,6 +5,7 @@
 
 #include "integrators/batch.h"
 #include "integrators/kinds.h"
+#include "integrators/recorder.h"
 #include "parallel.h"
 
 namespace rt::bind {
@@ -111,25 +112,34 @@ void bind_integrators(py::module_& m, py::module_& testing) {
         .def(
             "render",
             [](Integrator& it, Film& film, const CameraSampling& sampler, const Array<uint32_t>& pixels, uint32_t first,
-               uint32_t per_pixel) {
+               uint32_t per_pixel, py::object recorder) {
                 if (per_pixel < 1) throw py::value_error("per_pixel must be >= 1");
                 if (sampler.request.width != film.width) throw py::value_error("the sampler's width is not the film's");
                 const size_t rows = (size_t)(film.y_end - film.y_begin);
                 for (py::ssize_t i = 0; i < pixels.size(); ++i)
                     if (pixels.data()[i] / (uint32_t)film.width >= (uint32_t)film.y_begin + rows)
                         throw py::value_error("pixel " + std::to_string(pixels.data()[i]) + " below the film");
+                // A recording batch runs on one thread: the recorder's hooks see its rays in order.
+                Recorder* rec = recorder.is_none() ? nullptr : recorder.cast<Recorder*>();
+                IntegratorSettings one_thread;
+                if (rec) {
+                    one_thread = it.settings;
+                    std::visit([](auto& s) { s.threads = 1; }, one_thread);
+                }
                 RayCounts counts;
                 {
                     py::gil_scoped_release nogil;
                     it.scene->commit();
-                    counts = render_batch(*it.scene, it.camera, it.settings, sampler, pixels.data(),
-                                          (size_t)pixels.size(), first, per_pixel, film);
+                    counts = render_batch(*it.scene, it.camera, rec ? one_thread : it.settings, sampler, pixels.data(),
+                                          (size_t)pixels.size(), first, per_pixel, film, rec);
                 }
                 return ray_counts(counts);
             },
             py::arg("film"), py::arg("sampler"), py::arg("pixels"), py::arg("first"), py::arg("per_pixel"),
+            py::arg("recorder") = py::none(),
             "Samples first .. first + per_pixel - 1 of each pixel (y * width + x): their values, camera rays, "
-            "tracing, shading and the splat into `film`, in one call (GIL released); returns the ray counts");
+            "tracing, shading and the splat into `film`, in one call (GIL released); returns the ray counts. "
+            "recorder: a Recorder that records the batch's ray tree (on one thread; rt explain)");
 
     // Traces samples the caller made, with the settings an Integrator would hold.
     auto trace = [](Scene& scene, py::dict camera, const Array<float>& film, const BoundOptions& options,

@@ -15,6 +15,7 @@ PYBIND11_MODULE(_core, m) {
     bind_film(m, testing);
     bind_sampling(m, testing);
     bind_integrator_options(m);
+    bind_recorder(m);
     bind_integrators(m, testing);
     bind_testing(testing);
     bind_settings(m);

@@ -10,7 +10,7 @@ RayCounts trace_samples(const Scene& scene, const Camera& camera, const Integrat
 
 RayCounts render_batch(const Scene& scene, const Camera& camera, const IntegratorSettings& settings,
                        const CameraSampling& sampling, const uint32_t* pixels, size_t pixel_count, uint32_t first,
-                       uint32_t per_pixel, Film& film) {
+                       uint32_t per_pixel, Film& film, Recorder* recorder) {
     CameraSampleRequest req = sampling.request;
     req.pixels = pixels;
     req.pixel_count = pixel_count;
@@ -26,7 +26,8 @@ RayCounts render_batch(const Scene& scene, const Camera& camera, const Integrato
     if (film.batch_film.size() < 2 * n) film.batch_film.resize(2 * n);
     if (film.batch_radiance.size() < 3 * n) film.batch_radiance.resize(3 * n);
     if (aovs && film.batch_aov.size() < kAovFloats * n) film.batch_aov.resize(kAovFloats * n);
-    SampleOutputs out{film.batch_radiance.data(), aovs ? film.batch_aov.data() : nullptr, film.batch_film.data()};
+    SampleOutputs out{film.batch_radiance.data(), aovs ? film.batch_aov.data() : nullptr, film.batch_film.data(),
+                      recorder};
     RayCounts counts = trace_samples(scene, camera, settings, batch, out);
     const int threads = std::visit([](const auto& s) { return s.threads; }, settings);
     film.add(out.film, 2, out.radiance, out.aov, n, threads);

@@ -31,8 +31,9 @@ struct CameraSampling {
 
 // Samples first .. first + per_pixel - 1 of each of `pixel_count` pixels (pixel-major),
 // traced and splatted into `film`. The film's sums do not depend on the thread count.
+// recorder: records the ray tree (integrators/recorder.h; the settings must ask for one thread).
 RayCounts render_batch(const Scene& scene, const Camera& camera, const IntegratorSettings& settings,
                        const CameraSampling& sampling, const uint32_t* pixels, size_t pixel_count, uint32_t first,
-                       uint32_t per_pixel, Film& film);
+                       uint32_t per_pixel, Film& film, Recorder* recorder = nullptr);
 
 }  // namespace rt

@@ -36,10 +36,14 @@ struct SampleBatch {
 };
 
 // Where the driver puts a camera render's results, sample by sample (null: not wanted).
+struct Recorder;
 struct SampleOutputs {
     float* radiance = nullptr;  // 3 floats a sample
     float* aov = nullptr;       // kAovFloats a sample
     float* film = nullptr;      // film x, y (2 floats a sample): where a sample the core made lies
+    // The ray tree of every sample (integrators/recorder.h, rt explain): one thread, a
+    // few samples. Null in a render.
+    Recorder* recorder = nullptr;
 };
 
 struct RayCounts {

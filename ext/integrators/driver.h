@@ -38,6 +38,7 @@
 
 #include "cameras/camera.h"
 #include "integrators/common.h"
+#include "integrators/recorder.h"
 #include "parallel.h"
 #include "scene.h"
 #include "tracing.h"
@@ -87,6 +88,7 @@ struct alignas(64) Lane {
     RayCounts counts;
     std::conditional_t<K::kCamera, CameraChunk<K::kChunk>, NoCamera> cam;
     typename K::Scratch scratch;
+    Recorder* rec = nullptr;  // recording this chunk's rays (rt explain), or null: a render
     // A shadow ray for this bounce's shadow pass.
     void shadow_ray(const Ray& r, const Shadow& q) {
         shadow_rays.push() = r;
@@ -121,6 +123,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Lane<K>& ln = lanes[w];
         ln.chunk = chunk;
+        ln.rec = out.recorder;
         ln.rays.reset(kChunk);
         ln.state.reset(kChunk);
         if constexpr (K::kCamera) {
@@ -162,6 +165,8 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             ln.next_state.reset(next);
             ln.shadow_rays.reset(shadows);
             ln.shadow.reset(shadows);
+            if constexpr (K::kCamera)
+                if (ln.rec) ln.rec->begin_bounce(ln.rays.data(), ln.state.data(), m, depth);
             kernel.bounce(ln, m, depth);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = ln.rays[i];
@@ -172,6 +177,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 int32_t inside = st.media.top();
                 if (inside >= 0) tp *= beer_lambert(scene.materials[inside].absorption, h.hit() ? h.t : INFINITY);
                 if (!h.hit()) {
+                    if (ln.rec) ln.rec->at(i, tp, h);
                     kernel.miss(ln, ray, st, tp, depth);
                     continue;
                 }
@@ -182,6 +188,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 textured_surface(scene, mat, s, ray.d, cone, kd, ns);
                 if constexpr (K::kCamera)
                     if (out.aov && depth == 0) write_hit_aov(out.aov + kAovFloats * (ln.begin + st.sample), kd, ns, h);
+                if (ln.rec) ln.rec->at(i, tp, h, &s, &kd, &ns);
                 kernel.hit(ln, Vertex<typename K::State>{ray, h, st, s, mat, kd, ns, tp, cone, depth, i});
             }
             const size_t ns = ln.shadow_rays.size;
@@ -195,14 +202,21 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 } else {
                     occluded_stream(rtc, ln.shadow_rays.data(), ns, reinterpret_cast<bool*>(ln.blocked.data()));
                 }
+                if (ln.rec) ln.rec->shadow_results(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), transmittance);
                 for (size_t k = 0; k < ns; ++k)
-                    if (!ln.blocked[k]) kernel.unblocked(ln, k, transmittance);
+                    if (!ln.blocked[k]) {
+                        if (ln.rec) ln.rec->at_shadow_ray(k);
+                        kernel.unblocked(ln, k, transmittance);
+                    }
                 ln.counts.shadow += ns;
             }
+            if (ln.rec) ln.rec->end_bounce();
             std::swap(ln.rays, ln.next_rays);
             std::swap(ln.state, ln.next_state);
         }
         kernel.finish(ln);
+        if constexpr (K::kCamera)
+            if (ln.rec) ln.rec->finish(ln.cam.L, ln.cam.film, 5, ln.n);
         if constexpr (K::kCamera)
             if (out.radiance) store_radiance(ln.cam.L, ln.n, out.radiance + 3 * ln.begin);
     });

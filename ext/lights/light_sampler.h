@@ -88,6 +88,17 @@ class LightSampler {
     bool empty() const { return cdf_.empty() || cdf_.back() <= 0; }
     // Whether sample() reads its u_pick: with one light it has nothing to pick.
     bool picks() const { return cdf_.size() > 1; }
+    // The light sample() picks with u_pick: its kind and its index among the point or the
+    // area lights (what rt explain names, integrators/recorder.h).
+    struct Picked {
+        Kind kind;
+        int32_t index;
+    };
+    Picked picked(double u_pick) const {
+        size_t i = picks() ? (size_t)(std::upper_bound(cdf_.begin(), cdf_.end(), u_pick) - cdf_.begin()) : 0;
+        if (i >= entries_.size()) i = entries_.size() - 1;
+        return {entries_[i].kind, entries_[i].index};
+    }
 
     // A light sample seen from p by a ray at shutter fraction `time` (a moving emitter is
     // sampled where it is then). False when the picked light sends nothing toward p.
