@@ -48,7 +48,7 @@ def _description() -> str:
     width = max(map(len, calls.values()))
     lines = [f"  {calls[word]:<{width}}  {line}" for word, (_, _, _, line) in SUBCOMMANDS.items()]
     return ("Render Lua scene scripts (the CS488 gr API): one image per gr.render call.\n\n"
-            "subcommands (rt WORD --help for their flags; docs/batch.md, docs/regression.md):\n"
+            "subcommands (rt WORD --help for their flags; docs/batch.md, docs/regression.md, docs/cli.md):\n"
             + "\n".join(lines))
 
 

@@ -34,13 +34,13 @@ CHILD_TERM = {_core.RayKind.reflected: "reflected", _core.RayKind.refracted: "re
 
 
 class Provenance:
-    """Names and gr-call lines of a job's primitives, materials and lights.
+    """Names and gr-call lines of a job's primitives and materials; its lights by their
+    place in gr.render's list and their position.
 
     Reads `job.flat.instance_source(kind, index) -> (name, path, line)` (kind 'shape',
-    'csg' or 'mesh', the index as the core numbers that kind's primitives),
-    `job.flat.material_source(index) -> (path, line)` and `job.light_source(index) ->
-    (name, path, line)`; where the scene package does not provide them (yet), an unknown
-    name at the gr.render call's file, line 0."""
+    'csg' or 'mesh', the index as the core numbers that kind's primitives) and
+    `job.flat.material_source(index) -> (path, line)`; where the scene package does not
+    provide them (yet), an unknown name at the gr.render call's file, line 0."""
 
     def __init__(self, job: RenderJob, scene: _core.Scene):
         self.job, self.flat = job, job.flat
@@ -74,11 +74,8 @@ class Provenance:
         if kind == _core.LightKind.area:
             solid = self.area_solids[index]
             return {"kind": "area", "index": index, "emitter": self.instance(solid)}
-        source = getattr(self.job, "light_source", None)
-        name, path, line = source(index) if source else (f"light {index + 1}", str(self.job.where.path), 0)
         position = tuple(float(c) for c in self.job.lights[index].position)
-        return {"kind": "point", "index": index, "name": name, "path": str(path), "line": int(line),
-                "position": position}
+        return {"kind": "point", "index": index, "position": position}
 
 
 def check_pixel(x: int, y: int, width: int, height: int) -> None:
@@ -211,7 +208,7 @@ def _light_name(d: dict) -> str:
         return "the background"
     if d["kind"] == "area":
         return f"area light {d['index'] + 1}, emitter {_node_name(d['emitter'])}"
-    return f"{d['name']} ({_at(d)}) at {_c(d['position'])}"
+    return f"light {d['index'] + 1} at {_c(d['position'])}"
 
 
 def _ray_lines(n: dict, indent: str, out: list[str]) -> None:
@@ -255,7 +252,8 @@ def _ray_lines(n: dict, indent: str, out: list[str]) -> None:
             line += f", transmittance {_c(s['transmittance'])}"
         out.append(line)
         if "light_pdf" in s:
-            out.append(f"{more}  light sample: pdf {s['light_pdf']:.4g} (0: a point light), BSDF pdf "
+            pdf = "0 (a point light)" if s["light_pdf"] == 0 else f"{s['light_pdf']:.4g}"
+            out.append(f"{more}  light sample: pdf {pdf}, BSDF pdf "
                        f"{s['bsdf_pdf']:.4g}, MIS weight {s['mis_weight']:.4g}, adds {_c(s['contribution'])} "
                        "if it gets through")
         for t in s["terms"]:
@@ -279,5 +277,7 @@ def text(t: dict) -> str:
             _ray_lines(n, "  ", out)
         if not s["rays"]:
             out.append("  no camera ray (outside the lens's image)")
-    out.append(f"pixel colour {_c(t['colour'])}")
+    note = "" if t["filter"] == "box:0.5" else (
+        f" (from these samples alone: the {t['filter']} filter also mixes in neighbouring pixels' samples)")
+    out.append(f"pixel colour {_c(t['colour'])}{note}")
     return "\n".join(out)
