@@ -226,3 +226,59 @@ def test_flags_apply_and_help_says_where_0_0_is(scene):
     assert "(4x3, 0,0 the top-left)" in run.stdout and "seed 7" in run.stdout
     assert "top-left" in _rt("--help").stdout
     assert _rt(path, "1", "1", "-o", "x.png").returncode == 2
+
+
+# Three kinds of primitive side by side, left to right: a mesh (a quad facing the camera),
+# a CSG solid (a sphere with a box cut away behind) and a sphere; a floor box under them.
+KINDS = """\
+m = gr.material({0.6, 0.6, 0.6}, {0.2, 0.2, 0.2}, 10)
+root = gr.node('root')
+floor = gr.cube('floor')
+floor:set_material(m)
+floor:translate(-0.5, -1, -0.5)
+floor:scale(20, 0.5, 20)
+floor:translate(0, -0.7, 0)
+root:add_child(floor)
+quad = gr.mesh('quad', {{-0.6, -0.6, 0}, {0.6, -0.6, 0}, {0.6, 0.6, 0}, {-0.6, 0.6, 0}}, {{0, 1, 2, 3}})
+quad:set_material(m)
+quad:translate(-1.6, 0, 0)
+root:add_child(quad)
+a = gr.sphere('a')
+b = gr.cube('b')
+b:translate(-0.5, -0.5, -1.5)
+cut = gr.difference('cut', a, b)
+cut:set_material(m)
+cut:scale(0.6, 0.6, 0.6)
+root:add_child(cut)
+ball = gr.sphere('ball')
+ball:set_material(m)
+ball:scale(0.6, 0.6, 0.6)
+ball:translate(1.6, 0, 0)
+root:add_child(ball)
+gr.render(root, 'kinds.png', 60, 20, {0, 0, 8}, {0, 0, -1}, {0, 1, 0}, 20, {0.1, 0.1, 0.1},
+          {gr.light({0, 5, 8}, {1, 1, 1}, {1, 0, 0})})
+"""
+
+
+def test_hits_name_the_kind_of_primitive(scene):
+    loaded = raytracer.load(scene(KINDS))
+    kinds, names = [], []
+    for x in (19, 30, 41):
+        hit = api.explain(loaded, x, 10)["samples"][0]["rays"][0]["hit"]
+        kinds.append((hit["node"]["kind"], hit["node"]["index"]))
+        names.append((hit["node"]["name"], hit["node"]["line"]))
+    assert kinds[:2] == [("mesh", 0), ("csg", 0)] and kinds[2][0] == "shape"
+    floor = api.explain(loaded, 30, 19)["samples"][0]["rays"][0]["hit"]["node"]
+    assert floor["kind"] == "shape" and {floor["index"], kinds[2][1]} == {0, 1}
+    if names[0][0] == "?":
+        pytest.xfail("needs the scene package's job.flat.instance_source (names and lines of instances)")
+    assert names == [("quad", 9), ("cut", 16), ("ball", 20)] and (floor["name"], floor["line"]) == ("floor", 3)
+
+
+def test_more_samples_than_a_chunk(scene):
+    # The core traces 256 samples a chunk: 300 take two, each sample keeps its own tree.
+    t = api.explain(scene(BLOCKED), *CENTRE, spp=300)
+    assert len(t["samples"]) == 300
+    for s in t["samples"]:
+        assert len(s["rays"]) == 1 and s["terms_sum"] == pytest.approx(s["radiance"], rel=1e-9, abs=1e-12)
+    assert len({tuple(s["film"]) for s in t["samples"]}) == 300

@@ -166,7 +166,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             ln.shadow_rays.reset(shadows);
             ln.shadow.reset(shadows);
             if constexpr (K::kCamera)
-                if (ln.rec) ln.rec->begin_bounce(ln.rays.data(), ln.state.data(), m, depth);
+                if (ln.rec) ln.rec->begin_bounce(ln.rays.data(), ln.state.data(), m, depth, ln.begin);
             kernel.bounce(ln, m, depth);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = ln.rays[i];

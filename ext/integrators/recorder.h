@@ -104,15 +104,16 @@ struct Recorder {
     std::vector<int32_t> current, next, queued_shadows;
     int32_t at_ray = -1, at_shadow = -1;
 
-    // Driver: a bounce starts with m rays (at depth 0 they are the camera rays).
+    // Driver: a bounce starts with m rays (at depth 0 they are the camera rays of the
+    // chunk whose first sample is the batch's `first`).
     template <class State>
-    void begin_bounce(const Ray* r, const State* st, size_t m, int depth) {
+    void begin_bounce(const Ray* r, const State* st, size_t m, int depth, size_t first) {
         if (depth == 0) {
             current.clear();
             for (size_t i = 0; i < m; ++i) {
                 current.push_back((int32_t)rays.size());
                 RecordedRay& x = rays.emplace_back();
-                x.sample = (int32_t)st[i].sample;
+                x.sample = (int32_t)(first + st[i].sample);
             }
         }
         for (size_t i = 0; i < m && i < current.size(); ++i) {
