@@ -5,7 +5,7 @@
 # `python3 -m raytracer` and the tests work from anywhere, the repository root included),
 # and the compiled core is built once into site-packages. Run it again after changing ext/.
 # `--test` adds the test and lint dependencies (and Debian's chromium, for the HTML report's
-# test, and clang-format).
+# test, clang-format, and clang with libFuzzer for tests/fuzz/run.sh).
 # Run as root (or as a user who may sudo).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -23,7 +23,7 @@ if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
 
 packages="libembree-dev cmake g++ make python3-dev python3-pip"
 # The batch report's test renders it in a headless browser; .ci/run checks the C++ layout.
-if [ -n "$extras" ]; then packages="$packages chromium clang-format"; fi
+if [ -n "$extras" ]; then packages="$packages chromium clang-format clang-14 libclang-rt-14-dev"; fi
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

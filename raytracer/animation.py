@@ -21,8 +21,9 @@ def frame_globals(frame: int, frames: int = 1, fps: float = DEFAULT_FPS) -> dict
     return {"frame": int(frame), "frames": int(frames), "time": (int(frame) - 1) / float(fps)}
 
 
-def parse_frames(text: str) -> list[int]:
-    """'1-120' -> [1, ..., 120]; '7' -> [7]."""
+def parse_frames(text: str) -> range:
+    """'1-120' -> range(1, 121); '7' -> range(7, 8). A range, not a list: `--frames
+    1-1000000000` takes no memory before its first frame renders (issue 14, class 6)."""
     m = _RANGE.fullmatch(text)
     if not m:
         raise RtError(f"--frames: expected FIRST-LAST or N (like 1-120), got '{text}'")
@@ -30,7 +31,7 @@ def parse_frames(text: str) -> list[int]:
     last = int(m.group(2)) if m.group(2) else first
     if last < first:
         raise RtError(f"--frames: the last frame must not come before the first, got '{text}'")
-    return list(range(first, last + 1))
+    return range(first, last + 1)
 
 
 def frame_output(pattern: str, frame: int, animated: bool) -> str:

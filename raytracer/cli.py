@@ -177,6 +177,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("rt: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except MemoryError as e:
+        # What the estimates before each big allocation (raytracer/memory.py) did not see
+        # coming; the core's std::bad_alloc arrives as a MemoryError too.
+        from raytracer.memory import out_of_memory_message
+        print(f"rt: {out_of_memory_message(e)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 def _warning_line(fallback):

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, make_dataclass
 
 import numpy as np
 
-from raytracer import _core, settings
+from raytracer import _core, memory, settings
 from raytracer.errors import SceneError
 from raytracer.imageio.read import read_environment
 from raytracer.sampling.film import Film
@@ -129,29 +129,17 @@ def pass_sizes(spp: int, first: int = 1) -> list[int]:
     return sizes
 
 
-def _available_memory() -> int:
-    try:
-        with open("/proc/meminfo") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return 1 << 62
-
-
 def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
-    """Refuse, before allocating, an image that cannot fit in memory."""
+    """Refuse, before allocating, an image that cannot fit in memory (raytracer/memory.py:
+    the least of MemAvailable, ulimit -v, a cgroup's limit and RT_MEMORY_LIMIT)."""
     pixels = width * height
     batch = min(pixels * spp, max(BATCH_SAMPLES, width))
     # Film sums and their snapshot (4 + 3 + 8 doubles each), two resolved images, the core's
     # per-sample buffers.
     need = pixels * (2 * 15 * 8 + 2 * 3 * 4) + batch * (BATCH_FLOATS + AOV_FLOATS) * 4
-    have = _available_memory()
-    if need > have:
-        raise SceneError(f"gr.render: an image of {width}x{height} pixels at {spp} spp needs about "
-                         f"{need / 2**30:.1f} GiB, more than the {have / 2**30:.1f} GiB of memory available",
-                         job.where.path, job.where.line)
+    refused = memory.refusal(need, f"gr.render: an image of {width}x{height} pixels at {spp} spp")
+    if refused:
+        raise SceneError(refused, job.where.path, job.where.line)
 
 
 def build_core_scene(job: RenderJob, tonemap: str | None = None) -> _core.Scene:

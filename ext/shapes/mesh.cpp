@@ -20,6 +20,30 @@ struct Cursor {
     bool at_line_end() const { return p >= end || *p == '\n' || *p == '#'; }
 };
 
+// A token of the file as a message quotes it: at most kTokenChars bytes, and every byte that
+// is not printable ASCII written as \xNN. The message becomes a Python str (which must be
+// valid UTF-8: a Latin-1 or binary file gave a UnicodeDecodeError traceback, found by
+// tests/fuzz) and one terminal line (no control characters); and a message never quotes
+// more of a file than a short token.
+constexpr size_t kTokenChars = 32;
+
+std::string quote(const char* begin, const char* end) {
+    static const char hex[] = "0123456789abcdef";
+    std::string out;
+    for (const char* q = begin; q < end && q < begin + kTokenChars; ++q) {
+        unsigned char ch = (unsigned char)*q;
+        if (ch >= 0x20 && ch < 0x7f) {
+            out += (char)ch;
+        } else {
+            out += "\\x";
+            out += hex[ch >> 4];
+            out += hex[ch & 15];
+        }
+    }
+    if (end - begin > (std::ptrdiff_t)kTokenChars) out += "...";
+    return out;
+}
+
 struct Parser {
     std::string name;
     long line = 1;
@@ -43,11 +67,11 @@ struct Parser {
         if (res.ec != std::errc() || (res.ptr < c.end && !std::strchr(" \t\r\n#", *res.ptr))) {
             const char* q = c.p;
             while (q < c.end && !std::strchr(" \t\r\n", *q)) ++q;
-            fail(std::string("expected a number for ") + what + ", got '" + std::string(c.p, q) + "'");
+            fail(std::string("expected a number for ") + what + ", got '" + quote(c.p, q) + "'");
         }
         if (!std::isfinite(value) || !std::isfinite((float)value))
             fail(std::string("expected a finite number within single-precision range for ") + what + ", got '" +
-                 std::string(c.p, res.ptr) + "'");
+                 quote(c.p, res.ptr) + "'");
         c.p = res.ptr;
         return value;
     }
@@ -82,7 +106,7 @@ struct Parser {
             if (r.ec != std::errc()) {
                 const char* q = c.p;
                 while (q < c.end && !std::strchr(" \t\r\n", *q)) ++q;
-                fail("expected a face corner 'v', 'v/t', 'v//n' or 'v/t/n', got '" + std::string(c.p, q) + "'");
+                fail("expected a face corner 'v', 'v/t', 'v//n' or 'v/t/n', got '" + quote(c.p, q) + "'");
             }
             c.p = r.ptr;
             uint32_t cv = resolve(iv, nv, "vertex", max_v, max_v_line), ct = kNoIndex, cn = kNoIndex;
@@ -103,7 +127,7 @@ struct Parser {
                 }
             }
             if (c.p < c.end && !std::strchr(" \t\r\n#", *c.p))
-                fail(std::string("unexpected character '") + *c.p + "' in a face corner");
+                fail("unexpected character '" + quote(c.p, c.p + 1) + "' in a face corner");
             if (count == 64 && !big) {
                 big = true;
                 vv.assign(v, v + 64);

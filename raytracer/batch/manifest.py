@@ -84,7 +84,7 @@ class Job:
     max_depth: int | None = None
     background: tuple | None = None
     bounds: bool = False
-    frames: list[int] | None = None
+    frames: range | None = None
     fps: float = DEFAULT_FPS
     reference: str | None = None
     asset_path: list[str] = field(default_factory=list)

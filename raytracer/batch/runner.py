@@ -7,6 +7,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from raytracer import memory
 from raytracer.batch.manifest import Manifest
 from raytracer.batch.state import BatchState
 from raytracer.batch.units import UnitResult, UnitSpec, render_unit
@@ -36,7 +37,17 @@ class BatchSummary:
     seconds: float = 0.0
 
 
+# Bytes a batch keeps for each of its units (frames) while it plans and runs them: the unit,
+# its place in the pending list, its state entry and its report row (measured: 340 for the
+# unit alone). 10^8 frames would need about 200 GiB: refused before the list is made.
+UNIT_BYTES = 2048
+
+
 def expand(manifest: Manifest, threads: int = 0) -> list[UnitSpec]:
+    count = sum(len(job.frames or [1]) for job in manifest.jobs)
+    refused = memory.refusal(count * UNIT_BYTES, f"a batch of {count} frames")
+    if refused:
+        raise RtError(refused, str(manifest.path))
     units = []
     for job in manifest.jobs:
         w, h = job.size or (None, None)

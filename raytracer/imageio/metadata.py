@@ -24,7 +24,7 @@ from pathlib import Path
 
 from raytracer import __version__
 from raytracer.errors import RtError
-from raytracer.imageio.guard import pillow_guard
+from raytracer.imageio.guard import open_image
 
 PREFIX = "rt."
 # The order `rt info` prints the keys in; unknown rt.* keys follow, sorted.
@@ -86,9 +86,9 @@ def read_metadata(path: str | Path) -> dict[str, str]:
         except (RuntimeError, OSError) as e:   # OpenEXR's own wording follows
             raise RtError(f"not a readable EXR file ({e})", str(p)) from None
         return {k: str(v) for k, v in header.items() if k.startswith(PREFIX)}
-    from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
+    from PIL import UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
-        with pillow_guard(), Image.open(p) as im:
+        with open_image(p) as im:
             im.load()
             text = dict(getattr(im, "text", {}) or {})
     except (UnidentifiedImageError, OSError) as e:

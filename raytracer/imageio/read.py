@@ -7,7 +7,11 @@ from pathlib import Path
 import numpy as np
 
 from raytracer.errors import SceneError
-from raytracer.imageio.guard import pillow_guard
+from raytracer.imageio.guard import check_size, exr_size, open_image
+
+# Peak bytes a pixel of an environment image takes while it is read (float32 work arrays)
+# and its importance-sampling tables are built; checked before decoding (raytracer/memory.py).
+ENV_BYTES_PER_PIXEL = 64
 
 ENV_SUFFIXES = (".exr", ".png", ".jpg", ".jpeg")
 
@@ -36,6 +40,7 @@ def read_environment(name: str, where=None) -> np.ndarray:
     try:
         if path.suffix.lower() == ".exr":
             import OpenEXR  # deferred: only EXR files need it, and it takes 0.2 s to import
+            check_size(*exr_size(path), ENV_BYTES_PER_PIXEL, "an environment image")
             with OpenEXR.File(str(path)) as f:
                 ch = f.channels()
                 if "RGB" in ch or "RGBA" in ch:
@@ -46,8 +51,8 @@ def read_environment(name: str, where=None) -> np.ndarray:
                     raise SceneError(f"gr.render: background: '{path}' has no R, G, B channels (it has "
                                      f"{', '.join(sorted(ch))})", *loc)
         else:
-            from PIL import Image  # deferred: 0.04 s, only when an image file is read or written
-            with pillow_guard(), Image.open(path) as im:
+            with open_image(path) as im:
+                check_size(*im.size, ENV_BYTES_PER_PIXEL, "an environment image")
                 rgb = srgb_to_linear(np.asarray(im.convert("RGB"), np.float32) / 255.0).astype(np.float32)
     except SceneError:
         raise

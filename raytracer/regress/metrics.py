@@ -19,7 +19,7 @@ import flip_evaluator as flip
 import numpy as np
 
 from raytracer.errors import RtError
-from raytracer.imageio.guard import pillow_guard
+from raytracer.imageio.guard import open_image
 from raytracer.imageio.write import to_8bit
 
 
@@ -68,9 +68,9 @@ def load_image(path: str | Path) -> tuple[np.ndarray, str]:
         raise RtError("no such image file", str(p))
     if p.suffix.lower() == ".exr":
         return _read_exr(p), "HDR"
-    from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
+    from PIL import UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
-        with pillow_guard(), Image.open(p) as im:
+        with open_image(p) as im:
             return np.asarray(im.convert("RGB"), dtype=np.float32) / 255.0, "LDR"
     except (UnidentifiedImageError, OSError) as e:
         raise RtError(f"not a readable image ({e})", str(p)) from None

@@ -10,7 +10,11 @@ from pathlib import Path
 
 import numpy as np
 
-from raytracer.imageio.guard import pillow_guard
+from raytracer.imageio.guard import check_size, exr_size, open_image
+
+# Peak bytes a texel takes while a texture is read and its mip pyramid built (float64 work
+# arrays: measured 124 on a 2000x2000 PNG); checked before decoding (raytracer/memory.py).
+TEXTURE_BYTES_PER_PIXEL = 128
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".exr")
 
@@ -32,6 +36,7 @@ def read_image(path: Path, decode_srgb: bool = True) -> np.ndarray:
     if path.suffix.lower() == ".exr":
         import OpenEXR  # deferred: only EXR files need it, and it takes 0.2 s to import
         try:
+            check_size(*exr_size(path), TEXTURE_BYTES_PER_PIXEL, "a texture image")
             with OpenEXR.File(str(path)) as f:
                 ch = f.channels()
                 if "RGB" in ch:
@@ -49,9 +54,10 @@ def read_image(path: Path, decode_srgb: bool = True) -> np.ndarray:
         if rgb.ndim != 3 or rgb.shape[2] < 3:
             raise ImageError("an RGB image expected")
         return np.ascontiguousarray(rgb[..., :3], dtype=np.float32)
-    from PIL import Image, UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
+    from PIL import UnidentifiedImageError  # deferred: 0.04 s, only when an image file is read or written
     try:
-        with pillow_guard(), Image.open(path) as im:
+        with open_image(path) as im:
+            check_size(*im.size, TEXTURE_BYTES_PER_PIXEL, "a texture image")
             if im.mode.startswith("I"):
                 # 16-bit greyscale (height maps often are): Pillow gives 'I;16' or 'I', and
                 # converting to RGB would clip at 255.
