@@ -55,6 +55,9 @@ class Scene {
     // null; one equal to world_from_object is static too.
     void add_analytic(ShapeKind kind, const Affine& world_from_object, int32_t material, const double* params = nullptr,
                       const Affine* at_close = nullptr);
+    // Room for n more analytic primitives: a scene of 10^6 boxes then holds them once,
+    // not up to twice over while the vector grows.
+    void reserve_analytic(size_t n) { analytic_.prims.reserve(analytic_.prims.size() + n); }
     // A CSG solid, placed by add_csg_instance (as often as the DAG reaches it); returns its id.
     uint32_t add_csg(std::unique_ptr<CsgTree> tree);
     void add_csg_instance(uint32_t tree, const Affine& world_from_object, const Affine* at_close = nullptr);

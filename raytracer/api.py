@@ -99,7 +99,8 @@ def explain(scene: str | Path | LoadedScene, x: int, y: int, *, index: int = 0, 
     sample's rays, hits, shadow rays and terms. Arguments as render()'s; overrides are
     RenderSettings fields (spp: the samples explained, integrator, seed, lens, ...)."""
     if not isinstance(scene, LoadedScene):
-        scene = load(scene, bounds=bounds, asset_path=asset_path, frame=frame, frames=frames, fps=fps)
+        scene = load(scene, bounds=bounds, asset_path=asset_path, frame=frame, frames=frames, fps=fps,
+                     keep_sources=True)   # the instances' names and lines
     if not 0 <= index < len(scene):
         raise IndexError(f"index {index}: the scene has {len(scene)} gr.render call(s)")
     return explain_tree(scene[index], x, y, settings_from(overrides))

@@ -240,7 +240,8 @@ def explain_main(argv: list[str]) -> int:
             raise RtError(f"explain: --frames: one frame expected (like 12-12), got '{args.frames}'")
         frame = frames = chosen[0]
     from raytracer.api import load  # deferred: the render stack (see the imports above)
-    loaded = load(scene, bounds=args.bounds, asset_path=args.asset_path, frame=frame, frames=frames, fps=args.fps)
+    loaded = load(scene, bounds=args.bounds, asset_path=args.asset_path, frame=frame, frames=frames, fps=args.fps,
+                  keep_sources=True)   # the instances' names and lines
     if not 1 <= args.call <= len(loaded):
         raise RtError(f"explain: --call {args.call}: the script makes {len(loaded)} gr.render call(s)")
     tree = explain(loaded, x, y, index=args.call - 1, **overrides)

@@ -7,7 +7,9 @@ Everything that renders a loaded scene builds on this module: the API (api.py re
 imports none of them."""
 from __future__ import annotations
 
+import ctypes
 import dataclasses
+import gc
 from pathlib import Path
 
 from raytracer.animation import frame_globals
@@ -41,12 +43,14 @@ class LoadedScene(list):
 
 def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | None = None,
          assets: AssetCache | None = None, frame: int = 1, frames: int = 1,
-         fps: float = 24.0) -> LoadedScene:
+         fps: float = 24.0, keep_sources: bool = False) -> LoadedScene:
     """Run a scene script and return its gr.render calls (a LoadedScene, a list of RenderJob).
 
     frame, frames, fps: the animation globals the script sees (`frame`, `frames`, and
     `time` = (frame - 1) / fps seconds); see docs/animation.md. Meshes are parsed once per
-    process however many times a scene is loaded."""
+    process however many times a scene is loaded. keep_sources keeps the script's DAG (its
+    Lua state) for the instances' names and lines (FlatScene.instance_source, rt explain);
+    otherwise it is freed here, and its memory with it."""
     cache = assets if assets is not None else RecordingAssetCache(asset_search_path(asset_path))
     if isinstance(cache, RecordingAssetCache):
         cache.found = []   # a cache shared by the frames of an animation: this run's files only
@@ -58,7 +62,24 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
     # Every asset lookup goes through find(), also for meshes parsed on an earlier frame.
     files += [f for f in getattr(cache, "found", []) if f not in files]
     folders = tuple(asset_path) if asset_path else tuple(str(d) for d in cache.search_path)
-    return LoadedScene(jobs, Path(scene), g, files, bounds=bounds, fps=float(fps), asset_path=folders)
+    loaded = LoadedScene(jobs, Path(scene), g, files, bounds=bounds, fps=float(fps), asset_path=folders)
+    if keep_sources:
+        loaded.sources = run.gr.dag
+    else:
+        release(run)
+    return loaded
+
+
+def release(run: ScriptRun) -> None:
+    """Frees a finished script's Lua state now, and gives its memory back to the system
+    (a 10^6-node DAG is hundreds of MB in many small blocks, which malloc keeps otherwise)."""
+    run.release()
+    del run
+    gc.collect()
+    try:
+        ctypes.CDLL(None).malloc_trim(0)
+    except (OSError, AttributeError):   # not glibc
+        pass
 
 
 def pixel_settings(scene: LoadedScene, index: int, settings: RenderSettings) -> dict:

@@ -107,10 +107,6 @@ def _terms(t: dict, sample: int | None = None) -> np.ndarray:
     return total
 
 
-def _names_known(t: dict) -> bool:
-    return all(n["hit"] is None or n["hit"]["node"]["name"] != "?" for n in _rays(t))
-
-
 def test_blocked_light_names_the_blocker(scene):
     path = scene(BLOCKED)
     t = api.explain(path, *CENTRE)
@@ -123,8 +119,6 @@ def test_blocked_light_names_the_blocker(scene):
     assert [x["term"] for x in camera["terms"]] == ["ambient"]
     out = text(t)
     assert "blocked by" in out
-    if not _names_known(t):
-        pytest.xfail("needs the scene package's job.flat.instance_source (names and lines of instances)")
     assert blocker["name"] == "lid" and blocker["line"] == 7
     assert camera["hit"]["node"]["name"] == "ball" and camera["hit"]["node"]["line"] == 4
     assert camera["hit"]["material"]["line"] == 1
@@ -261,7 +255,7 @@ gr.render(root, 'kinds.png', 60, 20, {0, 0, 8}, {0, 0, -1}, {0, 1, 0}, 20, {0.1,
 
 
 def test_hits_name_the_kind_of_primitive(scene):
-    loaded = raytracer.load(scene(KINDS))
+    loaded = raytracer.load(scene(KINDS), keep_sources=True)   # names and lines kept
     kinds, names = [], []
     for x in (19, 30, 41):
         hit = api.explain(loaded, x, 10)["samples"][0]["rays"][0]["hit"]
@@ -270,8 +264,6 @@ def test_hits_name_the_kind_of_primitive(scene):
     assert kinds[:2] == [("mesh", 0), ("csg", 0)] and kinds[2][0] == "shape"
     floor = api.explain(loaded, 30, 19)["samples"][0]["rays"][0]["hit"]["node"]
     assert floor["kind"] == "shape" and {floor["index"], kinds[2][1]} == {0, 1}
-    if names[0][0] == "?":
-        pytest.xfail("needs the scene package's job.flat.instance_source (names and lines of instances)")
     assert names == [("quad", 9), ("cut", 16), ("ball", 20)] and (floor["name"], floor["line"]) == ("floor", 3)
 
 

@@ -108,3 +108,18 @@ def test_a_name_that_is_not_utf8_is_shown_not_refused(write, load):
     with pytest.raises(Exception) as e:
         load(path)
     assert "singular transform" in str(e.value) and "caf" in str(e.value)
+
+
+def test_instances_and_materials_name_their_gr_calls(write):
+    """FlatScene.instance_source and material_source (rt explain) while the DAG is kept."""
+    from raytracer import api
+    path = write("src.lua", "root = gr.node('root')\nlocal red = gr.material({1, 0, 0}, {0, 0, 0}, 1)\n"
+                 "local b = gr.nh_box('crate', {0, 0, 0}, 1)\nb:set_material(red)\nroot:add_child(b)\n"
+                 "local u = gr.union('blob', gr.sphere('s1'), gr.cube('c1'))\nroot:add_child(u)\n" + RENDER)
+    scene = api.load(path, keep_sources=True)
+    flat = scene[0].flat
+    assert flat.instance_source("shape", 0)[0::2] == ("crate", 3)
+    assert flat.instance_source("csg", 0)[0::2] == ("blob", 6)
+    assert flat.material_source(int(flat.shape_materials[0]))[1] == 2
+    # Loaded without keep_sources, the Lua state is freed: names are unknown, not wrong.
+    assert api.load(path)[0].flat.instance_source("shape", 0)[0] == "?"

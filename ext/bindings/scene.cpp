@@ -180,6 +180,7 @@ void bind_scene(py::module_& m) {
                         width = (size_t)params.shape(1);
                     }
                 }
+                s.reserve_analytic(xf.size());
                 for (size_t i = 0; i < xf.size(); ++i) {
                     int k = kinds.data()[i];
                     const ShapeInfo* info = shape_info(k);

@@ -7,9 +7,11 @@ packed string with byte 255, which UTF-8 never has, so the bytes arrive whole.""
 from __future__ import annotations
 
 import codecs
+import weakref
 
 import numpy as np
 
+from raytracer.scene import materials as _materials
 from raytracer.scene.nodes import NodeRef
 
 CODEC = "rt_text"
@@ -40,9 +42,41 @@ def binary(s: str, dtype) -> np.ndarray:
     return np.frombuffer(s.encode("latin-1"), dtype, offset=1)
 
 
+class NodeSources:
+    """Names and gr-call lines of a scene's nodes for as long as its Lua state lives: a
+    FlatScene holds this, and this holds the DAG only weakly (a render does not keep the
+    script's memory; loading with keep_sources does, for rt explain)."""
+
+    def __init__(self, dag: LuaDag):
+        self._dag = weakref.ref(dag)
+        self.render_path = str(dag.run.display)
+
+    def describe(self, node_id: int | None) -> tuple[str, str, int]:
+        dag = self._dag()
+        if dag is None or node_id is None:
+            return "?", self.render_path, 0
+        n = dag.node(node_id)
+        return n.name, n.where.path, n.where.line
+
+
 class LuaDag:
-    def __init__(self, run, lua_dag, objects: list, surfaces: dict):
+    def __init__(self, run, lua_dag, objects: list, surfaces: dict, material_wheres: dict):
         self.run, self.D, self.objects, self.surfaces = run, lua_dag, objects, surfaces
+        self.material_wheres = material_wheres   # id(Material) -> Where of its gr.material call
+        self._sources = NodeSources(self)
+
+    def sources(self) -> NodeSources:
+        return self._sources
+
+    def material_where(self, m):
+        """Where the gr.material call of m (or of the material a textured one is made from)
+        was; None for the default material."""
+        w = self.material_wheres.get(id(m))
+        if w is None:
+            for key, made in list(_materials._WITH_SURFACE.items()):
+                if made is m:
+                    return self.material_wheres.get(id(key[0]))
+        return w
 
     # -- one node --------------------------------------------------------------------------
     def node(self, node_id: int) -> NodeRef:

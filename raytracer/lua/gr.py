@@ -63,6 +63,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         self.rt = runtime            # raytracer.lua.runtime.ScriptRun: locations, assets, options
         self.objects: list = []      # id -> ShapeData | Material | PointLight | Texture
         self.surfaces: dict[int, tuple] = {}   # node id -> (texture, bump, bump strength)
+        self.material_wheres: dict[int, Where] = {}   # id(Material) -> its gr.material call
         self.renders: list[RenderJob] = []
         self.hints = Hints(runtime)      # what a nil argument's error says about its source
         self.dag = None                  # lua/dagview.LuaDag, once the Lua state exists
@@ -193,6 +194,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
                          a.rgb_or_number(reflect, "argument 4 (reflectivity)"))
         if m.shininess < 0:
             raise a.fail(f"shininess: number >= 0 expected, got {m.shininess:g}")
+        self.material_wheres[id(m)] = w
         return self._new(m)
 
     def gr_light(self, w: Where, pos=None, colour=None, falloff=None, shape=None, *extra):

@@ -156,7 +156,7 @@ class ScriptRun:
         prelude = resources.files("raytracer.lua").joinpath("prelude.lua").read_text(encoding="utf-8")
         api = lua.execute(prelude, lua.table_from(bridge))
         self.lua = lua   # lua/hints.py reads the frame of a gr call that got nil
-        self.gr.dag = LuaDag(self, api.dag, self.gr.objects, self.gr.surfaces)
+        self.gr.dag = LuaDag(self, api.dag, self.gr.objects, self.gr.surfaces, self.gr.material_wheres)
         lua.execute("python = nil; package.loaded.python = nil")
         return lua, api
 
@@ -205,6 +205,16 @@ class ScriptRun:
             raise SceneError("expected a gr.render call, but the script ended without one: nothing to render",
                              self.display, max(lines, 1))
         return self.gr.renders
+
+
+    def release(self) -> None:
+        """Drops every reference to the Lua state (lupa closes it with the last one)."""
+        self.lua = None
+        self.gr.dag = None
+        self.gr.hints = None
+        # A CSG solid's data holds its operands, which hold the DAG: a cycle through the Lua
+        # state that Python's collector cannot see. What rendering needs is in the jobs.
+        self.gr.objects.clear()
 
 
 def run_scene(path: str | Path, **kwargs) -> list[RenderJob]:

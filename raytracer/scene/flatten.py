@@ -38,6 +38,7 @@ class MeshGroup:
     matrices: np.ndarray         # (K, 3, 4) world_from_object
     materials: np.ndarray        # (K,) int32
     end_matrices: np.ndarray | None = None   # (K, 3, 4) at shutter close, or None: static
+    nodes: np.ndarray | None = None          # (K,) int32: each instance's node (FlatScene.instance_source)
 
 
 @dataclass
@@ -54,6 +55,39 @@ class FlatScene:
     # the open ones; None where nothing of that kind moves.
     shape_end_matrices: np.ndarray | None = None          # (N, 3, 4)
     csg_end_matrices: list[np.ndarray | None] = field(default_factory=list)   # per CSG group
+    # Where each instance and material came from (rt explain): the node of each shape and
+    # of each CSG group, the gr.material call of each material, and the script's DAG
+    # (names, lines), held weakly: a scene keeps its Lua state only when loaded to say so.
+    shape_nodes: np.ndarray | None = None      # (N,) int32
+    csg_nodes: list[int] = field(default_factory=list)
+    material_wheres: list[Where | None] = field(default_factory=list)
+    sources: object = None                     # NodeSources
+
+    def instance_source(self, kind: str, index: int) -> tuple[str, str, int]:
+        """(name, path, line) of the gr call that made instance `index` of `kind` ('shape',
+        'csg', 'mesh'), numbered as the core numbers them: shapes, then each CSG group's
+        instances, then each mesh group's, in order."""
+        node = None
+        if kind == "shape" and self.shape_nodes is not None:
+            node = int(self.shape_nodes[index])
+        elif kind == "csg":
+            for g, n in zip(self.csg_groups, self.csg_nodes):
+                if index < len(g.matrices):
+                    node = n
+                    break
+                index -= len(g.matrices)
+        elif kind == "mesh":
+            for g in self.mesh_groups:
+                if index < len(g.materials):
+                    node = None if g.nodes is None else int(g.nodes[index])
+                    break
+                index -= len(g.materials)
+        return self.sources.describe(node) if self.sources is not None else ("?", "?", 0)
+
+    def material_source(self, index: int) -> tuple[str, int]:
+        """(path, line) of the gr.material call of material `index` ('?', 0: the default)."""
+        w = self.material_wheres[index] if index < len(self.material_wheres) else None
+        return (w.path, w.line) if w is not None else ("?", 0)
 
     @property
     def moving(self) -> bool:
@@ -232,9 +266,14 @@ def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False) -> Fl
     if close is not None and moving[is_shape].any():
         shape_ends = close[is_shape].reshape(-1, 3, 4)
     flat_params, param_start = _params(dag, store, nodes[is_shape], shape_kinds)
-    return FlatScene(shape_kinds, world[is_shape].reshape(-1, 3, 4), mat_ids[is_shape], mesh_groups, materials,
+    every = bool(is_shape.all())   # the common case: no copies of the big arrays
+    return FlatScene(shape_kinds, (world if every else world[is_shape]).reshape(-1, 3, 4),
+                     mat_ids if every else mat_ids[is_shape], mesh_groups, materials,
                      shape_params=flat_params, shape_param_start=param_start, csg_groups=csg_groups,
-                     shape_end_matrices=shape_ends, csg_end_matrices=csg_ends)
+                     shape_end_matrices=shape_ends, csg_end_matrices=csg_ends,
+                     shape_nodes=node_ids if every else node_ids[is_shape],
+                     csg_nodes=[int(node_ids[s]) for s in csg_starts[:len(csg_groups)]],
+                     material_wheres=[dag.material_where(m) for m in materials], sources=dag.sources())
 
 
 def _material_of(dag, key: int) -> Material:
@@ -271,7 +310,7 @@ def _mesh_groups(dag, store, nodes, is_mesh, world, close, moving, mat_ids) -> l
         ends = None
         if close is not None and moving[rows].any():
             ends = close[rows].reshape(-1, 3, 4)
-        out.append(MeshGroup(mesh, world[rows].reshape(-1, 3, 4), mat_ids[rows], ends))
+        out.append(MeshGroup(mesh, world[rows].reshape(-1, 3, 4), mat_ids[rows], ends, nodes=nodes[rows] + 1))
     return out
 
 
