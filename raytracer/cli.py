@@ -410,8 +410,9 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer, 
                 mrays = result.ray_count / 1e6
                 taken = float(result.layers["samples"].mean()) if "samples" in result.layers else result.spp
                 spp = f"{result.spp} spp" if taken == result.spp else f"{result.spp} spp at most, {taken:.1f} on average"
+                denoised = f", denoised in {result.denoise_seconds:.2f} s" if result.denoised else ""
                 print(f"{name}: {result.width}x{result.height}, {spp}, {mrays:.2f} M rays, "
-                      f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s")
+                      f"{secs:.2f} s, {mrays / max(secs, 1e-9):.1f} Mrays/s{denoised}")
         writer.write(name, result.image, meta, closing_line, layers=result.layers, make_folders=make_folders,
                      **tone)
     return 0

@@ -120,3 +120,4 @@ def test_a_missing_denoiser_is_one_line_before_rendering(write, monkeypatch, cap
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("rt: denoise: Intel Open Image Denoise is not available"), err
     assert "pip install pyoidn" in err[0] and not out.exists()
+

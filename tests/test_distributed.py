@@ -46,6 +46,15 @@ def test_tiles_are_bit_identical_to_a_local_render(client):
         assert remote.dtype == local.dtype and np.array_equal(remote, local)
 
 
+@pytest.mark.slow
+def test_denoised_tiles_are_denoised_once_assembled_as_a_local_render_is(client):
+    cornell = ROOT / "scenes" / "cornell.lua"
+    local = raytracer.render(cornell, size=(24, 20), spp=4, denoise=True)
+    for tiles in (1, 3):
+        remote = raytracer.render(cornell, size=(24, 20), spp=4, denoise=True, scheduler=client, tiles=tiles)
+        assert np.array_equal(remote, local), tiles
+
+
 def test_scheduler_address_and_provenance(client, tmp_path):
     from PIL import Image
     out = tmp_path / "t.png"

@@ -34,3 +34,13 @@ write_image("docs/images/adaptive.png", rgb)
 Image.fromarray((255 * np.log2(n) / np.log2(256)).astype(np.uint8)).save("docs/images/adaptive_samples.png")
 print("samples a pixel: min %d, mean %.1f, max %d" % (n.min(), n.mean(), n.max()))
 PY
+# Denoising: the Cornell box at 16 spp as rendered and denoised, side by side.
+python3 -m raytracer scenes/cornell.lua -q --size 256x256 --spp 16 --denoise -o /tmp/rt_denoise.exr
+python3 - <<'PY'
+import numpy as np, OpenEXR
+from raytracer.imageio.write import write_image
+with OpenEXR.File("/tmp/rt_denoise.exr") as f:
+    rgb, noisy = f.channels()["RGB"].pixels.copy(), f.channels()["noisy"].pixels.copy()
+gap = np.ones((rgb.shape[0], 4, 3), np.float32)
+write_image("docs/images/denoise.png", np.concatenate([noisy, gap, rgb], axis=1), tonemap="srgb")
+PY

@@ -2,16 +2,20 @@
 the same rows of a full render (the jitter is a function of the global sample index), so
 the assembled image is bit-identical to a local render. Each band is one Dask task: when
 a worker dies, the scheduler runs its tasks again elsewhere, and the client takes each
-band's result exactly once (checked: every row is covered once)."""
+band's result exactly once (checked: every row is covered once). The bands' layers (the
+EXR's AOVs) are assembled too; with denoise the client denoises the assembled image, since
+the denoiser looks across band edges, so the result is a local render's, bit for bit."""
 from __future__ import annotations
 
 import socket
+import time
 import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from raytracer import denoise
 from raytracer.distributed.client import connected, worker_count
 from raytracer.driver import RenderResult, RenderSettings, render_job, resolve
 from raytracer.errors import RtError
@@ -59,13 +63,15 @@ def _scene_for(spec: TileSpec) -> LoadedScene:
     return scene
 
 
-def render_tile(spec: TileSpec) -> tuple[tuple[int, int], np.ndarray, dict, float]:
-    """On a worker: the band's pixels, ray counts and seconds."""
+def render_tile(spec: TileSpec) -> tuple[tuple[int, int], np.ndarray, dict, dict, float, tuple[bool, float]]:
+    """On a worker: the band's pixels, layers, ray counts, seconds, and whether it is denoised
+    (a band that is the whole image is) with the seconds that took."""
     settings = spec.settings
     if settings.threads == 0:
         settings = RenderSettings(**{**vars(settings), "threads": 1})   # the worker's threads are the parallelism
     result = render_job(_scene_for(spec)[spec.index], settings, rows=spec.rows)
-    return spec.rows, result.image, result.rays, result.seconds
+    return spec.rows, result.image, result.layers, result.rays, result.seconds, (result.denoised,
+                                                                                 result.denoise_seconds)
 
 
 def render_tiled(scene: LoadedScene, index: int, settings: RenderSettings, scheduler, tiles: int | None = None
@@ -75,6 +81,8 @@ def render_tiled(scene: LoadedScene, index: int, settings: RenderSettings, sched
     job = scene[index]
     r = resolve(job, settings)
     width, height, spp = r.width, r.height, r.spp
+    if r.denoise:
+        denoise.check(settings.threads)   # here, before the workers render
     with connected(scheduler) as client:
         bands = split_rows(height, tiles or 2 * worker_count(client))
         base = {"scene": str(Path(scene.path).resolve()), "scene_hash": scene.scene_hash, "bounds": scene.bounds,
@@ -84,12 +92,18 @@ def render_tiled(scene: LoadedScene, index: int, settings: RenderSettings, sched
         futures = [client.submit(render_tile, TileSpec(**base, rows=b), key=f"rt-tile-{token}-{i}", pure=False)
                    for i, b in enumerate(bands)]
         image = np.zeros((height, width, 3), np.float32)
+        layers: dict[str, np.ndarray] = {}
+        denoised = (False, 0.0)
         covered = np.zeros(height, np.int32)
         rays: dict[str, int] = {}
         seconds = 0.0
         for future in as_completed(futures, loop=client.loop):
-            (y0, y1), band, band_rays, secs = future.result()
+            (y0, y1), band, band_layers, band_rays, secs, denoised = future.result()
             image[y0:y1] = band
+            for name, a in band_layers.items():
+                if name not in layers:
+                    layers[name] = np.zeros((height, *a.shape[1:]), a.dtype)
+                layers[name][y0:y1] = a
             covered[y0:y1] += 1
             for k, v in band_rays.items():
                 rays[k] = rays.get(k, 0) + int(v)
@@ -98,6 +112,11 @@ def render_tiled(scene: LoadedScene, index: int, settings: RenderSettings, sched
             raise RuntimeError(f"tiles covered rows {np.flatnonzero(covered != 1)[:5]}... "
                                f"{'twice' if covered.max() > 1 else 'never'}")
     # Every band finished (a stopped band raises instead), so the image is complete.
-    return RenderResult(image, width, height, spp, rays, seconds, passes_done=1, passes_total=1,
-                        spp_done=spp), len(bands)
+    result = RenderResult(image, width, height, spp, rays, seconds, passes_done=1, passes_total=1, spp_done=spp,
+                          layers=layers, denoised=denoised[0], denoise_seconds=denoised[1])
+    if r.denoise and not result.denoised:
+        t0 = time.perf_counter()
+        result.image = denoise.denoise_layers(layers, settings.threads)
+        result.denoised, result.denoise_seconds = True, time.perf_counter() - t0
+    return result, len(bands)
 
