@@ -109,6 +109,8 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
     integrator = pick("integrator", "whitted")
     values = {name: pick(name, integrator) for name in SETTINGS}
     for name, x in values.items():
+        if SETTINGS[name].type == Type.boolean and not isinstance(x, (bool, np.bool_)):
+            raise TypeError(f"{name}: True or False expected, got {x!r}")   # an API caller's (the parsers check theirs)
         m = SETTINGS[name].maximum   # the core's limits a parser cannot see (e.g. photons)
         if m is not None and x > m:
             raise SceneError(f"gr.render: {name}: at most {m} expected, got {x}", job.where.path, job.where.line)

@@ -42,7 +42,9 @@ def test_bad_values_are_refused_in_one_line(write, load):
     for given, said in (("1", "the number 1"), ("'yes'", "the string 'yes'")):
         with pytest.raises(SceneError, match=f"options.denoise: true or false expected, got {said}"):
             load(write("bad.lua", SCENE.replace("OPTS", f"{{denoise = {given}}}")))
-    write("s.lua", SCENE.replace("OPTS", "{}"))
+    job = load(write("s.lua", SCENE.replace("OPTS", "{}")))[0]
+    with pytest.raises(TypeError, match="denoise: True or False expected, got 'yes'"):
+        resolve(job, RenderSettings(denoise="yes"))   # raytracer.render(..., denoise='yes')
     with pytest.raises(RtError, match=r"jobs.toml:3: job 1: denoise: expected true or false, got '3'"):
         load_manifest(write("jobs.toml", '[[job]]\nscene = "s.lua"\ndenoise = 3\n'))
 
