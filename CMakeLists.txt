@@ -30,4 +30,13 @@ if(RT_NATIVE)
 else()
   target_compile_options(_core PRIVATE -march=x86-64-v2 -mtune=generic)
 endif()
+# RT_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer, for tests/sanitize.sh
+# (docs/testing.md). -O1 keeps the stacks readable; a UBSan report aborts (no recovery), so a
+# test that hits one fails. Python must load the ASan runtime first: LD_PRELOAD=libasan.so.
+option(RT_SANITIZE "build the core with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(RT_SANITIZE)
+  set(RT_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_compile_options(_core PRIVATE ${RT_SANITIZE_FLAGS} -O1 -g)
+  target_link_options(_core PRIVATE ${RT_SANITIZE_FLAGS})
+endif()
 install(TARGETS _core LIBRARY DESTINATION raytracer)
