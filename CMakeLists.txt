@@ -12,6 +12,14 @@ find_package(pybind11 CONFIG REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+# RT_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer, for tests/sanitize.sh
+# (docs/testing.md). Without pybind11's link-time optimisation (set before the module is
+# made): a sanitized build is for finding bugs, and its LTO link alone took minutes.
+option(RT_SANITIZE "build the core with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(RT_SANITIZE)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
+
 file(GLOB_RECURSE RT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ext/*.cpp)
 pybind11_add_module(_core ${RT_CORE_SOURCES})
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ext)
@@ -30,10 +38,8 @@ if(RT_NATIVE)
 else()
   target_compile_options(_core PRIVATE -march=x86-64-v2 -mtune=generic)
 endif()
-# RT_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer, for tests/sanitize.sh
-# (docs/testing.md). -O1 keeps the stacks readable; a UBSan report aborts (no recovery), so a
+# The sanitizers: -O1 keeps the stacks readable; a UBSan report aborts (no recovery), so a
 # test that hits one fails. Python must load the ASan runtime first: LD_PRELOAD=libasan.so.
-option(RT_SANITIZE "build the core with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(RT_SANITIZE)
   set(RT_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_compile_options(_core PRIVATE ${RT_SANITIZE_FLAGS} -O1 -g)

@@ -5,7 +5,8 @@
 #   tests/sanitize.sh                 # the fast tier and the C++-heavy test files
 #   tests/sanitize.sh tests/test_obj.py -k smooth   # or any pytest arguments
 # PYTHON: the Python that has rt's dependencies (default python3). Any sanitizer report
-# fails the run (UBSan halts on the first; ASan always does).
+# fails the run (UBSan halts on the first; ASan always does). RT_SANITIZE_NO_BUILD=1 reuses
+# the last build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 python=${PYTHON:-python3}
@@ -17,17 +18,25 @@ if [ ! -x "$venv/bin/python" ]; then
   "$python" -c 'import site, sys; print("\n".join(p for p in site.getsitepackages() + [site.getusersitepackages()] if p))' \
     > "$("$venv/bin/python" -c 'import sysconfig; print(sysconfig.get_path("purelib"))')/rt_deps.pth"
 fi
-echo "sanitize: building the core with RT_SANITIZE=ON into build/asan (a few minutes the first time)"
-"$venv/bin/python" -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e . \
-  --config-settings=cmake.define.RT_SANITIZE=ON --config-settings=build-dir=build/asan
-libasan=$(g++ -print-file-name=libasan.so)
-export LD_PRELOAD="$libasan"
-export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_init_order=1
-export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-# Embree's own allocations are not instrumented; its TBB threads are.
+if [ -z "${RT_SANITIZE_NO_BUILD:-}" ]; then
+  echo "sanitize: building the core with RT_SANITIZE=ON into build/asan (a few minutes the first time)"
+  "$venv/bin/python" -m pip install -q --disable-pip-version-check --no-build-isolation --no-deps -e . \
+    --config-settings=cmake.define.RT_SANITIZE=ON --config-settings=build-dir=build/asan
+fi
+# libstdc++ is preloaded too: Python is not linked with it, and ASan's __cxa_throw
+# interceptor must find the real one at start ("CHECK failed: real___cxa_throw" otherwise,
+# at the first C++ exception). Reports also go to build/asan/reports/ (a crashing child's
+# stderr may be captured by a test).
+reports=build/asan/reports
+rm -rf "$reports" && mkdir -p "$reports"
+export LD_PRELOAD="$(g++ -print-file-name=libasan.so) $(g++ -print-file-name=libstdc++.so)"
+export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:log_path=$PWD/$reports/asan
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:log_path=$PWD/$reports/ubsan
+trap 'if ls "$reports"/* >/dev/null 2>&1; then echo "sanitize: reports in $reports:"; head -50 "$reports"/*; exit 1; fi' EXIT
 "$venv/bin/python" -c 'import raytracer._core as c, sys; print("sanitize: core", c.__file__)'
 if [ $# -gt 0 ]; then
-  exec "$venv/bin/python" -m pytest -q -p no:cacheprovider "$@"
+  "$venv/bin/python" -m pytest -q -p no:cacheprovider "$@"
+  exit
 fi
 # The C++-facing tests: everything that calls the core directly (shapes, meshes, CSG, the
 # film, samplers, integrators, textures, the fuzz corpora), slow ones included, and the fast

@@ -24,23 +24,28 @@ pytestmark = pytest.mark.slow
 EXAMPLES = int(os.environ.get("RT_GR_FUZZ_EXAMPLES", "40"))
 OBJ = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\n"
 
+def mostly(good, bad, odds: int = 10):
+    """`good`, and one time in about `odds` `bad`: a scene with one bad argument ends in its
+    error, so most arguments must be good for many scenes to render (most do)."""
+    return st.one_of(*[good] * (odds - 1), bad)
+
+
 # Numbers as Lua writes them: ordinary ones, and the edges a careless or hostile script gives.
 EDGE_NUMBERS = ["0", "-0.0", "1e308", "-1e308", "1/0", "-1/0", "0/0", "2^40", "-2^31", "2^63", "math.huge",
                 "1e-320", "0.5", "3", "-1"]
-number = st.one_of(st.integers(-4, 4).map(str),
-                   st.floats(-20, 20, allow_nan=False).map(lambda x: f"{x:.3g}"),
-                   st.sampled_from(EDGE_NUMBERS))
+number = mostly(st.one_of(st.integers(-4, 4).map(str), st.floats(-20, 20, allow_nan=False).map(lambda x: f"{x:.3g}")),
+                st.sampled_from(EDGE_NUMBERS), odds=15)
 good_vec = st.tuples(number, number, number).map(lambda v: "{" + ", ".join(v) + "}")
 bad_vec = st.sampled_from(["{1, 2}", "{}", "{1, 2, 3, 4}", "{1, 'x', 3}", "'red'", "nil", "{x = 1, y = 2, z = 3}",
                            "{{1}, 2, 3}", "{0/0, 0/0, 0/0}", "{1/0, 0, 0}"])
-vec = st.one_of(good_vec, good_vec, good_vec, bad_vec)
-colour = st.one_of(st.tuples(*[st.sampled_from(["0", "0.2", "0.5", "0.9", "1"])] * 3)
-                   .map(lambda v: "{" + ", ".join(v) + "}"), vec)
-name = st.one_of(st.sampled_from(["'a'", "'node'", "'b c'"]), st.sampled_from(
+vec = mostly(good_vec, bad_vec)
+colour = mostly(st.tuples(*[st.sampled_from(["0", "0.2", "0.5", "0.9", "1"])] * 3)
+                .map(lambda v: "{" + ", ".join(v) + "}"), st.one_of(good_vec, bad_vec))
+name = mostly(st.sampled_from(["'a'", "'node'", "'b c'"]), st.sampled_from(
     ["''", "'\\0'", "'\\xff\\xfe'", "'\\r\\27[31m'", "3", "nil", "{}", "'" + "x" * 300 + "'"]))
-axis = st.one_of(st.sampled_from(["'x'", "'y'", "'z'"]), st.sampled_from(["'w'", "'X'", "1", "nil", "''"]))
-size = st.one_of(st.sampled_from(["1", "2", "4", "8"]), st.sampled_from(["0", "-3", "2.5", "'8'", "nil", "1e9",
-                                                                         "100000", "0/0", "2^40"]))
+axis = mostly(st.sampled_from(["'x'", "'y'", "'z'"]), st.sampled_from(["'w'", "'X'", "1", "nil", "''"]))
+size = mostly(st.sampled_from(["1", "2", "4", "8"]), st.sampled_from(["0", "-3", "2.5", "'8'", "nil", "1e9",
+                                                                      "100000", "0/0", "2^40"]))
 
 OPTION_VALUES = {
     "spp": ["1", "2", "4", "0", "-1", "2^40", "'x'", "1.5"],
@@ -62,7 +67,8 @@ OPTION_VALUES = {
     "colour": ["1"],
 }
 options = st.dictionaries(st.sampled_from(sorted(OPTION_VALUES)), st.just(None), max_size=4).flatmap(
-    lambda keys: st.tuples(*[st.sampled_from(OPTION_VALUES[k]).map(lambda v, k=k: f"{k} = {v}") for k in keys])
+    lambda keys: st.tuples(*[mostly(st.sampled_from(OPTION_VALUES[k][:2]), st.sampled_from(OPTION_VALUES[k]), 4)
+                             .map(lambda v, k=k: f"{k} = {v}") for k in keys])
 ).map(lambda items: "{" + ", ".join(items) + "}")
 
 
@@ -74,10 +80,15 @@ def scene(draw) -> str:
 
     def var(pool, fallback="nil"):
         pools = [p for p in (pool, nodes, materials, lights, others) if p]
-        if not pools or draw(st.integers(0, 9)) == 0:
+        if not pools or draw(st.integers(0, 19)) == 0:
             return draw(st.sampled_from([fallback, "3", "'s'", "{}", "true"]))
-        chosen = pool if pool and draw(st.integers(0, 5)) else draw(st.sampled_from(pools))
+        chosen = pool if pool and draw(st.integers(0, 15)) else draw(st.sampled_from(pools))
         return draw(st.sampled_from(chosen))
+
+    def node(geometry=False):
+        """A node variable (a geometry node, if there is one, for what only they take)."""
+        pool = [n for n in nodes if n != "root"] if geometry and len(nodes) > 1 else nodes
+        return var(pool) if draw(st.integers(0, 9)) == 0 else draw(st.sampled_from(pool))
 
     def value():
         return draw(st.one_of(number, vec, name, st.sampled_from(["nil", "true", "{}", "function() end"]),
@@ -97,21 +108,22 @@ def scene(draw) -> str:
         lambda: f"gr.blob({draw(name)}, {{{{0, 0, 0, {draw(number)}, {draw(number)}}}}}, {draw(number)})",
         lambda: f"gr.{draw(st.sampled_from(['union', 'intersection', 'difference']))}({var(nodes)}, {var(nodes)})",
     ]
-    for _ in range(draw(st.integers(1, 14))):
+    for _ in range(draw(st.integers(1, 10))):
         kind = draw(st.integers(0, 9))
         if kind <= 2:
             v = f"n{len(nodes)}"
             lines.append(f"{v} = {draw(st.sampled_from(makers))()}")
             nodes.append(v)
             if draw(st.booleans()):
-                lines.append(f"{var(nodes)}:add_child({v})")
+                lines.append(f"{node()}:add_child({v})")
         elif kind == 3:
             v = f"m{len(materials)}"
             lines.append(f"{v} = " + draw(st.sampled_from([
                 f"gr.material({draw(colour)}, {draw(colour)}, {draw(number)})",
                 f"gr.material({draw(colour)}, {draw(colour)}, {draw(number)}, {draw(number)})",
                 f"gr.material{{kd = {draw(colour)}, transmit = {draw(number)}, ior = {draw(number)}}}",
-                f"gr.material{{kd = {draw(colour)}, emit = {draw(colour)}}}",
+                f"gr.material{{kd = {draw(colour)}, reflect = {draw(number)}}}",
+                f"gr.material({draw(colour)}, {draw(colour)}, {draw(number)})",
                 f"gr.material({value()})"])))
             materials.append(v)
         elif kind == 4:
@@ -120,27 +132,27 @@ def scene(draw) -> str:
             lines.append(f"{v} = gr.light({draw(vec)}, {draw(colour)}, {draw(vec)}{extra})")
             lights.append(v)
         elif kind == 5:
-            lines.append(f"{var(nodes)}:add_child({var(nodes)})")
+            lines.append(f"{node()}:add_child({var(nodes)})")
         elif kind == 6:
-            lines.append(f"{var(nodes)}:set_material({var(materials)})")
+            lines.append(f"{node(True)}:set_material({var(materials)})")
         elif kind == 7:
-            n = var(nodes)
+            n = node()
             lines.append(draw(st.sampled_from([f"{n}:rotate({draw(axis)}, {draw(number)})",
                                                f"{n}:scale({draw(number)}, {draw(number)}, {draw(number)})",
                                                f"{n}:translate({draw(number)}, {draw(number)}, {draw(number)})",
                                                f"{n}:motion{{translate = {draw(vec)}}}"])))
         elif kind == 8:
-            n = var(nodes)
+            n = node(True)
             lines.append(draw(st.sampled_from([
                 f"{n}:set_texture(gr.checker{{a = {draw(colour)}, b = {draw(colour)}, scale = {draw(number)}}})",
                 f"{n}:set_texture({draw(st.sampled_from(['tex.png', 'nothere.png', 'tri.obj']))!r})",
                 f"{n}:set_bump({draw(st.sampled_from(['tex.png', 'nothere.png']))!r}, {draw(number)})"])))
-        else:
-            lines.append(f"{var(nodes)}:add_child({value()})")
-    light_list = draw(st.sampled_from(["{" + ", ".join(lights) + "}", "{}", "nil", "{3}"]))
-    lines.append(f"gr.render({var(nodes)}, 'out.png', {draw(size)}, {draw(size)}, {draw(vec)}, "
-                 f"{draw(st.one_of(st.just('{0, 0, -1}'), vec))}, {draw(st.one_of(st.just('{0, 1, 0}'), vec))}, "
-                 f"{draw(st.sampled_from(['50', '0', '180', '1e308', '0/0']))}, {draw(colour)}, {light_list}, "
+        elif draw(st.integers(0, 3)) == 0:
+            lines.append(f"{node()}:add_child({value()})")
+    light_list = draw(mostly(st.just("{" + ", ".join(lights) + "}"), st.sampled_from(["{}", "nil", "{3}"])))
+    lines.append(f"gr.render({draw(mostly(st.just('root'), st.just(node())))}, 'out.png', {draw(size)}, {draw(size)}, {draw(vec)}, "
+                 f"{draw(mostly(st.just('{0, 0, -1}'), vec, 3))}, {draw(mostly(st.just('{0, 1, 0}'), vec, 3))}, "
+                 f"{draw(mostly(st.just('50'), st.sampled_from(['0', '180', '1e308', '0/0'])))}, {draw(colour)}, {light_list}, "
                  f"{draw(options)})")
     return "\n".join(lines) + "\n"
 
@@ -155,7 +167,7 @@ def stage(tmp_path_factory):
     return d
 
 
-def check(folder, text: str) -> None:
+def check(folder, text: str) -> int:
     (folder / "s.lua").write_text(text, encoding="utf-8", errors="surrogateescape")
     out = folder / "out.png"
     out.unlink(missing_ok=True)
@@ -164,20 +176,20 @@ def check(folder, text: str) -> None:
     assert "Traceback" not in p.stderr, f"a traceback for this scene:\n{text}\n{p.stderr}"
     assert p.returncode in (0, 2), f"exit {p.returncode} for this scene:\n{text}\n{p.stderr}"
     errors = [line for line in p.stderr.splitlines() if ": warning: " not in line]
-    event(f"exit {p.returncode}")
     if p.returncode == 0:
         assert out.is_file(), f"exit 0 but no image for this scene:\n{text}"
         assert not errors, f"exit 0 with error output for this scene:\n{text}\n{p.stderr}"
     else:
         assert len(errors) == 1 and errors[0].strip(), f"not one error line for this scene:\n{text}\n{p.stderr}"
         assert not out.exists(), f"an image written despite the error, for this scene:\n{text}"
+    return p.returncode
 
 
 @settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                                        HealthCheck.function_scoped_fixture])
 @given(text=scene())
 def test_any_gr_script_ends_in_an_image_or_one_line(stage, text):
-    check(stage, text)
+    event(f"exit {check(stage, text)}")   # --hypothesis-show-statistics: how many rendered
 
 
 @pytest.mark.parametrize("text", [
