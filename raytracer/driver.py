@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, make_dataclass
 import numpy as np
 
 from raytracer import _core, settings
-from raytracer.errors import SceneError
+from raytracer.errors import SceneError, warn_scene
 from raytracer.imageio.read import read_environment
 from raytracer.sampling.film import Film
 from raytracer.sampling.filters import FilterSpec, parse_filter
@@ -189,18 +189,21 @@ def core_shutter(shutter: tuple[float, float]) -> tuple[float, float]:
 def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler,
                  scene: _core.Scene) -> _core.IntegratorOptions:
     """The options the core's integrator is built from. What is built once a render (under
-    'path' and 'photon' the environment's importance sampling; under 'photon' the caustic
+    'path', 'photon' and 'bdpt' the environment's importance sampling; under 'photon' the caustic
     photon map of `scene`) is built here, not for every batch. The area lights are the
     scene's own: the core finds them from its primitives and materials."""
     options = _core.IntegratorOptions(ambient=job.ambient, max_depth=r.max_depth, threads=threads,
                                       seed=sampler.seed, sampler=sampler.kind)
-    physical = r.integrator in ("path", "photon")
+    physical = r.integrator in ("path", "photon", "bdpt")
     if isinstance(r.background, str):
         options.environment = read_environment(r.background, job.where)
         if physical:
             options.environment_sampler = _core.EnvironmentSampling(options.environment)
     else:
         options.background_top, options.background_bottom = r.background
+    if r.integrator == "bdpt" and any(light.radius > 0 for light in job.lights):
+        warn_scene("integrator 'bdpt' treats spherical point lights (radius > 0) as point lights at their "
+                   "centres: hard shadows", job.where.path, job.where.line)
     if r.integrator == "photon":
         options.caustics = _core.CausticPhotons(scene, r.photons, r.max_depth, sampler.seed, threads)
         options.photon_k = r.photon_k

@@ -98,6 +98,13 @@ void bind_film(py::module_& m, py::module_& testing) {
                                    Film& f = self.cast<Film&>();
                                    return view(self, f.snap_aov, f, 8);
                                })
+        .def_property_readonly("snapshot_splat",
+                               [](py::object self) {
+                                   Film& f = self.cast<Film&>();
+                                   return view(self, f.snap_light_splat, f, 3);
+                               })
+        .def_readonly("snapshot_light_paths", &Film::snap_light_paths,
+                      "light subpaths traced by the snapshot's samples (BDPT): its splats are divided by it")
         .def("snapshot", &Film::snapshot, "Keep the sums as they are now (the end of a pass)");
 
     testing.def(

@@ -53,9 +53,11 @@ struct Integrator {
 }  // namespace
 
 void bind_integrators(py::module_& m, py::module_& testing) {
-    bind_enum<IntegratorKind>(
-        m, "IntegratorKind", "The integrators (integrators/kinds.h)",
-        {{"whitted", IntegratorKind::Whitted}, {"path", IntegratorKind::Path}, {"photon", IntegratorKind::Photon}});
+    bind_enum<IntegratorKind>(m, "IntegratorKind", "The integrators (integrators/kinds.h)",
+                              {{"whitted", IntegratorKind::Whitted},
+                               {"path", IntegratorKind::Path},
+                               {"photon", IntegratorKind::Photon},
+                               {"bdpt", IntegratorKind::Bdpt}});
     bind_enum<LensType>(m, "LensType", "The camera models (cameras/camera.h)",
                         {{"pinhole", LensType::Pinhole},
                          {"thin", LensType::Thin},

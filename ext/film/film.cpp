@@ -164,7 +164,8 @@ Film::Film(int width_, int y_begin_, int y_end_, const Filter& filter_, bool sta
     accum.assign(4 * pixels, 0.0);
     if (stats) this->stats.assign(3 * pixels, 0.0);
     if (aovs) aov.assign(8 * pixels, 0.0);
-    snap_accum = accum, snap_stats = this->stats, snap_aov = aov;
+    light_splat.assign(3 * pixels, 0.0);
+    snap_accum = accum, snap_stats = this->stats, snap_aov = aov, snap_light_splat = light_splat;
 }
 
 FilmRows Film::rows() {
@@ -259,10 +260,23 @@ void Film::add(const float* film, int stride, const float* radiance, const float
     });
 }
 
+void Film::add_splats(const std::vector<std::vector<FilmSplat>>& chunks, double paths) {
+    for (const auto& chunk : chunks)
+        for (const FilmSplat& sp : chunk) {
+            const int px = (int)std::floor(sp.x), py = (int)std::floor(sp.y);
+            if (px < 0 || px >= width || py < y_begin || py >= y_end) continue;
+            double* o = light_splat.data() + 3 * ((size_t)(py - y_begin) * width + px);
+            o[0] += sp.r, o[1] += sp.g, o[2] += sp.b;
+        }
+    light_paths += paths;
+}
+
 void Film::snapshot() {
     std::copy(accum.begin(), accum.end(), snap_accum.begin());
     std::copy(stats.begin(), stats.end(), snap_stats.begin());
     std::copy(aov.begin(), aov.end(), snap_aov.begin());
+    std::copy(light_splat.begin(), light_splat.end(), snap_light_splat.begin());
+    snap_light_paths = light_paths;
 }
 
 }  // namespace rt

@@ -15,6 +15,12 @@
 
 namespace rt {
 
+// A contribution splatted at an arbitrary film position (BDPT's light tracing).
+struct FilmSplat {
+    float x, y;
+    double r, g, b;
+};
+
 struct FilmRows {
     int width = 0;
     int y_begin = 0, y_end = 0;  // the image rows these buffers hold
@@ -47,10 +53,18 @@ class Film {
     void add(const float* film, int stride, const float* radiance, const float* aov, size_t count, int threads);
     void snapshot();
     FilmRows rows();
+    // Light tracing (BDPT's t = 1): contributions at any film position, each added to the
+    // pixel it lies in, chunk by chunk in the order given (the same sums at any thread
+    // count), and `paths` more light subpaths traced. A pixel's image is
+    // sum(w L) / sum(w) + splat / light_paths.
+    void add_splats(const std::vector<std::vector<FilmSplat>>& chunks, double paths);
+    std::vector<double> light_splat, snap_light_splat;  // (rows, width, 3)
+    double light_paths = 0, snap_light_paths = 0;
     // A batch's samples between tracing and splatting (integrators/batch.h), kept from batch
     // to batch: fresh buffers would be page-faulted and zeroed by the kernel every time.
     std::vector<float> batch_film, batch_radiance, batch_aov;
-    std::vector<uint32_t> splat_reach, splat_index;  // add()'s bands of samples, kept likewise
+    std::vector<std::vector<FilmSplat>> batch_splats;  // a batch's light-tracing splats, chunk by chunk
+    std::vector<uint32_t> splat_reach, splat_index;    // add()'s bands of samples, kept likewise
 };
 
 }  // namespace rt

@@ -3,8 +3,11 @@
 namespace rt {
 
 RayCounts trace_samples(const Scene& scene, const Camera& camera, const IntegratorSettings& settings,
-                        const SampleBatch& samples, const SampleOutputs& out) {
+                        const SampleBatch& samples, const SampleOutputs& out,
+                        std::vector<std::vector<FilmSplat>>* splats) {
     if (const auto* w = std::get_if<WhittedSettings>(&settings)) return render_whitted(scene, camera, samples, *w, out);
+    if (const auto* b = std::get_if<BdptSettings>(&settings))
+        return render_bdpt(scene, camera, samples, *b, out, splats);
     return render_path(scene, camera, samples, std::get<PathSettings>(settings), out);
 }
 
@@ -27,9 +30,11 @@ RayCounts render_batch(const Scene& scene, const Camera& camera, const Integrato
     if (film.batch_radiance.size() < 3 * n) film.batch_radiance.resize(3 * n);
     if (aovs && film.batch_aov.size() < kAovFloats * n) film.batch_aov.resize(kAovFloats * n);
     SampleOutputs out{film.batch_radiance.data(), aovs ? film.batch_aov.data() : nullptr, film.batch_film.data()};
-    RayCounts counts = trace_samples(scene, camera, settings, batch, out);
+    const bool bdpt = std::holds_alternative<BdptSettings>(settings);
+    RayCounts counts = trace_samples(scene, camera, settings, batch, out, bdpt ? &film.batch_splats : nullptr);
     const int threads = std::visit([](const auto& s) { return s.threads; }, settings);
     film.add(out.film, 2, out.radiance, out.aov, n, threads);
+    if (bdpt) film.add_splats(film.batch_splats, (double)n);  // one light subpath a sample
     return counts;
 }
 

@@ -7,6 +7,7 @@
 
 #include "cameras/camera.h"
 #include "film/film.h"
+#include "integrators/bdpt.h"
 #include "integrators/path.h"
 #include "integrators/whitted.h"
 #include "sampling/camera_samples.h"
@@ -14,12 +15,14 @@
 
 namespace rt {
 
-// The integrator and its settings: 'whitted', or 'path' (which with a caustic map is 'photon').
-using IntegratorSettings = std::variant<WhittedSettings, PathSettings>;
+// The integrator and its settings: 'whitted', 'path' (which with a caustic map is 'photon'), 'bdpt'.
+using IntegratorSettings = std::variant<WhittedSettings, PathSettings, BdptSettings>;
 
-// Traces a batch with the integrator of `settings` (render_whitted or render_path).
+// Traces a batch with the integrator of `settings` (render_whitted, render_path or
+// render_bdpt, whose light-tracing splats go to `splats` if given).
 RayCounts trace_samples(const Scene& scene, const Camera& camera, const IntegratorSettings& settings,
-                        const SampleBatch& samples, const SampleOutputs& out);
+                        const SampleBatch& samples, const SampleOutputs& out,
+                        std::vector<std::vector<FilmSplat>>* splats = nullptr);
 
 // How a render's camera samples are made, but for which ones: the sampler, seed, image
 // width, spp (the stratified sampler's strata) and camera dimensions of CameraSampleRequest,

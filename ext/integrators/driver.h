@@ -29,6 +29,9 @@
 //   void hit(Lane&, const Vertex<State>&)
 //   void unblocked(Lane&, size_t k, const Vec3* transmittance)  shadow ray k got through
 //   void finish(Lane&)                     the chunk is traced
+// and optionally (RaysPerItem below): kRaysPerItem, the rays a camera kernel's primary()
+// queues a camera sample (BDPT: the camera ray and its light subpath's first ray), with
+// bool camera_ray(const State&) naming the camera rays, whose first hits fill the AOVs.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -43,6 +46,16 @@
 #include "tracing.h"
 
 namespace rt {
+
+template <class K, class = void>
+struct RaysPerItem : std::integral_constant<size_t, 1> {};
+template <class K>
+struct RaysPerItem<K, std::void_t<decltype(K::kRaysPerItem)>> : std::integral_constant<size_t, K::kRaysPerItem> {};
+template <class K, class State>
+bool camera_ray(const K& kernel, const State& st) {
+    if constexpr (RaysPerItem<K>::value > 1) return kernel.camera_ray(st);
+    return true;
+}
 
 // A chunk's camera samples beside its rays: film x, y, lens u, v, time, and (pixel,
 // sample index), which with the seed name the sample's further dimensions.
@@ -121,8 +134,8 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Lane<K>& ln = lanes[w];
         ln.chunk = chunk;
-        ln.rays.reset(kChunk);
-        ln.state.reset(kChunk);
+        ln.rays.reset(kChunk * RaysPerItem<K>::value);
+        ln.state.reset(kChunk * RaysPerItem<K>::value);
         if constexpr (K::kCamera) {
             ln.begin = chunk * kChunk;
             ln.n = std::min(kChunk, samples->count - ln.begin);
@@ -181,7 +194,8 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 Vec3 kd, ns;
                 textured_surface(scene, mat, s, ray.d, cone, kd, ns);
                 if constexpr (K::kCamera)
-                    if (out.aov && depth == 0) write_hit_aov(out.aov + kAovFloats * (ln.begin + st.sample), kd, ns, h);
+                    if (out.aov && depth == 0 && camera_ray(kernel, st))
+                        write_hit_aov(out.aov + kAovFloats * (ln.begin + st.sample), kd, ns, h);
                 kernel.hit(ln, Vertex<typename K::State>{ray, h, st, s, mat, kd, ns, tp, cone, depth, i});
             }
             const size_t ns = ln.shadow_rays.size;

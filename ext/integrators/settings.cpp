@@ -33,7 +33,7 @@ namespace {
 
 // A setting with the same default under every integrator, set by the flag of its name.
 RenderSetting setting(const char* name, SettingType type, SettingValue value, const char* doc) {
-    RenderSetting s{name, type, doc, {value, value, value}};
+    RenderSetting s{name, type, doc, {value, value, value, value}};
     s.flag = name;
     return s;
 }
@@ -87,7 +87,8 @@ std::vector<RenderSetting> make_settings() {
             .at_least(0)
             .at_most(kMaxDepth)
             .under(IntegratorKind::Path, int64_t{path.max_depth})
-            .under(IntegratorKind::Photon, int64_t{path.max_depth}),
+            .under(IntegratorKind::Photon, int64_t{path.max_depth})
+            .under(IntegratorKind::Bdpt, int64_t{BdptSettings().max_depth}),
         // The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
         setting("background", T::Background, std::array<Vec3, 2>{Vec3(0.24, 0.30, 0.42), Vec3(0.03, 0.03, 0.05)},
                 "background colour, {top=, bottom=} gradient or environment image path"),
@@ -97,7 +98,8 @@ std::vector<RenderSetting> make_settings() {
         // The classic look under Whitted; a physical render's under path and photon.
         choice("tonemap", "ToneMap", (int64_t)ToneMap::Clamp, "the PNG's tone curve")
             .under(IntegratorKind::Path, (int64_t)ToneMap::Srgb)
-            .under(IntegratorKind::Photon, (int64_t)ToneMap::Srgb),
+            .under(IntegratorKind::Photon, (int64_t)ToneMap::Srgb)
+            .under(IntegratorKind::Bdpt, (int64_t)ToneMap::Srgb),
         setting("exposure", T::Number, 0.0, "exposure in stops").at_least(-64).at_most(64).called("stops"),
         lens,
         setting("shutter", T::Interval, std::array<double, 2>{0, 0}, "{open, close}"),
@@ -139,6 +141,22 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.seed = o.seed;
         st.area_lights = lights;
         st.environment = in.environment;
+        return st;
+    }
+    if (kind == IntegratorKind::Bdpt) {
+        BdptSettings st;
+        st.background.top = o.background_top;
+        st.background.bottom = o.background_bottom;
+        st.background.up = camera.up;
+        st.background.environment = in.environment;
+        st.background.sampler = in.environment_sampler;
+        st.max_depth = o.max_depth.value_or(st.max_depth);
+        st.rr_depth = o.rr_depth;
+        st.threads = o.threads;
+        st.texture_filtering = o.texture_filtering;
+        st.sampler = o.sampler;
+        st.seed = o.seed;
+        st.area_lights = lights;
         return st;
     }
     PathSettings st;  // path, and photon: path with the caustic map

@@ -28,8 +28,8 @@ namespace rt {
 // The PNG's tone curves (raytracer/imageio/write.py applies them; the render is linear).
 enum class ToneMap : int { Clamp = 0, Srgb = 1, Filmic = 2 };
 
-constexpr int kIntegratorKinds = 3;  // IntegratorKind's members: a default for each
-static_assert((int)IntegratorKind::Photon == kIntegratorKinds - 1, "a new integrator: count it here");
+constexpr int kIntegratorKinds = 4;  // IntegratorKind's members: a default for each
+static_assert((int)IntegratorKind::Bdpt == kIntegratorKinds - 1, "a new integrator: count it here");
 
 // What a render's integrator is built from besides the scene and camera. A field's default
 // is the integrator's own (whitted.h, path.h), so each is stated once.

@@ -179,7 +179,9 @@ inline bool sample_area_point(const AreaLight& a, double u1, double u2, Vec3& y,
 
 // A sample of the emitter seen from p; false when it contributes nothing (p inside a
 // sphere, or the sample is on the emitter's back side, which does not emit).
-inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, double u2, EmitterSample& out) {
+// normal, if given: the emitter's outward unit normal at the sample point (BDPT's weights).
+inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, double u2, EmitterSample& out,
+                              Vec3* normal = nullptr) {
     if (a.round) {
         Vec3 to = a.centre - p;
         double d = length(to);
@@ -187,11 +189,14 @@ inline bool sample_area_light(const AreaLight& a, const Vec3& p, double u1, doub
         ConeSample c = sample_sphere_cone(to, d, a.radius, u1, u2);
         double cos_max = std::sqrt(std::max(0.0, 1.0 - a.radius * a.radius / (d * d)));
         out = {c.dir, c.dist, 2.0 * M_PI * (1.0 - cos_max)};
+        if (normal) *normal = normalize(p + c.dir * c.dist - a.centre);
         return true;
     }
     Vec3 y, n;
     double area;
-    return sample_area_point(a, u1, u2, y, n, area) && toward_point(p, y, n, area, out);
+    if (!sample_area_point(a, u1, u2, y, n, area) || !toward_point(p, y, n, area, out)) return false;
+    if (normal) *normal = n;
+    return true;
 }
 
 // Moving light a where it is at shutter fraction `time`: made anew (its frame, normal,
@@ -226,6 +231,17 @@ inline double area_light_area(const AreaLight& a) {
 // The solid-angle density with which sample_area_light, called from p, picks the point y
 // (on the emitter, unit normal n_y there): the inverse of the sample's weight. Used to
 // weigh a ray that hit the emitter by chance against light sampling (multiple importance).
+// The density per unit area with which sample_area_point picks y on the emitter (1 / area;
+// an ellipsoid's varies with the local stretch): what a BDPT light subpath starts with.
+inline double area_light_position_pdf(const AreaLight& a, const Vec3& y) {
+    if (a.shape == AreaShape::Mesh) return a.area > 0 ? 1.0 / a.area : 0.0;
+    if (a.shape != AreaShape::Sphere) return a.flat_area > 0 ? 1.0 / a.flat_area : 0.0;
+    Vec3 n;
+    double stretch;
+    world_normal(a, normalize(a.object_from_world.point(y)), n, stretch);
+    return stretch > 0 ? 1.0 / (4.0 * M_PI * stretch) : 0.0;
+}
+
 inline double area_light_pdf(const AreaLight& a, const Vec3& p, const Vec3& y, const Vec3& n_y) {
     if (a.round) {
         Vec3 to = a.centre - p;

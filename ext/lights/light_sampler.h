@@ -30,10 +30,12 @@
 namespace rt {
 
 struct LightSample {
-    Vec3 dir;     // unit, toward the light
-    double dist;  // to the light (a shadow ray stops short of it); INFINITY: the background
-    Vec3 li;      // what f |cos| is multiplied by: the arriving radiance over the sample's density
-    double pdf;   // solid-angle density including the pick (0 for a delta light)
+    Vec3 dir;            // unit, toward the light
+    double dist;         // to the light (a shadow ray stops short of it); INFINITY: the background
+    Vec3 li;             // what f |cos| is multiplied by: the arriving radiance over the sample's density
+    double pdf;          // solid-angle density including the pick (0 for a delta light)
+    int32_t entry = -1;  // the light picked (LightSampler's numbering: kind_of, index_of)
+    Vec3 n{0, 0, 0};     // an area light's outward normal at the sample point
 };
 
 // What a light sends, its flux (RGB): light picking and photon emission both go by it.
@@ -110,23 +112,25 @@ class LightSampler {
                 } else {
                     s = {to / d, d, arriving, 0.0};
                 }
+                s.entry = (int32_t)i;
                 return true;
             }
             case Area: {
                 const AreaLight& a = area_[e.index];
                 EmitterSample es;
-                bool ok =
-                    a.motion ? sample_area_light(moved(a, time), p, u1, u2, es) : sample_area_light(a, p, u1, u2, es);
+                Vec3 n;
+                bool ok = a.motion ? sample_area_light(moved(a, time), p, u1, u2, es, &n)
+                                   : sample_area_light(a, p, u1, u2, es, &n);
                 if (!ok || !(es.weight > 0)) return false;
                 const Vec3& le = materials_[a.material].emission;
-                s = {es.dir, es.dist, le * (es.weight * e.inv_p), e.p / es.weight};
+                s = {es.dir, es.dist, le * (es.weight * e.inv_p), e.p / es.weight, (int32_t)i, n};
                 return true;
             }
             default: {
                 double pdf;
                 Vec3 d = sky_.sample(u1, u2, pdf);
                 if (!(pdf > 0)) return false;
-                s = {d, INFINITY, sky_.radiance(d) / (pdf * e.p), pdf * e.p};
+                s = {d, INFINITY, sky_.radiance(d) / (pdf * e.p), pdf * e.p, (int32_t)i};
                 return true;
             }
         }
@@ -143,6 +147,18 @@ class LightSampler {
         // for all of them, so the first face's pick and area serve for any face.
         const AreaLight& a = area_[entries_[i].index];
         return entries_[i].p * (a.motion ? area_light_pdf(moved(a, time), p, y, n_y) : area_light_pdf(a, p, y, n_y));
+    }
+
+    // The lights as sample() numbers them (LightSample::entry): for BDPT's light subpaths.
+    size_t count() const { return entries_.size(); }
+    Kind kind_of(size_t i) const { return entries_[i].kind; }
+    int32_t index_of(size_t i) const { return entries_[i].index; }
+    double pick_of(size_t i) const { return entries_[i].p; }
+    // The light of emissive primitive `solid` (a box's first face), or -1.
+    int32_t entry_of_solid(int32_t solid) const {
+        auto it = std::lower_bound(light_of_solid_.begin(), light_of_solid_.end(), solid,
+                                   [](const auto& a, int32_t s) { return a.first < s; });
+        return it == light_of_solid_.end() || it->first != solid ? -1 : it->second;
     }
 
     // The density with which sample() picks background direction d.

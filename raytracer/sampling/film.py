@@ -41,6 +41,9 @@ class Film:
         w = acc[..., 3:4]
         with np.errstate(divide="ignore", invalid="ignore"):
             img = np.where(w > 0, acc[..., :3] / w, 0.0)
+        paths = self.core.snapshot_light_paths
+        if paths > 0:   # BDPT's light tracing: splats over the light subpaths traced
+            img = img + self._rows(self.core.snapshot_splat, y0, y1) / paths
         return img.astype(np.float32)
 
     def layers(self, y0: int, y1: int) -> dict[str, np.ndarray]:

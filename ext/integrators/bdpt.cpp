@@ -1,0 +1,247 @@
+// BDPT's kernel (integrators/bdpt_kernel.h) at a vertex: what it adds (s = 0), the joins it
+// asks for as shadow rays (s = 1, s and t >= 2, t = 1), and how its subpath goes on.
+#include <algorithm>
+#include <cmath>
+
+#include "integrators/bdpt_kernel.h"
+
+namespace rt {
+
+namespace bdpt_detail {
+
+void BdptKernel::hit(Lane<BdptKernel>& ln, const Vertex<State>& v) {
+    double eta_i = 1.0, eta_t = 1.0;
+    const bool crossing = v.mat.transparent();
+    MediumStack after;
+    if (crossing) after = cross_interface(scene, v.st.media, v.s, v.mat, eta_i, eta_t);
+    if (v.st.light)
+        light_vertex(ln, v, after, crossing, eta_i, eta_t);
+    else
+        camera_vertex(ln, v, after, crossing, eta_i, eta_t);
+}
+
+// Camera vertex t - 1 (a path of t - 1 segments to here).
+void BdptKernel::camera_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, const MediumStack& after, bool crossing,
+                               double eta_i, double eta_t) {
+    const uint32_t i = v.st.sample;
+    std::vector<PathVertex>& cam = ln.scratch.cam[i];
+    const int t = v.depth + 2;
+    const Bsdf bsdf(v.mat, v.kd, v.ns, v.s.ng, -v.ray.d, eta_i, eta_t, true);
+    cam.push_back(surface_vertex(v, v.tp, cam.back(), eta_i, eta_t, bsdf.continuous()));
+    const double time = v.ray.time;
+    if (v.s.front && v.mat.emissive()) {  // s = 0
+        Vec3 c = v.tp * v.mat.emission * emitter_weight(ln, i, time, v.s);
+        if (std::isfinite(c.x + c.y + c.z)) ln.cam.L[i] += c;
+    }
+    if (t > settings.max_depth) return;  // every join adds a segment
+    const uint32_t b = kStart.count + kBounce.count * (uint32_t)v.depth;
+    if (cam.back().connectible) {
+        light_sample(ln, i, time, value(ln, i, b + kBounce.pick), value(ln, i, b + kBounce.light),
+                     value(ln, i, b + kBounce.light + 1));
+        const int lit = (int)ln.scratch.lit[i].size();
+        for (int s = 2; s <= lit && s + t - 1 <= settings.max_depth; ++s) join(ln, i, t, s, time);
+    }
+    extend(ln, v, v.tp, cam, bsdf, after, crossing, b + kBounce.bsdf, b + kBounce.lobe, b + kBounce.roulette, true);
+}
+
+// Light vertex s - 1 (s - 1 segments from the light).
+void BdptKernel::light_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, const MediumStack& after, bool crossing,
+                              double eta_i, double eta_t) {
+    const uint32_t i = v.st.sample;
+    std::vector<PathVertex>& lit = ln.scratch.lit[i];
+    const int s = v.depth + 2;
+    Vec3 tp = v.tp;
+    if (v.depth == 0 && lit[0].kind == VertexKind::PointLight) {
+        // A classic light's falloff 1 / (c0 + c1 d + c2 d^2) in place of the 1 / d^2 that
+        // the density per unit area already holds.
+        const double d = v.hit.t;
+        tp = tp * (points[lights.index_of(lit[0].light)].attenuation(d) * d * d);
+    }
+    const Bsdf bsdf(v.mat, v.kd, v.ns, v.s.ng, -v.ray.d, eta_i, eta_t, false);
+    lit.push_back(surface_vertex(v, tp, lit.back(), eta_i, eta_t, bsdf.continuous()));
+    const double time = v.ray.time;
+    if (lit.back().connectible) {
+        if (pinhole) splat_to_camera(ln, i, time);
+        const int cam = (int)ln.scratch.cam[i].size();
+        for (int t = 2; t <= cam && s + t - 1 <= settings.max_depth; ++t) join(ln, i, t, s, time);
+    }
+    if (s + 1 > settings.max_depth) return;  // the next light vertex would join nothing
+    const uint32_t b = kStart.count + kBounce.count * (uint32_t)v.depth;
+    extend(ln, v, tp, lit, bsdf, after, crossing, b + kBounce.light_bsdf, b + kBounce.light_lobe,
+           b + kBounce.light_roulette, false);
+}
+
+// The subpath goes on by a BSDF sample (its pair, lobe pick and roulette at the dimensions
+// given), with Russian roulette.
+void BdptKernel::extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3& tp, std::vector<PathVertex>& path,
+                        const Bsdf& bsdf, const MediumStack& after, bool crossing, uint32_t bsdf_dim, uint32_t lobe_dim,
+                        uint32_t rr_dim, bool radiance) {
+    const uint32_t i = v.st.sample;
+    BsdfSample bs;
+    if (!bsdf.sample(value(ln, i, lobe_dim), value(ln, i, bsdf_dim), value(ln, i, bsdf_dim + 1), bs)) return;
+    Vec3 next = tp * bs.weight;
+    double eta_scale = v.st.eta_scale;
+    if (radiance && bs.transmitted) eta_scale /= bsdf.radiance_scale();
+    if (v.depth + 1 >= settings.rr_depth) {
+        double q = std::min(0.95, max_component(next) * v.st.rr_scale * eta_scale);
+        if (!(value(ln, i, rr_dim) < q)) return;
+        next = next / q;
+    }
+    if (!(max_component(next) > 0)) return;
+    PathVertex& pv = path.back();
+    PathVertex& prev = path[path.size() - 2];
+    if (bs.delta) {
+        pv.delta = true;
+        prev.pdf_rev = 0;
+    } else {
+        prev.pdf_rev = to_area(scatter_pdf(pv, v.mat, bs.wi, pv.wo), pv, prev);
+    }
+    const double eps = surface_epsilon(v.s.p, v.hit.t);
+    Ray& nr = ln.next_rays.push();
+    nr.o = v.s.p + v.s.ng * (bs.transmitted ? -eps : eps), nr.d = bs.wi, nr.tmax = INFINITY, nr.time = v.ray.time;
+    State& nx = ln.next_state.push();
+    nx.throughput = next;
+    nx.media = crossing && bs.transmitted ? after : v.st.media;
+    nx.cone_width = v.cone;
+    nx.pdf_dir = bs.delta ? 0.0 : bs.pdf;
+    nx.rr_scale = v.st.rr_scale;
+    nx.eta_scale = eta_scale;
+    nx.sample = i;
+    nx.light = v.st.light;
+}
+
+// s = 0: the weight of the emitter the camera subpath's last vertex found.
+double BdptKernel::emitter_weight(Lane<BdptKernel>& ln, uint32_t i, double time, const SurfaceHit& s) const {
+    const std::vector<PathVertex>& cam = ln.scratch.cam[i];
+    const int t = (int)cam.size();
+    const int32_t e = lights.entry_of_solid(s.solid);
+    if (e < 0) return 1.0;  // not a light subpaths start from: found only so
+    const PathVertex& pt = cam.back();
+    AreaLight m;
+    const AreaLight& a = area_at(e, time, m);
+    JoinDensities j;
+    j.pt_rev = start_pick(e) * area_light_position_pdf(a, pt.p);
+    j.pt_minus_rev = to_area(std::max(0.0, dot(pt.ng, pt.wo)) / M_PI, pt, cam[t - 2]);
+    return mis_weight(cam, t, ln.scratch.lit[i], 0, j, pinhole);
+}
+
+// s = 1: a light sample at the camera subpath's last vertex.
+void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, float pick, float u1, float u2) {
+    const std::vector<PathVertex>& cam = ln.scratch.cam[i];
+    const int t = (int)cam.size();
+    const PathVertex& pt = cam.back();
+    const Material& mat = scene.materials[pt.material];
+    LightSample ls;
+    if (!lights.sample(pt.p, time, pick, u1, u2, ls)) return;
+    double pdf_c;
+    Vec3 f = vertex_bsdf(pt, mat, pt.wo, true).eval(ls.dir, pdf_c);
+    Vec3 c = pt.beta * f * ls.li;
+    if (!(max_component(c) > 0)) return;
+    if (lights.kind_of(ls.entry) == LightSampler::Sky) {
+        // Against the camera subpath's own direction only, as in the path tracer.
+        c = c * power_heuristic(ls.pdf, pdf_c);
+        const double eps = surface_epsilon(pt.p, 0.0);
+        grow_push(ln.shadow_rays) = {pt.p + pt.ng * (dot(ls.dir, pt.ng) > 0 ? eps : -eps), ls.dir, INFINITY,
+                                     (float)time};
+        grow_push(ln.shadow) = {i, c, 0, 0, false};
+        return;
+    }
+    PathVertex q;
+    q.p = pt.p + ls.dir * ls.dist;
+    JoinDensities j;
+    double pdf_emit;
+    if (lights.kind_of(ls.entry) == LightSampler::Point) {
+        q.kind = VertexKind::PointLight;
+        j.q0_delta_light = true;
+        j.q0_fwd = start_pick(ls.entry);
+        pdf_emit = 1.0 / (4.0 * M_PI);
+    } else {
+        q.kind = VertexKind::AreaLight;
+        q.ng = q.ns = ls.n;
+        AreaLight m;
+        j.q0_fwd = start_pick(ls.entry) * area_light_position_pdf(area_at(ls.entry, time, m), q.p);
+        pdf_emit = std::max(0.0, -dot(ls.n, ls.dir)) / M_PI;
+    }
+    j.pt_rev = to_area(pdf_emit, q, pt);
+    j.pt_minus_rev = to_area(scatter_pdf(pt, mat, ls.dir, pt.wo), pt, cam[t - 2]);
+    j.qs_rev = to_area(pdf_c, pt, q);
+    c = c * mis_weight(cam, t, ln.scratch.lit[i], 1, j, pinhole);
+    if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
+    shadow(ln, pt.p, pt.ng, q.p, q.ng, time, {i, c, 0, 0, false});
+}
+
+// s, t >= 2: camera vertex t - 1 and light vertex s - 1 joined by a shadow ray.
+void BdptKernel::join(Lane<BdptKernel>& ln, uint32_t i, int t, int s, double time) {
+    const std::vector<PathVertex>& cam = ln.scratch.cam[i];
+    const std::vector<PathVertex>& lit = ln.scratch.lit[i];
+    const PathVertex& pt = cam[t - 1];
+    const PathVertex& qs = lit[s - 1];
+    if (!pt.connectible || !qs.connectible) return;
+    const Material& mc = scene.materials[pt.material];
+    const Material& ml = scene.materials[qs.material];
+    Vec3 d = qs.p - pt.p;
+    double d2 = dot(d, d);
+    if (!(d2 > 0)) return;
+    Vec3 dir = d / std::sqrt(d2);
+    double pdf_c, pdf_l;
+    Vec3 fc = vertex_bsdf(pt, mc, pt.wo, true).eval(dir, pdf_c);
+    if (!(max_component(fc) > 0)) return;
+    Vec3 fl = vertex_bsdf(qs, ml, qs.wo, false).eval(-dir, pdf_l);
+    Vec3 c = pt.beta * fc * fl * qs.beta / d2;
+    if (!(max_component(c) > 0)) return;
+    JoinDensities j;
+    j.qs_rev = to_area(pdf_c, pt, qs);
+    j.pt_rev = to_area(pdf_l, qs, pt);
+    j.pt_minus_rev = to_area(scatter_pdf(pt, mc, dir, pt.wo), pt, cam[t - 2]);
+    j.qs_minus_rev = to_area(scatter_pdf(qs, ml, -dir, qs.wo), qs, lit[s - 2]);
+    c = c * mis_weight(cam, t, lit, s, j, pinhole);
+    if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
+    shadow(ln, pt.p, pt.ng, qs.p, qs.ng, time, {i, c, 0, 0, false});
+}
+
+// t = 1: the light subpath's last vertex seen by the (pinhole) camera, splatted where it
+// projects. The pixel's importance is its share of the image, W = P / (A cos^3) per solid
+// angle (P pixels, A the image plane's area at distance 1); the film divides the splats
+// by the number of light subpaths.
+void BdptKernel::splat_to_camera(Lane<BdptKernel>& ln, uint32_t i, double time) {
+    const std::vector<PathVertex>& lit = ln.scratch.lit[i];
+    const int s = (int)lit.size();
+    const PathVertex& qs = lit.back();
+    double pdf_cam;
+    float fx, fy;
+    if (!camera_pdf(qs.p, pdf_cam, fx, fy)) return;
+    Vec3 to_eye = camera.eye - qs.p;
+    double d2 = dot(to_eye, to_eye);
+    if (!(d2 > 0)) return;
+    Vec3 dir = to_eye / std::sqrt(d2);
+    const Material& ml = scene.materials[qs.material];
+    double pdf_l;
+    Vec3 f = vertex_bsdf(qs, ml, qs.wo, false).eval(dir, pdf_l);
+    Vec3 c = qs.beta * f * (pixels * pdf_cam / d2);
+    if (!(max_component(c) > 0)) return;
+    PathVertex eye;
+    eye.kind = VertexKind::Camera;
+    eye.p = camera.eye;
+    JoinDensities j;
+    j.qs_rev = to_area(pdf_cam, eye, qs);
+    j.qs_minus_rev = to_area(scatter_pdf(qs, ml, dir, qs.wo), qs, lit[s - 2]);
+    c = c * mis_weight(ln.scratch.cam[i], 1, lit, s, j, true);
+    if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
+    shadow(ln, qs.p, qs.ng, camera.eye, Vec3{0, 0, 0}, time, {i, c, fx, fy, true});
+}
+
+}  // namespace bdpt_detail
+
+RayCounts render_bdpt(const Scene& scene, const Camera& camera, const SampleBatch& samples,
+                      const BdptSettings& settings, const SampleOutputs& out,
+                      std::vector<std::vector<FilmSplat>>* splats) {
+    bdpt_detail::BdptKernel kernel(scene, camera, settings, splats);
+    const size_t chunks = (samples.count + bdpt_detail::BdptKernel::kChunk - 1) / bdpt_detail::BdptKernel::kChunk;
+    if (splats) {
+        splats->resize(chunks);
+        for (auto& c : *splats) c.clear();
+    }
+    return render_samples(scene, camera, samples, kernel, settings.threads, out);
+}
+
+}  // namespace rt

@@ -1,0 +1,328 @@
+// BDPT's kernel for the wavefront driver (integrators/driver.h; its methods in bdpt.cpp).
+// Each camera sample's
+// primary() queues two rays: the camera ray and the first ray of its light subpath, so both
+// subpaths are traced in the same streams, a bounce at a time. A vertex, when it arrives,
+// is joined to every vertex of the other subpath that is already there (the camera ray of a
+// sample comes before its light ray in the stream, so each pair is joined once), by a
+// shadow ray whose contribution is known, MIS weight included, before it is traced.
+#pragma once
+#include "integrators/bdpt.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "integrators/bdpt_mis.h"
+#include "integrators/driver.h"
+#include "lights/light_sampler.h"
+#include "sampling/dimensions.h"
+#include "shading/bsdf.h"
+
+namespace rt {
+
+namespace bdpt_detail {
+
+// Dimensions of a sample past the camera's: the light subpath's start, then for each
+// bounce the camera vertex's and the light vertex's values.
+struct StartDims {
+    uint32_t position, direction, pick, count;
+};
+constexpr StartDims start_layout() {
+    Dims d(kCameraDims);
+    StartDims s{};
+    s.position = d.next_2d();
+    s.direction = d.next_2d();
+    s.pick = d.next_1d();
+    d.skip(3);
+    s.count = d.first();
+    return s;
+}
+constexpr StartDims kStart = start_layout();
+struct BounceDims {
+    uint32_t light, bsdf, pick, lobe, roulette, light_bsdf, light_lobe, light_roulette, count;
+};
+constexpr BounceDims bounce_layout() {
+    Dims d(0);
+    BounceDims b{};
+    b.light = d.next_2d();  // camera vertex: the light sample (s = 1)
+    b.bsdf = d.next_2d();
+    b.pick = d.next_1d();
+    b.lobe = d.next_1d();
+    b.roulette = d.next_1d();
+    d.skip(1);
+    b.light_bsdf = d.next_2d();  // light vertex
+    b.light_lobe = d.next_1d();
+    b.light_roulette = d.next_1d();
+    b.count = d.first();
+    return b;
+}
+constexpr BounceDims kBounce = bounce_layout();
+static_assert(kStart.count % 4 == 0 && kBounce.count % 4 == 0, "whole Sobol groups");
+
+// The sampler's own values for the light's start and the first bounce (stratified: they
+// matter most), hashed values after, as in the path tracer.
+constexpr uint32_t kSampledDims = kStart.count + kBounce.count;
+
+struct BdptKernel {
+    static constexpr size_t kChunk = 256;
+    static constexpr bool kCamera = true, kCoherentPrimary = false;
+    static constexpr size_t kRaysPerItem = 2;  // the camera ray and the light subpath's
+
+    struct State {
+        Vec3 throughput;
+        MediumStack media;
+        double cone_width;
+        double pdf_dir;    // solid-angle density of the ray's direction (0: a delta lobe)
+        double rr_scale;   // 1 / the subpath's starting throughput, for the roulette
+        double eta_scale;  // undoes refraction's radiance scaling for the roulette
+        uint32_t sample;
+        bool light;  // a light subpath's ray
+    };
+    struct Shadow {
+        uint32_t sample;
+        Vec3 contribution;
+        float x, y;  // t = 1: the film position it is splatted at
+        bool splat;
+    };
+    struct Scratch {
+        std::vector<PathVertex> cam[kChunk], lit[kChunk];
+        uint32_t hash[kChunk];
+    };
+
+    const Scene& scene;
+    const BdptSettings& settings;
+    const Camera& camera;
+    std::vector<PointLight> points;  // the scene's, spherical ones as points at their centres
+    LightSampler lights;
+    const std::vector<AreaLight>& area;
+    std::vector<double> light_cdf;  // light subpaths' pick: every light but the background
+    double sky_share = 0;           // the background's share of the light sampler's picks
+    const Background& sky;
+    double spread;
+    bool transparent_shadows = false;
+    bool pinhole;
+    double image_area;  // of the image plane at distance 1 (pinhole)
+    double pixels;      // in the whole image
+    std::vector<std::vector<FilmSplat>>* splats;
+
+    BdptKernel(const Scene& sc, const Camera& cam, const BdptSettings& st, std::vector<std::vector<FilmSplat>>* sp)
+        : scene(sc),
+          settings(st),
+          camera(cam),
+          points(with_point_lights(sc.lights)),
+          lights(points, lights_or_none(st.area_lights), sc.materials, st.background),
+          area(lights_or_none(st.area_lights)),
+          sky(st.background),
+          spread(cone_spread(cam, st.texture_filtering)),
+          pinhole(cam.type == LensType::Pinhole),
+          image_area(4.0 * cam.tan_half_fovy * cam.tan_half_fovy * (cam.width / cam.height)),
+          pixels(cam.width * cam.height),
+          splats(sp) {
+        double total = 0;
+        for (size_t i = 0; i < lights.count(); ++i) {
+            if (lights.kind_of(i) == LightSampler::Sky) sky_share = lights.pick_of(i);
+            total += lights.kind_of(i) == LightSampler::Sky ? 0.0 : lights.pick_of(i);
+            light_cdf.push_back(total);
+        }
+    }
+    static std::vector<PointLight> with_point_lights(std::vector<PointLight> p) {
+        for (PointLight& l : p) l.radius = 0;
+        return p;
+    }
+
+    // A light subpath's chance of starting at light entry e.
+    double start_pick(int32_t e) const {
+        if (e < 0 || lights.kind_of(e) == LightSampler::Sky) return 0;
+        double rest = 1.0 - sky_share;
+        return rest > 0 ? lights.pick_of(e) / rest : 0.0;
+    }
+    const AreaLight& area_at(int32_t e, double time, AreaLight& moved_light) const {
+        const AreaLight& a = area[lights.index_of(e)];
+        if (!a.motion) return a;
+        moved_light = moved(a, time);
+        return moved_light;
+    }
+
+    float value(Lane<BdptKernel>& ln, uint32_t i, uint32_t dim) const {
+        if (dim < kSampledDims)
+            return sample_value(settings.sampler, settings.seed, ln.cam.pixel(i), ln.cam.index(i), dim);
+        return random_value_of(ln.scratch.hash[i], dim);
+    }
+
+    template <class T>
+    static T& grow_push(Stream<T>& s) {
+        if (s.size == s.items.size()) s.items.resize(std::max<size_t>(64, 2 * s.items.size()));
+        return s.push();
+    }
+    void shadow(Lane<BdptKernel>& ln, const Vec3& from, const Vec3& n_from, const Vec3& to, const Vec3& n_to,
+                double time, const Shadow& q) const {
+        Vec3 d = to - from;
+        double len = length(d);
+        if (!(len > 0)) return;
+        d = d / len;
+        Vec3 o = from, y = to;
+        if (max_abs(n_from) > 0) o = from + n_from * (dot(d, n_from) > 0 ? 1.0 : -1.0) * surface_epsilon(from, len);
+        if (max_abs(n_to) > 0) y = to + n_to * (dot(d, n_to) < 0 ? 1.0 : -1.0) * surface_epsilon(to, len);
+        Vec3 dir = y - o;
+        double tmax = length(dir);
+        if (!(tmax > 0)) return;
+        dir = dir / tmax;
+        tmax -= surface_epsilon(to, len);
+        if (!(tmax > 0)) return;
+        grow_push(ln.shadow_rays) = {o, dir, tmax, time};
+        grow_push(ln.shadow) = q;
+    }
+
+    bool camera_ray(const State& st) const { return !st.light; }
+    size_t next_capacity(size_t m, int) const { return m; }
+    size_t shadow_capacity(size_t m) const { return 4 * m; }
+    void bounce(Lane<BdptKernel>&, size_t, int) {}
+
+    // The camera's density (solid angle) of the direction to x, and x's film position:
+    // a pinhole's rays are spread uniformly over the image plane, 1 / (A cos^3).
+    bool camera_pdf(const Vec3& x, double& pdf, float& fx, float& fy) const {
+        Vec3 v = x - camera.eye;
+        double z = dot(v, camera.forward);
+        if (!(z > 0)) return false;
+        double sx = dot(v, camera.right) / z, sy = dot(v, camera.up) / z;
+        double aspect = camera.width / camera.height;
+        double px = (sx / (camera.tan_half_fovy * aspect) + 1.0) * 0.5 * camera.width;
+        double py = (1.0 - sy / camera.tan_half_fovy) * 0.5 * camera.height;
+        if (!(px >= 0 && px < camera.width && py >= 0 && py < camera.height)) return false;
+        double c = z / length(v);
+        pdf = 1.0 / (image_area * c * c * c);
+        fx = (float)px, fy = (float)py;
+        return true;
+    }
+
+    void primary(Lane<BdptKernel>& ln, State& st, const Ray& r, uint32_t i) {
+        const double time = r.time;
+        ln.scratch.hash[i] = sample_hash(settings.seed, ln.cam.pixel(i), ln.cam.index(i));
+        st.throughput = {1, 1, 1};
+        st.media = {};
+        st.cone_width = 0;
+        st.rr_scale = 1, st.eta_scale = 1;
+        st.sample = i;
+        st.light = false;
+        st.pdf_dir = 1;
+        float fx, fy;
+        if (pinhole && !camera_pdf(r.o + r.d, st.pdf_dir, fx, fy)) st.pdf_dir = 0;
+        std::vector<PathVertex>& cam = ln.scratch.cam[i];
+        std::vector<PathVertex>& lit = ln.scratch.lit[i];
+        cam.clear(), lit.clear();
+        PathVertex c;
+        c.kind = VertexKind::Camera;
+        c.p = r.o;
+        c.beta = {1, 1, 1};
+        cam.push_back(c);
+        // (st and r are not read past here: the pushes below may move the streams.)
+        start_light(ln, i, time);
+    }
+
+    // The light subpath's first vertex, on a light, and its first ray.
+    void start_light(Lane<BdptKernel>& ln, uint32_t i, double time) {
+        if (light_cdf.empty() || !(light_cdf.back() > 0) || settings.max_depth < 2) return;
+        double u = value(ln, i, kStart.pick) * light_cdf.back();
+        size_t e = (size_t)(std::upper_bound(light_cdf.begin(), light_cdf.end(), u) - light_cdf.begin());
+        e = std::min(e, light_cdf.size() - 1);
+        const double pick = start_pick((int32_t)e);
+        if (!(pick > 0)) return;
+        const float p1 = value(ln, i, kStart.position), p2 = value(ln, i, kStart.position + 1);
+        const float d1 = value(ln, i, kStart.direction), d2 = value(ln, i, kStart.direction + 1);
+        PathVertex q;
+        q.light = (int32_t)e;
+        Vec3 beta, dir;
+        double pdf_dir;
+        if (lights.kind_of(e) == LightSampler::Point) {
+            const PointLight& l = points[lights.index_of(e)];
+            q.kind = VertexKind::PointLight;
+            q.p = l.position;
+            q.pdf_fwd = pick;
+            double z = 1.0 - 2.0 * d1, s = std::sqrt(std::max(0.0, 1.0 - z * z)), phi = 2.0 * M_PI * d2;
+            dir = {s * std::cos(phi), s * std::sin(phi), z};
+            pdf_dir = 1.0 / (4.0 * M_PI);
+            beta = l.colour * (M_PI / (pick * pdf_dir));  // intensity pi c (light_sampler.h)
+        } else {
+            AreaLight m;
+            const AreaLight& a = area_at((int32_t)e, time, m);
+            Vec3 y, n;
+            double a_area;
+            if (!sample_area_point(a, p1, p2, y, n, a_area) || !(a_area > 0)) return;
+            q.kind = VertexKind::AreaLight;
+            q.p = y, q.ng = q.ns = n;
+            q.pdf_fwd = pick * area_light_position_pdf(a, y);
+            dir = cosine_direction(n, d1, d2);
+            double cos = dot(dir, n);
+            if (!(cos > 0) || !(q.pdf_fwd > 0)) return;
+            pdf_dir = cos / M_PI;
+            beta = scene.materials[a.material].emission * (cos / (q.pdf_fwd * pdf_dir));
+        }
+        q.beta = beta;
+        ln.scratch.lit[i].push_back(q);
+        if (!(max_component(beta) > 0)) return;
+        Ray& r = grow_push(ln.rays);
+        r.o = q.kind == VertexKind::AreaLight ? q.p + q.ng * surface_epsilon(q.p, 0.0) : q.p;
+        r.d = dir, r.tmax = INFINITY, r.time = (float)time;
+        State& st = grow_push(ln.state);
+        st.throughput = beta;
+        st.media = {};
+        st.cone_width = 0;
+        st.pdf_dir = pdf_dir;
+        st.rr_scale = 1.0 / max_component(beta);
+        st.eta_scale = 1;
+        st.sample = i;
+        st.light = true;
+    }
+
+    void miss(Lane<BdptKernel>& ln, const Ray& ray, const State& st, const Vec3& tp, int depth) {
+        if (st.light) return;
+        Vec3 le = sky.radiance(ray.d);
+        if (!(max_component(le) > 0)) return;
+        // Only the camera subpath's two strategies reach the background: weighted as in the path tracer.
+        double wgt = depth == 0 || st.pdf_dir == 0 ? 1.0 : power_heuristic(st.pdf_dir, lights.background_pdf(ray.d));
+        ln.cam.L[st.sample] += tp * le * wgt;
+    }
+
+    // The surface vertex a ray just reached.
+    PathVertex surface_vertex(const Vertex<State>& v, const Vec3& tp, const PathVertex& prev, double eta_i,
+                              double eta_t, bool continuous) const {
+        PathVertex pv;
+        pv.kind = VertexKind::Surface;
+        pv.p = v.s.p, pv.ng = v.s.ng, pv.ns = v.ns, pv.wo = -v.ray.d;
+        pv.beta = tp, pv.kd = v.kd;
+        pv.eta_i = eta_i, pv.eta_t = eta_t;
+        pv.material = v.s.material;
+        pv.connectible = continuous;
+        pv.pdf_fwd = v.st.pdf_dir > 0 ? to_area(v.st.pdf_dir, prev, pv) : 0.0;
+        return pv;
+    }
+
+    void hit(Lane<BdptKernel>& ln, const Vertex<State>& v);
+    void camera_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, const MediumStack& after, bool crossing,
+                       double eta_i, double eta_t);
+    void light_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, const MediumStack& after, bool crossing,
+                      double eta_i, double eta_t);
+    void join(Lane<BdptKernel>& ln, uint32_t i, int t, int s, double time);
+    void light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, float pick, float u1, float u2);
+    double emitter_weight(Lane<BdptKernel>& ln, uint32_t i, double time, const SurfaceHit& s) const;
+    void splat_to_camera(Lane<BdptKernel>& ln, uint32_t i, double time);
+    void extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3& tp, std::vector<PathVertex>& path,
+                const Bsdf& bsdf, const MediumStack& after, bool crossing, uint32_t bsdf_dim, uint32_t lobe_dim,
+                uint32_t rr_dim, bool radiance);
+
+    void unblocked(Lane<BdptKernel>& ln, size_t k, const Vec3*) {
+        const Shadow& q = ln.shadow[k];
+        if (q.splat) {
+            if (splats) (*splats)[ln.chunk].push_back({q.x, q.y, q.contribution.x, q.contribution.y, q.contribution.z});
+        } else {
+            ln.cam.L[q.sample] += q.contribution;
+        }
+    }
+    void finish(Lane<BdptKernel>& ln) {
+        for (size_t i = 0; i < ln.n; ++i)
+            if (!std::isfinite(ln.cam.L[i].x + ln.cam.L[i].y + ln.cam.L[i].z)) ln.cam.L[i] = {0, 0, 0};
+    }
+};
+
+}  // namespace bdpt_detail
+
+}  // namespace rt
