@@ -33,9 +33,9 @@ def mean_and_se(write, lua: str, **settings):
     return (a + b).reshape(-1, 3).mean(axis=0) / 2, np.sqrt(var_pixel / n / 2), a
 
 
-def agree(write, lua, tol_rel=0.0, **settings):
+def agree(write, lua, tol_rel=0.0, path_spp=None, **settings):
     m_b, se_b, img = mean_and_se(write, lua.replace("INTEGRATOR", "bdpt"), **settings)
-    m_p, se_p, _ = mean_and_se(write, lua.replace("INTEGRATOR", "path"), **settings)
+    m_p, se_p, _ = mean_and_se(write, lua.replace("INTEGRATOR", "path"), **settings, spp=path_spp)
     assert np.isfinite(img).all()
     tol = 4.5 * np.sqrt(se_b ** 2 + se_p ** 2) + tol_rel * m_p
     assert np.all(np.abs(m_b - m_p) <= tol), (m_b, m_p, tol)
@@ -136,7 +136,10 @@ gr.render(root, 'o.png', 24, 18, {0, 1.2, 5}, {0, -0.5, -5}, {0, 1, 0}, 45, {0, 
 
 
 def test_point_light_mirror_and_glass_agree_with_the_path_tracer(write):
-    agree(write, SPECULAR)
+    # The path tracer finds the glass ball's caustic (of the lit ceiling) by chance: its
+    # image mean is ~7 times noisier than BDPT's at the same spp, so it takes 16 times more.
+    # Then the tolerance (4.5 standard errors) is ~9% of the mean.
+    agree(write, SPECULAR, path_spp=1024)
 
 
 def ceiling_radiance(width, fov, h, H, R, kd, sub=8):
