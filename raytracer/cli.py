@@ -48,7 +48,7 @@ def _description() -> str:
     width = max(map(len, calls.values()))
     lines = [f"  {calls[word]:<{width}}  {line}" for word, (_, _, _, line) in SUBCOMMANDS.items()]
     return ("Render Lua scene scripts (the CS488 gr API): one image per gr.render call.\n\n"
-            "subcommands (rt WORD --help for their flags; docs/batch.md, docs/regression.md):\n"
+            "subcommands (rt WORD --help for their flags; docs/batch.md, docs/regression.md, docs/cli.md):\n"
             + "\n".join(lines))
 
 
@@ -112,6 +112,10 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--noise-threshold", type=t["noise_threshold"], metavar="X",
                    help="adaptive sampling: a pixel stops when the standard error of its brightness is "
                         f"below X times that brightness (default {d['noise_threshold']['whitted']:g}: off)")
+    p.add_argument("--denoise", action=argparse.BooleanOptionalAction, default=None,
+                   help="denoise the image with Intel Open Image Denoise, guided by the albedo and normal of "
+                        "the primary hits (--no-denoise: not even when the script asks); an EXR keeps the "
+                        "noisy image as its 'noisy' layer")
     p.add_argument("--preview", metavar="PATH", help="rewrite this image with the passes done so far")
     p.add_argument("--preview-every", type=options.at_least(0, True), default=10.0, metavar="SECONDS",
                    help="seconds between preview rewrites (default 10)")
@@ -181,6 +185,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("rt: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except MemoryError as e:
+        # What the estimates before each big allocation (raytracer/memory.py) did not see
+        # coming; the core's std::bad_alloc arrives as a MemoryError too.
+        from raytracer.memory import out_of_memory_message
+        print(f"rt: {out_of_memory_message(e)}", file=sys.stderr)
+        return EXIT_BAD_INPUT
 
 
 def explain_main(argv: list[str]) -> int:
@@ -297,7 +307,7 @@ def _run(args) -> int:
                               filter=args.filter, lens=lens, shutter=args.shutter, integrator=args.integrator,
                               min_spp=args.min_spp, noise_threshold=args.noise_threshold,
                               preview_every=args.preview_every, tonemap=args.tonemap, exposure=args.exposure,
-                              photons=args.photons, photon_k=args.photon_k)
+                              photons=args.photons, photon_k=args.photon_k, denoise=args.denoise)
     if args.watch:
         if len(scenes) != 1 or frames:
             raise RtError("--watch: one scene and no --frames expected" +
