@@ -166,7 +166,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             ln.shadow_rays.reset(shadows);
             ln.shadow.reset(shadows);
             if constexpr (K::kCamera)
-                if (ln.rec) ln.rec->begin_bounce(ln.rays.data(), ln.state.data(), m, depth, ln.begin);
+                if (RT_RECORDING(ln.rec)) ln.rec->begin_bounce(ln.rays.data(), ln.state.data(), m, depth, ln.begin);
             kernel.bounce(ln, m, depth);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = ln.rays[i];
@@ -177,7 +177,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 int32_t inside = st.media.top();
                 if (inside >= 0) tp *= beer_lambert(scene.materials[inside].absorption, h.hit() ? h.t : INFINITY);
                 if (!h.hit()) {
-                    if (ln.rec) ln.rec->at(i, tp, h);
+                    if (RT_RECORDING(ln.rec)) ln.rec->at(i, tp, h);
                     kernel.miss(ln, ray, st, tp, depth);
                     continue;
                 }
@@ -188,7 +188,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 textured_surface(scene, mat, s, ray.d, cone, kd, ns);
                 if constexpr (K::kCamera)
                     if (out.aov && depth == 0) write_hit_aov(out.aov + kAovFloats * (ln.begin + st.sample), kd, ns, h);
-                if (ln.rec) ln.rec->at(i, tp, h, &s, &kd, &ns);
+                if (RT_RECORDING(ln.rec)) ln.rec->at(i, tp, h, &s, &kd, &ns);
                 kernel.hit(ln, Vertex<typename K::State>{ray, h, st, s, mat, kd, ns, tp, cone, depth, i});
             }
             const size_t ns = ln.shadow_rays.size;
@@ -202,21 +202,22 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 } else {
                     occluded_stream(rtc, ln.shadow_rays.data(), ns, reinterpret_cast<bool*>(ln.blocked.data()));
                 }
-                if (ln.rec) ln.rec->shadow_results(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), transmittance);
+                if (RT_RECORDING(ln.rec))
+                    ln.rec->shadow_results(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), transmittance);
                 for (size_t k = 0; k < ns; ++k)
                     if (!ln.blocked[k]) {
-                        if (ln.rec) ln.rec->at_shadow_ray(k);
+                        if (RT_RECORDING(ln.rec)) ln.rec->at_shadow_ray(k);
                         kernel.unblocked(ln, k, transmittance);
                     }
                 ln.counts.shadow += ns;
             }
-            if (ln.rec) ln.rec->end_bounce();
+            if (RT_RECORDING(ln.rec)) ln.rec->end_bounce();
             std::swap(ln.rays, ln.next_rays);
             std::swap(ln.state, ln.next_state);
         }
         kernel.finish(ln);
         if constexpr (K::kCamera)
-            if (ln.rec) ln.rec->finish(ln.cam.L, ln.cam.film, 5, ln.n);
+            if (RT_RECORDING(ln.rec)) ln.rec->finish(ln.cam.L, ln.cam.film, 5, ln.n);
         if constexpr (K::kCamera)
             if (out.radiance) store_radiance(ln.cam.L, ln.n, out.radiance + 3 * ln.begin);
     });

@@ -164,7 +164,7 @@ struct PathKernel {
         if (max_component(le) > 0) {
             double wgt = st.prev_delta ? 1.0 : power_heuristic(st.prev_pdf, lights.background_pdf(ray.d));
             ln.cam.L[st.sample] += tp * le * wgt;
-            if (ln.rec) ln.rec->term(TermKind::Background, tp * le * wgt, wgt);
+            if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::Background, tp * le * wgt, wgt);
         }
     }
 
@@ -181,7 +181,7 @@ struct PathKernel {
                                        : power_heuristic(st.prev_pdf,
                                                          lights.emitter_pdf(s.solid, ray.time, st.prev_p, s.p, s.ng));
             L += tp * mat.emission * wgt;
-            if (ln.rec) ln.rec->term(TermKind::Emission, tp * mat.emission * wgt, wgt);
+            if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::Emission, tp * mat.emission * wgt, wgt);
         }
         if (ln.scratch.last) return;
 
@@ -222,14 +222,14 @@ struct PathKernel {
                     }
                     if (tmax > 0) {
                         ln.shadow_ray({o, dir, tmax, ray.time}, {st.sample, c});
-                        if (ln.rec) {
+                        if (RT_RECORDING(ln.rec)) {
                             const LightSampler::Picked which = lights.picked(pick);
                             RecordedShadow& x = ln.rec->shadow((LightKind)which.kind, which.index);
                             x.contribution = c, x.light_pdf = ls.pdf, x.bsdf_pdf = pdf_bsdf, x.weight = wgt;
                         }
                     }
                 }
-            } else if (ln.rec) {
+            } else if (RT_RECORDING(ln.rec)) {
                 const LightSampler::Picked which = lights.picked(pick);
                 ln.rec->behind((LightKind)which.kind, which.index, ls.dir);  // the BSDF gives it nothing
             }
@@ -239,7 +239,7 @@ struct PathKernel {
             const Vec3 c =
                 tp * caustic_estimate(*caustics, bsdf, s.p, v.ns, settings.photon_k, photon_r2, ln.scratch.nearest);
             L += c;
-            if (ln.rec) ln.rec->term(TermKind::Caustic, c);
+            if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::Caustic, c);
         }
 
         // Continue the path by sampling the BSDF (with a caustic map, only through mirrors
@@ -272,7 +272,7 @@ struct PathKernel {
         nx.sample = st.sample;
         nx.hash = st.hash;
         nx.prev_delta = bs.delta;
-        if (ln.rec) {
+        if (RT_RECORDING(ln.rec)) {
             RecordedRay& x = ln.rec->spawn(RayKind::Bounce);
             x.bsdf_weight = bs.weight, x.pdf = bs.pdf, x.roulette = survive, x.delta = bs.delta;
             x.transmitted = bs.transmitted;
@@ -281,7 +281,7 @@ struct PathKernel {
 
     void unblocked(Lane<PathKernel>& ln, size_t k, const Vec3*) {
         ln.cam.L[ln.shadow[k].sample] += ln.shadow[k].contribution;
-        if (ln.rec) ln.rec->term(TermKind::LightSample, ln.shadow[k].contribution);
+        if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::LightSample, ln.shadow[k].contribution);
     }
     // A sample that went non-finite (a degenerate surface record, say) would spoil its
     // pixel for good: it counts as black instead, as in pbrt.

@@ -42,4 +42,31 @@ void Recorder::finish(const Vec3* L, const float* film_xy, int stride, size_t n)
     }
 }
 
+void Recorder::term(TermKind kind, const Vec3& value, double weight) {
+    RecordedTerm& x = terms.emplace_back();
+    x.ray = at_ray, x.shadow = at_shadow, x.kind = kind, x.value = value, x.weight = weight;
+    if (at_ray >= 0) x.sample = rays[at_ray].sample;
+    if (at_shadow >= 0 && x.ray < 0) x.ray = shadows[at_shadow].ray, x.sample = rays[x.ray].sample;
+}
+
+RecordedShadow& Recorder::shadow(LightKind kind, int32_t light) {
+    queued_shadows.push_back((int32_t)shadows.size());
+    RecordedShadow& x = shadows.emplace_back();
+    x.ray = at_ray, x.light_kind = kind, x.light = light;
+    return x;
+}
+
+void Recorder::behind(LightKind kind, int32_t light, const Vec3& dir) {
+    RecordedShadow& x = shadows.emplace_back();
+    x.ray = at_ray, x.light_kind = kind, x.light = light, x.d = dir, x.behind = true;
+}
+
+RecordedRay& Recorder::spawn(RayKind kind) {
+    next.push_back((int32_t)rays.size());
+    RecordedRay& x = rays.emplace_back();
+    x.parent = at_ray, x.kind = kind;
+    if (at_ray >= 0) x.sample = rays[at_ray].sample;
+    return x;
+}
+
 }  // namespace rt

@@ -17,6 +17,9 @@
 #include "math.h"
 #include "tracing.h"
 
+// A hook's test: recording is the rare case (rt explain), a render never takes it.
+#define RT_RECORDING(rec) __builtin_expect((rec) != nullptr, 0)
+
 namespace rt {
 
 class Scene;
@@ -140,33 +143,16 @@ struct Recorder {
     // Driver: the chunk is traced; n samples' radiance (and film positions).
     void finish(const Vec3* L, const float* film_xy, int stride, size_t n);
 
+    // The kernels' hooks, out of line (recorder.cpp): a render's hot loops keep only the
+    // untaken branch to them, not their code.
     // Kernel: what the current ray's hit (or its current shadow ray) adds to its sample.
-    void term(TermKind kind, const Vec3& value, double weight = 1.0) {
-        RecordedTerm& x = terms.emplace_back();
-        x.ray = at_ray, x.shadow = at_shadow, x.kind = kind, x.value = value, x.weight = weight;
-        if (at_ray >= 0) x.sample = rays[at_ray].sample;
-        if (at_shadow >= 0 && x.ray < 0) x.ray = shadows[at_shadow].ray, x.sample = rays[x.ray].sample;
-    }
+    void term(TermKind kind, const Vec3& value, double weight = 1.0);
     // Kernel: a shadow ray was queued by the current ray's hit (right after Lane::shadow_ray).
-    RecordedShadow& shadow(LightKind kind, int32_t light) {
-        queued_shadows.push_back((int32_t)shadows.size());
-        RecordedShadow& x = shadows.emplace_back();
-        x.ray = at_ray, x.light_kind = kind, x.light = light;
-        return x;
-    }
+    RecordedShadow& shadow(LightKind kind, int32_t light);
     // Kernel: a light the current ray's hit got no shadow ray for, being behind its surface.
-    void behind(LightKind kind, int32_t light, const Vec3& dir) {
-        RecordedShadow& x = shadows.emplace_back();
-        x.ray = at_ray, x.light_kind = kind, x.light = light, x.d = dir, x.behind = true;
-    }
+    void behind(LightKind kind, int32_t light, const Vec3& dir);
     // Kernel: the current ray's hit continued by a ray (right after next_rays.push()).
-    RecordedRay& spawn(RayKind kind) {
-        next.push_back((int32_t)rays.size());
-        RecordedRay& x = rays.emplace_back();
-        x.parent = at_ray, x.kind = kind;
-        if (at_ray >= 0) x.sample = rays[at_ray].sample;
-        return x;
-    }
+    RecordedRay& spawn(RayKind kind);
 };
 
 }  // namespace rt

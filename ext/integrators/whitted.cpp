@@ -114,10 +114,12 @@ struct Whitted {
 
     void miss(Lane<Whitted>& ln, const Ray& ray, const State& st, const Vec3& tp, int) {
         ln.cam.L[st.sample] += tp * background(settings, camera, ray.d);
-        if (ln.rec) ln.rec->term(TermKind::Background, tp * background(settings, camera, ray.d));
+        if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::Background, tp * background(settings, camera, ray.d));
     }
 
     void hit(Lane<Whitted>& ln, const Vertex<State>& v) {
+        // Read once: the stores below through L and the streams could alias ln.rec.
+        Recorder* const rec = ln.rec;
         const Ray& ray = v.ray;
         const State& st = v.st;
         const SurfaceHit& s = v.s;
@@ -126,11 +128,11 @@ struct Whitted {
         const int depth = v.depth;
         Vec3& L = ln.cam.L[st.sample];
         L += tp * v.kd * settings.ambient;
-        if (ln.rec) ln.rec->term(TermKind::Ambient, tp * v.kd * settings.ambient);
+        if (RT_RECORDING(rec)) rec->term(TermKind::Ambient, tp * v.kd * settings.ambient);
         // An emitter is seen (by the camera, in mirrors, through glass) from its front.
         if (s.front && mat.emissive()) {
             L += tp * mat.emission;
-            if (ln.rec) ln.rec->term(TermKind::Emission, tp * mat.emission);
+            if (RT_RECORDING(rec)) rec->term(TermKind::Emission, tp * mat.emission);
         }
         double eps = surface_epsilon(s.p, v.hit.t);
         Vec3 origin = s.p + s.ng * eps;
@@ -155,24 +157,24 @@ struct Whitted {
                     sample_pair(settings.sampler, settings.seed, pixel, index, own.next_2d(), u1, u2);
                     ConeSample c = sample_sphere_cone(to, dist, light.radius, u1, u2);
                     if (dot(v.ns, c.dir) <= 0) {
-                        if (ln.rec) ln.rec->behind(LightKind::Point, j, c.dir);
+                        if (RT_RECORDING(rec)) rec->behind(LightKind::Point, j, c.dir);
                         continue;
                     }
                     ln.shadow_ray({origin, c.dir, c.dist * (1.0 - 1e-7), ray.time},
                                   {point, 1.0 / light.samples, light.colour, light.attenuation(dist)});
-                    if (ln.rec) ln.rec->shadow(LightKind::Point, j);
+                    if (RT_RECORDING(rec)) rec->shadow(LightKind::Point, j);
                 }
                 continue;
             }
             Vec3 l = to / dist;
             if (dot(v.ns, l) <= 0) {
-                if (ln.rec) ln.rec->behind(LightKind::Point, j, l);
+                if (RT_RECORDING(rec)) rec->behind(LightKind::Point, j, l);
                 continue;
             }
             // Stop just short of the light, which is not geometry but must not be passed.
             ln.shadow_ray({origin, l, dist * (1.0 - 1e-7), ray.time},
                           {point, 1.0, light.colour, light.attenuation(dist)});
-            if (ln.rec) ln.rec->shadow(LightKind::Point, j);
+            if (RT_RECORDING(rec)) rec->shadow(LightKind::Point, j);
         }
         // Area lights: light_samples points on each emitter (lights/area_light.h).
         for (const AreaLight& a : area) {
@@ -186,7 +188,7 @@ struct Whitted {
                 EmitterSample e;
                 if (!sample_area_light(al, origin, u1, u2, e)) continue;
                 if (dot(v.ns, e.dir) <= 0) {
-                    if (ln.rec) ln.rec->behind(LightKind::Area, j, e.dir);
+                    if (RT_RECORDING(rec)) rec->behind(LightKind::Area, j, e.dir);
                     continue;
                 }
                 // Stop short of the emitter's own surface at the sample point.
@@ -194,7 +196,7 @@ struct Whitted {
                 if (!(tmax > 0)) continue;
                 ln.shadow_ray({origin, e.dir, tmax, ray.time},
                               {point, 1.0 / em.light_samples, em.emission * e.weight, 1.0});
-                if (ln.rec) ln.rec->shadow(LightKind::Area, j);
+                if (RT_RECORDING(rec)) rec->shadow(LightKind::Area, j);
             }
         }
         // A hit on glass spawns up to two rays (reflected and refracted), each `glossy`
@@ -239,7 +241,7 @@ struct Whitted {
                         }
                         ln.next_rays.push() = {s.p - s.ng * eps, dir, INFINITY, ray.time};
                         ln.next_state.push() = {tk, st.sample, v.cone, after, depth == 0 && rough ? k : st.branch};
-                        if (ln.rec) ln.rec->spawn(RayKind::Refracted).branch = (int32_t)k;
+                        if (RT_RECORDING(rec)) rec->spawn(RayKind::Refracted).branch = (int32_t)k;
                     }
                 }
             } else {
@@ -262,7 +264,7 @@ struct Whitted {
                     }
                     ln.next_rays.push() = {origin, dir, INFINITY, ray.time};
                     ln.next_state.push() = {trk, st.sample, v.cone, st.media, depth == 0 && rough ? k : st.branch};
-                    if (ln.rec) ln.rec->spawn(RayKind::Reflected).branch = (int32_t)k;
+                    if (RT_RECORDING(rec)) rec->spawn(RayKind::Reflected).branch = (int32_t)k;
                 }
             }
         }
@@ -274,7 +276,7 @@ struct Whitted {
         const Vec3 t = transmittance ? transmittance[k] : Vec3(1, 1, 1);
         Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, ln.shadow_rays[k].d, pt.v) * q.emitted * q.falloff;
         ln.cam.L[pt.sample] += c * pt.throughput * (t * q.weight);
-        if (ln.rec) {
+        if (RT_RECORDING(ln.rec)) {
             // Phong's two lobes apart: the diffuse one, and the specular one as the rest.
             const Vec3 all = c * pt.throughput * (t * q.weight);
             const Vec3 diffuse = pt.kd * std::max(0.0, dot(pt.ns, ln.shadow_rays[k].d)) * q.emitted * q.falloff *
