@@ -229,7 +229,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
     adaptive = r.noise_threshold > 0 and r.min_spp < spp
-    if r.denoise:
+    if r.denoise and (y0, y1) == (0, height):
         denoise.check(s.threads)   # a missing or broken pyoidn is said now, not after the render
     # Denoising reads the primary hits' albedo and normal and a box-filtered beauty.
     film = Film(width, b0, b1, r.filter, aovs=s.aovs or r.denoise, stats=adaptive, beauty=r.denoise)
