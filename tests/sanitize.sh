@@ -49,4 +49,7 @@ heavy="tests/test_obj.py tests/test_smooth_mesh.py tests/test_shapes.py tests/te
   tests/test_bumps.py tests/test_embree_crosscheck.py tests/test_number_ranges.py tests/test_fuzz_corpus.py
   tests/test_image_hashes.py"
 "$venv/bin/python" -m pytest -q -p no:cacheprovider $heavy
-"$venv/bin/python" -m pytest -q -p no:cacheprovider -m "not slow" --deselect tests/test_install_script.py
+# Left out: the install script's test (no core), and a test that limits its child's address
+# space (ASan's shadow memory cannot be reserved under ulimit -v).
+"$venv/bin/python" -m pytest -q -p no:cacheprovider -m "not slow" --deselect tests/test_install_script.py \
+  --deselect tests/test_cli_errors.py::test_exponential_instancing_is_refused_quickly
