@@ -18,5 +18,6 @@ PYBIND11_MODULE(_core, m) {
     bind_recorder(m);
     bind_integrators(m, testing);
     bind_testing(testing);
+    bind_lua_interrupt(m);
     bind_settings(m);
 }

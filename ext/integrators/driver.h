@@ -29,6 +29,9 @@
 //   void hit(Lane&, const Vertex<State>&)
 //   void unblocked(Lane&, size_t k, const Vec3* transmittance)  shadow ray k got through
 //   void finish(Lane&)                     the chunk is traced
+// and optionally (RaysPerItem below): kRaysPerItem, the rays a camera kernel's primary()
+// queues a camera sample (BDPT: the camera ray and its light subpath's first ray), with
+// bool camera_ray(const State&) naming the camera rays, whose first hits fill the AOVs.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -44,6 +47,16 @@
 #include "tracing.h"
 
 namespace rt {
+
+template <class K, class = void>
+struct RaysPerItem : std::integral_constant<size_t, 1> {};
+template <class K>
+struct RaysPerItem<K, std::void_t<decltype(K::kRaysPerItem)>> : std::integral_constant<size_t, K::kRaysPerItem> {};
+template <class K, class State>
+bool camera_ray(const K& kernel, const State& st) {
+    if constexpr (RaysPerItem<K>::value > 1) return kernel.camera_ray(st);
+    return true;
+}
 
 // A chunk's camera samples beside its rays: film x, y, lens u, v, time, and (pixel,
 // sample index), which with the seed name the sample's further dimensions.
@@ -124,8 +137,8 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
         Lane<K>& ln = lanes[w];
         ln.chunk = chunk;
         ln.rec = out.recorder;
-        ln.rays.reset(kChunk);
-        ln.state.reset(kChunk);
+        ln.rays.reset(kChunk * RaysPerItem<K>::value);
+        ln.state.reset(kChunk * RaysPerItem<K>::value);
         if constexpr (K::kCamera) {
             ln.begin = chunk * kChunk;
             ln.n = std::min(kChunk, samples->count - ln.begin);
@@ -166,7 +179,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             ln.shadow_rays.reset(shadows);
             ln.shadow.reset(shadows);
             if constexpr (K::kCamera)
-                if (ln.rec) ln.rec->begin_bounce(ln.rays.data(), ln.state.data(), m, depth, ln.begin);
+                if (RT_RECORDING(ln.rec)) ln.rec->begin_bounce(ln.rays.data(), ln.state.data(), m, depth, ln.begin);
             kernel.bounce(ln, m, depth);
             for (size_t i = 0; i < m; ++i) {
                 const Ray& ray = ln.rays[i];
@@ -177,7 +190,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 int32_t inside = st.media.top();
                 if (inside >= 0) tp *= beer_lambert(scene.materials[inside].absorption, h.hit() ? h.t : INFINITY);
                 if (!h.hit()) {
-                    if (ln.rec) ln.rec->at(i, tp, h);
+                    if (RT_RECORDING(ln.rec)) ln.rec->at(i, tp, h);
                     kernel.miss(ln, ray, st, tp, depth);
                     continue;
                 }
@@ -187,8 +200,9 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 Vec3 kd, ns;
                 textured_surface(scene, mat, s, ray.d, cone, kd, ns);
                 if constexpr (K::kCamera)
-                    if (out.aov && depth == 0) write_hit_aov(out.aov + kAovFloats * (ln.begin + st.sample), kd, ns, h);
-                if (ln.rec) ln.rec->at(i, tp, h, &s, &kd, &ns);
+                    if (out.aov && depth == 0 && camera_ray(kernel, st))
+                        write_hit_aov(out.aov + kAovFloats * (ln.begin + st.sample), kd, ns, h);
+                if (RT_RECORDING(ln.rec)) ln.rec->at(i, tp, h, &s, &kd, &ns);
                 kernel.hit(ln, Vertex<typename K::State>{ray, h, st, s, mat, kd, ns, tp, cone, depth, i});
             }
             const size_t ns = ln.shadow_rays.size;
@@ -202,21 +216,22 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 } else {
                     occluded_stream(rtc, ln.shadow_rays.data(), ns, reinterpret_cast<bool*>(ln.blocked.data()));
                 }
-                if (ln.rec) ln.rec->shadow_results(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), transmittance);
+                if (RT_RECORDING(ln.rec))
+                    ln.rec->shadow_results(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), transmittance);
                 for (size_t k = 0; k < ns; ++k)
                     if (!ln.blocked[k]) {
-                        if (ln.rec) ln.rec->at_shadow_ray(k);
+                        if (RT_RECORDING(ln.rec)) ln.rec->at_shadow_ray(k);
                         kernel.unblocked(ln, k, transmittance);
                     }
                 ln.counts.shadow += ns;
             }
-            if (ln.rec) ln.rec->end_bounce();
+            if (RT_RECORDING(ln.rec)) ln.rec->end_bounce();
             std::swap(ln.rays, ln.next_rays);
             std::swap(ln.state, ln.next_state);
         }
         kernel.finish(ln);
         if constexpr (K::kCamera)
-            if (ln.rec) ln.rec->finish(ln.cam.L, ln.cam.film, 5, ln.n);
+            if (RT_RECORDING(ln.rec)) ln.rec->finish(ln.cam.L, ln.cam.film, 5, ln.n);
         if constexpr (K::kCamera)
             if (out.radiance) store_radiance(ln.cam.L, ln.n, out.radiance + 3 * ln.begin);
     });
