@@ -123,3 +123,21 @@ def test_instances_and_materials_name_their_gr_calls(write):
     assert flat.material_source(int(flat.shape_materials[0]))[1] == 2
     # Loaded without keep_sources, the Lua state is freed: names are unknown, not wrong.
     assert api.load(path)[0].flat.instance_source("shape", 0)[0] == "?"
+
+
+def test_errors_of_python_reach_a_script_as_strings(write, load, monkeypatch):
+    """Issue 14, class 4: whatever fails on the Python side of print (or of a gr call), a
+    script's pcall gets a string, never a Python object it could look into."""
+    from raytracer.lua.gr import GrBindings
+
+    def failing(self, text):
+        raise RuntimeError("stderr is gone")
+    monkeypatch.setattr(GrBindings, "print", failing)
+    path = write("p.lua", "local ok, e = pcall(print, 'hello')\n"
+                 "assert(not ok and type(e) == 'string' and e:find('stderr is gone'), type(e))\n"
+                 "local ok2, e2 = pcall(gr.nh_box, 'b', {0, 0}, 1)\n"
+                 "assert(not ok2 and type(e2) == 'string', type(e2))\n"
+                 "root = gr.node('root')\n" + RENDER)
+    with pytest.raises(Exception) as err:   # the gr error stays fatal, whatever pcall did
+        load(path)
+    assert "3-tuple expected" in str(err.value)

@@ -196,12 +196,12 @@ local function gr_names(t)
   return tconcat(names, ' ')
 end
 setmetatable(gr, { __index = function(_, k)
-  error('gr.' .. tostring(k) .. ' does not exist' .. py.suggest(tostring(k), gr_names(gr)), 2)
+  error('gr.' .. tostring(k) .. ' does not exist' .. call(py.suggest, tostring(k), gr_names(gr)), 2)
 end })
 local function method(_, k)
   local m = Node[k]
   if m == nil then
-    error("a node has no method '" .. tostring(k) .. "'" .. py.suggest(tostring(k), gr_names(Node)), 2)
+    error("a node has no method '" .. tostring(k) .. "'" .. call(py.suggest, tostring(k), gr_names(Node)), 2)
   end
   return m
 end
@@ -238,7 +238,7 @@ end
 -- count hook calls back into Python every million of its instructions, so Ctrl-C also
 -- stops a script stuck in a loop inside one.
 local tick = py.tick
-local function hook() if tick() then error('interrupted') end end
+local function hook() if call(tick) then error('interrupted') end end
 local sethook = debug.sethook
 
 local function run(fn)
@@ -291,7 +291,7 @@ local function make_env()
     local n = select('#', ...)
     local parts = {}
     for i = 1, n do parts[i] = tostring((select(i, ...))) end
-    py.print(tconcat(parts, '\t'))
+    call(py.print, tconcat(parts, '\t'))
   end
 
   -- Text chunks only (no bytecode), run in this environment unless another is given.
