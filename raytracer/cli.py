@@ -19,7 +19,7 @@ import warnings
 from pathlib import Path
 
 from raytracer import __version__, options, settings
-from raytracer.errors import RtError, SceneWarning
+from raytracer.errors import RtError, SceneWarning, printable
 
 # The render stack (raytracer.api, driver, animation, imageio.write: numpy, lupa, about
 # 0.2 s) is imported inside the functions that render, not here: `rt info` and `rt diff`
@@ -179,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
     except RtError as e:
         # `path:line: message`, or `rt: message` for an error tied to no file (a flag, an
         # output folder), so that a line in a log says who wrote it.
-        line = str(e).replace("\n", " ")
+        line = printable(str(e))
         print(line if e.path is not None else f"rt: {line}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
@@ -258,7 +258,7 @@ def _warning_line(fallback):
     def show(message, category, filename, lineno, file=None, line=None):
         if not issubclass(category, SceneWarning):
             return fallback(message, category, filename, lineno, file, line)
-        text = f"{filename}:{lineno}: warning: {message}"
+        text = printable(f"{filename}:{lineno}: warning: {message}")
         if text not in shown:
             shown.add(text)
             print(text, file=sys.stderr)

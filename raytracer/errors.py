@@ -1,7 +1,24 @@
 """Errors a user can cause, each reported as one line: `path:line: message`."""
 from __future__ import annotations
 
+import re
 import warnings
+
+# Control characters a scene's text may carry into a message (a name with a carriage
+# return or an ANSI escape would rewrite the terminal's line): shown as escapes instead.
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+_NAMED = {"\r": "\\r", "\n": "\\n", "\t": "\\t"}
+
+
+def printable(text: str, keep: str = "") -> str:
+    """text with its control characters escaped (\\r, \\x1b), for one line on a terminal;
+    those in `keep` (a script's print keeps its tabs and newlines) pass through."""
+
+    def escape(m: re.Match) -> str:
+        c = m.group()
+        return c if c in keep else _NAMED.get(c, f"\\x{ord(c):02x}")
+
+    return _CONTROL.sub(escape, text)
 
 
 class RtError(Exception):

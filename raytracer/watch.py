@@ -12,7 +12,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from raytracer.errors import RtError
+from raytracer.errors import RtError, printable
 
 DEBOUNCE_MS = 300   # changes within this long of each other are one (an editor's save can be several)
 
@@ -34,7 +34,7 @@ def run(scene: str, render: Callable[[list[Path]], int], quiet: bool = False) ->
                 watched = {Path(scene).resolve(), *(Path(f).resolve() for f in files)}
                 say(f"rt: watching {len(watched)} file{'s' if len(watched) != 1 else ''} for changes (Ctrl-C stops)")
             except RtError as e:
-                line = str(e).replace("\n", " ")
+                line = printable(str(e))
                 print(line if e.path is not None else f"rt: {line}", file=sys.stderr, flush=True)
                 say("rt: the last good image is kept; watching for a fix (Ctrl-C stops)")
             wait_for_change(watchfiles, watched)

@@ -294,12 +294,13 @@ def test_read_formats_and_io_lines(write, load, capsys):
         print(('a bb ccc'):gfind('%a+')())
     """ + "local root = gr.node('root')\n" + RENDER)
     load(path)
+    # print shows a carriage return as \r (rt escapes control characters in what it prints)
     out = capsys.readouterr().err.split("\n")
-    assert out[:6] == ["1\t2.5\t-300.0", "", "second line\r", "", "la\t", "st"]
+    assert out[:6] == ["1\t2.5\t-300.0", "", "second line\\r", "", "la\t", "st"]
     assert out[6:8] == ["\tnil\tnil\tnil", "true\tfile (closed)"]
     assert out[8].startswith("false\t") and "attempt to use a closed file" in out[8]
-    assert out[9:12] == ["1\t 2.5 -3e2", "s\tecond line\r", "l\tast"]
-    assert out[12:15] == ["[1 2.5 -3e2]", "[second line\r]", "[last]"]
+    assert out[9:12] == ["1\t 2.5 -3e2", "s\tecond line\\r", "l\tast"]
+    assert out[12:15] == ["[1 2.5 -3e2]", "[second line\\r]", "[last]"]
     assert out[15].startswith("nil\tdata/none.txt: No such file") and out[15].endswith("\t2")
     assert out[16] == "a"
 

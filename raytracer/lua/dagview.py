@@ -18,12 +18,15 @@ CODEC = "rt_text"
 
 
 def _decode(data, errors="strict"):
-    """Lua strings to Python: UTF-8 when they are (scene text), else one character a byte
-    (packed data, or text that is not UTF-8, shown rather than refused)."""
+    """Lua strings to Python: UTF-8 when they are (scene text); packed data (its first byte
+    255) one character a byte; other text that is not UTF-8 with its bad bytes shown as
+    \\xNN, rather than refused."""
     try:
         return codecs.utf_8_decode(data, "strict", True)
     except UnicodeDecodeError:
-        return codecs.latin_1_decode(data)
+        if bytes(data[:1]) == b"\xff":
+            return codecs.latin_1_decode(data)
+        return codecs.utf_8_decode(data, "backslashreplace", True)
 
 
 def _encode(text, errors="strict"):

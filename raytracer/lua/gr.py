@@ -7,6 +7,7 @@ import sys
 from dataclasses import replace
 
 from raytracer import _core
+from raytracer.errors import printable
 from raytracer.lua.hints import Hints
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
@@ -466,7 +467,9 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
 
     # -- the rest of the environment -----------------------------------------------------
     def print(self, text: str) -> None:
-        print(text, file=sys.stderr)
+        # The script's own output: its lines and tabs stay, but a carriage return or an ANSI
+        # escape could rewrite what rt printed before, so those show as escapes.
+        print(printable(text, keep="\n\t"), file=sys.stderr)
 
 
 def _kind_name(obj) -> str:
