@@ -2,6 +2,7 @@
 
 #include "lights/scene_lights.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
@@ -112,7 +113,14 @@ void Scene::add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& w,
 
 void Scene::set_materials(std::vector<Material> m) {
     materials = std::move(m);
+    null_boundaries_ =
+        std::any_of(materials.begin(), materials.end(), [](const Material& x) { return x.null_boundary(); });
     forget_area_lights();
+}
+
+void Scene::set_media(std::vector<Medium> m, int32_t f) {
+    media = std::move(m);
+    fog = f;
 }
 
 void Scene::forget_area_lights() {

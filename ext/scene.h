@@ -11,6 +11,7 @@
 #include "csg/csg.h"  // CSG trees, and MeshShape (shapes/mesh_shape.h)
 #include "lights/area_light.h"
 #include "math.h"
+#include "media/medium.h"
 #include "shading/material.h"
 #include "shapes/analytic.h"
 #include "shapes/mesh.h"
@@ -64,10 +65,25 @@ class Scene {
     void add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& world_from_object, int32_t material,
                            const Affine* at_close = nullptr);
     void commit();
-    // Replaces the materials (and forgets the area lights found with the old ones).
+    // Replaces the materials (and forgets the area lights found with the old ones). Their
+    // media index the scene's media, so set_media comes first.
     void set_materials(std::vector<Material> m);
+    // The participating media (media/medium.h) the materials' insides index, and the one
+    // filling the space outside every solid (fog: an index, or -1 for none).
+    void set_media(std::vector<Medium> m, int32_t fog);
 
     std::vector<Material> materials;  // set through set_materials
+    std::vector<Medium> media;        // set through set_media
+    int32_t fog = -1;
+    // The medium a ray travels in when the innermost solid it entered has material
+    // `inside` (-1: it is outside all of them), or null for none.
+    const Medium* medium_in(int32_t inside) const {
+        const int32_t k = inside >= 0 ? materials[inside].medium : fog;
+        return k >= 0 ? &media[k] : nullptr;
+    }
+    // Whether rays can meet media or index-matched boundaries (Material::null_boundary):
+    // the path tracer then samples media and sends shadow rays through such boundaries.
+    bool volumetric() const { return !media.empty() || null_boundaries_; }
     std::vector<PointLight> lights;
     std::vector<Texture> textures;  // indexed by Material::texture and Material::bump
 
@@ -106,6 +122,7 @@ class Scene {
     unsigned analytic_geom_id_ = RTC_INVALID_GEOMETRY_ID;
     std::vector<int32_t> instance_of_geom_;  // top-level geomID -> index in instances_, or -1
     bool committed_ = false;
+    bool null_boundaries_ = false;
     mutable std::mutex area_lights_mutex_;
     mutable std::shared_ptr<const std::vector<AreaLight>> area_lights_;
 };

@@ -25,7 +25,7 @@ from raytracer.sampling.film import Film
 from raytracer.sampling.filters import FilterSpec, parse_filter
 from raytracer.sampling.samplers import CameraSampler
 from raytracer.scene.job import RenderJob
-from raytracer.scene.materials import light_table, material_table
+from raytracer.scene.materials import light_table, material_table, media_table
 from raytracer.settings import SETTINGS, Type
 
 # Samples the core takes per call. Big enough that a call's fixed costs vanish (a call is
@@ -41,7 +41,8 @@ PASS_CAP = 64                # samples a pixel in one progressive pass, at most
 
 # The Python value of each kind of setting (the Lua layer's and the parsers' results).
 _TYPES = {Type.integer: "int", Type.number: "float", Type.choice: "str", Type.background: "tuple | str",
-          Type.filter: "FilterSpec", Type.table: "dict", Type.interval: "tuple", Type.boolean: "bool"}
+          Type.filter: "FilterSpec", Type.table: "dict", Type.interval: "tuple", Type.boolean: "bool",
+          Type.medium: "Medium"}
 
 # What the command line (or a script) overrides; None keeps the scene's value. A field a
 # render setting (the core's schema, raytracer/settings.py; `lens`: its fields merged over
@@ -146,10 +147,11 @@ def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
         raise SceneError(refused, job.where.path, job.where.line)
 
 
-def build_core_scene(job: RenderJob, tonemap: str | None = None) -> _core.Scene:
+def build_core_scene(job: RenderJob, tonemap: str | None = None, fog=None) -> _core.Scene:
     """The core's scene of `job`. tonemap: the output curve the image will be written with
     (the resolved one); 'auto' image textures are read as stored under the linear 'clamp'
-    and decoded from sRGB under the others (default: the job's own resolved curve)."""
+    and decoded from sRGB under the others (default: the job's own resolved curve). fog:
+    the medium filling space (the resolved `medium`; default: the job's own)."""
     flat = job.flat
     scene = _core.Scene()
     if len(flat.shape_kinds):
@@ -161,7 +163,9 @@ def build_core_scene(job: RenderJob, tonemap: str | None = None) -> _core.Scene:
                       c.leaf_meshes, c.matrices, end)
     for g in flat.mesh_groups:
         scene.add_mesh_instances(g.mesh, g.matrices, g.materials, g.end_matrices)
-    materials, textures = material_table(flat.materials)
+    media, medium_ids, fog_index = media_table(flat.materials, fog if fog is not None else job.options.get("medium"))
+    scene.set_media([m.as_core() for m in media], fog_index)
+    materials, textures = material_table(flat.materials, medium_ids)
     scene.set_materials(materials)
     if tonemap is None:
         tonemap = resolve(job, RenderSettings()).tonemap
@@ -223,7 +227,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     check_memory(job, width, y1 - y0, spp)
 
     start = time.perf_counter()
-    scene = build_core_scene(job, r.tonemap)
+    scene = build_core_scene(job, r.tonemap, r.medium)
     camera = job.camera(width, height, r.lens)
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)

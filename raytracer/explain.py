@@ -93,7 +93,7 @@ def record(job: RenderJob, x: int, y: int, settings: RenderSettings | None = Non
     if r.integrator == "bdpt":   # its kernel does not report to the recorder (yet)
         raise RtError("explain: integrator 'bdpt' does not record its ray tree; use --integrator path")
     # As driver.render_job makes them: the same scene, camera, sampler and integrator.
-    scene = build_core_scene(job, r.tonemap)
+    scene = build_core_scene(job, r.tonemap, r.medium)
     camera = job.camera(r.width, r.height, r.lens)
     sampler = CameraSampler(r.width, r.spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)

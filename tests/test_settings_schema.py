@@ -63,7 +63,7 @@ def test_the_schema_is_complete():
 
 
 def test_every_setting_is_a_field_of_the_options_table(write, load):
-    given = {name: s.default for name, s in S.items() if s.type != T.table}
+    given = {name: s.default for name, s in S.items() if s.type not in (T.table, T.medium)}   # a medium: test_media.py
     table = ", ".join(f"{n} = {lua(S[n], v)}" for n, v in given.items())
     lens = {n: s.default for n, s in settings.LENS.items() if s.default is not None}
     lens_table = ", ".join(f"{n} = {lua(settings.LENS[n], v)}" for n, v in lens.items())
@@ -79,7 +79,9 @@ def test_every_setting_is_a_flag_and_a_manifest_field():
         assert "--" + flag.replace("_", "-") in flags, flag
         assert flag in manifest.JOB_FIELDS, flag
         assert flag in types
-    assert set(settings.flags()) == {*[n for n in S if n != "lens"], *[s.flag for s in settings.LENS.values()]}
+    # All but the lens (its fields have flags) and the medium (a gr.medium has no text form).
+    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium")],
+                                     *[s.flag for s in settings.LENS.values()]}
 
 
 @pytest.mark.parametrize("integrator", list(_core.IntegratorKind.__members__))

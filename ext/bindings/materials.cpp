@@ -1,5 +1,8 @@
 // Materials and textures, set on a Scene: _core.Material and _core.Texture are the core's
 // own structs (shading/material.h, textures/texture.h), their fields named once here.
+#include <algorithm>
+#include <cmath>
+
 #include "bindings/records.h"
 #include "shading/glossy.h"
 
@@ -25,6 +28,16 @@ const Fields<Material>& material_fields() {
         {"texture", &Material::texture, "index into the scene's textures modulating kd, or -1"},
         {"bump", &Material::bump, "height map or normal map texture index, or -1"},
         {"bump_strength", &Material::bump_strength, "height map: bump height in scene units for texture value 1"},
+        {"medium", &Material::medium, "index into the scene's media of the medium inside the solid, or -1"},
+    };
+    return f;
+}
+
+const Fields<Medium>& medium_fields() {
+    static const Fields<Medium> f = {
+        {"sigma_a", &Medium::sigma_a, "absorption coefficient per scene unit, linear RGB"},
+        {"sigma_s", &Medium::sigma_s, "scattering coefficient per scene unit, linear RGB"},
+        {"g", &Medium::g, "Henyey-Greenstein asymmetry in (-1, 1): > 0 scatters forward"},
     };
     return f;
 }
@@ -82,6 +95,9 @@ void bind_materials(py::module_& m) {
     py::class_<Material> material(m, "Material", "A surface as the core shades it (shading/material.h)");
     def_fields(material, material_fields(), [](Material&, const std::string&, py::handle) { return false; });
 
+    py::class_<Medium> medium(m, "Medium", "A homogeneous participating medium (media/medium.h)");
+    def_fields(medium, medium_fields(), [](Medium&, const std::string&, py::handle) { return false; });
+
     py::class_<Texture> texture(m, "Texture", "A texture as the core reads it (textures/texture.h)");
     def_fields(texture, texture_fields(), set_texture_extra, {"kind", "levels"});
     texture.def_property(
@@ -113,11 +129,36 @@ void bind_materials(py::module_& m) {
                     mat.light_samples = std::max(1, mat.light_samples);
                     mat.glossy_samples = std::clamp(mat.glossy_samples, 1, kMaxGlossySamples);
                     if (!(mat.ior > 0)) throw py::value_error("material " + std::to_string(i) + ": ior must be > 0");
+                    if (mat.medium < -1 || mat.medium >= (int)s.media.size())
+                        throw py::value_error("material " + std::to_string(i) + ": medium " +
+                                              std::to_string(mat.medium) + " is not one of the scene's media");
                 }
                 s.set_materials(std::move(materials));
             },
             py::arg("materials"),
-            "The materials, indexed by the primitives: a list of Material or an array of Material.dtype")
+            "The materials, indexed by the primitives: a list of Material or an array of Material.dtype "
+            "(after set_media: their media index the scene's)")
+        .def(
+            "set_media",
+            [](Scene& s, py::handle records, int32_t fog) {
+                std::vector<Medium> media = records_from(records, medium_fields());
+                for (const Medium& md : media) {
+                    const Vec3 a = md.sigma_a, b = md.sigma_s;
+                    if (!(std::min({a.x, a.y, a.z, b.x, b.y, b.z}) >= 0) ||
+                        !std::isfinite(a.x + a.y + a.z + b.x + b.y + b.z))
+                        throw py::value_error("a medium's coefficients must be finite and >= 0");
+                    if (!(md.g > -1 && md.g < 1)) throw py::value_error("a medium's g must be in (-1, 1)");
+                }
+                if (fog < -1 || fog >= (int32_t)media.size())
+                    throw py::value_error("fog: an index into the media or -1");
+                for (const Material& mat : s.materials)
+                    if (mat.medium >= (int32_t)media.size())
+                        throw py::value_error("a material's medium is not among these");
+                s.set_media(std::move(media), fog);
+            },
+            py::arg("media"), py::arg("fog") = -1,
+            "The participating media: a list of Medium (the materials' medium fields index them) and the "
+            "index of the one filling the space outside every solid, or -1")
         .def(
             "set_textures",
             [](Scene& s, py::handle textures) {

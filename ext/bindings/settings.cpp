@@ -129,7 +129,8 @@ void bind_settings(py::module_& m) {
                             {"filter", SettingType::Filter},
                             {"table", SettingType::Table},
                             {"interval", SettingType::Interval},
-                            {"boolean", SettingType::Boolean}});
+                            {"boolean", SettingType::Boolean},
+                            {"medium", SettingType::Medium}});
     py::class_<SettingRecord>(m, "RenderSetting", "One user-facing render setting (integrators/settings.h)")
         .def_readonly("name", &SettingRecord::name)
         .def_readonly("type", &SettingRecord::type, "a SettingType")

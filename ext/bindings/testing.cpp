@@ -7,6 +7,7 @@
 
 #include "film/film.h"
 #include "integrators/photon_map.h"
+#include "media/medium.h"
 #include "parallel.h"
 #include "shading/bsdf.h"
 #include "shading/bump.h"
@@ -225,6 +226,10 @@ void bind_testing(py::module_& m) {
         "Primary rays through Embree with no shading: (rays, hits, seconds)");
 
     // The shading building blocks, for tests against closed forms.
+    m.def("hg_sample_cos", py::vectorize([](double g, double u) { return hg_sample_cos(g, u); }), py::arg("g"),
+          py::arg("u"), "media/medium.h: the cosine of a Henyey-Greenstein scattering angle drawn with u in [0, 1)");
+    m.def("hg_phase", py::vectorize([](double g, double c) { return hg_phase(c, g); }), py::arg("g"),
+          py::arg("cos_theta"), "media/medium.h: the Henyey-Greenstein phase function, per steradian");
     m.def("fresnel_dielectric", py::vectorize(fresnel_dielectric), py::arg("cos_i"), py::arg("eta_i"), py::arg("eta_t"),
           "Exact unpolarised Fresnel reflectance of a smooth dielectric interface");
     m.def(

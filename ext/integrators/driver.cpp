@@ -87,4 +87,62 @@ void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_
     for (size_t i = 0; i < x.rays.size; ++i) blocked[x.index[i]] = 1;  // too many crossings
 }
 
+// Index-matched boundaries a shadow ray may cross (a medium inside a solid inside fog and
+// back out is four); beyond, it counts as blocked.
+constexpr int kMaxMediumCrossings = 16;
+
+void trace_medium_shadows(const Scene& scene, const Ray* shadow_rays, const MediumStack* media, size_t ns,
+                          char* blocked, ShadowCrossings& x, RayCounts& counts) {
+    RTCScene rtc = scene.handle();
+    x.rays.reset(ns);
+    x.index.reset(ns);
+    if (x.transmittance.size() < ns) x.transmittance.resize(ns);
+    if (x.media.size() < ns) x.media.resize(ns);
+    for (size_t k = 0; k < ns; ++k) {
+        blocked[k] = 0;
+        x.transmittance[k] = {1, 1, 1};
+        x.media[k] = media[k];
+        x.rays.push() = shadow_rays[k];
+        x.index.push() = (uint32_t)k;
+    }
+    for (int round = 0; round < kMaxMediumCrossings && x.rays.size; ++round) {
+        size_t m = x.rays.size;
+        if (x.hits.size() < m) x.hits.resize(m);
+        intersect_stream(rtc, x.rays.data(), m, x.hits.data(), false);
+        if (round > 0) counts.shadow += m;
+        size_t kept = 0;
+        for (size_t i = 0; i < m; ++i) {
+            const Ray& r = x.rays[i];
+            const Hit& h = x.hits[i];
+            uint32_t k = x.index[i];
+            MediumStack& inside = x.media[k];
+            Vec3& t = x.transmittance[k];
+            // The stretch to the next surface (or to the light) inside the current medium.
+            const double stretch = h.hit() ? (double)h.t : (double)r.tmax;
+            const int32_t top = inside.top();
+            if (top >= 0) t *= beer_lambert(scene.materials[top].absorption, stretch);
+            if (const Medium* med = scene.medium_in(top)) t *= transmittance(med->sigma_t(), stretch);
+            if (!h.hit()) continue;  // reached the light
+            SurfaceHit s = scene.surface(r, h, false);
+            if (!scene.materials[s.material].null_boundary() || !(max_component(t) > 0)) {
+                blocked[k] = 1;
+                continue;
+            }
+            if (s.front)
+                inside.push(s.solid, s.material);
+            else
+                inside.leave(s.solid);
+            double eps = surface_epsilon(s.p, h.t);
+            double left = r.tmax - h.t - eps;
+            if (!(left > 0)) continue;
+            x.rays[kept] = {s.p + r.d * eps, r.d, left, r.time};
+            x.index[kept] = k;
+            ++kept;
+        }
+        x.rays.size = kept;
+        x.index.size = kept;
+    }
+    for (size_t i = 0; i < x.rays.size; ++i) blocked[x.index[i]] = 1;  // too many crossings
+}
+
 }  // namespace rt

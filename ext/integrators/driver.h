@@ -32,6 +32,17 @@
 // and optionally (RaysPerItem below): kRaysPerItem, the rays a camera kernel's primary()
 // queues a camera sample (BDPT: the camera ray and its light subpath's first ray), with
 // bool camera_ray(const State&) naming the camera rays, whose first hits fill the AOVs.
+//
+// Media (media/medium.h): a ray inside a solid whose material has a medium, or outside
+// every solid in a scene with fog, travels through that medium. A kernel with
+// kSamplesMedia = true (the path tracer) is asked about it before the ray's hit or miss:
+//   bool medium(Lane&, const Ray&, const Hit&, const State&, const Medium&, Vec3& tp, size_t i)
+// true: the ray ended in the medium (the kernel scattered or ended it there); false: it
+// reaches its hit or miss with tp weighted by the kernel's transmittance estimate. In a
+// volumetric scene (Scene::volumetric) such a kernel's shadow rays carry the media stack
+// they start in (Lane::shadow_ray's third argument) and pass through index-matched
+// boundaries, dimmed by the media along them (trace_medium_shadows). Any other kernel has
+// its rays absorbed by the medium's extinction (Beer-Lambert), which is Whitted's reading.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -52,6 +63,10 @@ template <class K, class = void>
 struct RaysPerItem : std::integral_constant<size_t, 1> {};
 template <class K>
 struct RaysPerItem<K, std::void_t<decltype(K::kRaysPerItem)>> : std::integral_constant<size_t, K::kRaysPerItem> {};
+template <class K, class = void>
+struct SamplesMedia : std::false_type {};
+template <class K>
+struct SamplesMedia<K, std::void_t<decltype(K::kSamplesMedia)>> : std::bool_constant<K::kSamplesMedia> {};
 template <class K, class State>
 bool camera_ray(const K& kernel, const State& st) {
     if constexpr (RaysPerItem<K>::value > 1) return kernel.camera_ray(st);
@@ -81,9 +96,15 @@ struct ShadowCrossings {
     Stream<uint32_t> index;  // ... and the shadow ray each continues
     std::vector<Hit> hits;
     std::vector<Vec3> transmittance;  // through the transparent surfaces each crossed
+    std::vector<MediumStack> media;   // trace_medium_shadows: the media each is inside
 };
 void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_t ns, char* blocked, ShadowCrossings& x,
                                RayCounts& counts);
+// Shadow rays in a volumetric scene, traced surface by surface from the media stacks they
+// start in: an index-matched boundary lets the light through (entering or leaving its
+// medium), anything else blocks it; the transmittance is the media's along the way.
+void trace_medium_shadows(const Scene& scene, const Ray* shadow_rays, const MediumStack* media, size_t ns,
+                          char* blocked, ShadowCrossings& x, RayCounts& counts);
 
 // One worker's streams, reused from chunk to chunk. Cache-line aligned so that
 // neighbouring workers never share a line.
@@ -95,6 +116,8 @@ struct alignas(64) Lane {
     Stream<Ray> rays, next_rays, shadow_rays;
     Stream<State> state, next_state;
     Stream<Shadow> shadow;
+    Stream<MediumStack> shadow_media;  // with media_shadows: the stack each shadow ray starts in
+    bool media_shadows = false;
     std::vector<Hit> hits;
     std::vector<char> blocked;
     ShadowCrossings crossings;
@@ -106,6 +129,11 @@ struct alignas(64) Lane {
     void shadow_ray(const Ray& r, const Shadow& q) {
         shadow_rays.push() = r;
         shadow.push() = q;
+    }
+    void shadow_ray(const Ray& r, const Shadow& q, const MediumStack& media) {
+        shadow_rays.push() = r;
+        shadow.push() = q;
+        if (media_shadows) shadow_media.push() = media;
     }
 };
 
@@ -133,9 +161,11 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
     threads = resolve_threads(threads);
     std::vector<Lane<K>> lanes(threads);
     RTCScene rtc = scene.handle();
+    const bool volumetric = scene.volumetric();
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Lane<K>& ln = lanes[w];
         ln.chunk = chunk;
+        ln.media_shadows = SamplesMedia<K>::value && volumetric;
         ln.rec = out.recorder;
         ln.rays.reset(kChunk * RaysPerItem<K>::value);
         ln.state.reset(kChunk * RaysPerItem<K>::value);
@@ -178,6 +208,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             ln.next_state.reset(next);
             ln.shadow_rays.reset(shadows);
             ln.shadow.reset(shadows);
+            if (ln.media_shadows) ln.shadow_media.reset(shadows);
             if constexpr (K::kCamera)
                 if (RT_RECORDING(ln.rec)) ln.rec->begin_bounce(ln.rays.data(), ln.state.data(), m, depth, ln.begin);
             kernel.bounce(ln, m, depth);
@@ -189,6 +220,14 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 Vec3 tp = st.throughput;
                 int32_t inside = st.media.top();
                 if (inside >= 0) tp *= beer_lambert(scene.materials[inside].absorption, h.hit() ? h.t : INFINITY);
+                if (volumetric)
+                    if (const Medium* med = scene.medium_in(inside)) {
+                        if constexpr (SamplesMedia<K>::value) {
+                            if (kernel.medium(ln, ray, h, st, *med, tp, i)) continue;
+                        } else {
+                            tp *= transmittance(med->sigma_t(), h.hit() ? h.t : INFINITY);
+                        }
+                    }
                 if (!h.hit()) {
                     if (RT_RECORDING(ln.rec)) ln.rec->at(i, tp, h);
                     kernel.miss(ln, ray, st, tp, depth);
@@ -209,7 +248,11 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             if (ns) {
                 if (ln.blocked.size() < ns) ln.blocked.resize(ns);
                 const Vec3* transmittance = nullptr;
-                if (kernel.transparent_shadows) {
+                if (ln.media_shadows) {
+                    trace_medium_shadows(scene, ln.shadow_rays.data(), ln.shadow_media.data(), ns, ln.blocked.data(),
+                                         ln.crossings, ln.counts);
+                    transmittance = ln.crossings.transmittance.data();
+                } else if (kernel.transparent_shadows) {
                     trace_transparent_shadows(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), ln.crossings,
                                               ln.counts);
                     transmittance = ln.crossings.transmittance.data();

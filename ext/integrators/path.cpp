@@ -20,7 +20,7 @@ namespace {
 
 // The dimensions of one path vertex, in the order they are handed out.
 struct VertexDims {
-    uint32_t light, pick, roulette, bsdf, lobe, count;  // relative to the vertex's first
+    uint32_t light, pick, roulette, bsdf, lobe, distance, count;  // relative to the vertex's first
 };
 constexpr VertexDims vertex_layout() {
     Dims d(0);
@@ -30,7 +30,7 @@ constexpr VertexDims vertex_layout() {
     v.roulette = d.next_1d();
     v.bsdf = d.next_2d();
     v.lobe = d.next_1d();
-    d.skip(1);  // spare: a vertex is two whole Sobol groups
+    v.distance = d.next_1d();  // in a medium, the free flight of the ray that ends here
     v.count = d.first();
     return v;
 }
@@ -53,9 +53,14 @@ Vec3 caustic_estimate(const CausticMap& c, const Bsdf& bsdf, const Vec3& x, cons
     return sum / (M_PI * r2);
 }
 
+// Index-matched boundaries a path may cross between two of its vertices; beyond, it ends
+// (a ray stuck on a boundary would otherwise never leave it).
+constexpr int kMaxBoundaryCrossings = 64;
+
 struct PathKernel {
     static constexpr size_t kChunk = 256;
     static constexpr bool kCamera = true, kCoherentPrimary = true;
+    static constexpr bool kSamplesMedia = true;  // medium() below
 
     // Laid out to pack (120 bytes): a continued path writes one a bounce.
     struct State {
@@ -68,7 +73,10 @@ struct PathKernel {
         uint32_t sample;  // index within the chunk
         uint32_t hash;    // sample_hash of (seed, pixel, sample index): the hashed vertices' values
         bool prev_delta;  // the direction came from a mirror or smooth glass: no light sample could
+        uint8_t crossed;  // index-matched boundaries crossed since the last vertex
+        uint16_t depth;   // scattering vertices before the ray: surfaces and media, not index-matched boundaries
     };
+    static_assert(sizeof(State) == 120, "a state packs into 120 bytes");
     struct Shadow {
         uint32_t sample;
         Vec3 contribution;  // added if the shadow ray reaches the light
@@ -92,6 +100,9 @@ struct PathKernel {
     bool transparent_shadows = false;
     const CausticMap* caustics;
     double photon_r2;
+    // The scene has media or index-matched boundaries: a path's depth is then its own
+    // (State::depth), not the bounce's, as a boundary crossing does not count.
+    bool media;
 
     PathKernel(const Scene& sc, const Camera& camera, const PathSettings& st)
         : scene(sc),
@@ -100,10 +111,12 @@ struct PathKernel {
           sky(st.background),
           spread(cone_spread(camera, st.texture_filtering)),
           caustics(st.caustics.get()),
-          photon_r2(caustics ? caustics->radius * caustics->radius : 0.0) {}
+          photon_r2(caustics ? caustics->radius * caustics->radius : 0.0),
+          media(sc.volumetric()) {}
 
     void primary(Lane<PathKernel>& ln, State& st, const Ray& r, uint32_t i) {
-        st = {{1, 1, 1}, r.o, 0.0, 0.0, 1.0, {}, i, sample_hash(settings.seed, ln.cam.pixel(i), ln.cam.index(i)), true};
+        st = {{1, 1, 1}, r.o, 0.0, 0.0, 1.0, {}, i, sample_hash(settings.seed, ln.cam.pixel(i), ln.cam.index(i)),
+              true,      0,   0};
     }
     size_t next_capacity(size_t m, int) const { return m; }
     size_t shadow_capacity(size_t m) const { return m; }
@@ -149,13 +162,15 @@ struct PathKernel {
     void bounce(Lane<PathKernel>& ln, size_t m, int depth) {
         if (depth == 0) ln.scratch.dims = Dims(kCameraDims);
         const uint32_t first = ln.scratch.dims.take(kVertex.count).first();
-        ln.scratch.last = depth + 1 >= settings.max_depth;
+        ln.scratch.last = !media && depth + 1 >= settings.max_depth;
         if (ln.scratch.last) return;
         // Light u1, u2, BSDF u1, u2 and lobe always; the pick with several lights, the
-        // roulette once it plays.
+        // roulette once it plays; in a volumetric scene the free-flight distance (and the
+        // roulette: a path's depth may be less than the bounce's).
         uint32_t used = 3u << kVertex.light | 3u << kVertex.bsdf | 1u << kVertex.lobe;
         if (lights.picks()) used |= 1u << kVertex.pick;
-        if (depth + 1 >= settings.rr_depth) used |= 1u << kVertex.roulette;
+        if (media || depth + 1 >= settings.rr_depth) used |= 1u << kVertex.roulette;
+        if (media) used |= 1u << kVertex.distance;
         draw_vertex_values(ln, m, depth, first, used);
     }
 
@@ -184,6 +199,12 @@ struct PathKernel {
             if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::Emission, tp * mat.emission * wgt, wgt);
         }
         if (ln.scratch.last) return;
+        if (media) {
+            // An index-matched boundary is no vertex: the ray goes on (Mitsuba's null BSDF),
+            // at any depth, into or out of the solid's medium.
+            if (mat.null_boundary()) return cross_boundary(ln, v);
+            if (st.depth + 1 >= settings.max_depth) return;
+        }
 
         // The media on either side, for a dielectric (as in the Whitted integrator).
         double eta_i = 1.0, eta_t = 1.0;
@@ -221,7 +242,7 @@ struct PathKernel {
                         tmax = len - 2.0 * surface_epsilon(y, ls.dist);
                     }
                     if (tmax > 0) {
-                        ln.shadow_ray({o, dir, tmax, ray.time}, {st.sample, c});
+                        ln.shadow_ray({o, dir, tmax, ray.time}, {st.sample, c}, st.media);
                         if (RT_RECORDING(ln.rec)) {
                             const LightSampler::Picked which = lights.picked(pick);
                             RecordedShadow& x = ln.rec->shadow((LightKind)which.kind, which.index);
@@ -252,7 +273,7 @@ struct PathKernel {
         // Russian roulette: a path continues with probability q (its throughput,
         // refraction's scaling undone, at most 0.95) and is weighted by 1/q.
         double survive = 1.0;
-        if (v.depth + 1 >= settings.rr_depth) {
+        if (st.depth + 1 >= settings.rr_depth) {
             double q = std::min(0.95, max_component(next) * eta_scale);
             if (!(roulette < q)) return;
             next = next / q;
@@ -272,6 +293,8 @@ struct PathKernel {
         nx.sample = st.sample;
         nx.hash = st.hash;
         nx.prev_delta = bs.delta;
+        nx.depth = (uint16_t)(st.depth + 1);
+        nx.crossed = 0;
         if (RT_RECORDING(ln.rec)) {
             RecordedRay& x = ln.rec->spawn(RayKind::Bounce);
             x.bsdf_weight = bs.weight, x.pdf = bs.pdf, x.roulette = survive, x.delta = bs.delta;
@@ -279,9 +302,91 @@ struct PathKernel {
         }
     }
 
-    void unblocked(Lane<PathKernel>& ln, size_t k, const Vec3*) {
-        ln.cam.L[ln.shadow[k].sample] += ln.shadow[k].contribution;
-        if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::LightSample, ln.shadow[k].contribution);
+    // In a volumetric scene the shadow ray's transmittance is the media's along it.
+    void unblocked(Lane<PathKernel>& ln, size_t k, const Vec3* transmittance) {
+        Vec3 c = ln.shadow[k].contribution;
+        if (transmittance) c *= transmittance[k];
+        ln.cam.L[ln.shadow[k].sample] += c;
+        if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::LightSample, c);
+    }
+
+    // Through an index-matched boundary: the same ray, from just beyond it, in the media
+    // on its far side; what the path carries (its depth, the vertex its MIS weights refer
+    // to) is unchanged.
+    void cross_boundary(Lane<PathKernel>& ln, const Vertex<State>& v) {
+        const State& st = v.st;
+        if (st.crossed >= kMaxBoundaryCrossings) return;
+        double eta_i, eta_t;
+        const MediumStack after = cross_interface(scene, st.media, v.s, v.mat, eta_i, eta_t);
+        const double eps = surface_epsilon(v.s.p, v.hit.t);
+        Ray& nr = ln.next_rays.push();
+        nr.o = v.s.p - v.s.ng * eps, nr.d = v.ray.d, nr.tmax = INFINITY, nr.time = v.ray.time;
+        State& nx = ln.next_state.push();
+        nx = st;
+        nx.throughput = v.tp;
+        nx.cone_width = v.cone;
+        nx.media = after;
+        ++nx.crossed;
+        if (RT_RECORDING(ln.rec)) {
+            RecordedRay& x = ln.rec->spawn(RayKind::Bounce);
+            x.bsdf_weight = {1, 1, 1}, x.pdf = 0, x.roulette = 1, x.delta = true, x.transmitted = true;
+        }
+    }
+
+    // The ray `ray` (stream place i) travels through medium m to its hit h (or to infinity):
+    // free-flight sampling (media/medium.h). Passing through, tp takes the transmittance
+    // weight and the driver goes on to the hit or miss. Scattering, this is a path vertex
+    // like a surface's (it counts toward max_depth): a light sample weighed against the
+    // phase function's (power heuristic), and the path continues in a direction drawn from
+    // the Henyey-Greenstein phase function, from the vertex's own sampler values.
+    bool medium(Lane<PathKernel>& ln, const Ray& ray, const Hit& h, const State& st, const Medium& m, Vec3& tp,
+                size_t i) {
+        const float(*u)[kChunk] = ln.scratch.u;
+        double t;
+        Vec3 w;
+        const bool scattered =
+            sample_free_flight(m, tp, h.hit() ? (double)h.t : INFINITY, u[kVertex.distance][i], t, w);
+        tp *= w;
+        if (!scattered) return false;
+        if (st.depth + 1 >= settings.max_depth || !(max_component(tp) > 0)) return true;
+        const Vec3 p = ray.o + ray.d * t;
+        LightSample ls;
+        const float pick = u[kVertex.pick][i];
+        if (lights.sample(p, ray.time, pick, u[kVertex.light][i], u[kVertex.light + 1][i], ls)) {
+            const double f = hg_phase(dot(ray.d, ls.dir), m.g);
+            const double wgt = ls.pdf > 0 ? power_heuristic(ls.pdf, f) : 1.0;
+            const Vec3 c = tp * ls.li * (f * wgt);
+            if (max_component(c) > 0) {
+                Vec3 dir = ls.dir;
+                double tmax = ls.dist;
+                if (std::isfinite(tmax)) {
+                    const Vec3 y = p + ls.dir * ls.dist, to = y - p;
+                    const double len = length(to);
+                    dir = to / len;
+                    tmax = len - 2.0 * surface_epsilon(y, ls.dist);
+                }
+                if (tmax > 0) ln.shadow_ray({p, dir, tmax, ray.time}, {st.sample, c}, st.media);
+            }
+        }
+        const Vec3 wi = hg_sample(ray.d, m.g, u[kVertex.bsdf][i], u[kVertex.bsdf + 1][i]);
+        Vec3 next = tp;  // the phase function's f / pdf is 1
+        if (st.depth + 1 >= settings.rr_depth) {
+            const double q = std::min(0.95, max_component(next) * st.eta_scale);
+            if (!(u[kVertex.roulette][i] < q)) return true;
+            next = next / q;
+        }
+        Ray& nr = ln.next_rays.push();
+        nr.o = p, nr.d = wi, nr.tmax = INFINITY, nr.time = ray.time;
+        State& nx = ln.next_state.push();
+        nx = st;
+        nx.throughput = next;
+        nx.prev_p = p;
+        nx.prev_pdf = hg_phase(dot(ray.d, wi), m.g);
+        nx.cone_width = st.cone_width + spread * t;
+        nx.prev_delta = false;
+        nx.depth = (uint16_t)(st.depth + 1);
+        nx.crossed = 0;
+        return true;
     }
     // A sample that went non-finite (a degenerate surface record, say) would spoil its
     // pixel for good: it counts as black instead, as in pbrt.

@@ -118,6 +118,9 @@ std::vector<RenderSetting> make_settings() {
         // Read by Python (raytracer/denoise.py) and by the film, which then also keeps a box-filtered beauty.
         setting("denoise", T::Boolean, false,
                 "denoise the image with Intel Open Image Denoise, guided by the primary hits' albedo and normal"),
+        // The scene builds it into the core's media (Scene::set_media): a gr.medium, no text form.
+        setting("medium", T::Medium, std::monostate{}, "a gr.medium filling the space outside every solid (fog)")
+            .with_flag(""),
     };
 }
 

@@ -68,7 +68,8 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
 //   Table       a table of named `fields`, each a setting (the lens)
 //   Interval    {open, close} with close >= open
 //   Boolean     true or false
-enum class SettingType : int { Integer, Number, Choice, Background, Filter, Table, Interval, Boolean };
+//   Medium      a gr.medium object (no text form: no flag)
+enum class SettingType : int { Integer, Number, Choice, Background, Filter, Table, Interval, Boolean, Medium };
 
 // A default: none (the scene's own, e.g. the view vector's length), a whole number (or a
 // Choice's or Filter's enum value), a number, a gradient (top, bottom), an interval or a boolean.

@@ -21,8 +21,14 @@ struct Material {
     double roughness = 0;      // > 0: glossy reflection and transmission (shading/glossy.h)
     int light_samples = 16;    // shadow rays per lit point to each emissive primitive of this material
     int glossy_samples = 16;   // glossy rays per hit at the first bounce (deeper bounces: 1)
+    int32_t medium = -1;       // the participating medium inside the solid (Scene::media), or -1
     bool emissive() const { return max_component(emission) > 0; }
     bool transparent() const { return max_component(transmit) > 0; }
+    // An index-matched boundary (transmit 1, ior 1, smooth, not emitting): light crosses it
+    // unbent and undimmed, so it only says where a medium begins (gr-api.md section 4).
+    bool null_boundary() const {
+        return transmit.x == 1 && transmit.y == 1 && transmit.z == 1 && ior == 1 && roughness == 0 && !emissive();
+    }
 };
 
 // Point light with the classic falloff I / (c0 + c1 d + c2 d^2), falloff = (c0, c1, c2)

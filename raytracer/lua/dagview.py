@@ -105,6 +105,10 @@ class LuaDag:
     def surface(self, node_id: int) -> tuple:
         return self.surfaces.get(node_id, (None, None, 1.0))
 
+    def medium(self, node_id: int):
+        """The medium inside a surfaced node (n:set_medium, lua/media.py), or None."""
+        return self.run.gr.media_of.get(node_id)
+
     # -- in bulk ---------------------------------------------------------------------------
     def walk(self, root_id: int) -> tuple:
         """lua/flatten.lua's walk: ('cycle', where, ids) | ('instances',) | ('ok', node ids,

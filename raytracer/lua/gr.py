@@ -10,6 +10,7 @@ from raytracer import _core
 from raytracer.errors import printable
 from raytracer.lua.hints import Hints
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
+from raytracer.lua.media import MEDIA_CALLS, MediaCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
 from raytracer.lua.older import OLDER_CALLS, OlderCalls, mesh_options
 from raytracer.lua.render_options import parse as parse_render_options
@@ -18,7 +19,7 @@ from raytracer.lua.values import Args, describe, did_you_mean, is_table
 from raytracer.scene.assets import not_found
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
-from raytracer.scene.materials import SURFACE_FIELDS, Material, PointLight
+from raytracer.scene.materials import SURFACE_FIELDS, Material, Medium, PointLight
 from raytracer.scene.nodes import MESH, NodeRef, ShapeData, Where
 from raytracer.textures import Texture
 from raytracer.textures.image import IMAGE_SUFFIXES as TEXTURE_SUFFIXES
@@ -55,7 +56,7 @@ def _rgb_text(c) -> str:
     return "{" + ", ".join(f"{x:g}" for x in c) + "}"
 
 
-class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
+class GrBindings(ModellingCalls, ImplicitCalls, MediaCalls, OlderCalls):
     """The Python twins of the gr calls. Those lua/dag.lua does itself (node and primitive
     constructors, add_child, set_material, rotate, scale, translate) come here only when
     its quick checks fail: the twin then raises the error, or returns the checked values."""
@@ -64,6 +65,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         self.rt = runtime            # raytracer.lua.runtime.ScriptRun: locations, assets, options
         self.objects: list = []      # id -> ShapeData | Material | PointLight | Texture
         self.surfaces: dict[int, tuple] = {}   # node id -> (texture, bump, bump strength)
+        self.media_of: dict[int, Medium] = {}  # node id -> the medium inside it (set_medium)
         self.material_wheres: dict[int, Where] = {}   # id(Material) -> its gr.material call
         self.renders: list[RenderJob] = []
         self.hints = Hints(runtime)      # what a nil argument's error says about its source
@@ -101,7 +103,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
 
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
-        names = [*MODELLING_CALLS, *IMPLICIT_CALLS, *OLDER_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
+        names = [*MODELLING_CALLS, *IMPLICIT_CALLS, *MEDIA_CALLS, *OLDER_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate", "motion"]
         names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
         return {n: self.hints.wrap(getattr(self, "gr_" + n)) for n in names}
@@ -463,7 +465,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
     def _render_options(self, a: Args, options) -> dict:
         if options is None:
             return {}
-        return parse_render_options(a, options)
+        return parse_render_options(a, options, self.option_medium)
 
     # -- the rest of the environment -----------------------------------------------------
     def print(self, text: str) -> None:
@@ -477,4 +479,6 @@ def _kind_name(obj) -> str:
         return f"the geometry node '{obj.name}'" if obj.is_geometry else f"the node '{obj.name}'"
     if isinstance(obj, Texture):
         return "a texture"
+    if isinstance(obj, Medium):
+        return "a medium"
     return "a material" if isinstance(obj, Material) else "a light"

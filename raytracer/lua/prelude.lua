@@ -71,6 +71,7 @@ local geometry_mt = { __index = Node, __metatable = 'node' }
 local material_mt = { __metatable = 'material' }
 local texture_mt = { __metatable = 'texture' }
 local light_mt = { __metatable = 'light' }
+local medium_mt = { __metatable = 'medium' }
 
 local function wrap(id, mt, kind, name)
   local obj = setmetatable({}, mt)
@@ -83,6 +84,7 @@ geometry_mt.__tostring = function(n) return 'geometry node #' .. tostring(dag.id
 material_mt.__tostring = function(m) return 'material #' .. tostring(handles[m]) end
 light_mt.__tostring = function(l) return 'light #' .. tostring(handles[l]) end
 texture_mt.__tostring = function(t) return 'texture #' .. tostring(handles[t]) end
+medium_mt.__tostring = function(m) return 'medium #' .. tostring(handles[m]) end
 
 -- Calls a Python function of the bridge. A Python exception would reach the script's
 -- pcall as a Python object; it leaves as its message (a string) instead. (A gr error stays
@@ -160,6 +162,18 @@ end
 function gr.light(...)
   local src, line = where()
   return wrap(call(py.light, src, line, ...), light_mt, 'light')
+end
+
+-- Participating media (lua/media.py): gr.medium{...}, and n:set_medium(m) for the inside
+-- of a closed solid (Python keeps which; the node is marked surfaced for flattening).
+function gr.medium(...)
+  local src, line = where()
+  return wrap(call(py.medium, src, line, ...), medium_mt, 'medium')
+end
+function Node.set_medium(self, m, ...)
+  local src, line = where()
+  call(py.set_medium, src, line, ref(self), ref(m), ...)
+  dag.store.SURF[dag.id_of(self)] = true
 end
 
 function gr.render(root, ...)

@@ -54,8 +54,9 @@ def shutter(a: Args, v, what: str = "options.shutter") -> tuple[float, float]:
     return (t0, t1)
 
 
-def value(a: Args, s, v, what: str):
-    """The Lua value v of render setting s, checked by its type."""
+def value(a: Args, s, v, what: str, medium=None):
+    """The Lua value v of render setting s, checked by its type. medium(v, what): the
+    gr.medium object a Lua value is (lua/media.py), or a SceneError."""
     if s.type == Type.integer:
         x = a.integer(v, what, s.minimum)
         if s.maximum is not None and x > s.maximum:
@@ -80,12 +81,15 @@ def value(a: Args, s, v, what: str):
         if not isinstance(v, bool):
             raise a.fail(f"{what}: true or false expected, got {describe(v)}")
         return v
+    if s.type == Type.medium and medium is not None:
+        return medium(a, v, what)
     raise TypeError(f"no check for a setting of type {s.type!r}")   # a new SettingType needs one here
 
 
-def parse(a: Args, options) -> dict:
+def parse(a: Args, options, medium=None) -> dict:
     f = a.fields(options, settings.SETTINGS, "argument 11 (options)")
-    return {name: value(a, s, f[name], f"options.{name}") for name, s in settings.SETTINGS.items() if name in f}
+    return {name: value(a, s, f[name], f"options.{name}", medium) for name, s in settings.SETTINGS.items()
+            if name in f}
 
 
 SPHERE_LIGHT_FIELDS = {"radius": 0, "samples": 0}

@@ -44,7 +44,8 @@ def csg_tree(csg: NodeRef, index_of, bounds: bool, bounds_box, matrices: np.ndar
         if len(kinds) >= MAX_CSG_LEAVES:
             raise fail(f"more than {MAX_CSG_LEAVES:,} leaves")
         use = node if node.material is not None or inherited is None else inherited
-        mat_ids.append(index_of(surface_material(use)))
+        # A CSG solid's medium (n:set_medium on the CSG node) fills the whole solid.
+        mat_ids.append(index_of(surface_material(use, medium=csg.medium)))
         if node.shape == MESH and not bounds:
             kinds.append(_core.ShapeKind.mesh)
             mats.append(compose(m, node.matrix))

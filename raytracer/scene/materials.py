@@ -17,9 +17,10 @@ from raytracer import _core
 
 RGB = tuple[float, float, float]
 
-# What a geometry node adds to its material (set_texture, set_bump), never gr.material: the
-# texture and bump are raytracer.textures.Texture objects here, indices in the core.
-SURFACE_FIELDS = ("texture", "bump", "bump_strength")
+# What a geometry node adds to its material (set_texture, set_bump, set_medium), never
+# gr.material: the texture and bump are raytracer.textures.Texture objects here, the medium
+# a Medium; indices in the core.
+SURFACE_FIELDS = ("texture", "bump", "bump_strength", "medium")
 TEXTURE_FIELDS = ("texture", "bump")
 
 
@@ -40,7 +41,7 @@ Material = _record_class(
     "argument), the table form's fields, and what its node adds (texture, bump, "
     "bump_strength: see `surface_material`). The defaults are the table form's, "
     "gr.material{}; a geometry node with no material is drawn with DEFAULT_MATERIAL.",
-    {f: None for f in TEXTURE_FIELDS},
+    {f: None for f in (*TEXTURE_FIELDS, "medium")},
     {"emissive": property(lambda self: max(self.emission) > 0, doc="emits light: an area light")})
 
 PointLight = _record_class(
@@ -48,6 +49,12 @@ PointLight = _record_class(
     "Point light: intensity at distance d is colour / (c0 + c1 d + c2 d^2), falloff = (c0, c1, "
     "c2); a radius > 0 makes it a spherical light with soft shadows (gr.light's 4th argument), "
     "`samples` its shadow rays per lit point.", {})
+
+Medium = _record_class(
+    "Medium", _core.Medium,
+    "A homogeneous participating medium (gr.medium, media/medium.h): absorption and "
+    "scattering coefficients per scene unit (linear RGB) and the Henyey-Greenstein g.", {},
+    {"as_core": lambda self: _core.Medium(sigma_a=self.sigma_a, sigma_s=self.sigma_s, g=self.g)})
 
 DEFAULT_MATERIAL = Material()
 
@@ -59,23 +66,24 @@ DEFAULT_MATERIAL = Material()
 _WITH_SURFACE: weakref.WeakValueDictionary[tuple, Material] = weakref.WeakValueDictionary()
 
 
-def _with_surface(base: Material, texture, bump, bump_strength: float) -> Material:
-    key = (base, texture, bump, bump_strength)
+def _with_surface(base: Material, texture, bump, bump_strength: float, medium=None) -> Material:
+    key = (base, texture, bump, bump_strength, medium)
     m = _WITH_SURFACE.get(key)
     if m is None:
-        m = dataclasses.replace(base, texture=texture, bump=bump, bump_strength=bump_strength)
+        m = dataclasses.replace(base, texture=texture, bump=bump, bump_strength=bump_strength, medium=medium)
         _WITH_SURFACE[key] = m
     return m
 
 
-def surface_material(node) -> Material:
+def surface_material(node, medium=None) -> Material:
     """The material a geometry node is drawn with: its own (or the default), with the
-    node's texture and bump."""
+    node's texture and bump, and the medium inside it (`medium`, else the node's own)."""
     base = node.material or DEFAULT_MATERIAL
     texture, bump = getattr(node, "texture", None), getattr(node, "bump", None)
-    if texture is None and bump is None:
+    medium = medium if medium is not None else getattr(node, "medium", None)
+    if texture is None and bump is None and medium is None:
         return base
-    return _with_surface(base, texture, bump, float(getattr(node, "bump_strength", 1.0)))
+    return _with_surface(base, texture, bump, float(getattr(node, "bump_strength", 1.0)), medium)
 
 
 @functools.cache
@@ -107,9 +115,28 @@ def records(core, items: list, columns: dict | None = None) -> np.ndarray:
     return table
 
 
-def material_table(materials: list[Material]) -> tuple[np.ndarray, list]:
+def media_table(materials: list[Material], fog=None) -> tuple[list, np.ndarray, int]:
+    """The distinct media of the materials' insides and the fog (each once, in the order
+    first used), each material's index into them (-1: none) and the fog's (-1: none)."""
+    media: list = []
+    index: dict = {}
+
+    def medium_id(m) -> int:
+        if m is None:
+            return -1
+        if m not in index:
+            index[m] = len(media)
+            media.append(m)
+        return index[m]
+
+    ids = np.fromiter((medium_id(m.medium) for m in materials), np.int32, count=len(materials))
+    return media, ids, medium_id(fog)
+
+
+def material_table(materials: list[Material], medium_ids: np.ndarray | None = None) -> tuple[np.ndarray, list]:
     """The core's material records and the textures they index (each distinct texture once,
-    in the order the materials first use them)."""
+    in the order the materials first use them); medium_ids: each material's medium in the
+    scene's media (media_table), by default as media_table numbers them without fog."""
     textures: list = []
     index: dict[int, int] = {}
 
@@ -125,7 +152,10 @@ def material_table(materials: list[Material]) -> tuple[np.ndarray, list]:
     for i, m in enumerate(materials):
         if m.texture is not None or m.bump is not None:
             ids[i] = [tex_id(getattr(m, f)) for f in TEXTURE_FIELDS]
-    return records(_core.Material, materials, {f: ids[:, k] for k, f in enumerate(TEXTURE_FIELDS)}), textures
+    if medium_ids is None:
+        medium_ids = media_table(materials)[1]
+    columns = {f: ids[:, k] for k, f in enumerate(TEXTURE_FIELDS)}
+    return records(_core.Material, materials, {**columns, "medium": medium_ids}), textures
 
 
 def light_table(lights: list[PointLight]) -> np.ndarray:

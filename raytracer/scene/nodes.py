@@ -89,7 +89,7 @@ class NodeRef:
     """One node of the Lua DAG. `dag` answers: info(id) -> (kind code, name, where,
     material id, aux, matrix block, close block, surfaced), matrix(block) -> 12 numbers,
     place(aux) -> (x, y, z, size), children(id) -> [(id, where)], object(id), surface(id)
-    -> (texture, bump, strength), node(id) -> NodeRef."""
+    -> (texture, bump, strength), medium(id) -> Medium or None, node(id) -> NodeRef."""
 
     __slots__ = ("dag", "id", "_info")
 
@@ -165,6 +165,7 @@ class NodeRef:
     texture = property(lambda self: self._surface(0))
     bump = property(lambda self: self._surface(1))
     bump_strength = property(lambda self: self._surface(2))
+    medium = property(lambda self: self.dag.medium(self.id) if self._get(7) else None)   # n:set_medium
 
 
 def _square(m12) -> np.ndarray:
