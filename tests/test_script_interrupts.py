@@ -58,3 +58,27 @@ def test_a_second_ctrl_c_ends_a_long_c_call_at_once(write, tmp_path):
     code, err, after = interrupt(path, tmp_path, 2, wait=0.5)
     assert (code, err.strip()) == (130, "rt: interrupted")
     assert after < 10
+
+
+def test_one_ctrl_c_ends_a_long_c_call_after_the_grace_period(write, tmp_path):
+    # No second Ctrl-C: the watcher ends the process GRACE_SECONDS after the first.
+    from raytracer.lua.interrupts import GRACE_SECONDS
+
+    path = write("find.lua", "print('looping')\nprint((('a'):rep(40000)):find(('.-'):rep(12) .. 'b'))\n")
+    code, err, after = interrupt(path, tmp_path, 1, wait=0.5)
+    assert (code, err.strip()) == (130, "rt: interrupted")
+    assert GRACE_SECONDS - 0.5 < after < GRACE_SECONDS + 10
+
+
+def test_scripts_get_no_finalizers(write, tmp_path):
+    # Lua runs __gc with hooks off, where no Ctrl-C could stop a loop: setmetatable refuses
+    # a metatable with __gc, at the script's line; to-be-closed variables still work.
+    path = write("gc.lua", "local x <close> = setmetatable({}, {__close = function() print('closed') end})\n"
+                 "setmetatable({}, {__gc = function() while true do end end})\n")
+    run = subprocess.run([sys.executable, "-m", "raytracer", str(path)], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=30)
+    assert run.returncode == 2
+    assert run.stderr.splitlines()[-1].endswith(
+        "gc.lua:2: setmetatable: __gc finalizers are not available to scene scripts (rt could not "
+        "interrupt one); use a to-be-closed variable (local x <close>) for clean-up")
+    assert "closed" in run.stderr   # the error unwinds through the <close> variable

@@ -7,18 +7,22 @@ whatever the main thread is doing, and a watcher thread reading it stops the scr
 releases the GIL while Lua runs, and the core installs, from this thread, a Lua hook that
 raises 'interrupted' at every instruction (_core.lua_interrupt), the way Lua's own
 interpreter handles Ctrl-C. Every frame fails at its next instruction, so a pcall that
-catches the error, a coroutine or a finalizer cannot keep the script alive. A second
-Ctrl-C (a long C call, such as a pathological string.find, never reaches a hook) ends the
-process at once with exit 130."""
+catches the error or a coroutine cannot keep the script alive (scripts get no __gc
+finalizers, which Lua runs with hooks off: see prelude.lua). A long C call, such as a
+pathological string.find, never reaches a hook: a second Ctrl-C, or GRACE_SECONDS after
+the first without the script unwinding, ends the process at once with exit 130. Nothing is
+lost by that: while a script runs, no image has been written yet."""
 from __future__ import annotations
 
 import os
+import select
 import signal
 import threading
 
 from raytracer import _core
 
 EXIT_INTERRUPTED = 130
+GRACE_SECONDS = 3.0
 
 
 class Interrupts:
@@ -37,6 +41,9 @@ class Interrupts:
     def _watch(self) -> None:
         seen = 0
         while True:
+            ready, _, _ = select.select([self.r], [], [], GRACE_SECONDS if seen else None)
+            if not ready:   # interrupted, and still in the script: stuck in one C call
+                self._exit()
             data = os.read(self.r, 64)
             if not data:
                 return   # close(): the script is out
@@ -45,11 +52,15 @@ class Interrupts:
                     continue
                 seen += 1
                 if seen > 1:
-                    os.write(2, b"rt: interrupted\n")
-                    os._exit(EXIT_INTERRUPTED)
+                    self._exit()
                 self.run.interrupted = True
                 _core.lua_interrupt(self.state, self.library, True)
                 self.hooked = True
+
+    @staticmethod
+    def _exit() -> None:
+        os.write(2, b"rt: interrupted\n")
+        os._exit(EXIT_INTERRUPTED)
 
     def close(self) -> None:
         signal.set_wakeup_fd(self.previous_fd)

@@ -4,6 +4,7 @@
 -- objects: only plain Lua tables (nodes, materials, lights) and the closures below.
 local py = ...
 local getinfo = debug.getinfo
+local rawget = rawget
 local setmetatable, type, select, tostring, error = setmetatable, type, select, tostring, error
 local pcall, tpack, tunpack, tconcat = pcall, table.pack, table.unpack, table.concat
 -- String functions are called as functions, never as methods: a script may replace the
@@ -216,19 +217,42 @@ local function copy(t, drop)
   return c
 end
 
--- Error handler for running scene code: every message leaves with a `chunk:line:` prefix,
--- taken from the innermost Lua frame when the error itself carries none (error(msg, 0),
--- error objects that are not strings).
+-- Error handler for running scene code: every message leaves with a `chunk:line:` prefix
+-- at a line of the scene's own files. An error that carries none (error(msg, 0), a C
+-- function's error such as tostring's, error objects that are not strings), or one that
+-- carries a line of rt's own Lua (this file, older.lua), gets the innermost frame in a
+-- scene file, else the innermost Lua frame that is not rt's. An error object with a
+-- __tostring shows as that text, as the standalone lua does.
+local own = { [getinfo(1, 'S').short_src] = true, ['older.lua'] = true }
+local dgetmetatable = debug.getmetatable
+local function object_text(err)
+  local mt = dgetmetatable(err)
+  local show = type(mt) == 'table' and rawget(mt, '__tostring')
+  if show then
+    local ok, text = pcall(show, err)
+    if ok and type(text) == 'string' then return text end
+  end
+  return 'error object is a ' .. type(err) .. ' value'
+end
 local function locate(err)
-  if type(err) == 'string' and smatch(err, '^[^\n]-:%d+: ') then return err end
-  local text = type(err) == 'string' and err or ('error object is a ' .. type(err) .. ' value')
+  local text
+  if type(err) == 'string' then
+    local src, rest = smatch(err, '^([^\n]-):%d+: (.*)$')
+    if src and not own[src] then return err end
+    text = rest or err
+  else
+    text = object_text(err)
+  end
+  local fallback
   for level = 2, 60 do
     local info = getinfo(level, 'Sl')
     if not info then break end
     if info.what ~= 'C' and info.currentline and info.currentline > 0 then
-      return info.short_src .. ':' .. info.currentline .. ': ' .. text
+      if ssub(info.source, 1, 1) == '@' then return info.short_src .. ':' .. info.currentline .. ': ' .. text end
+      if not own[info.short_src] then fallback = fallback or info end
     end
   end
+  if fallback then return fallback.short_src .. ':' .. fallback.currentline .. ': ' .. text end
   return text
 end
 
@@ -256,6 +280,17 @@ local function make_env()
                        'tostring', 'type', 'xpcall', 'rawequal', 'rawget', 'rawset', 'rawlen',
                        'setmetatable', 'getmetatable', '_VERSION' }) do
     env[k] = _G[k]
+  end
+  -- No __gc finalizers: Lua runs them with hooks off (during a collection, or when the
+  -- state is closed after the script), so one that loops could not be stopped by Ctrl-C.
+  -- Lua marks a table for finalization only if its metatable has __gc (a raw field) when
+  -- setmetatable is called, so refusing that here leaves no finalizer anywhere.
+  function env.setmetatable(t, mt)
+    if type(mt) == 'table' and rawget(mt, '__gc') ~= nil then
+      error('setmetatable: __gc finalizers are not available to scene scripts (rt could not '
+            .. 'interrupt one); use a to-be-closed variable (local x <close>) for clean-up', 2)
+    end
+    return setmetatable(t, mt)
   end
   env.math = copy(math)
   env.string = copy(string, { dump = true })
