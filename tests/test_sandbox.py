@@ -146,7 +146,8 @@ def test_binary_chunks_are_refused(run):
         assert(refused("return 1", "x", "b"), "mode b accepted")
         assert(refused("return 1", "x", "bt"), "mode bt accepted")
         -- real bytecode, if the script can make any, fed as a string and through a reader
-        local dump = getmetatable('').__index.dump
+        local mt = getmetatable('')   -- locked: false
+        local dump = type(mt) == 'table' and mt.__index.dump
         if dump then
           local bc = dump(function() return 42 end)
           assert(refused(bc), 'real bytecode loaded')
@@ -299,3 +300,21 @@ def test_ctrl_c_stops_a_loop_inside_a_coroutine(write, tmp_path):
     out, err = proc.communicate(timeout=20)
     assert proc.returncode == 130
     assert err.strip() == "rt: interrupted"
+
+
+def test_every_metatable_a_script_can_see_is_locked(run):
+    # Issue 14, class 4: getmetatable gives a name, never the table, and setmetatable fails,
+    # for every kind of value rt hands a script (and for strings, whose metatable rt's own
+    # Lua shares).
+    jobs, err = run("""
+        local values = {gr = gr, node = gr.node('n'), geometry = gr.sphere('s'), io = io,
+                        material = gr.material({1, 1, 1}, {0, 0, 0}, 1),
+                        light = gr.light({0, 0, 0}, {1, 1, 1}, {1, 0, 0}), string = 'text'}
+        for what, v in pairs(values) do
+          local mt = getmetatable(v)
+          if type(mt) == 'table' then error(what .. "'s metatable is reachable") end
+          if what ~= 'string' and pcall(setmetatable, v, {}) then error(what .. "'s metatable can be replaced") end
+        end
+    """)
+    assert err is None, str(err)
+    assert jobs

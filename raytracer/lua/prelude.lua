@@ -196,7 +196,7 @@ local function gr_names(t)
   for k in pairs(t) do names[#names + 1] = k end
   return tconcat(names, ' ')
 end
-setmetatable(gr, { __index = function(_, k)
+setmetatable(gr, { __metatable = 'gr', __index = function(_, k)
   error('gr.' .. tostring(k) .. ' does not exist' .. call(py.suggest, tostring(k), gr_names(gr)), 2)
 end })
 local function method(_, k)
@@ -297,7 +297,11 @@ local function make_env()
   env.string.gfind = string.gmatch  -- the Lua 5.0 name the older course helpers use
   -- Method calls on strings ("x"):rep(3) go through the string metatable: point it at the
   -- sandbox's copy, so string.dump is not reachable that way either.
-  getmetatable('').__index = env.string
+  -- The metatable is locked (getmetatable('') is false) like every other one a script can
+  -- see: rt's own Lua shares it, so a script must not be able to swap its methods.
+  local string_mt = dgetmetatable('')
+  string_mt.__index = env.string
+  string_mt.__metatable = false
   env.table = copy(table)
   env.utf8 = copy(utf8)
   env.coroutine = copy(coroutine)
