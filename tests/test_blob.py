@@ -142,9 +142,67 @@ def test_bad_blobs_name_the_line_and_what_was_wrong(write, load, args, message):
     assert e.value.line == 2 and message in e.value.message, str(e.value)
 
 
-def test_a_blob_is_refused_as_a_csg_operand_with_a_clear_message(write, load):
+def first_entry(member, o, d, t_far=20.0, steps=20000) -> float:
+    """The first t > 0 where member(o + t d) becomes true: sampled, then bisected."""
+    t = np.linspace(1e-6, t_far, steps)
+    inside = member(o + t[:, None] * d)
+    k = np.nonzero(inside)[0]
+    if not len(k):
+        return np.inf
+    lo, hi = t[k[0] - 1], t[k[0]]
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if member(mid * d + o) else (mid, hi)
+    return 0.5 * (lo + hi)
+
+
+def csg_scene(op, second_kind, second_matrix):
+    """BALLS (the blob) op a second leaf, through the core's CSG."""
+    s = _core.Scene()
+    blob = np.concatenate([[len(BALLS), THRESHOLD], BALLS.ravel()])
+    params = np.zeros((2, len(blob)))
+    params[0] = blob
+    s.add_csg(np.array([(_core.CsgOp.leaf, 0, 0), (_core.CsgOp.leaf, 1, 0), (op, 0, 1)], np.int32), 2,
+              np.array([BLOB, second_kind], np.int32), np.array([np.eye(4)[:3], np.asarray(second_matrix)[:3]]),
+              np.array([0, 1], np.int32), params, [None, None], np.eye(4)[None, :3])
+    s.set_materials([material(kd=(1, 1, 1)), material(kd=(1, 0, 0))])
+    s.commit()
+    return s
+
+
+@pytest.mark.parametrize("op", ["difference", "intersection", "union"])
+def test_a_blob_is_a_csg_operand(op):
+    """The blob minus, within or with a sphere of radius 0.7 at (0.3, 0.3, 0.5): the first
+    surface along each ray is where numpy's membership test (the field above the threshold,
+    the sphere's inside) first holds, and its material is the leaf that made it."""
+    centre, radius = np.array([0.3, 0.3, 0.5]), 0.7
+    m = np.diag([radius, radius, radius, 1.0])
+    m[:3, 3] = centre
+
+    def member(p):
+        a = field(BALLS, p) > THRESHOLD
+        b = ((p - centre) ** 2).sum(-1) <= radius**2
+        return {"difference": a & ~b, "intersection": a & b, "union": a | b}[op]
+
+    o, d = random_rays(300, 3)
+    t, n, mat = csg_scene(_core.CsgOp[op], _core.ShapeKind.sphere, m).intersect(o, d)
+    expect = np.array([first_entry(member, o[i], d[i]) for i in range(len(o))])
+    assert np.isfinite(expect).sum() > 40
+    np.testing.assert_array_equal(np.isfinite(t), np.isfinite(expect))
+    hit = np.isfinite(expect)
+    np.testing.assert_allclose(t[hit], expect[hit], atol=1e-5)
+    # the sphere's surface where a point of it bounds the result, else the blob's
+    p = o[hit] + t[hit, None] * d[hit]
+    on_sphere = np.abs(np.linalg.norm(p - centre, axis=1) - radius) < 1e-5
+    assert (mat[hit] == np.where(on_sphere, 1, 0)).all()
+    assert on_sphere.any() and (~on_sphere).any()
+    # every normal faces back along the ray
+    assert (np.einsum("ij,ij->i", n[hit], d[hit]) < 0).all()
+
+
+def test_a_blob_csg_from_lua_renders(write, load):
     p = write("csg.lua", "local b = gr.blob('b', {{0, 0, 0, 1, 1}}, 0.5)\n"
-                         "local u = gr.union(b, gr.sphere('s'))\n")
-    with pytest.raises(RtError) as e:
-        load(p)
-    assert e.value.line == 2 and "the blob 'b', which CSG cannot use as an operand yet" in e.value.message, str(e.value)
+                         "local u = gr.difference(b, gr.sphere('s'))\n"
+                         "gr.render(u, 'x.png', 8, 8, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})\n")
+    jobs = load(p)
+    assert jobs

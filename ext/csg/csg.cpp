@@ -83,13 +83,15 @@ bool leaf_crossings(const CsgLeaf& leaf, uint32_t index, const Vec3& o_csg, cons
         mesh_crossings(leaf, index, o, d, out);
         return false;
     }
-    Crossing c[kMaxCrossings];
-    bool inside = false;
     const double* q = leaf.params.data();
-    int n = with_shape(
-        leaf.kind, [&](auto s) { return decltype(s)::crossings(q, o, d, c, inside); }, [] { return 0; });
-    for (int i = 0; i < n; ++i) out.push_back({c[i].t, c[i].n, index, 0, c[i].entering});
-    return inside;
+    return with_shape(
+        leaf.kind,
+        [&](auto s) {
+            return decltype(s)::each_crossing(q, o, d, [&](double t, const Vec3& n, bool entering) {
+                out.push_back({t, n, index, 0, entering});
+            });
+        },
+        [] { return false; });
 }
 
 bool eval(const CsgTree& tree, int32_t node, const std::vector<uint8_t>& inside) {
@@ -167,7 +169,8 @@ void csg_prepare(CsgTree& tree) {
     for (CsgLeaf& leaf : tree.leaves) {
         if (leaf.mesh) {
             leaf.mesh_bvh = leaf.mesh->bvh();
-        } else if (!shape_is_solid(leaf.kind) || (int)leaf.params.size() < shape_param_count(leaf.kind)) {
+        } else if (!shape_is_solid(leaf.kind) || (int)leaf.params.size() < shape_param_count(leaf.kind) ||
+                   (int)leaf.params.size() < shape_params_length(leaf.kind, leaf.params.data())) {
             throw std::invalid_argument("CSG leaf of kind " + std::to_string((int)leaf.kind) + " is not a solid");
         }
         leaf.leaf_from_csg = leaf.csg_from_leaf.inverse();

@@ -183,12 +183,19 @@ struct BlobShape : ShapeDefaults<BlobShape> {
     static constexpr std::array<const char*, 2> params{"count", "threshold"};
     static constexpr const char* tail = "balls";  // cx, cy, cz, radius, strength each
     static constexpr int tail_fields = kBlobBallFields;
-    // Not a CSG operand yet: CSG lists at most kMaxCrossings crossings a leaf, and a blob
-    // has up to six a stretch of the ray.
-    static constexpr bool solid = false;
+    // A solid, so a CSG operand: it has up to six crossings a stretch of the ray (more than
+    // the kMaxCrossings that crossings lists), so it emits them one by one instead.
     static int param_count(const double* q) { return kBlobHeader + kBlobBallFields * blob_ball_count(q); }
     static bool intersect(const double* q, const Vec3& o, const Vec3& d, double t0, double t1, double& t, Vec3& n) {
         return intersect_blob(q, o, d, t0, t1, t, n);
+    }
+    template <class Emit>
+    static bool each_crossing(const double* q, const Vec3& o, const Vec3& d, Emit&& emit) {
+        blob_crossings(q, o, d, -INFINITY, INFINITY, [&](double t, bool entering) {
+            emit(t, blob_normal(q, o + d * t), entering);
+            return true;
+        });
+        return false;  // the line comes from far away: outside
     }
     static void uv(const double* q, const Vec3& p, const Vec3&, double& u, double& v, Vec3& dpdu, Vec3& dpdv) {
         blob_uv(q, p, u, v, dpdu, dpdv);

@@ -14,7 +14,10 @@
 //   emitters                area lights an emissive one becomes (lights/scene_lights.cpp):
 //                           0 none, 1 itself, more: emitter(w, i), each sampled as `Emitter`
 //   intersect(q, o, d, tmin, tmax, t, n)   nearest object-space hit, n its outward normal
-//   crossings(q, o, d, c, inside)          every crossing of the line, ascending (CSG)
+//   crossings(q, o, d, c, inside)          every crossing of the line, ascending (CSG), at
+//                                          most kMaxCrossings; a shape with more (a blob)
+//   each_crossing(q, o, d, emit)           hides this instead: emit(t, n, entering) for each
+//                                          crossing, ascending; returns `inside` (CSG)
 //   uv(q, p, n, u, v, dpdu, dpdv)          texture coordinates and object-space derivatives
 //   bounds(q, lo, hi)                      object-space box; csg_bounds(q, lo, hi) in a solid
 //   world_bounds(q, world_from_object)     a tight world box (default: the object box's)
@@ -42,6 +45,16 @@ struct ShapeDefaults {
     static bool inside(const Vec3&) { return false; }
     static Affine emitter(const Affine& world_from_object, int) { return world_from_object; }
     static int crossings(const double*, const Vec3&, const Vec3&, Crossing*, bool&) { return 0; }
+    // Every crossing of the line through emit(t, n, entering), ascending; returns whether
+    // the line starts inside (a half-space). The default lists S::crossings.
+    template <class Emit>
+    static bool each_crossing(const double* q, const Vec3& o, const Vec3& d, Emit&& emit) {
+        Crossing c[kMaxCrossings];
+        bool inside = false;
+        const int n = S::crossings(q, o, d, c, inside);
+        for (int i = 0; i < n; ++i) emit(c[i].t, c[i].n, c[i].entering);
+        return inside;
+    }
     static void bounds(const double*, Vec3& lo, Vec3& hi) {
         lo = Vec3(-1, -1, -1);
         hi = Vec3(1, 1, 1);
