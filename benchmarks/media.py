@@ -15,11 +15,12 @@ too (benchmarks/cornell.py's `_rt`).
 
 - ref: Mitsuba at --spp (seed 7) into benchmarks/out/media_ref_SPP.exr with a .json of its
   time; an existing file is reused, `agree` and `speed` take the one of the most spp.
-- agree: rt at --spp (seed 0). Goals: each channel's image mean within 1% of Mitsuba's,
+- agree: rt at --spp (seed 0; --reuse takes the image an earlier run left). Goals: each channel's image mean within 1% of Mitsuba's,
   and the RMSE of 4x4-pixel block means under 2.5% of Mitsuba's mean. Writes
   docs/images/media_rt.png and media_mitsuba.png (the same sRGB curve).
 - speed: --runs rounds at --spp, a fresh process per renderer (round i seeds both with i),
-  timing the render alone (rt's render_job builds its scene and BVH too). Samples/s =
+  timing the render alone (rt's render_job builds its scene and BVH too), wall and CPU
+  seconds (CPU time is what a machine shared with other work leaves comparable). Samples/s =
   512 * 512 * spp / median seconds; goal: rt at least 2x Mitsuba at equal or lower RMSE
   against the reference (mean over the runs).
 """
@@ -115,7 +116,11 @@ def cmd_agree(a) -> None:
     ref_file, ref_spp = find_ref()
     ref = cornell.load_exr(ref_file)
     out = OUT / f"media_rt_{a.spp}.exr"
-    info = rt(a.spp, out, 0)
+    if a.reuse and out.is_file() and out.with_suffix(".json").is_file():
+        info = json.loads(out.with_suffix(".json").read_text())
+    else:
+        info = rt(a.spp, out, 0)
+        out.with_suffix(".json").write_text(json.dumps(info))
     img = cornell.load_exr(out)
     print(f"Cornell box with a medium sphere, {W}x{H}, max_depth {DEPTH}: rt at {a.spp} spp "
           f"({info['render_s']:.1f} s) against Mitsuba 3 scalar_rgb volpath at {ref_spp} spp "
@@ -133,12 +138,14 @@ def cmd_speed(a) -> None:
     ref = cornell.load_exr(ref_file)
     OUT.mkdir(exist_ok=True)
     times: dict[str, list] = {"Mitsuba 3 scalar_rgb volpath": [], "rt path": []}
+    cpu: dict[str, list] = {k: [] for k in times}
     errors: dict[str, list] = {k: [] for k in times}
     for i in range(a.runs):
         for name, fn in zip(times, (mitsuba, rt)):
             out = OUT / f"media_speed_{name.split()[0]}_{i}.exr"
             info = fn(a.spp, out, i)
             times[name].append(info["render_s"])
+            cpu[name].append(info["render_cpu_s"])
             errors[name].append(cornell.rmse(cornell.load_exr(out), ref))
     print(f"Cornell box with a medium sphere, {W}x{H}, {a.spp} spp, max_depth {DEPTH}, {a.runs} runs "
           f"(reference: Mitsuba {ref_spp} spp)")
@@ -146,11 +153,13 @@ def cmd_speed(a) -> None:
     for name in times:
         t = statistics.median(times[name])
         rate[name] = W * H * a.spp / t
-        print(f"  {name:30} median {t:7.2f} s  {rate[name] / 1e6:6.3f} Msamples/s  "
-              f"RMSE {statistics.mean(errors[name]):.5f}")
+        print(f"  {name:30} median {t:7.2f} s ({statistics.median(cpu[name]):7.2f} CPU s)  "
+              f"{rate[name] / 1e6:6.3f} Msamples/s  RMSE {statistics.mean(errors[name]):.5f}")
     mi_name, rt_name = list(times)
     ratio = rate[rt_name] / rate[mi_name]
     lower = statistics.mean(errors[rt_name]) <= statistics.mean(errors[mi_name])
+    by_cpu = statistics.median(cpu[mi_name]) / statistics.median(cpu[rt_name])
+    print(f"  by CPU time (what a loaded machine leaves comparable): rt {by_cpu:.2f}x Mitsuba")
     print(f"  rt / Mitsuba samples/s: {ratio:.2f}x (goal {SPEED_GOAL:g}x)  "
           f"{'PASS' if ratio >= SPEED_GOAL and lower else 'FAIL'}; RMSE {'<=' if lower else '>'} Mitsuba's")
 
@@ -163,6 +172,7 @@ def main() -> None:
     g = sub.add_parser("agree")
     g.add_argument("--spp", type=int, default=1024)
     g.add_argument("--no-images", action="store_true")
+    g.add_argument("--reuse", action="store_true", help="rt's image of an earlier run at this spp, if there is one")
     s = sub.add_parser("speed")
     s.add_argument("--spp", type=int, default=16)
     s.add_argument("--runs", type=int, default=3)

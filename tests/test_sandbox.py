@@ -309,7 +309,8 @@ def test_every_metatable_a_script_can_see_is_locked(run):
     jobs, err = run("""
         local values = {gr = gr, node = gr.node('n'), geometry = gr.sphere('s'), io = io,
                         material = gr.material({1, 1, 1}, {0, 0, 0}, 1),
-                        light = gr.light({0, 0, 0}, {1, 1, 1}, {1, 0, 0}), string = 'text'}
+                        light = gr.light({0, 0, 0}, {1, 1, 1}, {1, 0, 0}), medium = gr.medium{},
+                        string = 'text'}
         for what, v in pairs(values) do
           local mt = getmetatable(v)
           if type(mt) == 'table' then error(what .. "'s metatable is reachable") end

@@ -41,8 +41,9 @@ struct PathSettings {
 };
 
 // Sampler dimensions (sampling/dimensions.h): each path vertex takes the next eight from
-// its sample's cursor, in this order: light u1, u2, light pick, roulette, then BSDF u1,
-// u2, lobe pick and one spare (two groups of four: the Sobol sampler stratifies each
+// its sample's cursor, in this order: light u1, u2, light pick, roulette, then BSDF (or
+// phase function) u1, u2, lobe pick and the free-flight distance of the ray that ends at
+// the vertex, in a medium (two groups of four: the Sobol sampler stratifies each
 // jointly), so vertex k (0: the camera ray's hit) reads kCameraDims + 8 k onwards.
 // With the Sobol sampler only the first vertex draws Sobol values (a chunk's at once,
 // sobol_group_block); the later ones draw independent hashed values of the same
