@@ -44,3 +44,4 @@ with OpenEXR.File("/tmp/rt_denoise.exr") as f:
 gap = np.ones((rgb.shape[0], 4, 3), np.float32)
 write_image("docs/images/denoise.png", np.concatenate([noisy, gap, rgb], axis=1), tonemap="srgb")
 PY
+python3 -m raytracer scenes/procedural.lua -q -o $D/procedural.png

@@ -114,6 +114,8 @@ class ScriptRun:
             if not _MODULE_NAME.match(name):
                 raise SceneError(f"require: a module name like 'lib' or 'lib.shapes' expected, got '{name}'",
                                  where.path, where.line)
+            if name.startswith("rt."):
+                return self._rt_module(where, name)
             rel = Path(*name.split(".")).with_suffix(".lua")
         else:
             rel = Path(name)
@@ -128,6 +130,15 @@ class ScriptRun:
         text = target.read_text(encoding="utf-8", errors="replace")
         display = str(self.scene_dir / rel) if str(self.scene_dir) != "." else str(rel)
         return "@" + self._token(display, target), text
+
+    def _rt_module(self, where: Where, name: str):
+        """Source of one of the Lua modules rt ships (`require 'rt.terrain'`: lua/modules/)."""
+        modules = resources.files("raytracer.lua").joinpath("modules")
+        found = modules.joinpath(name[3:] + ".lua")
+        if "." in name[3:] or not found.is_file():
+            have = sorted("rt." + f.name[:-4] for f in modules.iterdir() if f.name.endswith(".lua"))
+            raise SceneError(f"require: rt has no module '{name}' (it has {', '.join(have)})", where.path, where.line)
+        return "@" + self._token(f"rt/{name[3:]}.lua", Path(str(found))), found.read_text(encoding="utf-8")
 
     def _tick(self) -> bool:
         """Called by a coroutine's count hook: Python runs pending signal handlers here,
