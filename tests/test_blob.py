@@ -37,9 +37,19 @@ def first_root(balls, threshold, o, d, t_far=20.0, steps=20000) -> float:
     return 0.5 * (lo + hi)
 
 
-def blob_scene(balls, threshold, matrix=None, copies=1):
+def entries(balls) -> np.ndarray:
+    """Point balls (B, 5) as the core's entries (B, 8): both ends at the centre."""
+    b = np.asarray(balls, float)
+    return np.concatenate([b[:, :3], b[:, :3], b[:, 3:]], axis=1)
+
+
+def blob_params(balls, threshold) -> np.ndarray:
+    return np.concatenate([[len(balls), threshold], entries(balls).ravel()])
+
+
+def blob_scene(balls, threshold, matrix=None, copies=1, params=None):
     s = _core.Scene()
-    params = np.concatenate([[len(balls), threshold], np.asarray(balls, float).ravel()])
+    params = blob_params(balls, threshold) if params is None else params
     m = (np.eye(4) if matrix is None else np.asarray(matrix, float))[:3]
     s.add_shapes(np.full(copies, BLOB, np.int32), np.repeat(m[None], copies, 0), np.zeros(copies, np.int32),
                  params, None, np.zeros(copies, np.int64))
@@ -142,6 +152,101 @@ def test_bad_blobs_name_the_line_and_what_was_wrong(write, load, args, message):
     assert e.value.line == 2 and message in e.value.message, str(e.value)
 
 
+def segment_field(segs: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The Wyvill sum at points p (..., 3) for entries (S, 8): a, b, radius, strength."""
+    a, b = segs[:, :3], segs[:, 3:6]
+    ab = b - a
+    l2 = np.maximum((ab * ab).sum(-1), 1e-300)
+    s = np.clip(((p[..., None, :] - a) * ab).sum(-1) / l2, 0, 1)
+    near = a + s[..., None] * ab
+    r2 = ((p[..., None, :] - near) ** 2).sum(-1) / segs[:, 6] ** 2
+    return (segs[:, 7] * np.clip(1 - r2, 0, None) ** 3).sum(-1)
+
+
+def segment_scene(segs, threshold):
+    return blob_scene(None, threshold, params=np.concatenate([[len(segs), threshold], np.asarray(segs, float).ravel()]))
+
+
+def test_one_segment_is_the_capsule_its_field_says():
+    """A segment alone: r < R sqrt(1 - (T/s)^(1/3)) around it, a capsule. Rays across its
+    middle, into its rounded ends, and straight along its axis (where r^2 along the ray is
+    constant: no root of a quadratic marks the reach) hit the capsule's closed form."""
+    R, st, T = 1.0, 1.0, 0.3
+    rho = R * np.sqrt(1 - (T / st) ** (1 / 3))
+    seg = np.array([[-1.5, 0, 0, 1.5, 0, 0, R, st]])
+    x = np.linspace(-1.4, 1.4, 15)
+    o = np.stack([x, np.full_like(x, 0.2), np.full_like(x, 6.0)], axis=1)   # across the middle
+    t, n, _ = segment_scene(seg, T).intersect(o, np.tile([0.0, 0, -1], (len(x), 1)))
+    np.testing.assert_allclose(t, 6 - np.sqrt(rho**2 - 0.2**2), atol=2e-6)
+    np.testing.assert_allclose(n[:, 1:] / np.linalg.norm(n[:, 1:], axis=1, keepdims=True),
+                               np.tile([0.2, np.sqrt(rho**2 - 0.04)], (len(x), 1)) / rho, atol=1e-6)
+    # along the axis from +x: into the end cap at x = 1.5 + rho; and from inside its reach
+    # but parallel to the axis at y = 0.1
+    o = np.array([[9.0, 0, 0], [9.0, 0.1, 0]])
+    t, _, _ = segment_scene(seg, T).intersect(o, np.tile([-1.0, 0, 0], (2, 1)))
+    np.testing.assert_allclose(t, [9 - 1.5 - rho, 9 - 1.5 - np.sqrt(rho**2 - 0.01)], atol=2e-6)
+    # into the rounded end at 45 degrees in the xy plane, straight at the end's centre
+    u = np.array([np.sqrt(0.5), np.sqrt(0.5), 0])
+    t, _, _ = segment_scene(seg, T).intersect((np.array([1.5, 0, 0]) + (rho + 5) * u)[None], -u[None])
+    np.testing.assert_allclose(t, [5.0], atol=2e-6)
+
+
+def test_segments_and_balls_sum_their_fields():
+    """A branching skeleton (two segments meeting at a ball, one at a slant) against numpy's
+    first root of the summed field, along random rays: hits and normals."""
+    segs = np.array([[-1.2, -0.5, 0, 0, 0.3, 0, 0.7, 1.0], [0, 0.3, 0, 1.1, -0.2, 0.4, 0.6, 1.0],
+                     [0, 0.3, 0, 0, 0.3, 0, 0.8, 0.7], [0.3, 0.9, -0.3, 0.3, 0.9, 0.6, 0.5, -0.6]])
+    o, d = random_rays(300, 4)
+    t, n, _ = segment_scene(segs, THRESHOLD).intersect(o, d)
+
+    def root(i):
+        ts = np.linspace(1e-6, 20, 20000)
+        f = segment_field(segs, o[i] + ts[:, None] * d[i]) - THRESHOLD
+        k = np.nonzero(f > 0)[0]
+        if not len(k):
+            return np.inf
+        lo, hi = ts[k[0] - 1], ts[k[0]]
+        for _ in range(80):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if segment_field(segs, o[i] + mid * d[i]) > THRESHOLD else (mid, hi)
+        return 0.5 * (lo + hi)
+
+    expect = np.array([root(i) for i in range(len(o))])
+    assert np.isfinite(expect).sum() > 80
+    np.testing.assert_array_equal(np.isfinite(t), np.isfinite(expect))
+    hit = np.isfinite(expect)
+    np.testing.assert_allclose(t[hit], expect[hit], atol=3e-6)   # Embree's float t: a few ulps
+    p = o[hit] + t[hit, None] * d[hit]
+    h = 1e-6
+    grad = np.stack([(segment_field(segs, p + h * e) - segment_field(segs, p - h * e)) / (2 * h) for e in np.eye(3)],
+                    axis=1)
+    expect_n = -grad / np.linalg.norm(grad, axis=1, keepdims=True)
+    expect_n *= np.where(np.einsum("ij,ij->i", expect_n, d[hit]) > 0, -1, 1)[:, None]
+    np.testing.assert_allclose(n[hit] / np.linalg.norm(n[hit], axis=1, keepdims=True), expect_n, atol=1e-5)
+
+
+def test_gr_blob_takes_segments(write, load):
+    p = write("seg.lua", "local b = gr.blob('b', {{0, 0, 0, 1, 1}, {segment = {{0, 0, 0}, {2, 0, 0}}, radius = 0.5,"
+                         " strength = 1}}, 0.3)\n"
+                         "gr.render(b, 'x.png', 8, 8, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})\n")
+    flat = load(p)[0].flat
+    assert list(flat.shape_params) == [2, 0.3, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, 0, 2, 0, 0, 0.5, 1]
+
+
+@pytest.mark.parametrize("entry, message", [
+    ("{segment = {{0, 0, 0}}, radius = 1, strength = 1}", "ball 1: segment: two points {{x, y, z}, {x, y, z}} expected"),
+    ("{segment = {{0, 0, 0}, {1, 0, 0}}, strength = 1}", "ball 1: a segment needs radius = number > 0"),
+    ("{segment = {{0, 0, 0}, {1, 0, 0}}, radius = 0, strength = 1}", "ball 1: radius > 0 expected, got 0"),
+    ("{segment = {{0, 0, 0}, {1, 0}}, radius = 1, strength = 1}", "ball 1: segment[2]: 3-tuple expected"),
+    ("{segmnt = {{0, 0, 0}, {1, 0, 0}}, radius = 1, strength = 1}", "ball 1: unknown field 'segmnt'"),
+])
+def test_bad_segments_are_one_line(write, load, entry, message):
+    p = write("bad.lua", f"local r = gr.node('r')\nlocal b = gr.blob('b', {{{entry}}}, 0.5)\n")
+    with pytest.raises(RtError) as e:
+        load(p)
+    assert e.value.line == 2 and message in e.value.message, str(e.value)
+
+
 def first_entry(member, o, d, t_far=20.0, steps=20000) -> float:
     """The first t > 0 where member(o + t d) becomes true: sampled, then bisected."""
     t = np.linspace(1e-6, t_far, steps)
@@ -159,7 +264,7 @@ def first_entry(member, o, d, t_far=20.0, steps=20000) -> float:
 def csg_scene(op, second_kind, second_matrix):
     """BALLS (the blob) op a second leaf, through the core's CSG."""
     s = _core.Scene()
-    blob = np.concatenate([[len(BALLS), THRESHOLD], BALLS.ravel()])
+    blob = blob_params(BALLS, THRESHOLD)
     params = np.zeros((2, len(blob)))
     params[0] = blob
     s.add_csg(np.array([(_core.CsgOp.leaf, 0, 0), (_core.CsgOp.leaf, 1, 0), (op, 0, 1)], np.int32), 2,

@@ -1,17 +1,22 @@
-// gr.blob(name, balls, threshold): metaballs (gr-api.md section 4, course notes 29.9). Each
-// ball i (centre c_i, radius R_i, strength s_i) adds Wyvill's drop-off
-//     s_i (1 - |p - c_i|^2 / R_i^2)^3   where |p - c_i| < R_i, nothing outside,
+// gr.blob(name, entries, threshold): metaballs (gr-api.md section 4, course notes 29.9). Each
+// entry i, a skeleton (a point, or a line segment from a_i to b_i) with radius R_i and
+// strength s_i, adds Wyvill's drop-off
+//     s_i (1 - r^2 / R_i^2)^3   where r, the distance from p to the skeleton, is < R_i,
 // to a summed field F; the solid is F > threshold (threshold > 0), the surface F = threshold.
-// A negative strength subtracts. Parameters (params): count, threshold, then cx, cy, cz,
-// radius, strength for each ball.
+// A negative strength subtracts. Parameters (params): count, threshold, then ax, ay, az,
+// bx, by, bz, radius, strength for each entry (a point has a = b).
 //
-// Exact roots along a ray: the ball boundaries cut the ray into stretches on which the same
-// balls are active, and on each stretch F(t) - threshold is one polynomial of degree 6 (each
+// Exact roots along a ray: r^2 along the line is a quadratic of t wherever the nearest
+// skeleton point is one end or the inside of a segment (the line's three pieces for a
+// segment, cut where the projection onto it passes an end). The entries' boundaries, cut
+// into those pieces, cut the ray into stretches on which the same entries are active in
+// the same piece, and on each stretch F(t) - threshold is one polynomial of degree 6 (each
 // term is a cubic in a quadratic of t). It is solved by root isolation (shapes/polynomial.h:
 // the derivative's roots cut the stretch into monotone pieces), after mapping the stretch
 // onto [-1, 1] so the coefficients are of order 1: no thin part missed, no speckle at a
-// grazing angle. The field is C^2 across a ball's boundary, so the cuts make no false roots.
-// The normal is the field's gradient (outward: F falls off outward).
+// grazing angle. The field is C^2 across an entry's boundary and across a segment's piece
+// boundaries (r^2 is C^1 there and the drop-off flat at r = R), so the cuts make no false
+// roots. The normal is the field's gradient (outward: F falls off outward).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -25,24 +30,45 @@
 
 namespace rt {
 
-constexpr int kBlobHeader = 2, kBlobBallFields = 5;
+constexpr int kBlobHeader = 2, kBlobBallFields = 8;
 
 inline int blob_ball_count(const double* params) { return (int)params[0]; }
 inline double blob_threshold(const double* params) { return params[1]; }
 inline const double* blob_ball(const double* params, int i) { return params + kBlobHeader + kBlobBallFields * i; }
+
+// An entry's skeleton: ends a and b (equal for a point), radius, strength.
+struct BlobEntry {
+    Vec3 a, b;
+    double radius, strength;
+    bool point;
+};
+inline BlobEntry blob_entry(const double* params, int i) {
+    const double* q = blob_ball(params, i);
+    BlobEntry e{{q[0], q[1], q[2]}, {q[3], q[4], q[5]}, q[6], q[7], false};
+    e.point = e.a.x == e.b.x && e.a.y == e.b.y && e.a.z == e.b.z;
+    return e;
+}
+
+// The skeleton's point nearest p.
+inline Vec3 blob_nearest(const BlobEntry& e, const Vec3& p) {
+    if (e.point) return e.a;
+    Vec3 ab = e.b - e.a;
+    double s = std::clamp(dot(p - e.a, ab) / dot(ab, ab), 0.0, 1.0);
+    return e.a + ab * s;
+}
 
 // The field and its gradient at p.
 inline double blob_field(const double* params, const Vec3& p, Vec3* gradient = nullptr) {
     double f = 0;
     Vec3 g(0, 0, 0);
     for (int i = 0, n = blob_ball_count(params); i < n; ++i) {
-        const double* b = blob_ball(params, i);
-        Vec3 r = p - Vec3(b[0], b[1], b[2]);
-        double inv_r2 = 1.0 / (b[3] * b[3]), q = dot(r, r) * inv_r2;
+        const BlobEntry e = blob_entry(params, i);
+        Vec3 r = p - blob_nearest(e, p);
+        double inv_r2 = 1.0 / (e.radius * e.radius), q = dot(r, r) * inv_r2;
         if (q >= 1) continue;
         double w = 1 - q;
-        f += b[4] * w * w * w;
-        g = g + r * (-6 * b[4] * w * w * inv_r2);
+        f += e.strength * w * w * w;
+        g = g + r * (-6 * e.strength * w * w * inv_r2);
     }
     if (gradient) *gradient = g;
     return f;
@@ -55,17 +81,98 @@ inline Vec3 blob_normal(const double* params, const Vec3& p) {
     return g * -1.0;
 }
 
-// Bounds: the balls of positive strength hold every point with F > threshold > 0.
+// Bounds: the entries of positive strength hold every point with F > threshold > 0.
 inline void blob_bounds(const double* params, Vec3& lo, Vec3& hi) {
     lo = Vec3(INFINITY, INFINITY, INFINITY);
     hi = Vec3(-INFINITY, -INFINITY, -INFINITY);
     for (int i = 0, n = blob_ball_count(params); i < n; ++i) {
-        const double* b = blob_ball(params, i);
-        if (!(b[4] > 0)) continue;
-        lo = Vec3(std::min(lo.x, b[0] - b[3]), std::min(lo.y, b[1] - b[3]), std::min(lo.z, b[2] - b[3]));
-        hi = Vec3(std::max(hi.x, b[0] + b[3]), std::max(hi.y, b[1] + b[3]), std::max(hi.z, b[2] + b[3]));
+        const BlobEntry e = blob_entry(params, i);
+        if (!(e.strength > 0)) continue;
+        const double r = e.radius;
+        lo = Vec3(std::min({lo.x, e.a.x - r, e.b.x - r}), std::min({lo.y, e.a.y - r, e.b.y - r}),
+                  std::min({lo.z, e.a.z - r, e.b.z - r}));
+        hi = Vec3(std::max({hi.x, e.a.x + r, e.b.x + r}), std::max({hi.y, e.a.y + r, e.b.y + r}),
+                  std::max({hi.z, e.a.z + r, e.b.z + r}));
     }
     if (!(lo.x <= hi.x)) lo = hi = Vec3(0, 0, 0);  // no positive ball: an empty solid
+}
+
+// Which piece of the line nearest skeleton point at t is in: 0 the end a (or a point), 1
+// the inside of the segment, 2 the end b. The projection onto the segment is linear in t.
+inline int blob_piece(const BlobEntry& e, const Vec3& o, const Vec3& d, double t) {
+    if (e.point) return 0;
+    Vec3 ab = e.b - e.a;
+    double s = dot(o + d * t - e.a, ab) / dot(ab, ab);
+    return s <= 0 ? 0 : (s >= 1 ? 2 : 1);
+}
+
+// r^2 / R^2 along the line near t = m, as A u^2 + 2 B u + C in t = m + h u, for piece
+// `piece`: from an end, |o + t d - c|^2; from a segment's inside, the same with o - a and
+// d less their parts along the segment.
+inline void blob_quadratic(const BlobEntry& e, int piece, const Vec3& o, const Vec3& d, double dd, double m, double h,
+                           double& A, double& B, double& C) {
+    double inv_r2 = 1.0 / (e.radius * e.radius);
+    if (piece != 1) {
+        Vec3 om = o + d * m - (piece == 0 ? e.a : e.b);
+        A = dd * h * h * inv_r2, B = dot(om, d) * h * inv_r2, C = dot(om, om) * inv_r2;
+        return;
+    }
+    Vec3 ab = e.b - e.a;
+    double inv_l2 = 1.0 / dot(ab, ab);
+    Vec3 om = o + d * m - e.a;
+    Vec3 om_perp = om - ab * (dot(om, ab) * inv_l2), d_perp = d - ab * (dot(d, ab) * inv_l2);
+    A = dot(d_perp, d_perp) * h * h * inv_r2, B = dot(om_perp, d_perp) * h * inv_r2, C = dot(om_perp, om_perp) * inv_r2;
+}
+
+// The t-intervals (within (tmin, tmax)) where the line is inside entry e's reach (r < R), one
+// per piece it passes in there: their ends, added to cuts. Returns how many were added.
+inline int blob_cuts(const BlobEntry& e, const Vec3& o, const Vec3& d, double dd, double tmin, double tmax,
+                     double* cuts) {
+    if (e.point) {
+        Vec3 oc = o - e.a;
+        double t0, t1;
+        if (solve_quadratic_half(dd, dot(oc, d), dot(oc, oc) - e.radius * e.radius, t0, t1) < 2 || t1 <= tmin ||
+            t0 >= tmax)
+            return 0;
+        cuts[0] = std::max(t0, tmin);
+        cuts[1] = std::min(t1, tmax);
+        return 2;
+    }
+    // The pieces' ends: where the projection onto the segment passes a (s = 0) and b (s = 1).
+    Vec3 ab = e.b - e.a;
+    double l2 = dot(ab, ab), de = dot(d, ab), s0 = dot(o - e.a, ab);
+    double ends[4] = {-INFINITY, -INFINITY, -INFINITY, INFINITY};
+    int first = 0, k = 0;
+    if (de != 0) {
+        double ta = -s0 / de, tb = (l2 - s0) / de;
+        ends[1] = std::min(ta, tb), ends[2] = std::max(ta, tb);
+    } else {
+        first = 2;  // the projection never moves: one piece, the whole line
+        ends[2] = -INFINITY;
+    }
+    for (int p = first; p < 3; ++p) {
+        double lo = std::max(ends[p], tmin), hi = std::min(ends[p + 1], tmax);
+        if (!(lo < hi)) continue;
+        // piece p of the line: before, between and after the ends' projections, in the
+        // order the line meets them (a first when de > 0)
+        int piece = de == 0 ? blob_piece(e, o, d, 0.0) : (p == 1 ? 1 : ((p == 0) == (de > 0) ? 0 : 2));
+        // r^2 - R^2 = A t^2 + 2 B t + C about t = 0 in this piece
+        double A, B, C;
+        blob_quadratic(e, piece, o, d, dd, 0.0, 1.0, A, B, C);
+        double t0, t1;
+        if (A > 0) {
+            if (solve_quadratic_half(A, B, C - 1, t0, t1) < 2) continue;
+        } else if (C < 1) {
+            t0 = -INFINITY, t1 = INFINITY;  // along the segment's axis inside its reach
+        } else {
+            continue;
+        }
+        t0 = std::max(t0, lo), t1 = std::min(t1, hi);
+        if (!(t0 < t1) || !std::isfinite(t0) || !std::isfinite(t1)) continue;
+        cuts[k++] = t0;
+        cuts[k++] = t1;
+    }
+    return k;
 }
 
 // Every crossing of the surface by the line o + t d with t in (tmin, tmax), ascending,
@@ -75,27 +182,23 @@ template <class Emit>
 int blob_crossings(const double* params, const Vec3& o, const Vec3& d, double tmin, double tmax, Emit&& emit) {
     const int n = blob_ball_count(params);
     const double threshold = blob_threshold(params);
-    // Each ball's interval along the line, from |o + t d - c|^2 = R^2 (half-b form).
-    constexpr int kStack = 64;
-    double stack_t[2 * kStack];
+    // Each entry's intervals along the line: two for a point, up to six ends for a segment.
+    constexpr int kStack = 64, kCutsPerEntry = 6;
+    double stack_t[kCutsPerEntry * kStack];
     std::vector<double> heap_t;
     double* cuts = stack_t;
     if (n > kStack) {
-        heap_t.resize(2 * (size_t)n);
+        heap_t.resize(kCutsPerEntry * (size_t)n);
         cuts = heap_t.data();
     }
     const double dd = dot(d, d);
     int k = 0;
     bool any_positive = false;
     for (int i = 0; i < n; ++i) {
-        const double* b = blob_ball(params, i);
-        Vec3 oc = o - Vec3(b[0], b[1], b[2]);
-        double t0, t1;
-        if (solve_quadratic_half(dd, dot(oc, d), dot(oc, oc) - b[3] * b[3], t0, t1) < 2 || t1 <= tmin || t0 >= tmax)
-            continue;
-        cuts[k++] = std::max(t0, tmin);
-        cuts[k++] = std::min(t1, tmax);
-        any_positive |= b[4] > 0;
+        const BlobEntry e = blob_entry(params, i);
+        int added = blob_cuts(e, o, d, dd, tmin, tmax, cuts + k);
+        k += added;
+        any_positive |= added > 0 && e.strength > 0;
     }
     if (!any_positive) return 0;
     std::sort(cuts, cuts + k);
@@ -104,30 +207,29 @@ int blob_crossings(const double* params, const Vec3& o, const Vec3& d, double tm
     for (int s = 0; s + 1 < k; ++s) {
         double a = cuts[s], z = cuts[s + 1];
         if (!(z > a)) continue;
-        // t = m + h u, u in [-1, 1]: each active ball's q(u) = A u^2 + 2 B u + C.
+        // t = m + h u, u in [-1, 1]: each active entry's q(u) = A u^2 + 2 B u + C.
         double m = 0.5 * (a + z), h = 0.5 * (z - a);
         double c[kMaxPolyDegree + 1] = {-threshold, 0, 0, 0, 0, 0, 0};
         bool active = false;
         for (int i = 0; i < n; ++i) {
-            const double* b = blob_ball(params, i);
-            double inv_r2 = 1.0 / (b[3] * b[3]);
-            Vec3 om = o + d * m - Vec3(b[0], b[1], b[2]);
-            double A = dd * h * h * inv_r2, B = dot(om, d) * h * inv_r2, C = dot(om, om) * inv_r2;
-            // The stretch lies wholly inside or outside each ball (their ends are cuts): the
-            // midpoint (u = 0, q = C) says which.
+            const BlobEntry e = blob_entry(params, i);
+            double A, B, C;
+            blob_quadratic(e, blob_piece(e, o, d, m), o, d, dd, m, h, A, B, C);
+            // The stretch lies wholly inside or outside each entry's reach, in one piece
+            // (their ends are cuts): the midpoint (u = 0, q = C) says which.
             if (C >= 1) continue;
             active = true;
             // (1 - q)^3 with w(u) = 1 - q = (1 - C) - 2 B u - A u^2 =: w0 + w1 u + w2 u^2.
             double w0 = 1 - C, w1 = -2 * B, w2 = -A;
             double w00 = w0 * w0, w11 = w1 * w1, w22 = w2 * w2;
-            double s = b[4];
-            c[0] += s * w00 * w0;
-            c[1] += s * 3 * w00 * w1;
-            c[2] += s * (3 * w00 * w2 + 3 * w0 * w11);
-            c[3] += s * (w11 * w1 + 6 * w0 * w1 * w2);
-            c[4] += s * (3 * w0 * w22 + 3 * w11 * w2);
-            c[5] += s * 3 * w1 * w22;
-            c[6] += s * w22 * w2;
+            double st = e.strength;
+            c[0] += st * w00 * w0;
+            c[1] += st * 3 * w00 * w1;
+            c[2] += st * (3 * w00 * w2 + 3 * w0 * w11);
+            c[3] += st * (w11 * w1 + 6 * w0 * w1 * w2);
+            c[4] += st * (3 * w0 * w22 + 3 * w11 * w2);
+            c[5] += st * 3 * w1 * w22;
+            c[6] += st * w22 * w2;
         }
         if (!active) continue;
         int deg = kMaxPolyDegree;
@@ -177,11 +279,11 @@ inline void blob_uv(const double* params, const Vec3& p, double& u, double& v, V
 }
 
 // The registry's trait (shapes/shape.h). Its parameters are count and threshold, then the
-// balls: a variable tail of 5 numbers a ball, so param_count reads the count.
+// entries: a variable tail of 8 numbers each, so param_count reads the count.
 struct BlobShape : ShapeDefaults<BlobShape> {
     static constexpr const char* name = "blob";
     static constexpr std::array<const char*, 2> params{"count", "threshold"};
-    static constexpr const char* tail = "balls";  // cx, cy, cz, radius, strength each
+    static constexpr const char* tail = "balls";  // ax, ay, az, bx, by, bz, radius, strength each
     static constexpr int tail_fields = kBlobBallFields;
     // A solid, so a CSG operand: it has up to six crossings a stretch of the ray (more than
     // the kMaxCrossings that crossings lists), so it emits them one by one instead.
