@@ -57,6 +57,7 @@ REF_SIZES = {
     "blob": "192x128",       # metaballs (more tests: tests/test_blob.py)
     "cornell": "64x64",      # path traced, 64 spp; against a converged render: tests/test_cornell.py
     "procedural": "256x144",  # the rt.* Lua modules (more tests: tests/test_procedural.py)
+    "implicit": "192x120",   # sampled fields (more tests: tests/test_implicit.py)
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]

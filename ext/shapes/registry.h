@@ -13,6 +13,7 @@
 #include "shapes/cone.h"
 #include "shapes/cylinder.h"
 #include "shapes/disc.h"
+#include "shapes/implicit.h"
 #include "shapes/plane.h"
 #include "shapes/quadric.h"
 #include "shapes/rectangle.h"
@@ -30,7 +31,8 @@
     X(Rectangle)              \
     X(Plane)                  \
     X(Quadric)                \
-    X(Blob)
+    X(Blob)                   \
+    X(Implicit)
 // clang-format on
 
 namespace rt {

@@ -117,6 +117,41 @@ end
 python_ctor('torus', 'torus')
 python_ctor('quadric', 'quadric')
 python_ctor('blob', 'blob')
+python_ctor('implicit_points', 'implicit')
+-- gr.implicit(name, f, options): Python checks the options and says where to sample; f is
+-- called here, in Lua, at every grid point (a million calls cost no Python), and the
+-- samples go to Python packed as doubles.
+local spack, tunpack_ = string.pack, table.unpack
+function gr.implicit(name, f, options, ...)
+  local src, line = where()
+  local n, x0, y0, z0, x1, y1, z1 = call(py.implicit_grid, src, line, name, f, options, ...)
+  local dx, dy, dz = (x1 - x0) / (n - 1), (y1 - y0) / (n - 1), (z1 - z0) / (n - 1)
+  local chunks, buf, k = {}, {}, 0
+  local format = '<' .. string.rep('d', 256)
+  for iz = 0, n - 1 do
+    local z = z0 + iz * dz
+    for iy = 0, n - 1 do
+      local y = y0 + iy * dy
+      for ix = 0, n - 1 do
+        local x = x0 + ix * dx
+        local v = f(x, y, z)
+        if type(v) ~= 'number' or v ~= v then
+          error(string.format('gr.implicit: f(%g, %g, %g) returned %s; a number expected', x, y, z,
+                              v ~= v and 'nan' or describe(v)), 2)
+        end
+        k = k + 1
+        buf[k] = v
+        if k == 256 then
+          chunks[#chunks + 1] = spack(format, tunpack_(buf, 1, 256))
+          k = 0
+        end
+      end
+    end
+  end
+  if k > 0 then chunks[#chunks + 1] = spack('<' .. string.rep('d', k), tunpack_(buf, 1, k)) end
+  local nm, data = call(py.implicit, src, line, name, '\255' .. tconcat(chunks), n, x0, y0, z0, x1, y1, z1)
+  return dag.python_node(src, line, nm, 'implicit', data)
+end
 -- gr.mesh(name, 'file.obj' [, options]), or the older gr.mesh(name, vertices, faces
 -- [, options]) with the mesh inline (older.lua packs the tables for Python).
 local older = load(py.older_lua, '=older.lua', 't')(py, where, call)

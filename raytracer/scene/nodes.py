@@ -23,13 +23,19 @@ SHAPES = _core.shapes
 SPHERE, BOX, MESH, CSG = "sphere", "box", "mesh", "csg"   # the kinds Python itself treats apart
 
 
-def shape_params(node) -> tuple:
+def shape_params(node) -> tuple | np.ndarray:
     """A node's shape parameters as the core reads them: its kind's parameter names
     (_core.shapes[kind].params), in that order, then its kind's variable tail (a blob's
-    balls, _core.shapes[kind].tail: a list of tail_fields-tuples), flattened."""
+    balls, _core.shapes[kind].tail: a list of tail_fields-tuples, or a float64 array, as an
+    implicit surface's million samples are), flattened."""
     info = SHAPES[node.shape]
     named = tuple(node.shape_params[name] for name in info.params)
-    return named + tuple(x for entry in node.shape_params[info.tail] for x in entry) if info.tail else named
+    if not info.tail:
+        return named
+    tail = node.shape_params[info.tail]
+    if isinstance(tail, np.ndarray):
+        return np.concatenate([np.asarray(named, np.float64), tail.ravel()])
+    return named + tuple(x for entry in tail for x in entry)
 
 
 def param_run(runs: list[tuple[int, tuple]]) -> tuple[np.ndarray | None, np.ndarray | None]:
@@ -37,14 +43,19 @@ def param_run(runs: list[tuple[int, tuple]]) -> tuple[np.ndarray | None, np.ndar
     param_start), from runs of (count, params): each run's params stored once and its
     count shapes all starting there, so instances share them and no shape is padded.
     (None, None) when no shape has parameters."""
-    if not any(p for _, p in runs):
+    if not any(len(p) for _, p in runs):
         return None, None
-    flat, start, at = [], [], 0
+    chunks, flat, start, at = [], [], [], 0
     for k, p in runs:
         start.append(np.full(k, at, np.int64))
-        flat.extend(p)
+        if isinstance(p, np.ndarray):   # a long tail: kept as an array
+            chunks += [np.array(flat, np.float64), p]
+            flat = []
+        else:
+            flat.extend(p)
         at += len(p)
-    return np.array(flat, np.float64), np.concatenate(start)
+    chunks.append(np.array(flat, np.float64))
+    return np.concatenate(chunks), np.concatenate(start)
 
 
 def param_rows(runs: list[tuple[int, tuple]], min_width: int = 0) -> np.ndarray | None:
@@ -185,4 +196,4 @@ def placement(x: float, y: float, z: float, s: float) -> np.ndarray:
 # two below them for plain nodes and joints.
 KIND_CODES = {**{k: int(v) for k, v in _core.ShapeKind.__members__.items()}, "node": -3, "joint": -2}
 CODE_KINDS = {v: k for k, v in KIND_CODES.items()}
-PYTHON_SHAPES = frozenset({MESH, CSG, "torus", "quadric", "blob"})   # their data is a ShapeData
+PYTHON_SHAPES = frozenset({MESH, CSG, "torus", "quadric", "blob", "implicit"})   # their data is a ShapeData
