@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "shapes/bezier.h"
 #include "shapes/blob.h"
 #include "shapes/box.h"
 #include "shapes/cone.h"
@@ -32,7 +33,8 @@
     X(Plane)                  \
     X(Quadric)                \
     X(Blob)                   \
-    X(Implicit)
+    X(Implicit)               \
+    X(Bezier)
 // clang-format on
 
 namespace rt {
