@@ -8,11 +8,13 @@
 #include <utility>
 #include <vector>
 
+#include "shapes/bezier.h"
 #include "shapes/blob.h"
 #include "shapes/box.h"
 #include "shapes/cone.h"
 #include "shapes/cylinder.h"
 #include "shapes/disc.h"
+#include "shapes/implicit.h"
 #include "shapes/plane.h"
 #include "shapes/quadric.h"
 #include "shapes/rectangle.h"
@@ -30,7 +32,9 @@
     X(Rectangle)              \
     X(Plane)                  \
     X(Quadric)                \
-    X(Blob)
+    X(Blob)                   \
+    X(Implicit)               \
+    X(Bezier)
 // clang-format on
 
 namespace rt {
