@@ -51,14 +51,17 @@ def settings_from(overrides: dict) -> RenderSettings:
 
 def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Path | None = None,
            bounds: bool = False, asset_path: list[str] | None = None, frame: int = 1, frames: int = 1,
-           fps: float = 24.0, scheduler=None, tiles: int | None = None, **overrides) -> np.ndarray:
+           fps: float = 24.0, scheduler=None, tiles: int | None = None, allow_read: list[str] | None = None,
+           **overrides) -> np.ndarray:
     """Render the `index`-th gr.render call of a scene and return it as (H, W, 3) float32
     linear RGB.
 
-    scene: a script path, or what load() returned (then bounds, asset_path and the frame
-        arguments are the ones it was loaded with).
+    scene: a script path, or what load() returned (then bounds, asset_path, allow_read and
+        the frame arguments are the ones it was loaded with).
     output: also write the image there (.png or .exr, with provenance metadata); missing
-        folders are made.
+        folders are made. It may be anywhere: the caller names it, not the scene.
+    allow_read: more folders the scene may read, beyond its own folder, the current
+        directory and the asset path (docs/cli.md, "What a scene may read and write").
     overrides: RenderSettings fields: size=(w, h) or 'WxH', width, height, spp, seed,
         max_depth, background=((r,g,b), (r,g,b)) or an environment image path, threads
         (0: every core), and the render options (sampler, filter, lens, shutter, min_spp,
@@ -68,7 +71,8 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
         identical to a local render (docs/distributed.md).
     """
     if not isinstance(scene, LoadedScene):
-        scene = load(scene, bounds=bounds, asset_path=asset_path, frame=frame, frames=frames, fps=fps)
+        scene = load(scene, bounds=bounds, asset_path=asset_path, frame=frame, frames=frames, fps=fps,
+                     allow_read=allow_read)
     if not 0 <= index < len(scene):
         raise IndexError(f"index {index}: the scene has {len(scene)} gr.render call(s)")
     settings = settings_from(overrides)
@@ -93,14 +97,14 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
 
 def explain(scene: str | Path | LoadedScene, x: int, y: int, *, index: int = 0, bounds: bool = False,
             asset_path: list[str] | None = None, frame: int = 1, frames: int = 1, fps: float = 24.0,
-            **overrides) -> dict:
+            allow_read: list[str] | None = None, **overrides) -> dict:
     """The ray tree of pixel (x, y) (0, 0 the top-left corner) of the `index`-th gr.render
     call, as its integrator traces it (raytracer/explain.py; `rt explain`): plain data, each
     sample's rays, hits, shadow rays and terms. Arguments as render()'s; overrides are
     RenderSettings fields (spp: the samples explained, integrator, seed, lens, ...)."""
     if not isinstance(scene, LoadedScene):
         scene = load(scene, bounds=bounds, asset_path=asset_path, frame=frame, frames=frames, fps=fps,
-                     keep_sources=True)   # the instances' names and lines
+                     allow_read=allow_read, keep_sources=True)   # the instances' names and lines
     if not 0 <= index < len(scene):
         raise IndexError(f"index {index}: the scene has {len(scene)} gr.render call(s)")
     return explain_tree(scene[index], x, y, settings_from(overrides))

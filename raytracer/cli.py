@@ -125,6 +125,12 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--bounds", action="store_true", help="draw each mesh as its bounding box")
     p.add_argument("--asset-path", action="append", metavar="DIR", default=[],
                    help="also look for meshes here (repeatable; $RT_ASSET_PATH too)")
+    p.add_argument("--allow-read", action="append", metavar="DIR", default=[],
+                   help="let the scene read files in DIR too (repeatable); by default it reads only in its own "
+                        "folder, the current directory and the asset path")
+    p.add_argument("--allow-write", action="append", metavar="DIR", default=[],
+                   help="let the scene's gr.render names write in DIR too (repeatable); by default only in the "
+                        "current directory and the scene's folder (-o writes anywhere)")
     p.add_argument("--frames", metavar="A-B", help="render frames A..B of an animation (the script reads frame, "
                    "time, frames); -o OUT_%%04d.png numbers the files")
     p.add_argument("--fps", type=options.number, default=24.0, metavar="F",
@@ -240,9 +246,10 @@ def explain_main(argv: list[str]) -> int:
         if len(chosen) != 1:
             raise RtError(f"explain: --frames: one frame expected (like 12-12), got '{args.frames}'")
         frame = frames = chosen[0]
-    from raytracer.api import load  # deferred: the render stack (see the imports above)
+    from raytracer.access import Access  # deferred: the render stack (see the imports above)
+    from raytracer.api import load
     loaded = load(scene, bounds=args.bounds, asset_path=args.asset_path, frame=frame, frames=frames, fps=args.fps,
-                  keep_sources=True)   # the instances' names and lines
+                  access=Access.make(args.allow_read, args.allow_write), keep_sources=True)   # names and lines
     if not 1 <= args.call <= len(loaded):
         raise RtError(f"explain: --call {args.call}: the script makes {len(loaded)} gr.render call(s)")
     tree = explain(loaded, x, y, index=args.call - 1, **overrides)
@@ -280,9 +287,11 @@ def scene_files(patterns: list[str]) -> list[str]:
 
 
 def _run(args) -> int:
-    from raytracer.animation import parse_frames  # deferred: the render stack (see the imports above)
+    from raytracer.access import Access  # deferred: the render stack (see the imports above)
+    from raytracer.animation import parse_frames
     from raytracer.api import RenderSettings
 
+    args.access = Access.make(args.allow_read, args.allow_write)   # what the scenes may read and write
     if args.output and not args.output.lower().endswith((".png", ".exr")):
         raise RtError(f"-o: a file name ending in .png or .exr expected, got '{args.output}'")
     scenes = scene_files(args.scene)
@@ -352,7 +361,7 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer, 
     from raytracer.imageio.write import check_writable, write_image
 
     loaded = load(scene, bounds=args.bounds, assets=assets, frame=frame,
-                  frames=len(frames) if frames else 1, fps=args.fps)
+                  frames=len(frames) if frames else 1, fps=args.fps, access=args.access)
     if files is not None:
         files.extend(loaded.files)
     script_names = [j.output for j in loaded]
@@ -373,6 +382,8 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer, 
     # not get to make folders where it is run).
     make_folders = output is not None
     for job, name in zip(loaded, names):
+        if output is None:   # a name the scene gave: only where it may write (raytracer/access.py)
+            args.access.check_write(name, scene, job.where)
         try:
             check_writable(name, make_folders=make_folders)
         except RtError as e:

@@ -12,6 +12,7 @@ import dataclasses
 import gc
 from pathlib import Path
 
+from raytracer.access import Access
 from raytracer.animation import frame_globals
 from raytracer.batch.hashing import RecordingAssetCache, file_sha256, files_hash
 from raytracer.driver import RenderResult, RenderSettings, resolve
@@ -25,11 +26,11 @@ from raytracer.scene.job import RenderJob
 class LoadedScene(list):
     """What a scene script made: a list of its gr.render calls (RenderJob, in order), plus
     `path`, `globals` (the frame, time and frames the script saw), `fps`, `bounds`,
-    `asset_path`, `files` (every file it read: the script, Lua modules, meshes), `digests`
-    (their sha256) and `scene_hash`."""
+    `asset_path`, `access` (what it was allowed to read: raytracer/access.py), `files` (every
+    file it read: the script, Lua modules, meshes), `digests` (their sha256) and `scene_hash`."""
 
     def __init__(self, jobs: list[RenderJob], path: Path, globals: dict, files: list[Path], *, bounds: bool,
-                 fps: float, asset_path: tuple[str, ...]):
+                 fps: float, asset_path: tuple[str, ...], access: Access | None = None):
         super().__init__(jobs)
         self.path = path
         self.globals = globals
@@ -37,14 +38,21 @@ class LoadedScene(list):
         self.bounds = bounds
         self.fps = fps                    # with bounds and asset_path: enough to load it again elsewhere
         self.asset_path = asset_path
+        self.access = access
         self.digests = [file_sha256(f) for f in files]
         self.scene_hash = files_hash(self.digests)
 
 
 def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | None = None,
          assets: AssetCache | None = None, frame: int = 1, frames: int = 1,
-         fps: float = 24.0, keep_sources: bool = False) -> LoadedScene:
+         fps: float = 24.0, keep_sources: bool = False, allow_read: list[str] | None = None,
+         access: Access | None = None) -> LoadedScene:
     """Run a scene script and return its gr.render calls (a LoadedScene, a list of RenderJob).
+
+    The script may read files in its own folder, the folders of the Lua files it loads, the
+    current directory, the asset path and the folders in allow_read, as with `rt`
+    (docs/cli.md, "What a scene may read and write"); `access` is the policy itself
+    (raytracer.access.Access: what `rt` and `rt batch` pass), widened by allow_read.
 
     frame, frames, fps: the animation globals the script sees (`frame`, `frames`, and
     `time` = (frame - 1) / fps seconds); see docs/animation.md. Meshes are parsed once per
@@ -54,15 +62,17 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
     cache = assets if assets is not None else RecordingAssetCache(asset_search_path(asset_path))
     if isinstance(cache, RecordingAssetCache):
         cache.found = []   # a cache shared by the frames of an animation: this run's files only
+    access = Access.make(allow_read, by="python") if access is None else access.widened(read=allow_read)
     g = frame_globals(frame, frames, fps)
-    run = ScriptRun(scene, bounds=bounds, assets=cache, globals=g)
+    run = ScriptRun(scene, bounds=bounds, assets=cache, globals=g, access=access)
     jobs = run.run()
     warn_unreached(run.gr.dag)   # once per script run, not per render
     files = [f for _, f in run.chunks.values() if f is not None]
     # Every asset lookup goes through find(), also for meshes parsed on an earlier frame.
     files += [f for f in getattr(cache, "found", []) if f not in files]
     folders = tuple(asset_path) if asset_path else tuple(str(d) for d in cache.search_path)
-    loaded = LoadedScene(jobs, Path(scene), g, files, bounds=bounds, fps=float(fps), asset_path=folders)
+    loaded = LoadedScene(jobs, Path(scene), g, files, bounds=bounds, fps=float(fps), asset_path=folders,
+                         access=access)
     if keep_sources:
         loaded.sources = run.gr.dag
     else:

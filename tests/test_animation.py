@@ -13,6 +13,9 @@ from raytracer.imageio.metadata import read_metadata
 
 ROOT = Path(__file__).resolve().parent.parent
 SPIN = ROOT / "scenes" / "animation" / "spin.lua"
+# spin.lua reads ../meshes/torus.obj, outside its own folder: run from elsewhere than the
+# repository, it needs that folder allowed (docs/cli.md, "What a scene may read and write").
+READ_SCENES = ("--allow-read", str(ROOT / "scenes"))
 
 # The globals end up in the image: width = 10 + frame, height = 4 + frames, and the
 # sphere's x = time (seconds) so time can be read back from the scene.
@@ -42,7 +45,7 @@ def test_frame_time_and_frames_reach_the_script(write, frame, frames, fps):
 
 @pytest.mark.slow
 def test_frames_option_writes_numbered_files_with_their_frame(tmp_path, run_rt):
-    proc = run_rt(SPIN, "--frames", "3-5", "--size", "40x30", "-o", "out_%04d.png", "-q", cwd=tmp_path)
+    proc = run_rt(SPIN, "--frames", "3-5", "--size", "40x30", "-o", "out_%04d.png", "-q", *READ_SCENES, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["out_0003.png", "out_0004.png", "out_0005.png"]
     meta = read_metadata(tmp_path / "out_0004.png")
@@ -57,7 +60,7 @@ def test_frames_option_writes_numbered_files_with_their_frame(tmp_path, run_rt):
 
 
 def test_frames_without_output_number_the_scripts_name(tmp_path, run_rt):
-    proc = run_rt(SPIN, "--frames", "1-2", "--size", "16x12", "-q", cwd=tmp_path)
+    proc = run_rt(SPIN, "--frames", "1-2", "--size", "16x12", "-q", *READ_SCENES, cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["spin_0001.png", "spin_0002.png"]
 
@@ -69,7 +72,7 @@ def test_frames_without_output_number_the_scripts_name(tmp_path, run_rt):
     (["--fps", "0", "--frames", "1-2"], "--fps: a number above 0 expected, got 0"),
 ])
 def test_bad_frame_arguments_are_one_line_errors(tmp_path, run_rt, args, message):
-    proc = run_rt(SPIN, *args, cwd=tmp_path)
+    proc = run_rt(SPIN, *args, *READ_SCENES, cwd=tmp_path)
     assert proc.returncode == 2
     assert proc.stderr.count("\n") == 1 and message in proc.stderr and "Traceback" not in proc.stderr
     assert list(tmp_path.iterdir()) == []
@@ -94,7 +97,7 @@ def test_meshes_are_parsed_once_for_all_frames(tmp_path, monkeypatch):
     assets.clear_mesh_cache()
     monkeypatch.setattr(assets, "_core", CountingCore)
     monkeypatch.chdir(tmp_path)
-    assert cli.main([str(SPIN), "--frames", "1-5", "--size", "16x12", "-o", "f_%02d.png", "-q"]) == 0
+    assert cli.main([str(SPIN), "--frames", "1-5", "--size", "16x12", "-o", "f_%02d.png", "-q", *READ_SCENES]) == 0
     assert calls == ["torus.obj"]
     assert len(list(tmp_path.glob("f_0?.png"))) == 5
     assets.clear_mesh_cache()

@@ -50,7 +50,7 @@ def test_found_obj_bytes_are_quoted_not_decoded():
     long_token = b"v 0 0 0\nv " + b"\xff" * 100 + b" 0 0\n"
     with pytest.raises(_core.ObjError) as e:
         _core.Mesh.parse(long_token, "long.obj")
-    assert e.value.args[2] == "expected a number for a vertex coordinate, got '" + "\\xff" * 32 + "...'"
+    assert e.value.args[2] == "expected a number for a vertex coordinate, got '" + "\\xff" * 16 + "...'"
 
 
 def test_found_broken_png_is_one_line():

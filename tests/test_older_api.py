@@ -338,8 +338,8 @@ def test_files_outside_the_scene_folders_are_refused(write, fails, secret, name)
     body = f"local ok, f = pcall(io.open, '{name.replace('SECRET', str(secret))}')\nprint(ok, f and f:read('a'))\n"
     e = fails(write("scn/s.lua", body + "local root = gr.node('root')\n" + RENDER))
     assert e.line == 1 and str(e.path).endswith("s.lua")
-    assert "io.open: argument 1 (file name): '" in e.message and "is outside the folders a scene may read" in e.message
-    assert "--asset-path" in e.message and "\n" not in e.message
+    assert e.message.startswith("io.open: '") and "is outside the folders this scene may read (" in e.message
+    assert e.message.endswith("; allow_read=[DIR] allows it") and "\n" not in e.message
 
 
 @pytest.mark.parametrize("mode", ["w", "a", "r+", "w+", "a+", "wb", "x", ""])

@@ -105,6 +105,7 @@ def test_rt_info_without_provenance_or_file(tmp_path, run_rt):
 @pytest.mark.parametrize("frame", [2, 9])
 def test_animation_frames_are_recorded(tmp_path, run_rt, frame):
     spin = ROOT / "scenes" / "animation" / "spin.lua"
-    run_rt(spin, "--frames", f"{frame}-{frame}", "--fps", "4", "--size", "8x6", "-o", "s_%d.png", "-q", cwd=tmp_path)
+    run_rt(spin, "--frames", f"{frame}-{frame}", "--fps", "4", "--size", "8x6", "-o", "s_%d.png", "-q",
+           "--allow-read", str(ROOT / "scenes"), cwd=tmp_path)   # spin.lua reads ../meshes/torus.obj
     with Image.open(tmp_path / f"s_{frame}.png") as im:
         assert im.text["rt.frame"] == str(frame) and im.text["rt.time"] == str((frame - 1) / 4)

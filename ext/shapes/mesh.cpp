@@ -25,7 +25,7 @@ struct Cursor {
 // valid UTF-8: a Latin-1 or binary file gave a UnicodeDecodeError traceback, found by
 // tests/fuzz) and one terminal line (no control characters); and a message never quotes
 // more of a file than a short token.
-constexpr size_t kTokenChars = 32;
+constexpr size_t kTokenChars = 16;
 
 std::string quote(const char* begin, const char* end) {
     static const char hex[] = "0123456789abcdef";

@@ -28,6 +28,10 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--force", action="store_true", help="render every job, up to date or not")
     p.add_argument("--threads", type=options.threads, default=0, metavar="N",
                    help="worker threads of a local render (default: every core; Dask workers use 1 each)")
+    p.add_argument("--allow-read", action="append", metavar="DIR", default=[],
+                   help="let the scenes read files in DIR too (repeatable; docs/cli.md)")
+    p.add_argument("--allow-write", action="append", metavar="DIR", default=[],
+                   help="let the scenes' own output names write in DIR too (repeatable)")
     p.add_argument("-q", "--quiet", action="store_true", help="print only errors")
     return p
 
@@ -46,7 +50,8 @@ def main(argv: list[str]) -> int:
     say = (lambda _msg: None) if args.quiet else print
     try:
         summary = run_batch(manifest, force=args.force, scheduler=args.scheduler, tiles=args.tiles,
-                            threads=args.threads, say=say)
+                            threads=args.threads, say=say, allow_read=args.allow_read,
+                            allow_write=args.allow_write)
     except KeyboardInterrupt:
         print(f"rt batch: interrupted; the images finished so far are written. Run "
               f"'rt batch {args.manifest}' again to resume", file=sys.stderr)

@@ -18,8 +18,8 @@ class RecordingAssetCache(AssetCache):
         super().__init__(search_path)
         self.found: list[Path] = []
 
-    def find(self, name, scene_dirs):
-        path, looked = super().find(name, scene_dirs)
+    def find(self, name, scene_dirs, *args, **kwargs):
+        path, looked = super().find(name, scene_dirs, *args, **kwargs)
         if path is not None and path not in self.found:
             self.found.append(path)
         return path, looked

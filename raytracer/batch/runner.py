@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from raytracer import memory
+from raytracer.access import Access
 from raytracer.batch.manifest import Manifest
 from raytracer.batch.state import BatchState
 from raytracer.batch.units import UnitResult, UnitSpec, render_unit
@@ -43,7 +44,11 @@ class BatchSummary:
 UNIT_BYTES = 2048
 
 
-def expand(manifest: Manifest, threads: int = 0) -> list[UnitSpec]:
+def expand(manifest: Manifest, threads: int = 0, access: Access | None = None) -> list[UnitSpec]:
+    """The units of a manifest. Its scenes may read and write in the manifest's folder too
+    (as in their own: the script's output names are taken from there), and a job's output is
+    written wherever it points (the manifest's author named it, as with rt -o)."""
+    access = (access or Access.make(by="rt batch")).widened([manifest.folder], [manifest.folder])
     count = sum(len(job.frames or [1]) for job in manifest.jobs)
     refused = memory.refusal(count * UNIT_BYTES, f"a batch of {count} frames")
     if refused:
@@ -62,7 +67,8 @@ def expand(manifest: Manifest, threads: int = 0) -> list[UnitSpec]:
             units.append(UnitSpec(job=job.name, scene=str(job.scene.resolve()), frame=frame, frames=len(frames),
                                   fps=job.fps, animated=job.frames is not None, bounds=job.bounds,
                                   asset_path=tuple(job.asset_path), settings=settings, output=job.output,
-                                  reference=job.reference, base_dir=str(manifest.folder.resolve())))
+                                  reference=job.reference, base_dir=str(manifest.folder.resolve()),
+                                  access=access))
     return units
 
 
@@ -82,13 +88,17 @@ def _write(result: UnitResult, state: BatchState, summary: BatchSummary, say) ->
 
 
 def run_batch(manifest: Manifest, *, force: bool = False, scheduler=None, tiles: int | None = None,
-              threads: int = 0, say=print) -> BatchSummary:
-    """Render every unit of `manifest` that is not up to date (all of them with force)."""
+              threads: int = 0, say=print, allow_read: list[str] | None = None,
+              allow_write: list[str] | None = None) -> BatchSummary:
+    """Render every unit of `manifest` that is not up to date (all of them with force).
+    allow_read, allow_write: more folders its scenes may read and write (rt batch
+    --allow-read, --allow-write; docs/batch.md)."""
+    access = Access.make(allow_read, allow_write, by="rt batch")
     t0 = time.perf_counter()
     state = BatchState(manifest.folder)
     summary = BatchSummary()
     pending = []
-    for spec in expand(manifest, threads):
+    for spec in expand(manifest, threads, access):
         entry = None if force else state.up_to_date(spec.key)
         if entry is None:
             pending.append(spec)

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from raytracer import __version__
+from raytracer.access import Access
 from raytracer.animation import frame_output
 from raytracer.batch.hashing import settings_hash
 from raytracer.driver import RenderSettings, render_job, tone_for
@@ -32,11 +33,13 @@ class UnitSpec:
     output: str | None         # absolute pattern, or None: the script's names
     reference: str | None
     base_dir: str              # where the script's own output names are relative to
+    access: Access | None = None   # what the scene may read and write (made by the batch's process)
 
     @property
     def key(self) -> str:
         """The content key of everything but the files the scene reads (the state file
-        keeps those with their hashes): change any of these and the unit is rendered again."""
+        keeps those with their hashes): change any of these and the unit is rendered again.
+        (Not `access`: it decides whether the unit renders, never its pixels.)"""
         s = {k: v for k, v in vars(self.settings).items() if v is not None and k != "threads"}
         return settings_hash({"rt": __version__, "scene": self.scene, "frame": self.frame, "frames": self.frames,
                               "fps": self.fps, "animated": self.animated, "bounds": self.bounds,
@@ -82,9 +85,12 @@ def render_unit(spec: UnitSpec, render_image=None) -> UnitResult:
     if settings.threads == 0 and _on_dask_worker():
         settings = RenderSettings(**{**vars(settings), "threads": 1})   # the worker's threads are the parallelism
     scene = load(spec.scene, bounds=spec.bounds, asset_path=list(spec.asset_path), frame=spec.frame,
-                 frames=spec.frames, fps=spec.fps)
+                 frames=spec.frames, fps=spec.fps, access=spec.access)
     script_names = [j.output for j in scene]
     names = names_for(spec, script_names, spec.output)
+    if spec.output is None:   # the scene's own names: only where it may write (a job's output: anywhere)
+        for job, name in zip(scene, names):
+            scene.access.check_write(name, spec.scene, job.where)
     refs = names_for(spec, script_names, spec.reference) if spec.reference else [None] * len(names)
     out = UnitResult(spec, deps=[(str(f), d) for f, d in zip(scene.files, scene.digests)])
     for index, (name, ref) in enumerate(zip(names, refs)):

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from raytracer import denoise
+from raytracer.access import Access
 from raytracer.distributed.client import connected, worker_count
 from raytracer.driver import RenderResult, RenderSettings, render_job, resolve
 from raytracer.errors import RtError
@@ -34,6 +35,7 @@ class TileSpec:
     index: int
     settings: RenderSettings
     rows: tuple[int, int]
+    access: Access | None = None   # what the scene may read: the client's policy
 
 
 def split_rows(height: int, tiles: int) -> list[tuple[int, int]]:
@@ -49,11 +51,11 @@ _KEEP = 4
 
 
 def _scene_for(spec: TileSpec) -> LoadedScene:
-    key = (spec.scene, spec.scene_hash, spec.bounds, spec.asset_path, spec.frame, spec.frames, spec.fps)
+    key = (spec.scene, spec.scene_hash, spec.bounds, spec.asset_path, spec.frame, spec.frames, spec.fps, spec.access)
     scene = _LOADED.pop(key, None)
     if scene is None:
         scene = load(spec.scene, bounds=spec.bounds, asset_path=list(spec.asset_path), frame=spec.frame,
-                     frames=spec.frames, fps=spec.fps)
+                     frames=spec.frames, fps=spec.fps, access=spec.access)
         if scene.scene_hash != spec.scene_hash:
             raise RtError(f"the files this worker ({socket.gethostname()}) reads differ from the client's "
                           f"(scene hash {scene.scene_hash[:12]} != {spec.scene_hash[:12]})", spec.scene)
@@ -87,7 +89,8 @@ def render_tiled(scene: LoadedScene, index: int, settings: RenderSettings, sched
         bands = split_rows(height, tiles or 2 * worker_count(client))
         base = {"scene": str(Path(scene.path).resolve()), "scene_hash": scene.scene_hash, "bounds": scene.bounds,
                 "asset_path": scene.asset_path, "frame": scene.globals["frame"],
-                "frames": scene.globals["frames"], "fps": scene.fps, "index": index, "settings": settings}
+                "frames": scene.globals["frames"], "fps": scene.fps, "index": index, "settings": settings,
+                "access": scene.access}
         token = uuid.uuid4().hex[:12]
         futures = [client.submit(render_tile, TileSpec(**base, rows=b), key=f"rt-tile-{token}-{i}", pure=False)
                    for i, b in enumerate(bands)]

@@ -20,14 +20,16 @@ def srgb_to_linear(c: np.ndarray) -> np.ndarray:
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
-def find_environment(name: str, where) -> Path:
+def find_environment(name: str, where, reads=None) -> Path:
     """The file `name` names: as given (absolute, or from the current folder), else beside
-    the scene script that named it."""
+    the scene script that named it. With `reads` (access.Reads: a scene's name) only files
+    the scene may read are looked at."""
     p = Path(name)
     candidates = [p] if p.is_absolute() else [p, Path(where.path).parent / p] if where else [p]
-    for c in candidates:
-        if c.is_file():
-            return c
+    found = next((c for c in candidates if c.is_file()), None) if reads is None else \
+        reads.first("gr.render: background", name, candidates, where)
+    if found is not None:
+        return found
     looked = ", ".join(f"'{c}'" for c in candidates)
     raise SceneError(f"gr.render: background: environment image '{name}' not found (looked for {looked})",
                      getattr(where, "path", None), getattr(where, "line", None))

@@ -8,6 +8,7 @@ from dataclasses import replace
 
 from raytracer import _core
 from raytracer.errors import printable
+from raytracer.imageio.read import find_environment
 from raytracer.lua.hints import Hints
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
@@ -149,7 +150,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         nm = a.string(name, "argument 1 (name)")
         fn = a.string(filename, "argument 2 (OBJ file name)")
         smooth = mesh_options(a, options, "argument 3 (options)")
-        mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w, smooth=smooth)
+        mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w, smooth=smooth, reads=self.rt.reads)
         return nm, self._new(ShapeData(MESH, mesh=mesh, mesh_path=fn))
 
     def gr_material(self, w: Where, kd=None, ks=None, p=None, reflect=None, *extra):
@@ -303,7 +304,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
         """The image's mip pyramid (decoded from sRGB or not) and the file found."""
         if not path.lower().endswith(TEXTURE_SUFFIXES):
             raise a.fail(f"an image file ({', '.join(TEXTURE_SUFFIXES)}) expected, got '{path}'")
-        found, looked = self.rt.assets.find(path, [self.rt.dir_of(w), self.rt.scene_dir])
+        found, looked = self.rt.assets.find(path, [self.rt.dir_of(w), self.rt.scene_dir], self.rt.reads, a.fn, w)
         if found is None:
             raise a.fail(not_found("image file", path, looked))
         try:
@@ -457,6 +458,8 @@ class GrBindings(ModellingCalls, ImplicitCalls, OlderCalls):
                          f"(the view is the direction the camera looks along, not a point; give an up across "
                          f"it, such as {across(v)})")
         opts = self._render_options(a, options)
+        if isinstance(opts.get("background"), str):   # read when it renders; refused now if outside
+            find_environment(opts["background"], w, self.rt.reads)
         flat = flatten(self.dag, r, w, bounds=self.rt.bounds)
         self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts))
 

@@ -54,45 +54,38 @@ def mesh_options(a: Args, options, what: str) -> bool:
     return f.get("smooth", False)
 
 
-def _inside(path: Path, roots: list[Path]) -> bool:
-    return any(path.is_relative_to(r) for r in roots)
-
-
 def read_file(run, w: Where, fn: str, name=None, mode=None) -> bytes | tuple[None, str]:
-    """io.open / io.lines: the bytes of a file inside the folders the scene may read (its own
-    folder and the asset search path, as for meshes, but not the current directory), or
-    (None, message) when there is no such file (io.open then returns nil, message)."""
+    """io.open / io.lines: the bytes of a file found in the folder of the Lua file calling,
+    the scene's folder or the asset search path, if the scene may read it (raytracer/access.py),
+    or (None, message) when there is no such file (io.open then returns nil, message)."""
     a = Args(w, fn)
     if not isinstance(name, str):
         raise a.fail(f"argument 1 (file name): string expected, got {describe(name)}")
     if mode not in READ_MODES:
         shown = f"'{mode}'" if isinstance(mode, str) else describe(mode)
         raise a.fail(f"argument 2 (mode): 'r' or 'rb' expected (scene scripts can only read files), got {shown}")
-    roots = [run.scene_dir.resolve(), *(d.resolve() for d in run.assets.search_path)]
     p = Path(name)
-    bases = [None] if p.is_absolute() else [run.dir_of(w), run.scene_dir, *run.assets.search_path]
-    looked = []
     shown = name if len(name) <= 80 else name[:77] + "..."
-    for base in bases:
-        cand = p if base is None else base / p
-        try:
-            real = cand.resolve()
-            inside = _inside(real, roots)
-            found = inside and real.is_file()
+    bases = [None] if p.is_absolute() else [run.dir_of(w), run.scene_dir, *run.assets.search_path]
+    cands = list(dict.fromkeys(p if base is None else base / p for base in bases))
+    for cand in cands:
+        try:   # names no file can have fail here, wherever they point (nothing is read)
+            cand.resolve().is_file()
         except (OSError, RuntimeError, ValueError) as e:   # too long, a symlink loop, a NUL in the name
             why = {RuntimeError: "a loop of symbolic links", ValueError: "a NUL character in the name"}
             return None, f"{shown}: cannot be opened ({why.get(type(e)) or e.strerror or e})"
-        # Refused by where the name points, found or not: a script cannot probe other folders.
-        if not inside:
-            folders = ", ".join(str(r) for r in roots)
-            raise a.fail(f"argument 1 (file name): '{shown}' is outside the folders a scene may read ({folders}); "
-                         "a scene may read files in its own folder and on the asset search path (rt --asset-path DIR)")
-        if not found:
-            looked.append(str(cand.parent))
-            continue
+    # Refused by where the name points, found or not: a script cannot probe other folders.
+    found = run.reads.first(fn, name, cands, w)
+    if found is None:
+        looked = ", ".join(dict.fromkeys(str(c.parent) for c in cands))
+        return None, f"{shown}: No such file in the folders a scene may read (looked in {looked})"
+    try:
+        real = found.resolve()
         size = real.stat().st_size
         if size > MAX_READ_BYTES:
             raise a.fail(f"'{shown}' is {size >> 20} MiB; a scene may read files of at most {MAX_READ_BYTES >> 30} GiB")
-        run.assets.find(str(real), [])   # recorded as a file the scene read (rt batch hashes it)
-        return real.read_bytes()
-    return None, f"{shown}: No such file in the folders a scene may read (looked in {', '.join(dict.fromkeys(looked))})"
+        data = real.read_bytes()
+    except OSError as e:
+        return None, f"{shown}: cannot be opened ({e.strerror or e})"
+    run.assets.find(str(real), [])   # recorded as a file the scene read (rt batch hashes it)
+    return data

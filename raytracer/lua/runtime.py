@@ -4,7 +4,7 @@ Scene scripts are untrusted. They run in a fresh Lua 5.4 state (lupa) in an envi
 holding only: the base functions that cannot reach outside (no loadfile, no bytecode),
 math, string (without dump), table, utf8, coroutine, a read-only os.clock/time/date,
 print (to stderr), require/dofile of Lua files in the scene's own folder, a read-only
-io.open/io.lines of files in that folder and on the asset search path, and `gr`.
+io.open/io.lines, and `gr`. What files a script may read is raytracer/access.py's policy.
 They get no other io, os.execute, package.loadlib or debug, and no Python objects: lupa's
 `python` module is removed, attribute access on Python objects is refused, and the gr
 functions hand Lua nothing but numbers, strings and plain tables.
@@ -18,6 +18,8 @@ from pathlib import Path
 
 import lupa.lua54 as lupa
 
+from raytracer.access import Access, default, inside, real
+from raytracer.access import token as short_token
 from raytracer.errors import RtError, SceneError
 from raytracer.lua.dagview import CODEC, LuaDag
 from raytracer.lua.gr import GrBindings
@@ -33,6 +35,7 @@ LUA_MEMORY_LIMIT = 4 << 30          # bytes of Lua heap a script may use
 _OUT_OF_MEMORY = f"the script ran out of memory (Lua may use at most {LUA_MEMORY_LIMIT >> 30} GiB)"
 _LOCATED = re.compile(r"^(.*?):(\d+): (.*)$", re.S)
 _CHUNK_NAME_MAX = 55   # Lua shortens longer chunk names ("...tail") in its messages
+_NEAR = re.compile(r"( near ')(.*)'$", re.S)   # Lua's syntax errors end quoting the token they met
 _MODULE_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
 
 
@@ -44,13 +47,15 @@ class ScriptRun:
     """One run of one scene script. `run()` returns its gr.render calls, in order."""
 
     def __init__(self, path: str | Path, *, bounds: bool = False, assets: AssetCache | None = None,
-                 globals: dict | None = None):
+                 globals: dict | None = None, access: Access | None = None):
         self.path = Path(path)
         self.globals = dict(globals or {})   # extra script globals: the animation's frame, time, frames
         self.display = str(path)
         self.bounds = bounds
         self.assets = assets or AssetCache()
         self.scene_dir = self.path.parent
+        self.access = default(access)
+        self.reads = self.access.reads(self.path, self.assets.search_path)   # grows with each Lua file loaded
         self.chunks: dict[str, tuple[str, Path]] = {}   # token -> (display path, file)
         self.fatal: RtError | None = None
         self.internal: BaseException | None = None
@@ -85,6 +90,7 @@ class ScriptRun:
         return self.scene_dir
 
     def _located(self, message: str) -> SceneError:
+        message = _NEAR.sub(lambda n: f"{n.group(1)}{short_token(n.group(2))}'", message)   # a long string or number
         m = _LOCATED.match(message)
         if m and m.group(1) in self.chunks:
             return SceneError(m.group(3), self.chunks[m.group(1)][0], int(m.group(2)))
@@ -117,15 +123,17 @@ class ScriptRun:
             rel = Path(*name.split(".")).with_suffix(".lua")
         else:
             rel = Path(name)
-        base = self.scene_dir.resolve()
-        target = (base / rel).resolve()
-        if rel.is_absolute() or not target.is_relative_to(base):
+        base = real(self.scene_dir)
+        target = Path(real(Path(base) / rel))
+        if rel.is_absolute() or not inside(str(target), [base]):
             raise SceneError(f"{kind}: only files inside the scene's folder can be loaded, got '{name}'",
                              where.path, where.line)
+        self.reads.check(kind, name, target, where)
         if not target.is_file():
             raise SceneError(f"{kind}: file '{rel}' not found next to the scene ({self.scene_dir or '.'})",
                              where.path, where.line)
         text = target.read_text(encoding="utf-8", errors="replace")
+        self.reads.add(target.parent)
         display = str(self.scene_dir / rel) if str(self.scene_dir) != "." else str(rel)
         return "@" + self._token(display, target), text
 

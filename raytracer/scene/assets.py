@@ -43,29 +43,33 @@ class AssetCache:
     def __init__(self, search_path: list[Path] | None = None):
         self.search_path = list(search_path or [])
 
-    def find(self, name: str, scene_dirs: list[Path]) -> tuple[Path | None, list[Path]]:
+    def find(self, name: str, scene_dirs: list[Path], reads=None, fn: str = "gr.mesh",
+             where: Where | None = None) -> tuple[Path | None, list[Path]]:
         """The file `name` refers to: next to the scene file that names it (and the main
         scene file), then the current directory, then the search path. Returns (path or
-        None, the places looked in)."""
+        None, the places looked in). With `reads` (access.Reads) only files inside the
+        folders the scene may read are looked at; one outside raises its refusal."""
         p = Path(name)
         if p.is_absolute():
-            return (p if p.is_file() else None), [p]
-        looked, seen = [], set()
-        for d in [*scene_dirs, Path.cwd(), *self.search_path]:
-            real = d.resolve()
-            if real in seen:
-                continue
-            seen.add(real)
-            cand = d / p
-            looked.append(cand)
+            cands = [p]
+        else:
+            cands, seen = [], set()
+            for d in [*scene_dirs, Path.cwd(), *self.search_path]:
+                real = d.resolve()
+                if real not in seen:
+                    seen.add(real)
+                    cands.append(d / p)
+        if reads is not None:
+            return reads.first(fn, name, cands, where), cands
+        for cand in cands:
             if cand.is_file():
-                return cand, looked
-        return None, looked
+                return cand, cands[:cands.index(cand) + 1]
+        return None, cands
 
-    def mesh(self, name: str, scene_dirs: list[Path], where: Where, smooth: bool = False):
+    def mesh(self, name: str, scene_dirs: list[Path], where: Where, smooth: bool = False, reads=None):
         """The parsed mesh; `smooth` gives faces without vn generated vertex normals (a
         separate cache entry: the same file may be used both ways)."""
-        base = self._parsed(name, scene_dirs, where)
+        base = self._parsed(name, scene_dirs, where, reads)
         if not smooth:
             return base
         key = ("smooth", id(base))
@@ -73,8 +77,8 @@ class AssetCache:
             _SMOOTHED[key] = (base, base.with_smooth_normals())
         return _SMOOTHED[key][1]
 
-    def _parsed(self, name: str, scene_dirs: list[Path], where: Where):
-        path, looked = self.find(name, scene_dirs)
+    def _parsed(self, name: str, scene_dirs: list[Path], where: Where, reads=None):
+        path, looked = self.find(name, scene_dirs, reads, "gr.mesh", where)
         if path is None:
             raise SceneError(f"gr.mesh: {not_found('OBJ file', name, looked)}", where.path, where.line)
         st = path.stat()
