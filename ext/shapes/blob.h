@@ -211,6 +211,7 @@ int blob_crossings(const double* params, const Vec3& o, const Vec3& d, double tm
         double m = 0.5 * (a + z), h = 0.5 * (z - a);
         double c[kMaxPolyDegree + 1] = {-threshold, 0, 0, 0, 0, 0, 0};
         bool active = false;
+        double most = 0;  // an upper bound of F on the stretch
         for (int i = 0; i < n; ++i) {
             const BlobEntry e = blob_entry(params, i);
             double A, B, C;
@@ -219,6 +220,12 @@ int blob_crossings(const double* params, const Vec3& o, const Vec3& d, double tm
             // (their ends are cuts): the midpoint (u = 0, q = C) says which.
             if (C >= 1) continue;
             active = true;
+            // The most this entry adds anywhere on the stretch: at the least q(u) on [-1, 1].
+            if (e.strength > 0) {
+                const double u = A > 0 ? std::clamp(-B / A, -1.0, 1.0) : (B > 0 ? -1.0 : 1.0);
+                const double w = 1 - std::max(0.0, A * u * u + 2 * B * u + C);
+                most += e.strength * w * w * w;
+            }
             // (1 - q)^3 with w(u) = 1 - q = (1 - C) - 2 B u - A u^2 =: w0 + w1 u + w2 u^2.
             double w0 = 1 - C, w1 = -2 * B, w2 = -A;
             double w00 = w0 * w0, w11 = w1 * w1, w22 = w2 * w2;
@@ -231,7 +238,9 @@ int blob_crossings(const double* params, const Vec3& o, const Vec3& d, double tm
             c[5] += st * 3 * w1 * w22;
             c[6] += st * w22 * w2;
         }
-        if (!active) continue;
+        // No root where F stays below the threshold: most stretches a ray passes through
+        // only the balls' outer reach, and this skips them without solving.
+        if (!active || most < threshold) continue;
         int deg = kMaxPolyDegree;
         double scale = 0;
         for (double v : c) scale = std::max(scale, std::fabs(v));
