@@ -22,6 +22,9 @@ from raytracer.access import TOKEN_CHARS, Access
 from raytracer.errors import RtError
 
 TRI = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n"
+# One flat Bezier patch in the Newell teapot format (gr.patches).
+PATCH = "1\n" + ",".join(map(str, range(1, 17))) + "\n16\n" + "\n".join(
+    f"{x},{y},0" for y in range(4) for x in range(4)) + "\n"
 READ_HINT = "; rt --allow-read DIR allows it"
 WRITE_HINT = "; rt -o OUT or rt --allow-write DIR allows it"
 
@@ -37,13 +40,14 @@ def scene(mesh: str = "'tri.obj'", out: str = "'o.png'", before: str = "", optio
 
 @pytest.fixture
 def tree(tmp_path):
-    """tmp/scn, tmp/other and tmp/run, each with tri.obj, tex.png and note.txt; scn/link.obj
+    """tmp/scn, tmp/other and tmp/run, each with tri.obj, tex.png, patch.bpt and note.txt; scn/link.obj
     and scn/link.png are symbolic links into other/, run/outlink a link to other/."""
     for d in ("scn", "other", "run"):
         (tmp_path / d).mkdir()
         (tmp_path / d / "tri.obj").write_text(TRI)
         (tmp_path / d / "note.txt").write_text("hello\n")
         Image.fromarray(np.full((4, 4, 3), 200, np.uint8)).save(tmp_path / d / "tex.png")
+        (tmp_path / d / "patch.bpt").write_text(PATCH)
     os.symlink(tmp_path / "other" / "tri.obj", tmp_path / "scn" / "link.obj")
     os.symlink(tmp_path / "other" / "tex.png", tmp_path / "scn" / "link.png")
     os.symlink(tmp_path / "other", tmp_path / "run" / "outlink")
@@ -102,13 +106,14 @@ READERS = {
     "gr.normal_map": ("gr.normal_map", lambda n: scene(before=f"local t = gr.normal_map('{n}')"), "tex.png", 2),
     "background": ("gr.render: background", lambda n: scene(options=f"{{background = '{n}'}}"), "tex.png", 6),
     "io.open": ("io.open", lambda n: scene(before=f"local f = io.open('{n}')"), "note.txt", 2),
+    "gr.patches": ("gr.patches", lambda n: scene(before=f"local p = gr.patches('p', '{n}')"), "patch.bpt", 2),
 }
 
 
 def outside_name(tree, how: str, file: str) -> str:
     ext = file.rsplit(".", 1)[1]
-    if how == "symlink" and ext == "txt":
-        os.symlink(tree / "other" / "note.txt", tree / "scn" / "link.txt")
+    if how == "symlink" and ext in ("txt", "bpt"):
+        os.symlink(tree / "other" / file, tree / "scn" / f"link.{ext}")
     return OUTSIDE[how].replace("{other}", str(tree / "other")).replace("FILE", file).replace("EXT", ext)
 
 

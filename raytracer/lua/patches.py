@@ -69,7 +69,8 @@ class PatchCalls:
         a = Args(w, "gr.patches")
         nm = a.string(name, "argument 1 (name)")
         if isinstance(source, str):
-            path, looked = self.rt.assets.find(source, [self.rt.dir_of(w), self.rt.scene_dir])
+            path, looked = self.rt.assets.find(source, [self.rt.dir_of(w), self.rt.scene_dir], self.rt.reads,
+                                               "gr.patches", w)   # only where it may read (raytracer/access.py)
             if path is None:
                 raise a.fail(not_found("patch file", source, looked))
             patches, vertices = read_newell(path, w)
