@@ -1,6 +1,7 @@
-"""The DAG kept in Lua (lua/dag.lua, lua/flatten.lua, issue 13 part 1): the common gr calls
-never cross into Python, the matrices come from one fixed arithmetic (the same bits
-whether Lua or numpy composes them, on any machine), and bulk data crosses whole."""
+"""The script's DAG (lua/dag.lua, its store and walk in C++: ext/bindings/lua_store.cpp,
+lua_walk.cpp; issue 13 part 1): the common gr calls never cross into Python, the matrices
+come from one fixed arithmetic (the same bits whether Lua, C++ or numpy composes them, on
+any machine), and bulk data crosses whole."""
 from __future__ import annotations
 
 import math
@@ -9,7 +10,6 @@ import numpy as np
 import pytest
 
 import raytracer.lua.runtime as runtime
-from raytracer.lua.dagview import binary
 from raytracer.scene.transforms import mul
 
 RENDER = "gr.render(root, 'x.png', 4, 4, {0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})\n"
@@ -99,7 +99,6 @@ def test_packed_bytes_cross_whole(write, load):
     got = sorted(flat.shape_matrices[:, 0, 3].tolist(), key=lambda x: (math.copysign(1, x), abs(x)))
     want = sorted([v + 0.0 * 0 for v in values], key=lambda x: (math.copysign(1, x), abs(x)))
     assert [x.hex() for x in got] == [x.hex() for x in want]
-    assert binary("\xff" + "\x00\x00\x80\x3f", np.float32).tolist() == [1.0]
 
 
 def test_a_name_that_is_not_utf8_is_shown_not_refused(write, load):
@@ -141,3 +140,50 @@ def test_errors_of_python_reach_a_script_as_strings(write, load, monkeypatch):
     with pytest.raises(Exception) as err:   # the gr error stays fatal, whatever pcall did
         load(path)
     assert "3-tuple expected" in str(err.value)
+
+
+def test_nodes_made_off_a_scene_files_frame_keep_the_scene_line(write):
+    """A gr call through pcall (a C frame) or from a load()ed string: the store cannot take
+    the caller's line itself, and the node gets the scene file's line that led to it."""
+    from raytracer import api
+    path = write("off.lua", "root = gr.node('root')\n"
+                 "local ok, a = pcall(gr.nh_box, 'viapcall', {0, 0, 0}, 1)\n"
+                 "local b = load(\"return gr.nh_sphere('viaload', {3, 0, 0}, 1)\")()\n"
+                 "local c = gr.cube('plain')\n"
+                 "pcall(root.add_child, root, a)\nroot:add_child(b)\nroot:add_child(c)\n" + RENDER)
+    flat = api.load(path, keep_sources=True)[0].flat
+    got = sorted(flat.instance_source("shape", i)[0::2] for i in range(3))
+    assert got == [("plain", 4), ("viaload", 3), ("viapcall", 2)]
+
+
+def test_a_node_handle_cannot_be_forged_or_opened(write, load):
+    """Handles are userdata with the locked node metatable: a table dressed up as a node is
+    refused with the usual message, and a handle shows no id or fields."""
+    path = write("forge.lua", "root = gr.node('root')\n"
+                 "assert(getmetatable(root) == 'node' and not pcall(setmetatable, root, {}))\n"
+                 "assert(tostring(root):match('^node #%d+$'))\n"
+                 "local fake = setmetatable({}, {__metatable = 'node'})\n"
+                 "root:add_child(fake)\n" + RENDER)
+    with pytest.raises(Exception) as e:
+        load(path)
+    assert "forge.lua:5: add_child: argument 1 (child)" in str(e.value), str(e.value)
+
+
+def test_the_walk_reports_a_cycle_and_the_instance_guard(write, load, monkeypatch):
+    """The store's walk: a cycle at the add_child that closed it; too many paths refused
+    before anything is allocated (the guard, lowered here)."""
+    from raytracer.scene import flatten
+    cyc = write("cyc.lua", "root = gr.node('root')\nlocal a = gr.node('a')\nlocal b = gr.node('b')\n"
+                "root:add_child(a)\na:add_child(b)\nb:add_child(a)\n" + RENDER)
+    with pytest.raises(Exception) as e:
+        load(cyc)
+    assert "cyc.lua:6: add_child makes a cycle: node 'a' is its own ancestor (a -> b -> a)" in str(e.value)
+    monkeypatch.setattr(flatten, "MAX_INSTANCES", 99)
+    many = write("many.lua", "root = gr.node('root')\nlocal l = gr.node('l')\nl:add_child(gr.sphere('s'))\n"
+                 "for k = 1, 10 do local m = gr.node('m' .. k)\n  for j = 1, 10 do m:add_child(l) end\n"
+                 "  root:add_child(m)\nend\n" + RENDER)
+    with pytest.raises(Exception) as e:
+        load(many)
+    assert "more than 99 instances" in str(e.value)
+    monkeypatch.setattr(flatten, "MAX_INSTANCES", 100)
+    assert len(load(many)[0].flat.shape_kinds) == 100

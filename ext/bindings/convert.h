@@ -113,6 +113,7 @@ void bind_film(py::module_& m, py::module_& testing);
 void bind_sampling(py::module_& m, py::module_& testing);
 void bind_testing(py::module_& m);
 void bind_lua_interrupt(py::module_& m);
+void bind_lua_store(py::module_& m);
 void bind_recorder(py::module_& m);  // rt explain's ray tree (integrators/recorder.h)
 void bind_settings(py::module_& m);  // last: the schema names every enum
 

@@ -14,32 +14,63 @@
 #include <string>
 
 #include "bindings/convert.h"
+#include "bindings/lua_api.h"
 
 namespace rt::bind {
-namespace {
 
-struct LuaState;
-struct LuaDebug;
-using Hook = void (*)(LuaState*, LuaDebug*);
-using SetHook = void (*)(LuaState*, Hook, int, int);
-using Error = int (*)(LuaState*, const char*, ...);
-constexpr int kMaskCount = 1 << 3;  // LUA_MASKCOUNT
-
-SetHook set_hook = nullptr;
-Error raise_error = nullptr;
-
-void stop(LuaState* L, LuaDebug*) { raise_error(L, "interrupted"); }
-
-void resolve(const std::string& library) {
-    if (set_hook) return;
+const lua::Api& lua::api(const std::string& library) {
+    static Api table{};
+    static bool ready = false;
+    if (ready) return table;
     void* lib = dlopen(library.c_str(), RTLD_NOW | RTLD_NOLOAD);
     if (!lib) throw std::runtime_error("the Lua library is not loaded: " + library);
-    set_hook = reinterpret_cast<SetHook>(dlsym(lib, "lua_sethook"));
-    raise_error = reinterpret_cast<Error>(dlsym(lib, "luaL_error"));
-    if (!set_hook || !raise_error) {
-        set_hook = nullptr;
-        throw std::runtime_error("no lua_sethook / luaL_error in " + library);
-    }
+    bool missing = false;
+    auto get = [&](auto& fn, const char* name) {
+        fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(lib, name));
+        missing = missing || !fn;
+    };
+    get(table.sethook, "lua_sethook");
+    get(table.error, "lua_error");
+    get(table.gettop, "lua_gettop");
+    get(table.settop, "lua_settop");
+    get(table.type, "lua_type");
+    get(table.tonumberx, "lua_tonumberx");
+    get(table.tointegerx, "lua_tointegerx");
+    get(table.tolstring, "lua_tolstring");
+    get(table.touserdata, "lua_touserdata");
+    get(table.topointer, "lua_topointer");
+    get(table.toboolean, "lua_toboolean");
+    get(table.pushnil, "lua_pushnil");
+    get(table.pushinteger, "lua_pushinteger");
+    get(table.pushnumber, "lua_pushnumber");
+    get(table.pushboolean, "lua_pushboolean");
+    get(table.pushlstring, "lua_pushlstring");
+    get(table.pushcclosure, "lua_pushcclosure");
+    get(table.pushvalue, "lua_pushvalue");
+    get(table.newuserdatauv, "lua_newuserdatauv");
+    get(table.getmetatable, "lua_getmetatable");
+    get(table.setmetatable, "lua_setmetatable");
+    get(table.geti, "lua_geti");
+    get(table.next, "lua_next");
+    get(table.createtable, "lua_createtable");
+    get(table.setfield, "lua_setfield");
+    get(table.setglobal, "lua_setglobal");
+    get(table.getstack, "lua_getstack");
+    get(table.getinfo, "lua_getinfo");
+    get(table.rawsetp, "lua_rawsetp");
+    get(table.rawgetp, "lua_rawgetp");
+    if (missing) throw std::runtime_error("the Lua C API is incomplete in " + library);
+    ready = true;
+    return table;
+}
+
+namespace {
+
+const lua::Api* L_api = nullptr;
+
+void stop(lua::State* L, lua::Debug*) {
+    L_api->pushlstring(L, "interrupted", 11);
+    L_api->error(L);
 }
 
 }  // namespace
@@ -48,12 +79,12 @@ void bind_lua_interrupt(py::module_& m) {
     m.def(
         "lua_interrupt",
         [](std::uintptr_t state, const std::string& library, bool on) {
-            resolve(library);
-            auto* L = reinterpret_cast<LuaState*>(state);
+            L_api = &lua::api(library);
+            auto* L = reinterpret_cast<lua::State*>(state);
             if (on)
-                set_hook(L, stop, kMaskCount, 1);
+                L_api->sethook(L, stop, lua::kMaskCount, 1);
             else
-                set_hook(L, nullptr, 0, 0);
+                L_api->sethook(L, nullptr, 0, 0);
         },
         py::arg("state"), py::arg("library"), py::arg("on"),
         "Makes the Lua state at address `state` (string.format('%p', coroutine.running())) of "

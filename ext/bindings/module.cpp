@@ -19,5 +19,6 @@ PYBIND11_MODULE(_core, m) {
     bind_integrators(m, testing);
     bind_testing(testing);
     bind_lua_interrupt(m);
+    bind_lua_store(m);
     bind_settings(m);
 }

@@ -1,16 +1,15 @@
-"""Python's view of the script's DAG (lua/dag.lua): one node at a time for messages and CSG
-operands (scene/nodes.NodeRef), the whole store in bulk for scene/flatten.py.
+"""Python's view of the script's DAG (lua/dag.lua, stored in C++: _core.LuaStore): one node
+at a time for messages and CSG operands (scene/nodes.NodeRef), the whole store and the
+walk of gr.render in bulk, as numpy arrays, for scene/flatten.py.
 
-Bulk data crosses from Lua as packed strings (string.pack). The bridge's text codec
-(BINARY below) decodes a string that is not UTF-8 byte for byte, and dag.lua starts every
-packed string with byte 255, which UTF-8 never has, so the bytes arrive whole."""
+The bridge's text codec (CODEC below) turns Lua strings into Python ones; names and chunk
+names read from the store go through the same decoding."""
 from __future__ import annotations
 
 import codecs
 import weakref
 
-import numpy as np
-
+from raytracer.scene import flatten as _flatten
 from raytracer.scene import materials as _materials
 from raytracer.scene.nodes import NodeRef
 
@@ -40,9 +39,9 @@ def _search(name):
 codecs.register(_search)
 
 
-def binary(s: str, dtype) -> np.ndarray:
-    """The array a packed string of dag.lua's holds (its marker byte dropped)."""
-    return np.frombuffer(s.encode("latin-1"), dtype, offset=1)
+def text(b: bytes) -> str:
+    """A string of the store (a name, a chunk name) as the bridge would have decoded it."""
+    return _decode(b)[0]
 
 
 class NodeSources:
@@ -63,8 +62,8 @@ class NodeSources:
 
 
 class LuaDag:
-    def __init__(self, run, lua_dag, objects: list, surfaces: dict, material_wheres: dict):
-        self.run, self.D, self.objects, self.surfaces = run, lua_dag, objects, surfaces
+    def __init__(self, run, store, objects: list, surfaces: dict, material_wheres: dict):
+        self.run, self.store, self.objects, self.surfaces = run, store, objects, surfaces
         self.material_wheres = material_wheres   # id(Material) -> Where of its gr.material call
         self._sources = NodeSources(self)
 
@@ -86,18 +85,17 @@ class LuaDag:
         return NodeRef(self, node_id)
 
     def info(self, node_id: int) -> tuple:
-        kind, name, src, line, mat, aux, xf, xc, surf, pose = self.D.info(node_id)
-        return kind, name, self.run.where(src, line), mat, aux, xf, xc, surf, pose
+        kind, name, src, line, mat, aux, xf, xc, surf, pose = self.store.info(node_id)
+        return kind, text(name), self.run.where(text(src), line), mat, aux, xf, xc, surf, pose
 
     def matrix(self, block: int) -> tuple:
-        return self.D.matrix(block)
+        return self.store.matrix(block)
 
     def place(self, k: int) -> tuple:
-        return self.D.place(k)
+        return self.store.place(k)
 
     def children(self, node_id: int) -> list:
-        flat = list(self.D.children(node_id).values())
-        return [(flat[i], self.run.where(flat[i + 1], flat[i + 2])) for i in range(0, len(flat), 3)]
+        return [(c, self.run.where(text(src), line)) for c, src, line in self.store.children(node_id)]
 
     def object(self, k: int):
         return self.objects[k]
@@ -107,29 +105,17 @@ class LuaDag:
 
     # -- in bulk ---------------------------------------------------------------------------
     def walk(self, root_id: int) -> tuple:
-        """lua/flatten.lua's walk: ('cycle', where, ids) | ('instances',) | ('ok', node ids,
-        open refs, close refs, path matrices (K, 12))."""
-        parts: list[tuple] = []
-
-        def sink(nodes, opens, closes, count):
-            parts.append((binary(nodes, np.int32), binary(opens, np.int32), binary(closes, np.int32)))
-
-        result = self.D.flatten(root_id, sink)
-        status, a, b = (((result,) if isinstance(result, str) else tuple(result)) + (None, None))[:3]
-        if status == "cycle":
-            src, line = self.D.decode(a)
-            return "cycle", self.run.where(src, line), list(b.values())
-        if status == "instances":
-            return ("instances",)
-        cols = [np.concatenate([p[k] for p in parts]) if parts else np.zeros(0, np.int32) for k in range(3)]
-        return ("ok", *cols, binary(b, np.float64).reshape(-1, 12))
+        """The store's walk: ('cycle', where, ids) | ('instances',) | ('ok', node ids, open
+        refs, close refs, path matrices (K, 12))."""
+        result = self.store.walk(root_id, _flatten.MAX_INSTANCES)
+        if result[0] == "cycle":
+            src, line = self.store.decode(result[1])
+            return "cycle", self.run.where(text(src), line), list(result[2])
+        return result
 
     def arrays(self) -> tuple:
-        kind, mat, xf, aux, ms, places, xc_ids, xc_blocks, surf = self.D.arrays()
-        ints = [binary(x, np.int32) for x in (kind, mat, xf, aux)]
-        return (*ints, binary(ms, np.float64), binary(places, np.float64), binary(xc_ids, np.int32),
-                binary(xc_blocks, np.int32), binary(surf, np.int32))
+        return self.store.arrays()
 
     def unreached(self) -> tuple[int, NodeRef | None]:
-        n, first = self.D.unreached()
+        n, first = self.store.unreached()
         return n, (self.node(first) if first else None)

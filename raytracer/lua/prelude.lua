@@ -93,11 +93,10 @@ local function call(f, ...)
   return tunpack(r, 2, r.n)
 end
 
--- The DAG: nodes, their constructors and methods (lua/dag.lua, lua/flatten.lua). Loaded
+-- The DAG: nodes, their constructors and methods (lua/dag.lua, its store in C++). Loaded
 -- with this chunk's name, so its gr functions are rt's own frames to lua/hints.py.
 local chunkname = getinfo(1, 'S').source
 dag = load(py.dag_lua, chunkname, 't')(py, where, call, describe, node_mt, geometry_mt)
-load(py.flatten_lua, chunkname, 't')(dag, py.max_instances)
 dag.ref = ref
 function dag.material_id(m) return kinds[m] == 'material' and handles[m] or nil end
 local gr = dag.gr

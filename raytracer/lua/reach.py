@@ -3,7 +3,7 @@ gr.sphere, gr.mesh, gr.union, ... that no gr.render root reaches when that rende
 called is not drawn, almost always because an add_child was forgotten. One warning line per
 script run names how many there are and where the first was made; it is not an error.
 
-lua/flatten.lua marks what each render reaches (CSG operands and their subtrees too); an
+The store's walk (ext/bindings/lua_walk.cpp) marks what each render reaches (CSG operands and their subtrees too); an
 operand of a CSG node is part of that node's solid, so only the CSG node counts."""
 from __future__ import annotations
 

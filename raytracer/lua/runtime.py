@@ -18,6 +18,7 @@ from pathlib import Path
 
 import lupa.lua54 as lupa
 
+from raytracer import _core
 from raytracer.errors import RtError, SceneError
 from raytracer.lua.dagview import CODEC, LuaDag
 from raytracer.lua.gr import GrBindings
@@ -25,7 +26,6 @@ from raytracer.lua.interrupts import Interrupts
 from raytracer.lua.older import read_file
 from raytracer.lua.values import describe, did_you_mean
 from raytracer.scene.assets import AssetCache
-from raytracer.scene.flatten import MAX_INSTANCES
 from raytracer.scene.job import RenderJob
 from raytracer.scene.nodes import KIND_CODES, Where
 
@@ -143,20 +143,25 @@ class ScriptRun:
     def _runtime(self):
         lua = lupa.LuaRuntime(register_eval=False, register_builtins=False, unpack_returned_tuples=True,
                               attribute_filter=_deny_attributes, max_memory=LUA_MEMORY_LIMIT, encoding=CODEC)
+        # The DAG's store (ext/bindings/lua_store.cpp): its C functions go into this state,
+        # handed to dag.lua through the bridge and taken out of the globals at once.
+        store = _core.LuaStore(KIND_CODES["mesh"], KIND_CODES["csg"], LUA_MEMORY_LIMIT)
+        store.install(int(lua.eval("string.format('%p', coroutine.running())"), 16), lupa.__file__, "_RT_STORE")
         bridge = {name: self._wrap(fn) for name, fn in self.gr.bridge().items()}
+        bridge["store"] = lua.globals()._RT_STORE
+        lua.execute("_RT_STORE = nil")
         bridge["read_lua"] = self._wrap(self._read_lua)
         bridge["read_file"] = self._wrap(lambda w, *args: read_file(self, w, *args))
-        for name in ("older", "dag", "flatten"):
+        for name in ("older", "dag"):
             bridge[name + "_lua"] = resources.files("raytracer.lua").joinpath(name + ".lua").read_text(encoding="utf-8")
         bridge["kind_codes"] = lua.table_from(KIND_CODES)
-        bridge["max_instances"] = MAX_INSTANCES
         bridge["print"] = self.gr.print
         bridge["tick"] = self._tick
         bridge["suggest"] = lambda name, candidates: did_you_mean(name, candidates.split())
         prelude = resources.files("raytracer.lua").joinpath("prelude.lua").read_text(encoding="utf-8")
         api = lua.execute(prelude, lua.table_from(bridge))
         self.lua = lua   # lua/hints.py reads the frame of a gr call that got nil
-        self.gr.dag = LuaDag(self, api.dag, self.gr.objects, self.gr.surfaces, self.gr.material_wheres)
+        self.gr.dag = LuaDag(self, store, self.gr.objects, self.gr.surfaces, self.gr.material_wheres)
         lua.execute("python = nil; package.loaded.python = nil")
         return lua, api
 

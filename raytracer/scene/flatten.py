@@ -2,13 +2,13 @@
 with its world matrix. The core takes instances, never the DAG (Debian's Embree allows one
 instance level), so instancing in the scene costs one matrix per path, not a copy of data.
 
-The DAG lives in Lua (lua/dag.lua). Its walk (lua/flatten.lua) puts the nodes in
-topological order, reports a cycle at the add_child that closed it, counts the paths into
-each node first (a scene that expands too far is refused before anything is allocated) and
-gives, for every instance, its node and the matrix of the path into it. Here the instances'
+The DAG is built by Lua (lua/dag.lua) into a store in C++ (_core.LuaStore). Its walk
+(ext/bindings/lua_walk.cpp) puts the nodes in topological order, reports a cycle at the
+add_child that closed it, counts the paths into each node first (a scene that expands too
+far is refused before anything is allocated) and gives, for every instance, its node and the matrix of the path into it. Here the instances'
 world matrices are composed in bulk: world = path * (node matrix * placement), with numpy,
-entry by entry in a fixed order and no fused multiply-add (the same sums as dag.lua's
-mul), so the bits are the same on every machine.
+entry by entry in a fixed order and no fused multiply-add (the same sums as the
+store's mul), so the bits are the same on every machine.
 
 Motion blur: below a moving node (n:motion) each path also gets its world matrix at shutter
 close, the same product over the close matrices (a static node's close matrix is its
