@@ -63,10 +63,15 @@ print(time.perf_counter() - t, jobs[0].flat.instance_count)
 """
 
 
+# rt's children may write their bytecode (an installed rt has it), so no run but the
+# warm-up one compiles rt's modules (PYTHONDONTWRITEBYTECODE would make every run do so).
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def run(cmd: list[str], cwd: Path) -> tuple[float, int]:
     """Wall seconds and peak RSS (bytes) of one child process."""
     t = time.perf_counter()
-    p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV)
     _, status, usage = os.wait4(p.pid, 0)
     wall = time.perf_counter() - t
     err = p.stderr.read().decode(errors="replace")
@@ -88,6 +93,8 @@ def main() -> None:
           f"{'peak MB':>8} {'B/box':>6}")
     with tempfile.TemporaryDirectory() as tmp:
         d = Path(tmp)
+        (d / "warm.lua").write_text(LUA.format(n=10, side=4, w=SIZE[0], h=SIZE[1]))
+        run([*rt, "warm.lua", "-o", "warm.png", "--spp", "1"], d)   # bytecode written, caches warm
         for n in args.sizes:
             side = math.ceil(math.sqrt(n))
             (d / "boxes.lua").write_text(LUA.format(n=n, side=side, w=SIZE[0], h=SIZE[1]))
@@ -98,7 +105,7 @@ def main() -> None:
             builds = []
             for _ in range(args.runs):
                 out = subprocess.run([sys.executable, "build.py", "boxes.lua"], cwd=d, capture_output=True,
-                                     text=True, check=True).stdout.split()
+                                     text=True, check=True, env=ENV).stdout.split()
                 builds.append(float(out[0]))
             build = min(builds)
             pov = None

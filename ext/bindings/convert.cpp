@@ -8,18 +8,29 @@ Vec3 vec3(const std::vector<double>& v, const char* what) {
     return {v[0], v[1], v[2]};
 }
 
-// Rows of an (N, 3, 4) or (N, 4, 4) float64 array as affine maps.
-std::vector<Affine> affines(const Array<double>& m) {
+Affine AffineRows::operator[](size_t i) const {
+    Affine out;
+    const double* p = m.data() + i * rows * 4;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 4; ++b) out.m[a][b] = p[a * 4 + b];
+    return out;
+}
+
+// Rows of an (N, 3, 4) or (N, 4, 4) float64 array as affine maps, each checked.
+AffineRows affine_rows(const Array<double>& m) {
     if (m.ndim() != 3 || (m.shape(1) != 3 && m.shape(1) != 4) || m.shape(2) != 4)
         throw py::value_error("matrices must have shape (N, 3, 4) or (N, 4, 4)");
-    std::vector<Affine> out((size_t)m.shape(0));
-    auto r = m.unchecked<3>();
-    for (py::ssize_t i = 0; i < m.shape(0); ++i) {
-        for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 4; ++b) out[i].m[a][b] = r(i, a, b);
+    AffineRows out{m, (size_t)m.shape(0), (size_t)m.shape(1)};
+    for (size_t i = 0; i < out.n; ++i)
         if (!(std::fabs(out[i].determinant()) > 0))
             throw py::value_error("matrix " + std::to_string(i) + " is singular (a scale of 0?)");
-    }
+    return out;
+}
+
+std::vector<Affine> affines(const Array<double>& m) {
+    AffineRows rows = affine_rows(m);
+    std::vector<Affine> out(rows.size());
+    for (size_t i = 0; i < rows.size(); ++i) out[i] = rows[i];
     return out;
 }
 

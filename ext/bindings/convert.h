@@ -36,6 +36,16 @@ Vec3 vec3(const std::vector<double>& v, const char* what);
 // Rows of an (N, 3, 4) or (N, 4, 4) float64 array as affine maps.
 std::vector<Affine> affines(const Array<double>& m);
 
+// The same rows read in place, one Affine at a time (no copy of them all: a scene of 10^6
+// shapes would hold its matrices once more while it is built).
+struct AffineRows {
+    Array<double> m;
+    size_t n, rows;
+    size_t size() const { return n; }
+    Affine operator[](size_t i) const;
+};
+AffineRows affine_rows(const Array<double>& m);
+
 // Optional matrices at shutter close, one per matrix at open (None: nothing moves).
 std::vector<Affine> end_affines(py::object m, size_t n);
 

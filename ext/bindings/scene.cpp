@@ -157,7 +157,7 @@ void bind_scene(py::module_& m) {
             "add_shapes",
             [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats,
                py::object params_obj, py::object end_matrices, py::object start_obj) {
-                auto xf = affines(matrices);
+                auto xf = affine_rows(matrices);
                 auto xf_end = end_affines(end_matrices, xf.size());
                 if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
                     throw py::value_error("kinds, matrices and materials differ in length");

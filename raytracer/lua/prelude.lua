@@ -1,7 +1,8 @@
 -- Runs once in the unrestricted state, before any scene code. It receives the Python
 -- bridge (a table of Python callables) and returns a function that makes the sandboxed
 -- environment a scene script runs in. Scene code never sees `py`, `debug` or Python
--- objects: only plain Lua tables (nodes, materials, lights) and the closures below.
+-- objects: only plain Lua tables (materials, lights), node handles (userdata of the
+-- store lua/dag.lua builds into) and the closures below.
 local py = ...
 local getinfo = debug.getinfo
 local setmetatable, type, select, tostring, error = setmetatable, type, select, tostring, error
