@@ -4,9 +4,10 @@
 
 rendered by `rt` as a whole process, next to POV-Ray 3.7 parsing and rendering the same
 boxes from its own `#while` loop (the .pov written beside the .lua). Prints, for each N:
-the whole-process time of each, their ratio, rt's scene build alone (the script and the
-flatten at gr.render, in a process of its own), gr calls a second over that build, and
-rt's peak resident memory (whole process, and per box).
+the whole-process time of each, their ratio, the CPU time (user + system) of each (less
+moved by a shared machine's load), rt's scene build alone (the script and the flatten at
+gr.render, in a process of its own), gr calls a second over that build, and rt's peak
+resident memory (whole process, and per box).
 
     python3 benchmarks/scene_scale.py                    # 10^4, 10^5, 10^6
     python3 benchmarks/scene_scale.py --sizes 8000000    # the 8 M scene (POV-Ray skipped past 10^6)
@@ -68,8 +69,8 @@ print(time.perf_counter() - t, jobs[0].flat.instance_count)
 ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
 
 
-def run(cmd: list[str], cwd: Path) -> tuple[float, int]:
-    """Wall seconds and peak RSS (bytes) of one child process."""
+def run(cmd: list[str], cwd: Path) -> tuple[float, int, float]:
+    """Wall seconds, peak RSS (bytes) and CPU seconds (user + system) of one child process."""
     t = time.perf_counter()
     p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV)
     _, status, usage = os.wait4(p.pid, 0)
@@ -78,7 +79,7 @@ def run(cmd: list[str], cwd: Path) -> tuple[float, int]:
     p.stderr.close()
     if os.waitstatus_to_exitcode(status) != 0:
         raise SystemExit(f"{' '.join(cmd)} failed:\n{err}")
-    return wall, usage.ru_maxrss * 1024
+    return wall, usage.ru_maxrss * 1024, usage.ru_utime + usage.ru_stime
 
 
 def main() -> None:
@@ -89,8 +90,8 @@ def main() -> None:
     args = ap.parse_args()
     rt = [sys.executable, "-m", "raytracer"]
     povray = shutil.which("povray")
-    print(f"{'boxes':>9} {'rt s':>7} {'POV s':>7} {'rt/POV':>7} {'build s':>8} {'gr calls/s':>11} "
-          f"{'peak MB':>8} {'B/box':>6}")
+    print(f"{'boxes':>9} {'rt s':>7} {'POV s':>7} {'rt/POV':>7} {'rt CPU':>7} {'POV CPU':>7} {'build s':>8} "
+          f"{'gr calls/s':>11} {'peak MB':>8} {'B/box':>6}")
     with tempfile.TemporaryDirectory() as tmp:
         d = Path(tmp)
         (d / "warm.lua").write_text(LUA.format(n=10, side=4, w=SIZE[0], h=SIZE[1]))
@@ -110,10 +111,11 @@ def main() -> None:
             build = min(builds)
             pov = None
             if povray and n <= args.pov_max:
-                pov = min(run([povray, "-Iboxes.pov", "-Oboxes_pov.png", f"+W{SIZE[0]}", f"+H{SIZE[1]}", "-D",
-                               "-V", "-GA"], d)[0] for _ in range(args.runs))
-            ratio = f"{best[0] / pov:7.2f}" if pov else f"{'-':>7}"
-            print(f"{n:>9,} {best[0]:7.2f} {pov if pov else float('nan'):7.2f} {ratio} {build:8.2f} "
+                pov = min((run([povray, "-Iboxes.pov", "-Oboxes_pov.png", f"+W{SIZE[0]}", f"+H{SIZE[1]}", "-D",
+                                "-V", "-GA"], d) for _ in range(args.runs)), key=lambda r: r[0])
+            ratio = f"{best[0] / pov[0]:7.2f}" if pov else f"{'-':>7}"
+            pov_s, pov_cpu = (f"{pov[0]:7.2f}", f"{pov[2]:7.2f}") if pov else (f"{'-':>7}", f"{'-':>7}")
+            print(f"{n:>9,} {best[0]:7.2f} {pov_s} {ratio} {best[2]:7.2f} {pov_cpu} {build:8.2f} "
                   f"{CALLS_PER_BOX * n / build:11,.0f} {best[1] / 2**20:8.0f} {best[1] / n:6.0f}", flush=True)
 
 

@@ -187,3 +187,25 @@ def test_the_walk_reports_a_cycle_and_the_instance_guard(write, load, monkeypatc
     assert "more than 99 instances" in str(e.value)
     monkeypatch.setattr(flatten, "MAX_INSTANCES", 100)
     assert len(load(many)[0].flat.shape_kinds) == 100
+
+
+@pytest.mark.parametrize("chunk", [3, 1 << 16])
+def test_the_store_composes_the_bits_numpy_does(write, load, monkeypatch, chunk):
+    """scene/flatten.py's world matrices, composed by the store (C++) and by numpy: the same
+    bytes, at shutter open and close, chunk by chunk (a chunk with an nh primitive
+    multiplies every leaf by its placement, which can turn a -0.0 into 0.0)."""
+    from raytracer.scene import flatten
+    body = ("root = gr.node('root')\nlocal g = gr.node('g')\ng:rotate('y', 180); g:scale(-1, 1, 1)\n"
+            "root:add_child(g)\nlocal mv = gr.node('mv')\nmv:translate(0.5, 0, -0.0)\n"
+            "mv:motion({translate = {1, 2, 3}, rotate = {'z', 30}})\nroot:add_child(mv)\n"
+            "for i = 1, 7 do\n  local c = gr.cube('c' .. i); c:rotate('x', 90 * i); c:translate(-0.0, i, 0)\n"
+            "  g:add_child(c)\n  if i % 3 == 0 then local b = gr.nh_box('b' .. i, {i, -0.0, 2}, 0.5)\n"
+            "    b:rotate('z', 180); g:add_child(b); mv:add_child(b) end\n  if i % 2 == 0 then mv:add_child(c) end\nend\n")
+    path = write("bits.lua", body + RENDER)
+    monkeypatch.setattr(flatten, "CHUNK", chunk)
+    store_flat = load(path)[0].flat
+    monkeypatch.setattr(flatten, "_compose", flatten._compose_numpy)
+    numpy_flat = load(path)[0].flat
+    assert store_flat.shape_matrices.tobytes() == numpy_flat.shape_matrices.tobytes()
+    assert store_flat.shape_end_matrices is not None
+    assert store_flat.shape_end_matrices.tobytes() == numpy_flat.shape_end_matrices.tobytes()

@@ -36,8 +36,7 @@ struct Debug {
 };
 using Hook = void (*)(State*, Debug*);
 
-constexpr int kNil = 0, kBoolean = 1, kLightUserdata = 2, kNumber = 3, kString = 4, kTable = 5,
-              kUserdata = 7;
+constexpr int kNil = 0, kBoolean = 1, kLightUserdata = 2, kNumber = 3, kString = 4, kTable = 5, kUserdata = 7;
 constexpr int kRegistryIndex = -1000000 - 1000;  // LUA_REGISTRYINDEX
 constexpr int kMaskCount = 1 << 3;               // LUA_MASKCOUNT
 inline int upvalue(int i) { return kRegistryIndex - i; }

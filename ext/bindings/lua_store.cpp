@@ -23,12 +23,10 @@ namespace rt::bind {
 namespace {
 
 const lua::Api* A = nullptr;
-char kNodeMt, kGeometryMt;   // registry keys of the handles' metatables
+char kNodeMt, kGeometryMt;  // registry keys of the handles' metatables
 constexpr int64_t kChunk = 4294967296LL;
 
-LuaStore& store(lua::State* L) {
-    return **static_cast<std::shared_ptr<LuaStore>*>(A->touserdata(L, lua::upvalue(1)));
-}
+LuaStore& store(lua::State* L) { return **static_cast<std::shared_ptr<LuaStore>*>(A->touserdata(L, lua::upvalue(1))); }
 
 int fail_memory(lua::State* L) {
     A->pushlstring(L, "not enough memory", 17);
@@ -130,7 +128,7 @@ int s_placed(lua::State* L) {
     ok = ok && A->type(L, 2) == lua::kString && finite(L, 4, p[3]) && p[3] > 0;
     if (ok) {
         A->pushinteger(L, 3);
-        ok = A->next(L, 3) == 0;   // nothing after [3]: exactly the three numbers
+        ok = A->next(L, 3) == 0;  // nothing after [3]: exactly the three numbers
         if (!ok) A->settop(L, -3);
     }
     if (!ok) {
@@ -253,8 +251,7 @@ int s_block(lua::State* L) {
 int s_get(lua::State* L) {
     LuaStore& s = store(L);
     lua::Integer b = A->tointegerx(L, 1, nullptr);
-    for (int i = 0; i < 12; ++i)
-        A->pushnumber(L, b == 0 ? (i % 5 == 0 ? 1.0 : 0.0) : s.ms[size_t(b - 1) * 12 + i]);
+    for (int i = 0; i < 12; ++i) A->pushnumber(L, b == 0 ? (i % 5 == 0 ? 1.0 : 0.0) : s.ms[size_t(b - 1) * 12 + i]);
     return 12;
 }
 

@@ -42,8 +42,8 @@ struct LuaStore {
     // Chunk names of where codes: code = chunk * 2^32 + |line| * 2 + (tail call ? 1 : 0).
     std::vector<std::string> sources;
     std::unordered_map<std::string, int64_t> source_index;
-    int8_t mesh_code = -1, csg_code = 0;   // the lowest geometry code, CSG's
-    size_t limit = size_t(4) << 30;         // bytes the store may use (the script's memory limit)
+    int8_t mesh_code = -1, csg_code = 0;  // the lowest geometry code, CSG's
+    size_t limit = size_t(4) << 30;       // bytes the store may use (the script's memory limit)
 
     size_t count() const { return kind.size(); }
     size_t bytes() const;

@@ -37,8 +37,8 @@ void mul(const double* a, const double* b, double* c) {
 }
 
 size_t LuaStore::bytes() const {
-    return kind.capacity() * 21 + names.capacity() + name_end.capacity() * 8 +
-           (ms.capacity() + places.capacity()) * 8 + edges.capacity() * sizeof(Edge);
+    return kind.capacity() * 21 + names.capacity() + name_end.capacity() * 8 + (ms.capacity() + places.capacity()) * 8 +
+           edges.capacity() * sizeof(Edge);
 }
 
 int32_t LuaStore::add(int8_t k, const char* name, size_t len, int64_t where, int32_t aux_value) {
@@ -103,7 +103,7 @@ py::array_t<T> array_of(const std::vector<T>& v, py::ssize_t cols = 1) {
 
 struct Walk {
     LuaStore& s;
-    std::vector<double> W;   // path matrices, 12 each; ref r (1-based) at (r - 1) * 12
+    std::vector<double> W;  // path matrices, 12 each; ref r (1-based) at (r - 1) * 12
     std::vector<int32_t> leaf_n, leaf_o, leaf_c;
 
     const double* matrix(int32_t b) const { return b == 0 ? kIdentity : &s.ms[size_t(b - 1) * 12]; }
@@ -154,7 +154,7 @@ py::tuple walk(LuaStore& s, int32_t root, int64_t max_instances) {
     struct Frame {
         int32_t id;
         uint32_t i;
-        int64_t at;   // where of the add_child that reached it (-1: the root)
+        int64_t at;  // where of the add_child that reached it (-1: the root)
     };
     std::vector<Frame> stack{{root, 0, -1}};
     while (!stack.empty()) {
@@ -246,7 +246,7 @@ py::tuple walk(LuaStore& s, int32_t root, int64_t max_instances) {
         bool geometry = s.is_geometry(id);
         uint32_t c0 = s.start[id - 1], c1 = s.start[id];
         bool has_xc = s.xc.count(id) > 0;
-        if (more[k] < 0) {   // one path: the common case
+        if (more[k] < 0) {  // one path: the common case
             int32_t o = in_o[k], c = in_c[k];
             bool moving = c != -1 || has_xc;
             if (geometry) w.leaf(id, o, c, moving);
@@ -271,6 +271,70 @@ py::tuple walk(LuaStore& s, int32_t root, int64_t max_instances) {
         }
     }
     return py::make_tuple("ok", array_of(w.leaf_n), array_of(w.leaf_o), array_of(w.leaf_c), array_of(w.W, 12));
+}
+
+// scene/flatten.py's world matrices: path (ref 0: identity) * (node matrix * placement),
+// in chunks of `chunk` leaves as flatten.py has always composed them: in a chunk where
+// some leaf is an nh primitive, every leaf's node matrix is multiplied by its placement
+// (the identity for the others), else taken as it is. (The two differ only in the sign
+// of a zero; the bits stay those of every earlier rt.)
+py::array_t<double> compose(LuaStore& s, const Array<int32_t>& nodes, const Array<int32_t>& refs,
+                            const Array<double>& paths, bool close, int sphere, int box, size_t chunk) {
+    size_t n = (size_t)nodes.size();
+    if ((size_t)refs.size() != n) throw py::value_error("nodes and refs differ in length");
+    size_t npaths = paths.ndim() == 2 && paths.shape(1) == 12 ? (size_t)paths.shape(0) : 0;
+    py::array_t<double> out({(py::ssize_t)n, (py::ssize_t)12});
+    double* o = out.mutable_data();
+    const int32_t* nd = nodes.data();
+    const int32_t* rf = refs.data();
+    auto placed = [&](int32_t node) {
+        int k = s.kind[node];
+        return (k == sphere || k == box) && s.aux[node] > 0;
+    };
+    for (size_t c0 = 0; c0 < n; c0 += chunk) {
+        size_t c1 = std::min(n, c0 + chunk);
+        bool any = false;
+        for (size_t i = c0; i < c1 && !any; ++i) {
+            if (nd[i] < 0 || (size_t)nd[i] >= s.count()) throw py::value_error("node out of range");
+            any = placed(nd[i]);
+        }
+        for (size_t i = c0; i < c1; ++i) {
+            int32_t node = nd[i];
+            if (node < 0 || (size_t)node >= s.count()) throw py::value_error("node out of range");
+            int32_t b = s.xf[node];
+            if (close) {
+                auto x = s.xc.find(node + 1);
+                if (x != s.xc.end() && x->second > 0) b = x->second;
+            }
+            const double* m = b == 0 ? kIdentity : &s.ms[size_t(b - 1) * 12];
+            double loc[12];
+            if (!any) {
+                std::memcpy(loc, m, sizeof loc);
+            } else {
+                double obj[12];
+                std::memcpy(obj, kIdentity, sizeof obj);
+                if (placed(node)) {
+                    const double* p = &s.places[size_t(s.aux[node] - 1) * 4];
+                    obj[0] = obj[5] = obj[10] = p[3];
+                    obj[3] = p[0] + 0.0;
+                    obj[7] = p[1] + 0.0;
+                    obj[11] = p[2] + 0.0;
+                }
+                if (b > 0)
+                    mul(m, obj, loc);
+                else
+                    std::memcpy(loc, obj, sizeof loc);
+            }
+            int32_t r = rf[i];
+            if (r > 0) {
+                if ((size_t)r > npaths) throw py::value_error("path ref out of range");
+                mul(paths.data() + size_t(r - 1) * 12, loc, o + i * 12);
+            } else {
+                std::memcpy(o + i * 12, loc, sizeof loc);
+            }
+        }
+    }
+    return out;
 }
 
 }  // namespace
@@ -330,6 +394,9 @@ void bind_lua_store(py::module_& m) {
                  auto [src, line] = s.decode(where);
                  return py::make_tuple(bytes_of(src), line);
              })
+        .def("compose", &compose, py::arg("nodes"), py::arg("refs"), py::arg("paths"), py::arg("close"),
+             py::arg("sphere"), py::arg("box"), py::arg("chunk"),
+             "(N, 12) world matrices of leaves (0-based node ids) and their path refs")
         .def("walk", &walk, py::arg("root"), py::arg("max_instances"),
              "('cycle', where, ids) | ('instances',) | ('ok', nodes, open refs, close refs, paths (K, 12))")
         .def("arrays",
@@ -341,9 +408,8 @@ void bind_lua_store(py::module_& m) {
                  }
                  std::vector<int32_t> surf(s.surf.begin(), s.surf.end());
                  std::sort(surf.begin(), surf.end());
-                 return py::make_tuple(array_of(kind), array_of(s.mat), array_of(s.xf), array_of(s.aux),
-                                       array_of(s.ms), array_of(s.places), array_of(xc_ids),
-                                       array_of(xc_blocks), array_of(surf));
+                 return py::make_tuple(array_of(kind), array_of(s.mat), array_of(s.xf), array_of(s.aux), array_of(s.ms),
+                                       array_of(s.places), array_of(xc_ids), array_of(xc_blocks), array_of(surf));
              })
         .def("unreached", [](LuaStore& s) {
             s.reached.resize(s.count() + 1, 0);

@@ -113,6 +113,10 @@ class LuaDag:
             return "cycle", self.run.where(text(src), line), list(result[2])
         return result
 
+    def compose(self, nodes, refs, paths, close: bool, sphere: int, box: int, chunk: int):
+        """(N, 12) world matrices of leaves (0-based node ids) on their paths (scene/flatten.py)."""
+        return self.store.compose(nodes, refs, paths, close, sphere, box, chunk)
+
     def arrays(self) -> tuple:
         return self.store.arrays()
 

@@ -171,7 +171,15 @@ class _Store:
 
 
 def _compose(store: _Store, paths: np.ndarray, nodes: np.ndarray, refs: np.ndarray, close: bool) -> np.ndarray:
-    """(N, 12) world matrices: path matrix (ref 0: identity) * local."""
+    """(N, 12) world matrices: path matrix (ref 0: identity) * local. The store composes
+    them (the same sums, chunk by chunk), but for meshes drawn as their bounding boxes."""
+    if not (store.bounds and (store.kind[nodes] == MESH).any()):
+        return store.dag.compose(nodes, refs, paths, close, SPHERE, BOX, CHUNK)
+    return _compose_numpy(store, paths, nodes, refs, close)
+
+
+def _compose_numpy(store: _Store, paths: np.ndarray, nodes: np.ndarray, refs: np.ndarray, close: bool) -> np.ndarray:
+    """_compose in numpy, for any store."""
     out = np.empty((len(nodes), 12))
     for s in range(0, len(nodes), CHUNK):
         n, r = nodes[s:s + CHUNK], refs[s:s + CHUNK]
