@@ -44,6 +44,7 @@ inline int upvalue(int i) { return kRegistryIndex - i; }
 struct Api {
     void (*sethook)(State*, Hook, int, int);
     int (*error)(State*);
+    int (*errorf)(State*, const char*, ...);  // luaL_error
     int (*gettop)(State*);
     void (*settop)(State*, int);
     int (*type)(State*, int);

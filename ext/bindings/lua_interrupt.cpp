@@ -31,6 +31,7 @@ const lua::Api& lua::api(const std::string& library) {
     };
     get(table.sethook, "lua_sethook");
     get(table.error, "lua_error");
+    get(table.errorf, "luaL_error");
     get(table.gettop, "lua_gettop");
     get(table.settop, "lua_settop");
     get(table.type, "lua_type");
@@ -68,10 +69,7 @@ namespace {
 
 const lua::Api* L_api = nullptr;
 
-void stop(lua::State* L, lua::Debug*) {
-    L_api->pushlstring(L, "interrupted", 11);
-    L_api->error(L);
-}
+void stop(lua::State* L, lua::Debug*) { L_api->errorf(L, "interrupted"); }
 
 }  // namespace
 

@@ -78,6 +78,7 @@ bool finite(lua::State* L, int idx, double& v) {
 bool push_node(lua::State* L, LuaStore& s, int8_t kind, int name_idx, int64_t wh, int32_t aux) {
     size_t len = 0;
     const char* name = A->tolstring(L, name_idx, &len);
+    if (!name) name = "", len = 0;  // Python's checks make it a string; never trust that here
     int32_t id = 0;
     try {
         if ((s.count() & 0xffff) == 0 && s.bytes() > s.limit) return false;
