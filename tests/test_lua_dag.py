@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import raytracer.lua.runtime as runtime
+from raytracer.lua.dagview import binary
 from raytracer.scene.transforms import mul
 
 RENDER = "gr.render(root, 'x.png', 4, 4, {0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})\n"
@@ -99,6 +100,7 @@ def test_packed_bytes_cross_whole(write, load):
     got = sorted(flat.shape_matrices[:, 0, 3].tolist(), key=lambda x: (math.copysign(1, x), abs(x)))
     want = sorted([v + 0.0 * 0 for v in values], key=lambda x: (math.copysign(1, x), abs(x)))
     assert [x.hex() for x in got] == [x.hex() for x in want]
+    assert binary("\xff" + "\x00\x00\x80\x3f", np.float32).tolist() == [1.0]   # packed strings (gr.implicit)
 
 
 def test_a_name_that_is_not_utf8_is_shown_not_refused(write, load):

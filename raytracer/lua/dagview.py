@@ -9,6 +9,8 @@ from __future__ import annotations
 import codecs
 import weakref
 
+import numpy as np
+
 from raytracer.scene import flatten as _flatten
 from raytracer.scene import materials as _materials
 from raytracer.scene.nodes import NodeRef
@@ -37,6 +39,12 @@ def _search(name):
 
 
 codecs.register(_search)
+
+
+def binary(s: str, dtype) -> np.ndarray:
+    """The array a packed string from Lua holds: string.pack's bytes after a first byte 255,
+    which UTF-8 never has, so the bridge's codec hands them over whole (marker dropped)."""
+    return np.frombuffer(s.encode("latin-1"), dtype, offset=1)
 
 
 def text(b: bytes) -> str:
