@@ -14,6 +14,7 @@ IMPLICIT_CALLS = ["blob", "implicit_grid", "implicit", "implicit_points"]
 IMPLICIT_OPTIONS = {"bounds": "{{x0, y0, z0}, {x1, y1, z1}}", "resolution": "cells a side, 2 to 256"}
 DEFAULT_BOUNDS = ((-1.0, -1.0, -1.0), (1.0, 1.0, 1.0))
 DEFAULT_RESOLUTION, MAX_RESOLUTION = 64, 256
+MAX_POINTS = 2000   # gr.implicit_points: a dense (2 n + 4)^2 system, 128 MB at the most
 SEGMENT_FIELDS = {"segment": "{{x, y, z}, {x, y, z}}", "radius": "number > 0", "strength": "number"}
 
 
@@ -141,7 +142,7 @@ class ImplicitCalls:
         values = np.concatenate([np.zeros(len(p)), np.full(len(p), offset)])
         k = len(centres)
         system = np.zeros((k + 4, k + 4))
-        system[:k, :k] = np.linalg.norm(centres[:, None] - centres[None], axis=2) ** 3
+        system[:k, :k] = _distances(centres, centres) ** 3
         system[:k, k] = system[k, :k] = 1
         system[:k, k + 1:] = centres
         system[k + 1:, :k] = centres.T
@@ -154,10 +155,10 @@ class ImplicitCalls:
         zz, yy, xx = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")   # x fastest
         grid = np.stack([xx.ravel(), yy.ravel(), zz.ravel()], axis=1)
         samples = np.empty(len(grid))
-        for s in range(0, len(grid), 8192):
-            g = grid[s:s + 8192]
-            r = np.linalg.norm(g[:, None] - centres[None], axis=2)
-            samples[s:s + 8192] = (r**3) @ weights[:k] + weights[k] + g @ weights[k + 1:]
+        step = max(16, 4_000_000 // k)   # grid points a chunk: its distances are 32 MB
+        for s in range(0, len(grid), step):
+            g = grid[s:s + step]
+            samples[s:s + step] = _distances(g, centres) ** 3 @ weights[:k] + weights[k] + g @ weights[k + 1:]
         return nm, self._implicit_shape(n + 1, lo, hi, samples)
 
     @staticmethod
@@ -165,6 +166,14 @@ class ImplicitCalls:
         if not is_table(v) or not len(v):
             raise a.fail(f"{what}: a non-empty list of {{x, y, z}} expected, got {describe(v)}")
         count = len(list(v.keys()))
-        if count > 5000:
-            raise a.fail(f"{what}: at most 5000 points (the fit solves a dense system), got {count}")
+        if count > MAX_POINTS:
+            raise a.fail(f"{what}: at most {MAX_POINTS} points (the fit solves a dense system of twice as "
+                         f"many), got {count}")
         return np.array([a.tuple(v[i], 3, f"{what}[{i}]") for i in range(1, count + 1)], np.float64)
+
+
+def _distances(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """|a_i - b_j| for every pair, by |a|^2 + |b|^2 - 2 a.b: one matrix product, no (N, M, 3)
+    array of differences."""
+    d2 = (a * a).sum(1)[:, None] + (b * b).sum(1)[None, :] - 2 * (a @ b.T)
+    return np.sqrt(np.maximum(d2, 0))
