@@ -57,6 +57,18 @@ def test_a_flat_patch_is_its_square():
     np.testing.assert_allclose(np.abs(info["ng"][inside][:, 2]), 1, atol=1e-9)
 
 
+@pytest.mark.parametrize("size", [3e-3, 3.0, 3e3])
+def test_uv_at_any_scale(size):
+    """The patch's (u, v) at a hit is found again from the hit point, at a step relative to
+    the patch's size: right for a millimetre patch and a kilometre one alike."""
+    x, y = np.meshgrid(np.arange(4.0), np.arange(4.0))
+    cp = np.stack([x.ravel(), y.ravel(), 0.2 * np.sin(x.ravel())], axis=1) * (size / 3)
+    xy = np.array([[0.7, 0.4], [2.2, 1.9], [1.5, 2.8]]) * (size / 3)
+    o = np.concatenate([xy, np.full((3, 1), 2.0 * size)], axis=1)
+    info = scene([cp]).surface_info(o, np.tile([0.0, 0, -1], (3, 1)))
+    np.testing.assert_allclose(info["uv"], xy / size, atol=1e-6)
+
+
 def test_hits_on_a_curved_patch_are_points_of_the_patch():
     rng = np.random.default_rng(2)
     x, y = np.meshgrid(np.arange(4.0) - 1.5, np.arange(4.0) - 1.5)

@@ -162,7 +162,10 @@ struct BezierShape : ShapeDefaults<BezierShape> {
         int which = 0;
         Vec3 nn;
         const Vec3 dir = n * (1.0 / std::max(length(n), 1e-300));
-        if (!bezier_intersect(q, p + dir * 1e-4, dir * -1.0, 0.0, 2e-4, t, nn, st, &which)) {
+        Vec3 lo, hi;
+        bounds(q, lo, hi);
+        const double eps = 1e-6 * length(hi - lo) + 1e-300;  // a millionth of the patches' size
+        if (!bezier_intersect(q, p + dir * eps, dir * -1.0, 0.0, 2 * eps, t, nn, st, &which)) {
             u = v = 0;
             dpdu = Vec3(1, 0, 0), dpdv = Vec3(0, 1, 0);
             return;
