@@ -236,15 +236,13 @@ end
 setmetatable(gr, { __metatable = 'gr', __index = function(_, k)
   error('gr.' .. tostring(k) .. ' does not exist' .. call(py.suggest, tostring(k), gr_names(gr)), 2)
 end })
-local function method(_, k)
-  local m = Node[k]
-  if m == nil then
-    error("a node has no method '" .. tostring(k) .. "'" .. call(py.suggest, tostring(k), gr_names(Node)), 2)
-  end
-  return m
-end
-node_mt.__index = method
-geometry_mt.__index = method
+-- A method is found in Node itself (a plain table: no function call per lookup); only a
+-- name Node lacks reaches Node's own __index, which says so with suggestions.
+setmetatable(Node, { __metatable = false, __index = function(_, k)
+  error("a node has no method '" .. tostring(k) .. "'" .. call(py.suggest, tostring(k), gr_names(Node)), 2)
+end })
+node_mt.__index = Node
+geometry_mt.__index = Node
 
 local function copy(t, drop)
   local c = {}
