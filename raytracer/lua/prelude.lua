@@ -1,7 +1,8 @@
 -- Runs once in the unrestricted state, before any scene code. It receives the Python
 -- bridge (a table of Python callables) and returns a function that makes the sandboxed
 -- environment a scene script runs in. Scene code never sees `py`, `debug` or Python
--- objects: only plain Lua tables (nodes, materials, lights) and the closures below.
+-- objects: only plain Lua tables (materials, lights), node handles (userdata of the
+-- store lua/dag.lua builds into) and the closures below.
 local py = ...
 local getinfo = debug.getinfo
 local rawget = rawget
@@ -96,11 +97,10 @@ local function call(f, ...)
   return tunpack(r, 2, r.n)
 end
 
--- The DAG: nodes, their constructors and methods (lua/dag.lua, lua/flatten.lua). Loaded
+-- The DAG: nodes, their constructors and methods (lua/dag.lua, its store in C++). Loaded
 -- with this chunk's name, so its gr functions are rt's own frames to lua/hints.py.
 local chunkname = getinfo(1, 'S').source
 dag = load(py.dag_lua, chunkname, 't')(py, where, call, describe, node_mt, geometry_mt)
-load(py.flatten_lua, chunkname, 't')(dag, py.max_instances)
 dag.ref = ref
 function dag.material_id(m) return kinds[m] == 'material' and handles[m] or nil end
 local gr = dag.gr
@@ -250,15 +250,13 @@ end
 setmetatable(gr, { __metatable = 'gr', __index = function(_, k)
   error('gr.' .. tostring(k) .. ' does not exist' .. call(py.suggest, tostring(k), gr_names(gr)), 2)
 end })
-local function method(_, k)
-  local m = Node[k]
-  if m == nil then
-    error("a node has no method '" .. tostring(k) .. "'" .. call(py.suggest, tostring(k), gr_names(Node)), 2)
-  end
-  return m
-end
-node_mt.__index = method
-geometry_mt.__index = method
+-- A method is found in Node itself (a plain table: no function call per lookup); only a
+-- name Node lacks reaches Node's own __index, which says so with suggestions.
+setmetatable(Node, { __metatable = false, __index = function(_, k)
+  error("a node has no method '" .. tostring(k) .. "'" .. call(py.suggest, tostring(k), gr_names(Node)), 2)
+end })
+node_mt.__index = Node
+geometry_mt.__index = Node
 
 local function copy(t, drop)
   local c = {}
