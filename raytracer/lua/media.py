@@ -57,7 +57,7 @@ class MediaCalls:
 
     def option_medium(self, a: Args, v, what: str) -> Medium:
         """The gr.medium of a render option's Lua value (options.medium)."""
-        obj, given = self._lookup(self.dag.D.ref(v))
+        obj, given = self._lookup(v)   # prelude.lua's gr.render sent it through ref()
         if isinstance(obj, Medium):
             return obj
         raise a.fail(f"{what}: a medium (gr.medium) expected, got {given}")

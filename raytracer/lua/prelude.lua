@@ -211,7 +211,7 @@ end
 function Node.set_medium(self, m, ...)
   local src, line = where()
   call(py.set_medium, src, line, ref(self), ref(m), ...)
-  dag.store.SURF[dag.id_of(self)] = true
+  py.store.surface(dag.id_of(self))
 end
 
 function gr.render(root, ...)
@@ -227,6 +227,14 @@ function gr.render(root, ...)
     local ids = {}
     for k, v in pairs(lights) do ids[k] = ref(v) end
     args[9], given = ids, 'list'
+  end
+  -- The options' medium (fog, lua/media.py) goes as ref() says it, in a copy of the table.
+  local opts = args[10]
+  if type(opts) == 'table' and getmetatable(opts) == nil and rawget(opts, 'medium') ~= nil then
+    local c = {}
+    for k, v in pairs(opts) do c[k] = v end
+    c.medium = ref(opts.medium)
+    args[10] = c
   end
   call(py.render, src, line, given, ref(root), tunpack(args, 1, args.n))
 end
