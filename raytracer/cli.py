@@ -364,6 +364,8 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer, 
                   frames=len(frames) if frames else 1, fps=args.fps, access=args.access)
     if files is not None:
         files.extend(loaded.files)
+    for job in loaded:   # each is rendered once here: its shapes can go once the core has them
+        job.flat.single_use = True
     script_names = [j.output for j in loaded]
     if frames:
         pattern = output

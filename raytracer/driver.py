@@ -151,10 +151,16 @@ def build_core_scene(job: RenderJob, tonemap: str | None = None) -> _core.Scene:
     (the resolved one); 'auto' image textures are read as stored under the linear 'clamp'
     and decoded from sRGB under the others (default: the job's own resolved curve)."""
     flat = job.flat
+    if flat.released:
+        raise RuntimeError("this job's shapes were handed to a core scene already (FlatScene.single_use): "
+                           "load the scene again to build another")
     scene = _core.Scene()
     if len(flat.shape_kinds):
         scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials, flat.shape_params,
                          flat.shape_end_matrices, flat.shape_param_start)
+        if flat.single_use:   # the core holds its own copy now (see FlatScene.single_use)
+            flat.shape_matrices = flat.shape_end_matrices = flat.shape_params = None
+            flat.released = True
     for i, c in enumerate(flat.csg_groups):
         end = flat.csg_end_matrices[i] if i < len(flat.csg_end_matrices) else None
         scene.add_csg(c.nodes, c.root, c.leaf_kinds, c.leaf_matrices, c.leaf_materials, c.leaf_params,

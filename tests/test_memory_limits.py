@@ -155,3 +155,23 @@ def test_available_takes_the_least_limit(monkeypatch):
     monkeypatch.delenv("RT_MEMORY_LIMIT")
     have, source = memory.available()
     assert have > 0 and source in ("ulimit -v", "cgroup memory.max", "MemAvailable in /proc/meminfo")
+
+
+def test_a_single_use_scene_lets_its_shapes_go_once_the_core_has_them(write, load):
+    """The rt command renders each job once (FlatScene.single_use): the Python copy of the
+    shapes' matrices is dropped before the BVH is built (the peak of a big scene's memory),
+    and building a second core scene from it says why it cannot."""
+    from raytracer.driver import build_core_scene
+
+    path = write("boxes.lua", "local root = gr.node('root')\nfor i = 1, 50 do root:add_child(gr.nh_box('b' .. i, "
+                 "{i, 0, 0}, 0.5)) end\ngr.render(root, 'x.png', 8, 8, {0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 50, "
+                 "{0, 0, 0}, {})\n")
+    job = load(path)[0]
+    job.flat.single_use = True
+    scene = build_core_scene(job)
+    scene.commit()
+    assert job.flat.shape_matrices is None and job.flat.instance_count == 50
+    t, _, _ = scene.intersect(np.array([[3.0, 0, 5]]), np.array([[0.0, 0, -1]]))
+    assert abs(t[0] - 4.5) < 1e-6
+    with pytest.raises(RuntimeError, match="handed to a core scene already"):
+        build_core_scene(job)

@@ -62,6 +62,11 @@ class FlatScene:
     csg_nodes: list[int] = field(default_factory=list)
     material_wheres: list[Where | None] = field(default_factory=list)
     sources: object = None                     # NodeSources
+    # Set by a caller that renders each job once (the rt command): the core's scene then
+    # takes the shapes' arrays and this copy lets them go before the BVH is built, which
+    # is the peak of a big scene's memory (about 100 bytes a shape).
+    single_use: bool = False
+    released: bool = False
 
     def instance_source(self, kind: str, index: int) -> tuple[str, str, int]:
         """(name, path, line) of the gr call that made instance `index` of `kind` ('shape',
