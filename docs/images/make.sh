@@ -45,3 +45,4 @@ gap = np.ones((rgb.shape[0], 4, 3), np.float32)
 write_image("docs/images/denoise.png", np.concatenate([noisy, gap, rgb], axis=1), tonemap="srgb")
 PY
 python3 -m raytracer scenes/procedural.lua -q -o $D/procedural.png
+python3 -m raytracer scenes/modelling.lua -q -o $D/modelling.png
