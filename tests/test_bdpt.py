@@ -210,3 +210,29 @@ def test_spherical_point_lights_warn_once(write):
     with pytest.warns(UserWarning, match="spherical point lights") as caught:
         img = render_job(job, RenderSettings()).image
     assert len(caught) == 1 and np.isfinite(img).all()
+
+
+FURNACE = """
+root = gr.node('root')
+local b = gr.sphere('b')
+b:set_material(gr.material{kd = {1, 1, 1}})
+root:add_child(b)
+local c = gr.cube('c')
+c:translate(-0.5, -0.5, -0.5)
+c:scale(0.8, 0.8, 0.8)
+c:rotate('y', 30)
+c:translate(1.3, -0.3, 0.4)
+c:set_material(gr.material{kd = {1, 1, 1}})
+root:add_child(c)
+gr.render(root, 'f.png', 24, 24, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}, {},
+  {integrator = 'bdpt', spp = 32, max_depth = 50, background = {0.5, 0.5, 0.5}})
+"""
+
+
+def test_white_furnace(write):
+    """Surfaces of albedo 1 (a ball and a box, which light each other) under a uniform sky
+    of radiance 0.5 send back exactly 0.5 everywhere: every strategy's weight and every
+    bounce's energy together add up, or the image is not flat."""
+    mean, se, img = mean_and_se(write, FURNACE)
+    assert np.all(np.abs(mean - 0.5) <= 4.5 * se + 1e-4), (mean, se)
+    assert np.abs(img - 0.5).max() < 0.1   # no pixel far off: no missing or doubled strategy
