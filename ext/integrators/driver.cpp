@@ -1,5 +1,7 @@
 #include "integrators/driver.h"
 
+#include <algorithm>
+
 namespace rt {
 
 void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* film, uint32_t* ids) {
@@ -37,9 +39,9 @@ void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* fil
 // Light is not bent on the way (no caustics) and Fresnel loss is not counted.
 constexpr int kMaxShadowCrossings = 8;
 
-void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_t ns, char* blocked, ShadowCrossings& x,
-                               RayCounts& counts) {
-    RTCScene rtc = scene.handle();
+namespace {
+// Every shadow ray starts unblocked, at full transmittance, as the first round's stream.
+void start_crossings(const Ray* shadow_rays, size_t ns, char* blocked, ShadowCrossings& x) {
     x.rays.reset(ns);
     x.index.reset(ns);
     if (x.transmittance.size() < ns) x.transmittance.resize(ns);
@@ -49,6 +51,13 @@ void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_
         x.rays.push() = shadow_rays[k];
         x.index.push() = (uint32_t)k;
     }
+}
+}  // namespace
+
+void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_t ns, char* blocked, ShadowCrossings& x,
+                               RayCounts& counts) {
+    RTCScene rtc = scene.handle();
+    start_crossings(shadow_rays, ns, blocked, x);
     for (int round = 0; round < kMaxShadowCrossings && x.rays.size; ++round) {
         size_t m = x.rays.size;
         if (x.hits.size() < m) x.hits.resize(m);
@@ -94,17 +103,9 @@ constexpr int kMaxMediumCrossings = 16;
 void trace_medium_shadows(const Scene& scene, const Ray* shadow_rays, const MediumStack* media, size_t ns,
                           char* blocked, ShadowCrossings& x, RayCounts& counts) {
     RTCScene rtc = scene.handle();
-    x.rays.reset(ns);
-    x.index.reset(ns);
-    if (x.transmittance.size() < ns) x.transmittance.resize(ns);
+    start_crossings(shadow_rays, ns, blocked, x);
     if (x.media.size() < ns) x.media.resize(ns);
-    for (size_t k = 0; k < ns; ++k) {
-        blocked[k] = 0;
-        x.transmittance[k] = {1, 1, 1};
-        x.media[k] = media[k];
-        x.rays.push() = shadow_rays[k];
-        x.index.push() = (uint32_t)k;
-    }
+    std::copy(media, media + ns, x.media.begin());
     for (int round = 0; round < kMaxMediumCrossings && x.rays.size; ++round) {
         size_t m = x.rays.size;
         if (x.hits.size() < m) x.hits.resize(m);

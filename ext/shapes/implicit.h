@@ -56,15 +56,21 @@ inline Vec3 implicit_point_gradient(const ImplicitGrid& g, int i, int j, int k) 
     return Vec3(out[0], out[1], out[2]);
 }
 
-// The smooth outward normal at object point p (the field grows outward).
-inline Vec3 implicit_normal(const ImplicitGrid& g, const Vec3& p) {
-    int c[3];
-    double f[3];
+// The cell holding object point p (its lowest corner c) and p's place in it (f, 0 to 1
+// an axis), clamped into the grid.
+inline void implicit_cell(const ImplicitGrid& g, const Vec3& p, int c[3], double f[3]) {
     for (int a = 0; a < 3; ++a) {
         double x = (p[a] - g.lo[a]) / g.cell[a];
         c[a] = std::clamp((int)std::floor(x), 0, g.n[a] - 2);
         f[a] = std::clamp(x - c[a], 0.0, 1.0);
     }
+}
+
+// The smooth outward normal at object point p (the field grows outward).
+inline Vec3 implicit_normal(const ImplicitGrid& g, const Vec3& p) {
+    int c[3];
+    double f[3];
+    implicit_cell(g, p, c, f);
     Vec3 n(0, 0, 0);
     for (int corner = 0; corner < 8; ++corner) {
         int dx = corner & 1, dy = (corner >> 1) & 1, dz = corner >> 2;
@@ -78,11 +84,7 @@ inline Vec3 implicit_normal(const ImplicitGrid& g, const Vec3& p) {
 inline double implicit_value(const ImplicitGrid& g, const Vec3& p) {
     int c[3];
     double f[3];
-    for (int a = 0; a < 3; ++a) {
-        double x = (p[a] - g.lo[a]) / g.cell[a];
-        c[a] = std::clamp((int)std::floor(x), 0, g.n[a] - 2);
-        f[a] = std::clamp(x - c[a], 0.0, 1.0);
-    }
+    implicit_cell(g, p, c, f);
     double v = 0;
     for (int corner = 0; corner < 8; ++corner) {
         int dx = corner & 1, dy = (corner >> 1) & 1, dz = corner >> 2;
