@@ -107,6 +107,9 @@ def parser() -> argparse.ArgumentParser:
                    help=f"photon mapping: photons emitted for the caustic map (default {d['photons']['photon']})")
     p.add_argument("--photon-k", type=t["photon_k"], metavar="K",
                    help=f"photon mapping: nearest photons in each caustic estimate (default {d['photon_k']['photon']})")
+    p.add_argument("--radiosity-file", metavar="FILE",
+                   help="radiosity: read the solution from FILE if it was solved for this scene and settings, "
+                        "else solve it and write it there (another view of the scene then skips the solve)")
     p.add_argument("--min-spp", type=t["min_spp"], metavar="N",
                    help=f"adaptive sampling: samples every pixel takes first (default {d['min_spp']['whitted']})")
     p.add_argument("--noise-threshold", type=t["noise_threshold"], metavar="X",
@@ -317,7 +320,8 @@ def _run(args) -> int:
                               filter=args.filter, lens=lens, shutter=args.shutter, integrator=args.integrator,
                               min_spp=args.min_spp, noise_threshold=args.noise_threshold,
                               preview_every=args.preview_every, tonemap=args.tonemap, exposure=args.exposure,
-                              photons=args.photons, photon_k=args.photon_k, denoise=args.denoise)
+                              photons=args.photons, photon_k=args.photon_k, denoise=args.denoise,
+                              radiosity_file=args.radiosity_file)
     if args.watch:
         if len(scenes) != 1 or frames:
             raise RtError("--watch: one scene and no --frames expected" +

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, make_dataclass
 
 import numpy as np
 
-from raytracer import _core, denoise, memory, settings
+from raytracer import _core, denoise, memory, radiosity, settings
 from raytracer.errors import SceneError, warn_scene
 from raytracer.imageio.read import read_environment
 from raytracer.sampling.film import Film
@@ -54,6 +54,7 @@ RenderSettings = make_dataclass("RenderSettings", [
     ("threads", int, field(default=0)),              # 0: every core
     ("aovs", bool, field(default=False)),            # also resolve albedo, normal, depth (EXR layers)
     ("preview_every", float, field(default=10.0)),   # seconds between calls of render_job's `preview`
+    ("radiosity_file", "str | None", field(default=None)),   # radiosity: the solution's file (read if current, else written)
 ], namespace={"__module__": __name__, "__doc__": "What the command line (or a script) overrides; None keeps the scene's value "
                          "(raytracer.settings.SETTINGS lists the render settings). tonemap and exposure are "
                          "the PNG's (see tone_for), not the render's."})
@@ -74,6 +75,7 @@ class RenderResult:
     y0: int = 0                  # the rows rendered: y0 .. y0 + height of the full image
     denoised: bool = False       # image is OIDN's (denoise=true); layers['noisy'] the render's own
     denoise_seconds: float = 0.0   # spent denoising (the last image's, and every preview's)
+    prepass: dict = field(default_factory=dict)   # radiosity: its solution's figures (seconds, loaded, elements, ...)
 
     @property
     def complete(self) -> bool:
@@ -118,6 +120,7 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
     if isinstance(values["filter"], str):
         values["filter"] = parse_filter(values["filter"])
     values["lens"] = {**o.get("lens", {}), **(s.lens or {})}
+    values["radiosity"] = {**o.get("radiosity", {}), **(s.radiosity or {})}
     values["min_spp"] = min(values["spp"], values["min_spp"])
     return Resolved(width=s.width or job.width, height=s.height or job.height, **values)
 
@@ -189,10 +192,12 @@ def core_shutter(shutter: tuple[float, float]) -> tuple[float, float]:
 
 
 def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampler,
-                 scene: _core.Scene) -> _core.IntegratorOptions:
+                 scene: _core.Scene, radiosity_file: str | None = None,
+                 prepass: dict | None = None) -> _core.IntegratorOptions:
     """The options the core's integrator is built from. What is built once a render (under
     'path', 'photon' and 'bdpt' the environment's importance sampling; under 'photon' the caustic
-    photon map of `scene`) is built here, not for every batch. The area lights are the
+    photon map of `scene`; under 'radiosity' the solution, solved or read from radiosity_file,
+    its figures into `prepass`) is built here, not for every batch. The area lights are the
     scene's own: the core finds them from its primitives and materials."""
     options = _core.IntegratorOptions(ambient=job.ambient, max_depth=r.max_depth, threads=threads,
                                       seed=sampler.seed, sampler=sampler.kind)
@@ -209,6 +214,14 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
     if r.integrator == "photon":
         options.caustics = _core.CausticPhotons(scene, r.photons, r.max_depth, sampler.seed, threads)
         options.photon_k = r.photon_k
+    if r.integrator == "radiosity":
+        solved = radiosity.solve(scene, r.radiosity, sampler.seed, threads, radiosity_file)
+        radiosity.warn_unsupported(job, solved.solution, r.background)
+        options.radiosity = sol = solved.solution
+        if prepass is not None:
+            prepass.update(seconds=solved.seconds, loaded=solved.loaded, patches=sol.patches,
+                           elements=sol.elements, vertices=sol.vertices, shots=sol.shots, rays=sol.rays,
+                           unshot=sol.unshot, converged=sol.converged, patch_size=sol.patch_size)
     return options
 
 
@@ -237,7 +250,9 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     camera = job.camera(width, height, r.lens)
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
-    integrator = _core.Integrator(scene, camera, core_options(job, r, s.threads, sampler, scene),
+    prepass = {}
+    integrator = _core.Integrator(scene, camera, core_options(job, r, s.threads, sampler, scene, s.radiosity_file,
+                                                              prepass),
                                   _core.IntegratorKind[r.integrator])
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
@@ -252,7 +267,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     total_work = (b1 - b0) * width * spp
     work_done = 0
     result = RenderResult(np.zeros((y1 - y0, width, 3), np.float32), width, y1 - y0, spp,
-                          passes_total=len(sizes), y0=y0)
+                          passes_total=len(sizes), y0=y0, prepass=prepass)
     last_preview, previewed = time.perf_counter(), 0
 
     def maybe_preview() -> None:

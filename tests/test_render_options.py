@@ -16,7 +16,7 @@ def scene(opts: str) -> str:
 
 
 @pytest.mark.parametrize("opts, message", [
-    ("{integrator = 'paht'}", "options.integrator: one of 'whitted', 'path', 'photon', 'bdpt' expected, got 'paht' (did you mean 'path'?)"),
+    ("{integrator = 'paht'}", "options.integrator: one of 'whitted', 'path', 'photon', 'bdpt', 'radiosity' expected, got 'paht' (did you mean 'path'?)"),
     ("{integrator = 'whited'}", "got 'whited' (did you mean 'whitted'?)"),
     ("{sampler = 'sobel'}", "(did you mean 'sobol'?)"),
     ("{tonemapp = 'srgb'}", "unknown field 'tonemapp' (did you mean 'tonemap'?)"),
@@ -38,7 +38,7 @@ def test_bad_options_are_one_line_errors_at_the_render_call(write, run_rt, tmp_p
 
 
 @pytest.mark.parametrize("flags, message", [
-    (["--integrator", "radiosity"], "expected one of whitted, path, photon, bdpt"),
+    (["--integrator", "raytrace"], "expected one of whitted, path, photon, bdpt, radiosity"),
     (["--shutter", "1,0"], "expected OPEN,CLOSE with CLOSE >= OPEN"),
     (["--sampler", "halton"], "expected one of stratified, sobol"),
     (["--aperture", "-1"], "expected a lens diameter from 0 to 1e+09"),

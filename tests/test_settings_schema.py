@@ -58,8 +58,9 @@ def test_the_schema_is_complete():
     assert S["sampler"].choices == tuple(_core.SamplerKind.__members__)
     assert settings.LENS["type"].choices == tuple(_core.LensType.__members__)
     assert S["filter"].choices == tuple(_core.filter_radius)
-    assert S["max_depth"].defaults == {"whitted": 5, "path": 16, "photon": 16, "bdpt": 16}
-    assert S["tonemap"].defaults == {"whitted": "clamp", "path": "srgb", "photon": "srgb", "bdpt": "srgb"}
+    assert S["max_depth"].defaults == {"whitted": 5, "path": 16, "photon": 16, "bdpt": 16, "radiosity": 5}
+    assert S["tonemap"].defaults == {"whitted": "clamp", "path": "srgb", "photon": "srgb", "bdpt": "srgb",
+                                     "radiosity": "srgb"}
 
 
 def test_every_setting_is_a_field_of_the_options_table(write, load):

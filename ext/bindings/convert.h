@@ -86,10 +86,15 @@ struct CausticPhotons {
 
 // _core.IntegratorOptions: the core's typed options (integrators/settings.h) and, beside
 // them, what is built once a render and held as Python objects until an integrator reads them.
+struct RadiosityHandle {
+    std::shared_ptr<const RadiositySolution> solution;
+};
+
 struct BoundOptions : IntegratorOptions {
     py::object environment = py::none();          // an (H, W, 3) float32 lat-long image, or None
     py::object environment_sampler = py::none();  // its EnvironmentSampling (path, photon), or None
     py::object caustics = py::none();             // CausticPhotons (photon), or None
+    py::object radiosity = py::none();            // RadiositySolution (radiosity), or None
 };
 
 // What an integrator keeps alive while it renders: the environment image its settings
@@ -119,6 +124,7 @@ void bind_lights(py::module_& m);
 // Those with probes for tests also define them on `testing` (_core.testing).
 void bind_integrator_options(py::module_& m);  // before the integrators, whose signatures name it
 void bind_integrators(py::module_& m, py::module_& testing);
+void bind_radiosity(py::module_& m);  // _core.RadiositySolution (integrators/radiosity_solve.h)
 void bind_film(py::module_& m, py::module_& testing);
 void bind_sampling(py::module_& m, py::module_& testing);
 void bind_testing(py::module_& m);

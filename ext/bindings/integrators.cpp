@@ -58,7 +58,8 @@ void bind_integrators(py::module_& m, py::module_& testing) {
                               {{"whitted", IntegratorKind::Whitted},
                                {"path", IntegratorKind::Path},
                                {"photon", IntegratorKind::Photon},
-                               {"bdpt", IntegratorKind::Bdpt}});
+                               {"bdpt", IntegratorKind::Bdpt},
+                               {"radiosity", IntegratorKind::Radiosity}});
     bind_enum<LensType>(m, "LensType", "The camera models (cameras/camera.h)",
                         {{"pinhole", LensType::Pinhole},
                          {"thin", LensType::Thin},

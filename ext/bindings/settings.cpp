@@ -85,6 +85,7 @@ IntegratorSettings settings_of(IntegratorKind kind, const BoundOptions& o, const
         in.environment_sampler = held.environment_sampler.get();
     }
     if (!o.caustics.is_none()) in.caustics = o.caustics.cast<const CausticPhotons&>().map;
+    if (!o.radiosity.is_none()) in.radiosity = o.radiosity.cast<const RadiosityHandle&>().solution;
     return integrator_settings(kind, o, scene, camera, in);
 }
 
@@ -116,6 +117,7 @@ void bind_integrator_options(py::module_& m) {
     c.def_readwrite("environment_sampler", &BoundOptions::environment_sampler,
                     "path, photon: the environment's EnvironmentSampling, or None (uniform directions)");
     c.def_readwrite("caustics", &BoundOptions::caustics, "photon: the render's CausticPhotons, or None");
+    c.def_readwrite("radiosity", &BoundOptions::radiosity, "radiosity: the render's RadiositySolution, or None");
 }
 
 void bind_settings(py::module_& m) {

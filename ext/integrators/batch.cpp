@@ -6,6 +6,8 @@ RayCounts trace_samples(const Scene& scene, const Camera& camera, const Integrat
                         const SampleBatch& samples, const SampleOutputs& out,
                         std::vector<std::vector<FilmSplat>>* splats) {
     if (const auto* w = std::get_if<WhittedSettings>(&settings)) return render_whitted(scene, camera, samples, *w, out);
+    if (const auto* r = std::get_if<RadiositySettings>(&settings))
+        return render_radiosity(scene, camera, samples, *r, out);
     if (const auto* b = std::get_if<BdptSettings>(&settings))
         return render_bdpt(scene, camera, samples, *b, out, splats);
     return render_path(scene, camera, samples, std::get<PathSettings>(settings), out);

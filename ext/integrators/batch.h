@@ -9,14 +9,16 @@
 #include "film/film.h"
 #include "integrators/bdpt.h"
 #include "integrators/path.h"
+#include "integrators/radiosity.h"
 #include "integrators/whitted.h"
 #include "sampling/camera_samples.h"
 #include "scene.h"
 
 namespace rt {
 
-// The integrator and its settings: 'whitted', 'path' (which with a caustic map is 'photon'), 'bdpt'.
-using IntegratorSettings = std::variant<WhittedSettings, PathSettings, BdptSettings>;
+// The integrator and its settings: 'whitted', 'path' (which with a caustic map is 'photon'), 'bdpt',
+// 'radiosity'.
+using IntegratorSettings = std::variant<WhittedSettings, PathSettings, BdptSettings, RadiositySettings>;
 
 // Traces a batch with the integrator of `settings` (render_whitted, render_path or
 // render_bdpt, whose light-tracing splats go to `splats` if given).

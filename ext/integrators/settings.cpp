@@ -33,7 +33,7 @@ namespace {
 
 // A setting with the same default under every integrator, set by the flag of its name.
 RenderSetting setting(const char* name, SettingType type, SettingValue value, const char* doc) {
-    RenderSetting s{name, type, doc, {value, value, value, value}};
+    RenderSetting s{name, type, doc, {value, value, value, value, value}};
     s.flag = name;
     return s;
 }
@@ -75,6 +75,29 @@ std::vector<RenderSetting> make_settings() {
             .at_most(360)
             .called("degrees"),
     };
+    const RadiosityParams radiosity;
+    RenderSetting rad = setting("radiosity", T::Table, std::monostate{}, "radiosity: the patch mesh and its solution");
+    rad.flag = "";  // a scene's table (and RenderSettings.radiosity)
+    rad.fields = {
+        setting("patch_size", T::Number, std::monostate{},
+                "radiosity: patch size in scene units (default: the diagonal of the scene's bounds / 12)")
+            .at_least(0, true)
+            .at_most(1e15)
+            .called("a size")
+            .with_flag(""),
+        setting("tolerance", T::Number, radiosity.tolerance,
+                "radiosity: shoot until the unshot power is below this share of the power emitted; elements "
+                "split where the light differs from their interpolation by sqrt(tolerance) of the mean")
+            .at_least(0, true)
+            .at_most(1)
+            .called("a fraction")
+            .with_flag(""),
+        setting("max_patches", T::Integer, (int64_t)radiosity.max_patches,
+                "radiosity: the most elements adaptive subdivision may make")
+            .at_least(1)
+            .at_most(1e7)
+            .with_flag(""),
+    };
     return {
         // The integers' maxima keep every value within what the core holds (32-bit counts,
         // a batch's sample indices) and what a render can finish.
@@ -88,7 +111,8 @@ std::vector<RenderSetting> make_settings() {
             .at_most(kMaxDepth)
             .under(IntegratorKind::Path, int64_t{path.max_depth})
             .under(IntegratorKind::Photon, int64_t{path.max_depth})
-            .under(IntegratorKind::Bdpt, int64_t{BdptSettings().max_depth}),
+            .under(IntegratorKind::Bdpt, int64_t{BdptSettings().max_depth})
+            .under(IntegratorKind::Radiosity, int64_t{RadiositySettings().max_depth}),
         // The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
         setting("background", T::Background, std::array<Vec3, 2>{Vec3(0.24, 0.30, 0.42), Vec3(0.03, 0.03, 0.05)},
                 "background colour, {top=, bottom=} gradient or environment image path"),
@@ -99,7 +123,8 @@ std::vector<RenderSetting> make_settings() {
         choice("tonemap", "ToneMap", (int64_t)ToneMap::Clamp, "the PNG's tone curve")
             .under(IntegratorKind::Path, (int64_t)ToneMap::Srgb)
             .under(IntegratorKind::Photon, (int64_t)ToneMap::Srgb)
-            .under(IntegratorKind::Bdpt, (int64_t)ToneMap::Srgb),
+            .under(IntegratorKind::Bdpt, (int64_t)ToneMap::Srgb)
+            .under(IntegratorKind::Radiosity, (int64_t)ToneMap::Srgb),
         setting("exposure", T::Number, 0.0, "exposure in stops").at_least(-64).at_most(64).called("stops"),
         lens,
         setting("shutter", T::Interval, std::array<double, 2>{0, 0}, "{open, close}"),
@@ -115,6 +140,7 @@ std::vector<RenderSetting> make_settings() {
         setting("photon_k", T::Integer, int64_t{path.photon_k}, "photon mapping: photons in each caustic estimate")
             .at_least(1)
             .at_most(10000),
+        rad,
         // Read by Python (raytracer/denoise.py) and by the film, which then also keeps a box-filtered beauty.
         setting("denoise", T::Boolean, false,
                 "denoise the image with Intel Open Image Denoise, guided by the primary hits' albedo and normal"),
@@ -147,6 +173,17 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.seed = o.seed;
         st.area_lights = lights;
         st.environment = in.environment;
+        return st;
+    }
+    if (kind == IntegratorKind::Radiosity) {
+        RadiositySettings st;
+        st.background_top = o.background_top;
+        st.background_bottom = o.background_bottom;
+        st.environment = in.environment;
+        st.max_depth = o.max_depth.value_or(st.max_depth);
+        st.threads = o.threads;
+        st.texture_filtering = o.texture_filtering;
+        st.solution = in.radiosity;
         return st;
     }
     if (kind == IntegratorKind::Bdpt) {

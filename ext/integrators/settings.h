@@ -28,8 +28,8 @@ namespace rt {
 // The PNG's tone curves (raytracer/imageio/write.py applies them; the render is linear).
 enum class ToneMap : int { Clamp = 0, Srgb = 1, Filmic = 2 };
 
-constexpr int kIntegratorKinds = 4;  // IntegratorKind's members: a default for each
-static_assert((int)IntegratorKind::Bdpt == kIntegratorKinds - 1, "a new integrator: count it here");
+constexpr int kIntegratorKinds = 5;  // IntegratorKind's members: a default for each
+static_assert((int)IntegratorKind::Radiosity == kIntegratorKinds - 1, "a new integrator: count it here");
 
 // What a render's integrator is built from besides the scene and camera. A field's default
 // is the integrator's own (whitted.h, path.h), so each is stated once.
@@ -51,6 +51,7 @@ struct IntegratorInputs {
     Environment environment;                                  // replaces the gradient when present
     const EnvironmentSampler* environment_sampler = nullptr;  // path, photon
     std::shared_ptr<const CausticMap> caustics;               // photon (path with a caustic map)
+    std::shared_ptr<const RadiositySolution> radiosity;       // radiosity: the solved scene
 };
 
 // The settings of integrator `kind` (photon: path with inputs.caustics) for `scene` seen by

@@ -1,0 +1,371 @@
+#include "integrators/radiosity_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "shapes/registry.h"
+
+namespace rt {
+
+namespace {
+
+Vec3 column(const Affine& m, int k) { return {m.m[0][k], m.m[1][k], m.m[2][k]}; }
+
+uint32_t cells(double length, double patch) {
+    double n = std::ceil(length / patch - 1e-9);
+    return (uint32_t)std::clamp(n, 1.0, 1024.0);
+}
+
+}  // namespace
+
+Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
+    switch (f.kind) {
+        case RadFaceKind::Flat:
+            return f.m.point({2.0 * s - 1.0, 0.0, 2.0 * t - 1.0});
+        case RadFaceKind::Disc: {
+            double phi = 2.0 * M_PI * t;
+            return f.m.point({s * std::cos(phi), 0.0, s * std::sin(phi)});
+        }
+        case RadFaceKind::Sphere: {
+            double th = M_PI * s, phi = 2.0 * M_PI * t;
+            return f.m.point({std::sin(th) * std::cos(phi), std::cos(th), std::sin(th) * std::sin(phi)});
+        }
+        case RadFaceKind::Triangle:
+        default:
+            return f.c[0] * (1.0 - s) + f.c[1] * (s * (1.0 - t)) + f.c[2] * (s * t);
+    }
+}
+
+Vec3 RadiosityMesh::normal(const RadFace& f, double s, double t) const {
+    if (f.kind != RadFaceKind::Sphere) return f.n;
+    double th = M_PI * s, phi = 2.0 * M_PI * t;
+    Vec3 po{std::sin(th) * std::cos(phi), std::cos(th), std::sin(th) * std::sin(phi)};
+    return normalize(f.inv.transposed_vector(po));
+}
+
+double RadiosityMesh::jacobian(const RadFace& f, double s, double t) const {
+    switch (f.kind) {
+        case RadFaceKind::Flat:
+            return 4.0 * length(cross(column(f.m, 0), column(f.m, 2)));
+        case RadFaceKind::Triangle:
+            return s * length(cross(f.c[1] - f.c[0], f.c[2] - f.c[0]));
+        default: {
+            const double h = 1e-6;
+            double s0 = std::max(0.0, s - h), s1 = std::min(1.0, s + h);
+            Vec3 ds = (point(f, s1, t) - point(f, s0, t)) / (s1 - s0);
+            Vec3 dt = (point(f, s, t + h) - point(f, s, t - h)) / (2 * h);
+            return length(cross(ds, dt));
+        }
+    }
+}
+
+void RadiosityMesh::build(const Scene& scene, double patch) {
+    faces.clear(), nodes.clear(), vertices.clear(), vertex_of.clear(), skipped.clear();
+    const auto& prims = scene.analytic().prims;
+    const auto& instances = scene.instances();
+    const size_t solids = prims.size() + instances.size();
+    solid_first.assign(solids, 0), solid_count.assign(solids, 0), solid_mesh.assign(solids, 0);
+    auto carried = [&](int32_t m) {
+        if (m < 0 || (size_t)m >= scene.materials.size()) return false;
+        const Material& mat = scene.materials[m];
+        return max_component(mat.kd) > 0 || mat.emissive();
+    };
+    auto skip = [&](const char* name) {
+        for (auto& k : skipped)
+            if (k.first == name) return (void)++k.second;
+        skipped.push_back({name, 1});
+    };
+    auto add = [&](RadFace f, double lu, double lv) {
+        const Material& mat = scene.materials[f.material];
+        f.kd = mat.kd;
+        f.emission = f.back ? Vec3(0, 0, 0) : mat.emission;
+        f.nu = cells(lu, patch), f.nv = cells(lv, patch);
+        if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Disc) {
+            f.n = normalize(f.inv.transposed_vector({0, 1, 0}));
+            if (f.back) f.n = -f.n;
+        }
+        faces.push_back(f);
+    };
+    for (size_t i = 0; i < prims.size(); ++i) {
+        const AnalyticPrim& p = prims[i];
+        solid_first[i] = (uint32_t)faces.size();
+        if (!carried(p.material)) continue;
+        const char* name = "csg";
+        with_shape(
+            p.kind, [&](auto sh) { name = decltype(sh)::name; }, [] {});
+        if (p.motion >= 0) {
+            skip("moving");
+            continue;
+        }
+        RadFace f;
+        f.solid = (int32_t)i, f.material = p.material;
+        const Affine& w = p.world_from_object;
+        switch (p.kind) {
+            case ShapeKind::Rectangle:
+            case ShapeKind::Disc: {
+                f.kind = p.kind == ShapeKind::Rectangle ? RadFaceKind::Flat : RadFaceKind::Disc;
+                f.m = w, f.inv = w.inverse();
+                double a = length(column(w, 0)), b = length(column(w, 2));
+                for (bool back : {false, true}) {
+                    f.back = back;
+                    if (f.kind == RadFaceKind::Flat)
+                        add(f, 2 * a, 2 * b);
+                    else
+                        add(f, std::max(a, b), 2 * M_PI * std::max(a, b));
+                }
+                break;
+            }
+            case ShapeKind::Box:
+                f.kind = RadFaceKind::Flat;
+                for (int k = 0; k < 6; ++k) {
+                    f.m = BoxShape::emitter(w, k), f.inv = f.m.inverse();
+                    add(f, 2 * length(column(f.m, 0)), 2 * length(column(f.m, 2)));
+                }
+                break;
+            case ShapeKind::Sphere: {
+                f.kind = RadFaceKind::Sphere;
+                f.m = w, f.inv = w.inverse();
+                double r = std::max({length(column(w, 0)), length(column(w, 1)), length(column(w, 2))});
+                add(f, M_PI * r, 2 * M_PI * r);
+                break;
+            }
+            default:
+                skip(name);
+                break;
+        }
+        solid_count[i] = (uint32_t)faces.size() - solid_first[i];
+    }
+    for (size_t k = 0; k < instances.size(); ++k) {
+        const MeshInstance& inst = instances[k];
+        const size_t solid = prims.size() + k;
+        solid_first[solid] = (uint32_t)faces.size();
+        solid_mesh[solid] = 1;
+        if (!carried(inst.material)) continue;
+        if (inst.motion >= 0) {
+            skip("moving");
+            continue;
+        }
+        const Mesh& mesh = inst.shape->mesh();
+        const Affine& w = inst.world_from_object;
+        const bool flip = w.determinant() < 0;
+        auto vert = [&](uint32_t i) {
+            const float* q = &mesh.positions[3 * i];
+            return w.point({q[0], q[1], q[2]});
+        };
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+            RadFace f;
+            f.kind = RadFaceKind::Triangle;
+            f.solid = (int32_t)solid, f.material = inst.material;
+            for (int c = 0; c < 3; ++c) f.c[c] = vert(mesh.triangles[3 * t + c]);
+            Vec3 n = cross(f.c[1] - f.c[0], f.c[2] - f.c[0]);
+            double len = length(n);
+            n = len > 0 ? n / len : Vec3(0, 1, 0);
+            if (flip) n = -n;
+            double lu = std::max(length(f.c[1] - f.c[0]), length(f.c[2] - f.c[0])), lv = length(f.c[2] - f.c[1]);
+            for (bool back : {false, true}) {
+                f.back = back;
+                add(f, lu, lv);
+                faces.back().n = back ? -n : n;
+            }
+        }
+        solid_count[solid] = (uint32_t)faces.size() - solid_first[solid];
+    }
+    // The patches: each face's grid of root nodes, and their corners.
+    for (uint32_t fi = 0; fi < faces.size(); ++fi) {
+        RadFace& f = faces[fi];
+        f.first = (uint32_t)nodes.size();
+        for (uint32_t b = 0; b < f.nv; ++b)
+            for (uint32_t a = 0; a < f.nu; ++a) {
+                RadNode nd;
+                nd.face = fi, nd.i0 = a * kFine, nd.j0 = b * kFine, nd.size = kFine;
+                nd.patch = (uint32_t)nodes.size();
+                nodes.push_back(nd);
+            }
+    }
+    for (uint32_t n = 0; n < nodes.size(); ++n) {
+        RadNode& nd = nodes[n];
+        const uint32_t s = nd.size;
+        nd.v[0] = vertex(nd.face, nd.i0, nd.j0), nd.v[1] = vertex(nd.face, nd.i0 + s, nd.j0);
+        nd.v[2] = vertex(nd.face, nd.i0, nd.j0 + s), nd.v[3] = vertex(nd.face, nd.i0 + s, nd.j0 + s);
+        set_area(nodes[n]);
+    }
+}
+
+void RadiosityMesh::place(uint32_t fi, uint32_t i, uint32_t j, Vec3& p, Vec3& n) const {
+    const RadFace& f = faces[fi];
+    double s = (double)i / f.width(), t = (double)j / f.height();
+    // A vertex on the face's border receives a quarter of a fine step inside it: on the
+    // border itself a neighbouring face meeting it (a wall at the floor) would be seen
+    // edge on, and the corner would take half the light its neighbourhood gets.
+    const double ds = 0.25 / f.width(), dt = 0.25 / f.height();
+    if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Triangle || f.kind == RadFaceKind::Disc)
+        s = std::clamp(s, ds, 1.0 - ds);
+    if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Triangle) t = std::clamp(t, dt, 1.0 - dt);
+    p = point(f, s, t);
+    n = normal(f, s, t);  // a collapsed point's is its neighbourhood's (a pole's: the axis)
+}
+
+uint32_t RadiosityMesh::vertex(uint32_t fi, uint32_t i, uint32_t j, bool* made) {
+    const RadFace& f = faces[fi];
+    // Points the parameterisation collapses (a disc's centre, a sphere's poles, a
+    // triangle's first corner) and the seam where t wraps are one vertex.
+    if (f.wraps() && j >= f.height()) j = 0;
+    if (i == 0 && f.kind != RadFaceKind::Flat) j = 0;
+    if (i == f.width() && f.kind == RadFaceKind::Sphere) j = 0;
+    const uint64_t key = ((uint64_t)fi << 40) | ((uint64_t)i << 20) | (uint64_t)j;
+    auto it = vertex_of.find(key);
+    if (made) *made = it == vertex_of.end();
+    if (it != vertex_of.end()) return it->second;
+    RadVertex v;
+    place(fi, i, j, v.p, v.n);
+    v.face = fi, v.i = i, v.j = j;
+    const uint32_t id = (uint32_t)vertices.size();
+    vertices.push_back(v);
+    vertex_of.emplace(key, id);
+    return id;
+}
+
+void RadiosityMesh::set_area(RadNode& nd) const {
+    const RadFace& f = faces[nd.face];
+    const double ds = (double)nd.size / f.width(), dt = (double)nd.size / f.height();
+    const double s = (nd.i0 + 0.5 * nd.size) / f.width(), t = (nd.j0 + 0.5 * nd.size) / f.height();
+    nd.area = jacobian(f, s, t) * ds * dt;
+}
+
+void RadiosityMesh::split(uint32_t n) {
+    const uint32_t first = (uint32_t)nodes.size();
+    const RadNode parent = nodes[n];
+    const uint32_t h = parent.size / 2;
+    for (uint32_t k = 0; k < 4; ++k) {
+        RadNode c;
+        c.face = parent.face, c.patch = parent.patch, c.size = h;
+        c.i0 = parent.i0 + (k & 1) * h, c.j0 = parent.j0 + (k >> 1) * h;
+        c.v[0] = vertex(c.face, c.i0, c.j0), c.v[1] = vertex(c.face, c.i0 + h, c.j0);
+        c.v[2] = vertex(c.face, c.i0, c.j0 + h), c.v[3] = vertex(c.face, c.i0 + h, c.j0 + h);
+        set_area(c);
+        nodes.push_back(c);
+    }
+    nodes[n].child = (int32_t)first;
+}
+
+void RadiosityMesh::split_point(const RadNode& nd, int k, uint32_t& i, uint32_t& j) const {
+    const uint32_t h = nd.size / 2;
+    i = nd.i0 + kSplitPoints[k][0] * h, j = nd.j0 + kSplitPoints[k][1] * h;
+}
+
+void RadiosityMesh::split_with(uint32_t n, const Vec3* got, const Vec3* direct) {
+    const size_t before = vertices.size();
+    split(n);
+    // A new corner is one of the split points (the same key: the same vertex).
+    for (int k = 0; k < 5; ++k) {
+        uint32_t i, j;
+        split_point(nodes[n], k, i, j);
+        const uint32_t v = vertex(nodes[n].face, i, j);
+        if (v >= before) vertices[v].E = got[k], vertices[v].Ed = direct ? direct[k] : got[k];
+    }
+}
+
+// A patch's corners, centre, normal and area, its corners ordered so that their
+// right-hand normal is the face's side (radiosity_formfactor.h).
+RadPatch RadiosityMesh::patch(const RadFace& f, double s0, double s1, double t0, double t1, double area) const {
+    RadPatch q;
+    q.v[0] = point(f, s0, t0), q.v[1] = point(f, s1, t0), q.v[2] = point(f, s1, t1);
+    q.v[3] = point(f, s0, t1);
+    q.centre = point(f, 0.5 * (s0 + s1), 0.5 * (t0 + t1));
+    q.normal = normal(f, 0.5 * (s0 + s1), 0.5 * (t0 + t1));
+    q.area = area;
+    // Newell's normal of the contour (robust to a collapsed corner).
+    Vec3 N(0, 0, 0);
+    for (int i = 0; i < 4; ++i) N += cross(q.v[i], q.v[(i + 1) % 4]);
+    if (dot(N, q.normal) < 0) std::swap(q.v[1], q.v[3]);
+    return q;
+}
+
+uint32_t RadiosityMesh::leaf(uint32_t fi, double s, double t, double& a, double& b) const {
+    const RadFace& f = faces[fi];
+    const double x = std::clamp(s, 0.0, 1.0) * f.width(), y = std::clamp(t, 0.0, 1.0) * f.height();
+    uint32_t pa = std::min((uint32_t)(x / kFine), f.nu - 1), pb = std::min((uint32_t)(y / kFine), f.nv - 1);
+    uint32_t n = f.first + pb * f.nu + pa;
+    while (nodes[n].child >= 0) {
+        const RadNode& nd = nodes[n];
+        const double h = 0.5 * nd.size;
+        const uint32_t k = (x >= nd.i0 + h ? 1u : 0u) + (y >= nd.j0 + h ? 2u : 0u);
+        n = (uint32_t)nd.child + k;
+    }
+    const RadNode& nd = nodes[n];
+    a = std::clamp((x - nd.i0) / nd.size, 0.0, 1.0);
+    b = std::clamp((y - nd.j0) / nd.size, 0.0, 1.0);
+    return n;
+}
+
+Vec3 RadiosityMesh::irradiance(uint32_t f, double s, double t) const {
+    double a, b;
+    const RadNode& nd = nodes[leaf(f, s, t, a, b)];
+    const Vec3 &e0 = vertices[nd.v[0]].E, &e1 = vertices[nd.v[1]].E, &e2 = vertices[nd.v[2]].E,
+               &e3 = vertices[nd.v[3]].E;
+    return (e0 * (1 - a) + e1 * a) * (1 - b) + (e2 * (1 - a) + e3 * a) * b;
+}
+
+bool RadiosityMesh::locate(int32_t solid, const Vec3& p, bool front, unsigned prim, float u, float v, uint32_t& f,
+                           double& s, double& t) const {
+    if (solid < 0 || (size_t)solid >= solid_count.size() || solid_count[solid] == 0) return false;
+    const uint32_t first = solid_first[solid], count = solid_count[solid];
+    if (solid_mesh[solid]) {
+        f = first + 2 * prim + (front ? 0 : 1);
+        if (f >= first + count) return false;
+        s = (double)u + (double)v;
+        t = s > 0 ? (double)v / s : 0.0;
+        return true;
+    }
+    const RadFace& f0 = faces[first];
+    if (f0.kind == RadFaceKind::Sphere) {
+        Vec3 q = normalize(f0.inv.point(p));
+        double phi = std::atan2(q.z, q.x);
+        if (phi < 0) phi += 2 * M_PI;
+        f = first, s = std::acos(std::clamp(q.y, -1.0, 1.0)) / M_PI, t = phi / (2 * M_PI);
+        return true;
+    }
+    if (count == 2) {  // a rectangle or disc: the side the ray came from
+        f = first + (front ? 0 : 1);
+        Vec3 q = faces[f].inv.point(p);
+        if (faces[f].kind == RadFaceKind::Flat) {
+            s = 0.5 * (q.x + 1), t = 0.5 * (q.z + 1);
+        } else {
+            double phi = std::atan2(q.z, q.x);
+            if (phi < 0) phi += 2 * M_PI;
+            s = std::sqrt(q.x * q.x + q.z * q.z), t = phi / (2 * M_PI);
+        }
+        return true;
+    }
+    // A box: the face nearest the point.
+    double best = INFINITY;
+    for (uint32_t k = first; k < first + count; ++k) {
+        Vec3 q = faces[k].inv.point(p);
+        double qs = std::clamp(0.5 * (q.x + 1), 0.0, 1.0), qt = std::clamp(0.5 * (q.z + 1), 0.0, 1.0);
+        double d = length(point(faces[k], qs, qt) - p);
+        if (d < best) best = d, f = k, s = qs, t = qt;
+    }
+    return true;
+}
+
+std::vector<uint32_t> RadiosityMesh::leaves() const {
+    std::vector<uint32_t> out;
+    for (uint32_t n = 0; n < nodes.size(); ++n)
+        if (nodes[n].child < 0) out.push_back(n);
+    return out;
+}
+
+std::vector<uint32_t> RadiosityMesh::leaves_of(uint32_t n) const {
+    std::vector<uint32_t> out, stack{n};
+    while (!stack.empty()) {
+        uint32_t k = stack.back();
+        stack.pop_back();
+        if (nodes[k].child < 0)
+            out.push_back(k);
+        else
+            for (int c = 3; c >= 0; --c) stack.push_back((uint32_t)nodes[k].child + c);
+    }
+    return out;
+}
+
+}  // namespace rt

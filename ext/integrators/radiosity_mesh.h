@@ -1,0 +1,110 @@
+// The patch mesh of the radiosity integrator (integrators/radiosity.h). Every diffuse
+// surface the solver can carry is a set of faces, each a map of the unit square (s, t) onto
+// the surface: a rectangle or a box face (a flat parallelogram), a disc (polar), a sphere
+// (latitude, longitude) or a mesh triangle (s from its first corner, t along the opposite
+// edge). A flat surface (rectangle, disc, triangle) has two faces, one a side; a box's faces
+// and a sphere face outwards only.
+//
+// A face is cut into a grid of patches about patch_size across (the shooters), and each
+// patch into a quadtree of elements (the leaves), split where the radiosity changes fast.
+// The receivers are the elements' corners (vertices, shared between neighbours of a face):
+// each holds the irradiance arriving there, and the camera sees an element's irradiance
+// interpolated bilinearly between its corners (smooth radiosity), times the surface's kd / pi.
+// Element corners sit on an integer grid of kFine steps a patch, so a vertex is found again
+// by its (face, i, j) whichever element names it.
+#pragma once
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "integrators/radiosity_formfactor.h"
+#include "math.h"
+#include "scene.h"
+
+namespace rt {
+
+enum class RadFaceKind : uint8_t { Flat, Disc, Sphere, Triangle };
+
+constexpr int kRadLevels = 6;                 // an element is at most 2^6 times finer than its patch
+constexpr uint32_t kFine = 1u << kRadLevels;  // integer steps a patch, along each side
+
+struct RadFace {
+    RadFaceKind kind = RadFaceKind::Flat;
+    bool back = false;  // the back side of a flat surface: its normal reversed, it emits nothing
+    int32_t solid = -1, material = -1;
+    Affine m, inv;  // Flat: the square [-1,1]^2 at y = 0; Disc: the unit disc; Sphere: the unit sphere
+    Vec3 c[3];      // Triangle: its world corners in the mesh's order
+    Vec3 n;         // Flat, Disc, Triangle: the world normal of this side
+    Vec3 kd, emission;
+    uint32_t nu = 1, nv = 1;  // its patches along s and t
+    uint32_t first = 0;       // its nu * nv patches' root nodes are nodes[first ...]
+    bool wraps() const { return kind == RadFaceKind::Disc || kind == RadFaceKind::Sphere; }
+    uint32_t width() const { return nu * kFine; }
+    uint32_t height() const { return nv * kFine; }
+};
+
+// An element (a leaf) or an element split into four (child: the first of its children).
+struct RadNode {
+    uint32_t face = 0;
+    uint32_t i0 = 0, j0 = 0, size = kFine;  // its corner and side on the face's fine grid
+    int32_t child = -1;
+    uint32_t patch = 0;  // its patch's root node
+    uint32_t v[4] = {};  // corner vertices: (i0, j0), (i0 + size, j0), (i0, j0 + size), (i0 + size, j0 + size)
+    double area = 0;     // world area
+    Vec3 unshot;         // a leaf's radiance received and not yet shot on (solver only)
+};
+
+// The points a split adds, in halves of the node's side: edge midpoints and centre.
+constexpr int kSplitPoints[5][2] = {{1, 0}, {0, 1}, {2, 1}, {1, 2}, {1, 1}};
+
+struct RadVertex {
+    Vec3 p, n;  // world point and the normal of its face's side
+    Vec3 E;     // irradiance arriving (the solution)
+    Vec3 Ed;    // ... of it, straight from the lights (the solver's; not saved)
+    uint32_t face = 0, i = 0, j = 0;
+};
+
+struct RadiosityMesh {
+    std::vector<RadFace> faces;
+    std::vector<RadNode> nodes;
+    std::vector<RadVertex> vertices;
+    std::unordered_map<uint64_t, uint32_t> vertex_of;  // (face, i, j) key -> vertex
+    // Scene::surface's solid -> its faces [first, first + count); a mesh instance's faces are
+    // two a triangle (front, back) in triangle order.
+    std::vector<uint32_t> solid_first, solid_count;
+    std::vector<uint8_t> solid_mesh;
+    // What it cannot carry, counted for the warning: unmeshed primitives by kind name.
+    std::vector<std::pair<std::string, size_t>> skipped;
+
+    // The faces of `scene`'s diffuse surfaces, each cut into patches about patch_size across.
+    void build(const Scene& scene, double patch_size);
+    // World point, unit normal of the face's side, and area element |dp/ds x dp/dt| at (s, t).
+    Vec3 point(const RadFace& f, double s, double t) const;
+    Vec3 normal(const RadFace& f, double s, double t) const;
+    double jacobian(const RadFace& f, double s, double t) const;
+    // Where the vertex at fine-grid (i, j) of face f receives: its point and normal.
+    void place(uint32_t f, uint32_t i, uint32_t j, Vec3& p, Vec3& n) const;
+    // The vertex at fine-grid (i, j) of face f, made (with E zero) if it is new; `made` says so.
+    uint32_t vertex(uint32_t f, uint32_t i, uint32_t j, bool* made = nullptr);
+    // Node n's four children, their corners (new vertices: with E zero) and areas.
+    void split(uint32_t n);
+    // The same, the new corners taking E from got[k], the values at kSplitPoints[k].
+    void split_with(uint32_t n, const Vec3* got, const Vec3* direct = nullptr);
+    // Where the split point k of node nd is on the fine grid, and in (s, t).
+    void split_point(const RadNode& nd, int k, uint32_t& i, uint32_t& j) const;
+    void set_area(RadNode& nd) const;
+    // The contour of face f's [s0, s1] x [t0, t1] (its corners wound to the face's side).
+    RadPatch patch(const RadFace& f, double s0, double s1, double t0, double t1, double area) const;
+    // The leaf of face f holding (s, t) and where in it: (a, b) in [0, 1]^2.
+    uint32_t leaf(uint32_t f, double s, double t, double& a, double& b) const;
+    // Irradiance at (s, t) of face f, bilinear between the leaf's corners.
+    Vec3 irradiance(uint32_t f, double s, double t) const;
+    // The face and (s, t) of a hit on `solid`: world point p, `front` side, Embree's
+    // barycentrics and triangle for a mesh; false if the solid has no faces.
+    bool locate(int32_t solid, const Vec3& p, bool front, unsigned prim, float u, float v, uint32_t& f, double& s,
+                double& t) const;
+    std::vector<uint32_t> leaves() const;               // every leaf, in node order
+    std::vector<uint32_t> leaves_of(uint32_t n) const;  // the leaves under node n
+};
+
+}  // namespace rt
