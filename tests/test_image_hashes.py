@@ -24,7 +24,9 @@ from raytracer.regress import golden
 
 ROOT = Path(__file__).resolve().parents[1]
 REFS = Path(__file__).resolve().parent / "refs" / "image_hashes.json"
-SCENES = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "scenes").rglob("*.lua"))
+# Every scene rt ships; scenes/lib/ holds the modules scenes `require` (no gr.render of their own).
+SCENES = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "scenes").rglob("*.lua")
+                if "lib" not in p.relative_to(ROOT / "scenes").parts[:-1])
 SIZE, SPP = (64, 48), 4
 
 

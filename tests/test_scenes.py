@@ -57,6 +57,7 @@ REF_SIZES = {
     "blob": "192x128",       # metaballs (more tests: tests/test_blob.py)
     "cornell": "64x64",      # path traced, 64 spp; against a converged render: tests/test_cornell.py
     "cornell_medium": "64x64",   # a medium in the box (tests/test_media.py; against Mitsuba: benchmarks/media.py)
+    "cornell_lamp": "64x64",     # BDPT, lit by way of the ceiling (benchmarks/bdpt_wins.py)
     "procedural": "256x144",  # the rt.* Lua modules (more tests: tests/test_procedural.py)
     "implicit": "192x120",   # sampled fields (more tests: tests/test_implicit.py)
     "teapot": "192x120",     # Bezier patches (more tests: tests/test_bezier.py)

@@ -118,7 +118,8 @@ def test_cli_animation_warns_once(write, tmp_path):
 def test_bundled_scenes_draw_all_they_make(load):
     """No scene rt ships warns (docs/*.md's scenes are checked by tests/test_docs.py)."""
     from pathlib import Path
-    scenes = sorted((Path(__file__).resolve().parents[1] / "scenes").rglob("*.lua"))
+    root = Path(__file__).resolve().parents[1] / "scenes"
+    scenes = sorted(p for p in root.rglob("*.lua") if "lib" not in p.relative_to(root).parts[:-1])  # lib/: modules
     assert scenes
     for scene in scenes:
         with warnings.catch_warnings(record=True) as got:
