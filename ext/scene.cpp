@@ -61,18 +61,26 @@ Scene::~Scene() {
 
 // A Motion for a primitive that moves; -1 (and nothing stored) for one that does not, so
 // static scenes carry no motion data at all.
-int32_t Scene::add_motion(std::vector<Motion>& to, const Affine& w, const Affine* at_close, const Vec3& pivot) {
-    if (!at_close) return -1;
+int32_t Scene::add_motion(std::vector<Motion>& to, const Affine& w, const Affine* later, size_t count,
+                          const Vec3& pivot) {
+    if (!later || count == 0) return -1;
     bool same = true;
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 4; ++j) same = same && w.m[i][j] == at_close->m[i][j];
+    for (size_t k = 0; k < count; ++k)
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 4; ++j) same = same && w.m[i][j] == later[k].m[i][j];
     if (same) return -1;
-    to.emplace_back(w, *at_close, pivot);
+    if (count == 1) {
+        to.emplace_back(w, *later, pivot);
+    } else {
+        std::vector<Affine> all{w};
+        all.insert(all.end(), later, later + count);
+        to.emplace_back(all.data(), all.size(), pivot);
+    }
     return (int32_t)to.size() - 1;
 }
 
 void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, const double* params,
-                         const Affine* at_close) {
+                         const Affine* at_close, size_t count) {
     if (committed_) throw std::logic_error("scene already committed");
     forget_area_lights();
     AnalyticPrim p{kind, material, w, w.inverse(), (uint32_t)analytic_.params.size()};
@@ -82,7 +90,7 @@ void Scene::add_analytic(ShapeKind kind, const Affine& w, int32_t material, cons
     }
     analytic_.prims.push_back(p);
     AnalyticPrim& added = analytic_.prims.back();  // its params are in: its centre is known
-    added.motion = add_motion(analytic_.motions, w, at_close, object_centre(analytic_, added));
+    added.motion = add_motion(analytic_.motions, w, at_close, count, object_centre(analytic_, added));
 }
 
 uint32_t Scene::add_csg(std::unique_ptr<CsgTree> tree) {
@@ -93,22 +101,22 @@ uint32_t Scene::add_csg(std::unique_ptr<CsgTree> tree) {
     return (uint32_t)analytic_.csg.size() - 1;
 }
 
-void Scene::add_csg_instance(uint32_t tree, const Affine& w, const Affine* at_close) {
+void Scene::add_csg_instance(uint32_t tree, const Affine& w, const Affine* at_close, size_t count) {
     if (committed_) throw std::logic_error("scene already committed");
     forget_area_lights();
     if (tree >= analytic_.csg.size()) throw std::invalid_argument("no such CSG tree");
     analytic_.prims.push_back({ShapeKind::Csg, 0, w, w.inverse(), tree});
     AnalyticPrim& added = analytic_.prims.back();
-    added.motion = add_motion(analytic_.motions, w, at_close, object_centre(analytic_, added));
+    added.motion = add_motion(analytic_.motions, w, at_close, count, object_centre(analytic_, added));
 }
 
 void Scene::add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& w, int32_t material,
-                              const Affine* at_close) {
+                              const Affine* at_close, size_t count) {
     if (committed_) throw std::logic_error("scene already committed");
     forget_area_lights();
     instances_.push_back({std::move(shape), material, w, w.inverse()});
     const Bounds3& b = instances_.back().shape->mesh().bounds;
-    instances_.back().motion = add_motion(instance_motions_, w, at_close, (b.lo + b.hi) * 0.5);
+    instances_.back().motion = add_motion(instance_motions_, w, at_close, count, (b.lo + b.hi) * 0.5);
 }
 
 void Scene::set_materials(std::vector<Material> m) {
@@ -147,13 +155,14 @@ void Scene::commit() {
         RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_INSTANCE);
         rtcSetGeometryInstancedScene(g, inst.shape->bvh());
         if (inst.motion >= 0) {
-            // A motion-blurred instance: two time steps (shutter open and close), which
-            // Embree interpolates as motion/motion.h does for analytic shapes.
+            // A motion-blurred instance: a time step at shutter open, close and every step
+            // between, which Embree interpolates as motion/motion.h does for analytic shapes.
             const Motion& mo = instance_motions_[inst.motion];
-            rtcSetGeometryTimeStepCount(g, 2);
-            RTCQuaternionDecomposition q0 = to_embree(mo.open), q1 = to_embree(mo.close);
-            rtcSetGeometryTransformQuaternion(g, 0, &q0);
-            rtcSetGeometryTransformQuaternion(g, 1, &q1);
+            rtcSetGeometryTimeStepCount(g, (unsigned)mo.steps.size());
+            for (size_t k = 0; k < mo.steps.size(); ++k) {
+                RTCQuaternionDecomposition q = to_embree(mo.steps[k]);
+                rtcSetGeometryTransformQuaternion(g, (unsigned)k, &q);
+            }
         } else {
             float xf[12];  // row-major 3x4
             for (int r = 0; r < 3; ++r)

@@ -53,17 +53,19 @@ class Scene {
 
     // params: shape_param_count(kind) doubles (torus radius, quadric coefficients), or null.
     // at_close: the transform at shutter close for a moving primitive (motion/motion.h), or
-    // null; one equal to world_from_object is static too.
+    // null; one equal to world_from_object is static too. With count > 1, at_close points at
+    // the transforms at `count` evenly spaced steps after open, the last at close (keyframes).
     void add_analytic(ShapeKind kind, const Affine& world_from_object, int32_t material, const double* params = nullptr,
-                      const Affine* at_close = nullptr);
+                      const Affine* at_close = nullptr, size_t count = 1);
     // Room for n more analytic primitives: a scene of 10^6 boxes then holds them once,
     // not up to twice over while the vector grows.
     void reserve_analytic(size_t n) { analytic_.prims.reserve(analytic_.prims.size() + n); }
     // A CSG solid, placed by add_csg_instance (as often as the DAG reaches it); returns its id.
     uint32_t add_csg(std::unique_ptr<CsgTree> tree);
-    void add_csg_instance(uint32_t tree, const Affine& world_from_object, const Affine* at_close = nullptr);
+    void add_csg_instance(uint32_t tree, const Affine& world_from_object, const Affine* at_close = nullptr,
+                          size_t count = 1);
     void add_mesh_instance(std::shared_ptr<MeshShape> shape, const Affine& world_from_object, int32_t material,
-                           const Affine* at_close = nullptr);
+                           const Affine* at_close = nullptr, size_t count = 1);
     void commit();
     // Replaces the materials (and forgets the area lights found with the old ones). Their
     // media index the scene's media, so set_media comes first.
@@ -114,7 +116,8 @@ class Scene {
   private:
     void forget_area_lights();
     void csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit& h, SurfaceHit& s) const;
-    int32_t add_motion(std::vector<Motion>& to, const Affine& at_open, const Affine* at_close, const Vec3& pivot);
+    int32_t add_motion(std::vector<Motion>& to, const Affine& at_open, const Affine* later, size_t count,
+                       const Vec3& pivot);
     RTCScene scene_ = nullptr;
     AnalyticSet analytic_;
     std::vector<MeshInstance> instances_;

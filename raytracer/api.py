@@ -72,7 +72,7 @@ def render(scene: str | Path | LoadedScene, *, index: int = 0, output: str | Pat
     """
     if not isinstance(scene, LoadedScene):
         scene = load(scene, bounds=bounds, asset_path=asset_path, frame=frame, frames=frames, fps=fps,
-                     allow_read=allow_read)
+                     allow_read=allow_read, shutter=overrides.get("shutter"))
     if not 0 <= index < len(scene):
         raise IndexError(f"index {index}: the scene has {len(scene)} gr.render call(s)")
     settings = settings_from(overrides)
@@ -104,7 +104,8 @@ def explain(scene: str | Path | LoadedScene, x: int, y: int, *, index: int = 0, 
     RenderSettings fields (spp: the samples explained, integrator, seed, lens, ...)."""
     if not isinstance(scene, LoadedScene):
         scene = load(scene, bounds=bounds, asset_path=asset_path, frame=frame, frames=frames, fps=fps,
-                     allow_read=allow_read, keep_sources=True)   # the instances' names and lines
+                     allow_read=allow_read, keep_sources=True,   # the instances' names and lines
+                     shutter=overrides.get("shutter"))
     if not 0 <= index < len(scene):
         raise IndexError(f"index {index}: the scene has {len(scene)} gr.render call(s)")
     return explain_tree(scene[index], x, y, settings_from(overrides))

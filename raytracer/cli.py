@@ -249,7 +249,8 @@ def explain_main(argv: list[str]) -> int:
     from raytracer.access import Access  # deferred: the render stack (see the imports above)
     from raytracer.api import load
     loaded = load(scene, bounds=args.bounds, asset_path=args.asset_path, frame=frame, frames=frames, fps=args.fps,
-                  access=Access.make(args.allow_read, args.allow_write), keep_sources=True)   # names and lines
+                  access=Access.make(args.allow_read, args.allow_write), keep_sources=True,   # names and lines
+                  shutter=overrides.get("shutter"))
     if not 1 <= args.call <= len(loaded):
         raise RtError(f"explain: --call {args.call}: the script makes {len(loaded)} gr.render call(s)")
     tree = explain(loaded, x, y, index=args.call - 1, **overrides)
@@ -361,7 +362,7 @@ def _render_frame(args, scene, output, frames, frame, assets, settings, writer, 
     from raytracer.imageio.write import check_writable, write_image
 
     loaded = load(scene, bounds=args.bounds, assets=assets, frame=frame,
-                  frames=len(frames) if frames else 1, fps=args.fps, access=args.access)
+                  frames=len(frames) if frames else 1, fps=args.fps, access=args.access, shutter=settings.shutter)
     if files is not None:
         files.extend(loaded.files)
     for job in loaded:   # each is rendered once here: its shapes can go once the core has them

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, make_dataclass
 import numpy as np
 
 from raytracer import _core, denoise, memory, settings
-from raytracer.errors import SceneError, warn_scene
+from raytracer.errors import RtError, SceneError, warn_scene
 from raytracer.imageio.read import read_environment
 from raytracer.sampling.film import Film
 from raytracer.sampling.filters import FilterSpec, parse_filter
@@ -159,16 +159,16 @@ def build_core_scene(job: RenderJob, tonemap: str | None = None, fog=None) -> _c
     scene = _core.Scene()
     if len(flat.shape_kinds):
         scene.add_shapes(flat.shape_kinds, flat.shape_matrices, flat.shape_materials, flat.shape_params,
-                         flat.shape_end_matrices, flat.shape_param_start)
+                         flat.shape_end_matrices, flat.shape_param_start, flat.shape_steps)
         if flat.single_use:   # the core holds its own copy now (see FlatScene.single_use)
             flat.shape_matrices = flat.shape_end_matrices = flat.shape_params = None
             flat.released = True
     for i, c in enumerate(flat.csg_groups):
         end = flat.csg_end_matrices[i] if i < len(flat.csg_end_matrices) else None
         scene.add_csg(c.nodes, c.root, c.leaf_kinds, c.leaf_matrices, c.leaf_materials, c.leaf_params,
-                      c.leaf_meshes, c.matrices, end)
+                      c.leaf_meshes, c.matrices, end, flat.csg_steps[i] if i < len(flat.csg_steps) else None)
     for g in flat.mesh_groups:
-        scene.add_mesh_instances(g.mesh, g.matrices, g.materials, g.end_matrices)
+        scene.add_mesh_instances(g.mesh, g.matrices, g.materials, g.end_matrices, g.steps)
     media, medium_ids, fog_index = media_table(flat.materials, fog if fog is not None else job.options.get("medium"))
     scene.set_media([m.as_core() for m in media], fog_index)
     materials, textures = material_table(flat.materials, medium_ids)
@@ -231,6 +231,10 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     if not (0 <= y0 < y1 <= height):
         raise ValueError(f"rows {rows} outside the image's 0..{height}")
     check_memory(job, width, y1 - y0, spp)
+    ks = job.flat.keyframe_shutter
+    if ks is not None and tuple(ks) != tuple(r.shutter):
+        raise RtError(f"the scene's keyframed motion was made for the shutter {ks[0]:g},{ks[1]:g} but renders with "
+                      f"{r.shutter[0]:g},{r.shutter[1]:g}: load it with shutter= as rendered (raytracer.load)")
 
     start = time.perf_counter()
     scene = build_core_scene(job, r.tonemap, r.medium)

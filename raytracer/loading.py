@@ -46,7 +46,7 @@ class LoadedScene(list):
 def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | None = None,
          assets: AssetCache | None = None, frame: int = 1, frames: int = 1,
          fps: float = 24.0, keep_sources: bool = False, allow_read: list[str] | None = None,
-         access: Access | None = None) -> LoadedScene:
+         access: Access | None = None, shutter: tuple[float, float] | None = None) -> LoadedScene:
     """Run a scene script and return its gr.render calls (a LoadedScene, a list of RenderJob).
 
     The script may read files in its own folder, the folders of the Lua files it loads, the
@@ -55,7 +55,9 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
     (raytracer.access.Access: what `rt` and `rt batch` pass), widened by allow_read.
 
     frame, frames, fps: the animation globals the script sees (`frame`, `frames`, and
-    `time` = (frame - 1) / fps seconds); see docs/animation.md. Meshes are parsed once per
+    `time` = (frame - 1) / fps seconds); see docs/animation.md. shutter: the render's shutter
+    when it overrides the script's (the steps of keyframed nodes' motion blur are made as the
+    script runs: scene/keyframe_steps.py). Meshes are parsed once per
     process however many times a scene is loaded. keep_sources keeps the script's DAG (its
     Lua state) for the instances' names and lines (FlatScene.instance_source, rt explain);
     otherwise it is freed here, and its memory with it."""
@@ -64,7 +66,7 @@ def load(scene: str | Path, *, bounds: bool = False, asset_path: list[str] | Non
         cache.found = []   # a cache shared by the frames of an animation: this run's files only
     access = Access.make(allow_read, by="python") if access is None else access.widened(read=allow_read)
     g = frame_globals(frame, frames, fps)
-    run = ScriptRun(scene, bounds=bounds, assets=cache, globals=g, access=access)
+    run = ScriptRun(scene, bounds=bounds, assets=cache, globals=g, access=access, shutter=shutter)
     jobs = run.run()
     warn_unreached(run.gr.dag)   # once per script run, not per render
     files = [f for _, f in run.chunks.values() if f is not None]

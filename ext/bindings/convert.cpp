@@ -42,6 +42,34 @@ std::vector<Affine> end_affines(py::object m, size_t n) {
     return out;
 }
 
+StepAffines step_affines(py::object steps, size_t n) {
+    StepAffines out;
+    if (steps.is_none()) return out;
+    auto t = py::cast<py::tuple>(steps);
+    if (t.size() != 2) throw py::value_error("steps must be (rows, matrices)");
+    auto rows = py::cast<Array<int64_t>>(t[0]);
+    auto m = py::cast<Array<double>>(t[1]);
+    if (m.ndim() != 4 || m.shape(0) != rows.size() || m.shape(1) < 1 || m.shape(1) > 127 || m.shape(2) != 3 ||
+        m.shape(3) != 4)
+        throw py::value_error("steps' matrices must have shape (M, S, 3, 4), S from 1 to 127, one a row");
+    out.count = (size_t)m.shape(1);
+    out.first.assign(n, -1);
+    out.all.resize((size_t)rows.size() * out.count);
+    for (py::ssize_t r = 0; r < rows.size(); ++r) {
+        int64_t i = rows.data()[r];
+        if (i < 0 || (size_t)i >= n) throw py::value_error("steps' row out of range");
+        out.first[(size_t)i] = (int64_t)(r * out.count);
+        for (size_t k = 0; k < out.count; ++k) {
+            const double* p = m.data() + (r * out.count + k) * 12;
+            Affine& a = out.all[r * out.count + k];
+            for (int u = 0; u < 3; ++u)
+                for (int v = 0; v < 4; ++v) a.m[u][v] = p[u * 4 + v];
+            if (!(std::fabs(a.determinant()) > 0)) throw py::value_error("a steps' matrix is singular");
+        }
+    }
+    return out;
+}
+
 Vec3 row3(const Array<double>& a, size_t i) {
     const double* p = a.data() + 3 * i;
     return {p[0], p[1], p[2]};

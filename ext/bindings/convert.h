@@ -48,6 +48,15 @@ AffineRows affine_rows(const Array<double>& m);
 
 // Optional matrices at shutter close, one per matrix at open (None: nothing moves).
 std::vector<Affine> end_affines(py::object m, size_t n);
+// Keyframed primitives' transforms at the steps after shutter open (scene/keyframe_steps.py):
+// (rows (M,) int64, matrices (M, S, 3, 4)) or None. of(i): primitive i's S transforms, or null.
+struct StepAffines {
+    size_t count = 0;
+    std::vector<Affine> all;
+    std::vector<int64_t> first;  // per primitive: its first in all, or -1
+    const Affine* of(size_t i) const { return first.empty() || first[i] < 0 ? nullptr : &all[(size_t)first[i]]; }
+};
+StepAffines step_affines(py::object steps, size_t n);
 
 // Row i of an (N, 3) float64 array.
 Vec3 row3(const Array<double>& a, size_t i);

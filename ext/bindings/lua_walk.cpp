@@ -411,6 +411,31 @@ void bind_lua_store(py::module_& m) {
                  return py::make_tuple(array_of(kind), array_of(s.mat), array_of(s.xf), array_of(s.aux), array_of(s.ms),
                                        array_of(s.places), array_of(xc_ids), array_of(xc_blocks), array_of(surf));
              })
+        .def(
+            "set_closes",
+            [](LuaStore& s, const Array<int32_t>& ids, const Array<int32_t>& blocks) {
+                if (ids.size() != blocks.size()) throw py::value_error("ids and blocks differ in length");
+                for (py::ssize_t i = 0; i < ids.size(); ++i) {
+                    int32_t id = ids.data()[i], b = blocks.data()[i];
+                    if (id < 1 || (size_t)id > s.count() || b < 0 || (size_t)b * 12 > s.ms.size())
+                        throw py::value_error("no such node or block");
+                    if (b == 0)
+                        s.xc.erase(id);
+                    else
+                        s.xc[id] = b;
+                }
+            },
+            py::arg("ids"), py::arg("blocks"),
+            "Sets nodes' close matrices to these blocks (0: none): scene/keyframe_steps.py's steps")
+        .def(
+            "add_blocks",
+            [](LuaStore& s, const Array<double>& m) {
+                if (m.ndim() != 2 || m.shape(1) != 12) throw py::value_error("matrices must have shape (K, 12)");
+                std::vector<int32_t> out;
+                for (py::ssize_t i = 0; i < m.shape(0); ++i) out.push_back(s.block(m.data() + i * 12));
+                return array_of(out);
+            },
+            py::arg("matrices"), "New matrix blocks (K, 12): their numbers")
         .def("unreached", [](LuaStore& s) {
             s.reached.resize(s.count() + 1, 0);
             int64_t n = 0, first = 0;

@@ -156,9 +156,10 @@ void bind_scene(py::module_& m) {
         .def(
             "add_shapes",
             [](Scene& s, const Array<int32_t>& kinds, const Array<double>& matrices, const Array<int32_t>& mats,
-               py::object params_obj, py::object end_matrices, py::object start_obj) {
+               py::object params_obj, py::object end_matrices, py::object start_obj, py::object steps_obj) {
                 auto xf = affine_rows(matrices);
                 auto xf_end = end_affines(end_matrices, xf.size());
+                auto steps = step_affines(steps_obj, xf.size());
                 if ((size_t)kinds.size() != xf.size() || (size_t)mats.size() != xf.size())
                     throw py::value_error("kinds, matrices and materials differ in length");
                 // Either rows, (N, P), or one flat run with each primitive's start in it
@@ -202,24 +203,29 @@ void bind_scene(py::module_& m) {
                         throw py::value_error(std::string(info->name) + " needs " + std::to_string(info->param_count) +
                                               (info->tail ? std::string(" params and its ") + info->tail : " params") +
                                               " a row");
-                    s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], info->param_count ? q : nullptr,
-                                   xf_end.empty() ? nullptr : &xf_end[i]);
+                    if (const Affine* st = steps.of(i))
+                        s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], info->param_count ? q : nullptr, st,
+                                       steps.count);
+                    else
+                        s.add_analytic((ShapeKind)k, xf[i], mats.data()[i], info->param_count ? q : nullptr,
+                                       xf_end.empty() ? nullptr : &xf_end[i]);
                 }
             },
             py::arg("kinds"), py::arg("matrices"), py::arg("materials"), py::arg("params") = py::none(),
-            py::arg("end_matrices") = py::none(), py::arg("param_start") = py::none(),
+            py::arg("end_matrices") = py::none(), py::arg("param_start") = py::none(), py::arg("steps") = py::none(),
             "Analytic shapes (kinds: ShapeKind values); params (N, P) float64 carries each kind's "
             "_core.shapes[name].params in that order (zeros after them), or a flat float64 run with param_start "
             "(N,) int64 each shape's first number in it (then a kind's tail follows its params); end_matrices, if "
             "given, are the world "
             "matrices at "
-            "shutter close (motion blur; a row equal to its matrix is static)")
+            "shutter close (motion blur; a row equal to its matrix is static); steps, if given, (rows (M,) int64, "
+            "(M, S, 3, 4)): those rows' matrices at S evenly spaced steps after open, the last at close (keyframes)")
         .def(
             "add_csg",
             [](Scene& s, const Array<int32_t>& nodes, int root, const Array<int32_t>& leaf_kinds,
                const Array<double>& leaf_matrices, const Array<int32_t>& leaf_materials,
                const Array<double>& leaf_params, py::list leaf_meshes, const Array<double>& matrices,
-               py::object end_matrices) {
+               py::object end_matrices, py::object steps_obj) {
                 auto tree = std::make_unique<CsgTree>();
                 if (nodes.ndim() != 2 || nodes.shape(1) != 3) throw py::value_error("nodes must have shape (K, 3)");
                 for (py::ssize_t i = 0; i < nodes.shape(0); ++i) {
@@ -251,17 +257,22 @@ void bind_scene(py::module_& m) {
                 }
                 auto xf = affines(matrices);
                 auto xf_end = end_affines(end_matrices, xf.size());
+                auto steps = step_affines(steps_obj, xf.size());
                 uint32_t id;
                 {
                     py::gil_scoped_release nogil;  // builds the leaves' mesh BVHs
                     id = s.add_csg(std::move(tree));
                 }
-                for (size_t i = 0; i < xf.size(); ++i)
-                    s.add_csg_instance(id, xf[i], xf_end.empty() ? nullptr : &xf_end[i]);
+                for (size_t i = 0; i < xf.size(); ++i) {
+                    if (const Affine* st = steps.of(i))
+                        s.add_csg_instance(id, xf[i], st, steps.count);
+                    else
+                        s.add_csg_instance(id, xf[i], xf_end.empty() ? nullptr : &xf_end[i]);
+                }
             },
             py::arg("nodes"), py::arg("root"), py::arg("leaf_kinds"), py::arg("leaf_matrices"),
             py::arg("leaf_materials"), py::arg("leaf_params"), py::arg("leaf_meshes"), py::arg("matrices"),
-            py::arg("end_matrices") = py::none(),
+            py::arg("end_matrices") = py::none(), py::arg("steps") = py::none(),
             "One CSG solid placed at each of `matrices`. nodes rows are (op, a, b), op a CsgOp: a leaf "
             "(a = leaf index), or the union, intersection or difference of nodes a and b. Leaf kind ShapeKind.mesh is "
             "a mesh (from "
@@ -269,15 +280,21 @@ void bind_scene(py::module_& m) {
         .def(
             "add_mesh_instances",
             [](Scene& s, std::shared_ptr<MeshShape> mesh, const Array<double>& matrices, const Array<int32_t>& mats,
-               py::object end_matrices) {
+               py::object end_matrices, py::object steps_obj) {
                 auto xf = affines(matrices);
                 auto xf_end = end_affines(end_matrices, xf.size());
+                auto steps = step_affines(steps_obj, xf.size());
                 if ((size_t)mats.size() != xf.size()) throw py::value_error("matrices and materials differ in length");
-                for (size_t i = 0; i < xf.size(); ++i)
-                    s.add_mesh_instance(mesh, xf[i], mats.data()[i], xf_end.empty() ? nullptr : &xf_end[i]);
+                for (size_t i = 0; i < xf.size(); ++i) {
+                    if (const Affine* st = steps.of(i))
+                        s.add_mesh_instance(mesh, xf[i], mats.data()[i], st, steps.count);
+                    else
+                        s.add_mesh_instance(mesh, xf[i], mats.data()[i], xf_end.empty() ? nullptr : &xf_end[i]);
+                }
             },
             py::arg("mesh"), py::arg("matrices"), py::arg("materials"), py::arg("end_matrices") = py::none(),
-            "Instances of a mesh; end_matrices as in add_shapes (motion-blurred Embree instances)")
+            py::arg("steps") = py::none(),
+            "Instances of a mesh; end_matrices and steps as in add_shapes (motion-blurred Embree instances)")
         .def(
             "commit",
             [](Scene& s) {

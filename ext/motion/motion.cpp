@@ -1,5 +1,6 @@
 #include "motion/motion.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rt {
@@ -115,20 +116,43 @@ RTCQuaternionDecomposition to_embree(const Decomposition& d) {
     return e;
 }
 
-Motion::Motion(const Affine& a, const Affine& b, const Vec3& pivot)
-    : open(decompose(a, pivot)), close(decompose(b, pivot)) {
-    // Embree slerps the short way: flip the closing quaternion into the opening's half.
-    if (qdot(open.q, close.q) < 0)
-        for (double& x : close.q) x = -x;
-    double c = std::min(1.0, qdot(open.q, close.q));
-    angle = 2 * std::acos(c);
-    if (c < 0.9999) {  // slerp; nearly equal rotations blend linearly (normalised in compose)
-        half = std::acos(c);
-        inv_sin = 1 / std::sin(half);
+Motion::Motion(const Affine& a, const Affine& b, const Vec3& pivot) {
+    const Affine both[2] = {a, b};
+    *this = Motion(both, 2, pivot);
+}
+
+Motion::Motion(const Affine* at, size_t n, const Vec3& pivot) {
+    for (size_t k = 0; k < n; ++k) {
+        steps.push_back(decompose(at[k], pivot));
+        if (k == 0) continue;
+        const Decomposition& open = steps[k - 1];
+        Decomposition& close = steps[k];
+        // Embree slerps the short way: flip each step's quaternion into the previous one's half.
+        if (qdot(open.q, close.q) < 0)
+            for (double& x : close.q) x = -x;
+        double c = std::min(1.0, qdot(open.q, close.q));
+        Turn t;
+        t.angle = 2 * std::acos(c);
+        if (c < 0.9999) {  // slerp; nearly equal rotations blend linearly (normalised in compose)
+            t.half = std::acos(c);
+            t.inv_sin = 1 / std::sin(t.half);
+        }
+        turns.push_back(t);
+        angle = std::max(angle, t.angle);
     }
 }
 
-Affine Motion::at(double u) const {
+Affine Motion::at(double time) const {
+    // The segment and the fraction u through it (one segment: u = time exactly).
+    size_t k = 0, last = steps.size() - 2;
+    double u = time;
+    if (last > 0) {
+        double x = time * double(last + 1);
+        k = x <= 0 ? 0 : std::min(last, size_t(x));
+        u = x - double(k);
+    }
+    const Decomposition &open = steps[k], &close = steps[k + 1];
+    const double half = turns[k].half, inv_sin = turns[k].inv_sin;
     Decomposition d;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) d.s[i][j] = (1 - u) * open.s[i][j] + u * close.s[i][j];

@@ -12,6 +12,8 @@
 #pragma once
 #include <embree3/rtcore.h>
 
+#include <vector>
+
 #include "math.h"
 
 namespace rt {
@@ -35,13 +37,26 @@ Decomposition decompose(const Affine& m, const Vec3& pivot);
 Affine compose(const Decomposition& d);
 RTCQuaternionDecomposition to_embree(const Decomposition& d);
 
+// A motion of one segment (n:motion: open and close) or of several (n:keyframes: the
+// transform at evenly spaced steps over the shutter, raytracer/scene/keyframe_steps.py),
+// each segment interpolated as above, as Embree interpolates an instance with that many
+// time steps.
 struct Motion {
-    Decomposition open, close;
-    double angle = 0;              // radians turned over the shutter (0: no rotation)
-    double half = 0, inv_sin = 0;  // slerp's angle between the quaternions and 1 / its sine
+    // The decompositions at shutter fractions k / (n - 1), k = 0 .. n - 1 (n >= 2), each
+    // quaternion flipped into its predecessor's half (the short way round).
+    std::vector<Decomposition> steps;
+    struct Turn {
+        double angle = 0;              // radians turned over the segment (0: no rotation)
+        double half = 0, inv_sin = 0;  // slerp's angle between the quaternions and 1 / its sine
+    };
+    std::vector<Turn> turns;  // one a segment
+    double angle = 0;         // the largest turn of a segment (0: no rotation)
     Motion() = default;
     // pivot: the object-space point the object turns about (its bounds' centre).
     Motion(const Affine& at_open, const Affine& at_close, const Vec3& pivot);
+    // at[0] at open, at[n - 1] at close, evenly spaced.
+    Motion(const Affine* at, size_t n, const Vec3& pivot);
+    size_t segments() const { return steps.size() - 1; }
     // The world_from_object transform at shutter fraction u in [0, 1].
     Affine at(double u) const;
 };

@@ -74,11 +74,14 @@ Bounds3 world_bounds(const AnalyticSet& set, const AnalyticPrim& p, const Affine
 // fractions are united, and over a step of angle a the point strays at most 2 a |S(u) p + shift(u)|
 // from the segment between its two ends (R(u) x - R(u_i) x is at most a |x| long), so the
 // union is padded by that. |S(u) p + shift(u)| is convex in u and p: its most is at a box corner at
-// an end of the shutter.
+// an end of the shutter. A motion of several segments (keyframes) is sampled the same way, a
+// segment at a time: the samples include every segment's ends, and the pad is the largest
+// segment's turn a sample; the reach is taken over every step.
 Bounds3 moving_bounds(const AnalyticSet& set, const AnalyticPrim& p) {
     constexpr int kSteps = 64;
     const Motion& mo = set.motions[p.motion];
-    int steps = mo.angle > 0 ? kSteps : 1;
+    const int segments = int(mo.segments());
+    int steps = (mo.angle > 0 ? std::max(1, kSteps / segments) : 1) * segments;
     Bounds3 b;
     for (int k = 0; k <= steps; ++k) {
         Bounds3 bk = world_bounds(set, p, mo.at((double)k / steps));
@@ -89,12 +92,12 @@ Bounds3 moving_bounds(const AnalyticSet& set, const AnalyticPrim& p) {
         Vec3 lo, hi;
         object_box(set, p, lo, hi);
         double reach = 0;
-        for (const Decomposition* d : {&mo.open, &mo.close})
+        for (const Decomposition& d : mo.steps)
             for (int i = 0; i < 8; ++i) {
                 Vec3 c((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z);
-                reach = std::max(reach, length(d->scaled(c)));
+                reach = std::max(reach, length(d.scaled(c)));
             }
-        double pad = 2 * (mo.angle / steps) * reach;
+        double pad = 2 * (mo.angle / (steps / segments)) * reach;
         b.lo = b.lo - Vec3(pad, pad, pad);
         b.hi = b.hi + Vec3(pad, pad, pad);
     }

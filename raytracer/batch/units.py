@@ -85,7 +85,7 @@ def render_unit(spec: UnitSpec, render_image=None) -> UnitResult:
     if settings.threads == 0 and _on_dask_worker():
         settings = RenderSettings(**{**vars(settings), "threads": 1})   # the worker's threads are the parallelism
     scene = load(spec.scene, bounds=spec.bounds, asset_path=list(spec.asset_path), frame=spec.frame,
-                 frames=spec.frames, fps=spec.fps, access=spec.access)
+                 frames=spec.frames, fps=spec.fps, access=spec.access, shutter=settings.shutter)
     script_names = [j.output for j in scene]
     names = names_for(spec, script_names, spec.output)
     if spec.output is None:   # the scene's own names: only where it may write (a job's output: anywhere)

@@ -51,11 +51,12 @@ _KEEP = 4
 
 
 def _scene_for(spec: TileSpec) -> LoadedScene:
-    key = (spec.scene, spec.scene_hash, spec.bounds, spec.asset_path, spec.frame, spec.frames, spec.fps, spec.access)
+    key = (spec.scene, spec.scene_hash, spec.bounds, spec.asset_path, spec.frame, spec.frames, spec.fps, spec.access,
+           spec.settings.shutter)
     scene = _LOADED.pop(key, None)
     if scene is None:
         scene = load(spec.scene, bounds=spec.bounds, asset_path=list(spec.asset_path), frame=spec.frame,
-                     frames=spec.frames, fps=spec.fps, access=spec.access)
+                     frames=spec.frames, fps=spec.fps, access=spec.access, shutter=spec.settings.shutter)
         if scene.scene_hash != spec.scene_hash:
             raise RtError(f"the files this worker ({socket.gethostname()}) reads differ from the client's "
                           f"(scene hash {scene.scene_hash[:12]} != {spec.scene_hash[:12]})", spec.scene)

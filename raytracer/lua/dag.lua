@@ -171,6 +171,13 @@ function Node.motion(self, ...)
   end
   S.set(id, 'c', Sblock(tunpack(mul(m, { Sget(S.close_or_own(id)) }))))
 end
+-- n:keyframes: Python checks the keys, keeps the curves and gives the transform at the
+-- frame's time, one more step of the node's transform (lua/animate.py).
+function Node.keyframes(self, ...)
+  local src, line = where()
+  local m = table.pack(call(py.keyframes, src, line, D.ref(self), ...))
+  Spremul(Sid(self), tunpack(m, 1, 12))
+end
 local function surface(method)
   local f = py[method]
   Node[method] = function(self, t, ...)

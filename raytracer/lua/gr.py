@@ -9,6 +9,7 @@ from dataclasses import replace
 from raytracer import _core
 from raytracer.errors import printable
 from raytracer.imageio.read import find_environment
+from raytracer.lua.animate import ANIMATION_CALLS, AnimationCalls
 from raytracer.lua.hints import Hints
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.media import MEDIA_CALLS, MediaCalls
@@ -58,7 +59,7 @@ def _rgb_text(c) -> str:
     return "{" + ", ".join(f"{x:g}" for x in c) + "}"
 
 
-class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCalls):
+class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCalls):
     """The Python twins of the gr calls. Those lua/dag.lua does itself (node and primitive
     constructors, add_child, set_material, rotate, scale, translate) come here only when
     its quick checks fail: the twin then raises the error, or returns the checked values."""
@@ -68,6 +69,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCal
         self.objects: list = []      # id -> ShapeData | Material | PointLight | Texture
         self.surfaces: dict[int, tuple] = {}   # node id -> (texture, bump, bump strength)
         self.media_of: dict[int, Medium] = {}  # node id -> the medium inside it (set_medium)
+        self.keyframed: dict[int, tuple] = {}  # node id -> (Keyframes, pre, at the frame, where): lua/animate.py
         self.material_wheres: dict[int, Where] = {}   # id(Material) -> its gr.material call
         self.renders: list[RenderJob] = []
         self.hints = Hints(runtime)      # what a nil argument's error says about its source
@@ -105,7 +107,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCal
 
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
-        names = [*MODELLING_CALLS, *IMPLICIT_CALLS, *PATCH_CALLS, *MEDIA_CALLS, *OLDER_CALLS, "node", "joint", "sphere",
+        names = [*ANIMATION_CALLS, *MODELLING_CALLS, *IMPLICIT_CALLS, *PATCH_CALLS, *MEDIA_CALLS, *OLDER_CALLS, "node", "joint", "sphere",
                  "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate", "motion"]
         names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
@@ -285,7 +287,8 @@ class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCal
         """What happens over the shutter, as steps dag.lua composes in order: scale ('s', x,
         y, z), the rotations ('r', axis, degrees), then translate ('t', x, y, z)."""
         a = Args(w, "motion")
-        self._self_node(a, node, "motion")
+        if self._self_node(a, node, "motion").id in self.keyframed:
+            raise a.fail("the node has keyframes (n:keyframes); a node moves by keyframes or by n:motion, not both")
         f = a.fields(spec, self.MOTION_FIELDS, "argument 1 (motion)")
         if not f:
             raise a.fail("argument 1 (motion): at least one of translate, rotate, scale expected, got an empty table")
@@ -464,7 +467,7 @@ class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCal
         opts = self._render_options(a, options)
         if isinstance(opts.get("background"), str):   # read when it renders; refused now if outside
             find_environment(opts["background"], w, self.rt.reads)
-        flat = flatten(self.dag, r, w, bounds=self.rt.bounds)
+        flat = flatten(self.dag, r, w, bounds=self.rt.bounds, keyframes=self.keyframe_blur(opts))
         self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts))
 
     def _render_options(self, a: Args, options) -> dict:

@@ -204,6 +204,12 @@ end
 
 -- Participating media (lua/media.py): gr.medium{...}, and n:set_medium(m) for the inside
 -- of a closed solid (Python keeps which; the node is marked surfaced for flattening).
+-- gr.camera_path{...} (lua/animate.py): eye, view and up at the frame's time.
+function gr.camera_path(...)
+  local src, line = where()
+  local ex, ey, ez, vx, vy, vz, ux, uy, uz = call(py.camera_path, src, line, ...)
+  return { ex, ey, ez }, { vx, vy, vz }, { ux, uy, uz }
+end
 function gr.medium(...)
   local src, line = where()
   return wrap(call(py.medium, src, line, ...), medium_mt, 'medium')

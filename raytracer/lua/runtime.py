@@ -47,11 +47,13 @@ class ScriptRun:
     """One run of one scene script. `run()` returns its gr.render calls, in order."""
 
     def __init__(self, path: str | Path, *, bounds: bool = False, assets: AssetCache | None = None,
-                 globals: dict | None = None, access: Access | None = None):
+                 globals: dict | None = None, access: Access | None = None,
+                 shutter: tuple[float, float] | None = None):
         self.path = Path(path)
         self.globals = dict(globals or {})   # extra script globals: the animation's frame, time, frames
         self.display = str(path)
         self.bounds = bounds
+        self.shutter = shutter   # the render's shutter when it overrides the script's (lua/animate.py)
         self.assets = assets or AssetCache()
         self.scene_dir = self.path.parent
         self.access = default(access)

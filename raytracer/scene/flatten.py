@@ -21,6 +21,7 @@ import numpy as np
 
 from raytracer.errors import SceneError
 from raytracer.scene.csg import CsgGroup, csg_tree
+from raytracer.scene.keyframe_steps import keyframe_steps
 from raytracer.scene.materials import Material, surface_material
 from raytracer.scene.nodes import KIND_CODES, SHAPES, NodeRef, Where, param_run, shape_params
 from raytracer.scene.transforms import mul
@@ -39,6 +40,7 @@ class MeshGroup:
     materials: np.ndarray        # (K,) int32
     end_matrices: np.ndarray | None = None   # (K, 3, 4) at shutter close, or None: static
     nodes: np.ndarray | None = None          # (K,) int32: each instance's node (FlatScene.instance_source)
+    steps: tuple | None = None               # keyframed: (rows (M,) int64, (M, STEPS, 3, 4)), or None
 
 
 @dataclass
@@ -55,6 +57,11 @@ class FlatScene:
     # the open ones; None where nothing of that kind moves.
     shape_end_matrices: np.ndarray | None = None          # (N, 3, 4)
     csg_end_matrices: list[np.ndarray | None] = field(default_factory=list)   # per CSG group
+    # Keyframed motion blur (scene/keyframe_steps.py): the rows that move along a curve and
+    # their matrices at the steps after shutter open, (rows (M,) int64, (M, STEPS, 3, 4)).
+    shape_steps: tuple | None = None
+    csg_steps: list[tuple | None] = field(default_factory=list)   # per CSG group
+    keyframe_shutter: tuple | None = None   # the shutter the steps were made for (keyframed scenes)
     # Where each instance and material came from (rt explain): the node of each shape and
     # of each CSG group, the gr.material call of each material, and the script's DAG
     # (names, lines), held weakly: a scene keeps its Lua state only when loaded to say so.
@@ -97,7 +104,8 @@ class FlatScene:
     @property
     def moving(self) -> bool:
         return (self.shape_end_matrices is not None or any(e is not None for e in self.csg_end_matrices)
-                or any(g.end_matrices is not None for g in self.mesh_groups))
+                or any(g.end_matrices is not None or g.steps is not None for g in self.mesh_groups)
+                or self.shape_steps is not None or any(s is not None for s in self.csg_steps))
 
     @property
     def instance_count(self) -> int:
@@ -196,9 +204,22 @@ def _compose_numpy(store: _Store, paths: np.ndarray, nodes: np.ndarray, refs: np
     return out
 
 
-def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False) -> FlatScene:
+def _pick(steps, idx: np.ndarray) -> tuple | None:
+    """The keyframe steps of the instances idx (sorted rows): (positions in idx, (M, STEPS, 3, 4))."""
+    if steps is None or not len(idx):
+        return None
+    rows, mats = steps
+    pos = np.minimum(np.searchsorted(idx, rows), len(idx) - 1)
+    ok = idx[pos] == rows
+    if not ok.any():
+        return None
+    return pos[ok].astype(np.int64), np.ascontiguousarray(mats[ok, 1:]).reshape(int(ok.sum()), -1, 3, 4)
+
+
+def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False, keyframes=None) -> FlatScene:
     """Instances of everything under `root`; `bounds` draws each mesh as its bounding box.
-    dag: lua/dagview.py's LuaDag (walk, arrays, node, object, surface)."""
+    dag: lua/dagview.py's LuaDag (walk, arrays, node, object, surface). keyframes: (keyframed
+    nodes, step times or None, shutter) from lua/animate.py, or None."""
     walked = dag.walk(root.id)
     if walked[0] == "cycle":
         _, at, ids = walked
@@ -217,6 +238,12 @@ def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False) -> Fl
     close = world.copy() if moving.any() else None
     if close is not None:
         close[moving] = _compose(store, paths, nodes[moving], closes[moving], close=True)
+    steps = None
+    if keyframes is not None and keyframes[1] is not None:
+        steps = keyframe_steps(dag, root.id, keyframes[0], keyframes[1],
+                               lambda p, n, r: _compose(_Store(dag, bounds), p, n, r, close=True), moving)
+        if steps is not None:
+            world[steps[0]] = steps[1][:, 0]
     kinds = store.kind[nodes]
 
     # A singular matrix is reported at the first instance (in order) that has one, after the
@@ -248,6 +275,7 @@ def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False) -> Fl
     key_index: dict[int, int] = {}
     csg_groups: list[CsgGroup] = []
     csg_ends: list[np.ndarray | None] = []
+    csg_steps: list[tuple | None] = []
     for at, what, key in events:
         if what == "key":
             key_index[key] = index_of(_material_of(dag, key))
@@ -261,6 +289,7 @@ def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False) -> Fl
         _check_csg_operands_static(csg)
         csg_groups.append(csg_tree(csg, index_of, bounds, bounds_box, world[at:end].reshape(-1, 3, 4)))
         csg_ends.append(None if close is None or not moving[at:end].any() else close[at:end].reshape(-1, 3, 4))
+        csg_steps.append(_pick(steps, np.arange(at, end)))
     if first_singular < len(nodes):
         node = dag.node(int(node_ids[first_singular]))
         raise SceneError(f"node '{node.name}' has a singular transform (a scale of 0 flattens it to nothing); "
@@ -273,7 +302,7 @@ def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False) -> Fl
 
     is_mesh = (kinds == MESH) & (not bounds)
     is_shape = ~is_csg & ~is_mesh
-    mesh_groups = _mesh_groups(dag, store, nodes, is_mesh, world, close, moving, mat_ids)
+    mesh_groups = _mesh_groups(dag, store, nodes, is_mesh, world, close, moving, mat_ids, steps)
     shape_kinds = np.where(kinds[is_shape] == MESH, BOX, kinds[is_shape]).astype(np.int32)
     shape_ends = None
     if close is not None and moving[is_shape].any():
@@ -284,6 +313,8 @@ def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False) -> Fl
                      mat_ids if every else mat_ids[is_shape], mesh_groups, materials,
                      shape_params=flat_params, shape_param_start=param_start, csg_groups=csg_groups,
                      shape_end_matrices=shape_ends, csg_end_matrices=csg_ends,
+                     shape_steps=_pick(steps, np.flatnonzero(is_shape)), csg_steps=csg_steps,
+                     keyframe_shutter=None if keyframes is None else keyframes[2],
                      shape_nodes=node_ids if every else node_ids[is_shape],
                      csg_nodes=[int(node_ids[s]) for s in csg_starts[:len(csg_groups)]],
                      material_wheres=[dag.material_where(m) for m in materials], sources=dag.sources())
@@ -304,7 +335,7 @@ class _Plain:
         self.material = material
 
 
-def _mesh_groups(dag, store, nodes, is_mesh, world, close, moving, mat_ids) -> list[MeshGroup]:
+def _mesh_groups(dag, store, nodes, is_mesh, world, close, moving, mat_ids, steps) -> list[MeshGroup]:
     """One group per distinct core mesh, in the order first instanced."""
     idx = np.flatnonzero(is_mesh)
     if not len(idx):
@@ -323,7 +354,8 @@ def _mesh_groups(dag, store, nodes, is_mesh, world, close, moving, mat_ids) -> l
         ends = None
         if close is not None and moving[rows].any():
             ends = close[rows].reshape(-1, 3, 4)
-        out.append(MeshGroup(mesh, world[rows].reshape(-1, 3, 4), mat_ids[rows], ends, nodes=nodes[rows] + 1))
+        out.append(MeshGroup(mesh, world[rows].reshape(-1, 3, 4), mat_ids[rows], ends, nodes=nodes[rows] + 1,
+                             steps=_pick(steps, rows)))
     return out
 
 
