@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -58,11 +59,9 @@ def test_kochanek_bartels_tension_and_bias_by_hand():
     # s = 1/2 (h00 = h01 = 1/2, h10 = 1/8, h11 = -1/8):
     c = PositionChannel(T4, P, Style("kochanek-bartels", bias=1.0))
     assert close(c.at(1.5), (p[1] + p[2]) / 2 + (p[1] - p[0]) / 8 - (p[2] - p[1]) / 8)
-    # continuity -1: both tangents at a key are its neighbours' differences taken on each
-    # side: outgoing at P1 = P2 - P1 ... (kc = 0, kd = 0): c = -1 gives kc = (1 + 1)/2 on (P1 - P0)?
+    # continuity -1: ka = 0, kb = 1 (the incoming tangent at a key is the difference after
+    # it), kc = 1, kd = 0 (the outgoing one the difference before it): a corner at every key.
     c = PositionChannel(T4, P, Style("kochanek-bartels", continuity=-1.0))
-    # c = -1: outgoing at i = (P_i - P_i-1), incoming at i+1 = (P_i+2 - P_i+1)... no: ka = 0,
-    # kb = 1 (incoming = P_i+1 - P_i), kc = 1, kd = 0 (outgoing = P_i - P_i-1).
     out1, in2 = p[1] - p[0], p[3] - p[2]
     assert close(c.at(1.5), (p[1] + p[2]) / 2 + out1 / 8 - in2 / 8)
     # zero tension, continuity and bias is Catmull-Rom
@@ -236,7 +235,7 @@ def test_the_core_moves_along_the_steps_not_the_chord(write, load):
 
 def test_a_keyframed_mesh_follows_the_curve(write, load):
     path = write("m.lua", f"""
-m = gr.mesh('m', '{(__import__('pathlib').Path(__file__).parent.parent / 'scenes/meshes/cube.obj').as_posix()}')
+m = gr.mesh('m', '{(Path(__file__).parent.parent / 'scenes/meshes/cube.obj').as_posix()}')
 m:translate(-0.5, -0.5, -0.5)
 m:keyframes{{ {{0, translate = {{-4, 0, 0}}}}, {{1, translate = {{0, 4, 0}}}}, {{2, translate = {{4, 0, 0}}}},
              interpolation = 'linear' }}
@@ -389,3 +388,26 @@ gr.render(b, 'x.png', 4, 4, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {},
     assert not np.isfinite(s.surface_info(o, d, 1.0)["t"][0])
     t = s.surface_info(o, d, 0.5)["t"][0]
     assert abs(t - (10 - (math.sqrt(0.5) - 0.7))) < 1e-5
+
+
+# -- the bundled animation ----------------------------------------------------------------
+def test_the_keyframes_animation_matches_its_reference():
+    """Frame 30 of 48 of scenes/animation/keyframes.lua (the ball blurred along its loop by
+    the right-hand post, the die part way through a tumble) against
+    tests/refs/keyframes-30of48.png; frames 29 and 31 are over the threshold (0.038, 0.041),
+    so the reference pins the frame's time down."""
+    import raytracer
+    from raytracer.regress import assert_image_matches, compare
+    scene = Path(__file__).resolve().parent.parent / "scenes" / "animation" / "keyframes.lua"
+    ref = Path(__file__).resolve().parent / "refs" / "keyframes-30of48.png"
+    assert_image_matches(raytracer.render(scene, frame=30, frames=48, size=(160, 100)), ref, flip=0.02)
+    assert compare(ref, raytracer.render(scene, frame=31, frames=48, size=(160, 100))).flip > 0.02
+
+
+def test_the_keyframes_animation_renders_with_frames(tmp_path):
+    scene = Path(__file__).resolve().parent.parent / "scenes" / "animation" / "keyframes.lua"
+    proc = subprocess.run([sys.executable, "-m", "raytracer", str(scene), "--frames", "1-3", "--size", "32x20",
+                           "--spp", "2", "-q", "-o", str(tmp_path / "k_%04d.png")], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["k_0001.png", "k_0002.png", "k_0003.png"]

@@ -46,3 +46,21 @@ write_image("docs/images/denoise.png", np.concatenate([noisy, gap, rgb], axis=1)
 PY
 python3 -m raytracer scenes/procedural.lua -q -o $D/procedural.png
 python3 -m raytracer scenes/modelling.lua -q -o $D/modelling.png
+# Keyframes (docs/animation.md): frames 1, 7, ..., 43 of the keyframes animation at 160x100,
+# and the arc-blur example of the "Keyframes" section.
+python3 -m raytracer scenes/animation/keyframes.lua -q --frames 1-43 --size 160x100 -o /tmp/rt_kf_%04d.png
+python3 - <<'PY'
+from PIL import Image
+frames = [Image.open(f"/tmp/rt_kf_{i:04d}.png") for i in range(1, 44, 6)]
+sheet = Image.new("RGB", (4 * 160, 2 * 100))
+for k, im in enumerate(frames):
+    sheet.paste(im, ((k % 4) * 160, (k // 4) * 100))
+sheet.save("docs/images/keyframes_frames.png")
+PY
+python3 - <<'PY'
+import re, subprocess, sys, tempfile, pathlib
+code = re.search(r"<!-- example: keyframes_arc -->\s*```lua\n(.*?)```", open("docs/animation.md").read(), re.S).group(1)
+with tempfile.TemporaryDirectory() as tmp:
+    (pathlib.Path(tmp) / "arc.lua").write_text(code)
+    subprocess.run([sys.executable, "-m", "raytracer", f"{tmp}/arc.lua", "-q", "-o", "docs/images/keyframes_arc.png"], check=True)
+PY
