@@ -411,3 +411,15 @@ def test_the_keyframes_animation_renders_with_frames(tmp_path):
                           timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["k_0001.png", "k_0002.png", "k_0003.png"]
+
+
+def test_a_render_that_draws_no_keyframed_node_takes_any_shutter(write, load):
+    path = write("u.lua", """
+s = gr.sphere('s')
+other = gr.sphere('other')
+other:keyframes{ {0, translate = {0, 0, 0}}, {1, translate = {1, 0, 0}} }
+gr.render(s, 'x.png', 4, 4, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {})
+""", dedent=False)
+    job = load(path)[0]
+    assert job.flat.keyframe_shutter is None
+    render_job(job, RenderSettings(shutter=(0.0, 1.0), spp=1))

@@ -238,10 +238,15 @@ def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False, keyfr
     close = world.copy() if moving.any() else None
     if close is not None:
         close[moving] = _compose(store, paths, nodes[moving], closes[moving], close=True)
-    steps = None
-    if keyframes is not None and keyframes[1] is not None:
-        steps = keyframe_steps(dag, root.id, keyframes[0], keyframes[1],
-                               lambda p, n, r: _compose(_Store(dag, bounds), p, n, r, close=True), moving)
+    steps, keyframed = None, False
+    if keyframes is not None:   # with the shutter closed, one walk says whether a keyframed node is drawn
+        nodes_kf, times, _ = keyframes
+        steps = keyframe_steps(dag, root.id, nodes_kf, times or [0.0],
+                               lambda p, n, r: _compose(_Store(dag, bounds), p, n, r, close=True),
+                               moving if times else np.zeros(len(moving), bool))
+        keyframed = steps is not None
+        if times is None:
+            steps = None
         if steps is not None:
             world[steps[0]] = steps[1][:, 0]
     kinds = store.kind[nodes]
@@ -314,7 +319,7 @@ def flatten(dag, root: NodeRef, render_where: Where, bounds: bool = False, keyfr
                      shape_params=flat_params, shape_param_start=param_start, csg_groups=csg_groups,
                      shape_end_matrices=shape_ends, csg_end_matrices=csg_ends,
                      shape_steps=_pick(steps, np.flatnonzero(is_shape)), csg_steps=csg_steps,
-                     keyframe_shutter=None if keyframes is None else keyframes[2],
+                     keyframe_shutter=keyframes[2] if keyframed else None,
                      shape_nodes=node_ids if every else node_ids[is_shape],
                      csg_nodes=[int(node_ids[s]) for s in csg_starts[:len(csg_groups)]],
                      material_wheres=[dag.material_where(m) for m in materials], sources=dag.sources())
