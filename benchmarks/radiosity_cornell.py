@@ -21,6 +21,7 @@ means, white at 10% of the image mean) unless --no-images.
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
 import tempfile
 import time
@@ -39,8 +40,12 @@ from raytracer.driver import RenderSettings, render_job  # noqa: E402
 
 MEAN_GOAL, BLOCK_GOAL = 0.02, 0.04
 SOLVE_GOAL, VIEW_GOAL = 2.0, 0.5
-# The second view: the eye up, left and nearer, looking at the room's centre.
-SECOND_VIEW = ("{0, 0, 3.9}, {0, 0, -1}", "{-0.6, 0.4, 3.2}, {0.6, -0.4, -3.2}")
+# The second view: the same room (scenes/lib/cornell_box.lua), the eye up, left and nearer,
+# looking at the room's centre.
+SECOND_VIEW = """local cornell = require 'lib.cornell_box'
+gr.render(cornell.room(), 'second.png', 512, 512, {-0.6, 0.4, 3.2}, {0.6, -0.4, -3.2}, cornell.up, cornell.fovy,
+          {0, 0, 0}, {}, cornell.options())
+"""
 
 
 def timed(scene: Path, settings: RenderSettings):
@@ -71,10 +76,9 @@ def main() -> None:
         view = wall - pre["seconds"]
         print(f"  camera pass (the rest of render_job): {view:.3f} s wall; whole render {wall:.3f} s wall, "
               f"{cpu:.3f} s CPU  goal < {VIEW_GOAL:g} s  {'PASS' if view < VIEW_GOAL else 'FAIL'}")
-        text = SCENE.read_text().replace(*SECOND_VIEW)
-        assert text != SCENE.read_text(), "the camera line of scenes/cornell.lua changed"
+        shutil.copytree(SCENE.parent / "lib", Path(tmp) / "lib")
         second = Path(tmp) / "cornell_second_view.lua"
-        second.write_text(text)
+        second.write_text(SECOND_VIEW)
         s = RenderSettings(width=512, height=512, spp=a.spp, integrator="radiosity", radiosity_file=file)
         r2, wall2, cpu2 = min((timed(second, s) for _ in range(a.runs)), key=lambda x: x[1])
         print(f"  a second view, the solution read back (loaded: {r2.prepass['loaded']}, "

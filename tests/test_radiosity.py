@@ -26,6 +26,7 @@ E = pi L / (1 - rho) everywhere; the shooting stops when the unshot power is bel
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -34,7 +35,7 @@ from raytracer import _core
 from raytracer.api import load
 from raytracer.driver import RenderSettings, build_core_scene, render_job
 
-CORNELL = "scenes/cornell.lua"
+CORNELL = Path(__file__).resolve().parents[1] / "scenes" / "cornell.lua"
 
 
 def solution(write, lua: str, **kw):

@@ -80,8 +80,9 @@ def test_every_setting_is_a_flag_and_a_manifest_field():
         assert "--" + flag.replace("_", "-") in flags, flag
         assert flag in manifest.JOB_FIELDS, flag
         assert flag in types
-    # All but the lens (its fields have flags) and the medium (a gr.medium has no text form).
-    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium")],
+    # All but the lens (its fields have flags), the medium (a gr.medium has no text form) and
+    # the radiosity table (the scene's; --radiosity-file names where its solution is kept).
+    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium", "radiosity")],
                                      *[s.flag for s in settings.LENS.values()]}
 
 
