@@ -96,6 +96,16 @@ Camera camera_from(py::dict c) {
     if (c.contains("aperture")) cam.lens_radius = 0.5 * c["aperture"].cast<double>();
     if (c.contains("focal_distance")) cam.focal_distance = c["focal_distance"].cast<double>();
     if (c.contains("fov")) cam.half_fov = 0.5 * c["fov"].cast<double>() * M_PI / 180.0;
+    // A moving camera (gr.camera_path): rows of eye, view, up at evenly spaced shutter times.
+    if (c.contains("path") && !c["path"].is_none()) {
+        for (const auto& row : c["path"].cast<std::vector<std::vector<double>>>()) {
+            if (row.size() != 9) throw py::value_error("a camera path step is eye, view, up: 9 numbers");
+            const CameraModel m =
+                Camera::look({row[0], row[1], row[2]}, {row[3], row[4], row[5]}, {row[6], row[7], row[8]}, 90, 1, 1);
+            cam.path.push_back({m.eye, m.forward, m.right, m.up});
+        }
+        if (cam.path.size() == 1) throw py::value_error("a camera path has at least two steps");
+    }
     return cam;
 }
 

@@ -10,10 +10,14 @@
 //             inscribed in the image spans `fov` degrees; outside it no ray (black)
 //   panorama  equirectangular: x spans 360 degrees of longitude (the view direction at
 //             the centre), y 180 degrees of latitude (up at the top)
+// A Camera may also move over the shutter (gr.camera_path): its frame at evenly spaced
+// times, and each camera ray takes the frame at its own time.
 #pragma once
 #include <emmintrin.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "math.h"
 #include "tracing.h"
@@ -22,7 +26,8 @@ namespace rt {
 
 enum class LensType : int { Pinhole = 0, Thin = 1, Ortho = 2, Fisheye = 3, Panorama = 4 };
 
-struct Camera {
+// The lens model and one frame: what a camera ray needs (small, copied freely).
+struct CameraModel {
     LensType type = LensType::Pinhole;
     Vec3 eye, forward, right, up;  // orthonormal frame; up re-orthogonalised
     double width = 1, height = 1;
@@ -31,8 +36,8 @@ struct Camera {
     double focal_distance = 1;   // thin, ortho
     double half_fov = M_PI / 2;  // fisheye: half its field of view, radians
 
-    static Camera look(const Vec3& eye, const Vec3& view, const Vec3& up_hint, double fovy_degrees, int w, int h) {
-        Camera c;
+    static CameraModel look(const Vec3& eye, const Vec3& view, const Vec3& up_hint, double fovy_degrees, int w, int h) {
+        CameraModel c;
         c.eye = eye;
         c.forward = normalize(view);
         c.right = normalize(cross(c.forward, up_hint));
@@ -162,6 +167,43 @@ struct Camera {
         }
         x = r * std::cos(phi);
         y = r * std::sin(phi);
+    }
+};
+
+// Where the camera is at one time: the eye and its orthonormal frame.
+struct CameraFrame {
+    Vec3 eye, forward, right, up;
+};
+
+struct Camera : CameraModel {
+    // The frames at STEPS + 1 evenly spaced times over the shutter, open to close
+    // (scene/keyframe_steps.py); empty: the camera stands still.
+    std::vector<CameraFrame> path;
+
+    Camera() = default;
+    Camera(const CameraModel& m) : CameraModel(m) {}  // NOLINT: a still camera is a model
+
+    // The model at ray time t in [0, 1] (the shutter's fraction): between two steps the eye
+    // moves on the straight line and the frame turns by its normalised blend (a chord of
+    // the path's rotation; the steps are close enough together that it is the curve's).
+    CameraModel at(double t) const {
+        CameraModel m = *this;
+        if (path.size() < 2) return m;
+        const double x = std::clamp(t, 0.0, 1.0) * (double)(path.size() - 1);
+        const size_t k = std::min((size_t)x, path.size() - 2);
+        const double s = x - (double)k;
+        const CameraFrame &a = path[k], &b = path[k + 1];
+        m.eye = a.eye * (1 - s) + b.eye * s;
+        m.forward = normalize(a.forward * (1 - s) + b.forward * s);
+        m.right = normalize(cross(m.forward, a.up * (1 - s) + b.up * s));
+        m.up = cross(m.right, m.forward);
+        return m;
+    }
+
+    // generate() at ray time t: the frame the path has then.
+    bool generate_at(double t, double fx, double fy, double lu, double lv, Ray& ray) const {
+        if (path.empty()) return generate(fx, fy, lu, lv, ray);
+        return at(t).generate(fx, fy, lu, lv, ray);
     }
 };
 

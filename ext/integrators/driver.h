@@ -174,7 +174,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
             ln.n = std::min(kChunk, samples->count - ln.begin);
             auto& c = ln.cam;
             fill_chunk_samples(*samples, ln.begin, ln.n, c.film, c.ids);
-            const bool pinhole = camera->type == LensType::Pinhole;
+            const bool pinhole = camera->type == LensType::Pinhole && camera->path.empty();
             if (pinhole) camera->directions(c.film, 5, ln.n, c.dir);  // the classic camera's, all at once
             for (size_t i = 0; i < ln.n; ++i) {
                 if (out.film)
@@ -187,7 +187,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 const float* f = c.film + 5 * i;
                 if (pinhole) {
                     r.o = camera->eye, r.d = c.dir[i], r.tmax = INFINITY;
-                } else if (!camera->generate(f[0], f[1], f[2], f[3], r)) {
+                } else if (!camera->generate_at(f[4], f[0], f[1], f[2], f[3], r)) {
                     ln.rays.pop();
                     continue;  // outside a fisheye's circle
                 }

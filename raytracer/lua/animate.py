@@ -211,4 +211,18 @@ class AnimationCalls:
         times = tuple(f["time"] for f in keys)
         path = CameraPath(PositionChannel(times, tuple(eyes), style), RotationChannel(times, tuple(frames), style))
         eye, view, up = path.at(self.frame_time())
-        return (*eye, *view, *up)
+        self.camera_paths.append((path, (eye, view, up)))
+        return (len(self.camera_paths), *eye, *view, *up)
+
+    def camera_blur(self, path_id, eye, view, up, opts: dict) -> list | None:
+        """The camera's eye, view and up at the steps over the shutter (rows of 9), when
+        gr.render got the eye, view and up tables of gr.camera_path call `path_id` as that
+        call made them and the shutter is open; None otherwise (a camera that stands still)."""
+        if not path_id:
+            return None
+        path, made = self.camera_paths[int(path_id) - 1]
+        if (tuple(eye), tuple(view), tuple(up)) != tuple(tuple(x) for x in made):
+            return None   # the script changed them since: the camera it gave, standing still
+        shutter = tuple(self.rt.shutter or opts.get("shutter") or (0.0, 0.0))
+        times = shutter_times(self.frame_time(), shutter)
+        return None if times is None else [[*e, *v, *u] for e, v, u in map(path.at, times)]

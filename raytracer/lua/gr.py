@@ -70,6 +70,7 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         self.surfaces: dict[int, tuple] = {}   # node id -> (texture, bump, bump strength)
         self.media_of: dict[int, Medium] = {}  # node id -> the medium inside it (set_medium)
         self.keyframed: dict[int, tuple] = {}  # node id -> (Keyframes, pre, at the frame, where): lua/animate.py
+        self.camera_paths: list[tuple] = []  # gr.camera_path's (CameraPath, what it returned): lua/animate.py
         self.material_wheres: dict[int, Where] = {}   # id(Material) -> its gr.material call
         self.renders: list[RenderJob] = []
         self.hints = Hints(runtime)      # what a nil argument's error says about its source
@@ -422,8 +423,8 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         self.surfaces[n.id] = (self.surfaces.get(n.id, (None,))[0], bump, strength)
 
     # -- rendering -----------------------------------------------------------------------
-    def gr_render(self, w: Where, lights_given="value", root=None, filename=None, width=None, height=None, eye=None, view=None,
-                  up=None, fovy=None, ambient=None, lights=None, options=None, *extra):
+    def gr_render(self, w: Where, lights_given="value", camera_path=None, root=None, filename=None, width=None, height=None,
+                  eye=None, view=None, up=None, fovy=None, ambient=None, lights=None, options=None, *extra):
         a = Args(w, "gr.render")
         r = self._obj(a, root, NodeRef, "argument 1 (root)", "node")
         out = a.string(filename, "argument 2 (output file name)")
@@ -468,7 +469,8 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         if isinstance(opts.get("background"), str):   # read when it renders; refused now if outside
             find_environment(opts["background"], w, self.rt.reads)
         flat = flatten(self.dag, r, w, bounds=self.rt.bounds, keyframes=self.keyframe_blur(opts))
-        self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts))
+        self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts,
+                                      self.camera_blur(camera_path, e, v, u, opts)))
 
     def _render_options(self, a: Args, options) -> dict:
         if options is None:

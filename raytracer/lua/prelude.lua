@@ -204,11 +204,16 @@ end
 
 -- Participating media (lua/media.py): gr.medium{...}, and n:set_medium(m) for the inside
 -- of a closed solid (Python keeps which; the node is marked surfaced for flattening).
--- gr.camera_path{...} (lua/animate.py): eye, view and up at the frame's time.
+-- gr.camera_path{...} (lua/animate.py): eye, view and up at the frame's time. The tables
+-- it returns are remembered (weakly) with its path, so that gr.render given them blurs the
+-- camera along the path over the shutter.
+local camera_path_of = setmetatable({}, {__mode = 'k'})
 function gr.camera_path(...)
   local src, line = where()
-  local ex, ey, ez, vx, vy, vz, ux, uy, uz = call(py.camera_path, src, line, ...)
-  return { ex, ey, ez }, { vx, vy, vz }, { ux, uy, uz }
+  local id, ex, ey, ez, vx, vy, vz, ux, uy, uz = call(py.camera_path, src, line, ...)
+  local eye, view, up = { ex, ey, ez }, { vx, vy, vz }, { ux, uy, uz }
+  camera_path_of[eye] = { id, view, up }
+  return eye, view, up
 end
 function gr.medium(...)
   local src, line = where()
@@ -242,7 +247,10 @@ function gr.render(root, ...)
     c.medium = ref(opts.medium)
     args[10] = c
   end
-  call(py.render, src, line, given, ref(root), tunpack(args, 1, args.n))
+  -- The eye, view and up of one gr.camera_path call: its path, for the camera's blur.
+  local cp = camera_path_of[args[4]]
+  local path_id = cp and cp[2] == args[5] and cp[3] == args[6] and cp[1] or false
+  call(py.render, src, line, given, path_id, ref(root), tunpack(args, 1, args.n))
 end
 
 -- Textures (gr-api.md section 3): image and procedural texture objects (the node methods

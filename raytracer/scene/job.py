@@ -29,6 +29,7 @@ class RenderJob:
     ambient: Vec3
     lights: list[PointLight]
     options: dict = field(default_factory=dict)  # the 11th argument's fields
+    camera_path: list | None = None  # a moving camera's eye, view, up at the shutter's steps (lua/animate.py)
 
     def camera(self, width: int | None = None, height: int | None = None, lens: dict | None = None) -> dict:
         """The core's camera dict. `lens` holds the lens table's fields (type, aperture,
@@ -38,4 +39,5 @@ class RenderJob:
         return {"eye": self.eye, "view": self.view, "up": self.up, "fovy": self.fovy,
                 "width": width or self.width, "height": height or self.height,
                 "lens": LENS_TYPES[lens["type"]], "aperture": lens["aperture"],
-                "focal_distance": lens.get("focal_distance", view_length), "fov": lens["fov"]}
+                "focal_distance": lens.get("focal_distance", view_length), "fov": lens["fov"],
+                "path": self.camera_path}
