@@ -137,6 +137,8 @@ std::shared_ptr<const std::vector<AreaLight>> Scene::area_lights() const {
 void Scene::commit() {
     if (committed_) return;
     RTCDevice dev = embree_device();
+    for (size_t i = 0; i < analytic_.prims.size(); ++i)
+        if (analytic_.prims[i].kind == ShapeKind::Volume) volumes_.push_back((uint32_t)i);
     if (!analytic_.prims.empty()) {
         RTCGeometry g = make_analytic_geometry(dev, analytic_);
         analytic_geom_id_ = rtcAttachGeometry(scene_, g);

@@ -93,6 +93,8 @@ class Scene {
     size_t moving_count() const { return analytic_.motions.size() + instance_motions_.size(); }
     const AnalyticSet& analytic() const { return analytic_; }
     const std::vector<MeshInstance>& instances() const { return instances_; }
+    // The analytic primitives that are volumes (gr.volume: media/volume.h), found at commit.
+    const std::vector<uint32_t>& volumes() const { return volumes_; }
     // The scene's emissive primitives as lights (lights/scene_lights.h), found once from its
     // primitives and materials and kept until either changes; never null.
     std::shared_ptr<const std::vector<AreaLight>> area_lights() const;
@@ -120,6 +122,7 @@ class Scene {
     std::vector<MeshInstance> instances_;
     std::vector<Motion> instance_motions_;
     unsigned analytic_geom_id_ = RTC_INVALID_GEOMETRY_ID;
+    std::vector<uint32_t> volumes_;
     std::vector<int32_t> instance_of_geom_;  // top-level geomID -> index in instances_, or -1
     bool committed_ = false;
     bool null_boundaries_ = false;

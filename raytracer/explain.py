@@ -24,7 +24,7 @@ from raytracer.scene.job import RenderJob
 TERMS = {_core.TermKind.ambient: "ambient", _core.TermKind.emission: "emission",
          _core.TermKind.diffuse: "diffuse", _core.TermKind.specular: "specular",
          _core.TermKind.background: "background", _core.TermKind.light_sample: "light sample",
-         _core.TermKind.caustic: "caustic"}
+         _core.TermKind.caustic: "caustic", _core.TermKind.volume: "volume"}
 RAYS = {_core.RayKind.camera: "camera ray", _core.RayKind.reflected: "reflected ray",
         _core.RayKind.refracted: "refracted ray", _core.RayKind.bounce: "bounce ray"}
 # A reflected or refracted ray's whole subtree is what its parent's "reflected" or

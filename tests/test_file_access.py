@@ -40,7 +40,7 @@ def scene(mesh: str = "'tri.obj'", out: str = "'o.png'", before: str = "", optio
 
 @pytest.fixture
 def tree(tmp_path):
-    """tmp/scn, tmp/other and tmp/run, each with tri.obj, tex.png, patch.bpt and note.txt; scn/link.obj
+    """tmp/scn, tmp/other and tmp/run, each with tri.obj, tex.png, patch.bpt, grid.npy and note.txt; scn/link.obj
     and scn/link.png are symbolic links into other/, run/outlink a link to other/."""
     for d in ("scn", "other", "run"):
         (tmp_path / d).mkdir()
@@ -48,6 +48,7 @@ def tree(tmp_path):
         (tmp_path / d / "note.txt").write_text("hello\n")
         Image.fromarray(np.full((4, 4, 3), 200, np.uint8)).save(tmp_path / d / "tex.png")
         (tmp_path / d / "patch.bpt").write_text(PATCH)
+        np.save(tmp_path / d / "grid.npy", np.zeros((2, 2, 2)))
     os.symlink(tmp_path / "other" / "tri.obj", tmp_path / "scn" / "link.obj")
     os.symlink(tmp_path / "other" / "tex.png", tmp_path / "scn" / "link.png")
     os.symlink(tmp_path / "other", tmp_path / "run" / "outlink")
@@ -107,12 +108,14 @@ READERS = {
     "background": ("gr.render: background", lambda n: scene(options=f"{{background = '{n}'}}"), "tex.png", 6),
     "io.open": ("io.open", lambda n: scene(before=f"local f = io.open('{n}')"), "note.txt", 2),
     "gr.patches": ("gr.patches", lambda n: scene(before=f"local p = gr.patches('p', '{n}')"), "patch.bpt", 2),
+    "gr.volume": ("gr.volume", lambda n: scene(before=f"local v = gr.volume('v', '{n}', "
+                                               "{transfer = {{0, 1, 1, 1, 1}}})"), "grid.npy", 2),
 }
 
 
 def outside_name(tree, how: str, file: str) -> str:
     ext = file.rsplit(".", 1)[1]
-    if how == "symlink" and ext in ("txt", "bpt"):
+    if how == "symlink" and ext in ("txt", "bpt", "npy"):
         os.symlink(tree / "other" / file, tree / "scn" / f"link.{ext}")
     return OUTSIDE[how].replace("{other}", str(tree / "other")).replace("FILE", file).replace("EXT", ext)
 

@@ -67,7 +67,8 @@ void bind_recorder(py::module_& m) {
                          {"specular", TermKind::Specular},
                          {"background", TermKind::Background},
                          {"light_sample", TermKind::LightSample},
-                         {"caustic", TermKind::Caustic}});
+                         {"caustic", TermKind::Caustic},
+                         {"volume", TermKind::Volume}});
     bind_enum<LightKind>(
         m, "LightKind", "The light a recorded shadow ray goes to (integrators/recorder.h)",
         {{"point", LightKind::Point}, {"area", LightKind::Area}, {"background", LightKind::Background}});

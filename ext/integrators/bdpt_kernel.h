@@ -309,12 +309,14 @@ struct BdptKernel {
                 const Bsdf& bsdf, const MediumStack& after, bool crossing, uint32_t bsdf_dim, uint32_t lobe_dim,
                 uint32_t rr_dim, bool radiance);
 
-    void unblocked(Lane<BdptKernel>& ln, size_t k, const Vec3*) {
+    // transmittance: only in a scene with volumes (gr.volume), what they let through.
+    void unblocked(Lane<BdptKernel>& ln, size_t k, const Vec3* transmittance) {
         const Shadow& q = ln.shadow[k];
+        const Vec3 c = transmittance ? q.contribution * transmittance[k] : q.contribution;
         if (q.splat) {
-            if (splats) (*splats)[ln.chunk].push_back({q.x, q.y, q.contribution.x, q.contribution.y, q.contribution.z});
+            if (splats) (*splats)[ln.chunk].push_back({q.x, q.y, c.x, c.y, c.z});
         } else {
-            ln.cam.L[q.sample] += q.contribution;
+            ln.cam.L[q.sample] += c;
         }
     }
     void finish(Lane<BdptKernel>& ln) {

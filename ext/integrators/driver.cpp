@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "media/volume.h"
+
 namespace rt {
 
 void fill_chunk_samples(const SampleBatch& b, size_t begin, size_t n, float* film, uint32_t* ids) {
@@ -144,6 +146,48 @@ void trace_medium_shadows(const Scene& scene, const Ray* shadow_rays, const Medi
         x.index.size = kept;
     }
     for (size_t i = 0; i < x.rays.size; ++i) blocked[x.index[i]] = 1;  // too many crossings
+}
+
+namespace {
+struct VolumeSpan {
+    double t0, t1;
+    uint32_t prim;
+    Vec3 o, d;  // the ray in the volume's model frame
+};
+}  // namespace
+
+void volume_along(const Scene& scene, const Ray& r, double t_end, bool emission, Vec3& C, double& T) {
+    thread_local std::vector<VolumeSpan> spans;
+    spans.clear();
+    const AnalyticSet& set = scene.analytic();
+    for (uint32_t p : scene.volumes()) {
+        const PrimFrame f = frame_at(set, set.prims[p], r.time);
+        VolumeSpan v;
+        v.o = f.object_from_world.point(r.o), v.d = f.object_from_world.vector(r.d), v.prim = p;
+        if (volume_span(v.o, v.d, 0.0, t_end, v.t0, v.t1)) spans.push_back(v);
+    }
+    if (spans.size() > 1)
+        std::sort(spans.begin(), spans.end(), [](const VolumeSpan& a, const VolumeSpan& b) {
+            return a.t0 != b.t0 ? a.t0 < b.t0 : a.prim < b.prim;
+        });
+    for (const VolumeSpan& v : spans) {
+        if (!(T > 0)) break;
+        volume_integrate(volume_data(set.params_of(set.prims[v.prim])), v.o, v.d, v.t0, v.t1, emission, C, T);
+    }
+}
+
+const Vec3* volume_shadows(const Scene& scene, const Ray* shadow_rays, size_t ns, const char* blocked,
+                           const Vec3* transmittance, std::vector<Vec3>& out) {
+    if (out.size() < ns) out.resize(ns);
+    for (size_t k = 0; k < ns; ++k) {
+        out[k] = transmittance ? transmittance[k] : Vec3(1, 1, 1);
+        if (blocked[k]) continue;
+        Vec3 c{0, 0, 0};
+        double t = 1;
+        volume_along(scene, shadow_rays[k], shadow_rays[k].tmax, false, c, t);
+        out[k] = out[k] * t;
+    }
+    return out.data();
 }
 
 }  // namespace rt

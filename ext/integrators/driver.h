@@ -106,6 +106,15 @@ void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_
 void trace_medium_shadows(const Scene& scene, const Ray* shadow_rays, const MediumStack* media, size_t ns,
                           char* blocked, ShadowCrossings& x, RayCounts& counts);
 
+// Direct volume rendering (gr.volume, media/volume.h): every volume along ray r up to
+// t_end, front to back (volumes whose cubes overlap one after the other, by where the ray
+// enters them), composited behind what C and T hold: C gains the light they send back along
+// the ray (with emission), T is multiplied by what they let through.
+void volume_along(const Scene& scene, const Ray& r, double t_end, bool emission, Vec3& C, double& T);
+// Each unblocked shadow ray's transmittance times the volumes' along it (into out).
+const Vec3* volume_shadows(const Scene& scene, const Ray* shadow_rays, size_t ns, const char* blocked,
+                           const Vec3* transmittance, std::vector<Vec3>& out);
+
 // One worker's streams, reused from chunk to chunk. Cache-line aligned so that
 // neighbouring workers never share a line.
 template <class K>
@@ -121,6 +130,7 @@ struct alignas(64) Lane {
     std::vector<Hit> hits;
     std::vector<char> blocked;
     ShadowCrossings crossings;
+    std::vector<Vec3> volume_tr;  // shadow rays' transmittance through volumes (volume_shadows)
     RayCounts counts;
     std::conditional_t<K::kCamera, CameraChunk<K::kChunk>, NoCamera> cam;
     typename K::Scratch scratch;
@@ -162,6 +172,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
     std::vector<Lane<K>> lanes(threads);
     RTCScene rtc = scene.handle();
     const bool volumetric = scene.volumetric();
+    const bool volumes = !scene.volumes().empty();
     parallel_for(chunks, threads, [&](size_t chunk, int w) {
         Lane<K>& ln = lanes[w];
         ln.chunk = chunk;
@@ -228,8 +239,26 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                             tp *= transmittance(med->sigma_t(), h.hit() ? h.t : INFINITY);
                         }
                     }
+                // Volumes on the way to the hit (or out of the scene): their light joins the
+                // sample (a camera subpath's), the rest of the path is dimmed by them.
+                Vec3 glow{0, 0, 0};
+                bool glows = false;
+                if (volumes) {
+                    double tv = 1;
+                    if constexpr (K::kCamera) glows = camera_ray(kernel, st);
+                    volume_along(scene, ray, h.hit() ? (double)h.t : (double)ray.tmax, glows, glow, tv);
+                    if constexpr (K::kCamera)
+                        if (glows) {
+                            glow *= tp;
+                            ln.cam.L[st.sample] += glow;
+                        }
+                    tp = tp * tv;
+                }
                 if (!h.hit()) {
-                    if (RT_RECORDING(ln.rec)) ln.rec->at(i, tp, h);
+                    if (RT_RECORDING(ln.rec)) {
+                        ln.rec->at(i, tp, h);
+                        if (glows) ln.rec->term(TermKind::Volume, glow);
+                    }
                     kernel.miss(ln, ray, st, tp, depth);
                     continue;
                 }
@@ -241,7 +270,10 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 if constexpr (K::kCamera)
                     if (out.aov && depth == 0 && camera_ray(kernel, st))
                         write_hit_aov(out.aov + kAovFloats * (ln.begin + st.sample), kd, ns, h);
-                if (RT_RECORDING(ln.rec)) ln.rec->at(i, tp, h, &s, &kd, &ns);
+                if (RT_RECORDING(ln.rec)) {
+                    ln.rec->at(i, tp, h, &s, &kd, &ns);
+                    if (glows) ln.rec->term(TermKind::Volume, glow);
+                }
                 kernel.hit(ln, Vertex<typename K::State>{ray, h, st, s, mat, kd, ns, tp, cone, depth, i});
             }
             const size_t ns = ln.shadow_rays.size;
@@ -259,6 +291,9 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 } else {
                     occluded_stream(rtc, ln.shadow_rays.data(), ns, reinterpret_cast<bool*>(ln.blocked.data()));
                 }
+                if (volumes)
+                    transmittance = volume_shadows(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), transmittance,
+                                                   ln.volume_tr);
                 if (RT_RECORDING(ln.rec))
                     ln.rec->shadow_results(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), transmittance);
                 for (size_t k = 0; k < ns; ++k)

@@ -27,7 +27,7 @@ struct SurfaceHit;
 
 enum class RayKind : int32_t { Camera = 0, Reflected = 1, Refracted = 2, Bounce = 3 };
 // Ambient, emission seen, diffuse and specular of a light, the background, a path's light
-// sample (next-event estimation), a photon map's caustic estimate.
+// sample (next-event estimation), a photon map's caustic estimate, a volume's light.
 enum class TermKind : int32_t {
     Ambient = 0,
     Emission = 1,
@@ -35,7 +35,8 @@ enum class TermKind : int32_t {
     Specular = 3,
     Background = 4,
     LightSample = 5,
-    Caustic = 6
+    Caustic = 6,
+    Volume = 7  // the light a volume sends back along a ray (gr.volume)
 };
 // The light a shadow ray goes to: a point light (index in Scene::lights), an area light
 // (index in Scene::area_lights()), or the background (path tracer).

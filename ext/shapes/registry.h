@@ -20,6 +20,7 @@
 #include "shapes/rectangle.h"
 #include "shapes/sphere.h"
 #include "shapes/torus.h"
+#include "shapes/volume.h"
 
 // clang-format off
 #define RT_ANALYTIC_SHAPES(X) \
@@ -34,7 +35,8 @@
     X(Quadric)                \
     X(Blob)                   \
     X(Implicit)               \
-    X(Bezier)
+    X(Bezier)                 \
+    X(Volume)
 // clang-format on
 
 namespace rt {

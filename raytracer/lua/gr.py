@@ -18,6 +18,7 @@ from raytracer.lua.patches import PATCH_CALLS, PatchCalls
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
+from raytracer.lua.volumes import VOLUME_CALLS, VolumeCalls
 from raytracer.scene.assets import not_found
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
@@ -58,7 +59,7 @@ def _rgb_text(c) -> str:
     return "{" + ", ".join(f"{x:g}" for x in c) + "}"
 
 
-class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCalls):
+class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, VolumeCalls, OlderCalls):
     """The Python twins of the gr calls. Those lua/dag.lua does itself (node and primitive
     constructors, add_child, set_material, rotate, scale, translate) come here only when
     its quick checks fail: the twin then raises the error, or returns the checked values."""
@@ -105,8 +106,8 @@ class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCal
 
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
-        names = [*MODELLING_CALLS, *IMPLICIT_CALLS, *PATCH_CALLS, *MEDIA_CALLS, *OLDER_CALLS, "node", "joint", "sphere",
-                 "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
+        names = [*MODELLING_CALLS, *IMPLICIT_CALLS, *PATCH_CALLS, *MEDIA_CALLS, *VOLUME_CALLS, *OLDER_CALLS, "node",
+                 "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate", "motion"]
         names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
         return {n: self.hints.wrap(getattr(self, "gr_" + n)) for n in names}

@@ -122,6 +122,7 @@ python_ctor('blob', 'blob')
 python_ctor('implicit_points', 'implicit')
 python_ctor('bezier_patch', 'bezier')
 python_ctor('patches', 'bezier')
+python_ctor('volume', 'volume')
 -- gr.implicit(name, f, options): Python checks the options and says where to sample; f is
 -- called here, in Lua, at every grid point (a million calls cost no Python), and the
 -- samples go to Python packed as doubles.

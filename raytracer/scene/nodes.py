@@ -197,4 +197,4 @@ def placement(x: float, y: float, z: float, s: float) -> np.ndarray:
 # two below them for plain nodes and joints.
 KIND_CODES = {**{k: int(v) for k, v in _core.ShapeKind.__members__.items()}, "node": -3, "joint": -2}
 CODE_KINDS = {v: k for k, v in KIND_CODES.items()}
-PYTHON_SHAPES = frozenset({MESH, CSG, "torus", "quadric", "blob", "implicit", "bezier"})   # their data is a ShapeData
+PYTHON_SHAPES = frozenset({MESH, CSG, "torus", "quadric", "blob", "implicit", "bezier", "volume"})   # their data is a ShapeData
