@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, make_dataclass
 
 import numpy as np
 
-from raytracer import _core, denoise, memory, settings
+from raytracer import _core, denoise, memory, npr, settings
 from raytracer.errors import SceneError, warn_scene
 from raytracer.imageio.read import read_environment
 from raytracer.sampling.film import Film
@@ -42,7 +42,7 @@ PASS_CAP = 64                # samples a pixel in one progressive pass, at most
 # The Python value of each kind of setting (the Lua layer's and the parsers' results).
 _TYPES = {Type.integer: "int", Type.number: "float", Type.choice: "str", Type.background: "tuple | str",
           Type.filter: "FilterSpec", Type.table: "dict", Type.interval: "tuple", Type.boolean: "bool",
-          Type.medium: "Medium"}
+          Type.medium: "Medium", Type.colour: "tuple"}
 
 # What the command line (or a script) overrides; None keeps the scene's value. A field a
 # render setting (the core's schema, raytracer/settings.py; `lens`: its fields merged over
@@ -206,6 +206,11 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
     if r.integrator == "bdpt" and any(light.radius > 0 for light in job.lights):
         warn_scene("integrator 'bdpt' treats spherical point lights (radius > 0) as point lights at their "
                    "centres: hard shadows", job.where.path, job.where.line)
+    look = npr.resolve(r.npr)
+    options.toon_bands = npr.toon_bands(look, r.integrator)
+    if look is not None and look.shading == "toon" and not options.toon_bands:
+        warn_scene(f"npr shading 'toon' quantises the Whitted integrator's Phong terms: integrator "
+                   f"'{r.integrator}' shades as it always does", job.where.path, job.where.line)
     if r.integrator == "photon":
         options.caustics = _core.CausticPhotons(scene, r.photons, r.max_depth, sampler.seed, threads)
         options.photon_k = r.photon_k
@@ -295,6 +300,9 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
         result.passes_done = result.passes_total   # every pixel converged early: nothing left
     if result.passes_done:
         resolve_film(film, r, y0, y1, s.threads, result)
+        if r.npr is not None and (y0, y1) == (0, height):   # a band: once assembled (distributed/tiles.py)
+            result.image = npr.finish(result.image, npr.resolve(r.npr), scene, camera,
+                                      0.5 * sum(core_shutter(r.shutter)), s.threads, r.exposure)
     result.rays = rays
     result.seconds = time.perf_counter() - start
     return result

@@ -61,6 +61,7 @@ REF_SIZES = {
     "implicit": "192x120",   # sampled fields (more tests: tests/test_implicit.py)
     "teapot": "192x120",     # Bezier patches (more tests: tests/test_bezier.py)
     "modelling": "256x144",  # the modelling chapter's surfaces and modules together
+    "npr": "192x120",        # cel shading and outlines (more tests: tests/test_npr.py)
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]

@@ -79,8 +79,9 @@ def test_every_setting_is_a_flag_and_a_manifest_field():
         assert "--" + flag.replace("_", "-") in flags, flag
         assert flag in manifest.JOB_FIELDS, flag
         assert flag in types
-    # All but the lens (its fields have flags) and the medium (a gr.medium has no text form).
-    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium")],
+    # All but the lens (its fields have flags), the medium (a gr.medium has no text form) and
+    # npr (a table of tables, set in the script).
+    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium", "npr")],
                                      *[s.flag for s in settings.LENS.values()]}
 
 
@@ -95,7 +96,7 @@ def test_the_driver_applies_the_schema_defaults(write, load, integrator):
         elif s.type == T.filter:
             want = parse_filter(want)
         elif s.type == T.table:
-            want = {}
+            want = {} if name == "lens" else None   # npr: none unless the script asks
         assert getattr(r, name) == want, name
     cam = job.camera(12, 8, r.lens)
     assert (cam["lens"], cam["aperture"], cam["fov"]) == (_core.LensType.pinhole, 0.0, 180.0)

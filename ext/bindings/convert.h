@@ -125,6 +125,7 @@ void bind_testing(py::module_& m);
 void bind_lua_interrupt(py::module_& m);
 void bind_lua_store(py::module_& m);
 void bind_recorder(py::module_& m);  // rt explain's ray tree (integrators/recorder.h)
+void bind_npr(py::module_& m);       // the outlines' primary hits (raytracer/npr/)
 void bind_settings(py::module_& m);  // last: the schema names every enum
 
 }  // namespace rt::bind

@@ -16,6 +16,7 @@ PYBIND11_MODULE(_core, m) {
     bind_sampling(m, testing);
     bind_integrator_options(m);
     bind_recorder(m);
+    bind_npr(m);
     bind_integrators(m, testing);
     bind_testing(testing);
     bind_lua_interrupt(m);

@@ -30,6 +30,10 @@ py::object value_of(const SettingValue& v, py::object enum_type) {
         const auto& t = std::get<std::array<double, 2>>(v);
         return py::make_tuple(t[0], t[1]);
     }
+    if (std::holds_alternative<Vec3>(v)) {
+        const Vec3& c = std::get<Vec3>(v);
+        return py::make_tuple(c.x, c.y, c.z);
+    }
     return py::none();
 }
 
@@ -111,6 +115,8 @@ void bind_integrator_options(py::module_& m) {
     c.def_readwrite("sampler", &BoundOptions::sampler, "a SamplerKind: the dimensions past the camera's");
     c.def_readwrite("seed", &BoundOptions::seed, "the sampler's seed");
     c.def_readwrite("photon_k", &BoundOptions::photon_k, "photon: nearest photons in each caustic estimate");
+    c.def_readwrite("toon_bands", &BoundOptions::toon_bands,
+                    "whitted: cel shading with this many diffuse levels (shading/phong.h toon); 0: Phong");
     c.def_readwrite("environment", &BoundOptions::environment,
                     "an (H, W, 3) float32 lat-long image replacing the gradient, or None");
     c.def_readwrite("environment_sampler", &BoundOptions::environment_sampler,
@@ -130,7 +136,10 @@ void bind_settings(py::module_& m) {
                             {"table", SettingType::Table},
                             {"interval", SettingType::Interval},
                             {"boolean", SettingType::Boolean},
-                            {"medium", SettingType::Medium}});
+                            {"medium", SettingType::Medium},
+                            {"colour", SettingType::Colour}});
+    bind_enum<NprShading>(m, "NprShading", "The render option npr's shading (integrators/settings.h)",
+                          {{"phong", NprShading::Phong}, {"toon", NprShading::Toon}});
     py::class_<SettingRecord>(m, "RenderSetting", "One user-facing render setting (integrators/settings.h)")
         .def_readonly("name", &SettingRecord::name)
         .def_readonly("type", &SettingRecord::type, "a SettingType")

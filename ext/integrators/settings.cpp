@@ -75,6 +75,51 @@ std::vector<RenderSetting> make_settings() {
             .at_most(360)
             .called("degrees"),
     };
+    // Non-photorealistic rendering (gr-api.md): cel shading in the core, the lines, hatching
+    // and painterly strokes image-space passes over the final image (raytracer/npr/).
+    // No flags: a table (its fields' names would clash with the others').
+    auto unflagged = [](RenderSetting s) {
+        s.flag = "";
+        return s;
+    };
+    RenderSetting outline = unflagged(setting("outline", T::Table, std::monostate{},
+                                              "silhouette, boundary and crease lines found from the ray-traced image"));
+    outline.fields = {
+        unflagged(setting("width", T::Number, 1.5, "line width in pixels (0: no lines)")
+                      .at_least(0)
+                      .at_most(64)
+                      .called("a width in pixels")),
+        unflagged(setting("colour", T::Colour, Vec3(0, 0, 0), "the lines' (and hatching's ink) colour, linear RGB")),
+        unflagged(setting("crease", T::Number, 40.0, "a crease line where the normal turns by more than this")
+                      .at_least(0)
+                      .at_most(180)
+                      .called("degrees")),
+    };
+    RenderSetting painterly = unflagged(setting("painterly", T::Table, std::monostate{},
+                                                "paint the final image in curved brush strokes (Hertzmann 1998)"));
+    painterly.fields = {
+        unflagged(setting("brush", T::Number, 8.0, "the largest brush's radius in pixels; each layer halves it")
+                      .at_least(0.5)
+                      .at_most(256)
+                      .called("a radius in pixels")),
+        unflagged(setting("layers", T::Integer, int64_t{3}, "layers of strokes, the largest brush first")
+                      .at_least(1)
+                      .at_most(8)),
+        unflagged(setting("seed", T::Integer, int64_t{0}, "the strokes' order: the same seed, the same painting")
+                      .at_least(0)
+                      .at_most(4294967295.0)),
+    };
+    RenderSetting npr = unflagged(setting("npr", T::Table, std::monostate{},
+                                          "non-photorealistic rendering: cel shading, outlines, hatching, painterly"));
+    npr.fields = {
+        unflagged(choice("shading", "NprShading", (int64_t)NprShading::Toon,
+                         "'toon': cel shading (whitted; quantised diffuse and specular), 'phong': the integrator's")),
+        unflagged(
+            setting("bands", T::Integer, int64_t{3}, "toon: levels of the diffuse term").at_least(2).at_most(256)),
+        outline,
+        unflagged(setting("hatching", T::Boolean, false, "pen-and-ink hatching, denser where the image is darker")),
+        painterly,
+    };
     return {
         // The integers' maxima keep every value within what the core holds (32-bit counts,
         // a batch's sample indices) and what a render can finish.
@@ -121,6 +166,7 @@ std::vector<RenderSetting> make_settings() {
         // The scene builds it into the core's media (Scene::set_media): a gr.medium, no text form.
         setting("medium", T::Medium, std::monostate{}, "a gr.medium filling the space outside every solid (fog)")
             .with_flag(""),
+        npr,
     };
 }
 
@@ -145,6 +191,7 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.texture_filtering = o.texture_filtering;
         st.sampler = o.sampler;
         st.seed = o.seed;
+        st.toon_bands = o.toon_bands;
         st.area_lights = lights;
         st.environment = in.environment;
         return st;

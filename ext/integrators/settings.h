@@ -28,6 +28,10 @@ namespace rt {
 // The PNG's tone curves (raytracer/imageio/write.py applies them; the render is linear).
 enum class ToneMap : int { Clamp = 0, Srgb = 1, Filmic = 2 };
 
+// The render option npr's shading (gr-api.md, "Non-photorealistic rendering"): the
+// integrator's own, or cel shading (shading/phong.h toon; the Whitted integrator's).
+enum class NprShading : int { Phong = 0, Toon = 1 };
+
 constexpr int kIntegratorKinds = 4;  // IntegratorKind's members: a default for each
 static_assert((int)IntegratorKind::Bdpt == kIntegratorKinds - 1, "a new integrator: count it here");
 
@@ -43,6 +47,7 @@ struct IntegratorOptions {
     SamplerKind sampler = PathSettings().sampler;
     uint32_t seed = 0;
     int photon_k = PathSettings().photon_k;  // photon: nearest photons in a caustic estimate
+    int toon_bands = 0;                      // whitted: > 0 cel shading with this many levels (npr)
 };
 
 // What an integrator reads that is built once a render and outlives the options: the
@@ -69,11 +74,14 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
 //   Interval    {open, close} with close >= open
 //   Boolean     true or false
 //   Medium      a gr.medium object (no text form: no flag)
-enum class SettingType : int { Integer, Number, Choice, Background, Filter, Table, Interval, Boolean, Medium };
+//   Colour      an RGB colour {r, g, b} (or one number, a grey)
+enum class SettingType : int { Integer, Number, Choice, Background, Filter, Table, Interval, Boolean, Medium, Colour };
 
 // A default: none (the scene's own, e.g. the view vector's length), a whole number (or a
-// Choice's or Filter's enum value), a number, a gradient (top, bottom), an interval or a boolean.
-using SettingValue = std::variant<std::monostate, int64_t, double, std::array<Vec3, 2>, std::array<double, 2>, bool>;
+// Choice's or Filter's enum value), a number, a gradient (top, bottom), an interval, a
+// boolean or a colour.
+using SettingValue =
+    std::variant<std::monostate, int64_t, double, std::array<Vec3, 2>, std::array<double, 2>, bool, Vec3>;
 
 struct RenderSetting {
     std::string name;

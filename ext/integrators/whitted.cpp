@@ -274,12 +274,17 @@ struct Whitted {
         const Shadow& q = ln.shadow[k];
         const ShadePoint& pt = ln.scratch.points[q.point];
         const Vec3 t = transmittance ? transmittance[k] : Vec3(1, 1, 1);
-        Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, ln.shadow_rays[k].d, pt.v) * q.emitted * q.falloff;
+        const Material& mat = scene.materials[pt.material];
+        const int bands = settings.toon_bands;
+        const Vec3& l = ln.shadow_rays[k].d;
+        Vec3 c = (bands ? toon(pt.kd, mat, pt.ns, l, pt.v, bands) : phong(pt.kd, mat, pt.ns, l, pt.v)) * q.emitted *
+                 q.falloff;
         ln.cam.L[pt.sample] += c * pt.throughput * (t * q.weight);
         if (RT_RECORDING(ln.rec)) {
             // Phong's two lobes apart: the diffuse one, and the specular one as the rest.
             const Vec3 all = c * pt.throughput * (t * q.weight);
-            const Vec3 diffuse = pt.kd * std::max(0.0, dot(pt.ns, ln.shadow_rays[k].d)) * q.emitted * q.falloff *
+            const double cosine = std::max(0.0, dot(pt.ns, l));
+            const Vec3 diffuse = pt.kd * (bands ? toon_level(cosine, bands) : cosine) * q.emitted * q.falloff *
                                  pt.throughput * (t * q.weight);
             ln.rec->term(TermKind::Diffuse, diffuse);
             ln.rec->term(TermKind::Specular, all - diffuse);

@@ -26,6 +26,7 @@ struct WhittedSettings {
     Environment environment;                   // replaces the gradient when present
     SamplerKind sampler = SamplerKind::Sobol;  // dimensions past the camera's: sampling/dimensions.h
     uint32_t seed = 0;
+    int toon_bands = 0;  // > 0: cel shading, Phong's terms quantised (shading/phong.h toon)
     // Emissive primitives sampled for direct light (lights/area_light.h); built once a
     // render and shared by its batches, or null for none.
     std::shared_ptr<const std::vector<AreaLight>> area_lights;

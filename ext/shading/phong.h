@@ -3,6 +3,8 @@
 // The specular term is skipped when the light is behind the surface (n.l <= 0): r would
 // point into the surface and light it from below, which no author of a classic scene meant.
 #pragma once
+#include <algorithm>
+
 #include "math.h"
 #include "shading/material.h"
 
@@ -36,5 +38,25 @@ inline Vec3 phong(const Vec3& kd, const Material& m, const Vec3& n, const Vec3& 
 }
 
 inline Vec3 phong(const Material& m, const Vec3& n, const Vec3& l, const Vec3& v) { return phong(m.kd, m, n, l, v); }
+
+// Cel shading (the render option npr={shading='toon', bands=}): the diffuse cosine n.l
+// quantised to `bands` levels evenly spaced from 0 to 1, floor(n.l * bands) of bands - 1
+// steps (so the darkest band is as dark as the shadow), and the specular lobe a hard
+// highlight: ks where Phong's (r.v)^p is above one half, 0 elsewhere.
+inline double toon_level(double ndotl, int bands) {
+    if (ndotl <= 0) return 0.0;
+    int k = std::min((int)(ndotl * bands), bands - 1);
+    return (double)k / (double)(bands - 1);
+}
+
+inline Vec3 toon(const Vec3& kd, const Material& m, const Vec3& n, const Vec3& l, const Vec3& v, int bands) {
+    double ndotl = dot(n, l);
+    if (ndotl <= 0) return {0, 0, 0};
+    Vec3 r = n * (2.0 * ndotl) - l;
+    double rv = dot(r, v);
+    Vec3 c = kd * toon_level(ndotl, bands);
+    if (rv > 0 && (m.ks.x > 0 || m.ks.y > 0 || m.ks.z > 0) && specular_power(rv, m.shininess) > 0.5) c += m.ks;
+    return c;
+}
 
 }  // namespace rt

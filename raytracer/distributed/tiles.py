@@ -15,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from raytracer import denoise
+from raytracer import denoise, npr
 from raytracer.access import Access
 from raytracer.distributed.client import connected, worker_count
-from raytracer.driver import RenderResult, RenderSettings, render_job, resolve
+from raytracer.driver import RenderResult, RenderSettings, build_core_scene, core_shutter, render_job, resolve
 from raytracer.errors import RtError
 from raytracer.loading import LoadedScene, load
 
@@ -121,5 +121,9 @@ def render_tiled(scene: LoadedScene, index: int, settings: RenderSettings, sched
         t0 = time.perf_counter()
         result.image = denoise.denoise_layers(layers, settings.threads)
         result.denoised, result.denoise_seconds = True, time.perf_counter() - t0
+    if r.npr is not None:   # the lines and strokes look across the bands' edges
+        result.image = npr.finish(result.image, npr.resolve(r.npr), build_core_scene(job, r.tonemap, r.medium),
+                                  job.camera(width, height, r.lens), 0.5 * sum(core_shutter(r.shutter)),
+                                  settings.threads, r.exposure)
     return result, len(bands)
 

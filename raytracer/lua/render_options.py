@@ -81,6 +81,8 @@ def value(a: Args, s, v, what: str, medium=None):
         if not isinstance(v, bool):
             raise a.fail(f"{what}: true or false expected, got {describe(v)}")
         return v
+    if s.type == Type.colour:
+        return a.rgb_or_number(v, what)
     if s.type == Type.medium and medium is not None:
         return medium(a, v, what)
     raise TypeError(f"no check for a setting of type {s.type!r}")   # a new SettingType needs one here
