@@ -37,6 +37,8 @@ BATCH_SAMPLES = 1 << 18
 BATCH_FLOATS = 2 + 3         # a sample's film x, y and radiance between tracing and splatting
 AOV_FLOATS = 7               # albedo RGB, normal xyz, distance
 PASS_CAP = 64                # samples a pixel in one progressive pass, at most
+NPR_PIXEL_BYTES = 512        # npr's hatching and painterly passes: float64 images and strokes, a pixel
+NPR_BAND_BYTES = 16 * 200    # the outlines' geometry buffer: 16 rays a pixel, 44 bytes each and what edges take
 
 
 # The Python value of each kind of setting (the Lua layer's and the parsers' results).
@@ -134,7 +136,7 @@ def pass_sizes(spp: int, first: int = 1) -> list[int]:
     return sizes
 
 
-def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
+def check_memory(job: RenderJob, width: int, height: int, spp: int, npr_passes: bool = False) -> None:
     """Refuse, before allocating, an image that cannot fit in memory (raytracer/memory.py:
     the least of MemAvailable, ulimit -v, a cgroup's limit and RT_MEMORY_LIMIT)."""
     pixels = width * height
@@ -142,6 +144,8 @@ def check_memory(job: RenderJob, width: int, height: int, spp: int) -> None:
     # Film sums and their snapshot (4 + 3 + 8 doubles each, and 4 for denoising's beauty),
     # resolved images and layers, the core's per-sample buffers.
     need = pixels * (2 * 19 * 8 + 6 * 3 * 4) + batch * (BATCH_FLOATS + AOV_FLOATS) * 4
+    if npr_passes:   # npr's passes: a few float64 images, and a band of the outlines' rays
+        need += pixels * NPR_PIXEL_BYTES + width * npr.BAND_ROWS * NPR_BAND_BYTES
     refused = memory.refusal(need, f"gr.render: an image of {width}x{height} pixels at {spp} spp")
     if refused:
         raise SceneError(refused, job.where.path, job.where.line)
@@ -235,7 +239,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     y0, y1 = rows if rows is not None else (0, height)
     if not (0 <= y0 < y1 <= height):
         raise ValueError(f"rows {rows} outside the image's 0..{height}")
-    check_memory(job, width, y1 - y0, spp)
+    check_memory(job, width, y1 - y0, spp, r.npr is not None and rows is None)
 
     start = time.perf_counter()
     scene = build_core_scene(job, r.tonemap, r.medium)
@@ -300,7 +304,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
         result.passes_done = result.passes_total   # every pixel converged early: nothing left
     if result.passes_done:
         resolve_film(film, r, y0, y1, s.threads, result)
-        if r.npr is not None and (y0, y1) == (0, height):   # a band: once assembled (distributed/tiles.py)
+        if r.npr is not None and rows is None:   # tiles get them once assembled (distributed/tiles.py)
             result.image = npr.finish(result.image, npr.resolve(r.npr), scene, camera,
                                       0.5 * sum(core_shutter(r.shutter)), s.threads, r.exposure)
     result.rays = rays

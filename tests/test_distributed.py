@@ -55,6 +55,14 @@ def test_denoised_tiles_are_denoised_once_assembled_as_a_local_render_is(client)
         assert np.array_equal(remote, local), tiles
 
 
+@pytest.mark.slow
+def test_npr_tiles_get_their_lines_and_strokes_once_assembled_as_a_local_render_does(client):
+    scene = ROOT / "scenes" / "npr.lua"
+    local = raytracer.render(scene, size=(64, 40))
+    for tiles in (1, 3):
+        assert np.array_equal(raytracer.render(scene, size=(64, 40), scheduler=client, tiles=tiles), local), tiles
+
+
 def test_scheduler_address_and_provenance(client, tmp_path):
     from PIL import Image
     out = tmp_path / "t.png"

@@ -230,6 +230,25 @@ def test_lines_and_hatching_are_the_same_at_any_thread_count(write):
     assert np.array_equal(render(write, text, threads=1), render(write, text, threads=2))
 
 
+def test_the_geometry_buffer_in_bands_draws_the_same_lines(write, monkeypatch):
+    import raytracer.npr as npr
+    text = script(SPHERE + "\n" + CUBE.replace("-4)", "-6)"), "{hatching = true, outline = {width = 3}}",
+                  lights="{gr.light({-3, 3, 0}, {0.8, 0.8, 0.8}, {1, 0, 0})}", ambient="{0.2, 0.2, 0.2}")
+    whole = render(write, text, "whole.lua")
+    monkeypatch.setattr(npr, "BAND_ROWS", 7)   # bands that cut through the lines
+    assert np.array_equal(render(write, text, "bands.lua"), whole)
+
+
+def test_toon_under_another_integrator_warns_and_keeps_the_lines(write):
+    from raytracer.errors import SceneWarning
+    text = script(SPHERE, RED_LINES.replace("'phong'", "'toon'") % 2, ", integrator = 'path'")
+    with pytest.warns(SceneWarning, match="npr shading 'toon' quantises the Whitted integrator's Phong terms"):
+        img = render(write, text)
+    left = img[H // 2, : W // 2]   # the outline's left crossing: fully inked red pixels
+    line = (left[:, 0] > 0.9) & (left[:, 1] < 0.05)
+    assert 1 <= line.sum() <= 2 and abs(np.flatnonzero(line).mean() + 0.5 - (W / 2 - F / math.sqrt(24))) < 1.5
+
+
 def test_no_npr_option_renders_as_before(write):
     plain = script(SPHERE, "nil")
     assert "npr" not in raytracer.load(write("p.lua", plain))[0].options

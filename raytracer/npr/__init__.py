@@ -21,6 +21,7 @@ import numpy as np
 from raytracer import settings
 
 FIELDS = settings.SETTINGS["npr"].fields
+BAND_ROWS = 64   # pixel rows of the outlines' geometry buffer at a time (16 rays a pixel, 44 bytes a ray)
 
 
 def _defaults(fields) -> dict:
@@ -70,11 +71,21 @@ def finish(image: np.ndarray, n: Npr, scene, camera: dict, time: float, threads:
     out = np.asarray(image, np.float32)
     height, width = out.shape[:2]
     if needs_geometry(n):
-        g = lines.geometry(scene, camera, width, height, time, threads)
+        # The geometry buffer band by band (memory), each with the rows around it whose
+        # rays can ink it: the same lines as one buffer of the whole image.
+        surface, cover = np.zeros((height, width), np.float32), np.zeros((height, width), np.float32)
+        m = lines.margin(n.width)
+        for y0 in range(0, height, BAND_ROWS):
+            y1 = min(height, y0 + BAND_ROWS)
+            a, b = max(0, y0 - m), min(height, y1 + m)
+            g = lines.geometry(scene, camera, width, (a, b), time, threads)
+            surface[y0:y1] = g.hit_fraction()[y0 - a:y1 - a]
+            if n.width > 0:
+                cover[y0:y1] = lines.coverage(g, n.width, n.crease)[y0 - a:y1 - a]
         if n.hatching:
-            out = hatching.hatch(out, g.hit_fraction(), n.colour, exposure)
+            out = hatching.hatch(out, surface, n.colour, exposure)
         if n.width > 0:
-            out = lines.draw(out, lines.coverage(g, n.width, n.crease), n.colour)
+            out = lines.draw(out, cover, n.colour)
     if n.painterly is not None:
         out = painterly.paint(out, float(n.painterly["brush"]), int(n.painterly["layers"]),
                               int(n.painterly["seed"]), exposure)

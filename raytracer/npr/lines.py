@@ -43,13 +43,14 @@ class Geometry:
         return (self.solid >= 0).reshape(h // SUB, SUB, w // SUB, SUB).mean(axis=(1, 3)).astype(np.float32)
 
 
-def geometry(scene: _core.Scene, camera: dict, width: int, height: int, time: float = 0.0,
+def geometry(scene: _core.Scene, camera: dict, width: int, rows: tuple[int, int], time: float = 0.0,
              threads: int = 0) -> Geometry:
+    """The geometry buffer of pixel rows rows[0] .. rows[1] - 1 (of an image `width` wide)."""
     xs = ((np.arange(width * SUB) + 0.5) / SUB).astype(np.float32)
-    ys = ((np.arange(height * SUB) + 0.5) / SUB).astype(np.float32)
+    ys = ((np.arange(rows[0] * SUB, rows[1] * SUB) + 0.5) / SUB).astype(np.float32)
     film = np.stack(np.meshgrid(xs, ys), axis=-1).reshape(-1, 2)
     g = _core.primary_hits(scene, camera, film, time, threads)
-    shape = (height * SUB, width * SUB)
+    shape = (len(ys), width * SUB)
     return Geometry(g["t"].reshape(shape), g["p"].reshape(*shape, 3), g["normal"].reshape(*shape, 3),
                     g["direction"].reshape(*shape, 3), g["solid"].reshape(shape))
 
@@ -114,6 +115,11 @@ def coverage(g: Geometry, width: float, crease: float) -> np.ndarray:
     radius = max(0.5 * width * SUB, 0.5)   # at least the nearest ray: no line vanishes
     inked = _inked_across(across, ww, radius) | _inked_across(down.T, hh, radius).T
     return inked.reshape(hh // SUB, SUB, ww // SUB, SUB).mean(axis=(1, 3)).astype(np.float32)
+
+
+def margin(width: float) -> int:
+    """Pixel rows beyond a band whose rays can ink it."""
+    return int(math.ceil(max(0.5 * width, 0.5 / SUB))) + 1
 
 
 def draw(image: np.ndarray, cover: np.ndarray, colour) -> np.ndarray:
