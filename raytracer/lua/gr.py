@@ -19,6 +19,7 @@ from raytracer.lua.patches import PATCH_CALLS, PatchCalls
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
+from raytracer.lua.volumes import VOLUME_CALLS, VolumeCalls
 from raytracer.scene.assets import not_found
 from raytracer.scene.flatten import flatten
 from raytracer.scene.job import RenderJob
@@ -59,7 +60,7 @@ def _rgb_text(c) -> str:
     return "{" + ", ".join(f"{x:g}" for x in c) + "}"
 
 
-class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCalls):
+class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, VolumeCalls, OlderCalls):
     """The Python twins of the gr calls. Those lua/dag.lua does itself (node and primitive
     constructors, add_child, set_material, rotate, scale, translate) come here only when
     its quick checks fail: the twin then raises the error, or returns the checked values."""
@@ -70,6 +71,7 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         self.surfaces: dict[int, tuple] = {}   # node id -> (texture, bump, bump strength)
         self.media_of: dict[int, Medium] = {}  # node id -> the medium inside it (set_medium)
         self.keyframed: dict[int, tuple] = {}  # node id -> (Keyframes, pre, at the frame, where): lua/animate.py
+        self.camera_paths: list[tuple] = []  # gr.camera_path's (CameraPath, what it returned): lua/animate.py
         self.material_wheres: dict[int, Where] = {}   # id(Material) -> its gr.material call
         self.renders: list[RenderJob] = []
         self.hints = Hints(runtime)      # what a nil argument's error says about its source
@@ -107,8 +109,8 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
 
     def bridge(self) -> dict:
         """name -> callable(src, line, *args), wrapped by the runtime for error capture."""
-        names = [*ANIMATION_CALLS, *MODELLING_CALLS, *IMPLICIT_CALLS, *PATCH_CALLS, *MEDIA_CALLS, *OLDER_CALLS, "node", "joint", "sphere",
-                 "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
+        names = [*ANIMATION_CALLS, *MODELLING_CALLS, *IMPLICIT_CALLS, *PATCH_CALLS, *MEDIA_CALLS, *VOLUME_CALLS,
+                 *OLDER_CALLS, "node", "joint", "sphere", "cube", "nh_sphere", "nh_box", "mesh", "material", "light",
                  "render", "add_child", "set_material", "rotate", "scale", "translate", "motion"]
         names += ["texture", "normal_map", "checker", "noise", "marble", "wood", "set_texture", "set_bump"]
         return {n: self.hints.wrap(getattr(self, "gr_" + n)) for n in names}
@@ -422,8 +424,8 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         self.surfaces[n.id] = (self.surfaces.get(n.id, (None,))[0], bump, strength)
 
     # -- rendering -----------------------------------------------------------------------
-    def gr_render(self, w: Where, lights_given="value", root=None, filename=None, width=None, height=None, eye=None, view=None,
-                  up=None, fovy=None, ambient=None, lights=None, options=None, *extra):
+    def gr_render(self, w: Where, lights_given="value", camera_path=None, root=None, filename=None, width=None, height=None,
+                  eye=None, view=None, up=None, fovy=None, ambient=None, lights=None, options=None, *extra):
         a = Args(w, "gr.render")
         r = self._obj(a, root, NodeRef, "argument 1 (root)", "node")
         out = a.string(filename, "argument 2 (output file name)")
@@ -468,7 +470,8 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         if isinstance(opts.get("background"), str):   # read when it renders; refused now if outside
             find_environment(opts["background"], w, self.rt.reads)
         flat = flatten(self.dag, r, w, bounds=self.rt.bounds, keyframes=self.keyframe_blur(opts))
-        self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts))
+        self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts,
+                                      self.camera_blur(camera_path, e, v, u, opts)))
 
     def _render_options(self, a: Args, options) -> dict:
         if options is None:
