@@ -61,6 +61,7 @@ REF_SIZES = {
     "implicit": "192x120",   # sampled fields (more tests: tests/test_implicit.py)
     "teapot": "192x120",     # Bezier patches (more tests: tests/test_bezier.py)
     "modelling": "256x144",  # the modelling chapter's surfaces and modules together
+    "subdivision": "256x144",  # subdivision surfaces (more tests: tests/test_subdivision.py)
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]

@@ -1,6 +1,7 @@
 // The scene and its shapes: meshes, analytic shapes, CSG solids, motion, and the ray
 // queries the tests use to look at surfaces.
 #include "bindings/convert.h"
+#include "shapes/subdivision.h"
 
 namespace rt::bind {
 
@@ -29,6 +30,12 @@ std::vector<Ray> rays_from(const Array<double>& origins, const Array<double>& di
         rays[i] = {{o[0], o[1], o[2]}, normalize(Vec3(d[0], d[1], d[2])), INFINITY};
     }
     return rays;
+}
+
+SubdivisionScheme subdivision_scheme(const std::string& name) {
+    for (const SubdivisionSchemeInfo& info : subdivision_schemes())
+        if (name == info.name) return info.scheme;
+    throw py::value_error("unknown subdivision scheme '" + name + "'");
 }
 
 }  // namespace
@@ -77,20 +84,27 @@ void bind_scene(py::module_& m) {
         }
     });
 
+    py::dict schemes;
+    for (const SubdivisionSchemeInfo& info : subdivision_schemes()) schemes[info.name] = info.doc;
+    m.attr("subdivision_schemes") = schemes;
+    m.attr("subdivision_levels") = py::make_tuple(kMinSubdivisionLevel, kMaxSubdivisionLevel);
+
     py::class_<MeshShape, std::shared_ptr<MeshShape>>(m, "Mesh", "A triangle mesh with its own BVH")
         .def_static(
             "load",
-            [](const std::string& path) {
+            [](const std::string& path, bool polygons) {
                 py::gil_scoped_release nogil;
-                return std::make_shared<MeshShape>(load_obj(path));
+                return std::make_shared<MeshShape>(load_obj(path, polygons));
             },
-            py::arg("path"), "Parse a Wavefront OBJ file; raises ObjError(path, line, message)")
+            py::arg("path"), py::arg("polygons") = false,
+            "Parse a Wavefront OBJ file; raises ObjError(path, line, message). polygons: keep the faces as "
+            "polygons too (for subdivided)")
         .def_static(
             "parse",
-            [](const std::string& text, const std::string& name) {
-                return std::make_shared<MeshShape>(parse_obj(text, name));
+            [](const std::string& text, const std::string& name, bool polygons) {
+                return std::make_shared<MeshShape>(parse_obj(text, name, polygons));
             },
-            py::arg("text"), py::arg("name") = "<text>", "Parse OBJ text held in memory")
+            py::arg("text"), py::arg("name") = "<text>", py::arg("polygons") = false, "Parse OBJ text held in memory")
         .def_static(
             "from_arrays",
             [](const Array<double>& positions, const Array<int64_t>& triangles, const std::string& name) {
@@ -137,6 +151,25 @@ void bind_scene(py::module_& m) {
                 return std::make_shared<MeshShape>(std::move(copy));
             },
             "A copy whose faces without vn get angle-weighted vertex normals")
+        .def_property_readonly(
+            "polygon_count", [](const MeshShape& m) { return m.mesh().polygon_sizes.size(); },
+            "faces as the file gave them (0 unless parsed with polygons)")
+        .def(
+            "subdivided_triangle_count",
+            [](const MeshShape& m, const std::string& scheme, int level) {
+                return subdivided_triangle_count(m.mesh(), subdivision_scheme(scheme), level);
+            },
+            py::arg("scheme"), py::arg("level"), "Triangles subdivided(scheme, level) would make")
+        .def(
+            "subdivided",
+            [](const MeshShape& m, const std::string& scheme, int level) {
+                SubdivisionScheme s = subdivision_scheme(scheme);
+                py::gil_scoped_release nogil;
+                return std::make_shared<MeshShape>(subdivide(m.mesh(), s, level));
+            },
+            py::arg("scheme"), py::arg("level"),
+            "The limit surface of this mesh (parsed with polygons) refined `level` times (shapes/subdivision.h); "
+            "raises ObjError for a mesh it cannot subdivide")
         .def(
             "normals", [](const MeshShape& m) { return rows_of_3(m.mesh().normals); },
             "(K, 3) float32: the vn of the file, then any generated ones")

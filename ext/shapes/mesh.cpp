@@ -48,6 +48,7 @@ struct Parser {
     std::string name;
     long line = 1;
     Mesh mesh;
+    bool polygons = false;
     size_t nv = 0, nvt = 0, nvn = 0;
     // Positive indices may refer to data defined later in the file; they are checked
     // once the whole file is read. This remembers the first face that needs that check.
@@ -156,6 +157,10 @@ struct Parser {
             all_n &= N[i] != kNoIndex;
             all_t &= T[i] != kNoIndex;
         }
+        if (polygons) {
+            mesh.polygon_sizes.push_back((uint32_t)count);
+            mesh.polygon_lines.push_back((uint32_t)line);
+        }
         for (int i = 1; i + 1 < count; ++i) {  // fan from corner 0
             int k[3] = {0, i, i + 1};
             for (int j : k) {
@@ -238,15 +243,16 @@ struct Parser {
 
 }  // namespace
 
-Mesh parse_obj(const std::string& text, const std::string& name) {
+Mesh parse_obj(const std::string& text, const std::string& name, bool polygons) {
     Parser p;
     p.name = name;
+    p.polygons = polygons;
     p.mesh.path = name;
     p.run(text.data(), text.data() + text.size());
     return std::move(p.mesh);
 }
 
-Mesh load_obj(const std::string& path) {
+Mesh load_obj(const std::string& path, bool polygons) {
     FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) throw std::runtime_error("cannot open OBJ file '" + path + "': " + std::strerror(errno));
     std::string text;
@@ -259,7 +265,7 @@ Mesh load_obj(const std::string& path) {
         text.resize(got);
     }
     std::fclose(f);
-    return parse_obj(text, path);
+    return parse_obj(text, path, polygons);
 }
 
 Mesh mesh_from_arrays(const double* pos, size_t nv, const int64_t* tri, size_t nt, const std::string& name) {

@@ -29,6 +29,11 @@ struct Mesh {
     std::vector<float> texcoords;          // 2 floats a `vt`
     std::vector<uint32_t> texcoord_index;  // 3 a triangle, kNoIndex where none
     Bounds3 bounds;
+    // The faces as the file gave them, kept only when parsed with `polygons` (subdivision
+    // needs them): each face's corner count (its triangles are consecutive, fanned from its
+    // first corner) and the file line it is on. Empty otherwise.
+    std::vector<uint32_t> polygon_sizes;
+    std::vector<uint32_t> polygon_lines;
 
     size_t vertex_count() const { return positions.size() / 3; }
     size_t triangle_count() const { return triangles.size() / 3; }
@@ -37,9 +42,10 @@ struct Mesh {
 
 // Parses an OBJ file; throws ObjError (file, line, message) on malformed input and
 // std::runtime_error when the file cannot be read.
-Mesh load_obj(const std::string& path);
+// With `polygons` the faces are also kept as polygons (Mesh::polygon_sizes, polygon_lines).
+Mesh load_obj(const std::string& path, bool polygons = false);
 // The same parser over text in memory (tests, generated meshes).
-Mesh parse_obj(const std::string& text, const std::string& name);
+Mesh parse_obj(const std::string& text, const std::string& name, bool polygons = false);
 // A flat-shaded mesh from arrays (the older gr.mesh(name, vertices, faces) form):
 // `positions` 3 doubles a vertex, `triangles` 3 0-based indices a triangle. Throws
 // std::invalid_argument for an index out of range or a coordinate outside float range

@@ -13,10 +13,11 @@ from raytracer.lua.hints import Hints
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.media import MEDIA_CALLS, MediaCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
-from raytracer.lua.older import OLDER_CALLS, OlderCalls, mesh_options
+from raytracer.lua.older import OLDER_CALLS, OlderCalls
 from raytracer.lua.patches import PATCH_CALLS, PatchCalls
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
+from raytracer.lua.subdivision import file_mesh_options
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
 from raytracer.scene.assets import not_found
 from raytracer.scene.flatten import flatten
@@ -153,8 +154,10 @@ class GrBindings(ModellingCalls, ImplicitCalls, PatchCalls, MediaCalls, OlderCal
         a = Args(w, "gr.mesh")
         nm = a.string(name, "argument 1 (name)")
         fn = a.string(filename, "argument 2 (OBJ file name)")
-        smooth = mesh_options(a, options, "argument 3 (options)")
-        mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w, smooth=smooth, reads=self.rt.reads)
+        smooth, scheme, level = file_mesh_options(a, options, "argument 3 (options)")
+        dirs = [self.rt.dir_of(w), self.rt.scene_dir]
+        mesh = (self.rt.assets.subdivided(fn, dirs, w, scheme, level, reads=self.rt.reads) if scheme else
+                self.rt.assets.mesh(fn, dirs, w, smooth=smooth, reads=self.rt.reads))
         return nm, self._new(ShapeData(MESH, mesh=mesh, mesh_path=fn))
 
     def gr_material(self, w: Where, kd=None, ks=None, p=None, reflect=None, *extra):

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from raytracer import _core
-from raytracer.lua.values import Args, describe
+from raytracer.lua.values import Args, describe, is_table
 from raytracer.scene.nodes import MESH, ShapeData, Where
 
 OLDER_CALLS = ["mesh_inline"]
@@ -48,6 +48,9 @@ def mesh_options(a: Args, options, what: str) -> bool:
     """gr.mesh's options table (both forms): whether to smooth."""
     if options is None:
         return False
+    if is_table(options) and any(options[k] is not None for k in ("subdivide", "level")):
+        raise a.fail(f"{what}: subdivide and level are for a mesh read from an OBJ file "
+                     "(gr.mesh(name, 'file.obj', {subdivide = ...})), not one given as tables")
     f = a.fields(options, MESH_OPTIONS, what)
     if "smooth" in f and not isinstance(f["smooth"], bool):
         raise a.fail(f"options.smooth: true or false expected, got {describe(f['smooth'])}")

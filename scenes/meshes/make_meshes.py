@@ -7,6 +7,8 @@ Each file exercises a different part of the OBJ reader:
   gem.obj    a cut jewel: an octagonal table face and quads (n-gons, fan-triangulated)
   torus.obj  a smooth torus: `vn` normals, quad faces in the `f a//n` form
   vase.obj   a lathed vase: `v`/`vt`/`vn` ring by ring, faces `f a/t/n` with negative indices
+  ring.obj   a square ring of 16 quads, a Catmull-Clark control cage (scenes/subdivision.lua)
+  sheet.obj  an open, wavy 4 x 4 grid of quads: a subdivision surface with a boundary
 """
 from __future__ import annotations
 
@@ -133,11 +135,45 @@ def vase(segments: int = 28) -> list[str]:
     return out
 
 
+def ring() -> list[str]:
+    """A square ring (a square section swept round a square, 4 x 4 quads): outer half-width
+    1, inner 0.5, height 0.5, centred on the origin, faces counter-clockwise seen from outside."""
+    lines = ["# a square ring: a Catmull-Clark control cage (16 quads)"]
+    corners = [(1, 1), (-1, 1), (-1, -1), (1, -1)]
+    section = [(1.0, -0.25), (1.0, 0.25), (0.5, 0.25), (0.5, -0.25)]   # (scale of the corner, height)
+    for cx, cz in corners:
+        for s, y in section:
+            lines.append("v " + fmt(cx * s, y, cz * s))
+    for i in range(4):
+        for j in range(4):
+            a, b = 4 * i + j + 1, 4 * i + (j + 1) % 4 + 1
+            c, d = 4 * ((i + 1) % 4) + (j + 1) % 4 + 1, 4 * ((i + 1) % 4) + j + 1
+            lines.append(f"f {a} {d} {c} {b}")
+    return lines
+
+
+def sheet(n: int = 4) -> list[str]:
+    """An open n x n grid of unit quads over [-n/2, n/2]^2 in the xz plane, its heights a
+    wave, faces counter-clockwise seen from above (+y)."""
+    lines = ["# an open wavy sheet of quads: a subdivision surface with a boundary"]
+    for j in range(n + 1):
+        for i in range(n + 1):
+            x, z = i - n / 2, j - n / 2
+            lines.append("v " + fmt(x, 0.6 * math.sin(1.7 * x) * math.cos(1.1 * z), z))
+    at = lambda i, j: j * (n + 1) + i + 1   # noqa: E731
+    for j in range(n):
+        for i in range(n):
+            lines.append(f"f {at(i, j)} {at(i, j + 1)} {at(i + 1, j + 1)} {at(i + 1, j)}")
+    return lines
+
+
 def main() -> None:
     write("ico.obj", icosahedron())
     write("gem.obj", gem())
     write("torus.obj", torus())
     write("vase.obj", vase())
+    write("ring.obj", ring())
+    write("sheet.obj", sheet())
 
 
 if __name__ == "__main__":
