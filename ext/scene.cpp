@@ -41,6 +41,10 @@ RTCScene MeshShape::bvh() {
     // Robust mode keeps the triangle test watertight: no background speckles along edges.
     rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
     RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+    if (mesh_.quick_bvh) {
+        rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_LOW);
+        rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_LOW);
+    }
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh_.positions.data(), 0,
                                3 * sizeof(float), mesh_.vertex_count());
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh_.triangles.data(), 0,

@@ -253,8 +253,8 @@ def test_the_option_through_gr_mesh(tmp_path, load):
     (CUBE, "{subdivide = 'loop', level = 9}", "options.level: a whole number from 1 to 8 expected, got the number 9"),
     (CUBE, "{subdivide = 'loop', level = 0}", "options.level: a whole number from 1 to 8 expected, got the number 0"),
     (CUBE, "{subdivide = 'loop', level = 1.5}", "a whole number from 1 to 8 expected, got the number 1.5"),
-    (CUBE, "{level = 2}", "options.level: a level needs subdivide = 'catmull-clark' or 'loop' beside it"),
-    (CUBE, "{subdivide = 'loop', smooth = true}", "options.smooth: a subdivided mesh is shaded with its limit"),
+    (CUBE, "{level = 2}", "options.level: subdivide = 'catmull-clark' or 'loop' expected beside it, got level alone"),
+    (CUBE, "{subdivide = 'loop', smooth = true}", "options.smooth: false or nothing expected with subdivide (a subdivided mesh is shaded with its limit surface's normals), got true"),
     (CUBE, "{subdivde = 'loop'}", "unknown field 'subdivde' (did you mean 'subdivide'?)"),
 ])
 def test_bad_options_are_one_line_errors(tmp_path, run_rt, obj, options, message):
@@ -316,4 +316,4 @@ def test_the_inline_form_says_subdivision_is_for_files(tmp_path, run_rt):
                                     "{subdivide = 'loop'})\n")
     r = run_rt("s.lua", cwd=tmp_path)
     assert r.returncode == 2 and r.stderr.startswith("s.lua:1: gr.mesh: argument 4 (options): subdivide and level "
-                                                     "are for a mesh read from an OBJ file"), r.stderr
+                                                     "expected only for a mesh read from an OBJ file"), r.stderr

@@ -34,6 +34,9 @@ struct Mesh {
     // first corner) and the file line it is on. Empty otherwise.
     std::vector<uint32_t> polygon_sizes;
     std::vector<uint32_t> polygon_lines;
+    // Build its BVH with Embree's quick builder (RTC_BUILD_QUALITY_LOW): the large meshes
+    // subdivision makes, whose full-quality build would take longer than tracing them.
+    bool quick_bvh = false;
 
     size_t vertex_count() const { return positions.size() / 3; }
     size_t triangle_count() const { return triangles.size() / 3; }

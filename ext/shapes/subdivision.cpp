@@ -141,6 +141,7 @@ Mesh subdivide(const Mesh& control, SubdivisionScheme scheme, int level) {
     }
     Mesh out;
     out.path = control.path;
+    out.quick_bvh = true;
     out.positions.resize(3 * nv + 1, 0.0f);  // one float of padding for Embree's 16-byte loads
     out.normals.resize(3 * nv);
     Fan fan;

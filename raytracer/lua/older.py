@@ -49,8 +49,8 @@ def mesh_options(a: Args, options, what: str) -> bool:
     if options is None:
         return False
     if is_table(options) and any(options[k] is not None for k in ("subdivide", "level")):
-        raise a.fail(f"{what}: subdivide and level are for a mesh read from an OBJ file "
-                     "(gr.mesh(name, 'file.obj', {subdivide = ...})), not one given as tables")
+        raise a.fail(f"{what}: subdivide and level expected only for a mesh read from an OBJ file "
+                     "(gr.mesh(name, 'file.obj', {subdivide = ...})), got them for one given as tables")
     f = a.fields(options, MESH_OPTIONS, what)
     if "smooth" in f and not isinstance(f["smooth"], bool):
         raise a.fail(f"options.smooth: true or false expected, got {describe(f['smooth'])}")

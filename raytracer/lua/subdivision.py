@@ -31,11 +31,12 @@ def file_mesh_options(a: Args, options, what: str) -> tuple[bool, str | None, in
     if "subdivide" in f and scheme not in schemes:
         raise a.fail(f"options.subdivide: {_or(schemes)} expected, got {describe(scheme)}")
     if smooth and scheme is not None:
-        raise a.fail("options.smooth: a subdivided mesh is shaded with its limit surface's normals; leave smooth out")
+        raise a.fail("options.smooth: false or nothing expected with subdivide (a subdivided mesh is shaded with "
+                     "its limit surface's normals), got true")
     lo, hi = _core.subdivision_levels
     level = f.get("level", DEFAULT_LEVEL)
     if "level" in f and scheme is None:
-        raise a.fail(f"options.level: a level needs subdivide = {_or(schemes)} beside it")
+        raise a.fail(f"options.level: subdivide = {_or(schemes)} expected beside it, got level alone")
     if isinstance(level, bool) or not isinstance(level, (int, float)) or level != int(level) or not lo <= level <= hi:
         raise a.fail(f"options.level: a whole number from {lo} to {hi} expected, got {describe(level)}")
     return smooth, scheme, int(level)
