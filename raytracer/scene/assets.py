@@ -115,7 +115,7 @@ class AssetCache:
         cache = _POLYGONS if polygons else _MESHES
         if key not in cache:
             with _obj_errors(where):
-                cache[key] = _core.Mesh.load(str(path), polygons)
+                cache[key] = _core.Mesh.load(str(path), polygons=True) if polygons else _core.Mesh.load(str(path))
         return (key, cache[key]) if polygons else cache[key]
 
 
