@@ -62,6 +62,7 @@ REF_SIZES = {
     "implicit": "192x120",   # sampled fields (more tests: tests/test_implicit.py)
     "teapot": "192x120",     # Bezier patches (more tests: tests/test_bezier.py)
     "modelling": "256x144",  # the modelling chapter's surfaces and modules together
+    "subdivision": "256x144",  # subdivision surfaces (more tests: tests/test_subdivision.py)
     "npr": "192x120",        # cel shading and outlines (more tests: tests/test_npr.py)
     "volume": "256x144",     # direct volume rendering of a CT-like phantom (more tests: tests/test_volume.py)
 }
