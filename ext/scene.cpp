@@ -121,6 +121,17 @@ void Scene::set_materials(std::vector<Material> m) {
 void Scene::set_media(std::vector<Medium> m, int32_t f) {
     media = std::move(m);
     fog = f;
+    if (committed_) find_solid_boxes();
+}
+
+void Scene::find_solid_boxes() {
+    solid_boxes_.clear();
+    if (std::none_of(media.begin(), media.end(), [](const Medium& x) { return (bool)x.density; })) return;
+    for (const AnalyticPrim& p : analytic_.prims) solid_boxes_.push_back(prim_world_bounds(analytic_, p));
+    for (const MeshInstance& inst : instances_) {
+        const Bounds3& b = inst.shape->mesh().bounds;
+        solid_boxes_.push_back(transform_bounds(inst.world_from_object, b.lo, b.hi));
+    }
 }
 
 void Scene::forget_area_lights() {
@@ -169,6 +180,7 @@ void Scene::commit() {
     }
     rtcCommitScene(scene_);
     committed_ = true;
+    find_solid_boxes();
 }
 
 namespace {

@@ -84,6 +84,17 @@ class Scene {
     // Whether rays can meet media or index-matched boundaries (Material::null_boundary):
     // the path tracer then samples media and sends shadow rays through such boundaries.
     bool volumetric() const { return !media.empty() || null_boundaries_; }
+    // Where medium m's density grid lies when it fills solid `solid` (SurfaceHit::solid):
+    // the solid's world box at shutter open. False for a homogeneous medium (or a solid
+    // with an empty box).
+    bool placed_grid(const Medium& m, int32_t solid, PlacedGrid& g) const {
+        if (!m.density || solid < 0 || (size_t)solid >= solid_boxes_.size()) return false;
+        const Bounds3& b = solid_boxes_[solid];
+        const Vec3 size = b.hi - b.lo;
+        if (!(size.x > 0 && size.y > 0 && size.z > 0)) return false;
+        g = {m.density.get(), b.lo, size};
+        return true;
+    }
     std::vector<PointLight> lights;
     std::vector<Texture> textures;  // indexed by Material::texture and Material::bump
 
@@ -113,6 +124,8 @@ class Scene {
 
   private:
     void forget_area_lights();
+    void find_solid_boxes();            // solid_boxes_, once committed, if a medium has a density grid
+    std::vector<Bounds3> solid_boxes_;  // each solid's world box (SurfaceHit::solid numbers them)
     void csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit& h, SurfaceHit& s) const;
     int32_t add_motion(std::vector<Motion>& to, const Affine& at_open, const Affine* at_close, const Vec3& pivot);
     RTCScene scene_ = nullptr;

@@ -170,7 +170,8 @@ def build_core_scene(job: RenderJob, tonemap: str | None = None, fog=None) -> _c
     for g in flat.mesh_groups:
         scene.add_mesh_instances(g.mesh, g.matrices, g.materials, g.end_matrices)
     media, medium_ids, fog_index = media_table(flat.materials, fog if fog is not None else job.options.get("medium"))
-    scene.set_media([m.as_core() for m in media], fog_index)
+    scene.set_media([m.as_core() for m in media], fog_index,
+                    [None if m.density is None else m.density.values for m in media])
     materials, textures = material_table(flat.materials, medium_ids)
     scene.set_materials(materials)
     if tonemap is None:

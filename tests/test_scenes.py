@@ -61,6 +61,8 @@ REF_SIZES = {
     "implicit": "192x120",   # sampled fields (more tests: tests/test_implicit.py)
     "teapot": "192x120",     # Bezier patches (more tests: tests/test_bezier.py)
     "modelling": "256x144",  # the modelling chapter's surfaces and modules together
+    "fog": "160x100",        # Whitted's light shafts and smoky glass (more tests: tests/test_media_grids.py)
+    "smoke": "96x96",        # a density grid file, path traced (more tests: tests/test_media_grids.py)
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]

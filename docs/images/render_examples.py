@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Renders the examples of docs/gr-api.md marked `<!-- example: NAME -->` into
+"""Renders the examples of docs/gr-api.md and docs/media.md marked `<!-- example: NAME -->` into
 docs/images/NAME.png (each example names its own image in its gr.render call; -o puts it
 here). Mesh files are looked up in scenes/ (the bundled meshes/).
 
@@ -19,7 +19,7 @@ EXAMPLE = re.compile(r"<!-- example: (\w+) -->\s*```lua\n(.*?)```", re.S)
 
 
 def examples() -> dict[str, str]:
-    return dict(EXAMPLE.findall((DOCS / "gr-api.md").read_text()))
+    return {name: code for page in ("gr-api.md", "media.md") for name, code in EXAMPLE.findall((DOCS / page).read_text())}
 
 
 def render(name: str, code: str, out: Path, size: str | None = None) -> subprocess.CompletedProcess:

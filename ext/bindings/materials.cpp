@@ -10,6 +10,19 @@ namespace rt::bind {
 
 namespace {
 
+// A density grid (media/grid.h) from a float32 array (nz, ny, nx), its majorants made.
+std::shared_ptr<const DensityGrid> density_grid(py::handle h) {
+    auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(h);
+    if (!a || a.ndim() != 3 || a.size() == 0) throw py::value_error("a density grid must be a 3D array (nz, ny, nx)");
+    auto g = std::make_shared<DensityGrid>();
+    g->nz = (int)a.shape(0), g->ny = (int)a.shape(1), g->nx = (int)a.shape(2);
+    g->values.assign(a.data(), a.data() + a.size());
+    for (float v : g->values)
+        if (!(v >= 0) || !std::isfinite(v)) throw py::value_error("a density grid's values must be finite and >= 0");
+    g->prepare();
+    return g;
+}
+
 // In gr.material{}'s order (its error messages list them so), then what the node adds
 // (set_texture, set_bump).
 const Fields<Material>& material_fields() {
@@ -117,6 +130,26 @@ void bind_materials(py::module_& m) {
         [](Texture& t, py::handle v) { set_texture_extra(t, "levels", v); },
         "images: the mip pyramid, float32 (H, W, 3) linear RGB each, level 0 full size (a copy)");
 
+    m.def(
+        "texture_density",
+        [](const Texture& t, int n) {
+            if (n < 2 || n > 512) throw py::value_error("n: 2 to 512 samples an axis");
+            Array<float> a({(py::ssize_t)n, (py::ssize_t)n, (py::ssize_t)n});
+            float* out = a.mutable_data();
+            for (int k = 0; k < n; ++k)
+                for (int j = 0; j < n; ++j)
+                    for (int i = 0; i < n; ++i) {
+                        TextureQuery q;
+                        q.p_obj = q.p_world = Vec3(i, j, k) / (double)(n - 1);
+                        const Vec3 c = evaluate(t, q);
+                        out[i + (size_t)n * (j + (size_t)n * k)] = (float)std::max(0.0, (c.x + c.y + c.z) / 3.0);
+                    }
+            return a;
+        },
+        py::arg("texture"), py::arg("n"),
+        "A procedural texture as a density grid (media/grid.h): the mean of its RGB at n^3 nodes over the "
+        "unit cube (its object and world point both the node's box coordinates), float32 (n, n, n), x fastest");
+
     auto scene = py::reinterpret_borrow<py::class_<Scene>>(m.attr("Scene"));
     scene
         .def(
@@ -140,8 +173,14 @@ void bind_materials(py::module_& m) {
             "(after set_media: their media index the scene's)")
         .def(
             "set_media",
-            [](Scene& s, py::handle records, int32_t fog) {
+            [](Scene& s, py::handle records, int32_t fog, py::handle grids) {
                 std::vector<Medium> media = records_from(records, medium_fields());
+                if (!grids.is_none()) {
+                    py::list g = py::reinterpret_borrow<py::list>(grids);
+                    if (g.size() != media.size()) throw py::value_error("grids: one (or None) a medium");
+                    for (size_t i = 0; i < media.size(); ++i)
+                        if (!g[i].is_none()) media[i].density = density_grid(g[i]);
+                }
                 for (const Medium& md : media) {
                     const Vec3 a = md.sigma_a, b = md.sigma_s;
                     if (!(std::min({a.x, a.y, a.z, b.x, b.y, b.z}) >= 0) ||
@@ -156,9 +195,10 @@ void bind_materials(py::module_& m) {
                         throw py::value_error("a material's medium is not among these");
                 s.set_media(std::move(media), fog);
             },
-            py::arg("media"), py::arg("fog") = -1,
-            "The participating media: a list of Medium (the materials' medium fields index them) and the "
-            "index of the one filling the space outside every solid, or -1")
+            py::arg("media"), py::arg("fog") = -1, py::arg("grids") = py::none(),
+            "The participating media: a list of Medium (the materials' medium fields index them), the "
+            "index of the one filling the space outside every solid, or -1, and each one's density grid "
+            "(media/grid.h: float32 (nz, ny, nx), x fastest, values >= 0) or None: homogeneous")
         .def(
             "set_textures",
             [](Scene& s, py::handle textures) {

@@ -8,6 +8,7 @@
 #include "film/film.h"
 #include "integrators/photon_map.h"
 #include "media/medium.h"
+#include "media/tracking.h"
 #include "parallel.h"
 #include "shading/bsdf.h"
 #include "shading/bump.h"
@@ -224,6 +225,42 @@ void bind_testing(py::module_& m) {
         },
         py::arg("scene"), py::arg("camera"), py::arg("film_xy"), py::arg("threads") = 0,
         "Primary rays through Embree with no shading: (rays, hits, seconds)");
+
+    // Heterogeneous media's estimators (media/tracking.h) along one ray through a grid.
+    m.def(
+        "track",
+        [](Array<float> grid, const std::vector<double>& lo, const std::vector<double>& hi,
+           const std::vector<double>& sigma_a, const std::vector<double>& sigma_s, const std::vector<double>& o,
+           const std::vector<double>& d, double t1, int n, uint32_t seed) {
+            if (grid.ndim() != 3) throw py::value_error("grid: (nz, ny, nx)");
+            DensityGrid g;
+            g.nz = (int)grid.shape(0), g.ny = (int)grid.shape(1), g.nx = (int)grid.shape(2);
+            g.values.assign(grid.data(), grid.data() + grid.size());
+            g.prepare();
+            Medium med;
+            med.sigma_a = vec3(sigma_a, "sigma_a"), med.sigma_s = vec3(sigma_s, "sigma_s");
+            const Vec3 l = vec3(lo, "lo"), ray_o = vec3(o, "o"), ray_d = normalize(vec3(d, "d"));
+            const PlacedGrid pg{&g, l, vec3(hi, "hi") - l};
+            const Vec3 marched = transmittance(med.sigma_t(), march_optical(pg, ray_o, ray_d, 0.0, t1));
+            Vec3 ratio{0, 0, 0}, passed{0, 0, 0}, scattered{0, 0, 0};
+            for (int k = 0; k < n; ++k) {
+                TrackRng rng(hash3(seed, (uint32_t)k, 17u));
+                ratio += ratio_track(med, pg, ray_o, ray_d, 0.0, t1, rng);
+                double t;
+                Vec3 w;
+                if (delta_track(med, pg, ray_o, ray_d, t1, {1, 1, 1}, rng, t, w))
+                    scattered += w;
+                else
+                    passed += w;
+            }
+            auto tup = [](const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); };
+            return py::make_tuple(tup(marched), tup(ratio / n), tup(passed / n), tup(scattered / n));
+        },
+        py::arg("grid"), py::arg("lo"), py::arg("hi"), py::arg("sigma_a"), py::arg("sigma_s"), py::arg("o"),
+        py::arg("d"), py::arg("t1"), py::arg("n"), py::arg("seed") = 0,
+        "media/tracking.h along o + t d, t in [0, t1], through the density grid (nz, ny, nx) over the box lo, hi: "
+        "(marched transmittance, ratio tracking's mean over n, delta tracking's mean weight of the walks that "
+        "passed, and of those that scattered), each RGB");
 
     // The shading building blocks, for tests against closed forms.
     m.def("hg_sample_cos", py::vectorize([](double g, double u) { return hg_sample_cos(g, u); }), py::arg("g"),

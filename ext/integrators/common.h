@@ -65,6 +65,8 @@ struct MediumStack {
     int32_t count = 0;
     // Material of the innermost medium, -1 outside everything.
     int32_t top() const { return count ? media[count - 1].material : -1; }
+    // The innermost solid, -1 outside everything (a density grid's box is its: Scene::placed_grid).
+    int32_t top_solid() const { return count ? media[count - 1].solid : -1; }
     void push(int32_t solid, int32_t material) {
         if (count == kMaxMedia) {
             for (int i = 1; i < kMaxMedia; ++i) media[i - 1] = media[i];

@@ -101,7 +101,7 @@ void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_
 constexpr int kMaxMediumCrossings = 16;
 
 void trace_medium_shadows(const Scene& scene, const Ray* shadow_rays, const MediumStack* media, size_t ns,
-                          char* blocked, ShadowCrossings& x, RayCounts& counts) {
+                          char* blocked, ShadowCrossings& x, RayCounts& counts, bool transparent, bool stochastic) {
     RTCScene rtc = scene.handle();
     start_crossings(shadow_rays, ns, blocked, x);
     if (x.media.size() < ns) x.media.resize(ns);
@@ -122,10 +122,16 @@ void trace_medium_shadows(const Scene& scene, const Ray* shadow_rays, const Medi
             const double stretch = h.hit() ? (double)h.t : (double)r.tmax;
             const int32_t top = inside.top();
             if (top >= 0) t *= beer_lambert(scene.materials[top].absorption, stretch);
-            if (const Medium* med = scene.medium_in(top)) t *= transmittance(med->sigma_t(), stretch);
+            if (const Medium* med = scene.medium_in(top)) {
+                TrackRng rng(ray_seed(r.o, r.d, (uint32_t)round));
+                t *= medium_transmittance(scene, *med, inside.top_solid(), r, stretch, stochastic ? &rng : nullptr);
+            }
             if (!h.hit()) continue;  // reached the light
             SurfaceHit s = scene.surface(r, h, false);
-            if (!scene.materials[s.material].null_boundary() || !(max_component(t) > 0)) {
+            const Material& mat = scene.materials[s.material];
+            const bool passes = mat.null_boundary() || (transparent && mat.transparent());
+            if (passes && !mat.null_boundary()) t *= mat.transmit;
+            if (!passes || !(max_component(t) > 0)) {
                 blocked[k] = 1;
                 continue;
             }

@@ -42,7 +42,8 @@
 // volumetric scene (Scene::volumetric) such a kernel's shadow rays carry the media stack
 // they start in (Lane::shadow_ray's third argument) and pass through index-matched
 // boundaries, dimmed by the media along them (trace_medium_shadows). Any other kernel has
-// its rays absorbed by the medium's extinction (Beer-Lambert), which is Whitted's reading.
+// its rays absorbed by the medium's extinction (Beer-Lambert; a density grid's optical depth
+// marched, media/tracking.h).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -53,6 +54,7 @@
 #include "cameras/camera.h"
 #include "integrators/common.h"
 #include "integrators/recorder.h"
+#include "media/tracking.h"
 #include "parallel.h"
 #include "scene.h"
 #include "tracing.h"
@@ -67,6 +69,13 @@ template <class K, class = void>
 struct SamplesMedia : std::false_type {};
 template <class K>
 struct SamplesMedia<K, std::void_t<decltype(K::kSamplesMedia)>> : std::bool_constant<K::kSamplesMedia> {};
+// A kernel with kDeterministicMedia = true (Whitted) has its shadow rays' density grids
+// marched, not ratio-tracked.
+template <class K, class = void>
+struct DeterministicMedia : std::false_type {};
+template <class K>
+struct DeterministicMedia<K, std::void_t<decltype(K::kDeterministicMedia)>>
+    : std::bool_constant<K::kDeterministicMedia> {};
 template <class K, class State>
 bool camera_ray(const K& kernel, const State& st) {
     if constexpr (RaysPerItem<K>::value > 1) return kernel.camera_ray(st);
@@ -103,8 +112,23 @@ void trace_transparent_shadows(const Scene& scene, const Ray* shadow_rays, size_
 // Shadow rays in a volumetric scene, traced surface by surface from the media stacks they
 // start in: an index-matched boundary lets the light through (entering or leaving its
 // medium), anything else blocks it; the transmittance is the media's along the way.
+// transparent: a transparent surface lets the light through too, tinted by its transmit
+// colour (trace_transparent_shadows' reading, Whitted's). A density grid's transmittance is
+// ratio tracking's (stochastic) or the marched optical depth's (deterministic).
 void trace_medium_shadows(const Scene& scene, const Ray* shadow_rays, const MediumStack* media, size_t ns,
-                          char* blocked, ShadowCrossings& x, RayCounts& counts);
+                          char* blocked, ShadowCrossings& x, RayCounts& counts, bool transparent = false,
+                          bool stochastic = true);
+
+// The transmittance of medium m filling solid `solid` along r over [0, t]: Beer-Lambert's
+// closed form for a homogeneous medium; for a density grid, ratio tracking with rng, or
+// the marched optical depth's without (rng null).
+inline Vec3 medium_transmittance(const Scene& scene, const Medium& m, int32_t solid, const Ray& r, double t,
+                                 TrackRng* rng) {
+    PlacedGrid g;
+    if (!scene.placed_grid(m, solid, g)) return transmittance(m.sigma_t(), t);
+    if (rng) return ratio_track(m, g, r.o, r.d, 0.0, t, *rng);
+    return transmittance(m.sigma_t(), march_optical(g, r.o, r.d, 0.0, t));
+}
 
 // One worker's streams, reused from chunk to chunk. Cache-line aligned so that
 // neighbouring workers never share a line.
@@ -225,7 +249,8 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                         if constexpr (SamplesMedia<K>::value) {
                             if (kernel.medium(ln, ray, h, st, *med, tp, i)) continue;
                         } else {
-                            tp *= transmittance(med->sigma_t(), h.hit() ? h.t : INFINITY);
+                            tp *= medium_transmittance(scene, *med, st.media.top_solid(), ray, h.hit() ? h.t : INFINITY,
+                                                       nullptr);
                         }
                     }
                 if (!h.hit()) {
@@ -250,7 +275,8 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 const Vec3* transmittance = nullptr;
                 if (ln.media_shadows) {
                     trace_medium_shadows(scene, ln.shadow_rays.data(), ln.shadow_media.data(), ns, ln.blocked.data(),
-                                         ln.crossings, ln.counts);
+                                         ln.crossings, ln.counts, kernel.transparent_shadows,
+                                         !DeterministicMedia<K>::value);
                     transmittance = ln.crossings.transmittance.data();
                 } else if (kernel.transparent_shadows) {
                     trace_transparent_shadows(scene, ln.shadow_rays.data(), ns, ln.blocked.data(), ln.crossings,

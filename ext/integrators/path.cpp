@@ -334,8 +334,9 @@ struct PathKernel {
     }
 
     // The ray `ray` (stream place i) travels through medium m to its hit h (or to infinity):
-    // free-flight sampling (media/medium.h). Passing through, tp takes the transmittance
-    // weight and the driver goes on to the hit or miss. Scattering, this is a path vertex
+    // free-flight sampling (media/medium.h; delta tracking through a density grid,
+    // media/tracking.h). Passing through, tp takes the transmittance weight and the
+    // driver goes on to the hit or miss. Scattering, this is a path vertex
     // like a surface's (it counts toward max_depth): a light sample weighed against the
     // phase function's (power heuristic), and the path continues in a direction drawn from
     // the Henyey-Greenstein phase function, from the vertex's own sampler values.
@@ -344,8 +345,17 @@ struct PathKernel {
         const float(*u)[kChunk] = ln.scratch.u;
         double t;
         Vec3 w;
-        const bool scattered =
-            sample_free_flight(m, tp, h.hit() ? (double)h.t : INFINITY, u[kVertex.distance][i], t, w);
+        const double tmax = h.hit() ? (double)h.t : INFINITY;
+        PlacedGrid g;
+        bool scattered;
+        if (scene.placed_grid(m, st.media.top_solid(), g)) {
+            // A density grid: delta tracking (media/tracking.h), its numbers seeded by the
+            // path's hash, its depth and the ray.
+            TrackRng rng(hash3(st.hash, (uint32_t)st.depth * 131u + st.crossed, ray_seed(ray.o, ray.d, 0)));
+            scattered = delta_track(m, g, ray.o, ray.d, tmax, tp, rng, t, w);
+        } else {
+            scattered = sample_free_flight(m, tp, tmax, u[kVertex.distance][i], t, w);
+        }
         tp *= w;
         if (!scattered) return false;
         if (st.depth + 1 >= settings.max_depth || !(max_component(tp) > 0)) return true;

@@ -1,7 +1,9 @@
 // The Whitted integrator as a kernel of the wavefront driver (integrators/driver.h): what a
 // hit adds (ambient, emission), the shadow rays it asks for (one a point light, `samples` a
 // spherical light, `light_samples` an area light), and the mirror and refracted rays it
-// continues by, each carrying its throughput.
+// continues by, each carrying its throughput. In a medium (media/medium.h) a ray is
+// absorbed by its extinction and gathers the light its medium scatters toward it: the
+// single scattering of point and area lights, ray marched (medium() below).
 #include "integrators/whitted.h"
 
 #include <vector>
@@ -30,6 +32,15 @@ namespace {
 // same ones at any thread count: a chunk is processed in order).
 constexpr size_t kMaxChunkRays = 64 * 256;
 
+// Ray marching through a scattering medium: points a ray's stretch (equal steps, one
+// offset a ray drawn from its hash), each with a shadow ray to every point light (a
+// spherical light's centre) and light_samples to every area light.
+constexpr int kMarchSteps = 48;
+// Beyond the scene's bounds (planes left out), or where the fog's transmittance falls
+// below this, a ray leaving everything gathers no more.
+constexpr double kMarchCutoff = 1e-4;
+constexpr uint32_t kMediumPoint = 0xffffffffu;  // Shadow::point of an in-scattering shadow ray
+
 // A lit point waiting for its shadow rays: shading is done only for the unblocked ones.
 struct ShadePoint {
     Vec3 origin;  // hit point moved off the surface
@@ -43,6 +54,7 @@ struct ShadePoint {
 struct Whitted {
     static constexpr size_t kChunk = 256;  // samples a work item: 16 packets of primary rays
     static constexpr bool kCamera = true, kCoherentPrimary = true;
+    static constexpr bool kSamplesMedia = true, kDeterministicMedia = true;  // medium() below
 
     struct State {
         Vec3 throughput;
@@ -53,7 +65,8 @@ struct Whitted {
     };
     // What arrives at the point if nothing blocks the ray: emitted * falloff, shaded by Phong.
     struct Shadow {
-        uint32_t point;  // index into the bounce's ShadePoints
+        uint32_t point;  // index into the bounce's ShadePoints, or kMediumPoint (emitted: all it adds to `sample`)
+        uint32_t sample;
         double weight;   // 1, or 1/samples for one of a spherical or area light's shadow rays
         Vec3 emitted;    // a point light's colour; an area light's L_e times the solid angle the sample stands for
         double falloff;  // a point light's 1 / (c0 + c1 d + c2 d^2); 1 for an area light
@@ -75,8 +88,10 @@ struct Whitted {
     const std::vector<AreaLight>& area;
     double spread;
     bool transparent_shadows = false;
-    size_t light_rays = 0;  // shadow rays a lit point may need (a spherical light takes `samples`)
-    uint32_t glossy = 1;    // glossy rays a first-bounce hit may spawn
+    size_t light_rays = 0;    // shadow rays a lit point may need (a spherical light takes `samples`)
+    uint32_t glossy = 1;      // glossy rays a first-bounce hit may spawn
+    size_t scatter_rays = 0;  // shadow rays a marching point asks for (0: no medium scatters)
+    Bounds3 reach;            // the scene's finite bounds and its lights: where fog is marched
 
     Whitted(const Scene& sc, const Camera& cam, const WhittedSettings& st)
         : scene(sc),
@@ -90,6 +105,22 @@ struct Whitted {
         for (const AreaLight& a : area) light_rays += (size_t)scene.materials[a.material].light_samples;
         for (const Material& m : scene.materials)
             if (m.roughness > 0) glossy = std::max(glossy, (uint32_t)m.glossy_samples);
+        bool scatters = false;
+        for (const Medium& m : scene.media) scatters |= max_component(m.sigma_s) > 0;
+        if (!scatters) return;
+        scatter_rays = scene.lights.size();
+        for (const AreaLight& a : area) scatter_rays += (size_t)scene.materials[a.material].light_samples;
+        for (const AnalyticPrim& p : scene.analytic().prims)
+            if (p.kind != ShapeKind::Plane) {
+                const Bounds3 b = prim_world_bounds(scene.analytic(), p);
+                reach.extend(b.lo), reach.extend(b.hi);
+            }
+        for (const MeshInstance& inst : scene.instances()) {
+            const Bounds3& m = inst.shape->mesh().bounds;
+            const Bounds3 b = transform_bounds(inst.world_from_object, m.lo, m.hi);
+            reach.extend(b.lo), reach.extend(b.hi);
+        }
+        for (const PointLight& l : scene.lights) reach.extend(l.position);
     }
     static uint32_t light_pairs(const PointLight& l) { return l.radius > 0 ? (uint32_t)l.samples : 1; }
 
@@ -99,7 +130,7 @@ struct Whitted {
         ps.throughput = {1, 1, 1}, ps.sample = i, ps.cone_width = 0.0, ps.media.count = 0, ps.branch = 0;
     }
     size_t next_capacity(size_t m, int depth) const { return 2 * m * (depth == 0 ? glossy : 1); }
-    size_t shadow_capacity(size_t m) const { return m * light_rays; }
+    size_t shadow_capacity(size_t m) const { return m * (light_rays + kMarchSteps * scatter_rays); }
     void bounce(Lane<Whitted>& ln, size_t m, int depth) {
         ln.scratch.points.reset(m);
         if (depth == 0) {  // a chunk's first bounce: the regions start afresh
@@ -161,7 +192,8 @@ struct Whitted {
                         continue;
                     }
                     ln.shadow_ray({origin, c.dir, c.dist * (1.0 - 1e-7), ray.time},
-                                  {point, 1.0 / light.samples, light.colour, light.attenuation(dist)});
+                                  {point, st.sample, 1.0 / light.samples, light.colour, light.attenuation(dist)},
+                                  st.media);
                     if (RT_RECORDING(rec)) rec->shadow(LightKind::Point, j);
                 }
                 continue;
@@ -173,7 +205,7 @@ struct Whitted {
             }
             // Stop just short of the light, which is not geometry but must not be passed.
             ln.shadow_ray({origin, l, dist * (1.0 - 1e-7), ray.time},
-                          {point, 1.0, light.colour, light.attenuation(dist)});
+                          {point, st.sample, 1.0, light.colour, light.attenuation(dist)}, st.media);
             if (RT_RECORDING(rec)) rec->shadow(LightKind::Point, j);
         }
         // Area lights: light_samples points on each emitter (lights/area_light.h).
@@ -195,7 +227,7 @@ struct Whitted {
                 double tmax = e.dist - 2.0 * surface_epsilon(origin + e.dir * e.dist, e.dist);
                 if (!(tmax > 0)) continue;
                 ln.shadow_ray({origin, e.dir, tmax, ray.time},
-                              {point, 1.0 / em.light_samples, em.emission * e.weight, 1.0});
+                              {point, st.sample, 1.0 / em.light_samples, em.emission * e.weight, 1.0}, st.media);
                 if (RT_RECORDING(rec)) rec->shadow(LightKind::Area, j);
             }
         }
@@ -272,8 +304,12 @@ struct Whitted {
 
     void unblocked(Lane<Whitted>& ln, size_t k, const Vec3* transmittance) {
         const Shadow& q = ln.shadow[k];
-        const ShadePoint& pt = ln.scratch.points[q.point];
         const Vec3 t = transmittance ? transmittance[k] : Vec3(1, 1, 1);
+        if (q.point == kMediumPoint) {
+            ln.cam.L[q.sample] += q.emitted * t * q.falloff;
+            return;
+        }
+        const ShadePoint& pt = ln.scratch.points[q.point];
         Vec3 c = phong(pt.kd, scene.materials[pt.material], pt.ns, ln.shadow_rays[k].d, pt.v) * q.emitted * q.falloff;
         ln.cam.L[pt.sample] += c * pt.throughput * (t * q.weight);
         if (RT_RECORDING(ln.rec)) {
@@ -286,6 +322,91 @@ struct Whitted {
         }
     }
     void finish(Lane<Whitted>&) {}
+
+    // The ray `ray` travels through medium m to its hit h (or out of everything): tp takes
+    // the transmittance; where m scatters, points along the way ask for shadow rays, whose
+    // light the medium scatters toward the ray (Henyey-Greenstein) times the transmittance
+    // from the ray's start: sum over points of tp Tr(0, t) sigma_s(t) dt phase L_light Tr_shadow.
+    bool medium(Lane<Whitted>& ln, const Ray& ray, const Hit& h, const State& st, const Medium& m, Vec3& tp, size_t) {
+        const int32_t solid = st.media.top_solid();
+        PlacedGrid g;
+        const bool grid = scene.placed_grid(m, solid, g);
+        const Vec3 st_coef = m.sigma_t();
+        if (scatter_rays && max_component(m.sigma_s) > 0 && !RT_RECORDING(ln.rec)) {
+            double end = h.hit() ? (double)h.t : far_end(ray, st_coef);
+            if (end > 0) march(ln, ray, st, m, grid ? &g : nullptr, tp, end);
+        }
+        tp *= grid ? transmittance(st_coef, march_optical(g, ray.o, ray.d, 0.0, h.hit() ? (double)h.t : INFINITY))
+                   : transmittance(st_coef, h.hit() ? h.t : INFINITY);
+        return false;
+    }
+    // Where a ray leaving everything stops gathering: the far side of `reach`, or sooner
+    // where the fog has dimmed it below kMarchCutoff.
+    double far_end(const Ray& r, const Vec3& sigma_t) const {
+        double lo = 0, hi = INFINITY;
+        const double o[3] = {r.o.x, r.o.y, r.o.z}, d[3] = {r.d.x, r.d.y, r.d.z};
+        const double a[3] = {reach.lo.x, reach.lo.y, reach.lo.z}, b[3] = {reach.hi.x, reach.hi.y, reach.hi.z};
+        for (int k = 0; k < 3; ++k) {
+            if (d[k] == 0) {
+                if (o[k] < a[k] || o[k] > b[k]) return 0;
+                continue;
+            }
+            double t0 = (a[k] - o[k]) / d[k], t1 = (b[k] - o[k]) / d[k];
+            if (t0 > t1) std::swap(t0, t1);
+            lo = std::max(lo, t0), hi = std::min(hi, t1);
+        }
+        if (!(hi > lo)) return 0;
+        double s = INFINITY;  // the least extinction that is not zero
+        for (double c : {sigma_t.x, sigma_t.y, sigma_t.z})
+            if (c > 0) s = std::min(s, c);
+        return std::min(hi, -std::log(kMarchCutoff) / s);
+    }
+    void march(Lane<Whitted>& ln, const Ray& ray, const State& st, const Medium& m, const PlacedGrid* g, const Vec3& tp,
+               double end) {
+        TrackRng rng(ray_seed(ray.o, ray.d, settings.seed));
+        const double dt = end / kMarchSteps, offset = rng.next();
+        const Vec3 st_coef = m.sigma_t();
+        double tau = 0, at = 0;  // a grid's optical depth per unit of sigma, up to `at`
+        for (int k = 0; k < kMarchSteps; ++k) {
+            const double t = (k + offset) * dt;
+            const Vec3 x = ray.o + ray.d * t;
+            double dens = 1;
+            if (g) {
+                tau += march_optical(*g, ray.o, ray.d, at, t);
+                at = t;
+                dens = g->density(x);
+                if (!(dens > 0)) continue;
+            }
+            const Vec3 c = tp * transmittance(st_coef, g ? tau : t) * m.sigma_s * (dens * dt);
+            if (!(max_component(c) > 0)) continue;
+            for (const PointLight& light : scene.lights) {
+                const Vec3 to = light.position - x;
+                const double dist = length(to);
+                if (!(dist > 0)) continue;
+                const Vec3 l = to / dist;
+                // A point light's intensity is pi x its colour (over the falloff), as the
+                // path tracer takes it (lights/light_sampler.h): the single scattering here
+                // is the path tracer's, and a white Lambertian wall shows the colour.
+                ln.shadow_ray({x, l, dist * (1.0 - 1e-7), ray.time},
+                              {kMediumPoint, st.sample, 1.0, c * light.colour * (M_PI * hg_phase(dot(ray.d, l), m.g)),
+                               light.attenuation(dist)},
+                              st.media);
+            }
+            for (const AreaLight& a : area) {
+                const AreaLight& al = a.motion ? (ln.scratch.moving_now = moved(a, ray.time)) : a;
+                const Material& em = scene.materials[al.material];
+                for (int j = 0; j < em.light_samples; ++j) {
+                    const double u1 = rng.next(), u2 = rng.next();
+                    EmitterSample e;
+                    if (!sample_area_light(al, x, u1, u2, e)) continue;
+                    const double tmax = e.dist - 2.0 * surface_epsilon(x + e.dir * e.dist, e.dist);
+                    if (!(tmax > 0)) continue;
+                    const Vec3 li = em.emission * e.weight * (hg_phase(dot(ray.d, e.dir), m.g) / em.light_samples);
+                    ln.shadow_ray({x, e.dir, tmax, ray.time}, {kMediumPoint, st.sample, 1.0, c * li, 1.0}, st.media);
+                }
+            }
+        }
+    }
 };
 
 }  // namespace

@@ -6,8 +6,10 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "math.h"
+#include "media/grid.h"
 
 namespace rt {
 
@@ -16,6 +18,9 @@ struct Medium {
     Vec3 sigma_a{0, 0, 0};  // absorption coefficient per scene unit, linear RGB
     Vec3 sigma_s{0, 0, 0};  // scattering coefficient per scene unit
     double g = 0;           // Henyey-Greenstein asymmetry in (-1, 1): > 0 scatters forward
+    // A heterogeneous medium's density (media/grid.h), which scales sigma_a and sigma_s
+    // over its solid's box (Scene::placed_grid); null: homogeneous.
+    std::shared_ptr<const DensityGrid> density;
     Vec3 sigma_t() const { return sigma_a + sigma_s; }
 };
 

@@ -285,6 +285,10 @@ Vec3 object_centre(const AnalyticSet& set, const AnalyticPrim& prim) {
     return (lo + hi) * 0.5;
 }
 
+Bounds3 prim_world_bounds(const AnalyticSet& set, const AnalyticPrim& prim) {
+    return world_bounds(set, prim, prim.world_from_object);
+}
+
 RTCGeometry make_analytic_geometry(RTCDevice device, const AnalyticSet& set) {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
     rtcSetGeometryUserPrimitiveCount(g, (unsigned)set.prims.size());

@@ -66,6 +66,8 @@ void shape_object_bounds(ShapeKind kind, const double* params, Vec3& lo, Vec3& h
 
 // The centre of a primitive's object-space bounds: what a moving one turns about.
 Vec3 object_centre(const AnalyticSet& set, const AnalyticPrim& prim);
+// A primitive's world bounds at shutter open (a density grid's box, media/grid.h).
+Bounds3 prim_world_bounds(const AnalyticSet& set, const AnalyticPrim& prim);
 
 // A primitive's transforms at shutter fraction `time` (a static one's are fixed).
 struct PrimFrame {

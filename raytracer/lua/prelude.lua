@@ -204,9 +204,16 @@ end
 
 -- Participating media (lua/media.py): gr.medium{...}, and n:set_medium(m) for the inside
 -- of a closed solid (Python keeps which; the node is marked surfaced for flattening).
-function gr.medium(...)
+-- A density that is one of our objects (a procedural texture) goes as {__ref = its ref()}.
+function gr.medium(spec, ...)
   local src, line = where()
-  return wrap(call(py.medium, src, line, ...), medium_mt, 'medium')
+  if type(spec) == 'table' and getmetatable(spec) == nil and handles[rawget(spec, 'density')] then
+    local c = {}
+    for k, v in pairs(spec) do c[k] = v end
+    c.density = { __ref = ref(spec.density) }
+    spec = c
+  end
+  return wrap(call(py.medium, src, line, spec, ...), medium_mt, 'medium')
 end
 function Node.set_medium(self, m, ...)
   local src, line = where()

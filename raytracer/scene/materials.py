@@ -24,12 +24,15 @@ SURFACE_FIELDS = ("texture", "bump", "bump_strength", "medium")
 TEXTURE_FIELDS = ("texture", "bump")
 
 
-def _record_class(name: str, core, doc: str, python_defaults: dict, namespace: dict | None = None):
+def _record_class(name: str, core, doc: str, python_defaults: dict, namespace: dict | None = None,
+                  python_fields: dict | None = None):
     """A frozen dataclass with the fields of the core's record class `core`, in its order,
-    with its defaults (except those python_defaults replaces)."""
+    with its defaults (except those python_defaults replaces), then python_fields (name:
+    default), which only Python holds."""
     default = core()
     fields = [(f, object, dataclasses.field(default=python_defaults.get(f, getattr(default, f))))
               for f in core.fields]
+    fields += [(f, object, dataclasses.field(default=v)) for f, v in (python_fields or {}).items()]
     cls = dataclasses.make_dataclass(name, fields, frozen=True, namespace={"__doc__": doc, **(namespace or {})})
     cls.__module__ = __name__   # pickled (Dask) by its place here
     return cls
@@ -50,11 +53,22 @@ PointLight = _record_class(
     "c2); a radius > 0 makes it a spherical light with soft shadows (gr.light's 4th argument), "
     "`samples` its shadow rays per lit point.", {})
 
+class Density:
+    """A medium's density grid (raytracer/scene/grids.py): float32 `values` (nz, ny, nx), x
+    fastest. Compared by identity, so a Medium holding one stays hashable."""
+    __slots__ = ("values", "__weakref__")
+
+    def __init__(self, values: np.ndarray):
+        self.values = values
+
+
 Medium = _record_class(
     "Medium", _core.Medium,
-    "A homogeneous participating medium (gr.medium, media/medium.h): absorption and "
-    "scattering coefficients per scene unit (linear RGB) and the Henyey-Greenstein g.", {},
-    {"as_core": lambda self: _core.Medium(sigma_a=self.sigma_a, sigma_s=self.sigma_s, g=self.g)})
+    "A participating medium (gr.medium, media/medium.h): absorption and scattering "
+    "coefficients per scene unit (linear RGB), the Henyey-Greenstein g, and `density`, a "
+    "Density grid scaling both over its solid's box (media/grid.h), or None: homogeneous.", {},
+    {"as_core": lambda self: _core.Medium(sigma_a=self.sigma_a, sigma_s=self.sigma_s, g=self.g)},
+    {"density": None})
 
 DEFAULT_MATERIAL = Material()
 

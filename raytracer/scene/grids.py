@@ -1,0 +1,166 @@
+"""Density grids of heterogeneous media (gr.medium{density=...}, docs/media.md): readers of
+`.npy` and NRRD (`.nrrd`, raw or gzip encoding) files and of Lua tables `{nx, ny, nz,
+values...}`. Every reader gives a float32 array of shape (nz, ny, nx), x fastest, which is
+what the core takes (media/grid.h); a bad file raises GridError with a one-line message.
+
+Orders: a table's values and an NRRD file's data run x fastest (NRRD's first axis is its
+fastest); an `.npy` array is indexed a[x, y, z] (shape (nx, ny, nz)), as numpy users write
+a volume."""
+from __future__ import annotations
+
+import gzip
+import math
+from pathlib import Path
+
+import numpy as np
+
+MAX_VALUES = 1 << 26   # samples a grid: 256 MB of float32
+VDB_MISSING = ("reading .vdb needs OpenVDB, which this build of rt does not support "
+               "(use .npy, .nrrd or a table)")
+
+# NRRD's type names (NRRD0005 "type:" field) and their numpy kinds.
+_NRRD_TYPES = {
+    **dict.fromkeys(("signed char", "int8", "int8_t"), "i1"),
+    **dict.fromkeys(("uchar", "unsigned char", "uint8", "uint8_t"), "u1"),
+    **dict.fromkeys(("short", "short int", "signed short", "signed short int", "int16", "int16_t"), "i2"),
+    **dict.fromkeys(("ushort", "unsigned short", "unsigned short int", "uint16", "uint16_t"), "u2"),
+    **dict.fromkeys(("int", "signed int", "int32", "int32_t"), "i4"),
+    **dict.fromkeys(("uint", "unsigned int", "uint32", "uint32_t"), "u4"),
+    **dict.fromkeys(("longlong", "long long", "long long int", "signed long long", "signed long long int",
+                     "int64", "int64_t"), "i8"),
+    **dict.fromkeys(("ulonglong", "unsigned long long", "unsigned long long int", "uint64", "uint64_t"), "u8"),
+    "float": "f4",
+    "double": "f8",
+}
+
+
+class GridError(ValueError):
+    """A density grid that cannot be used: the message is one line."""
+
+
+def checked(values: np.ndarray, what: str) -> np.ndarray:
+    """values (nz, ny, nx) as float32, after checking the shape and that every value is a
+    finite number >= 0."""
+    if values.ndim != 3 or min(values.shape) < 1:
+        raise GridError(f"{what}: a 3D grid expected, got shape {tuple(values.shape)}")
+    if values.size > MAX_VALUES:
+        raise GridError(f"{what}: at most {MAX_VALUES} values expected, got {values.size}")
+    if not np.issubdtype(values.dtype, np.number) or np.issubdtype(values.dtype, np.complexfloating):
+        raise GridError(f"{what}: numbers expected, got {values.dtype}")
+    v = np.ascontiguousarray(values, dtype=np.float64)
+    bad = ~np.isfinite(v) | (v < 0)
+    if bad.any():
+        z, y, x = (int(i) for i in np.argwhere(bad)[0])
+        raise GridError(f"{what}: densities must be finite numbers >= 0, got {v[z, y, x]:g} at x={x}, y={y}, z={z}")
+    return np.ascontiguousarray(v, dtype=np.float32)
+
+
+def from_table(items: list, what: str) -> np.ndarray:
+    """A grid from a table's list {nx, ny, nz, values...} (x fastest)."""
+    if len(items) < 3:
+        raise GridError(f"{what}: a table {{nx, ny, nz, values...}} expected, got {len(items)} numbers")
+    dims = []
+    for name, n in zip(("nx", "ny", "nz"), items[:3]):
+        if isinstance(n, bool) or not isinstance(n, (int, float)) or n != int(n) or n < 1:
+            raise GridError(f"{what}: {name} must be a whole number >= 1, got {n!r}")
+        dims.append(int(n))
+    nx, ny, nz = dims
+    values = items[3:]
+    if nx * ny * nz != len(values):
+        raise GridError(f"{what}: {nx} x {ny} x {nz} = {nx * ny * nz} values expected, got {len(values)}")
+    for i, v in enumerate(values):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise GridError(f"{what}: value {i + 1} must be a number, got {type(v).__name__}")
+    return checked(np.asarray(values, np.float64).reshape(nz, ny, nx), what)
+
+
+def read_npy(path: Path, what: str) -> np.ndarray:
+    """A grid from an .npy file holding an array a[x, y, z] of shape (nx, ny, nz)."""
+    try:
+        a = np.load(path, allow_pickle=False)
+    except (ValueError, OSError, EOFError) as e:
+        raise GridError(f"{what}: '{path.name}' is not a readable .npy file ({str(e).splitlines()[0]})") from None
+    if not isinstance(a, np.ndarray):
+        raise GridError(f"{what}: '{path.name}' holds several arrays; one array (nx, ny, nz) expected")
+    if a.ndim != 3:
+        raise GridError(f"{what}: '{path.name}': an array of shape (nx, ny, nz) expected, got shape {a.shape}")
+    return checked(np.transpose(a, (2, 1, 0)), f"{what} ('{path.name}')")
+
+
+def read_nrrd(path: Path, what: str) -> np.ndarray:
+    """A grid from an NRRD file (attached data, raw or gzip encoding, 3 axes, x fastest)."""
+    name = f"{what} ('{path.name}')"
+    blob = path.read_bytes()
+    if not blob.startswith(b"NRRD000"):
+        raise GridError(f"{name}: not an NRRD file (no NRRD000x magic line)")
+    end = blob.find(b"\n\n")
+    if end < 0:
+        raise GridError(f"{name}: the header has no end (a blank line before the data)")
+    fields = {}
+    for line in blob[:end].decode("latin-1").splitlines()[1:]:
+        if line.startswith("#") or ":=" in line or not line.strip():
+            continue   # comments and key/value pairs
+        key, sep, val = line.partition(":")
+        if not sep:
+            raise GridError(f"{name}: header line '{line.strip()}' is not 'field: value'")
+        fields[key.strip().lower()] = val.strip()
+    for key in ("type", "dimension", "sizes", "encoding"):
+        if key not in fields:
+            raise GridError(f"{name}: the header has no '{key}:' field")
+    if "data file" in fields or "datafile" in fields:
+        raise GridError(f"{name}: detached data files are not supported (attach the data)")
+    kind = _NRRD_TYPES.get(fields["type"].lower())
+    if kind is None:
+        raise GridError(f"{name}: type '{fields['type']}' is not supported (integers, float or double)")
+    if fields["dimension"] != "3":
+        raise GridError(f"{name}: 3 dimensions expected, got {fields['dimension']}")
+    try:
+        sizes = [int(s) for s in fields["sizes"].split()]
+    except ValueError:
+        raise GridError(f"{name}: sizes must be whole numbers, got '{fields['sizes']}'") from None
+    if len(sizes) != 3 or min(sizes) < 1:
+        raise GridError(f"{name}: three sizes >= 1 expected, got '{fields['sizes']}'")
+    encoding = fields["encoding"].lower()
+    data = blob[end + 2:]
+    if encoding in ("gzip", "gz"):
+        try:
+            data = gzip.decompress(data)
+        except (OSError, EOFError) as e:
+            raise GridError(f"{name}: the gzip data cannot be read ({e})") from None
+    elif encoding != "raw":
+        raise GridError(f"{name}: encoding '{fields['encoding']}' is not supported (raw or gzip)")
+    endian = ">" if fields.get("endian", "little").lower() == "big" else "<"
+    dtype = np.dtype(endian + kind)
+    count = math.prod(sizes)
+    if count > MAX_VALUES:
+        raise GridError(f"{name}: at most {MAX_VALUES} values expected, got {count}")
+    if len(data) < count * dtype.itemsize:
+        raise GridError(f"{name}: {count} values of {dtype.itemsize} bytes expected, got {len(data)} bytes")
+    values = np.frombuffer(data, dtype, count=count, offset=len(data) - count * dtype.itemsize)
+    nx, ny, nz = sizes
+    return checked(values.reshape(nz, ny, nx), name)
+
+
+def write_nrrd(path: Path, grid: np.ndarray, gzip_data: bool = True, kind: str = "float") -> None:
+    """Writes a grid (nz, ny, nx) as an NRRD file of `kind` values, 'float' or 'uchar'
+    (rounded and clipped to 0..255), for scripts and tests."""
+    nz, ny, nx = grid.shape
+    if kind == "uchar":
+        data = np.clip(np.rint(grid), 0, 255).astype(np.uint8).tobytes()
+    else:
+        data = np.ascontiguousarray(grid, "<f4").tobytes()
+    header = (f"NRRD0004\ntype: {kind}\ndimension: 3\nsizes: {nx} {ny} {nz}\nendian: little\n"
+              f"encoding: {'gzip' if gzip_data else 'raw'}\n\n")
+    Path(path).write_bytes(header.encode() + (gzip.compress(data, mtime=0) if gzip_data else data))
+
+
+def read_grid(path: Path, what: str) -> np.ndarray:
+    """The grid in a file, by its suffix."""
+    suffix = path.suffix.lower()
+    if suffix == ".npy":
+        return read_npy(path, what)
+    if suffix == ".nrrd":
+        return read_nrrd(path, what)
+    if suffix == ".vdb":
+        raise GridError(f"{what}: {VDB_MISSING}")
+    raise GridError(f"{what}: a grid file (.npy, .nrrd) expected, got '{path.name}'")
