@@ -38,11 +38,11 @@ DOC = _doc_examples()
 
 @pytest.mark.parametrize("name", sorted(DOC.examples()))
 def test_doc_examples_run_and_have_their_image(name, tmp_path):
-    """Every modelling example in docs/gr-api.md runs as written, and its image is there."""
+    """Every example in docs/gr-api.md and docs/media.md runs as written, and its image is there."""
     import re
     code = DOC.examples()[name]
     proc = DOC.render(name, code, tmp_path / "x.png", size="16x12")
     assert proc.returncode == 0, proc.stderr
     image = re.search(r"gr\.render\([^,]+,\s*'([^']+)'", code).group(1)
     assert (DOC.DOCS / "images" / image).is_file()
-    assert f"](images/{image})" in (DOC.DOCS / "gr-api.md").read_text()
+    assert any(f"](images/{image})" in (DOC.DOCS / page).read_text() for page in DOC.PAGES)

@@ -18,8 +18,11 @@ REPO = DOCS.parent
 EXAMPLE = re.compile(r"<!-- example: (\w+) -->\s*```lua\n(.*?)```", re.S)
 
 
+PAGES = ("gr-api.md", "media.md")   # the docs pages whose examples have images
+
+
 def examples() -> dict[str, str]:
-    return {name: code for page in ("gr-api.md", "media.md") for name, code in EXAMPLE.findall((DOCS / page).read_text())}
+    return {name: code for page in PAGES for name, code in EXAMPLE.findall((DOCS / page).read_text())}
 
 
 def render(name: str, code: str, out: Path, size: str | None = None) -> subprocess.CompletedProcess:
