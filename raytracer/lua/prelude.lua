@@ -202,6 +202,13 @@ function gr.light(...)
   return wrap(call(py.light, src, line, ...), light_mt, 'light')
 end
 
+-- gr.camera_path{...} (lua/animate.py): eye, view and up at the frame's time.
+function gr.camera_path(...)
+  local src, line = where()
+  local ex, ey, ez, vx, vy, vz, ux, uy, uz = call(py.camera_path, src, line, ...)
+  return { ex, ey, ez }, { vx, vy, vz }, { ux, uy, uz }
+end
+
 -- Participating media (lua/media.py): gr.medium{...}, and n:set_medium(m) for the inside
 -- of a closed solid (Python keeps which; the node is marked surfaced for flattening).
 -- A density that is one of our objects (a procedural texture) goes as {__ref = its ref()}.
