@@ -16,7 +16,8 @@ densities are then the same inside the box (and the margin is outside the solid,
 neither medium is).
 
 Goals (as benchmarks/media.py's): each channel's image mean within 1% of Mitsuba's, and the
-RMSE of 4x4-pixel block means under 3% of Mitsuba's mean. The images go to
+RMSE of 4x4-pixel block means under 3% of Mitsuba's mean (also given without the lamp's
+block rows, whose outline the two filters draw differently). The images go to
 benchmarks/out/ (media_grid_*.exr) and docs/images/media_grid_rt.png, _mitsuba.png.
 """
 from __future__ import annotations
@@ -55,19 +56,19 @@ smoke:set_medium(gr.medium{{sigma_a = {SCALE * (1 - ALBEDO):.17g}, sigma_s = {SC
 room:add_child(smoke)
 
 gr.render(room, 'media_grid.png', 512, 512,
-          {{0, 0, 3.9}}, {{0, 0, -1}}, {{0, 1, 0}}, 39.3077,
-          {{0, 0, 0}}, {{}},
-          {{integrator = 'path', max_depth = {DEPTH}, spp = 64, background = {{0, 0, 0}},
-           filter = 'gaussian', tonemap = 'srgb'}})
+          cornell.eye, cornell.view, cornell.up, cornell.fovy,
+          {{0, 0, 0}}, {{}}, cornell.options())
 """
 
 
 def rt_scene() -> Path:
-    """scenes/cornell_medium.lua up to its sphere, then the smoke box, beside a copy of the grid."""
+    """scenes/cornell_medium.lua up to its sphere, then the smoke box, beside copies of the
+    grid and of the box's module (scenes/lib/cornell_box.lua)."""
     text = (REPO / "scenes" / "cornell_medium.lua").read_text()
     text = text[:text.index("-- The sphere:")] + RT_BOX
-    OUT.mkdir(exist_ok=True)
+    (OUT / "lib").mkdir(parents=True, exist_ok=True)
     shutil.copy(GRID, OUT / "smoke.nrrd")
+    shutil.copy(REPO / "scenes" / "lib" / "cornell_box.lua", OUT / "lib" / "cornell_box.lua")
     path = OUT / "media_grid.lua"
     path.write_text(text)
     return path
@@ -160,6 +161,13 @@ def cmd_agree(a) -> None:
     print(f"  channel means within {MEAN_GOAL:.0%}: worst {worst:.3%}  {'PASS' if worst <= MEAN_GOAL else 'FAIL'}")
     print(f"  4x4 block-mean RMSE under {BLOCK_GOAL:.0%} of the mean: {block:.3%}  "
           f"{'PASS' if block < BLOCK_GOAL else 'FAIL'}")
+    # The lamp (rows up to 19% of the image) is a bright step whose outline each renderer's
+    # filter draws its own way (docs/cornell.md): at a low resolution its few blocks weigh
+    # on the RMSE of all of them, so it is also given without them.
+    top = int(0.19 * w) // 4
+    rest = cornell.rmse(cornell.block_means(img)[top:], cornell.block_means(ref)[top:]) / ref.mean()
+    print(f"  the same below the lamp's rows (block rows {top} and down): {rest:.3%}  "
+          f"{'PASS' if rest < BLOCK_GOAL else 'FAIL'}")
     images = REPO / "docs" / "images"
     cornell.write_png(images / "media_grid_rt.png", img)
     cornell.write_png(images / "media_grid_mitsuba.png", ref)
