@@ -64,6 +64,7 @@ REF_SIZES = {
     "modelling": "256x144",  # the modelling chapter's surfaces and modules together
     "fog": "160x100",        # Whitted's light shafts and smoky glass (more tests: tests/test_media_grids.py)
     "smoke": "96x96",        # a density grid file, path traced (more tests: tests/test_media_grids.py)
+    "npr": "192x120",        # cel shading and outlines (more tests: tests/test_npr.py)
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]
