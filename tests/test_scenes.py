@@ -65,6 +65,7 @@ REF_SIZES = {
     "fog": "160x100",        # Whitted's light shafts and smoky glass (more tests: tests/test_media_grids.py)
     "smoke": "96x96",        # a density grid file, path traced (more tests: tests/test_media_grids.py)
     "npr": "192x120",        # cel shading and outlines (more tests: tests/test_npr.py)
+    "volume": "256x144",     # direct volume rendering of a CT-like phantom (more tests: tests/test_volume.py)
 }
 REF_IMAGES = {name: [f"{name}.png"] for name in REF_SIZES}
 REF_IMAGES["two_views"] = ["two_views-1.png", "two_views-2.png"]
