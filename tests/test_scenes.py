@@ -64,6 +64,7 @@ REF_SIZES = {
     "modelling": "256x144",  # the modelling chapter's surfaces and modules together
     "fog": "160x100",        # Whitted's light shafts and smoky glass (more tests: tests/test_media_grids.py)
     "smoke": "96x96",        # a density grid file, path traced (more tests: tests/test_media_grids.py)
+    "subdivision": "256x144",  # subdivision surfaces (more tests: tests/test_subdivision.py)
     "npr": "192x120",        # cel shading and outlines (more tests: tests/test_npr.py)
     "volume": "256x144",     # direct volume rendering of a CT-like phantom (more tests: tests/test_volume.py)
 }
