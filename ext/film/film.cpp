@@ -267,14 +267,53 @@ void Film::add(const float* film, int stride, const float* radiance, const float
     });
 }
 
-void Film::add_splats(const std::vector<std::vector<FilmSplat>>& chunks, double paths) {
+namespace {
+
+// Light-tracing contributions into the film's splat sums (rows [y_begin, y_end) of
+// width pixels): each to the pixels the filter reaches from it, with the filter's weights.
+template <FilterKind K>
+void splat_light(const Filter& filter, const std::vector<std::vector<FilmSplat>>& chunks, int width, int y_begin,
+                 int y_end, double* out) {
+    std::unique_ptr<GaussianTable> gauss;
+    if (K == FilterKind::Gaussian) gauss = std::make_unique<GaussianTable>(filter);
+    double wx[kMaxTaps], wy[kMaxTaps];
     for (const auto& chunk : chunks)
         for (const FilmSplat& sp : chunk) {
-            const int px = (int)std::floor(sp.x), py = (int)std::floor(sp.y);
-            if (px < 0 || px >= width || py < y_begin || py >= y_end) continue;
-            double* o = light_splat.data() + 3 * ((size_t)(py - y_begin) * width + px);
-            o[0] += sp.r, o[1] += sp.g, o[2] += sp.b;
+            int x0, nx, y0, ny;
+            taps<K>(filter, gauss.get(), sp.y, y_begin, y_end, y0, ny, wy);
+            taps<K>(filter, gauss.get(), sp.x, 0, width, x0, nx, wx);
+            for (int j = 0; j < ny; ++j)
+                for (int i = 0; i < nx; ++i) {
+                    const double w = wy[j] * wx[i];
+                    double* o = out + 3 * ((size_t)(y0 + j - y_begin) * width + (x0 + i));
+                    o[0] += w * sp.r, o[1] += w * sp.g, o[2] += w * sp.b;
+                }
         }
+}
+
+}  // namespace
+
+void Film::add_splats(const std::vector<std::vector<FilmSplat>>& chunks, double paths) {
+    // As pbrt-v4 and Mitsuba splat: the filter is normalised (its weights integrate to 1,
+    // so a contribution keeps its energy) and the camera's samples are reconstructed with
+    // it too, so the light-traced part of an image is as smooth as the rest. (Added to the
+    // one pixel it lay in, a wide filter's image had twice the variance or more where light
+    // tracing carried it.) The box of radius 0.5 gives weight 1 to that one pixel.
+    double* out = light_splat.data();
+    switch (filter.kind) {
+        case FilterKind::Box:
+            splat_light<FilterKind::Box>(filter, chunks, width, y_begin, y_end, out);
+            break;
+        case FilterKind::Tent:
+            splat_light<FilterKind::Tent>(filter, chunks, width, y_begin, y_end, out);
+            break;
+        case FilterKind::Gaussian:
+            splat_light<FilterKind::Gaussian>(filter, chunks, width, y_begin, y_end, out);
+            break;
+        case FilterKind::Mitchell:
+            splat_light<FilterKind::Mitchell>(filter, chunks, width, y_begin, y_end, out);
+            break;
+    }
     light_paths += paths;
 }
 

@@ -59,8 +59,8 @@ class Film {
     void snapshot();
     FilmRows rows();
     // Light tracing (BDPT's t = 1): contributions at any film position, each added to the
-    // pixel it lies in, chunk by chunk in the order given (the same sums at any thread
-    // count), and `paths` more light subpaths traced. A pixel's image is
+    // pixels the filter reaches from it with the filter's weights, chunk by chunk in the
+    // order given (the same sums at any thread count), and `paths` more light subpaths traced. A pixel's image is
     // sum(w L) / sum(w) + splat / light_paths.
     void add_splats(const std::vector<std::vector<FilmSplat>>& chunks, double paths);
     std::vector<double> light_splat, snap_light_splat;  // (rows, width, 3)
