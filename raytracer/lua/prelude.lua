@@ -203,8 +203,6 @@ function gr.light(...)
   return wrap(call(py.light, src, line, ...), light_mt, 'light')
 end
 
--- Participating media (lua/media.py): gr.medium{...}, and n:set_medium(m) for the inside
--- of a closed solid (Python keeps which; the node is marked surfaced for flattening).
 -- gr.camera_path{...} (lua/animate.py): eye, view and up at the frame's time. The tables
 -- it returns are remembered (weakly) with its path, so that gr.render given them blurs the
 -- camera along the path over the shutter.
@@ -216,9 +214,19 @@ function gr.camera_path(...)
   camera_path_of[eye] = { id, view, up }
   return eye, view, up
 end
-function gr.medium(...)
+
+-- Participating media (lua/media.py): gr.medium{...}, and n:set_medium(m) for the inside
+-- of a closed solid (Python keeps which; the node is marked surfaced for flattening).
+-- A density that is one of our objects (a procedural texture) goes as {__ref = its ref()}.
+function gr.medium(spec, ...)
   local src, line = where()
-  return wrap(call(py.medium, src, line, ...), medium_mt, 'medium')
+  if type(spec) == 'table' and getmetatable(spec) == nil and handles[rawget(spec, 'density')] then
+    local c = {}
+    for k, v in pairs(spec) do c[k] = v end
+    c.density = { __ref = ref(spec.density) }
+    spec = c
+  end
+  return wrap(call(py.medium, src, line, spec, ...), medium_mt, 'medium')
 end
 function Node.set_medium(self, m, ...)
   local src, line = where()
