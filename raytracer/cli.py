@@ -102,7 +102,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--integrator", type=t["integrator"], metavar="NAME",
                    help="whitted (default: recursive ray tracing, the classic look), path (physically based "
                         "path tracing), photon (direct light, mirrors and glass, caustics from a photon map) or "
-                        "bdpt (bidirectional path tracing)")
+                        "bdpt (bidirectional path tracing) or mlt (Metropolis light transport over BDPT; --spp: "
+                        "mutations per pixel)")
     p.add_argument("--photons", type=t["photons"], metavar="N",
                    help=f"photon mapping: photons emitted for the caustic map (default {d['photons']['photon']})")
     p.add_argument("--photon-k", type=t["photon_k"], metavar="K",

@@ -118,6 +118,7 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
     if isinstance(values["filter"], str):
         values["filter"] = parse_filter(values["filter"])
     values["lens"] = {**o.get("lens", {}), **(s.lens or {})}
+    values["mlt"] = {**o.get("mlt", {}), **(s.mlt or {})}
     values["min_spp"] = min(values["spp"], values["min_spp"])
     return Resolved(width=s.width or job.width, height=s.height or job.height, **values)
 
@@ -196,19 +197,26 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
     scene's own: the core finds them from its primitives and materials."""
     options = _core.IntegratorOptions(ambient=job.ambient, max_depth=r.max_depth, threads=threads,
                                       seed=sampler.seed, sampler=sampler.kind)
-    physical = r.integrator in ("path", "photon", "bdpt")
+    physical = r.integrator in ("path", "photon", "bdpt", "mlt")
     if isinstance(r.background, str):
         options.environment = read_environment(r.background, job.where)
         if physical:
             options.environment_sampler = _core.EnvironmentSampling(options.environment)
     else:
         options.background_top, options.background_bottom = r.background
-    if r.integrator == "bdpt" and any(light.radius > 0 for light in job.lights):
-        warn_scene("integrator 'bdpt' treats spherical point lights (radius > 0) as point lights at their "
+    if r.integrator in ("bdpt", "mlt") and any(light.radius > 0 for light in job.lights):
+        warn_scene(f"integrator '{r.integrator}' treats spherical point lights (radius > 0) as point lights at their "
                    "centres: hard shadows", job.where.path, job.where.line)
     if r.integrator == "photon":
         options.caustics = _core.CausticPhotons(scene, r.photons, r.max_depth, sampler.seed, threads)
         options.photon_k = r.photon_k
+    if r.integrator == "mlt":
+        m = r.mlt
+        options.mlt_mutations_per_pixel = m.get("mutations_per_pixel", r.spp)
+        options.mlt_large_step = m.get("large_step", settings.SETTINGS["mlt"].fields["large_step"].default)
+        options.mlt_bootstrap = m.get("bootstrap", settings.SETTINGS["mlt"].fields["bootstrap"].default)
+        options.mlt_chains = m.get("chains", 0)
+        options.mlt_shutter = core_shutter(r.shutter)
     return options
 
 
@@ -239,6 +247,8 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
     integrator = _core.Integrator(scene, camera, core_options(job, r, s.threads, sampler, scene),
                                   _core.IntegratorKind[r.integrator])
+    if r.integrator == "mlt":
+        return render_mlt(job, r, s, integrator, (y0, y1), start, progress, preview)
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
     adaptive = r.noise_threshold > 0 and r.min_spp < spp
@@ -295,6 +305,48 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
         result.passes_done = result.passes_total   # every pixel converged early: nothing left
     if result.passes_done:
         resolve_film(film, r, y0, y1, s.threads, result)
+    result.rays = rays
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+MLT_ROUNDS = 16   # snapshots of an MLT render (previews, Ctrl-C): the chains' steps in 16 rounds
+
+
+def render_mlt(job: RenderJob, r: Resolved, s: RenderSettings, integrator: _core.Integrator, rows: tuple[int, int],
+               start: float, progress, preview) -> RenderResult:
+    """integrator='mlt' (ext/integrators/mlt.h): the Markov chains splat anywhere in the
+    image, so the whole image is rendered (a band of rows is cut from it), in MLT_ROUNDS
+    rounds of the chains' steps, each ending with a snapshot. How the steps are cut into
+    rounds changes nothing in the image. No AOVs: the splats have no primary hits."""
+    y0, y1 = rows
+    if r.denoise:
+        warn_scene("integrator 'mlt' has no albedo and normal layers: not denoised", job.where.path, job.where.line)
+    film = Film(r.width, 0, r.height, r.filter, stats=False)
+    mpp = r.mlt.get("mutations_per_pixel", r.spp)
+    counts = integrator.render_mlt(film.core, 0)   # the bootstrap
+    total = counts["steps_total"]
+    rays = {k: counts[k] for k in ("primary", "shadow", "secondary")}
+    result = RenderResult(np.zeros((y1 - y0, r.width, 3), np.float32), r.width, y1 - y0, mpp,
+                          passes_total=MLT_ROUNDS, y0=y0)
+    last_preview = time.perf_counter()
+    try:
+        for k in range(MLT_ROUNDS):
+            counts = integrator.render_mlt(film.core, total * (k + 1) // MLT_ROUNDS - total * k // MLT_ROUNDS)
+            for name in rays:
+                rays[name] += counts[name]
+            film.snapshot(k + 1, mpp * (k + 1) // MLT_ROUNDS)
+            if progress:
+                progress(r.height * (k + 1) // MLT_ROUNDS)
+            if preview and k + 1 < MLT_ROUNDS and time.perf_counter() - last_preview >= s.preview_every:
+                result.image, result.passes_done, result.spp_done = film.image(y0, y1), k + 1, film.snap_spp
+                preview(result)
+                last_preview = time.perf_counter()
+    except KeyboardInterrupt:
+        pass   # the film's snapshot holds the rounds finished
+    result.passes_done, result.spp_done = film.snap_passes, film.snap_spp
+    if result.passes_done:
+        result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
     result.rays = rays
     result.seconds = time.perf_counter() - start
     return result

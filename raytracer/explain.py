@@ -90,8 +90,8 @@ def record(job: RenderJob, x: int, y: int, settings: RenderSettings | None = Non
     s = settings or RenderSettings()
     r = resolve(job, s)
     check_pixel(x, y, r.width, r.height)
-    if r.integrator == "bdpt":   # its kernel does not report to the recorder (yet)
-        raise RtError("explain: integrator 'bdpt' does not record its ray tree; use --integrator path")
+    if r.integrator in ("bdpt", "mlt"):   # its kernel does not report to the recorder (yet)
+        raise RtError(f"explain: integrator '{r.integrator}' does not record its ray tree; use --integrator path")
     # As driver.render_job makes them: the same scene, camera, sampler and integrator.
     scene = build_core_scene(job, r.tonemap, r.medium)
     camera = job.camera(r.width, r.height, r.lens)

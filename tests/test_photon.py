@@ -221,7 +221,7 @@ BAD = ('root = gr.node("root")\ns = gr.nh_sphere("s", {0, 0, -5}, 1)\nroot:add_c
     ("{integrator = 'photon', photon_k = 'a'}", "options.photon_k: number expected, got"),
     ("{integrator = 'photon', photon_k = 0}", "options.photon_k: number >= 1 expected, got 0"),
     ("{integrator = 'photon', photon_kk = 10}", "unknown field 'photon_kk' (did you mean 'photon_k'?)"),
-    ("{integrator = 'fotons'}", "options.integrator: one of 'whitted', 'path', 'photon', 'bdpt' expected, got 'fotons'"),
+    ("{integrator = 'fotons'}", "options.integrator: one of 'whitted', 'path', 'photon', 'bdpt', 'mlt' expected, got 'fotons'"),
 ])
 def test_bad_photon_options_are_one_line_errors(write, run_rt, tmp_path, opts, message):
     write("s.lua", BAD.replace("OPTS", opts))

@@ -16,7 +16,7 @@ def scene(opts: str) -> str:
 
 
 @pytest.mark.parametrize("opts, message", [
-    ("{integrator = 'paht'}", "options.integrator: one of 'whitted', 'path', 'photon', 'bdpt' expected, got 'paht' (did you mean 'path'?)"),
+    ("{integrator = 'paht'}", "options.integrator: one of 'whitted', 'path', 'photon', 'bdpt', 'mlt' expected, got 'paht' (did you mean 'path'?)"),
     ("{integrator = 'whited'}", "got 'whited' (did you mean 'whitted'?)"),
     ("{sampler = 'sobel'}", "(did you mean 'sobol'?)"),
     ("{tonemapp = 'srgb'}", "unknown field 'tonemapp' (did you mean 'tonemap'?)"),

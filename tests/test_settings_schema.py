@@ -58,8 +58,9 @@ def test_the_schema_is_complete():
     assert S["sampler"].choices == tuple(_core.SamplerKind.__members__)
     assert settings.LENS["type"].choices == tuple(_core.LensType.__members__)
     assert S["filter"].choices == tuple(_core.filter_radius)
-    assert S["max_depth"].defaults == {"whitted": 5, "path": 16, "photon": 16, "bdpt": 16}
-    assert S["tonemap"].defaults == {"whitted": "clamp", "path": "srgb", "photon": "srgb", "bdpt": "srgb"}
+    assert S["max_depth"].defaults == {"whitted": 5, "path": 16, "photon": 16, "bdpt": 16, "mlt": 16}
+    assert S["tonemap"].defaults == {"whitted": "clamp", "path": "srgb", "photon": "srgb", "bdpt": "srgb",
+                                     "mlt": "srgb"}
 
 
 def test_every_setting_is_a_field_of_the_options_table(write, load):
@@ -79,8 +80,9 @@ def test_every_setting_is_a_flag_and_a_manifest_field():
         assert "--" + flag.replace("_", "-") in flags, flag
         assert flag in manifest.JOB_FIELDS, flag
         assert flag in types
-    # All but the lens (its fields have flags) and the medium (a gr.medium has no text form).
-    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium")],
+    # All but the lens (its fields have flags), the medium (a gr.medium has no text form) and
+    # MLT's table (set in the scene; --spp gives its mutations).
+    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium", "mlt")],
                                      *[s.flag for s in settings.LENS.values()]}
 
 

@@ -49,6 +49,7 @@ struct Integrator {
     Camera camera;
     Held held;
     IntegratorSettings settings;
+    std::shared_ptr<MltRender> mlt;  // integrator 'mlt': its chains, made by the first render_mlt
 };
 
 }  // namespace
@@ -58,7 +59,8 @@ void bind_integrators(py::module_& m, py::module_& testing) {
                               {{"whitted", IntegratorKind::Whitted},
                                {"path", IntegratorKind::Path},
                                {"photon", IntegratorKind::Photon},
-                               {"bdpt", IntegratorKind::Bdpt}});
+                               {"bdpt", IntegratorKind::Bdpt},
+                               {"mlt", IntegratorKind::Mlt}});
     bind_enum<LensType>(m, "LensType", "The camera models (cameras/camera.h)",
                         {{"pinhole", LensType::Pinhole},
                          {"thin", LensType::Thin},
@@ -141,7 +143,31 @@ void bind_integrators(py::module_& m, py::module_& testing) {
             py::arg("recorder") = py::none(),
             "Samples first .. first + per_pixel - 1 of each pixel (y * width + x): their values, camera rays, "
             "tracing, shading and the splat into `film`, in one call (GIL released); returns the ray counts. "
-            "recorder: a Recorder that records the batch's ray tree (on one thread; rt explain)");
+            "recorder: a Recorder that records the batch's ray tree (on one thread; rt explain)")
+        .def(
+            "render_mlt",
+            [](Integrator& it, Film& film, int64_t steps) {
+                const auto* st = std::get_if<MltSettings>(&it.settings);
+                if (!st) throw py::value_error("render_mlt: the integrator is not 'mlt'");
+                RayCounts counts;
+                int64_t left;
+                {
+                    py::gil_scoped_release nogil;
+                    it.scene->commit();
+                    if (!it.mlt) it.mlt = std::make_shared<MltRender>(*it.scene, it.camera, *st);
+                    left = it.mlt->run(film, steps, counts);
+                }
+                py::dict c = ray_counts(counts);
+                c["steps_left"] = left;
+                c["steps_total"] = it.mlt->steps_total();
+                c["chains"] = it.mlt->chains();
+                c["brightness"] = it.mlt->brightness();
+                return c;
+            },
+            py::arg("film"), py::arg("steps"),
+            "integrator 'mlt': `steps` more steps of every Markov chain (the first call runs the bootstrap) "
+            "into `film`, which holds the whole image (GIL released); returns the ray counts and steps_left, "
+            "steps_total, chains, brightness (the bootstrap's mean target)");
 
     // Traces samples the caller made, with the settings an Integrator would hold.
     auto trace = [](Scene& scene, py::dict camera, const Array<float>& film, const BoundOptions& options,

@@ -1,11 +1,15 @@
 #include "integrators/batch.h"
 
+#include <stdexcept>
+
 namespace rt {
 
 RayCounts trace_samples(const Scene& scene, const Camera& camera, const IntegratorSettings& settings,
                         const SampleBatch& samples, const SampleOutputs& out,
                         std::vector<std::vector<FilmSplat>>* splats) {
     if (const auto* w = std::get_if<WhittedSettings>(&settings)) return render_whitted(scene, camera, samples, *w, out);
+    if (std::holds_alternative<MltSettings>(settings))
+        throw std::invalid_argument("integrator 'mlt' renders the whole image at once (MltRender), not batches");
     if (const auto* b = std::get_if<BdptSettings>(&settings))
         return render_bdpt(scene, camera, samples, *b, out, splats);
     return render_path(scene, camera, samples, std::get<PathSettings>(settings), out);

@@ -8,6 +8,7 @@
 #include "cameras/camera.h"
 #include "film/film.h"
 #include "integrators/bdpt.h"
+#include "integrators/mlt.h"
 #include "integrators/path.h"
 #include "integrators/whitted.h"
 #include "sampling/camera_samples.h"
@@ -15,8 +16,9 @@
 
 namespace rt {
 
-// The integrator and its settings: 'whitted', 'path' (which with a caustic map is 'photon'), 'bdpt'.
-using IntegratorSettings = std::variant<WhittedSettings, PathSettings, BdptSettings>;
+// The integrator and its settings: 'whitted', 'path' (which with a caustic map is 'photon'), 'bdpt',
+// 'mlt' (which renders the whole image at once, MltRender: not by batches).
+using IntegratorSettings = std::variant<WhittedSettings, PathSettings, BdptSettings, MltSettings>;
 
 // Traces a batch with the integrator of `settings` (render_whitted, render_path or
 // render_bdpt, whose light-tracing splats go to `splats` if given).

@@ -62,6 +62,15 @@ static_assert(kStart.count % 4 == 0 && kBounce.count % 4 == 0, "whole Sobol grou
 // matter most), hashed values after, as in the path tracer.
 constexpr uint32_t kSampledDims = kStart.count + kBounce.count;
 
+// Where a sample's values come from instead of the sampler (MLT's Markov chains,
+// integrators/mlt.h): every dimension past the camera's, by the sample's index in its
+// batch, and where its light-tracing splats (t = 1) go.
+struct SampleSource {
+    virtual float value(size_t sample, uint32_t dim) = 0;
+    virtual void splat(size_t sample, float x, float y, const Vec3& c) = 0;
+    virtual ~SampleSource() = default;
+};
+
 struct BdptKernel {
     static constexpr size_t kChunk = 256;
     static constexpr bool kCamera = true, kCoherentPrimary = false;
@@ -103,6 +112,7 @@ struct BdptKernel {
     double image_area;  // of the image plane at distance 1 (pinhole)
     double pixels;      // in the whole image
     std::vector<std::vector<FilmSplat>>* splats;
+    SampleSource* source = nullptr;  // null: the sampler's values
 
     BdptKernel(const Scene& sc, const Camera& cam, const BdptSettings& st, std::vector<std::vector<FilmSplat>>* sp)
         : scene(sc),
@@ -143,6 +153,7 @@ struct BdptKernel {
     }
 
     float value(Lane<BdptKernel>& ln, uint32_t i, uint32_t dim) const {
+        if (source) return source->value(ln.begin + i, dim);
         if (dim < kSampledDims)
             return sample_value(settings.sampler, settings.seed, ln.cam.pixel(i), ln.cam.index(i), dim);
         return random_value_of(ln.scratch.hash[i], dim);
@@ -312,6 +323,7 @@ struct BdptKernel {
     void unblocked(Lane<BdptKernel>& ln, size_t k, const Vec3*) {
         const Shadow& q = ln.shadow[k];
         if (q.splat) {
+            if (source) source->splat(ln.begin + q.sample, q.x, q.y, q.contribution);
             if (splats) (*splats)[ln.chunk].push_back({q.x, q.y, q.contribution.x, q.contribution.y, q.contribution.z});
         } else {
             ln.cam.L[q.sample] += q.contribution;

@@ -33,7 +33,7 @@ namespace {
 
 // A setting with the same default under every integrator, set by the flag of its name.
 RenderSetting setting(const char* name, SettingType type, SettingValue value, const char* doc) {
-    RenderSetting s{name, type, doc, {value, value, value, value}};
+    RenderSetting s{name, type, doc, {value, value, value, value, value}};
     s.flag = name;
     return s;
 }
@@ -75,6 +75,33 @@ std::vector<RenderSetting> make_settings() {
             .at_most(360)
             .called("degrees"),
     };
+    // MLT's chains (integrators/mlt.h): a table set in the scene only (no flags; --spp
+    // gives the mutations when the table does not).
+    const MltSettings mlt_defaults;
+    RenderSetting mlt = setting("mlt", T::Table, std::monostate{}, "mlt: the Markov chains' settings");
+    mlt.flag = "";
+    mlt.fields = {
+        setting("mutations_per_pixel", T::Integer, std::monostate{}, "mutations a pixel (default: spp)")
+            .at_least(1)
+            .at_most(kMaxSpp)
+            .with_flag(""),
+        setting("large_step", T::Number, mlt_defaults.large_step,
+                "the probability that a mutation is a large step (an independent sample)")
+            .at_least(0)
+            .at_most(1)
+            .called("a probability")
+            .with_flag(""),
+        setting("bootstrap", T::Integer, mlt_defaults.bootstrap,
+                "samples that estimate the image's brightness and start the chains")
+            .at_least(1)
+            .at_most(1e8)
+            .with_flag(""),
+        setting("chains", T::Integer, std::monostate{},
+                "Markov chains run side by side (default: 1024, at most one a mutation)")
+            .at_least(1)
+            .at_most(1e6)
+            .with_flag(""),
+    };
     return {
         // The integers' maxima keep every value within what the core holds (32-bit counts,
         // a batch's sample indices) and what a render can finish.
@@ -88,7 +115,8 @@ std::vector<RenderSetting> make_settings() {
             .at_most(kMaxDepth)
             .under(IntegratorKind::Path, int64_t{path.max_depth})
             .under(IntegratorKind::Photon, int64_t{path.max_depth})
-            .under(IntegratorKind::Bdpt, int64_t{BdptSettings().max_depth}),
+            .under(IntegratorKind::Bdpt, int64_t{BdptSettings().max_depth})
+            .under(IntegratorKind::Mlt, int64_t{MltSettings().max_depth}),
         // The classic "quiet vertical gradient" behind everything (linear RGB), top and bottom.
         setting("background", T::Background, std::array<Vec3, 2>{Vec3(0.24, 0.30, 0.42), Vec3(0.03, 0.03, 0.05)},
                 "background colour, {top=, bottom=} gradient or environment image path"),
@@ -99,7 +127,8 @@ std::vector<RenderSetting> make_settings() {
         choice("tonemap", "ToneMap", (int64_t)ToneMap::Clamp, "the PNG's tone curve")
             .under(IntegratorKind::Path, (int64_t)ToneMap::Srgb)
             .under(IntegratorKind::Photon, (int64_t)ToneMap::Srgb)
-            .under(IntegratorKind::Bdpt, (int64_t)ToneMap::Srgb),
+            .under(IntegratorKind::Bdpt, (int64_t)ToneMap::Srgb)
+            .under(IntegratorKind::Mlt, (int64_t)ToneMap::Srgb),
         setting("exposure", T::Number, 0.0, "exposure in stops").at_least(-64).at_most(64).called("stops"),
         lens,
         setting("shutter", T::Interval, std::array<double, 2>{0, 0}, "{open, close}"),
@@ -121,6 +150,7 @@ std::vector<RenderSetting> make_settings() {
         // The scene builds it into the core's media (Scene::set_media): a gr.medium, no text form.
         setting("medium", T::Medium, std::monostate{}, "a gr.medium filling the space outside every solid (fog)")
             .with_flag(""),
+        mlt,
     };
 }
 
@@ -149,8 +179,8 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.environment = in.environment;
         return st;
     }
-    if (kind == IntegratorKind::Bdpt) {
-        BdptSettings st;
+    if (kind == IntegratorKind::Bdpt || kind == IntegratorKind::Mlt) {
+        MltSettings st;
         st.background.top = o.background_top;
         st.background.bottom = o.background_bottom;
         st.background.up = camera.up;
@@ -163,6 +193,12 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.sampler = o.sampler;
         st.seed = o.seed;
         st.area_lights = lights;
+        if (kind == IntegratorKind::Bdpt) return BdptSettings(st);
+        st.mutations_per_pixel = o.mlt_mutations_per_pixel;
+        st.large_step = o.mlt_large_step;
+        st.bootstrap = o.mlt_bootstrap;
+        st.chains = o.mlt_chains;
+        st.shutter_open = o.mlt_shutter[0], st.shutter_close = o.mlt_shutter[1];
         return st;
     }
     PathSettings st;  // path, and photon: path with the caustic map

@@ -17,6 +17,7 @@
 #include "cameras/camera.h"
 #include "integrators/batch.h"
 #include "integrators/kinds.h"
+#include "integrators/mlt.h"
 #include "integrators/photon.h"
 #include "lights/environment.h"
 #include "lights/environment_sampling.h"
@@ -28,8 +29,8 @@ namespace rt {
 // The PNG's tone curves (raytracer/imageio/write.py applies them; the render is linear).
 enum class ToneMap : int { Clamp = 0, Srgb = 1, Filmic = 2 };
 
-constexpr int kIntegratorKinds = 4;  // IntegratorKind's members: a default for each
-static_assert((int)IntegratorKind::Bdpt == kIntegratorKinds - 1, "a new integrator: count it here");
+constexpr int kIntegratorKinds = 5;  // IntegratorKind's members: a default for each
+static_assert((int)IntegratorKind::Mlt == kIntegratorKinds - 1, "a new integrator: count it here");
 
 // What a render's integrator is built from besides the scene and camera. A field's default
 // is the integrator's own (whitted.h, path.h), so each is stated once.
@@ -43,6 +44,12 @@ struct IntegratorOptions {
     SamplerKind sampler = PathSettings().sampler;
     uint32_t seed = 0;
     int photon_k = PathSettings().photon_k;  // photon: nearest photons in a caustic estimate
+    // mlt: the chains' settings (mutations_per_pixel: the render's, the table's or spp)
+    int64_t mlt_mutations_per_pixel = MltSettings().mutations_per_pixel;
+    double mlt_large_step = MltSettings().large_step;
+    int64_t mlt_bootstrap = MltSettings().bootstrap;
+    int64_t mlt_chains = MltSettings().chains;  // 0: MltSettings::kDefaultChains
+    std::array<double, 2> mlt_shutter{0, 0};    // the core's shutter (the camera's time dimension)
 };
 
 // What an integrator reads that is built once a render and outlives the options: the

@@ -62,7 +62,7 @@ RENDER_FIELDS = {
     "focal_distance": "thin lens focus / ortho view distance (scene units)",
     "fov": "fisheye field of view (degrees)",
     "shutter": "'OPEN,CLOSE' or [open, close]",
-    "integrator": "'whitted', 'path', 'photon' or 'bdpt'",
+    "integrator": "'whitted', 'path', 'photon', 'bdpt' or 'mlt'",
     "photons": "photon mapping: photons emitted",
     "photon_k": "photon mapping: photons a caustic estimate takes",
     "min_spp": "adaptive sampling: samples before a pixel may stop",

@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Where MLT wins (issue 16 item 5b): benchmarks/door.lua, a room lit through a narrow slit,
+rendered by the path tracer, BDPT and MLT in equal CPU time; prints figures, asserts nothing.
+
+    python3 benchmarks/door.py ref [--spp 1024]        the converged image (BDPT, cached)
+    python3 benchmarks/door.py compare [--seconds 60]  RMSE against it at equal CPU time
+
+`ref` renders BDPT at --spp (seed 99) into benchmarks/out/door_ref_SPP.exr. `compare` first
+times each integrator at a few samples (mutations) a pixel, then renders each at the spp
+that fills --seconds of CPU time (seed 0; every renderer in its own child process, as
+cornell.py), and prints its RMSE over the reference's mean and the ratio to MLT's.
+Goal: MLT's RMSE at most 0.6 times the path tracer's and BDPT's.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import cornell  # noqa: E402  (load_exr, write_png)
+
+SCENE = HERE / "door.lua"
+OUT = HERE / "out"
+INTEGRATORS = ("path", "bdpt", "mlt")
+PROBE_SPP = {"path": 16, "bdpt": 4, "mlt": 4}
+GOAL = 0.6
+
+
+def render(integrator: str, spp: int, out: Path, seed: int) -> dict:
+    cmd = [sys.executable, __file__, "_rt", integrator, str(spp), str(out), str(seed)]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"rt render failed:\n{p.stderr}")
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def _rt_child(integrator: str, spp: str, out: str, seed: str) -> None:
+    from raytracer.api import load
+    from raytracer.driver import RenderSettings, render_job
+    from raytracer.imageio.write import write_image
+    job = load(SCENE)[0]
+    t0, c0 = time.perf_counter(), time.process_time()
+    result = render_job(job, RenderSettings(spp=int(spp), seed=int(seed), integrator=integrator))
+    t1, c1 = time.perf_counter(), time.process_time()
+    write_image(out, result.image)
+    print(json.dumps({"spp": int(spp), "render_s": t1 - t0, "cpu_s": c1 - c0}))
+
+
+def find_ref() -> Path:
+    refs = sorted(OUT.glob("door_ref_*.exr"), key=lambda p: int(p.stem.split("_")[-1]))
+    if not refs:
+        sys.exit("no reference: run `python3 benchmarks/door.py ref` first")
+    return refs[-1]
+
+
+def cmd_ref(a) -> None:
+    OUT.mkdir(exist_ok=True)
+    out = OUT / f"door_ref_{a.spp}.exr"
+    if out.is_file():
+        print(f"{out} exists")
+        return
+    info = render("bdpt", a.spp, out, 99)
+    print(f"BDPT reference at {a.spp} spp: {info['render_s']:.0f} s ({info['cpu_s']:.0f} CPU s) -> {out}")
+
+
+def cmd_compare(a) -> None:
+    ref_file = find_ref()
+    ref = cornell.load_exr(ref_file)
+    OUT.mkdir(exist_ok=True)
+    errors, spps, infos = {}, {}, {}
+    for name in INTEGRATORS:
+        probe = render(name, PROBE_SPP[name], OUT / f"door_probe_{name}.exr", 0)
+        spps[name] = max(1, round(PROBE_SPP[name] * a.seconds / probe["cpu_s"]))
+        infos[name] = info = render(name, spps[name], OUT / f"door_{name}.exr", 0)
+        img = cornell.load_exr(OUT / f"door_{name}.exr")
+        errors[name] = float(np.sqrt(np.mean((img - ref) ** 2)) / ref.mean())
+        cornell.write_png(OUT / f"door_{name}.png", img)
+        print(f"  {name:5} {spps[name]:6d} spp  {info['cpu_s']:7.1f} CPU s  {info['render_s']:7.1f} s  "
+              f"RMSE/mean {errors[name]:.4f}", flush=True)
+    print(f"door scene 160x120 against {ref_file.relative_to(cornell.REPO)}, about {a.seconds:g} CPU s each:")
+    for name in ("path", "bdpt"):
+        r = errors["mlt"] / errors[name]
+        print(f"  mlt / {name} RMSE: {r:.3f}  {'PASS' if r <= GOAL else 'FAIL'} (goal <= {GOAL})")
+
+
+def main(argv=None) -> None:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] == "_rt":
+        return _rt_child(*argv[1:])
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("ref")
+    r.add_argument("--spp", type=int, default=1024)
+    c = sub.add_parser("compare")
+    c.add_argument("--seconds", type=float, default=60.0)
+    a = p.parse_args(argv)
+    {"ref": cmd_ref, "compare": cmd_compare}[a.cmd](a)
+
+
+if __name__ == "__main__":
+    main()

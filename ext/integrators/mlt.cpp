@@ -1,0 +1,178 @@
+// MLT's bootstrap, chains and steps (mlt.h), over BDPT's kernel (bdpt_kernel.h) with the
+// chains' values in place of the sampler's.
+#include "integrators/mlt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "integrators/bdpt_kernel.h"
+#include "integrators/mlt_chain.h"
+
+namespace rt {
+
+namespace mlt_detail {
+
+// Each batch sample's values from its chain (sample k of a batch is chain k of the array
+// being traced), and its light-tracing splats into the chain's proposal, scaled from
+// BDPT's units (a splat's sum over the light subpaths, for every pixel) to a camera
+// sample's (radiance at one film position).
+struct ChainSource final : bdpt_detail::SampleSource {
+    Chain* chains = nullptr;
+    double per_pixel = 1;  // 1 / the image's pixels
+    float value(size_t k, uint32_t dim) override { return chains[k].value(dim); }
+    void splat(size_t k, float x, float y, const Vec3& c) override {
+        chains[k].proposed.push_back({x, y, c.x * per_pixel, c.y * per_pixel, c.z * per_pixel});
+    }
+};
+
+// The keys of the random numbers: a bootstrap sample's (also its chain's first state),
+// a chain's step's, and a chain's pick of its first state.
+inline uint32_t bootstrap_key(uint32_t seed, uint64_t j) { return hash3(seed, (uint32_t)j, 0xb0075u); }
+inline uint32_t step_key(uint32_t seed, uint64_t chain, uint32_t step) {
+    return hash3(seed ^ 0x6d6c7400u, (uint32_t)chain, step);
+}
+
+inline double luminance(const FilmSplat& s) { return 0.2126 * s.r + 0.7152 * s.g + 0.0722 * s.b; }
+
+}  // namespace mlt_detail
+
+using mlt_detail::Chain;
+
+MltRender::MltRender(const Scene& scene, const Camera& camera, const MltSettings& settings)
+    : scene_(scene), camera_(camera), settings_(settings) {
+    if (settings_.mutations_per_pixel < 1) throw std::invalid_argument("mlt: mutations_per_pixel must be >= 1");
+    if (settings_.bootstrap < 1) throw std::invalid_argument("mlt: bootstrap must be >= 1");
+    if (!(settings_.large_step >= 0 && settings_.large_step <= 1))
+        throw std::invalid_argument("mlt: large_step must be within [0, 1]");
+    const int64_t pixels = (int64_t)camera.width * (int64_t)camera.height;
+    mutations_ = settings_.mutations_per_pixel * pixels;
+    const int64_t chains = settings_.chains > 0 ? settings_.chains : MltSettings::kDefaultChains;
+    count_ = (size_t)std::max<int64_t>(1, std::min(chains, mutations_));
+    steps_total_ = (mutations_ + (int64_t)count_ - 1) / (int64_t)count_;
+    kernel_ = std::make_unique<bdpt_detail::BdptKernel>(scene_, camera_, settings_, nullptr);
+    source_ = std::make_unique<mlt_detail::ChainSource>();
+    source_->per_pixel = 1.0 / (double)pixels;
+    kernel_->source = source_.get();
+}
+
+MltRender::~MltRender() = default;
+
+// Every chain's proposal: its camera values (film x, y, lens, time) into the batch, then
+// the batch traced by BDPT with the chains' own values; the camera sample's radiance
+// joins the light-tracing splats, and the target is their luminance.
+void MltRender::trace(Chain* chains, size_t count, RayCounts& counts) {
+    if (film_xy_.size() < 5 * count) film_xy_.resize(5 * count), radiance_.resize(3 * count);
+    const double span = settings_.shutter_close - settings_.shutter_open;
+    for (size_t k = 0; k < count; ++k) {
+        Chain& c = chains[k];
+        c.proposed.clear();
+        float* f = film_xy_.data() + 5 * k;
+        f[0] = (float)(c.value(kCamera.film) * camera_.width);
+        f[1] = (float)(c.value(kCamera.film + 1) * camera_.height);
+        f[2] = c.value(kCamera.lens), f[3] = c.value(kCamera.lens + 1);
+        f[4] = (float)(settings_.shutter_open + span * c.value(kCamera.time));
+    }
+    SampleBatch batch;
+    batch.film = film_xy_.data();
+    batch.stride = 5;
+    batch.count = count;
+    SampleOutputs out;
+    out.radiance = radiance_.data();
+    source_->chains = chains;
+    RayCounts n = render_samples(scene_, camera_, batch, *kernel_, settings_.threads, out);
+    counts.primary += n.primary, counts.shadow += n.shadow, counts.secondary += n.secondary;
+    for (size_t k = 0; k < count; ++k) {
+        Chain& c = chains[k];
+        const float* L = radiance_.data() + 3 * k;
+        if (L[0] > 0 || L[1] > 0 || L[2] > 0)
+            c.proposed.push_back({film_xy_[5 * k], film_xy_[5 * k + 1], L[0], L[1], L[2]});
+        double f = 0;
+        for (const FilmSplat& s : c.proposed) f += mlt_detail::luminance(s);
+        c.f_proposed = std::isfinite(f) && f > 0 ? f : 0.0;
+    }
+}
+
+// The bootstrap: independent samples (large steps of fresh chains), their mean target b,
+// and each chain's first state picked among them in proportion to their target.
+void MltRender::start(RayCounts& counts) {
+    started_ = true;
+    const uint32_t seed = settings_.seed;
+    const size_t n = (size_t)settings_.bootstrap;
+    std::vector<double> cdf(n);
+    constexpr size_t kBatch = 4096;
+    std::vector<Chain> boot;
+    double total = 0;
+    for (size_t j0 = 0; j0 < n; j0 += kBatch) {
+        const size_t m = std::min(kBatch, n - j0);
+        boot.assign(m, Chain());
+        for (size_t k = 0; k < m; ++k) boot[k].start(mlt_detail::bootstrap_key(seed, j0 + k), true);
+        trace(boot.data(), m, counts);
+        for (size_t k = 0; k < m; ++k) cdf[j0 + k] = total += boot[k].f_proposed;
+    }
+    b_ = total / (double)n;
+    chains_.assign(count_, Chain());
+    if (!(total > 0)) return;  // a black image: nothing to splat
+    for (size_t c = 0; c < count_; ++c) {
+        const double u = mlt_detail::uniform(hash3(seed, (uint32_t)c, 0x5e1ec7u), 0, mlt_detail::kLarge) * total;
+        size_t j = (size_t)(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
+        j = std::min(j, n - 1);
+        chains_[c].start(mlt_detail::bootstrap_key(seed, j), true);
+    }
+    trace(chains_.data(), count_, counts);  // the first states, as the bootstrap traced them
+    for (Chain& c : chains_) {
+        std::swap(c.current, c.proposed);
+        c.f_current = c.f_proposed;
+        c.accept();
+    }
+}
+
+int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
+    const int W = (int)camera_.width, H = (int)camera_.height;
+    if (film.width != W || film.y_begin != 0 || film.y_end != H)
+        throw std::invalid_argument("mlt: the film must hold the whole image");
+    if (film.light_splat.size() < (size_t)3 * W * H) film.light_splat.assign((size_t)3 * W * H, 0.0);
+    if (!started_) start(counts);
+    const uint32_t seed = settings_.seed;
+    auto add = [&](const std::vector<FilmSplat>& splats, double w) {
+        for (const FilmSplat& s : splats) {
+            const int px = std::min(std::max((int)std::floor(s.x), 0), W - 1);
+            const int py = std::min(std::max((int)std::floor(s.y), 0), H - 1);
+            double* o = film.light_splat.data() + 3 * ((size_t)py * W + px);
+            o[0] += s.r * w, o[1] += s.g * w, o[2] += s.b * w;
+        }
+    };
+    for (int64_t s = 0; s < steps && steps_done_ < steps_total_; ++s, ++steps_done_) {
+        const bool last = steps_done_ == steps_total_ - 1;
+        const size_t count = last ? (size_t)(mutations_ - (steps_total_ - 1) * (int64_t)count_) : count_;
+        if (!(b_ > 0)) continue;
+        std::vector<uint32_t> keys(count);
+        for (size_t k = 0; k < count; ++k) {
+            Chain& c = chains_[k];
+            keys[k] = mlt_detail::step_key(seed, k, ++c.steps);
+            c.start(keys[k],
+                    mlt_detail::uniform(keys[k], mlt_detail::kLargeStepDim, mlt_detail::kLarge) < settings_.large_step);
+        }
+        trace(chains_.data(), count, counts);
+        // Chain by chain in order on this thread: the film's sums do not depend on threads.
+        for (size_t k = 0; k < count; ++k) {
+            Chain& c = chains_[k];
+            const double a = c.f_current > 0 ? std::min(1.0, c.f_proposed / c.f_current) : 1.0;
+            if (a > 0 && c.f_proposed > 0) add(c.proposed, b_ * a / c.f_proposed);
+            if (a < 1) add(c.current, b_ * (1 - a) / c.f_current);
+            if (mlt_detail::uniform(keys[k], mlt_detail::kAcceptDim, mlt_detail::kLarge) < a) {
+                std::swap(c.current, c.proposed);
+                c.f_current = c.f_proposed;
+                c.accept();
+            } else {
+                c.reject();
+            }
+        }
+    }
+    // The mutations made so far, a pixel: the image is b / that times the sums.
+    const int64_t done = std::min(mutations_, steps_done_ * (int64_t)count_);
+    film.light_paths = (double)done / ((double)W * H);
+    return steps_total_ - steps_done_;
+}
+
+}  // namespace rt

@@ -1,0 +1,83 @@
+// Metropolis light transport (integrator='mlt', gr-api.md section 4): Kelemen et al.'s
+// primary-sample-space Metropolis (2002) over the bidirectional estimator (bdpt.h), as
+// pbrt-v4's MLTIntegrator but with a whole BDPT sample as the path: every strategy's
+// contribution, camera sample and light-tracing splats, is one sample's, and the chains'
+// target is the sum of their luminance.
+//
+//   bootstrap  `bootstrap` independent samples estimate the image's brightness b (their
+//              mean target) and give each chain its first state, picked in proportion to
+//              the target (so the chains start in their stationary distribution)
+//   chains     `chains` Markov chains, run in lockstep: a step is one proposal of every
+//              chain, traced together as one batch of the wavefront driver (driver.h),
+//              each chain's values read through BdptKernel's SampleSource
+//   mutations  a proposal is a large step (an independent sample) with probability
+//              `large_step`, else a small one (mlt_chain.h); both the current state and
+//              the proposal are splatted, weighted by the acceptance probability a and
+//              1 - a (expected values), then the proposal is accepted with probability a
+//
+// The film's pixel is b / mutations_per_pixel times the sum of what was splatted into it
+// (Film::light_splat, light_paths = mutations per pixel). Splats go to the pixel they fall
+// in (a box filter), whatever the render's filter. Every chain's random numbers are its own
+// (seeded by the seed, the chain and the step), and the splats are added chain by chain in
+// a fixed order on one thread: the image is the same at any thread count.
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "cameras/camera.h"
+#include "film/film.h"
+#include "integrators/bdpt.h"
+#include "scene.h"
+
+namespace rt {
+
+// The estimator's settings (max_depth, seed, threads, lights, ...) and the chains'.
+struct MltSettings : BdptSettings {
+    int64_t mutations_per_pixel = 1;
+    double large_step = 0.3;     // the probability of a large step
+    int64_t bootstrap = 100000;  // samples of the bootstrap pass
+    int64_t chains = 0;          // 0: kDefaultChains; at most one a mutation
+    double shutter_open = 0, shutter_close = 0;
+    static constexpr int64_t kDefaultChains = 1024;
+};
+
+namespace mlt_detail {
+class Chain;
+struct ChainSource;
+}  // namespace mlt_detail
+namespace bdpt_detail {
+struct BdptKernel;
+}
+
+// A render's chains, kept from call to call (so a render can go in rounds, each ending
+// with a snapshot of the film). The first call runs the bootstrap.
+class MltRender {
+  public:
+    MltRender(const Scene& scene, const Camera& camera, const MltSettings& settings);
+    ~MltRender();
+    // Steps of every chain (the last one partial: mutations_per_pixel * pixels mutations in
+    // all) into `film`, which must hold the whole image; returns the steps left.
+    int64_t run(Film& film, int64_t steps, RayCounts& counts);
+    int64_t steps_total() const { return steps_total_; }
+    int64_t steps_done() const { return steps_done_; }
+    double brightness() const { return b_; }  // the bootstrap's estimate of the mean target
+    size_t chains() const { return count_; }
+
+  private:
+    void start(RayCounts& counts);
+    void trace(mlt_detail::Chain* chains, size_t count, RayCounts& counts);  // their proposals
+    const Scene& scene_;
+    const Camera& camera_;
+    MltSettings settings_;
+    std::unique_ptr<bdpt_detail::BdptKernel> kernel_;
+    std::unique_ptr<mlt_detail::ChainSource> source_;
+    std::vector<mlt_detail::Chain> chains_;
+    std::vector<float> film_xy_, radiance_;
+    int64_t mutations_ = 0, steps_total_ = 0, steps_done_ = 0;
+    size_t count_ = 0;  // chains
+    double b_ = 0;
+    bool started_ = false;
+};
+
+}  // namespace rt

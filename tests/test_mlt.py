@@ -1,0 +1,167 @@
+"""Metropolis light transport (integrator='mlt', ext/integrators/mlt*.{h,cpp}).
+
+What the chains must keep: each step splats the current state and the proposal with
+weights (1 - a) / f and a / f of their luminance f, so every step adds exactly b (the
+bootstrap's mean target) of luminance to the film, and the image's mean luminance is b,
+the mean of `bootstrap` independent BDPT samples. So the image mean is as noisy as a
+BDPT estimate of that many samples, whatever the mutations; what the mutations decide is
+how the brightness is spread over the pixels, which the furnace (flat) and the regions of
+the room (against BDPT) check.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from raytracer import _core
+from raytracer.api import load
+from raytracer.driver import RenderSettings, render_job
+
+LUMA = np.array([0.2126, 0.7152, 0.0722])
+
+# A small diffuse room (tests/test_bdpt.py's): walls of three colours, an emissive
+# rectangle under the ceiling, a ball.
+ROOM = """
+root = gr.node('root')
+local function wall(name, kd, sx, sz, rx, rz, tx, ty, tz)
+  local r = gr.rectangle(name)
+  r:scale(sx, 1, sz)
+  if rx ~= 0 then r:rotate('x', rx) end
+  if rz ~= 0 then r:rotate('z', rz) end
+  r:translate(tx, ty, tz)
+  r:set_material(gr.material{kd = kd})
+  root:add_child(r)
+  return r
+end
+wall('floor', {0.7, 0.7, 0.7}, 1, 1, 0, 0, 0, -1, 0)
+wall('ceiling', {0.7, 0.7, 0.7}, 1, 1, 180, 0, 0, 1, 0)
+wall('back', {0.7, 0.7, 0.7}, 1, 1, 90, 0, 0, 0, -1)
+wall('left', {0.6, 0.1, 0.1}, 1, 1, 0, -90, -1, 0, 0)
+wall('right', {0.1, 0.6, 0.1}, 1, 1, 0, 90, 1, 0, 0)
+lamp = gr.rectangle('lamp')
+lamp:scale(0.3, 1, 0.3)
+lamp:rotate('x', 180)
+lamp:translate(0, 0.99, 0)
+lamp:set_material(gr.material{kd = {0, 0, 0}, emission = {12, 12, 12}})
+root:add_child(lamp)
+ball = gr.sphere('ball')
+ball:scale(0.35, 0.35, 0.35)
+ball:translate(-0.3, -0.65, -0.2)
+ball:set_material(gr.material{kd = {0.5, 0.5, 0.8}})
+root:add_child(ball)
+gr.render(root, 'o.png', 24, 24, {0, 0, 3.4}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}, {},
+  {integrator = 'INTEGRATOR', spp = SPP, max_depth = 6, background = {0, 0, 0}OPTS})
+"""
+
+
+def room(integrator: str, spp: int, opts: str = "") -> str:
+    return ROOM.replace("INTEGRATOR", integrator).replace("SPP", str(spp)).replace("OPTS", opts)
+
+
+def render(write, lua: str, **settings) -> np.ndarray:
+    job = load(write("s.lua", lua))[0]
+    return render_job(job, RenderSettings(**settings)).image.astype(np.float64)
+
+
+FURNACE = """
+root = gr.node('root')
+local b = gr.sphere('b')
+b:set_material(gr.material{kd = {1, 1, 1}})
+root:add_child(b)
+local c = gr.cube('c')
+c:translate(-0.5, -0.5, -0.5)
+c:scale(0.8, 0.8, 0.8)
+c:rotate('y', 30)
+c:translate(1.3, -0.3, 0.4)
+c:set_material(gr.material{kd = {1, 1, 1}})
+root:add_child(c)
+gr.render(root, 'f.png', 16, 16, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}, {},
+  {integrator = 'mlt', spp = 256, max_depth = 50, background = {0.5, 0.5, 0.5}})
+"""
+
+
+def test_white_furnace(write):
+    """Surfaces of albedo 1 under a uniform sky of radiance 0.5 send back exactly 0.5
+    everywhere. The image mean is the bootstrap's b: 10^5 samples whose luminance varies by
+    well under its mean (roulette weights near 1), a relative standard error under 0.3%,
+    so within 1.5% is over 5 of them. The pixels' spread around 0.5 is the chains' noise
+    only: four times the mutations halve it (0.5, allowed up to 0.6; an uneven image, a
+    strategy splatted at the wrong pixel, would not shrink so), and at 1024 mutations a
+    pixel it is under a tenth of the value, no pixel off by more than 0.2."""
+    img = render(write, FURNACE)
+    fine = render(write, FURNACE.replace("spp = 256", "spp = 1024"))
+    for im in (img, fine):
+        assert np.isfinite(im).all()
+        assert abs(im.mean() - 0.5) < 0.0075, im.mean()
+    assert np.std(fine - 0.5) < 0.6 * np.std(img - 0.5), (np.std(fine), np.std(img))
+    assert np.std(fine) < 0.05 and np.abs(fine - 0.5).max() < 0.2, (np.std(fine), np.abs(fine - 0.5).max())
+
+
+def test_same_image_at_one_and_two_threads(write):
+    lua = room("mlt", 16, ", mlt = {bootstrap = 4096, chains = 300}")
+    one = render(write, lua, threads=1)
+    two = render(write, lua, threads=2)
+    assert np.array_equal(one, two)
+    assert one.max() > 0.05
+    assert not np.array_equal(one, render(write, lua, threads=2, seed=5))
+
+
+def test_agrees_with_bdpt(write):
+    """The room's mean and its regions (the red and green walls' halves, the floor's band)
+    against BDPT's at 256 spp. BDPT's mean has a standard error from two seeds; MLT's is
+    the bootstrap's: at most 2% with 10^5 samples here (measured over seeds: 0.3-0.6%).
+    Regions of 96-144 pixels at 256 mutations a pixel: within 6% of BDPT's."""
+    b1, b2 = (render(write, room("bdpt", 256), seed=s) for s in (1, 2))
+    bdpt = (b1 + b2) / 2
+    se = np.sqrt(((b1 - b2) ** 2 / 2).reshape(-1, 3).mean(axis=0) / b1[..., 0].size / 2)
+    mlt = render(write, room("mlt", 256), seed=1)
+    assert np.isfinite(mlt).all()
+    m, b = mlt.reshape(-1, 3).mean(axis=0), bdpt.reshape(-1, 3).mean(axis=0)
+    assert np.all(np.abs(m - b) <= 4.5 * se + 0.02 * b), (m, b, se)
+    regions = {"left": (slice(4, 20), slice(0, 6)), "right": (slice(4, 20), slice(18, 24)),
+               "floor": (slice(20, 24), slice(0, 24)), "ceiling": (slice(0, 4), slice(0, 24))}
+    for name, (ys, xs) in regions.items():
+        rm, rb = mlt[ys, xs].mean(axis=(0, 1)) @ LUMA, bdpt[ys, xs].mean(axis=(0, 1)) @ LUMA
+        assert rm == pytest.approx(rb, rel=0.06), (name, rm, rb)
+    assert mlt[4:20, 0:6, 0].mean() > 2 * mlt[4:20, 0:6, 1].mean()   # the red wall is red
+    assert mlt[4:20, 18:24, 1].mean() > 2 * mlt[4:20, 18:24, 0].mean()
+
+
+def test_spp_is_mutations_per_pixel_unless_the_table_says(write):
+    from raytracer.driver import resolve
+    job = load(write("s.lua", room("mlt", 8, ", mlt = {large_step = 0.5}")))[0]
+    r = resolve(job, RenderSettings())
+    assert r.mlt == {"large_step": 0.5} and r.spp == 8
+    res = render_job(job, RenderSettings(spp=2))
+    assert res.spp == 2 and res.complete
+    job = load(write("s.lua", room("mlt", 8, ", mlt = {mutations_per_pixel = 3, chains = 100}")))[0]
+    assert render_job(job, RenderSettings()).spp == 3
+
+
+def test_the_option_is_in_the_schema():
+    assert "mlt" in _core.IntegratorKind.__members__
+    s = _core.render_settings
+    assert s["max_depth"].defaults["mlt"] == s["max_depth"].defaults["bdpt"]
+    assert s["tonemap"].defaults["mlt"] == "srgb"
+    f = s["mlt"].fields
+    assert set(f) == {"mutations_per_pixel", "large_step", "bootstrap", "chains"}
+    assert f["large_step"].default == 0.3 and f["bootstrap"].default == 100000
+    from raytracer.cli import parser
+    assert parser().parse_args(["scene.lua", "--integrator", "mlt"]).integrator == "mlt"
+
+
+@pytest.mark.parametrize("opts, message", [
+    ("mlt = {large_step = 1.5}", "options.mlt.large_step: a probability from 0 to 1 expected, got 1.5"),
+    ("mlt = {chains = 0}", "options.mlt.chains: number >= 1 expected, got 0"),
+    ("mlt = {bootstrap = 2.5}", "options.mlt.bootstrap: "),
+    ("mlt = {mutations_per_pixel = 0}", "options.mlt.mutations_per_pixel: number >= 1 expected, got 0"),
+    ("mlt = {large_stp = 0.2}", "unknown field 'large_stp' (did you mean 'large_step'?)"),
+    ("mlt = 3", "options.mlt: "),
+])
+def test_bad_options_are_one_line_errors(write, run_rt, tmp_path, opts, message):
+    write("s.lua", room("mlt", 1, ", " + opts))
+    r = run_rt("s.lua", "-q", cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    line = next(i for i, t in enumerate(ROOM.splitlines(), 1) if t.startswith("gr.render"))
+    assert r.stderr.startswith(f"s.lua:{line}: gr.render: ") and message in r.stderr, r.stderr
+    assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
