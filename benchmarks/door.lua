@@ -1,11 +1,12 @@
 -- Veach's door scene, simplified (benchmarks/door.py): a closed room seen from inside, lit
 -- only through a narrow slit in its back wall. Beyond the slit a second room holds the
--- light, a panel facing away from the slit: everything the camera sees is lit by light
--- that bounced off the far room's walls and then found the slit.
+-- light, a panel facing away from the slit; the camera stands by the slit looking away
+-- from it: everything it sees is lit by light that bounced off the far room's walls, found
+-- the slit, and bounced again in the camera's room.
 root = gr.node('root')
 local wall = gr.material{kd = {0.7, 0.7, 0.7}}
 local floor = gr.material{kd = {0.6, 0.5, 0.4}}
-local lamp = gr.material{kd = {0, 0, 0}, emission = {40, 40, 40}}
+local lamp = gr.material{kd = {0, 0, 0}, emission = {300, 300, 300}}
 
 local function box(name, x0, y0, z0, x1, y1, z1, mat)
   local c = gr.cube(name)
@@ -21,9 +22,9 @@ box('ceiling', -2.1, 2.5, -5.1, 2.1, 2.6, 1.1, wall)
 box('left', -2.1, 0, -5.1, -2, 2.5, 1.1, wall)
 box('right', 2, 0, -5.1, 2.1, 2.5, 1.1, wall)
 box('front', -2, 0, 1, 2, 2.5, 1.1, wall)
--- The back wall, with a slit 0.08 wide from floor to ceiling at x = 0.6.
+-- The back wall, with a slit 0.15 wide from floor to ceiling at x = 0.6.
 box('back_a', -2, 0, -3.1, 0.6, 2.5, -3, wall)
-box('back_b', 0.68, 0, -3.1, 2, 2.5, -3, wall)
+box('back_b', 0.75, 0, -3.1, 2, 2.5, -3, wall)
 -- The far room: z -5..-3.1, its own back wall.
 box('far', -2, 0, -5.1, 2, 2.5, -5, wall)
 -- The light: a panel near the slit's side of the far room, facing the far wall.
@@ -34,5 +35,5 @@ l:translate(-0.6, 1.4, -3.4)
 l:set_material(lamp)
 root:add_child(l)
 
-gr.render(root, 'door.png', 160, 120, {0, 1.3, 0.8}, {0, -0.15, -1}, {0, 1, 0}, 60, {0, 0, 0}, {},
+gr.render(root, 'door.png', 160, 120, {0.3, 1.4, -2.7}, {-0.1, -0.3, 1}, {0, 1, 0}, 70, {0, 0, 0}, {},
   {integrator = 'path', spp = 64, max_depth = 10, background = {0, 0, 0}})

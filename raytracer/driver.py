@@ -322,6 +322,9 @@ def render_mlt(job: RenderJob, r: Resolved, s: RenderSettings, integrator: _core
     y0, y1 = rows
     if r.denoise:
         warn_scene("integrator 'mlt' has no albedo and normal layers: not denoised", job.where.path, job.where.line)
+    if r.noise_threshold > 0:
+        warn_scene("integrator 'mlt' does not sample adaptively: noise_threshold ignored", job.where.path,
+                   job.where.line)
     film = Film(r.width, 0, r.height, r.filter, stats=False)
     mpp = r.mlt.get("mutations_per_pixel", r.spp)
     counts = integrator.render_mlt(film.core, 0)   # the bootstrap

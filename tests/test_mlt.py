@@ -1,12 +1,12 @@
 """Metropolis light transport (integrator='mlt', ext/integrators/mlt*.{h,cpp}).
 
 What the chains must keep: each step splats the current state and the proposal with
-weights (1 - a) / f and a / f of their luminance f, so every step adds exactly b (the
-bootstrap's mean target) of luminance to the film, and the image's mean luminance is b,
-the mean of `bootstrap` independent BDPT samples. So the image mean is as noisy as a
-BDPT estimate of that many samples, whatever the mutations; what the mutations decide is
-how the brightness is spread over the pixels, which the furnace (flat) and the regions of
-the room (against BDPT) check.
+weights (1 - a) / f and a / f of their luminance f, so every step adds exactly one unit of
+luminance, and the image is scaled so that its mean luminance is b, the mean target of the
+independent samples (the bootstrap's 10^5 and every large step's proposal). So the image
+mean is as noisy as a BDPT estimate of that many samples; what the mutations decide is how
+the brightness is spread over the pixels, which the furnace (flat) and the regions of the
+room (against BDPT) check.
 """
 from __future__ import annotations
 
@@ -82,9 +82,9 @@ gr.render(root, 'f.png', 16, 16, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}
 
 def test_white_furnace(write):
     """Surfaces of albedo 1 under a uniform sky of radiance 0.5 send back exactly 0.5
-    everywhere. The image mean is the bootstrap's b: 10^5 samples whose luminance varies by
-    well under its mean (roulette weights near 1), a relative standard error under 0.3%,
-    so within 1.5% is over 5 of them. The pixels' spread around 0.5 is the chains' noise
+    everywhere. The image mean is b: over 10^5 samples whose luminance varies by well under
+    its mean (roulette weights near 1), a relative standard error under 0.3%, so within
+    1.5% is over 5 of them. The pixels' spread around 0.5 is the chains' noise
     only: four times the mutations halve it (0.5, allowed up to 0.6; an uneven image, a
     strategy splatted at the wrong pixel, would not shrink so), and at 1024 mutations a
     pixel it is under a tenth of the value, no pixel off by more than 0.2."""
@@ -107,24 +107,32 @@ def test_same_image_at_one_and_two_threads(write):
 
 
 def test_agrees_with_bdpt(write):
-    """The room's mean and its regions (the red and green walls' halves, the floor's band)
-    against BDPT's at 256 spp. BDPT's mean has a standard error from two seeds; MLT's is
-    the bootstrap's: at most 2% with 10^5 samples here (measured over seeds: 0.3-0.6%).
-    Regions of 96-144 pixels at 256 mutations a pixel: within 6% of BDPT's."""
-    b1, b2 = (render(write, room("bdpt", 256), seed=s) for s in (1, 2))
+    """The room's mean luminance and its regions (the red and green walls' halves, the
+    floor's and the ceiling's bands) against BDPT's at 256 spp, seeds 1 and 2. MLT's mean
+    is b, the mean target of n independent BDPT samples (10^5 bootstrap and 0.3 of the
+    mutations large steps): its variance is a BDPT sample's over n, which BDPT's renders
+    give: within pixels 256 times a pixel's variance (from the two seeds), between pixels
+    the spread of their means (the lamp's pixels make it large). Within 4.5 standard errors
+    of both. The regions' shares of the image (independent of b) within 6%: 96-144 pixels
+    at 256 mutations a pixel."""
+    b1, b2 = (render(write, room("bdpt", 256), seed=s) @ LUMA for s in (1, 2))
     bdpt = (b1 + b2) / 2
-    se = np.sqrt(((b1 - b2) ** 2 / 2).reshape(-1, 3).mean(axis=0) / b1[..., 0].size / 2)
-    mlt = render(write, room("mlt", 256), seed=1)
-    assert np.isfinite(mlt).all()
-    m, b = mlt.reshape(-1, 3).mean(axis=0), bdpt.reshape(-1, 3).mean(axis=0)
-    assert np.all(np.abs(m - b) <= 4.5 * se + 0.02 * b), (m, b, se)
+    var_pixel = (b1 - b2) ** 2 / 2                     # one render's, per pixel
+    se_bdpt = np.sqrt(var_pixel.mean() / bdpt.size / 2)
+    var_f = 256 * var_pixel.mean() + bdpt.var()        # a sample's: within and between pixels
+    n = 100000 + 0.3 * 256 * bdpt.size
+    rgb = render(write, room("mlt", 256), seed=1)
+    assert np.isfinite(rgb).all()
+    mlt = rgb @ LUMA
+    tol = 4.5 * np.sqrt(se_bdpt ** 2 + var_f / n)
+    assert abs(mlt.mean() - bdpt.mean()) <= tol, (mlt.mean(), bdpt.mean(), tol)
     regions = {"left": (slice(4, 20), slice(0, 6)), "right": (slice(4, 20), slice(18, 24)),
                "floor": (slice(20, 24), slice(0, 24)), "ceiling": (slice(0, 4), slice(0, 24))}
     for name, (ys, xs) in regions.items():
-        rm, rb = mlt[ys, xs].mean(axis=(0, 1)) @ LUMA, bdpt[ys, xs].mean(axis=(0, 1)) @ LUMA
+        rm, rb = mlt[ys, xs].mean() / mlt.mean(), bdpt[ys, xs].mean() / bdpt.mean()
         assert rm == pytest.approx(rb, rel=0.06), (name, rm, rb)
-    assert mlt[4:20, 0:6, 0].mean() > 2 * mlt[4:20, 0:6, 1].mean()   # the red wall is red
-    assert mlt[4:20, 18:24, 1].mean() > 2 * mlt[4:20, 18:24, 0].mean()
+    assert rgb[4:20, 0:6, 0].mean() > 2 * rgb[4:20, 0:6, 1].mean()   # the red wall is red
+    assert rgb[4:20, 18:24, 1].mean() > 2 * rgb[4:20, 18:24, 0].mean()
 
 
 def test_spp_is_mutations_per_pixel_unless_the_table_says(write):
@@ -165,3 +173,17 @@ def test_bad_options_are_one_line_errors(write, run_rt, tmp_path, opts, message)
     line = next(i for i, t in enumerate(ROOM.splitlines(), 1) if t.startswith("gr.render"))
     assert r.stderr.startswith(f"s.lua:{line}: gr.render: ") and message in r.stderr, r.stderr
     assert r.stderr.count("\n") == 1 and "Traceback" not in r.stderr
+
+
+def test_a_band_is_the_whole_image_s_rows(write):
+    job = load(write("s.lua", room("mlt", 2, ", mlt = {bootstrap = 2000}")))[0]
+    whole = render_job(job, RenderSettings()).image
+    band = render_job(job, RenderSettings(), rows=(5, 11)).image
+    assert np.array_equal(band, whole[5:11])
+
+
+def test_what_mlt_does_not_do_is_said_once(write):
+    job = load(write("s.lua", room("mlt", 1, ", mlt = {bootstrap = 1000}, noise_threshold = 0.1")))[0]
+    with pytest.warns(UserWarning, match="does not sample adaptively") as caught:
+        img = render_job(job, RenderSettings()).image
+    assert len(caught) == 1 and np.isfinite(img).all()

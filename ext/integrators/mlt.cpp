@@ -111,6 +111,7 @@ void MltRender::start(RayCounts& counts) {
         for (size_t k = 0; k < m; ++k) cdf[j0 + k] = total += boot[k].f_proposed;
     }
     b_ = total / (double)n;
+    f_sum_ = total, f_count_ = (double)n;
     chains_.assign(count_, Chain());
     if (!(total > 0)) return;  // a black image: nothing to splat
     for (size_t c = 0; c < count_; ++c) {
@@ -158,8 +159,9 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
         for (size_t k = 0; k < count; ++k) {
             Chain& c = chains_[k];
             const double a = c.f_current > 0 ? std::min(1.0, c.f_proposed / c.f_current) : 1.0;
-            if (a > 0 && c.f_proposed > 0) add(c.proposed, b_ * a / c.f_proposed);
-            if (a < 1) add(c.current, b_ * (1 - a) / c.f_current);
+            if (a > 0 && c.f_proposed > 0) add(c.proposed, a / c.f_proposed);
+            if (a < 1) add(c.current, (1 - a) / c.f_current);
+            if (c.large()) f_sum_ += c.f_proposed, f_count_ += 1;  // an independent sample too
             if (mlt_detail::uniform(keys[k], mlt_detail::kAcceptDim, mlt_detail::kLarge) < a) {
                 std::swap(c.current, c.proposed);
                 c.f_current = c.f_proposed;
@@ -169,9 +171,11 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
             }
         }
     }
-    // The mutations made so far, a pixel: the image is b / that times the sums.
+    // The mutations made so far, a pixel: the image is b / that times the sums, b the mean
+    // target of the bootstrap's samples and of every large step's proposal.
     const int64_t done = std::min(mutations_, steps_done_ * (int64_t)count_);
-    film.light_paths = (double)done / ((double)W * H);
+    const double b = brightness();
+    film.light_paths = (double)done / ((double)W * H) / (b > 0 ? b : 1.0);
     return steps_total_ - steps_done_;
 }
 

@@ -16,10 +16,11 @@
 //              1 - a (expected values), then the proposal is accepted with probability a
 //
 // The film's pixel is b / mutations_per_pixel times the sum of what was splatted into it
-// (Film::light_splat, light_paths = mutations per pixel). Splats go to the pixel they fall
-// in (a box filter), whatever the render's filter. Every chain's random numbers are its own
-// (seeded by the seed, the chain and the step), and the splats are added chain by chain in
-// a fixed order on one thread: the image is the same at any thread count.
+// (Film::light_splat, light_paths = mutations per pixel / b), b the mean target of every
+// independent sample: the bootstrap's and the large steps' proposals (Kelemen's estimate). Splats go to the pixel they
+// fall in (a box filter), whatever the render's filter. Every chain's random numbers are its own (seeded by the seed,
+// the chain and the step), and the splats are added chain by chain in a fixed order on one thread: the image is the
+// same at any thread count.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -61,7 +62,8 @@ class MltRender {
     int64_t run(Film& film, int64_t steps, RayCounts& counts);
     int64_t steps_total() const { return steps_total_; }
     int64_t steps_done() const { return steps_done_; }
-    double brightness() const { return b_; }  // the bootstrap's estimate of the mean target
+    // The mean target: of the bootstrap's samples and every large step's proposal so far.
+    double brightness() const { return f_count_ > 0 ? f_sum_ / f_count_ : 0.0; }
     size_t chains() const { return count_; }
 
   private:
@@ -75,8 +77,9 @@ class MltRender {
     std::vector<mlt_detail::Chain> chains_;
     std::vector<float> film_xy_, radiance_;
     int64_t mutations_ = 0, steps_total_ = 0, steps_done_ = 0;
-    size_t count_ = 0;  // chains
-    double b_ = 0;
+    size_t count_ = 0;                // chains
+    double b_ = 0;                    // the bootstrap's mean target
+    double f_sum_ = 0, f_count_ = 0;  // targets of the independent samples
     bool started_ = false;
 };
 
