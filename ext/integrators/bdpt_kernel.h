@@ -320,13 +320,15 @@ struct BdptKernel {
                 const Bsdf& bsdf, const MediumStack& after, bool crossing, uint32_t bsdf_dim, uint32_t lobe_dim,
                 uint32_t rr_dim, bool radiance);
 
-    void unblocked(Lane<BdptKernel>& ln, size_t k, const Vec3*) {
+    // transmittance: only in a scene with volumes (gr.volume), what they let through.
+    void unblocked(Lane<BdptKernel>& ln, size_t k, const Vec3* transmittance) {
         const Shadow& q = ln.shadow[k];
+        const Vec3 c = transmittance ? q.contribution * transmittance[k] : q.contribution;
         if (q.splat) {
-            if (source) source->splat(ln.begin + q.sample, q.x, q.y, q.contribution);
-            if (splats) (*splats)[ln.chunk].push_back({q.x, q.y, q.contribution.x, q.contribution.y, q.contribution.z});
+            if (source) source->splat(ln.begin + q.sample, q.x, q.y, c);
+            if (splats) (*splats)[ln.chunk].push_back({q.x, q.y, c.x, c.y, c.z});
         } else {
-            ln.cam.L[q.sample] += q.contribution;
+            ln.cam.L[q.sample] += c;
         }
     }
     void finish(Lane<BdptKernel>& ln) {
