@@ -115,16 +115,13 @@ void bind_integrator_options(py::module_& m) {
     c.def_readwrite("sampler", &BoundOptions::sampler, "a SamplerKind: the dimensions past the camera's");
     c.def_readwrite("seed", &BoundOptions::seed, "the sampler's seed");
     c.def_readwrite("photon_k", &BoundOptions::photon_k, "photon: nearest photons in each caustic estimate");
-<<<<<<< HEAD
+    c.def_readwrite("toon_bands", &BoundOptions::toon_bands,
+                    "whitted: cel shading with this many diffuse levels (shading/phong.h toon); 0: Phong");
     c.def_readwrite("mlt_mutations_per_pixel", &BoundOptions::mlt_mutations_per_pixel, "mlt: mutations a pixel");
     c.def_readwrite("mlt_large_step", &BoundOptions::mlt_large_step, "mlt: the probability of a large step");
     c.def_readwrite("mlt_bootstrap", &BoundOptions::mlt_bootstrap, "mlt: samples of the bootstrap pass");
     c.def_readwrite("mlt_chains", &BoundOptions::mlt_chains, "mlt: Markov chains (0: the default)");
     c.def_readwrite("mlt_shutter", &BoundOptions::mlt_shutter, "mlt: the core's shutter (open, close)");
-=======
-    c.def_readwrite("toon_bands", &BoundOptions::toon_bands,
-                    "whitted: cel shading with this many diffuse levels (shading/phong.h toon); 0: Phong");
->>>>>>> main
     c.def_readwrite("environment", &BoundOptions::environment,
                     "an (H, W, 3) float32 lat-long image replacing the gradient, or None");
     c.def_readwrite("environment_sampler", &BoundOptions::environment_sampler,

@@ -75,7 +75,6 @@ std::vector<RenderSetting> make_settings() {
             .at_most(360)
             .called("degrees"),
     };
-<<<<<<< HEAD
     // MLT's chains (integrators/mlt.h): a table set in the scene only (no flags; --spp
     // gives the mutations when the table does not).
     const MltSettings mlt_defaults;
@@ -102,7 +101,7 @@ std::vector<RenderSetting> make_settings() {
             .at_least(1)
             .at_most(1e6)
             .with_flag(""),
-=======
+    };
     // Non-photorealistic rendering (gr-api.md): cel shading in the core, the lines, hatching
     // and painterly strokes image-space passes over the final image (raytracer/npr/).
     // No flags: a table (its fields' names would clash with the others').
@@ -147,7 +146,6 @@ std::vector<RenderSetting> make_settings() {
         outline,
         unflagged(setting("hatching", T::Boolean, false, "pen-and-ink hatching, denser where the image is darker")),
         painterly,
->>>>>>> main
     };
     return {
         // The integers' maxima keep every value within what the core holds (32-bit counts,
@@ -197,11 +195,8 @@ std::vector<RenderSetting> make_settings() {
         // The scene builds it into the core's media (Scene::set_media): a gr.medium, no text form.
         setting("medium", T::Medium, std::monostate{}, "a gr.medium filling the space outside every solid (fog)")
             .with_flag(""),
-<<<<<<< HEAD
-        mlt,
-=======
         npr,
->>>>>>> main
+        mlt,
     };
 }
 
