@@ -98,7 +98,7 @@ def test_the_driver_applies_the_schema_defaults(write, load, integrator):
         elif s.type == T.filter:
             want = parse_filter(want)
         elif s.type == T.table:
-            want = {} if name == "lens" else None   # npr: none unless the script asks
+            want = {} if name in ("lens", "mlt") else None   # npr: none unless the script asks
         assert getattr(r, name) == want, name
     cam = job.camera(12, 8, r.lens)
     assert (cam["lens"], cam["aperture"], cam["fov"]) == (_core.LensType.pinhole, 0.0, 180.0)
