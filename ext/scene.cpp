@@ -41,6 +41,10 @@ RTCScene MeshShape::bvh() {
     // Robust mode keeps the triangle test watertight: no background speckles along edges.
     rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
     RTCGeometry g = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_TRIANGLE);
+    if (mesh_.quick_bvh) {
+        rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_LOW);
+        rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_LOW);
+    }
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, mesh_.positions.data(), 0,
                                3 * sizeof(float), mesh_.vertex_count());
     rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh_.triangles.data(), 0,
@@ -129,6 +133,17 @@ void Scene::set_materials(std::vector<Material> m) {
 void Scene::set_media(std::vector<Medium> m, int32_t f) {
     media = std::move(m);
     fog = f;
+    if (committed_) find_solid_boxes();
+}
+
+void Scene::find_solid_boxes() {
+    solid_boxes_.clear();
+    if (std::none_of(media.begin(), media.end(), [](const Medium& x) { return (bool)x.density; })) return;
+    for (const AnalyticPrim& p : analytic_.prims) solid_boxes_.push_back(prim_world_bounds(analytic_, p));
+    for (const MeshInstance& inst : instances_) {
+        const Bounds3& b = inst.shape->mesh().bounds;
+        solid_boxes_.push_back(transform_bounds(inst.world_from_object, b.lo, b.hi));
+    }
 }
 
 void Scene::forget_area_lights() {
@@ -180,6 +195,7 @@ void Scene::commit() {
     }
     rtcCommitScene(scene_);
     committed_ = true;
+    find_solid_boxes();
 }
 
 namespace {

@@ -175,7 +175,8 @@ def build_core_scene(job: RenderJob, tonemap: str | None = None, fog=None) -> _c
     for g in flat.mesh_groups:
         scene.add_mesh_instances(g.mesh, g.matrices, g.materials, g.end_matrices, g.steps)
     media, medium_ids, fog_index = media_table(flat.materials, fog if fog is not None else job.options.get("medium"))
-    scene.set_media([m.as_core() for m in media], fog_index)
+    scene.set_media([m.as_core() for m in media], fog_index,
+                    [None if m.density is None else m.density.values for m in media])
     materials, textures = material_table(flat.materials, medium_ids)
     scene.set_materials(materials)
     if tonemap is None:
@@ -256,6 +257,10 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     start = time.perf_counter()
     scene = build_core_scene(job, r.tonemap, r.medium)
     camera = job.camera(width, height, r.lens)
+    if camera["path"] and r.integrator == "bdpt":   # its light tracing sees the camera at one place
+        warn_scene("integrator 'bdpt' does not blur a moving camera (gr.camera_path): it stands where it is at "
+                   "the frame's time", job.where.path, job.where.line)
+        camera["path"] = None
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
     integrator = _core.Integrator(scene, camera, core_options(job, r, s.threads, sampler, scene),

@@ -62,6 +62,9 @@ REF_SIZES = {
     "implicit": "192x120",   # sampled fields (more tests: tests/test_implicit.py)
     "teapot": "192x120",     # Bezier patches (more tests: tests/test_bezier.py)
     "modelling": "256x144",  # the modelling chapter's surfaces and modules together
+    "fog": "160x100",        # Whitted's light shafts and smoky glass (more tests: tests/test_media_grids.py)
+    "smoke": "96x96",        # a density grid file, path traced (more tests: tests/test_media_grids.py)
+    "subdivision": "256x144",  # subdivision surfaces (more tests: tests/test_subdivision.py)
     "npr": "192x120",        # cel shading and outlines (more tests: tests/test_npr.py)
     "volume": "256x144",     # direct volume rendering of a CT-like phantom (more tests: tests/test_volume.py)
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Renders the examples of docs/gr-api.md marked `<!-- example: NAME -->` into
+"""Renders the examples of docs/gr-api.md and docs/media.md marked `<!-- example: NAME -->` into
 docs/images/NAME.png (each example names its own image in its gr.render call; -o puts it
 here). Mesh files are looked up in scenes/ (the bundled meshes/).
 
@@ -18,8 +18,11 @@ REPO = DOCS.parent
 EXAMPLE = re.compile(r"<!-- example: (\w+) -->\s*```lua\n(.*?)```", re.S)
 
 
+PAGES = ("gr-api.md", "media.md")   # the docs pages whose examples have images
+
+
 def examples() -> dict[str, str]:
-    return dict(EXAMPLE.findall((DOCS / "gr-api.md").read_text()))
+    return {name: code for page in PAGES for name, code in EXAMPLE.findall((DOCS / page).read_text())}
 
 
 def render(name: str, code: str, out: Path, size: str | None = None) -> subprocess.CompletedProcess:

@@ -14,10 +14,11 @@ from raytracer.lua.hints import Hints
 from raytracer.lua.implicit import IMPLICIT_CALLS, ImplicitCalls
 from raytracer.lua.media import MEDIA_CALLS, MediaCalls
 from raytracer.lua.modelling import MODELLING_CALLS, ModellingCalls
-from raytracer.lua.older import OLDER_CALLS, OlderCalls, mesh_options
+from raytracer.lua.older import OLDER_CALLS, OlderCalls
 from raytracer.lua.patches import PATCH_CALLS, PatchCalls
 from raytracer.lua.render_options import parse as parse_render_options
 from raytracer.lua.render_options import sphere_light_fields
+from raytracer.lua.subdivision import file_mesh_options
 from raytracer.lua.values import Args, describe, did_you_mean, is_table
 from raytracer.lua.volumes import VOLUME_CALLS, VolumeCalls
 from raytracer.scene.assets import not_found
@@ -71,6 +72,7 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         self.surfaces: dict[int, tuple] = {}   # node id -> (texture, bump, bump strength)
         self.media_of: dict[int, Medium] = {}  # node id -> the medium inside it (set_medium)
         self.keyframed: dict[int, tuple] = {}  # node id -> (Keyframes, pre, at the frame, where): lua/animate.py
+        self.camera_paths: list[tuple] = []  # gr.camera_path's (CameraPath, what it returned): lua/animate.py
         self.material_wheres: dict[int, Where] = {}   # id(Material) -> its gr.material call
         self.renders: list[RenderJob] = []
         self.hints = Hints(runtime)      # what a nil argument's error says about its source
@@ -156,8 +158,10 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         a = Args(w, "gr.mesh")
         nm = a.string(name, "argument 1 (name)")
         fn = a.string(filename, "argument 2 (OBJ file name)")
-        smooth = mesh_options(a, options, "argument 3 (options)")
-        mesh = self.rt.assets.mesh(fn, [self.rt.dir_of(w), self.rt.scene_dir], w, smooth=smooth, reads=self.rt.reads)
+        smooth, scheme, level = file_mesh_options(a, options, "argument 3 (options)")
+        dirs = [self.rt.dir_of(w), self.rt.scene_dir]
+        mesh = (self.rt.assets.subdivided(fn, dirs, w, scheme, level, reads=self.rt.reads) if scheme else
+                self.rt.assets.mesh(fn, dirs, w, smooth=smooth, reads=self.rt.reads))
         return nm, self._new(ShapeData(MESH, mesh=mesh, mesh_path=fn))
 
     def gr_material(self, w: Where, kd=None, ks=None, p=None, reflect=None, *extra):
@@ -423,8 +427,8 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         self.surfaces[n.id] = (self.surfaces.get(n.id, (None,))[0], bump, strength)
 
     # -- rendering -----------------------------------------------------------------------
-    def gr_render(self, w: Where, lights_given="value", root=None, filename=None, width=None, height=None, eye=None, view=None,
-                  up=None, fovy=None, ambient=None, lights=None, options=None, *extra):
+    def gr_render(self, w: Where, lights_given="value", camera_path=None, root=None, filename=None, width=None, height=None,
+                  eye=None, view=None, up=None, fovy=None, ambient=None, lights=None, options=None, *extra):
         a = Args(w, "gr.render")
         r = self._obj(a, root, NodeRef, "argument 1 (root)", "node")
         out = a.string(filename, "argument 2 (output file name)")
@@ -469,7 +473,8 @@ class GrBindings(AnimationCalls, ModellingCalls, ImplicitCalls, PatchCalls, Medi
         if isinstance(opts.get("background"), str):   # read when it renders; refused now if outside
             find_environment(opts["background"], w, self.rt.reads)
         flat = flatten(self.dag, r, w, bounds=self.rt.bounds, keyframes=self.keyframe_blur(opts))
-        self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts))
+        self.renders.append(RenderJob(w, flat, out, wd, ht, e, v, u, fov, amb, light_list, opts,
+                                      self.camera_blur(camera_path, e, v, u, opts)))
 
     def _render_options(self, a: Args, options) -> dict:
         if options is None:
