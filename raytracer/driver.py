@@ -257,9 +257,9 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     start = time.perf_counter()
     scene = build_core_scene(job, r.tonemap, r.medium)
     camera = job.camera(width, height, r.lens)
-    if camera["path"] and r.integrator == "bdpt":   # its light tracing sees the camera at one place
-        warn_scene("integrator 'bdpt' does not blur a moving camera (gr.camera_path): it stands where it is at "
-                   "the frame's time", job.where.path, job.where.line)
+    if camera["path"] and r.integrator in ("bdpt", "mlt"):   # its light tracing sees the camera at one place
+        warn_scene(f"integrator '{r.integrator}' does not blur a moving camera (gr.camera_path): it stands where "
+                   "it is at the frame's time", job.where.path, job.where.line)
         camera["path"] = None
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
