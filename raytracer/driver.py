@@ -123,6 +123,7 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
         values["filter"] = parse_filter(values["filter"])
     values["lens"] = {**o.get("lens", {}), **(s.lens or {})}
     values["radiosity"] = {**o.get("radiosity", {}), **(s.radiosity or {})}
+    values["mlt"] = {**o.get("mlt", {}), **(s.mlt or {})}
     values["min_spp"] = min(values["spp"], values["min_spp"])
     return Resolved(width=s.width or job.width, height=s.height or job.height, **values)
 
@@ -206,15 +207,15 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
     scene's own: the core finds them from its primitives and materials."""
     options = _core.IntegratorOptions(ambient=job.ambient, max_depth=r.max_depth, threads=threads,
                                       seed=sampler.seed, sampler=sampler.kind)
-    physical = r.integrator in ("path", "photon", "bdpt")
+    physical = r.integrator in ("path", "photon", "bdpt", "mlt")
     if isinstance(r.background, str):
         options.environment = read_environment(r.background, job.where)
         if physical:
             options.environment_sampler = _core.EnvironmentSampling(options.environment)
     else:
         options.background_top, options.background_bottom = r.background
-    if r.integrator == "bdpt" and any(light.radius > 0 for light in job.lights):
-        warn_scene("integrator 'bdpt' treats spherical point lights (radius > 0) as point lights at their "
+    if r.integrator in ("bdpt", "mlt") and any(light.radius > 0 for light in job.lights):
+        warn_scene(f"integrator '{r.integrator}' treats spherical point lights (radius > 0) as point lights at their "
                    "centres: hard shadows", job.where.path, job.where.line)
     look = npr.resolve(r.npr)
     options.toon_bands = npr.toon_bands(look, r.integrator)
@@ -232,6 +233,13 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
             prepass.update(seconds=solved.seconds, loaded=solved.loaded, patches=sol.patches,
                            elements=sol.elements, vertices=sol.vertices, shots=sol.shots, rays=sol.rays,
                            unshot=sol.unshot, converged=sol.converged, patch_size=sol.patch_size)
+    if r.integrator == "mlt":
+        m = r.mlt
+        options.mlt_mutations_per_pixel = m.get("mutations_per_pixel", r.spp)
+        options.mlt_large_step = m.get("large_step", settings.SETTINGS["mlt"].fields["large_step"].default)
+        options.mlt_bootstrap = m.get("bootstrap", settings.SETTINGS["mlt"].fields["bootstrap"].default)
+        options.mlt_chains = m.get("chains", 0)
+        options.mlt_shutter = core_shutter(r.shutter)
     return options
 
 
@@ -262,9 +270,9 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     start = time.perf_counter()
     scene = build_core_scene(job, r.tonemap, r.medium)
     camera = job.camera(width, height, r.lens)
-    if camera["path"] and r.integrator == "bdpt":   # its light tracing sees the camera at one place
-        warn_scene("integrator 'bdpt' does not blur a moving camera (gr.camera_path): it stands where it is at "
-                   "the frame's time", job.where.path, job.where.line)
+    if camera["path"] and r.integrator in ("bdpt", "mlt"):   # its light tracing sees the camera at one place
+        warn_scene(f"integrator '{r.integrator}' does not blur a moving camera (gr.camera_path): it stands where "
+                   "it is at the frame's time", job.where.path, job.where.line)
         camera["path"] = None
     sampler = CameraSampler(width, spp, r.seed, r.sampler, core_shutter(r.shutter),
                             lens=r.lens.get("type") == "thin" and r.lens.get("aperture", 0) > 0)
@@ -272,6 +280,12 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
     integrator = _core.Integrator(scene, camera, core_options(job, r, s.threads, sampler, scene, s.radiosity_file,
                                                               prepass),
                                   _core.IntegratorKind[r.integrator])
+    if r.integrator == "mlt":
+        result = render_mlt(job, r, s, integrator, (y0, y1), start, progress, preview)
+        if result.passes_done and r.npr is not None and rows is None:
+            result.image = npr.finish(result.image, npr.resolve(r.npr), scene, camera,
+                                      0.5 * sum(core_shutter(r.shutter)), s.threads, r.exposure)
+        return result
     margin = filter_margin(r.filter)
     b0, b1 = max(0, y0 - margin), min(height, y1 + margin)   # rows whose samples are traced
     adaptive = r.noise_threshold > 0 and r.min_spp < spp
@@ -331,6 +345,51 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
         if r.npr is not None and rows is None:   # tiles get them once assembled (distributed/tiles.py)
             result.image = npr.finish(result.image, npr.resolve(r.npr), scene, camera,
                                       0.5 * sum(core_shutter(r.shutter)), s.threads, r.exposure)
+    result.rays = rays
+    result.seconds = time.perf_counter() - start
+    return result
+
+
+MLT_ROUNDS = 16   # snapshots of an MLT render (previews, Ctrl-C): the chains' steps in 16 rounds
+
+
+def render_mlt(job: RenderJob, r: Resolved, s: RenderSettings, integrator: _core.Integrator, rows: tuple[int, int],
+               start: float, progress, preview) -> RenderResult:
+    """integrator='mlt' (ext/integrators/mlt.h): the Markov chains splat anywhere in the
+    image, so the whole image is rendered (a band of rows is cut from it), in MLT_ROUNDS
+    rounds of the chains' steps, each ending with a snapshot. How the steps are cut into
+    rounds changes nothing in the image. No AOVs: the splats have no primary hits."""
+    y0, y1 = rows
+    if r.denoise:
+        warn_scene("integrator 'mlt' has no albedo and normal layers: not denoised", job.where.path, job.where.line)
+    if r.noise_threshold > 0:
+        warn_scene("integrator 'mlt' does not sample adaptively: noise_threshold ignored", job.where.path,
+                   job.where.line)
+    film = Film(r.width, 0, r.height, r.filter, stats=False)
+    mpp = r.mlt.get("mutations_per_pixel", r.spp)
+    counts = integrator.render_mlt(film.core, 0)   # the bootstrap
+    total = counts["steps_total"]
+    rays = {k: counts[k] for k in ("primary", "shadow", "secondary")}
+    result = RenderResult(np.zeros((y1 - y0, r.width, 3), np.float32), r.width, y1 - y0, mpp,
+                          passes_total=MLT_ROUNDS, y0=y0)
+    last_preview = time.perf_counter()
+    try:
+        for k in range(MLT_ROUNDS):
+            counts = integrator.render_mlt(film.core, total * (k + 1) // MLT_ROUNDS - total * k // MLT_ROUNDS)
+            for name in rays:
+                rays[name] += counts[name]
+            film.snapshot(k + 1, mpp * (k + 1) // MLT_ROUNDS)
+            if progress:
+                progress(r.height * (k + 1) // MLT_ROUNDS)
+            if preview and k + 1 < MLT_ROUNDS and time.perf_counter() - last_preview >= s.preview_every:
+                result.image, result.passes_done, result.spp_done = film.image(y0, y1), k + 1, film.snap_spp
+                preview(result)
+                last_preview = time.perf_counter()
+    except KeyboardInterrupt:
+        pass   # the film's snapshot holds the rounds finished
+    result.passes_done, result.spp_done = film.snap_passes, film.snap_spp
+    if result.passes_done:
+        result.image, result.layers = film.image(y0, y1), film.layers(y0, y1)
     result.rays = rays
     result.seconds = time.perf_counter() - start
     return result

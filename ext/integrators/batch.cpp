@@ -1,5 +1,7 @@
 #include "integrators/batch.h"
 
+#include <stdexcept>
+
 namespace rt {
 
 RayCounts trace_samples(const Scene& scene, const Camera& camera, const IntegratorSettings& settings,
@@ -8,6 +10,8 @@ RayCounts trace_samples(const Scene& scene, const Camera& camera, const Integrat
     if (const auto* w = std::get_if<WhittedSettings>(&settings)) return render_whitted(scene, camera, samples, *w, out);
     if (const auto* r = std::get_if<RadiositySettings>(&settings))
         return render_radiosity(scene, camera, samples, *r, out);
+    if (std::holds_alternative<MltSettings>(settings))
+        throw std::invalid_argument("integrator 'mlt' renders the whole image at once (MltRender), not batches");
     if (const auto* b = std::get_if<BdptSettings>(&settings))
         return render_bdpt(scene, camera, samples, *b, out, splats);
     return render_path(scene, camera, samples, std::get<PathSettings>(settings), out);

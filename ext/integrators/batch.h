@@ -8,6 +8,7 @@
 #include "cameras/camera.h"
 #include "film/film.h"
 #include "integrators/bdpt.h"
+#include "integrators/mlt.h"
 #include "integrators/path.h"
 #include "integrators/radiosity.h"
 #include "integrators/whitted.h"
@@ -17,8 +18,8 @@
 namespace rt {
 
 // The integrator and its settings: 'whitted', 'path' (which with a caustic map is 'photon'), 'bdpt',
-// 'radiosity'.
-using IntegratorSettings = std::variant<WhittedSettings, PathSettings, BdptSettings, RadiositySettings>;
+// 'mlt' (which renders the whole image at once, MltRender: not by batches), 'radiosity'.
+using IntegratorSettings = std::variant<WhittedSettings, PathSettings, BdptSettings, MltSettings, RadiositySettings>;
 
 // Traces a batch with the integrator of `settings` (render_whitted, render_path or
 // render_bdpt, whose light-tracing splats go to `splats` if given).
