@@ -38,7 +38,7 @@ def test_bad_options_are_one_line_errors_at_the_render_call(write, run_rt, tmp_p
 
 
 @pytest.mark.parametrize("flags, message", [
-    (["--integrator", "raytrace"], "expected one of whitted, path, photon, bdpt, radiosity"),
+    (["--integrator", "raytrace"], "expected one of whitted, path, photon, bdpt, mlt, radiosity"),
     (["--shutter", "1,0"], "expected OPEN,CLOSE with CLOSE >= OPEN"),
     (["--sampler", "halton"], "expected one of stratified, sobol"),
     (["--aperture", "-1"], "expected a lens diameter from 0 to 1e+09"),
