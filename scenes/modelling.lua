@@ -1,7 +1,8 @@
 -- The modelling chapter's surfaces together (course notes 27 and 29): a terrain from
 -- rt.terrain under an L-system tree, the Utah teapot's Bezier patches, a blob figure on
--- segment skeletons, a gyroid sampled from a Lua function and cut by a sphere (CSG), and a
--- split-grammar house.
+-- segment skeletons, a gyroid sampled from a Lua function and cut by a sphere (CSG), a
+-- split-grammar house, a Catmull-Clark ring (the limit of a 16-quad control mesh) and a
+-- keyframed gem that bobs over the ground (drawn at the frame's time; `--frames` moves it).
 local terrain = require 'rt.terrain'
 local lsystem = require 'rt.lsystem'
 local buildings = require 'rt.buildings'
@@ -59,6 +60,22 @@ root:add_child(cut)
 -- a house at the back
 root:add_child(buildings.building{width = 4, depth = 3, floors = 2, floor_height = 1.4, tile_width = 1.3,
                                   origin = {-6.5, 0, -3.5}, seed = 3, name = 'house'})
+
+-- a ring of 16 quads, subdivided to its Catmull-Clark limit, lying in front
+local ring = gr.mesh('ring', 'meshes/ring.obj', {subdivide = 'catmull-clark', level = 3})
+ring:set_material(gr.material({0.8, 0.45, 0.25}, {0.6, 0.5, 0.4}, 60))
+ring:rotate('y', 20)
+ring:scale(1.1, 1.1, 1.1)
+ring:translate(-0.9, 0.27, 2.6)
+root:add_child(ring)
+
+-- a Loop-subdivided icosahedron, keyframed: it bobs up and down once a second
+local gem = gr.mesh('gem', 'meshes/ico.obj', {subdivide = 'loop', level = 3})
+gem:set_material(gr.material({0.15, 0.55, 0.55}, {0.5, 0.5, 0.5}, 50))
+gem:scale(0.5, 0.5, 0.5)
+gem:keyframes{{0, translate = {1.4, 0.9, 2.6}}, {0.5, translate = {1.4, 1.5, 2.6}},
+              {1, translate = {1.4, 0.9, 2.6}}, interpolation = 'catmull-rom', ease = true}
+root:add_child(gem)
 
 -- the ground in front
 local ground = gr.cube('ground')
