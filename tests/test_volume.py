@@ -20,7 +20,7 @@ import pytest
 from raytracer.api import load
 from raytracer.driver import RenderSettings, render_job
 from raytracer.errors import SceneError
-from raytracer.grids import write_nrrd
+from raytracer.scene.grids import write_nrrd
 
 OPAQUE = 1e-3   # kVolumeOpaque in ext/media/volume.h: a ray whose transmittance falls below stops
 N = 16          # image side, pixels

@@ -1,15 +1,15 @@
 """gr.volume (gr-api.md section 4, docs/volumes.md): direct volume rendering of a scalar grid
 in the unit cube of its model frame, a mixin of GrBindings (lua/gr.py). The grid comes from a
-file or a table (raytracer/grids.py); the node's shape data carries it with its transfer
+file or a table (raytracer/scene/grids.py); the node's shape data carries it with its transfer
 function and step as the core's volume kind reads them (ext/shapes/volume.h)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from raytracer.grids import GridError, from_table, read_grid
 from raytracer.lua.values import Args, describe, is_table
 from raytracer.scene.assets import not_found
+from raytracer.scene.grids import GridError, from_table, read_grid
 from raytracer.scene.nodes import ShapeData, Where
 
 VOLUME_CALLS = ["volume"]
@@ -58,12 +58,12 @@ class VolumeCalls:
                                                    "gr.volume", w)   # only where it may read (raytracer/access.py)
                 if path is None:
                     raise a.fail(f"{what}: " + not_found("grid file", grid, looked))
-                return read_grid(path, what)
+                return read_grid(path, what, nonnegative=False)
             if is_table(grid):
                 keys = list(grid.keys())
                 if sorted(k for k in keys if isinstance(k, int)) != list(range(1, len(keys) + 1)):
                     raise a.fail(f"{what}: a list {{nx, ny, nz, values...}} expected, got a table with named fields")
-                return from_table([grid[i] for i in range(1, len(keys) + 1)], what)
+                return from_table([grid[i] for i in range(1, len(keys) + 1)], what, nonnegative=False)
         except GridError as e:
             raise a.fail(str(e)) from None
         raise a.fail(f"{what}: a file name (.npy, .nrrd) or a table {{nx, ny, nz, values...}} expected, "

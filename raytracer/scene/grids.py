@@ -1,6 +1,7 @@
-"""Density grids of heterogeneous media (gr.medium{density=...}, docs/media.md): readers of
-`.npy` and NRRD (`.nrrd`, raw or gzip encoding) files and of Lua tables `{nx, ny, nz,
-values...}`. Every reader gives a float32 array of shape (nz, ny, nx), x fastest, which is
+"""Scalar grids: the densities of heterogeneous media (gr.medium{density=...}, docs/media.md)
+and the data of gr.volume (docs/volumes.md). Readers of `.npy` and NRRD (`.nrrd`, raw or
+gzip encoding) files and of Lua tables `{nx, ny, nz, values...}`. Densities must be >= 0
+(the default); a volume's values may be negative, as CT data are (nonnegative=False). Every reader gives a float32 array of shape (nz, ny, nx), x fastest, which is
 what the core takes (media/grid.h); a bad file raises GridError with a one-line message.
 
 Orders: a table's values and an NRRD file's data run x fastest (NRRD's first axis is its
@@ -38,9 +39,9 @@ class GridError(ValueError):
     """A density grid that cannot be used: the message is one line."""
 
 
-def checked(values: np.ndarray, what: str) -> np.ndarray:
+def checked(values: np.ndarray, what: str, nonnegative: bool = True) -> np.ndarray:
     """values (nz, ny, nx) as float32, after checking the shape and that every value is a
-    finite number >= 0."""
+    finite number (and >= 0 if `nonnegative`)."""
     if values.ndim != 3 or min(values.shape) < 1:
         raise GridError(f"{what}: a 3D grid expected, got shape {tuple(values.shape)}")
     if values.size > MAX_VALUES:
@@ -48,14 +49,15 @@ def checked(values: np.ndarray, what: str) -> np.ndarray:
     if not np.issubdtype(values.dtype, np.number) or np.issubdtype(values.dtype, np.complexfloating):
         raise GridError(f"{what}: numbers expected, got {values.dtype}")
     v = np.ascontiguousarray(values, dtype=np.float64)
-    bad = ~np.isfinite(v) | (v < 0)
+    bad = ~np.isfinite(v) | (v < 0) if nonnegative else ~np.isfinite(v)
     if bad.any():
         z, y, x = (int(i) for i in np.argwhere(bad)[0])
-        raise GridError(f"{what}: densities must be finite numbers >= 0, got {v[z, y, x]:g} at x={x}, y={y}, z={z}")
+        expected = "densities must be finite numbers >= 0" if nonnegative else "finite numbers expected"
+        raise GridError(f"{what}: {expected}, got {v[z, y, x]:g} at x={x}, y={y}, z={z}")
     return np.ascontiguousarray(v, dtype=np.float32)
 
 
-def from_table(items: list, what: str) -> np.ndarray:
+def from_table(items: list, what: str, nonnegative: bool = True) -> np.ndarray:
     """A grid from a table's list {nx, ny, nz, values...} (x fastest)."""
     if len(items) < 3:
         raise GridError(f"{what}: a table {{nx, ny, nz, values...}} expected, got {len(items)} numbers")
@@ -71,10 +73,10 @@ def from_table(items: list, what: str) -> np.ndarray:
     for i, v in enumerate(values):
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise GridError(f"{what}: value {i + 1} must be a number, got {type(v).__name__}")
-    return checked(np.asarray(values, np.float64).reshape(nz, ny, nx), what)
+    return checked(np.asarray(values, np.float64).reshape(nz, ny, nx), what, nonnegative)
 
 
-def read_npy(path: Path, what: str) -> np.ndarray:
+def read_npy(path: Path, what: str, nonnegative: bool = True) -> np.ndarray:
     """A grid from an .npy file holding an array a[x, y, z] of shape (nx, ny, nz)."""
     try:
         a = np.load(path, allow_pickle=False)
@@ -84,10 +86,10 @@ def read_npy(path: Path, what: str) -> np.ndarray:
         raise GridError(f"{what}: '{path.name}' holds several arrays; one array (nx, ny, nz) expected")
     if a.ndim != 3:
         raise GridError(f"{what}: '{path.name}': an array of shape (nx, ny, nz) expected, got shape {a.shape}")
-    return checked(np.transpose(a, (2, 1, 0)), f"{what} ('{path.name}')")
+    return checked(np.transpose(a, (2, 1, 0)), f"{what} ('{path.name}')", nonnegative)
 
 
-def read_nrrd(path: Path, what: str) -> np.ndarray:
+def read_nrrd(path: Path, what: str, nonnegative: bool = True) -> np.ndarray:
     """A grid from an NRRD file (attached data, raw or gzip encoding, 3 axes, x fastest)."""
     name = f"{what} ('{path.name}')"
     blob = path.read_bytes()
@@ -138,7 +140,7 @@ def read_nrrd(path: Path, what: str) -> np.ndarray:
         raise GridError(f"{name}: {count} values of {dtype.itemsize} bytes expected, got {len(data)} bytes")
     values = np.frombuffer(data, dtype, count=count, offset=len(data) - count * dtype.itemsize)
     nx, ny, nz = sizes
-    return checked(values.reshape(nz, ny, nx), name)
+    return checked(values.reshape(nz, ny, nx), name, nonnegative)
 
 
 def write_nrrd(path: Path, grid: np.ndarray, gzip_data: bool = True, kind: str = "float") -> None:
@@ -154,13 +156,13 @@ def write_nrrd(path: Path, grid: np.ndarray, gzip_data: bool = True, kind: str =
     Path(path).write_bytes(header.encode() + (gzip.compress(data, mtime=0) if gzip_data else data))
 
 
-def read_grid(path: Path, what: str) -> np.ndarray:
+def read_grid(path: Path, what: str, nonnegative: bool = True) -> np.ndarray:
     """The grid in a file, by its suffix."""
     suffix = path.suffix.lower()
     if suffix == ".npy":
-        return read_npy(path, what)
+        return read_npy(path, what, nonnegative)
     if suffix == ".nrrd":
-        return read_nrrd(path, what)
+        return read_nrrd(path, what, nonnegative)
     if suffix == ".vdb":
         raise GridError(f"{what}: {VDB_MISSING}")
     raise GridError(f"{what}: a grid file (.npy, .nrrd) expected, got '{path.name}'")
