@@ -10,6 +10,7 @@ namespace rt {
 namespace bdpt_detail {
 
 void BdptKernel::hit(Lane<BdptKernel>& ln, const Vertex<State>& v) {
+    if (volumetric && v.mat.null_boundary()) return cross_boundary(ln, v);  // no vertex
     double eta_i = 1.0, eta_t = 1.0;
     const bool crossing = v.mat.transparent();
     MediumStack after;
@@ -25,23 +26,24 @@ void BdptKernel::camera_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, con
                                double eta_i, double eta_t) {
     const uint32_t i = v.st.sample;
     std::vector<PathVertex>& cam = ln.scratch.cam[i];
-    const int t = v.depth + 2;
+    const int t = (int)cam.size() + 1;
     const Bsdf bsdf(v.mat, v.kd, v.ns, v.s.ng, -v.ray.d, eta_i, eta_t, true);
     cam.push_back(surface_vertex(v, v.tp, cam.back(), eta_i, eta_t, bsdf.continuous()));
+    push_media(ln, i, false, v.st.media, crossing ? after : v.st.media);
     const double time = v.ray.time;
     if (v.s.front && v.mat.emissive()) {  // s = 0
         Vec3 c = v.tp * v.mat.emission * emitter_weight(ln, i, time, v.s);
         if (std::isfinite(c.x + c.y + c.z)) ln.cam.L[i] += c;
     }
     if (t > settings.max_depth) return;  // every join adds a segment
-    const uint32_t b = kStart.count + kBounce.count * (uint32_t)v.depth;
+    const uint32_t b = kStart.count + layout.count * (uint32_t)v.depth;
     if (cam.back().connectible) {
-        light_sample(ln, i, time, value(ln, i, b + kBounce.pick), value(ln, i, b + kBounce.light),
-                     value(ln, i, b + kBounce.light + 1));
+        light_sample(ln, i, time, value(ln, i, b + layout.pick), value(ln, i, b + layout.light),
+                     value(ln, i, b + layout.light + 1));
         const int lit = (int)ln.scratch.lit[i].size();
         for (int s = 2; s <= lit && s + t - 1 <= settings.max_depth; ++s) join(ln, i, t, s, time);
     }
-    extend(ln, v, v.tp, cam, bsdf, after, crossing, b + kBounce.bsdf, b + kBounce.lobe, b + kBounce.roulette, true);
+    extend(ln, v, v.tp, cam, bsdf, after, crossing, b + layout.bsdf, b + layout.lobe, b + layout.roulette, true);
 }
 
 // Light vertex s - 1 (s - 1 segments from the light).
@@ -49,16 +51,14 @@ void BdptKernel::light_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, cons
                               double eta_i, double eta_t) {
     const uint32_t i = v.st.sample;
     std::vector<PathVertex>& lit = ln.scratch.lit[i];
-    const int s = v.depth + 2;
+    const int s = (int)lit.size() + 1;
     Vec3 tp = v.tp;
-    if (v.depth == 0 && lit[0].kind == VertexKind::PointLight) {
-        // A classic light's falloff 1 / (c0 + c1 d + c2 d^2) in place of the 1 / d^2 that
-        // the density per unit area already holds.
-        const double d = v.hit.t;
-        tp = tp * (points[lights.index_of(lit[0].light)].attenuation(d) * d * d);
-    }
+    // (Past index-matched boundaries the first ray is no longer the one from the light.)
+    if (s == 2 && lit[0].kind == VertexKind::PointLight)
+        tp = tp * point_falloff(lit[0], v.depth == 0 ? (double)v.hit.t : length(v.s.p - lit[0].p));
     const Bsdf bsdf(v.mat, v.kd, v.ns, v.s.ng, -v.ray.d, eta_i, eta_t, false);
     lit.push_back(surface_vertex(v, tp, lit.back(), eta_i, eta_t, bsdf.continuous()));
+    push_media(ln, i, true, v.st.media, crossing ? after : v.st.media);
     const double time = v.ray.time;
     if (lit.back().connectible) {
         if (pinhole) splat_to_camera(ln, i, time);
@@ -66,9 +66,9 @@ void BdptKernel::light_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, cons
         for (int t = 2; t <= cam && s + t - 1 <= settings.max_depth; ++t) join(ln, i, t, s, time);
     }
     if (s + 1 > settings.max_depth) return;  // the next light vertex would join nothing
-    const uint32_t b = kStart.count + kBounce.count * (uint32_t)v.depth;
-    extend(ln, v, tp, lit, bsdf, after, crossing, b + kBounce.light_bsdf, b + kBounce.light_lobe,
-           b + kBounce.light_roulette, false);
+    const uint32_t b = kStart.count + layout.count * (uint32_t)v.depth;
+    extend(ln, v, tp, lit, bsdf, after, crossing, b + layout.light_bsdf, b + layout.light_lobe,
+           b + layout.light_roulette, false);
 }
 
 // The subpath goes on by a BSDF sample (its pair, lobe pick and roulette at the dimensions
@@ -82,7 +82,7 @@ void BdptKernel::extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3
     Vec3 next = tp * bs.weight;
     double eta_scale = v.st.eta_scale;
     if (radiance && bs.transmitted) eta_scale /= bsdf.radiance_scale();
-    if (v.depth + 1 >= settings.rr_depth) {
+    if ((int)path.size() - 1 >= settings.rr_depth) {  // segments so far (v.depth + 1 but past boundaries)
         double q = std::min(0.95, max_component(next) * v.st.rr_scale * eta_scale);
         if (!(value(ln, i, rr_dim) < q)) return;
         next = next / q;
@@ -108,6 +108,7 @@ void BdptKernel::extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3
     nx.eta_scale = eta_scale;
     nx.sample = i;
     nx.light = v.st.light;
+    nx.crossed = 0;
 }
 
 // s = 0: the weight of the emitter the camera subpath's last vertex found.
@@ -130,11 +131,10 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
     const std::vector<PathVertex>& cam = ln.scratch.cam[i];
     const int t = (int)cam.size();
     const PathVertex& pt = cam.back();
-    const Material& mat = scene.materials[pt.material];
     LightSample ls;
     if (!lights.sample(pt.p, time, pick, u1, u2, ls)) return;
     double pdf_c;
-    Vec3 f = vertex_bsdf(pt, mat, pt.wo, true).eval(ls.dir, pdf_c);
+    Vec3 f = vertex_f(pt, pt.wo, ls.dir, true, pdf_c);
     Vec3 c = pt.beta * f * ls.li;
     if (!(max_component(c) > 0)) return;
     if (lights.kind_of(ls.entry) == LightSampler::Sky) {
@@ -144,6 +144,7 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
         grow_push(ln.shadow_rays) = {pt.p + pt.ng * (dot(ls.dir, pt.ng) > 0 ? eps : -eps), ls.dir, INFINITY,
                                      (float)time};
         grow_push(ln.shadow) = {i, c, 0, 0, false};
+        if (ln.media_shadows) grow_push(ln.shadow_media) = *media_toward(ln, i, false, t - 1, ls.dir);
         return;
     }
     PathVertex q;
@@ -163,11 +164,11 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
         pdf_emit = std::max(0.0, -dot(ls.n, ls.dir)) / M_PI;
     }
     j.pt_rev = to_area(pdf_emit, q, pt);
-    j.pt_minus_rev = to_area(scatter_pdf(pt, mat, ls.dir, pt.wo), pt, cam[t - 2]);
+    j.pt_minus_rev = to_area(vertex_pdf(pt, ls.dir, pt.wo), pt, cam[t - 2]);
     j.qs_rev = to_area(pdf_c, pt, q);
     c = c * mis_weight(cam, t, ln.scratch.lit[i], 1, j, pinhole);
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
-    shadow(ln, pt.p, pt.ng, q.p, q.ng, time, {i, c, 0, 0, false});
+    shadow(ln, pt.p, pt.ng, q.p, q.ng, time, {i, c, 0, 0, false}, media_toward(ln, i, false, t - 1, ls.dir));
 }
 
 // s, t >= 2: camera vertex t - 1 and light vertex s - 1 joined by a shadow ray.
@@ -177,26 +178,24 @@ void BdptKernel::join(Lane<BdptKernel>& ln, uint32_t i, int t, int s, double tim
     const PathVertex& pt = cam[t - 1];
     const PathVertex& qs = lit[s - 1];
     if (!pt.connectible || !qs.connectible) return;
-    const Material& mc = scene.materials[pt.material];
-    const Material& ml = scene.materials[qs.material];
     Vec3 d = qs.p - pt.p;
     double d2 = dot(d, d);
     if (!(d2 > 0)) return;
     Vec3 dir = d / std::sqrt(d2);
     double pdf_c, pdf_l;
-    Vec3 fc = vertex_bsdf(pt, mc, pt.wo, true).eval(dir, pdf_c);
+    Vec3 fc = vertex_f(pt, pt.wo, dir, true, pdf_c);
     if (!(max_component(fc) > 0)) return;
-    Vec3 fl = vertex_bsdf(qs, ml, qs.wo, false).eval(-dir, pdf_l);
+    Vec3 fl = vertex_f(qs, qs.wo, -dir, false, pdf_l);
     Vec3 c = pt.beta * fc * fl * qs.beta / d2;
     if (!(max_component(c) > 0)) return;
     JoinDensities j;
     j.qs_rev = to_area(pdf_c, pt, qs);
     j.pt_rev = to_area(pdf_l, qs, pt);
-    j.pt_minus_rev = to_area(scatter_pdf(pt, mc, dir, pt.wo), pt, cam[t - 2]);
-    j.qs_minus_rev = to_area(scatter_pdf(qs, ml, -dir, qs.wo), qs, lit[s - 2]);
+    j.pt_minus_rev = to_area(vertex_pdf(pt, dir, pt.wo), pt, cam[t - 2]);
+    j.qs_minus_rev = to_area(vertex_pdf(qs, -dir, qs.wo), qs, lit[s - 2]);
     c = c * mis_weight(cam, t, lit, s, j, pinhole);
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
-    shadow(ln, pt.p, pt.ng, qs.p, qs.ng, time, {i, c, 0, 0, false});
+    shadow(ln, pt.p, pt.ng, qs.p, qs.ng, time, {i, c, 0, 0, false}, media_toward(ln, i, false, t - 1, dir));
 }
 
 // t = 1: the light subpath's last vertex seen by the (pinhole) camera, splatted where it
@@ -214,9 +213,8 @@ void BdptKernel::splat_to_camera(Lane<BdptKernel>& ln, uint32_t i, double time) 
     double d2 = dot(to_eye, to_eye);
     if (!(d2 > 0)) return;
     Vec3 dir = to_eye / std::sqrt(d2);
-    const Material& ml = scene.materials[qs.material];
     double pdf_l;
-    Vec3 f = vertex_bsdf(qs, ml, qs.wo, false).eval(dir, pdf_l);
+    Vec3 f = vertex_f(qs, qs.wo, dir, false, pdf_l);
     Vec3 c = qs.beta * f * (pixels * pdf_cam / d2);
     if (!(max_component(c) > 0)) return;
     PathVertex eye;
@@ -224,10 +222,10 @@ void BdptKernel::splat_to_camera(Lane<BdptKernel>& ln, uint32_t i, double time) 
     eye.p = camera.eye;
     JoinDensities j;
     j.qs_rev = to_area(pdf_cam, eye, qs);
-    j.qs_minus_rev = to_area(scatter_pdf(qs, ml, dir, qs.wo), qs, lit[s - 2]);
+    j.qs_minus_rev = to_area(vertex_pdf(qs, dir, qs.wo), qs, lit[s - 2]);
     c = c * mis_weight(ln.scratch.cam[i], 1, lit, s, j, true);
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
-    shadow(ln, qs.p, qs.ng, camera.eye, Vec3{0, 0, 0}, time, {i, c, fx, fy, true});
+    shadow(ln, qs.p, qs.ng, camera.eye, Vec3{0, 0, 0}, time, {i, c, fx, fy, true}, media_toward(ln, i, true, s - 1, dir));
 }
 
 }  // namespace bdpt_detail

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "integrators/bdpt_media.h"
 #include "integrators/bdpt_mis.h"
 #include "integrators/driver.h"
 #include "lights/light_sampler.h"
@@ -39,8 +40,11 @@ constexpr StartDims start_layout() {
 constexpr StartDims kStart = start_layout();
 struct BounceDims {
     uint32_t light, bsdf, pick, lobe, roulette, light_bsdf, light_lobe, light_roulette, count;
+    // In a volumetric scene (Scene::volumetric) only: the free-flight distance of the
+    // camera's and the light's ray that ends at this bounce (bdpt_media.cpp).
+    uint32_t distance = 0, light_distance = 0;
 };
-constexpr BounceDims bounce_layout() {
+constexpr BounceDims bounce_layout(bool media = false) {
     Dims d(0);
     BounceDims b{};
     b.light = d.next_2d();  // camera vertex: the light sample (s = 1)
@@ -48,19 +52,27 @@ constexpr BounceDims bounce_layout() {
     b.pick = d.next_1d();
     b.lobe = d.next_1d();
     b.roulette = d.next_1d();
-    d.skip(1);
+    if (media)
+        b.distance = d.next_1d();
+    else
+        d.skip(1);
     b.light_bsdf = d.next_2d();  // light vertex
     b.light_lobe = d.next_1d();
     b.light_roulette = d.next_1d();
+    if (media) {  // a third Sobol group, for the light's distance: other scenes keep their values
+        b.light_distance = d.next_1d();
+        d.skip(3);
+    }
     b.count = d.first();
     return b;
 }
 constexpr BounceDims kBounce = bounce_layout();
-static_assert(kStart.count % 4 == 0 && kBounce.count % 4 == 0, "whole Sobol groups");
+constexpr BounceDims kMediaBounce = bounce_layout(true);
+static_assert(kStart.count % 4 == 0 && kBounce.count % 4 == 0 && kMediaBounce.count % 4 == 0, "whole Sobol groups");
 
 // The sampler's own values for the light's start and the first bounce (stratified: they
 // matter most), hashed values after, as in the path tracer.
-constexpr uint32_t kSampledDims = kStart.count + kBounce.count;
+constexpr uint32_t sampled_dims(const BounceDims& b) { return kStart.count + b.count; }
 
 // Where a sample's values come from instead of the sampler (MLT's Markov chains,
 // integrators/mlt.h): every dimension past the camera's, by the sample's index in its
@@ -75,6 +87,7 @@ struct BdptKernel {
     static constexpr size_t kChunk = 256;
     static constexpr bool kCamera = true, kCoherentPrimary = false;
     static constexpr size_t kRaysPerItem = 2;  // the camera ray and the light subpath's
+    static constexpr bool kSamplesMedia = true;  // medium() (bdpt_media.cpp), in volumetric scenes
 
     struct State {
         Vec3 throughput;
@@ -84,7 +97,8 @@ struct BdptKernel {
         double rr_scale;   // 1 / the subpath's starting throughput, for the roulette
         double eta_scale;  // undoes refraction's radiance scaling for the roulette
         uint32_t sample;
-        bool light;  // a light subpath's ray
+        bool light;       // a light subpath's ray
+        uint8_t crossed;  // index-matched boundaries crossed since the last vertex (bdpt_media.cpp)
     };
     struct Shadow {
         uint32_t sample;
@@ -94,7 +108,10 @@ struct BdptKernel {
     };
     struct Scratch {
         std::vector<PathVertex> cam[kChunk], lit[kChunk];
+        // In a volumetric scene, the media on either side of each vertex (bdpt_media.h).
+        std::vector<VertexMedia> cam_media[kChunk], lit_media[kChunk];
         uint32_t hash[kChunk];
+        int depth = 0;  // the bounce being shaded
     };
 
     const Scene& scene;
@@ -113,6 +130,13 @@ struct BdptKernel {
     double pixels;      // in the whole image
     std::vector<std::vector<FilmSplat>>* splats;
     SampleSource* source = nullptr;  // null: the sampler's values
+    // Media (bdpt_media.cpp): the scene is volumetric (rays sample media, index-matched
+    // boundaries are no vertices), the dimensions a bounce takes, and the media around each
+    // light a light subpath starts in (LightSampler's entries).
+    bool volumetric;
+    BounceDims layout;
+    uint32_t sampled;  // sampled_dims(layout)
+    std::vector<MediumStack> light_media;
 
     BdptKernel(const Scene& sc, const Camera& cam, const BdptSettings& st, std::vector<std::vector<FilmSplat>>* sp)
         : scene(sc),
@@ -126,19 +150,28 @@ struct BdptKernel {
           pinhole(cam.type == LensType::Pinhole),
           image_area(4.0 * cam.tan_half_fovy * cam.tan_half_fovy * (cam.width / cam.height)),
           pixels(cam.width * cam.height),
-          splats(sp) {
+          splats(sp),
+          volumetric(sc.volumetric()),
+          layout(volumetric ? kMediaBounce : kBounce),
+          sampled(sampled_dims(layout)) {
         double total = 0;
         for (size_t i = 0; i < lights.count(); ++i) {
             if (lights.kind_of(i) == LightSampler::Sky) sky_share = lights.pick_of(i);
             total += lights.kind_of(i) == LightSampler::Sky ? 0.0 : lights.pick_of(i);
             light_cdf.push_back(total);
         }
+        if (volumetric) find_light_media();
     }
     static std::vector<PointLight> with_point_lights(std::vector<PointLight> p) {
         for (PointLight& l : p) l.radius = 0;
         return p;
     }
 
+    // A classic point light's falloff 1 / (c0 + c1 d + c2 d^2) at distance d from its first
+    // light vertex, in place of the 1 / d^2 that the density per unit area already holds.
+    double point_falloff(const PathVertex& light, double d) const {
+        return points[lights.index_of(light.light)].attenuation(d) * d * d;
+    }
     // A light subpath's chance of starting at light entry e.
     double start_pick(int32_t e) const {
         if (e < 0 || lights.kind_of(e) == LightSampler::Sky) return 0;
@@ -154,7 +187,7 @@ struct BdptKernel {
 
     float value(Lane<BdptKernel>& ln, uint32_t i, uint32_t dim) const {
         if (source) return source->value(ln.begin + i, dim);
-        if (dim < kSampledDims)
+        if (dim < sampled)
             return sample_value(settings.sampler, settings.seed, ln.cam.pixel(i), ln.cam.index(i), dim);
         return random_value_of(ln.scratch.hash[i], dim);
     }
@@ -164,8 +197,10 @@ struct BdptKernel {
         if (s.size == s.items.size()) s.items.resize(std::max<size_t>(64, 2 * s.items.size()));
         return s.push();
     }
+    // A shadow ray from `from` to `to` (normals 0: a point or medium vertex); in a volumetric
+    // scene it starts in `media` (media_toward).
     void shadow(Lane<BdptKernel>& ln, const Vec3& from, const Vec3& n_from, const Vec3& to, const Vec3& n_to,
-                double time, const Shadow& q) const {
+                double time, const Shadow& q, const MediumStack* media) const {
         Vec3 d = to - from;
         double len = length(d);
         if (!(len > 0)) return;
@@ -181,12 +216,13 @@ struct BdptKernel {
         if (!(tmax > 0)) return;
         grow_push(ln.shadow_rays) = {o, dir, tmax, time};
         grow_push(ln.shadow) = q;
+        if (ln.media_shadows) grow_push(ln.shadow_media) = *media;
     }
 
     bool camera_ray(const State& st) const { return !st.light; }
     size_t next_capacity(size_t m, int) const { return m; }
     size_t shadow_capacity(size_t m) const { return 4 * m; }
-    void bounce(Lane<BdptKernel>&, size_t, int) {}
+    void bounce(Lane<BdptKernel>& ln, size_t, int depth) { ln.scratch.depth = depth; }
 
     // The camera's density (solid angle) of the direction to x, and x's film position:
     // a pinhole's rays are spread uniformly over the image plane, 1 / (A cos^3).
@@ -214,6 +250,7 @@ struct BdptKernel {
         st.rr_scale = 1, st.eta_scale = 1;
         st.sample = i;
         st.light = false;
+        st.crossed = 0;
         st.pdf_dir = 1;
         float fx, fy;
         if (pinhole && !camera_pdf(r.o + r.d, st.pdf_dir, fx, fy)) st.pdf_dir = 0;
@@ -225,6 +262,10 @@ struct BdptKernel {
         c.p = r.o;
         c.beta = {1, 1, 1};
         cam.push_back(c);
+        if (volumetric) {
+            ln.scratch.cam_media[i].assign(1, VertexMedia{});
+            ln.scratch.lit_media[i].clear();
+        }
         // (st and r are not read past here: the pushes below may move the streams.)
         start_light(ln, i, time);
     }
@@ -269,27 +310,31 @@ struct BdptKernel {
         }
         q.beta = beta;
         ln.scratch.lit[i].push_back(q);
+        if (volumetric) ln.scratch.lit_media[i].push_back({light_media[e], light_media[e]});
         if (!(max_component(beta) > 0)) return;
         Ray& r = grow_push(ln.rays);
         r.o = q.kind == VertexKind::AreaLight ? q.p + q.ng * surface_epsilon(q.p, 0.0) : q.p;
         r.d = dir, r.tmax = INFINITY, r.time = (float)time;
         State& st = grow_push(ln.state);
         st.throughput = beta;
-        st.media = {};
+        st.media = volumetric ? light_media[e] : MediumStack{};
         st.cone_width = 0;
         st.pdf_dir = pdf_dir;
         st.rr_scale = 1.0 / max_component(beta);
         st.eta_scale = 1;
         st.sample = i;
         st.light = true;
+        st.crossed = 0;
     }
 
-    void miss(Lane<BdptKernel>& ln, const Ray& ray, const State& st, const Vec3& tp, int depth) {
+    void miss(Lane<BdptKernel>& ln, const Ray& ray, const State& st, const Vec3& tp, int) {
         if (st.light) return;
         Vec3 le = sky.radiance(ray.d);
         if (!(max_component(le) > 0)) return;
         // Only the camera subpath's two strategies reach the background: weighted as in the path tracer.
-        double wgt = depth == 0 || st.pdf_dir == 0 ? 1.0 : power_heuristic(st.pdf_dir, lights.background_pdf(ray.d));
+        // (The camera ray itself, also past index-matched boundaries: weight 1.)
+        const bool seen = ln.scratch.cam[st.sample].size() == 1;
+        double wgt = seen || st.pdf_dir == 0 ? 1.0 : power_heuristic(st.pdf_dir, lights.background_pdf(ray.d));
         ln.cam.L[st.sample] += tp * le * wgt;
     }
 
@@ -319,6 +364,41 @@ struct BdptKernel {
     void extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3& tp, std::vector<PathVertex>& path,
                 const Bsdf& bsdf, const MediumStack& after, bool crossing, uint32_t bsdf_dim, uint32_t lobe_dim,
                 uint32_t rr_dim, bool radiance);
+
+    // Media (bdpt_media.cpp): the free flight of a ray through medium m before its hit h,
+    // the medium vertex where it scatters, the index-matched boundaries it passes, the
+    // media each vertex's shadow rays start in, and the media around each light.
+    bool medium(Lane<BdptKernel>& ln, const Ray& ray, const Hit& h, const State& st, const Medium& m, Vec3& tp,
+                size_t);
+    void medium_vertex(Lane<BdptKernel>& ln, const Ray& ray, const State& st, double t, const Vec3& tp, double g);
+    void cross_boundary(Lane<BdptKernel>& ln, const Vertex<State>& v);
+    void find_light_media();
+    void push_media(Lane<BdptKernel>& ln, uint32_t i, bool light, const MediumStack& near,
+                    const MediumStack& far) const {
+        if (volumetric) (light ? ln.scratch.lit_media : ln.scratch.cam_media)[i].push_back({near, far});
+    }
+    // The media a shadow ray from vertex k of sample i's camera (or light) subpath toward
+    // dir starts in (null outside volumetric scenes).
+    const MediumStack* media_toward(Lane<BdptKernel>& ln, uint32_t i, bool light, int k, const Vec3& dir) const {
+        if (!volumetric) return nullptr;
+        const PathVertex& v = (light ? ln.scratch.lit : ln.scratch.cam)[i][k];
+        const VertexMedia& m = (light ? ln.scratch.lit_media : ln.scratch.cam_media)[i][k];
+        return v.kind != VertexKind::Medium && dot(dir, v.ng) < 0 ? &m.far : &m.near;
+    }
+    // What vertex v, reached from direction wo, scatters toward dir: f (times |cos| at a
+    // surface) and its solid-angle density.
+    Vec3 vertex_f(const PathVertex& v, const Vec3& wo, const Vec3& dir, bool radiance, double& pdf) const {
+        if (v.kind == VertexKind::Medium) {
+            pdf = hg_phase(-dot(wo, dir), v.g);
+            return {pdf, pdf, pdf};
+        }
+        return vertex_bsdf(v, scene.materials[v.material], wo, radiance).eval(dir, pdf);
+    }
+    // The solid-angle density with which vertex v, reached from wa, scatters toward wb.
+    double vertex_pdf(const PathVertex& v, const Vec3& wa, const Vec3& wb) const {
+        if (v.kind == VertexKind::Medium) return hg_phase(-dot(wa, wb), v.g);
+        return scatter_pdf(v, scene.materials[v.material], wa, wb);
+    }
 
     // transmittance: only in a scene with volumes (gr.volume), what they let through.
     void unblocked(Lane<BdptKernel>& ln, size_t k, const Vec3* transmittance) {

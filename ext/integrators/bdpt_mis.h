@@ -10,7 +10,13 @@
 // the strategies that would join the subpaths at it are left out: they can never make such
 // a path. So are the strategies rt does not run: (1, 1), and t = 1 for non-pinhole cameras.
 // Russian roulette is not in the densities (the weights need only sum to one: each
-// strategy's estimate stays unbiased with its own roulette).
+// strategy's estimate stays unbiased with its own roulette). A medium vertex (a scattering
+// event in a participating medium, bdpt_media.h) is a vertex like a surface's whose
+// scattering is the Henyey-Greenstein phase function: its densities per unit volume are
+// the direction's density over the squared distance, with no cosine (pbrt-v4's
+// ConvertDensity); as in pbrt-v4 the free-flight distances' densities are in no
+// strategy's density (each strategy samples or estimates the same transmittance, so the
+// weights still sum to one).
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -21,7 +27,7 @@
 
 namespace rt {
 
-enum class VertexKind : uint8_t { Camera, PointLight, AreaLight, Surface };
+enum class VertexKind : uint8_t { Camera, PointLight, AreaLight, Surface, Medium };
 
 struct PathVertex {
     Vec3 p;
@@ -31,6 +37,7 @@ struct PathVertex {
     Vec3 kd;                      // the textured diffuse colour
     double eta_i = 1, eta_t = 1;  // indices of refraction on wo's side and beyond
     double pdf_fwd = 0, pdf_rev = 0;
+    double g = 0;  // a medium vertex's Henyey-Greenstein asymmetry
     int32_t material = -1;
     int32_t light = -1;  // a light endpoint's LightSampler entry
     VertexKind kind = VertexKind::Surface;
@@ -49,7 +56,7 @@ inline double to_area(double pdf, const PathVertex& from, const PathVertex& to) 
     return pdf / d2;
 }
 
-// The material of vertex v read with wo toward direction `wo` (either side of it).
+// The material of surface vertex v read with wo toward direction `wo` (either side of it).
 inline Bsdf vertex_bsdf(const PathVertex& v, const Material& mat, const Vec3& wo, bool radiance) {
     const bool flip = dot(wo, v.ng) < 0;
     return Bsdf(mat, v.kd, flip ? -v.ns : v.ns, flip ? -v.ng : v.ng, wo, flip ? v.eta_t : v.eta_i,
