@@ -225,7 +225,8 @@ void BdptKernel::splat_to_camera(Lane<BdptKernel>& ln, uint32_t i, double time) 
     j.qs_minus_rev = to_area(vertex_pdf(qs, dir, qs.wo), qs, lit[s - 2]);
     c = c * mis_weight(ln.scratch.cam[i], 1, lit, s, j, true);
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
-    shadow(ln, qs.p, qs.ng, camera.eye, Vec3{0, 0, 0}, time, {i, c, fx, fy, true}, media_toward(ln, i, true, s - 1, dir));
+    shadow(ln, qs.p, qs.ng, camera.eye, Vec3{0, 0, 0}, time, {i, c, fx, fy, true},
+           media_toward(ln, i, true, s - 1, dir));
 }
 
 }  // namespace bdpt_detail

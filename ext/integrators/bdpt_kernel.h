@@ -86,7 +86,7 @@ struct SampleSource {
 struct BdptKernel {
     static constexpr size_t kChunk = 256;
     static constexpr bool kCamera = true, kCoherentPrimary = false;
-    static constexpr size_t kRaysPerItem = 2;  // the camera ray and the light subpath's
+    static constexpr size_t kRaysPerItem = 2;    // the camera ray and the light subpath's
     static constexpr bool kSamplesMedia = true;  // medium() (bdpt_media.cpp), in volumetric scenes
 
     struct State {
@@ -187,8 +187,7 @@ struct BdptKernel {
 
     float value(Lane<BdptKernel>& ln, uint32_t i, uint32_t dim) const {
         if (source) return source->value(ln.begin + i, dim);
-        if (dim < sampled)
-            return sample_value(settings.sampler, settings.seed, ln.cam.pixel(i), ln.cam.index(i), dim);
+        if (dim < sampled) return sample_value(settings.sampler, settings.seed, ln.cam.pixel(i), ln.cam.index(i), dim);
         return random_value_of(ln.scratch.hash[i], dim);
     }
 
@@ -368,8 +367,7 @@ struct BdptKernel {
     // Media (bdpt_media.cpp): the free flight of a ray through medium m before its hit h,
     // the medium vertex where it scatters, the index-matched boundaries it passes, the
     // media each vertex's shadow rays start in, and the media around each light.
-    bool medium(Lane<BdptKernel>& ln, const Ray& ray, const Hit& h, const State& st, const Medium& m, Vec3& tp,
-                size_t);
+    bool medium(Lane<BdptKernel>& ln, const Ray& ray, const Hit& h, const State& st, const Medium& m, Vec3& tp, size_t);
     void medium_vertex(Lane<BdptKernel>& ln, const Ray& ray, const State& st, double t, const Vec3& tp, double g);
     void cross_boundary(Lane<BdptKernel>& ln, const Vertex<State>& v);
     void find_light_media();

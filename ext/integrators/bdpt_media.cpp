@@ -91,8 +91,8 @@ void BdptKernel::cross_boundary(Lane<BdptKernel>& ln, const Vertex<State>& v) {
 // The ray's free flight through m to its hit (or to infinity), from this bounce's distance
 // value: passing, tp takes the transmittance weight and the driver goes on to the hit;
 // scattering, the ray ends at a medium vertex.
-bool BdptKernel::medium(Lane<BdptKernel>& ln, const Ray& ray, const Hit& h, const State& st, const Medium& m,
-                        Vec3& tp, size_t) {
+bool BdptKernel::medium(Lane<BdptKernel>& ln, const Ray& ray, const Hit& h, const State& st, const Medium& m, Vec3& tp,
+                        size_t) {
     const uint32_t i = st.sample;
     const uint32_t b = kStart.count + layout.count * (uint32_t)ln.scratch.depth;
     const float u = value(ln, i, b + (st.light ? layout.light_distance : layout.distance));
