@@ -4,7 +4,7 @@
 #include "integrators/radiosity.h"
 
 #include "integrators/driver.h"
-#include "shading/fresnel.h"
+#include "integrators/specular.h"
 
 namespace rt {
 
@@ -71,30 +71,18 @@ struct Radiosity {
         const double eps = surface_epsilon(s.p, v.hit.t);
         const Vec3 origin = s.p + s.ng * eps;
         const Vec3& ns = v.ns;
-        Vec3 mirror = mat.reflect;
-        if (mat.transparent()) {
-            double eta_i, eta_t;
-            MediumStack after = cross_interface(scene, st.media, s, mat, eta_i, eta_t);
-            double F = fresnel_dielectric(-dot(ray.d, ns), eta_i, eta_t);
-            Vec3 t_dir;
-            bool ok = F < 1.0 && refract(ray.d, ns, eta_i / eta_t, t_dir);
-            if (ok && dot(t_dir, s.ng) >= 0) ok = refract(ray.d, s.ng, eta_i / eta_t, t_dir) && dot(t_dir, s.ng) < 0;
-            if (ok) {
-                mirror += mat.transmit * F;
-                Vec3 tt = tp * mat.transmit * (1.0 - F);
-                if (max_component(tt) >= settings.min_throughput) {
-                    ln.next_rays.push() = {s.p - s.ng * eps, t_dir, INFINITY, ray.time};
-                    ln.next_state.push() = {tt, st.sample, v.cone, after};
-                }
-            } else {
-                mirror += mat.transmit;  // total internal reflection
+        const SpecularSplit sp = specular_split(scene, st.media, s, mat, ray.d, ns);
+        if (sp.refracts) {
+            Vec3 tt = tp * mat.transmit * (1.0 - sp.F);
+            if (max_component(tt) >= settings.min_throughput) {
+                ln.next_rays.push() = {s.p - s.ng * eps, sp.t_dir, INFINITY, ray.time};
+                ln.next_state.push() = {tt, st.sample, v.cone, sp.after};
             }
         }
-        if (max_component(mirror) > 0) {
-            Vec3 tr = tp * mirror;
+        if (max_component(sp.mirror) > 0) {
+            Vec3 tr = tp * sp.mirror;
             if (max_component(tr) >= settings.min_throughput) {
-                Vec3 r = normalize(reflect(ray.d, ns));
-                if (dot(r, s.ng) <= 0) r = normalize(reflect(ray.d, s.ng));
+                const Vec3 r = mirror_direction(ray.d, ns, s.ng);
                 ln.next_rays.push() = {origin, r, INFINITY, ray.time};
                 ln.next_state.push() = {tr, st.sample, v.cone, st.media};
             }

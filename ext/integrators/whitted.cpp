@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "integrators/driver.h"
+#include "integrators/specular.h"
 #include "lights/sphere_light.h"
 #include "sampling/dimensions.h"
-#include "shading/fresnel.h"
 #include "shading/glossy.h"
 #include "shading/phong.h"
 
@@ -249,43 +249,29 @@ struct Whitted {
             u1 = f1, u2 = f2;
         };
         // Mirror weight, plus the Fresnel-reflected share of a transparent surface.
-        Vec3 mirror = mat.reflect;
         const Vec3& ns = v.ns;
-        if (mat.transparent()) {
-            double eta_i, eta_t;
-            MediumStack after = cross_interface(scene, st.media, s, mat, eta_i, eta_t);
-            double F = fresnel_dielectric(-dot(ray.d, ns), eta_i, eta_t);
-            Vec3 t_dir;
-            bool ok = F < 1.0 && refract(ray.d, ns, eta_i / eta_t, t_dir);
-            // A bumped normal can bend the refracted ray back out: use the face.
-            if (ok && dot(t_dir, s.ng) >= 0) ok = refract(ray.d, s.ng, eta_i / eta_t, t_dir) && dot(t_dir, s.ng) < 0;
-            if (ok) {
-                mirror += mat.transmit * F;
-                Vec3 tt = tp * mat.transmit * (1.0 - F);
-                if (max_component(tt) >= settings.min_throughput) {
-                    Vec3 tk = tt / (double)rays;
-                    for (uint32_t k = 0; k < rays; ++k) {
-                        Vec3 dir = t_dir;
-                        if (rough) {
-                            double u1, u2;
-                            lobe(k, 1, u1, u2);
-                            dir = glossy_refract(ray.d, ns, s.ng, eta_i / eta_t, alpha, u1, u2, t_dir);
-                        }
-                        ln.next_rays.push() = {s.p - s.ng * eps, dir, INFINITY, ray.time};
-                        ln.next_state.push() = {tk, st.sample, v.cone, after, depth == 0 && rough ? k : st.branch};
-                        if (RT_RECORDING(rec)) rec->spawn(RayKind::Refracted).branch = (int32_t)k;
+        const SpecularSplit sp = specular_split(scene, st.media, s, mat, ray.d, ns);
+        if (sp.refracts) {
+            Vec3 tt = tp * mat.transmit * (1.0 - sp.F);
+            if (max_component(tt) >= settings.min_throughput) {
+                Vec3 tk = tt / (double)rays;
+                for (uint32_t k = 0; k < rays; ++k) {
+                    Vec3 dir = sp.t_dir;
+                    if (rough) {
+                        double u1, u2;
+                        lobe(k, 1, u1, u2);
+                        dir = glossy_refract(ray.d, ns, s.ng, sp.eta_i / sp.eta_t, alpha, u1, u2, sp.t_dir);
                     }
+                    ln.next_rays.push() = {s.p - s.ng * eps, dir, INFINITY, ray.time};
+                    ln.next_state.push() = {tk, st.sample, v.cone, sp.after, depth == 0 && rough ? k : st.branch};
+                    if (RT_RECORDING(rec)) rec->spawn(RayKind::Refracted).branch = (int32_t)k;
                 }
-            } else {
-                mirror += mat.transmit;  // total internal reflection
             }
         }
-        if (max_component(mirror) > 0) {
-            Vec3 tr = tp * mirror;
+        if (max_component(sp.mirror) > 0) {
+            Vec3 tr = tp * sp.mirror;
             if (max_component(tr) >= settings.min_throughput) {
-                Vec3 r = normalize(reflect(ray.d, ns));
-                // A shading normal can mirror a ray below the real surface; use the face.
-                if (dot(r, s.ng) <= 0) r = normalize(reflect(ray.d, s.ng));
+                const Vec3 r = mirror_direction(ray.d, ns, s.ng);
                 Vec3 trk = rough ? tr / (double)rays : tr;
                 for (uint32_t k = 0; k < rays; ++k) {
                     Vec3 dir = r;
