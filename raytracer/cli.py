@@ -12,6 +12,7 @@ import dataclasses
 import functools
 import glob
 import importlib
+import os
 import sys
 import textwrap
 import time
@@ -201,6 +202,12 @@ def main(argv: list[str] | None = None) -> int:
         from raytracer.memory import out_of_memory_message
         print(f"rt: {out_of_memory_message(e)}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        # The reader went away (`rt explain ... | head`): what was asked for is no longer
+        # wanted. Python's own flush at exit would fail on the same pipe, so stdout is
+        # pointed at nothing first; 141 is what a shell reports for SIGPIPE.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 
 
 def explain_main(argv: list[str]) -> int:

@@ -24,7 +24,8 @@ from raytracer.scene.job import RenderJob
 TERMS = {_core.TermKind.ambient: "ambient", _core.TermKind.emission: "emission",
          _core.TermKind.diffuse: "diffuse", _core.TermKind.specular: "specular",
          _core.TermKind.background: "background", _core.TermKind.light_sample: "light sample",
-         _core.TermKind.caustic: "caustic", _core.TermKind.volume: "volume"}
+         _core.TermKind.caustic: "caustic", _core.TermKind.volume: "volume",
+         _core.TermKind.scattered: "in-scattered"}
 RAYS = {_core.RayKind.camera: "camera ray", _core.RayKind.reflected: "reflected ray",
         _core.RayKind.refracted: "refracted ray", _core.RayKind.bounce: "bounce ray"}
 # A reflected or refracted ray's whole subtree is what its parent's "reflected" or
@@ -139,7 +140,7 @@ def tree(job: RenderJob, x: int, y: int, settings: RenderSettings | None = None)
         n = {"ray": RAYS[ray["kind"]], "depth": ray["depth"], "origin": _v(ray["origin"]),
              "direction": _v(ray["direction"]), "throughput": _v(ray["throughput"])}
         if ray["kind"] == _core.RayKind.bounce:
-            n["bsdf_sample"] = {"weight": _v(ray["bsdf_weight"]), "pdf": ray["pdf"], "delta": ray["delta"],
+            n["bsdf_sample"] = {"phase": rays[ray["parent"]]["scattered"],"weight": _v(ray["bsdf_weight"]), "pdf": ray["pdf"], "delta": ray["delta"],
                                 "transmitted": ray["transmitted"], "roulette": ray["roulette"]}
         if ray["hit"]:
             n["hit"] = {"t": ray["t"], "point": _v(ray["point"]), "normal": _v(ray["normal"]),
@@ -148,10 +149,23 @@ def tree(job: RenderJob, x: int, y: int, settings: RenderSettings | None = None)
                         "material": prov.material(ray["material"])}
         else:
             n["hit"] = None
+        if ray["scattered"]:
+            n["scattered"] = {"t": ray["t"], "point": _v(ray["point"])}
         n["terms"] = [term_of(t) for t in own.get(i, []) if t["shadow"] < 0]
         n["shadow_rays"] = []
+        # Whitted's single scattering: the shadow rays from the points along the ray in its
+        # medium, summed into one term (there are dozens of them).
+        marched = [k for k in queued.get(i, []) if shadows[k]["medium_t"] >= 0]
+        if marched:
+            value = sum((np.array(t["value"]) for t in own.get(i, []) if t["shadow"] in marched), np.zeros(3))
+            n["in_scattering"] = {"points": len({shadows[k]["medium_t"] for k in marched}),
+                                  "shadow_rays": len(marched),
+                                  "reached": sum(not shadows[k]["blocked"] for k in marched)}
+            n["terms"].append({"term": TERMS[_core.TermKind.scattered], "value": _v(value)})
         for k in queued.get(i, []):
             sh = shadows[k]
+            if sh["medium_t"] >= 0:
+                continue
             if sh["behind"]:
                 n["shadow_rays"].append({"light": prov.light(sh["light_kind"], sh["light"]), "behind": True,
                                          "direction": _v(sh["direction"]), "terms": []})
@@ -222,17 +236,24 @@ def _ray_lines(n: dict, indent: str, out: list[str]) -> None:
     if "bsdf_sample" in n:
         b = n["bsdf_sample"]
         what = "delta lobe" if b["delta"] else f"pdf {b['pdf']:.4g}"
-        out.append(f"{more}BSDF sample: {what}, weight f|cos|/pdf {_c(b['weight'])}"
+        lobe = "phase function sample" if b["phase"] else "BSDF sample"
+        out.append(f"{more}{lobe}: {what}, weight {'f' if b['phase'] else 'f|cos|'}/pdf {_c(b['weight'])}"
                    + (", through the surface" if b["transmitted"] else "")
                    + (f", survived roulette with probability {b['roulette']:.4g}" if b["roulette"] < 1 else ""))
     h = n["hit"]
-    if h is None:
+    if "scattered" in n:
+        out.append(f"{more}scatters in the medium at t {n['scattered']['t']:.4g}, point {_c(n['scattered']['point'])}")
+    elif h is None:
         out.append(f"{more}misses everything")
     else:
         m = h["material"]
         out.append(f"{more}hits {_node_name(h['node'])} at t {h['t']:.4g}, point {_c(h['point'])}"
                    + ("" if h["front"] else " (from inside)"))
         out.append(f"{more}normal {_c(h['normal'])}, material {_at(m)} (material {m['index']}), kd {_c(h['kd'])}")
+    if "in_scattering" in n:
+        m = n["in_scattering"]
+        out.append(f"{more}in its medium: {m['points']} points along the ray, {m['shadow_rays']} shadow rays, "
+                   f"{m['reached']} reach their light")
     child = 0
     for t in n["terms"]:
         if t["term"] in CHILD_TERM.values():

@@ -274,3 +274,72 @@ def test_more_samples_than_a_chunk(scene):
     for s in t["samples"]:
         assert len(s["rays"]) == 1 and s["terms_sum"] == pytest.approx(s["radiance"], rel=1e-9, abs=1e-12)
     assert len({tuple(s["film"]) for s in t["samples"]}) == 300
+
+
+# Fog filling space (the render option medium=) and a ball of scattering smoke behind an
+# index-matched boundary, lit by a point light and an area light: Whitted gathers the
+# media's single scattering by ray marching, the path tracer scatters in them.
+FOG = """\
+white = gr.material({0.7, 0.7, 0.7}, {0, 0, 0}, 1)
+root = gr.node('root')
+wall = gr.cube('wall')
+wall:set_material(white)
+wall:translate(-0.5, -0.5, -0.5)
+wall:scale(30, 30, 1)
+wall:translate(0, 0, -4)
+root:add_child(wall)
+ball = gr.sphere('smoke')
+ball:set_material(gr.material{kd = {0, 0, 0}, transmit = 1, ior = 1})
+ball:set_medium(gr.medium{sigma_a = 0.2, sigma_s = {1.5, 1.0, 0.5}, g = 0.3})
+root:add_child(ball)
+panel = gr.rectangle('panel')
+panel:set_material(gr.material{kd = {0, 0, 0}, emission = {4, 4, 4}})
+panel:rotate('x', 180)
+panel:translate(0, 3, 0)
+root:add_child(panel)
+lamp = gr.light({2, 3, 6}, {1, 1, 1}, {1, 0, 0})
+gr.render(root, 'fog.png', 40, 30, {0, 0, 6}, {0, 0, -1}, {0, 1, 0}, 30, {0.1, 0.1, 0.1}, {lamp},
+          {medium = gr.medium{sigma_a = 0.01, sigma_s = 0.05, g = 0.5}})
+"""
+
+
+@pytest.mark.parametrize("integrator, spp", [("whitted", 1), ("whitted", 3), ("path", 4)])
+def test_media_terms_sum_to_the_rendered_pixel(scene, integrator, spp):
+    """In media too the tree is the render's: Whitted's in-scattering is a term of its own
+    (its shadow rays from the points along the ray summed), a path's scattering vertex is a
+    node of its own, and the terms add up to the rendered pixel."""
+    path = scene(FOG)
+    loaded = raytracer.load(path)
+    image = raytracer.render(loaded, integrator=integrator, spp=spp)
+    scattered = seen_vertex = False
+    for x, y in (CENTRE, (3, 3), (26, 11), (20, 20)):
+        t = api.explain(loaded, x, y, integrator=integrator, spp=spp)
+        for s in t["samples"]:
+            assert _terms(t, s["sample"]) == pytest.approx(s["radiance"], rel=1e-9, abs=1e-12)
+            assert sum(np.array(n["total"]) for n in s["rays"]) == pytest.approx(s["radiance"], rel=1e-9, abs=1e-12)
+        assert t["colour"] == pytest.approx(image[y, x].tolist(), rel=1e-6, abs=1e-9)
+        for n in _rays(t):
+            if "in_scattering" in n:
+                m = n["in_scattering"]
+                assert 0 < m["reached"] <= m["shadow_rays"] and m["points"] > 0
+                (term,) = [q for q in n["terms"] if q["term"] == "in-scattered"]
+                scattered |= max(term["value"]) > 0
+            seen_vertex |= "scattered" in n
+    if integrator == "whitted":
+        assert scattered
+        assert "in-scattered" in text(t) and "points along the ray" in text(t)
+    else:
+        assert seen_vertex
+        assert "scatters in the medium" in text(t)
+
+
+def test_a_reader_that_stops_early_is_no_traceback(scene):
+    """`rt explain ... | head`: the pipe closes under rt; it stops quietly with 141 (SIGPIPE's)."""
+    path = scene(MIRROR)
+    p = subprocess.Popen([sys.executable, "-m", "raytracer", "explain", path, "20", "15", "--spp", "256"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p.stdout.read(100)
+    p.stdout.close()
+    err = p.stderr.read().decode()
+    assert p.wait() == 141
+    assert "Traceback" not in err and err == ""

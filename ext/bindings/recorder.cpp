@@ -24,6 +24,8 @@ py::dict ray_record(const RecordedRay& r) {
     }
     d["bsdf_weight"] = v3(r.bsdf_weight), d["pdf"] = r.pdf, d["roulette"] = r.roulette;
     d["delta"] = r.delta, d["transmitted"] = r.transmitted, d["branch"] = r.branch;
+    d["scattered"] = r.scattered;
+    if (r.scattered) d["t"] = r.t, d["point"] = v3(r.p);
     return d;
 }
 
@@ -31,7 +33,7 @@ py::dict shadow_record(const RecordedShadow& s) {
     py::dict d;
     d["ray"] = s.ray, d["light_kind"] = s.light_kind, d["light"] = s.light;
     d["origin"] = v3(s.o), d["direction"] = v3(s.d), d["tmax"] = s.tmax, d["blocked"] = s.blocked;
-    d["behind"] = s.behind;
+    d["behind"] = s.behind, d["medium_t"] = s.medium_t;
     d["blocker"] = s.blocker, d["blocker_material"] = s.blocker_material, d["blocker_t"] = s.blocker_t;
     d["transmittance"] = v3(s.transmittance), d["contribution"] = v3(s.contribution);
     d["light_pdf"] = s.light_pdf, d["bsdf_pdf"] = s.bsdf_pdf, d["weight"] = s.weight;
@@ -68,7 +70,8 @@ void bind_recorder(py::module_& m) {
                          {"background", TermKind::Background},
                          {"light_sample", TermKind::LightSample},
                          {"caustic", TermKind::Caustic},
-                         {"volume", TermKind::Volume}});
+                         {"volume", TermKind::Volume},
+                         {"scattered", TermKind::Scattered}});
     bind_enum<LightKind>(
         m, "LightKind", "The light a recorded shadow ray goes to (integrators/recorder.h)",
         {{"point", LightKind::Point}, {"area", LightKind::Area}, {"background", LightKind::Background}});

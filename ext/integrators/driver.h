@@ -258,6 +258,7 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
                 if (volumetric)
                     if (const Medium* med = scene.medium_in(inside)) {
                         if constexpr (SamplesMedia<K>::value) {
+                            if (RT_RECORDING(ln.rec)) ln.rec->select(i);
                             if (kernel.medium(ln, ray, h, st, *med, tp, i)) continue;
                         } else {
                             tp *= medium_transmittance(scene, *med, st.media.top_solid(), ray, h.hit() ? h.t : INFINITY,

@@ -360,6 +360,7 @@ struct PathKernel {
         if (!scattered) return false;
         if (st.depth + 1 >= settings.max_depth || !(max_component(tp) > 0)) return true;
         const Vec3 p = ray.o + ray.d * t;
+        if (RT_RECORDING(ln.rec)) ln.rec->scattered_at(t, p);
         LightSample ls;
         const float pick = u[kVertex.pick][i];
         if (lights.sample(p, ray.time, pick, u[kVertex.light][i], u[kVertex.light + 1][i], ls)) {
@@ -375,15 +376,24 @@ struct PathKernel {
                     dir = to / len;
                     tmax = len - 2.0 * surface_epsilon(y, ls.dist);
                 }
-                if (tmax > 0) ln.shadow_ray({p, dir, tmax, ray.time}, {st.sample, c}, st.media);
+                if (tmax > 0) {
+                    ln.shadow_ray({p, dir, tmax, ray.time}, {st.sample, c}, st.media);
+                    if (RT_RECORDING(ln.rec)) {
+                        const LightSampler::Picked which = lights.picked(pick);
+                        RecordedShadow& x = ln.rec->shadow((LightKind)which.kind, which.index);
+                        x.contribution = c, x.light_pdf = ls.pdf, x.bsdf_pdf = f, x.weight = wgt;
+                    }
+                }
             }
         }
         const Vec3 wi = hg_sample(ray.d, m.g, u[kVertex.bsdf][i], u[kVertex.bsdf + 1][i]);
         Vec3 next = tp;  // the phase function's f / pdf is 1
+        double survive = 1;
         if (st.depth + 1 >= settings.rr_depth) {
             const double q = std::min(0.95, max_component(next) * st.eta_scale);
             if (!(u[kVertex.roulette][i] < q)) return true;
             next = next / q;
+            survive = q;
         }
         Ray& nr = ln.next_rays.push();
         nr.o = p, nr.d = wi, nr.tmax = INFINITY, nr.time = ray.time;
@@ -396,6 +406,10 @@ struct PathKernel {
         nx.prev_delta = false;
         nx.depth = (uint16_t)(st.depth + 1);
         nx.crossed = 0;
+        if (RT_RECORDING(ln.rec)) {
+            RecordedRay& x = ln.rec->spawn(RayKind::Bounce);
+            x.bsdf_weight = {1, 1, 1}, x.pdf = nx.prev_pdf, x.roulette = survive, x.delta = false;
+        }
         return true;
     }
     // A sample that went non-finite (a degenerate surface record, say) would spoil its

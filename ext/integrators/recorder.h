@@ -36,7 +36,8 @@ enum class TermKind : int32_t {
     Background = 4,
     LightSample = 5,
     Caustic = 6,
-    Volume = 7  // the light a volume sends back along a ray (gr.volume)
+    Volume = 7,    // the light a volume sends back along a ray (gr.volume)
+    Scattered = 8  // a light's light a medium scatters toward a ray (Whitted's single scattering)
 };
 // The light a shadow ray goes to: a point light (index in Scene::lights), an area light
 // (index in Scene::area_lights()), or the background (path tracer).
@@ -65,6 +66,9 @@ struct RecordedRay {
     double pdf = 0, roulette = 1;
     bool delta = false, transmitted = false;
     int32_t branch = 0;  // which of a rough surface's glossy rays (Whitted)
+    // It ended at a point of a medium where it scattered (path tracer): t and p are that
+    // point's, and hit is false.
+    bool scattered = false;
 };
 
 struct RecordedShadow {
@@ -74,6 +78,9 @@ struct RecordedShadow {
     Vec3 o, d;
     double tmax = 0;
     bool behind = false;  // the light is behind the surface: no shadow ray was traced
+    // Whitted's single scattering: the shadow ray starts at this distance along its ray, in
+    // the medium, not at the ray's hit (-1).
+    double medium_t = -1;
     bool blocked = false;
     // The first surface along it (for a blocked ray the blocker, unless transparent
     // surfaces let it pass: then the first one crossed), -1 if none.
@@ -133,6 +140,17 @@ struct Recorder {
             const Vec3* ns = nullptr);
     // Driver: the bounce's shadow rays were traced; blocked[k] says which were stopped.
     void shadow_results(const Scene& scene, const Ray* r, size_t n, const char* blocked, const Vec3* transmittance);
+    // Driver: ray i of the bounce passes through a medium first (before at(i, ...)).
+    void select(size_t i) {
+        at_shadow = -1;
+        at_ray = i < current.size() ? current[i] : -1;
+    }
+    // Kernel (path tracer): the current ray scattered in a medium at distance t, point p.
+    void scattered_at(double t, const Vec3& p) {
+        if (at_ray < 0) return;
+        RecordedRay& x = rays[at_ray];
+        x.scattered = true, x.hit = false, x.t = t, x.p = p;
+    }
     void at_shadow_ray(size_t k) {
         at_ray = -1;
         at_shadow = k < queued_shadows.size() ? queued_shadows[k] : -1;

@@ -292,7 +292,9 @@ struct Whitted {
         const Shadow& q = ln.shadow[k];
         const Vec3 t = transmittance ? transmittance[k] : Vec3(1, 1, 1);
         if (q.point == kMediumPoint) {
-            ln.cam.L[q.sample] += q.emitted * t * q.falloff;
+            const Vec3 c = q.emitted * t * q.falloff;
+            ln.cam.L[q.sample] += c;
+            if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::Scattered, c);
             return;
         }
         const ShadePoint& pt = ln.scratch.points[q.point];
@@ -323,7 +325,7 @@ struct Whitted {
         PlacedGrid g;
         const bool grid = scene.placed_grid(m, solid, g);
         const Vec3 st_coef = m.sigma_t();
-        if (scatter_rays && max_component(m.sigma_s) > 0 && !RT_RECORDING(ln.rec)) {
+        if (scatter_rays && max_component(m.sigma_s) > 0) {
             double end = h.hit() ? (double)h.t : far_end(ray, st_coef);
             if (end > 0) march(ln, ray, st, m, grid ? &g : nullptr, tp, end);
         }
@@ -370,7 +372,8 @@ struct Whitted {
             }
             const Vec3 c = tp * transmittance(st_coef, g ? tau : t) * m.sigma_s * (dens * dt);
             if (!(max_component(c) > 0)) continue;
-            for (const PointLight& light : scene.lights) {
+            for (size_t j = 0; j < scene.lights.size(); ++j) {
+                const PointLight& light = scene.lights[j];
                 const Vec3 to = light.position - x;
                 const double dist = length(to);
                 if (!(dist > 0)) continue;
@@ -382,8 +385,10 @@ struct Whitted {
                               {kMediumPoint, st.sample, 1.0, c * light.colour * (M_PI * hg_phase(dot(ray.d, l), m.g)),
                                light.attenuation(dist)},
                               st.media);
+                if (RT_RECORDING(ln.rec)) ln.rec->shadow(LightKind::Point, (int32_t)j).medium_t = t;
             }
-            for (const AreaLight& a : area) {
+            for (size_t ai = 0; ai < area.size(); ++ai) {
+                const AreaLight& a = area[ai];
                 const AreaLight& al = a.motion ? (ln.scratch.moving_now = moved(a, ray.time)) : a;
                 const Material& em = scene.materials[al.material];
                 for (int j = 0; j < em.light_samples; ++j) {
@@ -394,6 +399,7 @@ struct Whitted {
                     if (!(tmax > 0)) continue;
                     const Vec3 li = em.emission * e.weight * (hg_phase(dot(ray.d, e.dir), m.g) / em.light_samples);
                     ln.shadow_ray({x, e.dir, tmax, ray.time}, {kMediumPoint, st.sample, 1.0, c * li, 1.0}, st.media);
+                    if (RT_RECORDING(ln.rec)) ln.rec->shadow(LightKind::Area, (int32_t)ai).medium_t = t;
                 }
             }
         }
