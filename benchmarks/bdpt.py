@@ -27,21 +27,24 @@ sys.path.insert(0, str(HERE))
 import cornell  # noqa: E402  (the Cornell benchmark's helpers, reference and goals)
 
 
-def render(integrator: str, spp: int, out: Path, seed: int) -> dict:
-    cmd = [sys.executable, __file__, "_rt", integrator, str(spp), str(out), str(seed)]
+def render(integrator: str, spp: int, out: Path, seed: int, filt: str = "") -> dict:
+    """`filt` an rt filter ('box:0.5') instead of the scene's Gaussian."""
+    cmd = [sys.executable, __file__, "_rt", integrator, str(spp), str(out), str(seed), filt]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"rt render failed:\n{p.stderr}")
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def _rt_child(integrator: str, spp: str, out: str, seed: str) -> None:
+def _rt_child(integrator: str, spp: str, out: str, seed: str, filt: str = "") -> None:
     from raytracer.api import load
     from raytracer.driver import RenderSettings, render_job
     from raytracer.imageio.write import write_image
+    from raytracer.sampling.filters import parse_filter
     job = load(cornell.SCENE)[0]
     settings = RenderSettings(width=cornell.W, height=cornell.H, spp=int(spp), seed=int(seed),
-                              max_depth=cornell.DEPTH, integrator=integrator)
+                              max_depth=cornell.DEPTH, integrator=integrator,
+                              filter=parse_filter(filt) if filt else None)
     t0 = time.perf_counter()
     result = render_job(job, settings)
     write_image(out, result.image)

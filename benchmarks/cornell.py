@@ -216,41 +216,57 @@ def _mitsuba_child(spp: int, out: str, seed: int, depth: int, filt: str = "gauss
 
 # ---------------------------------------------------------------------------- reference
 
-def ref_path(spp: int, depth: int = DEPTH) -> Path:
+def ref_path(spp: int, depth: int = DEPTH, filt: str = "gaussian") -> Path:
+    if filt == "box":
+        return OUT / f"cornell_ref_box_{spp}.exr"
     return OUT / (f"cornell_ref_{spp}.exr" if depth == DEPTH else f"cornell_ref_{spp}_depth{depth}.exr")
 
 
-def make_ref(spp: int, depth: int = DEPTH) -> Path:
-    path = ref_path(spp, depth)
+def make_ref(spp: int, depth: int = DEPTH, filt: str = "gaussian") -> Path:
+    """`filt` 'box': Mitsuba with a box filter of radius 0.5 (`_mitsuba_child`), for rt's
+    box:0.5, so that the light's outline is drawn alike (docs/cornell.md); max_depth 8 only."""
+    if filt == "box" and depth != DEPTH:
+        sys.exit("a box-filtered reference is made at max_depth 8 only")
+    path = ref_path(spp, depth, filt)
     if path.is_file():
         print(f"reference: {path.relative_to(REPO)} (cached)")
         return path
     OUT.mkdir(exist_ok=True)
     print(f"rendering the Mitsuba reference at {spp} spp, max_depth {depth} (seed 7; minutes) ...", flush=True)
-    if depth == DEPTH:
+    if filt == "box":
+        cmd = ["nice", "-n", "10", sys.executable, __file__, "_mitsuba", str(spp), str(path), "7", str(depth), "box"]
+        p = subprocess.run(cmd, capture_output=True, text=True, check=True)
+        info = json.loads(p.stdout.strip().splitlines()[-1])
+    elif depth == DEPTH:
         cmd = ["nice", "-n", "10", sys.executable, str(SHARED), "ref", str(spp)]
         p = subprocess.run(cmd, capture_output=True, text=True, check=True,
                            env={**os.environ, "CORNELL_REF": str(path)})
         info = json.loads(p.stdout.strip().splitlines()[-1])
     else:
         info = mitsuba_render(spp, path, 7, depth)
-    info.update(seed=7, max_depth=depth)
+    info.update(seed=7, max_depth=depth, filter=filt)
     path.with_suffix(".json").write_text(json.dumps(info, indent=1))
     print(f"reference: {path.relative_to(REPO)}, {info['render_s']:.0f} s")
     return path
 
 
-def find_ref(depth: int = DEPTH) -> tuple[Path, int]:
-    """The cached reference of the most spp at this depth."""
-    pattern = "cornell_ref_*.exr" if depth == DEPTH else f"cornell_ref_*_depth{depth}.exr"
+def find_ref(depth: int = DEPTH, filt: str = "gaussian") -> tuple[Path, int]:
+    """The cached reference of the most spp at this depth (and filter: 'box' for
+    `ref --filter box`'s)."""
     found = []
-    for p in OUT.glob(pattern):
-        parts = p.stem.split("_")
-        if (depth == DEPTH) == (len(parts) == 3) and parts[2].isdigit():
-            found.append((int(parts[2]), p))
+    if filt == "box":
+        found = [(int(p.stem.split("_")[3]), p) for p in OUT.glob("cornell_ref_box_*.exr")
+                 if p.stem.split("_")[3].isdigit()]
+    else:
+        pattern = "cornell_ref_*.exr" if depth == DEPTH else f"cornell_ref_*_depth{depth}.exr"
+        for p in OUT.glob(pattern):
+            parts = p.stem.split("_")
+            if (depth == DEPTH) == (len(parts) == 3) and parts[2].isdigit():
+                found.append((int(parts[2]), p))
     if not found:
+        flags = (" --filter box" if filt == "box" else "") + ("" if depth == DEPTH else f" --max-depth {depth}")
         sys.exit(f"no Mitsuba reference at max_depth {depth} in {OUT}: run "
-                 f"`python3 benchmarks/cornell.py ref{'' if depth == DEPTH else f' --max-depth {depth}'}` first")
+                 f"`python3 benchmarks/cornell.py ref{flags}` first")
     spp, p = max(found)
     return p, spp
 
@@ -258,7 +274,7 @@ def find_ref(depth: int = DEPTH) -> tuple[Path, int]:
 # ---------------------------------------------------------------------------- commands
 
 def cmd_ref(a) -> None:
-    make_ref(a.spp, a.max_depth)
+    make_ref(a.spp, a.max_depth, a.filter)
 
 
 def agreement(who: str, img: np.ndarray, ref: np.ndarray) -> tuple[float, float]:
@@ -442,6 +458,9 @@ def main(argv=None) -> None:
                        help="path length of every renderer (2: direct light only); default 8")
         s.add_argument("--scene", type=Path, default=SCENE, help=argparse.SUPPRESS)
         s.add_argument("--bpy-python", help="Python with bpy for Cycles (default $RT_BPY_PYTHON, or this one)")
+        if name == "ref":
+            s.add_argument("--filter", choices=("gaussian", "box"), default="gaussian",
+                           help="box: a box of radius 0.5 instead of the scene's Gaussian (for rt's box:0.5)")
         if name == "speed":
             s.add_argument("--runs", type=int, default=3)
             s.add_argument("--no-cycles", action="store_true", help="leave Cycles out")

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """MLT (integrator='mlt') against Mitsuba 3 on Mitsuba's Cornell box: prints figures, asserts nothing.
 
-    python3 benchmarks/mlt.py agree [--spp 1024]     rt's MLT against the cached Mitsuba reference
+    python3 benchmarks/mlt.py agree [--spp 1024] [--filter box]    rt's MLT against the cached Mitsuba reference
 
 --spp is mutations per pixel. The scene, size (512x512), max_depth (8) and reference are
 benchmarks/cornell.py's (the most spp found in benchmarks/out/, made by `cornell.py ref`);
@@ -26,25 +26,27 @@ BLOCK_GOAL = 0.03   # MLT's: its noise is correlated over neighbouring pixels
 
 
 def cmd_agree(a) -> None:
-    ref_file, ref_spp = cornell.find_ref()
+    ref_file, ref_spp = cornell.find_ref(cornell.DEPTH, a.filter)
     ref = cornell.load_exr(ref_file)
     cornell.OUT.mkdir(exist_ok=True)
-    out = cornell.OUT / f"mlt_{a.spp}mpp.exr"
+    tag = "_box" if a.filter == "box" else ""
+    out = cornell.OUT / f"mlt_{a.spp}mpp{tag}.exr"
     if out.is_file() and not a.fresh:
         info = json.loads(out.with_suffix(".json").read_text())
     else:
-        info = bdpt.render("mlt", a.spp, out, 0)
+        info = bdpt.render("mlt", a.spp, out, 0, "box:0.5" if a.filter == "box" else "")
         out.with_suffix(".json").write_text(json.dumps(info))
     img = cornell.load_exr(out)
     cornell.check_orientation(img, "rt mlt")
     print(f"Cornell box {cornell.W}x{cornell.H}, max_depth {cornell.DEPTH}: rt MLT at {a.spp} mutations a pixel "
           f"({info['render_s']:.0f} s) against Mitsuba 3 at {ref_spp} spp ({ref_file.relative_to(cornell.REPO)})")
     cornell.BLOCK_GOAL = BLOCK_GOAL
+    print(f"  pixel filter: {'a box of radius 0.5 in both' if a.filter == 'box' else 'each its own Gaussian'}")
     cornell.agreement("mlt", img, ref)
     if not a.no_images:
         cornell.IMAGES.mkdir(parents=True, exist_ok=True)
-        cornell.write_png(cornell.IMAGES / "cornell_mlt.png", img)
-        print("  wrote docs/images/cornell_mlt.png")
+        cornell.write_png(cornell.IMAGES / f"cornell_mlt{tag}.png", img)
+        print(f"  wrote docs/images/cornell_mlt{tag}.png")
 
 
 def main(argv=None) -> None:
@@ -55,6 +57,8 @@ def main(argv=None) -> None:
     g.add_argument("--spp", type=int, default=1024, help="mutations per pixel")
     g.add_argument("--fresh", action="store_true", help="render again even if the image is cached")
     g.add_argument("--no-images", action="store_true")
+    g.add_argument("--filter", choices=("gaussian", "box"), default="gaussian",
+                   help="box: rt's box:0.5 against `cornell.py ref --filter box` (the light's outline drawn alike)")
     a = p.parse_args(argv)
     {"agree": cmd_agree}[a.cmd](a)
 
