@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "integrators/driver.h"
+#include "integrators/specular.h"
 #include "lights/sphere_light.h"
 #include "sampling/dimensions.h"
-#include "shading/fresnel.h"
 #include "shading/glossy.h"
 #include "shading/phong.h"
 
@@ -249,43 +249,29 @@ struct Whitted {
             u1 = f1, u2 = f2;
         };
         // Mirror weight, plus the Fresnel-reflected share of a transparent surface.
-        Vec3 mirror = mat.reflect;
         const Vec3& ns = v.ns;
-        if (mat.transparent()) {
-            double eta_i, eta_t;
-            MediumStack after = cross_interface(scene, st.media, s, mat, eta_i, eta_t);
-            double F = fresnel_dielectric(-dot(ray.d, ns), eta_i, eta_t);
-            Vec3 t_dir;
-            bool ok = F < 1.0 && refract(ray.d, ns, eta_i / eta_t, t_dir);
-            // A bumped normal can bend the refracted ray back out: use the face.
-            if (ok && dot(t_dir, s.ng) >= 0) ok = refract(ray.d, s.ng, eta_i / eta_t, t_dir) && dot(t_dir, s.ng) < 0;
-            if (ok) {
-                mirror += mat.transmit * F;
-                Vec3 tt = tp * mat.transmit * (1.0 - F);
-                if (max_component(tt) >= settings.min_throughput) {
-                    Vec3 tk = tt / (double)rays;
-                    for (uint32_t k = 0; k < rays; ++k) {
-                        Vec3 dir = t_dir;
-                        if (rough) {
-                            double u1, u2;
-                            lobe(k, 1, u1, u2);
-                            dir = glossy_refract(ray.d, ns, s.ng, eta_i / eta_t, alpha, u1, u2, t_dir);
-                        }
-                        ln.next_rays.push() = {s.p - s.ng * eps, dir, INFINITY, ray.time};
-                        ln.next_state.push() = {tk, st.sample, v.cone, after, depth == 0 && rough ? k : st.branch};
-                        if (RT_RECORDING(rec)) rec->spawn(RayKind::Refracted).branch = (int32_t)k;
+        const SpecularSplit sp = specular_split(scene, st.media, s, mat, ray.d, ns);
+        if (sp.refracts) {
+            Vec3 tt = tp * mat.transmit * (1.0 - sp.F);
+            if (max_component(tt) >= settings.min_throughput) {
+                Vec3 tk = tt / (double)rays;
+                for (uint32_t k = 0; k < rays; ++k) {
+                    Vec3 dir = sp.t_dir;
+                    if (rough) {
+                        double u1, u2;
+                        lobe(k, 1, u1, u2);
+                        dir = glossy_refract(ray.d, ns, s.ng, sp.eta_i / sp.eta_t, alpha, u1, u2, sp.t_dir);
                     }
+                    ln.next_rays.push() = {s.p - s.ng * eps, dir, INFINITY, ray.time};
+                    ln.next_state.push() = {tk, st.sample, v.cone, sp.after, depth == 0 && rough ? k : st.branch};
+                    if (RT_RECORDING(rec)) rec->spawn(RayKind::Refracted).branch = (int32_t)k;
                 }
-            } else {
-                mirror += mat.transmit;  // total internal reflection
             }
         }
-        if (max_component(mirror) > 0) {
-            Vec3 tr = tp * mirror;
+        if (max_component(sp.mirror) > 0) {
+            Vec3 tr = tp * sp.mirror;
             if (max_component(tr) >= settings.min_throughput) {
-                Vec3 r = normalize(reflect(ray.d, ns));
-                // A shading normal can mirror a ray below the real surface; use the face.
-                if (dot(r, s.ng) <= 0) r = normalize(reflect(ray.d, s.ng));
+                const Vec3 r = mirror_direction(ray.d, ns, s.ng);
                 Vec3 trk = rough ? tr / (double)rays : tr;
                 for (uint32_t k = 0; k < rays; ++k) {
                     Vec3 dir = r;
@@ -306,7 +292,9 @@ struct Whitted {
         const Shadow& q = ln.shadow[k];
         const Vec3 t = transmittance ? transmittance[k] : Vec3(1, 1, 1);
         if (q.point == kMediumPoint) {
-            ln.cam.L[q.sample] += q.emitted * t * q.falloff;
+            const Vec3 c = q.emitted * t * q.falloff;
+            ln.cam.L[q.sample] += c;
+            if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::Scattered, c);
             return;
         }
         const ShadePoint& pt = ln.scratch.points[q.point];
@@ -337,7 +325,7 @@ struct Whitted {
         PlacedGrid g;
         const bool grid = scene.placed_grid(m, solid, g);
         const Vec3 st_coef = m.sigma_t();
-        if (scatter_rays && max_component(m.sigma_s) > 0 && !RT_RECORDING(ln.rec)) {
+        if (scatter_rays && max_component(m.sigma_s) > 0) {
             double end = h.hit() ? (double)h.t : far_end(ray, st_coef);
             if (end > 0) march(ln, ray, st, m, grid ? &g : nullptr, tp, end);
         }
@@ -384,7 +372,8 @@ struct Whitted {
             }
             const Vec3 c = tp * transmittance(st_coef, g ? tau : t) * m.sigma_s * (dens * dt);
             if (!(max_component(c) > 0)) continue;
-            for (const PointLight& light : scene.lights) {
+            for (size_t j = 0; j < scene.lights.size(); ++j) {
+                const PointLight& light = scene.lights[j];
                 const Vec3 to = light.position - x;
                 const double dist = length(to);
                 if (!(dist > 0)) continue;
@@ -396,8 +385,10 @@ struct Whitted {
                               {kMediumPoint, st.sample, 1.0, c * light.colour * (M_PI * hg_phase(dot(ray.d, l), m.g)),
                                light.attenuation(dist)},
                               st.media);
+                if (RT_RECORDING(ln.rec)) ln.rec->shadow(LightKind::Point, (int32_t)j).medium_t = t;
             }
-            for (const AreaLight& a : area) {
+            for (size_t ai = 0; ai < area.size(); ++ai) {
+                const AreaLight& a = area[ai];
                 const AreaLight& al = a.motion ? (ln.scratch.moving_now = moved(a, ray.time)) : a;
                 const Material& em = scene.materials[al.material];
                 for (int j = 0; j < em.light_samples; ++j) {
@@ -408,6 +399,7 @@ struct Whitted {
                     if (!(tmax > 0)) continue;
                     const Vec3 li = em.emission * e.weight * (hg_phase(dot(ray.d, e.dir), m.g) / em.light_samples);
                     ln.shadow_ray({x, e.dir, tmax, ray.time}, {kMediumPoint, st.sample, 1.0, c * li, 1.0}, st.media);
+                    if (RT_RECORDING(ln.rec)) ln.rec->shadow(LightKind::Area, (int32_t)ai).medium_t = t;
                 }
             }
         }
