@@ -41,16 +41,16 @@ def mean_and_se(write, lua: str, rows=slice(None), cols=slice(None), **settings)
     return (a + b).reshape(-1, 3).mean(axis=0) / 2, np.sqrt(var_pixel / n / 2), a
 
 
-def agree(write, lua: str, path_spp: int, bdpt_spp: int, rows=slice(None), cols=slice(None), k=4.5):
+def agree(write, lua: str, path_spp: int, bdpt_spp: int, rows=slice(None), cols=slice(None), k=4.5, limit=0.02):
     """BDPT's and the path tracer's means over [rows, cols] within k combined standard
-    errors, which must be under 2% of the mean."""
+    errors, which must be under `limit` (2%) of the mean."""
     m_b, se_b, img = mean_and_se(write, lua.replace("INTEGRATOR", "bdpt").replace("SPP", str(bdpt_spp)),
                                  rows, cols)
     m_p, se_p, _ = mean_and_se(write, lua.replace("INTEGRATOR", "path").replace("SPP", str(path_spp)),
                                rows, cols)
     assert np.isfinite(img).all()
     tol = k * np.sqrt(se_b ** 2 + se_p ** 2)
-    assert np.all(tol < 0.02 * m_p), (tol, m_p)
+    assert np.all(tol < limit * m_p), (tol, m_p)
     assert np.all(np.abs(m_b - m_p) <= tol), (m_b, m_p, tol)
     return m_b, m_p, tol
 
@@ -262,6 +262,31 @@ gr.render(root, 'o.png', 24, 24, {0, 1.5, 3}, {0, -0.9, -3}, {0, 1, 0}, 45, {0, 
 def test_an_area_light_inside_a_medium_agrees_with_the_path_tracer(write):
     # (Measured: standard errors 0.37% and 0.15%, tolerance 1.8%.)
     agree(write, GLOW, path_spp=1024, bdpt_spp=512)
+
+
+# A glass ball (ior 1.5) holding a scattering medium over a floor, lit by a rectangle: paths
+# refract into it and scatter inside; BDPT also joins camera and light vertices inside it.
+SMOKY_GLASS = """
+root = gr.node('root')
+floor = gr.rectangle('floor'); floor:scale(4, 1, 4)
+floor:set_material(gr.material{kd = {0.6, 0.6, 0.6}}); root:add_child(floor)
+lamp = gr.rectangle('lamp'); lamp:scale(0.6, 1, 0.6); lamp:rotate('x', 180); lamp:translate(0.5, 2.5, 0)
+lamp:set_material(gr.material{kd = {0, 0, 0}, emission = {10, 10, 10}}); root:add_child(lamp)
+ball = gr.nh_sphere('ball', {0, 0.7, 0}, 0.6)
+ball:set_material(gr.material{kd = {0, 0, 0}, transmit = 1, ior = 1.5})
+ball:set_medium(gr.medium{sigma_a = {0.2, 0.3, 0.6}, sigma_s = {1.5, 1.2, 0.9}, g = 0.3})
+root:add_child(ball)
+gr.render(root, 'o.png', 32, 32, {0, 1.5, 3}, {0, -0.7, -3}, {0, 1, 0}, 45, {0, 0, 0}, {},
+  {integrator = 'INTEGRATOR', spp = SPP, max_depth = 10, background = {0, 0, 0}})
+"""
+
+
+@pytest.mark.slow
+def test_a_medium_inside_glass_agrees_with_the_path_tracer(write):
+    # A dielectric boundary refracts into the medium. (Measured: standard errors 0.49% and
+    # 0.25%: BDPT's inside the ball the larger, its joins there weighted without the
+    # distances' densities; tolerance 2.5%.)
+    agree(write, SMOKY_GLASS, path_spp=2048, bdpt_spp=512, limit=0.03)
 
 
 # tests/test_media_grids.py's ball of thin medium lit from the side (no surfaces but the
