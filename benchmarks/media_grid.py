@@ -2,7 +2,7 @@
 """rt against Mitsuba 3 on its Cornell box holding a box of heterogeneous smoke (issue 17,
 item 7): prints figures, asserts nothing.
 
-    python3 benchmarks/media_grid.py agree [--spp 1024] [--ref-spp 1024] [--width 256]
+    python3 benchmarks/media_grid.py agree [--spp 1024] [--ref-spp 1024] [--width 256] [--filter box]
 
 The scene is scenes/cornell_medium.lua's box (mi.cornell_box()) with, instead of its
 sphere, an index-matched box x in [-0.35, 0.35], y in [-0.3, 0.8], z in [0.12, 0.7] whose
@@ -17,7 +17,9 @@ neither medium is).
 
 Goals (as benchmarks/media.py's): each channel's image mean within 1% of Mitsuba's, and the
 RMSE of 4x4-pixel block means under 3% of Mitsuba's mean (also given without the lamp's
-block rows, whose outline the two filters draw differently). The images go to
+block rows, whose outline the two filters draw differently). `--filter box` gives both
+renderers the same pixel filter, a box of radius 0.5 (Mitsuba's `box`, rt's `box:0.5`), so
+the lamp's outline is drawn alike and the whole image can be held to the goal. The images go to
 benchmarks/out/ (media_grid_*.exr) and docs/images/media_grid_rt.png, _mitsuba.png.
 """
 from __future__ import annotations
@@ -81,7 +83,7 @@ def write_vol(path: Path, grid: np.ndarray, lo, hi) -> None:
     path.write_bytes(head + np.ascontiguousarray(grid, "<f4").tobytes())
 
 
-def _mitsuba_child(spp: int, out: str, seed: int, width: int) -> None:
+def _mitsuba_child(spp: int, out: str, seed: int, width: int, filt: str) -> None:
     import mitsuba as mi
     mi.set_variant("scalar_rgb")
     from raytracer.scene.grids import read_nrrd
@@ -95,6 +97,8 @@ def _mitsuba_child(spp: int, out: str, seed: int, width: int) -> None:
     d = mi.cornell_box()
     d["sensor"]["film"]["width"] = d["sensor"]["film"]["height"] = width
     d["integrator"] = {"type": "volpath", "max_depth": DEPTH}
+    if filt == "box":
+        d["sensor"]["film"]["rfilter"] = {"type": "box"}
     centre, half = (LO + HI) / 2, (HI - LO) / 2
     d["smoke-box"] = {
         "type": "cube", "to_world": T().translate(centre.tolist()).scale(half.tolist()),
@@ -111,20 +115,23 @@ def _mitsuba_child(spp: int, out: str, seed: int, width: int) -> None:
     print(json.dumps({"spp": spp, "render_s": t1 - t0, "render_cpu_s": c1 - c0}), flush=True)
 
 
-def _rt_child(spp: int, out: str, seed: int, width: int) -> None:
+def _rt_child(spp: int, out: str, seed: int, width: int, filt: str) -> None:
     from raytracer.api import load
     from raytracer.driver import RenderSettings, render_job
     from raytracer.imageio.write import write_image
+    from raytracer.sampling.filters import parse_filter
     job = load(rt_scene())[0]
     t0, c0 = time.perf_counter(), time.process_time()
-    result = render_job(job, RenderSettings(width=width, height=width, spp=spp, seed=seed))
+    settings = RenderSettings(width=width, height=width, spp=spp, seed=seed,
+                              filter=parse_filter("box:0.5") if filt == "box" else None)
+    result = render_job(job, settings)
     t1, c1 = time.perf_counter(), time.process_time()
     write_image(out, result.image)
     print(json.dumps({"spp": spp, "render_s": t1 - t0, "render_cpu_s": c1 - c0}), flush=True)
 
 
-def child(which: str, spp: int, out: Path, seed: int, width: int) -> dict:
-    cmd = [sys.executable, __file__, f"_{which}", str(spp), str(out), str(seed), str(width)]
+def child(which: str, spp: int, out: Path, seed: int, width: int, filt: str) -> dict:
+    cmd = [sys.executable, __file__, f"_{which}", str(spp), str(out), str(seed), str(width), filt]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"{which} render failed:\n{p.stderr}")
@@ -133,17 +140,19 @@ def child(which: str, spp: int, out: Path, seed: int, width: int) -> dict:
 
 def cmd_agree(a) -> None:
     OUT.mkdir(exist_ok=True)
-    ref_file = OUT / f"media_grid_mitsuba_{a.width}_{a.ref_spp}.exr"
+    tag = "" if a.filter == "gaussian" else f"_{a.filter}"
+    ref_file = OUT / f"media_grid_mitsuba_{a.width}_{a.ref_spp}{tag}.exr"
     if not ref_file.is_file():
         print(f"rendering Mitsuba at {a.ref_spp} spp (seed 7) ...", flush=True)
-        info = child("mitsuba", a.ref_spp, ref_file, 7, a.width)
+        info = child("mitsuba", a.ref_spp, ref_file, 7, a.width, a.filter)
         ref_file.with_suffix(".json").write_text(json.dumps(info))
     ref_info = json.loads(ref_file.with_suffix(".json").read_text())
-    out = OUT / f"media_grid_rt_{a.width}_{a.spp}.exr"
+    out = OUT / f"media_grid_rt_{a.width}_{a.spp}{tag}.exr"
     print(f"rendering rt at {a.spp} spp (seed 0) ...", flush=True)
-    info = child("rt", a.spp, out, 0, a.width)
+    info = child("rt", a.spp, out, 0, a.width, a.filter)
     ref, img = cornell.load_exr(ref_file), cornell.load_exr(out)
-    print(f"Cornell box with a box of grid smoke, {a.width}x{a.width}, max_depth {DEPTH}: rt at {a.spp} spp "
+    print(f"Cornell box with a box of grid smoke, {a.width}x{a.width}, max_depth {DEPTH}, {a.filter} filter: "
+          f"rt at {a.spp} spp "
           f"({info['render_s']:.1f} s, {info['render_cpu_s']:.1f} CPU s) against Mitsuba 3 scalar_rgb volpath at "
           f"{a.ref_spp} spp ({ref_info['render_s']:.1f} s, {ref_info['render_cpu_s']:.1f} CPU s)")
     m_ref, m_img = ref.mean(axis=(0, 1)), img.mean(axis=(0, 1))
@@ -169,15 +178,15 @@ def cmd_agree(a) -> None:
     print(f"  the same below the lamp's rows (block rows {top} and down): {rest:.3%}  "
           f"{'PASS' if rest < BLOCK_GOAL else 'FAIL'}")
     images = REPO / "docs" / "images"
-    cornell.write_png(images / "media_grid_rt.png", img)
-    cornell.write_png(images / "media_grid_mitsuba.png", ref)
-    print("  wrote docs/images/media_grid_rt.png, media_grid_mitsuba.png")
+    cornell.write_png(images / f"media_grid_rt{tag}.png", img)
+    cornell.write_png(images / f"media_grid_mitsuba{tag}.png", ref)
+    print(f"  wrote docs/images/media_grid_rt{tag}.png, media_grid_mitsuba{tag}.png")
 
 
 def main(argv=None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     if argv and argv[0] in ("_mitsuba", "_rt"):
-        (_mitsuba_child if argv[0] == "_mitsuba" else _rt_child)(int(argv[1]), argv[2], int(argv[3]), int(argv[4]))
+        (_mitsuba_child if argv[0] == "_mitsuba" else _rt_child)(int(argv[1]), argv[2], int(argv[3]), int(argv[4]), argv[5])
         return
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
@@ -185,6 +194,8 @@ def main(argv=None) -> None:
     s.add_argument("--spp", type=int, default=1024)
     s.add_argument("--ref-spp", type=int, default=1024)
     s.add_argument("--width", type=int, default=256)
+    s.add_argument("--filter", choices=("gaussian", "box"), default="gaussian",
+                   help="box: both renderers use a box of radius 0.5 (default: each its Gaussian)")
     a = p.parse_args(argv)
     cmd_agree(a)
 
