@@ -7,11 +7,12 @@ tests/test_bdpt.py): per pixel, (a - b)^2 / 2 estimates one render's variance, p
 independent, so the variance of the image mean is the mean of those over the pixel count.
 The tolerance is 4.5 combined standard errors (a correct integrator fails about once in
 10^5 seeds; the renders are seeded, so the result is the same every run), and each test
-also checks that this tolerance is tight: under 2% of the mean. Closed forms where there
-are some: a closed box of emitters filled with a white medium is a furnace (every pixel
-exactly the walls' emission), a point light inside an absorbing sphere lights the floor
-by exp(-sigma_a R) of its inverse square, and at max_depth 2 BDPT's single scattering is
-the Whitted integrator's marched one.
+also checks that this tolerance is tight: under 2% of the mean (3% for the medium inside
+glass and for MLT, the noisiest). Closed forms where there are some: a closed box of
+emitters filled with a white medium is a furnace (every pixel exactly the walls'
+emission), a point light inside an absorbing sphere lights the floor by exp(-sigma_a R)
+of its inverse square, and at max_depth 2 BDPT's single scattering is the Whitted
+integrator's marched one.
 """
 from __future__ import annotations
 
