@@ -86,10 +86,11 @@ def test_white_furnace(write):
     its mean (roulette weights near 1), a relative standard error under 0.3%, so within
     1.5% is over 5 of them. The pixels' spread around 0.5 is the chains' noise
     only: four times the mutations halve it (0.5, allowed up to 0.6; an uneven image, a
-    strategy splatted at the wrong pixel, would not shrink so), and at 1024 mutations a
-    pixel it is under a tenth of the value, no pixel off by more than 0.2."""
-    img = render(write, FURNACE)
-    fine = render(write, FURNACE.replace("spp = 256", "spp = 1024"))
+    strategy splatted at the wrong pixel, would not shrink so), and at 2048 mutations a
+    pixel it is under a tenth of the value, no pixel off by more than 0.2. (Each chain
+    keeps one of the 50 depths: at 1024 mutations the spread was 0.056.)"""
+    img = render(write, FURNACE.replace("spp = 256", "spp = 512"))
+    fine = render(write, FURNACE.replace("spp = 256", "spp = 2048"))
     for im in (img, fine):
         assert np.isfinite(im).all()
         assert abs(im.mean() - 0.5) < 0.0075, im.mean()
@@ -114,14 +115,16 @@ def test_agrees_with_bdpt(write):
     give: within pixels 256 times a pixel's variance (from the two seeds), between pixels
     the spread of their means (the lamp's pixels make it large). Within 4.5 standard errors
     of both. The regions' shares of the image (independent of b) within 6%: 96-144 pixels
-    at 256 mutations a pixel."""
+    at 1024 mutations a pixel (a chain keeps its path depth and a mutation makes one
+    strategy's path: cheaper than a BDPT sample, noisier; at 256 a region's share was
+    off by up to 13%)."""
     b1, b2 = (render(write, room("bdpt", 256), seed=s) @ LUMA for s in (1, 2))
     bdpt = (b1 + b2) / 2
     var_pixel = (b1 - b2) ** 2 / 2                     # one render's, per pixel
     se_bdpt = np.sqrt(var_pixel.mean() / bdpt.size / 2)
     var_f = 256 * var_pixel.mean() + bdpt.var()        # a sample's: within and between pixels
-    n = 100000 + 0.3 * 256 * bdpt.size
-    rgb = render(write, room("mlt", 256), seed=1)
+    n = 100000 + 0.3 * 1024 * bdpt.size
+    rgb = render(write, room("mlt", 1024), seed=1)
     assert np.isfinite(rgb).all()
     mlt = rgb @ LUMA
     tol = 4.5 * np.sqrt(se_bdpt ** 2 + var_f / n)
@@ -187,3 +190,25 @@ def test_what_mlt_does_not_do_is_said_once(write):
     with pytest.warns(UserWarning, match="does not sample adaptively") as caught:
         img = render_job(job, RenderSettings()).image
     assert len(caught) == 1 and np.isfinite(img).all()
+
+
+def test_mean_agrees_with_bdpt_depth_by_depth(write):
+    """Each chain keeps one path depth and a mutation evaluates one strategy of it (times
+    the number of strategies): MLT's image mean is b, the sum over depths of the mean
+    target of that depth's independent samples. So the light carried by paths of exactly k
+    segments (the mean at max_depth k minus the mean at k - 1) must be BDPT's, for k = 1..4.
+    MLT's noise is measured from six seeds (the spread of their depth-k parts), BDPT's from
+    two (per pixel, as test_agrees_with_bdpt); within 5 standard errors (a t of 5 degrees
+    of freedom: p < 0.005 if they agree). Depth 2 is most of the room's light, within 3%."""
+    seeds, depths = range(1, 7), range(1, 5)
+    mlt = {k: np.array([(render(write, room("mlt", 4), seed=s, max_depth=k) @ LUMA).mean() for s in seeds])
+           for k in depths}
+    bdpt = {k: [render(write, room("bdpt", 128), seed=s, max_depth=k) @ LUMA for s in (1, 2)] for k in depths}
+    zero_m, zero_b = np.zeros(len(seeds)), [np.zeros((24, 24))] * 2
+    for k in depths:
+        dm = mlt[k] - mlt.get(k - 1, zero_m)
+        d1, d2 = (bdpt[k][j] - bdpt.get(k - 1, zero_b)[j] for j in (0, 1))
+        db = (d1 + d2) / 2
+        se = np.sqrt(dm.var(ddof=1) / len(seeds) + ((d1 - d2) ** 2 / 2).mean() / d1.size / 2)
+        assert abs(dm.mean() - db.mean()) <= 5 * se, (k, dm.mean(), db.mean(), se)
+        assert se < 0.03 * db.mean() or k != 2, (k, se, db.mean())

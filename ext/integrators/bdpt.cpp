@@ -31,18 +31,21 @@ void BdptKernel::camera_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, con
     cam.push_back(surface_vertex(v, v.tp, cam.back(), eta_i, eta_t, bsdf.continuous()));
     push_media(ln, i, false, v.st.media, crossing ? after : v.st.media);
     const double time = v.ray.time;
-    if (v.s.front && v.mat.emissive()) {  // s = 0
+    if (v.s.front && v.mat.emissive() && runs(ln, i, 0, t)) {  // s = 0
         Vec3 c = v.tp * v.mat.emission * emitter_weight(ln, i, time, v.s);
         if (std::isfinite(c.x + c.y + c.z)) ln.cam.L[i] += c;
     }
     if (t > settings.max_depth) return;  // every join adds a segment
     const uint32_t b = kStart.count + layout.count * (uint32_t)v.depth;
     if (cam.back().connectible) {
-        light_sample(ln, i, time, value(ln, i, b + layout.pick), value(ln, i, b + layout.light),
-                     value(ln, i, b + layout.light + 1));
+        if (runs(ln, i, 1, t))
+            light_sample(ln, i, time, value(ln, i, b + layout.pick), value(ln, i, b + layout.light),
+                         value(ln, i, b + layout.light + 1));
         const int lit = (int)ln.scratch.lit[i].size();
-        for (int s = 2; s <= lit && s + t - 1 <= settings.max_depth; ++s) join(ln, i, t, s, time);
+        for (int s = 2; s <= lit && s + t - 1 <= settings.max_depth; ++s)
+            if (runs(ln, i, s, t)) join(ln, i, t, s, time);
     }
+    if (!goes_on(ln, i, false, t)) return;
     extend(ln, v, v.tp, cam, bsdf, after, crossing, b + layout.bsdf, b + layout.lobe, b + layout.roulette, true);
 }
 
@@ -61,18 +64,20 @@ void BdptKernel::light_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, cons
     push_media(ln, i, true, v.st.media, crossing ? after : v.st.media);
     const double time = v.ray.time;
     if (lit.back().connectible) {
-        if (pinhole) splat_to_camera(ln, i, time);
+        if (pinhole && runs(ln, i, s, 1)) splat_to_camera(ln, i, time);
         const int cam = (int)ln.scratch.cam[i].size();
-        for (int t = 2; t <= cam && s + t - 1 <= settings.max_depth; ++t) join(ln, i, t, s, time);
+        for (int t = 2; t <= cam && s + t - 1 <= settings.max_depth; ++t)
+            if (runs(ln, i, s, t)) join(ln, i, t, s, time);
     }
     if (s + 1 > settings.max_depth) return;  // the next light vertex would join nothing
+    if (!goes_on(ln, i, true, s)) return;
     const uint32_t b = kStart.count + layout.count * (uint32_t)v.depth;
     extend(ln, v, tp, lit, bsdf, after, crossing, b + layout.light_bsdf, b + layout.light_lobe,
            b + layout.light_roulette, false);
 }
 
 // The subpath goes on by a BSDF sample (its pair, lobe pick and roulette at the dimensions
-// given), with Russian roulette.
+// given), with Russian roulette (none for a fixed strategy: its subpaths have their length).
 void BdptKernel::extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3& tp, std::vector<PathVertex>& path,
                         const Bsdf& bsdf, const MediumStack& after, bool crossing, uint32_t bsdf_dim, uint32_t lobe_dim,
                         uint32_t rr_dim, bool radiance) {
@@ -82,7 +87,7 @@ void BdptKernel::extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3
     Vec3 next = tp * bs.weight;
     double eta_scale = v.st.eta_scale;
     if (radiance && bs.transmitted) eta_scale /= bsdf.radiance_scale();
-    if ((int)path.size() - 1 >= settings.rr_depth) {  // segments so far (v.depth + 1 but past boundaries)
+    if (roulette(ln, i) && (int)path.size() - 1 >= settings.rr_depth) {  // segments so far (v.depth + 1 but past boundaries)
         double q = std::min(0.95, max_component(next) * v.st.rr_scale * eta_scale);
         if (!(value(ln, i, rr_dim) < q)) return;
         next = next / q;

@@ -25,7 +25,7 @@ namespace bdpt_detail {
 // Dimensions of a sample past the camera's: the light subpath's start, then for each
 // bounce the camera vertex's and the light vertex's values.
 struct StartDims {
-    uint32_t position, direction, pick, count;
+    uint32_t position, direction, pick, strategy, count;  // strategy: MLT's pick of one (mlt.cpp)
 };
 constexpr StartDims start_layout() {
     Dims d(kCameraDims);
@@ -33,7 +33,8 @@ constexpr StartDims start_layout() {
     s.position = d.next_2d();
     s.direction = d.next_2d();
     s.pick = d.next_1d();
-    d.skip(3);
+    s.strategy = d.next_1d();  // read only by MLT: BDPT's samples keep their values
+    d.skip(2);
     s.count = d.first();
     return s;
 }
@@ -74,12 +75,21 @@ static_assert(kStart.count % 4 == 0 && kBounce.count % 4 == 0 && kMediaBounce.co
 // matter most), hashed values after, as in the path tracer.
 constexpr uint32_t sampled_dims(const BounceDims& b) { return kStart.count + b.count; }
 
+// One connection strategy: s light vertices, t camera vertices (s < 0: every strategy).
+struct Strategy {
+    int s = -1, t = -1;
+};
+
 // Where a sample's values come from instead of the sampler (MLT's Markov chains,
 // integrators/mlt.h): every dimension past the camera's, by the sample's index in its
-// batch, and where its light-tracing splats (t = 1) go.
+// batch, and where its light-tracing splats (t = 1) go. strategy(): the one strategy the
+// sample asks for (pbrt-v4's MLTIntegrator::L): a camera subpath of exactly t vertices and
+// a light subpath of exactly s, traced without Russian roulette and joined by (s, t)
+// alone, with its MIS weight; s < 0 (the default, and plain BDPT): every strategy.
 struct SampleSource {
     virtual float value(size_t sample, uint32_t dim) = 0;
     virtual void splat(size_t sample, float x, float y, const Vec3& c) = 0;
+    virtual Strategy strategy(size_t) { return {}; }
     virtual ~SampleSource() = default;
 };
 
@@ -111,7 +121,8 @@ struct BdptKernel {
         // In a volumetric scene, the media on either side of each vertex (bdpt_media.h).
         std::vector<VertexMedia> cam_media[kChunk], lit_media[kChunk];
         uint32_t hash[kChunk];
-        int depth = 0;  // the bounce being shaded
+        Strategy fixed[kChunk];  // the strategy each sample asks for (SampleSource::strategy)
+        int depth = 0;           // the bounce being shaded
     };
 
     const Scene& scene;
@@ -191,6 +202,19 @@ struct BdptKernel {
         return random_value_of(ln.scratch.hash[i], dim);
     }
 
+    // Whether sample i adds strategy (s, t): every strategy, or its fixed one alone.
+    bool runs(const Lane<BdptKernel>& ln, uint32_t i, int s, int t) const {
+        const Strategy& f = ln.scratch.fixed[i];
+        return f.s < 0 || (f.s == s && f.t == t);
+    }
+    // Whether sample i's camera (or light) subpath of n vertices goes on: to max_depth by
+    // Russian roulette, or to exactly its fixed strategy's length.
+    bool goes_on(const Lane<BdptKernel>& ln, uint32_t i, bool light, int n) const {
+        const Strategy& f = ln.scratch.fixed[i];
+        return f.s < 0 || n < (light ? f.s : f.t);
+    }
+    bool roulette(const Lane<BdptKernel>& ln, uint32_t i) const { return ln.scratch.fixed[i].s < 0; }
+
     template <class T>
     static T& grow_push(Stream<T>& s) {
         if (s.size == s.items.size()) s.items.resize(std::max<size_t>(64, 2 * s.items.size()));
@@ -243,6 +267,7 @@ struct BdptKernel {
     void primary(Lane<BdptKernel>& ln, State& st, const Ray& r, uint32_t i) {
         const double time = r.time;
         ln.scratch.hash[i] = sample_hash(settings.seed, ln.cam.pixel(i), ln.cam.index(i));
+        ln.scratch.fixed[i] = source ? source->strategy(ln.begin + i) : Strategy{};
         st.throughput = {1, 1, 1};
         st.media = {};
         st.cone_width = 0;
@@ -272,6 +297,7 @@ struct BdptKernel {
     // The light subpath's first vertex, on a light, and its first ray.
     void start_light(Lane<BdptKernel>& ln, uint32_t i, double time) {
         if (light_cdf.empty() || !(light_cdf.back() > 0) || settings.max_depth < 2) return;
+        if (!goes_on(ln, i, true, 1)) return;  // a fixed strategy with s <= 1: no light subpath
         double u = value(ln, i, kStart.pick) * light_cdf.back();
         size_t e = (size_t)(std::upper_bound(light_cdf.begin(), light_cdf.end(), u) - light_cdf.begin());
         e = std::min(e, light_cdf.size() - 1);
@@ -328,6 +354,7 @@ struct BdptKernel {
 
     void miss(Lane<BdptKernel>& ln, const Ray& ray, const State& st, const Vec3& tp, int) {
         if (st.light) return;
+        if (!runs(ln, st.sample, 0, (int)ln.scratch.cam[st.sample].size() + 1)) return;
         Vec3 le = sky.radiance(ray.d);
         if (!(max_component(le) > 0)) return;
         // Only the camera subpath's two strategies reach the background: weighted as in the path tracer.

@@ -144,21 +144,25 @@ void BdptKernel::medium_vertex(Lane<BdptKernel>& ln, const Ray& ray, const State
     const uint32_t b = kStart.count + layout.count * (uint32_t)ln.scratch.depth;
     uint32_t phase_dim, rr_dim;
     if (st.light) {
-        if (pinhole) splat_to_camera(ln, i, time);
+        if (pinhole && runs(ln, i, n, 1)) splat_to_camera(ln, i, time);
         const int cam = (int)ln.scratch.cam[i].size();
-        for (int tc = 2; tc <= cam && n + tc - 1 <= settings.max_depth; ++tc) join(ln, i, tc, n, time);
+        for (int tc = 2; tc <= cam && n + tc - 1 <= settings.max_depth; ++tc)
+            if (runs(ln, i, n, tc)) join(ln, i, tc, n, time);
         if (n + 1 > settings.max_depth) return;  // the next light vertex would join nothing
         phase_dim = b + layout.light_bsdf, rr_dim = b + layout.light_roulette;
     } else {
-        light_sample(ln, i, time, value(ln, i, b + layout.pick), value(ln, i, b + layout.light),
-                     value(ln, i, b + layout.light + 1));
+        if (runs(ln, i, 1, n))
+            light_sample(ln, i, time, value(ln, i, b + layout.pick), value(ln, i, b + layout.light),
+                         value(ln, i, b + layout.light + 1));
         const int lit = (int)ln.scratch.lit[i].size();
-        for (int s = 2; s <= lit && s + n - 1 <= settings.max_depth; ++s) join(ln, i, n, s, time);
+        for (int s = 2; s <= lit && s + n - 1 <= settings.max_depth; ++s)
+            if (runs(ln, i, s, n)) join(ln, i, n, s, time);
         phase_dim = b + layout.bsdf, rr_dim = b + layout.roulette;
     }
+    if (!goes_on(ln, i, st.light, n)) return;
     const Vec3 wi = hg_sample(ray.d, g, value(ln, i, phase_dim), value(ln, i, phase_dim + 1));
     Vec3 next = tp;
-    if (n - 1 >= settings.rr_depth) {  // as extend's: the segments so far
+    if (roulette(ln, i) && n - 1 >= settings.rr_depth) {  // as extend's: the segments so far
         const double q = std::min(0.95, max_component(next) * st.rr_scale * st.eta_scale);
         if (!(value(ln, i, rr_dim) < q)) return;
         next = next / q;

@@ -1,23 +1,28 @@
 // Metropolis light transport (integrator='mlt', gr-api.md section 4): Kelemen et al.'s
 // primary-sample-space Metropolis (2002) over the bidirectional estimator (bdpt.h), as
-// pbrt-v4's MLTIntegrator but with a whole BDPT sample as the path: every strategy's
-// contribution, camera sample and light-tracing splats, is one sample's, and the chains'
-// target is the sum of their luminance.
+// pbrt-v4's MLTIntegrator: a path of depth d (d + 1 segments, d < max_depth) is made by one
+// strategy of the n = d + 2 that can make it (n = 1 for d = 0: s = 0, t = 2), s picked by
+// the sample's value of kStart.strategy, t = n - s: a camera subpath of exactly t vertices
+// and a light subpath of exactly s, without Russian roulette (BdptKernel's fixed strategy,
+// SampleSource::strategy), its one contribution times its MIS weight times n. The target
+// is that contribution's luminance.
 //
-//   bootstrap  `bootstrap` independent samples estimate the image's brightness b (their
-//              mean target) and give each chain its first state, picked in proportion to
-//              the target (so the chains start in their stationary distribution)
+//   bootstrap  ceil(`bootstrap` / max_depth) independent samples, each a path of every
+//              depth, estimate the brightness b_d of each depth (their mean target) and give
+//              each chain its first state and depth, picked among all of them in proportion
+//              to the target (so the chains start in their stationary distribution)
 //   chains     `chains` Markov chains, run in lockstep: a step is one proposal of every
-//              chain, traced together as one batch of the wavefront driver (driver.h),
-//              each chain's values read through BdptKernel's SampleSource
+//              chain (each at its own depth), traced together as one batch of the wavefront
+//              driver (driver.h), each chain's values read through BdptKernel's SampleSource
 //   mutations  a proposal is a large step (an independent sample) with probability
 //              `large_step`, else a small one (mlt_chain.h); both the current state and
 //              the proposal are splatted, weighted by the acceptance probability a and
 //              1 - a (expected values), then the proposal is accepted with probability a
 //
 // The film's pixel is b / mutations_per_pixel times the sum of what was splatted into it
-// (Film::light_splat, light_paths = mutations per pixel / b), b the mean target of every
-// independent sample: the bootstrap's and the large steps' proposals (Kelemen's estimate). Splats go to the pixel they
+// (Film::light_splat, light_paths = mutations per pixel / b), b = the sum over depths of
+// b_d, each the mean target of that depth's independent samples: the bootstrap's and the
+// large steps' proposals of chains at that depth (Kelemen's estimate). Splats go to the pixel they
 // fall in (a box filter), whatever the render's filter. Every chain's random numbers are its own (seeded by the seed,
 // the chain and the step), and the splats are added chain by chain in a fixed order on one thread: the image is the
 // same at any thread count.
@@ -62,8 +67,13 @@ class MltRender {
     int64_t run(Film& film, int64_t steps, RayCounts& counts);
     int64_t steps_total() const { return steps_total_; }
     int64_t steps_done() const { return steps_done_; }
-    // The mean target: of the bootstrap's samples and every large step's proposal so far.
-    double brightness() const { return f_count_ > 0 ? f_sum_ / f_count_ : 0.0; }
+    // The sum over depths of the mean target: of the bootstrap's samples and every large
+    // step's proposal so far.
+    double brightness() const {
+        double b = 0;
+        for (size_t d = 0; d < f_sum_.size(); ++d) b += f_count_[d] > 0 ? f_sum_[d] / f_count_[d] : 0.0;
+        return b;
+    }
     size_t chains() const { return count_; }
 
   private:
@@ -78,8 +88,9 @@ class MltRender {
     std::vector<float> film_xy_, radiance_;
     int64_t mutations_ = 0, steps_total_ = 0, steps_done_ = 0;
     size_t count_ = 0;                // chains
-    double b_ = 0;                    // the bootstrap's mean target
-    double f_sum_ = 0, f_count_ = 0;  // targets of the independent samples
+    bool light_paths_ = false;        // light subpaths can start (s >= 2 strategies)
+    double b_ = 0;                             // the bootstrap's brightness
+    std::vector<double> f_sum_, f_count_;      // targets of the independent samples, by depth
     bool started_ = false;
 };
 
