@@ -87,7 +87,8 @@ void BdptKernel::extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3
     Vec3 next = tp * bs.weight;
     double eta_scale = v.st.eta_scale;
     if (radiance && bs.transmitted) eta_scale /= bsdf.radiance_scale();
-    if (roulette(ln, i) && (int)path.size() - 1 >= settings.rr_depth) {  // segments so far (v.depth + 1 but past boundaries)
+    if (roulette(ln, i) &&
+        (int)path.size() - 1 >= settings.rr_depth) {  // segments so far (v.depth + 1 but past boundaries)
         double q = std::min(0.95, max_component(next) * v.st.rr_scale * eta_scale);
         if (!(value(ln, i, rr_dim) < q)) return;
         next = next / q;

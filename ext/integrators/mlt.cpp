@@ -159,6 +159,8 @@ void MltRender::start(RayCounts& counts) {
         chains_[c].start(mlt_detail::bootstrap_key(seed, j), true);
         chains_[c].depth = (int)(j % depths);
     }
+    chains_at_.assign(depths, 0);
+    for (const Chain& c : chains_) ++chains_at_[c.depth];
     trace(chains_.data(), count_, counts);  // the first states, as the bootstrap traced them
     for (Chain& c : chains_) {
         std::swap(c.current, c.proposed);
@@ -198,8 +200,12 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
         for (size_t k = 0; k < count; ++k) {
             Chain& c = chains_[k];
             const double a = c.f_current > 0 ? std::min(1.0, c.f_proposed / c.f_current) : 1.0;
-            if (a > 0 && c.f_proposed > 0) add(c.proposed, a / c.f_proposed);
-            if (a < 1) add(c.current, (1 - a) / c.f_current);
+            // Depth d's splats times b_d / (its share of the chains): each depth's light is its
+            // own brightness, however many chains it drew.
+            const double bd = f_sum_[c.depth] / f_count_[c.depth];
+            const double wd = bd * (double)count_ / (double)chains_at_[c.depth];
+            if (a > 0 && c.f_proposed > 0) add(c.proposed, wd * a / c.f_proposed);
+            if (a < 1) add(c.current, wd * (1 - a) / c.f_current);
             if (c.large()) f_sum_[c.depth] += c.f_proposed, f_count_[c.depth] += 1;  // an independent sample too
             if (mlt_detail::uniform(keys[k], mlt_detail::kAcceptDim, mlt_detail::kLarge) < a) {
                 std::swap(c.current, c.proposed);
@@ -215,7 +221,8 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
     // proposal at that depth.
     const int64_t done = std::min(mutations_, steps_done_ * (int64_t)count_);
     const double b = brightness();
-    film.light_paths = (double)done / ((double)W * H) / (b > 0 ? b : 1.0);
+    (void)b;
+    film.light_paths = (double)done / ((double)W * H);
     return steps_total_ - steps_done_;
 }
 

@@ -87,10 +87,11 @@ class MltRender {
     std::vector<mlt_detail::Chain> chains_;
     std::vector<float> film_xy_, radiance_;
     int64_t mutations_ = 0, steps_total_ = 0, steps_done_ = 0;
-    size_t count_ = 0;                // chains
-    bool light_paths_ = false;        // light subpaths can start (s >= 2 strategies)
-    double b_ = 0;                             // the bootstrap's brightness
-    std::vector<double> f_sum_, f_count_;      // targets of the independent samples, by depth
+    size_t count_ = 0;                     // chains
+    bool light_paths_ = false;             // light subpaths can start (s >= 2 strategies)
+    std::vector<int64_t> chains_at_;       // chains at each depth
+    double b_ = 0;                         // the bootstrap's brightness
+    std::vector<double> f_sum_, f_count_;  // targets of the independent samples, by depth
     bool started_ = false;
 };
 
