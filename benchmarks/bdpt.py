@@ -10,12 +10,15 @@ benchmarks/cornell.py's; the reference is the one `cornell.py ref` made (the mos
 benchmarks/out/). rt renders in a child process (`_rt`) with integrator='bdpt' set over the
 scene's 'path'. `agree` writes docs/images/cornell_bdpt.png (the same sRGB curve as
 cornell_rt.png). `speed` renders both integrators --runs times at --spp in turn, a fresh
-process each, and reports the median render seconds per spp (render_job alone, as cornell.py).
+process each, and reports the median render seconds per spp (render_job alone, as cornell.py), wall
+clock and CPU time (all threads: the fair figure when others share the cores); benchmarks/out/ is
+made if missing.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -42,10 +45,11 @@ def _rt_child(integrator: str, spp: str, out: str, seed: str) -> None:
     job = load(cornell.SCENE)[0]
     settings = RenderSettings(width=cornell.W, height=cornell.H, spp=int(spp), seed=int(seed),
                               max_depth=cornell.DEPTH, integrator=integrator)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     result = render_job(job, settings)
+    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     write_image(out, result.image)
-    print(json.dumps({"spp": int(spp), "render_s": time.perf_counter() - t0, "rays": result.ray_count}))
+    print(json.dumps({"spp": int(spp), "render_s": seconds, "cpu_s": cpu, "rays": result.ray_count}))
 
 
 def cmd_agree(a) -> None:
@@ -70,16 +74,22 @@ def cmd_agree(a) -> None:
 
 
 def cmd_speed(a) -> None:
+    cornell.OUT.mkdir(parents=True, exist_ok=True)
     times = {"path": [], "bdpt": []}
+    cpu = {"path": [], "bdpt": []}
     for run in range(a.runs):
         for name in times:
             info = render(name, a.spp, cornell.OUT / f"speed_{name}.exr", run)
             times[name].append(info["render_s"] / a.spp)
+            cpu[name].append(info["cpu_s"] / a.spp)
     per = {k: statistics.median(v) for k, v in times.items()}
-    print(f"Cornell box {cornell.W}x{cornell.H}, max_depth {cornell.DEPTH}, {a.spp} spp, median of {a.runs} runs")
+    per_cpu = {k: statistics.median(v) for k, v in cpu.items()}
+    print(f"Cornell box {cornell.W}x{cornell.H}, max_depth {cornell.DEPTH}, {a.spp} spp, median of {a.runs} runs "
+          f"(load average {os.getloadavg()[0]:.1f})")
     for name, s in per.items():
-        print(f"  {name:5} {s:7.2f} s per spp   {cornell.W * cornell.H / s / 1e3:8.1f} k samples/s")
-    print(f"  bdpt / path time per spp: {per['bdpt'] / per['path']:.2f}")
+        print(f"  {name:5} {s:7.2f} s per spp   {cornell.W * cornell.H / s / 1e3:8.1f} k samples/s   "
+              f"CPU {per_cpu[name]:7.2f} s per spp   {cornell.W * cornell.H / per_cpu[name] / 1e3:8.1f} k samples/CPU s")
+    print(f"  bdpt / path time per spp: {per['bdpt'] / per['path']:.2f}   CPU time: {per_cpu['bdpt'] / per_cpu['path']:.2f}")
 
 
 def main(argv=None) -> None:

@@ -124,6 +124,7 @@ def resolve(job: RenderJob, s: RenderSettings) -> Resolved:
     values["lens"] = {**o.get("lens", {}), **(s.lens or {})}
     values["radiosity"] = {**o.get("radiosity", {}), **(s.radiosity or {})}
     values["mlt"] = {**o.get("mlt", {}), **(s.mlt or {})}
+    values["bdpt"] = {**o.get("bdpt", {}), **(s.bdpt or {})}
     values["min_spp"] = min(values["spp"], values["min_spp"])
     return Resolved(width=s.width or job.width, height=s.height or job.height, **values)
 
@@ -240,7 +241,23 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
         options.mlt_bootstrap = m.get("bootstrap", settings.SETTINGS["mlt"].fields["bootstrap"].default)
         options.mlt_chains = m.get("chains", 0)
         options.mlt_shutter = core_shutter(r.shutter)
+    if r.integrator == "bdpt" and r.bdpt.keys() & {"s", "t"}:
+        options.bdpt_s, options.bdpt_t = bdpt_strategy(job, r.bdpt)
+        options.bdpt_weighted = r.bdpt.get("weighted", False)
     return options
+
+
+def bdpt_strategy(job: RenderJob, table: dict) -> tuple[int, int]:
+    """The one strategy (s, t) the bdpt table asks for (a debugging aid, docs/integrators.md):
+    both given, and one that BDPT runs."""
+    if not table.keys() >= {"s", "t"}:
+        raise SceneError(f"gr.render: options.bdpt: s and t together expected, got only {next(iter(table.keys() & {'s', 't'}))}",
+                         job.where.path, job.where.line)
+    s, t = table["s"], table["t"]
+    if s + t < 2 or (s, t) == (1, 1):
+        raise SceneError(f"gr.render: options.bdpt: a strategy BDPT runs expected (s + t >= 2, not s = t = 1), "
+                         f"got s = {s}, t = {t}", job.where.path, job.where.line)
+    return s, t
 
 
 def filter_margin(spec: FilterSpec) -> int:

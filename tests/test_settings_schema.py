@@ -81,9 +81,9 @@ def test_every_setting_is_a_flag_and_a_manifest_field():
         assert flag in manifest.JOB_FIELDS, flag
         assert flag in types
     # All but the lens (its fields have flags), the medium (a gr.medium has no text form) and
-    # the tables set in the script: npr (a table of tables), MLT's (--spp gives its
+    # the tables set in the script: npr (a table of tables), BDPT's debugging strategy, MLT's (--spp gives its
     # mutations) and radiosity's (--radiosity-file names where its solution is kept).
-    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium", "npr", "mlt", "radiosity")],
+    assert set(settings.flags()) == {*[n for n in S if n not in ("lens", "medium", "npr", "mlt", "radiosity", "bdpt")],
                                      *[s.flag for s in settings.LENS.values()]}
 
 
@@ -98,7 +98,7 @@ def test_the_driver_applies_the_schema_defaults(write, load, integrator):
         elif s.type == T.filter:
             want = parse_filter(want)
         elif s.type == T.table:
-            want = {} if name in ("lens", "mlt", "radiosity") else None   # npr: none unless the script asks
+            want = {} if name in ("lens", "mlt", "radiosity", "bdpt") else None   # npr: none unless the script asks
         assert getattr(r, name) == want, name
     cam = job.camera(12, 8, r.lens)
     assert (cam["lens"], cam["aperture"], cam["fov"]) == (_core.LensType.pinhole, 0.0, 180.0)

@@ -123,6 +123,10 @@ void bind_integrator_options(py::module_& m) {
     c.def_readwrite("mlt_bootstrap", &BoundOptions::mlt_bootstrap, "mlt: samples of the bootstrap pass");
     c.def_readwrite("mlt_chains", &BoundOptions::mlt_chains, "mlt: Markov chains (0: the default)");
     c.def_readwrite("mlt_shutter", &BoundOptions::mlt_shutter, "mlt: the core's shutter (open, close)");
+    c.def_readwrite("bdpt_s", &BoundOptions::bdpt_s, "bdpt: only the strategy of s light vertices (-1: every one)");
+    c.def_readwrite("bdpt_t", &BoundOptions::bdpt_t, "bdpt: ... and t camera vertices");
+    c.def_readwrite("bdpt_weighted", &BoundOptions::bdpt_weighted,
+                    "bdpt: that strategy with its MIS weight (False: weight 1)");
     c.def_readwrite("environment", &BoundOptions::environment,
                     "an (H, W, 3) float32 lat-long image replacing the gradient, or None");
     c.def_readwrite("environment_sampler", &BoundOptions::environment_sampler,

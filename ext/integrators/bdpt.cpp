@@ -30,7 +30,7 @@ void BdptKernel::camera_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, con
     cam.push_back(surface_vertex(v, v.tp, cam.back(), eta_i, eta_t, bsdf.continuous()));
     const double time = v.ray.time;
     if (v.s.front && v.mat.emissive()) {  // s = 0
-        Vec3 c = v.tp * v.mat.emission * emitter_weight(ln, i, time, v.s);
+        Vec3 c = v.tp * v.mat.emission * settings.strategy_weight(0, t, emitter_weight(ln, i, time, v.s));
         if (std::isfinite(c.x + c.y + c.z)) ln.cam.L[i] += c;
     }
     if (t > settings.max_depth) return;  // every join adds a segment
@@ -139,7 +139,7 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
     if (!(max_component(c) > 0)) return;
     if (lights.kind_of(ls.entry) == LightSampler::Sky) {
         // Against the camera subpath's own direction only, as in the path tracer.
-        c = c * power_heuristic(ls.pdf, pdf_c);
+        c = c * settings.strategy_weight(1, t, power_heuristic(ls.pdf, pdf_c));
         const double eps = surface_epsilon(pt.p, 0.0);
         grow_push(ln.shadow_rays) = {pt.p + pt.ng * (dot(ls.dir, pt.ng) > 0 ? eps : -eps), ls.dir, INFINITY,
                                      (float)time};
@@ -165,7 +165,7 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
     j.pt_rev = to_area(pdf_emit, q, pt);
     j.pt_minus_rev = to_area(scatter_pdf(pt, mat, ls.dir, pt.wo), pt, cam[t - 2]);
     j.qs_rev = to_area(pdf_c, pt, q);
-    c = c * mis_weight(cam, t, ln.scratch.lit[i], 1, j, pinhole);
+    c = c * settings.strategy_weight(1, t, mis_weight(cam, t, ln.scratch.lit[i], 1, j, pinhole));
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
     shadow(ln, pt.p, pt.ng, q.p, q.ng, time, {i, c, 0, 0, false});
 }
@@ -194,7 +194,7 @@ void BdptKernel::join(Lane<BdptKernel>& ln, uint32_t i, int t, int s, double tim
     j.pt_rev = to_area(pdf_l, qs, pt);
     j.pt_minus_rev = to_area(scatter_pdf(pt, mc, dir, pt.wo), pt, cam[t - 2]);
     j.qs_minus_rev = to_area(scatter_pdf(qs, ml, -dir, qs.wo), qs, lit[s - 2]);
-    c = c * mis_weight(cam, t, lit, s, j, pinhole);
+    c = c * settings.strategy_weight(s, t, mis_weight(cam, t, lit, s, j, pinhole));
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
     shadow(ln, pt.p, pt.ng, qs.p, qs.ng, time, {i, c, 0, 0, false});
 }
@@ -225,7 +225,7 @@ void BdptKernel::splat_to_camera(Lane<BdptKernel>& ln, uint32_t i, double time) 
     JoinDensities j;
     j.qs_rev = to_area(pdf_cam, eye, qs);
     j.qs_minus_rev = to_area(scatter_pdf(qs, ml, dir, qs.wo), qs, lit[s - 2]);
-    c = c * mis_weight(ln.scratch.cam[i], 1, lit, s, j, true);
+    c = c * settings.strategy_weight(s, 1, mis_weight(ln.scratch.cam[i], 1, lit, s, j, true));
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
     shadow(ln, qs.p, qs.ng, camera.eye, Vec3{0, 0, 0}, time, {i, c, fx, fy, true});
 }

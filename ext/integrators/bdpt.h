@@ -36,6 +36,15 @@ struct BdptSettings {
     SamplerKind sampler = SamplerKind::Sobol;
     uint32_t seed = 0;
     std::shared_ptr<const std::vector<AreaLight>> area_lights;
+    // The render option bdpt={s=, t=, weighted=} (a debugging aid): only strategy (s, t)
+    // adds to the image, with weight 1 (weighted: its MIS weight); s < 0: every strategy.
+    int strategy_s = -1, strategy_t = -1;
+    bool strategy_weighted = false;
+    // What strategy (s, t) adds, given its MIS weight w.
+    double strategy_weight(int s, int t, double w) const {
+        if (strategy_s < 0) return w;
+        return s == strategy_s && t == strategy_t ? (strategy_weighted ? w : 1.0) : 0.0;
+    }
 };
 
 // One camera sample per film position, as render_path; the light-tracing splats of chunk

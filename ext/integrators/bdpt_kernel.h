@@ -290,6 +290,7 @@ struct BdptKernel {
         if (!(max_component(le) > 0)) return;
         // Only the camera subpath's two strategies reach the background: weighted as in the path tracer.
         double wgt = depth == 0 || st.pdf_dir == 0 ? 1.0 : power_heuristic(st.pdf_dir, lights.background_pdf(ray.d));
+        wgt = settings.strategy_weight(0, depth + 2, wgt);
         ln.cam.L[st.sample] += tp * le * wgt;
     }
 

@@ -125,6 +125,23 @@ std::vector<RenderSetting> make_settings() {
             .at_most(1e6)
             .with_flag(""),
     };
+    // BDPT's debugging aid (integrators/bdpt.h, BdptSettings::strategy_s): one strategy
+    // alone. A table set in the scene only.
+    RenderSetting bdpt = setting("bdpt", T::Table, std::monostate{}, "bdpt: render one connection strategy alone");
+    bdpt.flag = "";
+    bdpt.fields = {
+        setting("s", T::Integer, std::monostate{}, "light subpath vertices of the strategy (with t; default: all)")
+            .at_least(0)
+            .at_most(kMaxDepth + 1)
+            .with_flag(""),
+        setting("t", T::Integer, std::monostate{}, "camera subpath vertices of the strategy (with s)")
+            .at_least(1)
+            .at_most(kMaxDepth + 1)
+            .with_flag(""),
+        setting("weighted", T::Boolean, false,
+                "the strategy with its MIS weight (the strategies of one path length then add up to BDPT's)")
+            .with_flag(""),
+    };
     // Non-photorealistic rendering (gr-api.md): cel shading in the core, the lines, hatching
     // and painterly strokes image-space passes over the final image (raytracer/npr/).
     // No flags: a table (its fields' names would clash with the others').
@@ -223,6 +240,7 @@ std::vector<RenderSetting> make_settings() {
             .with_flag(""),
         npr,
         mlt,
+        bdpt,
     };
 }
 
@@ -277,7 +295,11 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.sampler = o.sampler;
         st.seed = o.seed;
         st.area_lights = lights;
-        if (kind == IntegratorKind::Bdpt) return BdptSettings(st);
+        if (kind == IntegratorKind::Bdpt) {
+            st.strategy_s = o.bdpt_s, st.strategy_t = o.bdpt_t;
+            st.strategy_weighted = o.bdpt_weighted;
+            return BdptSettings(st);
+        }
         st.mutations_per_pixel = o.mlt_mutations_per_pixel;
         st.large_step = o.mlt_large_step;
         st.bootstrap = o.mlt_bootstrap;

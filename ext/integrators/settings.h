@@ -55,6 +55,9 @@ struct IntegratorOptions {
     int64_t mlt_bootstrap = MltSettings().bootstrap;
     int64_t mlt_chains = MltSettings().chains;  // 0: MltSettings::kDefaultChains
     std::array<double, 2> mlt_shutter{0, 0};    // the core's shutter (the camera's time dimension)
+    // bdpt: only strategy (s, t) (BdptSettings::strategy_s; -1: every strategy), weighted or not
+    int bdpt_s = -1, bdpt_t = -1;
+    bool bdpt_weighted = false;
 };
 
 // What an integrator reads that is built once a render and outlives the options: the
