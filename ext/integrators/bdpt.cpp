@@ -27,7 +27,7 @@ void BdptKernel::camera_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, con
     std::vector<PathVertex>& cam = ln.scratch.cam[i];
     const int t = v.depth + 2;
     const Bsdf bsdf(v.mat, v.kd, v.ns, v.s.ng, -v.ray.d, eta_i, eta_t, true);
-    cam.push_back(surface_vertex(v, v.tp, cam.back(), eta_i, eta_t, bsdf.continuous()));
+    push_surface_vertex(cam, v, v.tp, eta_i, eta_t, bsdf, true);
     const double time = v.ray.time;
     if (v.s.front && v.mat.emissive()) {  // s = 0
         Vec3 c = v.tp * v.mat.emission * settings.strategy_weight(0, t, emitter_weight(ln, i, time, v.s));
@@ -58,7 +58,7 @@ void BdptKernel::light_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, cons
         tp = tp * (points[lights.index_of(lit[0].light)].attenuation(d) * d * d);
     }
     const Bsdf bsdf(v.mat, v.kd, v.ns, v.s.ng, -v.ray.d, eta_i, eta_t, false);
-    lit.push_back(surface_vertex(v, tp, lit.back(), eta_i, eta_t, bsdf.continuous()));
+    push_surface_vertex(lit, v, tp, eta_i, eta_t, bsdf, false);
     const double time = v.ray.time;
     if (lit.back().connectible) {
         if (pinhole) splat_to_camera(ln, i, time);
@@ -134,7 +134,7 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
     LightSample ls;
     if (!lights.sample(pt.p, time, pick, u1, u2, ls)) return;
     double pdf_c;
-    Vec3 f = vertex_bsdf(pt, mat, pt.wo, true).eval(ls.dir, pdf_c);
+    Vec3 f = pt.bsdf.eval(ls.dir, pdf_c);
     Vec3 c = pt.beta * f * ls.li;
     if (!(max_component(c) > 0)) return;
     if (lights.kind_of(ls.entry) == LightSampler::Sky) {
@@ -184,9 +184,9 @@ void BdptKernel::join(Lane<BdptKernel>& ln, uint32_t i, int t, int s, double tim
     if (!(d2 > 0)) return;
     Vec3 dir = d / std::sqrt(d2);
     double pdf_c, pdf_l;
-    Vec3 fc = vertex_bsdf(pt, mc, pt.wo, true).eval(dir, pdf_c);
+    Vec3 fc = pt.bsdf.eval(dir, pdf_c);
     if (!(max_component(fc) > 0)) return;
-    Vec3 fl = vertex_bsdf(qs, ml, qs.wo, false).eval(-dir, pdf_l);
+    Vec3 fl = qs.bsdf.eval(-dir, pdf_l);
     Vec3 c = pt.beta * fc * fl * qs.beta / d2;
     if (!(max_component(c) > 0)) return;
     JoinDensities j;
@@ -216,7 +216,7 @@ void BdptKernel::splat_to_camera(Lane<BdptKernel>& ln, uint32_t i, double time) 
     Vec3 dir = to_eye / std::sqrt(d2);
     const Material& ml = scene.materials[qs.material];
     double pdf_l;
-    Vec3 f = vertex_bsdf(qs, ml, qs.wo, false).eval(dir, pdf_l);
+    Vec3 f = qs.bsdf.eval(dir, pdf_l);
     Vec3 c = qs.beta * f * (pixels * pdf_cam / d2);
     if (!(max_component(c) > 0)) return;
     PathVertex eye;

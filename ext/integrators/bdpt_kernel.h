@@ -95,6 +95,10 @@ struct BdptKernel {
     struct Scratch {
         std::vector<PathVertex> cam[kChunk], lit[kChunk];
         uint32_t hash[kChunk];
+        // The Sobol sampler's values of dimensions kCameraDims .. kSampledDims - 1 of the
+        // chunk's samples (draw_sampled), and the chunk they are for (+ 1; 0: none yet).
+        float u[kSampledDims - kCameraDims][kChunk];
+        size_t drawn = 0;
     };
 
     const Scene& scene;
@@ -154,9 +158,25 @@ struct BdptKernel {
 
     float value(Lane<BdptKernel>& ln, uint32_t i, uint32_t dim) const {
         if (source) return source->value(ln.begin + i, dim);
-        if (dim < kSampledDims)
+        if (dim < kSampledDims) {
+            if (settings.sampler == SamplerKind::Sobol) return ln.scratch.u[dim - kCameraDims][i];
             return sample_value(settings.sampler, settings.seed, ln.cam.pixel(i), ln.cam.index(i), dim);
+        }
         return random_value_of(ln.scratch.hash[i], dim);
+    }
+    // The Sobol values of the chunk's samples (sobol_value's bit for bit), all at once in
+    // loops the compiler vectorises (sobol_group_block), as the path tracer draws its first
+    // vertex's: one value at a time, each made its group's hashes again (14 a sample).
+    void draw_sampled(Lane<BdptKernel>& ln) const {
+        static_assert(kCameraDims % 4 == 0 && kSampledDims % 4 == 0, "whole Sobol groups");
+        if (source || settings.sampler != SamplerKind::Sobol) return;
+        for (size_t b = 0; b < ln.n; b += kSobolBlock) {
+            uint32_t pixel[kSobolBlock], index[kSobolBlock];
+            const size_t c = std::min(kSobolBlock, ln.n - b);
+            for (size_t k = 0; k < c; ++k) pixel[k] = ln.cam.pixel(b + k), index[k] = ln.cam.index(b + k);
+            for (uint32_t g = 0; g < (kSampledDims - kCameraDims) / 4; ++g)
+                sobol_group_block(settings.seed, pixel, index, c, kCameraDims / 4 + g, &ln.scratch.u[4 * g][b], kChunk);
+        }
     }
 
     template <class T>
@@ -206,6 +226,10 @@ struct BdptKernel {
     }
 
     void primary(Lane<BdptKernel>& ln, State& st, const Ray& r, uint32_t i) {
+        if (ln.scratch.drawn != ln.chunk + 1) {  // the chunk's first sample: its values for all
+            draw_sampled(ln);
+            ln.scratch.drawn = ln.chunk + 1;
+        }
         const double time = r.time;
         ln.scratch.hash[i] = sample_hash(settings.seed, ln.cam.pixel(i), ln.cam.index(i));
         st.throughput = {1, 1, 1};
@@ -294,18 +318,22 @@ struct BdptKernel {
         ln.cam.L[st.sample] += tp * le * wgt;
     }
 
-    // The surface vertex a ray just reached.
-    PathVertex surface_vertex(const Vertex<State>& v, const Vec3& tp, const PathVertex& prev, double eta_i,
-                              double eta_t, bool continuous) const {
-        PathVertex pv;
+    // The surface vertex a ray just reached, pushed onto its subpath; bsdf: the material
+    // read with wo = -ray.d (radiance: on a camera subpath).
+    void push_surface_vertex(std::vector<PathVertex>& path, const Vertex<State>& v, const Vec3& tp, double eta_i,
+                             double eta_t, const Bsdf& bsdf, bool radiance) const {
+        PathVertex& pv = path.emplace_back();
+        const PathVertex& prev = path[path.size() - 2];
         pv.kind = VertexKind::Surface;
         pv.p = v.s.p, pv.ng = v.s.ng, pv.ns = v.ns, pv.wo = -v.ray.d;
         pv.beta = tp, pv.kd = v.kd;
         pv.eta_i = eta_i, pv.eta_t = eta_t;
         pv.material = v.s.material;
-        pv.connectible = continuous;
+        pv.connectible = bsdf.continuous();
         pv.pdf_fwd = v.st.pdf_dir > 0 ? to_area(v.st.pdf_dir, prev, pv) : 0.0;
-        return pv;
+        // vertex_bsdf(pv, ...): the same Bsdf unless the normal faces away from wo (then flipped).
+        pv.bsdf = dot(pv.wo, pv.ng) < 0 ? vertex_bsdf(pv, v.mat, pv.wo, radiance) : bsdf;
+        pv.lambert = pv.bsdf.lambert();
     }
 
     void hit(Lane<BdptKernel>& ln, const Vertex<State>& v);

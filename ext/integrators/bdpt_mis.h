@@ -36,6 +36,10 @@ struct PathVertex {
     VertexKind kind = VertexKind::Surface;
     bool delta = false;        // its subpath left it by a delta lobe
     bool connectible = false;  // a continuous lobe: a shadow ray may join it
+    // A surface vertex's material read with wo toward its subpath (vertex_bsdf(v, mat, v.wo,
+    // radiance): the joins' and splats' BSDF, made once), and whether it is diffuse alone.
+    Bsdf bsdf;
+    bool lambert = false;
     bool on_surface() const { return kind == VertexKind::Surface || kind == VertexKind::AreaLight; }
 };
 
@@ -59,6 +63,14 @@ inline Bsdf vertex_bsdf(const PathVertex& v, const Material& mat, const Vec3& wo
 // The solid-angle density with which surface vertex v, reached from direction wa, scatters
 // toward wb.
 inline double scatter_pdf(const PathVertex& v, const Material& mat, const Vec3& wa, const Vec3& wb) {
+    if (v.lambert) {  // Bsdf::eval's diffuse lobe alone: the same arithmetic, without making the Bsdf
+        const bool flip = dot(wa, v.ng) < 0;
+        const Vec3 n = flip ? -v.ns : v.ns, ng = flip ? -v.ng : v.ng;
+        if (dot(wa, n) <= 0) return 0;
+        const double cos_i = dot(wb, n);
+        if (!(dot(wb, ng) > 0) || cos_i <= 0) return 0;
+        return cos_i * M_1_PI;
+    }
     double pdf = 0;
     vertex_bsdf(v, mat, wa, true).eval(wb, pdf);
     return pdf;

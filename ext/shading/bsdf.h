@@ -59,6 +59,7 @@ class Bsdf {
     // refraction on wo's side and beyond. radiance: the path carries radiance (camera
     // paths), so refraction scales it by (eta_i / eta_t)^2; photons carry flux, which it
     // does not scale.
+    Bsdf() = default;  // a placeholder (BDPT's path vertices that are not on a surface)
     Bsdf(const Material& m, const Vec3& kd, const Vec3& n, const Vec3& ng, const Vec3& wo, double eta_i = 1.0,
          double eta_t = 1.0, bool radiance = true)
         : n_(n),
@@ -90,6 +91,8 @@ class Bsdf {
     }
 
     bool delta_lobe(int k) const { return (k == Conductor || k == Dielectric) && alpha_ == 0; }
+    // The diffuse lobe alone has weight (a property of the material and kd, not of wo).
+    bool lambert() const { return lambert_; }
     // Whether any continuous lobe has weight: light sampling is useless otherwise.
     bool continuous() const {
         for (int k = 0; k < kLobes; ++k)
@@ -286,13 +289,13 @@ class Bsdf {
     }
 
     Vec3 n_, ng_, wo_;
-    double eta_i_, eta_t_;
-    bool radiance_;
-    double exponent_, alpha_;
-    double cos_o_;
-    bool lambert_;  // the diffuse lobe alone has weight
+    double eta_i_ = 1, eta_t_ = 1;
+    bool radiance_ = true;
+    double exponent_ = 0, alpha_ = 0;
+    double cos_o_ = 0;
+    bool lambert_ = false;  // the diffuse lobe alone has weight
     Vec3 w_[kLobes];
-    double p_[kLobes];
+    double p_[kLobes] = {0, 0, 0, 0};
 };
 
 }  // namespace rt
