@@ -21,7 +21,7 @@ say() { echo "install.sh: $*"; }
 sudo=""
 if [ "$(id -u)" != 0 ]; then sudo="sudo"; fi
 
-packages="libembree-dev cmake g++ make python3-dev python3-pip"
+packages="libembree-dev libopenvdb-dev libboost-iostreams-dev cmake g++ make python3-dev python3-pip"
 # The batch report's test renders it in a headless browser; .ci/run checks the C++ layout.
 if [ -n "$extras" ]; then packages="$packages chromium clang-format clang-14 libclang-rt-14-dev"; fi
 missing=""

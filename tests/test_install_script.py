@@ -69,6 +69,13 @@ def test_missing_debian_packages_are_named_and_installed(tmp_path):
     assert log[1].startswith("apt-get install") and log[1].endswith("libembree-dev cmake")
 
 
+def test_openvdb_comes_with_embree(tmp_path):
+    # The core links Debian's OpenVDB (.vdb grids); its CMake module needs Boost iostreams.
+    r, log = _run(tmp_path, missing="libembree-dev libopenvdb-dev libboost-iostreams-dev")
+    assert r.returncode == 0, r.stderr
+    assert log[1].startswith("apt-get install") and log[1].endswith("libembree-dev libopenvdb-dev libboost-iostreams-dev")
+
+
 def test_the_test_extra_adds_its_packages(tmp_path):
     r, log = _run(tmp_path, "--test")
     assert r.returncode == 0, r.stderr

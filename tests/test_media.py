@@ -227,7 +227,7 @@ BAD = [
     ("gr.medium{sigma_s = {1, 2}}", "sigma_s: "),
     ("gr.medium{g = 1}", "g: a number between -1 and 1 (exclusive) expected"),
     ("gr.medium{sigma = 1}", "unknown field 'sigma'"),
-    ("gr.medium{density = 'smoke.vdb'}", "density: reading .vdb needs OpenVDB, which this build of rt does not"),
+    ("gr.medium{density = 'smoke.vdb'}", "density: cannot find grid file 'smoke.vdb' (looked for "),
     ("gr.medium{density = -2}", "density: a number >= 0 expected, got -2"),
     ("gr.medium(3)", "argument 1 (medium): table expected, got the number 3"),
     ("gr.node('n'):set_medium(gr.medium{})", "set_medium: a geometry node (a closed solid) expected"),

@@ -244,7 +244,7 @@ def test_same_bits_at_one_and_two_threads(write, integrator):
 
 BAD = [
     ("'missing.npy'", "{{0, 1, 1, 1, 1}}", "", "argument 2 (grid): cannot find grid file 'missing.npy'"),
-    ("'g.vdb'", "{{0, 1, 1, 1, 1}}", "", "reading .vdb needs OpenVDB"),
+    ("'g.vdb'", "{{0, 1, 1, 1, 1}}", "", "argument 2 (grid) ('g.vdb'): not an OpenVDB file (no VDB magic number)"),
     ("'flat.npy'", "{{0, 1, 1, 1, 1}}", "", "an array of shape (nx, ny, nz) expected, got shape (3, 4)"),
     ("{2, 2, 2, 1, 2, 3}", "{{0, 1, 1, 1, 1}}", "", "2 x 2 x 2 = 8 values expected, got 3"),
     ("{2, 0, 2}", "{{0, 1, 1, 1, 1}}", "", "ny must be a whole number >= 1, got 0"),

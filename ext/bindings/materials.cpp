@@ -1,9 +1,11 @@
-// Materials and textures, set on a Scene: _core.Material and _core.Texture are the core's
-// own structs (shading/material.h, textures/texture.h), their fields named once here.
+// Materials, textures and media, set on a Scene: _core.Material and _core.Texture are the
+// core's own structs (shading/material.h, textures/texture.h), their fields named once here;
+// density grids, and the OpenVDB files they may come from (_core.read_vdb, write_vdb).
 #include <algorithm>
 #include <cmath>
 
 #include "bindings/records.h"
+#include "media/vdb_file.h"
 #include "shading/glossy.h"
 
 namespace rt::bind {
@@ -21,6 +23,95 @@ std::shared_ptr<const DensityGrid> density_grid(py::handle h) {
         if (!(v >= 0) || !std::isfinite(v)) throw py::value_error("a density grid's values must be finite and >= 0");
     g->prepare();
     return g;
+}
+
+// OpenVDB files (media/vdb_file.h): _core.read_vdb, which raytracer/scene/grids.py calls for a
+// .vdb density or volume, and _core.write_vdb, for scripts (scenes/grids/) and tests.
+py::dict vdb_read(const std::string& path, const std::string& grid, int64_t max_values) {
+    py::object values = py::none();
+    VdbGridInfo info;
+    try {
+        py::gil_scoped_release release;
+        info = read_vdb(path, grid, max_values, [&](const VdbGridInfo& i) -> void* {
+            py::gil_scoped_acquire acquire;
+            const std::vector<py::ssize_t> shape{i.nz, i.ny, i.nx};
+            if (i.is_double) {
+                py::array_t<double> a(shape);
+                values = a;
+                return a.mutable_data();
+            }
+            py::array_t<float> a(shape);
+            values = a;
+            return a.mutable_data();
+        });
+    } catch (const VdbError& e) {
+        throw py::value_error(e.what());
+    }
+    py::array_t<double> m({4, 4});
+    std::copy(info.index_to_world.begin(), info.index_to_world.end(), m.mutable_data());
+    py::dict d;
+    d["values"] = values;
+    d["name"] = info.name;
+    d["type"] = info.is_double ? "double" : "float";
+    d["first"] = py::make_tuple(info.first[0], info.first[1], info.first[2]);
+    d["voxel_size"] = py::make_tuple(info.voxel_size[0], info.voxel_size[1], info.voxel_size[2]);
+    d["index_to_world"] = m;
+    d["background"] = info.background;
+    return d;
+}
+
+// One grid of write_vdb's list: (name, values) or (name, values, background) or (name,
+// values, background, inactive); its kind from the array's type and shape.
+struct GridArg {
+    VdbGridData data;
+    py::array values;
+    Array<uint8_t> inactive;
+};
+
+GridArg grid_arg(py::handle item) {
+    auto t = py::reinterpret_borrow<py::sequence>(item);
+    if (t.size() < 2 || t.size() > 4) throw py::value_error("a grid is (name, values[, background[, inactive]])");
+    GridArg g;
+    g.data.name = py::cast<std::string>(t[0]);
+    py::array a = py::array::ensure(t[1]);
+    if (!a) throw py::value_error("a grid's values must be an array");
+    const bool vec = a.ndim() == 4 && a.shape(3) == 3 && a.dtype().is(py::dtype::of<float>());
+    if (a.ndim() != 3 && !vec) throw py::value_error("a grid's values must have shape (nz, ny, nx) or (nz, ny, nx, 3)");
+    if (vec)
+        g.data.kind = "vec3s", g.values = Array<float>::ensure(a);
+    else if (a.dtype().is(py::dtype::of<float>()))
+        g.data.kind = "float", g.values = Array<float>::ensure(a);
+    else if (a.dtype().is(py::dtype::of<double>()))
+        g.data.kind = "double", g.values = Array<double>::ensure(a);
+    else if (a.dtype().is(py::dtype::of<int32_t>()))
+        g.data.kind = "int32", g.values = Array<int32_t>::ensure(a);
+    else
+        throw py::value_error("a grid's values must be float32, float64 or int32");
+    g.data.nz = (int)a.shape(0), g.data.ny = (int)a.shape(1), g.data.nx = (int)a.shape(2);
+    g.data.values = g.values.data();
+    if (t.size() > 2) g.data.background = py::cast<double>(t[2]);
+    if (t.size() > 3 && !t[3].is_none()) {
+        g.inactive = Array<uint8_t>::ensure(t[3]);
+        if (!g.inactive || g.inactive.ndim() != 3 || g.inactive.shape(0) != a.shape(0) ||
+            g.inactive.shape(1) != a.shape(1) || g.inactive.shape(2) != a.shape(2))
+            throw py::value_error("a grid's inactive mask must have its values' shape (nz, ny, nx)");
+        g.data.inactive = g.inactive.data();
+    }
+    return g;
+}
+
+void vdb_write(const std::string& path, py::sequence grids, std::array<double, 3> voxel_size,
+               std::array<int32_t, 3> first) {
+    std::vector<GridArg> args;
+    for (py::handle item : grids) args.push_back(grid_arg(item));
+    std::vector<VdbGridData> data;
+    for (const GridArg& g : args) data.push_back(g.data);
+    try {
+        py::gil_scoped_release release;
+        write_vdb(path, data, voxel_size, first);
+    } catch (const VdbError& e) {
+        throw py::value_error(e.what());
+    }
 }
 
 // In gr.material{}'s order (its error messages list them so), then what the node adds
@@ -149,6 +240,19 @@ void bind_materials(py::module_& m) {
         py::arg("texture"), py::arg("n"),
         "A procedural texture as a density grid (media/grid.h): the mean of its RGB at n^3 nodes over the "
         "unit cube (its object and world point both the node's box coordinates), float32 (n, n, n), x fastest");
+
+    m.def("read_vdb", &vdb_read, py::arg("path"), py::arg("grid") = "", py::arg("max_values"),
+          "One float or double grid of an OpenVDB file (media/vdb_file.h): grid by name, or '' for the one "
+          "named 'density', else the first. A dict: values (nz, ny, nx) float32 or float64 over the active "
+          "voxels' bounding box, x fastest; name, type ('float' or 'double'), first (index coordinates of "
+          "values[0, 0, 0]), voxel_size, index_to_world (4x4), background. ValueError with a one-line "
+          "message for a file that is no VDB, has no such grid, or a box of more than max_values voxels.");
+    m.def("write_vdb", &vdb_write, py::arg("path"), py::arg("grids"),
+          py::arg("voxel_size") = std::array<double, 3>{1, 1, 1}, py::arg("first") = std::array<int32_t, 3>{0, 0, 0},
+          "Writes an OpenVDB file of grids, each (name, values[, background[, inactive]]): values (nz, ny, "
+          "nx) float32, float64 or int32, or (nz, ny, nx, 3) float32 (a vec3s grid), x fastest; inactive a "
+          "mask of that shape, nonzero where a voxel is left inactive at the background. Voxel (i, j, k) at "
+          "index coordinates first + (i, j, k), all grids with the linear transform of voxel_size.");
 
     auto scene = py::reinterpret_borrow<py::class_<Scene>>(m.attr("Scene"));
     scene

@@ -9,6 +9,7 @@
 #include "integrators/photon_map.h"
 #include "media/medium.h"
 #include "media/tracking.h"
+#include "media/vdb_file.h"
 #include "parallel.h"
 #include "shading/bsdf.h"
 #include "shading/bump.h"
@@ -439,6 +440,21 @@ void bind_testing(py::module_& m) {
         "k nearest of points (N, 3) to each query (M, 3) within max_radius through PhotonMap "
         "(integrators/photon_map.h): (indices int64 (M, k) into points, -1 padded; squared distances "
         "float64 (M, k), inf padded), nearest first; with_r2: also knn's r2 (M,) (tests).");
+
+    // OpenVDB's sparse fill (media/vdb_file.h): a huge grid in a small file.
+    m.def(
+        "write_vdb_box",
+        [](const std::string& path, const std::string& name, std::array<int32_t, 3> lo, std::array<int32_t, 3> hi,
+           float value) {
+            try {
+                write_vdb_box(path, name, lo, hi, value);
+            } catch (const VdbError& e) {
+                throw py::value_error(e.what());
+            }
+        },
+        py::arg("path"), py::arg("name"), py::arg("lo"), py::arg("hi"), py::arg("value"),
+        "An OpenVDB file of one float grid active at `value` over the index box lo..hi (inclusive), "
+        "sparse-filled (tiles): a huge grid in a small file (tests).");
 }
 
 }  // namespace rt::bind

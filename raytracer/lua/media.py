@@ -54,16 +54,15 @@ class MediaCalls:
 
     def _density_grid(self, a: Args, w: Where, v):
         """The density grid (nz, ny, nx) of gr.medium's density= value: a table {nx, ny, nz,
-        values...}, a grid file (.npy, .nrrd), or a procedural texture (gr.noise, ...)."""
+        values...}, a grid file (.npy, .nrrd, .vdb), or a procedural texture (gr.noise, ...)."""
         try:
             if isinstance(v, str):
-                path, looked = self.rt.assets.find(v, [self.rt.dir_of(w), self.rt.scene_dir], self.rt.reads,
+                file, grid = grids.split_name(v)   # 'smoke.vdb#heat': the file's grid 'heat'
+                path, looked = self.rt.assets.find(file, [self.rt.dir_of(w), self.rt.scene_dir], self.rt.reads,
                                                    "gr.medium", w)   # only where it may read (raytracer/access.py)
                 if path is None:
-                    if v.lower().endswith(".vdb"):
-                        raise a.fail(f"density: {grids.VDB_MISSING}")
-                    raise a.fail(f"density: {not_found('grid file', v, looked)}")
-                return grids.read_grid(path, "density")
+                    raise a.fail(f"density: {not_found('grid file', file, looked)}")
+                return grids.read_grid(path, "density", grid=grid)
             if is_table(v) and list(v.keys()) == ["__ref"]:   # one of our objects (prelude.lua's gr.medium)
                 v = v["__ref"]
             elif is_table(v):
@@ -80,7 +79,7 @@ class MediaCalls:
                 raise a.fail("density: a procedural texture (gr.noise, gr.marble, gr.wood, gr.checker) expected, "
                              "got an image texture")
             return _core.texture_density(obj.as_core(), PROCEDURAL_SAMPLES)
-        raise a.fail(f"density: a number, a table {{nx, ny, nz, values...}}, a grid file (.npy, .nrrd) or a "
+        raise a.fail(f"density: a number, a table {{nx, ny, nz, values...}}, a grid file {grids.SUFFIXES} or a "
                      f"procedural texture expected, got {given}")
 
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from raytracer.lua.values import Args, describe, is_table
 from raytracer.scene.assets import not_found
-from raytracer.scene.grids import GridError, from_table, read_grid
+from raytracer.scene.grids import SUFFIXES, GridError, from_table, read_grid, split_name
 from raytracer.scene.nodes import ShapeData, Where
 
 VOLUME_CALLS = ["volume"]
@@ -26,7 +26,7 @@ def default_step(shape: tuple[int, int, int]) -> float:
 
 class VolumeCalls:
     def gr_volume(self, w: Where, name=None, grid=None, options=None, *extra):
-        """gr.volume(name, grid, {transfer=, step=}): grid a file name (.npy, .nrrd) or a
+        """gr.volume(name, grid, {transfer=, step=}): grid a file name (.npy, .nrrd, .vdb) or a
         table {nx, ny, nz, values...}; transfer control points {value, r, g, b, alpha},
         values ascending, alpha per model unit of length."""
         a = Args(w, "gr.volume")
@@ -54,11 +54,12 @@ class VolumeCalls:
         what = "argument 2 (grid)"
         try:
             if isinstance(grid, str):
-                path, looked = self.rt.assets.find(grid, [self.rt.dir_of(w), self.rt.scene_dir], self.rt.reads,
+                file, name = split_name(grid)   # 'scan.vdb#ct': the file's grid 'ct'
+                path, looked = self.rt.assets.find(file, [self.rt.dir_of(w), self.rt.scene_dir], self.rt.reads,
                                                    "gr.volume", w)   # only where it may read (raytracer/access.py)
                 if path is None:
-                    raise a.fail(f"{what}: " + not_found("grid file", grid, looked))
-                return read_grid(path, what, nonnegative=False)
+                    raise a.fail(f"{what}: " + not_found("grid file", file, looked))
+                return read_grid(path, what, nonnegative=False, grid=name)
             if is_table(grid):
                 keys = list(grid.keys())
                 if sorted(k for k in keys if isinstance(k, int)) != list(range(1, len(keys) + 1)):
@@ -66,7 +67,7 @@ class VolumeCalls:
                 return from_table([grid[i] for i in range(1, len(keys) + 1)], what, nonnegative=False)
         except GridError as e:
             raise a.fail(str(e)) from None
-        raise a.fail(f"{what}: a file name (.npy, .nrrd) or a table {{nx, ny, nz, values...}} expected, "
+        raise a.fail(f"{what}: a file name {SUFFIXES} or a table {{nx, ny, nz, values...}} expected, "
                      f"got {describe(grid)}")
 
     @staticmethod

@@ -1,23 +1,29 @@
 """Scalar grids: the densities of heterogeneous media (gr.medium{density=...}, docs/media.md)
-and the data of gr.volume (docs/volumes.md). Readers of `.npy` and NRRD (`.nrrd`, raw or
-gzip encoding) files and of Lua tables `{nx, ny, nz, values...}`. Densities must be >= 0
+and the data of gr.volume (docs/volumes.md). Readers of `.npy`, NRRD (`.nrrd`, raw or
+gzip encoding) and OpenVDB (`.vdb`, read by the core: ext/media/vdb_file.h) files and of
+Lua tables `{nx, ny, nz, values...}`. Densities must be >= 0
 (the default); a volume's values may be negative, as CT data are (nonnegative=False). Every reader gives a float32 array of shape (nz, ny, nx), x fastest, which is
 what the core takes (media/grid.h); a bad file raises GridError with a one-line message.
 
 Orders: a table's values and an NRRD file's data run x fastest (NRRD's first axis is its
 fastest); an `.npy` array is indexed a[x, y, z] (shape (nx, ny, nz)), as numpy users write
-a volume."""
+a volume. A `.vdb` file's float or double grid gives its values over the bounding box of its
+active voxels, x fastest (index x, then y, then z), as a table's."""
 from __future__ import annotations
 
 import gzip
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 
+from raytracer import _core
+
 MAX_VALUES = 1 << 26   # samples a grid: 256 MB of float32
-VDB_MISSING = ("reading .vdb needs OpenVDB, which this build of rt does not support "
-               "(use .npy, .nrrd or a table)")
+SUFFIXES = "(.npy, .nrrd, .vdb)"
+# 'smoke.vdb#temperature': the grid of that name in the file (docs/media.md).
+_VDB_GRID = re.compile(r"(.+\.vdb)#([^#]+)", re.IGNORECASE)
 
 # NRRD's type names (NRRD0005 "type:" field) and their numpy kinds.
 _NRRD_TYPES = {
@@ -156,13 +162,44 @@ def write_nrrd(path: Path, grid: np.ndarray, gzip_data: bool = True, kind: str =
     Path(path).write_bytes(header.encode() + (gzip.compress(data, mtime=0) if gzip_data else data))
 
 
-def read_grid(path: Path, what: str, nonnegative: bool = True) -> np.ndarray:
-    """The grid in a file, by its suffix."""
+def split_name(text: str) -> tuple[str, str | None]:
+    """A grid file's name as a scene gives it and the grid it names: 'smoke.vdb#heat' is
+    ('smoke.vdb', 'heat'); any other text is (text, None)."""
+    m = _VDB_GRID.fullmatch(text)
+    return (m.group(1), m.group(2)) if m else (text, None)
+
+
+def read_vdb(path: Path, what: str, nonnegative: bool = True, grid: str | None = None) -> np.ndarray:
+    """A grid from an OpenVDB file: the float or double grid named `grid`, or without a name
+    the one named 'density', else the file's first float or double grid; its values over
+    the bounding box of its active voxels (inactive voxels there have the background)."""
+    name = f"{what} ('{path.name}')"
+    try:
+        got = _core.read_vdb(str(path), grid or "", MAX_VALUES)
+    except ValueError as e:
+        raise GridError(f"{name}: {e}") from None
+    return checked(got["values"], f"{what} ('{path.name}', grid '{got['name']}')", nonnegative)
+
+
+def write_vdb(path: Path, grid: np.ndarray, voxel_size: float | tuple = 1.0, name: str = "density",
+              inactive: np.ndarray | None = None) -> None:
+    """Writes a grid (nz, ny, nx) as an OpenVDB file of one float grid `name` (a double grid
+    for float64 values), with voxels of voxel_size (one number or x, y, z) from index
+    (0, 0, 0); `inactive`, a boolean mask of the grid's shape, leaves those voxels inactive at
+    the background 0 (a sparse grid), for scripts and tests."""
+    values = np.ascontiguousarray(grid if np.asarray(grid).dtype == np.float64 else np.asarray(grid, np.float32))
+    vs = (float(voxel_size),) * 3 if np.isscalar(voxel_size) else tuple(float(v) for v in voxel_size)
+    mask = None if inactive is None else np.ascontiguousarray(inactive, np.uint8)
+    _core.write_vdb(str(path), [(name, values, 0.0, mask)], vs)
+
+
+def read_grid(path: Path, what: str, nonnegative: bool = True, grid: str | None = None) -> np.ndarray:
+    """The grid in a file, by its suffix (`grid`: a .vdb file's grid by name)."""
     suffix = path.suffix.lower()
     if suffix == ".npy":
         return read_npy(path, what, nonnegative)
     if suffix == ".nrrd":
         return read_nrrd(path, what, nonnegative)
     if suffix == ".vdb":
-        raise GridError(f"{what}: {VDB_MISSING}")
-    raise GridError(f"{what}: a grid file (.npy, .nrrd) expected, got '{path.name}'")
+        return read_vdb(path, what, nonnegative, grid)
+    raise GridError(f"{what}: a grid file {SUFFIXES} expected, got '{path.name}'")

@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Writes scenes/grids/smoke.nrrd, the density grid of scenes/smoke.lua and docs/media.md: a
 plume of smoke rising and drifting in the unit cube of its box, as 40 x 64 x 40 bytes
-(x, y, z; gzip NRRD, density 0 to 255 scaled by the medium's coefficients / 255).
+(x, y, z; gzip NRRD, density 0 to 255 scaled by the medium's coefficients / 255); and the
+same bytes as an OpenVDB file, scenes/grids/smoke.vdb (docs/media.md, "OpenVDB files"):
+one float grid 'density' whose voxels of density 0 are left inactive, as a sparse grid.
 
 A sum of Gaussian puffs along a curve that rises through the box and bends to one side,
 each puff wider than the last, broken up by value noise on three scales; seeded, so the
@@ -15,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from raytracer.scene.grids import write_nrrd
+from raytracer.scene.grids import write_nrrd, write_vdb
 
 NX, NY, NZ = 40, 64, 40
 
@@ -51,6 +53,9 @@ def smoke() -> np.ndarray:
 
 
 if __name__ == "__main__":
-    out = Path(__file__).resolve().parent / "smoke.nrrd"
-    write_nrrd(out, smoke(), kind="uchar")
-    print(out)
+    here = Path(__file__).resolve().parent
+    grid = smoke()
+    write_nrrd(here / "smoke.nrrd", grid, kind="uchar")
+    values = np.clip(np.rint(grid), 0, 255).astype(np.float32)   # the NRRD's bytes
+    write_vdb(here / "smoke.vdb", values, voxel_size=1 / 32, inactive=values == 0)
+    print(here / "smoke.nrrd", here / "smoke.vdb")
