@@ -6,7 +6,8 @@ item 7): prints figures, asserts nothing.
 
 The scene is scenes/cornell_medium.lua's box (mi.cornell_box()) with, instead of its
 sphere, an index-matched box x in [-0.35, 0.35], y in [-0.3, 0.8], z in [0.12, 0.7] whose
-medium's density is scenes/grids/smoke.nrrd (40 x 64 x 40 bytes): sigma_t = 12 / 255 per
+medium's density is scenes/grids/smoke.nrrd (40 x 64 x 40 bytes), which the benchmark writes
+out as `.npy` for rt and as `.vol` for Mitsuba (the issue's forms): sigma_t = 12 / 255 per
 unit of density (12 where the grid is 255), albedo 0.8, isotropic; max_depth 8, Gaussian
 filter. Mitsuba renders the same grid as a .vol file (written here) through its
 `heterogeneous` medium and `gridvolume` (scalar_rgb volpath, in a child process). Mitsuba's
@@ -54,7 +55,7 @@ smoke:scale({HI[0] - LO[0]:.17g}, {HI[1] - LO[1]:.17g}, {HI[2] - LO[2]:.17g})
 smoke:translate({LO[0]:.17g}, {LO[1]:.17g}, {LO[2]:.17g})
 smoke:set_material(boundary)
 smoke:set_medium(gr.medium{{sigma_a = {SCALE * (1 - ALBEDO):.17g}, sigma_s = {SCALE * ALBEDO:.17g}, g = 0,
-                           density = 'smoke.nrrd'}})
+                           density = 'smoke.npy'}})
 room:add_child(smoke)
 
 gr.render(room, 'media_grid.png', 512, 512,
@@ -69,7 +70,9 @@ def rt_scene() -> Path:
     text = (REPO / "scenes" / "cornell_medium.lua").read_text()
     text = text[:text.index("-- The sphere:")] + RT_BOX
     (OUT / "lib").mkdir(parents=True, exist_ok=True)
-    shutil.copy(GRID, OUT / "smoke.nrrd")
+    from raytracer.scene.grids import read_nrrd
+    # rt's .npy is indexed a[x, y, z] (raytracer/scene/grids.py); the reader gives (nz, ny, nx).
+    np.save(OUT / "smoke.npy", np.transpose(read_nrrd(GRID, "smoke"), (2, 1, 0)))
     shutil.copy(REPO / "scenes" / "lib" / "cornell_box.lua", OUT / "lib" / "cornell_box.lua")
     path = OUT / "media_grid.lua"
     path.write_text(text)
