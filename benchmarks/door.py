@@ -29,7 +29,7 @@ import cornell  # noqa: E402  (load_exr, write_png)
 SCENE = HERE / "door.lua"
 OUT = HERE / "out"
 INTEGRATORS = ("path", "bdpt", "mlt")
-PROBE_SPP = {"path": 16, "bdpt": 4, "mlt": 4}
+PROBE_SPP = {"path": 32, "bdpt": 8, "mlt": 8}
 GOAL = 0.6
 
 
@@ -76,8 +76,14 @@ def cmd_compare(a) -> None:
     OUT.mkdir(exist_ok=True)
     errors, spps, infos = {}, {}, {}
     for name in INTEGRATORS:
-        probe = render(name, PROBE_SPP[name], OUT / f"door_probe_{name}.exr", 0)
-        spps[name] = max(1, round(PROBE_SPP[name] * a.seconds / probe["cpu_s"]))
+        # Two probes, at n and 3n samples a pixel: CPU time = fixed + slope * spp (MLT's
+        # bootstrap is a fixed cost that one short probe would take for a per-sample one).
+        n = PROBE_SPP[name]
+        c1 = render(name, n, OUT / f"door_probe_{name}.exr", 0)["cpu_s"]
+        c3 = render(name, 3 * n, OUT / f"door_probe_{name}.exr", 0)["cpu_s"]
+        slope = max((c3 - c1) / (2 * n), 1e-9)
+        fixed = max(0.0, c1 - slope * n)
+        spps[name] = max(1, round((a.seconds - fixed) / slope))
         infos[name] = info = render(name, spps[name], OUT / f"door_{name}.exr", 0)
         img = cornell.load_exr(OUT / f"door_{name}.exr")
         errors[name] = float(np.sqrt(np.mean((img - ref) ** 2)) / ref.mean())
