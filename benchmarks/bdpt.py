@@ -19,12 +19,15 @@ mean, the RMSE of 4x4-pixel block means over the path tracer's mean (both images
 it), the regions of benchmarks/media.py and the CPU seconds; against Mitsuba's volpath
 reference too when `media.py ref` has made one. It writes docs/images/media_bdpt.png.
 `speed` renders both integrators --runs times at --spp in turn, a fresh
-process each, and reports the median render seconds per spp (render_job alone, as cornell.py).
+process each, and reports the median render seconds per spp (render_job alone, as cornell.py), wall
+clock and CPU time (all threads: the fair figure when others share the cores); benchmarks/out/ is
+made if missing.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -55,10 +58,11 @@ def _rt_child(integrator: str, spp: str, out: str, seed: str, filt: str = "") ->
     settings = RenderSettings(width=cornell.W, height=cornell.H, spp=int(spp), seed=int(seed),
                               max_depth=cornell.DEPTH, integrator=integrator,
                               filter=parse_filter(filt) if filt else None)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     result = render_job(job, settings)
+    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     write_image(out, result.image)
-    print(json.dumps({"spp": int(spp), "render_s": time.perf_counter() - t0, "rays": result.ray_count}))
+    print(json.dumps({"spp": int(spp), "render_s": seconds, "cpu_s": cpu, "rays": result.ray_count}))
 
 
 def cmd_agree(a) -> None:
@@ -83,16 +87,22 @@ def cmd_agree(a) -> None:
 
 
 def cmd_speed(a) -> None:
+    cornell.OUT.mkdir(parents=True, exist_ok=True)
     times = {"path": [], "bdpt": []}
+    cpu = {"path": [], "bdpt": []}
     for run in range(a.runs):
         for name in times:
             info = render(name, a.spp, cornell.OUT / f"speed_{name}.exr", run)
             times[name].append(info["render_s"] / a.spp)
+            cpu[name].append(info["cpu_s"] / a.spp)
     per = {k: statistics.median(v) for k, v in times.items()}
-    print(f"Cornell box {cornell.W}x{cornell.H}, max_depth {cornell.DEPTH}, {a.spp} spp, median of {a.runs} runs")
+    per_cpu = {k: statistics.median(v) for k, v in cpu.items()}
+    print(f"Cornell box {cornell.W}x{cornell.H}, max_depth {cornell.DEPTH}, {a.spp} spp, median of {a.runs} runs "
+          f"(load average {os.getloadavg()[0]:.1f})")
     for name, s in per.items():
-        print(f"  {name:5} {s:7.2f} s per spp   {cornell.W * cornell.H / s / 1e3:8.1f} k samples/s")
-    print(f"  bdpt / path time per spp: {per['bdpt'] / per['path']:.2f}")
+        print(f"  {name:5} {s:7.2f} s per spp   {cornell.W * cornell.H / s / 1e3:8.1f} k samples/s   "
+              f"CPU {per_cpu[name]:7.2f} s per spp   {cornell.W * cornell.H / per_cpu[name] / 1e3:8.1f} k samples/CPU s")
+    print(f"  bdpt / path time per spp: {per['bdpt'] / per['path']:.2f}   CPU time: {per_cpu['bdpt'] / per_cpu['path']:.2f}")
 
 
 def _rt_medium_child(integrator: str, spp: str, out: str, seed: str) -> None:

@@ -28,11 +28,11 @@ void BdptKernel::camera_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, con
     std::vector<PathVertex>& cam = ln.scratch.cam[i];
     const int t = (int)cam.size() + 1;
     const Bsdf bsdf(v.mat, v.kd, v.ns, v.s.ng, -v.ray.d, eta_i, eta_t, true);
-    cam.push_back(surface_vertex(v, v.tp, cam.back(), eta_i, eta_t, bsdf.continuous()));
+    push_surface_vertex(cam, v, v.tp, eta_i, eta_t, bsdf, true);
     push_media(ln, i, false, v.st.media, crossing ? after : v.st.media);
     const double time = v.ray.time;
     if (v.s.front && v.mat.emissive() && runs(ln, i, 0, t)) {  // s = 0
-        Vec3 c = v.tp * v.mat.emission * emitter_weight(ln, i, time, v.s);
+        Vec3 c = v.tp * v.mat.emission * settings.strategy_weight(0, t, emitter_weight(ln, i, time, v.s));
         if (std::isfinite(c.x + c.y + c.z)) ln.cam.L[i] += c;
     }
     if (t > settings.max_depth) return;  // every join adds a segment
@@ -60,7 +60,7 @@ void BdptKernel::light_vertex(Lane<BdptKernel>& ln, const Vertex<State>& v, cons
     if (s == 2 && lit[0].kind == VertexKind::PointLight)
         tp = tp * point_falloff(lit[0], v.depth == 0 ? (double)v.hit.t : length(v.s.p - lit[0].p));
     const Bsdf bsdf(v.mat, v.kd, v.ns, v.s.ng, -v.ray.d, eta_i, eta_t, false);
-    lit.push_back(surface_vertex(v, tp, lit.back(), eta_i, eta_t, bsdf.continuous()));
+    push_surface_vertex(lit, v, tp, eta_i, eta_t, bsdf, false);
     push_media(ln, i, true, v.st.media, crossing ? after : v.st.media);
     const double time = v.ray.time;
     if (lit.back().connectible) {
@@ -145,7 +145,7 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
     if (!(max_component(c) > 0)) return;
     if (lights.kind_of(ls.entry) == LightSampler::Sky) {
         // Against the camera subpath's own direction only, as in the path tracer.
-        c = c * power_heuristic(ls.pdf, pdf_c);
+        c = c * settings.strategy_weight(1, t, power_heuristic(ls.pdf, pdf_c));
         const double eps = surface_epsilon(pt.p, 0.0);
         grow_push(ln.shadow_rays) = {pt.p + pt.ng * (dot(ls.dir, pt.ng) > 0 ? eps : -eps), ls.dir, INFINITY,
                                      (float)time};
@@ -172,7 +172,7 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
     j.pt_rev = to_area(pdf_emit, q, pt);
     j.pt_minus_rev = to_area(vertex_pdf(pt, ls.dir, pt.wo), pt, cam[t - 2]);
     j.qs_rev = to_area(pdf_c, pt, q);
-    c = c * mis_weight(cam, t, ln.scratch.lit[i], 1, j, pinhole);
+    c = c * settings.strategy_weight(1, t, mis_weight(cam, t, ln.scratch.lit[i], 1, j, pinhole));
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
     shadow(ln, pt.p, pt.ng, q.p, q.ng, time, {i, c, 0, 0, false}, media_toward(ln, i, false, t - 1, ls.dir));
 }
@@ -199,7 +199,7 @@ void BdptKernel::join(Lane<BdptKernel>& ln, uint32_t i, int t, int s, double tim
     j.pt_rev = to_area(pdf_l, qs, pt);
     j.pt_minus_rev = to_area(vertex_pdf(pt, dir, pt.wo), pt, cam[t - 2]);
     j.qs_minus_rev = to_area(vertex_pdf(qs, -dir, qs.wo), qs, lit[s - 2]);
-    c = c * mis_weight(cam, t, lit, s, j, pinhole);
+    c = c * settings.strategy_weight(s, t, mis_weight(cam, t, lit, s, j, pinhole));
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
     shadow(ln, pt.p, pt.ng, qs.p, qs.ng, time, {i, c, 0, 0, false}, media_toward(ln, i, false, t - 1, dir));
 }
@@ -229,7 +229,7 @@ void BdptKernel::splat_to_camera(Lane<BdptKernel>& ln, uint32_t i, double time) 
     JoinDensities j;
     j.qs_rev = to_area(pdf_cam, eye, qs);
     j.qs_minus_rev = to_area(vertex_pdf(qs, dir, qs.wo), qs, lit[s - 2]);
-    c = c * mis_weight(ln.scratch.cam[i], 1, lit, s, j, true);
+    c = c * settings.strategy_weight(s, 1, mis_weight(ln.scratch.cam[i], 1, lit, s, j, true));
     if (!(max_component(c) > 0) || !std::isfinite(c.x + c.y + c.z)) return;
     shadow(ln, qs.p, qs.ng, camera.eye, Vec3{0, 0, 0}, time, {i, c, fx, fy, true},
            media_toward(ln, i, true, s - 1, dir));
