@@ -1,12 +1,13 @@
 """Metropolis light transport (integrator='mlt', ext/integrators/mlt*.{h,cpp}).
 
-What the chains must keep: each step splats the current state and the proposal with
-weights (1 - a) / f and a / f of their luminance f, so every step adds exactly one unit of
-luminance, and the image is scaled so that its mean luminance is b, the mean target of the
-independent samples (the bootstrap's 10^5 and every large step's proposal). So the image
-mean is as noisy as a BDPT estimate of that many samples; what the mutations decide is how
-the brightness is spread over the pixels, which the furnace (flat) and the regions of the
-room (against BDPT) check.
+What the chains must keep: each chain keeps one path depth, and each step splats the
+current state and the proposal with weights (1 - a) / f and a / f of their luminance f
+times their depth's weight, and the image is scaled so that its mean luminance is b, the
+mean luminance of the bootstrap's 10^5 BDPT samples. So the image mean is as noisy as a
+BDPT estimate of that many samples; what the mutations decide is how the brightness is
+spread over the pixels, which the furnace (flat) and the regions of the room (against
+BDPT) check, and what the paths of one depth and one strategy carry, which their means
+depth by depth (against BDPT's light of that many segments) check.
 """
 from __future__ import annotations
 
@@ -114,7 +115,8 @@ def test_agrees_with_bdpt(write):
     mutations large steps): its variance is a BDPT sample's over n, which BDPT's renders
     give: within pixels 256 times a pixel's variance (from the two seeds), between pixels
     the spread of their means (the lamp's pixels make it large). Within 4.5 standard errors
-    of both. The regions' shares of the image (independent of b) within 6%: 96-144 pixels
+    of both (n = 10^5: the large steps, paths of one strategy, go into the depths' shares
+    of b, not into b). The regions' shares of the image (independent of b) within 6%: 96-144 pixels
     at 1024 mutations a pixel (a chain keeps its path depth and a mutation makes one
     strategy's path: cheaper than a BDPT sample, noisier; at 256 a region's share was
     off by up to 13%)."""
@@ -123,7 +125,7 @@ def test_agrees_with_bdpt(write):
     var_pixel = (b1 - b2) ** 2 / 2                     # one render's, per pixel
     se_bdpt = np.sqrt(var_pixel.mean() / bdpt.size / 2)
     var_f = 256 * var_pixel.mean() + bdpt.var()        # a sample's: within and between pixels
-    n = 100000 + 0.3 * 1024 * bdpt.size
+    n = 100000
     rgb = render(write, room("mlt", 1024), seed=1)
     assert np.isfinite(rgb).all()
     mlt = rgb @ LUMA
@@ -192,23 +194,43 @@ def test_what_mlt_does_not_do_is_said_once(write):
     assert len(caught) == 1 and np.isfinite(img).all()
 
 
-def test_mean_agrees_with_bdpt_depth_by_depth(write):
-    """Each chain keeps one path depth and a mutation evaluates one strategy of it (times
-    the number of strategies): MLT's image mean is b, the sum over depths of the mean
-    target of that depth's independent samples. So the light carried by paths of exactly k
-    segments (the mean at max_depth k minus the mean at k - 1) must be BDPT's, for k = 1..4.
-    MLT's noise is measured from six seeds (the spread of their depth-k parts), BDPT's from
-    two (per pixel, as test_agrees_with_bdpt); within 5 standard errors (a t of 5 degrees
-    of freedom: p < 0.005 if they agree). Depth 2 is most of the room's light, within 3%."""
-    seeds, depths = range(1, 7), range(1, 5)
-    mlt = {k: np.array([(render(write, room("mlt", 4), seed=s, max_depth=k) @ LUMA).mean() for s in seeds])
-           for k in depths}
-    bdpt = {k: [render(write, room("bdpt", 128), seed=s, max_depth=k) @ LUMA for s in (1, 2)] for k in depths}
-    zero_m, zero_b = np.zeros(len(seeds)), [np.zeros((24, 24))] * 2
-    for k in depths:
-        dm = mlt[k] - mlt.get(k - 1, zero_m)
-        d1, d2 = (bdpt[k][j] - bdpt.get(k - 1, zero_b)[j] for j in (0, 1))
+def mlt_counts(write, monkeypatch, lua: str, **settings) -> dict:
+    """What the MLT render's last core call returned (ray counts, brightness, and each
+    depth's mean colour, mean squares and number of one-strategy paths)."""
+    got = []
+    render_mlt = _core.Integrator.render_mlt
+
+    def spy(self, film, steps):
+        got.append(render_mlt(self, film, steps))
+        return got[-1]
+
+    monkeypatch.setattr(_core.Integrator, "render_mlt", spy)
+    render(write, lua, **settings)
+    return got[-1]
+
+
+def test_paths_of_one_strategy_agree_with_bdpt_depth_by_depth(write, monkeypatch):
+    """Each chain keeps one path depth d (d + 1 segments) and a mutation makes one strategy's
+    path of it, with exact subpath lengths and no roulette, times the number of strategies:
+    the mean luminance of those paths (the bootstrap's and the large steps', depth_means) is
+    an estimate, independent of BDPT's, of the light carried by paths of exactly d + 1
+    segments, which is BDPT's mean at max_depth d + 1 minus its mean at max_depth d (two
+    seeds each, the same seed subtracted). For 1..4 segments within 5 combined standard
+    errors: MLT's from the paths' own spread (var / paths, summed over the three channels'
+    luminance: a path's luminance is its target), BDPT's from the two seeds per pixel (as
+    test_agrees_with_bdpt). Two segments are most of the room's light: within 3%."""
+    c = mlt_counts(write, monkeypatch, room("mlt", 1), max_depth=4)
+    means, squares, paths = (np.array(c[k]) for k in ("depth_means", "depth_squares", "depth_paths"))
+    assert len(means) == 4 and np.all(paths >= 25000 / 4)   # a quarter of 10^5 evenly, the rest by the light
+    bdpt = {k: [render(write, room("bdpt", 128), seed=s, max_depth=k) @ LUMA for s in (1, 2)] for k in range(1, 5)}
+    zero = [np.zeros((24, 24))] * 2
+    for k in range(1, 5):
+        m = means[k - 1] @ LUMA
+        # The luminance's variance from the channels' squares is not at hand: bound it by
+        # the channels' (Cauchy-Schwarz: (sum w x)^2 <= sum w * sum w x^2 for w >= 0).
+        var = (squares[k - 1] @ LUMA) * LUMA.sum() - m ** 2
+        d1, d2 = (bdpt[k][j] - bdpt.get(k - 1, zero)[j] for j in (0, 1))
         db = (d1 + d2) / 2
-        se = np.sqrt(dm.var(ddof=1) / len(seeds) + ((d1 - d2) ** 2 / 2).mean() / d1.size / 2)
-        assert abs(dm.mean() - db.mean()) <= 5 * se, (k, dm.mean(), db.mean(), se)
+        se = np.sqrt(var / paths[k - 1] + ((d1 - d2) ** 2 / 2).mean() / d1.size / 2)
+        assert abs(m - db.mean()) <= 5 * se, (k, m, db.mean(), se)
         assert se < 0.03 * db.mean() or k != 2, (k, se, db.mean())

@@ -163,12 +163,21 @@ void bind_integrators(py::module_& m, py::module_& testing) {
                 c["steps_total"] = it.mlt->steps_total();
                 c["chains"] = it.mlt->chains();
                 c["brightness"] = it.mlt->brightness();
+                py::list means, squares;
+                for (const auto& m : it.mlt->depth_means()) means.append(py::make_tuple(m[0], m[1], m[2]));
+                for (const auto& m : it.mlt->depth_means(true)) squares.append(py::make_tuple(m[0], m[1], m[2]));
+                c["depth_means"] = means;
+                c["depth_squares"] = squares;
+                c["depth_paths"] = py::cast(it.mlt->depth_paths());
                 return c;
             },
             py::arg("film"), py::arg("steps"),
             "integrator 'mlt': `steps` more steps of every Markov chain (the first call runs the bootstrap) "
             "into `film`, which holds the whole image (GIL released); returns the ray counts and steps_left, "
-            "steps_total, chains, brightness (the bootstrap's mean target)");
+            "steps_total, chains, brightness (the image's mean luminance, from the bootstrap's BDPT samples) "
+            "and depth_means, depth_squares, depth_paths (each path depth's mean colour of its one-strategy paths so "
+            "far, "
+            "the mean of each channel's square, and the number of those paths)");
 
     // Traces samples the caller made, with the settings an Integrator would hold.
     auto trace = [](Scene& scene, py::dict camera, const Array<float>& film, const BoundOptions& options,

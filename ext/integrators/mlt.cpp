@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 
 #include "integrators/bdpt_kernel.h"
@@ -34,10 +33,11 @@ struct ChainSource final : bdpt_detail::SampleSource {
 // The strategy of chain c's proposal at its depth d: s = 0 .. d + 1, t = d + 2 - s (1 for
 // d = 0, which only s = 0, t = 2 makes: rt runs no s = 1, t = 1), s from its value. The
 // strategies that can add nothing are left out: s >= 2 without light subpaths (no light
-// but the background), t = 1 with a lens (light tracing is for pinholes).
+// but the background), t = 1 with a lens (light tracing is for pinholes). Depth < 0 (the
+// bootstrap's brightness samples): the whole BDPT estimator, every strategy, roulette on.
 inline void pick_strategy(Chain& c, bool light_paths, bool pinhole) {
-    if (c.depth == 0) {
-        c.strategies = 1, c.strategy = {0, 2};
+    if (c.depth <= 0) {
+        c.strategies = 1, c.strategy = c.depth < 0 ? bdpt_detail::Strategy{} : bdpt_detail::Strategy{0, 2};
         return;
     }
     const int last = !light_paths ? 1 : pinhole ? c.depth + 1 : c.depth;  // the largest s
@@ -46,8 +46,10 @@ inline void pick_strategy(Chain& c, bool light_paths, bool pinhole) {
     c.strategy = {s, c.depth + 2 - s};
 }
 
-// The keys of the random numbers: a bootstrap path's (sample j, depth d: j * depths + d;
-// also its chain's first state), a chain's step's, and a chain's pick of its first state.
+// The keys of the random numbers: a bootstrap BDPT sample's (the brightness), a bootstrap
+// path's (path j of the depth-major list: also its chain's first state), a chain's step's,
+// and the chains' pick of their first states.
+inline uint32_t brightness_key(uint32_t seed, uint64_t j) { return hash3(seed, (uint32_t)j, 0xb1697u); }
 inline uint32_t bootstrap_key(uint32_t seed, uint64_t j) { return hash3(seed, (uint32_t)j, 0xb0075u); }
 inline uint32_t step_key(uint32_t seed, uint64_t chain, uint32_t step) {
     return hash3(seed ^ 0x6d6c7400u, (uint32_t)chain, step);
@@ -75,7 +77,6 @@ MltRender::MltRender(const Scene& scene, const Camera& camera, const MltSettings
     source_->per_pixel = 1.0 / (double)pixels;
     kernel_->source = source_.get();
     light_paths_ = !kernel_->light_cdf.empty() && kernel_->light_cdf.back() > 0 && settings_.max_depth >= 2;
-    if (const char* e = std::getenv("RT_MLT_SIGMA")) mlt_detail::g_sigma = std::atof(e);  // EXPERIMENT
 }
 
 MltRender::~MltRender() = default;
@@ -118,55 +119,145 @@ void MltRender::trace(Chain* chains, size_t count, RayCounts& counts) {
     }
 }
 
-// The bootstrap: independent samples (large steps of fresh chains), each a path of every
-// depth, their mean target b_d a depth, and each chain's first state and depth picked
-// among them in proportion to their target.
+// The bootstrap: `bootstrap` BDPT samples (every strategy) give the image's brightness b;
+// then `bootstrap` paths (large steps of fresh chains, each of one depth and one strategy)
+// give each depth's share of b, and each chain its first state and depth, picked among them
+// in proportion to their target. A quarter of the paths are spread evenly over the depths,
+// the rest over the depths in proportion to the light found near them (kNear), so that a
+// high max_depth does not spend most of them where there is none.
 void MltRender::start(RayCounts& counts) {
     started_ = true;
     const uint32_t seed = settings_.seed;
-    const size_t depths = (size_t)std::max(1, settings_.max_depth);
-    const size_t samples = ((size_t)settings_.bootstrap + depths - 1) / depths;
-    const size_t n = samples * depths;  // path j * depths + d: sample j's of depth d
-    std::vector<double> cdf(n);
-    f_sum_.assign(depths, 0.0), f_count_.assign(depths, (double)samples);
     constexpr size_t kBatch = 4096;
     std::vector<Chain> boot;
-    double total = 0;
-    for (size_t j0 = 0; j0 < n; j0 += kBatch) {
-        const size_t m = std::min(kBatch, n - j0);
+    // The brightness: BDPT samples, whose mean luminance is the image's, with BDPT's
+    // variance (a path of one strategy, times their number, spreads far more).
+    const size_t nb = (size_t)settings_.bootstrap;
+    double bsum = 0;
+    for (size_t j0 = 0; j0 < nb; j0 += kBatch) {
+        const size_t m = std::min(kBatch, nb - j0);
         boot.assign(m, Chain());
-        for (size_t k = 0; k < m; ++k) {
-            boot[k].start(mlt_detail::bootstrap_key(seed, j0 + k), true);
-            boot[k].depth = (int)((j0 + k) % depths);
-        }
+        for (size_t k = 0; k < m; ++k)
+            boot[k].start(mlt_detail::brightness_key(seed, j0 + k), true), boot[k].depth = -1;
         trace(boot.data(), m, counts);
-        for (size_t k = 0; k < m; ++k) {
-            cdf[j0 + k] = total += boot[k].f_proposed;
-            f_sum_[boot[k].depth] += boot[k].f_proposed;
-        }
+        for (size_t k = 0; k < m; ++k) bsum += boot[k].f_proposed;
     }
-    b_ = brightness();
+    b_ = bsum / (double)nb;
+    const size_t depths = (size_t)std::max(1, settings_.max_depth);
+    std::vector<std::vector<uint32_t>> keys(depths);  // each depth's paths (their keys)
+    std::vector<std::vector<double>> fs(depths);      // and their targets
+    f_sum_.assign(depths, 0.0), f_count_.assign(depths, 0.0);
+    rgb_sum_.assign(depths, {0.0, 0.0, 0.0});
+    rgb_sq_.assign(depths, {0.0, 0.0, 0.0});
+    uint64_t next_key = 0;
+    // Paths of depth d, n[d] of them, traced in batches.
+    auto paths = [&](const std::vector<size_t>& n) {
+        std::vector<int> which;
+        for (size_t d = 0; d < depths; ++d) which.insert(which.end(), n[d], (int)d);
+        for (size_t j0 = 0; j0 < which.size(); j0 += kBatch) {
+            const size_t m = std::min(kBatch, which.size() - j0);
+            boot.assign(m, Chain());
+            for (size_t k = 0; k < m; ++k) {
+                const int d = which[j0 + k];
+                keys[d].push_back(mlt_detail::bootstrap_key(seed, next_key++));
+                boot[k].start(keys[d].back(), true);
+                boot[k].depth = d;
+            }
+            trace(boot.data(), m, counts);
+            for (size_t k = 0; k < m; ++k) {
+                fs[boot[k].depth].push_back(boot[k].f_proposed);
+                add_colour(boot[k]);
+                f_sum_[boot[k].depth] += boot[k].f_proposed, f_count_[boot[k].depth] += 1;
+            }
+        }
+    };
+    const size_t n1 = std::max<size_t>(1, (nb / 4 + depths - 1) / depths);  // a depth, evenly
+    paths(std::vector<size_t>(depths, n1));
+    // The rest in proportion to the light of the depths near d, (mean target of depth k)
+    // kNear^|d - k|, k != d: so a depth's count does not depend on its own paths (its mean
+    // stays unbiased), and the light of a depth next to lit ones is looked for.
+    constexpr double kNear = 0.8;
+    std::vector<double> near(depths, 0.0);  // two sweeps: from below, then from above
+    double near_sum = 0, run = 0;
+    for (size_t d = 1; d < depths; ++d) near[d] = run = kNear * std::max(run, f_sum_[d - 1] / f_count_[d - 1]);
+    run = 0;
+    for (size_t d = depths - 1; d-- > 0;) {
+        run = kNear * std::max(run, f_sum_[d + 1] / f_count_[d + 1]);
+        near[d] = std::max(near[d], run);
+    }
+    for (double v : near) near_sum += v;
+    const size_t rest = nb > n1 * depths ? nb - n1 * depths : 0;
+    if (near_sum > 0 && rest > 0) {
+        std::vector<size_t> n2(depths);
+        for (size_t d = 0; d < depths; ++d) n2[d] = (size_t)std::llround((double)rest * near[d] / near_sum);
+        paths(n2);
+    }
     chains_.assign(count_, Chain());
-    if (!(total > 0)) return;  // a black image: nothing to splat
+    chains_at_.assign(depths, 0);
+    expected_.assign(depths, 0.0);
+    // The cdf over every path, depth by depth: path j of depth d weighs f_j / (depth d's
+    // paths), so that depth d's run of it is its mean target.
+    std::vector<double> cdf;
+    std::vector<std::pair<uint32_t, int>> of;  // each cdf entry's key and depth
+    double total = 0;
+    for (size_t d = 0; d < depths; ++d)
+        for (size_t j = 0; j < fs[d].size(); ++j) {
+            cdf.push_back(total += fs[d][j] / f_count_[d]);
+            of.push_back({keys[d][j], (int)d});
+        }
+    if (!(total > 0) || !(b_ > 0)) {  // a black image: nothing to splat
+        b_ = 0;
+        return;
+    }
     // Systematic resampling: chain c's pick is at (c + u0) / chains of the way through the
-    // cdf, so every depth (and region) gets its share of the chains to within one, while
-    // the chains' starts together are still distributed in proportion to the target.
+    // cdf, so the chains' starts together are distributed in proportion to the target, and
+    // depth d, one run of the cdf, gets floor or ceil of its expected share e_d of the
+    // chains (ceil with probability e_d's fraction): at least one if e_d >= 1.
     const double u0 = mlt_detail::uniform(hash3(seed, 0, 0x5e1ec7u), 0, mlt_detail::kLarge);
     for (size_t c = 0; c < count_; ++c) {
         const double u = ((double)c + u0) / (double)count_ * total;
         size_t j = (size_t)(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
-        j = std::min(j, n - 1);
-        chains_[c].start(mlt_detail::bootstrap_key(seed, j), true);
-        chains_[c].depth = (int)(j % depths);
+        j = std::min(j, cdf.size() - 1);
+        chains_[c].start(of[j].first, true);
+        chains_[c].depth = of[j].second;
     }
-    chains_at_.assign(depths, 0);
+    // Shuffled (Fisher-Yates by hashed values), so that a partial last step, the first
+    // chains, is a random subset of them, not the first depths'.
+    for (size_t c = count_ - 1; c > 0; --c) {
+        const size_t r = (size_t)(mlt_detail::uniform(hash3(seed, (uint32_t)c, 0x5b0ff1eu), 0, mlt_detail::kLarge) *
+                                  (double)(c + 1));
+        std::swap(chains_[c], chains_[std::min(r, c)]);
+    }
     for (const Chain& c : chains_) ++chains_at_[c.depth];
+    for (size_t d = 0; d < depths; ++d) expected_[d] = f_sum_[d] / f_count_[d] / total * (double)count_;
     trace(chains_.data(), count_, counts);  // the first states, as the bootstrap traced them
     for (Chain& c : chains_) {
         std::swap(c.current, c.proposed);
         c.f_current = c.f_proposed;
         c.accept();
     }
+}
+
+// A path's colour into its depth's sums (depth_means), if its target counts.
+void MltRender::add_colour(const Chain& c) {
+    if (!(c.f_proposed > 0)) return;
+    double rgb[3] = {0, 0, 0};
+    for (const FilmSplat& s : c.proposed) rgb[0] += s.r, rgb[1] += s.g, rgb[2] += s.b;
+    for (int k = 0; k < 3; ++k) rgb_sum_[c.depth][k] += rgb[k], rgb_sq_[c.depth][k] += rgb[k] * rgb[k];
+}
+
+// The weight of a splat of depth d (times a / f or (1 - a) / f): depth d's light, b_d = b
+// times its share (the mean target of its independent samples, the bootstrap's and the
+// large steps', over the sum of those means), over its chains' share of all chains. A depth
+// expected to get at least one chain has floor or ceil of e_d: over the n_d it got, so its
+// light is b_d whatever its count. A rarer depth has one chain with probability e_d, none
+// otherwise: over e_d (Horvitz-Thompson), so that its light is b_d on average and not lost.
+double MltRender::depth_weight(int d) const {
+    double sum = 0;
+    for (size_t k = 0; k < f_sum_.size(); ++k) sum += f_sum_[k] / f_count_[k];
+    const double bd = b_ * (f_sum_[d] / f_count_[d]) / sum;
+    const double share = expected_[d] >= 1 ? (double)chains_at_[d] : expected_[d];
+    return bd * (double)count_ / share;
 }
 
 int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
@@ -188,6 +279,8 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
         const bool last = steps_done_ == steps_total_ - 1;
         const size_t count = last ? (size_t)(mutations_ - (steps_total_ - 1) * (int64_t)count_) : count_;
         if (!(b_ > 0)) continue;
+        std::vector<double> wd(f_sum_.size());  // each depth's, as the step starts
+        for (size_t d = 0; d < wd.size(); ++d) wd[d] = chains_at_[d] ? depth_weight((int)d) : 0.0;
         std::vector<uint32_t> keys(count);
         for (size_t k = 0; k < count; ++k) {
             Chain& c = chains_[k];
@@ -200,13 +293,14 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
         for (size_t k = 0; k < count; ++k) {
             Chain& c = chains_[k];
             const double a = c.f_current > 0 ? std::min(1.0, c.f_proposed / c.f_current) : 1.0;
-            // Depth d's splats times b_d / (its share of the chains): each depth's light is its
-            // own brightness, however many chains it drew.
-            const double bd = f_sum_[c.depth] / f_count_[c.depth];
-            const double wd = bd * (double)count_ / (double)chains_at_[c.depth];
-            if (a > 0 && c.f_proposed > 0) add(c.proposed, wd * a / c.f_proposed);
-            if (a < 1) add(c.current, wd * (1 - a) / c.f_current);
-            if (c.large()) f_sum_[c.depth] += c.f_proposed, f_count_[c.depth] += 1;  // an independent sample too
+            const double w = wd[c.depth];
+            weights_ += w;
+            if (a > 0 && c.f_proposed > 0) add(c.proposed, w * a / c.f_proposed);
+            if (a < 1) add(c.current, w * (1 - a) / c.f_current);
+            if (c.large()) {  // an independent sample too
+                f_sum_[c.depth] += c.f_proposed, f_count_[c.depth] += 1;
+                add_colour(c);
+            }
             if (mlt_detail::uniform(keys[k], mlt_detail::kAcceptDim, mlt_detail::kLarge) < a) {
                 std::swap(c.current, c.proposed);
                 c.f_current = c.f_proposed;
@@ -216,13 +310,11 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
             }
         }
     }
-    // The mutations made so far, a pixel: the image is b / that times the sums, b the sum
-    // over depths of the mean target of the bootstrap's samples and of every large step's
-    // proposal at that depth.
-    const int64_t done = std::min(mutations_, steps_done_ * (int64_t)count_);
-    const double b = brightness();
-    (void)b;
-    film.light_paths = (double)done / ((double)W * H);
+    // Each mutation splats luminance w in all (its depth's weight), so the image is the
+    // sums times b over the mean w a pixel: its mean luminance is b. (A step of every chain
+    // splats count_ b on average, exactly but for the depths with under one chain expected;
+    // a partial last step, of a random subset of the chains, splats about its share.)
+    film.light_paths = b_ > 0 ? weights_ / b_ / ((double)W * H) : 0.0;
     return steps_total_ - steps_done_;
 }
 

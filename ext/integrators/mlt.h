@@ -7,26 +7,33 @@
 // SampleSource::strategy), its one contribution times its MIS weight times n. The target
 // is that contribution's luminance.
 //
-//   bootstrap  ceil(`bootstrap` / max_depth) independent samples, each a path of every
-//              depth, estimate the brightness b_d of each depth (their mean target) and give
-//              each chain its first state and depth, picked among all of them in proportion
-//              to the target (so the chains start in their stationary distribution)
+//   bootstrap  `bootstrap` BDPT samples (every strategy, Russian roulette) give the
+//              image's brightness b, their mean luminance; then `bootstrap` paths of one
+//              depth and one strategy each (a quarter spread evenly over the depths, the
+//              rest where light was found near them) give each depth's share of b (their
+//              mean target over the sum of those means) and each chain its first state and
+//              depth, picked among them in proportion to the target (systematic resampling:
+//              so the chains start in their stationary distribution, and a depth gets
+//              floor or ceil of its expected share of the chains)
 //   chains     `chains` Markov chains, run in lockstep: a step is one proposal of every
 //              chain (each at its own depth), traced together as one batch of the wavefront
 //              driver (driver.h), each chain's values read through BdptKernel's SampleSource
-//   mutations  a proposal is a large step (an independent sample) with probability
-//              `large_step`, else a small one (mlt_chain.h); both the current state and
-//              the proposal are splatted, weighted by the acceptance probability a and
-//              1 - a (expected values), then the proposal is accepted with probability a
+//   mutations  a proposal is a large step (an independent sample, whose target also goes
+//              into its depth's share) with probability `large_step`, else a small one
+//              (mlt_chain.h); both the current state and the proposal are splatted,
+//              weighted by the acceptance probability a and 1 - a (expected values), then
+//              the proposal is accepted with probability a
 //
-// The film's pixel is b / mutations_per_pixel times the sum of what was splatted into it
-// (Film::light_splat, light_paths = mutations per pixel / b), b = the sum over depths of
-// b_d, each the mean target of that depth's independent samples: the bootstrap's and the
-// large steps' proposals of chains at that depth (Kelemen's estimate). Splats go to the pixel they
+// A splat of depth d is weighted by b_d (b times its share) over its chains' share of all
+// chains (MltRender::depth_weight), so that each depth's light is b_d however many chains
+// it drew; the film's pixel is the sum of what was splatted into it times b over the
+// weights splatted a pixel (Film::light_splat, light_paths), so the image's mean luminance
+// is b. Splats go to the pixel they
 // fall in (a box filter), whatever the render's filter. Every chain's random numbers are its own (seeded by the seed,
 // the chain and the step), and the splats are added chain by chain in a fixed order on one thread: the image is the
 // same at any thread count.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -67,18 +74,27 @@ class MltRender {
     int64_t run(Film& film, int64_t steps, RayCounts& counts);
     int64_t steps_total() const { return steps_total_; }
     int64_t steps_done() const { return steps_done_; }
-    // The sum over depths of the mean target: of the bootstrap's samples and every large
-    // step's proposal so far.
-    double brightness() const {
-        double b = 0;
-        for (size_t d = 0; d < f_sum_.size(); ++d) b += f_count_[d] > 0 ? f_sum_[d] / f_count_[d] : 0.0;
-        return b;
+    // The image's mean luminance: the bootstrap's BDPT samples' mean target.
+    double brightness() const { return b_; }
+    // Each depth's mean colour (r, g, b) of its paths of one strategy so far, the
+    // bootstrap's and the large steps' (their luminance is the depth's mean target): their
+    // sum over the depths is an estimate of the image's mean, independent of BDPT's.
+    // squares: the mean of each channel's square instead (for their variance).
+    std::vector<std::array<double, 3>> depth_means(bool squares = false) const {
+        std::vector<std::array<double, 3>> m(rgb_sum_.size());
+        const auto& sums = squares ? rgb_sq_ : rgb_sum_;
+        for (size_t d = 0; d < m.size(); ++d)
+            for (int c = 0; c < 3; ++c) m[d][c] = f_count_[d] > 0 ? sums[d][c] / f_count_[d] : 0.0;
+        return m;
     }
+    const std::vector<double>& depth_paths() const { return f_count_; }
     size_t chains() const { return count_; }
 
   private:
     void start(RayCounts& counts);
     void trace(mlt_detail::Chain* chains, size_t count, RayCounts& counts);  // their proposals
+    double depth_weight(int d) const;
+    void add_colour(const mlt_detail::Chain& c);
     const Scene& scene_;
     const Camera& camera_;
     MltSettings settings_;
@@ -87,12 +103,15 @@ class MltRender {
     std::vector<mlt_detail::Chain> chains_;
     std::vector<float> film_xy_, radiance_;
     int64_t mutations_ = 0, steps_total_ = 0, steps_done_ = 0;
-    size_t count_ = 0;                     // chains
-    bool light_paths_ = false;             // light subpaths can start (s >= 2 strategies)
-    std::vector<int64_t> chains_at_;       // chains at each depth
-    double b_ = 0;                         // the bootstrap's brightness
-    std::vector<double> f_sum_, f_count_;  // targets of the independent samples, by depth
+    size_t count_ = 0;                                     // chains
+    bool light_paths_ = false;                             // light subpaths can start (s >= 2 strategies)
+    std::vector<int64_t> chains_at_;                       // chains at each depth
+    std::vector<double> expected_;                         // chains each depth was expected to get (e_d)
+    double b_ = 0;                                         // the image's brightness (the bootstrap's BDPT samples)
+    std::vector<double> f_sum_, f_count_;                  // targets of the independent paths, by depth
+    std::vector<std::array<double, 3>> rgb_sum_, rgb_sq_;  // and their colours (and squares)
     bool started_ = false;
+    double weights_ = 0;  // the weights of the mutations splatted so far (depth_weight)
 };
 
 }  // namespace rt

@@ -25,7 +25,6 @@ namespace rt {
 namespace mlt_detail {
 
 constexpr double kSigma = 0.01;  // a small step's standard deviation (pbrt-v4's default)
-inline double g_sigma = kSigma;  // EXPERIMENT
 
 // Purposes of a step's random numbers: a dimension's large-step value, its fresh value,
 // the two uniforms of its small step's normal; and the step's own decisions.
@@ -62,7 +61,7 @@ class Chain {
             const double n = (double)(iteration_ - v.modified);
             const double u1 = 1.0 - (double)uniform(key_, dim, kNormal1), u2 = uniform(key_, dim, kNormal2);
             const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-            double w = v.u + g_sigma * std::sqrt(n) * z;
+            double w = v.u + kSigma * std::sqrt(n) * z;
             w -= std::floor(w);
             v.u = (float)w;
             if (!(v.u < 1.0f)) v.u = 0.0f;  // rounded up to 1: wrapped
