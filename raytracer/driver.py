@@ -12,6 +12,7 @@ enough (a decision that depends only on that pixel's earlier samples, never on t
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field, make_dataclass
@@ -240,6 +241,7 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
         options.mlt_large_step = m.get("large_step", settings.SETTINGS["mlt"].fields["large_step"].default)
         options.mlt_bootstrap = m.get("bootstrap", settings.SETTINGS["mlt"].fields["bootstrap"].default)
         options.mlt_chains = m.get("chains", 0)
+        options.mlt_direct = m.get("direct", options.mlt_mutations_per_pixel)
         options.mlt_shutter = core_shutter(r.shutter)
     if r.integrator == "bdpt" and r.bdpt.keys() & {"s", "t"}:
         options.bdpt_s, options.bdpt_t = bdpt_strategy(job, r.bdpt)
@@ -298,7 +300,8 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
                                                               prepass),
                                   _core.IntegratorKind[r.integrator])
     if r.integrator == "mlt":
-        result = render_mlt(job, r, s, integrator, (y0, y1), start, progress, preview)
+        direct = mlt_direct(job, r, s, scene, camera, sampler)
+        result = render_mlt(job, r, s, integrator, direct, (y0, y1), start, progress, preview)
         if result.passes_done and r.npr is not None and rows is None:
             result.image = npr.finish(result.image, npr.resolve(r.npr), scene, camera,
                                       0.5 * sum(core_shutter(r.shutter)), s.threads, r.exposure)
@@ -370,12 +373,34 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
 MLT_ROUNDS = 16   # snapshots of an MLT render (previews, Ctrl-C): the chains' steps in 16 rounds
 
 
-def render_mlt(job: RenderJob, r: Resolved, s: RenderSettings, integrator: _core.Integrator, rows: tuple[int, int],
+def mlt_direct(job: RenderJob, r: Resolved, s: RenderSettings, scene: _core.Scene, camera: dict,
+               sampler: CameraSampler) -> tuple[_core.Integrator, CameraSampler] | None:
+    """integrator='mlt' with mlt={direct=N}, N > 0 (the default: the mutations a pixel): the
+    paths of one segment (the emitters and background the camera sees directly) are left out
+    of the chains (ext/integrators/bdpt.h, skip_direct) and drawn by the path tracer at
+    max_depth 1 with N stratified camera samples a pixel, as Veach and Guibas draw direct
+    light by standard means beside their chains. A lamp in view would otherwise take most of
+    the chains' mutations (in the Cornell box more than half) and still be noisy at its
+    edges. The integrator and sampler of that pass, or None."""
+    n = r.mlt.get("direct", r.mlt.get("mutations_per_pixel", r.spp))
+    if n == 0:
+        return None
+    one = dataclasses.replace(r, integrator="path", max_depth=1)
+    pass_sampler = CameraSampler(r.width, n, r.seed, r.sampler, core_shutter(r.shutter),
+                                 lens=sampler.dims >= 4)
+    options = core_options(job, one, s.threads, pass_sampler, scene)
+    return _core.Integrator(scene, camera, options, _core.IntegratorKind.path), pass_sampler
+
+
+def render_mlt(job: RenderJob, r: Resolved, s: RenderSettings, integrator: _core.Integrator,
+               direct: tuple[_core.Integrator, CameraSampler] | None, rows: tuple[int, int],
                start: float, progress, preview) -> RenderResult:
     """integrator='mlt' (ext/integrators/mlt.h): the Markov chains splat anywhere in the
     image, so the whole image is rendered (a band of rows is cut from it), in MLT_ROUNDS
     rounds of the chains' steps, each ending with a snapshot. How the steps are cut into
-    rounds changes nothing in the image. No AOVs: the splats have no primary hits."""
+    rounds changes nothing in the image. `direct` (mlt_direct) is traced first, into the
+    film's filtered sums; the chains' splats go beside them. No AOVs: the splats have no
+    primary hits."""
     y0, y1 = rows
     if r.denoise:
         warn_scene("integrator 'mlt' has no albedo and normal layers: not denoised", job.where.path, job.where.line)
@@ -384,9 +409,19 @@ def render_mlt(job: RenderJob, r: Resolved, s: RenderSettings, integrator: _core
                    job.where.line)
     film = Film(r.width, 0, r.height, r.filter, stats=False)
     mpp = r.mlt.get("mutations_per_pixel", r.spp)
+    rays = {"primary": 0, "shadow": 0, "secondary": 0}
+    if direct is not None:
+        one, pass_sampler = direct
+        pixels = np.arange(r.width * r.height, dtype=np.uint32)
+        per_batch = max(1, BATCH_SAMPLES // pass_sampler.spp)
+        for k in range(0, len(pixels), per_batch):
+            counts = trace_batch(one, film, pass_sampler, pixels[k:k + per_batch], 0, pass_sampler.spp)
+            for name in rays:
+                rays[name] += counts[name]
     counts = integrator.render_mlt(film.core, 0)   # the bootstrap
     total = counts["steps_total"]
-    rays = {k: counts[k] for k in ("primary", "shadow", "secondary")}
+    for name in rays:
+        rays[name] += counts[name]
     result = RenderResult(np.zeros((y1 - y0, r.width, 3), np.float32), r.width, y1 - y0, mpp,
                           passes_total=MLT_ROUNDS, y0=y0)
     last_preview = time.perf_counter()

@@ -152,7 +152,7 @@ def test_the_option_is_in_the_schema():
     assert s["max_depth"].defaults["mlt"] == s["max_depth"].defaults["bdpt"]
     assert s["tonemap"].defaults["mlt"] == "srgb"
     f = s["mlt"].fields
-    assert set(f) == {"mutations_per_pixel", "large_step", "bootstrap", "chains"}
+    assert set(f) == {"mutations_per_pixel", "large_step", "bootstrap", "chains", "direct"}
     assert f["large_step"].default == 0.3 and f["bootstrap"].default == 100000
     from raytracer.cli import parser
     assert parser().parse_args(["scene.lua", "--integrator", "mlt"]).integrator == "mlt"

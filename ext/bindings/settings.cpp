@@ -122,6 +122,8 @@ void bind_integrator_options(py::module_& m) {
     c.def_readwrite("mlt_large_step", &BoundOptions::mlt_large_step, "mlt: the probability of a large step");
     c.def_readwrite("mlt_bootstrap", &BoundOptions::mlt_bootstrap, "mlt: samples of the bootstrap pass");
     c.def_readwrite("mlt_chains", &BoundOptions::mlt_chains, "mlt: Markov chains (0: the default)");
+    c.def_readwrite("mlt_direct", &BoundOptions::mlt_direct,
+                    "mlt: camera samples a pixel of what is seen directly, rendered apart from the chains (0: none)");
     c.def_readwrite("mlt_shutter", &BoundOptions::mlt_shutter, "mlt: the core's shutter (open, close)");
     c.def_readwrite("bdpt_s", &BoundOptions::bdpt_s, "bdpt: only the strategy of s light vertices (-1: every one)");
     c.def_readwrite("bdpt_t", &BoundOptions::bdpt_t, "bdpt: ... and t camera vertices");

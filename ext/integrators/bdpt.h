@@ -40,8 +40,12 @@ struct BdptSettings {
     // adds to the image, with weight 1 (weighted: its MIS weight); s < 0: every strategy.
     int strategy_s = -1, strategy_t = -1;
     bool strategy_weighted = false;
+    // MLT with a separate pass for the emitters and background seen directly (the render
+    // option mlt={direct=N}, raytracer/driver.py): the paths of one segment add nothing here.
+    bool skip_direct = false;
     // What strategy (s, t) adds, given its MIS weight w.
     double strategy_weight(int s, int t, double w) const {
+        if (skip_direct && s + t == 2) return 0.0;
         if (strategy_s < 0) return w;
         return s == strategy_s && t == strategy_t ? (strategy_weighted ? w : 1.0) : 0.0;
     }

@@ -124,6 +124,12 @@ std::vector<RenderSetting> make_settings() {
             .at_least(1)
             .at_most(1e6)
             .with_flag(""),
+        setting("direct", T::Integer, std::monostate{},
+                "camera samples a pixel of the emitters and background seen directly, rendered apart from "
+                "the chains (default: the mutations a pixel; 0: the chains render them too)")
+            .at_least(0)
+            .at_most(kMaxSpp)
+            .with_flag(""),
     };
     // BDPT's debugging aid (integrators/bdpt.h, BdptSettings::strategy_s): one strategy
     // alone. A table set in the scene only.
@@ -304,6 +310,7 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.large_step = o.mlt_large_step;
         st.bootstrap = o.mlt_bootstrap;
         st.chains = o.mlt_chains;
+        st.skip_direct = o.mlt_direct > 0;
         st.shutter_open = o.mlt_shutter[0], st.shutter_close = o.mlt_shutter[1];
         return st;
     }

@@ -54,6 +54,7 @@ struct IntegratorOptions {
     double mlt_large_step = MltSettings().large_step;
     int64_t mlt_bootstrap = MltSettings().bootstrap;
     int64_t mlt_chains = MltSettings().chains;  // 0: MltSettings::kDefaultChains
+    int64_t mlt_direct = 0;                     // the separate pass's samples a pixel (0: none)
     std::array<double, 2> mlt_shutter{0, 0};    // the core's shutter (the camera's time dimension)
     // bdpt: only strategy (s, t) (BdptSettings::strategy_s; -1: every strategy), weighted or not
     int bdpt_s = -1, bdpt_t = -1;
