@@ -90,11 +90,13 @@ def cmd_speed(a) -> None:
     cornell.OUT.mkdir(parents=True, exist_ok=True)
     times = {"path": [], "bdpt": []}
     cpu = {"path": [], "bdpt": []}
+    rays = {}
     for run in range(a.runs):
         for name in times:
             info = render(name, a.spp, cornell.OUT / f"speed_{name}.exr", run)
             times[name].append(info["render_s"] / a.spp)
             cpu[name].append(info["cpu_s"] / a.spp)
+            rays[name] = info["rays"] / (a.spp * cornell.W * cornell.H)
     per = {k: statistics.median(v) for k, v in times.items()}
     per_cpu = {k: statistics.median(v) for k, v in cpu.items()}
     print(f"Cornell box {cornell.W}x{cornell.H}, max_depth {cornell.DEPTH}, {a.spp} spp, median of {a.runs} runs "
@@ -103,6 +105,11 @@ def cmd_speed(a) -> None:
         print(f"  {name:5} {s:7.2f} s per spp   {cornell.W * cornell.H / s / 1e3:8.1f} k samples/s   "
               f"CPU {per_cpu[name]:7.2f} s per spp   {cornell.W * cornell.H / per_cpu[name] / 1e3:8.1f} k samples/CPU s")
     print(f"  bdpt / path time per spp: {per['bdpt'] / per['path']:.2f}   CPU time: {per_cpu['bdpt'] / per_cpu['path']:.2f}")
+    # The rays a sample (camera, extension and shadow rays): at the same cost a ray, BDPT's
+    # time a sample over the path tracer's could not be under their ratio.
+    print(f"  rays a sample: path {rays['path']:.2f}, bdpt {rays['bdpt']:.2f} (bdpt / path {rays['bdpt'] / rays['path']:.2f}); "
+          f"CPU microseconds a ray: path {per_cpu['path'] / rays['path'] / (cornell.W * cornell.H) * 1e6:.3f}, "
+          f"bdpt {per_cpu['bdpt'] / rays['bdpt'] / (cornell.W * cornell.H) * 1e6:.3f}")
 
 
 def _rt_medium_child(integrator: str, spp: str, out: str, seed: str) -> None:
