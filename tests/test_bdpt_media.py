@@ -193,8 +193,9 @@ def test_mlt_in_the_furnace(write, fog):
     0.135 times sqrt(32)), so b is within 4.5 s / sqrt(10^5) = 1.1% of 1. Its colour is the
     chains' (a few steps each here, each chain at one path depth, the depths' shares from
     one-strategy paths): each channel within 6% (the blue channel, sigma_s = 3, spreads
-    most: 0.98-1.24 over four seeds; the paths themselves are checked below)."""
-    img = render(write, furnace("mlt", fog))
+    most: 0.98-1.24 over four seeds; the paths themselves are checked below). The chains
+    draw what the camera sees directly too (direct = 0), so that the mean is b alone."""
+    img = render(write, furnace("mlt", fog).replace("max_depth = 1000", "max_depth = 1000, mlt = {direct = 0}"))
     assert np.isfinite(img).all()
     assert abs((img @ LUMA).mean() - 1) < 4.5 * 0.8 / math.sqrt(1e5), (img @ LUMA).mean()
     assert np.allclose(img.reshape(-1, 3).mean(axis=0), 1, atol=0.06), img.reshape(-1, 3).mean(axis=0)
@@ -213,7 +214,7 @@ def test_mlt_paths_of_one_strategy_in_the_furnace(write, monkeypatch, fog):
     heavy-tailed (a strategy's MIS weight leaves out the free-flight densities, as BDPT's
     do), so its spread is dominated by a few paths and stays about 5% at 10^5 and 4 10^5
     paths; over 18 seeds at 10^5 its sum was 1.00 +- 0.015."""
-    lua = furnace("mlt", fog).replace("max_depth = 1000", "max_depth = 40, mlt = {bootstrap = 400000}")
+    lua = furnace("mlt", fog).replace("max_depth = 1000", "max_depth = 40, mlt = {bootstrap = 400000, direct = 0}")
     c = mlt_counts(write, monkeypatch, lua, spp=1)
     means, squares, paths = (np.array(c[k]) for k in ("depth_means", "depth_squares", "depth_paths"))
     total = means.sum(axis=0)

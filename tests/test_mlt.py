@@ -218,8 +218,9 @@ def test_paths_of_one_strategy_agree_with_bdpt_depth_by_depth(write, monkeypatch
     seeds each, the same seed subtracted). For 1..4 segments within 5 combined standard
     errors: MLT's from the paths' own spread (var / paths, summed over the three channels'
     luminance: a path's luminance is its target), BDPT's from the two seeds per pixel (as
-    test_agrees_with_bdpt). Two segments are most of the room's light: within 3%."""
-    c = mlt_counts(write, monkeypatch, room("mlt", 1), max_depth=4)
+    test_agrees_with_bdpt). Two segments are most of the room's light: within 3%. (direct = 0:
+    the chains make the paths of one segment too.)"""
+    c = mlt_counts(write, monkeypatch, room("mlt", 1, ", mlt = {direct = 0}"), max_depth=4)
     means, squares, paths = (np.array(c[k]) for k in ("depth_means", "depth_squares", "depth_paths"))
     assert len(means) == 4 and np.all(paths >= 25000 / 4)   # a quarter of 10^5 evenly, the rest by the light
     bdpt = {k: [render(write, room("bdpt", 128), seed=s, max_depth=k) @ LUMA for s in (1, 2)] for k in range(1, 5)}

@@ -53,12 +53,14 @@ def test_the_lamp_seen_directly_is_exact_and_the_chains_draw_the_rest(write):
     precision: every camera sample there sees it, and the chains add nothing to it (the
     lamp reflects nothing, and paths of one segment are not theirs). Left to the chains
     (direct = 0) the same pixels are Metropolis estimates, noisy around 5. The lit floor is
-    the chains' either way, so its mean agrees within the chains' noise (two renders of 64
-    mutations a pixel: 10% is several times their spread here)."""
+    the chains' either way, so its mean agrees within the chains' noise: 64 mutations a
+    pixel with the pass, 1024 without it (the chains then spend most of their mutations on
+    the lamp: the floor's mean spread by 10.6% over six seeds at 64, 3.0% at 1024; 2.9%
+    with the pass at 64), so 10% is 2.4 times their combined spread."""
     img = render(write, scene(64))
     assert np.isfinite(img).all()
     np.testing.assert_allclose(img[INSIDE], 5.0, rtol=1e-6)
-    chains = render(write, scene(64, ", mlt = {direct = 0}"))
+    chains = render(write, scene(1024, ", mlt = {direct = 0}"))
     inside = chains[INSIDE]
     assert abs(inside.mean() - 5.0) < 0.5, inside.mean()
     assert inside.std() > 1e-3, inside.std()   # a Metropolis estimate, not the exact value
