@@ -47,10 +47,6 @@ MediumStack media_at(const Scene& scene, const Vec3& p, double time) {
 
 namespace bdpt_detail {
 
-// Index-matched boundaries a ray may cross between two vertices; beyond, it ends (as the
-// path tracer's kMaxBoundaryCrossings).
-constexpr int kMaxCrossings = 64;
-
 void BdptKernel::find_light_media() {
     light_media.assign(lights.count(), MediumStack{});
     for (size_t e = 0; e < lights.count(); ++e) {
@@ -72,21 +68,8 @@ void BdptKernel::find_light_media() {
     }
 }
 
-void BdptKernel::cross_boundary(Lane<BdptKernel>& ln, const Vertex<State>& v) {
-    const State& st = v.st;
-    if (st.crossed >= kMaxCrossings) return;
-    double eta_i, eta_t;
-    const MediumStack after = cross_interface(scene, st.media, v.s, v.mat, eta_i, eta_t);
-    const double eps = surface_epsilon(v.s.p, v.hit.t);
-    Ray& nr = ln.next_rays.push();
-    nr.o = v.s.p - v.s.ng * eps, nr.d = v.ray.d, nr.tmax = INFINITY, nr.time = v.ray.time;
-    State& nx = ln.next_state.push();
-    nx = st;
-    nx.throughput = v.tp;
-    nx.cone_width = v.cone;
-    nx.media = after;
-    ++nx.crossed;
-}
+// Through an index-matched boundary, as the path tracer (integrators/common.h).
+void BdptKernel::cross_boundary(Lane<BdptKernel>& ln, const Vertex<State>& v) { push_crossing(scene, ln, v); }
 
 // The ray's free flight through m to its hit (or to infinity), from this bounce's distance
 // value: passing, tp takes the transmittance weight and the driver goes on to the hit;

@@ -1,10 +1,11 @@
 // What the integrators and their driver (integrators/driver.h) share: the samples a batch
-// is given, the media a ray is inside, the offset that starts a ray off a surface, the
-// texture footprint of a ray cone, the textured diffuse colour and bumped normal, AOV
-// records, and a reusable array for the ray streams.
+// is given, the media a ray is inside and its crossing of an index-matched boundary, the
+// offset that starts a ray off a surface, the texture footprint of a ray cone, the textured
+// diffuse colour and bumped normal, AOV records, and a reusable array for the ray streams.
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "cameras/camera.h"
@@ -119,6 +120,33 @@ inline MediumStack cross_interface(const Scene& scene, const MediumStack& media,
         eta_t = medium_ior(scene, after.top());
     }
     return after;
+}
+
+// Index-matched boundaries a path may cross between two of its vertices; beyond, it ends
+// (a ray stuck on a boundary would otherwise never leave it).
+constexpr int kMaxBoundaryCrossings = 64;
+
+// Through the index-matched boundary at vertex v (integrators/driver.h's Vertex): the same
+// ray, from just beyond it, in the media on its far side, pushed onto lane ln's next
+// bounce; what the path carries (its depth, the vertex its MIS weights refer to) is
+// unchanged. Returns the new state, or null past kMaxBoundaryCrossings (no ray).
+template <class LaneT, class VertexT>
+auto push_crossing(const Scene& scene, LaneT& ln, const VertexT& v)
+    -> std::remove_cv_t<std::remove_reference_t<decltype(v.st)>>* {
+    const auto& st = v.st;
+    if (st.crossed >= kMaxBoundaryCrossings) return nullptr;
+    double eta_i, eta_t;
+    const MediumStack after = cross_interface(scene, st.media, v.s, v.mat, eta_i, eta_t);
+    const double eps = surface_epsilon(v.s.p, v.hit.t);
+    Ray& nr = ln.next_rays.push();
+    nr.o = v.s.p - v.s.ng * eps, nr.d = v.ray.d, nr.tmax = INFINITY, nr.time = v.ray.time;
+    auto& nx = ln.next_state.push();
+    nx = st;
+    nx.throughput = v.tp;
+    nx.cone_width = v.cone;
+    nx.media = after;
+    ++nx.crossed;
+    return &nx;
 }
 
 // A reusable array with a count. Appending is a store and an increment: the hot loops

@@ -53,10 +53,6 @@ Vec3 caustic_estimate(const CausticMap& c, const Bsdf& bsdf, const Vec3& x, cons
     return sum / (M_PI * r2);
 }
 
-// Index-matched boundaries a path may cross between two of its vertices; beyond, it ends
-// (a ray stuck on a boundary would otherwise never leave it).
-constexpr int kMaxBoundaryCrossings = 64;
-
 struct PathKernel {
     static constexpr size_t kChunk = 256;
     static constexpr bool kCamera = true, kCoherentPrimary = true;
@@ -310,24 +306,10 @@ struct PathKernel {
         if (RT_RECORDING(ln.rec)) ln.rec->term(TermKind::LightSample, c);
     }
 
-    // Through an index-matched boundary: the same ray, from just beyond it, in the media
-    // on its far side; what the path carries (its depth, the vertex its MIS weights refer
-    // to) is unchanged.
+    // Through an index-matched boundary (push_crossing, integrators/common.h), recorded as
+    // a bounce that keeps the throughput.
     void cross_boundary(Lane<PathKernel>& ln, const Vertex<State>& v) {
-        const State& st = v.st;
-        if (st.crossed >= kMaxBoundaryCrossings) return;
-        double eta_i, eta_t;
-        const MediumStack after = cross_interface(scene, st.media, v.s, v.mat, eta_i, eta_t);
-        const double eps = surface_epsilon(v.s.p, v.hit.t);
-        Ray& nr = ln.next_rays.push();
-        nr.o = v.s.p - v.s.ng * eps, nr.d = v.ray.d, nr.tmax = INFINITY, nr.time = v.ray.time;
-        State& nx = ln.next_state.push();
-        nx = st;
-        nx.throughput = v.tp;
-        nx.cone_width = v.cone;
-        nx.media = after;
-        ++nx.crossed;
-        if (RT_RECORDING(ln.rec)) {
+        if (push_crossing(scene, ln, v) && RT_RECORDING(ln.rec)) {
             RecordedRay& x = ln.rec->spawn(RayKind::Bounce);
             x.bsdf_weight = {1, 1, 1}, x.pdf = 0, x.roulette = 1, x.delta = true, x.transmitted = true;
         }
