@@ -44,57 +44,14 @@ inline uint32_t ray_seed(const Vec3& o, const Vec3& d, uint32_t salt) {
 inline double mean3(const Vec3& v) { return (v.x + v.y + v.z) * (1.0 / 3.0); }
 inline Vec3 max0(const Vec3& v) { return {std::max(0.0, v.x), std::max(0.0, v.y), std::max(0.0, v.z)}; }
 
-// Delta (spectral) tracking from o along unit d up to tmax (inf: none), the path's
-// throughput tp choosing between scattering and null collisions. True: it scatters at t,
-// `weight` the throughput's factor there (the phase function still to come). False: it
-// reaches tmax (t = tmax) with `weight` the factor there.
-inline bool delta_track(const Medium& m, const PlacedGrid& g, const Vec3& o, const Vec3& d, double tmax, const Vec3& tp,
-                        TrackRng& rng, double& t_out, Vec3& weight) {
-    const Vec3 st = m.sigma_t();
-    const double smax = max_component(st);
-    weight = {1, 1, 1};
-    bool scattered = false;
-    t_out = tmax;
+// The tentative collisions from o along unit d over [t0, t1] against the majorant
+// mu = d_max(cell) * smax, the optical depths between them drawn from rng (the first before
+// the walk, each next one at a collision before `at` sees it): at(t, mu) for each in turn,
+// until it returns false (the walk stops there).
+template <class At>
+inline void tentative_collisions(const PlacedGrid& g, const Vec3& o, const Vec3& d, double t0, double t1, double smax,
+                                 TrackRng& rng, At&& at) {
     double tau = -std::log1p(-rng.next());  // optical depth (against the majorant) to the next collision
-    majorant_walk(g, o, d, 0.0, tmax, [&](double ta, double tb, double maj) {
-        const double mu = maj * smax;
-        if (!(mu > 0)) return true;
-        double t = ta;
-        for (;;) {
-            const double dt = tau / mu;
-            if (!(t + dt < tb)) {
-                tau -= (tb - t) * mu;
-                return true;
-            }
-            t += dt;
-            tau = -std::log1p(-rng.next());
-            const double dens = g.density(o + d * t);
-            const Vec3 ss = m.sigma_s * dens, sn = max0(Vec3(mu, mu, mu) - st * dens);
-            const Vec3 h = tp * weight;
-            const double ps = mean3(ss * h), pn = mean3(sn * h);
-            if (!(ps + pn > 0)) {  // nothing left to carry on: absorbed
-                weight = {0, 0, 0}, scattered = true, t_out = t;
-                return false;
-            }
-            const double p = ps / (ps + pn);
-            if (rng.next() < p) {
-                weight *= ss * (1.0 / (mu * p));
-                scattered = true, t_out = t;
-                return false;
-            }
-            weight *= sn * (1.0 / (mu * (1.0 - p)));
-        }
-    });
-    return scattered;
-}
-
-// Ratio tracking: the transmittance from o along unit d over [t0, t1].
-inline Vec3 ratio_track(const Medium& m, const PlacedGrid& g, const Vec3& o, const Vec3& d, double t0, double t1,
-                        TrackRng& rng) {
-    const Vec3 st = m.sigma_t();
-    const double smax = max_component(st);
-    Vec3 tr{1, 1, 1};
-    double tau = -std::log1p(-rng.next());
     majorant_walk(g, o, d, t0, t1, [&](double ta, double tb, double maj) {
         const double mu = maj * smax;
         if (!(mu > 0)) return true;
@@ -107,9 +64,50 @@ inline Vec3 ratio_track(const Medium& m, const PlacedGrid& g, const Vec3& o, con
             }
             t += dt;
             tau = -std::log1p(-rng.next());
-            tr *= max0(Vec3(1, 1, 1) - st * (g.density(o + d * t) / mu));
-            if (!(max_component(tr) > 0)) return false;
+            if (!at(t, mu)) return false;
         }
+    });
+}
+
+// Delta (spectral) tracking from o along unit d up to tmax (inf: none), the path's
+// throughput tp choosing between scattering and null collisions. True: it scatters at t,
+// `weight` the throughput's factor there (the phase function still to come). False: it
+// reaches tmax (t = tmax) with `weight` the factor there.
+inline bool delta_track(const Medium& m, const PlacedGrid& g, const Vec3& o, const Vec3& d, double tmax, const Vec3& tp,
+                        TrackRng& rng, double& t_out, Vec3& weight) {
+    const Vec3 st = m.sigma_t();
+    weight = {1, 1, 1};
+    bool scattered = false;
+    t_out = tmax;
+    tentative_collisions(g, o, d, 0.0, tmax, max_component(st), rng, [&](double t, double mu) {
+        const double dens = g.density(o + d * t);
+        const Vec3 ss = m.sigma_s * dens, sn = max0(Vec3(mu, mu, mu) - st * dens);
+        const Vec3 h = tp * weight;
+        const double ps = mean3(ss * h), pn = mean3(sn * h);
+        if (!(ps + pn > 0)) {  // nothing left to carry on: absorbed
+            weight = {0, 0, 0}, scattered = true, t_out = t;
+            return false;
+        }
+        const double p = ps / (ps + pn);
+        if (rng.next() < p) {
+            weight *= ss * (1.0 / (mu * p));
+            scattered = true, t_out = t;
+            return false;
+        }
+        weight *= sn * (1.0 / (mu * (1.0 - p)));
+        return true;
+    });
+    return scattered;
+}
+
+// Ratio tracking: the transmittance from o along unit d over [t0, t1].
+inline Vec3 ratio_track(const Medium& m, const PlacedGrid& g, const Vec3& o, const Vec3& d, double t0, double t1,
+                        TrackRng& rng) {
+    const Vec3 st = m.sigma_t();
+    Vec3 tr{1, 1, 1};
+    tentative_collisions(g, o, d, t0, t1, max_component(st), rng, [&](double t, double mu) {
+        tr *= max0(Vec3(1, 1, 1) - st * (g.density(o + d * t) / mu));
+        return max_component(tr) > 0;
     });
     return tr;
 }
