@@ -251,6 +251,38 @@ const std::vector<RenderSetting>& render_settings() {
     return settings;
 }
 
+namespace {
+
+// The fields every sampling integrator's settings share (WhittedSettings, PathSettings,
+// BdptSettings, MltSettings): depth, threads, texture filtering, sampler, seed and the
+// scene's area lights, from the options.
+template <class Settings>
+void fill_sampling(Settings& st, const IntegratorOptions& o,
+                   const std::shared_ptr<const std::vector<AreaLight>>& lights) {
+    st.max_depth = o.max_depth.value_or(st.max_depth);
+    st.threads = o.threads;
+    st.texture_filtering = o.texture_filtering;
+    st.sampler = o.sampler;
+    st.seed = o.seed;
+    st.area_lights = lights;
+}
+
+// ... and those the physically based ones add (PathSettings, BdptSettings, MltSettings):
+// the background with its environment and its sampling, and the roulette's depth.
+template <class Settings>
+void fill_physical(Settings& st, const IntegratorOptions& o, const Camera& camera, const IntegratorInputs& in,
+                   const std::shared_ptr<const std::vector<AreaLight>>& lights) {
+    st.background.top = o.background_top;
+    st.background.bottom = o.background_bottom;
+    st.background.up = camera.up;
+    st.background.environment = in.environment;
+    st.background.sampler = in.environment_sampler;
+    fill_sampling(st, o, lights);
+    st.rr_depth = o.rr_depth;
+}
+
+}  // namespace
+
 IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOptions& o, const Scene& scene,
                                        const Camera& camera, const IntegratorInputs& in) {
     auto area = scene.area_lights();  // found by the scene, once
@@ -260,13 +292,8 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.ambient = o.ambient;
         st.background_top = o.background_top;
         st.background_bottom = o.background_bottom;
-        st.max_depth = o.max_depth.value_or(st.max_depth);
-        st.threads = o.threads;
-        st.texture_filtering = o.texture_filtering;
-        st.sampler = o.sampler;
-        st.seed = o.seed;
+        fill_sampling(st, o, lights);
         st.toon_bands = o.toon_bands;
-        st.area_lights = lights;
         st.environment = in.environment;
         return st;
     }
@@ -283,18 +310,7 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
     }
     if (kind == IntegratorKind::Bdpt || kind == IntegratorKind::Mlt) {
         MltSettings st;
-        st.background.top = o.background_top;
-        st.background.bottom = o.background_bottom;
-        st.background.up = camera.up;
-        st.background.environment = in.environment;
-        st.background.sampler = in.environment_sampler;
-        st.max_depth = o.max_depth.value_or(st.max_depth);
-        st.rr_depth = o.rr_depth;
-        st.threads = o.threads;
-        st.texture_filtering = o.texture_filtering;
-        st.sampler = o.sampler;
-        st.seed = o.seed;
-        st.area_lights = lights;
+        fill_physical(st, o, camera, in, lights);
         if (kind == IntegratorKind::Bdpt) {
             st.strategy_s = o.bdpt_s, st.strategy_t = o.bdpt_t;
             st.strategy_weighted = o.bdpt_weighted;
@@ -308,18 +324,7 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         return st;
     }
     PathSettings st;  // path, and photon: path with the caustic map
-    st.background.top = o.background_top;
-    st.background.bottom = o.background_bottom;
-    st.background.up = camera.up;
-    st.background.environment = in.environment;
-    st.background.sampler = in.environment_sampler;
-    st.max_depth = o.max_depth.value_or(st.max_depth);
-    st.rr_depth = o.rr_depth;
-    st.threads = o.threads;
-    st.texture_filtering = o.texture_filtering;
-    st.sampler = o.sampler;
-    st.seed = o.seed;
-    st.area_lights = lights;
+    fill_physical(st, o, camera, in, lights);
     if (in.caustics) {
         st.caustics = in.caustics;
         st.photon_k = o.photon_k;
