@@ -13,24 +13,11 @@ import math
 
 import numpy as np
 import pytest
+from bdpt_helpers import mean_and_se, render, room
 
 from raytracer import _core
 from raytracer.api import load
 from raytracer.driver import RenderSettings, render_job
-
-
-def render(write, lua: str, name="s.lua", **settings) -> np.ndarray:
-    job = load(write(name, lua))[0]
-    return render_job(job, RenderSettings(**settings)).image.astype(np.float64)
-
-
-def mean_and_se(write, lua: str, **settings):
-    """The image mean of two seeds' renders (per channel) and its standard error."""
-    a = render(write, lua, seed=1, **settings)
-    b = render(write, lua, seed=2, **settings)
-    n = a.shape[0] * a.shape[1]
-    var_pixel = ((a - b) ** 2 / 2).reshape(-1, 3).mean(axis=0)   # one render's, per pixel
-    return (a + b).reshape(-1, 3).mean(axis=0) / 2, np.sqrt(var_pixel / n / 2), a
 
 
 def agree(write, lua, tol_rel=0.0, path_spp=None, **settings):
@@ -42,38 +29,8 @@ def agree(write, lua, tol_rel=0.0, path_spp=None, **settings):
     return m_b, m_p
 
 
-# A small diffuse room: walls of three colours, an emissive rectangle under the ceiling.
-DIFFUSE = """
-root = gr.node('root')
-local function wall(name, kd, sx, sz, rx, rz, tx, ty, tz)
-  local r = gr.rectangle(name)
-  r:scale(sx, 1, sz)
-  if rx ~= 0 then r:rotate('x', rx) end
-  if rz ~= 0 then r:rotate('z', rz) end
-  r:translate(tx, ty, tz)
-  r:set_material(gr.material{kd = kd})
-  root:add_child(r)
-  return r
-end
-wall('floor', {0.7, 0.7, 0.7}, 1, 1, 0, 0, 0, -1, 0)
-wall('ceiling', {0.7, 0.7, 0.7}, 1, 1, 180, 0, 0, 1, 0)
-wall('back', {0.7, 0.7, 0.7}, 1, 1, 90, 0, 0, 0, -1)
-wall('left', {0.6, 0.1, 0.1}, 1, 1, 0, -90, -1, 0, 0)
-wall('right', {0.1, 0.6, 0.1}, 1, 1, 0, 90, 1, 0, 0)
-lamp = gr.rectangle('lamp')
-lamp:scale(0.3, 1, 0.3)
-lamp:rotate('x', 180)
-lamp:translate(0, 0.99, 0)
-lamp:set_material(gr.material{kd = {0, 0, 0}, emission = {12, 12, 12}})
-root:add_child(lamp)
-ball = gr.sphere('ball')
-ball:scale(0.35, 0.35, 0.35)
-ball:translate(-0.3, -0.65, -0.2)
-ball:set_material(gr.material{kd = {0.5, 0.5, 0.8}})
-root:add_child(ball)
-gr.render(root, 'o.png', 24, 24, {0, 0, 3.4}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}, {},
-  {integrator = 'INTEGRATOR', spp = SPP, max_depth = 6, background = {0, 0, 0}})
-"""
+# The small diffuse room (bdpt_helpers.ROOM) with its ball near the left wall.
+DIFFUSE = room("0.35", "-0.3, -0.65, -0.2", max_depth=6)
 
 
 def test_diffuse_room_agrees_with_the_path_tracer(write):

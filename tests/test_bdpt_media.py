@@ -20,26 +20,9 @@ import math
 
 import numpy as np
 import pytest
-
-from raytracer.api import load
-from raytracer.driver import RenderSettings, render_job
+from bdpt_helpers import mean_and_se, render, room
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])
-
-
-def render(write, lua: str, name="s.lua", **settings) -> np.ndarray:
-    job = load(write(name, lua))[0]
-    return render_job(job, RenderSettings(**settings)).image.astype(np.float64)
-
-
-def mean_and_se(write, lua: str, rows=slice(None), cols=slice(None), **settings):
-    """The mean (per channel) of two seeds' renders over the pixels [rows, cols], its
-    standard error, and the first render."""
-    a = render(write, lua, seed=1, **settings)[rows, cols]
-    b = render(write, lua, seed=2, **settings)[rows, cols]
-    n = a.shape[0] * a.shape[1]
-    var_pixel = ((a - b) ** 2 / 2).reshape(-1, 3).mean(axis=0)   # one render's, per pixel
-    return (a + b).reshape(-1, 3).mean(axis=0) / 2, np.sqrt(var_pixel / n / 2), a
 
 
 def agree(write, lua: str, path_spp: int, bdpt_spp: int, rows=slice(None), cols=slice(None), k=4.5, limit=0.02):
@@ -56,44 +39,15 @@ def agree(write, lua: str, path_spp: int, bdpt_spp: int, rows=slice(None), cols=
     return m_b, m_p, tol
 
 
-# A small room (tests/test_bdpt.py's): walls of three colours, an emissive rectangle under
-# the ceiling, a diffuse ball; and MEDIUM: a sphere of participating medium behind an
-# index-matched boundary, in front of the back wall (pixels 7..19 across, 8..21 down).
-ROOM = """
-root = gr.node('root')
-local function wall(name, kd, sx, sz, rx, rz, tx, ty, tz)
-  local r = gr.rectangle(name)
-  r:scale(sx, 1, sz)
-  if rx ~= 0 then r:rotate('x', rx) end
-  if rz ~= 0 then r:rotate('z', rz) end
-  r:translate(tx, ty, tz)
-  r:set_material(gr.material{kd = kd})
-  root:add_child(r)
-  return r
-end
-wall('floor', {0.7, 0.7, 0.7}, 1, 1, 0, 0, 0, -1, 0)
-wall('ceiling', {0.7, 0.7, 0.7}, 1, 1, 180, 0, 0, 1, 0)
-wall('back', {0.7, 0.7, 0.7}, 1, 1, 90, 0, 0, 0, -1)
-wall('left', {0.6, 0.1, 0.1}, 1, 1, 0, -90, -1, 0, 0)
-wall('right', {0.1, 0.6, 0.1}, 1, 1, 0, 90, 1, 0, 0)
-lamp = gr.rectangle('lamp')
-lamp:scale(0.3, 1, 0.3)
-lamp:rotate('x', 180)
-lamp:translate(0, 0.99, 0)
-lamp:set_material(gr.material{kd = {0, 0, 0}, emission = {12, 12, 12}})
-root:add_child(lamp)
-ball = gr.sphere('ball')
-ball:scale(0.3, 0.3, 0.3)
-ball:translate(-0.55, -0.7, 0.3)
-ball:set_material(gr.material{kd = {0.5, 0.5, 0.8}})
-root:add_child(ball)
+# The small room (bdpt_helpers.ROOM) with its ball near the front left corner, and MEDIUM:
+# a sphere of participating medium behind an index-matched boundary, in front of the back
+# wall (pixels 7..19 across, 8..21 down).
+ROOM = room("0.3", "-0.55, -0.7, 0.3", max_depth=8, options="OPTIONS", inside="""\
 cloud = gr.nh_sphere('cloud', {0.1, -0.25, -0.2}, 0.5)
 cloud:set_material(gr.material{kd = {0, 0, 0}, transmit = 1, ior = 1})
 cloud:set_medium(gr.medium{MEDIUM})
 root:add_child(cloud)
-gr.render(root, 'o.png', 24, 24, {0, 0, 3.4}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}, {},
-  {integrator = 'INTEGRATOR', spp = SPP, max_depth = 8, background = {0, 0, 0}OPTIONS})
-"""
+""")
 CLOUD = (slice(8, 22), slice(7, 20))   # the pixels the medium sphere covers
 
 

@@ -20,9 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from bdpt_helpers import image
 
 from raytracer.api import load
-from raytracer.driver import RenderSettings, render_job
 from raytracer.errors import SceneError
 
 SCENE = """
@@ -58,10 +58,6 @@ BLOCK = 6   # pixels a side of the blocks compared: 16 blocks of 36 pixels
 
 def job(write, opts=""):
     return load(write("s.lua", SCENE.replace("OPTS", opts)))[0]
-
-
-def image(j, **settings) -> np.ndarray:
-    return render_job(j, RenderSettings(**settings)).image.astype(np.float64)
 
 
 def strategies(k):
