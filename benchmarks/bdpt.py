@@ -29,40 +29,24 @@ import argparse
 import json
 import os
 import statistics
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+import child  # noqa: E402  (benchmarks/child.py: the render in a child process)
 import cornell  # noqa: E402  (the Cornell benchmark's helpers, reference and goals)
 import media  # noqa: E402  (benchmarks/media.py: the medium box's scene, regions and Mitsuba reference)
 
 
 def render(integrator: str, spp: int, out: Path, seed: int, filt: str = "") -> dict:
     """`filt` an rt filter ('box:0.5') instead of the scene's Gaussian."""
-    cmd = [sys.executable, __file__, "_rt", integrator, str(spp), str(out), str(seed), filt]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"rt render failed:\n{p.stderr}")
-    return json.loads(p.stdout.strip().splitlines()[-1])
+    return child.run(__file__, "_rt", integrator, spp, out, seed, filt)
 
 
 def _rt_child(integrator: str, spp: str, out: str, seed: str, filt: str = "") -> None:
-    from raytracer.api import load
-    from raytracer.driver import RenderSettings, render_job
-    from raytracer.imageio.write import write_image
-    from raytracer.sampling.filters import parse_filter
-    job = load(cornell.SCENE)[0]
-    settings = RenderSettings(width=cornell.W, height=cornell.H, spp=int(spp), seed=int(seed),
-                              max_depth=cornell.DEPTH, integrator=integrator,
-                              filter=parse_filter(filt) if filt else None)
-    t0, c0 = time.perf_counter(), time.process_time()
-    result = render_job(job, settings)
-    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
-    write_image(out, result.image)
-    print(json.dumps({"spp": int(spp), "render_s": seconds, "cpu_s": cpu, "rays": result.ray_count}))
+    child.render_rt(cornell.SCENE, out, int(spp), filt=filt, width=cornell.W, height=cornell.H, seed=int(seed),
+                    max_depth=cornell.DEPTH, integrator=integrator)
 
 
 def cmd_agree(a) -> None:
@@ -107,17 +91,8 @@ def cmd_speed(a) -> None:
 
 def _rt_medium_child(integrator: str, spp: str, out: str, seed: str) -> None:
     """scenes/cornell_medium.lua under `integrator` at 512x512, max_depth 8."""
-    from raytracer.api import load
-    from raytracer.driver import RenderSettings, render_job
-    from raytracer.imageio.write import write_image
-    job = load(media.SCENE)[0]
-    settings = RenderSettings(width=media.W, height=media.H, spp=int(spp), seed=int(seed), max_depth=media.DEPTH,
-                              integrator=integrator)
-    t0, c0 = time.perf_counter(), time.process_time()
-    result = render_job(job, settings)
-    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
-    write_image(out, result.image)
-    print(json.dumps({"spp": int(spp), "render_s": seconds, "cpu_s": cpu, "rays": result.ray_count}))
+    child.render_rt(media.SCENE, out, int(spp), width=media.W, height=media.H, seed=int(seed), max_depth=media.DEPTH,
+                    integrator=integrator)
 
 
 def medium_render(integrator: str, spp: int, seed: int, fresh: bool) -> tuple[Path, dict]:
@@ -125,11 +100,7 @@ def medium_render(integrator: str, spp: int, seed: int, fresh: bool) -> tuple[Pa
     if out.is_file() and out.with_suffix(".json").is_file() and not fresh:
         return out, json.loads(out.with_suffix(".json").read_text())
     cornell.OUT.mkdir(parents=True, exist_ok=True)
-    cmd = [sys.executable, __file__, "_rt_medium", integrator, str(spp), str(out), str(seed)]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"rt render failed:\n{p.stderr}")
-    info = json.loads(p.stdout.strip().splitlines()[-1])
+    info = child.run(__file__, "_rt_medium", integrator, spp, out, seed)
     out.with_suffix(".json").write_text(json.dumps(info))
     return out, info
 

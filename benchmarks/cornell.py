@@ -54,6 +54,8 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 sys.path.insert(0, str(REPO))
+import child  # noqa: E402  (benchmarks/child.py, beside this file: rt's renders in child processes)
+
 SHARED = Path("/work/shared/benchmarks/cornell.py")
 if not SHARED.is_file():
     SHARED = REPO.parent / "shared" / "benchmarks" / "cornell.py"
@@ -140,11 +142,7 @@ def mitsuba_render(spp: int, out: Path, seed: int, depth: int) -> dict:
 
 
 def rt_render(spp: int, out: Path, seed: int, depth: int, scene: Path, *extra: str) -> dict:
-    cmd = [sys.executable, __file__, "_rt", str(spp), str(out), str(seed), str(depth), str(scene), *extra]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"rt render failed:\n{p.stderr}")
-    return json.loads(p.stdout.strip().splitlines()[-1])
+    return child.run(__file__, "_rt", spp, out, seed, depth, scene, *extra)
 
 
 def bpy_python(a) -> str | None:
@@ -174,19 +172,9 @@ def _cycles_child(spp: int, out: str, seed: int, depth: int, tree: str = "tree")
 def _rt_child(spp: int, out: str, seed: int, depth: int, scene: str, filt: str = "", rows: str = "") -> None:
     """`filt` an rt filter ('box:0.5') instead of the scene's; `rows` 'y0,y1' renders only
     those rows (render_job's band: the same pixels as the full image's)."""
-    from raytracer.api import load
-    from raytracer.driver import RenderSettings, render_job
-    from raytracer.imageio.write import write_image
-    from raytracer.sampling.filters import parse_filter
-    job = load(scene)[0]
-    settings = RenderSettings(width=W, height=H, spp=spp, seed=seed, max_depth=depth,
-                              filter=parse_filter(filt) if filt else None)
     band = tuple(map(int, rows.split(","))) if rows else None
-    t0, c0 = time.perf_counter(), time.process_time()
-    result = render_job(job, settings, rows=band)
-    t1, c1 = time.perf_counter(), time.process_time()
-    write_image(out, result.image)
-    print(json.dumps({"spp": spp, "render_s": t1 - t0, "render_cpu_s": c1 - c0, "rays": result.ray_count}))
+    child.render_rt(scene, out, spp, cpu_key="render_cpu_s", filt=filt, rows=band, width=W, height=H, seed=seed,
+                    max_depth=depth)
 
 
 def _mitsuba_child(spp: int, out: str, seed: int, depth: int, filt: str = "gaussian", crop: str = "") -> None:

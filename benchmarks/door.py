@@ -14,16 +14,14 @@ Goal: MLT's RMSE at most 0.6 times the path tracer's and BDPT's.
 from __future__ import annotations
 
 import argparse
-import json
-import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+import child  # noqa: E402  (benchmarks/child.py: the render in a child process)
 import cornell  # noqa: E402  (load_exr, write_png)
 
 SCENE = HERE / "door.lua"
@@ -34,23 +32,11 @@ GOAL = 0.6
 
 
 def render(integrator: str, spp: int, out: Path, seed: int) -> dict:
-    cmd = [sys.executable, __file__, "_rt", integrator, str(spp), str(out), str(seed)]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"rt render failed:\n{p.stderr}")
-    return json.loads(p.stdout.strip().splitlines()[-1])
+    return child.run(__file__, "_rt", integrator, spp, out, seed)
 
 
 def _rt_child(integrator: str, spp: str, out: str, seed: str) -> None:
-    from raytracer.api import load
-    from raytracer.driver import RenderSettings, render_job
-    from raytracer.imageio.write import write_image
-    job = load(SCENE)[0]
-    t0, c0 = time.perf_counter(), time.process_time()
-    result = render_job(job, RenderSettings(spp=int(spp), seed=int(seed), integrator=integrator))
-    t1, c1 = time.perf_counter(), time.process_time()
-    write_image(out, result.image)
-    print(json.dumps({"spp": int(spp), "render_s": t1 - t0, "cpu_s": c1 - c0}))
+    child.render_rt(SCENE, out, int(spp), seed=int(seed), integrator=integrator)
 
 
 def find_ref() -> Path:

@@ -29,7 +29,6 @@ import argparse
 import json
 import shutil
 import struct
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -39,6 +38,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 sys.path.insert(0, str(HERE))
+import child  # noqa: E402  (benchmarks/child.py: the renders in child processes)
 import cornell  # noqa: E402  (benchmarks/cornell.py: EXR reading, block means, PNGs)
 
 OUT = HERE / "out"
@@ -119,26 +119,12 @@ def _mitsuba_child(spp: int, out: str, seed: int, width: int, filt: str) -> None
 
 
 def _rt_child(spp: int, out: str, seed: int, width: int, filt: str) -> None:
-    from raytracer.api import load
-    from raytracer.driver import RenderSettings, render_job
-    from raytracer.imageio.write import write_image
-    from raytracer.sampling.filters import parse_filter
-    job = load(rt_scene())[0]
-    t0, c0 = time.perf_counter(), time.process_time()
-    settings = RenderSettings(width=width, height=width, spp=spp, seed=seed,
-                              filter=parse_filter("box:0.5") if filt == "box" else None)
-    result = render_job(job, settings)
-    t1, c1 = time.perf_counter(), time.process_time()
-    write_image(out, result.image)
-    print(json.dumps({"spp": spp, "render_s": t1 - t0, "render_cpu_s": c1 - c0}), flush=True)
+    child.render_rt(rt_scene(), out, spp, cpu_key="render_cpu_s", filt="box:0.5" if filt == "box" else "",
+                    width=width, height=width, seed=seed)
 
 
-def child(which: str, spp: int, out: Path, seed: int, width: int, filt: str) -> dict:
-    cmd = [sys.executable, __file__, f"_{which}", str(spp), str(out), str(seed), str(width), filt]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"{which} render failed:\n{p.stderr}")
-    return json.loads(p.stdout.strip().splitlines()[-1])
+def render(which: str, spp: int, out: Path, seed: int, width: int, filt: str) -> dict:
+    return child.run(__file__, f"_{which}", spp, out, seed, width, filt, who=which)
 
 
 def cmd_agree(a) -> None:
@@ -147,12 +133,12 @@ def cmd_agree(a) -> None:
     ref_file = OUT / f"media_grid_mitsuba_{a.width}_{a.ref_spp}{tag}.exr"
     if not ref_file.is_file():
         print(f"rendering Mitsuba at {a.ref_spp} spp (seed 7) ...", flush=True)
-        info = child("mitsuba", a.ref_spp, ref_file, 7, a.width, a.filter)
+        info = render("mitsuba", a.ref_spp, ref_file, 7, a.width, a.filter)
         ref_file.with_suffix(".json").write_text(json.dumps(info))
     ref_info = json.loads(ref_file.with_suffix(".json").read_text())
     out = OUT / f"media_grid_rt_{a.width}_{a.spp}{tag}.exr"
     print(f"rendering rt at {a.spp} spp (seed 0) ...", flush=True)
-    info = child("rt", a.spp, out, 0, a.width, a.filter)
+    info = render("rt", a.spp, out, 0, a.width, a.filter)
     ref, img = cornell.load_exr(ref_file), cornell.load_exr(out)
     print(f"Cornell box with a box of grid smoke, {a.width}x{a.width}, max_depth {DEPTH}, {a.filter} filter: "
           f"rt at {a.spp} spp "
