@@ -1,5 +1,5 @@
-"""What the BDPT tests share (test_bdpt.py, test_bdpt_media.py, test_bdpt_strategies.py): a
-small room's script, rendering a script, and the mean of two seeds' renders with its
+"""What the BDPT and MLT tests share (test_bdpt.py, test_bdpt_media.py, test_bdpt_strategies.py,
+test_mlt.py, test_mlt_direct.py): a small room's script, rendering a script, and the mean of two seeds' renders with its
 standard error. Only plumbing: no expected values are made here."""
 from __future__ import annotations
 

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from bdpt_helpers import render
+from bdpt_helpers import room as bdpt_room
 
 from raytracer import _core
 from raytracer.api import load
@@ -20,48 +22,13 @@ from raytracer.driver import RenderSettings, render_job
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 
-# A small diffuse room (tests/test_bdpt.py's): walls of three colours, an emissive
-# rectangle under the ceiling, a ball.
-ROOM = """
-root = gr.node('root')
-local function wall(name, kd, sx, sz, rx, rz, tx, ty, tz)
-  local r = gr.rectangle(name)
-  r:scale(sx, 1, sz)
-  if rx ~= 0 then r:rotate('x', rx) end
-  if rz ~= 0 then r:rotate('z', rz) end
-  r:translate(tx, ty, tz)
-  r:set_material(gr.material{kd = kd})
-  root:add_child(r)
-  return r
-end
-wall('floor', {0.7, 0.7, 0.7}, 1, 1, 0, 0, 0, -1, 0)
-wall('ceiling', {0.7, 0.7, 0.7}, 1, 1, 180, 0, 0, 1, 0)
-wall('back', {0.7, 0.7, 0.7}, 1, 1, 90, 0, 0, 0, -1)
-wall('left', {0.6, 0.1, 0.1}, 1, 1, 0, -90, -1, 0, 0)
-wall('right', {0.1, 0.6, 0.1}, 1, 1, 0, 90, 1, 0, 0)
-lamp = gr.rectangle('lamp')
-lamp:scale(0.3, 1, 0.3)
-lamp:rotate('x', 180)
-lamp:translate(0, 0.99, 0)
-lamp:set_material(gr.material{kd = {0, 0, 0}, emission = {12, 12, 12}})
-root:add_child(lamp)
-ball = gr.sphere('ball')
-ball:scale(0.35, 0.35, 0.35)
-ball:translate(-0.3, -0.65, -0.2)
-ball:set_material(gr.material{kd = {0.5, 0.5, 0.8}})
-root:add_child(ball)
-gr.render(root, 'o.png', 24, 24, {0, 0, 3.4}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}, {},
-  {integrator = 'INTEGRATOR', spp = SPP, max_depth = 6, background = {0, 0, 0}OPTS})
-"""
+# The small diffuse room (bdpt_helpers.ROOM, test_bdpt.py's) with its ball near the left
+# wall; INTEGRATOR, SPP and OPTS are filled in by room().
+ROOM = bdpt_room("0.35", "-0.3, -0.65, -0.2", max_depth=6, options="OPTS")
 
 
 def room(integrator: str, spp: int, opts: str = "") -> str:
     return ROOM.replace("INTEGRATOR", integrator).replace("SPP", str(spp)).replace("OPTS", opts)
-
-
-def render(write, lua: str, **settings) -> np.ndarray:
-    job = load(write("s.lua", lua))[0]
-    return render_job(job, RenderSettings(**settings)).image.astype(np.float64)
 
 
 FURNACE = """

@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from raytracer.api import load
-from raytracer.driver import RenderSettings, render_job
+from bdpt_helpers import render
 
 # A lamp on the back wall facing the camera (black: it reflects nothing), a grey floor it
 # lights, a black background. The lamp (x and y within 0.5 of (0, 0.2) at z = -1, 4.4 from
@@ -40,11 +38,6 @@ INSIDE = (slice(9, 13), slice(10, 14))   # pixels whose every sample sees the la
 
 def scene(spp: int, opts: str = "") -> str:
     return SCENE.replace("SPP", str(spp)).replace("OPTS", opts)
-
-
-def render(write, lua: str, **settings) -> np.ndarray:
-    job = load(write("s.lua", lua))[0]
-    return render_job(job, RenderSettings(**settings)).image.astype(np.float64)
 
 
 @pytest.mark.slow
