@@ -241,7 +241,7 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
         options.mlt_large_step = m.get("large_step", settings.SETTINGS["mlt"].fields["large_step"].default)
         options.mlt_bootstrap = m.get("bootstrap", settings.SETTINGS["mlt"].fields["bootstrap"].default)
         options.mlt_chains = m.get("chains", 0)
-        options.mlt_direct = m.get("direct", options.mlt_mutations_per_pixel)
+        options.mlt_direct = mlt_direct_spp(r)
         options.mlt_shutter = core_shutter(r.shutter)
     if r.integrator == "bdpt" and r.bdpt.keys() & {"s", "t"}:
         options.bdpt_s, options.bdpt_t = bdpt_strategy(job, r.bdpt)
@@ -332,6 +332,13 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
             preview(result)
             previewed, last_preview = film.snap_passes, time.perf_counter()
 
+    def batch_done(samples: int) -> None:
+        nonlocal work_done
+        work_done += samples
+        if progress:
+            progress(int(height * work_done / total_work))
+        maybe_preview()
+
     try:
         first = 0
         for p, size in enumerate(sizes):
@@ -340,18 +347,7 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
                 active = film.unconverged(active, r.noise_threshold)
                 if not len(active):
                     break
-            # Batches of whole pixels (a pixel's samples of a pass in one batch: the box
-            # filter sums them as one run). Batch sizes change nothing in the image.
-            per_batch = max(1, BATCH_SAMPLES // size)
-            for k in range(0, len(active), per_batch):
-                pixels = active[k:k + per_batch]
-                counts = trace_batch(integrator, film, sampler, pixels, first, size)
-                for name in rays:
-                    rays[name] += counts[name]
-                work_done += len(pixels) * size
-                if progress:
-                    progress(int(height * work_done / total_work))
-                maybe_preview()
+            trace_pass(integrator, film, sampler, active, first, size, rays, batch_done)
             first += size
             film.snapshot(p + 1, first)   # the pass is complete: what previews and Ctrl-C see from now on
             maybe_preview()
@@ -373,16 +369,21 @@ def render_job(job: RenderJob, settings: RenderSettings | None = None, progress=
 MLT_ROUNDS = 16   # snapshots of an MLT render (previews, Ctrl-C): the chains' steps in 16 rounds
 
 
+def mlt_direct_spp(r: Resolved) -> int:
+    """The samples a pixel of MLT's pass for what the camera sees directly: mlt.direct, else
+    the mutations a pixel."""
+    return r.mlt.get("direct", r.mlt.get("mutations_per_pixel", r.spp))
+
+
 def mlt_direct(job: RenderJob, r: Resolved, s: RenderSettings, scene: _core.Scene, camera: dict,
                sampler: CameraSampler) -> tuple[_core.Integrator, CameraSampler] | None:
     """integrator='mlt' with mlt={direct=N}, N > 0 (the default: the mutations a pixel): the
     paths of one segment (the emitters and background the camera sees directly) are left out
     of the chains (ext/integrators/bdpt.h, skip_direct) and drawn by the path tracer at
     max_depth 1 with N stratified camera samples a pixel, as Veach and Guibas draw direct
-    light by standard means beside their chains. A lamp in view would otherwise take most of
-    the chains' mutations (in the Cornell box more than half) and still be noisy at its
-    edges. The integrator and sampler of that pass, or None."""
-    n = r.mlt.get("direct", r.mlt.get("mutations_per_pixel", r.spp))
+    light by standard means beside their chains. A lamp in view would otherwise take a large share
+    of the chains' mutations (39% in the Cornell box) and still be noisy at its edges. The integrator and sampler of that pass, or None."""
+    n = mlt_direct_spp(r)
     if n == 0:
         return None
     one = dataclasses.replace(r, integrator="path", max_depth=1)
@@ -412,12 +413,7 @@ def render_mlt(job: RenderJob, r: Resolved, s: RenderSettings, integrator: _core
     rays = {"primary": 0, "shadow": 0, "secondary": 0}
     if direct is not None:
         one, pass_sampler = direct
-        pixels = np.arange(r.width * r.height, dtype=np.uint32)
-        per_batch = max(1, BATCH_SAMPLES // pass_sampler.spp)
-        for k in range(0, len(pixels), per_batch):
-            counts = trace_batch(one, film, pass_sampler, pixels[k:k + per_batch], 0, pass_sampler.spp)
-            for name in rays:
-                rays[name] += counts[name]
+        trace_pass(one, film, pass_sampler, np.arange(r.width * r.height, dtype=np.uint32), 0, pass_sampler.spp, rays)
     counts = integrator.render_mlt(film.core, 0)   # the bootstrap
     total = counts["steps_total"]
     for name in rays:
@@ -463,6 +459,22 @@ def resolve_film(film: Film, r: Resolved, y0: int, y1: int, threads: int, result
         result.image = denoise.denoise_layers(result.layers, threads)
         result.denoised = True
         result.denoise_seconds += time.perf_counter() - t0
+
+
+def trace_pass(integrator: _core.Integrator, film: Film, sampler: CameraSampler, pixels: np.ndarray, first: int,
+               per_pixel: int, rays: dict, batch_done=None) -> None:
+    """Samples first .. first + per_pixel - 1 of each of `pixels`, in batches of whole pixels
+    (a pixel's samples of a pass in one batch: the box filter sums them as one run; batch
+    sizes change nothing in the image), their ray counts added to `rays`;
+    batch_done(samples in it) after each batch."""
+    per_batch = max(1, BATCH_SAMPLES // per_pixel)
+    for k in range(0, len(pixels), per_batch):
+        batch = pixels[k:k + per_batch]
+        counts = trace_batch(integrator, film, sampler, batch, first, per_pixel)
+        for name in rays:
+            rays[name] += counts[name]
+        if batch_done:
+            batch_done(len(batch) * per_pixel)
 
 
 def trace_batch(integrator: _core.Integrator, film: Film, sampler: CameraSampler, pixels: np.ndarray, first: int,
