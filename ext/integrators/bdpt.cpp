@@ -83,7 +83,8 @@ void BdptKernel::extend(Lane<BdptKernel>& ln, const Vertex<State>& v, const Vec3
                         uint32_t rr_dim, bool radiance) {
     const uint32_t i = v.st.sample;
     BsdfSample bs;
-    if (!bsdf.sample(value(ln, i, lobe_dim), value(ln, i, bsdf_dim), value(ln, i, bsdf_dim + 1), bs)) return;
+    const float lobe = lobe_values ? value(ln, i, lobe_dim) : 0.0f;
+    if (!bsdf.sample(lobe, value(ln, i, bsdf_dim), value(ln, i, bsdf_dim + 1), bs)) return;
     Vec3 next = tp * bs.weight;
     double eta_scale = v.st.eta_scale;
     if (radiance && bs.transmitted) eta_scale /= bsdf.radiance_scale();

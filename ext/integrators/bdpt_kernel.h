@@ -90,6 +90,8 @@ struct SampleSource {
     virtual float value(size_t sample, uint32_t dim) = 0;
     virtual void splat(size_t sample, float x, float y, const Vec3& c) = 0;
     virtual Strategy strategy(size_t) { return {}; }
+    // A hint: the sample's values of dimensions first .. last are about to be read.
+    virtual void prefetch(size_t, uint32_t, uint32_t) {}
     virtual ~SampleSource() = default;
 };
 
@@ -141,6 +143,10 @@ struct BdptKernel {
     double spread;
     bool transparent_shadows = false;
     bool pinhole;
+    // Some material has a lobe besides the diffuse one, so a BSDF sample's lobe value can
+    // matter: otherwise it is never read (Bsdf::sample ignores it), which saves MLT's
+    // chains a value a bounce.
+    bool lobe_values = false;
     double image_area;  // of the image plane at distance 1 (pinhole)
     double pixels;      // in the whole image
     std::vector<std::vector<FilmSplat>>* splats;
@@ -176,6 +182,9 @@ struct BdptKernel {
             light_cdf.push_back(total);
         }
         if (volumetric) find_light_media();
+        auto positive = [](const Vec3& c) { return c.x > 0 || c.y > 0 || c.z > 0; };
+        for (const Material& m : sc.materials)
+            lobe_values = lobe_values || positive(m.ks) || positive(m.reflect) || positive(m.transmit);
     }
     static std::vector<PointLight> with_point_lights(std::vector<PointLight> p) {
         for (PointLight& l : p) l.radius = 0;
@@ -266,7 +275,20 @@ struct BdptKernel {
     bool camera_ray(const State& st) const { return !st.light; }
     size_t next_capacity(size_t m, int) const { return m; }
     size_t shadow_capacity(size_t m) const { return 4 * m; }
-    void bounce(Lane<BdptKernel>& ln, size_t, int depth) { ln.scratch.depth = depth; }
+    // A sample source's values of this bounce's dimensions are asked for ahead, for every
+    // ray at once (MLT's chains are far larger than the caches: each would miss alone).
+    void bounce(Lane<BdptKernel>& ln, size_t m, int depth) {
+        ln.scratch.depth = depth;
+        if (!source) return;
+        const uint32_t b = kStart.count + layout.count * (uint32_t)depth;
+        for (size_t k = 0; k < m; ++k) {
+            const State& st = ln.state[k];
+            if (st.light)
+                source->prefetch(ln.begin + st.sample, b + layout.light_bsdf, b + layout.count - 1);
+            else
+                source->prefetch(ln.begin + st.sample, b, b + layout.light_bsdf - 1);
+        }
+    }
 
     // The camera's density (solid angle) of the direction to x, and x's film position:
     // a pinhole's rays are spread uniformly over the image plane, 1 / (A cos^3).
@@ -291,7 +313,7 @@ struct BdptKernel {
             ln.scratch.drawn = ln.chunk + 1;
         }
         const double time = r.time;
-        ln.scratch.hash[i] = sample_hash(settings.seed, ln.cam.pixel(i), ln.cam.index(i));
+        if (!source) ln.scratch.hash[i] = sample_hash(settings.seed, ln.cam.pixel(i), ln.cam.index(i));
         ln.scratch.fixed[i] = source ? source->strategy(ln.begin + i) : Strategy{};
         st.throughput = {1, 1, 1};
         st.media = {};

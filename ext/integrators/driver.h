@@ -188,12 +188,19 @@ struct Vertex {
 };
 
 // The wavefront loop over `chunks` chunks. camera, samples and out: a camera kernel's.
+// keep: the workers' lanes kept from call to call (MLT's steps, each a short call): their
+// streams and scratch keep their capacity, so a call allocates nothing once they have
+// grown. A lane's contents never carry over: every item is written before it is read.
 template <class K>
 RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int threads, const Camera* camera = nullptr,
-                        const SampleBatch* samples = nullptr, const SampleOutputs& out = {}) {
+                        const SampleBatch* samples = nullptr, const SampleOutputs& out = {},
+                        std::vector<Lane<K>>* keep = nullptr) {
     constexpr size_t kChunk = K::kChunk;
     threads = resolve_threads(threads);
-    std::vector<Lane<K>> lanes(threads);
+    std::vector<Lane<K>> own;
+    std::vector<Lane<K>>& lanes = keep ? *keep : own;
+    if (lanes.size() < (size_t)threads) lanes.resize(threads);
+    for (Lane<K>& ln : lanes) ln.counts = {};
     RTCScene rtc = scene.handle();
     const bool volumetric = scene.volumetric();
     const bool volumes = !scene.volumes().empty();
@@ -343,13 +350,13 @@ RayCounts run_wavefront(const Scene& scene, K& kernel, size_t chunks, int thread
     return total_counts(lanes);
 }
 
-// A camera kernel over every sample of a batch.
+// A camera kernel over every sample of a batch (keep: run_wavefront's).
 template <class K>
 RayCounts render_samples(const Scene& scene, const Camera& camera, const SampleBatch& samples, K& kernel, int threads,
-                         const SampleOutputs& out) {
+                         const SampleOutputs& out, std::vector<Lane<K>>* keep = nullptr) {
     static_assert(K::kCamera, "a camera kernel");
     const size_t chunks = (samples.count + K::kChunk - 1) / K::kChunk;
-    return run_wavefront(scene, kernel, chunks, threads, &camera, &samples, out);
+    return run_wavefront(scene, kernel, chunks, threads, &camera, &samples, out, keep);
 }
 
 }  // namespace rt

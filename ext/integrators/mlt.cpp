@@ -28,6 +28,7 @@ struct ChainSource final : bdpt_detail::SampleSource {
         chains[k].proposed.push_back({x, y, c.x * w, c.y * w, c.z * w});
     }
     bdpt_detail::Strategy strategy(size_t k) override { return chains[k].strategy; }
+    void prefetch(size_t k, uint32_t first, uint32_t last) override { chains[k].prefetch(first, last); }
 };
 
 // The strategy of chain c's proposal at its depth d: s = 0 .. d + 1, t = d + 2 - s (1 for
@@ -57,6 +58,11 @@ inline uint32_t step_key(uint32_t seed, uint64_t chain, uint32_t step) {
 
 inline double luminance(const FilmSplat& s) { return 0.2126 * s.r + 0.7152 * s.g + 0.0722 * s.b; }
 
+// The wavefront's workers, kept from step to step (run_wavefront's keep).
+struct Lanes {
+    std::vector<Lane<bdpt_detail::BdptKernel>> lanes;
+};
+
 }  // namespace mlt_detail
 
 using mlt_detail::Chain;
@@ -72,10 +78,13 @@ MltRender::MltRender(const Scene& scene, const Camera& camera, const MltSettings
     const int64_t chains = settings_.chains > 0 ? settings_.chains : MltSettings::kDefaultChains;
     count_ = (size_t)std::max<int64_t>(1, std::min(chains, mutations_));
     steps_total_ = (mutations_ + (int64_t)count_ - 1) / (int64_t)count_;
+    if (steps_total_ > Chain::kMaxSteps)
+        throw std::invalid_argument("mlt: over 2^31 mutations a chain (more chains, or fewer mutations)");
     kernel_ = std::make_unique<bdpt_detail::BdptKernel>(scene_, camera_, settings_, nullptr);
     source_ = std::make_unique<mlt_detail::ChainSource>();
     source_->per_pixel = 1.0 / (double)pixels;
     kernel_->source = source_.get();
+    lanes_ = std::make_unique<mlt_detail::Lanes>();
     light_paths_ = !kernel_->light_cdf.empty() && kernel_->light_cdf.back() > 0 && settings_.max_depth >= 2;
 }
 
@@ -88,6 +97,11 @@ MltRender::~MltRender() = default;
 void MltRender::trace(Chain* chains, size_t count, RayCounts& counts) {
     if (film_xy_.size() < 5 * count) film_xy_.resize(5 * count), radiance_.resize(3 * count);
     const double span = settings_.shutter_close - settings_.shutter_open;
+    // Values that nothing reads are not drawn: the lens's when the driver traces a
+    // pinhole's rays from the film position alone, the time's without a shutter interval
+    // (span times any value is span times 0). A chain's values are each their own
+    // dimension's, so the others are the same.
+    const bool lens = !(camera_.type == LensType::Pinhole && camera_.path.empty()), moves = span != 0;
     for (size_t k = 0; k < count; ++k) {
         Chain& c = chains[k];
         c.proposed.clear();
@@ -95,8 +109,8 @@ void MltRender::trace(Chain* chains, size_t count, RayCounts& counts) {
         float* f = film_xy_.data() + 5 * k;
         f[0] = (float)(c.value(kCamera.film) * camera_.width);
         f[1] = (float)(c.value(kCamera.film + 1) * camera_.height);
-        f[2] = c.value(kCamera.lens), f[3] = c.value(kCamera.lens + 1);
-        f[4] = (float)(settings_.shutter_open + span * c.value(kCamera.time));
+        f[2] = lens ? c.value(kCamera.lens) : 0.5f, f[3] = lens ? c.value(kCamera.lens + 1) : 0.5f;
+        f[4] = (float)(settings_.shutter_open + span * (moves ? c.value(kCamera.time) : 0.0f));
     }
     SampleBatch batch;
     batch.film = film_xy_.data();
@@ -105,7 +119,8 @@ void MltRender::trace(Chain* chains, size_t count, RayCounts& counts) {
     SampleOutputs out;
     out.radiance = radiance_.data();
     source_->chains = chains;
-    RayCounts n = render_samples(scene_, camera_, batch, *kernel_, settings_.threads, out);
+    // (The source's values are the chains': no lane's sampler values are drawn or kept.)
+    RayCounts n = render_samples(scene_, camera_, batch, *kernel_, settings_.threads, out, &lanes_->lanes);
     counts.primary += n.primary, counts.shadow += n.shadow, counts.secondary += n.secondary;
     for (size_t k = 0; k < count; ++k) {
         Chain& c = chains[k];

@@ -58,6 +58,7 @@ struct MltSettings : BdptSettings {
 namespace mlt_detail {
 class Chain;
 struct ChainSource;
+struct Lanes;
 }  // namespace mlt_detail
 namespace bdpt_detail {
 struct BdptKernel;
@@ -100,6 +101,7 @@ class MltRender {
     MltSettings settings_;
     std::unique_ptr<bdpt_detail::BdptKernel> kernel_;
     std::unique_ptr<mlt_detail::ChainSource> source_;
+    std::unique_ptr<mlt_detail::Lanes> lanes_;  // the wavefront's workers, kept from step to step
     std::vector<mlt_detail::Chain> chains_;
     std::vector<float> film_xy_, radiance_;
     int64_t mutations_ = 0, steps_total_ = 0, steps_done_ = 0;

@@ -6,7 +6,7 @@
 // [0, 1)); a value untouched for n small steps is moved once by sigma sqrt(n) when it is
 // next read, and one untouched since the last accepted large step is drawn fresh (it was
 // never seen, so any uniform value is its value). A rejected step restores the values the
-// proposal changed.
+// proposal changed (a log of them, so that a rejection touches only those).
 //
 // The random numbers are a pure function of (key, dimension, purpose), the key hashing
 // the chain and its step count (or a bootstrap sample's index), so a chain's whole history
@@ -42,18 +42,21 @@ class Chain {
         key_ = key;
         large_ = large_step;
         ++iteration_;
+        undo_.clear();
     }
     // The proposal's value of dimension dim.
     float value(uint32_t dim) {
         if (dim >= x_.size()) x_.resize(dim + 1);
         Value& v = x_[dim];
         if (v.modified < last_large_) {  // unseen since the last accepted large step
+            // (At a chain's first proposal, its large step, this is the proposal's value:
+            // a rejection restores what it was before.)
+            if (last_large_ == iteration_) undo_.push_back({dim, v.u, v.modified});
             v.u = uniform(key_, dim, kFresh);
             v.modified = last_large_;
         }
         if (v.modified == iteration_) return v.u;  // already moved by this proposal
-        v.backup = v.u;
-        v.modified_backup = v.modified;
+        undo_.push_back({dim, v.u, v.modified});
         if (large_) {
             v.u = uniform(key_, dim, kLarge);
         } else {
@@ -61,7 +64,7 @@ class Chain {
             const double n = (double)(iteration_ - v.modified);
             const double u1 = 1.0 - (double)uniform(key_, dim, kNormal1), u2 = uniform(key_, dim, kNormal2);
             const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-            double w = v.u + kSigma * std::sqrt(n) * z;
+            double w = v.u + kSigma * (n == 1 ? 1.0 : std::sqrt(n)) * z;  // (sqrt(1) is 1 exactly)
             w -= std::floor(w);
             v.u = (float)w;
             if (!(v.u < 1.0f)) v.u = 0.0f;  // rounded up to 1: wrapped
@@ -69,18 +72,27 @@ class Chain {
         v.modified = iteration_;
         return v.u;
     }
+    // Dimensions first .. last into the cache, if the chain has them.
+    void prefetch(uint32_t first, uint32_t last) const {
+        if (last >= x_.size()) return;
+        __builtin_prefetch(&x_[first]);
+        __builtin_prefetch(&x_[last]);
+        __builtin_prefetch(undo_.data() + undo_.size(), 1);  // where the changes are logged
+    }
     void accept() {
         if (large_) last_large_ = iteration_;
     }
-    void reject() {
-        for (Value& v : x_)
-            if (v.modified == iteration_) {
-                v.u = v.backup;
-                v.modified = v.modified_backup;
-            }
+    void reject() {  // the values the proposal changed, as they were (latest change last)
+        for (size_t k = undo_.size(); k-- > 0;) {
+            const Undo& b = undo_[k];
+            x_[b.dim] = {b.u, b.modified};
+        }
+        undo_.clear();
         --iteration_;
     }
     bool large() const { return large_; }
+    // The most proposals a chain may make: its iterations are 32-bit.
+    static constexpr int64_t kMaxSteps = INT32_MAX - 2;
 
     // The current state's contributions and the proposal's: (film x, y, value), and the
     // sums of their luminance (the chain's target function).
@@ -93,13 +105,22 @@ class Chain {
     bdpt_detail::Strategy strategy;
 
   private:
+    // A dimension's value and the iteration that last set it (-1: never). 8 bytes, so
+    // that a step's reads of a chain's values touch few cache lines: the chains' values
+    // together are far larger than the caches, and each step reads every chain's.
     struct Value {
-        float u = 0, backup = 0;
-        int64_t modified = -1, modified_backup = -1;  // -1: never set
+        float u = 0;
+        int32_t modified = -1;
+    };
+    struct Undo {  // a value as it was before this proposal changed it
+        uint32_t dim;
+        float u;
+        int32_t modified;
     };
     std::vector<Value> x_;
-    int64_t iteration_ = -1;  // pbrt's currentIteration: a rejected proposal's is reused
-    int64_t last_large_ = 0;  // the last accepted large step (the first state is one)
+    std::vector<Undo> undo_;  // this proposal's changes, in order
+    int32_t iteration_ = -1;  // pbrt's currentIteration: a rejected proposal's is reused
+    int32_t last_large_ = 0;  // the last accepted large step (the first state is one)
     uint32_t key_ = 0;
     bool large_ = true;
 };
