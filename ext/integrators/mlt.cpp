@@ -78,8 +78,6 @@ MltRender::MltRender(const Scene& scene, const Camera& camera, const MltSettings
     const int64_t chains = settings_.chains > 0 ? settings_.chains : MltSettings::kDefaultChains;
     count_ = (size_t)std::max<int64_t>(1, std::min(chains, mutations_));
     steps_total_ = (mutations_ + (int64_t)count_ - 1) / (int64_t)count_;
-    if (steps_total_ > Chain::kMaxSteps)
-        throw std::invalid_argument("mlt: over 2^31 mutations a chain (more chains, or fewer mutations)");
     kernel_ = std::make_unique<bdpt_detail::BdptKernel>(scene_, camera_, settings_, nullptr);
     source_ = std::make_unique<mlt_detail::ChainSource>();
     source_->per_pixel = 1.0 / (double)pixels;

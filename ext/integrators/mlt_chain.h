@@ -48,20 +48,25 @@ class Chain {
     float value(uint32_t dim) {
         if (dim >= x_.size()) x_.resize(dim + 1);
         Value& v = x_[dim];
-        if (v.modified < last_large_) {  // unseen since the last accepted large step
+        // The iterations since v was set and since the last accepted large step, modulo
+        // 2^32 (exact below 2^32 proposals a chain, where its step keys repeat anyway).
+        const uint32_t it = (uint32_t)iteration_, since_large = it - (uint32_t)last_large_;
+        uint32_t age = it - v.modified;
+        if (age > since_large) {  // unseen since the last accepted large step
             // (At a chain's first proposal, its large step, this is the proposal's value:
             // a rejection restores what it was before.)
-            if (last_large_ == iteration_) undo_.push_back({dim, v.u, v.modified});
+            if (since_large == 0) undo_.push_back({dim, v.u, v.modified});
             v.u = uniform(key_, dim, kFresh);
-            v.modified = last_large_;
+            v.modified = (uint32_t)last_large_;
+            age = since_large;
         }
-        if (v.modified == iteration_) return v.u;  // already moved by this proposal
+        if (age == 0) return v.u;  // already moved by this proposal
         undo_.push_back({dim, v.u, v.modified});
         if (large_) {
             v.u = uniform(key_, dim, kLarge);
         } else {
             // Box-Muller: the normal of n small steps at once.
-            const double n = (double)(iteration_ - v.modified);
+            const double n = (double)age;
             const double u1 = 1.0 - (double)uniform(key_, dim, kNormal1), u2 = uniform(key_, dim, kNormal2);
             const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
             double w = v.u + kSigma * (n == 1 ? 1.0 : std::sqrt(n)) * z;  // (sqrt(1) is 1 exactly)
@@ -69,7 +74,7 @@ class Chain {
             v.u = (float)w;
             if (!(v.u < 1.0f)) v.u = 0.0f;  // rounded up to 1: wrapped
         }
-        v.modified = iteration_;
+        v.modified = it;
         return v.u;
     }
     // Dimensions first .. last into the cache, if the chain has them.
@@ -91,8 +96,6 @@ class Chain {
         --iteration_;
     }
     bool large() const { return large_; }
-    // The most proposals a chain may make: its iterations are 32-bit.
-    static constexpr int64_t kMaxSteps = INT32_MAX - 2;
 
     // The current state's contributions and the proposal's: (film x, y, value), and the
     // sums of their luminance (the chain's target function).
@@ -105,22 +108,23 @@ class Chain {
     bdpt_detail::Strategy strategy;
 
   private:
-    // A dimension's value and the iteration that last set it (-1: never). 8 bytes, so
-    // that a step's reads of a chain's values touch few cache lines: the chains' values
-    // together are far larger than the caches, and each step reads every chain's.
+    // A dimension's value and the iteration that last set it, modulo 2^32 (-1: never).
+    // 8 bytes, so that a step's reads of a chain's values touch few cache lines: the
+    // chains' values together are far larger than the caches, and each step reads every
+    // chain's.
     struct Value {
         float u = 0;
-        int32_t modified = -1;
+        uint32_t modified = UINT32_MAX;
     };
     struct Undo {  // a value as it was before this proposal changed it
         uint32_t dim;
         float u;
-        int32_t modified;
+        uint32_t modified;
     };
     std::vector<Value> x_;
     std::vector<Undo> undo_;  // this proposal's changes, in order
-    int32_t iteration_ = -1;  // pbrt's currentIteration: a rejected proposal's is reused
-    int32_t last_large_ = 0;  // the last accepted large step (the first state is one)
+    int64_t iteration_ = -1;  // pbrt's currentIteration: a rejected proposal's is reused
+    int64_t last_large_ = 0;  // the last accepted large step (the first state is one)
     uint32_t key_ = 0;
     bool large_ = true;
 };
