@@ -1,8 +1,8 @@
--- Veach's door scene, simplified (benchmarks/door.py): a closed room seen from inside, lit
--- only through a narrow slit in its back wall. Beyond the slit a second room holds the
--- light, a panel facing away from the slit; the camera stands by the slit looking away
--- from it: everything it sees is lit by light that bounced off the far room's walls, found
--- the slit, and bounced again in the camera's room.
+-- Veach's door scene, simplified (benchmarks/mlt_wins.py --scene door): a closed room seen
+-- from inside, lit only through a narrow slit in its back wall. Beyond the slit a second
+-- room holds the light, a panel facing away from the slit; the camera stands by the slit
+-- looking away from it: everything it sees is lit by light that bounced off the far room's
+-- walls, found the slit, and bounced again in the camera's room.
 root = gr.node('root')
 local wall = gr.material{kd = {0.7, 0.7, 0.7}}
 local floor = gr.material{kd = {0.6, 0.5, 0.4}}
