@@ -35,7 +35,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import child  # noqa: E402  (benchmarks/child.py: the render in a child process)
-import cornell  # noqa: E402  (load_exr, write_png)
+import cornell  # noqa: E402  (load_exr, block_means, rmse, write_png)
 
 OUT = HERE / "out"
 # scene -> (its script, the reference's integrator, the reference's default spp)
@@ -105,8 +105,7 @@ def regions(shape):
 def block_mean_se(img: np.ndarray, b: int = 8) -> tuple[float, float]:
     """The mean of `img` and its standard error from the spread of its b x b blocks' means
     (the blocks as independent samples of the mean)."""
-    h, w = img.shape[0] // b * b, img.shape[1] // b * b
-    blocks = img[:h, :w].reshape(h // b, b, w // b, b, -1).mean(axis=(1, 3, 4)).ravel()
+    blocks = cornell.block_means(img, b).mean(axis=2).ravel()
     return float(img.mean()), float(blocks.std(ddof=1) / np.sqrt(blocks.size))
 
 
@@ -127,7 +126,7 @@ def cmd_compare(a) -> None:
         spps[name] = max(1, round((a.seconds - fixed) / slope))
         infos[name] = info = render(a.scene, name, spps[name], OUT / f"{a.scene}_{name}.exr", a.seed)
         img = cornell.load_exr(OUT / f"{a.scene}_{name}.exr")
-        errors[name] = float(np.sqrt(np.mean((img - ref) ** 2)) / ref.mean())
+        errors[name] = cornell.rmse(img, ref) / float(ref.mean())
         cornell.write_png(OUT / f"{a.scene}_{name}.png", img)
         print(f"  {name:5} {spps[name]:6d} spp  {info['cpu_s']:7.1f} CPU s  {info['render_s']:7.1f} s  "
               f"mean {img.mean() / ref.mean() - 1:+.2%}  RMSE/mean {errors[name]:.4f}", flush=True)
