@@ -26,7 +26,7 @@ RTCDevice embree_device() {
     return device;
 }
 
-MeshShape::MeshShape(Mesh m) : mesh_(std::move(m)) {}
+MeshShape::MeshShape(Mesh m) : mesh_(std::move(m)) { order_normals_by_use(mesh_); }
 
 MeshShape::~MeshShape() {
     if (bvh_) rtcReleaseScene(bvh_);

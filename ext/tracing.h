@@ -17,6 +17,13 @@ struct Ray {
                      // shadow rays carry their parent's
 };
 
+// Writes a ray in place, field by field. A braced Ray assigned instead is built on the stack
+// and copied in 16-byte pieces that straddle the stores of its fields, which stalls store
+// forwarding (a sixth of Whitted's hit kernel was one such copy).
+inline void set_ray(Ray& r, const Vec3& o, const Vec3& d, double tmax, float time) {
+    r.o = o, r.d = d, r.tmax = tmax, r.time = time;
+}
+
 struct Hit {
     float t;
     float u, v;

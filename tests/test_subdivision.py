@@ -29,9 +29,13 @@ def subdivided(text, scheme, level, name="m.obj"):
 
 
 def normals_of(mesh):
-    """Each vertex's normal (the subdivided mesh indexes its normals by vertex)."""
-    np.testing.assert_array_equal(mesh.normal_index(), mesh.triangles())
-    return mesh.normals()
+    """Each vertex's normal: the subdivided mesh gives every corner of a vertex the same one
+    (its normals are stored in the order the triangles first use them, not by vertex)."""
+    n, idx, tri = mesh.normals(), mesh.normal_index(), mesh.triangles()
+    out = np.zeros((len(mesh.positions()), 3), n.dtype)
+    out[tri.ravel()] = n[idx.ravel()]
+    np.testing.assert_array_equal(out[tri], n[idx])  # one normal a vertex
+    return out
 
 
 def grid(n, height, triangles=False):

@@ -172,7 +172,7 @@ void bind_scene(py::module_& m) {
             "raises ObjError for a mesh it cannot subdivide")
         .def(
             "normals", [](const MeshShape& m) { return rows_of_3(m.mesh().normals); },
-            "(K, 3) float32: the vn of the file, then any generated ones")
+            "(K, 3) float32: the vn of the file and any generated ones, in the order the triangles first use them")
         .def(
             "normal_index", [](const MeshShape& m) { return rows_of_3(m.mesh().normal_index); },
             "(T, 3) uint32 normal of each triangle corner (0xffffffff: none); empty when no face has one")

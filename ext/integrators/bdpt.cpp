@@ -148,8 +148,8 @@ void BdptKernel::light_sample(Lane<BdptKernel>& ln, uint32_t i, double time, flo
         // Against the camera subpath's own direction only, as in the path tracer.
         c = c * settings.strategy_weight(1, t, power_heuristic(ls.pdf, pdf_c));
         const double eps = surface_epsilon(pt.p, 0.0);
-        grow_push(ln.shadow_rays) = {pt.p + pt.ng * (dot(ls.dir, pt.ng) > 0 ? eps : -eps), ls.dir, INFINITY,
-                                     (float)time};
+        set_ray(grow_push(ln.shadow_rays), pt.p + pt.ng * (dot(ls.dir, pt.ng) > 0 ? eps : -eps), ls.dir, INFINITY,
+                (float)time);
         grow_push(ln.shadow) = {i, c, 0, 0, false};
         if (ln.media_shadows) grow_push(ln.shadow_media) = *media_toward(ln, i, false, t - 1, ls.dir);
         return;

@@ -267,7 +267,7 @@ struct BdptKernel {
         dir = dir / tmax;
         tmax -= surface_epsilon(to, len);
         if (!(tmax > 0)) return;
-        grow_push(ln.shadow_rays) = {o, dir, tmax, time};
+        set_ray(grow_push(ln.shadow_rays), o, dir, tmax, time);
         grow_push(ln.shadow) = q;
         if (ln.media_shadows) grow_push(ln.shadow_media) = *media;
     }

@@ -159,14 +159,13 @@ struct alignas(64) Lane {
     std::conditional_t<K::kCamera, CameraChunk<K::kChunk>, NoCamera> cam;
     typename K::Scratch scratch;
     Recorder* rec = nullptr;  // recording this chunk's rays (rt explain), or null: a render
-    // A shadow ray for this bounce's shadow pass.
-    void shadow_ray(const Ray& r, const Shadow& q) {
-        shadow_rays.push() = r;
+    // A shadow ray for this bounce's shadow pass (written in place: set_ray).
+    void shadow_ray(const Vec3& o, const Vec3& d, double tmax, float time, const Shadow& q) {
+        set_ray(shadow_rays.push(), o, d, tmax, time);
         shadow.push() = q;
     }
-    void shadow_ray(const Ray& r, const Shadow& q, const MediumStack& media) {
-        shadow_rays.push() = r;
-        shadow.push() = q;
+    void shadow_ray(const Vec3& o, const Vec3& d, double tmax, float time, const Shadow& q, const MediumStack& media) {
+        shadow_ray(o, d, tmax, time, q);
         if (media_shadows) shadow_media.push() = media;
     }
 };

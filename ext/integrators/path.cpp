@@ -238,7 +238,7 @@ struct PathKernel {
                         tmax = len - 2.0 * surface_epsilon(y, ls.dist);
                     }
                     if (tmax > 0) {
-                        ln.shadow_ray({o, dir, tmax, ray.time}, {st.sample, c}, st.media);
+                        ln.shadow_ray(o, dir, tmax, ray.time, {st.sample, c}, st.media);
                         if (RT_RECORDING(ln.rec)) {
                             const LightSampler::Picked which = lights.picked(pick);
                             RecordedShadow& x = ln.rec->shadow((LightKind)which.kind, which.index);
@@ -359,7 +359,7 @@ struct PathKernel {
                     tmax = len - 2.0 * surface_epsilon(y, ls.dist);
                 }
                 if (tmax > 0) {
-                    ln.shadow_ray({p, dir, tmax, ray.time}, {st.sample, c}, st.media);
+                    ln.shadow_ray(p, dir, tmax, ray.time, {st.sample, c}, st.media);
                     if (RT_RECORDING(ln.rec)) {
                         const LightSampler::Picked which = lights.picked(pick);
                         RecordedShadow& x = ln.rec->shadow((LightKind)which.kind, which.index);

@@ -123,7 +123,7 @@ struct Photons {
         Vec3 power = v.tp * bs.weight;
         if (!(max_component(power) > 0)) return;
         double eps = surface_epsilon(sh.p, v.hit.t);
-        ln.next_rays.push() = {sh.p + sh.ng * (bs.transmitted ? -eps : eps), bs.wi, INFINITY, v.ray.time};
+        set_ray(ln.next_rays.push(), sh.p + sh.ng * (bs.transmitted ? -eps : eps), bs.wi, INFINITY, v.ray.time);
         ln.next_state.push() = {power, bs.transmitted ? after : f.media, 0.0, f.id, dims, true};
     }
 };

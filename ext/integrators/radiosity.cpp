@@ -75,7 +75,7 @@ struct Radiosity {
         if (sp.refracts) {
             Vec3 tt = tp * mat.transmit * (1.0 - sp.F);
             if (max_component(tt) >= settings.min_throughput) {
-                ln.next_rays.push() = {s.p - s.ng * eps, sp.t_dir, INFINITY, ray.time};
+                set_ray(ln.next_rays.push(), s.p - s.ng * eps, sp.t_dir, INFINITY, ray.time);
                 ln.next_state.push() = {tt, st.sample, v.cone, sp.after};
             }
         }
@@ -83,7 +83,7 @@ struct Radiosity {
             Vec3 tr = tp * sp.mirror;
             if (max_component(tr) >= settings.min_throughput) {
                 const Vec3 r = mirror_direction(ray.d, ns, s.ng);
-                ln.next_rays.push() = {origin, r, INFINITY, ray.time};
+                set_ray(ln.next_rays.push(), origin, r, INFINITY, ray.time);
                 ln.next_state.push() = {tr, st.sample, v.cone, st.media};
             }
         }

@@ -191,7 +191,7 @@ struct Whitted {
                         if (RT_RECORDING(rec)) rec->behind(LightKind::Point, j, c.dir);
                         continue;
                     }
-                    ln.shadow_ray({origin, c.dir, c.dist * (1.0 - 1e-7), ray.time},
+                    ln.shadow_ray(origin, c.dir, c.dist * (1.0 - 1e-7), ray.time,
                                   {point, st.sample, 1.0 / light.samples, light.colour, light.attenuation(dist)},
                                   st.media);
                     if (RT_RECORDING(rec)) rec->shadow(LightKind::Point, j);
@@ -204,7 +204,7 @@ struct Whitted {
                 continue;
             }
             // Stop just short of the light, which is not geometry but must not be passed.
-            ln.shadow_ray({origin, l, dist * (1.0 - 1e-7), ray.time},
+            ln.shadow_ray(origin, l, dist * (1.0 - 1e-7), ray.time,
                           {point, st.sample, 1.0, light.colour, light.attenuation(dist)}, st.media);
             if (RT_RECORDING(rec)) rec->shadow(LightKind::Point, j);
         }
@@ -226,7 +226,7 @@ struct Whitted {
                 // Stop short of the emitter's own surface at the sample point.
                 double tmax = e.dist - 2.0 * surface_epsilon(origin + e.dir * e.dist, e.dist);
                 if (!(tmax > 0)) continue;
-                ln.shadow_ray({origin, e.dir, tmax, ray.time},
+                ln.shadow_ray(origin, e.dir, tmax, ray.time,
                               {point, st.sample, 1.0 / em.light_samples, em.emission * e.weight, 1.0}, st.media);
                 if (RT_RECORDING(rec)) rec->shadow(LightKind::Area, j);
             }
@@ -262,7 +262,7 @@ struct Whitted {
                         lobe(k, 1, u1, u2);
                         dir = glossy_refract(ray.d, ns, s.ng, sp.eta_i / sp.eta_t, alpha, u1, u2, sp.t_dir);
                     }
-                    ln.next_rays.push() = {s.p - s.ng * eps, dir, INFINITY, ray.time};
+                    set_ray(ln.next_rays.push(), s.p - s.ng * eps, dir, INFINITY, ray.time);
                     ln.next_state.push() = {tk, st.sample, v.cone, sp.after, depth == 0 && rough ? k : st.branch};
                     if (RT_RECORDING(rec)) rec->spawn(RayKind::Refracted).branch = (int32_t)k;
                 }
@@ -280,7 +280,7 @@ struct Whitted {
                         lobe(k, 0, u1, u2);
                         dir = glossy_reflect(ray.d, ns, s.ng, alpha, u1, u2);
                     }
-                    ln.next_rays.push() = {origin, dir, INFINITY, ray.time};
+                    set_ray(ln.next_rays.push(), origin, dir, INFINITY, ray.time);
                     ln.next_state.push() = {trk, st.sample, v.cone, st.media, depth == 0 && rough ? k : st.branch};
                     if (RT_RECORDING(rec)) rec->spawn(RayKind::Reflected).branch = (int32_t)k;
                 }
@@ -381,7 +381,7 @@ struct Whitted {
                 // A point light's intensity is pi x its colour (over the falloff), as the
                 // path tracer takes it (lights/light_sampler.h): the single scattering here
                 // is the path tracer's, and a white Lambertian wall shows the colour.
-                ln.shadow_ray({x, l, dist * (1.0 - 1e-7), ray.time},
+                ln.shadow_ray(x, l, dist * (1.0 - 1e-7), ray.time,
                               {kMediumPoint, st.sample, 1.0, c * light.colour * (M_PI * hg_phase(dot(ray.d, l), m.g)),
                                light.attenuation(dist)},
                               st.media);
@@ -398,7 +398,7 @@ struct Whitted {
                     const double tmax = e.dist - 2.0 * surface_epsilon(x + e.dir * e.dist, e.dist);
                     if (!(tmax > 0)) continue;
                     const Vec3 li = em.emission * e.weight * (hg_phase(dot(ray.d, e.dir), m.g) / em.light_samples);
-                    ln.shadow_ray({x, e.dir, tmax, ray.time}, {kMediumPoint, st.sample, 1.0, c * li, 1.0}, st.media);
+                    ln.shadow_ray(x, e.dir, tmax, ray.time, {kMediumPoint, st.sample, 1.0, c * li, 1.0}, st.media);
                     if (RT_RECORDING(ln.rec)) ln.rec->shadow(LightKind::Area, (int32_t)ai).medium_t = t;
                 }
             }

@@ -321,4 +321,20 @@ void generate_smooth_normals(Mesh& m) {
     }
 }
 
+void order_normals_by_use(Mesh& m) {
+    size_t nn = m.normals.size() / 3;
+    std::vector<uint32_t> renumber(nn, kNoIndex);
+    uint32_t next = 0;
+    for (uint32_t k : m.normal_index)
+        if (k != kNoIndex && renumber[k] == kNoIndex) renumber[k] = next++;
+    for (size_t k = 0; k < nn; ++k)
+        if (renumber[k] == kNoIndex) renumber[k] = next++;
+    std::vector<float> ordered(m.normals.size());
+    for (size_t k = 0; k < nn; ++k)
+        for (int a = 0; a < 3; ++a) ordered[3 * (size_t)renumber[k] + a] = m.normals[3 * k + a];
+    m.normals.swap(ordered);
+    for (uint32_t& k : m.normal_index)
+        if (k != kNoIndex) k = renumber[k];
+}
+
 }  // namespace rt

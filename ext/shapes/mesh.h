@@ -59,5 +59,11 @@ Mesh mesh_from_arrays(const double* positions, size_t vertex_count, const int64_
 // normals of the faces around it, each weighted by the face's angle at that vertex (so a
 // vertex's normal does not depend on how its faces were cut into triangles).
 void generate_smooth_normals(Mesh& mesh);
+// Renumbers the `vn` in the order the triangles first use them (unused ones after, in their
+// order), so the normals a hit reads sit next to its neighbours' rather than wherever the
+// file put them: one cache miss shared by several hits instead of three a hit on a large
+// mesh whose vertices are numbered out of surface order. Only indices change; every
+// triangle keeps the same three normal values.
+void order_normals_by_use(Mesh& mesh);
 
 }  // namespace rt
