@@ -2,9 +2,9 @@
 
 What the chains must keep: each chain keeps one path depth, and each step splats the
 current state and the proposal with weights (1 - a) / f and a / f of their luminance f
-times their depth's weight, and the image is scaled so that its mean luminance is b, the
-mean luminance of the bootstrap's 10^5 BDPT samples. So the image mean is as noisy as a
-BDPT estimate of that many samples; what the mutations decide is how the brightness is
+times their depth's weight, and the image is scaled so that its mean luminance is b: the
+mean luminance of the bootstrap's 10^5 BDPT samples, combined with the depths' mean
+targets as the large steps add to them. What the mutations decide is how the brightness is
 spread over the pixels, which the furnace (flat) and the regions of the room (against
 BDPT) check, and what the paths of one depth and one strategy carry, which their means
 depth by depth (against BDPT's light of that many segments) check.
@@ -50,9 +50,10 @@ gr.render(root, 'f.png', 16, 16, {0, 0, 5}, {0, 0, -1}, {0, 1, 0}, 40, {0, 0, 0}
 
 def test_white_furnace(write):
     """Surfaces of albedo 1 under a uniform sky of radiance 0.5 send back exactly 0.5
-    everywhere. The image mean is b: over 10^5 samples whose luminance varies by well under
-    its mean (roulette weights near 1), a relative standard error under 0.3%, so within
-    1.5% is over 5 of them. The pixels' spread around 0.5 is the chains' noise
+    everywhere. The image mean is b, mostly the mean of the bootstrap's 10^5 samples at
+    these mutation counts (the large steps add the rest), whose luminance varies by well
+    under its mean (roulette weights near 1): a relative standard error under 0.3%, so
+    within 1.5% is over 5 of them. The pixels' spread around 0.5 is the chains' noise
     only: four times the mutations halve it (0.5, allowed up to 0.6; an uneven image, a
     strategy splatted at the wrong pixel, would not shrink so), and at 2048 mutations a
     pixel it is under a tenth of the value, no pixel off by more than 0.2. (Each chain
@@ -202,3 +203,28 @@ def test_paths_of_one_strategy_agree_with_bdpt_depth_by_depth(write, monkeypatch
         se = np.sqrt(var / paths[k - 1] + ((d1 - d2) ** 2 / 2).mean() / d1.size / 2)
         assert abs(m - db.mean()) <= 5 * se, (k, m, db.mean(), se)
         assert se < 0.03 * db.mean() or k != 2, (k, se, db.mean())
+
+
+def test_brightness_combines_the_bootstrap_with_the_large_steps(write, monkeypatch):
+    """b is the bootstrap's BDPT mean b0 and S, the sum over the depths of their one-strategy
+    paths' mean targets (the bootstrap's paths and every large step's: depth_means), weighted
+    by their numbers of samples: w0 = bootstrap x depths for b0 (a BDPT sample is a path of
+    every depth), n = the paths for S. So b0 = (b (w0 + n) - n S) / w0 must come out the
+    same from renders of one seed (one bootstrap) at different mutation counts, while b
+    itself moves towards S as n grows; and the image's mean luminance is b (direct = 0: no
+    separate pass adds to it)."""
+    boot = 1000
+    got = {}
+    for spp in (4, 256):
+        lua = room("mlt", spp, f", mlt = {{direct = 0, bootstrap = {boot}}}")
+        c = mlt_counts(write, monkeypatch, lua, max_depth=4)
+        img = render(write, lua, max_depth=4)
+        s_sum = float(np.sum(np.array(c["depth_means"]) @ LUMA))
+        n, w0 = float(np.sum(c["depth_paths"])), boot * len(c["depth_paths"])
+        got[spp] = (c["brightness"], s_sum, n, (c["brightness"] * (w0 + n) - n * s_sum) / w0)
+        assert (img @ LUMA).mean() == pytest.approx(c["brightness"], rel=1e-6)
+    (_, _, n_lo, b0_lo), (b_hi, s_hi, n_hi, b0_hi) = got[4], got[256]
+    assert n_hi > 10 * n_lo and n_hi > 10 * boot * 4   # the large steps outweigh the bootstrap
+    assert b0_lo == pytest.approx(b0_hi, rel=1e-9)
+    assert abs(b_hi - s_hi) < 0.1 * abs(b0_hi - s_hi) + 1e-12
+

@@ -174,7 +174,8 @@ void bind_integrators(py::module_& m, py::module_& testing) {
             py::arg("film"), py::arg("steps"),
             "integrator 'mlt': `steps` more steps of every Markov chain (the first call runs the bootstrap) "
             "into `film`, which holds the whole image (GIL released); returns the ray counts and steps_left, "
-            "steps_total, chains, brightness (the image's mean luminance, from the bootstrap's BDPT samples) "
+            "steps_total, chains, brightness (the image's mean luminance: the bootstrap's BDPT samples and the large "
+            "steps so far) "
             "and depth_means, depth_squares, depth_paths (each path depth's mean colour of its one-strategy paths so "
             "far, "
             "the mean of each channel's square, and the number of those paths)");

@@ -179,8 +179,7 @@ void MltRender::start(RayCounts& counts) {
             trace(boot.data(), m, counts);
             for (size_t k = 0; k < m; ++k) {
                 fs[boot[k].depth].push_back(boot[k].f_proposed);
-                add_colour(boot[k]);
-                f_sum_[boot[k].depth] += boot[k].f_proposed, f_count_[boot[k].depth] += 1;
+                add_target(boot[k]);
             }
         }
     };
@@ -251,8 +250,10 @@ void MltRender::start(RayCounts& counts) {
     }
 }
 
-// A path's colour into its depth's sums (depth_means), if its target counts.
-void MltRender::add_colour(const Chain& c) {
+// An independent path's target into its depth's sums (its share of b, and the brightness's
+// second estimate), and its colour (depth_means).
+void MltRender::add_target(const Chain& c) {
+    f_sum_[c.depth] += c.f_proposed, f_count_[c.depth] += 1;
     if (!(c.f_proposed > 0)) return;
     double rgb[3] = {0, 0, 0};
     for (const FilmSplat& s : c.proposed) rgb[0] += s.r, rgb[1] += s.g, rgb[2] += s.b;
@@ -311,8 +312,7 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
             if (a > 0 && c.f_proposed > 0) add(c.proposed, w * a / c.f_proposed);
             if (a < 1) add(c.current, w * (1 - a) / c.f_current);
             if (c.large()) {  // an independent sample too
-                f_sum_[c.depth] += c.f_proposed, f_count_[c.depth] += 1;
-                add_colour(c);
+                add_target(c);
             }
             if (mlt_detail::uniform(keys[k], mlt_detail::kAcceptDim, mlt_detail::kLarge) < a) {
                 std::swap(c.current, c.proposed);
@@ -327,8 +327,25 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
     // sums times b over the mean w a pixel: its mean luminance is b. (A step of every chain
     // splats count_ b on average, exactly but for the depths with under one chain expected;
     // a partial last step, of a random subset of the chains, splats about its share.)
-    film.light_paths = b_ > 0 ? weights_ / b_ / ((double)W * H) : 0.0;
+    const double b = brightness();
+    film.light_paths = b > 0 ? weights_ / b / ((double)W * H) : 0.0;
     return steps_total_ - steps_done_;
+}
+
+// Two unbiased estimates of the image's brightness: the bootstrap's BDPT mean b_, and the
+// sum over the depths of the mean targets of their one-strategy paths (the bootstrap's and
+// every large step's so far). Weighted by their numbers of samples, a BDPT sample counting
+// as one path of each depth: weights of counts, not of the values' spread, which would
+// favour whichever estimate has missed the rare heavy samples. The second gains a sample
+// with every large step, so the brightness converges as the render goes on instead of
+// staying the bootstrap's: where BDPT's light comes in rare samples of great weight, a mean
+// of 10^5 of them is more often low.
+double MltRender::brightness() const {
+    if (!(b_ > 0)) return b_;
+    double s = 0, paths = 0;
+    for (size_t d = 0; d < f_sum_.size(); ++d) s += f_sum_[d] / f_count_[d], paths += f_count_[d];
+    const double wb = (double)settings_.bootstrap * (double)f_sum_.size();
+    return (wb * b_ + paths * s) / (wb + paths);
 }
 
 }  // namespace rt

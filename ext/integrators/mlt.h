@@ -28,7 +28,9 @@
 // chains (MltRender::depth_weight), so that each depth's light is b_d however many chains
 // it drew; the film's pixel is the sum of what was splatted into it times b over the
 // weights splatted a pixel (Film::light_splat, light_paths), so the image's mean luminance
-// is b. Splats go to the pixel they
+// is b. That b is the bootstrap's BDPT mean combined with the depths' mean targets (the
+// bootstrap's paths and every large step so far), by their numbers of samples
+// (MltRender::brightness): it converges as the render goes on. Splats go to the pixel they
 // fall in (a box filter), whatever the render's filter. Every chain's random numbers are its own (seeded by the seed,
 // the chain and the step), and the splats are added chain by chain in a fixed order on one thread: the image is the
 // same at any thread count.
@@ -75,8 +77,9 @@ class MltRender {
     int64_t run(Film& film, int64_t steps, RayCounts& counts);
     int64_t steps_total() const { return steps_total_; }
     int64_t steps_done() const { return steps_done_; }
-    // The image's mean luminance: the bootstrap's BDPT samples' mean target.
-    double brightness() const { return b_; }
+    // The image's mean luminance b so far: the bootstrap's BDPT samples' mean and the
+    // one-strategy paths' (depth_means), weighted by their numbers.
+    double brightness() const;
     // Each depth's mean colour (r, g, b) of its paths of one strategy so far, the
     // bootstrap's and the large steps' (their luminance is the depth's mean target): their
     // sum over the depths is an estimate of the image's mean, independent of BDPT's.
@@ -95,7 +98,7 @@ class MltRender {
     void start(RayCounts& counts);
     void trace(mlt_detail::Chain* chains, size_t count, RayCounts& counts);  // their proposals
     double depth_weight(int d) const;
-    void add_colour(const mlt_detail::Chain& c);
+    void add_target(const mlt_detail::Chain& c);
     const Scene& scene_;
     const Camera& camera_;
     MltSettings settings_;
@@ -109,7 +112,7 @@ class MltRender {
     bool light_paths_ = false;                             // light subpaths can start (s >= 2 strategies)
     std::vector<int64_t> chains_at_;                       // chains at each depth
     std::vector<double> expected_;                         // chains each depth was expected to get (e_d)
-    double b_ = 0;                                         // the image's brightness (the bootstrap's BDPT samples)
+    double b_ = 0;                                         // the bootstrap's BDPT samples' mean luminance
     std::vector<double> f_sum_, f_count_;                  // targets of the independent paths, by depth
     std::vector<std::array<double, 3>> rgb_sum_, rgb_sq_;  // and their colours (and squares)
     bool started_ = false;
