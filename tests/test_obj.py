@@ -265,3 +265,18 @@ def test_coordinate_beyond_float_range(core):
     with pytest.raises(core.ObjError) as e:
         core.Mesh.parse("v 0 0 0\nv 1e40 0 0\nv 0 1 0\nf 1 2 3\n", "huge.obj")
     assert e.value.args[:2] == ("huge.obj", 2)
+
+
+def test_normals_are_stored_in_the_order_the_triangles_first_use_them(core):
+    """A mesh's vn are renumbered by first use (shapes/mesh.h order_normals_by_use), so a
+    large mesh's neighbouring hits read neighbouring normals; every corner keeps the value
+    the file gave it, and a vn no face uses goes last."""
+    vn = [(0, 0, 1), (0, 0.6, 0.8), (0.6, 0, 0.8), (1, 0, 0)]
+    text = ("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n" + "".join(f"vn {x} {y} {z}\n" for x, y, z in vn)
+            + "f 1//3 2//2 3//3\nf 2//1 4//2 3//3\n")
+    m = core.Mesh.parse(text, "n.obj")
+    n, idx = m.normals(), m.normal_index()
+    corners = np.array([[vn[2], vn[1], vn[2]], [vn[0], vn[1], vn[2]]], np.float32)
+    np.testing.assert_array_equal(n[idx], corners)
+    np.testing.assert_array_equal(idx, [[0, 1, 0], [2, 1, 0]])
+    np.testing.assert_array_equal(n[3], np.float32(vn[3]))

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <string>
 
 #include "shapes/mesh.h"
@@ -30,6 +31,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         for (uint32_t n : m.normal_index) check(n == rt::kNoIndex || n < nn, "normal index");
         check(m.texcoord_index.empty() || m.texcoord_index.size() == m.triangles.size(), "texcoord index count");
         for (uint32_t t : m.texcoord_index) check(t == rt::kNoIndex || t < ntc, "texcoord index");
+        // What a MeshShape does to it: renumbering the normals keeps every corner's value.
+        rt::Mesh ordered = m;
+        rt::order_normals_by_use(ordered);
+        check(ordered.normals.size() == m.normals.size() && ordered.normal_index.size() == m.normal_index.size(),
+              "ordered normal counts");
+        for (size_t k = 0; k < m.normal_index.size(); ++k) {
+            uint32_t a = m.normal_index[k], b = ordered.normal_index[k];
+            check((a == rt::kNoIndex) == (b == rt::kNoIndex), "ordered normal index");
+            if (a != rt::kNoIndex)
+                for (int c = 0; c < 3; ++c)
+                    check(std::memcmp(&m.normals[3 * (size_t)a + c], &ordered.normals[3 * (size_t)b + c],
+                                      sizeof(float)) == 0,
+                          "ordered normal value");
+        }
     } catch (const rt::ObjError& e) {
         check(e.line >= 1, "error line");
         // The message becomes a Python str and one line of a terminal: printable ASCII
