@@ -19,7 +19,8 @@ struct Ray {
 
 // Writes a ray in place, field by field. A braced Ray assigned instead is built on the stack
 // and copied in 16-byte pieces that straddle the stores of its fields, which stalls store
-// forwarding (a sixth of Whitted's hit kernel was one such copy).
+// forwarding (a sixth of the profile's samples in Whitted's hit kernel fell on one such
+// copy, though writing in place saved only 0-3% of the core's time).
 inline void set_ray(Ray& r, const Vec3& o, const Vec3& d, double tmax, float time) {
     r.o = o, r.d = d, r.tmax = tmax, r.time = time;
 }

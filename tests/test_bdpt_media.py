@@ -169,7 +169,7 @@ def test_mlt_paths_of_one_strategy_in_the_furnace(write, monkeypatch, fog):
     do), so its spread is dominated by a few paths and stays about 5% at 10^5 and 4 10^5
     paths; over 18 seeds at 10^5 its sum was 1.00 +- 0.015."""
     lua = furnace("mlt", fog).replace("max_depth = 1000", "max_depth = 40, mlt = {bootstrap = 400000, direct = 0}")
-    c = mlt_counts(write, monkeypatch, lua, spp=1)
+    c, _ = mlt_counts(write, monkeypatch, lua, spp=1)
     means, squares, paths = (np.array(c[k]) for k in ("depth_means", "depth_squares", "depth_paths"))
     total = means.sum(axis=0)
     se = np.sqrt(((squares - means ** 2) / paths[:, None]).sum(axis=0))

@@ -162,9 +162,9 @@ def test_what_mlt_does_not_do_is_said_once(write):
     assert len(caught) == 1 and np.isfinite(img).all()
 
 
-def mlt_counts(write, monkeypatch, lua: str, **settings) -> dict:
+def mlt_counts(write, monkeypatch, lua: str, **settings) -> tuple[dict, np.ndarray]:
     """What the MLT render's last core call returned (ray counts, brightness, and each
-    depth's mean colour, mean squares and number of one-strategy paths)."""
+    depth's mean colour, mean squares and number of one-strategy paths), and the image."""
     got = []
     render_mlt = _core.Integrator.render_mlt
 
@@ -173,8 +173,8 @@ def mlt_counts(write, monkeypatch, lua: str, **settings) -> dict:
         return got[-1]
 
     monkeypatch.setattr(_core.Integrator, "render_mlt", spy)
-    render(write, lua, **settings)
-    return got[-1]
+    img = render(write, lua, **settings)
+    return got[-1], img
 
 
 def test_paths_of_one_strategy_agree_with_bdpt_depth_by_depth(write, monkeypatch):
@@ -188,7 +188,7 @@ def test_paths_of_one_strategy_agree_with_bdpt_depth_by_depth(write, monkeypatch
     luminance: a path's luminance is its target), BDPT's from the two seeds per pixel (as
     test_agrees_with_bdpt). Two segments are most of the room's light: within 3%. (direct = 0:
     the chains make the paths of one segment too.)"""
-    c = mlt_counts(write, monkeypatch, room("mlt", 1, ", mlt = {direct = 0}"), max_depth=4)
+    c, _ = mlt_counts(write, monkeypatch, room("mlt", 1, ", mlt = {direct = 0}"), max_depth=4)
     means, squares, paths = (np.array(c[k]) for k in ("depth_means", "depth_squares", "depth_paths"))
     assert len(means) == 4 and np.all(paths >= 25000 / 4)   # a quarter of 10^5 evenly, the rest by the light
     bdpt = {k: [render(write, room("bdpt", 128), seed=s, max_depth=k) @ LUMA for s in (1, 2)] for k in range(1, 5)}
@@ -217,8 +217,7 @@ def test_brightness_combines_the_bootstrap_with_the_large_steps(write, monkeypat
     got = {}
     for spp in (4, 256):
         lua = room("mlt", spp, f", mlt = {{direct = 0, bootstrap = {boot}}}")
-        c = mlt_counts(write, monkeypatch, lua, max_depth=4)
-        img = render(write, lua, max_depth=4)
+        c, img = mlt_counts(write, monkeypatch, lua, max_depth=4)
         s_sum = float(np.sum(np.array(c["depth_means"]) @ LUMA))
         n, w0 = float(np.sum(c["depth_paths"])), boot * len(c["depth_paths"])
         got[spp] = (c["brightness"], s_sum, n, (c["brightness"] * (w0 + n) - n * s_sum) / w0)

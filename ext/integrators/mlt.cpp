@@ -267,9 +267,7 @@ void MltRender::add_target(const Chain& c) {
 // light is b_d whatever its count. A rarer depth has one chain with probability e_d, none
 // otherwise: over e_d (Horvitz-Thompson), so that its light is b_d on average and not lost.
 double MltRender::depth_weight(int d) const {
-    double sum = 0;
-    for (size_t k = 0; k < f_sum_.size(); ++k) sum += f_sum_[k] / f_count_[k];
-    const double bd = b_ * (f_sum_[d] / f_count_[d]) / sum;
+    const double bd = b_ * (f_sum_[d] / f_count_[d]) / depth_mean_sum();
     const double share = expected_[d] >= 1 ? (double)chains_at_[d] : expected_[d];
     return bd * (double)count_ / share;
 }
@@ -342,10 +340,17 @@ int64_t MltRender::run(Film& film, int64_t steps, RayCounts& counts) {
 // of 10^5 of them is more often low.
 double MltRender::brightness() const {
     if (!(b_ > 0)) return b_;
-    double s = 0, paths = 0;
-    for (size_t d = 0; d < f_sum_.size(); ++d) s += f_sum_[d] / f_count_[d], paths += f_count_[d];
+    double paths = 0;
+    for (double n : f_count_) paths += n;
     const double wb = (double)settings_.bootstrap * (double)f_sum_.size();
-    return (wb * b_ + paths * s) / (wb + paths);
+    return (wb * b_ + paths * depth_mean_sum()) / (wb + paths);
+}
+
+// The sum over the depths of their independent paths' mean targets.
+double MltRender::depth_mean_sum() const {
+    double sum = 0;
+    for (size_t d = 0; d < f_sum_.size(); ++d) sum += f_sum_[d] / f_count_[d];
+    return sum;
 }
 
 }  // namespace rt

@@ -98,6 +98,7 @@ class MltRender {
     void start(RayCounts& counts);
     void trace(mlt_detail::Chain* chains, size_t count, RayCounts& counts);  // their proposals
     double depth_weight(int d) const;
+    double depth_mean_sum() const;
     void add_target(const mlt_detail::Chain& c);
     const Scene& scene_;
     const Camera& camera_;
