@@ -1,16 +1,39 @@
 // The radiosity integrator's camera pass as a kernel of the wavefront driver
-// (integrators/driver.h): no shadow rays; a hit adds its emission and its share of the
-// solution, and continues by its mirror and refracted rays.
+// (integrators/driver.h): a hit adds its emission and its share of the solution, and
+// continues by its mirror and refracted rays. Only a diffuse surface the mesh does not
+// carry asks for more: a light sample's shadow ray and a gather ray (radiosity.h).
 #include "integrators/radiosity.h"
 
 #include "integrators/driver.h"
 #include "integrators/specular.h"
+#include "lights/light_sampler.h"
+#include "sampling/dimensions.h"
+#include "shading/bsdf.h"
 
 namespace rt {
 
 namespace {
 
 constexpr size_t kMaxChunkRays = 64 * 256;  // as Whitted's: a chunk's rays in one bounce
+
+// The dimensions a gather at an unmeshed surface reads, a set for each bounce (a mirror's
+// ray may reach one too), after the camera's: its light sample, its gather ray, and the
+// light sample where that ray meets another unmeshed surface.
+struct GatherDims {
+    uint32_t light, pick, gathered_pick, direction, gathered_light, count;
+};
+constexpr GatherDims gather_layout() {
+    Dims d(0);
+    GatherDims g{};
+    g.light = d.next_2d();
+    g.pick = d.next_1d();
+    g.gathered_pick = d.next_1d();
+    g.direction = d.next_2d();
+    g.gathered_light = d.next_2d();
+    g.count = d.first();
+    return g;
+}
+constexpr GatherDims kGather = gather_layout();
 
 struct Radiosity {
     static constexpr size_t kChunk = 256;
@@ -20,8 +43,12 @@ struct Radiosity {
         uint32_t sample;
         double cone_width;
         MediumStack media;
+        bool gather = false;  // a gather ray: its hit gives the solution's radiosity (or its direct light)
     };
-    struct Shadow {};
+    struct Shadow {
+        uint32_t sample;
+        Vec3 contribution;  // added if the shadow ray reaches the light
+    };
     struct Scratch {};
 
     const Scene& scene;
@@ -30,19 +57,22 @@ struct Radiosity {
     const RadiosityMesh* mesh;
     double spread;
     bool transparent_shadows = false;
+    Background dark;      // the solution holds no light from the background: neither does a gather
+    LightSampler lights;  // the gathers' direct light: point lights and emitters
 
     Radiosity(const Scene& sc, const Camera& cam, const RadiositySettings& st)
         : scene(sc),
           camera(cam),
           settings(st),
           mesh(st.solution ? &st.solution->mesh : nullptr),
-          spread(cone_spread(cam, st.texture_filtering)) {}
+          spread(cone_spread(cam, st.texture_filtering)),
+          lights(sc.lights, lights_or_none(st.area_lights), sc.materials, dark) {}
 
     void primary(Lane<Radiosity>&, State& ps, const Ray&, uint32_t i) {
-        ps.throughput = {1, 1, 1}, ps.sample = i, ps.cone_width = 0.0, ps.media.count = 0;
+        ps.throughput = {1, 1, 1}, ps.sample = i, ps.cone_width = 0.0, ps.media.count = 0, ps.gather = false;
     }
-    size_t next_capacity(size_t m, int) const { return 2 * m; }
-    size_t shadow_capacity(size_t) const { return 0; }
+    size_t next_capacity(size_t m, int) const { return 3 * m; }
+    size_t shadow_capacity(size_t m) const { return m; }
     void bounce(Lane<Radiosity>&, size_t, int) {}
 
     Vec3 background(const Vec3& d) const {
@@ -51,7 +81,60 @@ struct Radiosity {
         return settings.background_bottom * (1.0 - t) + settings.background_top * t;
     }
     void miss(Lane<Radiosity>& ln, const Ray& ray, const State& st, const Vec3& tp, int) {
-        ln.cam.L[st.sample] += tp * background(ray.d);
+        if (!st.gather) ln.cam.L[st.sample] += tp * background(ray.d);
+    }
+
+    // Final gathering at a diffuse surface the mesh does not carry (radiosity.h): the direct
+    // light of one light sample (a shadow ray) and a cosine-distributed gather ray. The
+    // surface is read as the solution reads every surface: its Lambertian lobe alone.
+    void gather(Lane<Radiosity>& ln, const Vertex<State>& v) {
+        const uint32_t i = v.st.sample, pixel = ln.cam.pixel(i), index = ln.cam.index(i);
+        const uint32_t b = kCameraDims + kGather.count * (uint32_t)v.depth;
+        auto u = [&](uint32_t dim) { return sample_value(settings.sampler, settings.seed, pixel, index, b + dim); };
+        const Bsdf bsdf = lambert(v);
+        direct(ln, v, bsdf, u(kGather.pick), u(kGather.light), u(kGather.light + 1));
+        BsdfSample bs;
+        if (!bsdf.sample(0.0, u(kGather.direction), u(kGather.direction + 1), bs)) return;
+        const Vec3 tp = v.tp * bs.weight;
+        if (max_component(tp) < settings.min_throughput) return;
+        set_ray(ln.next_rays.push(), v.s.p + v.s.ng * surface_epsilon(v.s.p, v.hit.t), bs.wi, INFINITY, v.ray.time);
+        ln.next_state.push() = {tp, i, v.cone, v.st.media, true};
+    }
+    // Where a gather ray meets another unmeshed surface: that surface's direct light, from
+    // the dimensions of the gather that sent it (one bounce before).
+    void gathered(Lane<Radiosity>& ln, const Vertex<State>& v) {
+        const uint32_t i = v.st.sample, pixel = ln.cam.pixel(i), index = ln.cam.index(i);
+        const uint32_t b = kCameraDims + kGather.count * (uint32_t)(v.depth - 1);
+        auto u = [&](uint32_t dim) { return sample_value(settings.sampler, settings.seed, pixel, index, b + dim); };
+        direct(ln, v, lambert(v), u(kGather.gathered_pick), u(kGather.gathered_light), u(kGather.gathered_light + 1));
+    }
+    static Bsdf lambert(const Vertex<State>& v) {
+        Material m;
+        m.kd = v.kd;
+        return Bsdf(m, v.kd, v.ns, v.s.ng, -v.ray.d);
+    }
+    // One light sample at v, as the path tracer's, its shadow ray queued.
+    void direct(Lane<Radiosity>& ln, const Vertex<State>& v, const Bsdf& bsdf, float pick, float u1, float u2) {
+        const SurfaceHit& s = v.s;
+        LightSample ls;
+        if (!lights.sample(s.p, v.ray.time, pick, u1, u2, ls)) return;
+        double pdf;
+        const Vec3 c = v.tp * bsdf.eval(ls.dir, pdf) * ls.li;
+        if (!(max_component(c) > 0)) return;
+        const double eps = surface_epsilon(s.p, v.hit.t);
+        const Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps);
+        Vec3 dir = ls.dir;
+        double tmax = ls.dist;
+        if (std::isfinite(tmax)) {  // aimed at the light's point from o, stopping short of it
+            const Vec3 y = s.p + ls.dir * ls.dist, to = y - o;
+            const double len = length(to);
+            dir = to / len;
+            tmax = len - 2.0 * surface_epsilon(y, ls.dist);
+        }
+        if (tmax > 0) ln.shadow_ray(o, dir, tmax, v.ray.time, {v.st.sample, c});
+    }
+    void unblocked(Lane<Radiosity>& ln, size_t k, const Vec3*) {
+        ln.cam.L[ln.shadow[k].sample] += ln.shadow[k].contribution;
     }
 
     void hit(Lane<Radiosity>& ln, const Vertex<State>& v) {
@@ -61,13 +144,19 @@ struct Radiosity {
         const Material& mat = v.mat;
         const Vec3& tp = v.tp;
         Vec3& L = ln.cam.L[st.sample];
-        if (s.front && mat.emissive()) L += tp * mat.emission;
+        // A gather ray adds no emission: the light sample beside it stands for the lights.
+        if (s.front && mat.emissive() && !st.gather) L += tp * mat.emission;
         uint32_t f;
         double fs, ft;
-        if (mesh && max_component(v.kd) > 0 &&
-            mesh->locate(s.solid, s.p, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft))
-            L += tp * v.kd * mesh->irradiance(f, fs, ft) * (1.0 / M_PI);
-        if (v.depth >= settings.max_depth || ln.next_rays.size + 2 > kMaxChunkRays) return;
+        const bool diffuse = max_component(v.kd) > 0;
+        const bool meshed = mesh && mesh->locate(s.solid, s.p, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
+        if (diffuse && meshed) L += tp * v.kd * mesh->irradiance(f, fs, ft) * (1.0 / M_PI);
+        if (st.gather) {
+            if (diffuse && !meshed) gathered(ln, v);
+            return;
+        }
+        if (v.depth >= settings.max_depth || ln.next_rays.size + 3 > kMaxChunkRays) return;
+        if (diffuse && !meshed && mesh) gather(ln, v);
         const double eps = surface_epsilon(s.p, v.hit.t);
         const Vec3 origin = s.p + s.ng * eps;
         const Vec3& ns = v.ns;
@@ -88,7 +177,6 @@ struct Radiosity {
             }
         }
     }
-    void unblocked(Lane<Radiosity>&, size_t, const Vec3*) {}
     void finish(Lane<Radiosity>&) {}
 };
 

@@ -16,6 +16,33 @@ uint32_t cells(double length, double patch) {
     return (uint32_t)std::clamp(n, 1.0, 1024.0);
 }
 
+// w after the object-space map [x, y, z] -> [x, sy + ty, z] (a cylinder's or cone's cap:
+// the unit disc at y = 0 moved to y = ty, turned over when sy = -1 so that its normal points out).
+Affine cap_frame(const Affine& w, double sy, double ty) {
+    Affine r = w;
+    for (int a = 0; a < 3; ++a) {
+        r.m[a][1] = w.m[a][1] * sy;
+        r.m[a][3] = w.m[a][3] + w.m[a][1] * ty;
+    }
+    return r;
+}
+
+// A lathe face's object point and outward normal at (s, t).
+Vec3 lathe_point(const RadFace& f, double s, double t) {
+    const double r = f.r0 + (f.r1 - f.r0) * s, phi = 2.0 * M_PI * t;
+    return {r * std::cos(phi), 2.0 * s - 1.0, r * std::sin(phi)};
+}
+Vec3 lathe_normal(const RadFace& f, double t) {
+    const double phi = 2.0 * M_PI * t;
+    return {std::cos(phi), -0.5 * (f.r1 - f.r0), std::sin(phi)};  // the gradient of x^2 + z^2 - r(y)^2
+}
+
+double angle_of(double x, double z) {
+    double phi = std::atan2(z, x);
+    if (phi < 0) phi += 2 * M_PI;
+    return phi / (2 * M_PI);
+}
+
 }  // namespace
 
 Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
@@ -30,6 +57,8 @@ Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
             double th = M_PI * s, phi = 2.0 * M_PI * t;
             return f.m.point({std::sin(th) * std::cos(phi), std::cos(th), std::sin(th) * std::sin(phi)});
         }
+        case RadFaceKind::Lathe:
+            return f.m.point(lathe_point(f, s, t));
         case RadFaceKind::Triangle:
         default:
             return f.c[0] * (1.0 - s) + f.c[1] * (s * (1.0 - t)) + f.c[2] * (s * t);
@@ -37,6 +66,7 @@ Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
 }
 
 Vec3 RadiosityMesh::normal(const RadFace& f, double s, double t) const {
+    if (f.kind == RadFaceKind::Lathe) return normalize(f.inv.transposed_vector(lathe_normal(f, t)));
     if (f.kind != RadFaceKind::Sphere) return f.n;
     double th = M_PI * s, phi = 2.0 * M_PI * t;
     Vec3 po{std::sin(th) * std::cos(phi), std::cos(th), std::sin(th) * std::sin(phi)};
@@ -129,6 +159,21 @@ void RadiosityMesh::build(const Scene& scene, double patch) {
                 add(f, M_PI * r, 2 * M_PI * r);
                 break;
             }
+            case ShapeKind::Cylinder:
+            case ShapeKind::Cone: {  // the side, then the caps (a cone has only its base)
+                const bool cone = p.kind == ShapeKind::Cone;
+                f.kind = RadFaceKind::Lathe;
+                f.m = w, f.inv = w.inverse();
+                f.r0 = 1, f.r1 = cone ? 0 : 1;
+                const double r = std::max(length(column(w, 0)), length(column(w, 2))), h = 2 * length(column(w, 1));
+                add(f, cone ? std::sqrt(h * h + r * r) : h, 2 * M_PI * r);
+                f.kind = RadFaceKind::Disc;
+                for (int top = cone ? 0 : 1; top >= 0; --top) {
+                    f.m = cap_frame(w, top ? 1.0 : -1.0, top ? 1.0 : -1.0), f.inv = f.m.inverse();
+                    add(f, r, 2 * M_PI * r);
+                }
+                break;
+            }
             default:
                 skip(name);
                 break;
@@ -198,7 +243,8 @@ void RadiosityMesh::place(uint32_t fi, uint32_t i, uint32_t j, Vec3& p, Vec3& n)
     // border itself a neighbouring face meeting it (a wall at the floor) would be seen
     // edge on, and the corner would take half the light its neighbourhood gets.
     const double ds = 0.25 / f.width(), dt = 0.25 / f.height();
-    if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Triangle || f.kind == RadFaceKind::Disc)
+    if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Triangle || f.kind == RadFaceKind::Disc ||
+        f.kind == RadFaceKind::Lathe)
         s = std::clamp(s, ds, 1.0 - ds);
     if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Triangle) t = std::clamp(t, dt, 1.0 - dt);
     p = point(f, s, t);
@@ -208,10 +254,10 @@ void RadiosityMesh::place(uint32_t fi, uint32_t i, uint32_t j, Vec3& p, Vec3& n)
 uint32_t RadiosityMesh::vertex(uint32_t fi, uint32_t i, uint32_t j, bool* made) {
     const RadFace& f = faces[fi];
     // Points the parameterisation collapses (a disc's centre, a sphere's poles, a
-    // triangle's first corner) and the seam where t wraps are one vertex.
+    // triangle's first corner, a cone's apex) and the seam where t wraps are one vertex.
     if (f.wraps() && j >= f.height()) j = 0;
-    if (i == 0 && f.kind != RadFaceKind::Flat) j = 0;
-    if (i == f.width() && f.kind == RadFaceKind::Sphere) j = 0;
+    if (i == 0 && f.collapses_at_0()) j = 0;
+    if (i == f.width() && f.collapses_at_1()) j = 0;
     const uint64_t key = ((uint64_t)fi << 40) | ((uint64_t)i << 20) | (uint64_t)j;
     auto it = vertex_of.find(key);
     if (made) *made = it == vertex_of.end();
@@ -323,6 +369,18 @@ bool RadiosityMesh::locate(int32_t solid, const Vec3& p, bool front, unsigned pr
         double phi = std::atan2(q.z, q.x);
         if (phi < 0) phi += 2 * M_PI;
         f = first, s = std::acos(std::clamp(q.y, -1.0, 1.0)) / M_PI, t = phi / (2 * M_PI);
+        return true;
+    }
+    if (f0.kind == RadFaceKind::Lathe) {  // a cylinder or cone: its side or the cap nearest the point
+        const Vec3 q = f0.inv.point(p);
+        const double y = std::clamp(q.y, -1.0, 1.0), sa = 0.5 * (y + 1);
+        const double r = f0.r0 + (f0.r1 - f0.r0) * sa, rho = std::sqrt(q.x * q.x + q.z * q.z);
+        double best = std::fabs(rho - r);
+        f = first, s = sa, t = angle_of(q.x, q.z);
+        for (uint32_t k = first + 1; k < first + count; ++k) {
+            const Vec3 c = faces[k].inv.point(p);  // the cap's own frame: the unit disc at y = 0
+            if (std::fabs(c.y) < best) best = std::fabs(c.y), f = k, s = std::min(1.0, rho), t = angle_of(c.x, c.z);
+        }
         return true;
     }
     if (count == 2) {  // a rectangle or disc: the side the ray came from

@@ -434,6 +434,7 @@ uint64_t fingerprint_of(const Scene& scene, const RadiosityParams& p, const Radi
     };
     for (const RadFace& f : mesh.faces) {
         eat(&f.kind, 1), eat(&f.back, 1), eat(&f.solid, 4), eat(f.m.m, sizeof f.m.m), eat(f.c, sizeof f.c);
+        eat(&f.r0, 8), eat(&f.r1, 8);
         eat(&f.kd, sizeof f.kd), eat(&f.emission, sizeof f.emission), eat(&f.nu, 4), eat(&f.nv, 4);
     }
     for (const PointLight& l : scene.lights) eat(&l, sizeof l);

@@ -311,6 +311,9 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.max_depth = o.max_depth.value_or(st.max_depth);
         st.threads = o.threads;
         st.texture_filtering = o.texture_filtering;
+        st.sampler = o.sampler;
+        st.seed = o.seed;
+        st.area_lights = lights;
         st.solution = in.radiosity;
         return st;
     }
