@@ -51,6 +51,14 @@ def solve(scene: _core.Scene, table: dict | None, seed: int, threads: int, file:
     return Solved(sol, seconds, False)
 
 
+def counted(n: int, kind: str) -> str:
+    """'1 torus', '2 toruses', '3 surfaces beyond max_patches': the kind's first word in the plural."""
+    if n == 1:
+        return f"1 {kind}"
+    head, sep, tail = kind.partition(" ")
+    return f"{n} {head}{'es' if head.endswith(('s', 'sh', 'x')) else 's'}{sep}{tail}"
+
+
 def warn_unsupported(job: RenderJob, solution: _core.RadiositySolution, background) -> None:
     """One warning line listing what the scene has that radiosity does not carry (nothing
     when it has nothing of the kind)."""
@@ -70,7 +78,7 @@ def warn_unsupported(job: RenderJob, solution: _core.RadiositySolution, backgrou
         left.append("participating media")
     skipped = solution.skipped
     if skipped:
-        kinds = ", ".join(f"{n} {k}" + ("s" if n > 1 else "") for k, n in sorted(skipped.items()))
+        kinds = ", ".join(counted(n, k) for k, n in sorted(skipped.items()))
         left.append(f"the light passed on by surfaces it does not mesh ({kinds}: lit where seen by a light "
                     "sample and a gather ray, with their noise)")
     if left:

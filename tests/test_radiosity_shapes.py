@@ -13,6 +13,7 @@ between the two renders is what the new surfaces do.
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -74,8 +75,11 @@ gr.render(root, 'box.png', 32, 32, cornell.eye, cornell.view, cornell.up, cornel
 """)
 
 
-def render(scene: Path, integrator: str, spp: int, crop=None) -> np.ndarray:
-    img = render_job(load(scene)[0], RenderSettings(integrator=integrator, spp=spp, seed=3)).image[..., :3]
+def render(scene: Path, integrator: str, spp: int) -> np.ndarray:
+    return render_job(load(scene)[0], RenderSettings(integrator=integrator, spp=spp, seed=3)).image[..., :3]
+
+
+def mean(img: np.ndarray, crop=None) -> np.ndarray:
     if crop:
         (y0, y1), (x0, x1) = crop
         img = img[y0:y1, x0:x1]
@@ -93,11 +97,10 @@ root:add_child(post)
 
 def test_a_cylinder_in_the_box_agrees_with_the_path_tracer(write, recwarn):
     scene = cornell(write, POST)
+    rad, path = render(scene, "radiosity", 16), render(scene, "path", 512)
     # The whole image, and the post's own pixels (columns 8-14, rows 10-27 of 32).
     for crop in (None, ((10, 27), (8, 14))):
-        rad = render(scene, "radiosity", 16, crop)
-        path = render(scene, "path", 512, crop)
-        assert rad == pytest.approx(path, rel=0.04), crop
+        assert mean(rad, crop) == pytest.approx(mean(path, crop), rel=0.04), crop
     assert not [w for w in recwarn if "does not mesh" in str(w.message)]
 
 
@@ -120,9 +123,67 @@ def test_a_surface_it_does_not_mesh_is_lit_by_gathering(write):
     scene = cornell(write, ROUNDED)
     ball = ((13, 22), (12, 20))   # rows and columns of the 32 x 32 image inside the ball
     with pytest.warns(UserWarning, match=r"surfaces it does not mesh \(1 csg: lit where seen"):
-        rad = render(scene, "radiosity", 64, ball)
-    path = render(scene, "path", 512, ball)
+        rad = mean(render(scene, "radiosity", 64), ball)
+    path = mean(render(scene, "path", 512), ball)
     # Its direct light and the light the box sends it. What it misses is the light it would
     # have passed on to the walls and back: the walls are 3% darker than the path tracer's
     # here, the ball 4-5% (two seeds each). Before gathering it was black.
     assert rad == pytest.approx(path, rel=0.08)
+
+
+def grid_obj(n: int) -> str:
+    """An n x n grid of squares on x, z in [-1, 1] at y = 0, two triangles each, facing +y."""
+    v = [f"v {-1 + 2 * i / n} 0 {-1 + 2 * j / n}" for j in range(n + 1) for i in range(n + 1)]
+    f = []
+    for j in range(n):
+        for i in range(n):
+            a = j * (n + 1) + i + 1
+            f += [f"f {a} {a + n + 1} {a + 1}", f"f {a + 1} {a + n + 1} {a + n + 2}"]
+    return "\n".join(v + f) + "\n"
+
+
+SHEETS = """
+root = gr.node('root')
+for k, name in ipairs({'large', 'small'}) do
+  local m = gr.mesh(name, name .. '.obj')
+  m:translate(3 * k, 0, 0)
+  m:set_material(gr.material{kd = {0.5, 0.5, 0.5}})
+  root:add_child(m)
+end
+l = gr.rectangle('l')
+l:rotate('x', 180)
+l:translate(4.5, 2, 0)
+l:set_material(gr.material{kd = {0, 0, 0}, emission = {1, 1, 1}})
+root:add_child(l)
+gr.render(root, 'o.png', 24, 24, {4.5, 3, 6}, {0, -3, -6}, {0, 1, 0}, 50, {0, 0, 0}, {}, OPTIONS)
+"""
+
+
+def test_a_mesh_finer_than_the_patches_is_gathered_and_looks_the_same(write):
+    write("large.obj", grid_obj(6))    # 72 triangles on 2 x 2
+    write("small.obj", grid_obj(1))    # 2
+    halves = {}
+    for patch, finer in ((0.2, False), (None, True)):   # the default patch size is the scene's diagonal / 12
+        options = "{integrator = 'radiosity', background = {0, 0, 0}" + (f", radiosity = {{patch_size = {patch}}}}}"
+                                                                          if patch else "}")
+        scene = write("s.lua", SHEETS.replace("OPTIONS", options))
+        with warnings.catch_warnings(record=True) as got:
+            warnings.simplefilter("always")
+            img = render_job(load(scene)[0], RenderSettings(spp=64)).image
+        said = " ".join(str(w.message) for w in got)
+        assert ("1 mesh finer than patch_size" in said) == finer, said
+        halves[finer] = img[:, :12, :3].mean()   # the large sheet
+    assert halves[True] == pytest.approx(halves[False], rel=0.1)
+
+
+def test_the_patches_stay_within_half_of_max_patches(write):
+    write("large.obj", grid_obj(6))
+    write("small.obj", grid_obj(1))
+    lua = SHEETS.replace("OPTIONS", "{integrator = 'radiosity'}")
+    roomy = solution(write, lua, patch_size=0.2, max_patches=10 ** 5)
+    assert roomy.skipped == {}
+    tight = solution(write, lua, patch_size=0.2, max_patches=roomy.patches)
+    # The light's and the small sheet's patches come first (small meshes first, whatever
+    # the scene's order); the large sheet's would pass max_patches / 2.
+    assert tight.skipped == {"surface beyond max_patches": 1}
+    assert tight.patches <= roomy.patches // 2

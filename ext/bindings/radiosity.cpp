@@ -82,7 +82,9 @@ void bind_radiosity(py::module_& m) {
                 for (const auto& [name, n] : h.solution->mesh.skipped) d[name.c_str()] = n;
                 return d;
             },
-            "primitives it does not mesh, counted by kind name ('moving' for moving ones)")
+            "surfaces it does not mesh, counted by kind name ('primitive in motion' for moving ones, 'mesh finer than "
+            "patch_size', "
+            "'surface beyond max_patches' for those past the patch budget)")
         .def(
             "element_table",
             [](const RadiosityHandle& h) {

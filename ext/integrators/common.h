@@ -100,6 +100,21 @@ inline Vec3 beer_lambert(const Vec3& sigma, double t) {
 // the distance travelled, so the offset is relative to both.
 inline double surface_epsilon(const Vec3& p, double t) { return 1e-5 * std::max(max_abs(p), t) + 1e-12; }
 
+// The shadow ray of a light sample at distance `dist` along unit `dir` from the shading
+// point p, leaving from o (p, or p off its surface): aimed at the sample point itself from
+// o (not parallel to dir, which from an offset origin would meet a grazing emitter's own
+// surface before the point), and stopping short of it; a sample at infinity (the
+// background) keeps dir. tmax <= 0: no ray.
+inline void aim_shadow_ray(const Vec3& p, const Vec3& o, const Vec3& dir, double dist, Vec3& d, double& tmax) {
+    d = dir;
+    tmax = dist;
+    if (!std::isfinite(dist)) return;
+    const Vec3 y = p + dir * dist, to = y - o;
+    const double len = length(to);
+    d = to / len;
+    tmax = len - 2.0 * surface_epsilon(y, dist);
+}
+
 // The ior of medium material m (-1: outside everything, air).
 inline double medium_ior(const Scene& scene, int32_t m) { return m < 0 ? 1.0 : scene.materials[m].ior; }
 

@@ -226,17 +226,11 @@ struct PathKernel {
                 double wgt = ls.pdf > 0 && !caustics ? power_heuristic(ls.pdf, pdf_bsdf) : 1.0;
                 Vec3 c = tp * f * ls.li * wgt;
                 if (max_component(c) > 0) {
-                    // The shadow ray leaves from off the surface; aimed at the light's sample
-                    // point from there (not parallel to ls.dir, which would meet a grazing
-                    // emitter's own surface before the point), and stopping short of it.
-                    Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps), dir = ls.dir;
-                    double tmax = ls.dist;
-                    if (std::isfinite(tmax)) {
-                        Vec3 y = s.p + ls.dir * ls.dist, to = y - o;
-                        double len = length(to);
-                        dir = to / len;
-                        tmax = len - 2.0 * surface_epsilon(y, ls.dist);
-                    }
+                    // The shadow ray leaves from off the surface (aim_shadow_ray).
+                    const Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps);
+                    Vec3 dir;
+                    double tmax;
+                    aim_shadow_ray(s.p, o, ls.dir, ls.dist, dir, tmax);
                     if (tmax > 0) {
                         ln.shadow_ray(o, dir, tmax, ray.time, {st.sample, c}, st.media);
                         if (RT_RECORDING(ln.rec)) {
@@ -350,14 +344,9 @@ struct PathKernel {
             const double wgt = ls.pdf > 0 ? power_heuristic(ls.pdf, f) : 1.0;
             const Vec3 c = tp * ls.li * (f * wgt);
             if (max_component(c) > 0) {
-                Vec3 dir = ls.dir;
-                double tmax = ls.dist;
-                if (std::isfinite(tmax)) {
-                    const Vec3 y = p + ls.dir * ls.dist, to = y - p;
-                    const double len = length(to);
-                    dir = to / len;
-                    tmax = len - 2.0 * surface_epsilon(y, ls.dist);
-                }
+                Vec3 dir;
+                double tmax;
+                aim_shadow_ray(p, p, ls.dir, ls.dist, dir, tmax);
                 if (tmax > 0) {
                     ln.shadow_ray(p, dir, tmax, ray.time, {st.sample, c}, st.media);
                     if (RT_RECORDING(ln.rec)) {

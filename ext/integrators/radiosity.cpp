@@ -123,14 +123,9 @@ struct Radiosity {
         if (!(max_component(c) > 0)) return;
         const double eps = surface_epsilon(s.p, v.hit.t);
         const Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps);
-        Vec3 dir = ls.dir;
-        double tmax = ls.dist;
-        if (std::isfinite(tmax)) {  // aimed at the light's point from o, stopping short of it
-            const Vec3 y = s.p + ls.dir * ls.dist, to = y - o;
-            const double len = length(to);
-            dir = to / len;
-            tmax = len - 2.0 * surface_epsilon(y, ls.dist);
-        }
+        Vec3 dir;
+        double tmax;
+        aim_shadow_ray(s.p, o, ls.dir, ls.dist, dir, tmax);
         if (tmax > 0) ln.shadow_ray(o, dir, tmax, v.ray.time, {v.st.sample, c});
     }
     void unblocked(Lane<Radiosity>& ln, size_t k, const Vec3*) {

@@ -11,6 +11,8 @@ namespace {
 
 Vec3 column(const Affine& m, int k) { return {m.m[0][k], m.m[1][k], m.m[2][k]}; }
 
+constexpr double kTrianglesPerPatchArea = 4;  // a finer mesh is gathered, not meshed (build)
+
 uint32_t cells(double length, double patch) {
     double n = std::ceil(length / patch - 1e-9);
     return (uint32_t)std::clamp(n, 1.0, 1024.0);
@@ -89,7 +91,7 @@ double RadiosityMesh::jacobian(const RadFace& f, double s, double t) const {
     }
 }
 
-void RadiosityMesh::build(const Scene& scene, double patch) {
+void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
     faces.clear(), nodes.clear(), vertices.clear(), vertex_of.clear(), skipped.clear();
     const auto& prims = scene.analytic().prims;
     const auto& instances = scene.instances();
@@ -116,6 +118,17 @@ void RadiosityMesh::build(const Scene& scene, double patch) {
         }
         faces.push_back(f);
     };
+    // The patches so far; a solid whose faces (from `before` on) would pass max_roots is taken back.
+    size_t roots = 0;
+    auto within_budget = [&](size_t before, int32_t material) {
+        size_t more = 0;
+        for (size_t k = before; k < faces.size(); ++k) more += (size_t)faces[k].nu * faces[k].nv;
+        // An emitter is always meshed: its light reaches the other surfaces only by shooting.
+        if (roots + more <= max_roots || scene.materials[material].emissive()) return roots += more, true;
+        faces.resize(before);
+        skip("surface beyond max_patches");
+        return false;
+    };
     for (size_t i = 0; i < prims.size(); ++i) {
         const AnalyticPrim& p = prims[i];
         solid_first[i] = (uint32_t)faces.size();
@@ -124,7 +137,7 @@ void RadiosityMesh::build(const Scene& scene, double patch) {
         with_shape(
             p.kind, [&](auto sh) { name = decltype(sh)::name; }, [] {});
         if (p.motion >= 0) {
-            skip("moving");
+            skip("primitive in motion");
             continue;
         }
         RadFace f;
@@ -178,16 +191,23 @@ void RadiosityMesh::build(const Scene& scene, double patch) {
                 skip(name);
                 break;
         }
+        within_budget(solid_first[i], p.material);
         solid_count[i] = (uint32_t)faces.size() - solid_first[i];
     }
-    for (size_t k = 0; k < instances.size(); ++k) {
+    // Small meshes first: within the budget, as many solids as it can hold are meshed.
+    std::vector<size_t> order(instances.size());
+    for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return instances[a].shape->mesh().triangle_count() < instances[b].shape->mesh().triangle_count();
+    });
+    for (size_t k : order) {
         const MeshInstance& inst = instances[k];
         const size_t solid = prims.size() + k;
         solid_first[solid] = (uint32_t)faces.size();
         solid_mesh[solid] = 1;
         if (!carried(inst.material)) continue;
         if (inst.motion >= 0) {
-            skip("moving");
+            skip("primitive in motion");
             continue;
         }
         const Mesh& mesh = inst.shape->mesh();
@@ -197,6 +217,21 @@ void RadiosityMesh::build(const Scene& scene, double patch) {
             const float* q = &mesh.positions[3 * i];
             return w.point({q[0], q[1], q[2]});
         };
+        // A mesh finer than the patch size is gathered instead (radiosity.h): each triangle
+        // is a patch (two: its sides) however small, and shooting grows with the square of
+        // the patches, so a finely tessellated vase would take minutes where its area needs
+        // a few patches. Meshed: at most kTrianglesPerPatchArea triangles a patch's area, or
+        // an emitter (its light reaches the other surfaces only by shooting).
+        double area = 0;
+        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+            const Vec3 a = vert(mesh.triangles[3 * t]), b = vert(mesh.triangles[3 * t + 1]);
+            area += 0.5 * length(cross(b - a, vert(mesh.triangles[3 * t + 2]) - a));
+        }
+        if (std::isfinite(patch) && !scene.materials[inst.material].emissive() &&
+            (double)mesh.triangle_count() > kTrianglesPerPatchArea * std::max(1.0, area / (patch * patch))) {
+            skip("mesh finer than patch_size");
+            continue;
+        }
         for (size_t t = 0; t < mesh.triangle_count(); ++t) {
             RadFace f;
             f.kind = RadFaceKind::Triangle;
@@ -213,6 +248,7 @@ void RadiosityMesh::build(const Scene& scene, double patch) {
                 faces.back().n = back ? -n : n;
             }
         }
+        within_budget(solid_first[solid], inst.material);
         solid_count[solid] = (uint32_t)faces.size() - solid_first[solid];
     }
     // The patches: each face's grid of root nodes, and their corners.

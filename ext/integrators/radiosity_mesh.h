@@ -88,8 +88,14 @@ struct RadiosityMesh {
     // What it cannot carry, counted for the warning: unmeshed primitives by kind name.
     std::vector<std::pair<std::string, size_t>> skipped;
 
-    // The faces of `scene`'s diffuse surfaces, each cut into patches about patch_size across.
-    void build(const Scene& scene, double patch_size);
+    // The faces of `scene`'s diffuse surfaces, each cut into patches about patch_size across,
+    // at most max_roots patches in all (emitters aside: they are always meshed): the
+    // primitives first, then the mesh instances with the fewest triangles first; a surface
+    // whose patches would pass the budget is left out (skipped as "surface beyond
+    // max_patches": gathered where seen, radiosity.h), and so is a mesh much finer than the
+    // patch size ("mesh finer than patch_size"), so that a scene of many triangles solves
+    // in bounded time.
+    void build(const Scene& scene, double patch_size, size_t max_roots = SIZE_MAX);
     // World point, unit normal of the face's side, and area element |dp/ds x dp/dt| at (s, t).
     Vec3 point(const RadFace& f, double s, double t) const;
     Vec3 normal(const RadFace& f, double s, double t) const;

@@ -423,7 +423,8 @@ void build_mesh(const Scene& scene, RadiosityParams& p, RadiosityMesh& mesh) {
         double d = scene_diagonal(mesh);
         p.patch_size = d > 0 && std::isfinite(d) ? d / 12 : 1.0;
     }
-    mesh.build(scene, p.patch_size);
+    // Half the elements for the patches themselves, the rest for their refinement.
+    mesh.build(scene, p.patch_size, (size_t)std::max<int64_t>(1, p.max_patches / 2));
 }
 
 uint64_t fingerprint_of(const Scene& scene, const RadiosityParams& p, const RadiosityMesh& mesh) {
