@@ -182,8 +182,9 @@ ball:translate(1, 0.5, 1)
 ball:scale(0.3, 0.3, 0.3)
 ball:set_material(gr.material{kd = {0.5, 0.5, 0.5}, ks = {0.5, 0.5, 0.5}, shininess = 20})
 root:add_child(ball)
-t = gr.torus('t', 0.25)
+t = gr.union('t', gr.sphere('t1'), gr.cube('t2'))
 t:translate(-1, 0.3, 1)
+t:scale(0.3, 0.3, 0.3)
 root:add_child(t)
 """ + render_line()
     job = load(write("s.lua", lua))[0]
@@ -191,7 +192,7 @@ root:add_child(t)
         render_job(job, RenderSettings(width=8, height=8))
     lines = [str(w.message) for w in got]
     assert len(lines) == 1 and "\n" not in lines[0]
-    assert "Phong highlights" in lines[0] and "1 torus" in lines[0]
+    assert "Phong highlights" in lines[0] and "1 csg" in lines[0]
 
 
 def test_no_warning_for_a_purely_diffuse_scene(write, recwarn):

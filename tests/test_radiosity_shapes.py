@@ -1,11 +1,11 @@
 """Radiosity on more than boxes and rectangles (ext/integrators/radiosity_mesh.cpp,
-radiosity.cpp): cylinders and cones are meshed (their side up the axis and around it,
-their caps as discs), and the surfaces the mesh does not carry (CSG solids, tori, implicit
+radiosity.cpp): cylinders, cones and tori are meshed (a side up the axis and around it
+with its caps as discs; a torus around its tube and its axis), and the surfaces the mesh does not carry (CSG solids, tori, implicit
 surfaces ...) are lit where the camera sees them by final gathering, one light sample and
 one gather ray a camera sample.
 
 The meshes' areas are checked against the closed forms (a cylinder of radius r and height h:
-2 pi r h + 2 pi r^2; a cone: pi r^2 + pi r sqrt(r^2 + h^2)). The images are checked against
+2 pi r h + 2 pi r^2; a cone: pi r^2 + pi r sqrt(r^2 + h^2); a torus: 4 pi^2 R r). The images are checked against
 the path tracer's on the Cornell box (scenes/lib/cornell_box.lua): the radiosity solution
 of that box agrees with Mitsuba's to about 1% (docs/integrators.md), so what is left
 between the two renders is what the new surfaces do.
@@ -41,6 +41,11 @@ k:scale(0.8, 0.6, 0.8)
 k:translate(3, 0, 0)
 k:set_material(gr.material{kd = {0.5, 0.5, 0.5}})
 root:add_child(k)
+d = gr.torus('d', 0.3)
+d:scale(0.5, 0.5, 0.5)
+d:translate(-3, 0, 0)
+d:set_material(gr.material{kd = {0.5, 0.5, 0.5}})
+root:add_child(d)
 l = gr.rectangle('l')
 l:rotate('x', 180)
 l:translate(1.5, 4, 0)
@@ -50,7 +55,7 @@ gr.render(root, 'o.png', 16, 16, {0, 0, 8}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}
 """
 
 
-def test_cylinders_and_cones_are_meshed_with_their_whole_area(write):
+def test_cylinders_cones_and_tori_are_meshed_with_their_whole_area(write):
     sol = solution(write, SHAPES, patch_size=0.25, max_patches=10 ** 6)
     assert sol.skipped == {}
     t = sol.element_table()
@@ -59,8 +64,9 @@ def test_cylinders_and_cones_are_meshed_with_their_whole_area(write):
     cylinder = 2 * math.pi * r * h + 2 * math.pi * r * r
     r, h = 0.8, 1.2
     cone = math.pi * r * r + math.pi * r * math.sqrt(r * r + h * h)
-    # The rectangle light (2 x 2, both sides) and the two solids, in the scene's order.
-    assert sorted(area.values()) == pytest.approx(sorted([8.0, cylinder, cone]), rel=0.01)
+    torus = 4 * math.pi ** 2 * 0.5 * (0.3 * 0.5)   # 4 pi^2 R r, R = 0.5 and r = 0.15 after the scale
+    # The rectangle light (2 x 2, both sides) and the three solids.
+    assert sorted(area.values()) == pytest.approx(sorted([8.0, cylinder, cone, torus]), rel=0.01)
 
 
 def cornell(write, extra: str, options: str = "") -> Path:

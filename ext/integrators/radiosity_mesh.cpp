@@ -39,6 +39,16 @@ Vec3 lathe_normal(const RadFace& f, double t) {
     return {std::cos(phi), -0.5 * (f.r1 - f.r0), std::sin(phi)};  // the gradient of x^2 + z^2 - r(y)^2
 }
 
+// A torus face's object point and outward normal at (s, t): tube radius r0 about the unit circle.
+Vec3 torus_normal_at(double s, double t) {
+    const double th = 2.0 * M_PI * s, phi = 2.0 * M_PI * t;
+    return {std::cos(th) * std::cos(phi), std::sin(th), std::cos(th) * std::sin(phi)};
+}
+Vec3 torus_point(const RadFace& f, double s, double t) {
+    const double phi = 2.0 * M_PI * t;
+    return Vec3{std::cos(phi), 0.0, std::sin(phi)} + torus_normal_at(s, t) * f.r0;
+}
+
 double angle_of(double x, double z) {
     double phi = std::atan2(z, x);
     if (phi < 0) phi += 2 * M_PI;
@@ -61,6 +71,8 @@ Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
         }
         case RadFaceKind::Lathe:
             return f.m.point(lathe_point(f, s, t));
+        case RadFaceKind::Torus:
+            return f.m.point(torus_point(f, s, t));
         case RadFaceKind::Triangle:
         default:
             return f.c[0] * (1.0 - s) + f.c[1] * (s * (1.0 - t)) + f.c[2] * (s * t);
@@ -69,6 +81,7 @@ Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
 
 Vec3 RadiosityMesh::normal(const RadFace& f, double s, double t) const {
     if (f.kind == RadFaceKind::Lathe) return normalize(f.inv.transposed_vector(lathe_normal(f, t)));
+    if (f.kind == RadFaceKind::Torus) return normalize(f.inv.transposed_vector(torus_normal_at(s, t)));
     if (f.kind != RadFaceKind::Sphere) return f.n;
     double th = M_PI * s, phi = 2.0 * M_PI * t;
     Vec3 po{std::sin(th) * std::cos(phi), std::cos(th), std::sin(th) * std::sin(phi)};
@@ -170,6 +183,14 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
                 f.m = w, f.inv = w.inverse();
                 double r = std::max({length(column(w, 0)), length(column(w, 1)), length(column(w, 2))});
                 add(f, M_PI * r, 2 * M_PI * r);
+                break;
+            }
+            case ShapeKind::Torus: {
+                f.kind = RadFaceKind::Torus;
+                f.m = w, f.inv = w.inverse();
+                f.r0 = scene.analytic().params_of(p)[0];
+                const double r = std::max({length(column(w, 0)), length(column(w, 1)), length(column(w, 2))});
+                add(f, 2 * M_PI * f.r0 * r, 2 * M_PI * (1 + f.r0) * r);
                 break;
             }
             case ShapeKind::Cylinder:
@@ -292,6 +313,7 @@ uint32_t RadiosityMesh::vertex(uint32_t fi, uint32_t i, uint32_t j, bool* made) 
     // Points the parameterisation collapses (a disc's centre, a sphere's poles, a
     // triangle's first corner, a cone's apex) and the seam where t wraps are one vertex.
     if (f.wraps() && j >= f.height()) j = 0;
+    if (f.wraps_s() && i >= f.width()) i = 0;
     if (i == 0 && f.collapses_at_0()) j = 0;
     if (i == f.width() && f.collapses_at_1()) j = 0;
     const uint64_t key = ((uint64_t)fi << 40) | ((uint64_t)i << 20) | (uint64_t)j;
@@ -405,6 +427,12 @@ bool RadiosityMesh::locate(int32_t solid, const Vec3& p, bool front, unsigned pr
         double phi = std::atan2(q.z, q.x);
         if (phi < 0) phi += 2 * M_PI;
         f = first, s = std::acos(std::clamp(q.y, -1.0, 1.0)) / M_PI, t = phi / (2 * M_PI);
+        return true;
+    }
+    if (f0.kind == RadFaceKind::Torus) {  // the angles around the axis and around the tube
+        const Vec3 q = f0.inv.point(p);
+        const double rho = std::sqrt(q.x * q.x + q.z * q.z);
+        f = first, s = angle_of(rho - 1.0, q.y), t = angle_of(q.x, q.z);
         return true;
     }
     if (f0.kind == RadFaceKind::Lathe) {  // a cylinder or cone: its side or the cap nearest the point

@@ -2,9 +2,10 @@
 // surface the solver can carry is a set of faces, each a map of the unit square (s, t) onto
 // the surface: a rectangle or a box face (a flat parallelogram), a disc (polar), a sphere
 // (latitude, longitude), the side of a cylinder or cone (a lathe: s up the axis, t around
-// it; their caps are discs) or a mesh triangle (s from its first corner, t along the
-// opposite edge). A flat surface (rectangle, disc, triangle) has two faces, one a side; a
-// box's faces, a sphere and a cylinder's or cone's faces face outwards only.
+// it; their caps are discs), a torus (s around the tube, t around the axis) or a mesh
+// triangle (s from its first corner, t along the opposite edge). A flat surface
+// (rectangle, disc, triangle) has two faces, one a side; a box's faces, a sphere, a torus
+// and a cylinder's or cone's faces face outwards only.
 //
 // A face is cut into a grid of patches about patch_size across (the shooters), and each
 // patch into a quadtree of elements (the leaves), split where the radiosity changes fast.
@@ -24,7 +25,7 @@
 
 namespace rt {
 
-enum class RadFaceKind : uint8_t { Flat, Disc, Sphere, Triangle, Lathe };
+enum class RadFaceKind : uint8_t { Flat, Disc, Sphere, Triangle, Lathe, Torus };
 
 constexpr int kRadLevels = 6;                 // an element is at most 2^6 times finer than its patch
 constexpr uint32_t kFine = 1u << kRadLevels;  // integer steps a patch, along each side
@@ -34,7 +35,8 @@ struct RadFace {
     bool back = false;  // the back side of a flat surface: its normal reversed, it emits nothing
     int32_t solid = -1, material = -1;
     Affine m, inv;          // Flat: the square [-1,1]^2 at y = 0; Disc: the unit disc; Sphere: the unit sphere;
-                            // Lathe: radius r0 + (r1 - r0) s about the y axis at y = 2 s - 1
+                            // Lathe: radius r0 + (r1 - r0) s about the y axis at y = 2 s - 1;
+                            // Torus: the core circle of radius 1 about the y axis, s around the tube (radius r0)
     double r0 = 1, r1 = 1;  // Lathe: its radius at y = -1 and at y = 1 (a cone's apex: 0)
     Vec3 c[3];              // Triangle: its world corners in the mesh's order
     Vec3 n;                 // Flat, Disc, Triangle: the world normal of this side
@@ -42,8 +44,10 @@ struct RadFace {
     uint32_t nu = 1, nv = 1;  // its patches along s and t
     uint32_t first = 0;       // its nu * nv patches' root nodes are nodes[first ...]
     bool wraps() const {
-        return kind == RadFaceKind::Disc || kind == RadFaceKind::Sphere || kind == RadFaceKind::Lathe;
+        return kind == RadFaceKind::Disc || kind == RadFaceKind::Sphere || kind == RadFaceKind::Lathe ||
+               kind == RadFaceKind::Torus;
     }
+    bool wraps_s() const { return kind == RadFaceKind::Torus; }  // s wraps too: around the tube
     // Whether the parameterisation collapses the edge s = 0 (or s = 1) to one point: a
     // disc's centre, a sphere's poles, a triangle's first corner, a cone's apex.
     bool collapses_at_0() const {
