@@ -82,9 +82,8 @@ void bind_radiosity(py::module_& m) {
                 for (const auto& [name, n] : h.solution->mesh.skipped) d[name.c_str()] = n;
                 return d;
             },
-            "surfaces it does not mesh, counted by kind name ('primitive in motion' for moving ones, 'mesh finer than "
-            "patch_size', "
-            "'surface beyond max_patches' for those past the patch budget)")
+            "surfaces it does not mesh, counted by kind name: a shape's, 'primitive in motion', "
+            "'mesh finer than patch_size' or 'surface beyond max_patches' (past the patch budget)")
         .def(
             "element_table",
             [](const RadiosityHandle& h) {

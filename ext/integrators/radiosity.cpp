@@ -84,13 +84,19 @@ struct Radiosity {
         if (!st.gather) ln.cam.L[st.sample] += tp * background(ray.d);
     }
 
+    // Sample i's values of the gather dimensions of the vertex at `depth`: u(kGather.x).
+    auto values(Lane<Radiosity>& ln, uint32_t i, int depth) const {
+        const uint32_t pixel = ln.cam.pixel(i), index = ln.cam.index(i);
+        const uint32_t b = kCameraDims + kGather.count * (uint32_t)depth;
+        return [this, pixel, index, b](uint32_t dim) {
+            return sample_value(settings.sampler, settings.seed, pixel, index, b + dim);
+        };
+    }
     // Final gathering at a diffuse surface the mesh does not carry (radiosity.h): the direct
     // light of one light sample (a shadow ray) and a cosine-distributed gather ray. The
     // surface is read as the solution reads every surface: its Lambertian lobe alone.
     void gather(Lane<Radiosity>& ln, const Vertex<State>& v) {
-        const uint32_t i = v.st.sample, pixel = ln.cam.pixel(i), index = ln.cam.index(i);
-        const uint32_t b = kCameraDims + kGather.count * (uint32_t)v.depth;
-        auto u = [&](uint32_t dim) { return sample_value(settings.sampler, settings.seed, pixel, index, b + dim); };
+        const auto u = values(ln, v.st.sample, v.depth);
         const Bsdf bsdf = lambert(v);
         direct(ln, v, bsdf, u(kGather.pick), u(kGather.light), u(kGather.light + 1));
         BsdfSample bs;
@@ -98,14 +104,12 @@ struct Radiosity {
         const Vec3 tp = v.tp * bs.weight;
         if (max_component(tp) < settings.min_throughput) return;
         set_ray(ln.next_rays.push(), v.s.p + v.s.ng * surface_epsilon(v.s.p, v.hit.t), bs.wi, INFINITY, v.ray.time);
-        ln.next_state.push() = {tp, i, v.cone, v.st.media, true};
+        ln.next_state.push() = {tp, v.st.sample, v.cone, v.st.media, true};
     }
     // Where a gather ray meets another unmeshed surface: that surface's direct light, from
     // the dimensions of the gather that sent it (one bounce before).
     void gathered(Lane<Radiosity>& ln, const Vertex<State>& v) {
-        const uint32_t i = v.st.sample, pixel = ln.cam.pixel(i), index = ln.cam.index(i);
-        const uint32_t b = kCameraDims + kGather.count * (uint32_t)(v.depth - 1);
-        auto u = [&](uint32_t dim) { return sample_value(settings.sampler, settings.seed, pixel, index, b + dim); };
+        const auto u = values(ln, v.st.sample, v.depth - 1);
         direct(ln, v, lambert(v), u(kGather.gathered_pick), u(kGather.gathered_light), u(kGather.gathered_light + 1));
     }
     static Bsdf lambert(const Vertex<State>& v) {
@@ -143,9 +147,11 @@ struct Radiosity {
         if (s.front && mat.emissive() && !st.gather) L += tp * mat.emission;
         uint32_t f;
         double fs, ft;
+        // (Only a diffuse surface is looked up: a mirror's or glass's hit needs no lookup.)
         const bool diffuse = max_component(v.kd) > 0;
-        const bool meshed = mesh && mesh->locate(s.solid, s.p, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
-        if (diffuse && meshed) L += tp * v.kd * mesh->irradiance(f, fs, ft) * (1.0 / M_PI);
+        const bool meshed =
+            diffuse && mesh && mesh->locate(s.solid, s.p, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
+        if (meshed) L += tp * v.kd * mesh->irradiance(f, fs, ft) * (1.0 / M_PI);
         if (st.gather) {
             if (diffuse && !meshed) gathered(ln, v);
             return;

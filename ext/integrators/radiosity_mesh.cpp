@@ -49,6 +49,7 @@ Vec3 torus_point(const RadFace& f, double s, double t) {
     return Vec3{std::cos(phi), 0.0, std::sin(phi)} + torus_normal_at(s, t) * f.r0;
 }
 
+// The angle of (x, z) about the y axis, as a share of a turn in [0, 1).
 double angle_of(double x, double z) {
     double phi = std::atan2(z, x);
     if (phi < 0) phi += 2 * M_PI;
@@ -133,14 +134,16 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
     };
     // The patches so far; a solid whose faces (from `before` on) would pass max_roots is taken back.
     size_t roots = 0;
-    auto within_budget = [&](size_t before, int32_t material) {
+    auto keep_within_budget = [&](size_t before, int32_t material) {
         size_t more = 0;
         for (size_t k = before; k < faces.size(); ++k) more += (size_t)faces[k].nu * faces[k].nv;
         // An emitter is always meshed: its light reaches the other surfaces only by shooting.
-        if (roots + more <= max_roots || scene.materials[material].emissive()) return roots += more, true;
+        if (roots + more <= max_roots || scene.materials[material].emissive()) {
+            roots += more;
+            return;
+        }
         faces.resize(before);
         skip("surface beyond max_patches");
-        return false;
     };
     for (size_t i = 0; i < prims.size(); ++i) {
         const AnalyticPrim& p = prims[i];
@@ -212,7 +215,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
                 skip(name);
                 break;
         }
-        within_budget(solid_first[i], p.material);
+        keep_within_budget(solid_first[i], p.material);
         solid_count[i] = (uint32_t)faces.size() - solid_first[i];
     }
     // Small meshes first: within the budget, as many solids as it can hold are meshed.
@@ -269,7 +272,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
                 faces.back().n = back ? -n : n;
             }
         }
-        within_budget(solid_first[solid], inst.material);
+        keep_within_budget(solid_first[solid], inst.material);
         solid_count[solid] = (uint32_t)faces.size() - solid_first[solid];
     }
     // The patches: each face's grid of root nodes, and their corners.
@@ -424,9 +427,7 @@ bool RadiosityMesh::locate(int32_t solid, const Vec3& p, bool front, unsigned pr
     const RadFace& f0 = faces[first];
     if (f0.kind == RadFaceKind::Sphere) {
         Vec3 q = normalize(f0.inv.point(p));
-        double phi = std::atan2(q.z, q.x);
-        if (phi < 0) phi += 2 * M_PI;
-        f = first, s = std::acos(std::clamp(q.y, -1.0, 1.0)) / M_PI, t = phi / (2 * M_PI);
+        f = first, s = std::acos(std::clamp(q.y, -1.0, 1.0)) / M_PI, t = angle_of(q.x, q.z);
         return true;
     }
     if (f0.kind == RadFaceKind::Torus) {  // the angles around the axis and around the tube
@@ -453,9 +454,7 @@ bool RadiosityMesh::locate(int32_t solid, const Vec3& p, bool front, unsigned pr
         if (faces[f].kind == RadFaceKind::Flat) {
             s = 0.5 * (q.x + 1), t = 0.5 * (q.z + 1);
         } else {
-            double phi = std::atan2(q.z, q.x);
-            if (phi < 0) phi += 2 * M_PI;
-            s = std::sqrt(q.x * q.x + q.z * q.z), t = phi / (2 * M_PI);
+            s = std::sqrt(q.x * q.x + q.z * q.z), t = angle_of(q.x, q.z);
         }
         return true;
     }
