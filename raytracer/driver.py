@@ -233,7 +233,7 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
         options.radiosity = sol = solved.solution
         if prepass is not None:
             prepass.update(seconds=solved.seconds, loaded=solved.loaded, patches=sol.patches,
-                           elements=sol.elements, vertices=sol.vertices, shots=sol.shots, rays=sol.rays,
+                           clusters=sol.clusters, elements=sol.elements, vertices=sol.vertices, shots=sol.shots, rays=sol.rays,
                            unshot=sol.unshot, converged=sol.converged, patch_size=sol.patch_size)
     if r.integrator == "mlt":
         m = r.mlt

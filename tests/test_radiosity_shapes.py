@@ -1,8 +1,9 @@
 """Radiosity on more than boxes and rectangles (ext/integrators/radiosity_mesh.cpp,
-radiosity.cpp): cylinders, cones and tori are meshed (a side up the axis and around it
-with its caps as discs; a torus around its tube and its axis), and the surfaces the mesh does not carry (CSG solids, tori, implicit
-surfaces ...) are lit where the camera sees them by final gathering, one light sample and
-one gather ray a camera sample.
+radiosity_triangles.cpp, radiosity.cpp): cylinders, cones and tori are meshed (a side up
+the axis and around it with its caps as discs; a torus around its tube and its axis), a
+mesh finer than the patches is cut into clusters of its triangles, and the surfaces the
+mesh does not carry (CSG solids, implicit surfaces ...) are lit where the camera sees them
+by final gathering, one light sample and one gather ray a camera sample.
 
 The meshes' areas are checked against the closed forms (a cylinder of radius r and height h:
 2 pi r h + 2 pi r^2; a cone: pi r^2 + pi r sqrt(r^2 + h^2); a torus: 4 pi^2 R r). The images are checked against
@@ -165,21 +166,59 @@ gr.render(root, 'o.png', 24, 24, {4.5, 3, 6}, {0, -3, -6}, {0, 1, 0}, 50, {0, 0,
 """
 
 
-def test_a_mesh_finer_than_the_patches_is_gathered_and_looks_the_same(write):
+def test_a_mesh_finer_than_the_patches_is_cut_into_clusters_and_looks_the_same(write):
     write("large.obj", grid_obj(6))    # 72 triangles on 2 x 2
     write("small.obj", grid_obj(1))    # 2
-    halves = {}
+    sheet = {}
     for patch, finer in ((0.2, False), (None, True)):   # the default patch size is the scene's diagonal / 12
         options = "{integrator = 'radiosity', background = {0, 0, 0}" + (f", radiosity = {{patch_size = {patch}}}}}"
                                                                           if patch else "}")
         scene = write("s.lua", SHEETS.replace("OPTIONS", options))
         with warnings.catch_warnings(record=True) as got:
             warnings.simplefilter("always")
-            img = render_job(load(scene)[0], RenderSettings(spp=64)).image
-        said = " ".join(str(w.message) for w in got)
-        assert ("1 mesh finer than patch_size" in said) == finer, said
-        halves[finer] = img[:, :12, :3].mean()   # the large sheet
-    assert halves[True] == pytest.approx(halves[False], rel=0.1)
+            job = load(scene)[0]
+            sol = _core.RadiositySolution(build_core_scene(job), **({"patch_size": patch} if patch else {}))
+            img = render_job(job, RenderSettings(spp=64)).image
+        assert not [w for w in got if "does not mesh" in str(w.message)]
+        assert sol.skipped == {}
+        # Finer: the large sheet's 72 triangles make clusters of about a patch's area, a
+        # face each side (the sheet's triangles are alike, so are its halves); coarser: none.
+        if finer:
+            assert 0 < sol.clusters <= 2 * 2 * math.ceil(4 / sol.patch_size ** 2)
+        else:
+            assert sol.clusters == 0
+        t = sol.element_table()
+        assert t["area"].sum() == pytest.approx(2 * 3 * 4.0, rel=1e-9)   # both sides of the two 2 x 2 sheets and the light
+        sheet[finer] = img[:, :12, :3].mean()   # the large sheet
+    assert sheet[True] == pytest.approx(sheet[False], rel=0.1)
+
+
+def panel(n: int) -> str:
+    """Lua: a red n x n grid of squares (two triangles each) just inside the box's red wall, facing +x."""
+    return f"""
+local verts, faces, n = {{}}, {{}}, {n}
+for j = 0, n do for i = 0, n do verts[#verts + 1] = {{-0.99, -1 + 2 * j / n, -1 + 2 * i / n}} end end
+for j = 0, n - 1 do for i = 0, n - 1 do
+  local a = j * (n + 1) + i
+  faces[#faces + 1] = {{a, a + n + 1, a + 1}}
+  faces[#faces + 1] = {{a + 1, a + n + 1, a + n + 2}}
+end end
+local p = gr.mesh('panel', verts, faces)
+p:set_material(gr.material{{kd = {{0.570068, 0.0430135, 0.0443706}}}})
+root:add_child(p)
+"""
+
+
+def test_a_fine_mesh_passes_its_light_on(write):
+    # 1152 triangles on the 2 x 2 wall: far finer than the patches, so clusters. Their red
+    # light reaching the floor, the boxes and the ceiling is most of the image's red: when
+    # the panel was gathered instead (it passed nothing on) the image's red was 12% below
+    # the path tracer's.
+    scene = cornell(write, panel(24))
+    sol = _core.RadiositySolution(build_core_scene(load(scene)[0]))
+    assert sol.clusters > 0 and sol.skipped == {}
+    rad, path = render(scene, "radiosity", 16), render(scene, "path", 512)
+    assert mean(rad) == pytest.approx(mean(path), rel=0.04)
 
 
 def test_the_patches_stay_within_half_of_max_patches(write):

@@ -64,6 +64,14 @@ void bind_radiosity(py::module_& m) {
             py::arg("path"))
         .def_property_readonly("patches", [](const RadiosityHandle& h) { return h.solution->stats.patches; })
         .def_property_readonly("elements", [](const RadiosityHandle& h) { return h.solution->stats.elements; })
+        .def_property_readonly(
+            "clusters",
+            [](const RadiosityHandle& h) {
+                size_t n = 0;
+                for (const RadFace& f : h.solution->mesh.faces) n += f.kind == RadFaceKind::Cluster;
+                return n;
+            },
+            "the patches that are clusters of a fine mesh's triangles (each side counted)")
         .def_property_readonly("vertices", [](const RadiosityHandle& h) { return h.solution->stats.vertices; })
         .def_property_readonly("shots", [](const RadiosityHandle& h) { return h.solution->stats.shots; })
         .def_property_readonly("rays", [](const RadiosityHandle& h) { return h.solution->stats.rays; })
@@ -82,8 +90,8 @@ void bind_radiosity(py::module_& m) {
                 for (const auto& [name, n] : h.solution->mesh.skipped) d[name.c_str()] = n;
                 return d;
             },
-            "surfaces it does not mesh, counted by kind name: a shape's, 'primitive in motion', "
-            "'mesh finer than patch_size' or 'surface beyond max_patches' (past the patch budget)")
+            "surfaces it does not mesh, counted by kind name: a shape's, 'primitive in motion' or "
+            "'surface beyond max_patches' (past the patch budget)")
         .def(
             "element_table",
             [](const RadiosityHandle& h) {

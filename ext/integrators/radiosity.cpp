@@ -49,7 +49,9 @@ struct Radiosity {
         uint32_t sample;
         Vec3 contribution;  // added if the shadow ray reaches the light
     };
-    struct Scratch {};
+    struct Scratch {
+        uint32_t leaf = UINT32_MAX;  // the leaf the lane's last lookup found (RadiosityMesh::leaf's hint)
+    };
 
     const Scene& scene;
     const Camera& camera;
@@ -151,13 +153,16 @@ struct Radiosity {
         const bool diffuse = max_component(v.kd) > 0;
         const bool meshed =
             diffuse && mesh && mesh->locate(s.solid, s.p, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
-        if (meshed) L += tp * v.kd * mesh->irradiance(f, fs, ft) * (1.0 / M_PI);
+        // A cluster's one value is the light a fine mesh passes on, too coarse to be seen:
+        // the camera sees it by final gathering, as a surface the mesh does not carry.
+        const bool seen = meshed && (st.gather || mesh->faces[f].kind != RadFaceKind::Cluster);
+        if (seen) L += tp * v.kd * mesh->irradiance(f, fs, ft, &ln.scratch.leaf) * (1.0 / M_PI);
         if (st.gather) {
-            if (diffuse && !meshed) gathered(ln, v);
+            if (diffuse && !seen) gathered(ln, v);
             return;
         }
         if (v.depth >= settings.max_depth || ln.next_rays.size + 3 > kMaxChunkRays) return;
-        if (diffuse && !meshed && mesh) gather(ln, v);
+        if (diffuse && !seen && mesh) gather(ln, v);
         const double eps = surface_epsilon(s.p, v.hit.t);
         const Vec3 origin = s.p + s.ng * eps;
         const Vec3& ns = v.ns;

@@ -20,8 +20,8 @@ namespace rt {
 constexpr double kNear = 25.0;  // r^2 / A below which the exact contour form is used
 
 struct RadPatch {
-    Vec3 v[4];  // corners, right-hand normal = the emitting side
-    int corners = 4;
+    Vec3 v[4];        // corners, right-hand normal = the emitting side
+    int corners = 4;  // 0: a cluster, no contour (the solver weighs each of its samples instead)
     Vec3 centre, normal;
     double area = 0;
 };

@@ -1,6 +1,10 @@
-// Saving a radiosity solution and reading it back (radiosity_solve.h): the scene's
-// fingerprint, the element tree and each vertex's (face, i, j) and irradiance; the faces
-// themselves are made again from the scene, so a file only fits the scene it was solved for.
+// What a radiosity solution and its file share (radiosity_solve.h): the mesh at the params'
+// patch size and the fingerprint of the scene and params; and saving a solution and reading
+// it back: the fingerprint, the element tree and each vertex's (face, i, j) and irradiance.
+// The faces themselves are made again from the scene, so a file only fits the scene it was
+// solved for.
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -20,7 +24,49 @@ void get(std::ifstream& in, T& x) {
     in.read(reinterpret_cast<char*>(&x), sizeof x);
     if (!in) throw std::runtime_error("truncated radiosity solution");
 }
+// The extent of the faces' points: the default patch size is a twelfth of it.
+double scene_diagonal(const RadiosityMesh& mesh) {
+    Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
+    for (const RadFace& f : mesh.faces)
+        for (double s : {0.0, 0.5, 1.0})
+            for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+                Vec3 p = mesh.point(f, s, t);
+                lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+                hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+            }
+    return mesh.faces.empty() ? 1.0 : length(hi - lo);
+}
 }  // namespace
+
+// The mesh at the params' patch size (the default from the scene's size).
+void build_radiosity_mesh(const Scene& scene, RadiosityParams& p, RadiosityMesh& mesh) {
+    if (!(p.patch_size > 0)) {
+        mesh.build(scene, INFINITY);
+        double d = scene_diagonal(mesh);
+        p.patch_size = d > 0 && std::isfinite(d) ? d / 12 : 1.0;
+    }
+    // Half the elements for the patches themselves, the rest for their refinement.
+    mesh.build(scene, p.patch_size, (size_t)std::max<int64_t>(1, p.max_patches / 2));
+}
+
+// The solution's fingerprint: every carried face, cluster triangle and light, and the params.
+uint64_t radiosity_fingerprint(const Scene& scene, const RadiosityParams& p, const RadiosityMesh& mesh) {
+    uint64_t h = 0x6a09e667f3bcc908ull;
+    auto eat = [&](const void* data, size_t n) {
+        const unsigned char* c = static_cast<const unsigned char*>(data);
+        for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 0x100000001b3ull;
+    };
+    for (const RadFace& f : mesh.faces) {
+        eat(&f.kind, 1), eat(&f.back, 1), eat(&f.solid, 4), eat(f.m.m, sizeof f.m.m), eat(f.c, sizeof f.c);
+        eat(&f.r0, 8), eat(&f.r1, 8), eat(&f.tri0, 4), eat(&f.tris, 4);
+        eat(&f.kd, sizeof f.kd), eat(&f.emission, sizeof f.emission), eat(&f.nu, 4), eat(&f.nv, 4);
+    }
+    for (const RadClusterTri& t : mesh.cluster_tris) eat(t.c, sizeof t.c);
+    for (const PointLight& l : scene.lights) eat(&l, sizeof l);
+    eat(&p.patch_size, 8), eat(&p.tolerance, 8), eat(&p.max_patches, 8), eat(&p.seed, 4);
+    eat(&p.light_samples, 4), eat(&p.shoot_samples, 4);
+    return h;
+}
 
 void save_radiosity(const RadiositySolution& sol, const std::string& path) {
     std::ofstream o(path, std::ios::binary | std::ios::trunc);

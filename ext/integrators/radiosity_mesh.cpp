@@ -11,8 +11,6 @@ namespace {
 
 Vec3 column(const Affine& m, int k) { return {m.m[0][k], m.m[1][k], m.m[2][k]}; }
 
-constexpr double kTrianglesPerPatchArea = 4;  // a finer mesh is gathered, not meshed (build)
-
 uint32_t cells(double length, double patch) {
     double n = std::ceil(length / patch - 1e-9);
     return (uint32_t)std::clamp(n, 1.0, 1024.0);
@@ -74,6 +72,12 @@ Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
             return f.m.point(lathe_point(f, s, t));
         case RadFaceKind::Torus:
             return f.m.point(torus_point(f, s, t));
+        case RadFaceKind::Cluster: {  // s picks the triangle by area, then (r, t) as a Triangle's (s, t), uniform
+            double r;
+            const RadClusterTri& c = cluster_at(f, s, r);
+            const double a = std::sqrt(r);
+            return c.c[0] * (1.0 - a) + c.c[1] * (a * (1.0 - t)) + c.c[2] * (a * t);
+        }
         case RadFaceKind::Triangle:
         default:
             return f.c[0] * (1.0 - s) + f.c[1] * (s * (1.0 - t)) + f.c[2] * (s * t);
@@ -83,6 +87,11 @@ Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
 Vec3 RadiosityMesh::normal(const RadFace& f, double s, double t) const {
     if (f.kind == RadFaceKind::Lathe) return normalize(f.inv.transposed_vector(lathe_normal(f, t)));
     if (f.kind == RadFaceKind::Torus) return normalize(f.inv.transposed_vector(torus_normal_at(s, t)));
+    if (f.kind == RadFaceKind::Cluster) {
+        double r;
+        const Vec3& n = cluster_at(f, s, r).n;
+        return f.back ? -n : n;
+    }
     if (f.kind != RadFaceKind::Sphere) return f.n;
     double th = M_PI * s, phi = 2.0 * M_PI * t;
     Vec3 po{std::sin(th) * std::cos(phi), std::cos(th), std::sin(th) * std::sin(phi)};
@@ -95,6 +104,8 @@ double RadiosityMesh::jacobian(const RadFace& f, double s, double t) const {
             return 4.0 * length(cross(column(f.m, 0), column(f.m, 2)));
         case RadFaceKind::Triangle:
             return s * length(cross(f.c[1] - f.c[0], f.c[2] - f.c[0]));
+        case RadFaceKind::Cluster:  // its area spread evenly over (s, t)
+            return f.area;
         default: {
             const double h = 1e-6;
             double s0 = std::max(0.0, s - h), s1 = std::min(1.0, s + h);
@@ -105,12 +116,25 @@ double RadiosityMesh::jacobian(const RadFace& f, double s, double t) const {
     }
 }
 
+void RadiosityMesh::add_face(const Scene& scene, RadFace f, double lu, double lv, double patch) {
+    const Material& mat = scene.materials[f.material];
+    f.kd = mat.kd;
+    f.emission = f.back ? Vec3(0, 0, 0) : mat.emission;
+    f.nu = cells(lu, patch), f.nv = cells(lv, patch);
+    if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Disc) {
+        f.n = normalize(f.inv.transposed_vector({0, 1, 0}));
+        if (f.back) f.n = -f.n;
+    }
+    faces.push_back(f);
+}
+
 void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
-    faces.clear(), nodes.clear(), vertices.clear(), vertex_of.clear(), skipped.clear();
+    faces.clear(), nodes.clear(), vertices.clear(), vertex_of.clear(), skipped.clear(), cluster_tris.clear();
     const auto& prims = scene.analytic().prims;
     const auto& instances = scene.instances();
     const size_t solids = prims.size() + instances.size();
     solid_first.assign(solids, 0), solid_count.assign(solids, 0), solid_mesh.assign(solids, 0);
+    cluster_of.assign(solids, {});
     auto carried = [&](int32_t m) {
         if (m < 0 || (size_t)m >= scene.materials.size()) return false;
         const Material& mat = scene.materials[m];
@@ -121,17 +145,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
             if (k.first == name) return (void)++k.second;
         skipped.push_back({name, 1});
     };
-    auto add = [&](RadFace f, double lu, double lv) {
-        const Material& mat = scene.materials[f.material];
-        f.kd = mat.kd;
-        f.emission = f.back ? Vec3(0, 0, 0) : mat.emission;
-        f.nu = cells(lu, patch), f.nv = cells(lv, patch);
-        if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Disc) {
-            f.n = normalize(f.inv.transposed_vector({0, 1, 0}));
-            if (f.back) f.n = -f.n;
-        }
-        faces.push_back(f);
-    };
+    auto add = [&](const RadFace& f, double lu, double lv) { add_face(scene, f, lu, lv, patch); };
     // The patches so far; a solid whose faces (from `before` on) would pass max_roots is taken back.
     size_t roots = 0;
     auto keep_within_budget = [&](size_t before, int32_t material) {
@@ -228,51 +242,15 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
         const MeshInstance& inst = instances[k];
         const size_t solid = prims.size() + k;
         solid_first[solid] = (uint32_t)faces.size();
-        solid_mesh[solid] = 1;
         if (!carried(inst.material)) continue;
         if (inst.motion >= 0) {
             skip("primitive in motion");
             continue;
         }
-        const Mesh& mesh = inst.shape->mesh();
-        const Affine& w = inst.world_from_object;
-        const bool flip = w.determinant() < 0;
-        auto vert = [&](uint32_t i) {
-            const float* q = &mesh.positions[3 * i];
-            return w.point({q[0], q[1], q[2]});
-        };
-        // A mesh finer than the patch size is gathered instead (radiosity.h): each triangle
-        // is a patch (two: its sides) however small, and shooting grows with the square of
-        // the patches, so a finely tessellated vase would take minutes where its area needs
-        // a few patches. Meshed: at most kTrianglesPerPatchArea triangles a patch's area, or
-        // an emitter (its light reaches the other surfaces only by shooting).
-        double area = 0;
-        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-            const Vec3 a = vert(mesh.triangles[3 * t]), b = vert(mesh.triangles[3 * t + 1]);
-            area += 0.5 * length(cross(b - a, vert(mesh.triangles[3 * t + 2]) - a));
-        }
-        if (std::isfinite(patch) && !scene.materials[inst.material].emissive() &&
-            (double)mesh.triangle_count() > kTrianglesPerPatchArea * std::max(1.0, area / (patch * patch))) {
-            skip("mesh finer than patch_size");
-            continue;
-        }
-        for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-            RadFace f;
-            f.kind = RadFaceKind::Triangle;
-            f.solid = (int32_t)solid, f.material = inst.material;
-            for (int c = 0; c < 3; ++c) f.c[c] = vert(mesh.triangles[3 * t + c]);
-            Vec3 n = cross(f.c[1] - f.c[0], f.c[2] - f.c[0]);
-            double len = length(n);
-            n = len > 0 ? n / len : Vec3(0, 1, 0);
-            if (flip) n = -n;
-            double lu = std::max(length(f.c[1] - f.c[0]), length(f.c[2] - f.c[0])), lv = length(f.c[2] - f.c[1]);
-            for (bool back : {false, true}) {
-                f.back = back;
-                add(f, lu, lv);
-                faces.back().n = back ? -n : n;
-            }
-        }
+        const size_t tris = cluster_tris.size();
+        if (!add_mesh(scene, k, patch)) continue;
         keep_within_budget(solid_first[solid], inst.material);
+        if (faces.size() == solid_first[solid]) cluster_tris.resize(tris), cluster_of[solid].clear();
         solid_count[solid] = (uint32_t)faces.size() - solid_first[solid];
     }
     // The patches: each face's grid of root nodes, and their corners.
@@ -298,6 +276,11 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
 
 void RadiosityMesh::place(uint32_t fi, uint32_t i, uint32_t j, Vec3& p, Vec3& n) const {
     const RadFace& f = faces[fi];
+    if (f.kind == RadFaceKind::Cluster) {  // its 4 receivers: inside triangles at area shares 1/8, 3/8, 5/8, 7/8
+        const double s = (0.5 + (i > 0 ? 1 : 0) + (j > 0 ? 2 : 0)) / 4;
+        p = point(f, s, 0.5), n = normal(f, s, 0.5);
+        return;
+    }
     double s = (double)i / f.width(), t = (double)j / f.height();
     // A vertex on the face's border receives a quarter of a fine step inside it: on the
     // border itself a neighbouring face meeting it (a wall at the floor) would be seen
@@ -376,6 +359,10 @@ void RadiosityMesh::split_with(uint32_t n, const Vec3* got, const Vec3* direct) 
 // right-hand normal is the face's side (radiosity_formfactor.h).
 RadPatch RadiosityMesh::patch(const RadFace& f, double s0, double s1, double t0, double t1, double area) const {
     RadPatch q;
+    if (f.kind == RadFaceKind::Cluster) {  // no contour: the point form from its centroid (radiosity_formfactor.h)
+        q.corners = 0, q.centre = f.c[0], q.normal = f.n, q.area = area;
+        return q;
+    }
     q.v[0] = point(f, s0, t0), q.v[1] = point(f, s1, t0), q.v[2] = point(f, s1, t1);
     q.v[3] = point(f, s0, t1);
     q.centre = point(f, 0.5 * (s0 + s1), 0.5 * (t0 + t1));
@@ -388,11 +375,19 @@ RadPatch RadiosityMesh::patch(const RadFace& f, double s0, double s1, double t0,
     return q;
 }
 
-uint32_t RadiosityMesh::leaf(uint32_t fi, double s, double t, double& a, double& b) const {
+uint32_t RadiosityMesh::leaf(uint32_t fi, double s, double t, double& a, double& b, uint32_t* hint) const {
     const RadFace& f = faces[fi];
     const double x = std::clamp(s, 0.0, 1.0) * f.width(), y = std::clamp(t, 0.0, 1.0) * f.height();
-    uint32_t pa = std::min((uint32_t)(x / kFine), f.nu - 1), pb = std::min((uint32_t)(y / kFine), f.nv - 1);
-    uint32_t n = f.first + pb * f.nu + pa;
+    uint32_t n;
+    // The leaf a descent would reach holds (x, y) in its half-open square; a point on the
+    // face's far edge (x = width) is left to the descent, which clamps it.
+    const RadNode* h = hint && *hint < nodes.size() ? &nodes[*hint] : nullptr;
+    if (h && h->face == fi && h->child < 0 && x >= h->i0 && x < h->i0 + h->size && y >= h->j0 && y < h->j0 + h->size) {
+        n = *hint;
+    } else {
+        uint32_t pa = std::min((uint32_t)(x / kFine), f.nu - 1), pb = std::min((uint32_t)(y / kFine), f.nv - 1);
+        n = f.first + pb * f.nu + pa;
+    }
     while (nodes[n].child >= 0) {
         const RadNode& nd = nodes[n];
         const double h = 0.5 * nd.size;
@@ -402,12 +397,15 @@ uint32_t RadiosityMesh::leaf(uint32_t fi, double s, double t, double& a, double&
     const RadNode& nd = nodes[n];
     a = std::clamp((x - nd.i0) / nd.size, 0.0, 1.0);
     b = std::clamp((y - nd.j0) / nd.size, 0.0, 1.0);
+    if (hint) *hint = n;
     return n;
 }
 
-Vec3 RadiosityMesh::irradiance(uint32_t f, double s, double t) const {
+Vec3 RadiosityMesh::irradiance(uint32_t f, double s, double t, uint32_t* hint) const {
     double a, b;
-    const RadNode& nd = nodes[leaf(f, s, t, a, b)];
+    const RadNode& nd = nodes[leaf(f, s, t, a, b, hint)];
+    if (faces[f].kind == RadFaceKind::Cluster)  // one value: the mean of its receivers
+        return (vertices[nd.v[0]].E + vertices[nd.v[1]].E + vertices[nd.v[2]].E + vertices[nd.v[3]].E) * 0.25;
     const Vec3 &e0 = vertices[nd.v[0]].E, &e1 = vertices[nd.v[1]].E, &e2 = vertices[nd.v[2]].E,
                &e3 = vertices[nd.v[3]].E;
     return (e0 * (1 - a) + e1 * a) * (1 - b) + (e2 * (1 - a) + e3 * a) * b;
@@ -417,6 +415,11 @@ bool RadiosityMesh::locate(int32_t solid, const Vec3& p, bool front, unsigned pr
                            double& s, double& t) const {
     if (solid < 0 || (size_t)solid >= solid_count.size() || solid_count[solid] == 0) return false;
     const uint32_t first = solid_first[solid], count = solid_count[solid];
+    if (solid_mesh[solid] == 2) {
+        if (prim >= cluster_of[solid].size() || cluster_of[solid][prim] == UINT32_MAX) return false;
+        f = cluster_of[solid][prim] + (front ? 0 : 1), s = t = 0.5;
+        return true;
+    }
     if (solid_mesh[solid]) {
         f = first + 2 * prim + (front ? 0 : 1);
         if (f >= first + count) return false;

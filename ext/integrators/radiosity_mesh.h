@@ -5,7 +5,9 @@
 // it; their caps are discs), a torus (s around the tube, t around the axis) or a mesh
 // triangle (s from its first corner, t along the opposite edge). A flat surface
 // (rectangle, disc, triangle) has two faces, one a side; a box's faces, a sphere, a torus
-// and a cylinder's or cone's faces face outwards only.
+// and a cylinder's or cone's faces face outwards only. A mesh finer than the patch size is
+// cut into clusters instead (radiosity_triangles.cpp): a cluster is one patch of nearby
+// triangles facing one way (two faces, one a side), s running over its triangles by area.
 //
 // A face is cut into a grid of patches about patch_size across (the shooters), and each
 // patch into a quadtree of elements (the leaves), split where the radiosity changes fast.
@@ -25,7 +27,7 @@
 
 namespace rt {
 
-enum class RadFaceKind : uint8_t { Flat, Disc, Sphere, Triangle, Lathe, Torus };
+enum class RadFaceKind : uint8_t { Flat, Disc, Sphere, Triangle, Lathe, Torus, Cluster };
 
 constexpr int kRadLevels = 6;                 // an element is at most 2^6 times finer than its patch
 constexpr uint32_t kFine = 1u << kRadLevels;  // integer steps a patch, along each side
@@ -34,12 +36,14 @@ struct RadFace {
     RadFaceKind kind = RadFaceKind::Flat;
     bool back = false;  // the back side of a flat surface: its normal reversed, it emits nothing
     int32_t solid = -1, material = -1;
-    Affine m, inv;          // Flat: the square [-1,1]^2 at y = 0; Disc: the unit disc; Sphere: the unit sphere;
-                            // Lathe: radius r0 + (r1 - r0) s about the y axis at y = 2 s - 1;
-                            // Torus: the core circle of radius 1 about the y axis, s around the tube (radius r0)
-    double r0 = 1, r1 = 1;  // Lathe: its radius at y = -1 and at y = 1 (a cone's apex: 0)
-    Vec3 c[3];              // Triangle: its world corners in the mesh's order
-    Vec3 n;                 // Flat, Disc, Triangle: the world normal of this side
+    Affine m, inv;                // Flat: the square [-1,1]^2 at y = 0; Disc: the unit disc; Sphere: the unit sphere;
+                                  // Lathe: radius r0 + (r1 - r0) s about the y axis at y = 2 s - 1;
+                                  // Torus: the core circle of radius 1 about the y axis, s around the tube (radius r0)
+    double r0 = 1, r1 = 1;        // Lathe: its radius at y = -1 and at y = 1 (a cone's apex: 0)
+    Vec3 c[3];                    // Triangle: its world corners in the mesh's order; Cluster: c[0] its centroid
+    Vec3 n;                       // Flat, Disc, Triangle: the world normal of this side; Cluster: its mean
+    uint32_t tri0 = 0, tris = 0;  // Cluster: its triangles, RadiosityMesh::cluster_tris[tri0 ...]
+    double area = 0;              // Cluster: the sum of its triangles' areas
     Vec3 kd, emission;
     uint32_t nu = 1, nv = 1;  // its patches along s and t
     uint32_t first = 0;       // its nu * nv patches' root nodes are nodes[first ...]
@@ -70,6 +74,13 @@ struct RadNode {
     Vec3 unshot;         // a leaf's radiance received and not yet shot on (solver only)
 };
 
+// A triangle of a cluster: world corners, the unit normal of the cluster's front side, and
+// the share of the cluster's area up to and including it.
+struct RadClusterTri {
+    Vec3 c[3], n;
+    double cdf = 0;
+};
+
 // The points a split adds, in halves of the node's side: edge midpoints and centre.
 constexpr int kSplitPoints[5][2] = {{1, 0}, {0, 1}, {2, 1}, {1, 2}, {1, 1}};
 
@@ -88,7 +99,9 @@ struct RadiosityMesh {
     // Scene::surface's solid -> its faces [first, first + count); a mesh instance's faces are
     // two a triangle (front, back) in triangle order.
     std::vector<uint32_t> solid_first, solid_count;
-    std::vector<uint8_t> solid_mesh;
+    std::vector<uint8_t> solid_mesh;  // 1: a mesh, a face pair a triangle; 2: a mesh in clusters
+    std::vector<RadClusterTri> cluster_tris;
+    std::vector<std::vector<uint32_t>> cluster_of;  // by solid: a clustered mesh's triangle -> its front face
     // What it cannot carry, counted for the warning: unmeshed primitives by kind name.
     std::vector<std::pair<std::string, size_t>> skipped;
 
@@ -100,6 +113,15 @@ struct RadiosityMesh {
     // patch size ("mesh finer than patch_size"), so that a scene of many triangles solves
     // in bounded time.
     void build(const Scene& scene, double patch_size, size_t max_roots = SIZE_MAX);
+    // Mesh instance k's faces (radiosity_triangles.cpp): two a triangle, or two a cluster
+    // of about patch_size^2 of area when the mesh is finer than that; false if it has none.
+    bool add_mesh(const Scene& scene, size_t k, double patch_size);
+    // Face f with its material's colours and its patches about patch_size across.
+    void add_face(const Scene& scene, RadFace f, double lu, double lv, double patch_size);
+    // The triangle of cluster f at area share s, and where s falls in it (r in [0, 1]).
+    const RadClusterTri& cluster_at(const RadFace& f, double s, double& r) const;
+    // Whether node nd may split: not finer than the fine grid, not a cluster (one value).
+    bool splits(const RadNode& nd) const { return nd.size > 1 && faces[nd.face].kind != RadFaceKind::Cluster; }
     // World point, unit normal of the face's side, and area element |dp/ds x dp/dt| at (s, t).
     Vec3 point(const RadFace& f, double s, double t) const;
     Vec3 normal(const RadFace& f, double s, double t) const;
@@ -117,10 +139,13 @@ struct RadiosityMesh {
     void set_area(RadNode& nd) const;
     // The contour of face f's [s0, s1] x [t0, t1] (its corners wound to the face's side).
     RadPatch patch(const RadFace& f, double s0, double s1, double t0, double t1, double area) const;
-    // The leaf of face f holding (s, t) and where in it: (a, b) in [0, 1]^2.
-    uint32_t leaf(uint32_t f, double s, double t, double& a, double& b) const;
+    // The leaf of face f holding (s, t) and where in it: (a, b) in [0, 1]^2. A hint (the
+    // leaf found last, or anything) is tried before the descent from the patch and set to
+    // the leaf found: the camera's samples of a pixel mostly meet one leaf. The leaf is
+    // the same with or without it.
+    uint32_t leaf(uint32_t f, double s, double t, double& a, double& b, uint32_t* hint = nullptr) const;
     // Irradiance at (s, t) of face f, bilinear between the leaf's corners.
-    Vec3 irradiance(uint32_t f, double s, double t) const;
+    Vec3 irradiance(uint32_t f, double s, double t, uint32_t* hint = nullptr) const;
     // The face and (s, t) of a hit on `solid`: world point p, `front` side, Embree's
     // barycentrics and triangle for a mesh; false if the solid has no faces.
     bool locate(int32_t solid, const Vec3& p, bool front, unsigned prim, float u, float v, uint32_t& f, double& s,

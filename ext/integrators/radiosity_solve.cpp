@@ -36,6 +36,7 @@ struct Group {
 };
 struct Sample {
     Vec3 y, L;  // a point on a patch and the radiance it sends
+    Vec3 n;     // a cluster's: the normal there
 };
 
 // A worker's buffers: one receiver's (or one block's) rays, their radiance, the groups.
@@ -90,7 +91,8 @@ struct Solver {
             for (int a = 0; a < k; ++a) {
                 uint64_t h = mix(salt ^ mix((uint64_t)(b * k + a) + 0x51ed27ull));
                 double s = s0 + (a + unit(h)) * ds, t = t0 + (b + unit(mix(h))) * dt, u, v;
-                out.push_back({mesh.point(f, s, t), L ? *L : mesh.nodes[mesh.leaf(face, s, t, u, v)].unshot});
+                out.push_back({mesh.point(f, s, t), L ? *L : mesh.nodes[mesh.leaf(face, s, t, u, v)].unshot,
+                               f.kind == RadFaceKind::Cluster ? mesh.normal(f, s, t) : Vec3()});
             }
     }
 
@@ -108,6 +110,29 @@ struct Solver {
             if (!(tmax > 0)) continue;
             rays.push_back({o, d / r, tmax, 0.0f});
             radiance.push_back(q.L);
+            ++cast;
+        }
+        return cast;
+    }
+
+    // The same toward a cluster's samples, which has no contour to take the projected
+    // solid angle of: each ray's radiance is weighed by its sample's share of the cluster's
+    // area as seen from p (the point form at the sample, with its own normal, and r^2 kept
+    // above that share so that a receiver beside the cluster gets a bounded share). The
+    // group's "solid angle" is then its count: resolve's mean becomes the sum.
+    static uint32_t aim_cluster(const Vec3& p, const Vec3& n, double area, const std::vector<Sample>& at,
+                                std::vector<Ray>& rays, std::vector<Vec3>& radiance) {
+        const double eps = surface_epsilon(p, 0), a = area / (double)at.size();
+        const Vec3 o = p + n * eps;
+        uint32_t cast = 0;
+        for (const Sample& q : at) {
+            Vec3 d = q.y - o;
+            double r = length(d);
+            if (!(r > 0)) continue;
+            const double cr = dot(n, d) / r, cs = -dot(q.n, d) / r, tmax = r - 2.0 * surface_epsilon(q.y, r);
+            if (cr <= 0 || cs <= 0 || !(tmax > 0)) continue;
+            rays.push_back({o, d / r, tmax, 0.0f});
+            radiance.push_back(q.L * (a * cr * cs / std::max(r * r, a)));
             ++cast;
         }
         return cast;
@@ -196,7 +221,7 @@ struct Solver {
         for (int level = 0; level < kRadLevels; ++level) {
             std::vector<uint32_t> cand;
             for (uint32_t n : mesh.leaves())
-                if (mesh.nodes[n].size > 1) cand.push_back(n);
+                if (mesh.splits(mesh.nodes[n])) cand.push_back(n);
             size_t leaves = mesh.leaves().size();
             if (cand.empty() || leaves + 3 > budget) return;
             // The direct light at each candidate's 5 new points: edge midpoints and centre.
@@ -247,14 +272,18 @@ struct Solver {
         w.rays.clear(), w.radiance.clear(), w.groups.clear();
         for (size_t k = 0; k < patches.size(); ++k) {
             const RadNode& P = mesh.nodes[patches[k]];
-            double omega = P.face == own ? 0.0 : patch_solid_angle(shapes[k], p, n);
-            if (!(omega > 0)) continue;
             const RadFace& f = mesh.faces[P.face];
+            const bool cluster = f.kind == RadFaceKind::Cluster;
+            double omega = P.face == own ? 0.0 : cluster ? 1.0 : patch_solid_angle(shapes[k], p, n);
+            if (!(omega > 0)) continue;
             uint64_t h = mix(salt ^ mix(k + 0x3c6ef372ull));
             double s = (P.i0 + unit(h) * P.size) / f.width(), t = (P.j0 + unit(mix(h)) * P.size) / f.height(), a, b;
-            w.at.assign(1, {mesh.point(f, s, t), radiance[mesh.leaf(P.face, s, t, a, b)]});
+            w.at.assign(1, {mesh.point(f, s, t), radiance[mesh.leaf(P.face, s, t, a, b)],
+                            cluster ? mesh.normal(f, s, t) : Vec3()});
             uint32_t first = (uint32_t)w.rays.size();
-            if (aim(p, n, w.at, w.rays, w.radiance)) w.groups.push_back({0, first, 1, omega});
+            if (cluster ? aim_cluster(p, n, shapes[k].area, w.at, w.rays, w.radiance)
+                        : aim(p, n, w.at, w.rays, w.radiance))
+                w.groups.push_back({0, first, 1, omega});
         }
         resolve(w.rays, w.radiance, w.groups, w.blocked, worker, [&](uint32_t, const Vec3& x) { E += x; });
         return E;
@@ -290,7 +319,7 @@ struct Solver {
                 }
                 radiance[n] = reflected(nd.face, sum);
                 double r = max_component(reflected(nd.face, hi - lo));
-                if (nd.size > 1 && r > threshold) cand.push_back(n), range.push_back(r);
+                if (mesh.splits(nd) && r > threshold) cand.push_back(n), range.push_back(r);
             }
             std::vector<size_t> order(cand.size());
             std::iota(order.begin(), order.end(), 0);
@@ -367,8 +396,15 @@ struct Solver {
             const double s0 = (double)P.i0 / f.width(), t0 = (double)P.j0 / f.height();
             const double s1 = (double)(P.i0 + P.size) / f.width(), t1 = (double)(P.j0 + P.size) / f.height();
             const RadPatch q = mesh.patch(f, s0, s1, t0, t1, area[best]);
+            const bool cluster = f.kind == RadFaceKind::Cluster;
             const uint64_t salt = mix(stats.shots ^ mix(params.seed + 0x7f4aull));
-            points(f, P.face, s0, s1, t0, t1, params.shoot_samples, salt, nullptr, at);
+            // A cluster smaller than a patch (a small mesh) shoots from fewer points: the
+            // rays to it are most of a scene of many small meshes' solve.
+            const int k =
+                cluster ? std::clamp((int)std::lround(params.shoot_samples * std::sqrt(q.area) / params.patch_size), 1,
+                                     params.shoot_samples)
+                        : params.shoot_samples;
+            points(f, P.face, s0, s1, t0, t1, k, salt, nullptr, at);
             parallel_for((nv + block - 1) / block, params.threads, [&](size_t b, int worker) {
                 Scratch& w = scratch[worker];
                 w.rays.clear(), w.radiance.clear(), w.groups.clear();
@@ -377,11 +413,12 @@ struct Solver {
                     delta[v] = {0, 0, 0};
                     const RadVertex& x = mesh.vertices[v];
                     if (!receives[v] || x.face == P.face) continue;
-                    double omega = patch_solid_angle(q, x.p, x.n);
+                    double omega = cluster ? 1.0 : patch_solid_angle(q, x.p, x.n);
                     if (!(omega > 0)) continue;
                     uint32_t first = (uint32_t)w.rays.size();
-                    uint32_t cast = aim(x.p, x.n, at, w.rays, w.radiance);
-                    if (cast) w.groups.push_back({(uint32_t)v, first, cast, omega});
+                    uint32_t cast = cluster ? aim_cluster(x.p, x.n, q.area, at, w.rays, w.radiance)
+                                            : aim(x.p, x.n, at, w.rays, w.radiance);
+                    if (cast) w.groups.push_back({(uint32_t)v, first, cast, cluster ? (double)cast : omega});
                 }
                 resolve(w.rays, w.radiance, w.groups, w.blocked, worker,
                         [&](uint32_t v, const Vec3& e) { delta[v] += e; });
@@ -404,46 +441,6 @@ struct Solver {
     }
 };
 
-double scene_diagonal(const RadiosityMesh& mesh) {
-    Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
-    for (const RadFace& f : mesh.faces)
-        for (double s : {0.0, 0.5, 1.0})
-            for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-                Vec3 p = mesh.point(f, s, t);
-                lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-                hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-            }
-    return mesh.faces.empty() ? 1.0 : length(hi - lo);
-}
-
-// The mesh at the params' patch size (the default from the scene's size).
-void build_mesh(const Scene& scene, RadiosityParams& p, RadiosityMesh& mesh) {
-    if (!(p.patch_size > 0)) {
-        mesh.build(scene, INFINITY);
-        double d = scene_diagonal(mesh);
-        p.patch_size = d > 0 && std::isfinite(d) ? d / 12 : 1.0;
-    }
-    // Half the elements for the patches themselves, the rest for their refinement.
-    mesh.build(scene, p.patch_size, (size_t)std::max<int64_t>(1, p.max_patches / 2));
-}
-
-uint64_t fingerprint_of(const Scene& scene, const RadiosityParams& p, const RadiosityMesh& mesh) {
-    uint64_t h = 0x6a09e667f3bcc908ull;
-    auto eat = [&](const void* data, size_t n) {
-        const unsigned char* c = static_cast<const unsigned char*>(data);
-        for (size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 0x100000001b3ull;
-    };
-    for (const RadFace& f : mesh.faces) {
-        eat(&f.kind, 1), eat(&f.back, 1), eat(&f.solid, 4), eat(f.m.m, sizeof f.m.m), eat(f.c, sizeof f.c);
-        eat(&f.r0, 8), eat(&f.r1, 8);
-        eat(&f.kd, sizeof f.kd), eat(&f.emission, sizeof f.emission), eat(&f.nu, 4), eat(&f.nv, 4);
-    }
-    for (const PointLight& l : scene.lights) eat(&l, sizeof l);
-    eat(&p.patch_size, 8), eat(&p.tolerance, 8), eat(&p.max_patches, 8), eat(&p.seed, 4);
-    eat(&p.light_samples, 4), eat(&p.shoot_samples, 4);
-    return h;
-}
-
 void count(RadiositySolution& sol) {
     RadiosityStats& st = sol.stats;
     st.patches = 0;
@@ -455,19 +452,12 @@ void count(RadiositySolution& sol) {
 
 }  // namespace
 
-void build_radiosity_mesh(const Scene& scene, RadiosityParams& params, RadiosityMesh& mesh) {
-    build_mesh(scene, params, mesh);
-}
-uint64_t radiosity_fingerprint(const Scene& scene, const RadiosityParams& params, const RadiosityMesh& mesh) {
-    return fingerprint_of(scene, params, mesh);
-}
-
 std::shared_ptr<RadiositySolution> solve_radiosity(const Scene& scene, const RadiosityParams& params_in) {
     const RadiosityParams& params = params_in;
     auto sol = std::make_shared<RadiositySolution>();
     sol->params = params;
-    build_mesh(scene, sol->params, sol->mesh);
-    sol->fingerprint = fingerprint_of(scene, sol->params, sol->mesh);
+    build_radiosity_mesh(scene, sol->params, sol->mesh);
+    sol->fingerprint = radiosity_fingerprint(scene, sol->params, sol->mesh);
     Solver solver(scene, sol->params, sol->mesh, sol->stats);
     solver.find_emitters();
     for (const PointLight& l : scene.lights) sol->stats.emitted += 4 * M_PI * (l.colour.x + l.colour.y + l.colour.z);

@@ -1,0 +1,165 @@
+// A mesh instance's faces in the radiosity mesh (radiosity_mesh.h). A mesh as coarse as the
+// patch size is a face pair a triangle, cut into patches and subdivided like any surface.
+// A finer one would be a pair a triangle however small its triangles, and shooting grows
+// with the square of the patches (a finely tessellated vase took minutes), so it is cut
+// into clusters instead: triangles facing about one way (the axis nearest their normal)
+// and near each other (halved at the median along the widest extent) until a cluster has
+// about patch_size^2 of area; a small mesh is one cluster. A cluster is one patch with one
+// value (never subdivided): it receives at four points inside its triangles and shoots
+// from points spread over them by area, so the mesh takes part in the solution at the
+// cost of its area, not of its triangles.
+#include <algorithm>
+#include <cmath>
+
+#include "integrators/radiosity_mesh.h"
+
+namespace rt {
+
+namespace {
+
+constexpr double kTrianglesPerPatchArea = 4;  // a finer mesh is cut into clusters
+constexpr double kOneCluster = 2;             // a fine mesh of at most this many patches' area is one cluster
+
+struct Tri {
+    Vec3 c[3], n, centre;  // world corners, unit normal (the mesh's front), centroid
+    double area;
+    uint32_t id;  // its index in the mesh
+};
+
+// Splits tris[begin, end) at the median centroid along its widest extent until a part
+// holds at most `target` of area (or one triangle); each part's range goes to `out`.
+void halve(std::vector<Tri>& tris, size_t begin, size_t end, double target,
+           std::vector<std::pair<size_t, size_t>>& out) {
+    double area = 0;
+    Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
+    for (size_t k = begin; k < end; ++k) {
+        const Vec3& c = tris[k].centre;
+        area += tris[k].area;
+        lo = {std::min(lo.x, c.x), std::min(lo.y, c.y), std::min(lo.z, c.z)};
+        hi = {std::max(hi.x, c.x), std::max(hi.y, c.y), std::max(hi.z, c.z)};
+    }
+    if (end - begin <= 1 || !(area > target)) return out.push_back({begin, end});
+    const Vec3 e = hi - lo;
+    const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+    const size_t mid = begin + (end - begin) / 2;
+    // Ties broken by the triangle's index: the same parts on every machine.
+    std::nth_element(tris.begin() + (long)begin, tris.begin() + (long)mid, tris.begin() + (long)end,
+                     [axis](const Tri& a, const Tri& b) {
+                         const double x = a.centre[axis], y = b.centre[axis];
+                         return x < y || (x == y && a.id < b.id);
+                     });
+    halve(tris, begin, mid, target, out);
+    halve(tris, mid, end, target, out);
+}
+
+}  // namespace
+
+bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
+    const MeshInstance& inst = scene.instances()[k];
+    const size_t solid = scene.analytic().prims.size() + k;
+    const Mesh& mesh = inst.shape->mesh();
+    const Affine& w = inst.world_from_object;
+    const bool flip = w.determinant() < 0;
+    std::vector<Tri> tris(mesh.triangle_count());
+    double area = 0;
+    for (size_t t = 0; t < tris.size(); ++t) {
+        Tri& q = tris[t];
+        for (int c = 0; c < 3; ++c) {
+            const float* p = &mesh.positions[3 * mesh.triangles[3 * t + c]];
+            q.c[c] = w.point({p[0], p[1], p[2]});
+        }
+        Vec3 n = cross(q.c[1] - q.c[0], q.c[2] - q.c[0]);
+        const double len = length(n);
+        q.area = 0.5 * len, q.id = (uint32_t)t;
+        q.n = len > 0 ? n / len : Vec3(0, 1, 0);
+        if (flip) q.n = -q.n;
+        q.centre = (q.c[0] + q.c[1] + q.c[2]) / 3.0;
+        area += q.area;
+    }
+    if (tris.empty()) return false;
+    const bool emits = scene.materials[inst.material].emissive();
+    // Meshed triangle by triangle: at most kTrianglesPerPatchArea triangles a patch's
+    // area, or an emitter (its patches are where its light leaves from).
+    if (emits || !std::isfinite(patch) ||
+        (double)tris.size() <= kTrianglesPerPatchArea * std::max(1.0, area / (patch * patch))) {
+        solid_mesh[solid] = 1;
+        for (const Tri& q : tris) {
+            RadFace f;
+            f.kind = RadFaceKind::Triangle;
+            f.solid = (int32_t)solid, f.material = inst.material;
+            for (int c = 0; c < 3; ++c) f.c[c] = q.c[c];
+            const double lu = std::max(length(f.c[1] - f.c[0]), length(f.c[2] - f.c[0]));
+            for (bool back : {false, true}) {
+                f.back = back;
+                add_face(scene, f, lu, length(f.c[2] - f.c[1]), patch);
+                faces.back().n = back ? -q.n : q.n;
+            }
+        }
+        return true;
+    }
+    // Clusters: by the axis nearest each normal (six ways), then by place; a small mesh
+    // (a cup, a figure) is one cluster, its samples' normals telling where it sends light.
+    auto facing = [](const Vec3& n) {
+        const double a[3] = {std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)};
+        const int axis = a[0] >= a[1] && a[0] >= a[2] ? 0 : (a[1] >= a[2] ? 1 : 2);
+        return 2 * axis + (n[axis] < 0 ? 1 : 0);
+    };
+    std::vector<std::pair<size_t, size_t>> parts;
+    if (area <= kOneCluster * patch * patch) {
+        parts.push_back({0, tris.size()});
+    } else {
+        std::stable_sort(tris.begin(), tris.end(),
+                         [&](const Tri& a, const Tri& b) { return facing(a.n) < facing(b.n); });
+        for (size_t b = 0; b < tris.size();) {
+            size_t e = b;
+            while (e < tris.size() && facing(tris[e].n) == facing(tris[b].n)) ++e;
+            halve(tris, b, e, patch * patch, parts);
+            b = e;
+        }
+    }
+    solid_mesh[solid] = 2;
+    cluster_of[solid].assign(tris.size(), 0);
+    for (const auto& [b, e] : parts) {
+        RadFace f;
+        f.kind = RadFaceKind::Cluster;
+        f.solid = (int32_t)solid, f.material = inst.material;
+        f.tri0 = (uint32_t)cluster_tris.size(), f.tris = (uint32_t)(e - b);
+        Vec3 centre(0, 0, 0), n(0, 0, 0);
+        for (size_t q = b; q < e; ++q) f.area += tris[q].area;
+        double sum = 0;
+        for (size_t q = b; q < e; ++q) {
+            const Tri& t = tris[q];
+            sum += t.area;
+            RadClusterTri c;
+            for (int i = 0; i < 3; ++i) c.c[i] = t.c[i];
+            c.n = t.n, c.cdf = q + 1 == e ? 1.0 : sum / f.area;
+            cluster_tris.push_back(c);
+            centre += t.centre * t.area, n += t.n * t.area;
+            // (Degenerate triangles only: never hit, nothing to carry.)
+            cluster_of[solid][t.id] = f.area > 0 ? (uint32_t)faces.size() : UINT32_MAX;
+        }
+        if (!(f.area > 0)) continue;
+        f.c[0] = centre / f.area;
+        const double len = length(n);
+        f.n = len > 0 ? n / len : tris[b].n;
+        for (bool back : {false, true}) {
+            f.back = back;
+            if (back) f.n = -f.n;
+            add_face(scene, f, 0, 0, patch);  // one patch
+        }
+    }
+    return true;
+}
+
+const RadClusterTri& RadiosityMesh::cluster_at(const RadFace& f, double s, double& r) const {
+    const RadClusterTri* first = cluster_tris.data() + f.tri0;
+    const RadClusterTri* last = first + f.tris - 1;
+    // The first triangle whose share reaches s.
+    const RadClusterTri* c =
+        std::lower_bound(first, last, s, [](const RadClusterTri& t, double x) { return t.cdf < x; });
+    const double lo = c == first ? 0.0 : (c - 1)->cdf;
+    r = c->cdf > lo ? std::clamp((s - lo) / (c->cdf - lo), 0.0, 1.0) : 0.5;
+    return *c;
+}
+
+}  // namespace rt
