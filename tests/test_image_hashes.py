@@ -28,14 +28,19 @@ REFS = Path(__file__).resolve().parent / "refs" / "image_hashes.json"
 SCENES = sorted(p.relative_to(ROOT).as_posix() for p in (ROOT / "scenes").rglob("*.lua")
                 if "lib" not in p.relative_to(ROOT / "scenes").parts[:-1])
 SIZE, SPP = (64, 48), 4
+# Scenes rendered again under an integrator they do not ask for, so that its images are
+# watched too: radiosity on a box lit by an emitter, a classic scene of point lights and a
+# fine mesh (the vase, in clusters).
+OTHER = {"radiosity": ["scenes/cornell.lua", "scenes/hierarchy.lua", "scenes/textures.lua"]}
 
 
-def scene_hashes(path: str) -> dict[str, str]:
+def scene_hashes(path: str, integrator: str | None = None) -> dict[str, str]:
     loaded = raytracer.load(ROOT / path)
     out = {}
     for i in range(len(loaded)):
-        img = np.ascontiguousarray(raytracer.render(loaded, index=i, size=SIZE, spp=SPP), dtype=np.float32)
-        out[f"{path}#{i}"] = hashlib.sha256(img.tobytes()).hexdigest()
+        kw = {"integrator": integrator} if integrator else {}
+        img = np.ascontiguousarray(raytracer.render(loaded, index=i, size=SIZE, spp=SPP, **kw), dtype=np.float32)
+        out[f"{path}#{i}" + (f" {integrator}" if integrator else "")] = hashlib.sha256(img.tobytes()).hexdigest()
     return out
 
 
@@ -44,6 +49,9 @@ def test_every_bundled_scene_renders_the_stored_bits():
     got = {}
     for path in SCENES:
         got.update(scene_hashes(path))
+    for integrator, paths in OTHER.items():
+        for path in paths:
+            got.update(scene_hashes(path, integrator))
     if golden.UPDATE_REFS or not REFS.exists():
         REFS.write_text(json.dumps(got, indent=1, sort_keys=True) + "\n")
         pytest.skip(f"wrote {REFS.name} ({len(got)} images): look at them and commit it")

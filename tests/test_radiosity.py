@@ -223,3 +223,55 @@ def test_same_image_at_any_thread_count():
     two = render_job(load(CORNELL)[0], cornell_settings(integrator="radiosity", threads=2))
     assert np.array_equal(one.image, two.image)
     assert one.prepass["shots"] == two.prepass["shots"] and one.prepass["rays"] == two.prepass["rays"]
+
+
+# A box on a wide floor under a point light, the patches few for the floor's size: the
+# elements are far coarser than the pixels where the box's shadow falls.
+POINT_LIT = """
+root = gr.node('root')
+floor = gr.rectangle('floor')
+floor:scale(10, 1, 10)
+floor:set_material(gr.material{kd = {0.7, 0.7, 0.7}})
+root:add_child(floor)
+b = gr.cube('b')
+b:translate(-0.5, 0, -0.5)
+b:rotate('y', 30)
+b:scale(1, 1.2, 1)
+b:translate(0, 0.6, 0)
+b:set_material(gr.material{kd = {0.6, 0.3, 0.2}})
+root:add_child(b)
+gr.render(root, 'o.png', 64, 64, {0, 4, 6}, {0, -4, -6}, {0, 1, 0}, 40, {0, 0, 0},
+          {gr.light({2, 4, 1}, {1, 1, 1}, {1, 0, 0.02})},
+          {integrator = 'radiosity', background = {0, 0, 0}, filter = 'box', radiosity = {max_patches = 1000}})
+"""
+
+
+def test_point_lights_are_traced_again_by_the_camera(write, tmp_path):
+    # The camera traces a point light's direct light itself (a shadow ray a light) and takes
+    # the rest from the solution, so the box's shadow is as sharp as the path tracer's.
+    # When the camera took all of it from the solution, the shadow had the elements' steps:
+    # the worst 1% of pixels differed from the path tracer's by 30% of the image mean,
+    # against 11% now (the path tracer's own noise in it), and the mean difference was 1.4%.
+    job = load(write("s.lua", POINT_LIT))[0]
+    file = str(tmp_path / "s.rad")
+    rad = render_job(job, RenderSettings(integrator="radiosity", spp=4, seed=1, radiosity_file=file)).image[..., :3]
+    path = render_job(job, RenderSettings(integrator="path", spp=256, seed=2)).image[..., :3]
+    diff = np.abs(rad - path).mean(axis=2)
+    assert rad.mean() == pytest.approx(path.mean(), rel=0.01)
+    assert np.percentile(diff, 99) < 0.18 * path.mean()
+    assert diff.mean() < 0.01 * path.mean()
+    # The solution's point-light part is in the file: a view read back is the same image.
+    again = render_job(job, RenderSettings(integrator="radiosity", spp=4, seed=1, radiosity_file=file))
+    assert again.prepass["loaded"] and np.array_equal(again.image[..., :3], rad)
+
+
+def test_a_solution_file_of_another_version_is_solved_again(write, tmp_path):
+    job = load(write("s.lua", POINT_LIT))[0]
+    file = tmp_path / "s.rad"
+    render_job(job, RenderSettings(width=16, height=16, integrator="radiosity", radiosity_file=str(file)))
+    data = bytearray(file.read_bytes())
+    data[5:8] = b"001"   # the first format, before the point lights' part was kept
+    file.write_bytes(bytes(data))
+    again = render_job(job, RenderSettings(width=16, height=16, integrator="radiosity", radiosity_file=str(file)))
+    assert not again.prepass["loaded"]
+    assert file.read_bytes()[:8] == b"RTRAD002"

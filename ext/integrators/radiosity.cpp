@@ -74,7 +74,7 @@ struct Radiosity {
         ps.throughput = {1, 1, 1}, ps.sample = i, ps.cone_width = 0.0, ps.media.count = 0, ps.gather = false;
     }
     size_t next_capacity(size_t m, int) const { return 3 * m; }
-    size_t shadow_capacity(size_t m) const { return m; }
+    size_t shadow_capacity(size_t m) const { return m * (1 + scene.lights.size()); }
     void bounce(Lane<Radiosity>&, size_t, int) {}
 
     Vec3 background(const Vec3& d) const {
@@ -134,6 +134,27 @@ struct Radiosity {
         aim_shadow_ray(s.p, o, ls.dir, ls.dist, dir, tmax);
         if (tmax > 0) ln.shadow_ray(o, dir, tmax, v.ray.time, {v.st.sample, c});
     }
+    // The point lights' direct light at v, as the solution counts it (kd x colour x falloff
+    // x cos: a point light's irradiance pi colour falloff cos, times kd / pi), each by a
+    // shadow ray; spherical lights as points, as the solution shoots them.
+    void point_lights(Lane<Radiosity>& ln, const Vertex<State>& v) {
+        const SurfaceHit& s = v.s;
+        const double eps = surface_epsilon(s.p, v.hit.t);
+        for (const PointLight& l : scene.lights) {
+            const Vec3 d = l.position - s.p;
+            const double r = length(d);
+            if (!(r > 0)) continue;
+            const Vec3 to = d / r;
+            const double c = dot(v.ns, to);
+            if (c <= 0) continue;
+            const Vec3 o = s.p + s.ng * (dot(to, s.ng) > 0 ? eps : -eps);
+            Vec3 dir;
+            double tmax;
+            aim_shadow_ray(s.p, o, to, r, dir, tmax);
+            if (tmax > 0)
+                ln.shadow_ray(o, dir, tmax, v.ray.time, {v.st.sample, v.tp * v.kd * l.colour * (l.attenuation(r) * c)});
+        }
+    }
     void unblocked(Lane<Radiosity>& ln, size_t k, const Vec3*) {
         ln.cam.L[ln.shadow[k].sample] += ln.shadow[k].contribution;
     }
@@ -156,7 +177,14 @@ struct Radiosity {
         // A cluster's one value is the light a fine mesh passes on, too coarse to be seen:
         // the camera sees it by final gathering, as a surface the mesh does not carry.
         const bool seen = meshed && (st.gather || mesh->faces[f].kind != RadFaceKind::Cluster);
-        if (seen) L += tp * v.kd * mesh->irradiance(f, fs, ft, &ln.scratch.leaf) * (1.0 / M_PI);
+        // The camera's own view of a meshed surface traces the point lights' light again
+        // (sharp shadows, where the elements would show theirs as steps) and takes the
+        // rest from the solution; a gather ray takes all of it from the solution.
+        if (seen) {
+            L += tp * v.kd * mesh->irradiance(f, fs, ft, &ln.scratch.leaf, !st.gather && !scene.lights.empty()) *
+                 (1.0 / M_PI);
+            if (!st.gather) point_lights(ln, v);
+        }
         if (st.gather) {
             if (diffuse && !seen) gathered(ln, v);
             return;

@@ -88,6 +88,7 @@ struct RadVertex {
     Vec3 p, n;  // world point and the normal of its face's side
     Vec3 E;     // irradiance arriving (the solution)
     Vec3 Ed;    // ... of it, straight from the lights (the solver's; not saved)
+    Vec3 Ep;    // ... of that, from point lights (the camera traces their light again: radiosity.cpp)
     uint32_t face = 0, i = 0, j = 0;
 };
 
@@ -132,8 +133,9 @@ struct RadiosityMesh {
     uint32_t vertex(uint32_t f, uint32_t i, uint32_t j, bool* made = nullptr);
     // Node n's four children, their corners (new vertices: with E zero) and areas.
     void split(uint32_t n);
-    // The same, the new corners taking E from got[k], the values at kSplitPoints[k].
-    void split_with(uint32_t n, const Vec3* got, const Vec3* direct = nullptr);
+    // The same, the new corners taking E from got[k], the values at kSplitPoints[k] (and
+    // Ed from direct[k], Ep from points[k]).
+    void split_with(uint32_t n, const Vec3* got, const Vec3* direct, const Vec3* points);
     // Where the split point k of node nd is on the fine grid, and in (s, t).
     void split_point(const RadNode& nd, int k, uint32_t& i, uint32_t& j) const;
     void set_area(RadNode& nd) const;
@@ -144,8 +146,9 @@ struct RadiosityMesh {
     // the leaf found: the camera's samples of a pixel mostly meet one leaf. The leaf is
     // the same with or without it.
     uint32_t leaf(uint32_t f, double s, double t, double& a, double& b, uint32_t* hint = nullptr) const;
-    // Irradiance at (s, t) of face f, bilinear between the leaf's corners.
-    Vec3 irradiance(uint32_t f, double s, double t, uint32_t* hint = nullptr) const;
+    // Irradiance at (s, t) of face f, bilinear between the leaf's corners; without_points:
+    // less the point lights' direct part (Ep), for a camera that traces that part itself.
+    Vec3 irradiance(uint32_t f, double s, double t, uint32_t* hint = nullptr, bool without_points = false) const;
     // The face and (s, t) of a hit on `solid`: world point p, `front` side, Embree's
     // barycentrics and triangle for a mesh; false if the solid has no faces.
     bool locate(int32_t solid, const Vec3& p, bool front, unsigned prim, float u, float v, uint32_t& f, double& s,

@@ -156,9 +156,10 @@ struct Solver {
         }
     }
 
-    // Direct irradiance at (p, n) on face `own`: every emissive patch and point light.
-    // `salt` names the receiver (its jitter). Scratch buffers are the caller's.
-    Vec3 direct(const Vec3& p, const Vec3& n, uint32_t own, uint64_t salt, Scratch& w, int worker) {
+    // Direct irradiance at (p, n) on face `own`: every emissive patch and point light, the
+    // point lights' part also in Ep. `salt` names the receiver (its jitter). Scratch
+    // buffers are the caller's.
+    Vec3 direct(const Vec3& p, const Vec3& n, uint32_t own, uint64_t salt, Scratch& w, int worker, Vec3& Ep) {
         w.rays.clear(), w.radiance.clear(), w.groups.clear();
         for (uint32_t i = 0; i < emitters.size(); ++i) {
             const EmitterPatch& e = emitters[i];
@@ -180,12 +181,16 @@ struct Solver {
             double c = dot(n, dir);
             if (c <= 0) continue;
             double eps = surface_epsilon(p, 0);
-            w.groups.push_back({0, (uint32_t)w.rays.size(), 1, M_PI * l.attenuation(r) * c});
+            w.groups.push_back({1, (uint32_t)w.rays.size(), 1, M_PI * l.attenuation(r) * c});  // 1: a point light
             w.rays.push_back({p + n * eps, dir, r * (1.0 - 1e-7) - eps, 0.0f});
             w.radiance.push_back(l.colour);
         }
         Vec3 E(0, 0, 0);
-        resolve(w.rays, w.radiance, w.groups, w.blocked, worker, [&](uint32_t, const Vec3& x) { E += x; });
+        Ep = {0, 0, 0};
+        resolve(w.rays, w.radiance, w.groups, w.blocked, worker, [&](uint32_t to, const Vec3& x) {
+            E += x;
+            if (to == 1) Ep += x;
+        });
         return E;
     }
 
@@ -196,7 +201,7 @@ struct Solver {
             Scratch w;
             for (size_t k = b * block; k < std::min(ids.size(), (b + 1) * block); ++k) {
                 RadVertex& v = mesh.vertices[ids[k]];
-                v.E = v.Ed = direct(v.p, v.n, v.face, key(v), w, worker);
+                v.E = v.Ed = direct(v.p, v.n, v.face, key(v), w, worker, v.Ep);
             }
         });
     }
@@ -225,7 +230,7 @@ struct Solver {
             size_t leaves = mesh.leaves().size();
             if (cand.empty() || leaves + 3 > budget) return;
             // The direct light at each candidate's 5 new points: edge midpoints and centre.
-            std::vector<Vec3> got(5 * cand.size());
+            std::vector<Vec3> got(5 * cand.size()), points(5 * cand.size());
             std::vector<double> err(cand.size());
             parallel_for((cand.size() + 7) / 8, params.threads, [&](size_t b, int worker) {
                 Scratch w;
@@ -241,7 +246,7 @@ struct Solver {
                         v.face = nd.face, v.i = i, v.j = j;
                         Vec3 p, n;
                         mesh.place(nd.face, i, j, p, n);
-                        got[5 * c + k] = direct(p, n, nd.face, key(v), w, worker);
+                        got[5 * c + k] = direct(p, n, nd.face, key(v), w, worker, points[5 * c + k]);
                         double a = 0.5 * kSplitPoints[k][0], bb = 0.5 * kSplitPoints[k][1];
                         Vec3 guess = (E[0] * (1 - a) + E[1] * a) * (1 - bb) + (E[2] * (1 - a) + E[3] * a) * bb;
                         e = std::max(e, max_abs(reflected(nd.face, got[5 * c + k] - guess)));
@@ -255,7 +260,7 @@ struct Solver {
             size_t split = 0;
             for (size_t c : order) {
                 if (!(err[c] > threshold) || leaves + 3 > budget) break;
-                mesh.split_with(cand[c], &got[5 * c]);
+                mesh.split_with(cand[c], &got[5 * c], nullptr, &points[5 * c]);
                 leaves += 3, ++split;
             }
             if (!split) return;
@@ -267,8 +272,8 @@ struct Solver {
     std::vector<Vec3> radiance;  // by node: a leaf's reflected radiance
     std::vector<uint32_t> patches;
     std::vector<RadPatch> shapes;
-    Vec3 gather(const Vec3& p, const Vec3& n, uint32_t own, uint64_t salt, Scratch& w, int worker, Vec3& Ed) {
-        Vec3 E = Ed = direct(p, n, own, salt, w, worker);
+    Vec3 gather(const Vec3& p, const Vec3& n, uint32_t own, uint64_t salt, Scratch& w, int worker, Vec3& Ed, Vec3& Ep) {
+        Vec3 E = Ed = direct(p, n, own, salt, w, worker, Ep);
         w.rays.clear(), w.radiance.clear(), w.groups.clear();
         for (size_t k = 0; k < patches.size(); ++k) {
             const RadNode& P = mesh.nodes[patches[k]];
@@ -328,7 +333,7 @@ struct Solver {
                 leaves.size() < (size_t)params.max_patches ? (params.max_patches - leaves.size()) / 3 : 0;
             order.resize(std::min(order.size(), room));
             if (order.empty()) return;
-            std::vector<Vec3> got(5 * order.size()), direct_got(5 * order.size());
+            std::vector<Vec3> got(5 * order.size()), direct_got(5 * order.size()), points(5 * order.size());
             parallel_for((order.size() + 7) / 8, params.threads, [&](size_t b, int worker) {
                 Scratch w;
                 for (size_t c = b * 8; c < std::min(order.size(), (b + 1) * 8); ++c) {
@@ -339,12 +344,13 @@ struct Solver {
                         mesh.split_point(nd, k, v.i, v.j);
                         Vec3 p, n;
                         mesh.place(nd.face, v.i, v.j, p, n);
-                        got[5 * c + k] =
-                            gather(p, n, nd.face, key(v) ^ 0x2545f491ull, w, worker, direct_got[5 * c + k]);
+                        got[5 * c + k] = gather(p, n, nd.face, key(v) ^ 0x2545f491ull, w, worker, direct_got[5 * c + k],
+                                                points[5 * c + k]);
                     }
                 }
             });
-            for (size_t c = 0; c < order.size(); ++c) mesh.split_with(cand[order[c]], &got[5 * c], &direct_got[5 * c]);
+            for (size_t c = 0; c < order.size(); ++c)
+                mesh.split_with(cand[order[c]], &got[5 * c], &direct_got[5 * c], &points[5 * c]);
         }
     }
 

@@ -9,7 +9,9 @@
 //    midpoints and centre differs from the bilinear guess from its corners by more than
 //    sqrt(tolerance) of the mean reflected radiance, worst first, up to kRadLevels levels
 //    and 60% of max_patches elements (shadow edges and the bright spot under a light are
-//    meshed finely, smooth walls stay coarse).
+//    meshed finely, smooth walls stay coarse). Point lights' shadows count too, though the
+//    camera traces their light again (radiosity.cpp): the elements they add are where the
+//    light passed on changes.
 // 3. Shooting: the patch with the most unshot power (area x radiance received and not yet
 //    passed on) shoots it to every vertex in front of it (its projected solid angle times
 //    the mean over shoot_samples^2 stratified visibility rays of the unshot radiance of
@@ -67,7 +69,8 @@ void build_radiosity_mesh(const Scene& scene, RadiosityParams& params, Radiosity
 uint64_t radiosity_fingerprint(const Scene& scene, const RadiosityParams& params, const RadiosityMesh& mesh);
 
 // The solution to a file, and back: null if the file is not a solution of this scene with
-// these params (its fingerprint differs); throws std::runtime_error if it cannot be read.
+// these params (its fingerprint differs) or of another version of the format; throws
+// std::runtime_error if it cannot be read.
 void save_radiosity(const RadiositySolution& solution, const std::string& path);
 std::shared_ptr<RadiositySolution> load_radiosity(const Scene& scene, const RadiosityParams& params,
                                                   const std::string& path);
