@@ -231,10 +231,11 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
         solved = radiosity.solve(scene, r.radiosity, sampler.seed, threads, radiosity_file)
         radiosity.warn_unsupported(job, solved.solution, r.background)
         options.radiosity = sol = solved.solution
+        options.radiosity_gathers = radiosity.gathers(r.spp)
         if prepass is not None:
             prepass.update(seconds=solved.seconds, loaded=solved.loaded, patches=sol.patches,
-                           clusters=sol.clusters, elements=sol.elements, vertices=sol.vertices, shots=sol.shots, rays=sol.rays,
-                           unshot=sol.unshot, converged=sol.converged, patch_size=sol.patch_size)
+                           clusters=sol.clusters, elements=sol.elements, vertices=sol.vertices, shots=sol.shots,
+                           rays=sol.rays, unshot=sol.unshot, converged=sol.converged, patch_size=sol.patch_size)
     if r.integrator == "mlt":
         m = r.mlt
         options.mlt_mutations_per_pixel = m.get("mutations_per_pixel", r.spp)

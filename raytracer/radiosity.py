@@ -51,6 +51,17 @@ def solve(scene: _core.Scene, table: dict | None, seed: int, threads: int, file:
     return Solved(sol, seconds, False)
 
 
+# The light samples and gather rays a pixel takes, over its camera samples, where the
+# camera gathers (surfaces the mesh does not carry, a fine mesh's clusters).
+GATHERS_A_PIXEL = 16
+
+
+def gathers(spp: int) -> int:
+    """Gathers a camera sample takes: GATHERS_A_PIXEL over the pixel's spp, at least one
+    (a classic scene's 1 spp gathers 16 times; 16 spp or more, once)."""
+    return max(1, -(-GATHERS_A_PIXEL // max(1, spp)))
+
+
 def counted(n: int, kind: str) -> str:
     """'1 torus', '2 toruses', '3 surfaces beyond max_patches': the kind's first word in the plural."""
     if n == 1:

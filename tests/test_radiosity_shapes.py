@@ -138,6 +138,18 @@ def test_a_surface_it_does_not_mesh_is_lit_by_gathering(write):
     assert rad == pytest.approx(path, rel=0.08)
 
 
+def test_a_pixel_gathers_sixteen_times_whatever_its_spp(write):
+    # At 1 spp (a classic scene's) a camera sample at a gathered surface takes 16 light
+    # samples and gather rays (raytracer/radiosity.py gathers), not one: inside the CSG
+    # ball the error against 64 spp was 2.2-3.6 times the mean with one (two seeds), 0.35-0.42 now.
+    scene = cornell(write, ROUNDED)
+    inside = (slice(15, 20), slice(14, 18))
+    ref = render_job(load(scene)[0], RenderSettings(integrator="radiosity", spp=64, seed=3)).image[inside][..., :3]
+    for seed in (1, 2):
+        img = render_job(load(scene)[0], RenderSettings(integrator="radiosity", spp=1, seed=seed)).image[inside][..., :3]
+        assert np.sqrt(((img - ref) ** 2).mean()) < 0.8 * ref.mean()
+
+
 def grid_obj(n: int) -> str:
     """An n x n grid of squares on x, z in [-1, 1] at y = 0, two triangles each, facing +y."""
     v = [f"v {-1 + 2 * i / n} 0 {-1 + 2 * j / n}" for j in range(n + 1) for i in range(n + 1)]

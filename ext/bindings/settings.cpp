@@ -135,6 +135,8 @@ void bind_integrator_options(py::module_& m) {
                     "path, photon: the environment's EnvironmentSampling, or None (uniform directions)");
     c.def_readwrite("caustics", &BoundOptions::caustics, "photon: the render's CausticPhotons, or None");
     c.def_readwrite("radiosity", &BoundOptions::radiosity, "radiosity: the render's RadiositySolution, or None");
+    c.def_readwrite("radiosity_gathers", &BoundOptions::radiosity_gathers,
+                    "radiosity: light samples and gather rays a camera sample at a surface it gathers");
 }
 
 void bind_settings(py::module_& m) {

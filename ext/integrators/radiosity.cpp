@@ -44,6 +44,7 @@ struct Radiosity {
         double cone_width;
         MediumStack media;
         bool gather = false;  // a gather ray: its hit gives the solution's radiosity (or its direct light)
+        uint32_t sub = 0;     // which of its camera sample's gathers (settings.gathers)
     };
     struct Shadow {
         uint32_t sample;
@@ -59,8 +60,10 @@ struct Radiosity {
     const RadiosityMesh* mesh;
     double spread;
     bool transparent_shadows = false;
-    Background dark;      // the solution holds no light from the background: neither does a gather
-    LightSampler lights;  // the gathers' direct light: point lights and emitters
+    Background dark;  // the solution holds no light from the background: neither does a gather
+    const std::vector<PointLight> no_points;
+    LightSampler lights;    // a gather ray's hit's direct light: point lights and emitters
+    LightSampler emitters;  // the gathers' direct light where the camera sees: emitters (point lights traced)
 
     Radiosity(const Scene& sc, const Camera& cam, const RadiositySettings& st)
         : scene(sc),
@@ -68,13 +71,16 @@ struct Radiosity {
           settings(st),
           mesh(st.solution ? &st.solution->mesh : nullptr),
           spread(cone_spread(cam, st.texture_filtering)),
-          lights(sc.lights, lights_or_none(st.area_lights), sc.materials, dark) {}
+          lights(sc.lights, lights_or_none(st.area_lights), sc.materials, dark),
+          emitters(no_points, lights_or_none(st.area_lights), sc.materials, dark) {}
 
     void primary(Lane<Radiosity>&, State& ps, const Ray&, uint32_t i) {
-        ps.throughput = {1, 1, 1}, ps.sample = i, ps.cone_width = 0.0, ps.media.count = 0, ps.gather = false;
+        ps.throughput = {1, 1, 1}, ps.sample = i, ps.cone_width = 0.0, ps.media.count = 0, ps.gather = false,
+        ps.sub = 0;
     }
-    size_t next_capacity(size_t m, int) const { return 3 * m; }
-    size_t shadow_capacity(size_t m) const { return m * (1 + scene.lights.size()); }
+    size_t next_capacity(size_t m, int) const { return (2 + gathers()) * m; }
+    size_t shadow_capacity(size_t m) const { return m * (gathers() + scene.lights.size() + 1); }
+    size_t gathers() const { return (size_t)std::max(1, settings.gathers); }
     void bounce(Lane<Radiosity>&, size_t, int) {}
 
     Vec3 background(const Vec3& d) const {
@@ -86,33 +92,42 @@ struct Radiosity {
         if (!st.gather) ln.cam.L[st.sample] += tp * background(ray.d);
     }
 
-    // Sample i's values of the gather dimensions of the vertex at `depth`: u(kGather.x).
-    auto values(Lane<Radiosity>& ln, uint32_t i, int depth) const {
-        const uint32_t pixel = ln.cam.pixel(i), index = ln.cam.index(i);
+    // Sample i's values of the gather dimensions of the vertex at `depth`, for its gather
+    // j: u(kGather.x). A camera sample's gathers are the pixel's samples index x gathers + j
+    // of those dimensions, so that they are stratified among themselves as well.
+    auto values(Lane<Radiosity>& ln, uint32_t i, int depth, uint32_t j) const {
+        const uint32_t pixel = ln.cam.pixel(i), index = ln.cam.index(i) * (uint32_t)gathers() + j;
         const uint32_t b = kCameraDims + kGather.count * (uint32_t)depth;
         return [this, pixel, index, b](uint32_t dim) {
             return sample_value(settings.sampler, settings.seed, pixel, index, b + dim);
         };
     }
-    // Final gathering at a diffuse surface the mesh does not carry (radiosity.h): the direct
-    // light of one light sample (a shadow ray) and a cosine-distributed gather ray. The
-    // surface is read as the solution reads every surface: its Lambertian lobe alone.
+    // Final gathering at a diffuse surface the mesh does not carry (radiosity.h): the point
+    // lights traced (a shadow ray each, as at a meshed surface), and for each of
+    // settings.gathers, the direct light of one emitter sample (a shadow ray) and a
+    // cosine-distributed gather ray, each weighing 1 / gathers. The surface is read as the
+    // solution reads every surface: its Lambertian lobe alone.
     void gather(Lane<Radiosity>& ln, const Vertex<State>& v) {
-        const auto u = values(ln, v.st.sample, v.depth);
         const Bsdf bsdf = lambert(v);
-        direct(ln, v, bsdf, u(kGather.pick), u(kGather.light), u(kGather.light + 1));
-        BsdfSample bs;
-        if (!bsdf.sample(0.0, u(kGather.direction), u(kGather.direction + 1), bs)) return;
-        const Vec3 tp = v.tp * bs.weight;
-        if (max_component(tp) < settings.min_throughput) return;
-        set_ray(ln.next_rays.push(), v.s.p + v.s.ng * surface_epsilon(v.s.p, v.hit.t), bs.wi, INFINITY, v.ray.time);
-        ln.next_state.push() = {tp, v.st.sample, v.cone, v.st.media, true};
+        const double share = 1.0 / (double)gathers();
+        point_lights(ln, v);
+        for (uint32_t j = 0; j < (uint32_t)gathers(); ++j) {
+            const auto u = values(ln, v.st.sample, v.depth, j);
+            direct(ln, emitters, v, bsdf, u(kGather.pick), u(kGather.light), u(kGather.light + 1), share);
+            BsdfSample bs;
+            if (!bsdf.sample(0.0, u(kGather.direction), u(kGather.direction + 1), bs)) continue;
+            const Vec3 tp = v.tp * bs.weight * share;
+            if (max_component(tp) < settings.min_throughput * share) continue;
+            set_ray(ln.next_rays.push(), v.s.p + v.s.ng * surface_epsilon(v.s.p, v.hit.t), bs.wi, INFINITY, v.ray.time);
+            ln.next_state.push() = {tp, v.st.sample, v.cone, v.st.media, true, j};
+        }
     }
     // Where a gather ray meets another unmeshed surface: that surface's direct light, from
     // the dimensions of the gather that sent it (one bounce before).
     void gathered(Lane<Radiosity>& ln, const Vertex<State>& v) {
-        const auto u = values(ln, v.st.sample, v.depth - 1);
-        direct(ln, v, lambert(v), u(kGather.gathered_pick), u(kGather.gathered_light), u(kGather.gathered_light + 1));
+        const auto u = values(ln, v.st.sample, v.depth - 1, v.st.sub);
+        direct(ln, lights, v, lambert(v), u(kGather.gathered_pick), u(kGather.gathered_light),
+               u(kGather.gathered_light + 1), 1.0);
     }
     static Bsdf lambert(const Vertex<State>& v) {
         Material m;
@@ -120,12 +135,13 @@ struct Radiosity {
         return Bsdf(m, v.kd, v.ns, v.s.ng, -v.ray.d);
     }
     // One light sample at v, as the path tracer's, its shadow ray queued.
-    void direct(Lane<Radiosity>& ln, const Vertex<State>& v, const Bsdf& bsdf, float pick, float u1, float u2) {
+    void direct(Lane<Radiosity>& ln, const LightSampler& from, const Vertex<State>& v, const Bsdf& bsdf, float pick,
+                float u1, float u2, double share) {
         const SurfaceHit& s = v.s;
         LightSample ls;
-        if (!lights.sample(s.p, v.ray.time, pick, u1, u2, ls)) return;
+        if (!from.sample(s.p, v.ray.time, pick, u1, u2, ls)) return;
         double pdf;
-        const Vec3 c = v.tp * bsdf.eval(ls.dir, pdf) * ls.li;
+        const Vec3 c = v.tp * bsdf.eval(ls.dir, pdf) * ls.li * share;
         if (!(max_component(c) > 0)) return;
         const double eps = surface_epsilon(s.p, v.hit.t);
         const Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps);
@@ -189,7 +205,7 @@ struct Radiosity {
             if (diffuse && !seen) gathered(ln, v);
             return;
         }
-        if (v.depth >= settings.max_depth || ln.next_rays.size + 3 > kMaxChunkRays) return;
+        if (v.depth >= settings.max_depth || ln.next_rays.size + 2 + gathers() > kMaxChunkRays) return;
         if (diffuse && !seen && mesh) gather(ln, v);
         const double eps = surface_epsilon(s.p, v.hit.t);
         const Vec3 origin = s.p + s.ng * eps;

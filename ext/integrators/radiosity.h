@@ -5,12 +5,16 @@
 // followed as the Whitted integrator does (reflect, and the Fresnel split of transmit;
 // roughness ignored). The solution is view-independent: another camera reuses it.
 //
-// A diffuse surface the mesh does not carry (a CSG solid, a cylinder, an implicit surface,
-// a moving primitive: RadiosityMesh::skipped) is lit where the camera sees it by final
-// gathering: one light sample with its shadow ray (direct light, as the path tracer's)
-// and one cosine-distributed ray whose hit on a meshed surface gives that surface's
-// radiosity (the light of every bounce the solution holds). Such a surface passes no light
-// on to others, and its image has the noise of those two samples.
+// Point lights' direct light is traced again at a meshed surface (a shadow ray a light;
+// the solution's point-light part left out there), so their shadows are sharp.
+//
+// A diffuse surface the mesh does not carry (a CSG solid, an implicit surface, a moving
+// primitive: RadiosityMesh::skipped), and a fine mesh's clusters, are lit where the camera
+// sees them by final gathering: the point lights traced, emitter samples with their shadow
+// rays (direct light, as the path tracer's) and cosine-distributed rays whose hit on a
+// meshed surface gives that surface's radiosity (the light of every bounce the solution
+// holds), `gathers` of each a camera sample. An unmeshed surface passes no light on to others (a cluster does), and
+// its image has the noise of those samples.
 #pragma once
 #include <memory>
 
@@ -37,6 +41,9 @@ struct RadiositySettings {
     uint32_t seed = 0;
     std::shared_ptr<const std::vector<AreaLight>> area_lights;
     std::shared_ptr<const RadiositySolution> solution;  // null: every surface black but emitters
+    // Light samples and gather rays a camera sample takes at a surface it gathers: enough
+    // that a pixel has 16 (the driver's choice: 16 / spp, at least 1).
+    int gathers = 1;
 };
 
 RayCounts render_radiosity(const Scene& scene, const Camera& camera, const SampleBatch& samples,

@@ -315,6 +315,7 @@ IntegratorSettings integrator_settings(IntegratorKind kind, const IntegratorOpti
         st.seed = o.seed;
         st.area_lights = lights;
         st.solution = in.radiosity;
+        st.gathers = std::max(1, o.radiosity_gathers);
         return st;
     }
     if (kind == IntegratorKind::Bdpt || kind == IntegratorKind::Mlt) {

@@ -59,6 +59,7 @@ struct IntegratorOptions {
     // bdpt: only strategy (s, t) (BdptSettings::strategy_s; -1: every strategy), weighted or not
     int bdpt_s = -1, bdpt_t = -1;
     bool bdpt_weighted = false;
+    int radiosity_gathers = RadiositySettings().gathers;  // radiosity: gathers a camera sample (radiosity.h)
 };
 
 // What an integrator reads that is built once a render and outlives the options: the
