@@ -60,10 +60,12 @@ struct Radiosity {
     const RadiosityMesh* mesh;
     double spread;
     bool transparent_shadows = false;
-    Background dark;  // the solution holds no light from the background: neither does a gather
+    // The solution holds no light from the background: neither does a gather.
+    Background dark;
     const std::vector<PointLight> no_points;
-    LightSampler lights;    // a gather ray's hit's direct light: point lights and emitters
-    LightSampler emitters;  // the gathers' direct light where the camera sees: emitters (point lights traced)
+    // A gather ray's hit's direct light: point lights and emitters; and where the camera
+    // gathers, the emitters only (no_points: it traces the point lights).
+    LightSampler lights, emitters;
 
     Radiosity(const Scene& sc, const Camera& cam, const RadiositySettings& st)
         : scene(sc),
