@@ -26,16 +26,23 @@ void get(std::ifstream& in, T& x) {
     in.read(reinterpret_cast<char*>(&x), sizeof x);
     if (!in) throw std::runtime_error("truncated radiosity solution");
 }
-// The extent of the faces' points: the default patch size is a twelfth of it.
+// The extent of the faces' points (a cluster's: its triangles' corners): the default
+// patch size is a twelfth of it.
 double scene_diagonal(const RadiosityMesh& mesh) {
     Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
-    for (const RadFace& f : mesh.faces)
+    auto take = [&](const Vec3& p) {
+        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    };
+    for (const RadFace& f : mesh.faces) {
+        if (f.kind == RadFaceKind::Cluster) {
+            for (uint32_t k = f.tri0; k < f.tri0 + f.tris; ++k)
+                for (const Vec3& c : mesh.cluster_tris[k].c) take(c);
+            continue;
+        }
         for (double s : {0.0, 0.5, 1.0})
-            for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-                Vec3 p = mesh.point(f, s, t);
-                lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-                hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-            }
+            for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) take(mesh.point(f, s, t));
+    }
     return mesh.faces.empty() ? 1.0 : length(hi - lo);
 }
 }  // namespace

@@ -79,9 +79,10 @@ bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
     if (tris.empty()) return false;
     const bool emits = scene.materials[inst.material].emissive();
     // Meshed triangle by triangle: at most kTrianglesPerPatchArea triangles a patch's
-    // area, or an emitter (its patches are where its light leaves from).
-    if (emits || !std::isfinite(patch) ||
-        (double)tris.size() <= kTrianglesPerPatchArea * std::max(1.0, area / (patch * patch))) {
+    // area, or an emitter (its patches are where its light leaves from). (With no patch
+    // size yet, the build that finds the scene's size, a mesh is one cluster: its
+    // triangles are not copied into faces, a few hundred bytes each.)
+    if (emits || (double)tris.size() <= kTrianglesPerPatchArea * std::max(1.0, area / (patch * patch))) {
         solid_mesh[solid] = 1;
         for (const Tri& q : tris) {
             RadFace f;
