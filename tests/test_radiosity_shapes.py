@@ -138,6 +138,32 @@ def test_a_surface_it_does_not_mesh_is_lit_by_gathering(write):
     assert rad == pytest.approx(path, rel=0.08)
 
 
+# A red Bezier patch bulging out of the red wall into the box (gr.bezier_patch).
+BULGE = """
+local points = {}
+for j = 0, 3 do
+  for i = 0, 3 do
+    local inner = (i == 1 or i == 2) and (j == 1 or j == 2)
+    points[#points + 1] = {-0.99 + (inner and 0.3 or 0), -1 + 2 * j / 3, -1 + 2 * i / 3}
+  end
+end
+local b = gr.bezier_patch('bulge', points)
+b:set_material(gr.material{kd = {0.570068, 0.0430135, 0.0443706}})
+root:add_child(b)
+"""
+
+
+def test_a_bezier_patch_passes_its_light_on(write):
+    # Its patch tessellated into triangles in clusters (radiosity_triangles.cpp): it passes
+    # its red light on to the room, as the path tracer's does. Gathered instead, it passed
+    # nothing on and the image's red was 10.6% below the path tracer's.
+    scene = cornell(write, BULGE)
+    sol = _core.RadiositySolution(build_core_scene(load(scene)[0]))
+    assert sol.clusters > 0 and sol.skipped == {}
+    rad, path = render(scene, "radiosity", 16), render(scene, "path", 512)
+    assert mean(rad) == pytest.approx(mean(path), rel=0.04)
+
+
 def test_a_pixel_gathers_sixteen_times_whatever_its_spp(write):
     # At 1 spp (a classic scene's) a camera sample at a gathered surface takes 16 light
     # samples and gather rays (raytracer/radiosity.py gathers), not one: inside the CSG

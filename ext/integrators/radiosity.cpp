@@ -191,7 +191,7 @@ struct Radiosity {
         // (Only a diffuse surface is looked up: a mirror's or glass's hit needs no lookup.)
         const bool diffuse = max_component(v.kd) > 0;
         const bool meshed =
-            diffuse && mesh && mesh->locate(s.solid, s.p, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
+            diffuse && mesh && mesh->locate(s.solid, s.p, s.ng, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
         // A cluster's one value is the light a fine mesh passes on, too coarse to be seen:
         // the camera sees it by final gathering, as a surface the mesh does not carry.
         const bool seen = meshed && (st.gather || mesh->faces[f].kind != RadFaceKind::Cluster);

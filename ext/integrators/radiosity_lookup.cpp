@@ -57,10 +57,11 @@ Vec3 RadiosityMesh::irradiance(uint32_t f, double s, double t, uint32_t* hint, b
     return (e[0] * (1 - a) + e[1] * a) * (1 - b) + (e[2] * (1 - a) + e[3] * a) * b;
 }
 
-bool RadiosityMesh::locate(int32_t solid, const Vec3& p, bool front, unsigned prim, float u, float v, uint32_t& f,
-                           double& s, double& t) const {
+bool RadiosityMesh::locate(int32_t solid, const Vec3& p, const Vec3& n, bool front, unsigned prim, float u, float v,
+                           uint32_t& f, double& s, double& t) const {
     if (solid < 0 || (size_t)solid >= solid_count.size() || solid_count[solid] == 0) return false;
     const uint32_t first = solid_first[solid], count = solid_count[solid];
+    if (solid_mesh[solid] == 3) return s = t = 0.5, locate_bezier(solid, p, n, front, f);
     if (solid_mesh[solid] == 2) {
         if (prim >= cluster_of[solid].size() || cluster_of[solid][prim] == UINT32_MAX) return false;
         f = cluster_of[solid][prim] + (front ? 0 : 1), s = t = 0.5;

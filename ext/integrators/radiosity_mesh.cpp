@@ -69,7 +69,8 @@ Vec3 RadiosityMesh::point(const RadFace& f, double s, double t) const {
             double r;
             const RadClusterTri& c = cluster_at(f, s, r);
             const double a = std::sqrt(r);
-            return c.c[0] * (1.0 - a) + c.c[1] * (a * (1.0 - t)) + c.c[2] * (a * t);
+            const Vec3 q = c.c[0] * (1.0 - a) + c.c[1] * (a * (1.0 - t)) + c.c[2] * (a * t);
+            return f.lift > 0 ? q + c.n * (f.back ? -f.lift : f.lift) : q;
         }
         case RadFaceKind::Triangle:
         default:
@@ -127,7 +128,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
     const auto& instances = scene.instances();
     const size_t solids = prims.size() + instances.size();
     solid_first.assign(solids, 0), solid_count.assign(solids, 0), solid_mesh.assign(solids, 0);
-    cluster_of.assign(solids, {});
+    cluster_of.assign(solids, {}), bezier_of.assign(solids, {});
     auto carried = [&](int32_t m) {
         if (m < 0 || (size_t)m >= scene.materials.size()) return false;
         const Material& mat = scene.materials[m];
@@ -203,6 +204,9 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
                 add(f, 2 * M_PI * f.r0 * r, 2 * M_PI * (1 + f.r0) * r);
                 break;
             }
+            case ShapeKind::Bezier:
+                add_bezier(scene, i, patch);
+                break;
             case ShapeKind::Cylinder:
             case ShapeKind::Cone: {  // the side, then the caps (a cone has only its base)
                 const bool cone = p.kind == ShapeKind::Cone;
@@ -223,6 +227,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
                 break;
         }
         keep_within_budget(solid_first[i], p.material);
+        if (faces.size() == solid_first[i]) cluster_of[i].clear(), bezier_of[i] = {};
         solid_count[i] = (uint32_t)faces.size() - solid_first[i];
     }
     // Small meshes first: within the budget, as many solids as it can hold are meshed.

@@ -44,6 +44,8 @@ struct RadFace {
     Vec3 n;                       // Flat, Disc, Triangle: the world normal of this side; Cluster: its mean
     uint32_t tri0 = 0, tris = 0;  // Cluster: its triangles, RadiosityMesh::cluster_tris[tri0 ...]
     double area = 0;              // Cluster: the sum of its triangles' areas
+    double lift = 0;              // Cluster: its points lifted off its triangles along their normal so far,
+                                  // to be outside the surface they stand for (a Bezier patch's)
     Vec3 kd, emission;
     uint32_t nu = 1, nv = 1;  // its patches along s and t
     uint32_t first = 0;       // its nu * nv patches' root nodes are nodes[first ...]
@@ -74,6 +76,13 @@ struct RadNode {
     Vec3 unshot;         // a leaf's radiance received and not yet shot on (solver only)
 };
 
+// A Bezier primitive's own parameters (shapes/bezier.h) and transform, for finding a hit's
+// patch and (u, v) again.
+struct BezierSolid {
+    std::vector<double> params;
+    Affine m, inv;
+};
+
 // A triangle of a cluster: world corners, the unit normal of the cluster's front side, and
 // the share of the cluster's area up to and including it.
 struct RadClusterTri {
@@ -100,9 +109,11 @@ struct RadiosityMesh {
     // Scene::surface's solid -> its faces [first, first + count); a mesh instance's faces are
     // two a triangle (front, back) in triangle order.
     std::vector<uint32_t> solid_first, solid_count;
-    std::vector<uint8_t> solid_mesh;  // 1: a mesh, a face pair a triangle; 2: a mesh in clusters
+    // 1: a mesh, a face pair a triangle; 2: a mesh in clusters; 3: Bezier patches in clusters
+    std::vector<uint8_t> solid_mesh;
     std::vector<RadClusterTri> cluster_tris;
     std::vector<std::vector<uint32_t>> cluster_of;  // by solid: a clustered mesh's triangle -> its front face
+    std::vector<BezierSolid> bezier_of;             // by solid: a Bezier primitive's
     // What it cannot carry, counted for the warning: unmeshed primitives by kind name.
     std::vector<std::pair<std::string, size_t>> skipped;
 
@@ -117,6 +128,11 @@ struct RadiosityMesh {
     // Mesh instance k's faces (radiosity_triangles.cpp): two a triangle, or two a cluster
     // of about patch_size^2 of area when the mesh is finer than that; false if it has none.
     bool add_mesh(const Scene& scene, size_t k, double patch_size);
+    // Bezier primitive `prim`'s patches, each tessellated into triangles, in clusters
+    // (radiosity_triangles.cpp); and the front or back face of a hit on one (world point p,
+    // geometric normal n), found on its patch again as the shape finds a hit's (u, v).
+    void add_bezier(const Scene& scene, size_t prim, double patch_size);
+    bool locate_bezier(int32_t solid, const Vec3& p, const Vec3& n, bool front, uint32_t& f) const;
     // Face f with its material's colours and its patches about patch_size across.
     void add_face(const Scene& scene, RadFace f, double lu, double lv, double patch_size);
     // The triangle of cluster f at area share s, and where s falls in it (r in [0, 1]).
@@ -149,10 +165,11 @@ struct RadiosityMesh {
     // Irradiance at (s, t) of face f, bilinear between the leaf's corners; without_points:
     // less the point lights' direct part (Ep), for a camera that traces that part itself.
     Vec3 irradiance(uint32_t f, double s, double t, uint32_t* hint = nullptr, bool without_points = false) const;
-    // The face and (s, t) of a hit on `solid`: world point p, `front` side, Embree's
-    // barycentrics and triangle for a mesh; false if the solid has no faces.
-    bool locate(int32_t solid, const Vec3& p, bool front, unsigned prim, float u, float v, uint32_t& f, double& s,
-                double& t) const;
+    // The face and (s, t) of a hit on `solid`: world point p and geometric normal n,
+    // `front` side, Embree's barycentrics and triangle for a mesh; false if the solid has
+    // no faces.
+    bool locate(int32_t solid, const Vec3& p, const Vec3& n, bool front, unsigned prim, float u, float v, uint32_t& f,
+                double& s, double& t) const;
     std::vector<uint32_t> leaves() const;               // every leaf, in node order
     std::vector<uint32_t> leaves_of(uint32_t n) const;  // the leaves under node n
 };

@@ -7,23 +7,27 @@
 // about patch_size^2 of area; a small mesh is one cluster. A cluster is one patch with one
 // value (never subdivided): it receives at four points inside its triangles and shoots
 // from points spread over them by area, so the mesh takes part in the solution at the
-// cost of its area, not of its triangles.
+// cost of its area, not of its triangles. Bezier patches become triangles (8 x 8 cells a
+// patch) and then clusters the same way.
 #include <algorithm>
 #include <cmath>
 
 #include "integrators/radiosity_mesh.h"
+#include "shapes/bezier.h"
 
 namespace rt {
 
 namespace {
 
 constexpr double kTrianglesPerPatchArea = 4;  // a finer mesh is cut into clusters
+constexpr int kBezierCells = 8;               // a Bezier patch's cells along u and v, two triangles each
 constexpr double kOneCluster = 2;             // a fine mesh of at most this many patches' area is one cluster
 
 struct Tri {
     Vec3 c[3], n, centre;  // world corners, unit normal (the mesh's front), centroid
     double area;
-    uint32_t id;  // its index in the mesh
+    uint32_t id;      // its index in the mesh
+    double lift = 0;  // how far the surface it stands for may lie off it (a Bezier patch's chord)
 };
 
 // Splits tris[begin, end) at the median centroid along its widest extent until a part
@@ -52,6 +56,75 @@ void halve(std::vector<Tri>& tris, size_t begin, size_t end, double target,
     halve(tris, mid, end, target, out);
 }
 
+// Triangle q of corners a, b, c (its front: the right-hand normal, or the other side
+// where the transform mirrors), numbered id.
+void triangle(Tri& q, const Vec3& a, const Vec3& b, const Vec3& c, bool flip, uint32_t id) {
+    q.c[0] = a, q.c[1] = b, q.c[2] = c;
+    Vec3 n = cross(b - a, c - a);
+    const double len = length(n);
+    q.area = 0.5 * len, q.id = id;
+    q.n = len > 0 ? n / len : Vec3(0, 1, 0);
+    if (flip) q.n = -q.n;
+    q.centre = (a + b + c) / 3.0;
+}
+
+// Solid `solid`'s triangles (`area` in all) in clusters of about patch^2 (a small solid:
+// one), a face pair each; cluster_of[solid] maps each triangle's id to its front face.
+void add_clusters(RadiosityMesh& m, const Scene& scene, size_t solid, int32_t material, std::vector<Tri>& tris,
+                  double area, double patch) {
+    m.solid_mesh[solid] = 2;
+    // Clusters: by the axis nearest each normal (six ways), then by place; a small mesh
+    // (a cup, a figure) is one cluster, its samples' normals telling where it sends light.
+    auto facing = [](const Vec3& n) {
+        const double a[3] = {std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)};
+        const int axis = a[0] >= a[1] && a[0] >= a[2] ? 0 : (a[1] >= a[2] ? 1 : 2);
+        return 2 * axis + (n[axis] < 0 ? 1 : 0);
+    };
+    std::vector<std::pair<size_t, size_t>> parts;
+    if (area <= kOneCluster * patch * patch) {
+        parts.push_back({0, tris.size()});
+    } else {
+        std::stable_sort(tris.begin(), tris.end(),
+                         [&](const Tri& a, const Tri& b) { return facing(a.n) < facing(b.n); });
+        for (size_t b = 0; b < tris.size();) {
+            size_t e = b;
+            while (e < tris.size() && facing(tris[e].n) == facing(tris[b].n)) ++e;
+            halve(tris, b, e, patch * patch, parts);
+            b = e;
+        }
+    }
+    m.cluster_of[solid].assign(tris.size(), 0);
+    for (const auto& [b, e] : parts) {
+        RadFace f;
+        f.kind = RadFaceKind::Cluster;
+        f.solid = (int32_t)solid, f.material = material;
+        f.tri0 = (uint32_t)m.cluster_tris.size(), f.tris = (uint32_t)(e - b);
+        Vec3 centre(0, 0, 0), n(0, 0, 0);
+        for (size_t q = b; q < e; ++q) f.area += tris[q].area, f.lift = std::max(f.lift, 2 * tris[q].lift);
+        double sum = 0;
+        for (size_t q = b; q < e; ++q) {
+            const Tri& t = tris[q];
+            sum += t.area;
+            RadClusterTri c;
+            for (int i = 0; i < 3; ++i) c.c[i] = t.c[i];
+            c.n = t.n, c.cdf = q + 1 == e ? 1.0 : sum / f.area;
+            m.cluster_tris.push_back(c);
+            centre += t.centre * t.area, n += t.n * t.area;
+            // (Degenerate triangles only: never hit, nothing to carry.)
+            m.cluster_of[solid][t.id] = f.area > 0 ? (uint32_t)m.faces.size() : UINT32_MAX;
+        }
+        if (!(f.area > 0)) continue;
+        f.c[0] = centre / f.area;
+        const double len = length(n);
+        f.n = len > 0 ? n / len : tris[b].n;
+        for (bool back : {false, true}) {
+            f.back = back;
+            if (back) f.n = -f.n;
+            m.add_face(scene, f, 0, 0, patch);  // one patch
+        }
+    }
+}
+
 }  // namespace
 
 bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
@@ -63,18 +136,13 @@ bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
     std::vector<Tri> tris(mesh.triangle_count());
     double area = 0;
     for (size_t t = 0; t < tris.size(); ++t) {
-        Tri& q = tris[t];
-        for (int c = 0; c < 3; ++c) {
-            const float* p = &mesh.positions[3 * mesh.triangles[3 * t + c]];
-            q.c[c] = w.point({p[0], p[1], p[2]});
+        Vec3 c[3];
+        for (int k = 0; k < 3; ++k) {
+            const float* p = &mesh.positions[3 * mesh.triangles[3 * t + k]];
+            c[k] = w.point({p[0], p[1], p[2]});
         }
-        Vec3 n = cross(q.c[1] - q.c[0], q.c[2] - q.c[0]);
-        const double len = length(n);
-        q.area = 0.5 * len, q.id = (uint32_t)t;
-        q.n = len > 0 ? n / len : Vec3(0, 1, 0);
-        if (flip) q.n = -q.n;
-        q.centre = (q.c[0] + q.c[1] + q.c[2]) / 3.0;
-        area += q.area;
+        triangle(tris[t], c[0], c[1], c[2], flip, (uint32_t)t);
+        area += tris[t].area;
     }
     if (tris.empty()) return false;
     const bool emits = scene.materials[inst.material].emissive();
@@ -98,57 +166,60 @@ bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
         }
         return true;
     }
-    // Clusters: by the axis nearest each normal (six ways), then by place; a small mesh
-    // (a cup, a figure) is one cluster, its samples' normals telling where it sends light.
-    auto facing = [](const Vec3& n) {
-        const double a[3] = {std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)};
-        const int axis = a[0] >= a[1] && a[0] >= a[2] ? 0 : (a[1] >= a[2] ? 1 : 2);
-        return 2 * axis + (n[axis] < 0 ? 1 : 0);
-    };
-    std::vector<std::pair<size_t, size_t>> parts;
-    if (area <= kOneCluster * patch * patch) {
-        parts.push_back({0, tris.size()});
-    } else {
-        std::stable_sort(tris.begin(), tris.end(),
-                         [&](const Tri& a, const Tri& b) { return facing(a.n) < facing(b.n); });
-        for (size_t b = 0; b < tris.size();) {
-            size_t e = b;
-            while (e < tris.size() && facing(tris[e].n) == facing(tris[b].n)) ++e;
-            halve(tris, b, e, patch * patch, parts);
-            b = e;
-        }
+    add_clusters(*this, scene, solid, inst.material, tris, area, patch);
+    return true;
+}
+
+void RadiosityMesh::add_bezier(const Scene& scene, size_t prim, double patch) {
+    const AnalyticPrim& p = scene.analytic().prims[prim];
+    const double* q = scene.analytic().params_of(p);
+    const int count = (int)q[0], n = kBezierCells;
+    const Affine& w = p.world_from_object;
+    BezierSolid& b = bezier_of[prim];
+    b.params.assign(q, q + BezierShape::param_count(q));
+    b.m = w, b.inv = w.inverse();
+    std::vector<Tri> tris((size_t)count * 2 * n * n);
+    std::vector<Vec3> grid((n + 1) * (n + 1));
+    double area = 0;
+    for (int k = 0; k < count; ++k) {
+        const double* cp = q + 1 + (size_t)kBezierEntry * k;
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) grid[j * (n + 1) + i] = w.point(bezier_eval(cp, (double)i / n, (double)j / n));
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {  // u along i, v along j: the front is along Pu x Pv
+                const Vec3 &a = grid[j * (n + 1) + i], &c = grid[(j + 1) * (n + 1) + i + 1];
+                const uint32_t id = (uint32_t)(2 * ((size_t)k * n * n + j * n + i));
+                triangle(tris[id], a, grid[j * (n + 1) + i + 1], c, w.determinant() < 0, id);
+                triangle(tris[id + 1], a, c, grid[(j + 1) * (n + 1) + i], w.determinant() < 0, id + 1);
+                // The chord's distance from the patch at each triangle's centroid.
+                for (int h = 0; h < 2; ++h) {
+                    const double u = (i + (h ? 1.0 : 2.0) / 3) / n, v = (j + (h ? 2.0 : 1.0) / 3) / n;
+                    tris[id + h].lift = length(w.point(bezier_eval(cp, u, v)) - tris[id + h].centre);
+                }
+                area += tris[id].area + tris[id + 1].area;
+            }
     }
-    solid_mesh[solid] = 2;
-    cluster_of[solid].assign(tris.size(), 0);
-    for (const auto& [b, e] : parts) {
-        RadFace f;
-        f.kind = RadFaceKind::Cluster;
-        f.solid = (int32_t)solid, f.material = inst.material;
-        f.tri0 = (uint32_t)cluster_tris.size(), f.tris = (uint32_t)(e - b);
-        Vec3 centre(0, 0, 0), n(0, 0, 0);
-        for (size_t q = b; q < e; ++q) f.area += tris[q].area;
-        double sum = 0;
-        for (size_t q = b; q < e; ++q) {
-            const Tri& t = tris[q];
-            sum += t.area;
-            RadClusterTri c;
-            for (int i = 0; i < 3; ++i) c.c[i] = t.c[i];
-            c.n = t.n, c.cdf = q + 1 == e ? 1.0 : sum / f.area;
-            cluster_tris.push_back(c);
-            centre += t.centre * t.area, n += t.n * t.area;
-            // (Degenerate triangles only: never hit, nothing to carry.)
-            cluster_of[solid][t.id] = f.area > 0 ? (uint32_t)faces.size() : UINT32_MAX;
-        }
-        if (!(f.area > 0)) continue;
-        f.c[0] = centre / f.area;
-        const double len = length(n);
-        f.n = len > 0 ? n / len : tris[b].n;
-        for (bool back : {false, true}) {
-            f.back = back;
-            if (back) f.n = -f.n;
-            add_face(scene, f, 0, 0, patch);  // one patch
-        }
-    }
+    add_clusters(*this, scene, prim, p.material, tris, area, patch);
+    solid_mesh[prim] = 3;
+}
+
+bool RadiosityMesh::locate_bezier(int32_t solid, const Vec3& p, const Vec3& n, bool front, uint32_t& f) const {
+    const BezierSolid& b = bezier_of[solid];
+    const double* q = b.params.data();
+    const Vec3 no = b.m.transposed_vector(n);  // the object normal's direction (either way)
+    const Vec3 po = b.inv.point(p), dir = no * (1.0 / std::max(length(no), 1e-300));
+    Vec3 lo, hi, nn;
+    BezierShape::bounds(q, lo, hi);
+    const double eps = 1e-6 * length(hi - lo) + 1e-300;  // as BezierShape::uv finds a hit's (u, v)
+    double t, st[2] = {0.5, 0.5};
+    int which = 0;
+    if (!bezier_intersect(q, po + dir * eps, dir * -1.0, 0.0, 2 * eps, t, nn, st, &which)) return false;
+    const int m = kBezierCells;
+    const int i = std::clamp((int)(st[0] * m), 0, m - 1), j = std::clamp((int)(st[1] * m), 0, m - 1);
+    const double a = st[0] * m - i, c = st[1] * m - j;  // in the cell: below its diagonal or above
+    const size_t id = 2 * ((size_t)which * m * m + j * m + i) + (c > a ? 1 : 0);
+    if (id >= cluster_of[solid].size() || cluster_of[solid][id] == UINT32_MAX) return false;
+    f = cluster_of[solid][id] + (front ? 0 : 1);
     return true;
 }
 
