@@ -188,12 +188,14 @@ struct Radiosity {
         if (s.front && mat.emissive() && !st.gather) L += tp * mat.emission;
         uint32_t f;
         double fs, ft;
-        // (Only a diffuse surface is looked up: a mirror's or glass's hit needs no lookup.)
-        const bool diffuse = max_component(v.kd) > 0;
-        const bool meshed =
-            diffuse && mesh && mesh->locate(s.solid, s.p, s.ng, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
         // A cluster's one value is the light a fine mesh passes on, too coarse to be seen:
-        // the camera sees it by final gathering, as a surface the mesh does not carry.
+        // the camera sees it by final gathering, as a surface the mesh does not carry, and
+        // only a gather ray looks it up (a Bezier hit's lookup intersects its patch again).
+        // Only a diffuse surface is looked up: a mirror's or glass's hit needs no lookup.
+        const bool diffuse = max_component(v.kd) > 0;
+        const bool looked = diffuse && mesh && (st.gather || !mesh->clustered(s.solid));
+        const bool meshed =
+            looked && mesh->locate(s.solid, s.p, s.ng, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
         const bool seen = meshed && (st.gather || mesh->faces[f].kind != RadFaceKind::Cluster);
         // The camera's own view of a meshed surface traces the point lights' light again
         // (sharp shadows, where the elements would show theirs as steps) and takes the

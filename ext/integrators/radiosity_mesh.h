@@ -137,6 +137,10 @@ struct RadiosityMesh {
     void add_face(const Scene& scene, RadFace f, double lu, double lv, double patch_size);
     // The triangle of cluster f at area share s, and where s falls in it (r in [0, 1]).
     const RadClusterTri& cluster_at(const RadFace& f, double s, double& r) const;
+    // Whether solid's faces are clusters (a fine mesh's, Bezier patches').
+    bool clustered(int32_t solid) const {
+        return solid >= 0 && (size_t)solid < solid_mesh.size() && solid_mesh[solid] >= 2;
+    }
     // Whether node nd may split: not finer than the fine grid, not a cluster (one value).
     bool splits(const RadNode& nd) const { return nd.size > 1 && faces[nd.face].kind != RadFaceKind::Cluster; }
     // World point, unit normal of the face's side, and area element |dp/ds x dp/dt| at (s, t).
