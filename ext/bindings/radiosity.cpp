@@ -71,7 +71,7 @@ void bind_radiosity(py::module_& m) {
                 for (const RadFace& f : h.solution->mesh.faces) n += f.kind == RadFaceKind::Cluster;
                 return n;
             },
-            "the patches that are clusters of a fine mesh's triangles (each side counted)")
+            "the patches that are clusters of a fine mesh's or a Bezier patch's triangles (each side counted)")
         .def_property_readonly("vertices", [](const RadiosityHandle& h) { return h.solution->stats.vertices; })
         .def_property_readonly("shots", [](const RadiosityHandle& h) { return h.solution->stats.shots; })
         .def_property_readonly("rays", [](const RadiosityHandle& h) { return h.solution->stats.rays; })

@@ -82,7 +82,7 @@ struct Radiosity {
     }
     size_t next_capacity(size_t m, int) const { return (2 + gathers()) * m; }
     size_t shadow_capacity(size_t m) const { return m * (gathers() + scene.lights.size() + 1); }
-    size_t gathers() const { return (size_t)std::max(1, settings.gathers); }
+    size_t gathers() const { return (size_t)settings.gathers; }  // at least 1 (integrator_settings)
     void bounce(Lane<Radiosity>&, size_t, int) {}
 
     Vec3 background(const Vec3& d) const {
@@ -144,33 +144,30 @@ struct Radiosity {
         if (!from.sample(s.p, v.ray.time, pick, u1, u2, ls)) return;
         double pdf;
         const Vec3 c = v.tp * bsdf.eval(ls.dir, pdf) * ls.li * share;
-        if (!(max_component(c) > 0)) return;
+        if (max_component(c) > 0) shadow_toward(ln, v, ls.dir, ls.dist, c);
+    }
+    // A shadow ray from v toward unit `to`, a light `dist` away, leaving off the surface on
+    // that side (aim_shadow_ray); c is added if it gets through.
+    void shadow_toward(Lane<Radiosity>& ln, const Vertex<State>& v, const Vec3& to, double dist, const Vec3& c) {
+        const SurfaceHit& s = v.s;
         const double eps = surface_epsilon(s.p, v.hit.t);
-        const Vec3 o = s.p + s.ng * (dot(ls.dir, s.ng) > 0 ? eps : -eps);
+        const Vec3 o = s.p + s.ng * (dot(to, s.ng) > 0 ? eps : -eps);
         Vec3 dir;
         double tmax;
-        aim_shadow_ray(s.p, o, ls.dir, ls.dist, dir, tmax);
+        aim_shadow_ray(s.p, o, to, dist, dir, tmax);
         if (tmax > 0) ln.shadow_ray(o, dir, tmax, v.ray.time, {v.st.sample, c});
     }
     // The point lights' direct light at v, as the solution counts it (kd x colour x falloff
     // x cos: a point light's irradiance pi colour falloff cos, times kd / pi), each by a
     // shadow ray; spherical lights as points, as the solution shoots them.
     void point_lights(Lane<Radiosity>& ln, const Vertex<State>& v) {
-        const SurfaceHit& s = v.s;
-        const double eps = surface_epsilon(s.p, v.hit.t);
         for (const PointLight& l : scene.lights) {
-            const Vec3 d = l.position - s.p;
+            const Vec3 d = l.position - v.s.p;
             const double r = length(d);
             if (!(r > 0)) continue;
             const Vec3 to = d / r;
             const double c = dot(v.ns, to);
-            if (c <= 0) continue;
-            const Vec3 o = s.p + s.ng * (dot(to, s.ng) > 0 ? eps : -eps);
-            Vec3 dir;
-            double tmax;
-            aim_shadow_ray(s.p, o, to, r, dir, tmax);
-            if (tmax > 0)
-                ln.shadow_ray(o, dir, tmax, v.ray.time, {v.st.sample, v.tp * v.kd * l.colour * (l.attenuation(r) * c)});
+            if (c > 0) shadow_toward(ln, v, to, r, v.tp * v.kd * l.colour * (l.attenuation(r) * c));
         }
     }
     void unblocked(Lane<Radiosity>& ln, size_t k, const Vec3*) {
@@ -194,9 +191,8 @@ struct Radiosity {
         // Only a diffuse surface is looked up: a mirror's or glass's hit needs no lookup.
         const bool diffuse = max_component(v.kd) > 0;
         const bool looked = diffuse && mesh && (st.gather || !mesh->clustered(s.solid));
-        const bool meshed =
+        const bool seen =
             looked && mesh->locate(s.solid, s.p, s.ng, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
-        const bool seen = meshed && (st.gather || mesh->faces[f].kind != RadFaceKind::Cluster);
         // The camera's own view of a meshed surface traces the point lights' light again
         // (sharp shadows, where the elements would show theirs as steps) and takes the
         // rest from the solution; a gather ray takes all of it from the solution.

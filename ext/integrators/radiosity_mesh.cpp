@@ -140,18 +140,21 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
         skipped.push_back({name, 1});
     };
     auto add = [&](const RadFace& f, double lu, double lv) { add_face(scene, f, lu, lv, patch); };
-    // The patches so far; a solid whose faces (from `before` on) would pass max_roots is taken back.
+    // The patches so far; a solid whose faces (from solid_first[solid] on, and its cluster
+    // triangles from `tris` on) would pass max_roots is taken back.
     size_t roots = 0;
-    auto keep_within_budget = [&](size_t before, int32_t material) {
+    auto keep_within_budget = [&](size_t solid, size_t tris, int32_t material) {
+        const size_t before = solid_first[solid];
         size_t more = 0;
         for (size_t k = before; k < faces.size(); ++k) more += (size_t)faces[k].nu * faces[k].nv;
         // An emitter is always meshed: its light reaches the other surfaces only by shooting.
         if (roots + more <= max_roots || scene.materials[material].emissive()) {
             roots += more;
-            return;
+        } else {
+            faces.resize(before), cluster_tris.resize(tris), cluster_of[solid].clear(), bezier_of[solid] = {};
+            skip("surface beyond max_patches");
         }
-        faces.resize(before);
-        skip("surface beyond max_patches");
+        solid_count[solid] = (uint32_t)(faces.size() - before);
     };
     for (size_t i = 0; i < prims.size(); ++i) {
         const AnalyticPrim& p = prims[i];
@@ -164,6 +167,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
             skip("primitive in motion");
             continue;
         }
+        const size_t tris = cluster_tris.size();
         RadFace f;
         f.solid = (int32_t)i, f.material = p.material;
         const Affine& w = p.world_from_object;
@@ -226,9 +230,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
                 skip(name);
                 break;
         }
-        keep_within_budget(solid_first[i], p.material);
-        if (faces.size() == solid_first[i]) cluster_of[i].clear(), bezier_of[i] = {};
-        solid_count[i] = (uint32_t)faces.size() - solid_first[i];
+        keep_within_budget(i, tris, p.material);
     }
     // Small meshes first: within the budget, as many solids as it can hold are meshed.
     std::vector<size_t> order(instances.size());
@@ -246,10 +248,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
             continue;
         }
         const size_t tris = cluster_tris.size();
-        if (!add_mesh(scene, k, patch)) continue;
-        keep_within_budget(solid_first[solid], inst.material);
-        if (faces.size() == solid_first[solid]) cluster_tris.resize(tris), cluster_of[solid].clear();
-        solid_count[solid] = (uint32_t)faces.size() - solid_first[solid];
+        if (add_mesh(scene, k, patch)) keep_within_budget(solid, tris, inst.material);
     }
     // The patches: each face's grid of root nodes, and their corners.
     for (uint32_t fi = 0; fi < faces.size(); ++fi) {
@@ -358,8 +357,8 @@ void RadiosityMesh::split_with(uint32_t n, const Vec3* got, const Vec3* direct, 
 // right-hand normal is the face's side (radiosity_formfactor.h).
 RadPatch RadiosityMesh::patch(const RadFace& f, double s0, double s1, double t0, double t1, double area) const {
     RadPatch q;
-    if (f.kind == RadFaceKind::Cluster) {  // no contour: the point form from its centroid (radiosity_formfactor.h)
-        q.corners = 0, q.centre = f.c[0], q.normal = f.n, q.area = area;
+    if (f.kind == RadFaceKind::Cluster) {  // no contour: the solver weighs its samples one by one (aim)
+        q.corners = 0, q.area = area;
         return q;
     }
     q.v[0] = point(f, s0, t0), q.v[1] = point(f, s1, t0), q.v[2] = point(f, s1, t1);

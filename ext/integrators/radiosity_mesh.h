@@ -40,12 +40,12 @@ struct RadFace {
                                   // Lathe: radius r0 + (r1 - r0) s about the y axis at y = 2 s - 1;
                                   // Torus: the core circle of radius 1 about the y axis, s around the tube (radius r0)
     double r0 = 1, r1 = 1;        // Lathe: its radius at y = -1 and at y = 1 (a cone's apex: 0)
-    Vec3 c[3];                    // Triangle: its world corners in the mesh's order; Cluster: c[0] its centroid
-    Vec3 n;                       // Flat, Disc, Triangle: the world normal of this side; Cluster: its mean
+    Vec3 c[3];                    // Triangle: its world corners in the mesh's order
+    Vec3 n;                       // Flat, Disc, Triangle: the world normal of this side
     uint32_t tri0 = 0, tris = 0;  // Cluster: its triangles, RadiosityMesh::cluster_tris[tri0 ...]
     double area = 0;              // Cluster: the sum of its triangles' areas
-    double lift = 0;              // Cluster: its points lifted off its triangles along their normal so far,
-                                  // to be outside the surface they stand for (a Bezier patch's)
+    double lift = 0;              // Cluster: how far its points are lifted off its triangles along their
+                                  // normals, to be outside the surface they stand for (a Bezier patch's)
     Vec3 kd, emission;
     uint32_t nu = 1, nv = 1;  // its patches along s and t
     uint32_t first = 0;       // its nu * nv patches' root nodes are nodes[first ...]

@@ -97,8 +97,13 @@ struct Solver {
     }
 
     // Queues the visibility rays from (p, n) to the samples above p's horizon; their count.
+    // A cluster's samples (cluster_area > 0: it has no contour to take the projected solid
+    // angle of) must face p too, and each weighs its radiance by its share of the cluster's
+    // area as seen from p (the point form at the sample, with its own normal, and r^2 kept
+    // above that share so that a receiver beside the cluster gets a bounded share); the
+    // group's "solid angle" is then its count: resolve's mean becomes the sum.
     static uint32_t aim(const Vec3& p, const Vec3& n, const std::vector<Sample>& at, std::vector<Ray>& rays,
-                        std::vector<Vec3>& radiance) {
+                        std::vector<Vec3>& radiance, double cluster_area = 0) {
         const double eps = surface_epsilon(p, 0);
         const Vec3 o = p + n * eps;
         uint32_t cast = 0;
@@ -108,31 +113,14 @@ struct Solver {
             if (!(r > 0) || dot(n, d) <= 0) continue;
             double tmax = r - 2.0 * surface_epsilon(q.y, r);
             if (!(tmax > 0)) continue;
+            Vec3 L = q.L;
+            if (cluster_area > 0) {
+                const double a = cluster_area / (double)at.size(), cs = -dot(q.n, d) / r;
+                if (cs <= 0) continue;
+                L = q.L * (a * (dot(n, d) / r) * cs / std::max(r * r, a));
+            }
             rays.push_back({o, d / r, tmax, 0.0f});
-            radiance.push_back(q.L);
-            ++cast;
-        }
-        return cast;
-    }
-
-    // The same toward a cluster's samples, which has no contour to take the projected
-    // solid angle of: each ray's radiance is weighed by its sample's share of the cluster's
-    // area as seen from p (the point form at the sample, with its own normal, and r^2 kept
-    // above that share so that a receiver beside the cluster gets a bounded share). The
-    // group's "solid angle" is then its count: resolve's mean becomes the sum.
-    static uint32_t aim_cluster(const Vec3& p, const Vec3& n, double area, const std::vector<Sample>& at,
-                                std::vector<Ray>& rays, std::vector<Vec3>& radiance) {
-        const double eps = surface_epsilon(p, 0), a = area / (double)at.size();
-        const Vec3 o = p + n * eps;
-        uint32_t cast = 0;
-        for (const Sample& q : at) {
-            Vec3 d = q.y - o;
-            double r = length(d);
-            if (!(r > 0)) continue;
-            const double cr = dot(n, d) / r, cs = -dot(q.n, d) / r, tmax = r - 2.0 * surface_epsilon(q.y, r);
-            if (cr <= 0 || cs <= 0 || !(tmax > 0)) continue;
-            rays.push_back({o, d / r, tmax, 0.0f});
-            radiance.push_back(q.L * (a * cr * cs / std::max(r * r, a)));
+            radiance.push_back(L);
             ++cast;
         }
         return cast;
@@ -286,8 +274,7 @@ struct Solver {
             w.at.assign(1, {mesh.point(f, s, t), radiance[mesh.leaf(P.face, s, t, a, b)],
                             cluster ? mesh.normal(f, s, t) : Vec3()});
             uint32_t first = (uint32_t)w.rays.size();
-            if (cluster ? aim_cluster(p, n, shapes[k].area, w.at, w.rays, w.radiance)
-                        : aim(p, n, w.at, w.rays, w.radiance))
+            if (aim(p, n, w.at, w.rays, w.radiance, cluster ? shapes[k].area : 0))
                 w.groups.push_back({0, first, 1, omega});
         }
         resolve(w.rays, w.radiance, w.groups, w.blocked, worker, [&](uint32_t, const Vec3& x) { E += x; });
@@ -422,8 +409,7 @@ struct Solver {
                     double omega = cluster ? 1.0 : patch_solid_angle(q, x.p, x.n);
                     if (!(omega > 0)) continue;
                     uint32_t first = (uint32_t)w.rays.size();
-                    uint32_t cast = cluster ? aim_cluster(x.p, x.n, q.area, at, w.rays, w.radiance)
-                                            : aim(x.p, x.n, at, w.rays, w.radiance);
+                    uint32_t cast = aim(x.p, x.n, at, w.rays, w.radiance, cluster ? q.area : 0);
                     if (cast) w.groups.push_back({(uint32_t)v, first, cast, cluster ? (double)cast : omega});
                 }
                 resolve(w.rays, w.radiance, w.groups, w.blocked, worker,

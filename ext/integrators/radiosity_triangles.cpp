@@ -99,7 +99,6 @@ void add_clusters(RadiosityMesh& m, const Scene& scene, size_t solid, int32_t ma
         f.kind = RadFaceKind::Cluster;
         f.solid = (int32_t)solid, f.material = material;
         f.tri0 = (uint32_t)m.cluster_tris.size(), f.tris = (uint32_t)(e - b);
-        Vec3 centre(0, 0, 0), n(0, 0, 0);
         for (size_t q = b; q < e; ++q) f.area += tris[q].area, f.lift = std::max(f.lift, 2 * tris[q].lift);
         double sum = 0;
         for (size_t q = b; q < e; ++q) {
@@ -109,17 +108,12 @@ void add_clusters(RadiosityMesh& m, const Scene& scene, size_t solid, int32_t ma
             for (int i = 0; i < 3; ++i) c.c[i] = t.c[i];
             c.n = t.n, c.cdf = q + 1 == e ? 1.0 : sum / f.area;
             m.cluster_tris.push_back(c);
-            centre += t.centre * t.area, n += t.n * t.area;
             // (Degenerate triangles only: never hit, nothing to carry.)
             m.cluster_of[solid][t.id] = f.area > 0 ? (uint32_t)m.faces.size() : UINT32_MAX;
         }
         if (!(f.area > 0)) continue;
-        f.c[0] = centre / f.area;
-        const double len = length(n);
-        f.n = len > 0 ? n / len : tris[b].n;
         for (bool back : {false, true}) {
             f.back = back;
-            if (back) f.n = -f.n;
             m.add_face(scene, f, 0, 0, patch);  // one patch
         }
     }
@@ -175,6 +169,7 @@ void RadiosityMesh::add_bezier(const Scene& scene, size_t prim, double patch) {
     const double* q = scene.analytic().params_of(p);
     const int count = (int)q[0], n = kBezierCells;
     const Affine& w = p.world_from_object;
+    const bool flip = w.determinant() < 0;
     BezierSolid& b = bezier_of[prim];
     b.params.assign(q, q + BezierShape::param_count(q));
     b.m = w, b.inv = w.inverse();
@@ -189,8 +184,8 @@ void RadiosityMesh::add_bezier(const Scene& scene, size_t prim, double patch) {
             for (int i = 0; i < n; ++i) {  // u along i, v along j: the front is along Pu x Pv
                 const Vec3 &a = grid[j * (n + 1) + i], &c = grid[(j + 1) * (n + 1) + i + 1];
                 const uint32_t id = (uint32_t)(2 * ((size_t)k * n * n + j * n + i));
-                triangle(tris[id], a, grid[j * (n + 1) + i + 1], c, w.determinant() < 0, id);
-                triangle(tris[id + 1], a, c, grid[(j + 1) * (n + 1) + i], w.determinant() < 0, id + 1);
+                triangle(tris[id], a, grid[j * (n + 1) + i + 1], c, flip, id);
+                triangle(tris[id + 1], a, c, grid[(j + 1) * (n + 1) + i], flip, id + 1);
                 // The chord's distance from the patch at each triangle's centroid.
                 for (int h = 0; h < 2; ++h) {
                     const double u = (i + (h ? 1.0 : 2.0) / 3) / n, v = (j + (h ? 2.0 : 1.0) / 3) / n;
