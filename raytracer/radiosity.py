@@ -90,8 +90,8 @@ def warn_unsupported(job: RenderJob, solution: _core.RadiositySolution, backgrou
     skipped = solution.skipped
     if skipped:
         kinds = ", ".join(counted(n, k) for k, n in sorted(skipped.items()))
-        left.append(f"the light passed on by surfaces it does not mesh ({kinds}: lit where seen by a light "
-                    "sample and a gather ray, with their noise)")
+        left.append(f"the light passed on by surfaces it does not mesh ({kinds}: lit where seen by final "
+                    f"gathering, {GATHERS_A_PIXEL} samples a pixel, with their noise)")
     if left:
         warn_scene("integrator 'radiosity' carries diffuse light only; left out: " + "; ".join(left),
                    job.where.path, job.where.line)
