@@ -182,9 +182,10 @@ ball:translate(1, 0.5, 1)
 ball:scale(0.3, 0.3, 0.3)
 ball:set_material(gr.material{kd = {0.5, 0.5, 0.5}, ks = {0.5, 0.5, 0.5}, shininess = 20})
 root:add_child(ball)
-t = gr.union('t', gr.sphere('t1'), gr.cube('t2'))
+t = gr.sphere('t')
 t:translate(-1, 0.3, 1)
 t:scale(0.3, 0.3, 0.3)
+t:motion{translate = {0.1, 0, 0}}
 root:add_child(t)
 """ + render_line()
     job = load(write("s.lua", lua))[0]
@@ -192,7 +193,7 @@ root:add_child(t)
         render_job(job, RenderSettings(width=8, height=8))
     lines = [str(w.message) for w in got]
     assert len(lines) == 1 and "\n" not in lines[0]
-    assert "Phong highlights" in lines[0] and "1 csg" in lines[0]
+    assert "Phong highlights" in lines[0] and "1 primitive in motion" in lines[0]
 
 
 def test_no_warning_for_a_purely_diffuse_scene(write, recwarn):

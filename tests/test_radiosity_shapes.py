@@ -2,8 +2,9 @@
 radiosity_triangles.cpp, radiosity.cpp): cylinders, cones and tori are meshed (a side up
 the axis and around it with its caps as discs; a torus around its tube and its axis), a
 mesh finer than the patches is cut into clusters of its triangles, and the surfaces the
-mesh does not carry (CSG solids, implicit surfaces ...) are lit where the camera sees them
-by final gathering, one light sample and one gather ray a camera sample.
+mesh does not carry (moving primitives, what passes max_patches) are lit where the camera
+sees them by final gathering, 16 light samples and gather rays a pixel. CSG solids, blobs,
+implicit surfaces and planes: tests/test_radiosity_solids.py.
 
 The meshes' areas are checked against the closed forms (a cylinder of radius r and height h:
 2 pi r h + 2 pi r^2; a cone: pi r^2 + pi r sqrt(r^2 + h^2); a torus: 4 pi^2 R r). The images are checked against
@@ -111,8 +112,7 @@ def test_a_cylinder_in_the_box_agrees_with_the_path_tracer(write, recwarn):
     assert not [w for w in recwarn if "does not mesh" in str(w.message)]
 
 
-# A CSG solid (a ball cut flat below) in the middle of the box: the mesh does not carry it,
-# so where the camera sees it, it is gathered.
+# A CSG solid (a ball cut flat below) in the middle of the box.
 ROUNDED = """
 a = gr.sphere('a')
 b = gr.cube('b')
@@ -124,14 +124,16 @@ solid:scale(0.35, 0.35, 0.35)
 solid:translate(0, -0.1, 0.2)
 root:add_child(solid)
 """
+BALL = ((13, 22), (12, 20))   # rows and columns of the 32 x 32 image inside the ball
 
 
 def test_a_surface_it_does_not_mesh_is_lit_by_gathering(write):
-    scene = cornell(write, ROUNDED)
-    ball = ((13, 22), (12, 20))   # rows and columns of the 32 x 32 image inside the ball
-    with pytest.warns(UserWarning, match=r"surfaces it does not mesh \(1 csg: lit where seen"):
-        rad = mean(render(scene, "radiosity", 64), ball)
-    path = mean(render(scene, "path", 512), ball)
+    # The ball in motion (while the shutter is open it moves 0.05 along x): the mesh does
+    # not carry a moving primitive, so where the camera sees it, it is gathered.
+    scene = cornell(write, ROUNDED + "solid:motion{translate = {0.05, 0, 0}}\n", ", shutter = {0, 1}")
+    with pytest.warns(UserWarning, match=r"surfaces it does not mesh \(1 primitive in motion: lit where seen"):
+        rad = mean(render(scene, "radiosity", 64), BALL)
+    path = mean(render(scene, "path", 512), BALL)
     # Its direct light and the light the box sends it. What it misses is the light it would
     # have passed on to the walls and back: the walls are 3% darker than the path tracer's
     # here, the ball 4-5% (two seeds each). Before gathering it was black.

@@ -26,32 +26,14 @@ void get(std::ifstream& in, T& x) {
     in.read(reinterpret_cast<char*>(&x), sizeof x);
     if (!in) throw std::runtime_error("truncated radiosity solution");
 }
-// The extent of the faces' points (a cluster's: its triangles' corners): the default
-// patch size is a twelfth of it.
-double scene_diagonal(const RadiosityMesh& mesh) {
-    Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
-    auto take = [&](const Vec3& p) {
-        lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-        hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-    };
-    for (const RadFace& f : mesh.faces) {
-        if (f.kind == RadFaceKind::Cluster) {
-            for (uint32_t k = f.tri0; k < f.tri0 + f.tris; ++k)
-                for (const Vec3& c : mesh.cluster_tris[k].c) take(c);
-            continue;
-        }
-        for (double s : {0.0, 0.5, 1.0})
-            for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) take(mesh.point(f, s, t));
-    }
-    return mesh.faces.empty() ? 1.0 : length(hi - lo);
-}
 }  // namespace
 
 // The mesh at the params' patch size (the default from the scene's size).
 void build_radiosity_mesh(const Scene& scene, RadiosityParams& p, RadiosityMesh& mesh) {
     if (!(p.patch_size > 0)) {
         mesh.build(scene, INFINITY);
-        double d = scene_diagonal(mesh);
+        const Bounds3 b = mesh.extent();
+        double d = mesh.faces.empty() ? 1.0 : length(b.hi - b.lo);
         p.patch_size = d > 0 && std::isfinite(d) ? d / 12 : 1.0;
     }
     // Half the elements for the patches themselves, the rest for their refinement.

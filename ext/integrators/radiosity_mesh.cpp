@@ -128,7 +128,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
     const auto& instances = scene.instances();
     const size_t solids = prims.size() + instances.size();
     solid_first.assign(solids, 0), solid_count.assign(solids, 0), solid_mesh.assign(solids, 0);
-    cluster_of.assign(solids, {}), bezier_of.assign(solids, {});
+    cluster_of.assign(solids, {}), bezier_of.assign(solids, {}), sampled_of.assign(solids, {});
     auto carried = [&](int32_t m) {
         if (m < 0 || (size_t)m >= scene.materials.size()) return false;
         const Material& mat = scene.materials[m];
@@ -143,6 +143,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
     // The patches so far; a solid whose faces (from solid_first[solid] on, and its cluster
     // triangles from `tris` on) would pass max_roots is taken back.
     size_t roots = 0;
+    std::vector<size_t> planes;
     auto keep_within_budget = [&](size_t solid, size_t tris, int32_t material) {
         const size_t before = solid_first[solid];
         size_t more = 0;
@@ -152,6 +153,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
             roots += more;
         } else {
             faces.resize(before), cluster_tris.resize(tris), cluster_of[solid].clear(), bezier_of[solid] = {};
+            sampled_of[solid] = {};
             skip("surface beyond max_patches");
         }
         solid_count[solid] = (uint32_t)(faces.size() - before);
@@ -159,7 +161,8 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
     for (size_t i = 0; i < prims.size(); ++i) {
         const AnalyticPrim& p = prims[i];
         solid_first[i] = (uint32_t)faces.size();
-        if (!carried(p.material)) continue;
+        // (A CSG solid's leaves have their own materials.)
+        if (p.kind != ShapeKind::Csg && !carried(p.material)) continue;
         const char* name = "csg";
         with_shape(
             p.kind, [&](auto sh) { name = decltype(sh)::name; }, [] {});
@@ -211,6 +214,9 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
             case ShapeKind::Bezier:
                 add_bezier(scene, i, patch);
                 break;
+            case ShapeKind::Plane:  // last: under the rest of the scene
+                planes.push_back(i);
+                continue;
             case ShapeKind::Cylinder:
             case ShapeKind::Cone: {  // the side, then the caps (a cone has only its base)
                 const bool cone = p.kind == ShapeKind::Cone;
@@ -226,8 +232,8 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
                 }
                 break;
             }
-            default:
-                skip(name);
+            default:  // CSG solids, blobs, implicit surfaces, quadrics: found along lines
+                if (!add_sampled(scene, i, patch)) skip(name);
                 break;
         }
         keep_within_budget(i, tris, p.material);
@@ -250,6 +256,17 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
         const size_t tris = cluster_tris.size();
         if (add_mesh(scene, k, patch)) keep_within_budget(solid, tris, inst.material);
     }
+    // A plane (a half-space's face) is meshed where the rest of the scene is: not in the
+    // build that finds the scene's size, which it would make endless.
+    const Bounds3 around = extent();
+    for (size_t i : planes) {
+        solid_first[i] = (uint32_t)faces.size();
+        if (!std::isfinite(patch) || !add_plane(scene, i, around, patch)) {
+            skip("plane");
+            continue;
+        }
+        keep_within_budget(i, cluster_tris.size(), prims[i].material);
+    }
     // The patches: each face's grid of root nodes, and their corners.
     for (uint32_t fi = 0; fi < faces.size(); ++fi) {
         RadFace& f = faces[fi];
@@ -269,6 +286,20 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
         nd.v[2] = vertex(nd.face, nd.i0, nd.j0 + s), nd.v[3] = vertex(nd.face, nd.i0 + s, nd.j0 + s);
         set_area(nodes[n]);
     }
+}
+
+Bounds3 RadiosityMesh::extent() const {
+    Bounds3 b;
+    for (const RadFace& f : faces) {
+        if (f.kind == RadFaceKind::Cluster) {
+            for (uint32_t k = f.tri0; k < f.tri0 + f.tris; ++k)
+                for (const Vec3& c : cluster_tris[k].c) b.extend(c);
+            continue;
+        }
+        for (double s : {0.0, 0.5, 1.0})
+            for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) b.extend(point(f, s, t));
+    }
+    return b;
 }
 
 void RadiosityMesh::place(uint32_t fi, uint32_t i, uint32_t j, Vec3& p, Vec3& n) const {

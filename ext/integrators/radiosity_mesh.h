@@ -83,6 +83,16 @@ struct BezierSolid {
     Affine m, inv;
 };
 
+// A sampled solid's crossings (radiosity_surfels.cpp) by cell of a grid, for finding the
+// cluster of a hit: keys sorted, ids[k] the crossing in cell keys[k]; p, n by crossing.
+struct SampledSolid {
+    Vec3 lo;
+    double cell = 0;
+    std::vector<uint64_t> keys;
+    std::vector<uint32_t> ids;
+    std::vector<Vec3> p, n;
+};
+
 // A triangle of a cluster: world corners, the unit normal of the cluster's front side, and
 // the share of the cluster's area up to and including it.
 struct RadClusterTri {
@@ -109,11 +119,13 @@ struct RadiosityMesh {
     // Scene::surface's solid -> its faces [first, first + count); a mesh instance's faces are
     // two a triangle (front, back) in triangle order.
     std::vector<uint32_t> solid_first, solid_count;
-    // 1: a mesh, a face pair a triangle; 2: a mesh in clusters; 3: Bezier patches in clusters
+    // 1: a mesh, a face pair a triangle; 2: a mesh in clusters; 3: Bezier patches in
+    // clusters; 4: a sampled solid in clusters (radiosity_surfels.cpp); 5: a plane's face
     std::vector<uint8_t> solid_mesh;
     std::vector<RadClusterTri> cluster_tris;
     std::vector<std::vector<uint32_t>> cluster_of;  // by solid: a clustered mesh's triangle -> its front face
     std::vector<BezierSolid> bezier_of;             // by solid: a Bezier primitive's
+    std::vector<SampledSolid> sampled_of;           // by solid: a sampled solid's crossings
     // What it cannot carry, counted for the warning: unmeshed primitives by kind name.
     std::vector<std::pair<std::string, size_t>> skipped;
 
@@ -133,6 +145,18 @@ struct RadiosityMesh {
     // geometric normal n), found on its patch again as the shape finds a hit's (u, v).
     void add_bezier(const Scene& scene, size_t prim, double patch_size);
     bool locate_bezier(int32_t solid, const Vec3& p, const Vec3& n, bool front, uint32_t& f) const;
+    // Analytic primitive `prim`'s surface found along isotropic lines, its crossings in
+    // clusters (radiosity_surfels.cpp): a CSG solid's, a blob's, an implicit surface's; false
+    // if it is unbounded (a half-space: not carried). And the front face of a hit
+    // on it at world point p whose outward normal is `outward`: the nearest crossing's.
+    bool add_sampled(const Scene& scene, size_t prim, double patch_size);
+    bool locate_sampled(int32_t solid, const Vec3& p, const Vec3& outward, uint32_t& f) const;
+    // Plane `prim`'s upper side under `around` (the rest of the scene's extent, grown by a
+    // quarter of its diagonal each way) as one flat face, solid_mesh 5; false if `around`
+    // is empty. A hit on the plane outside it is not located (it is gathered).
+    bool add_plane(const Scene& scene, size_t prim, const Bounds3& around, double patch_size);
+    // The box holding every face's points (a cluster's: its pieces' corners).
+    Bounds3 extent() const;
     // Face f with its material's colours and its patches about patch_size across.
     void add_face(const Scene& scene, RadFace f, double lu, double lv, double patch_size);
     // The triangle of cluster f at area share s, and where s falls in it (r in [0, 1]).

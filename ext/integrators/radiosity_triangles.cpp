@@ -12,7 +12,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "integrators/radiosity_mesh.h"
+#include "integrators/radiosity_clusters.h"
 #include "shapes/bezier.h"
 
 namespace rt {
@@ -23,16 +23,9 @@ constexpr double kTrianglesPerPatchArea = 4;  // a finer mesh is cut into cluste
 constexpr int kBezierCells = 8;               // a Bezier patch's cells along u and v, two triangles each
 constexpr double kOneCluster = 2;             // a fine mesh of at most this many patches' area is one cluster
 
-struct Tri {
-    Vec3 c[3], n, centre;  // world corners, unit normal (the mesh's front), centroid
-    double area;
-    uint32_t id;      // its index in the mesh
-    double lift = 0;  // how far the surface it stands for may lie off it (a Bezier patch's chord)
-};
-
 // Splits tris[begin, end) at the median centroid along its widest extent until a part
 // holds at most `target` of area (or one triangle); each part's range goes to `out`.
-void halve(std::vector<Tri>& tris, size_t begin, size_t end, double target,
+void halve(std::vector<ClusterPiece>& tris, size_t begin, size_t end, double target,
            std::vector<std::pair<size_t, size_t>>& out) {
     double area = 0;
     Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
@@ -48,7 +41,7 @@ void halve(std::vector<Tri>& tris, size_t begin, size_t end, double target,
     const size_t mid = begin + (end - begin) / 2;
     // Ties broken by the triangle's index: the same parts on every machine.
     std::nth_element(tris.begin() + (long)begin, tris.begin() + (long)mid, tris.begin() + (long)end,
-                     [axis](const Tri& a, const Tri& b) {
+                     [axis](const ClusterPiece& a, const ClusterPiece& b) {
                          const double x = a.centre[axis], y = b.centre[axis];
                          return x < y || (x == y && a.id < b.id);
                      });
@@ -58,7 +51,7 @@ void halve(std::vector<Tri>& tris, size_t begin, size_t end, double target,
 
 // Triangle q of corners a, b, c (its front: the right-hand normal, or the other side
 // where the transform mirrors), numbered id.
-void triangle(Tri& q, const Vec3& a, const Vec3& b, const Vec3& c, bool flip, uint32_t id) {
+void triangle(ClusterPiece& q, const Vec3& a, const Vec3& b, const Vec3& c, bool flip, uint32_t id) {
     q.c[0] = a, q.c[1] = b, q.c[2] = c;
     Vec3 n = cross(b - a, c - a);
     const double len = length(n);
@@ -68,41 +61,51 @@ void triangle(Tri& q, const Vec3& a, const Vec3& b, const Vec3& c, bool flip, ui
     q.centre = (a + b + c) / 3.0;
 }
 
-// Solid `solid`'s triangles (`area` in all) in clusters of about patch^2 (a small solid:
-// one), a face pair each; cluster_of[solid] maps each triangle's id to its front face.
-void add_clusters(RadiosityMesh& m, const Scene& scene, size_t solid, int32_t material, std::vector<Tri>& tris,
-                  double area, double patch) {
+}  // namespace
+
+void add_clusters(RadiosityMesh& m, const Scene& scene, size_t solid, std::vector<ClusterPiece>& tris, double area,
+                  double patch, bool two_sided) {
     m.solid_mesh[solid] = 2;
-    // Clusters: by the axis nearest each normal (six ways), then by place; a small mesh
-    // (a cup, a figure) is one cluster, its samples' normals telling where it sends light.
+    // Clusters: by material, then by the axis nearest each normal (six ways), then by
+    // place; a small solid (a cup, a figure) is one cluster a material, its samples'
+    // normals telling where it sends light.
     auto facing = [](const Vec3& n) {
         const double a[3] = {std::fabs(n.x), std::fabs(n.y), std::fabs(n.z)};
         const int axis = a[0] >= a[1] && a[0] >= a[2] ? 0 : (a[1] >= a[2] ? 1 : 2);
         return 2 * axis + (n[axis] < 0 ? 1 : 0);
     };
+    std::stable_sort(tris.begin(), tris.end(),
+                     [](const ClusterPiece& a, const ClusterPiece& b) { return a.material < b.material; });
     std::vector<std::pair<size_t, size_t>> parts;
-    if (area <= kOneCluster * patch * patch) {
-        parts.push_back({0, tris.size()});
-    } else {
-        std::stable_sort(tris.begin(), tris.end(),
-                         [&](const Tri& a, const Tri& b) { return facing(a.n) < facing(b.n); });
-        for (size_t b = 0; b < tris.size();) {
-            size_t e = b;
-            while (e < tris.size() && facing(tris[e].n) == facing(tris[b].n)) ++e;
-            halve(tris, b, e, patch * patch, parts);
-            b = e;
+    for (size_t mb = 0; mb < tris.size();) {
+        size_t me = mb;
+        double own = 0;  // this material's area (all of it for a mesh)
+        for (; me < tris.size() && tris[me].material == tris[mb].material; ++me) own += tris[me].area;
+        if (me - mb == tris.size()) own = area;
+        if (own <= kOneCluster * patch * patch) {
+            parts.push_back({mb, me});
+        } else {
+            std::stable_sort(tris.begin() + (long)mb, tris.begin() + (long)me,
+                             [&](const ClusterPiece& a, const ClusterPiece& b) { return facing(a.n) < facing(b.n); });
+            for (size_t b = mb; b < me;) {
+                size_t e = b;
+                while (e < me && facing(tris[e].n) == facing(tris[b].n)) ++e;
+                halve(tris, b, e, patch * patch, parts);
+                b = e;
+            }
         }
+        mb = me;
     }
     m.cluster_of[solid].assign(tris.size(), 0);
     for (const auto& [b, e] : parts) {
         RadFace f;
         f.kind = RadFaceKind::Cluster;
-        f.solid = (int32_t)solid, f.material = material;
+        f.solid = (int32_t)solid, f.material = tris[b].material;
         f.tri0 = (uint32_t)m.cluster_tris.size(), f.tris = (uint32_t)(e - b);
         for (size_t q = b; q < e; ++q) f.area += tris[q].area, f.lift = std::max(f.lift, 2 * tris[q].lift);
         double sum = 0;
         for (size_t q = b; q < e; ++q) {
-            const Tri& t = tris[q];
+            const ClusterPiece& t = tris[q];
             sum += t.area;
             RadClusterTri c;
             for (int i = 0; i < 3; ++i) c.c[i] = t.c[i];
@@ -113,13 +116,12 @@ void add_clusters(RadiosityMesh& m, const Scene& scene, size_t solid, int32_t ma
         }
         if (!(f.area > 0)) continue;
         for (bool back : {false, true}) {
+            if (back && !two_sided) break;
             f.back = back;
             m.add_face(scene, f, 0, 0, patch);  // one patch
         }
     }
 }
-
-}  // namespace
 
 bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
     const MeshInstance& inst = scene.instances()[k];
@@ -127,7 +129,7 @@ bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
     const Mesh& mesh = inst.shape->mesh();
     const Affine& w = inst.world_from_object;
     const bool flip = w.determinant() < 0;
-    std::vector<Tri> tris(mesh.triangle_count());
+    std::vector<ClusterPiece> tris(mesh.triangle_count());
     double area = 0;
     for (size_t t = 0; t < tris.size(); ++t) {
         Vec3 c[3];
@@ -146,7 +148,7 @@ bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
     // triangles are not copied into faces, a few hundred bytes each.)
     if (emits || (double)tris.size() <= kTrianglesPerPatchArea * std::max(1.0, area / (patch * patch))) {
         solid_mesh[solid] = 1;
-        for (const Tri& q : tris) {
+        for (const ClusterPiece& q : tris) {
             RadFace f;
             f.kind = RadFaceKind::Triangle;
             f.solid = (int32_t)solid, f.material = inst.material;
@@ -160,7 +162,8 @@ bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
         }
         return true;
     }
-    add_clusters(*this, scene, solid, inst.material, tris, area, patch);
+    for (ClusterPiece& q : tris) q.material = inst.material;
+    add_clusters(*this, scene, solid, tris, area, patch);
     return true;
 }
 
@@ -173,7 +176,7 @@ void RadiosityMesh::add_bezier(const Scene& scene, size_t prim, double patch) {
     BezierSolid& b = bezier_of[prim];
     b.params.assign(q, q + BezierShape::param_count(q));
     b.m = w, b.inv = w.inverse();
-    std::vector<Tri> tris((size_t)count * 2 * n * n);
+    std::vector<ClusterPiece> tris((size_t)count * 2 * n * n);
     std::vector<Vec3> grid((n + 1) * (n + 1));
     double area = 0;
     for (int k = 0; k < count; ++k) {
@@ -194,7 +197,8 @@ void RadiosityMesh::add_bezier(const Scene& scene, size_t prim, double patch) {
                 area += tris[id].area + tris[id + 1].area;
             }
     }
-    add_clusters(*this, scene, prim, p.material, tris, area, patch);
+    for (ClusterPiece& t : tris) t.material = p.material;
+    add_clusters(*this, scene, prim, tris, area, patch);
     solid_mesh[prim] = 3;
 }
 
