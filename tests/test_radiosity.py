@@ -271,8 +271,10 @@ def test_a_solution_file_of_another_version_is_solved_again(write, tmp_path):
     file = tmp_path / "s.rad"
     render_job(job, RenderSettings(width=16, height=16, integrator="radiosity", radiosity_file=str(file)))
     data = bytearray(file.read_bytes())
+    current = bytes(data[:8])   # RTRAD and the format's version
+    assert current.startswith(b"RTRAD") and current != b"RTRAD001"
     data[5:8] = b"001"   # the first format, before the point lights' part was kept
     file.write_bytes(bytes(data))
     again = render_job(job, RenderSettings(width=16, height=16, integrator="radiosity", radiosity_file=str(file)))
     assert not again.prepass["loaded"]
-    assert file.read_bytes()[:8] == b"RTRAD002"
+    assert file.read_bytes()[:8] == current

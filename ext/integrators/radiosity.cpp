@@ -195,14 +195,19 @@ struct Radiosity {
             looked && mesh->locate(s.solid, s.p, s.ng, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
         // The camera's own view of a meshed surface traces the point lights' light again
         // (sharp shadows, where the elements would show theirs as steps) and takes the
-        // rest from the solution; a gather ray takes all of it from the solution.
+        // rest from the solution; a gather ray takes all of it from the solution, but at a
+        // cluster only the indirect light: its one value would spread the direct light
+        // over its whole area (a small solid's lit top and dark foot alike), so the direct
+        // light there is sampled as at a surface the mesh does not carry.
+        const bool cluster = seen && mesh->faces[f].kind == RadFaceKind::Cluster;
         if (seen) {
-            L += tp * v.kd * mesh->irradiance(f, fs, ft, &ln.scratch.leaf, !st.gather && !scene.lights.empty()) *
-                 (1.0 / M_PI);
+            const RadPart part = st.gather ? (cluster ? RadPart::Indirect : RadPart::All)
+                                           : (scene.lights.empty() ? RadPart::All : RadPart::WithoutPoints);
+            L += tp * v.kd * mesh->irradiance(f, fs, ft, &ln.scratch.leaf, part) * (1.0 / M_PI);
             if (!st.gather) point_lights(ln, v);
         }
         if (st.gather) {
-            if (diffuse && !seen) gathered(ln, v);
+            if (diffuse && (!seen || cluster)) gathered(ln, v);
             return;
         }
         if (v.depth >= settings.max_depth || ln.next_rays.size + 2 + gathers() > kMaxChunkRays) return;

@@ -16,7 +16,7 @@ namespace rt {
 namespace {
 // The format's version is the last three characters: a file of another version is stale
 // (solved again and rewritten), as one of another scene is.
-constexpr char kMagic[8] = {'R', 'T', 'R', 'A', 'D', '0', '0', '2'};
+constexpr char kMagic[8] = {'R', 'T', 'R', 'A', 'D', '0', '0', '3'};
 template <class T>
 void put(std::ofstream& o, const T& x) {
     o.write(reinterpret_cast<const char*>(&x), sizeof x);
@@ -70,7 +70,8 @@ void save_radiosity(const RadiositySolution& sol, const std::string& path) {
         put(o, n.face), put(o, n.i0), put(o, n.j0), put(o, n.size), put(o, n.child), put(o, n.patch);
     }
     put(o, (uint64_t)sol.mesh.vertices.size());
-    for (const RadVertex& v : sol.mesh.vertices) put(o, v.face), put(o, v.i), put(o, v.j), put(o, v.E), put(o, v.Ep);
+    for (const RadVertex& v : sol.mesh.vertices)
+        put(o, v.face), put(o, v.i), put(o, v.j), put(o, v.E), put(o, v.Ed), put(o, v.Ep);
     if (!o) throw std::runtime_error("cannot write " + path);
 }
 
@@ -101,11 +102,11 @@ std::shared_ptr<RadiositySolution> load_radiosity(const Scene& scene, const Radi
     m.vertices.clear(), m.vertex_of.clear();
     for (uint64_t k = 0; k < count_vertices; ++k) {
         uint32_t f, i, j;
-        Vec3 E, Ep;
-        get(in, f), get(in, i), get(in, j), get(in, E), get(in, Ep);
+        Vec3 E, Ed, Ep;
+        get(in, f), get(in, i), get(in, j), get(in, E), get(in, Ed), get(in, Ep);
         if (f >= m.faces.size()) throw std::runtime_error("bad radiosity solution");
         RadVertex& v = m.vertices[m.vertex(f, i, j)];
-        v.E = E, v.Ep = Ep;
+        v.E = E, v.Ed = Ed, v.Ep = Ep;
     }
     for (RadNode& n : m.nodes) {
         const uint32_t s = n.size;

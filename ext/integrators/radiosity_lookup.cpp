@@ -45,13 +45,13 @@ uint32_t RadiosityMesh::leaf(uint32_t fi, double s, double t, double& a, double&
     return n;
 }
 
-Vec3 RadiosityMesh::irradiance(uint32_t f, double s, double t, uint32_t* hint, bool without_points) const {
+Vec3 RadiosityMesh::irradiance(uint32_t f, double s, double t, uint32_t* hint, RadPart part) const {
     double a, b;
     const RadNode& nd = nodes[leaf(f, s, t, a, b, hint)];
     Vec3 e[4];
     for (int k = 0; k < 4; ++k) {
         const RadVertex& v = vertices[nd.v[k]];
-        e[k] = without_points ? v.E - v.Ep : v.E;
+        e[k] = part == RadPart::All ? v.E : v.E - (part == RadPart::Indirect ? v.Ed : v.Ep);
     }
     if (faces[f].kind == RadFaceKind::Cluster) return (e[0] + e[1] + e[2] + e[3]) * 0.25;  // one value: the mean
     return (e[0] * (1 - a) + e[1] * a) * (1 - b) + (e[2] * (1 - a) + e[3] * a) * b;

@@ -103,10 +103,14 @@ struct RadClusterTri {
 // The points a split adds, in halves of the node's side: edge midpoints and centre.
 constexpr int kSplitPoints[5][2] = {{1, 0}, {0, 1}, {2, 1}, {1, 2}, {1, 1}};
 
+// Which part of a vertex's irradiance a lookup takes: all of it, all but the point
+// lights' direct light (Ep), or the indirect light only (E - Ed).
+enum class RadPart : uint8_t { All, WithoutPoints, Indirect };
+
 struct RadVertex {
     Vec3 p, n;  // world point and the normal of its face's side
     Vec3 E;     // irradiance arriving (the solution)
-    Vec3 Ed;    // ... of it, straight from the lights (the solver's; not saved)
+    Vec3 Ed;    // ... of it, straight from the lights (a gather ray meeting a cluster traces that part itself)
     Vec3 Ep;    // ... of that, from point lights (the camera traces their light again: radiosity.cpp)
     uint32_t face = 0, i = 0, j = 0;
 };
@@ -190,9 +194,9 @@ struct RadiosityMesh {
     // the leaf found: the camera's samples of a pixel mostly meet one leaf. The leaf is
     // the same with or without it.
     uint32_t leaf(uint32_t f, double s, double t, double& a, double& b, uint32_t* hint = nullptr) const;
-    // Irradiance at (s, t) of face f, bilinear between the leaf's corners; without_points:
-    // less the point lights' direct part (Ep), for a camera that traces that part itself.
-    Vec3 irradiance(uint32_t f, double s, double t, uint32_t* hint = nullptr, bool without_points = false) const;
+    // Irradiance at (s, t) of face f, bilinear between the leaf's corners (a cluster's: their
+    // mean): the part of it a camera that traces the rest itself takes.
+    Vec3 irradiance(uint32_t f, double s, double t, uint32_t* hint = nullptr, RadPart part = RadPart::All) const;
     // The face and (s, t) of a hit on `solid`: world point p and geometric normal n,
     // `front` side, Embree's barycentrics and triangle for a mesh; false if the solid has
     // no faces.
