@@ -32,6 +32,17 @@ def solution(write, lua: str, **kw):
     return _core.RadiositySolution(build_core_scene(load(write("s.lua", lua))[0]), **kw)
 
 
+# A 2 x 2 rectangle light above the solids, and the render (the solids' areas are read
+# from the solution: the image is not looked at).
+LAMP = """
+l = gr.rectangle('l')
+l:rotate('x', 180)
+l:translate(1.5, 4, 0)
+l:set_material(gr.material{kd = {0, 0, 0}, emission = {1, 1, 1}})
+root:add_child(l)
+gr.render(root, 'o.png', 16, 16, {0, 0, 8}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {}, {integrator = 'radiosity'})
+"""
+
 SHAPES = """
 root = gr.node('root')
 c = gr.cylinder('c')
@@ -48,13 +59,7 @@ d:scale(0.5, 0.5, 0.5)
 d:translate(-3, 0, 0)
 d:set_material(gr.material{kd = {0.5, 0.5, 0.5}})
 root:add_child(d)
-l = gr.rectangle('l')
-l:rotate('x', 180)
-l:translate(1.5, 4, 0)
-l:set_material(gr.material{kd = {0, 0, 0}, emission = {1, 1, 1}})
-root:add_child(l)
-gr.render(root, 'o.png', 16, 16, {0, 0, 8}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {}, {integrator = 'radiosity'})
-"""
+""" + LAMP
 
 
 def test_cylinders_cones_and_tori_are_meshed_with_their_whole_area(write):

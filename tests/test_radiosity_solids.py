@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 import pytest
-from test_radiosity_shapes import BALL, ROUNDED, cornell, mean, render, solution
+from test_radiosity_shapes import BALL, LAMP, ROUNDED, cornell, mean, render, solution
 
 from raytracer import _core
 from raytracer.api import load
@@ -43,13 +43,7 @@ t = gr.implicit('torus', torus, {bounds = {{-1.1, -0.4, -1.1}, {1.1, 0.4, 1.1}},
 t:set_material(gr.material{kd = {0.5, 0.5, 0.5}})
 t:translate(3, 0, 0)
 root:add_child(t)
-l = gr.rectangle('l')
-l:rotate('x', 180)
-l:translate(1.5, 4, 0)
-l:set_material(gr.material{kd = {0, 0, 0}, emission = {1, 1, 1}})
-root:add_child(l)
-gr.render(root, 'o.png', 16, 16, {0, 0, 8}, {0, 0, -1}, {0, 1, 0}, 50, {0, 0, 0}, {}, {integrator = 'radiosity'})
-"""
+""" + LAMP
 
 
 def test_solids_without_a_map_are_clustered_with_their_whole_area(write):
