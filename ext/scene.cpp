@@ -306,6 +306,30 @@ void Scene::csg_surface(const AnalyticPrim& prim, const PrimFrame& f, const Hit&
     s.dpdv = world_from_leaf.vector(s.dpdv);
 }
 
+bool Scene::moves(int32_t solid) const {
+    if (solid < 0) return false;
+    if ((size_t)solid < analytic_.prims.size()) return analytic_.prims[solid].motion >= 0;
+    const size_t k = (size_t)solid - analytic_.prims.size();
+    return k < instances_.size() && instances_[k].motion >= 0;
+}
+
+void Scene::at_shutter_open(int32_t solid, float time, Vec3& p, Vec3& n) const {
+    if (!moves(solid)) return;
+    Affine now, open, object_from_open;  // world_from_object at `time` and at open; open's inverse
+    if ((size_t)solid < analytic_.prims.size()) {
+        const AnalyticPrim& prim = analytic_.prims[solid];
+        now = analytic_.motions[prim.motion].at(time), open = prim.world_from_object;
+        object_from_open = prim.object_from_world;
+    } else {
+        const MeshInstance& inst = instances_[(size_t)solid - analytic_.prims.size()];
+        now = instance_motions_[inst.motion].at(time), open = inst.world_from_object;
+        object_from_open = inst.object_from_world;
+    }
+    p = open.point(now.inverse().point(p));
+    // Normals by the inverse transpose: into the object by now's, out by open's inverse.
+    n = normalize(object_from_open.transposed_vector(now.transposed_vector(n)));
+}
+
 SurfaceHit Scene::surface(const Ray& r, const Hit& h, bool all_params) const {
     SurfaceHit s;
     s.p = r.o + r.d * (double)h.t;

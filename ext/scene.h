@@ -120,6 +120,11 @@ class Scene {
         object_from_world = p.object_from_world;
         return &analytic_.motions[p.motion];
     }
+    // Whether solid (SurfaceHit::solid) moves while the shutter is open; and a point p and
+    // normal n on it at shutter fraction `time` moved to where they are at shutter open
+    // (unchanged for a solid that does not move).
+    bool moves(int32_t solid) const;
+    void at_shutter_open(int32_t solid, float time, Vec3& p, Vec3& n) const;
     // Turns an Embree hit of ray r into a world-space surface point (moving primitives
     // where they are at r.time). With all_params false, an analytic shape's (u, v) and
     // dp/du, dp/dv are left zero unless its material has a texture or a bump that reads

@@ -228,7 +228,7 @@ def core_options(job: RenderJob, r: Resolved, threads: int, sampler: CameraSampl
         options.caustics = _core.CausticPhotons(scene, r.photons, r.max_depth, sampler.seed, threads)
         options.photon_k = r.photon_k
     if r.integrator == "radiosity":
-        solved = radiosity.solve(scene, r.radiosity, sampler.seed, threads, radiosity_file)
+        solved = radiosity.solve(scene, r.radiosity, sampler.seed, threads, radiosity_file, core_shutter(r.shutter))
         radiosity.warn_unsupported(job, solved.solution, r.background)
         options.radiosity = sol = solved.solution
         options.radiosity_gathers = radiosity.gathers(r.spp)

@@ -24,19 +24,22 @@ class Solved:
     loaded: bool         # read back from the file
 
 
-def params(table: dict | None, seed: int, threads: int) -> dict:
-    """The core's keywords from the render option `radiosity={...}` (its defaults the schema's)."""
+def params(table: dict | None, seed: int, threads: int, shutter: tuple[float, float] = (0.0, 0.0)) -> dict:
+    """The core's keywords from the render option `radiosity={...}` (its defaults the
+    schema's); `shutter` is the rays' times (driver.core_shutter): a moving solid's shadow
+    in the solution is its blur over it."""
     t = table or {}
     return {"patch_size": float(t.get("patch_size") or 0.0),
             "tolerance": float(t.get("tolerance", FIELDS["tolerance"].default)),
             "max_patches": int(t.get("max_patches", FIELDS["max_patches"].default)),
-            "seed": seed, "threads": threads}
+            "seed": seed, "threads": threads, "shutter": shutter}
 
 
-def solve(scene: _core.Scene, table: dict | None, seed: int, threads: int, file: str | None = None) -> Solved:
+def solve(scene: _core.Scene, table: dict | None, seed: int, threads: int, file: str | None = None,
+          shutter: tuple[float, float] = (0.0, 0.0)) -> Solved:
     """The solution of `scene`: read from `file` when it holds this scene's solution with
     these settings, else solved (and then written to `file`, if given)."""
-    kw = params(table, seed, threads)
+    kw = params(table, seed, threads, shutter)
     t0 = time.perf_counter()
     if file and os.path.isfile(file):
         sol = _core.RadiositySolution.load(file, scene, **kw)

@@ -185,15 +185,14 @@ root:add_child(ball)
 t = gr.sphere('t')
 t:translate(-1, 0.3, 1)
 t:scale(0.3, 0.3, 0.3)
-t:motion{translate = {0.1, 0, 0}}
 root:add_child(t)
-""" + render_line()
+""" + render_line("{integrator = 'radiosity', radiosity = {max_patches = 2}}")
     job = load(write("s.lua", lua))[0]
     with pytest.warns(UserWarning) as got:
         render_job(job, RenderSettings(width=8, height=8))
     lines = [str(w.message) for w in got]
     assert len(lines) == 1 and "\n" not in lines[0]
-    assert "Phong highlights" in lines[0] and "1 primitive in motion" in lines[0]
+    assert "Phong highlights" in lines[0] and "beyond max_patches" in lines[0]
 
 
 def test_no_warning_for_a_purely_diffuse_scene(write, recwarn):

@@ -2,7 +2,7 @@
 radiosity_triangles.cpp, radiosity.cpp): cylinders, cones and tori are meshed (a side up
 the axis and around it with its caps as discs; a torus around its tube and its axis), a
 mesh finer than the patches is cut into clusters of its triangles, and the surfaces the
-mesh does not carry (moving primitives, what passes max_patches) are lit where the camera
+mesh does not carry (what passes max_patches) are lit where the camera
 sees them by final gathering, 16 light samples and gather rays a pixel. CSG solids, blobs,
 implicit surfaces and planes: tests/test_radiosity_solids.py.
 
@@ -133,10 +133,11 @@ BALL = ((13, 22), (12, 20))   # rows and columns of the 32 x 32 image inside the
 
 
 def test_a_surface_it_does_not_mesh_is_lit_by_gathering(write):
-    # The ball in motion (while the shutter is open it moves 0.05 along x): the mesh does
-    # not carry a moving primitive, so where the camera sees it, it is gathered.
-    scene = cornell(write, ROUNDED + "solid:motion{translate = {0.05, 0, 0}}\n", ", shutter = {0, 1}")
-    with pytest.warns(UserWarning, match=r"surfaces it does not mesh \(1 primitive in motion: lit where seen"):
+    # The patch budget holds the room but not the ball (the primitives in the scene's
+    # order): where the camera sees it, it is gathered.
+    room = _core.RadiositySolution(build_core_scene(load(cornell(write, ""))[0])).patches
+    scene = cornell(write, ROUNDED, f", radiosity = {{max_patches = {2 * room}}}")
+    with pytest.warns(UserWarning, match=r"surfaces it does not mesh \(1 surface beyond max_patches: lit where seen"):
         rad = mean(render(scene, "radiosity", 64), BALL)
     path = mean(render(scene, "path", 512), BALL)
     # Its direct light and the light the box sends it. What it misses is the light it would

@@ -2,6 +2,7 @@
 radiosity_surfels.cpp): CSG solids, blobs, implicit surfaces and quadrics are found along
 isotropic lines (by Crofton's formula each crossing stands for the same share of the area)
 and their crossings cut into clusters, and a plane is meshed under the rest of the scene.
+And moving solids, meshed where they are at shutter open (radiosity.cpp).
 
 The areas are checked against closed forms (a hollow ball of radius 1: its outside, 4 pi,
 the sealed cavity's wall dropped; a bowl, the lower half of a ball of radius 1 less one of
@@ -127,3 +128,16 @@ gr.render(root, 'o.png', 8, 8, {0, 2, 8}, {0, -2, -8}, {0, 1, 0}, 50, {0, 0, 0},
 """
     # Nothing else gives it an extent to be meshed in.
     assert solution(write, lua).skipped == {"plane": 1}
+
+
+def test_a_moving_solid_is_meshed_where_it_is_at_shutter_open(write, recwarn):
+    # The CSG ball moves 0.3 along x while the shutter is open. Its clusters are where it
+    # is at open; the camera gathers it where it is at each sample's time, and the
+    # solution's visibility rays between still surfaces look at times spread over the
+    # shutter, so its shadow is its blur. Before, it was gathered and passed nothing on, its
+    # shadow in the solution was where it stands at open, and the image was 2.7% (red) to
+    # 3.4% (blue) darker than the path tracer's.
+    scene = cornell(write, ROUNDED + "solid:motion{translate = {0.3, 0, 0}}\n", ", shutter = {0, 1}")
+    rad, path = render(scene, "radiosity", 16), render(scene, "path", 512)
+    assert mean(rad) == pytest.approx(mean(path), rel=0.012)
+    assert not [w for w in recwarn if "does not mesh" in str(w.message)]

@@ -8,12 +8,14 @@ namespace rt::bind {
 
 namespace {
 
-RadiosityParams params_of(double patch_size, double tolerance, int64_t max_patches, uint32_t seed, int threads) {
+RadiosityParams params_of(double patch_size, double tolerance, int64_t max_patches, uint32_t seed, int threads,
+                          std::pair<double, double> shutter) {
     if (!(patch_size >= 0)) throw py::value_error("patch_size must be >= 0 (0: the default)");
     if (!(tolerance > 0 && tolerance <= 1)) throw py::value_error("tolerance must be in (0, 1]");
     if (max_patches < 1) throw py::value_error("max_patches must be >= 1");
     RadiosityParams p;
     p.patch_size = patch_size, p.tolerance = tolerance, p.max_patches = max_patches, p.seed = seed, p.threads = threads;
+    p.shutter_open = shutter.first, p.shutter_close = shutter.second;
     return p;
 }
 
@@ -24,20 +26,22 @@ void bind_radiosity(py::module_& m) {
                                 "A scene's radiosity solution (integrators/radiosity_solve.h): the patch mesh and "
                                 "the irradiance at its vertices, view-independent")
         .def(py::init([](Scene& scene, double patch_size, double tolerance, int64_t max_patches, uint32_t seed,
-                         int threads) {
-                 RadiosityParams p = params_of(patch_size, tolerance, max_patches, seed, threads);
+                         int threads, std::pair<double, double> shutter) {
+                 RadiosityParams p = params_of(patch_size, tolerance, max_patches, seed, threads, shutter);
                  py::gil_scoped_release nogil;
                  scene.commit();
                  return RadiosityHandle{solve_radiosity(scene, p)};
              }),
              py::arg("scene"), py::arg("patch_size") = 0.0, py::arg("tolerance") = 0.001,
              py::arg("max_patches") = 10000, py::arg("seed") = 0, py::arg("threads") = 0,
-             "Meshes and solves the scene (patch_size 0: the scene's diagonal / 12)")
+             py::arg("shutter") = std::make_pair(0.0, 0.0),
+             "Meshes and solves the scene (patch_size 0: the scene's diagonal / 12; shutter: the rays' times, "
+             "raytracer.driver.core_shutter)")
         .def_static(
             "load",
             [](const std::string& path, Scene& scene, double patch_size, double tolerance, int64_t max_patches,
-               uint32_t seed, int threads) -> py::object {
-                RadiosityParams p = params_of(patch_size, tolerance, max_patches, seed, threads);
+               uint32_t seed, int threads, std::pair<double, double> shutter) -> py::object {
+                RadiosityParams p = params_of(patch_size, tolerance, max_patches, seed, threads, shutter);
                 std::shared_ptr<RadiositySolution> sol;
                 try {
                     py::gil_scoped_release nogil;
@@ -51,6 +55,7 @@ void bind_radiosity(py::module_& m) {
             },
             py::arg("path"), py::arg("scene"), py::arg("patch_size") = 0.0, py::arg("tolerance") = 0.001,
             py::arg("max_patches") = 10000, py::arg("seed") = 0, py::arg("threads") = 0,
+            py::arg("shutter") = std::make_pair(0.0, 0.0),
             "The solution saved in `path` if it was solved for this scene with these settings, else None")
         .def(
             "save",

@@ -189,17 +189,22 @@ struct Radiosity {
         // the camera sees it by final gathering, as a surface the mesh does not carry, and
         // only a gather ray looks it up (a Bezier hit's lookup intersects its patch again).
         // Only a diffuse surface is looked up: a mirror's or glass's hit needs no lookup.
+        // A moving solid is meshed where it is at shutter open: it passes on the light it
+        // gets there. The camera sees it by gathering too (its light changes as it moves),
+        // and a gather ray finds it in the mesh where the hit is at shutter open.
         const bool diffuse = max_component(v.kd) > 0;
-        const bool looked = diffuse && mesh && (st.gather || !mesh->clustered(s.solid));
-        const bool seen =
-            looked && mesh->locate(s.solid, s.p, s.ng, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
+        const bool moving = scene.moves(s.solid);
+        const bool looked = diffuse && mesh && (st.gather || !(mesh->clustered(s.solid) || moving));
+        Vec3 p = s.p, ng = s.ng;
+        if (looked && moving) scene.at_shutter_open(s.solid, ray.time, p, ng);
+        const bool seen = looked && mesh->locate(s.solid, p, ng, s.front, v.hit.prim_id, v.hit.u, v.hit.v, f, fs, ft);
         // The camera's own view of a meshed surface traces the point lights' light again
         // (sharp shadows, where the elements would show theirs as steps) and takes the
         // rest from the solution; a gather ray takes all of it from the solution, but at a
         // cluster only the indirect light: its one value would spread the direct light
         // over its whole area (a small solid's lit top and dark foot alike), so the direct
         // light there is sampled as at a surface the mesh does not carry.
-        const bool cluster = seen && mesh->faces[f].kind == RadFaceKind::Cluster;
+        const bool cluster = seen && (mesh->faces[f].kind == RadFaceKind::Cluster || moving);
         if (seen) {
             const RadPart part = st.gather ? (cluster ? RadPart::Indirect : RadPart::All)
                                            : (scene.lights.empty() ? RadPart::All : RadPart::WithoutPoints);

@@ -55,7 +55,7 @@ uint64_t radiosity_fingerprint(const Scene& scene, const RadiosityParams& p, con
     for (const RadClusterTri& t : mesh.cluster_tris) eat(t.c, sizeof t.c);
     for (const PointLight& l : scene.lights) eat(&l, sizeof l);
     eat(&p.patch_size, 8), eat(&p.tolerance, 8), eat(&p.max_patches, 8), eat(&p.seed, 4);
-    eat(&p.light_samples, 4), eat(&p.shoot_samples, 4);
+    eat(&p.light_samples, 4), eat(&p.shoot_samples, 4), eat(&p.shutter_open, 8), eat(&p.shutter_close, 8);
     return h;
 }
 

@@ -114,6 +114,7 @@ void RadiosityMesh::add_face(const Scene& scene, RadFace f, double lu, double lv
     const Material& mat = scene.materials[f.material];
     f.kd = mat.kd;
     f.emission = f.back ? Vec3(0, 0, 0) : mat.emission;
+    f.moves = scene.moves(f.solid);
     f.nu = cells(lu, patch), f.nv = cells(lv, patch);
     if (f.kind == RadFaceKind::Flat || f.kind == RadFaceKind::Disc) {
         f.n = normalize(f.inv.transposed_vector({0, 1, 0}));
@@ -166,10 +167,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
         const char* name = "csg";
         with_shape(
             p.kind, [&](auto sh) { name = decltype(sh)::name; }, [] {});
-        if (p.motion >= 0) {
-            skip("primitive in motion");
-            continue;
-        }
+        // (A moving primitive is meshed where it is at shutter open: radiosity.cpp.)
         const size_t tris = cluster_tris.size();
         RadFace f;
         f.solid = (int32_t)i, f.material = p.material;
@@ -249,10 +247,6 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
         const size_t solid = prims.size() + k;
         solid_first[solid] = (uint32_t)faces.size();
         if (!carried(inst.material)) continue;
-        if (inst.motion >= 0) {
-            skip("primitive in motion");
-            continue;
-        }
         const size_t tris = cluster_tris.size();
         if (add_mesh(scene, k, patch)) keep_within_budget(solid, tris, inst.material);
     }

@@ -34,7 +34,8 @@ constexpr uint32_t kFine = 1u << kRadLevels;  // integer steps a patch, along ea
 
 struct RadFace {
     RadFaceKind kind = RadFaceKind::Flat;
-    bool back = false;  // the back side of a flat surface: its normal reversed, it emits nothing
+    bool back = false;   // the back side of a flat surface: its normal reversed, it emits nothing
+    bool moves = false;  // its solid moves while the shutter is open: meshed where it is at open
     int32_t solid = -1, material = -1;
     Affine m, inv;                // Flat: the square [-1,1]^2 at y = 0; Disc: the unit disc; Sphere: the unit sphere;
                                   // Lathe: radius r0 + (r1 - r0) s about the y axis at y = 2 s - 1;

@@ -34,6 +34,16 @@ struct Group {
     uint32_t to, first, count;
     double omega;  // the patch's projected solid angle
 };
+// When a batch of visibility rays looks: at shutter open when either end is on a moving
+// solid (its patches are where it is then), else at times spread over the shutter (ray k's
+// from `salt`), so that a moving solid's shadow on still surfaces is its blur. Rays meet
+// still geometry the same at any time: a scene without motion solves to the same bits.
+struct When {
+    double open = 0, span = 0;
+    uint64_t salt = 0;
+    float at(uint32_t k) const { return span > 0 ? (float)(open + span * unit(mix(salt + k))) : (float)open; }
+};
+
 struct Sample {
     Vec3 y, L;  // a point on a patch and the radiance it sends
     Vec3 n;     // a cluster's: the normal there
@@ -102,8 +112,14 @@ struct Solver {
     // area as seen from p (the point form at the sample, with its own normal, and r^2 kept
     // above that share so that a receiver beside the cluster gets a bounded share); the
     // group's "solid angle" is then its count: resolve's mean becomes the sum.
+    When when(uint32_t receiver, uint32_t shooter, uint64_t salt) const {
+        const double span = params.shutter_close - params.shutter_open;
+        if (mesh.faces[receiver].moves || mesh.faces[shooter].moves) return {params.shutter_open, 0, 0};
+        return {params.shutter_open, span, mix(salt ^ 0x2545f4914f6cdd1dull)};
+    }
+
     static uint32_t aim(const Vec3& p, const Vec3& n, const std::vector<Sample>& at, std::vector<Ray>& rays,
-                        std::vector<Vec3>& radiance, double cluster_area = 0) {
+                        std::vector<Vec3>& radiance, const When& when, double cluster_area = 0) {
         const double eps = surface_epsilon(p, 0);
         const Vec3 o = p + n * eps;
         uint32_t cast = 0;
@@ -119,7 +135,7 @@ struct Solver {
                 if (cs <= 0) continue;
                 L = q.L * (a * (dot(n, d) / r) * cs / std::max(r * r, a));
             }
-            rays.push_back({o, d / r, tmax, 0.0f});
+            rays.push_back({o, d / r, tmax, when.at((uint32_t)rays.size())});
             radiance.push_back(L);
             ++cast;
         }
@@ -158,7 +174,7 @@ struct Solver {
             points(f, e.face, e.s0, e.s1, e.t0, e.t1, e.k, mix(salt ^ mix(i + 0x9ddfull) ^ params.seed), &f.emission,
                    w.at);
             uint32_t first = (uint32_t)w.rays.size();
-            uint32_t cast = aim(p, n, w.at, w.rays, w.radiance);
+            uint32_t cast = aim(p, n, w.at, w.rays, w.radiance, when(own, e.face, salt ^ i));
             if (cast) w.groups.push_back({0, first, cast, omega});
         }
         for (const PointLight& l : scene.lights) {
@@ -170,7 +186,8 @@ struct Solver {
             if (c <= 0) continue;
             double eps = surface_epsilon(p, 0);
             w.groups.push_back({1, (uint32_t)w.rays.size(), 1, M_PI * l.attenuation(r) * c});  // 1: a point light
-            w.rays.push_back({p + n * eps, dir, r * (1.0 - 1e-7) - eps, 0.0f});
+            w.rays.push_back(
+                {p + n * eps, dir, r * (1.0 - 1e-7) - eps, when(own, own, salt).at((uint32_t)w.rays.size())});
             w.radiance.push_back(l.colour);
         }
         Vec3 E(0, 0, 0);
@@ -274,7 +291,7 @@ struct Solver {
             w.at.assign(1, {mesh.point(f, s, t), radiance[mesh.leaf(P.face, s, t, a, b)],
                             cluster ? mesh.normal(f, s, t) : Vec3()});
             uint32_t first = (uint32_t)w.rays.size();
-            if (aim(p, n, w.at, w.rays, w.radiance, cluster ? shapes[k].area : 0))
+            if (aim(p, n, w.at, w.rays, w.radiance, when(own, P.face, h), cluster ? shapes[k].area : 0))
                 w.groups.push_back({0, first, 1, omega});
         }
         resolve(w.rays, w.radiance, w.groups, w.blocked, worker, [&](uint32_t, const Vec3& x) { E += x; });
@@ -409,7 +426,8 @@ struct Solver {
                     double omega = cluster ? 1.0 : patch_solid_angle(q, x.p, x.n);
                     if (!(omega > 0)) continue;
                     uint32_t first = (uint32_t)w.rays.size();
-                    uint32_t cast = aim(x.p, x.n, at, w.rays, w.radiance, cluster ? q.area : 0);
+                    uint32_t cast =
+                        aim(x.p, x.n, at, w.rays, w.radiance, when(x.face, P.face, salt ^ v), cluster ? q.area : 0);
                     if (cast) w.groups.push_back({(uint32_t)v, first, cast, cluster ? (double)cast : omega});
                 }
                 resolve(w.rays, w.radiance, w.groups, w.blocked, worker,

@@ -42,6 +42,10 @@ struct RadiosityParams {
     int threads = 0;
     int light_samples = 8;  // per side: light_samples^2 points on each emissive face for each vertex
     int shoot_samples = 2;  // per side: points on a shooting patch
+    // The shutter, as the camera's rays' times (raytracer/driver.py core_shutter): the
+    // visibility rays between still surfaces look at times spread over it, so that a moving
+    // solid's shadow on them is its blur (radiosity_solve.cpp When).
+    double shutter_open = 0, shutter_close = 0;
 };
 
 struct RadiosityStats {
