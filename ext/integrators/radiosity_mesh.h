@@ -8,6 +8,10 @@
 // and a cylinder's or cone's faces face outwards only. A mesh finer than the patch size is
 // cut into clusters instead (radiosity_triangles.cpp): a cluster is one patch of nearby
 // triangles facing one way (two faces, one a side), s running over its triangles by area.
+// CSG solids, blobs, implicit surfaces and quadrics are found along lines and their
+// crossings cut into clusters too (radiosity_surfels.cpp), a front face each; a plane is a
+// flat face under the rest of the scene. A moving solid is meshed where it is at shutter
+// open.
 //
 // A face is cut into a grid of patches about patch_size across (the shooters), and each
 // patch into a quadtree of elements (the leaves), split where the radiosity changes fast.

@@ -4,10 +4,11 @@
 // through the solid's bounding sphere): by Crofton's formula such lines cross a piece of
 // surface in proportion to its area, whatever its shape or normal, so each crossing stands
 // for the same share of the area (twice a line's cell of the grid over the directions;
-// their count times it is the solid's area). The crossings, each a point with its normal and material, are cut
-// into clusters as a fine mesh's triangles are (radiosity_clusters.h): the solid receives
-// and passes its light on at the cost of its area. A closed solid's clusters have a front
-// only. A hit on the solid finds its cluster by the nearest crossing on the same side.
+// their count times it is the solid's area). The crossings, each a point with its normal
+// and material, are cut into clusters as a fine mesh's triangles are (radiosity_clusters.h):
+// the solid receives and passes its light on at the cost of its area. A closed solid's
+// clusters have a front only. A hit on the solid finds its cluster by the nearest crossing
+// on the same side. A plane (a half-space) is one flat face under the rest of the scene.
 #include <algorithm>
 #include <cmath>
 
