@@ -6,8 +6,8 @@ And moving solids, meshed where they are at shutter open (radiosity.cpp).
 
 The areas are checked against closed forms (a hollow ball of radius 1: its outside, 4 pi,
 the sealed cavity's wall dropped; a bowl, the lower half of a ball of radius 1 less one of
-radius 0.5, open above: 2 pi + pi / 2 + its rim's 3 pi / 4; an implicit torus of radii 0.7
-and 0.25: 4 pi^2 R r), and
+radius 0.5, open above: 2 pi + pi / 2 + its rim's 3 pi / 4; a ball's lower half, a ball
+and a half-space, 3 pi; an implicit torus of radii 0.7 and 0.25: 4 pi^2 R r), and
 the images against the path tracer's on the Cornell box (scenes/lib/cornell_box.lua), as in
 tests/test_radiosity_shapes.py.
 """
@@ -39,6 +39,10 @@ bowl = gr.difference('bowl', gr.sphere('ball'), gr.union('space', hollow, top))
 bowl:set_material(gr.material{kd = {0.5, 0.5, 0.5}})
 bowl:translate(-3, 0, 0)
 root:add_child(bowl)
+dome = gr.intersection('dome', gr.sphere('whole'), gr.plane('below'))
+dome:set_material(gr.material{kd = {0.5, 0.5, 0.5}})
+dome:translate(0, 0, -3)
+root:add_child(dome)
 local function torus(x, y, z) local q = math.sqrt(x * x + z * z) - 0.7; return q * q + y * y - 0.0625 end
 t = gr.implicit('torus', torus, {bounds = {{-1.1, -0.4, -1.1}, {1.1, 0.4, 1.1}}, resolution = 48})
 t:set_material(gr.material{kd = {0.5, 0.5, 0.5}})
@@ -53,9 +57,9 @@ def test_solids_without_a_map_are_clustered_with_their_whole_area(write):
     t = sol.element_table()
     area = sorted(t["area"][t["solid"] == s].sum() for s in np.unique(t["solid"]))
     torus = 4 * math.pi ** 2 * 0.7 * 0.25
-    # The rectangle light (2 x 2, both sides), the torus, the bowl and the shell; the
-    # shell's cavity trades light with nothing outside it.
-    assert area == pytest.approx(sorted([8.0, torus, 3.25 * math.pi, 4 * math.pi]), rel=0.015)
+    # The rectangle light (2 x 2, both sides), the torus, the half ball, the bowl and the
+    # shell; the shell's cavity trades light with nothing outside it.
+    assert area == pytest.approx(sorted([8.0, torus, 3 * math.pi, 3.25 * math.pi, 4 * math.pi]), rel=0.015)
 
 
 def test_a_csg_solid_passes_its_light_on_and_is_gathered_where_seen(write, recwarn):
