@@ -316,10 +316,8 @@ bool Scene::moves(int32_t solid) const {
 void Scene::at_shutter_open(int32_t solid, float time, Vec3& p, Vec3& n) const {
     if (!moves(solid)) return;
     Affine now, open, object_from_open;  // world_from_object at `time` and at open; open's inverse
-    if ((size_t)solid < analytic_.prims.size()) {
-        const AnalyticPrim& prim = analytic_.prims[solid];
-        now = analytic_.motions[prim.motion].at(time), open = prim.world_from_object;
-        object_from_open = prim.object_from_world;
+    if (const Motion* m = analytic_motion(solid, object_from_open)) {
+        now = m->at(time), open = analytic_.prims[solid].world_from_object;
     } else {
         const MeshInstance& inst = instances_[(size_t)solid - analytic_.prims.size()];
         now = instance_motions_[inst.motion].at(time), open = inst.world_from_object;

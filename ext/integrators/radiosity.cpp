@@ -202,17 +202,18 @@ struct Radiosity {
         // (sharp shadows, where the elements would show theirs as steps) and takes the
         // rest from the solution; a gather ray takes all of it from the solution, but at a
         // cluster only the indirect light: its one value would spread the direct light
-        // over its whole area (a small solid's lit top and dark foot alike), so the direct
-        // light there is sampled as at a surface the mesh does not carry.
-        const bool cluster = seen && (mesh->faces[f].kind == RadFaceKind::Cluster || moving);
+        // over its whole area (a small solid's lit top and dark foot alike), and at a moving
+        // solid (its direct light was found where it is at open), so the direct light there
+        // is sampled as at a surface the mesh does not carry.
+        const bool indirect_only = seen && (mesh->faces[f].kind == RadFaceKind::Cluster || moving);
         if (seen) {
-            const RadPart part = st.gather ? (cluster ? RadPart::Indirect : RadPart::All)
+            const RadPart part = st.gather ? (indirect_only ? RadPart::Indirect : RadPart::All)
                                            : (scene.lights.empty() ? RadPart::All : RadPart::WithoutPoints);
             L += tp * v.kd * mesh->irradiance(f, fs, ft, &ln.scratch.leaf, part) * (1.0 / M_PI);
             if (!st.gather) point_lights(ln, v);
         }
         if (st.gather) {
-            if (diffuse && (!seen || cluster)) gathered(ln, v);
+            if (diffuse && (!seen || indirect_only)) gathered(ln, v);
             return;
         }
         if (v.depth >= settings.max_depth || ln.next_rays.size + 2 + gathers() > kMaxChunkRays) return;

@@ -61,19 +61,20 @@ bool RadiosityMesh::locate(int32_t solid, const Vec3& p, const Vec3& n, bool fro
                            uint32_t& f, double& s, double& t) const {
     if (solid < 0 || (size_t)solid >= solid_count.size() || solid_count[solid] == 0) return false;
     const uint32_t first = solid_first[solid], count = solid_count[solid];
-    if (solid_mesh[solid] == 3) return s = t = 0.5, locate_bezier(solid, p, n, front, f);
-    if (solid_mesh[solid] == 4) return s = t = 0.5, front && locate_sampled(solid, p, n, f);
-    if (solid_mesh[solid] == 5) {  // a plane: its face under the scene, from above
+    const RadSolid made = solid_mesh[solid];
+    if (made == RadSolid::BezierClusters) return s = t = 0.5, locate_bezier(solid, p, n, front, f);
+    if (made == RadSolid::Sampled) return s = t = 0.5, front && locate_sampled(solid, p, n, f);
+    if (made == RadSolid::Plane) {  // its face under the scene, from above
         const Vec3 q = faces[first].inv.point(p);
         f = first, s = 0.5 * (q.x + 1), t = 0.5 * (q.z + 1);
         return front && s >= 0 && s <= 1 && t >= 0 && t <= 1;
     }
-    if (solid_mesh[solid] == 2) {
+    if (made == RadSolid::MeshClusters) {
         if (prim >= cluster_of[solid].size() || cluster_of[solid][prim] == UINT32_MAX) return false;
         f = cluster_of[solid][prim] + (front ? 0 : 1), s = t = 0.5;
         return true;
     }
-    if (solid_mesh[solid]) {
+    if (made == RadSolid::Mesh) {
         f = first + 2 * prim + (front ? 0 : 1);
         if (f >= first + count) return false;
         s = (double)u + (double)v;

@@ -128,7 +128,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
     const auto& prims = scene.analytic().prims;
     const auto& instances = scene.instances();
     const size_t solids = prims.size() + instances.size();
-    solid_first.assign(solids, 0), solid_count.assign(solids, 0), solid_mesh.assign(solids, 0);
+    solid_first.assign(solids, 0), solid_count.assign(solids, 0), solid_mesh.assign(solids, RadSolid::Mapped);
     cluster_of.assign(solids, {}), bezier_of.assign(solids, {}), sampled_of.assign(solids, {});
     auto carried = [&](int32_t m) {
         if (m < 0 || (size_t)m >= scene.materials.size()) return false;
@@ -252,7 +252,7 @@ void RadiosityMesh::build(const Scene& scene, double patch, size_t max_roots) {
     }
     // A plane (a half-space's face) is meshed where the rest of the scene is: not in the
     // build that finds the scene's size, which it would make endless.
-    const Bounds3 around = extent();
+    const Bounds3 around = planes.empty() || !std::isfinite(patch) ? Bounds3() : extent();
     for (size_t i : planes) {
         solid_first[i] = (uint32_t)faces.size();
         if (!std::isfinite(patch) || !add_plane(scene, i, around, patch)) {

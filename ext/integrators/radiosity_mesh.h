@@ -108,6 +108,16 @@ struct RadClusterTri {
 // The points a split adds, in halves of the node's side: edge midpoints and centre.
 constexpr int kSplitPoints[5][2] = {{1, 0}, {0, 1}, {2, 1}, {1, 2}, {1, 1}};
 
+// How a solid's faces were made, which says how a hit on it finds its face (locate).
+enum class RadSolid : uint8_t {
+    Mapped,          // a primitive's map of the unit square (or no faces)
+    Mesh,            // a mesh, a face pair a triangle
+    MeshClusters,    // a mesh in clusters (radiosity_triangles.cpp)
+    BezierClusters,  // Bezier patches, tessellated, in clusters
+    Sampled,         // found along lines, in clusters (radiosity_surfels.cpp)
+    Plane,           // a plane's face under the rest of the scene
+};
+
 // Which part of a vertex's irradiance a lookup takes: all of it, all but the point
 // lights' direct light (Ep), or the indirect light only (E - Ed).
 enum class RadPart : uint8_t { All, WithoutPoints, Indirect };
@@ -128,9 +138,7 @@ struct RadiosityMesh {
     // Scene::surface's solid -> its faces [first, first + count); a mesh instance's faces are
     // two a triangle (front, back) in triangle order.
     std::vector<uint32_t> solid_first, solid_count;
-    // 1: a mesh, a face pair a triangle; 2: a mesh in clusters; 3: Bezier patches in
-    // clusters; 4: a sampled solid in clusters (radiosity_surfels.cpp); 5: a plane's face
-    std::vector<uint8_t> solid_mesh;
+    std::vector<RadSolid> solid_mesh;  // by solid: how its faces were made
     std::vector<RadClusterTri> cluster_tris;
     std::vector<std::vector<uint32_t>> cluster_of;  // by solid: a clustered mesh's triangle -> its front face
     std::vector<BezierSolid> bezier_of;             // by solid: a Bezier primitive's
@@ -161,7 +169,7 @@ struct RadiosityMesh {
     bool add_sampled(const Scene& scene, size_t prim, double patch_size);
     bool locate_sampled(int32_t solid, const Vec3& p, const Vec3& outward, uint32_t& f) const;
     // Plane `prim`'s upper side under `around` (the rest of the scene's extent, grown by a
-    // quarter of its diagonal each way) as one flat face, solid_mesh 5; false if `around`
+    // quarter of its diagonal each way) as one flat face (RadSolid::Plane); false if `around`
     // is empty. A hit on the plane outside it is not located (it is gathered).
     bool add_plane(const Scene& scene, size_t prim, const Bounds3& around, double patch_size);
     // The box holding every face's points (a cluster's: its pieces' corners).
@@ -170,9 +178,11 @@ struct RadiosityMesh {
     void add_face(const Scene& scene, RadFace f, double lu, double lv, double patch_size);
     // The triangle of cluster f at area share s, and where s falls in it (r in [0, 1]).
     const RadClusterTri& cluster_at(const RadFace& f, double s, double& r) const;
-    // Whether solid's faces are clusters (a fine mesh's, Bezier patches').
+    // Whether solid's faces are clusters (a fine mesh's, Bezier patches', a sampled solid's).
     bool clustered(int32_t solid) const {
-        return solid >= 0 && (size_t)solid < solid_mesh.size() && solid_mesh[solid] >= 2;
+        if (solid < 0 || (size_t)solid >= solid_mesh.size()) return false;
+        const RadSolid k = solid_mesh[solid];
+        return k == RadSolid::MeshClusters || k == RadSolid::BezierClusters || k == RadSolid::Sampled;
     }
     // Whether node nd may split: not finer than the fine grid, not a cluster (one value).
     bool splits(const RadNode& nd) const { return nd.size > 1 && faces[nd.face].kind != RadFaceKind::Cluster; }

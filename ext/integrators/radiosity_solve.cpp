@@ -106,18 +106,19 @@ struct Solver {
             }
     }
 
-    // Queues the visibility rays from (p, n) to the samples above p's horizon; their count.
-    // A cluster's samples (cluster_area > 0: it has no contour to take the projected solid
-    // angle of) must face p too, and each weighs its radiance by its share of the cluster's
-    // area as seen from p (the point form at the sample, with its own normal, and r^2 kept
-    // above that share so that a receiver beside the cluster gets a bounded share); the
-    // group's "solid angle" is then its count: resolve's mean becomes the sum.
+    // When the visibility rays between faces `receiver` and `shooter` look (When).
     When when(uint32_t receiver, uint32_t shooter, uint64_t salt) const {
         const double span = params.shutter_close - params.shutter_open;
         if (mesh.faces[receiver].moves || mesh.faces[shooter].moves) return {params.shutter_open, 0, 0};
         return {params.shutter_open, span, mix(salt ^ 0x2545f4914f6cdd1dull)};
     }
 
+    // Queues the visibility rays from (p, n) to the samples above p's horizon; their count.
+    // A cluster's samples (cluster_area > 0: it has no contour to take the projected solid
+    // angle of) must face p too, and each weighs its radiance by its share of the cluster's
+    // area as seen from p (the point form at the sample, with its own normal, and r^2 kept
+    // above that share so that a receiver beside the cluster gets a bounded share); the
+    // group's "solid angle" is then its count: resolve's mean becomes the sum.
     static uint32_t aim(const Vec3& p, const Vec3& n, const std::vector<Sample>& at, std::vector<Ray>& rays,
                         std::vector<Vec3>& radiance, const When& when, double cluster_area = 0) {
         const double eps = surface_epsilon(p, 0);

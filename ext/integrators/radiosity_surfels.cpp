@@ -152,7 +152,7 @@ bool RadiosityMesh::add_sampled(const Scene& scene, size_t prim, double patch) {
         for (size_t k = 0; k < by.size(); ++k) g.keys[k] = by[k].first, g.ids[k] = by[k].second;
     }
     add_clusters(*this, scene, prim, pieces, area, patch, false);
-    solid_mesh[prim] = 4;
+    solid_mesh[prim] = RadSolid::Sampled;
     return true;
 }
 
@@ -202,7 +202,7 @@ bool RadiosityMesh::add_plane(const Scene& scene, size_t prim, const Bounds3& ar
     f.m = compose(p.world_from_object, local), f.inv = f.m.inverse();
     const Vec3 u(f.m.m[0][0], f.m.m[1][0], f.m.m[2][0]), v(f.m.m[0][2], f.m.m[1][2], f.m.m[2][2]);
     add_face(scene, f, 2 * length(u), 2 * length(v), patch);
-    solid_mesh[prim] = 5;
+    solid_mesh[prim] = RadSolid::Plane;
     return true;
 }
 

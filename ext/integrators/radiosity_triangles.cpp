@@ -65,7 +65,7 @@ void triangle(ClusterPiece& q, const Vec3& a, const Vec3& b, const Vec3& c, bool
 
 void add_clusters(RadiosityMesh& m, const Scene& scene, size_t solid, std::vector<ClusterPiece>& tris, double area,
                   double patch, bool two_sided) {
-    m.solid_mesh[solid] = 2;
+    m.solid_mesh[solid] = RadSolid::MeshClusters;
     // Clusters: by material, then by the axis nearest each normal (six ways), then by
     // place; a small solid (a cup, a figure) is one cluster a material, its samples'
     // normals telling where it sends light.
@@ -147,7 +147,7 @@ bool RadiosityMesh::add_mesh(const Scene& scene, size_t k, double patch) {
     // size yet, the build that finds the scene's size, a mesh is one cluster: its
     // triangles are not copied into faces, a few hundred bytes each.)
     if (emits || (double)tris.size() <= kTrianglesPerPatchArea * std::max(1.0, area / (patch * patch))) {
-        solid_mesh[solid] = 1;
+        solid_mesh[solid] = RadSolid::Mesh;
         for (const ClusterPiece& q : tris) {
             RadFace f;
             f.kind = RadFaceKind::Triangle;
@@ -199,7 +199,7 @@ void RadiosityMesh::add_bezier(const Scene& scene, size_t prim, double patch) {
     }
     for (ClusterPiece& t : tris) t.material = p.material;
     add_clusters(*this, scene, prim, tris, area, patch);
-    solid_mesh[prim] = 3;
+    solid_mesh[prim] = RadSolid::BezierClusters;
 }
 
 bool RadiosityMesh::locate_bezier(int32_t solid, const Vec3& p, const Vec3& n, bool front, uint32_t& f) const {
